@@ -1,0 +1,4 @@
+# Libraries, lowest first; each depends only on those above it in this list.
+add_subdirectory(core)
+add_subdirectory(geo)
+add_subdirectory(gnss)

@@ -1,0 +1,3 @@
+canyon_library(core
+  SOURCES src/error.cpp src/line_reader.cpp src/numbers.cpp
+  PRIVATE_DEPS ZLIB::ZLIB)

@@ -1,0 +1,21 @@
+#pragma once
+// Strict number parsing for fixed-column text formats (RINEX, SP3, almanacs).
+// std::from_chars is locale-independent and reports trailing garbage, unlike strtod/atof.
+
+#include <optional>
+#include <string_view>
+
+namespace canyon {
+
+// Trims ASCII blanks on both ends.
+std::string_view trim(std::string_view text);
+
+// Parses a whole field as a double; FORTRAN 'D' exponents are accepted. Leading/trailing blanks
+// are ignored. Returns nullopt for an empty field or anything that is not entirely a number.
+std::optional<double> parse_double(std::string_view field);
+std::optional<long> parse_long(std::string_view field);
+
+// Column slice that tolerates short lines: returns the part of [pos, pos+len) inside the line.
+std::string_view column(std::string_view line, std::size_t pos, std::size_t len);
+
+}  // namespace canyon

@@ -1,0 +1,34 @@
+#pragma once
+// The satellites at an instant, optionally as seen from a place (azimuth/elevation above a mask).
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "canyon/geo/local_frame.hpp"
+#include "canyon/gnss/navigation_set.hpp"
+
+namespace canyon::gnss {
+
+struct SkyQuery {
+  geo::GpsTime time;
+  std::optional<geo::Geodetic> observer;
+  double mask_deg = 0.0;  // with an observer: list satellites with elevation >= mask
+};
+
+struct SkySatellite {
+  SatelliteId sat;
+  OrbitSource source = OrbitSource::Broadcast;
+  SatelliteState state;        // at the query time, no light time (IGS convention)
+  std::optional<geo::AzEl> look;  // from the light-time and Earth-rotation corrected position
+};
+
+struct Sky {
+  std::vector<SkySatellite> satellites;  // sorted G, R, E, C, J, I, S then number
+  std::vector<std::pair<SatelliteId, std::string>> unavailable;  // in the inputs, none usable
+};
+
+Sky compute_sky(const NavigationSet& nav, const SkyQuery& query);
+
+}  // namespace canyon::gnss

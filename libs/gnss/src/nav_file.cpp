@@ -1,0 +1,60 @@
+#include "canyon/gnss/nav_file.hpp"
+
+#include <sstream>
+
+#include "canyon/core/error.hpp"
+#include "canyon/core/line_reader.hpp"
+#include "canyon/core/numbers.hpp"
+#include "canyon/gnss/rinex_nav.hpp"
+
+namespace canyon::gnss {
+
+std::string_view to_string(NavFormat format) {
+  switch (format) {
+    case NavFormat::RinexNav: return "RINEX navigation";
+    case NavFormat::Yuma: return "YUMA almanac";
+    case NavFormat::Sem: return "SEM almanac";
+    case NavFormat::Sp3: return "SP3 precise orbit";
+    case NavFormat::Unknown: return "unknown";
+  }
+  return "unknown";
+}
+
+NavFormat detect_nav_format(const std::string& path) {
+  const std::string head = read_head(path, 4096);
+  if (head.empty()) throw InputError(path, 0, "empty file");
+  std::istringstream lines(head);
+  std::string first, second;
+  std::getline(lines, first);
+  std::getline(lines, second);
+  if (first.find("RINEX VERSION / TYPE") != std::string::npos) return NavFormat::RinexNav;
+  if (first.size() >= 2 && first[0] == '#' && first[1] >= 'a' && first[1] <= 'd' &&
+      second.starts_with("##")) {
+    return NavFormat::Sp3;
+  }
+  const std::string_view t = trim(first);
+  if (t.starts_with("***") && head.find("ID:") != std::string::npos) return NavFormat::Yuma;
+  // SEM: "<count> <name>" then "<week> <toa>".
+  std::istringstream a(first), b(second);
+  long count = 0, week = 0, toa = 0;
+  std::string name, extra;
+  if ((a >> count >> name) && (b >> week >> toa) && !(b >> extra) && count > 0 && count <= 32) {
+    return NavFormat::Sem;
+  }
+  return NavFormat::Unknown;
+}
+
+void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime reference) {
+  switch (detect_nav_format(path)) {
+    case NavFormat::RinexNav: nav.add(read_rinex_nav(path).records, path); return;
+    case NavFormat::Yuma: nav.add(read_yuma(path, reference), path); return;
+    case NavFormat::Sem: nav.add(read_sem(path, reference), path); return;
+    case NavFormat::Sp3:
+      throw InputError(path, 1, "SP3 precise orbits are not a navigation input for this command");
+    case NavFormat::Unknown: break;
+  }
+  throw InputError(path, 1,
+                   "unrecognised content: not a RINEX navigation file, YUMA or SEM almanac");
+}
+
+}  // namespace canyon::gnss

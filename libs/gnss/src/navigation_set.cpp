@@ -1,0 +1,208 @@
+#include "canyon/gnss/navigation_set.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+
+namespace canyon::gnss {
+namespace {
+
+// Neighbours further apart than this are not compared: extrapolating a broadcast orbit far
+// beyond its fit interval would itself exceed the threshold.
+double comparison_window(const Ephemeris& e) {
+  return std::holds_alternative<GlonassEphemeris>(e) ? 3600.0 : 4 * 3600.0;
+}
+
+std::string hours(double seconds) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%.2f h", seconds / 3600.0);
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(OrbitSource source) {
+  return source == OrbitSource::Broadcast ? "ephemeris" : "almanac";
+}
+
+void NavigationSet::add(std::vector<Ephemeris> records, const std::string& file) {
+  for (auto& r : records) {
+    const SatelliteId sat = satellite_of(r);
+    ephemerides_[sat].push_back(Entry{std::move(r), file});
+  }
+  finalized_ = false;
+}
+
+void NavigationSet::add(const std::vector<Almanac>& almanacs, const std::string& file) {
+  for (const auto& a : almanacs) almanacs_[a.sat].push_back(Entry{to_kepler(a), file});
+  finalized_ = false;
+}
+
+void NavigationSet::finalize() {
+  screened_.clear();
+  screened_count_.clear();
+  for (auto* table : {&ephemerides_, &almanacs_}) {
+    for (auto& [sat, entries] : *table) {
+      std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+        return reference_epoch(a.record) < reference_epoch(b.record);
+      });
+      // Merged broadcast files repeat records; I/NAV and F/NAV share orbits.
+      std::vector<Entry> unique;
+      for (auto& e : entries) {
+        const geo::GpsTime t = reference_epoch(e.record);
+        bool duplicate = false;
+        for (auto it = unique.rbegin(); it != unique.rend() && reference_epoch(it->record) == t;
+             ++it) {
+          if (is_healthy(it->record) == is_healthy(e.record) &&
+              (evaluate(it->record, t).position - evaluate(e.record, t).position).norm() < 1.0) {
+            duplicate = true;
+            break;
+          }
+        }
+        if (!duplicate) unique.push_back(std::move(e));
+      }
+      entries = std::move(unique);
+    }
+  }
+  for (auto& [sat, entries] : ephemerides_) screen(entries);
+  finalized_ = true;
+}
+
+void NavigationSet::screen(std::vector<Entry>& entries) {
+  if (entries.empty() || std::holds_alternative<SbasEphemeris>(entries.front().record)) return;
+  const std::size_t n = entries.size();
+  std::vector<bool> reject(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const geo::GpsTime ti = reference_epoch(entries[i].record);
+    const double window = comparison_window(entries[i].record);
+    const Eigen::Vector3d pi = evaluate(entries[i].record, ti).position;
+    // The nearest distinct epoch on each side.
+    std::vector<std::size_t> neighbours;
+    for (std::size_t j = i; j-- > 0;) {
+      const double dt = ti - reference_epoch(entries[j].record);
+      if (dt > 0) {
+        if (dt <= window) neighbours.push_back(j);
+        break;
+      }
+    }
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dt = reference_epoch(entries[j].record) - ti;
+      if (dt > 0) {
+        if (dt <= window) neighbours.push_back(j);
+        break;
+      }
+    }
+    if (neighbours.size() < 2) continue;
+    double closest = 1e300;
+    for (std::size_t j : neighbours) {
+      closest = std::min(closest, (evaluate(entries[j].record, ti).position - pi).norm());
+    }
+    if (closest > kConsistencyThreshold) {
+      reject[i] = true;
+      char why[160];
+      std::snprintf(why, sizeof why,
+                    "orbit disagrees with the neighbouring records by %.0f km (> %.0f km)",
+                    closest / 1e3, kConsistencyThreshold / 1e3);
+      screened_.push_back(ScreenedRecord{satellite_of(entries[i].record), ti, entries[i].file,
+                                         line_of(entries[i].record), why});
+      ++screened_count_[satellite_of(entries[i].record)];
+    }
+  }
+  std::vector<Entry> kept;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!reject[i]) kept.push_back(std::move(entries[i]));
+  }
+  entries = std::move(kept);
+}
+
+const NavigationSet::Entry* NavigationSet::nearest_valid(const std::vector<Entry>& entries,
+                                                         geo::GpsTime t) {
+  const Entry* best = nullptr;
+  double best_gap = 0;
+  for (const auto& e : entries) {
+    if (!is_healthy(e.record)) continue;
+    const double gap = std::abs(t - reference_epoch(e.record));
+    if (gap > validity_of(e.record)) continue;
+    // Ties (same distance before and after) go to the later record: the newer upload.
+    if (!best || gap <= best_gap) {
+      best = &e;
+      best_gap = gap;
+    }
+  }
+  return best;
+}
+
+std::optional<NavigationSet::Selection> NavigationSet::select(const SatelliteId& sat,
+                                                              geo::GpsTime t) const {
+  if (!finalized_) throw std::logic_error("NavigationSet::select before finalize()");
+  if (auto it = ephemerides_.find(sat); it != ephemerides_.end()) {
+    if (const Entry* e = nearest_valid(it->second, t)) {
+      return Selection{&e->record, OrbitSource::Broadcast};
+    }
+  }
+  if (auto it = almanacs_.find(sat); it != almanacs_.end()) {
+    if (const Entry* e = nearest_valid(it->second, t)) {
+      return Selection{&e->record, OrbitSource::Almanac};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<SatelliteState> NavigationSet::state(const SatelliteId& sat, geo::GpsTime t,
+                                                   OrbitSource* source) const {
+  const auto chosen = select(sat, t);
+  if (!chosen) return std::nullopt;
+  if (source) *source = chosen->source;
+  return evaluate(*chosen->record, t);
+}
+
+std::string NavigationSet::unavailable_reason(const SatelliteId& sat, geo::GpsTime t) const {
+  std::size_t total = 0, healthy = 0;
+  double nearest_gap = -1;
+  for (const auto* table : {&ephemerides_, &almanacs_}) {
+    auto it = table->find(sat);
+    if (it == table->end()) continue;
+    for (const auto& e : it->second) {
+      ++total;
+      if (!is_healthy(e.record)) continue;
+      ++healthy;
+      const double gap = std::abs(t - reference_epoch(e.record));
+      if (nearest_gap < 0 || gap < nearest_gap) nearest_gap = gap;
+    }
+  }
+  std::string reason;
+  if (total == 0 && screened_count_.count(sat) == 0) return "no records";
+  if (healthy == 0) {
+    reason = "all " + std::to_string(total) + " records unhealthy";
+  } else {
+    reason = "nearest healthy record " + hours(nearest_gap) + " away, beyond its validity";
+  }
+  if (auto it = screened_count_.find(sat); it != screened_count_.end()) {
+    reason += "; " + std::to_string(it->second) + " inconsistent record(s) screened out";
+  }
+  return reason;
+}
+
+std::vector<SatelliteId> NavigationSet::satellites() const {
+  std::set<SatelliteId> all;
+  for (const auto& [sat, _] : ephemerides_) all.insert(sat);
+  for (const auto& [sat, _] : almanacs_) all.insert(sat);
+  for (const auto& [sat, _] : screened_count_) all.insert(sat);
+  return {all.begin(), all.end()};
+}
+
+std::size_t NavigationSet::ephemeris_count() const {
+  std::size_t n = 0;
+  for (const auto& [_, v] : ephemerides_) n += v.size();
+  return n;
+}
+
+std::size_t NavigationSet::almanac_count() const {
+  std::size_t n = 0;
+  for (const auto& [_, v] : almanacs_) n += v.size();
+  return n;
+}
+
+}  // namespace canyon::gnss

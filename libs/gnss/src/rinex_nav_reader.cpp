@@ -1,0 +1,354 @@
+// RINEX 2.x / 3.0x navigation message reader.
+//
+// Layout (RINEX 3.04 tables A4-A16; RINEX 2.11 tables A4, A11, A16): a record is an epoch line
+// holding the satellite, the epoch (toc/tb/t0 in the system's time scale) and three values,
+// then continuation lines of four D19.12 fields. Empty fields are spares; required ones are
+// checked by name.
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "canyon/core/error.hpp"
+#include "canyon/core/line_reader.hpp"
+#include "canyon/core/numbers.hpp"
+#include "canyon/gnss/orbit.hpp"
+#include "canyon/gnss/rinex_nav.hpp"
+
+namespace canyon::gnss {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kMaxFields = 3 + 4 * 8;
+
+struct RawRecord {
+  SatelliteId sat;
+  geo::CivilTime epoch;
+  std::array<double, kMaxFields> v{};
+  int first_line = 0;
+  int n_lines = 0;
+};
+
+int lines_per_record(System system, double version) {
+  switch (system) {
+    case System::GLONASS: return version >= 3.05 ? 5 : 4;
+    case System::SBAS: return 4;
+    default: return 8;
+  }
+}
+
+// Reads `count` fields of width 19 from `line` starting at `start`; blank -> NaN.
+void read_fields(const LineReader& in, const std::string& line, std::size_t start, int count,
+                 double* out) {
+  for (int i = 0; i < count; ++i) {
+    const std::string_view field = column(line, start + 19 * static_cast<std::size_t>(i), 19);
+    if (trim(field).empty()) {
+      out[i] = kNaN;
+      continue;
+    }
+    const auto value = parse_double(field);
+    if (!value) {
+      in.fail("field " + std::to_string(i + 1) + " ('" + std::string(trim(field)) +
+              "') is not a number");
+    }
+    out[i] = *value;
+  }
+}
+
+int parse_int_field(const LineReader& in, std::string_view field, const char* what) {
+  const auto value = parse_long(field);
+  if (!value) in.fail(std::string("bad ") + what + " '" + std::string(trim(field)) + "'");
+  return static_cast<int>(*value);
+}
+
+double parse_seconds_field(const LineReader& in, std::string_view field) {
+  const auto value = parse_double(field);
+  if (!value) in.fail("bad epoch seconds '" + std::string(trim(field)) + "'");
+  return *value;
+}
+
+struct Header {
+  double version = 0;
+  char type = ' ';
+  char system = 'G';
+  int leap_seconds = -1;
+};
+
+Header read_header(LineReader& in) {
+  std::string line;
+  if (!in.next(line)) in.fail("empty file (expected a RINEX header)");
+  if (line.size() < 61 || line.find("RINEX VERSION / TYPE") != 60) {
+    in.fail("not a RINEX file: first line lacks 'RINEX VERSION / TYPE' in columns 61-80");
+  }
+  Header h;
+  const auto version = parse_double(column(line, 0, 9));
+  if (!version) in.fail("bad RINEX version '" + std::string(trim(column(line, 0, 9))) + "'");
+  h.version = *version;
+  h.type = line[20];
+  if (h.version >= 4.0) in.fail("RINEX 4 navigation files are not supported (only 2.x, 3.0x)");
+  if (h.version < 2.0) in.fail("RINEX version below 2 is not supported");
+  if (h.version < 3.0) {
+    switch (h.type) {
+      case 'N': h.system = 'G'; break;
+      case 'G': h.system = 'R'; break;
+      case 'H': h.system = 'S'; break;
+      default:
+        in.fail(std::string("not a navigation file: RINEX 2 file type '") + h.type + "'");
+    }
+  } else {
+    if (h.type != 'N') {
+      in.fail(std::string("not a navigation file: RINEX file type '") + h.type + "'");
+    }
+    h.system = line.size() > 40 ? line[40] : 'G';
+    if (h.system == ' ') h.system = 'G';  // RINEX 3: blank system means GPS
+    if (h.system != 'M' && !system_from_letter(h.system)) {
+      in.fail(std::string("unknown satellite system '") + h.system + "' in the header");
+    }
+  }
+  for (;;) {
+    if (!in.next(line)) in.fail("truncated header: no 'END OF HEADER' line");
+    const std::string_view label = trim(column(line, 60, 20));
+    if (label == "END OF HEADER") break;
+    if (label == "LEAP SECONDS") {
+      if (const auto leap = parse_long(column(line, 0, 6))) h.leap_seconds = static_cast<int>(*leap);
+    }
+  }
+  return h;
+}
+
+bool is_blank(std::string_view s) { return trim(s).empty(); }
+
+// Parses the epoch line of a record. Returns false for a blank line (tolerated between records).
+bool parse_epoch_line(const LineReader& in, const std::string& line, const Header& h,
+                      RawRecord& rec) {
+  if (is_blank(line)) return false;
+  std::size_t values_at = 0;
+  if (h.version < 3.0) {
+    const int prn = parse_int_field(in, column(line, 0, 2), "satellite number");
+    const auto sys = *system_from_letter(h.system);
+    rec.sat = SatelliteId{sys, prn};
+    int yy = parse_int_field(in, column(line, 2, 3), "year");
+    rec.epoch.year = yy < 80 ? 2000 + yy : (yy < 100 ? 1900 + yy : yy);
+    rec.epoch.month = parse_int_field(in, column(line, 5, 3), "month");
+    rec.epoch.day = parse_int_field(in, column(line, 8, 3), "day");
+    rec.epoch.hour = parse_int_field(in, column(line, 11, 3), "hour");
+    rec.epoch.minute = parse_int_field(in, column(line, 14, 3), "minute");
+    rec.epoch.second = parse_seconds_field(in, column(line, 17, 5));
+    values_at = 22;
+  } else {
+    const auto sys = system_from_letter(line[0]);
+    if (!sys) {
+      in.fail("expected a satellite (e.g. 'G05') at the start of a record, found '" +
+              std::string(column(line, 0, 3)) + "'");
+    }
+    if (h.system != 'M' && line[0] != h.system) {
+      in.fail(std::string("record for system '") + line[0] + "' in a '" + h.system +
+              "'-only file");
+    }
+    const int prn = parse_int_field(in, column(line, 1, 2), "satellite number");
+    rec.sat = SatelliteId{*sys, prn};
+    rec.epoch.year = parse_int_field(in, column(line, 3, 5), "year");
+    rec.epoch.month = parse_int_field(in, column(line, 8, 3), "month");
+    rec.epoch.day = parse_int_field(in, column(line, 11, 3), "day");
+    rec.epoch.hour = parse_int_field(in, column(line, 14, 3), "hour");
+    rec.epoch.minute = parse_int_field(in, column(line, 17, 3), "minute");
+    rec.epoch.second = parse_int_field(in, column(line, 20, 3), "second");
+    values_at = 23;
+  }
+  if (rec.sat.prn < 1 || rec.sat.prn > 99) in.fail("satellite number out of range 1-99");
+  rec.v.fill(kNaN);
+  read_fields(in, line, values_at, 3, rec.v.data());
+  rec.first_line = static_cast<int>(in.line_number());
+  return true;
+}
+
+// Named access to a raw record's fields with a clear error for a missing required one.
+class Fields {
+ public:
+  Fields(const RawRecord& r, const std::string& path) : r_(r), path_(path) {}
+  double required(int index, const char* name) const {
+    const double v = r_.v[static_cast<std::size_t>(index)];
+    if (std::isnan(v)) {
+      const int line = r_.first_line + (index < 3 ? 0 : 1 + (index - 3) / 4);
+      throw InputError(path_, line,
+                       "record for " + r_.sat.to_string() + ": missing required field '" + name +
+                           "'");
+    }
+    return v;
+  }
+  double optional(int index, double fallback = 0.0) const {
+    const double v = r_.v[static_cast<std::size_t>(index)];
+    return std::isnan(v) ? fallback : v;
+  }
+
+ private:
+  const RawRecord& r_;
+  const std::string& path_;
+};
+
+geo::GpsTime epoch_to_gpst(const RawRecord& r, const std::string& path) {
+  try {
+    return geo::to_gps_time(r.epoch, time_scale(r.sat.system));
+  } catch (const std::exception& e) {
+    throw InputError(path, r.first_line, std::string("bad epoch: ") + e.what());
+  }
+}
+
+KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
+  const Fields f(r, path);
+  KeplerEphemeris e;
+  e.sat = r.sat;
+  e.line = r.first_line;
+  e.toc = epoch_to_gpst(r, path);
+  e.af0 = f.required(0, "clock bias");
+  e.af1 = f.required(1, "clock drift");
+  e.af2 = f.optional(2);
+  e.iode = static_cast<int>(f.optional(3));
+  e.crs = f.required(4, "Crs");
+  e.delta_n = f.required(5, "Delta n");
+  e.m0 = f.required(6, "M0");
+  e.cuc = f.required(7, "Cuc");
+  e.e = f.required(8, "e");
+  e.cus = f.required(9, "Cus");
+  e.sqrt_a = f.required(10, "sqrt(A)");
+  e.toe_sow = f.required(11, "Toe");
+  e.cic = f.required(12, "Cic");
+  e.omega0 = f.required(13, "OMEGA0");
+  e.cis = f.required(14, "Cis");
+  e.i0 = f.required(15, "i0");
+  e.crc = f.required(16, "Crc");
+  e.omega = f.required(17, "omega");
+  e.omega_dot = f.required(18, "OMEGA DOT");
+  e.idot = f.required(19, "IDOT");
+  const double week = f.required(21, "week");
+  e.health = static_cast<int>(f.optional(24));
+  if (r.sat.system == System::Galileo) e.data_source = static_cast<int>(f.optional(20));
+  e.healthy = usable_signal_health(r.sat.system, e.health, e.data_source);
+  e.tgd = f.optional(25);
+  const double fit = f.optional(28);
+
+  if (!(e.sqrt_a > 1000.0 && e.sqrt_a < 10000.0)) {
+    throw InputError(path, r.first_line + 2,
+                     "record for " + r.sat.to_string() + ": sqrt(A) " + std::to_string(e.sqrt_a) +
+                         " m^1/2 is not an Earth orbit");
+  }
+  if (!(e.e >= 0.0 && e.e < 0.5)) {
+    throw InputError(path, r.first_line + 2,
+                     "record for " + r.sat.to_string() + ": eccentricity out of range");
+  }
+  if (!(e.toe_sow >= 0.0 && e.toe_sow <= geo::kSecondsPerWeek)) {
+    throw InputError(path, r.first_line + 3,
+                     "record for " + r.sat.to_string() + ": Toe outside the week");
+  }
+  // Week numbering: GPS/QZSS/IRNSS/Galileo weeks in RINEX are continuous GPS weeks; BeiDou
+  // uses BDT weeks. The toe is on the system's own clock.
+  geo::GpsTime toe;
+  const int w = static_cast<int>(week);
+  if (r.sat.system == System::BeiDou) {
+    toe = geo::GpsTime::from_week_seconds(w + geo::kBdtWeekOffset, e.toe_sow) - geo::kBdtMinusGpst;
+  } else {
+    toe = geo::GpsTime::from_week_seconds(w, e.toe_sow);
+  }
+  // Guard against a week field that belongs to the toc rather than the toe across a rollover.
+  const double gap = toe - e.toc;
+  if (gap > geo::kSecondsPerWeek / 2) toe = toe - geo::kSecondsPerWeek;
+  if (gap < -geo::kSecondsPerWeek / 2) toe = toe + geo::kSecondsPerWeek;
+  e.toe = toe;
+
+  // Validity: half the curve-fit interval. GPS: fit in hours (0 = 4 h). QZSS: flag 0 = 2 h.
+  // Galileo and BeiDou broadcast no fit interval: 4 h and 2 h, beyond their 10-min / 1-h
+  // refresh, so a missed upload does not leave a gap.
+  switch (r.sat.system) {
+    case System::GPS: e.validity_s = 0.5 * 3600.0 * (fit > 0 ? fit : 4.0); break;
+    case System::QZSS: e.validity_s = 0.5 * 3600.0 * (fit > 1.5 ? fit : (fit == 1 ? 4 : 2)); break;
+    case System::Galileo: e.validity_s = 4 * 3600.0; break;
+    case System::BeiDou: e.validity_s = 2 * 3600.0; break;
+    default: e.validity_s = 2 * 3600.0; break;
+  }
+  return e;
+}
+
+GlonassEphemeris make_glonass(const RawRecord& r, const std::string& path) {
+  const Fields f(r, path);
+  GlonassEphemeris e;
+  e.sat = r.sat;
+  e.line = r.first_line;
+  e.tb = epoch_to_gpst(r, path);
+  e.minus_tau_n = f.required(0, "-TauN");
+  e.gamma_n = f.required(1, "GammaN");
+  e.position = 1e3 * Eigen::Vector3d(f.required(3, "X"), f.required(7, "Y"), f.required(11, "Z"));
+  e.velocity = 1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"));
+  e.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
+  e.health = static_cast<int>(f.optional(6));
+  e.healthy = usable_signal_health(r.sat.system, e.health);
+  e.frequency_number = static_cast<int>(f.optional(10));
+  const double radius = e.position.norm();
+  if (!(radius > 2.0e7 && radius < 3.0e7)) {
+    throw InputError(path, r.first_line + 1,
+                     "record for " + r.sat.to_string() + ": position radius " +
+                         std::to_string(radius / 1e3) + " km is not a GLONASS orbit");
+  }
+  return e;
+}
+
+SbasEphemeris make_sbas(const RawRecord& r, const std::string& path) {
+  const Fields f(r, path);
+  SbasEphemeris e;
+  e.sat = r.sat;
+  e.line = r.first_line;
+  e.t0 = epoch_to_gpst(r, path);
+  e.af0 = f.required(0, "aGf0");
+  e.af1 = f.required(1, "aGf1");
+  e.position = 1e3 * Eigen::Vector3d(f.required(3, "X"), f.required(7, "Y"), f.required(11, "Z"));
+  e.velocity = 1e3 * Eigen::Vector3d(f.optional(4), f.optional(8), f.optional(12));
+  e.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
+  e.health = static_cast<int>(f.optional(6));
+  e.healthy = usable_signal_health(r.sat.system, e.health);
+  return e;
+}
+
+}  // namespace
+
+RinexNavFile read_rinex_nav(const std::string& path) {
+  LineReader in(path);
+  const Header h = read_header(in);
+  RinexNavFile out;
+  out.path = path;
+  out.version = h.version;
+  out.system = h.system;
+  out.leap_seconds = h.leap_seconds;
+
+  const std::size_t continuation_indent = h.version < 3.0 ? 3 : 4;
+  std::string line;
+  while (in.next(line)) {
+    RawRecord rec;
+    if (!parse_epoch_line(in, line, h, rec)) continue;
+    const int n_lines = lines_per_record(rec.sat.system, h.version);
+    for (int k = 1; k < n_lines; ++k) {
+      if (!in.next(line)) {
+        throw InputError(path, in.line_number(),
+                         "truncated record for " + rec.sat.to_string() + " starting at line " +
+                             std::to_string(rec.first_line) + ": expected " +
+                             std::to_string(n_lines) + " lines, file ends after " +
+                             std::to_string(k));
+      }
+      if (!is_blank(column(line, 0, continuation_indent))) {
+        in.fail("record for " + rec.sat.to_string() + " starting at line " +
+                std::to_string(rec.first_line) + " has only " + std::to_string(k) + " of " +
+                std::to_string(n_lines) + " lines (a new record or garbage begins here)");
+      }
+      read_fields(in, line, continuation_indent, 4, rec.v.data() + 3 + 4 * (k - 1));
+    }
+    switch (rec.sat.system) {
+      case System::GLONASS: out.records.emplace_back(make_glonass(rec, path)); break;
+      case System::SBAS: out.records.emplace_back(make_sbas(rec, path)); break;
+      default: out.records.emplace_back(make_kepler(rec, path)); break;
+    }
+  }
+  if (out.records.empty()) {
+    throw InputError(path, in.line_number(), "no navigation records after the header");
+  }
+  return out;
+}
+
+}  // namespace canyon::gnss

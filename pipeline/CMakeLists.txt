@@ -1,0 +1,10 @@
+# The one `canyon` executable: a thin layer of subcommands over the libraries.
+add_executable(canyon
+  cli/main.cpp
+  cli/sky_command.cpp
+  cli/cli_support.cpp)
+target_include_directories(canyon PRIVATE cli)
+target_link_libraries(canyon PRIVATE canyon::gnss canyon::geo canyon::core CLI11::CLI11
+                                     nlohmann_json::nlohmann_json)
+target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
+canyon_warnings(canyon)

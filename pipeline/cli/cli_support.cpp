@@ -1,0 +1,28 @@
+#include "cli_support.hpp"
+
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "canyon/core/numbers.hpp"
+
+namespace canyon::cli {
+
+geo::Geodetic parse_lat_lon_height(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream parts(text);
+  std::string part;
+  while (std::getline(parts, part, ',')) {
+    const auto v = parse_double(part);
+    if (!v) throw std::invalid_argument("'" + part + "' is not a number in '" + text + "'");
+    values.push_back(*v);
+  }
+  if (values.size() != 2 && values.size() != 3) {
+    throw std::invalid_argument("expected LAT,LON[,H], got '" + text + "'");
+  }
+  if (values[0] < -90 || values[0] > 90) throw std::invalid_argument("latitude out of -90..90");
+  if (values[1] < -180 || values[1] > 360) throw std::invalid_argument("longitude out of -180..360");
+  return geo::Geodetic::from_degrees(values[0], values[1], values.size() == 3 ? values[2] : 0.0);
+}
+
+}  // namespace canyon::cli

@@ -1,0 +1,12 @@
+#pragma once
+// Registration of each subcommand on the CLI11 app. Each returns the exit code through `result`.
+
+namespace CLI {
+class App;
+}
+
+namespace canyon::cli {
+
+void register_sky(CLI::App& app, int& result);
+
+}  // namespace canyon::cli

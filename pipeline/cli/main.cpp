@@ -1,0 +1,27 @@
+// canyon: predict urban GNSS positioning error and plan drone routes around it.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli_support.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"canyon: GNSS urban-canyon error maps and drone route planning", "canyon"};
+  app.set_version_flag("--version", std::string("canyon ") + CANYON_VERSION);
+  app.require_subcommand(1);
+  int result = canyon::cli::kExitOk;
+  canyon::cli::register_sky(app, result);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return canyon::cli::kExitUsage;
+  }
+  return result;
+}

@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test helpers: paths to the shared data and to scratch files.
+add_library(canyon_test_support STATIC support/test_data.cpp)
+target_include_directories(canyon_test_support PUBLIC support)
+target_compile_definitions(canyon_test_support PUBLIC
+  CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
+target_link_libraries(canyon_test_support PUBLIC GTest::gtest)
+
+function(canyon_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} canyon_test_support GTest::gtest_main)
+  canyon_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+canyon_test(geo_tests
+  SOURCES geo/ellipsoid_test.cpp geo/time_test.cpp geo/crs_test.cpp
+  DEPS canyon::geo GDAL::GDAL)
+
+canyon_test(gnss_tests
+  SOURCES
+    gnss/precise_orbit_test.cpp
+    gnss/multi_gnss_test.cpp
+    gnss/almanac_test.cpp
+    gnss/rinex_reader_test.cpp
+    gnss/bad_input_test.cpp
+    gnss/signal_geometry_test.cpp
+  DEPS canyon::gnss)
+
+# End-to-end checks of the CLI: exit codes, messages, output columns.
+add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test.sh"
+                              "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")

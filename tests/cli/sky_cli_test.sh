@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End-to-end checks of `canyon sky`: output contract, exit codes and error messages.
+set -u
+canyon="$1"
+data="$2/gnss"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then echo "ok   - $name"; else echo "FAIL - $name"; failures=$((failures + 1)); fi
+}
+
+# CSV contract: header columns in order; az/el empty without --at.
+"$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --format csv \
+  >"$tmp/out.csv" 2>"$tmp/err.txt"
+check "csv exit 0" test $? -eq 0
+check "csv header" test "$(head -1 "$tmp/out.csv")" = "sat,source,x_m,y_m,z_m,clock_s,az_deg,el_deg"
+check "csv rows" test "$(tail -n +2 "$tmp/out.csv" | wc -l)" -ge 25
+check "no az/el without --at" test -z "$(tail -n +2 "$tmp/out.csv" | awk -F, '$7!="" || $8!=""')"
+check "G01 screened and reported" grep -q "G01 record at .* screened out" "$tmp/err.txt"
+check "unavailable satellites named" grep -q "G25: all" "$tmp/err.txt"
+
+# With --at and --mask only satellites at or above the mask are listed.
+"$canyon" sky --nav "$data/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time 2026-04-27T12:00:00Z \
+  --at 40.7736,-73.9566,30 --mask 15 --format csv >"$tmp/mask.csv" 2>/dev/null
+check "mask exit 0" test $? -eq 0
+check "all above mask" test -z "$(tail -n +2 "$tmp/mask.csv" | awk -F, '$8 < 15')"
+check "several systems" test "$(tail -n +2 "$tmp/mask.csv" | cut -c1 | sort -u | wc -l)" -ge 4
+
+# JSON parses and carries the same satellites.
+"$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --format json \
+  >"$tmp/out.json" 2>/dev/null
+check "json valid" python3 -c "import json,sys; d=json.load(open('$tmp/out.json')); sys.exit(0 if len(d['satellites'])==$(($(wc -l <"$tmp/out.csv") - 1)) else 1)"
+
+# Almanac input is detected from content, whatever the name.
+cp "$data/almanac.yuma.week0132.147456.txt" "$tmp/nav.rnx"
+"$canyon" sky --nav "$tmp/nav.rnx" --time 2021-10-19T00:00:00Z --format csv >"$tmp/alm.csv" 2>/dev/null
+check "almanac source column" test "$(tail -n +2 "$tmp/alm.csv" | cut -d, -f2 | sort -u)" = "almanac"
+
+# Bad input: non-zero exit, message names file and line.
+head -n 19 "$data/brdc1820.10n" >"$tmp/trunc.10n"
+"$canyon" sky --nav "$tmp/trunc.10n" --time 2010-07-01T06:00:00Z >"$tmp/o.txt" 2>"$tmp/e.txt"
+rc=$?
+check "truncated exit 1" test $rc -eq 1
+check "truncated message" grep -q "trunc.10n:19: truncated record" "$tmp/e.txt"
+check "no partial output" test ! -s "$tmp/o.txt"
+"$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00 >/dev/null 2>"$tmp/e.txt"
+check "time without scale exit 2" test $? -eq 2
+check "time message" grep -q "append 'Z'" "$tmp/e.txt"
+"$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --at 95,0 >/dev/null 2>&1
+check "bad --at exit 2" test $? -eq 2
+"$canyon" sky --help >"$tmp/help.txt" 2>&1
+check "help exit 0" test $? -eq 0
+check "help lists --nav" grep -q -- "--nav" "$tmp/help.txt"
+
+if [ $failures -ne 0 ]; then echo "$failures check(s) failed"; exit 1; fi
+echo "all sky CLI checks passed"
