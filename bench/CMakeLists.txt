@@ -1,1 +1,7 @@
+find_package(benchmark REQUIRED)
 
+add_executable(canyon_bench orbit_bench.cpp)
+target_link_libraries(canyon_bench PRIVATE canyon::gnss benchmark::benchmark)
+target_compile_definitions(canyon_bench PRIVATE
+  CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
+canyon_warnings(canyon_bench)

@@ -21,7 +21,8 @@ geo::Geodetic parse_lat_lon_height(const std::string& text) {
     throw std::invalid_argument("expected LAT,LON[,H], got '" + text + "'");
   }
   if (values[0] < -90 || values[0] > 90) throw std::invalid_argument("latitude out of -90..90");
-  if (values[1] < -180 || values[1] > 360) throw std::invalid_argument("longitude out of -180..360");
+  if (values[1] < -180 || values[1] > 360)
+    throw std::invalid_argument("longitude out of -180..360");
   return geo::Geodetic::from_degrees(values[0], values[1], values.size() == 3 ? values[2] : 0.0);
 }
 

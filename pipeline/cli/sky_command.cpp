@@ -40,9 +40,14 @@ struct Row {
 };
 
 Row to_row(const gnss::SkySatellite& s) {
-  Row r{s.sat.to_string(), std::string(gnss::to_string(s.source)),
-        fixed(s.state.position.x(), 3), fixed(s.state.position.y(), 3),
-        fixed(s.state.position.z(), 3), sci(s.state.clock_s), "", ""};
+  Row r{s.sat.to_string(),
+        std::string(gnss::to_string(s.source)),
+        fixed(s.state.position.x(), 3),
+        fixed(s.state.position.y(), 3),
+        fixed(s.state.position.z(), 3),
+        sci(s.state.clock_s),
+        "",
+        ""};
   if (s.look) {
     r.az = fixed(s.look->azimuth_rad * geo::kRadToDeg, 4);
     r.el = fixed(s.look->elevation_rad * geo::kRadToDeg, 4);
@@ -67,8 +72,7 @@ void write_table(const gnss::Sky& sky, const gnss::SkyQuery& q) {
   for (const auto& s : sky.satellites) {
     const Row r = to_row(s);
     std::printf("%-4s %-9s %15s %15s %15s %19s %9s %8s\n", r.sat.c_str(), r.source.c_str(),
-                r.x.c_str(), r.y.c_str(), r.z.c_str(), r.clock.c_str(), r.az.c_str(),
-                r.el.c_str());
+                r.x.c_str(), r.y.c_str(), r.z.c_str(), r.clock.c_str(), r.az.c_str(), r.el.c_str());
   }
   std::printf("%zu satellite(s)\n", sky.satellites.size());
 }

@@ -3,6 +3,7 @@
 set -u
 canyon="$1"
 data="$2/gnss"
+schema="$(cd "$(dirname "$0")/../.." && pwd)/schemas/sky.schema.json"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
@@ -32,6 +33,15 @@ check "several systems" test "$(tail -n +2 "$tmp/mask.csv" | cut -c1 | sort -u |
 "$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --format json \
   >"$tmp/out.json" 2>/dev/null
 check "json valid" python3 -c "import json,sys; d=json.load(open('$tmp/out.json')); sys.exit(0 if len(d['satellites'])==$(($(wc -l <"$tmp/out.csv") - 1)) else 1)"
+
+check "json matches schemas/sky.schema.json" /usr/bin/python3 -c "
+import json, jsonschema
+jsonschema.validate(json.load(open('$tmp/out.json')), json.load(open('$schema')))"
+"$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --at 40.77,-73.96,30 \
+  --format json >"$tmp/at.json" 2>/dev/null
+check "json with observer matches schema" /usr/bin/python3 -c "
+import json, jsonschema
+jsonschema.validate(json.load(open('$tmp/at.json')), json.load(open('$schema')))"
 
 # Almanac input is detected from content, whatever the name.
 cp "$data/almanac.yuma.week0132.147456.txt" "$tmp/nav.rnx"

@@ -1,19 +1,20 @@
+#include "canyon/geo/crs.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "canyon/geo/crs.hpp"
 #include "canyon/geo/ellipsoid.hpp"
 
 using namespace canyon::geo;
 
 TEST(Crs, UtmZoneChoice) {
-  EXPECT_EQ(utm_epsg_for(-73.96, 40.77), 32618);   // Manhattan
-  EXPECT_EQ(utm_epsg_for(114.22, 22.31), 32650);   // Kwun Tong, Hong Kong
-  EXPECT_EQ(utm_epsg_for(151.2, -33.9), 32756);    // Sydney (south)
-  EXPECT_EQ(utm_epsg_for(5.3, 60.4), 32632);       // Bergen: Norway exception (would be 31)
-  EXPECT_EQ(utm_epsg_for(15.6, 78.2), 32633);      // Svalbard exception
-  EXPECT_EQ(utm_epsg_for(180.0, 0.0), 32601);      // antimeridian wraps to zone 1
+  EXPECT_EQ(utm_epsg_for(-73.96, 40.77), 32618);  // Manhattan
+  EXPECT_EQ(utm_epsg_for(114.22, 22.31), 32650);  // Kwun Tong, Hong Kong
+  EXPECT_EQ(utm_epsg_for(151.2, -33.9), 32756);   // Sydney (south)
+  EXPECT_EQ(utm_epsg_for(5.3, 60.4), 32632);      // Bergen: Norway exception (would be 31)
+  EXPECT_EQ(utm_epsg_for(15.6, 78.2), 32633);     // Svalbard exception
+  EXPECT_EQ(utm_epsg_for(180.0, 0.0), 32601);     // antimeridian wraps to zone 1
   EXPECT_THROW(utm_epsg_for(0, 85), std::invalid_argument);
   EXPECT_EQ(utm_for_area(-73.97, 40.76, -73.94, 40.78).epsg(), 32618);
 }

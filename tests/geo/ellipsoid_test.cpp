@@ -1,8 +1,9 @@
+#include "canyon/geo/ellipsoid.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "canyon/geo/ellipsoid.hpp"
 #include "canyon/geo/local_frame.hpp"
 
 using namespace canyon::geo;

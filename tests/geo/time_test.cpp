@@ -1,8 +1,8 @@
+#include "canyon/geo/time.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
-
-#include "canyon/geo/time.hpp"
 
 using namespace canyon::geo;
 

@@ -1,5 +1,7 @@
 // GPS almanacs: parsing, 10-bit week resolution, and physical orbits; a cross-check against
 // broadcast ephemeris.
+#include "canyon/gnss/almanac.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -8,7 +10,6 @@
 #include <vector>
 
 #include "canyon/geo/ellipsoid.hpp"
-#include "canyon/gnss/almanac.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/rinex_nav.hpp"
 #include "test_data.hpp"
@@ -134,8 +135,10 @@ TEST(Almanac, CrossCheckAgainstBroadcast) {
     return v[v.size() / 2];
   };
   const double m0 = median(at_toe), m2 = median(at_2h), m12 = median(at_12h);
-  std::printf("almanac-model vs broadcast (median over %zu records): %.2f km at toe, %.2f km "
-              "at +-2 h, %.2f km at +-12 h\n", at_toe.size(), m0 / 1e3, m2 / 1e3, m12 / 1e3);
+  std::printf(
+      "almanac-model vs broadcast (median over %zu records): %.2f km at toe, %.2f km "
+      "at +-2 h, %.2f km at +-12 h\n",
+      at_toe.size(), m0 / 1e3, m2 / 1e3, m12 / 1e3);
   // Harmonic terms are a few hundred metres (Crs/Crc ~ 100-300 m, Cus/Cuc ~ 1e-5 rad = 260 m);
   // delta-n over hours adds kilometres.
   EXPECT_GT(m0, 50.0);

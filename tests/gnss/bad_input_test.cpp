@@ -61,7 +61,8 @@ TEST(BadInput, TruncatedRinexRecord) {
 
 TEST(BadInput, TruncatedGzipStream) {
   test::ScratchDir dir;
-  const std::string gz = test::read_text(test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"));
+  const std::string gz =
+      test::read_text(test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"));
   const std::string path = dir.write("cut.rnx.gz", gz.substr(0, gz.size() / 2));
   expect_input_error([&] { read_rinex_nav(path); }, path, -1, "");
 }

@@ -28,16 +28,20 @@ const RinexNavFile& brdm() {
 std::string orbit_class(const Ephemeris& e) {
   const SatelliteId sat = satellite_of(e);
   switch (sat.system) {
-    case System::GPS: return "GPS";
-    case System::GLONASS: return "GLONASS";
-    case System::Galileo: return "Galileo";
+    case System::GPS:
+      return "GPS";
+    case System::GLONASS:
+      return "GLONASS";
+    case System::Galileo:
+      return "Galileo";
     case System::BeiDou: {
       const auto& k = std::get<KeplerEphemeris>(e);
       return k.sqrt_a * k.sqrt_a > 35e6 ? "IGSO/GEO" : "BeiDou MEO";
     }
     case System::QZSS:
     case System::IRNSS:
-    case System::SBAS: return "IGSO/GEO";
+    case System::SBAS:
+      return "IGSO/GEO";
   }
   return "?";
 }
@@ -60,8 +64,10 @@ TEST(MultiGnss, EveryConstellationPresentAndReadable) {
 }
 
 TEST(MultiGnss, OrbitRadiiAndClocksArePhysical) {
-  const std::map<std::string, double> nominal_km = {{"GPS", 26560},     {"GLONASS", 25510},
-                                                    {"Galileo", 29600}, {"BeiDou MEO", 27906},
+  const std::map<std::string, double> nominal_km = {{"GPS", 26560},
+                                                    {"GLONASS", 25510},
+                                                    {"Galileo", 29600},
+                                                    {"BeiDou MEO", 27906},
                                                     {"IGSO/GEO", 42164}};
   std::map<std::string, std::vector<double>> radii;
   for (const auto& r : brdm().records) {
@@ -94,12 +100,13 @@ TEST(MultiGnss, OrbitRadiiAndClocksArePhysical) {
 }
 
 // Consecutive broadcast records of a satellite are independent uploads: their clocks, evaluated
-// at the same instant between them, agree to < 30 ns (9 m; 60 ns for IRNSS) for healthy records of the Keplerian
-// systems. A wrong toc, time scale or relativistic term breaks this by microseconds.
+// at the same instant between them, agree to < 30 ns (9 m; 60 ns for IRNSS) for healthy records of
+// the Keplerian systems. A wrong toc, time scale or relativistic term breaks this by microseconds.
 TEST(MultiGnss, ConsecutiveKeplerClocksAgree) {
   std::map<SatelliteId, std::vector<const KeplerEphemeris*>> by_sat;
   for (const auto& r : brdm().records) {
-    if (const auto* k = std::get_if<KeplerEphemeris>(&r); k && k->healthy) by_sat[k->sat].push_back(k);
+    if (const auto* k = std::get_if<KeplerEphemeris>(&r); k && k->healthy)
+      by_sat[k->sat].push_back(k);
   }
   int pairs = 0;
   double worst = 0;
@@ -109,15 +116,18 @@ TEST(MultiGnss, ConsecutiveKeplerClocksAgree) {
       const double gap = recs[i + 1]->toc - recs[i]->toc;
       if (gap <= 0 || gap > 7200) continue;
       const geo::GpsTime mid = recs[i]->toc + gap / 2;
-      const double d = std::abs(evaluate(*recs[i], mid).clock_s - evaluate(*recs[i + 1], mid).clock_s);
+      const double d =
+          std::abs(evaluate(*recs[i], mid).clock_s - evaluate(*recs[i + 1], mid).clock_s);
       worst = std::max(worst, d);
       // NavIC's broadcast clocks are the least accurate here (one pair at 34 ns): 60 ns for IRNSS.
       const double bound = sat.system == System::IRNSS ? 60e-9 : 30e-9;
-      EXPECT_LT(d, bound) << sat.to_string() << " lines " << recs[i]->line << "/" << recs[i + 1]->line;
+      EXPECT_LT(d, bound) << sat.to_string() << " lines " << recs[i]->line << "/"
+                          << recs[i + 1]->line;
       ++pairs;
     }
   }
-  std::printf("Kepler clocks: %d consecutive pairs, worst disagreement %.2f ns\n", pairs, worst * 1e9);
+  std::printf("Kepler clocks: %d consecutive pairs, worst disagreement %.2f ns\n", pairs,
+              worst * 1e9);
   EXPECT_GT(pairs, 1000);
 }
 
@@ -163,7 +173,8 @@ TEST(MultiGnss, GlonassConsecutiveRecordsAgree) {
       if (gap <= 0 || gap > 1800) continue;
       for (double f = 0; f <= 1.0; f += 0.25) {
         const geo::GpsTime t = recs[i]->tb + f * gap;
-        const double d = (evaluate(*recs[i], t).position - evaluate(*recs[i + 1], t).position).norm();
+        const double d =
+            (evaluate(*recs[i], t).position - evaluate(*recs[i + 1], t).position).norm();
         worst = std::max(worst, d);
         EXPECT_LT(d, 10.0) << sat.to_string() << " at +" << f * gap << " s";
       }

@@ -40,8 +40,10 @@ TEST(PreciseOrbit, BroadcastGpsAgreesWithIgsFinal) {
   std::sort(diffs.begin(), diffs.end());
   const double median = diffs[diffs.size() / 2];
   const double p95 = diffs[static_cast<std::size_t>(0.95 * static_cast<double>(diffs.size()))];
-  std::printf("broadcast vs IGS final: %zu samples, %zu satellites, median %.2f m, p95 %.2f m, "
-              "max %.2f m\n", diffs.size(), satellites_compared, median, p95, diffs.back());
+  std::printf(
+      "broadcast vs IGS final: %zu samples, %zu satellites, median %.2f m, p95 %.2f m, "
+      "max %.2f m\n",
+      diffs.size(), satellites_compared, median, p95, diffs.back());
   RecordProperty("median_m", std::to_string(median));
   RecordProperty("p95_m", std::to_string(p95));
   EXPECT_LT(median, 2.5);

@@ -24,7 +24,8 @@ TEST(RinexNav, Version2RecordCount) {
 // same orbits for the same record: positions agree to 1 mm (both print 12 significant digits).
 TEST(RinexNav, Version2AndVersion3AgreeOnTheSameRecords) {
   const RinexNavFile v2 = read_rinex_nav(test::shared("gnss/brdc1170.26n"));
-  const RinexNavFile v3 = read_rinex_nav(test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"));
+  const RinexNavFile v3 =
+      read_rinex_nav(test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"));
   int matched = 0;
   for (const auto& a : v2.records) {
     const auto& ka = std::get<KeplerEphemeris>(a);

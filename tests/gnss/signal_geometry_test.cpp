@@ -1,10 +1,11 @@
+#include "canyon/gnss/signal_geometry.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/gnss/nav_file.hpp"
-#include "canyon/gnss/signal_geometry.hpp"
 #include "canyon/gnss/sky.hpp"
 #include "test_data.hpp"
 

@@ -35,8 +35,8 @@ bool LineReader::next(std::string& line) {
   for (;;) {
     if (impl_->pos >= impl_->size) {
       if (impl_->eof) break;
-      impl_->size = gzread(impl_->file, impl_->buffer.data(),
-                           static_cast<unsigned>(impl_->buffer.size()));
+      impl_->size =
+          gzread(impl_->file, impl_->buffer.data(), static_cast<unsigned>(impl_->buffer.size()));
       impl_->pos = 0;
       if (impl_->size < 0) {
         int code = 0;

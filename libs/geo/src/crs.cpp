@@ -34,10 +34,16 @@ Crs Crs::from_epsg(int code) {
   return Crs(std::move(srs));
 }
 
-Crs Crs::wgs84() { return from_epsg(4326); }
+Crs Crs::wgs84() {
+  return from_epsg(4326);
+}
 
-bool Crs::is_geographic() const { return srs_->IsGeographic() != 0; }
-bool Crs::is_projected() const { return srs_->IsProjected() != 0; }
+bool Crs::is_geographic() const {
+  return srs_->IsGeographic() != 0;
+}
+bool Crs::is_projected() const {
+  return srs_->IsProjected() != 0;
+}
 
 std::string Crs::name() const {
   const char* n = srs_->GetName();
@@ -61,7 +67,9 @@ std::string Crs::to_wkt() const {
   return out;
 }
 
-double Crs::linear_unit_m() const { return srs_->GetLinearUnits(nullptr); }
+double Crs::linear_unit_m() const {
+  return srs_->GetLinearUnits(nullptr);
+}
 
 CoordinateTransform::CoordinateTransform(const Crs& from, const Crs& to)
     : transform_(OGRCreateCoordinateTransformation(&from.ogr(), &to.ogr())) {
@@ -77,8 +85,8 @@ CoordinateTransform& CoordinateTransform::operator=(CoordinateTransform&&) noexc
 XY CoordinateTransform::apply(XY p) const {
   double x = p.x, y = p.y;
   if (!transform_->Transform(1, &x, &y)) {
-    throw std::runtime_error("coordinate transformation failed for (" + std::to_string(p.x) +
-                             ", " + std::to_string(p.y) + ")");
+    throw std::runtime_error("coordinate transformation failed for (" + std::to_string(p.x) + ", " +
+                             std::to_string(p.y) + ")");
   }
   return {x, y};
 }
@@ -100,10 +108,14 @@ int utm_epsg_for(double lon_deg, double lat_deg) {
   if (lat_deg >= 56.0 && lat_deg < 64.0 && lon_deg >= 3.0 && lon_deg < 12.0) zone = 32;
   // Band X exceptions around Svalbard: zones 31, 33, 35, 37 only.
   if (lat_deg >= 72.0 && lat_deg <= 84.0) {
-    if (lon_deg >= 0.0 && lon_deg < 9.0) zone = 31;
-    else if (lon_deg >= 9.0 && lon_deg < 21.0) zone = 33;
-    else if (lon_deg >= 21.0 && lon_deg < 33.0) zone = 35;
-    else if (lon_deg >= 33.0 && lon_deg < 42.0) zone = 37;
+    if (lon_deg >= 0.0 && lon_deg < 9.0)
+      zone = 31;
+    else if (lon_deg >= 9.0 && lon_deg < 21.0)
+      zone = 33;
+    else if (lon_deg >= 21.0 && lon_deg < 33.0)
+      zone = 35;
+    else if (lon_deg >= 33.0 && lon_deg < 42.0)
+      zone = 37;
   }
   return (lat_deg >= 0 ? 32600 : 32700) + zone;
 }

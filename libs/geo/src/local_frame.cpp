@@ -7,8 +7,8 @@ namespace canyon::geo {
 EnuFrame::EnuFrame(const Geodetic& origin) : origin_(origin), origin_ecef_(geo::to_ecef(origin)) {
   const double sl = std::sin(origin.lat_rad), cl = std::cos(origin.lat_rad);
   const double so = std::sin(origin.lon_rad), co = std::cos(origin.lon_rad);
-  rot_ << -so, co, 0.0,            //
-      -sl * co, -sl * so, cl,      //
+  rot_ << -so, co, 0.0,        //
+      -sl * co, -sl * so, cl,  //
       cl * co, cl * so, sl;
 }
 

@@ -29,10 +29,24 @@ struct LeapEntry {
   int year, month, day, gpst_minus_utc;
 };
 constexpr std::array<LeapEntry, 18> kLeapTable{{
-    {1981, 7, 1, 1},  {1982, 7, 1, 2},  {1983, 7, 1, 3},  {1985, 7, 1, 4},  {1988, 1, 1, 5},
-    {1990, 1, 1, 6},  {1991, 1, 1, 7},  {1992, 7, 1, 8},  {1993, 7, 1, 9},  {1994, 7, 1, 10},
-    {1996, 1, 1, 11}, {1997, 7, 1, 12}, {1999, 1, 1, 13}, {2006, 1, 1, 14}, {2009, 1, 1, 15},
-    {2012, 7, 1, 16}, {2015, 7, 1, 17}, {2017, 1, 1, 18},
+    {1981, 7, 1, 1},
+    {1982, 7, 1, 2},
+    {1983, 7, 1, 3},
+    {1985, 7, 1, 4},
+    {1988, 1, 1, 5},
+    {1990, 1, 1, 6},
+    {1991, 1, 1, 7},
+    {1992, 7, 1, 8},
+    {1993, 7, 1, 9},
+    {1994, 7, 1, 10},
+    {1996, 1, 1, 11},
+    {1997, 7, 1, 12},
+    {1999, 1, 1, 13},
+    {2006, 1, 1, 14},
+    {2009, 1, 1, 15},
+    {2012, 7, 1, 16},
+    {2015, 7, 1, 17},
+    {2017, 1, 1, 18},
 }};
 
 int leap_for_day(std::int64_t days_since_1970) {
@@ -79,8 +93,7 @@ CivilTime civil_from_ns(std::int64_t ns) {
   const std::int64_t whole = in_day / kNsPerSecond;
   c.hour = static_cast<int>(whole / 3600);
   c.minute = static_cast<int>((whole % 3600) / 60);
-  c.second = static_cast<double>(whole % 60) +
-             static_cast<double>(in_day % kNsPerSecond) * 1e-9;
+  c.second = static_cast<double>(whole % 60) + static_cast<double>(in_day % kNsPerSecond) * 1e-9;
   return c;
 }
 
@@ -106,14 +119,22 @@ void validate(const CivilTime& c, TimeScale scale) {
 
 std::string_view to_string(TimeScale scale) {
   switch (scale) {
-    case TimeScale::GPST: return "GPST";
-    case TimeScale::UTC: return "UTC";
-    case TimeScale::TAI: return "TAI";
-    case TimeScale::GST: return "GST";
-    case TimeScale::BDT: return "BDT";
-    case TimeScale::QZSST: return "QZSST";
-    case TimeScale::IRNSST: return "IRNSST";
-    case TimeScale::GLONASST: return "GLONASST";
+    case TimeScale::GPST:
+      return "GPST";
+    case TimeScale::UTC:
+      return "UTC";
+    case TimeScale::TAI:
+      return "TAI";
+    case TimeScale::GST:
+      return "GST";
+    case TimeScale::BDT:
+      return "BDT";
+    case TimeScale::QZSST:
+      return "QZSST";
+    case TimeScale::IRNSST:
+      return "IRNSST";
+    case TimeScale::GLONASST:
+      return "GLONASST";
   }
   return "?";
 }
@@ -127,7 +148,9 @@ GpsTime GpsTime::from_week_seconds(int week, double seconds_of_week) {
                  static_cast<std::int64_t>(std::llround(seconds_of_week * 1e9)));
 }
 
-int GpsTime::week() const { return static_cast<int>(floor_div(ns_, kNsPerWeek)); }
+int GpsTime::week() const {
+  return static_cast<int>(floor_div(ns_, kNsPerWeek));
+}
 
 double GpsTime::seconds_of_week() const {
   return static_cast<double>(ns_ - floor_div(ns_, kNsPerWeek) * kNsPerWeek) * 1e-9;
@@ -159,11 +182,16 @@ double offset_from_gpst(TimeScale scale, GpsTime t) {
     case TimeScale::GPST:
     case TimeScale::GST:
     case TimeScale::QZSST:
-    case TimeScale::IRNSST: return 0.0;
-    case TimeScale::TAI: return 19.0;
-    case TimeScale::BDT: return kBdtMinusGpst;
-    case TimeScale::UTC: return -gpst_minus_utc(t);
-    case TimeScale::GLONASST: return -gpst_minus_utc(t) + 3 * 3600.0;
+    case TimeScale::IRNSST:
+      return 0.0;
+    case TimeScale::TAI:
+      return 19.0;
+    case TimeScale::BDT:
+      return kBdtMinusGpst;
+    case TimeScale::UTC:
+      return -gpst_minus_utc(t);
+    case TimeScale::GLONASST:
+      return -gpst_minus_utc(t) + 3 * 3600.0;
   }
   return 0.0;
 }
@@ -178,10 +206,14 @@ GpsTime to_gps_time(const CivilTime& c, TimeScale scale) {
   validate(c, scale);
   const std::int64_t ns = civil_ns(c);
   switch (scale) {
-    case TimeScale::UTC: return GpsTime::from_ns(ns + gpst_minus_utc(c) * kNsPerSecond);
-    case TimeScale::TAI: return GpsTime::from_ns(ns - 19 * kNsPerSecond);
-    case TimeScale::BDT: return GpsTime::from_ns(ns + 14 * kNsPerSecond);
-    default: return GpsTime::from_ns(ns);
+    case TimeScale::UTC:
+      return GpsTime::from_ns(ns + gpst_minus_utc(c) * kNsPerSecond);
+    case TimeScale::TAI:
+      return GpsTime::from_ns(ns - 19 * kNsPerSecond);
+    case TimeScale::BDT:
+      return GpsTime::from_ns(ns + 14 * kNsPerSecond);
+    default:
+      return GpsTime::from_ns(ns);
   }
 }
 
@@ -201,14 +233,21 @@ CivilTime to_civil(GpsTime t, TimeScale scale) {
       const int leap = gpst_minus_utc(t);
       return civil_from_ns(t.ns() - leap * kNsPerSecond + 3 * 3600 * kNsPerSecond);
     }
-    case TimeScale::TAI: return civil_from_ns(t.ns() + 19 * kNsPerSecond);
-    case TimeScale::BDT: return civil_from_ns(t.ns() - 14 * kNsPerSecond);
-    default: return civil_from_ns(t.ns());
+    case TimeScale::TAI:
+      return civil_from_ns(t.ns() + 19 * kNsPerSecond);
+    case TimeScale::BDT:
+      return civil_from_ns(t.ns() - 14 * kNsPerSecond);
+    default:
+      return civil_from_ns(t.ns());
   }
 }
 
-int bdt_week(GpsTime t) { return (t + kBdtMinusGpst).week() - kBdtWeekOffset; }
-int gst_week(GpsTime t) { return t.week() - kGstWeekOffset; }
+int bdt_week(GpsTime t) {
+  return (t + kBdtMinusGpst).week() - kBdtWeekOffset;
+}
+int gst_week(GpsTime t) {
+  return t.week() - kGstWeekOffset;
+}
 
 std::string format_iso8601(GpsTime t, TimeScale scale) {
   const CivilTime c = to_civil(t, scale);
@@ -221,8 +260,8 @@ std::string format_iso8601(GpsTime t, TimeScale scale) {
       frac[i] = '\0';
   }
   char out[80];
-  std::snprintf(out, sizeof out, "%04d-%02d-%02dT%02d:%02d:%02d%s", c.year, c.month, c.day,
-                c.hour, c.minute, static_cast<int>(whole), frac);
+  std::snprintf(out, sizeof out, "%04d-%02d-%02dT%02d:%02d:%02d%s", c.year, c.month, c.day, c.hour,
+                c.minute, static_cast<int>(whole), frac);
   std::string s(out);
   if (scale == TimeScale::UTC) {
     s += "Z";

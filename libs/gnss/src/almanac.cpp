@@ -1,7 +1,7 @@
+#include "canyon/gnss/almanac.hpp"
+
 #include <cmath>
 #include <cstdlib>
-
-#include "canyon/gnss/almanac.hpp"
 
 namespace canyon::gnss {
 

@@ -41,8 +41,8 @@ SatelliteState evaluate(const GlonassEphemeris& eph, geo::GpsTime t) {
   s << eph.position, eph.velocity;
   double remaining = t - eph.tb;
   while (std::abs(remaining) > 1e-9) {
-    const double h = std::abs(remaining) > kMaxStep ? std::copysign(kMaxStep, remaining)
-                                                    : remaining;
+    const double h =
+        std::abs(remaining) > kMaxStep ? std::copysign(kMaxStep, remaining) : remaining;
     const State k1 = derivative(s, eph.acceleration);
     const State k2 = derivative(s + 0.5 * h * k1, eph.acceleration);
     const State k3 = derivative(s + 0.5 * h * k2, eph.acceleration);

@@ -64,10 +64,14 @@ KeplerPosition kepler_position(const KeplerEphemeris& eph, geo::GpsTime t) {
 
 OrbitConstants orbit_constants(System system) {
   switch (system) {
-    case System::Galileo: return {3.986004418e14, 7.2921151467e-5};
-    case System::BeiDou: return {3.986004418e14, 7.292115e-5};
-    case System::GLONASS: return {3.986004418e14, 7.292115e-5};
-    default: return {3.986005e14, 7.2921151467e-5};  // GPS, QZSS, IRNSS, SBAS
+    case System::Galileo:
+      return {3.986004418e14, 7.2921151467e-5};
+    case System::BeiDou:
+      return {3.986004418e14, 7.292115e-5};
+    case System::GLONASS:
+      return {3.986004418e14, 7.292115e-5};
+    default:
+      return {3.986005e14, 7.2921151467e-5};  // GPS, QZSS, IRNSS, SBAS
   }
 }
 
@@ -119,12 +123,14 @@ bool is_healthy(const Ephemeris& eph) {
 
 bool usable_signal_health(System system, int health, int galileo_data_source) {
   switch (system) {
-    case System::QZSS: return (health & 0x30) == 0;
+    case System::QZSS:
+      return (health & 0x30) == 0;
     case System::Galileo: {
       const bool fnav = (galileo_data_source & 0x2) != 0 && (galileo_data_source & 0x5) == 0;
       return (health & (fnav ? 0x38 : 0x07)) == 0;
     }
-    default: return health == 0;
+    default:
+      return health == 0;
   }
 }
 

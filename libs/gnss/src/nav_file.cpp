@@ -11,11 +11,16 @@ namespace canyon::gnss {
 
 std::string_view to_string(NavFormat format) {
   switch (format) {
-    case NavFormat::RinexNav: return "RINEX navigation";
-    case NavFormat::Yuma: return "YUMA almanac";
-    case NavFormat::Sem: return "SEM almanac";
-    case NavFormat::Sp3: return "SP3 precise orbit";
-    case NavFormat::Unknown: return "unknown";
+    case NavFormat::RinexNav:
+      return "RINEX navigation";
+    case NavFormat::Yuma:
+      return "YUMA almanac";
+    case NavFormat::Sem:
+      return "SEM almanac";
+    case NavFormat::Sp3:
+      return "SP3 precise orbit";
+    case NavFormat::Unknown:
+      return "unknown";
   }
   return "unknown";
 }
@@ -46,12 +51,19 @@ NavFormat detect_nav_format(const std::string& path) {
 
 void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime reference) {
   switch (detect_nav_format(path)) {
-    case NavFormat::RinexNav: nav.add(read_rinex_nav(path).records, path); return;
-    case NavFormat::Yuma: nav.add(read_yuma(path, reference), path); return;
-    case NavFormat::Sem: nav.add(read_sem(path, reference), path); return;
+    case NavFormat::RinexNav:
+      nav.add(read_rinex_nav(path).records, path);
+      return;
+    case NavFormat::Yuma:
+      nav.add(read_yuma(path, reference), path);
+      return;
+    case NavFormat::Sem:
+      nav.add(read_sem(path, reference), path);
+      return;
     case NavFormat::Sp3:
       throw InputError(path, 1, "SP3 precise orbits are not a navigation input for this command");
-    case NavFormat::Unknown: break;
+    case NavFormat::Unknown:
+      break;
   }
   throw InputError(path, 1,
                    "unrecognised content: not a RINEX navigation file, YUMA or SEM almanac");

@@ -31,9 +31,12 @@ struct RawRecord {
 
 int lines_per_record(System system, double version) {
   switch (system) {
-    case System::GLONASS: return version >= 3.05 ? 5 : 4;
-    case System::SBAS: return 4;
-    default: return 8;
+    case System::GLONASS:
+      return version >= 3.05 ? 5 : 4;
+    case System::SBAS:
+      return 4;
+    default:
+      return 8;
   }
 }
 
@@ -89,9 +92,15 @@ Header read_header(LineReader& in) {
   if (h.version < 2.0) in.fail("RINEX version below 2 is not supported");
   if (h.version < 3.0) {
     switch (h.type) {
-      case 'N': h.system = 'G'; break;
-      case 'G': h.system = 'R'; break;
-      case 'H': h.system = 'S'; break;
+      case 'N':
+        h.system = 'G';
+        break;
+      case 'G':
+        h.system = 'R';
+        break;
+      case 'H':
+        h.system = 'S';
+        break;
       default:
         in.fail(std::string("not a navigation file: RINEX 2 file type '") + h.type + "'");
     }
@@ -110,13 +119,16 @@ Header read_header(LineReader& in) {
     const std::string_view label = trim(column(line, 60, 20));
     if (label == "END OF HEADER") break;
     if (label == "LEAP SECONDS") {
-      if (const auto leap = parse_long(column(line, 0, 6))) h.leap_seconds = static_cast<int>(*leap);
+      if (const auto leap = parse_long(column(line, 0, 6)))
+        h.leap_seconds = static_cast<int>(*leap);
     }
   }
   return h;
 }
 
-bool is_blank(std::string_view s) { return trim(s).empty(); }
+bool is_blank(std::string_view s) {
+  return trim(s).empty();
+}
 
 // Parses the epoch line of a record. Returns false for a blank line (tolerated between records).
 bool parse_epoch_line(const LineReader& in, const std::string& line, const Header& h,
@@ -142,8 +154,7 @@ bool parse_epoch_line(const LineReader& in, const std::string& line, const Heade
               std::string(column(line, 0, 3)) + "'");
     }
     if (h.system != 'M' && line[0] != h.system) {
-      in.fail(std::string("record for system '") + line[0] + "' in a '" + h.system +
-              "'-only file");
+      in.fail(std::string("record for system '") + line[0] + "' in a '" + h.system + "'-only file");
     }
     const int prn = parse_int_field(in, column(line, 1, 2), "satellite number");
     rec.sat = SatelliteId{*sys, prn};
@@ -170,9 +181,9 @@ class Fields {
     const double v = r_.v[static_cast<std::size_t>(index)];
     if (std::isnan(v)) {
       const int line = r_.first_line + (index < 3 ? 0 : 1 + (index - 3) / 4);
-      throw InputError(path_, line,
-                       "record for " + r_.sat.to_string() + ": missing required field '" + name +
-                           "'");
+      throw InputError(
+          path_, line,
+          "record for " + r_.sat.to_string() + ": missing required field '" + name + "'");
     }
     return v;
   }
@@ -259,11 +270,21 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   // Galileo and BeiDou broadcast no fit interval: 4 h and 2 h, beyond their 10-min / 1-h
   // refresh, so a missed upload does not leave a gap.
   switch (r.sat.system) {
-    case System::GPS: e.validity_s = 0.5 * 3600.0 * (fit > 0 ? fit : 4.0); break;
-    case System::QZSS: e.validity_s = 0.5 * 3600.0 * (fit > 1.5 ? fit : (fit == 1 ? 4 : 2)); break;
-    case System::Galileo: e.validity_s = 4 * 3600.0; break;
-    case System::BeiDou: e.validity_s = 2 * 3600.0; break;
-    default: e.validity_s = 2 * 3600.0; break;
+    case System::GPS:
+      e.validity_s = 0.5 * 3600.0 * (fit > 0 ? fit : 4.0);
+      break;
+    case System::QZSS:
+      e.validity_s = 0.5 * 3600.0 * (fit > 1.5 ? fit : (fit == 1 ? 4 : 2));
+      break;
+    case System::Galileo:
+      e.validity_s = 4 * 3600.0;
+      break;
+    case System::BeiDou:
+      e.validity_s = 2 * 3600.0;
+      break;
+    default:
+      e.validity_s = 2 * 3600.0;
+      break;
   }
   return e;
 }
@@ -277,7 +298,8 @@ GlonassEphemeris make_glonass(const RawRecord& r, const std::string& path) {
   e.minus_tau_n = f.required(0, "-TauN");
   e.gamma_n = f.required(1, "GammaN");
   e.position = 1e3 * Eigen::Vector3d(f.required(3, "X"), f.required(7, "Y"), f.required(11, "Z"));
-  e.velocity = 1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"));
+  e.velocity =
+      1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"));
   e.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
   e.health = static_cast<int>(f.optional(6));
   e.healthy = usable_signal_health(r.sat.system, e.health);
@@ -340,9 +362,15 @@ RinexNavFile read_rinex_nav(const std::string& path) {
       read_fields(in, line, continuation_indent, 4, rec.v.data() + 3 + 4 * (k - 1));
     }
     switch (rec.sat.system) {
-      case System::GLONASS: out.records.emplace_back(make_glonass(rec, path)); break;
-      case System::SBAS: out.records.emplace_back(make_sbas(rec, path)); break;
-      default: out.records.emplace_back(make_kepler(rec, path)); break;
+      case System::GLONASS:
+        out.records.emplace_back(make_glonass(rec, path));
+        break;
+      case System::SBAS:
+        out.records.emplace_back(make_sbas(rec, path));
+        break;
+      default:
+        out.records.emplace_back(make_kepler(rec, path));
+        break;
     }
   }
   if (out.records.empty()) {

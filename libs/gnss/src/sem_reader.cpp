@@ -21,9 +21,9 @@ std::vector<double> numbers_line(LineReader& in, std::size_t count, const char* 
   std::string line;
   do {
     if (!in.next(line)) {
-      throw InputError(in.path(), in.line_number(),
-                       std::string("truncated SEM almanac: file ends where ") + what +
-                           " was expected");
+      throw InputError(
+          in.path(), in.line_number(),
+          std::string("truncated SEM almanac: file ends where ") + what + " was expected");
     }
   } while (trim(line).empty());
   std::istringstream tokens(line);

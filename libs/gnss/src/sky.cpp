@@ -20,9 +20,9 @@ Sky compute_sky(const NavigationSet& nav, const SkyQuery& query) {
     entry.state = evaluate(*chosen->record, query.time);
     if (frame) {
       const Ephemeris& record = *chosen->record;
-      const auto path = signal_path([&record](geo::GpsTime t) { return evaluate(record, t); },
-                                    frame->origin_ecef(), query.time,
-                                    orbit_constants(sat.system).omega_e);
+      const auto path =
+          signal_path([&record](geo::GpsTime t) { return evaluate(record, t); },
+                      frame->origin_ecef(), query.time, orbit_constants(sat.system).omega_e);
       entry.look = geo::look_angles(*frame, path.satellite_in_receive_frame);
       if (entry.look->elevation_rad * geo::kRadToDeg < query.mask_deg) continue;
     }

@@ -13,8 +13,22 @@
 namespace canyon::gnss {
 namespace {
 
-enum Field { kId, kHealth, kEcc, kToa, kInc, kRate, kSqrtA, kRaan, kPerigee, kMeanAnom, kAf0,
-             kAf1, kWeek, kFieldCount };
+enum Field {
+  kId,
+  kHealth,
+  kEcc,
+  kToa,
+  kInc,
+  kRate,
+  kSqrtA,
+  kRaan,
+  kPerigee,
+  kMeanAnom,
+  kAf0,
+  kAf1,
+  kWeek,
+  kFieldCount
+};
 
 struct Label {
   const char* prefix;
@@ -103,8 +117,9 @@ std::vector<Almanac> read_yuma(const std::string& path, geo::GpsTime reference) 
     for (const auto& l : kLabels) {
       if (label.starts_with(l.prefix)) {
         const auto v = parse_double(value);
-        if (!v) in.fail("value of '" + std::string(label) + "' is not a number: '" +
-                        std::string(value) + "'");
+        if (!v)
+          in.fail("value of '" + std::string(label) + "' is not a number: '" + std::string(value) +
+                  "'");
         if (block->values[l.field]) in.fail("duplicate '" + std::string(label) + "' field");
         block->values[l.field] = *v;
         known = true;

@@ -6,8 +6,8 @@
 namespace canyon::geo {
 
 namespace wgs84 {
-inline constexpr double kSemiMajorAxis = 6378137.0;            // a [m]
-inline constexpr double kFlattening = 1.0 / 298.257223563;     // f
+inline constexpr double kSemiMajorAxis = 6378137.0;                           // a [m]
+inline constexpr double kFlattening = 1.0 / 298.257223563;                    // f
 inline constexpr double kEccentricitySq = kFlattening * (2.0 - kFlattening);  // e^2
 inline constexpr double kSemiMinorAxis = kSemiMajorAxis * (1.0 - kFlattening);
 }  // namespace wgs84

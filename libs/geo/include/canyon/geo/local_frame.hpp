@@ -18,7 +18,9 @@ class EnuFrame {
   Eigen::Vector3d to_enu(const Ecef& position) const;
   Ecef to_ecef(const Eigen::Vector3d& enu) const;
   // Direction/difference vectors (no translation).
-  Eigen::Vector3d rotate_to_enu(const Eigen::Vector3d& ecef_vector) const { return rot_ * ecef_vector; }
+  Eigen::Vector3d rotate_to_enu(const Eigen::Vector3d& ecef_vector) const {
+    return rot_ * ecef_vector;
+  }
 
  private:
   Geodetic origin_;

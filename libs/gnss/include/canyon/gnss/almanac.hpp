@@ -16,16 +16,16 @@ namespace canyon::gnss {
 struct Almanac {
   SatelliteId sat;
   int health = 0;
-  int week10 = 0;          // as in the file (modulo 1024)
-  int week = 0;            // full GPS week, resolved against the reference time
-  double toa_sow = 0;      // time of applicability [s of week]
+  int week10 = 0;      // as in the file (modulo 1024)
+  int week = 0;        // full GPS week, resolved against the reference time
+  double toa_sow = 0;  // time of applicability [s of week]
   double e = 0;
-  double i0 = 0;           // inclination [rad]
-  double omega_dot = 0;    // rate of right ascension [rad/s]
-  double sqrt_a = 0;       // [m^1/2]
-  double omega0 = 0;       // longitude of the ascending node at the weekly epoch [rad]
-  double omega = 0;        // argument of perigee [rad]
-  double m0 = 0;           // mean anomaly at toa [rad]
+  double i0 = 0;            // inclination [rad]
+  double omega_dot = 0;     // rate of right ascension [rad/s]
+  double sqrt_a = 0;        // [m^1/2]
+  double omega0 = 0;        // longitude of the ascending node at the weekly epoch [rad]
+  double omega = 0;         // argument of perigee [rad]
+  double m0 = 0;            // mean anomaly at toa [rad]
   double af0 = 0, af1 = 0;  // clock [s], [s/s]
   int line = 0;
 

@@ -14,8 +14,8 @@ namespace canyon::gnss {
 // GPS, QZSS, IRNSS (IS-GPS-200 Table 20-IV), Galileo (OS SIS ICD 5.1.1), BeiDou (BDS-SIS-ICD).
 struct KeplerEphemeris {
   SatelliteId sat;
-  geo::GpsTime toc;  // clock reference epoch
-  geo::GpsTime toe;  // orbit reference epoch
+  geo::GpsTime toc;    // clock reference epoch
+  geo::GpsTime toe;    // orbit reference epoch
   double toe_sow = 0;  // toe in seconds of the system's own week
   double af0 = 0, af1 = 0, af2 = 0;
   double crs = 0, delta_n = 0, m0 = 0;
@@ -25,9 +25,9 @@ struct KeplerEphemeris {
   double idot = 0;
   double tgd = 0;  // GPS TGD / Galileo BGD E5a-E1 / BeiDou TGD1 [s]
   int iode = 0;
-  int health = 0;        // raw health word as broadcast
-  bool healthy = true;   // usable for the open L1/E1/B1 signal (see usable_signal_health)
-  int data_source = 0;   // Galileo: I/NAV (bits 0, 2) or F/NAV (bit 1)
+  int health = 0;            // raw health word as broadcast
+  bool healthy = true;       // usable for the open L1/E1/B1 signal (see usable_signal_health)
+  int data_source = 0;       // Galileo: I/NAV (bits 0, 2) or F/NAV (bit 1)
   double validity_s = 7200;  // half the fit interval: usable for |t - toe| <= validity_s
   int line = 0;              // line of the record in its file (diagnostics)
 };
@@ -36,8 +36,8 @@ struct KeplerEphemeris {
 struct GlonassEphemeris {
   SatelliteId sat;
   geo::GpsTime tb;
-  double minus_tau_n = 0;  // -TauN [s], as RINEX stores it
-  double gamma_n = 0;      // relative frequency bias
+  double minus_tau_n = 0;                 // -TauN [s], as RINEX stores it
+  double gamma_n = 0;                     // relative frequency bias
   Eigen::Vector3d position{0, 0, 0};      // [m]
   Eigen::Vector3d velocity{0, 0, 0};      // [m/s]
   Eigen::Vector3d acceleration{0, 0, 0};  // luni-solar [m/s^2]
@@ -65,9 +65,10 @@ struct SbasEphemeris {
 // Whether a raw health word allows the open-service L1-band signal canyon models (GPS L1 C/A,
 // Galileo E1, BeiDou B1I, QZSS L1 C/A, GLONASS L1OF, NavIC SPS, SBAS L1):
 //   GPS, BeiDou (SatH1), GLONASS (Bn), IRNSS: 0 is healthy, anything else is not;
-//   QZSS LNAV: bits 0x20 (L1 data) and 0x10 (L1 C/A) must be clear; the others flag L2/L5/L1C/L1C-B;
-//   Galileo: I/NAV records need E1-B DVS and HS clear (bits 0-2), F/NAV records E5a (bits 3-5);
-//   SBAS: only 0 (the RINEX SBAS health bit mask is not decoded, so anything else is refused).
+//   QZSS LNAV: bits 0x20 (L1 data) and 0x10 (L1 C/A) must be clear; the others flag
+//   L2/L5/L1C/L1C-B; Galileo: I/NAV records need E1-B DVS and HS clear (bits 0-2), F/NAV records
+//   E5a (bits 3-5); SBAS: only 0 (the RINEX SBAS health bit mask is not decoded, so anything else
+//   is refused).
 bool usable_signal_health(System system, int health, int galileo_data_source = 0);
 
 using Ephemeris = std::variant<KeplerEphemeris, GlonassEphemeris, SbasEphemeris>;

@@ -13,7 +13,7 @@ namespace canyon::gnss {
 struct RinexNavFile {
   std::string path;
   double version = 0;
-  char system = 'G';  // 'G', 'R', 'E', 'C', 'J', 'I', 'S' or 'M' (mixed)
+  char system = 'G';      // 'G', 'R', 'E', 'C', 'J', 'I', 'S' or 'M' (mixed)
   int leap_seconds = -1;  // from the header, -1 when absent
   std::vector<Ephemeris> records;
 };

@@ -13,9 +13,9 @@ namespace canyon::gnss {
 
 struct SignalPath {
   geo::GpsTime transmit_time;
-  SatelliteState at_transmit;         // in the ECEF frame of the transmission instant
+  SatelliteState at_transmit;            // in the ECEF frame of the transmission instant
   geo::Ecef satellite_in_receive_frame;  // rotated into the reception-instant frame
-  double range_m = 0;                 // |satellite_in_receive_frame - receiver|
+  double range_m = 0;                    // |satellite_in_receive_frame - receiver|
   double light_time_s = 0;
 };
 

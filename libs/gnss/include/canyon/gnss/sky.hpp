@@ -20,7 +20,7 @@ struct SkyQuery {
 struct SkySatellite {
   SatelliteId sat;
   OrbitSource source = OrbitSource::Broadcast;
-  SatelliteState state;        // at the query time, no light time (IGS convention)
+  SatelliteState state;           // at the query time, no light time (IGS convention)
   std::optional<geo::AzEl> look;  // from the light-time and Earth-rotation corrected position
 };
 

@@ -14,7 +14,7 @@ namespace canyon::gnss {
 
 struct Sp3Sample {
   geo::GpsTime time;
-  geo::Ecef position;            // [m], centre of mass, the file's frame (IGSxx)
+  geo::Ecef position;             // [m], centre of mass, the file's frame (IGSxx)
   std::optional<double> clock_s;  // absent when the file flags it as bad (999999.999999)
 };
 
