@@ -2,3 +2,4 @@
 add_subdirectory(core)
 add_subdirectory(geo)
 add_subdirectory(gnss)
+add_subdirectory(city)

@@ -8,5 +8,6 @@ class App;
 namespace canyon::cli {
 
 void register_sky(CLI::App& app, int& result);
+void register_city(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

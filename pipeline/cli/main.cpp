@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int result = canyon::cli::kExitOk;
   canyon::cli::register_sky(app, result);
+  canyon::cli::register_city(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,28 @@
+#pragma once
+// Building-loading flags shared by every subcommand that reads a city model.
+
+#include <string>
+#include <vector>
+
+#include "canyon/city/city_model.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace canyon::cli {
+
+struct CityLoadFlags {
+  std::vector<std::string> layers;
+  std::string height_attribute;
+  std::string height_source = "auto";
+  double storey_height_m = 3.0;
+  std::string target_crs;
+  std::string assume_crs;
+
+  city::LoadOptions to_options() const;
+};
+
+void add_city_load_flags(CLI::App& command, CityLoadFlags& flags);
+
+}  // namespace canyon::cli
