@@ -5,3 +5,10 @@ target_link_libraries(canyon_bench PRIVATE canyon::gnss benchmark::benchmark)
 target_compile_definitions(canyon_bench PRIVATE
   CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
 canyon_warnings(canyon_bench)
+
+add_executable(canyon_raytrace_bench raytrace_bench.cpp)
+target_link_libraries(canyon_raytrace_bench PRIVATE canyon::raytrace canyon::city canyon::gnss
+                                                    benchmark::benchmark)
+target_compile_definitions(canyon_raytrace_bench PRIVATE
+  CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
+canyon_warnings(canyon_raytrace_bench)

@@ -30,6 +30,12 @@ canyon_test(gnss_tests
     gnss/signal_geometry_test.cpp
   DEPS canyon::gnss)
 
+canyon_test(raytrace_tests
+  SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
+  DEPS canyon::raytrace canyon::city canyon::gnss)
+
 # End-to-end checks of the CLI: exit codes, messages, output columns.
 add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+add_test(NAME cli.city_probe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/city_probe_cli_test.sh"
+                                     "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")

@@ -50,12 +50,15 @@ int run_city_info(const CityInfoOptions& o) {
     j["crs"] = {{"name", model.crs.name()}, {"epsg", model.crs.epsg() ? *model.crs.epsg() : 0}};
     j["extent"] = {{"min_x", e.min_x}, {"min_y", e.min_y}, {"max_x", e.max_x}, {"max_y", e.max_y}};
     j["ground_elevation_m"] = model.ground_elevation_m;
-    j["counts"] = {{"features_read", r.features_read},    {"buildings", r.buildings},
-                   {"holes", holes},                      {"elevated_structures", elevated},
+    j["counts"] = {{"features_read", r.features_read},
+                   {"buildings", r.buildings},
+                   {"holes", holes},
+                   {"elevated_structures", elevated},
                    {"non_polygon_ignored", r.non_polygon_ignored},
                    {"no_height_skipped", r.no_height_skipped},
                    {"duplicates_dropped", r.duplicates_dropped},
-                   {"invalid_skipped", r.invalid_skipped}, {"repaired", r.repaired.size()}};
+                   {"invalid_skipped", r.invalid_skipped},
+                   {"repaired", r.repaired.size()}};
     j["height_m"] = {{"min", percentile(heights, 0)},
                      {"median", percentile(heights, 0.5)},
                      {"p95", percentile(heights, 0.95)},
@@ -63,7 +66,10 @@ int run_city_info(const CityInfoOptions& o) {
     auto issues = [](const std::vector<city::LoadIssue>& v) {
       auto a = nlohmann::ordered_json::array();
       for (const auto& i : v) {
-        a.push_back({{"file", i.file}, {"layer", i.layer}, {"feature", i.feature}, {"id", i.id},
+        a.push_back({{"file", i.file},
+                     {"layer", i.layer},
+                     {"feature", i.feature},
+                     {"id", i.id},
                      {"what", i.what}});
       }
       return a;
@@ -73,16 +79,18 @@ int run_city_info(const CityInfoOptions& o) {
     std::cout << j.dump(2) << '\n';
     return kExitOk;
   }
-  std::printf("CRS              %s%s\n", model.crs.name().c_str(),
-              model.crs.epsg() ? (" (EPSG:" + std::to_string(*model.crs.epsg()) + ")").c_str() : "");
+  std::printf(
+      "CRS              %s%s\n", model.crs.name().c_str(),
+      model.crs.epsg() ? (" (EPSG:" + std::to_string(*model.crs.epsg()) + ")").c_str() : "");
   std::printf("extent           x %.1f .. %.1f, y %.1f .. %.1f (%.0f x %.0f m)\n", e.min_x, e.max_x,
               e.min_y, e.max_y, e.max_x - e.min_x, e.max_y - e.min_y);
   std::printf("ground datum     %.2f m\n", model.ground_elevation_m);
   std::printf("features read    %zu\n", r.features_read);
   std::printf("buildings        %zu (%zu courtyard holes, %zu elevated structures)\n", r.buildings,
               holes, elevated);
-  std::printf("height [m]       min %.1f, median %.1f, p95 %.1f, max %.1f\n", percentile(heights, 0),
-              percentile(heights, 0.5), percentile(heights, 0.95), percentile(heights, 1));
+  std::printf("height [m]       min %.1f, median %.1f, p95 %.1f, max %.1f\n",
+              percentile(heights, 0), percentile(heights, 0.5), percentile(heights, 0.95),
+              percentile(heights, 1));
   std::printf("ignored          %zu non-polygon features\n", r.non_polygon_ignored);
   std::printf("dropped          %zu without height, %zu duplicates, %zu invalid\n",
               r.no_height_skipped, r.duplicates_dropped, r.invalid_skipped);
@@ -109,7 +117,8 @@ void register_city(CLI::App& app, int& result) {
   auto o = std::make_shared<CityInfoOptions>();
   CLI::App* info = city->add_subcommand(
       "info", "Counts, heights, extent and repairs of building sources as canyon loads them");
-  info->add_option("FILE", o->files, "Building sources (GeoJSON, GeoPackage, Shapefile, CityGML, ...)")
+  info->add_option("FILE", o->files,
+                   "Building sources (GeoJSON, GeoPackage, Shapefile, CityGML, ...)")
       ->required();
   add_city_load_flags(*info, o->load);
   info->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"table", "json"}));

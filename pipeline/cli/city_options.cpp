@@ -21,8 +21,9 @@ void add_city_load_flags(CLI::App& c, CityLoadFlags& f) {
   c.add_option("--layer", f.layers, "Layer(s) to read (default: all)");
   c.add_option("--height-attr", f.height_attribute,
                "Height attribute (default: height, measuredHeight, Height, building:height)");
-  c.add_option("--height-source", f.height_source,
-               "auto (geometry Z range, else attribute, else building:levels), attribute, levels, z")
+  c.add_option(
+       "--height-source", f.height_source,
+       "auto (geometry Z range, else attribute, else building:levels), attribute, levels, z")
       ->check(CLI::IsMember({"auto", "attribute", "levels", "z"}));
   c.add_option("--storey-height", f.storey_height_m, "Metres per building:levels storey")
       ->check(CLI::PositiveNumber);

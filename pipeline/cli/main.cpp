@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   int result = canyon::cli::kExitOk;
   canyon::cli::register_sky(app, result);
   canyon::cli::register_city(app, result);
+  canyon::cli::register_probe(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,6 +1,6 @@
-#include <algorithm>
-
 #include "canyon/city/city_model.hpp"
+
+#include <algorithm>
 
 namespace canyon::city {
 

@@ -1,11 +1,9 @@
 #include "footprint.hpp"
 
+#include <cpl_error.h>
 #include <ogr_api.h>
 
 #include <algorithm>
-
-#include <cpl_error.h>
-
 #include <cmath>
 #include <memory>
 
@@ -13,7 +11,9 @@ namespace canyon::city::detail {
 namespace {
 
 using GeomPtr = std::unique_ptr<OGRGeometry, decltype(&OGRGeometryFactory::destroyGeometry)>;
-GeomPtr own(OGRGeometry* g) { return GeomPtr(g, &OGRGeometryFactory::destroyGeometry); }
+GeomPtr own(OGRGeometry* g) {
+  return GeomPtr(g, &OGRGeometryFactory::destroyGeometry);
+}
 
 double signed_area(const Ring& r) {
   double a = 0;
@@ -36,7 +36,8 @@ bool clean_ring(const OGRLinearRing& in, Ring& out, bool& had_duplicates) {
     }
     out.push_back(p);
   }
-  while (out.size() > 1 && std::hypot(out.front().x - out.back().x, out.front().y - out.back().y) < 1e-3) {
+  while (out.size() > 1 &&
+         std::hypot(out.front().x - out.back().x, out.front().y - out.back().y) < 1e-3) {
     out.pop_back();
   }
   return out.size() >= 3 && std::abs(signed_area(out)) > 1e-6;
@@ -74,14 +75,17 @@ void add_polygon(const OGRPolygon& poly, Extracted& out, bool report_orientation
 
 void add_polygonal(const OGRGeometry& g, Extracted& out, bool report_orientation) {
   switch (wkbFlatten(g.getGeometryType())) {
-    case wkbPolygon: add_polygon(*g.toPolygon(), out, report_orientation); break;
+    case wkbPolygon:
+      add_polygon(*g.toPolygon(), out, report_orientation);
+      break;
     case wkbMultiPolygon:
       for (const auto* p : *g.toMultiPolygon()) add_polygon(*p, out, report_orientation);
       break;
     case wkbGeometryCollection:
       for (const auto* p : *g.toGeometryCollection()) add_polygonal(*p, out, report_orientation);
       break;
-    default: break;  // lines/points left by MakeValid carry no area
+    default:
+      break;  // lines/points left by MakeValid carry no area
   }
 }
 

@@ -13,10 +13,9 @@ std::optional<double> parse_height_text(std::string_view text) {
   if (text.empty()) return std::nullopt;
   // Split the numeric prefix from a unit suffix.
   std::size_t end = 0;
-  while (end < text.size() &&
-         (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.' ||
-          text[end] == ',' || text[end] == '-' || text[end] == '+' || text[end] == 'e' ||
-          text[end] == 'E')) {
+  while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) ||
+                               text[end] == '.' || text[end] == ',' || text[end] == '-' ||
+                               text[end] == '+' || text[end] == 'e' || text[end] == 'E')) {
     ++end;
   }
   std::string number(text.substr(0, end));

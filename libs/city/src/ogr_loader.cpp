@@ -34,9 +34,9 @@ DatasetPtr open_vector(const std::string& path) {
   GDALDriverH driver = GDALIdentifyDriverEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr);
   const bool is_gml = driver && std::string(GDALGetDriverShortName(driver)) == "GML";
   CPLErrorReset();
-  auto* ds = static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY,
-                                                  nullptr, is_gml ? gml_options : nullptr,
-                                                  nullptr));
+  auto* ds =
+      static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr,
+                                           is_gml ? gml_options : nullptr, nullptr));
   if (!ds) {
     const char* msg = CPLGetLastErrorMsg();
     throw InputError(path, 0,
@@ -187,22 +187,23 @@ CityModel load_city(const std::vector<std::string>& files, const LoadOptions& op
       if (!options.height_attribute.empty() && ctx.height_field < 0 &&
           options.height_source != HeightSource::Levels &&
           options.height_source != HeightSource::GeometryZ) {
-        throw InputError(file, 0,
-                         "layer '" + lname + "' has no attribute '" + options.height_attribute + "'");
+        throw InputError(
+            file, 0, "layer '" + lname + "' has no attribute '" + options.height_attribute + "'");
       }
       ctx.levels_field = defn->GetFieldIndex("building:levels");
       ctx.id_field = options.id_attribute.empty()
                          ? find_field(defn, {"id", "@id", "gml_id", "osm_id"})
                          : defn->GetFieldIndex(options.id_attribute.c_str());
       const bool layer_3d = OGR_GT_HasZ(layer->GetGeomType()) != 0;
-      const bool any_source =
-          ctx.height_field >= 0 || (options.levels_fallback && ctx.levels_field >= 0) || layer_3d ||
-          layer->GetGeomType() == wkbUnknown;
+      const bool any_source = ctx.height_field >= 0 ||
+                              (options.levels_fallback && ctx.levels_field >= 0) || layer_3d ||
+                              layer->GetGeomType() == wkbUnknown;
       if (!any_source) {
-        throw InputError(file, 0,
-                         "layer '" + lname +
-                             "' has no height source: no height attribute (height, "
-                             "measuredHeight, Height), no building:levels and no Z (--height-attr)");
+        throw InputError(
+            file, 0,
+            "layer '" + lname +
+                "' has no height source: no height attribute (height, "
+                "measuredHeight, Height), no building:levels and no Z (--height-attr)");
       }
 
       layer->ResetReading();
@@ -246,7 +247,9 @@ CityModel load_city(const std::vector<std::string>& files, const LoadOptions& op
           case HeightSource::Auto:
             top = z_range ? std::optional<double>(ex.max_z) : from_attribute();
             break;
-          case HeightSource::Attribute: top = from_attribute(); break;
+          case HeightSource::Attribute:
+            top = from_attribute();
+            break;
           case HeightSource::Levels:
             if (auto l = field_height(*feature, ctx.levels_field)) {
               top = base + *l * options.storey_height_m;
@@ -264,7 +267,8 @@ CityModel load_city(const std::vector<std::string>& files, const LoadOptions& op
         const std::string key = footprint_key(id, ex.parts);
         if (!seen_keys.insert(key).second) {
           ++model.report.duplicates_dropped;
-          model.report.dropped.push_back({file, lname, fid, id, "duplicate (same id and geometry)"});
+          model.report.dropped.push_back(
+              {file, lname, fid, id, "duplicate (same id and geometry)"});
           continue;
         }
         if (!ex.repairs.empty()) {

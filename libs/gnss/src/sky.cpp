@@ -24,6 +24,7 @@ Sky compute_sky(const NavigationSet& nav, const SkyQuery& query) {
           signal_path([&record](geo::GpsTime t) { return evaluate(record, t); },
                       frame->origin_ecef(), query.time, orbit_constants(sat.system).omega_e);
       entry.look = geo::look_angles(*frame, path.satellite_in_receive_frame);
+      entry.apparent_position = path.satellite_in_receive_frame;
       if (entry.look->elevation_rad * geo::kRadToDeg < query.mask_deg) continue;
     }
     sky.satellites.push_back(entry);

@@ -24,9 +24,9 @@ struct LoadOptions {
   // building:height.
   std::string height_attribute;
   HeightSource height_source = HeightSource::Auto;
-  bool levels_fallback = true;     // use building:levels x storey_height when no height
+  bool levels_fallback = true;  // use building:levels x storey_height when no height
   double storey_height_m = 3.0;
-  std::string id_attribute;        // empty = id, @id, gml_id, osm_id, else the FID
+  std::string id_attribute;  // empty = id, @id, gml_id, osm_id, else the FID
   // Target metric CRS; empty = the UTM zone of the first file's extent.
   std::string target_crs;
   // CRS to assume for a layer that has none; empty = such a layer is an error.

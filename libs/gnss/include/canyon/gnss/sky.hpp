@@ -22,6 +22,9 @@ struct SkySatellite {
   OrbitSource source = OrbitSource::Broadcast;
   SatelliteState state;           // at the query time, no light time (IGS convention)
   std::optional<geo::AzEl> look;  // from the light-time and Earth-rotation corrected position
+  // With an observer: that corrected position (where the received signal left the satellite,
+  // in the ECEF frame of the reception instant), the one to trace rays towards.
+  std::optional<geo::Ecef> apparent_position;
 };
 
 struct Sky {

@@ -1,0 +1,87 @@
+// Ray-tracing throughput on the shared Manhattan model (1 m grid, one height layer, every
+// satellite above 5 deg at 2026-04-27T14:00Z): (cell, satellite) pairs per second, reflections
+// included, for the fast and the reference engine on the same 100 x 100 m patch in one run,
+// and for the fast engine on the whole model. Run: build/release/canyon_raytrace_bench
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+#include "canyon/raytrace/engine.hpp"
+#include "canyon/raytrace/scene_frame.hpp"
+
+using namespace canyon;
+using namespace canyon::raytrace;
+
+namespace {
+
+const std::string kData = CANYON_SHARED_DATASETS;
+
+struct World {
+  city::CityModel model;
+  std::unique_ptr<Scene> scene;
+  std::vector<Vec3> satellites;
+  GridLayer whole, patch;
+};
+
+const World& world() {
+  static World w = [] {
+    World x;
+    x.model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
+    x.scene = std::make_unique<Scene>(x.model);
+    const auto e = x.model.extent();
+    x.whole.spacing = 1.0;
+    x.whole.x0 = e.min_x;
+    x.whole.y0 = e.min_y;
+    x.whole.nx = static_cast<int>(e.max_x - e.min_x);
+    x.whole.ny = static_cast<int>(e.max_y - e.min_y);
+    x.whole.z = 30.0;
+    x.patch = x.whole;
+    x.patch.x0 = 0.5 * (e.min_x + e.max_x) - 50;
+    x.patch.y0 = 0.5 * (e.min_y + e.max_y) - 50;
+    x.patch.nx = x.patch.ny = 100;
+    const SceneFrame frame(x.model.crs, 0.5 * (e.min_x + e.max_x), 0.5 * (e.min_y + e.max_y), 0);
+    gnss::NavigationSet nav;
+    const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
+    gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", t);
+    nav.finalize();
+    gnss::SkyQuery q;
+    q.time = t;
+    q.observer = frame.origin_geodetic();
+    q.mask_deg = 5;
+    for (const auto& s : gnss::compute_sky(nav, q).satellites) {
+      x.satellites.push_back(frame.from_ecef(*s.apparent_position));
+    }
+    return x;
+  }();
+  return w;
+}
+
+void run(benchmark::State& state, bool fast, const GridLayer& grid) {
+  const World& w = world();
+  const auto engine = fast ? make_fast_engine(*w.scene) : make_reference_engine(*w.scene);
+  for (auto _ : state) benchmark::DoNotOptimize(engine->trace_grid(grid, w.satellites));
+  const double pairs = static_cast<double>(grid.size() * w.satellites.size());
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["satellites"] = static_cast<double>(w.satellites.size());
+}
+
+void BM_ReferencePatch(benchmark::State& s) {
+  run(s, false, world().patch);
+}
+void BM_FastPatch(benchmark::State& s) {
+  run(s, true, world().patch);
+}
+void BM_FastWholeModel(benchmark::State& s) {
+  run(s, true, world().whole);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ReferencePatch)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_FastPatch)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_FastWholeModel)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK_MAIN();

@@ -1,0 +1,8 @@
+find_package(CGAL REQUIRED)
+find_package(OpenMP REQUIRED)
+
+canyon_library(raytrace
+  SOURCES src/scene.cpp src/engine.cpp src/fast_engine.cpp src/reference_engine.cpp
+          src/scene_frame.cpp
+  PUBLIC_DEPS canyon::city canyon::geo
+  PRIVATE_DEPS CGAL::CGAL OpenMP::OpenMP_CXX)

@@ -1,0 +1,83 @@
+#pragma once
+// The ray-tracing scene: LoD1 prisms and their vertical walls in a local Cartesian frame
+// (x = easting, y = northing, z = elevation; metres; the city model's CRS and vertical datum),
+// with a uniform 2D grid index. Immutable after construction: thread-safe.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canyon/city/city_model.hpp"
+
+namespace canyon::raytrace {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+
+struct Prism {
+  int building = -1;                     // index into CityModel::buildings
+  std::vector<std::vector<Vec2>> rings;  // [0] outer (CCW), then holes (CW)
+  double base = 0, top = 0;
+  Vec2 min{0, 0}, max{0, 0};  // 2D bounding box
+};
+
+// One vertical wall face: edge a->b of a prism ring, between base and top. The outward normal
+// points away from the solid (right-hand side of the edge for CCW outer / CW hole rings).
+struct Wall {
+  int prism = -1;
+  int edge = -1;  // index of the edge within the building: outer edges first, then holes'
+  Vec2 a{0, 0}, b{0, 0};
+  Vec2 normal{0, 0};  // unit, outward
+  double base = 0, top = 0;
+};
+
+enum class SignalClass : unsigned char { LOS = 0, MULTIPATH = 1, NLOS = 2, BLOCKED = 3 };
+const char* to_string(SignalClass c);
+
+struct Reflection {
+  int wall = -1;  // index into Scene::walls()
+  Vec3 point{0, 0, 0};
+  double extra_path_m = 0;  // reflected minus direct geometric length
+};
+
+struct TraceResult {
+  SignalClass cls = SignalClass::LOS;
+  int blocked_by = -1;  // prism blocking the direct path (one of them), -1 if visible
+  std::optional<Reflection> reflection;  // the shortest valid single-bounce path
+  bool receiver_inside = false;          // receiver inside a building: nothing is traced
+};
+
+class Scene {
+ public:
+  explicit Scene(const city::CityModel& model, double index_cell_m = 16.0);
+
+  const city::CityModel& model() const { return *model_; }
+  const std::vector<Prism>& prisms() const { return prisms_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  double max_top() const { return max_top_; }
+
+  // Prism containing the point (closed: on a wall or roof counts), or -1.
+  int prism_containing(const Vec3& p) const;
+
+  // First prism (any) intersected by the closed segment p->q, or -1. Exact 2.5D test: the part
+  // of the segment within each prism's [base, top] slab, projected to 2D, against the footprint.
+  int segment_blocked(const Vec3& p, const Vec3& q) const;
+
+ private:
+  const city::CityModel* model_;
+  std::vector<Prism> prisms_;
+  std::vector<Wall> walls_;
+  double max_top_ = 0;
+  // Uniform grid over the prisms' extent.
+  Vec2 grid_min_{0, 0};
+  double cell_ = 16.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
+// Exact test of a closed 2.5D prism against a 3D segment (exposed for tests).
+bool segment_hits_prism(const Prism& prism, const Vec3& p, const Vec3& q);
+bool point_in_footprint(const Prism& prism, const Vec2& p);  // closed
+
+}  // namespace canyon::raytrace

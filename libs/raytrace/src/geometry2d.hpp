@@ -1,0 +1,62 @@
+#pragma once
+// 2D predicates on closed polygons and segments (private to libs/raytrace). Double precision:
+// results differ from exact arithmetic only for configurations within ~1e-9 m of degeneracy
+// (grazing a corner or an edge), which is how the fast engine is expected to differ from the
+// CGAL reference.
+
+#include "canyon/raytrace/scene.hpp"
+
+namespace canyon::raytrace::detail {
+
+inline double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+inline bool on_segment(const Vec2& a, const Vec2& b, const Vec2& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+
+// Closed segments ab and cd share at least one point.
+inline bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b);
+  const double d3 = cross(a, b, c), d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+    return true;
+  }
+  if (d1 == 0 && on_segment(c, d, a)) return true;
+  if (d2 == 0 && on_segment(c, d, b)) return true;
+  if (d3 == 0 && on_segment(a, b, c)) return true;
+  if (d4 == 0 && on_segment(a, b, d)) return true;
+  return false;
+}
+
+// Even-odd rule over all rings (outer and holes).
+inline bool point_in_rings(const std::vector<std::vector<Vec2>>& rings, const Vec2& p) {
+  bool inside = false;
+  for (const auto& ring : rings) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+      const Vec2& a = ring[i];
+      const Vec2& b = ring[j];
+      if ((a.y() > p.y()) != (b.y() > p.y()) &&
+          p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+        inside = !inside;
+      }
+    }
+  }
+  return inside;
+}
+
+inline bool segment_crosses_rings(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,
+                                  const Vec2& b) {
+  for (const auto& ring : rings) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+      if (segments_intersect(a, b, ring[j], ring[i])) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace canyon::raytrace::detail
