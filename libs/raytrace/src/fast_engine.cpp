@@ -1,7 +1,8 @@
 // Fast engine. Per (receiver, satellite) pair the tests are exact 2.5D geometry (see
 // Scene::segment_blocked); the speed comes from pruning: the uniform grid index for occlusion,
-// and for reflections a per-tile list of walls whose reflection region can reach the tile, with
-// candidates tried in order of increasing extra path so the first valid one ends the search.
+// and for reflections a per-tile list of the walls whose reflection region on the layer reaches
+// the tile, with candidates tried in order of increasing extra path so that the first valid one
+// ends the search.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -41,14 +42,20 @@ bool reflect(const Wall& w, const Vec3& r, const Vec3& s, Candidate& out) {
 
 class FastEngine final : public Engine {
  public:
-  explicit FastEngine(const Scene& scene) : scene_(scene) {}
+  explicit FastEngine(const Scene& scene) : scene_(scene) {
+    all_walls_.resize(scene.walls().size());
+    for (std::size_t i = 0; i < all_walls_.size(); ++i) all_walls_[i] = static_cast<int>(i);
+  }
   const char* name() const override { return "fast"; }
 
   TraceResult trace(const Vec3& r, const Vec3& s) const override {
-    thread_local std::vector<int> all;
-    all.resize(scene_.walls().size());
-    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-    return trace_with(r, s, all);
+    if (scene_.prism_containing(r) >= 0) {
+      TraceResult out;
+      out.receiver_inside = true;
+      out.cls = SignalClass::BLOCKED;
+      return out;
+    }
+    return trace_outside(r, s, all_walls_);
   }
 
   GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats) const override {
@@ -60,30 +67,29 @@ class FastEngine final : public Engine {
     out.extra_path_m.assign(n, std::numeric_limits<float>::quiet_NaN());
     out.wall.assign(n, -1);
     out.inside.assign(out.cells, 0);
+    const long cells = static_cast<long>(out.cells);
+    // Receivers inside buildings trace nothing.
+#pragma omp parallel for schedule(static)
+    for (long c = 0; c < cells; ++c) {
+      const Vec3 r = grid.cell(static_cast<int>(c % grid.nx), static_cast<int>(c / grid.nx));
+      out.inside[static_cast<std::size_t>(c)] = scene_.prism_containing(r) >= 0 ? 1 : 0;
+    }
     const int tiles_x = (grid.nx + kTile - 1) / kTile, tiles_y = (grid.ny + kTile - 1) / kTile;
     const long tiles = static_cast<long>(tiles_x) * tiles_y;
+    std::vector<std::vector<int>> tile_walls(static_cast<std::size_t>(tiles));
+    for (std::size_t s = 0; s < sats.size(); ++s) {
+      bin_walls(grid, sats[s], tiles_x, tiles_y, tile_walls);
 #pragma omp parallel for schedule(dynamic, 1)
-    for (long t = 0; t < tiles; ++t) {
-      const int ti = static_cast<int>(t % tiles_x), tj = static_cast<int>(t / tiles_x);
-      const int i0 = ti * kTile, j0 = tj * kTile;
-      const int i1 = std::min(grid.nx, i0 + kTile), j1 = std::min(grid.ny, j0 + kTile);
-      // Receivers inside buildings first: they trace nothing.
-      for (int j = j0; j < j1; ++j) {
-        for (int i = i0; i < i1; ++i) {
-          const std::size_t c = static_cast<std::size_t>(j) * grid.nx + i;
-          out.inside[c] = scene_.prism_containing(grid.cell(i, j)) >= 0 ? 1 : 0;
-        }
-      }
-      const Vec2 lo(grid.x0 + i0 * grid.spacing, grid.y0 + j0 * grid.spacing);
-      const Vec2 hi(grid.x0 + (i1 - 1) * grid.spacing, grid.y0 + (j1 - 1) * grid.spacing);
-      std::vector<int> walls;
-      for (std::size_t s = 0; s < sats.size(); ++s) {
-        tile_candidates(lo, hi, grid.z, sats[s], walls);
+      for (long t = 0; t < tiles; ++t) {
+        const int i0 = static_cast<int>(t % tiles_x) * kTile;
+        const int j0 = static_cast<int>(t / tiles_x) * kTile;
+        const int i1 = std::min(grid.nx, i0 + kTile), j1 = std::min(grid.ny, j0 + kTile);
+        const auto& walls = tile_walls[static_cast<std::size_t>(t)];
         for (int j = j0; j < j1; ++j) {
           for (int i = i0; i < i1; ++i) {
             const std::size_t c = static_cast<std::size_t>(j) * grid.nx + i;
             if (out.inside[c]) continue;
-            const TraceResult tr = trace_with(grid.cell(i, j), sats[s], walls);
+            const TraceResult tr = trace_outside(grid.cell(i, j), sats[s], walls);
             const std::size_t k = out.at(s, c);
             out.cls[k] = tr.cls;
             if (tr.reflection) {
@@ -98,46 +104,62 @@ class FastEngine final : public Engine {
   }
 
  private:
-  // Walls that can reflect satellite `s` to some receiver of the tile [lo, hi] at height z.
-  // A reflection point P on wall w seen from R rises along the mirrored direction, so its
-  // horizontal distance from R is at most (top - z) / tan(el); the wall's segment must come
-  // within that reach of the tile, on the side facing both R and S.
-  void tile_candidates(const Vec2& lo, const Vec2& hi, double z, const Vec3& s,
-                       std::vector<int>& out) const {
-    out.clear();
-    const Vec2 centre = 0.5 * (lo + hi);
-    const Vec3 d = (s - Vec3(centre.x(), centre.y(), z)).normalized();
+  // Assigns each wall to the tiles its reflection region on the layer can reach. Seen from a
+  // receiver R at height z, a reflection point P on wall w lies along the mirrored direction d'
+  // (d mirrored in w's plane) at a horizontal distance h in [max(0, base - z), top - z] / tan(el),
+  // so R = P - h * d'_xy / |d'_xy|: the wall segment swept along -d'_xy, a parallelogram. Its
+  // bounding box, widened by a cell and 1 m for the parallax across the grid, selects the tiles.
+  void bin_walls(const GridLayer& grid, const Vec3& sat, int tiles_x, int tiles_y,
+                 std::vector<std::vector<int>>& tile_walls) const {
+    for (auto& v : tile_walls) v.clear();
+    const Vec3 centre(grid.x0 + 0.5 * grid.nx * grid.spacing,
+                      grid.y0 + 0.5 * grid.ny * grid.spacing, grid.z);
+    const Vec3 d = (sat - centre).normalized();
     const double horizontal = std::hypot(d.x(), d.y());
     const double tan_el = d.z() / std::max(horizontal, 1e-12);
+    const double tile_m = kTile * grid.spacing;
+    const double margin = 1.0 + grid.spacing;
     const auto& walls = scene_.walls();
-    for (std::size_t i = 0; i < walls.size(); ++i) {
-      const Wall& w = walls[i];
-      if (w.top < z) continue;
-      if ((s.head<2>() - w.a).dot(w.normal) <= 0) continue;
-      const double reach = tan_el > 0 ? (w.top - z) / tan_el + 1.0 : 1e300;
-      // Distance from the wall segment's bounding box to the tile's box.
-      const double wx0 = std::min(w.a.x(), w.b.x()), wx1 = std::max(w.a.x(), w.b.x());
-      const double wy0 = std::min(w.a.y(), w.b.y()), wy1 = std::max(w.a.y(), w.b.y());
-      const double gx = std::max({0.0, wx0 - hi.x(), lo.x() - wx1});
-      const double gy = std::max({0.0, wy0 - hi.y(), lo.y() - wy1});
-      if (gx * gx + gy * gy > reach * reach) continue;
-      // Some receiver of the tile must be on the outer side of the wall.
-      const double c0 = (Vec2(lo.x(), lo.y()) - w.a).dot(w.normal);
-      const double c1 = (Vec2(hi.x(), lo.y()) - w.a).dot(w.normal);
-      const double c2 = (Vec2(lo.x(), hi.y()) - w.a).dot(w.normal);
-      const double c3 = (Vec2(hi.x(), hi.y()) - w.a).dot(w.normal);
-      if (std::max({c0, c1, c2, c3}) <= 0) continue;
-      out.push_back(static_cast<int>(i));
+    for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+      const Wall& w = walls[wi];
+      if (w.top < grid.z) continue;
+      if ((sat.head<2>() - w.a).dot(w.normal) <= 0) continue;  // satellite behind the wall
+      Vec2 lo = w.a.cwiseMin(w.b), hi = w.a.cwiseMax(w.b);
+      if (tan_el > 0 && horizontal > 1e-12) {
+        const Vec2 dxy = d.head<2>() / horizontal;
+        const Vec2 mirrored = dxy - 2.0 * dxy.dot(w.normal) * w.normal;
+        const double h_max = (w.top - grid.z) / tan_el;
+        const double h_min = std::max(0.0, (w.base - grid.z) / tan_el);
+        for (double h : {h_min, h_max}) {
+          for (const Vec2& p : {w.a, w.b}) {
+            const Vec2 q = p - h * mirrored;
+            lo = lo.cwiseMin(q);
+            hi = hi.cwiseMax(q);
+          }
+        }
+      } else {  // satellite at or below the horizon: no pruning
+        lo = Vec2(grid.x0, grid.y0);
+        hi = Vec2(grid.x0 + grid.nx * grid.spacing, grid.y0 + grid.ny * grid.spacing);
+      }
+      const int tx0 =
+          std::max(0, static_cast<int>(std::floor((lo.x() - margin - grid.x0) / tile_m)));
+      const int ty0 =
+          std::max(0, static_cast<int>(std::floor((lo.y() - margin - grid.y0) / tile_m)));
+      const int tx1 =
+          std::min(tiles_x - 1, static_cast<int>(std::floor((hi.x() + margin - grid.x0) / tile_m)));
+      const int ty1 =
+          std::min(tiles_y - 1, static_cast<int>(std::floor((hi.y() + margin - grid.y0) / tile_m)));
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        for (int tx = tx0; tx <= tx1; ++tx) {
+          tile_walls[static_cast<std::size_t>(ty) * tiles_x + tx].push_back(static_cast<int>(wi));
+        }
+      }
     }
   }
 
-  TraceResult trace_with(const Vec3& r, const Vec3& s, const std::vector<int>& walls) const {
+  // The receiver is known to be outside every building.
+  TraceResult trace_outside(const Vec3& r, const Vec3& s, const std::vector<int>& walls) const {
     TraceResult out;
-    if (scene_.prism_containing(r) >= 0) {
-      out.receiver_inside = true;
-      out.cls = SignalClass::BLOCKED;
-      return out;
-    }
     out.blocked_by = scene_.segment_blocked(r, s);
     thread_local std::vector<Candidate> candidates;
     candidates.clear();
@@ -167,6 +189,7 @@ class FastEngine final : public Engine {
   }
 
   const Scene& scene_;
+  std::vector<int> all_walls_;
 };
 
 }  // namespace

@@ -31,21 +31,38 @@ inline bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, cons
   return false;
 }
 
-// Even-odd rule over all rings (outer and holes).
+// Even-odd rule over all rings (outer and holes); the crossing side is decided by the sign of
+// a cross product (no division).
+inline bool crosses_ray(const Vec2& a, const Vec2& b, const Vec2& p) {
+  if ((a.y() > p.y()) == (b.y() > p.y())) return false;
+  const double side = (b.x() - a.x()) * (p.y() - a.y()) - (p.x() - a.x()) * (b.y() - a.y());
+  return (side > 0) == (b.y() > a.y());
+}
+
 inline bool point_in_rings(const std::vector<std::vector<Vec2>>& rings, const Vec2& p) {
   bool inside = false;
   for (const auto& ring : rings) {
     const std::size_t n = ring.size();
     for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-      const Vec2& a = ring[i];
-      const Vec2& b = ring[j];
-      if ((a.y() > p.y()) != (b.y() > p.y()) &&
-          p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-        inside = !inside;
-      }
+      if (crosses_ray(ring[j], ring[i], p)) inside = !inside;
     }
   }
   return inside;
+}
+
+// One pass over the edges: true if segment ab touches the closed polygon (an edge is crossed or
+// touched, or a lies inside).
+inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,
+                                    const Vec2& b) {
+  bool a_inside = false;
+  for (const auto& ring : rings) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+      if (segments_intersect(a, b, ring[j], ring[i])) return true;
+      if (crosses_ray(ring[j], ring[i], a)) a_inside = !a_inside;
+    }
+  }
+  return a_inside;
 }
 
 inline bool segment_crosses_rings(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,

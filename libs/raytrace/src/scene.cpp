@@ -73,6 +73,7 @@ Scene::Scene(const city::CityModel& model, double index_cell_m)
   nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_)) + 1);
   ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_)) + 1);
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+  cell_max_top_.assign(cells_.size(), -1e300);
   for (std::size_t i = 0; i < prisms_.size(); ++i) {
     const auto& p = prisms_[i];
     const int x0 = static_cast<int>((p.min.x() - lo.x()) / cell_);
@@ -80,8 +81,11 @@ Scene::Scene(const city::CityModel& model, double index_cell_m)
     const int y0 = static_cast<int>((p.min.y() - lo.y()) / cell_);
     const int y1 = static_cast<int>((p.max.y() - lo.y()) / cell_);
     for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x)
-        cells_[static_cast<std::size_t>(y) * nx_ + x].push_back(static_cast<int>(i));
+      for (int x = x0; x <= x1; ++x) {
+        const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
+        cells_[c].push_back(static_cast<int>(i));
+        cell_max_top_[c] = std::max(cell_max_top_[c], p.top);
+      }
     }
   }
 }
@@ -113,8 +117,7 @@ bool segment_hits_prism(const Prism& prism, const Vec3& p, const Vec3& q) {
       std::max(a.y(), b.y()) < prism.min.y() || std::min(a.y(), b.y()) > prism.max.y()) {
     return false;
   }
-  if (detail::point_in_rings(prism.rings, a)) return true;
-  return detail::segment_crosses_rings(prism.rings, a, b);
+  return detail::segment_touches_polygon(prism.rings, a, b);
 }
 
 int Scene::prism_containing(const Vec3& p) const {
@@ -168,18 +171,28 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q) const {
   const double t_dy = dy != 0 ? std::abs(1.0 / dy) : 1e300;
   double t_mx = dx != 0 ? ((dx > 0 ? (cx + 1 - ox) : (ox - cx)) * t_dx) : 1e300;
   double t_my = dy != 0 ? ((dy > 0 ? (cy + 1 - oy) : (oy - cy)) * t_dy) : 1e300;
+  double t_enter = 0;
   for (int guard = 0; guard < 1 << 20; ++guard) {
+    const double t_exit = std::min({t_mx, t_my, 1.0});
     if (cx >= 0 && cy >= 0 && cx < nx_ && cy < ny_) {
-      for (int i : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
-        if (stamp[static_cast<std::size_t>(i)] == generation) continue;
-        stamp[static_cast<std::size_t>(i)] = generation;
-        if (segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) return i;
+      const std::size_t cell = static_cast<std::size_t>(cy) * nx_ + cx;
+      // The segment's lowest point within this cell is at its entry or exit: if that is above
+      // every roof registered in the cell, none of its prisms can be hit here.
+      const double z_enter = a.z() + t_enter * (b.z() - a.z());
+      const double z_exit = a.z() + t_exit * (b.z() - a.z());
+      if (std::min(z_enter, z_exit) <= cell_max_top_[cell]) {
+        for (int i : cells_[cell]) {
+          if (stamp[static_cast<std::size_t>(i)] == generation) continue;
+          stamp[static_cast<std::size_t>(i)] = generation;
+          if (segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) return i;
+        }
       }
     } else if ((cx < 0 && step_x < 0) || (cy < 0 && step_y < 0) || (cx >= nx_ && step_x > 0) ||
                (cy >= ny_ && step_y > 0)) {
       return -1;  // left the grid for good
     }
     if (t_mx > 1.0 && t_my > 1.0) break;
+    t_enter = t_exit;
     if (t_mx < t_my) {
       cx += step_x;
       t_mx += t_dx;

@@ -74,6 +74,7 @@ class Scene {
   double cell_ = 16.0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;
+  std::vector<double> cell_max_top_;  // tallest roof among each cell's prisms
 };
 
 // Exact test of a closed 2.5D prism against a 3D segment (exposed for tests).
