@@ -12,3 +12,7 @@ target_link_libraries(canyon_raytrace_bench PRIVATE canyon::raytrace canyon::cit
 target_compile_definitions(canyon_raytrace_bench PRIVATE
   CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
 canyon_warnings(canyon_raytrace_bench)
+
+add_executable(canyon_receiver_bench receiver_bench.cpp)
+target_link_libraries(canyon_receiver_bench PRIVATE canyon::receiver benchmark::benchmark)
+canyon_warnings(canyon_receiver_bench)

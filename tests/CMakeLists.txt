@@ -39,3 +39,9 @@ add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 add_test(NAME cli.city_probe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/city_probe_cli_test.sh"
                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+
+canyon_test(receiver_tests
+  SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp
+  DEPS canyon::receiver)
+add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelope_cli_test.sh"
+                                   "$<TARGET_FILE:canyon>")

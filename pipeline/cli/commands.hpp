@@ -10,5 +10,6 @@ namespace canyon::cli {
 void register_sky(CLI::App& app, int& result);
 void register_city(CLI::App& app, int& result);
 void register_probe(CLI::App& app, int& result);
+void register_envelope(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

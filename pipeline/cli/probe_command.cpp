@@ -12,9 +12,11 @@
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "canyon/receiver/position_fix.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "receiver_options.hpp"
 
 namespace canyon::cli {
 namespace {
@@ -26,8 +28,26 @@ struct ProbeOptions {
   std::string time, at, engine = "fast", format = "table";
   bool agl = false;
   double ground_height_m = 0.0;
-  double mask_deg = 0.0;
+  double mask_deg = 10.0;
+  ReceiverFlags receiver;
+  std::string clock_mode = "estimated";
+  bool elevation_weights = false;
+  bool exclude_nlos = false;
 };
+
+receiver::PathClass path_class(raytrace::SignalClass c) {
+  switch (c) {
+    case raytrace::SignalClass::LOS:
+      return receiver::PathClass::LOS;
+    case raytrace::SignalClass::MULTIPATH:
+      return receiver::PathClass::MULTIPATH;
+    case raytrace::SignalClass::NLOS:
+      return receiver::PathClass::NLOS;
+    case raytrace::SignalClass::BLOCKED:
+      return receiver::PathClass::BLOCKED;
+  }
+  return receiver::PathClass::BLOCKED;
+}
 
 int run_probe(const ProbeOptions& o) {
   geo::GpsTime t;
@@ -66,8 +86,14 @@ int run_probe(const ProbeOptions& o) {
   gnss::SkyQuery q;
   q.time = t;
   q.observer = receiver_geo;
-  q.mask_deg = o.mask_deg;
+  q.mask_deg = 0.0;  // list everything above the horizon; the receiver mask decides "used"
   const gnss::Sky sky = gnss::compute_sky(nav, q);
+  const receiver::MultipathEnvelope envelope(o.receiver.to_config());
+  receiver::PseudorangeOptions pr_options;
+  pr_options.mask_deg = o.mask_deg;
+  pr_options.elevation_weights = o.elevation_weights;
+  pr_options.exclude_nlos = o.exclude_nlos;
+  std::vector<receiver::SignalObservation> observations;
 
   nlohmann::ordered_json out;
   out["receiver"] = {
@@ -80,14 +106,31 @@ int run_probe(const ProbeOptions& o) {
       {"crs", model.crs.epsg() ? "EPSG:" + std::to_string(*model.crs.epsg()) : model.crs.name()},
       {"time_utc", geo::format_iso8601(t)},
       {"engine", engine->name()}};
-  auto& sats = out["satellites"] = nlohmann::ordered_json::array();
+  // Built separately and attached last: ordered_json keeps keys in a vector, so a reference
+  // into `out` would dangle once "fix" is added.
+  nlohmann::ordered_json sats = nlohmann::ordered_json::array();
   bool inside = false;
+  std::vector<raytrace::TraceResult> traces;
   for (const auto& s : sky.satellites) {
-    const raytrace::TraceResult r = engine->trace(receiver, frame.from_ecef(*s.apparent_position));
-    if (r.receiver_inside) {
+    traces.push_back(engine->trace(receiver, frame.from_ecef(*s.apparent_position)));
+    if (traces.back().receiver_inside) {
       inside = true;
       break;
     }
+    const auto& r = traces.back();
+    observations.push_back({*s.apparent_position, static_cast<int>(static_cast<char>(s.sat.system)),
+                            path_class(r.cls), r.reflection ? r.reflection->extra_path_m : 0.0,
+                            s.look->elevation_rad});
+  }
+  if (inside) {
+    std::cerr << "canyon probe: error: the receiver (" << o.at
+              << ") is inside a building at that height\n";
+    return kExitBadInput;
+  }
+  const auto simulated = receiver::simulate_pseudoranges(observations, envelope, pr_options);
+  for (std::size_t k = 0; k < sky.satellites.size(); ++k) {
+    const auto& s = sky.satellites[k];
+    const auto& r = traces[k];
     nlohmann::ordered_json j;
     j["sat"] = s.sat.to_string();
     j["az_deg"] = s.look->azimuth_rad * geo::kRadToDeg;
@@ -113,13 +156,40 @@ int run_probe(const ProbeOptions& o) {
     } else {
       j["reflection"] = nullptr;
     }
+    const auto& p = simulated[k];
+    j["pseudorange_error_m"] = r.cls == raytrace::SignalClass::BLOCKED
+                                   ? nlohmann::ordered_json(nullptr)
+                                   : nlohmann::ordered_json(p.error_m);
+    j["used"] = p.used;
+    j["weight"] = p.weight;
     sats.push_back(j);
   }
-  if (inside) {
-    std::cerr << "canyon probe: error: the receiver (" << o.at
-              << ") is inside a building at that height\n";
-    return kExitBadInput;
+  receiver::FixOptions fix_options;
+  fix_options.clock = o.clock_mode == "synchronized" ? receiver::ClockMode::Synchronized
+                                                     : receiver::ClockMode::Estimated;
+  const geo::Ecef truth = geo::to_ecef(receiver_geo);
+  const receiver::Fix fix =
+      receiver::solve_fix(truth, receiver::used_measurements(observations, simulated), fix_options);
+  nlohmann::ordered_json fj;
+  fj["status"] = fix.ok ? "ok" : "no_fix";
+  if (fix.ok) {
+    const geo::Geodetic g = geo::to_geodetic(fix.position);
+    fj["lat"] = g.lat_deg();
+    fj["lon"] = g.lon_deg();
+    fj["h"] = g.height_m;
+    fj["error_h_m"] = fix.error_h_m;
+    fj["error_3d_m"] = fix.error_3d_m;
+    fj["hdop"] = fix.hdop;
+    fj["pdop"] = fix.pdop;
+  } else {
+    for (const char* k : {"lat", "lon", "h", "error_h_m", "error_3d_m", "hdop", "pdop"})
+      fj[k] = nullptr;
+    fj["reason"] = fix.reason;
   }
+  fj["n_used"] = fix.n_used;
+  fj["clock_mode"] = receiver::to_string(fix_options.clock);
+  out["satellites"] = sats;
+  out["fix"] = fj;
   if (o.format == "json") {
     std::cout << out.dump(2) << '\n';
     return kExitOk;
@@ -127,17 +197,35 @@ int run_probe(const ProbeOptions& o) {
   std::printf("receiver %.7f, %.7f, h %.2f m (%.2f m above ground), %s, engine %s\n",
               receiver_geo.lat_deg(), receiver_geo.lon_deg(), receiver_geo.height_m,
               z - model.ground_elevation_m, geo::format_iso8601(t).c_str(), engine->name());
-  std::printf("%-4s %7s %6s %-9s %-22s %-22s %5s %12s\n", "sat", "az_deg", "el_deg", "class",
-              "blocked_by", "reflector", "edge", "extra_m");
+  std::printf("%-4s %7s %6s %-9s %-22s %-22s %5s %12s %10s %4s\n", "sat", "az_deg", "el_deg",
+              "class", "blocked_by", "reflector", "edge", "extra_m", "pr_err_m", "used");
   for (const auto& j : sats) {
     const bool refl = !j["reflection"].is_null();
+    const auto text = [](const nlohmann::ordered_json& v) {
+      return v.is_null() ? std::string("-") : v.is_string() ? v.get<std::string>() : v.dump();
+    };
+    char extra[32] = "-", error[32] = "-";
+    if (refl)
+      std::snprintf(extra, sizeof extra, "%.3f", j["reflection"]["extra_path_m"].get<double>());
+    if (!j["pseudorange_error_m"].is_null()) {
+      std::snprintf(error, sizeof error, "%.3f", j["pseudorange_error_m"].get<double>());
+    }
+    std::printf("%-4s %7.2f %6.2f %-9s %-22s %-22s %5s %12s %10s %4s\n",
+                j["sat"].get<std::string>().c_str(), j["az_deg"].get<double>(),
+                j["el_deg"].get<double>(), j["class"].get<std::string>().c_str(),
+                text(j["direct_blocked_by"]).c_str(),
+                refl ? text(j["reflection"]["building"]).c_str() : "-",
+                refl ? text(j["reflection"]["edge"]).c_str() : "-", extra, error,
+                j["used"].get<bool>() ? "yes" : "no");
+  }
+  if (fix.ok) {
     std::printf(
-        "%-4s %7.2f %6.2f %-9s %-22s %-22s %5s %12s\n", j["sat"].get<std::string>().c_str(),
-        j["az_deg"].get<double>(), j["el_deg"].get<double>(), j["class"].get<std::string>().c_str(),
-        j["direct_blocked_by"].is_null() ? "-" : j["direct_blocked_by"].get<std::string>().c_str(),
-        refl ? j["reflection"]["building"].get<std::string>().c_str() : "-",
-        refl ? std::to_string(j["reflection"]["edge"].get<int>()).c_str() : "-",
-        refl ? std::to_string(j["reflection"]["extra_path_m"].get<double>()).c_str() : "-");
+        "fix: ok, %d satellites (clock %s): horizontal error %.2f m, 3D %.2f m, "
+        "HDOP %.2f, PDOP %.2f\n",
+        fix.n_used, receiver::to_string(fix_options.clock), fix.error_h_m, fix.error_3d_m, fix.hdop,
+        fix.pdop);
+  } else {
+    std::printf("fix: no_fix (%s)\n", fix.reason.c_str());
   }
   return kExitOk;
 }
@@ -159,7 +247,19 @@ void register_probe(CLI::App& app, int& result) {
   c->add_flag("--agl", o->agl, "H in --at is metres above the local ground");
   c->add_option("--ground-height", o->ground_height_m,
                 "Ellipsoidal height of the model's ground datum [m] (default 0)");
-  c->add_option("--mask", o->mask_deg, "Elevation mask [deg]")->check(CLI::Range(-90.0, 90.0));
+  c->add_option("--mask", o->mask_deg,
+                "Receiver elevation mask [deg]: lower satellites are listed, not used")
+      ->check(CLI::Range(-90.0, 90.0));
+  add_receiver_flags(*c, o->receiver);
+  c->add_option(
+       "--clock-mode", o->clock_mode,
+       "estimated (clock + inter-system biases) or synchronized (position only, as the paper)")
+      ->check(CLI::IsMember({"estimated", "synchronized"}));
+  c->add_flag("--elevation-weights", o->elevation_weights,
+              "Weight pseudoranges by sin^2(elevation)");
+  c->add_flag(
+      "--exclude-nlos", o->exclude_nlos,
+      "Do not use NLOS signals (as a receiver with a C/N0 mask rejecting weak reflections)");
   c->add_option("--engine", o->engine, "Ray-tracing engine")
       ->check(CLI::IsMember({"fast", "reference"}));
   c->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"table", "json"}));

@@ -42,8 +42,17 @@ assert len(sats) >= 20
 classes = {s["class"] for s in sats}
 assert classes <= {"LOS", "MULTIPATH", "NLOS", "BLOCKED"} and len(classes) >= 3, classes
 for s in sats:
-    assert set(s) == {"sat", "az_deg", "el_deg", "class", "direct_blocked_by", "reflection"}
-    assert s["el_deg"] >= 5
+    assert set(s) == {"sat", "az_deg", "el_deg", "class", "direct_blocked_by", "reflection",
+                      "pseudorange_error_m", "used", "weight"}, set(s)
+    assert s["el_deg"] >= 0
+    if s["used"]:
+        assert s["el_deg"] >= 5 and s["class"] != "BLOCKED" and s["weight"] > 0
+    if s["class"] == "BLOCKED":
+        assert s["pseudorange_error_m"] is None and not s["used"]
+    if s["class"] == "LOS":
+        assert s["pseudorange_error_m"] == 0
+    if s["class"] == "NLOS":
+        assert abs(s["pseudorange_error_m"] - s["reflection"]["extra_path_m"]) < 1e-9
     blocked = s["class"] in ("NLOS", "BLOCKED")
     assert (s["direct_blocked_by"] is not None) == blocked, s
     refl = s["reflection"]
@@ -51,6 +60,10 @@ for s in sats:
     if refl:
         assert set(refl) == {"building", "edge", "point", "extra_path_m"}
         assert refl["extra_path_m"] > 0 and set(refl["point"]) == {"lat", "lon", "h"}
+f = d["fix"]
+assert set(f) >= {"status", "lat", "lon", "h", "error_h_m", "error_3d_m", "hdop", "pdop", "n_used", "clock_mode"}
+assert f["status"] == "ok" and f["clock_mode"] == "estimated"
+assert f["n_used"] == sum(1 for s in sats if s["used"])
 PY
 # Both engines agree at this point.
 "$canyon" probe "${args[@]}" --at 40.7775,-73.9540,1.5 --agl --engine reference --format json >"$tmp/r.json" 2>/dev/null
@@ -58,6 +71,41 @@ check "engines agree on the probe" python3 -c "
 import json
 a=json.load(open('$tmp/p.json'))['satellites']; b=json.load(open('$tmp/r.json'))['satellites']
 assert [s['class'] for s in a]==[s['class'] for s in b]"
+# End to end: a narrow street at 2 m is predicted worse than open park or 150 m up; and the
+# probe is self-consistent: the fix recomputed here (linearised LS from the listed az/el, errors
+# and weights, one clock column per constellation) gives the same errors to < 1 cm.
+for where in "street 40.7810,-73.9550,2" "park 40.7800,-73.9650,2" "high 40.7810,-73.9550,150"; do
+  set -- $where
+  "$canyon" probe "${args[@]}" --at "$2" --agl --format json >"$tmp/$1.json" 2>/dev/null
+done
+check "street worse than park and 150 m" python3 - "$tmp" <<'PY'
+import json, sys
+e = {k: json.load(open(f"{sys.argv[1]}/{k}.json"))["fix"]["error_h_m"] for k in ("street", "park", "high")}
+print("horizontal errors:", e)
+assert e["street"] > e["park"] + 1 and e["street"] > e["high"] + 1, e
+PY
+check "probe fix recomputes to < 1 cm" /usr/bin/python3 - "$tmp" <<'PY'
+import json, sys, math
+import numpy as np
+for k in ("street", "park", "high"):
+    d = json.load(open(f"{sys.argv[1]}/{k}.json"))
+    used = [s for s in d["satellites"] if s["used"]]
+    systems = sorted({s["sat"][0] for s in used})
+    H, W, eps = [], [], []
+    for s in used:
+        az, el = math.radians(s["az_deg"]), math.radians(s["el_deg"])
+        u = [math.sin(az) * math.cos(el), math.cos(az) * math.cos(el), math.sin(el)]
+        H.append([-u[0], -u[1], -u[2]] + [1.0 if s["sat"][0] == c else 0.0 for c in systems])
+        W.append(s["weight"]); eps.append(s["pseudorange_error_m"])
+    H, W, eps = np.array(H), np.diag(W), np.array(eps)
+    dx = np.linalg.solve(H.T @ W @ H, H.T @ W @ eps)
+    eh, e3 = math.hypot(dx[0], dx[1]), float(np.linalg.norm(dx[:3]))
+    f = d["fix"]
+    assert abs(eh - f["error_h_m"]) < 0.01 and abs(e3 - f["error_3d_m"]) < 0.01, (k, eh, e3, f)
+PY
+"$canyon" probe "${args[@]}" --at 40.7810,-73.9550,2 --agl --clock-mode synchronized --format json >"$tmp/sync.json" 2>/dev/null
+check "synchronized clock mode reported" python3 -c "import json; assert json.load(open('$tmp/sync.json'))['fix']['clock_mode']=='synchronized'"
+
 # Inside a building: clear error.
 "$canyon" probe "${args[@]}" --at 40.78,-73.9535,5 --agl >/dev/null 2>"$tmp/e.txt"
 rc=$?

@@ -1,0 +1,77 @@
+#pragma once
+// Code-tracking multipath error of a delay-lock loop: a direct signal plus one reflection of
+// relative amplitude alpha, extra delay delta and relative carrier phase theta. The composite
+// correlation is R(tau) + a R(tau - delta) with a = alpha cos(theta) (coherent discriminator);
+// the tracking error is the discriminator's zero crossing nearest the true delay. The envelope
+// is that error for theta = 0 (a = +alpha, in phase: the upper bound the paper uses) and
+// theta = pi (a = -alpha).
+
+#include <string>
+#include <vector>
+
+namespace canyon::receiver {
+
+inline constexpr double kChipLengthM = 293.052;  // GPS C/A chip: c / 1.023 MHz
+
+enum class Correlator {
+  EarlyMinusLate,  // E - L with spacing d (narrow correlator when d < 1)
+  Strobe,          // double delta: 2 (E1 - L1) - (E2 - L2), spacings d and 2d
+};
+Correlator correlator_from_string(const std::string& name);  // "el" | "strobe"
+const char* to_string(Correlator c);
+
+enum class EnvelopeBound { InPhase, OutOfPhase };
+
+struct ReceiverConfig {
+  Correlator correlator = Correlator::Strobe;
+  double spacing_chips = 0.2;
+  double attenuation_db = 6.0;  // reflection power below the direct signal
+  double bandwidth_mhz = 0.0;   // two-sided front-end bandwidth; 0 = infinite
+  EnvelopeBound bound = EnvelopeBound::InPhase;
+
+  double alpha() const;  // amplitude ratio 10^(-dB/20)
+};
+
+// Correlation function of the C/A code, normalised to 1 at 0, in chips: the ideal triangle, or
+// the triangle band-limited by an ideal filter of the given two-sided bandwidth (the inverse
+// Fourier transform of the code's sinc^2 spectrum over |f| <= B/2), tabulated once.
+class CorrelationFunction {
+ public:
+  explicit CorrelationFunction(double bandwidth_mhz);
+  double operator()(double tau_chips) const;
+
+ private:
+  double bandwidth_mhz_;
+  double step_ = 0;
+  std::vector<double> table_;  // tau from 0 (symmetric)
+};
+
+// Tracking error in chips for a reflection with coefficient a (= +-alpha) and delay delta
+// (chips), solved by bracketing the discriminator's zero crossing and bisection (1e-10 chip).
+double tracking_error_chips(const CorrelationFunction& r, Correlator c, double spacing_chips,
+                            double a, double delta_chips);
+
+// The envelope tabulated from 0 to `max_delay_chips` for one configuration: a lookup per
+// (cell, satellite). Immutable after construction: thread-safe.
+class MultipathEnvelope {
+ public:
+  explicit MultipathEnvelope(const ReceiverConfig& config, double max_delay_chips = 1.5,
+                             double step_chips = 0.001);
+  const ReceiverConfig& config() const { return config_; }
+
+  // Code error in metres for an extra path length in metres (linear interpolation); zero beyond
+  // the table (the envelope of both discriminators is 0 past 1 + d chips).
+  double error_m(double extra_path_m, EnvelopeBound bound) const;
+  double error_m(double extra_path_m) const { return error_m(extra_path_m, config_.bound); }
+
+  double step_chips() const { return step_; }
+  const std::vector<double>& in_phase_chips() const { return in_phase_; }
+  const std::vector<double>& out_of_phase_chips() const { return out_phase_; }
+
+ private:
+  ReceiverConfig config_;
+  double step_;
+  std::vector<double> in_phase_, out_phase_;
+};
+
+}  // namespace canyon::receiver

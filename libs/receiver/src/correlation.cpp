@@ -1,0 +1,67 @@
+#include <cmath>
+#include <stdexcept>
+
+#include "canyon/receiver/envelope.hpp"
+
+namespace canyon::receiver {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kChipRateMhz = 1.023;
+constexpr double kTableSpan = 4.0;    // chips; R is ~0 beyond
+constexpr double kTableStep = 0.001;  // chips
+
+double sinc2(double x) {
+  if (std::abs(x) < 1e-12) return 1.0;
+  const double s = std::sin(kPi * x) / (kPi * x);
+  return s * s;
+}
+
+}  // namespace
+
+CorrelationFunction::CorrelationFunction(double bandwidth_mhz) : bandwidth_mhz_(bandwidth_mhz) {
+  if (bandwidth_mhz < 0) throw std::invalid_argument("bandwidth must be >= 0 (0 = infinite)");
+  if (bandwidth_mhz == 0) return;
+  // R_B(tau) = integral over |F| <= b/2 of sinc^2(F) cos(2 pi F tau) dF, F in chip-rate units,
+  // b = B / 1.023 MHz, normalised by R_B(0) so the peak is 1 as for the ideal triangle.
+  // Simpson's rule with 200 panels per chip-rate unit: for |tau| <= 4 chips the cosine's
+  // period is >= 1/4, i.e. >= 50 points, so the relative quadrature error is ~1e-6
+  // (0.3 mm of code error). cos(2 pi k h tau) comes from a rotation recurrence.
+  const double half = 0.5 * bandwidth_mhz / kChipRateMhz;
+  const int panels = std::max(100, static_cast<int>(std::ceil(half * 100.0)) * 2);
+  const double h = half / panels;
+  std::vector<double> ws(static_cast<std::size_t>(panels) + 1);
+  for (int k = 0; k <= panels; ++k) {
+    const double weight = (k == 0 || k == panels) ? 1 : (k % 2 ? 4 : 2);
+    ws[static_cast<std::size_t>(k)] = weight * sinc2(k * h);
+  }
+  step_ = kTableStep;
+  const int n = static_cast<int>(kTableSpan / step_) + 1;
+  table_.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double theta = 2 * kPi * h * (i * step_);
+    const double ct = std::cos(theta), st = std::sin(theta);
+    double c = 1, s = 0, sum = 0;
+    for (int k = 0; k <= panels; ++k) {
+      sum += ws[static_cast<std::size_t>(k)] * c;
+      const double next = c * ct - s * st;
+      s = s * ct + c * st;
+      c = next;
+    }
+    table_[static_cast<std::size_t>(i)] = 2.0 * sum * h / 3.0;  // both halves of the band
+  }
+  const double peak = table_[0];
+  for (auto& v : table_) v /= peak;
+}
+
+double CorrelationFunction::operator()(double tau) const {
+  tau = std::abs(tau);
+  if (bandwidth_mhz_ == 0) return tau < 1.0 ? 1.0 - tau : 0.0;
+  const double x = tau / step_;
+  const std::size_t i = static_cast<std::size_t>(x);
+  if (i + 1 >= table_.size()) return 0.0;
+  const double f = x - static_cast<double>(i);
+  return table_[i] * (1 - f) + table_[i + 1] * f;
+}
+
+}  // namespace canyon::receiver

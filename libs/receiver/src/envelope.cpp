@@ -1,0 +1,101 @@
+#include "canyon/receiver/envelope.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace canyon::receiver {
+namespace {
+
+// Discriminator output for the composite correlation at replica offset tau (chips). Positive
+// when the replica is late (tau > 0) for a clean signal, so the stable tracking point is a
+// zero crossing with positive slope.
+double discriminator(const CorrelationFunction& r, Correlator c, double d, double a, double delta,
+                     double tau) {
+  auto composite = [&](double x) { return r(x) + a * r(x - delta); };
+  switch (c) {
+    case Correlator::EarlyMinusLate:
+      return composite(tau - d / 2) - composite(tau + d / 2);
+    case Correlator::Strobe:
+      return 2 * (composite(tau - d / 2) - composite(tau + d / 2)) -
+             (composite(tau - d) - composite(tau + d));
+  }
+  return 0;
+}
+
+}  // namespace
+
+Correlator correlator_from_string(const std::string& name) {
+  if (name == "el" || name == "early-minus-late" || name == "narrow")
+    return Correlator::EarlyMinusLate;
+  if (name == "strobe" || name == "double-delta") return Correlator::Strobe;
+  throw std::invalid_argument("unknown correlator '" + name + "' (el, strobe)");
+}
+
+const char* to_string(Correlator c) {
+  return c == Correlator::EarlyMinusLate ? "el" : "strobe";
+}
+
+double ReceiverConfig::alpha() const {
+  return std::pow(10.0, -attenuation_db / 20.0);
+}
+
+double tracking_error_chips(const CorrelationFunction& r, Correlator c, double d, double a,
+                            double delta) {
+  // Scan outwards from tau = 0 for the nearest sign change with positive slope (the stable lock
+  // point a DLL started at the true delay converges to), then bisect.
+  const double step = std::min(d, 0.05) / 50.0;
+  auto f = [&](double tau) { return discriminator(r, c, d, a, delta, tau); };
+  if (f(0.0) == 0.0) return 0.0;
+  for (int k = 0; k * step < 1.0; ++k) {
+    for (double sign : {1.0, -1.0}) {
+      const double t0 = sign * k * step, t1 = sign * (k + 1) * step;
+      double lo = std::min(t0, t1), hi = std::max(t0, t1);
+      double flo = f(lo), fhi = f(hi);
+      if (!(flo <= 0 && fhi > 0)) continue;  // negative -> positive: stable
+      for (int it = 0; it < 100 && hi - lo > 1e-11; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const double fm = f(mid);
+        if (fm <= 0) {
+          lo = mid;
+          flo = fm;
+        } else {
+          hi = mid;
+          fhi = fm;
+        }
+      }
+      return 0.5 * (lo + hi);
+    }
+  }
+  throw std::runtime_error("discriminator has no stable zero crossing within 1 chip");
+}
+
+MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, double max_delay, double step)
+    : config_(config), step_(step) {
+  if (!(config.spacing_chips > 0 && config.spacing_chips <= 1.0)) {
+    throw std::invalid_argument("correlator spacing must be in (0, 1] chip");
+  }
+  const CorrelationFunction r(config.bandwidth_mhz);
+  const double alpha = config.alpha();
+  const int n = static_cast<int>(std::round(max_delay / step)) + 1;
+  in_phase_.resize(static_cast<std::size_t>(n));
+  out_phase_.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double delta = i * step;
+    in_phase_[static_cast<std::size_t>(i)] =
+        tracking_error_chips(r, config.correlator, config.spacing_chips, alpha, delta);
+    out_phase_[static_cast<std::size_t>(i)] =
+        tracking_error_chips(r, config.correlator, config.spacing_chips, -alpha, delta);
+  }
+}
+
+double MultipathEnvelope::error_m(double extra_path_m, EnvelopeBound bound) const {
+  const auto& t = bound == EnvelopeBound::InPhase ? in_phase_ : out_phase_;
+  if (!(extra_path_m > 0)) return 0.0;
+  const double x = extra_path_m / kChipLengthM / step_;
+  const std::size_t i = static_cast<std::size_t>(x);
+  if (i + 1 >= t.size()) return 0.0;
+  const double f = x - static_cast<double>(i);
+  return (t[i] * (1 - f) + t[i + 1] * f) * kChipLengthM;
+}
+
+}  // namespace canyon::receiver
