@@ -179,3 +179,46 @@ TEST(LinearFixer, AgreesWithGaussNewton) {
     EXPECT_GT(no_fixes, 0);
   }
 }
+
+// The memoised path gives the same fix as solve() (same arithmetic, factor reused), for repeated
+// and new satellite sets, including no-fix sets, and counts its hits.
+TEST(LinearFixer, CachedSolveMatchesUncached) {
+  const geo::Ecef truth = geo::to_ecef(kTruthGeo);
+  const geo::EnuFrame frame(kTruthGeo);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> az(0, 360), el(5, 89), err(-30, 100);
+  std::vector<Eigen::Vector3d> los;
+  std::vector<int> systems;
+  std::vector<double> weight;
+  for (int i = 0; i < 30; ++i) {
+    const auto m = sky({{az(rng), el(rng)}}, "GREC"[i % 4]);
+    los.push_back(frame.rotate_to_enu((m[0].satellite - truth).normalized()));
+    systems.push_back("GREC"[i % 4]);
+    weight.push_back(0.3 + 0.02 * i);
+  }
+  for (ClockMode mode : {ClockMode::Estimated, ClockMode::Synchronized}) {
+    const LinearFixer fixer(los, systems, mode);
+    LinearFixer::Cache cache;
+    std::vector<std::vector<std::uint8_t>> sets;
+    for (int k = 0; k < 20; ++k) {
+      std::vector<std::uint8_t> u(30);
+      for (auto& x : u) x = (rng() % 30) < static_cast<unsigned>(2 + k);
+      sets.push_back(u);
+    }
+    for (int trial = 0; trial < 400; ++trial) {
+      const auto& used = sets[static_cast<std::size_t>(trial) % sets.size()];
+      std::vector<double> error(30);
+      for (auto& e : error) e = err(rng);
+      const LinearFix a = fixer.solve(used.data(), weight.data(), error.data());
+      const LinearFix b = fixer.solve_cached(used.data(), weight.data(), error.data(), cache);
+      ASSERT_EQ(a.ok, b.ok) << trial;
+      EXPECT_EQ(a.n_used, b.n_used);
+      if (!a.ok) continue;
+      EXPECT_LT((a.error_enu - b.error_enu).norm(), 1e-9) << trial;
+      EXPECT_NEAR(a.hdop, b.hdop, 1e-9 * a.hdop);
+      EXPECT_NEAR(a.pdop, b.pdop, 1e-9 * a.pdop);
+    }
+    EXPECT_EQ(cache.misses, sets.size());
+    EXPECT_EQ(cache.hits, 400 - sets.size());
+  }
+}

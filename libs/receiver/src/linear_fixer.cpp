@@ -140,4 +140,96 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
   return out;
 }
 
+LinearFix LinearFixer::solve_cached(const std::uint8_t* used, const double* weight,
+                                    const double* error, Cache& cache) const {
+  if (los_.size() > 64) return solve(used, weight, error);
+  std::uint64_t key = 0;
+  for (std::size_t i = 0; i < los_.size(); ++i) {
+    if (used[i]) key |= std::uint64_t{1} << i;
+  }
+  auto it = cache.entries_.find(key);
+  if (it == cache.entries_.end()) {
+    ++cache.misses;
+    if (cache.entries_.size() >= cache.max_entries_) cache.entries_.clear();
+    Cache::Entry e;
+    int map[kMaxStates];
+    for (int& m : map) m = -1;
+    int states = 3;
+    int n_used = 0;
+    for (std::size_t i = 0; i < los_.size(); ++i) {
+      if (!used[i]) continue;
+      ++n_used;
+      if (column_[i] >= 0 && map[column_[i]] < 0) map[column_[i]] = states++;
+    }
+    for (int k = 0; k < kMaxStates; ++k)
+      e.map[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(map[k]);
+    e.states = states;
+    double nw[kMaxStates][kMaxStates] = {}, nu[kMaxStates][kMaxStates] = {};
+    for (std::size_t i = 0; i < los_.size(); ++i) {
+      if (!used[i]) continue;
+      const double row[3] = {-los_[i].x(), -los_[i].y(), -los_[i].z()};
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c <= r; ++c) {
+          nw[r][c] += weight[i] * row[r] * row[c];
+          nu[r][c] += row[r] * row[c];
+        }
+      }
+      if (column_[i] >= 0) {
+        const int k = map[column_[i]];
+        for (int c = 0; c < 3; ++c) {
+          nw[k][c] += weight[i] * row[c];
+          nu[k][c] += row[c];
+        }
+        nw[k][k] += weight[i];
+        nu[k][k] += 1.0;
+      }
+    }
+    double scale = 0, su = 0;
+    for (int r = 0; r < states; ++r) {
+      scale = std::max(scale, nw[r][r]);
+      su = std::max(su, nu[r][r]);
+    }
+    e.ok = n_used >= states && cholesky(nw, states, scale) && cholesky(nu, states, su);
+    if (e.ok) {
+      double q[3];
+      for (int k = 0; k < 3; ++k) {
+        double unit[kMaxStates] = {}, x[kMaxStates];
+        unit[k] = 1.0;
+        cholesky_solve(nu, states, unit, x);
+        q[k] = x[k];
+      }
+      e.hdop = std::sqrt(q[0] + q[1]);
+      e.pdop = std::sqrt(q[0] + q[1] + q[2]);
+      for (int r = 0; r < states; ++r) {
+        for (int c = 0; c <= r; ++c) e.factor[r][c] = nw[r][c];
+      }
+    }
+    it = cache.entries_.emplace(key, e).first;
+  } else {
+    ++cache.hits;
+  }
+  const Cache::Entry& e = it->second;
+  LinearFix out;
+  out.n_used = __builtin_popcountll(key);
+  if (!e.ok) return out;
+  double b[kMaxStates] = {};
+  for (std::size_t i = 0; i < los_.size(); ++i) {
+    if (!used[i]) continue;
+    const double we = weight[i] * error[i];
+    b[0] -= los_[i].x() * we;
+    b[1] -= los_[i].y() * we;
+    b[2] -= los_[i].z() * we;
+    if (column_[i] >= 0) b[e.map[static_cast<std::size_t>(column_[i])]] += we;
+  }
+  double dx[kMaxStates];
+  cholesky_solve(e.factor, e.states, b, dx);
+  out.ok = true;
+  out.error_enu = Eigen::Vector3d(dx[0], dx[1], dx[2]);
+  out.error_h_m = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+  out.error_3d_m = out.error_enu.norm();
+  out.hdop = e.hdop;
+  out.pdop = e.pdop;
+  return out;
+}
+
 }  // namespace canyon::receiver

@@ -10,6 +10,9 @@
 // allocation per fix. Immutable after construction: thread-safe.
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "canyon/receiver/position_fix.hpp"
@@ -37,6 +40,32 @@ class LinearFixer {
                   bool with_dops = true) const;
 
   std::size_t satellites() const { return los_.size(); }
+
+  // Per-thread memo of factorised normal matrices keyed by the set of used satellites. Exact
+  // reuse: with weights that depend on the satellite only (1, or its elevation, the same for
+  // every cell of a layer), the normal matrix and the DOPs depend on nothing but the set.
+  class Cache {
+   public:
+    explicit Cache(std::size_t max_entries = 4096) : max_entries_(max_entries) {}
+    std::size_t hits = 0, misses = 0;
+
+   private:
+    friend class LinearFixer;
+    struct Entry {
+      bool ok = false;
+      int states = 0;
+      std::array<std::int8_t, 3 + kMaxSystems> map{};
+      double factor[3 + kMaxSystems][3 + kMaxSystems] = {};  // Cholesky factor, solver layout
+      double hdop = 0, pdop = 0;
+    };
+    std::size_t max_entries_;
+    std::unordered_map<std::uint64_t, Entry> entries_;
+  };
+
+  // As solve(), for at most 64 satellites with per-satellite weights `weight` fixed for the
+  // layer; factorisations are memoised in `cache` (one per thread).
+  LinearFix solve_cached(const std::uint8_t* used, const double* weight, const double* error,
+                         Cache& cache) const;
 
  private:
   std::vector<Eigen::Vector3d> los_;

@@ -1,0 +1,155 @@
+// Error model + fix over a real ray-traced layer: the fast engine's classes and extra paths on a
+// 100 x 100 m patch of the Manhattan model at 2 m (street level), 32 satellites at
+// 2026-04-27T14:00Z, 10 deg mask; per cell: envelope lookups and the fix (error + HDOP/PDOP).
+// Baseline in the same run: solve_fix (iterated Gauss-Newton). Run:
+// build/release/canyon_layer_fix_bench
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/geo/local_frame.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+#include "canyon/raytrace/engine.hpp"
+#include "canyon/raytrace/scene_frame.hpp"
+#include "canyon/receiver/linear_fixer.hpp"
+
+using namespace canyon;
+
+namespace {
+
+const std::string kData = CANYON_SHARED_DATASETS;
+
+struct Layer {
+  geo::Ecef truth;  // patch centre (the cells' own positions differ by < 100 m: negligible here)
+  std::vector<geo::Ecef> sats;
+  std::vector<Eigen::Vector3d> los;
+  std::vector<int> systems;
+  std::vector<double> elevation, weight;
+  std::size_t cells = 0;
+  std::vector<std::uint8_t> used;  // [cell * n + sat]
+  std::vector<double> extra;       // [cell * n + sat], NaN when none
+  std::vector<receiver::PathClass> cls;
+  receiver::MultipathEnvelope envelope{receiver::ReceiverConfig{}};
+};
+
+const Layer& layer() {
+  static Layer L = [] {
+    Layer x;
+    const auto model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
+    const raytrace::Scene scene(model);
+    const auto e = model.extent();
+    raytrace::GridLayer g;
+    g.spacing = 1.0;
+    g.nx = g.ny = 100;
+    g.x0 = 0.5 * (e.min_x + e.max_x) - 50;
+    g.y0 = 0.5 * (e.min_y + e.max_y) - 50;
+    g.z = 2.0;
+    const raytrace::SceneFrame frame(model.crs, g.x0 + 50, g.y0 + 50, 0);
+    const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
+    gnss::NavigationSet nav;
+    gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", t);
+    nav.finalize();
+    gnss::SkyQuery q;
+    q.time = t;
+    q.observer = frame.origin_geodetic();
+    q.mask_deg = 5;
+    std::vector<raytrace::Vec3> scene_sats;
+    const geo::EnuFrame enu(frame.origin_geodetic());
+    x.truth = enu.origin_ecef();
+    for (const auto& s : gnss::compute_sky(nav, q).satellites) {
+      x.sats.push_back(*s.apparent_position);
+      x.los.push_back(enu.rotate_to_enu((*s.apparent_position - x.truth).normalized()));
+      x.systems.push_back(static_cast<char>(s.sat.system));
+      x.elevation.push_back(s.look->elevation_rad);
+      x.weight.push_back(1.0);
+      scene_sats.push_back(frame.from_ecef(*s.apparent_position));
+    }
+    const auto r = raytrace::make_fast_engine(scene)->trace_grid(g, scene_sats);
+    const std::size_t n = x.sats.size();
+    for (std::size_t c = 0; c < g.size(); ++c) {
+      if (r.inside[c]) continue;
+      for (std::size_t s = 0; s < n; ++s) {
+        const auto k = r.at(s, c);
+        x.cls.push_back(static_cast<receiver::PathClass>(r.cls[k]));
+        x.extra.push_back(r.extra_path_m[k]);
+        x.used.push_back(r.cls[k] != raytrace::SignalClass::BLOCKED &&
+                         x.elevation[s] >= 10 * geo::kDegToRad);
+      }
+      ++x.cells;
+    }
+    return x;
+  }();
+  return L;
+}
+
+double error_of(const Layer& L, std::size_t k) {
+  switch (L.cls[k]) {
+    case receiver::PathClass::MULTIPATH:
+      return L.envelope.error_m(L.extra[k]);
+    case receiver::PathClass::NLOS:
+      return L.extra[k];
+    default:
+      return 0.0;
+  }
+}
+
+void BM_GaussNewtonLayer(benchmark::State& state) {
+  const Layer& L = layer();
+  const std::size_t n = L.sats.size();
+  std::vector<receiver::FixMeasurement> m;
+  for (auto _ : state) {
+    for (std::size_t c = 0; c < L.cells; ++c) {
+      m.clear();
+      for (std::size_t s = 0; s < n; ++s) {
+        const std::size_t k = c * n + s;
+        if (L.used[k]) m.push_back({L.sats[s], L.systems[s], error_of(L, k), L.weight[s]});
+      }
+      benchmark::DoNotOptimize(receiver::solve_fix(L.truth, m, {}));
+    }
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * L.cells));
+}
+
+void BM_LinearFixerLayer(benchmark::State& state) {
+  const Layer& L = layer();
+  const std::size_t n = L.sats.size();
+  const receiver::LinearFixer fixer(L.los, L.systems, receiver::ClockMode::Estimated);
+  const bool cached = state.range(0) != 0;
+  std::size_t hits = 0, misses = 0;
+  for (auto _ : state) {
+    const long cells = static_cast<long>(L.cells);
+#pragma omp parallel
+    {
+      receiver::LinearFixer::Cache cache;
+      std::vector<double> error(n);
+#pragma omp for schedule(static)
+      for (long c = 0; c < cells; ++c) {
+        const std::size_t base = static_cast<std::size_t>(c) * n;
+        for (std::size_t s = 0; s < n; ++s) error[s] = error_of(L, base + s);
+        const auto f = cached
+                           ? fixer.solve_cached(&L.used[base], L.weight.data(), error.data(), cache)
+                           : fixer.solve(&L.used[base], L.weight.data(), error.data());
+        benchmark::DoNotOptimize(f);
+      }
+#pragma omp critical
+      {
+        hits += cache.hits;
+        misses += cache.misses;
+      }
+    }
+  }
+  if (cached)
+    state.counters["hit_rate"] = static_cast<double>(hits) / static_cast<double>(hits + misses);
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * L.cells));
+  state.counters["threads"] = omp_get_max_threads();
+}
+
+}  // namespace
+
+BENCHMARK(BM_GaussNewtonLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LinearFixerLayer)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LinearFixerLayer)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
