@@ -5,11 +5,7 @@ canyon="$1"
 data="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-failures=0
-check() {
-  local name="$1"; shift
-  if "$@"; then echo "ok   - $name"; else echo "FAIL - $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check.sh"
 
 # city info on each shared file.
 "$canyon" city info "$data/city/manhattan_ues_osm.geojson" >"$tmp/ues.txt" 2>&1
@@ -111,5 +107,4 @@ check "synchronized clock mode reported" python3 -c "import json; assert json.lo
 rc=$?
 if grep -q "inside a building" "$tmp/e.txt"; then check "inside exit 1" test $rc -eq 1; else check "outside point exit 0" test $rc -eq 0; fi
 
-if [ $failures -ne 0 ]; then echo "$failures check(s) failed"; exit 1; fi
-echo "all city/probe CLI checks passed"
+finish "city/probe"

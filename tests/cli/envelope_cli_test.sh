@@ -4,11 +4,7 @@ set -u
 canyon="$1"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-failures=0
-check() {
-  local name="$1"; shift
-  if "$@"; then echo "ok   - $name"; else echo "FAIL - $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check.sh"
 "$canyon" envelope --correlator strobe --spacing 0.2 --attenuation-db 6 --format csv >"$tmp/s.csv"
 check "exit 0" test $? -eq 0
 check "header" test "$(head -1 "$tmp/s.csv")" = "delay_m,error_inphase_m,error_outphase_m"
@@ -27,5 +23,4 @@ check "band-limited el" test "$(wc -l <"$tmp/b.csv")" -gt 100
 check "unknown correlator exit 2" test $? -eq 2
 "$canyon" envelope --spacing 3 >/dev/null 2>&1
 check "spacing out of range exit 2" test $? -eq 2
-if [ $failures -ne 0 ]; then echo "$failures check(s) failed"; exit 1; fi
-echo "all envelope CLI checks passed"
+finish "envelope"

@@ -6,11 +6,7 @@ data="$2/gnss"
 schema="$(cd "$(dirname "$0")/../.." && pwd)/schemas/sky.schema.json"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-failures=0
-check() {  # check NAME CONDITION...
-  local name="$1"; shift
-  if "$@"; then echo "ok   - $name"; else echo "FAIL - $name"; failures=$((failures + 1)); fi
-}
+. "$(dirname "$0")/check.sh"
 
 # CSV contract: header columns in order; az/el empty without --at.
 "$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --format csv \
@@ -64,5 +60,4 @@ check "bad --at exit 2" test $? -eq 2
 check "help exit 0" test $? -eq 0
 check "help lists --nav" grep -q -- "--nav" "$tmp/help.txt"
 
-if [ $failures -ne 0 ]; then echo "$failures check(s) failed"; exit 1; fi
-echo "all sky CLI checks passed"
+finish "sky"

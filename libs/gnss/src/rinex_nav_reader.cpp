@@ -289,6 +289,24 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   return e;
 }
 
+// GLONASS and SBAS records share one layout: X, dX, ddX, health / Y, dY, ddY, ... / Z, ...
+// (km, km/s, km/s^2) on the three continuation lines.
+struct StateVector {
+  Eigen::Vector3d position, velocity, acceleration;
+  int health;
+};
+StateVector state_vector(const Fields& f, bool velocity_required) {
+  StateVector v;
+  v.position = 1e3 * Eigen::Vector3d(f.required(3, "X"), f.required(7, "Y"), f.required(11, "Z"));
+  v.velocity =
+      velocity_required
+          ? 1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"))
+          : 1e3 * Eigen::Vector3d(f.optional(4), f.optional(8), f.optional(12));
+  v.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
+  v.health = static_cast<int>(f.optional(6));
+  return v;
+}
+
 GlonassEphemeris make_glonass(const RawRecord& r, const std::string& path) {
   const Fields f(r, path);
   GlonassEphemeris e;
@@ -297,11 +315,11 @@ GlonassEphemeris make_glonass(const RawRecord& r, const std::string& path) {
   e.tb = epoch_to_gpst(r, path);
   e.minus_tau_n = f.required(0, "-TauN");
   e.gamma_n = f.required(1, "GammaN");
-  e.position = 1e3 * Eigen::Vector3d(f.required(3, "X"), f.required(7, "Y"), f.required(11, "Z"));
-  e.velocity =
-      1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"));
-  e.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
-  e.health = static_cast<int>(f.optional(6));
+  const StateVector v = state_vector(f, /*velocity_required=*/true);
+  e.position = v.position;
+  e.velocity = v.velocity;
+  e.acceleration = v.acceleration;
+  e.health = v.health;
   e.healthy = usable_signal_health(r.sat.system, e.health);
   e.frequency_number = static_cast<int>(f.optional(10));
   const double radius = e.position.norm();
@@ -321,10 +339,11 @@ SbasEphemeris make_sbas(const RawRecord& r, const std::string& path) {
   e.t0 = epoch_to_gpst(r, path);
   e.af0 = f.required(0, "aGf0");
   e.af1 = f.required(1, "aGf1");
-  e.position = 1e3 * Eigen::Vector3d(f.required(3, "X"), f.required(7, "Y"), f.required(11, "Z"));
-  e.velocity = 1e3 * Eigen::Vector3d(f.optional(4), f.optional(8), f.optional(12));
-  e.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
-  e.health = static_cast<int>(f.optional(6));
+  const StateVector v = state_vector(f, /*velocity_required=*/false);
+  e.position = v.position;
+  e.velocity = v.velocity;
+  e.acceleration = v.acceleration;
+  e.health = v.health;
   e.healthy = usable_signal_health(r.sat.system, e.health);
   return e;
 }

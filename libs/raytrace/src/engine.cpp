@@ -5,15 +5,20 @@
 
 namespace canyon::raytrace {
 
-GridResult Engine::trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites) const {
+GridResult GridResult::allocate(std::size_t cells, std::size_t satellites) {
   GridResult out;
-  out.cells = grid.size();
-  out.satellites = satellites.size();
-  const std::size_t n = out.cells * out.satellites;
+  out.cells = cells;
+  out.satellites = satellites;
+  const std::size_t n = cells * satellites;
   out.cls.assign(n, SignalClass::BLOCKED);
   out.extra_path_m.assign(n, std::numeric_limits<float>::quiet_NaN());
   out.wall.assign(n, -1);
-  out.inside.assign(out.cells, 0);
+  out.inside.assign(cells, 0);
+  return out;
+}
+
+GridResult Engine::trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites) const {
+  GridResult out = GridResult::allocate(grid.size(), satellites.size());
   const long total = static_cast<long>(out.cells);
 #pragma omp parallel for schedule(dynamic, 64)
   for (long c = 0; c < total; ++c) {

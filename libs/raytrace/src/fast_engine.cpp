@@ -59,14 +59,7 @@ class FastEngine final : public Engine {
   }
 
   GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats) const override {
-    GridResult out;
-    out.cells = grid.size();
-    out.satellites = sats.size();
-    const std::size_t n = out.cells * out.satellites;
-    out.cls.assign(n, SignalClass::BLOCKED);
-    out.extra_path_m.assign(n, std::numeric_limits<float>::quiet_NaN());
-    out.wall.assign(n, -1);
-    out.inside.assign(out.cells, 0);
+    GridResult out = GridResult::allocate(grid.size(), sats.size());
     const long cells = static_cast<long>(out.cells);
     // Receivers inside buildings trace nothing.
 #pragma omp parallel for schedule(static)

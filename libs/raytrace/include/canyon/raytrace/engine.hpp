@@ -34,6 +34,9 @@ struct GridResult {
   std::vector<std::uint8_t> inside;  // per cell (not per satellite): receiver in a building
   std::size_t cells = 0, satellites = 0;
   std::size_t at(std::size_t sat, std::size_t cell) const { return sat * cells + cell; }
+
+  // Sized for `cells` x `satellites`, every pair BLOCKED with no reflection, nothing inside.
+  static GridResult allocate(std::size_t cells, std::size_t satellites);
 };
 
 class Engine {
