@@ -1,3 +1,12 @@
+find_package(tomlplusplus CONFIG REQUIRED)
+
+# Job files of the map stage (internal library of the pipeline).
+add_library(canyon_job STATIC job/job_file.cpp)
+target_include_directories(canyon_job PUBLIC job)
+target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core
+                                 PRIVATE canyon::city canyon::gnss tomlplusplus::tomlplusplus)
+canyon_warnings(canyon_job)
+
 # The one `canyon` executable: a thin layer of subcommands over the libraries.
 add_executable(canyon
   cli/main.cpp
@@ -5,11 +14,12 @@ add_executable(canyon
   cli/city_command.cpp
   cli/probe_command.cpp
   cli/envelope_command.cpp
+  cli/job_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
+target_link_libraries(canyon PRIVATE canyon_job canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

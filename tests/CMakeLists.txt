@@ -45,3 +45,8 @@ canyon_test(receiver_tests
   DEPS canyon::receiver)
 add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelope_cli_test.sh"
                                    "$<TARGET_FILE:canyon>")
+
+canyon_test(pipeline_tests
+  SOURCES pipeline/job_file_test.cpp
+  DEPS canyon_job)
+target_compile_definitions(pipeline_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

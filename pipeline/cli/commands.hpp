@@ -11,5 +11,6 @@ void register_sky(CLI::App& app, int& result);
 void register_city(CLI::App& app, int& result);
 void register_probe(CLI::App& app, int& result);
 void register_envelope(CLI::App& app, int& result);
+void register_job(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   canyon::cli::register_city(app, result);
   canyon::cli::register_probe(app, result);
   canyon::cli::register_envelope(app, result);
+  canyon::cli::register_job(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,337 @@
+#include "job_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/geo/crs.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+
+namespace canyon::job {
+namespace {
+
+long line_of(const toml::node& n) {
+  return static_cast<long>(n.source().begin.line);
+}
+
+// Reads one table with a fixed set of keys; every access reports file, line and key on error.
+class Table {
+ public:
+  Table(const std::string& file, const std::string& name, const toml::table& t)
+      : file_(file), name_(name), table_(t) {}
+
+  void allow(std::initializer_list<const char*> keys) const {
+    std::set<std::string> allowed(keys.begin(), keys.end());
+    for (const auto& [key, value] : table_) {
+      if (!allowed.count(std::string(key.str()))) {
+        std::string list;
+        for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
+        throw InputError(
+            file_, line_of(value),
+            "unknown key '" + name_ + "." + std::string(key.str()) + "' (allowed: " + list + ")");
+      }
+    }
+  }
+  const toml::node* get(const char* key) const { return table_.get(key); }
+  long line() const { return static_cast<long>(table_.source().begin.line); }
+
+  [[noreturn]] void fail(const toml::node* n, const char* key, const std::string& what) const {
+    throw InputError(file_, n ? line_of(*n) : line(), "'" + name_ + "." + key + "': " + what);
+  }
+  const toml::node& required(const char* key) const {
+    const toml::node* n = get(key);
+    if (!n) fail(nullptr, key, "missing");
+    return *n;
+  }
+  double number(const char* key, std::optional<double> fallback = std::nullopt) const {
+    const toml::node* n = get(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing");
+    }
+    if (auto v = n->value<double>()) return *v;  // integers convert too
+    fail(n, key, "expected a number");
+  }
+  std::string text(const char* key, std::optional<std::string> fallback = std::nullopt) const {
+    const toml::node* n = get(key);
+    if (!n) {
+      if (fallback) return *fallback;
+      fail(nullptr, key, "missing");
+    }
+    if (auto v = n->value<std::string>()) return *v;
+    fail(n, key, "expected a string");
+  }
+  std::vector<double> numbers(const char* key) const {
+    const toml::node& n = required(key);
+    const toml::array* a = n.as_array();
+    if (!a || a->empty()) fail(&n, key, "expected a non-empty array of numbers");
+    std::vector<double> out;
+    for (const auto& e : *a) {
+      auto v = e.value<double>();
+      if (!v) fail(&e, key, "expected numbers only");
+      out.push_back(*v);
+    }
+    return out;
+  }
+  std::vector<std::string> strings(const char* key) const {
+    const toml::node& n = required(key);
+    const toml::array* a = n.as_array();
+    if (!a || a->empty()) fail(&n, key, "expected a non-empty array of strings");
+    std::vector<std::string> out;
+    for (const auto& e : *a) {
+      auto v = e.value<std::string>();
+      if (!v) fail(&e, key, "expected strings only");
+      out.push_back(*v);
+    }
+    return out;
+  }
+  geo::GpsTime time(const char* key) const {
+    const std::string t = text(key);
+    try {
+      return geo::parse_iso8601(t);
+    } catch (const std::invalid_argument& e) {
+      fail(get(key), key, e.what());
+    }
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  const std::string& file_;
+  std::string name_;
+  const toml::table& table_;
+};
+
+Table section(const std::string& file, const toml::table& root, const char* name, bool required) {
+  static const toml::table empty;
+  const toml::node* n = root.get(name);
+  if (!n) {
+    if (required) throw InputError(file, 0, "missing table [" + std::string(name) + "]");
+    return Table(file, name, empty);
+  }
+  if (!n->is_table())
+    throw InputError(file, line_of(*n), "'" + std::string(name) + "' must be a table");
+  return Table(file, name, *n->as_table());
+}
+
+std::string resolve(const std::string& job_path, const std::string& p) {
+  const std::filesystem::path path(p);
+  if (path.is_absolute()) return p;
+  return (std::filesystem::path(job_path).parent_path() / path).lexically_normal().string();
+}
+
+}  // namespace
+
+std::vector<Job::Slot> Job::slots() const {
+  std::vector<Slot> out;
+  const double slot_s = time.slot_minutes * 60.0;
+  for (geo::GpsTime t = time.start; t < time.end; t = t + slot_s) {
+    Slot s{t, std::min(t + slot_s, time.end), {}};
+    const double span = s.end - s.start;
+    for (int k = 0; k < time.epochs_per_slot; ++k)
+      s.epochs.push_back(s.start + span * k / time.epochs_per_slot);
+    out.push_back(s);
+  }
+  return out;
+}
+
+Job read_job(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, static_cast<long>(e.source().begin.line),
+                     std::string("TOML syntax: ") + std::string(e.description()));
+  }
+  for (const auto& [key, value] : root) {
+    static const std::set<std::string> tables = {"job",       "area",       "grid",     "time",
+                                                 "buildings", "navigation", "receiver", "output"};
+    if (!tables.count(std::string(key.str()))) {
+      throw InputError(
+          path, line_of(value),
+          "unknown table '" + std::string(key.str()) +
+              "' (allowed: job, area, grid, time, buildings, navigation, receiver, output)");
+    }
+  }
+  Job j;
+  j.path = path;
+  const Table job = section(path, root, "job", false);
+  job.allow({"name"});
+  j.name = job.text("name", std::filesystem::path(path).stem().string());
+
+  const Table area = section(path, root, "area", true);
+  area.allow({"bbox", "crs", "working_crs"});
+  const auto bbox = area.numbers("bbox");
+  if (bbox.size() != 4)
+    area.fail(area.get("bbox"), "bbox", "expected [min_x, min_y, max_x, max_y]");
+  j.area = {bbox[0],
+            bbox[1],
+            bbox[2],
+            bbox[3],
+            area.text("crs", "EPSG:4326"),
+            area.text("working_crs", "auto")};
+  if (!(j.area.min_x < j.area.max_x && j.area.min_y < j.area.max_y)) {
+    area.fail(area.get("bbox"), "bbox", "min must be below max on both axes");
+  }
+
+  const Table grid = section(path, root, "grid", true);
+  grid.allow({"resolution_m", "tile_size_cells", "heights_m"});
+  j.grid.resolution_m = grid.number("resolution_m");
+  if (!(j.grid.resolution_m > 0))
+    grid.fail(grid.get("resolution_m"), "resolution_m", "must be > 0");
+  const double tile = grid.number("tile_size_cells", 256);
+  if (!(tile >= 16 && tile <= 8192 && tile == std::floor(tile))) {
+    grid.fail(grid.get("tile_size_cells"), "tile_size_cells", "must be a whole number in 16..8192");
+  }
+  j.grid.tile_size_cells = static_cast<int>(tile);
+  j.grid.heights_m = grid.numbers("heights_m");
+  for (std::size_t i = 0; i < j.grid.heights_m.size(); ++i) {
+    if (j.grid.heights_m[i] < 0)
+      grid.fail(grid.get("heights_m"), "heights_m", "heights must be >= 0");
+    if (i > 0 && !(j.grid.heights_m[i] > j.grid.heights_m[i - 1])) {
+      grid.fail(grid.get("heights_m"), "heights_m", "heights must be strictly increasing");
+    }
+  }
+
+  const Table time = section(path, root, "time", true);
+  time.allow({"start", "end", "slot_minutes", "epochs_per_slot"});
+  j.time.start = time.time("start");
+  j.time.end = time.time("end");
+  if (!(j.time.start < j.time.end)) time.fail(time.get("end"), "end", "must be after start");
+  j.time.slot_minutes = time.number("slot_minutes", 60);
+  if (!(j.time.slot_minutes > 0))
+    time.fail(time.get("slot_minutes"), "slot_minutes", "must be > 0");
+  const double epochs = time.number("epochs_per_slot", 4);
+  if (!(epochs >= 1 && epochs <= 3600 && epochs == std::floor(epochs))) {
+    time.fail(time.get("epochs_per_slot"), "epochs_per_slot", "must be a whole number >= 1");
+  }
+  j.time.epochs_per_slot = static_cast<int>(epochs);
+
+  const Table buildings = section(path, root, "buildings", true);
+  buildings.allow({"files", "height_attribute"});
+  for (const auto& f : buildings.strings("files")) j.building_files.push_back(resolve(path, f));
+  j.height_attribute = buildings.text("height_attribute", "");
+
+  const Table nav = section(path, root, "navigation", true);
+  nav.allow({"files"});
+  for (const auto& f : nav.strings("files")) j.navigation_files.push_back(resolve(path, f));
+
+  const Table rx = section(path, root, "receiver", false);
+  rx.allow(
+      {"correlator", "spacing_chips", "attenuation_db", "bandwidth_mhz", "mask_deg", "clock_mode"});
+  j.receiver.correlator = rx.text("correlator", "strobe");
+  if (j.receiver.correlator != "el" && j.receiver.correlator != "strobe") {
+    rx.fail(rx.get("correlator"), "correlator", "expected \"el\" or \"strobe\"");
+  }
+  j.receiver.spacing_chips = rx.number("spacing_chips", 0.2);
+  if (!(j.receiver.spacing_chips > 0 && j.receiver.spacing_chips <= 1)) {
+    rx.fail(rx.get("spacing_chips"), "spacing_chips", "must be in (0, 1] chip");
+  }
+  j.receiver.attenuation_db = rx.number("attenuation_db", 6.0);
+  j.receiver.bandwidth_mhz = rx.number("bandwidth_mhz", 0.0);
+  if (j.receiver.bandwidth_mhz < 0)
+    rx.fail(rx.get("bandwidth_mhz"), "bandwidth_mhz", "must be >= 0 (0 = infinite)");
+  j.receiver.mask_deg = rx.number("mask_deg", 10.0);
+  j.receiver.clock_mode = rx.text("clock_mode", "estimated");
+  if (j.receiver.clock_mode != "estimated" && j.receiver.clock_mode != "synchronized") {
+    rx.fail(rx.get("clock_mode"), "clock_mode", "expected \"estimated\" or \"synchronized\"");
+  }
+
+  const Table output = section(path, root, "output", true);
+  output.allow({"store"});
+  j.store = resolve(path, output.text("store"));
+  return j;
+}
+
+JobSummary validate_job(const Job& j) {
+  JobSummary s;
+  // Area -> working CRS.
+  geo::Crs area_crs = geo::Crs::wgs84();
+  try {
+    area_crs = geo::Crs::from_user_input(j.area.crs);
+  } catch (const std::exception& e) {
+    throw InputError(j.path, 0, std::string("area.crs: ") + e.what());
+  }
+  const geo::CoordinateTransform to_wgs(area_crs, geo::Crs::wgs84());
+  const geo::XY lo = to_wgs.apply({j.area.min_x, j.area.min_y});
+  const geo::XY hi = to_wgs.apply({j.area.max_x, j.area.max_y});
+  geo::Crs working = geo::Crs::wgs84();
+  try {
+    working = j.area.working_crs == "auto" ? geo::utm_for_area(lo.x, lo.y, hi.x, hi.y)
+                                           : geo::Crs::from_user_input(j.area.working_crs);
+  } catch (const std::exception& e) {
+    throw InputError(j.path, 0, std::string("area.working_crs: ") + e.what());
+  }
+  if (!working.is_projected())
+    throw InputError(j.path, 0, "area.working_crs must be projected (metric)");
+  s.working_crs = working.epsg() ? "EPSG:" + std::to_string(*working.epsg()) : working.name();
+  const geo::CoordinateTransform to_work(area_crs, working);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (double x : {j.area.min_x, j.area.max_x}) {
+    for (double y : {j.area.min_y, j.area.max_y}) {
+      const geo::XY p = to_work.apply({x, y});
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
+      y1 = std::max(y1, p.y);
+    }
+  }
+  s.width_m = x1 - x0;
+  s.height_m = y1 - y0;
+  s.cells_x = static_cast<long>(std::ceil(s.width_m / j.grid.resolution_m));
+  s.cells_y = static_cast<long>(std::ceil(s.height_m / j.grid.resolution_m));
+  const long tx = (s.cells_x + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
+  const long ty = (s.cells_y + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
+  s.tiles = tx * ty;
+
+  // Buildings: they load and the area overlaps them.
+  city::LoadOptions load;
+  load.height_attribute = j.height_attribute;
+  load.target_crs = s.working_crs;
+  const city::CityModel model = city::load_city(j.building_files, load);
+  s.buildings = model.buildings.size();
+  const auto e = model.extent();
+  if (e.max_x < x0 || e.min_x > x1 || e.max_y < y0 || e.min_y > y1) {
+    throw InputError(j.path, 0,
+                     "the area does not overlap the buildings' extent (" + std::to_string(e.min_x) +
+                         ".." + std::to_string(e.max_x) + ", " + std::to_string(e.min_y) + ".." +
+                         std::to_string(e.max_y) + " in " + s.working_crs + ")");
+  }
+
+  // Navigation: every epoch of every slot has >= 4 satellites above the mask at the centre.
+  gnss::NavigationSet nav;
+  for (const auto& f : j.navigation_files) gnss::load_nav_file(nav, f, j.time.start);
+  nav.finalize();
+  const auto slots = j.slots();
+  s.slots = slots.size();
+  s.heights = j.grid.heights_m.size();
+  s.units = static_cast<std::size_t>(s.tiles) * s.slots * s.heights;
+  s.min_satellites = static_cast<std::size_t>(-1);
+  gnss::SkyQuery q;
+  q.observer = geo::Geodetic::from_degrees(0.5 * (lo.y + hi.y), 0.5 * (lo.x + hi.x), 0);
+  q.mask_deg = j.receiver.mask_deg;
+  double satellite_epochs = 0;
+  for (const auto& slot : slots) {
+    for (const auto& t : slot.epochs) {
+      q.time = t;
+      const std::size_t n = gnss::compute_sky(nav, q).satellites.size();
+      if (n < 4) {
+        throw InputError(j.path, 0,
+                         "no navigation data for the slot starting " +
+                             geo::format_iso8601(slot.start) + ": only " + std::to_string(n) +
+                             " satellites above the mask at " + geo::format_iso8601(t) +
+                             " (navigation.files cover another time?)");
+      }
+      s.min_satellites = std::min(s.min_satellites, n);
+      s.max_satellites = std::max(s.max_satellites, n);
+      satellite_epochs += static_cast<double>(n);
+    }
+  }
+  s.pairs = static_cast<double>(s.cells_x) * static_cast<double>(s.cells_y) *
+            static_cast<double>(s.heights) * satellite_epochs;
+  return s;
+}
+
+}  // namespace canyon::job

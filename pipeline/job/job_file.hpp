@@ -1,0 +1,76 @@
+#pragma once
+// Map job files (TOML; format in schemas/job.md). Parsing checks every key and type and reports
+// the file, line and key of the first problem; validate_job() then checks the job against its
+// inputs (files exist, the area overlaps the buildings, every slot has enough satellites).
+
+#include <string>
+#include <vector>
+
+#include "canyon/geo/time.hpp"
+
+namespace canyon::job {
+
+struct Area {
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // in `crs`
+  std::string crs = "EPSG:4326";
+  std::string working_crs = "auto";  // metric CRS for the grid; auto = UTM zone of the area
+};
+
+struct Grid {
+  double resolution_m = 2.0;
+  int tile_size_cells = 256;
+  std::vector<double> heights_m;  // above ground, strictly increasing
+};
+
+struct TimeWindow {
+  geo::GpsTime start, end;
+  double slot_minutes = 60;
+  int epochs_per_slot = 4;
+};
+
+struct Receiver {
+  std::string correlator = "strobe";
+  double spacing_chips = 0.2;
+  double attenuation_db = 6.0;
+  double bandwidth_mhz = 0.0;
+  double mask_deg = 10.0;
+  std::string clock_mode = "estimated";
+};
+
+struct Job {
+  std::string path;  // the job file
+  std::string name;
+  Area area;
+  Grid grid;
+  TimeWindow time;
+  std::vector<std::string> building_files;  // resolved relative to the job file's directory
+  std::string height_attribute;
+  std::vector<std::string> navigation_files;
+  Receiver receiver;
+  std::string store;  // output store directory
+
+  struct Slot {
+    geo::GpsTime start, end;
+    std::vector<geo::GpsTime> epochs;  // evenly inside the slot, first at its start
+  };
+  std::vector<Slot> slots() const;
+};
+
+// Throws InputError naming the file, the line and the key.
+Job read_job(const std::string& path);
+
+// Checks the job against its inputs before any work: building and navigation files load, the area
+// overlaps the buildings' extent, and every epoch of every slot has at least 4 satellites above
+// the mask at the area's centre. Throws InputError with the file and what is wrong.
+struct JobSummary {
+  std::string working_crs;
+  double width_m = 0, height_m = 0;
+  long cells_x = 0, cells_y = 0, tiles = 0;
+  std::size_t slots = 0, heights = 0, units = 0;       // units = tiles x slots x heights
+  std::size_t min_satellites = 0, max_satellites = 0;  // above the mask over all epochs
+  std::size_t buildings = 0;
+  double pairs = 0;  // (cell, satellite) evaluations of the whole job, all epochs and heights
+};
+JobSummary validate_job(const Job& job);
+
+}  // namespace canyon::job

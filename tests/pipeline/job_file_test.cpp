@@ -1,0 +1,107 @@
+// Job files: the shipped jobs validate; each bad job fails before any work with the file, the
+// line and the key.
+#include "job_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "canyon/core/error.hpp"
+#include "test_data.hpp"
+
+using namespace canyon;
+
+namespace {
+
+const std::string kRepo = CANYON_SOURCE_DIR;
+
+// The demo job with one line replaced (or removed when `with` is empty), written next to the
+// shipped jobs' relative data paths by rewriting them as absolute.
+std::string variant(const test::ScratchDir& dir, const std::string& line_starting,
+                    const std::string& with) {
+  std::ifstream in(kRepo + "/jobs/demo.toml");
+  std::string out, line;
+  while (std::getline(in, line)) {
+    line = std::regex_replace(line, std::regex(R"(\.\./\.\./shared/datasets)"),
+                              std::string(CANYON_SHARED_DATASETS));
+    if (!line_starting.empty() && line.rfind(line_starting, 0) == 0) {
+      if (!with.empty()) out += with + "\n";
+      continue;
+    }
+    out += line + "\n";
+  }
+  return dir.write("job.toml", out);
+}
+
+// `file`: the file the error must name (default: the job file itself).
+void expect_error(const std::string& path, bool validate, long line, const std::string& words,
+                  const std::string& file = "") {
+  try {
+    const job::Job j = job::read_job(path);
+    if (validate) job::validate_job(j);
+    FAIL() << "no error, expected: " << words;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file.empty() ? path : file);
+    if (line > 0) {
+      EXPECT_EQ(e.line(), line) << e.what();
+    }
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(JobFile, ShippedJobsValidate) {
+  for (const char* name : {"demo.toml", "kwuntong.toml"}) {
+    test::ScratchDir dir;
+    std::ifstream in(kRepo + "/jobs/" + name);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text = std::regex_replace(text, std::regex(R"(\.\./\.\./shared/datasets)"),
+                              std::string(CANYON_SHARED_DATASETS));
+    const job::Job j = job::read_job(dir.write(name, text));
+    const job::JobSummary s = job::validate_job(j);
+    EXPECT_GT(s.units, 0u) << name;
+    EXPECT_GE(s.min_satellites, 4u) << name;
+    EXPECT_EQ(s.units, static_cast<std::size_t>(s.tiles) * s.slots * s.heights);
+  }
+}
+
+TEST(JobFile, SlotsAndEpochs) {
+  test::ScratchDir dir;
+  const job::Job j = job::read_job(variant(dir, "end =", "end = \"2026-04-27T16:30:00Z\""));
+  const auto slots = j.slots();
+  ASSERT_EQ(slots.size(), 3u);  // 14-15, 15-16, 16-16:30
+  EXPECT_DOUBLE_EQ(slots[2].end - slots[2].start, 1800.0);
+  ASSERT_EQ(slots[0].epochs.size(), 4u);
+  EXPECT_DOUBLE_EQ(slots[0].epochs[1] - slots[0].epochs[0], 900.0);  // every 15 min
+}
+
+TEST(JobFile, BadJobsFailWithFileLineAndKey) {
+  test::ScratchDir dir;
+  // Line numbers refer to jobs/demo.toml (the replaced line keeps its number).
+  expect_error(variant(dir, "resolution_m", "resolution = 2.0"), false, 12,
+               "unknown key 'grid.resolution'");
+  expect_error(variant(dir, "resolution_m", "resolution_m = \"2 m\""), false, 12,
+               "'grid.resolution_m': expected a number");
+  expect_error(variant(dir, "heights_m", "heights_m = [2, 30, 10]"), false, 14,
+               "strictly increasing");
+  expect_error(variant(dir, "start =", "start = \"2026-04-27T14:00:00\""), false, 17, "append 'Z'");
+  expect_error(variant(dir, "[output]", "[outputs]"), false, 0, "unknown table 'outputs'");
+  expect_error(variant(dir, "store =", ""), false, 0, "'output.store': missing");
+  expect_error(variant(dir, "bbox =", "bbox = [-73.96, 40.77, -73.95]"), false, 7,
+               "expected [min_x, min_y, max_x, max_y]");
+  expect_error(variant(dir, "correlator =", "correlator = \"rake\""), false, 30,
+               "expected \"el\" or \"strobe\"");
+  expect_error(variant(dir, "epochs_per_slot", "epochs_per_slot = = 4"), false, 20, "TOML syntax");
+  // Against the inputs: area far from the buildings; navigation that does not cover the slot.
+  expect_error(variant(dir, "bbox =", "bbox = [-73.90, 40.70, -73.89, 40.71]"), true, 0,
+               "does not overlap the buildings' extent");
+  expect_error(
+      variant(dir, "files = [\"" + std::string(CANYON_SHARED_DATASETS) + "/gnss",
+              "files = [\"" + std::string(CANYON_SHARED_DATASETS) + "/gnss/brdc1820.10n\"]"),
+      true, 0, "no navigation data for the slot starting 2026-04-27T14:00:00Z");
+  expect_error(variant(dir, "files = [\"" + std::string(CANYON_SHARED_DATASETS) + "/city",
+                       "files = [\"/nonexistent/city.geojson\"]"),
+               true, 0, "/nonexistent/city.geojson: cannot open", "/nonexistent/city.geojson");
+}
