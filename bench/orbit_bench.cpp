@@ -73,6 +73,7 @@ void BM_ComputeSkyAllSystems(benchmark::State& state) {
   q.time = geo::parse_iso8601("2026-04-27T14:00:00Z");
   q.observer = geo::Geodetic::from_degrees(40.7736, -73.9566, 30);
   q.mask_deg = 10;
+  q.explain_unavailable = state.range(0) != 0;
   for (auto _ : state) benchmark::DoNotOptimize(compute_sky(nav, q));
 }
 
@@ -82,5 +83,6 @@ BENCHMARK(BM_KeplerGps);
 BENCHMARK(BM_KeplerBeidouGeo);
 BENCHMARK(BM_GlonassRk4_15min);
 BENCHMARK(BM_SignalPathGps);
-BENCHMARK(BM_ComputeSkyAllSystems)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ComputeSkyAllSystems)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ComputeSkyAllSystems)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

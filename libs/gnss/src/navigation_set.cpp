@@ -67,6 +67,17 @@ void NavigationSet::finalize() {
     }
   }
   for (auto& [sat, entries] : ephemerides_) screen(entries);
+  auto max_validity = [](const std::map<SatelliteId, std::vector<Entry>>& table,
+                         std::map<SatelliteId, double>& out) {
+    out.clear();
+    for (const auto& [sat, entries] : table) {
+      double m = 0;
+      for (const auto& e : entries) m = std::max(m, validity_of(e.record));
+      out[sat] = m;
+    }
+  };
+  max_validity(ephemerides_, max_validity_ephemeris_);
+  max_validity(almanacs_, max_validity_almanac_);
   finalized_ = true;
 }
 
@@ -118,16 +129,22 @@ void NavigationSet::screen(std::vector<Entry>& entries) {
 }
 
 const NavigationSet::Entry* NavigationSet::nearest_valid(const std::vector<Entry>& entries,
-                                                         geo::GpsTime t) {
+                                                         double max_validity, geo::GpsTime t) {
+  const geo::GpsTime from = t - max_validity;
+  auto it = std::lower_bound(
+      entries.begin(), entries.end(), from,
+      [](const Entry& e, geo::GpsTime x) { return reference_epoch(e.record) < x; });
   const Entry* best = nullptr;
   double best_gap = 0;
-  for (const auto& e : entries) {
-    if (!is_healthy(e.record)) continue;
-    const double gap = std::abs(t - reference_epoch(e.record));
-    if (gap > validity_of(e.record)) continue;
+  for (; it != entries.end(); ++it) {
+    const double signed_gap = reference_epoch(it->record) - t;
+    if (signed_gap > max_validity) break;
+    if (!is_healthy(it->record)) continue;
+    const double gap = std::abs(signed_gap);
+    if (gap > validity_of(it->record)) continue;
     // Ties (same distance before and after) go to the later record: the newer upload.
     if (!best || gap <= best_gap) {
-      best = &e;
+      best = &*it;
       best_gap = gap;
     }
   }
@@ -138,12 +155,12 @@ std::optional<NavigationSet::Selection> NavigationSet::select(const SatelliteId&
                                                               geo::GpsTime t) const {
   if (!finalized_) throw std::logic_error("NavigationSet::select before finalize()");
   if (auto it = ephemerides_.find(sat); it != ephemerides_.end()) {
-    if (const Entry* e = nearest_valid(it->second, t)) {
+    if (const Entry* e = nearest_valid(it->second, max_validity_ephemeris_.at(sat), t)) {
       return Selection{&e->record, OrbitSource::Broadcast};
     }
   }
   if (auto it = almanacs_.find(sat); it != almanacs_.end()) {
-    if (const Entry* e = nearest_valid(it->second, t)) {
+    if (const Entry* e = nearest_valid(it->second, max_validity_almanac_.at(sat), t)) {
       return Selection{&e->record, OrbitSource::Almanac};
     }
   }

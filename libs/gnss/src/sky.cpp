@@ -11,7 +11,9 @@ Sky compute_sky(const NavigationSet& nav, const SkyQuery& query) {
   for (const SatelliteId& sat : nav.satellites()) {
     const auto chosen = nav.select(sat, query.time);
     if (!chosen) {
-      sky.unavailable.emplace_back(sat, nav.unavailable_reason(sat, query.time));
+      if (query.explain_unavailable) {
+        sky.unavailable.emplace_back(sat, nav.unavailable_reason(sat, query.time));
+      }
       continue;
     }
     SkySatellite entry;

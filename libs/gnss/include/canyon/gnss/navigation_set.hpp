@@ -65,11 +65,15 @@ class NavigationSet {
     Ephemeris record;
     std::string file;
   };
-  static const Entry* nearest_valid(const std::vector<Entry>& entries, geo::GpsTime t);
+  // `entries` sorted by reference epoch; `max_validity` bounds every entry's validity, so only
+  // the records within that window of t are examined (binary search for its start).
+  static const Entry* nearest_valid(const std::vector<Entry>& entries, double max_validity,
+                                    geo::GpsTime t);
   void screen(std::vector<Entry>& entries);
 
   std::map<SatelliteId, std::vector<Entry>> ephemerides_;
   std::map<SatelliteId, std::vector<Entry>> almanacs_;
+  std::map<SatelliteId, double> max_validity_ephemeris_, max_validity_almanac_;
   std::vector<ScreenedRecord> screened_;
   std::map<SatelliteId, int> screened_count_;
   bool finalized_ = false;

@@ -15,6 +15,8 @@ struct SkyQuery {
   geo::GpsTime time;
   std::optional<geo::Geodetic> observer;
   double mask_deg = 0.0;  // with an observer: list satellites with elevation >= mask
+  // Fill Sky::unavailable with a reason per satellite (string work a per-epoch map run skips).
+  bool explain_unavailable = true;
 };
 
 struct SkySatellite {
