@@ -279,10 +279,7 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
     case System::Galileo:
       e.validity_s = 4 * 3600.0;
       break;
-    case System::BeiDou:
-      e.validity_s = 2 * 3600.0;
-      break;
-    default:
+    default:  // BeiDou, IRNSS
       e.validity_s = 2 * 3600.0;
       break;
   }

@@ -65,15 +65,4 @@ inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings,
   return a_inside;
 }
 
-inline bool segment_crosses_rings(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,
-                                  const Vec2& b) {
-  for (const auto& ring : rings) {
-    const std::size_t n = ring.size();
-    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-      if (segments_intersect(a, b, ring[j], ring[i])) return true;
-    }
-  }
-  return false;
-}
-
 }  // namespace canyon::raytrace::detail

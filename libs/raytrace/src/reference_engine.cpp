@@ -101,10 +101,9 @@ class ReferenceEngine final : public Engine {
           const auto& q = f->vertex(i)->point();
           return Point3(q.x(), q.y(), z);
         };
-        add(Triangle3(lift(0, pr.top), lift(1, pr.top), lift(2, pr.top)), static_cast<int>(p), -1);
+        add(Triangle3(lift(0, pr.top), lift(1, pr.top), lift(2, pr.top)), static_cast<int>(p));
         if (pr.base > ground + 1e-6) {
-          add(Triangle3(lift(0, pr.base), lift(1, pr.base), lift(2, pr.base)), static_cast<int>(p),
-              -1);
+          add(Triangle3(lift(0, pr.base), lift(1, pr.base), lift(2, pr.base)), static_cast<int>(p));
         }
       }
     }
@@ -113,8 +112,8 @@ class ReferenceEngine final : public Engine {
       const Point3 a0(wall.a.x(), wall.a.y(), wall.base), b0(wall.b.x(), wall.b.y(), wall.base);
       const Point3 a1(wall.a.x(), wall.a.y(), wall.top), b1(wall.b.x(), wall.b.y(), wall.top);
       wall_first_triangle_.push_back(triangles_.size());
-      add(Triangle3(a0, b0, b1), wall.prism, static_cast<int>(w));
-      add(Triangle3(a0, b1, a1), wall.prism, static_cast<int>(w));
+      add(Triangle3(a0, b0, b1), wall.prism);
+      add(Triangle3(a0, b1, a1), wall.prism);
       // Oriented so that the positive side is the outward side: normal = (b-a) x up.
       wall_planes_.emplace_back(a0, b0, a1);
     }
@@ -192,11 +191,10 @@ class ReferenceEngine final : public Engine {
   }
 
  private:
-  void add(const Triangle3& t, int prism, int wall) {
+  void add(const Triangle3& t, int prism) {
     if (t.is_degenerate()) return;
     triangles_.push_back(t);
     prism_of_.push_back(prism);
-    (void)wall;
   }
 
   // The leg stops 1 mm short of the reflection point (same convention as the fast engine).

@@ -63,79 +63,115 @@ LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
   }
 }
 
-LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, const double* error,
-                             bool with_dops) const {
-  LinearFix out;
-  // Only the clock columns of constellations with a used satellite enter the solution.
-  int map[kMaxStates];
-  for (int k = 0; k < kMaxStates; ++k) map[k] = -1;
+namespace {
+
+// The state layout of one satellite set: position (0-2), then one clock column per constellation
+// that has a used satellite, in order of first use.
+struct Layout {
+  int map[kMaxStates];  // clock column of the fixer -> state index, -1 if unused
   int states = 3;
-  bool equal_weights = true;
-  double w0 = -1;
-  for (std::size_t i = 0; i < los_.size(); ++i) {
+  int n_used = 0;
+};
+
+Layout make_layout(const std::vector<int>& column, const std::uint8_t* used) {
+  Layout layout;
+  for (int& m : layout.map) m = -1;
+  for (std::size_t i = 0; i < column.size(); ++i) {
     if (!used[i]) continue;
-    ++out.n_used;
-    if (w0 < 0) w0 = weight[i];
-    equal_weights = equal_weights && weight[i] == w0;
-    if (column_[i] >= 0 && map[column_[i]] < 0) map[column_[i]] = states++;
+    ++layout.n_used;
+    if (column[i] >= 0 && layout.map[column[i]] < 0) layout.map[column[i]] = layout.states++;
   }
-  if (out.n_used < states) return out;
-  // Normal equations accumulated in plain arrays (lower triangle), then factorised once.
-  double nw[kMaxStates][kMaxStates] = {}, nu[kMaxStates][kMaxStates] = {}, b[kMaxStates] = {};
-  const bool need_unweighted = with_dops && !equal_weights;
-  for (std::size_t i = 0; i < los_.size(); ++i) {
+  return layout;
+}
+
+// Normal equations (lower triangles) of the used satellites: weighted `nw` and right-hand side
+// `b`; when `nu` is given also the unweighted matrix for the DOPs.
+void accumulate(const std::vector<Eigen::Vector3d>& los, const std::vector<int>& column,
+                const Layout& layout, const std::uint8_t* used, const double* weight,
+                const double* error, double (*nw)[kMaxStates], double* b,
+                double (*nu)[kMaxStates]) {
+  for (std::size_t i = 0; i < los.size(); ++i) {
     if (!used[i]) continue;
-    const double row[3] = {-los_[i].x(), -los_[i].y(), -los_[i].z()};
-    const double wi = weight[i], ei = error[i];
+    const double row[3] = {-los[i].x(), -los[i].y(), -los[i].z()};
+    const double wi = weight[i], wei = error ? weight[i] * error[i] : 0.0;
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c <= r; ++c) nw[r][c] += wi * row[r] * row[c];
-      b[r] += wi * row[r] * ei;
-    }
-    if (need_unweighted) {
-      for (int r = 0; r < 3; ++r) {
+      if (b) b[r] += row[r] * wei;
+      if (nu) {
         for (int c = 0; c <= r; ++c) nu[r][c] += row[r] * row[c];
       }
     }
-    if (column_[i] >= 0) {
-      const int k = map[column_[i]];
+    if (column[i] >= 0) {
+      const int k = layout.map[column[i]];
       for (int c = 0; c < 3; ++c) nw[k][c] += wi * row[c];
       nw[k][k] += wi;
-      b[k] += wi * ei;
-      if (need_unweighted) {
+      if (b) b[k] += wei;
+      if (nu) {
         for (int c = 0; c < 3; ++c) nu[k][c] += row[c];
         nu[k][k] += 1.0;
       }
     }
   }
-  // In-place Cholesky (the normal matrix is symmetric positive definite unless the geometry is
-  // singular, which shows as a vanishing pivot relative to the largest diagonal entry).
+}
+
+// Factorises in place; false for a singular geometry (see cholesky()).
+bool factorise(double (*a)[kMaxStates], int states) {
   double scale = 0;
-  for (int r = 0; r < states; ++r) scale = std::max(scale, nw[r][r]);
-  if (!cholesky(nw, states, scale)) return out;
-  double dx[kMaxStates];
-  cholesky_solve(nw, states, b, dx);
+  for (int r = 0; r < states; ++r) scale = std::max(scale, a[r][r]);
+  return cholesky(a, states, scale);
+}
+
+// HDOP and PDOP from the factor of H^T W H scaled by `w` (1 / weight for equal weights, so the
+// result is the unweighted geometry): only the position block's diagonal, three solves.
+void position_dops(const double (*factor)[kMaxStates], int states, double w, double& hdop,
+                   double& pdop) {
+  double q[3];
+  for (int k = 0; k < 3; ++k) {
+    double unit[kMaxStates] = {}, x[kMaxStates];
+    unit[k] = 1.0;
+    cholesky_solve(factor, states, unit, x);
+    q[k] = x[k] * w;
+  }
+  hdop = std::sqrt(q[0] + q[1]);
+  pdop = std::sqrt(q[0] + q[1] + q[2]);
+}
+
+void finish(const double* dx, LinearFix& out) {
   out.ok = true;
   out.error_enu = Eigen::Vector3d(dx[0], dx[1], dx[2]);
   out.error_h_m = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
   out.error_3d_m = out.error_enu.norm();
+}
+
+}  // namespace
+
+LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, const double* error,
+                             bool with_dops) const {
+  LinearFix out;
+  const Layout layout = make_layout(column_, used);
+  out.n_used = layout.n_used;
+  if (out.n_used < layout.states) return out;
+  bool equal_weights = true;
+  double w0 = -1;
+  for (std::size_t i = 0; i < los_.size(); ++i) {
+    if (!used[i]) continue;
+    if (w0 < 0) w0 = weight[i];
+    equal_weights = equal_weights && weight[i] == w0;
+  }
+  const bool need_unweighted = with_dops && !equal_weights;
+  double nw[kMaxStates][kMaxStates] = {}, nu[kMaxStates][kMaxStates] = {}, b[kMaxStates] = {};
+  accumulate(los_, column_, layout, used, weight, error, nw, b, need_unweighted ? nu : nullptr);
+  if (!factorise(nw, layout.states)) return out;
+  double dx[kMaxStates];
+  cholesky_solve(nw, layout.states, b, dx);
+  finish(dx, out);
   if (with_dops) {
-    // Only the position block's diagonal of (H^T H)^-1 is needed: three solves.
-    double(*f)[kMaxStates] = nw;
     if (need_unweighted) {
-      double su = 0;
-      for (int r = 0; r < states; ++r) su = std::max(su, nu[r][r]);
-      if (!cholesky(nu, states, su)) return out;
-      f = nu;
+      if (!factorise(nu, layout.states)) return out;
+      position_dops(nu, layout.states, 1.0, out.hdop, out.pdop);
+    } else {
+      position_dops(nw, layout.states, w0, out.hdop, out.pdop);
     }
-    double q[3];
-    for (int k = 0; k < 3; ++k) {
-      double e[kMaxStates] = {}, x[kMaxStates];
-      e[k] = 1.0;
-      cholesky_solve(f, states, e, x);
-      q[k] = need_unweighted ? x[k] : x[k] * w0;
-    }
-    out.hdop = std::sqrt(q[0] + q[1]);
-    out.pdop = std::sqrt(q[0] + q[1] + q[2]);
   }
   return out;
 }
@@ -152,58 +188,16 @@ LinearFix LinearFixer::solve_cached(const std::uint8_t* used, const double* weig
     ++cache.misses;
     if (cache.entries_.size() >= cache.max_entries_) cache.entries_.clear();
     Cache::Entry e;
-    int map[kMaxStates];
-    for (int& m : map) m = -1;
-    int states = 3;
-    int n_used = 0;
-    for (std::size_t i = 0; i < los_.size(); ++i) {
-      if (!used[i]) continue;
-      ++n_used;
-      if (column_[i] >= 0 && map[column_[i]] < 0) map[column_[i]] = states++;
+    const Layout layout = make_layout(column_, used);
+    for (int k = 0; k < kMaxStates; ++k) {
+      e.map[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(layout.map[k]);
     }
-    for (int k = 0; k < kMaxStates; ++k)
-      e.map[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(map[k]);
-    e.states = states;
-    double nw[kMaxStates][kMaxStates] = {}, nu[kMaxStates][kMaxStates] = {};
-    for (std::size_t i = 0; i < los_.size(); ++i) {
-      if (!used[i]) continue;
-      const double row[3] = {-los_[i].x(), -los_[i].y(), -los_[i].z()};
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c <= r; ++c) {
-          nw[r][c] += weight[i] * row[r] * row[c];
-          nu[r][c] += row[r] * row[c];
-        }
-      }
-      if (column_[i] >= 0) {
-        const int k = map[column_[i]];
-        for (int c = 0; c < 3; ++c) {
-          nw[k][c] += weight[i] * row[c];
-          nu[k][c] += row[c];
-        }
-        nw[k][k] += weight[i];
-        nu[k][k] += 1.0;
-      }
-    }
-    double scale = 0, su = 0;
-    for (int r = 0; r < states; ++r) {
-      scale = std::max(scale, nw[r][r]);
-      su = std::max(su, nu[r][r]);
-    }
-    e.ok = n_used >= states && cholesky(nw, states, scale) && cholesky(nu, states, su);
-    if (e.ok) {
-      double q[3];
-      for (int k = 0; k < 3; ++k) {
-        double unit[kMaxStates] = {}, x[kMaxStates];
-        unit[k] = 1.0;
-        cholesky_solve(nu, states, unit, x);
-        q[k] = x[k];
-      }
-      e.hdop = std::sqrt(q[0] + q[1]);
-      e.pdop = std::sqrt(q[0] + q[1] + q[2]);
-      for (int r = 0; r < states; ++r) {
-        for (int c = 0; c <= r; ++c) e.factor[r][c] = nw[r][c];
-      }
-    }
+    e.states = layout.states;
+    double nu[kMaxStates][kMaxStates] = {};
+    accumulate(los_, column_, layout, used, weight, nullptr, e.factor, nullptr, nu);
+    e.ok =
+        layout.n_used >= layout.states && factorise(e.factor, e.states) && factorise(nu, e.states);
+    if (e.ok) position_dops(nu, e.states, 1.0, e.hdop, e.pdop);
     it = cache.entries_.emplace(key, e).first;
   } else {
     ++cache.hits;
@@ -223,10 +217,7 @@ LinearFix LinearFixer::solve_cached(const std::uint8_t* used, const double* weig
   }
   double dx[kMaxStates];
   cholesky_solve(e.factor, e.states, b, dx);
-  out.ok = true;
-  out.error_enu = Eigen::Vector3d(dx[0], dx[1], dx[2]);
-  out.error_h_m = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
-  out.error_3d_m = out.error_enu.norm();
+  finish(dx, out);
   out.hdop = e.hdop;
   out.pdop = e.pdop;
   return out;
