@@ -7,6 +7,17 @@ target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core
                                  PRIVATE canyon::city canyon::gnss tomlplusplus::tomlplusplus)
 canyon_warnings(canyon_job)
 
+# The map stage: job -> work units -> rasters + index (internal library of the pipeline).
+find_package(OpenMP REQUIRED)
+add_library(canyon_map STATIC
+  map/map_layout.cpp map/map_inputs.cpp map/tile_scene.cpp map/unit_predictor.cpp
+  map/progress.cpp map/map_runner.cpp)
+target_include_directories(canyon_map PUBLIC map)
+target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::raytrace canyon::receiver
+                                        canyon::city canyon::gnss canyon::geo canyon::core
+                                 PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+canyon_warnings(canyon_map)
+
 # The one `canyon` executable: a thin layer of subcommands over the libraries.
 add_executable(canyon
   cli/main.cpp
@@ -15,11 +26,13 @@ add_executable(canyon
   cli/probe_command.cpp
   cli/envelope_command.cpp
   cli/job_command.cpp
+  cli/map_command.cpp
+  cli/store_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon_job canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
+target_link_libraries(canyon PRIVATE canyon_map canyon_job canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

@@ -1,3 +1,5 @@
+find_package(OpenSSL REQUIRED)
+
 canyon_library(core
-  SOURCES src/error.cpp src/line_reader.cpp src/numbers.cpp
-  PRIVATE_DEPS ZLIB::ZLIB)
+  SOURCES src/error.cpp src/line_reader.cpp src/numbers.cpp src/digest.cpp
+  PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto)

@@ -12,5 +12,7 @@ void register_city(CLI::App& app, int& result);
 void register_probe(CLI::App& app, int& result);
 void register_envelope(CLI::App& app, int& result);
 void register_job(CLI::App& app, int& result);
+void register_map(CLI::App& app, int& result);
+void register_store(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

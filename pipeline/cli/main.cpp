@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   canyon::cli::register_probe(app, result);
   canyon::cli::register_envelope(app, result);
   canyon::cli::register_job(app, result);
+  canyon::cli::register_map(app, result);
+  canyon::cli::register_store(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

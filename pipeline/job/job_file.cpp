@@ -1,7 +1,9 @@
 #include "job_file.hpp"
 
+#include <fnmatch.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -124,6 +126,34 @@ std::string resolve(const std::string& job_path, const std::string& p) {
   return (std::filesystem::path(job_path).parent_path() / path).lexically_normal().string();
 }
 
+// A navigation entry: a file, a directory (every regular file in it) or a glob on the file
+// name (`dir/BRDM*.rnx.gz`). Sorted, so the same inputs give the same job.
+std::vector<std::string> expand_nav(const Table& t, const std::string& job_path,
+                                    const std::string& entry) {
+  namespace fs = std::filesystem;
+  const std::string full = resolve(job_path, entry);
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (full.find_first_of("*?[") == std::string::npos) {
+    if (fs::is_directory(full, ec)) {
+      for (const auto& e : fs::directory_iterator(full, ec))
+        if (e.is_regular_file()) out.push_back(e.path().string());
+    } else {
+      out.push_back(full);  // a missing file is reported by validate_job with its path
+    }
+  } else {
+    const fs::path p(full);
+    const std::string pattern = p.filename().string();
+    for (const auto& e : fs::directory_iterator(p.parent_path(), ec)) {
+      if (e.is_regular_file() && fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0)
+        out.push_back(e.path().string());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) t.fail(t.get("files"), "files", "'" + entry + "' matches no file");
+  return out;
+}
+
 }  // namespace
 
 std::vector<Job::Slot> Job::slots() const {
@@ -148,13 +178,14 @@ Job read_job(const std::string& path) {
                      std::string("TOML syntax: ") + std::string(e.description()));
   }
   for (const auto& [key, value] : root) {
-    static const std::set<std::string> tables = {"job",       "area",       "grid",     "time",
-                                                 "buildings", "navigation", "receiver", "output"};
+    static const std::set<std::string> tables = {
+        "job", "area", "grid", "time", "buildings", "navigation", "receiver", "contact", "output"};
     if (!tables.count(std::string(key.str()))) {
       throw InputError(
           path, line_of(value),
           "unknown table '" + std::string(key.str()) +
-              "' (allowed: job, area, grid, time, buildings, navigation, receiver, output)");
+              "' (allowed: job, area, grid, time, buildings, navigation, receiver, contact, "
+              "output)");
     }
   }
   Job j;
@@ -179,7 +210,7 @@ Job read_job(const std::string& path) {
   }
 
   const Table grid = section(path, root, "grid", true);
-  grid.allow({"resolution_m", "tile_size_cells", "heights_m"});
+  grid.allow({"resolution_m", "tile_size_cells", "heights_m", "halo_m"});
   j.grid.resolution_m = grid.number("resolution_m");
   if (!(j.grid.resolution_m > 0))
     grid.fail(grid.get("resolution_m"), "resolution_m", "must be > 0");
@@ -194,6 +225,16 @@ Job read_job(const std::string& path) {
       grid.fail(grid.get("heights_m"), "heights_m", "heights must be >= 0");
     if (i > 0 && !(j.grid.heights_m[i] > j.grid.heights_m[i - 1])) {
       grid.fail(grid.get("heights_m"), "heights_m", "heights must be strictly increasing");
+    }
+  }
+
+  if (const toml::node* h = grid.get("halo_m")) {
+    if (h->value<std::string>() == std::optional<std::string>("auto")) {
+      j.grid.halo_m = -1;
+    } else if (auto v = h->value<double>(); v && *v >= 0) {
+      j.grid.halo_m = *v;
+    } else {
+      grid.fail(h, "halo_m", "expected \"auto\" or a distance >= 0 in metres");
     }
   }
 
@@ -218,11 +259,13 @@ Job read_job(const std::string& path) {
 
   const Table nav = section(path, root, "navigation", true);
   nav.allow({"files"});
-  for (const auto& f : nav.strings("files")) j.navigation_files.push_back(resolve(path, f));
+  for (const auto& f : nav.strings("files")) {
+    for (auto& file : expand_nav(nav, path, f)) j.navigation_files.push_back(std::move(file));
+  }
 
   const Table rx = section(path, root, "receiver", false);
-  rx.allow(
-      {"correlator", "spacing_chips", "attenuation_db", "bandwidth_mhz", "mask_deg", "clock_mode"});
+  rx.allow({"correlator", "spacing_chips", "attenuation_db", "bandwidth_mhz", "mask_deg",
+            "clock_mode", "max_pdop"});
   j.receiver.correlator = rx.text("correlator", "strobe");
   if (j.receiver.correlator != "el" && j.receiver.correlator != "strobe") {
     rx.fail(rx.get("correlator"), "correlator", "expected \"el\" or \"strobe\"");
@@ -241,15 +284,25 @@ Job read_job(const std::string& path) {
     rx.fail(rx.get("clock_mode"), "clock_mode", "expected \"estimated\" or \"synchronized\"");
   }
 
+  j.receiver.max_pdop = rx.number("max_pdop", 25.0);
+  if (j.receiver.max_pdop < 0)
+    rx.fail(rx.get("max_pdop"), "max_pdop", "must be >= 0 (0 = no PDOP mask)");
+
+  const Table contact = section(path, root, "contact", false);
+  contact.allow({"method"});
+  j.contact.method = contact.text("method", "exact");
+  if (j.contact.method != "exact" && j.contact.method != "corners") {
+    contact.fail(contact.get("method"), "method", "expected \"exact\" or \"corners\"");
+  }
+
   const Table output = section(path, root, "output", true);
   output.allow({"store"});
   j.store = resolve(path, output.text("store"));
   return j;
 }
 
-JobSummary validate_job(const Job& j) {
-  JobSummary s;
-  // Area -> working CRS.
+WorkingArea working_area(const Job& j) {
+  WorkingArea w;
   geo::Crs area_crs = geo::Crs::wgs84();
   try {
     area_crs = geo::Crs::from_user_input(j.area.crs);
@@ -257,34 +310,58 @@ JobSummary validate_job(const Job& j) {
     throw InputError(j.path, 0, std::string("area.crs: ") + e.what());
   }
   const geo::CoordinateTransform to_wgs(area_crs, geo::Crs::wgs84());
-  const geo::XY lo = to_wgs.apply({j.area.min_x, j.area.min_y});
-  const geo::XY hi = to_wgs.apply({j.area.max_x, j.area.max_y});
+  double lon0 = 1e300, lat0 = 1e300, lon1 = -1e300, lat1 = -1e300;
+  for (double x : {j.area.min_x, j.area.max_x}) {
+    for (double y : {j.area.min_y, j.area.max_y}) {
+      const geo::XY p = to_wgs.apply({x, y});
+      lon0 = std::min(lon0, p.x), lat0 = std::min(lat0, p.y);
+      lon1 = std::max(lon1, p.x), lat1 = std::max(lat1, p.y);
+    }
+  }
   geo::Crs working = geo::Crs::wgs84();
   try {
-    working = j.area.working_crs == "auto" ? geo::utm_for_area(lo.x, lo.y, hi.x, hi.y)
+    working = j.area.working_crs == "auto" ? geo::utm_for_area(lon0, lat0, lon1, lat1)
                                            : geo::Crs::from_user_input(j.area.working_crs);
   } catch (const std::exception& e) {
     throw InputError(j.path, 0, std::string("area.working_crs: ") + e.what());
   }
   if (!working.is_projected())
     throw InputError(j.path, 0, "area.working_crs must be projected (metric)");
-  s.working_crs = working.epsg() ? "EPSG:" + std::to_string(*working.epsg()) : working.name();
+  w.epsg = working.epsg().value_or(0);
+  w.crs = w.epsg ? "EPSG:" + std::to_string(w.epsg) : working.name();
+  w.crs_wkt = working.to_wkt();
   const geo::CoordinateTransform to_work(area_crs, working);
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  w.min_x = w.min_y = 1e300;
+  w.max_x = w.max_y = -1e300;
   for (double x : {j.area.min_x, j.area.max_x}) {
     for (double y : {j.area.min_y, j.area.max_y}) {
       const geo::XY p = to_work.apply({x, y});
-      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x),
-      y1 = std::max(y1, p.y);
+      w.min_x = std::min(w.min_x, p.x), w.min_y = std::min(w.min_y, p.y);
+      w.max_x = std::max(w.max_x, p.x), w.max_y = std::max(w.max_y, p.y);
     }
   }
+  const double res = j.grid.resolution_m;
+  w.origin_x = std::floor(w.min_x / res) * res;
+  w.origin_y = std::floor(w.min_y / res) * res;
+  w.cells_x = std::max(1L, static_cast<long>(std::ceil((w.max_x - w.origin_x) / res)));
+  w.cells_y = std::max(1L, static_cast<long>(std::ceil((w.max_y - w.origin_y) / res)));
+  w.tiles_x = (w.cells_x + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
+  w.tiles_y = (w.cells_y + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
+  w.centre_lon = 0.5 * (lon0 + lon1);
+  w.centre_lat = 0.5 * (lat0 + lat1);
+  return w;
+}
+
+JobSummary validate_job(const Job& j) {
+  JobSummary s;
+  const WorkingArea w = working_area(j);
+  s.working_crs = w.crs;
+  const double x0 = w.min_x, y0 = w.min_y, x1 = w.max_x, y1 = w.max_y;
   s.width_m = x1 - x0;
   s.height_m = y1 - y0;
-  s.cells_x = static_cast<long>(std::ceil(s.width_m / j.grid.resolution_m));
-  s.cells_y = static_cast<long>(std::ceil(s.height_m / j.grid.resolution_m));
-  const long tx = (s.cells_x + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
-  const long ty = (s.cells_y + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
-  s.tiles = tx * ty;
+  s.cells_x = w.cells_x;
+  s.cells_y = w.cells_y;
+  s.tiles = w.tiles_x * w.tiles_y;
 
   // Buildings: they load and the area overlaps them.
   city::LoadOptions load;
@@ -310,7 +387,7 @@ JobSummary validate_job(const Job& j) {
   s.units = static_cast<std::size_t>(s.tiles) * s.slots * s.heights;
   s.min_satellites = static_cast<std::size_t>(-1);
   gnss::SkyQuery q;
-  q.observer = geo::Geodetic::from_degrees(0.5 * (lo.y + hi.y), 0.5 * (lo.x + hi.x), 0);
+  q.observer = geo::Geodetic::from_degrees(w.centre_lat, w.centre_lon, 0);
   q.mask_deg = j.receiver.mask_deg;
   double satellite_epochs = 0;
   for (const auto& slot : slots) {

@@ -20,6 +20,13 @@ struct Grid {
   double resolution_m = 2.0;
   int tile_size_cells = 256;
   std::vector<double> heights_m;  // above ground, strictly increasing
+  // Buildings within this distance of a tile are part of its scene; < 0 = auto (the exact reach
+  // of blocking and reflections above the mask, see map_layout.hpp).
+  double halo_m = -1;
+};
+
+struct Contact {
+  std::string method = "exact";  // exact | corners (the paper's sampled-corner variant)
 };
 
 struct TimeWindow {
@@ -35,6 +42,9 @@ struct Receiver {
   double bandwidth_mhz = 0.0;
   double mask_deg = 10.0;
   std::string clock_mode = "estimated";
+  // Receivers withhold fixes of poor geometry (u-blox M8: PDOP mask 25 by default); such
+  // epochs count as no fix. 0 = report every fix.
+  double max_pdop = 25.0;
 };
 
 struct Job {
@@ -47,6 +57,7 @@ struct Job {
   std::string height_attribute;
   std::vector<std::string> navigation_files;
   Receiver receiver;
+  Contact contact;
   std::string store;  // output store directory
 
   struct Slot {
@@ -56,8 +67,24 @@ struct Job {
   std::vector<Slot> slots() const;
 };
 
-// Throws InputError naming the file, the line and the key.
+// Throws InputError naming the file, the line and the key. `navigation.files` entries that are
+// directories or globs are expanded (sorted); an entry that matches nothing is an error.
 Job read_job(const std::string& path);
+
+// The job's grid in its metric working CRS: the area's bounds transformed there, the origin
+// snapped down to a multiple of the resolution (so grids of different jobs align), cell counts.
+struct WorkingArea {
+  std::string crs;  // "EPSG:nnnn" or the CRS's name
+  std::string crs_wkt;
+  int epsg = 0;
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // the area, in the working CRS
+  double origin_x = 0, origin_y = 0;                  // lower-left corner of cell (0, 0)
+  long cells_x = 0, cells_y = 0;
+  long tiles_x = 0, tiles_y = 0;
+  // Area centre in WGS 84 (lon, lat), where the sky is computed.
+  double centre_lon = 0, centre_lat = 0;
+};
+WorkingArea working_area(const Job& job);
 
 // Checks the job against its inputs before any work: building and navigation files load, the area
 // overlaps the buildings' extent, and every epoch of every slot has at least 4 satellites above

@@ -1,0 +1,144 @@
+#pragma once
+// The tile store's SQLite index (a GeoPackage; schema in schemas/store/*.sql, applied in order
+// as migrations). WAL mode; every write is one transaction; readers see only published slots.
+//
+// Publish rule: a slot is published when every unit the latest run expects for it has a unit
+// row with the expected fingerprint (the digest of everything the unit depends on). Its version
+// is the digest of those fingerprints, so re-publishing identical content is a no-op.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace canyon::store {
+
+struct GridDefinition {
+  std::string crs_wkt;  // WKT (GDAL reads WKT2 from gpkg_spatial_ref_sys.definition too)
+  int srs_id = 0;       // EPSG code, or 0 when the CRS has none
+  std::string srs_name;
+  double origin_x = 0, origin_y = 0;  // lower-left corner of cell (0, 0)
+  double resolution_m = 1;
+  int tile_size = 256;
+  long cells_x = 0, cells_y = 0;
+  // Canonical text of the definition: two jobs can share a store only if it is equal.
+  std::string key() const;
+};
+
+struct TileDef {
+  int tx = 0, ty = 0;
+  double x_min = 0, y_min = 0, x_max = 0, y_max = 0;
+  int nx = 0, ny = 0;
+};
+struct SlotDef {
+  std::string id, start_utc, end_utc;
+  int epochs = 0;
+};
+struct HeightDef {
+  int idx = 0;
+  double height_m = 0;
+  std::string label;
+};
+
+struct UnitKey {
+  std::string slot;
+  int height = 0, tx = 0, ty = 0;
+  friend bool operator==(const UnitKey&, const UnitKey&) = default;
+  friend auto operator<=>(const UnitKey&, const UnitKey&) = default;
+};
+
+struct RasterRow {
+  std::string variable, path;  // path relative to the store directory
+  int band = 1;
+  std::string sha256;
+  std::optional<double> min, mean, max;
+  long valid_cells = 0;
+};
+
+struct UnitRow {
+  UnitKey key;
+  std::string fingerprint;
+  long run_id = 0;
+  std::string created_at;
+  double compute_s = 0;
+  long cells = 0, obstacle_cells = 0, nofix_cells = 0;
+  std::vector<RasterRow> rasters;
+};
+
+struct RunInfo {
+  std::string job_name, job_path, job_hash, inputs_json, shard, host;
+  long units_total = 0;
+};
+
+struct SlotState {
+  SlotDef slot;
+  long expected = 0, done = 0;  // units expected / done with the expected fingerprint
+  std::string version;          // digest of the expected fingerprints
+  std::optional<std::string> published_version, published_at;
+  bool complete() const { return expected > 0 && done == expected; }
+  bool needs_publish() const { return complete() && published_version != version; }
+};
+
+struct MosaicRow {
+  int height = 0;
+  std::string variable, path;
+};
+
+std::string utc_now_iso8601();
+
+class StoreIndex {
+ public:
+  static int latest_schema_version();
+
+  // Opens or creates the index at `path` and applies missing migrations. Throws
+  // std::runtime_error naming the file (e.g. made by a newer canyon, not a canyon index).
+  explicit StoreIndex(const std::string& path);
+  ~StoreIndex();
+  StoreIndex(StoreIndex&&) noexcept;
+
+  const std::string& path() const;
+  int schema_version() const;
+
+  // Records the grid and its tiles the first time; afterwards checks the grid is the same and
+  // throws std::invalid_argument describing both when it is not.
+  void define_grid(const GridDefinition& grid, const std::vector<TileDef>& tiles);
+  std::optional<std::string> grid_key() const;
+  void define_slots(const std::vector<SlotDef>& slots);
+  void define_heights(const std::vector<HeightDef>& heights);
+
+  long begin_run(const RunInfo& run);
+  void finish_run(long run, const std::string& status, long computed, long reused, long failed,
+                  const std::string& message);
+
+  // Replaces the expected fingerprints of the given units.
+  void set_expected(long run, const std::vector<std::pair<UnitKey, std::string>>& units);
+  std::optional<UnitRow> unit(const UnitKey& key) const;
+  void put_unit(const UnitRow& unit);  // one transaction: the unit and its raster rows
+
+  std::vector<SlotState> slot_states() const;
+  // Unit rows of a slot with the expected fingerprint (what a publish would contain).
+  std::vector<UnitRow> expected_unit_rows(const std::string& slot) const;
+  void publish(const std::string& slot, const std::string& version, long run,
+               const std::vector<MosaicRow>& mosaics);
+  std::vector<MosaicRow> mosaics(const std::string& slot) const;
+
+  // Every raster path the index references (relative to the store).
+  std::vector<std::string> referenced_paths() const;
+
+  // Removes slots ending before `cutoff_utc` (ISO 8601 Z) and everything of theirs; returns the
+  // raster and mosaic paths they referenced (for the caller to delete) and the slot ids.
+  std::pair<std::vector<std::string>, std::vector<std::string>> prune_before(
+      const std::string& cutoff_utc);
+
+  // Merges a shard's fragment index (same schema and grid) into this one; returns units merged.
+  long merge_fragment(const std::string& fragment_path);
+
+  std::string integrity_check() const;  // "ok" when sound
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace canyon::store

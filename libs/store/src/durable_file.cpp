@@ -1,0 +1,82 @@
+#include "canyon/store/durable_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace canyon::store {
+namespace fs = std::filesystem;
+
+namespace {
+[[noreturn]] void fail(const std::string& what, const std::string& path) {
+  // Built by append: GCC 12 warns falsely (-Wrestrict) on a chain of operator+ here.
+  std::string msg = path;
+  msg.append(": ").append(what).append(": ").append(std::strerror(errno));
+  throw std::runtime_error(msg);
+}
+
+void fsync_path(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) fail("cannot open for fsync", path);
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("fsync failed", path);
+  }
+  ::close(fd);
+}
+}  // namespace
+
+std::string part_path(const std::string& path) {
+  return path + ".part";
+}
+
+void commit_part(const std::string& path) {
+  const std::string part = part_path(path);
+  fsync_path(part, O_RDONLY);
+  if (::rename(part.c_str(), path.c_str()) != 0) fail("cannot rename the .part file into", path);
+  fs::path dir = fs::path(path).parent_path();
+  fsync_path(dir.empty() ? std::string(".") : dir.string(), O_RDONLY | O_DIRECTORY);
+}
+
+void write_file_durably(const std::string& path, const std::string& content) {
+  const std::string part = part_path(path);
+  const int fd = ::open(part.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) fail("cannot create", part);
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      ::unlink(part.c_str());
+      errno = e;
+      fail("write failed", part);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    ::unlink(part.c_str());
+    fail("close failed", part);
+  }
+  commit_part(path);
+}
+
+std::size_t remove_stray_parts(const std::string& dir) {
+  std::size_t n = 0;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return 0;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    if (it->is_regular_file(ec) && it->path().extension() == ".part") {
+      fs::remove(it->path(), ec);
+      ++n;
+    }
+  }
+  return n;
+}
+
+}  // namespace canyon::store

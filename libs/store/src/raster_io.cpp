@@ -1,0 +1,168 @@
+#include "canyon/store/raster_io.hpp"
+
+#include <cpl_error.h>
+#include <cpl_string.h>
+#include <gdal_priv.h>
+#include <gdal_utils.h>
+
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "canyon/store/durable_file.hpp"
+
+namespace canyon::store {
+namespace {
+
+std::string gdal_message() {
+  const char* m = CPLGetLastErrorMsg();
+  return m && *m ? m : "unknown GDAL error";
+}
+
+struct DatasetCloser {
+  void operator()(GDALDataset* d) const { GDALClose(d); }
+};
+using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
+
+DatasetPtr memory_dataset(const RasterGrid& g, int bands, GDALDataType type) {
+  GDALAllRegister();
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  if (!mem) throw std::runtime_error("GDAL has no MEM driver");
+  DatasetPtr ds(mem->Create("", g.cols, g.rows, bands, type, nullptr));
+  if (!ds) throw std::runtime_error("GDAL MEM dataset: " + gdal_message());
+  double gt[6] = {g.left, g.pixel, 0, g.top, 0, -g.pixel};
+  ds->SetGeoTransform(gt);
+  if (!g.crs_wkt.empty()) ds->SetProjection(g.crs_wkt.c_str());
+  return ds;
+}
+
+// COG from an in-memory dataset to `path` through its .part file.
+void create_cog(const std::string& path, GDALDataset& src, const char* resampling) {
+  GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
+  if (!cog) throw std::runtime_error("GDAL has no COG driver (GDAL >= 3.1 needed)");
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  const std::string part = part_path(path);
+  CPLStringList options;
+  options.SetNameValue("COMPRESS", "DEFLATE");
+  options.SetNameValue("PREDICTOR", "YES");
+  // 128-pixel blocks so a 256-cell tile gets one overview level; larger tiles get more.
+  options.SetNameValue("BLOCKSIZE", "128");
+  options.SetNameValue("OVERVIEWS", "AUTO");
+  // Nearest: an overview pixel is a real cell value (no averaged-away worst case).
+  options.SetNameValue("OVERVIEW_RESAMPLING", resampling);
+  options.SetNameValue("NUM_THREADS", "1");
+  CPLErrorReset();
+  GDALDataset* out = cog->CreateCopy(part.c_str(), &src, FALSE, options.List(), nullptr, nullptr);
+  bool ok = out != nullptr;
+  if (out) {
+    GDALClose(out);  // void in GDAL 3.6: a failed flush shows in the error state
+    ok = CPLGetLastErrorType() < CE_Failure;
+  }
+  if (!ok) {
+    const std::string msg = gdal_message();
+    std::error_code ec;
+    std::filesystem::remove(part, ec);
+    throw std::runtime_error(path + ": cannot write the GeoTIFF: " + msg);
+  }
+  commit_part(path);
+}
+
+}  // namespace
+
+void write_float_cog(const std::string& path, const RasterGrid& grid,
+                     const std::vector<FloatBand>& bands, float nodata) {
+  DatasetPtr ds = memory_dataset(grid, static_cast<int>(bands.size()), GDT_Float32);
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    GDALRasterBand* band = ds->GetRasterBand(static_cast<int>(b) + 1);
+    if (band->RasterIO(GF_Write, 0, 0, grid.cols, grid.rows, const_cast<float*>(bands[b].values),
+                       grid.cols, grid.rows, GDT_Float32, 0, 0) != CE_None) {
+      throw std::runtime_error(path + ": " + gdal_message());
+    }
+    band->SetNoDataValue(nodata);
+    band->SetDescription(bands[b].name.c_str());
+    band->SetUnitType(bands[b].unit.c_str());
+    band->SetMetadataItem("DESCRIPTION_LONG", bands[b].description.c_str());
+  }
+  create_cog(path, *ds, "NEAREST");
+}
+
+void write_mask_cog(const std::string& path, const RasterGrid& grid, const std::string& name,
+                    const unsigned char* values, const std::vector<std::string>& bit_meanings) {
+  DatasetPtr ds = memory_dataset(grid, 1, GDT_Byte);
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  if (band->RasterIO(GF_Write, 0, 0, grid.cols, grid.rows, const_cast<unsigned char*>(values),
+                     grid.cols, grid.rows, GDT_Byte, 0, 0) != CE_None) {
+    throw std::runtime_error(path + ": " + gdal_message());
+  }
+  band->SetDescription(name.c_str());
+  for (std::size_t i = 0; i < bit_meanings.size(); ++i) {
+    band->SetMetadataItem(("BIT_" + std::to_string(i)).c_str(), bit_meanings[i].c_str());
+  }
+  create_cog(path, *ds, "NEAREST");
+}
+
+void write_vrt_mosaic(const std::string& path, const std::vector<std::string>& sources, int band,
+                      const std::string& description) {
+  GDALAllRegister();
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  const std::string part = part_path(path);
+  CPLStringList args;
+  args.AddString("-b");
+  args.AddString(std::to_string(band).c_str());
+  GDALBuildVRTOptions* opts = GDALBuildVRTOptionsNew(args.List(), nullptr);
+  // GDALBuildVRT resolves relative source names against the current directory; give it
+  // absolute ones and let it write them relative to the VRT.
+  std::vector<std::string> absolute;
+  const auto dir = std::filesystem::path(path).parent_path();
+  for (const auto& s : sources) {
+    const std::filesystem::path p(s);
+    absolute.push_back(p.is_absolute() ? s : (dir / p).lexically_normal().string());
+  }
+  std::vector<const char*> names;
+  for (const auto& s : absolute) names.push_back(s.c_str());
+  int usage_error = 0;
+  CPLErrorReset();
+  GDALDatasetH out = GDALBuildVRT(part.c_str(), static_cast<int>(names.size()), nullptr,
+                                  names.data(), opts, &usage_error);
+  GDALBuildVRTOptionsFree(opts);
+  if (!out) throw std::runtime_error(path + ": cannot build the VRT: " + gdal_message());
+  GDALSetDescription(GDALGetRasterBand(out, 1), description.c_str());
+  GDALClose(out);
+  if (CPLGetLastErrorType() >= CE_Failure)
+    throw std::runtime_error(path + ": cannot write the VRT: " + gdal_message());
+  commit_part(path);
+}
+
+std::vector<float> read_float_band(const std::string& path, int band, RasterGrid& grid,
+                                   double* nodata) {
+  GDALAllRegister();
+  DatasetPtr ds(static_cast<GDALDataset*>(
+      GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  if (!ds) throw std::runtime_error(path + ": cannot open: " + gdal_message());
+  if (band < 1 || band > ds->GetRasterCount())
+    throw std::runtime_error(path + ": no band " + std::to_string(band));
+  double gt[6];
+  ds->GetGeoTransform(gt);
+  grid.left = gt[0];
+  grid.top = gt[3];
+  grid.pixel = gt[1];
+  grid.cols = ds->GetRasterXSize();
+  grid.rows = ds->GetRasterYSize();
+  const char* wkt = ds->GetProjectionRef();
+  grid.crs_wkt = wkt ? wkt : "";
+  std::vector<float> out(static_cast<std::size_t>(grid.cols) * static_cast<std::size_t>(grid.rows));
+  GDALRasterBand* b = ds->GetRasterBand(band);
+  if (b->RasterIO(GF_Read, 0, 0, grid.cols, grid.rows, out.data(), grid.cols, grid.rows,
+                  GDT_Float32, 0, 0) != CE_None) {
+    throw std::runtime_error(path + ": cannot read: " + gdal_message());
+  }
+  if (nodata) {
+    int has = 0;
+    *nodata = b->GetNoDataValue(&has);
+    if (!has) *nodata = std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
+}  // namespace canyon::store

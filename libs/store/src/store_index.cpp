@@ -1,0 +1,524 @@
+#include "canyon/store/store_index.hpp"
+
+#include <ogr_spatialref.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "canyon/core/digest.hpp"
+#include "gpkg_geometry.hpp"
+#include "sqlite_db.hpp"
+#include "store_migrations.hpp"
+
+namespace canyon::store {
+namespace {
+
+std::string wkt1_of_epsg(int code) {
+  OGRSpatialReference srs;
+  if (srs.importFromEPSG(code) != OGRERR_NONE) return "undefined";
+  char* wkt = nullptr;
+  srs.exportToWkt(&wkt);
+  std::string out = wkt ? wkt : "undefined";
+  CPLFree(wkt);
+  return out;
+}
+
+std::string meta(const sql::Db& db, const char* key) {
+  sql::Stmt s(db, "SELECT value FROM store_meta WHERE key = ?");
+  s.bind(1, key);
+  return s.step() ? s.text(0) : "";
+}
+
+void set_meta(const sql::Db& db, const std::string& key, const std::string& value) {
+  sql::Stmt s(db, "INSERT OR REPLACE INTO store_meta(key, value) VALUES (?, ?)");
+  s.bind(1, key).bind(2, value).run();
+}
+
+bool has_table(const sql::Db& db, const char* name) {
+  sql::Stmt s(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?");
+  s.bind(1, name);
+  return s.step();
+}
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string GridDefinition::key() const {
+  std::ostringstream o;
+  o << "srs=" << srs_id << ";origin=" << fmt(origin_x) << "," << fmt(origin_y)
+    << ";res=" << fmt(resolution_m) << ";tile=" << tile_size << ";cells=" << cells_x << "x"
+    << cells_y << ";crs_sha256=" << sha256_hex(crs_wkt);
+  return o.str();
+}
+
+std::string utc_now_iso8601() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+struct StoreIndex::Impl {
+  sql::Db db;
+  int version = 0;
+};
+
+int StoreIndex::latest_schema_version() {
+  return static_cast<int>(migrations().size());
+}
+
+StoreIndex::StoreIndex(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  if (auto dir = std::filesystem::path(path).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir);
+  impl_->db = sql::Db(path);
+  sql::Db& db = impl_->db;
+  db.exec("PRAGMA journal_mode = WAL");
+  // NORMAL in WAL mode: a commit is durable once the WAL is synced at checkpoints; a power cut
+  // may lose the last transactions but never corrupts. A lost unit row is simply recomputed.
+  db.exec("PRAGMA synchronous = NORMAL");
+  db.exec("PRAGMA foreign_keys = OFF");
+  int version = 0;
+  if (has_table(db, "store_meta")) {
+    version = std::stoi("0" + meta(db, "schema_version"));
+  } else {
+    sql::Stmt s(db, "SELECT count(*) FROM sqlite_master");
+    s.step();
+    if (s.integer(0) != 0)
+      throw std::runtime_error(path + ": not a canyon store index (it has other tables)");
+  }
+  const int latest = latest_schema_version();
+  if (version > latest) {
+    throw std::runtime_error(path + ": index schema version " + std::to_string(version) +
+                             " is newer than this canyon's (" + std::to_string(latest) +
+                             "); use a newer canyon");
+  }
+  for (int v = version; v < latest; ++v) {
+    sql::Transaction tx(db);
+    db.exec(migrations()[static_cast<std::size_t>(v)].sql);
+    set_meta(db, "schema_version", std::to_string(v + 1));
+    if (v == 0) {
+      set_meta(db, "created_at", utc_now_iso8601());
+      sql::Stmt srs(db,
+                    "INSERT OR IGNORE INTO gpkg_spatial_ref_sys VALUES "
+                    "('WGS 84 geodetic', 4326, 'EPSG', 4326, ?, 'longitude/latitude on WGS 84')");
+      srs.bind(1, wkt1_of_epsg(4326)).run();
+    }
+    tx.commit();
+  }
+  impl_->version = latest;
+}
+
+StoreIndex::~StoreIndex() = default;
+StoreIndex::StoreIndex(StoreIndex&&) noexcept = default;
+
+const std::string& StoreIndex::path() const {
+  return impl_->db.path();
+}
+int StoreIndex::schema_version() const {
+  return impl_->version;
+}
+
+std::optional<std::string> StoreIndex::grid_key() const {
+  std::string k = meta(impl_->db, "grid_key");
+  if (k.empty()) return std::nullopt;
+  return k;
+}
+
+void StoreIndex::define_grid(const GridDefinition& g, const std::vector<TileDef>& tiles) {
+  sql::Db& db = impl_->db;
+  const std::string key = g.key();
+  if (auto existing = grid_key()) {
+    if (*existing != key) {
+      throw std::invalid_argument(db.path() + ": the store holds another grid (" + *existing +
+                                  "), the job wants (" + key + "); use another store for this job");
+    }
+    return;
+  }
+  sql::Transaction tx(db);
+  const int srs = g.srs_id > 0 ? g.srs_id : 100000;  // GeoPackage: user-defined ids from 100000
+  {
+    sql::Stmt s(db, "INSERT OR IGNORE INTO gpkg_spatial_ref_sys VALUES (?, ?, ?, ?, ?, ?)");
+    s.bind(1, g.srs_name).bind(2, srs).bind(3, g.srs_id > 0 ? "EPSG" : "NONE");
+    s.bind(4, g.srs_id > 0 ? g.srs_id : srs).bind(5, g.crs_wkt).bind(6, "canyon working CRS");
+    s.run();
+  }
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  {
+    sql::Stmt s(db,
+                "INSERT INTO tiles (geom, tx, ty, x_min, y_min, x_max, y_max, nx, ny) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const TileDef& t : tiles) {
+      s.bind_blob(1, gpkg_rectangle(srs, t.x_min, t.y_min, t.x_max, t.y_max));
+      s.bind(2, t.tx).bind(3, t.ty).bind(4, t.x_min).bind(5, t.y_min).bind(6, t.x_max);
+      s.bind(7, t.y_max).bind(8, t.nx).bind(9, t.ny).run();
+      x0 = std::min(x0, t.x_min), y0 = std::min(y0, t.y_min);
+      x1 = std::max(x1, t.x_max), y1 = std::max(y1, t.y_max);
+    }
+  }
+  {
+    sql::Stmt s(db,
+                "INSERT INTO gpkg_contents (table_name, data_type, identifier, description, "
+                "min_x, min_y, max_x, max_y, srs_id) VALUES "
+                "('tiles', 'features', 'tiles', 'canyon tile grid', ?, ?, ?, ?, ?)");
+    s.bind(1, x0).bind(2, y0).bind(3, x1).bind(4, y1).bind(5, srs).run();
+    sql::Stmt c(db,
+                "INSERT INTO gpkg_geometry_columns VALUES ('tiles', 'geom', 'POLYGON', ?, 0, 0)");
+    c.bind(1, srs).run();
+  }
+  set_meta(db, "grid_key", key);
+  set_meta(db, "crs_wkt", g.crs_wkt);
+  set_meta(db, "srs_id", std::to_string(srs));
+  set_meta(db, "origin_x", fmt(g.origin_x));
+  set_meta(db, "origin_y", fmt(g.origin_y));
+  set_meta(db, "resolution_m", fmt(g.resolution_m));
+  set_meta(db, "tile_size_cells", std::to_string(g.tile_size));
+  set_meta(db, "cells_x", std::to_string(g.cells_x));
+  set_meta(db, "cells_y", std::to_string(g.cells_y));
+  tx.commit();
+}
+
+void StoreIndex::define_slots(const std::vector<SlotDef>& slots) {
+  sql::Transaction tx(impl_->db);
+  sql::Stmt s(impl_->db,
+              "INSERT INTO slots (id, start_utc, end_utc, epochs) VALUES (?, ?, ?, ?) "
+              "ON CONFLICT(id) DO UPDATE SET end_utc = excluded.end_utc, epochs = excluded.epochs");
+  for (const SlotDef& d : slots)
+    s.bind(1, d.id).bind(2, d.start_utc).bind(3, d.end_utc).bind(4, d.epochs).run();
+  tx.commit();
+}
+
+void StoreIndex::define_heights(const std::vector<HeightDef>& heights) {
+  sql::Transaction tx(impl_->db);
+  sql::Stmt s(impl_->db, "INSERT OR REPLACE INTO heights (idx, height_m, label) VALUES (?, ?, ?)");
+  for (const HeightDef& h : heights) s.bind(1, h.idx).bind(2, h.height_m).bind(3, h.label).run();
+  tx.commit();
+}
+
+long StoreIndex::begin_run(const RunInfo& r) {
+  sql::Stmt s(impl_->db,
+              "INSERT INTO runs (job_name, job_path, job_hash, inputs_json, shard, host, "
+              "started_at, status, units_total) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', ?)");
+  s.bind(1, r.job_name).bind(2, r.job_path).bind(3, r.job_hash).bind(4, r.inputs_json);
+  s.bind(5, r.shard).bind(6, r.host).bind(7, utc_now_iso8601()).bind(8, r.units_total).run();
+  return static_cast<long>(sqlite3_last_insert_rowid(impl_->db.raw()));
+}
+
+void StoreIndex::finish_run(long run, const std::string& status, long computed, long reused,
+                            long failed, const std::string& message) {
+  sql::Stmt s(impl_->db,
+              "UPDATE runs SET finished_at = ?, status = ?, units_computed = ?, units_reused = ?, "
+              "units_failed = ?, message = ? WHERE id = ?");
+  s.bind(1, utc_now_iso8601()).bind(2, status).bind(3, computed).bind(4, reused);
+  s.bind(5, failed).bind(6, message).bind(7, run).run();
+}
+
+void StoreIndex::set_expected(long run, const std::vector<std::pair<UnitKey, std::string>>& units) {
+  sql::Transaction tx(impl_->db);
+  sql::Stmt s(impl_->db,
+              "INSERT OR REPLACE INTO expected_units (slot_id, height_idx, tx, ty, fingerprint, "
+              "run_id) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const auto& [k, fp] : units)
+    s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty).bind(5, fp).bind(6, run).run();
+  tx.commit();
+}
+
+namespace {
+std::vector<RasterRow> raster_rows(const sql::Db& db, const UnitKey& k) {
+  sql::Stmt s(db,
+              "SELECT variable, path, band, sha256, min, mean, max, valid_cells FROM rasters "
+              "WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ? ORDER BY variable");
+  s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty);
+  std::vector<RasterRow> out;
+  while (s.step()) {
+    RasterRow r;
+    r.variable = s.text(0);
+    r.path = s.text(1);
+    r.band = static_cast<int>(s.integer(2));
+    r.sha256 = s.text(3);
+    if (!s.is_null(4)) r.min = s.real(4);
+    if (!s.is_null(5)) r.mean = s.real(5);
+    if (!s.is_null(6)) r.max = s.real(6);
+    r.valid_cells = static_cast<long>(s.integer(7));
+    out.push_back(r);
+  }
+  return out;
+}
+
+UnitRow unit_from(const sql::Db& db, const sql::Stmt& s) {
+  UnitRow u;
+  u.key = {s.text(0), static_cast<int>(s.integer(1)), static_cast<int>(s.integer(2)),
+           static_cast<int>(s.integer(3))};
+  u.fingerprint = s.text(4);
+  u.run_id = static_cast<long>(s.integer(5));
+  u.created_at = s.text(6);
+  u.compute_s = s.real(7);
+  u.cells = static_cast<long>(s.integer(8));
+  u.obstacle_cells = static_cast<long>(s.integer(9));
+  u.nofix_cells = static_cast<long>(s.integer(10));
+  u.rasters = raster_rows(db, u.key);
+  return u;
+}
+
+constexpr const char* kUnitColumns =
+    "u.slot_id, u.height_idx, u.tx, u.ty, u.fingerprint, u.run_id, u.created_at, u.compute_s, "
+    "u.cells, u.obstacle_cells, u.nofix_cells";
+}  // namespace
+
+std::optional<UnitRow> StoreIndex::unit(const UnitKey& k) const {
+  const std::string q = std::string("SELECT ") + kUnitColumns +
+                        " FROM units u WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ?";
+  sql::Stmt s(impl_->db, q.c_str());
+  s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty);
+  if (!s.step()) return std::nullopt;
+  return unit_from(impl_->db, s);
+}
+
+void StoreIndex::put_unit(const UnitRow& u) {
+  sql::Db& db = impl_->db;
+  sql::Transaction tx(db);
+  {
+    sql::Stmt s(db,
+                "INSERT OR REPLACE INTO units (slot_id, height_idx, tx, ty, fingerprint, run_id, "
+                "created_at, compute_s, cells, obstacle_cells, nofix_cells) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    s.bind(1, u.key.slot).bind(2, u.key.height).bind(3, u.key.tx).bind(4, u.key.ty);
+    s.bind(5, u.fingerprint).bind(6, u.run_id).bind(7, u.created_at).bind(8, u.compute_s);
+    s.bind(9, u.cells).bind(10, u.obstacle_cells).bind(11, u.nofix_cells).run();
+  }
+  {
+    sql::Stmt d(db,
+                "DELETE FROM rasters WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ?");
+    d.bind(1, u.key.slot).bind(2, u.key.height).bind(3, u.key.tx).bind(4, u.key.ty).run();
+    sql::Stmt s(db,
+                "INSERT INTO rasters (slot_id, height_idx, tx, ty, variable, path, band, sha256, "
+                "min, mean, max, valid_cells, created_at) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const RasterRow& r : u.rasters) {
+      s.bind(1, u.key.slot).bind(2, u.key.height).bind(3, u.key.tx).bind(4, u.key.ty);
+      s.bind(5, r.variable).bind(6, r.path).bind(7, r.band).bind(8, r.sha256);
+      s.bind_opt(9, r.min).bind_opt(10, r.mean).bind_opt(11, r.max);
+      s.bind(12, r.valid_cells).bind(13, u.created_at).run();
+    }
+  }
+  tx.commit();
+}
+
+std::vector<SlotState> StoreIndex::slot_states() const {
+  const sql::Db& db = impl_->db;
+  std::vector<SlotState> out;
+  sql::Stmt s(db,
+              "SELECT id, start_utc, end_utc, epochs, published_version, published_at FROM slots "
+              "ORDER BY start_utc");
+  while (s.step()) {
+    SlotState st;
+    st.slot = {s.text(0), s.text(1), s.text(2), static_cast<int>(s.integer(3))};
+    if (!s.is_null(4)) st.published_version = s.text(4);
+    if (!s.is_null(5)) st.published_at = s.text(5);
+    out.push_back(st);
+  }
+  sql::Stmt e(db,
+              "SELECT e.fingerprint, u.fingerprint = e.fingerprint FROM expected_units e "
+              "LEFT JOIN units u USING (slot_id, height_idx, tx, ty) WHERE e.slot_id = ? "
+              "ORDER BY e.height_idx, e.ty, e.tx");
+  for (SlotState& st : out) {
+    e.bind(1, st.slot.id);
+    Sha256 version;
+    while (e.step()) {
+      ++st.expected;
+      if (!e.is_null(1) && e.integer(1) == 1) ++st.done;
+      version.update_field(e.text(0));
+    }
+    e.reset();
+    st.version = version.hex();
+  }
+  return out;
+}
+
+std::vector<UnitRow> StoreIndex::expected_unit_rows(const std::string& slot) const {
+  const std::string q = std::string("SELECT ") + kUnitColumns +
+                        " FROM units u JOIN expected_units e USING (slot_id, height_idx, tx, ty) "
+                        "WHERE u.slot_id = ? AND u.fingerprint = e.fingerprint "
+                        "ORDER BY u.height_idx, u.ty, u.tx";
+  sql::Stmt s(impl_->db, q.c_str());
+  s.bind(1, slot);
+  std::vector<UnitRow> out;
+  while (s.step()) out.push_back(unit_from(impl_->db, s));
+  return out;
+}
+
+void StoreIndex::publish(const std::string& slot, const std::string& version, long run,
+                         const std::vector<MosaicRow>& mosaics) {
+  sql::Db& db = impl_->db;
+  sql::Transaction tx(db);
+  {
+    sql::Stmt d(db, "DELETE FROM mosaics WHERE slot_id = ?");
+    d.bind(1, slot).run();
+    sql::Stmt s(db,
+                "INSERT INTO mosaics (slot_id, height_idx, variable, path) VALUES (?, ?, ?, ?)");
+    for (const MosaicRow& m : mosaics)
+      s.bind(1, slot).bind(2, m.height).bind(3, m.variable).bind(4, m.path).run();
+  }
+  sql::Stmt p(db,
+              "UPDATE slots SET published_at = ?, published_run = ?, published_version = ? "
+              "WHERE id = ?");
+  p.bind(1, utc_now_iso8601()).bind(2, run).bind(3, version).bind(4, slot).run();
+  tx.commit();
+}
+
+std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
+  sql::Stmt s(impl_->db,
+              "SELECT height_idx, variable, path FROM mosaics WHERE slot_id = ? "
+              "ORDER BY height_idx, variable");
+  s.bind(1, slot);
+  std::vector<MosaicRow> out;
+  while (s.step()) out.push_back({static_cast<int>(s.integer(0)), s.text(1), s.text(2)});
+  return out;
+}
+
+std::vector<std::string> StoreIndex::referenced_paths() const {
+  sql::Stmt s(impl_->db,
+              "SELECT DISTINCT path FROM rasters UNION SELECT DISTINCT path FROM mosaics");
+  std::vector<std::string> out;
+  while (s.step()) out.push_back(s.text(0));
+  return out;
+}
+
+std::pair<std::vector<std::string>, std::vector<std::string>> StoreIndex::prune_before(
+    const std::string& cutoff_utc) {
+  sql::Db& db = impl_->db;
+  std::vector<std::string> slots, paths;
+  {
+    sql::Stmt s(db, "SELECT id FROM slots WHERE end_utc <= ? ORDER BY start_utc");
+    s.bind(1, cutoff_utc);
+    while (s.step()) slots.push_back(s.text(0));
+  }
+  sql::Transaction tx(db);
+  for (const std::string& id : slots) {
+    for (const char* q : {"SELECT DISTINCT path FROM rasters WHERE slot_id = ?",
+                          "SELECT path FROM mosaics WHERE slot_id = ?"}) {
+      sql::Stmt s(db, q);
+      s.bind(1, id);
+      while (s.step()) paths.push_back(s.text(0));
+    }
+    for (const char* q :
+         {"DELETE FROM rasters WHERE slot_id = ?", "DELETE FROM units WHERE slot_id = ?",
+          "DELETE FROM expected_units WHERE slot_id = ?", "DELETE FROM mosaics WHERE slot_id = ?",
+          "DELETE FROM slots WHERE id = ?"}) {
+      sql::Stmt s(db, q);
+      s.bind(1, id).run();
+    }
+  }
+  tx.commit();
+  return {paths, slots};
+}
+
+long StoreIndex::merge_fragment(const std::string& fragment_path) {
+  sql::Db& db = impl_->db;
+  {
+    // Opening it runs its migrations, so both sides have the same schema.
+    StoreIndex fragment(fragment_path);
+    const auto theirs = fragment.grid_key();
+    if (!theirs) return 0;
+    const auto ours = grid_key();
+    if (ours && *ours != *theirs) {
+      throw std::invalid_argument(fragment_path + ": fragment of another grid (" + *theirs +
+                                  ") than the store's (" + *ours + ")");
+    }
+  }
+  sql::Stmt attach(db, "ATTACH DATABASE ? AS frag");
+  attach.bind(1, fragment_path).run();
+  long merged = 0;
+  try {
+    sql::Transaction tx(db);
+    db.exec(
+        "INSERT OR IGNORE INTO gpkg_spatial_ref_sys SELECT * FROM frag.gpkg_spatial_ref_sys;"
+        "INSERT OR IGNORE INTO gpkg_contents SELECT * FROM frag.gpkg_contents;"
+        "INSERT OR IGNORE INTO gpkg_geometry_columns SELECT * FROM frag.gpkg_geometry_columns;"
+        "INSERT OR IGNORE INTO store_meta SELECT * FROM frag.store_meta;"
+        "INSERT OR IGNORE INTO tiles (geom, tx, ty, x_min, y_min, x_max, y_max, nx, ny) "
+        "  SELECT geom, tx, ty, x_min, y_min, x_max, y_max, nx, ny FROM frag.tiles;"
+        "INSERT INTO slots (id, start_utc, end_utc, epochs) "
+        "  SELECT id, start_utc, end_utc, epochs FROM frag.slots WHERE true "
+        "  ON CONFLICT(id) DO UPDATE SET end_utc = excluded.end_utc, epochs = excluded.epochs;"
+        "INSERT OR REPLACE INTO heights SELECT * FROM frag.heights;");
+    // Runs get new ids here; units follow their run.
+    std::map<long long, long long> run_ids;
+    {
+      sql::Stmt r(db,
+                  "SELECT id, job_name, job_path, job_hash, inputs_json, shard, host, started_at, "
+                  "finished_at, status, units_total, units_computed, units_reused, units_failed, "
+                  "message FROM frag.runs ORDER BY id");
+      sql::Stmt ins(db,
+                    "INSERT INTO runs (job_name, job_path, job_hash, inputs_json, shard, host, "
+                    "started_at, finished_at, status, units_total, units_computed, units_reused, "
+                    "units_failed, message) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      while (r.step()) {
+        for (int c = 1; c <= 14; ++c) {
+          if (r.is_null(c)) {
+            ins.bind_null(c);
+          } else if (c >= 10 && c <= 13) {
+            ins.bind(c, r.integer(c));
+          } else {
+            ins.bind(c, r.text(c));
+          }
+        }
+        ins.run();
+        run_ids[r.integer(0)] = sqlite3_last_insert_rowid(db.raw());
+      }
+    }
+    {
+      sql::Stmt e(
+          db, "SELECT slot_id, height_idx, tx, ty, fingerprint, run_id FROM frag.expected_units");
+      sql::Stmt ins(db, "INSERT OR REPLACE INTO expected_units VALUES (?, ?, ?, ?, ?, ?)");
+      while (e.step()) {
+        ins.bind(1, e.text(0)).bind(2, e.integer(1)).bind(3, e.integer(2)).bind(4, e.integer(3));
+        ins.bind(5, e.text(4)).bind(6, run_ids[e.integer(5)]).run();
+      }
+    }
+    {
+      sql::Stmt u(db,
+                  "SELECT slot_id, height_idx, tx, ty, fingerprint, run_id, created_at, compute_s, "
+                  "cells, obstacle_cells, nofix_cells FROM frag.units");
+      sql::Stmt ins(db, "INSERT OR REPLACE INTO units VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      while (u.step()) {
+        ins.bind(1, u.text(0)).bind(2, u.integer(1)).bind(3, u.integer(2)).bind(4, u.integer(3));
+        ins.bind(5, u.text(4)).bind(6, run_ids[u.integer(5)]).bind(7, u.text(6)).bind(8, u.real(7));
+        ins.bind(9, u.integer(8)).bind(10, u.integer(9)).bind(11, u.integer(10)).run();
+        ++merged;
+      }
+    }
+    db.exec(
+        "DELETE FROM rasters WHERE EXISTS (SELECT 1 FROM frag.units f WHERE "
+        "  f.slot_id = rasters.slot_id AND f.height_idx = rasters.height_idx AND "
+        "  f.tx = rasters.tx AND f.ty = rasters.ty);"
+        "INSERT INTO rasters SELECT * FROM frag.rasters;");
+    tx.commit();
+  } catch (...) {
+    db.exec("DETACH DATABASE frag");
+    throw;
+  }
+  db.exec("DETACH DATABASE frag");
+  return merged;
+}
+
+std::string StoreIndex::integrity_check() const {
+  sql::Stmt s(impl_->db, "PRAGMA integrity_check");
+  std::string out;
+  while (s.step()) out += (out.empty() ? "" : "; ") + s.text(0);
+  return out;
+}
+
+}  // namespace canyon::store

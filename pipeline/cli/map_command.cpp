@@ -1,0 +1,156 @@
+// canyon map JOB: run the map stage (tiles x slots x heights -> rasters + index).
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "canyon/core/error.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "job_file.hpp"
+#include "map_runner.hpp"
+
+namespace canyon::cli {
+namespace {
+
+constexpr int kExitInterrupted = 130;
+std::atomic<bool> g_interrupt{false};
+
+extern "C" void on_signal(int) {
+  g_interrupt.store(true);
+}
+
+struct MapFlags {
+  std::string job, store, shard;
+  bool force = false, no_progress = false, no_verify = false;
+};
+
+std::optional<long> env_long(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return std::nullopt;
+  char* end = nullptr;
+  const long x = std::strtol(v, &end, 10);
+  if (*end) throw std::invalid_argument(std::string(name) + "='" + v + "' is not an integer");
+  return x;
+}
+
+// --shard K/N (K from 0), else Slurm's array variables, else Kubernetes' Indexed Job index
+// (with CANYON_SHARD_COUNT, since Kubernetes does not export the completion count).
+std::optional<map::Shard> shard_from(const std::string& flag) {
+  map::Shard s;
+  if (!flag.empty()) {
+    const auto slash = flag.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("");
+      std::size_t a = 0, b = 0;
+      s.index = std::stoi(flag.substr(0, slash), &a);
+      s.count = std::stoi(flag.substr(slash + 1), &b);
+      if (a != slash || b != flag.size() - slash - 1) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--shard '" + flag + "': expected K/N, e.g. 0/4");
+    }
+  } else if (auto id = env_long("SLURM_ARRAY_TASK_ID")) {
+    const auto count = env_long("SLURM_ARRAY_TASK_COUNT");
+    if (!count)
+      throw std::invalid_argument("SLURM_ARRAY_TASK_ID is set without SLURM_ARRAY_TASK_COUNT");
+    s.index = static_cast<int>(*id - env_long("SLURM_ARRAY_TASK_MIN").value_or(0));
+    s.count = static_cast<int>(*count);
+  } else if (auto k = env_long("JOB_COMPLETION_INDEX")) {
+    const auto count = env_long("CANYON_SHARD_COUNT");
+    if (!count)
+      throw std::invalid_argument(
+          "JOB_COMPLETION_INDEX is set: set CANYON_SHARD_COUNT to the Job's completions");
+    s.index = static_cast<int>(*k);
+    s.count = static_cast<int>(*count);
+  } else {
+    return std::nullopt;
+  }
+  if (s.count < 1 || s.index < 0 || s.index >= s.count) {
+    throw std::invalid_argument("shard " + s.text() + ": need 0 <= K < N");
+  }
+  if (s.count == 1) return std::nullopt;
+  return s;
+}
+
+int run_map_command(const MapFlags& f) {
+  std::optional<map::Shard> shard;
+  try {
+    shard = shard_from(f.shard);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "canyon map: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  job::Job job;
+  try {
+    job = job::read_job(f.job);
+    job::validate_job(job);  // before any work: a bad job changes nothing in the store
+  } catch (const InputError& e) {
+    std::cerr << "canyon map: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);  // Slurm and Kubernetes stop jobs with SIGTERM
+  map::MapOptions o;
+  o.store_override = f.store;
+  o.force = f.force;
+  o.shard = shard;
+  o.progress = !f.no_progress;
+  o.verify = !f.no_verify;
+  o.interrupt = &g_interrupt;
+  map::MapOutcome r;
+  try {
+    r = map::run_map(job, o);
+  } catch (const InputError& e) {
+    std::cerr << "canyon map: error: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "canyon map: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  std::printf("store          %s\n", r.store.c_str());
+  std::printf("index          %s%s\n", r.index.c_str(),
+              shard ? "  (shard fragment: run `canyon store merge` when all shards are done)" : "");
+  std::printf("units          %ld in this run: %ld computed, %ld up to date, %ld failed\n",
+              r.units_total, r.computed, r.reused, r.failed);
+  if (r.computed) {
+    std::printf(
+        "computed       %.0f cells in %.1f s: %.0f cells/s, %.3g (cell, satellite) pairs/s\n",
+        r.cells_computed, r.seconds, r.cells_computed / r.seconds, r.pairs / r.seconds);
+  }
+  if (!shard) {
+    std::printf("published      %ld slot(s) in this run\n", r.slots_published);
+    std::printf(
+        "open in QGIS   %s/index.gpkg (layer 'tiles') and "
+        "%s/mosaics/<slot>/<height>/<variable>.vrt\n",
+        r.store.c_str(), r.store.c_str());
+  }
+  if (r.interrupted) {
+    std::cerr << "canyon map: interrupted; completed units are kept, re-run to resume\n";
+    return kExitInterrupted;
+  }
+  return r.failed ? kExitBadInput : kExitOk;
+}
+
+}  // namespace
+
+void register_map(CLI::App& app, int& result) {
+  auto f = std::make_shared<MapFlags>();
+  CLI::App* c = app.add_subcommand(
+      "map", "Run a map job: error and contact-point rasters per tile x slot x height + index");
+  c->add_option("JOB", f->job, "Job file (TOML, see schemas/job.md)")->required();
+  c->add_option("--store", f->store, "Store directory (overrides the job's output.store)");
+  c->add_flag("--force", f->force, "Recompute every unit, even those up to date");
+  c->add_option("--shard", f->shard,
+                "Compute only share K of N (K from 0); default from SLURM_ARRAY_TASK_ID/COUNT "
+                "or JOB_COMPLETION_INDEX + CANYON_SHARD_COUNT");
+  c->add_flag("--no-progress", f->no_progress, "No progress output on stderr");
+  c->add_flag("--no-verify", f->no_verify,
+              "Trust reused units' files without re-checking their checksums");
+  c->footer(
+      "Exit status: 0 done, 1 some units failed (or an input failed while loading), 2 bad job "
+      "file or options, 130 interrupted (re-run to resume).");
+  c->callback([f, &result] { result = run_map_command(*f); });
+}
+
+}  // namespace canyon::cli

@@ -1,0 +1,107 @@
+#include "map_inputs.hpp"
+
+#include <cmath>
+
+#include "canyon/core/digest.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/geo/local_frame.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+
+namespace canyon::map {
+namespace {
+// Version of the unit computation: bump when the physics or the raster content changes, so
+// stores made by an older canyon are recomputed rather than trusted.
+constexpr const char* kUnitModelVersion = "canyon-map-unit/1";
+}  // namespace
+
+MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), layout_(layout) {
+  city::LoadOptions load;
+  load.height_attribute = job.height_attribute;
+  load.target_crs = layout.area().crs;
+  model_ = city::load_city(job.building_files, load);
+
+  // Scene z = 0 is the ellipsoid: the model's ground datum sits at ellipsoidal height 0. Over a
+  // 20,000 km satellite range a few tens of metres of datum offset move look angles by < 1e-5 deg.
+  const auto& a = layout.area();
+  frame_ = std::make_unique<raytrace::SceneFrame>(
+      model_.crs, 0.5 * (a.min_x + a.max_x), 0.5 * (a.min_y + a.max_y), -model_.ground_elevation_m);
+
+  receiver::ReceiverConfig rc;
+  rc.correlator = receiver::correlator_from_string(job.receiver.correlator);
+  rc.spacing_chips = job.receiver.spacing_chips;
+  rc.attenuation_db = job.receiver.attenuation_db;
+  rc.bandwidth_mhz = job.receiver.bandwidth_mhz;
+  envelope_ = std::make_unique<receiver::MultipathEnvelope>(rc);
+
+  gnss::NavigationSet nav;
+  for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, job.time.start);
+  nav.finalize();
+  const receiver::ClockMode clock = job.receiver.clock_mode == "synchronized"
+                                        ? receiver::ClockMode::Synchronized
+                                        : receiver::ClockMode::Estimated;
+  const geo::EnuFrame enu(frame_->origin_geodetic());
+  for (const Slot& slot : layout.slots()) {
+    std::vector<EpochSky> epochs;
+    Sha256 digest;
+    for (const geo::GpsTime& t : slot.epochs) {
+      gnss::SkyQuery q;
+      q.time = t;
+      q.observer = frame_->origin_geodetic();
+      q.mask_deg = job.receiver.mask_deg;
+      q.explain_unavailable = false;
+      EpochSky e;
+      e.time = t;
+      std::vector<Eigen::Vector3d> los;
+      digest.update_int(t.ns());
+      for (const auto& s : gnss::compute_sky(nav, q).satellites) {
+        const geo::Ecef& p = *s.apparent_position;
+        e.ids.push_back(s.sat.to_string());
+        e.scene.push_back(frame_->from_ecef(p));
+        e.systems.push_back(static_cast<char>(s.sat.system));
+        e.weights.push_back(1.0);
+        los.push_back(enu.rotate_to_enu((p - enu.origin_ecef()).normalized()));
+        digest.update_field(e.ids.back());
+        for (int k = 0; k < 3; ++k) digest.update_int(std::llround(e.scene.back()[k] * 1000.0));
+      }
+      e.fixer = std::make_unique<receiver::LinearFixer>(los, e.systems, clock);
+      epochs.push_back(std::move(e));
+    }
+    slots_.push_back(std::move(epochs));
+    slot_digests_.push_back(digest.hex());
+  }
+
+  // Halo: a building can block or reflect a signal from elevation >= mask at a receiver at
+  // height z only within (top - z) / tan(mask) horizontally (a reflection point on a wall at
+  // distance d is at z + d tan(el) <= top, and the legs' blockers lie within that reach too).
+  // The mask is lowered by 0.1 deg because a cell's elevations differ slightly from the centre's.
+  double max_top = model_.ground_elevation_m;
+  for (const auto& b : model_.buildings) max_top = std::max(max_top, b.top_m);
+  const double mask = (job.receiver.mask_deg - 0.1) * geo::kDegToRad;
+  if (job.grid.halo_m >= 0) {
+    halo_m_ = job.grid.halo_m;
+  } else if (mask <= 0) {
+    halo_m_ = 1e7;  // every building
+  } else {
+    halo_m_ = std::max(0.0, max_top - layer_z(0)) / std::tan(mask) + 2 * job.grid.resolution_m;
+  }
+
+  Sha256 p;
+  p.update_field(kUnitModelVersion);
+  p.update_field(job.receiver.correlator).update_double(job.receiver.spacing_chips);
+  p.update_double(job.receiver.attenuation_db).update_double(job.receiver.bandwidth_mhz);
+  p.update_double(job.receiver.mask_deg).update_field(job.receiver.clock_mode);
+  p.update_double(job.receiver.max_pdop);
+  p.update_field(job.contact.method).update_double(halo_m_);
+  p.update_field(layout.grid_definition().key());
+  p.update_double(model_.ground_elevation_m);
+  parameters_digest_ = p.hex();
+}
+
+MapInputs::~MapInputs() = default;
+
+double MapInputs::layer_z(int height) const {
+  return model_.ground_elevation_m + layout_.heights()[static_cast<std::size_t>(height)].agl_m;
+}
+
+}  // namespace canyon::map

@@ -1,0 +1,66 @@
+#pragma once
+// Everything a map run shares between its units, loaded once: the city model in the working
+// CRS, the scene frame (one origin for the whole area, so every tile sees the satellites at the
+// same scene coordinates), the satellites of every epoch of every slot, the receiver envelope.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/raytrace/scene_frame.hpp"
+#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/linear_fixer.hpp"
+#include "job_file.hpp"
+#include "map_layout.hpp"
+
+namespace canyon::map {
+
+// Satellites above the mask at the area's centre at one epoch.
+struct EpochSky {
+  geo::GpsTime time;
+  std::vector<std::string> ids;
+  std::vector<raytrace::Vec3> scene;  // where the received signal left, in the scene frame
+  std::vector<int> systems;
+  std::vector<double> weights;  // 1 (equal weights, as the paper)
+  std::unique_ptr<receiver::LinearFixer> fixer;
+};
+
+class MapInputs {
+ public:
+  // Loads the job's buildings and navigation; throws InputError naming the file.
+  MapInputs(const job::Job& job, const MapLayout& layout);
+  ~MapInputs();
+
+  const job::Job& job() const { return job_; }
+  const city::CityModel& model() const { return model_; }
+  const raytrace::SceneFrame& frame() const { return *frame_; }
+  const receiver::MultipathEnvelope& envelope() const { return *envelope_; }
+  const std::vector<EpochSky>& epochs(int slot) const {
+    return slots_[static_cast<std::size_t>(slot)];
+  }
+  // Scene elevation of a height layer: the model's ground datum + the height above ground.
+  double layer_z(int height) const;
+  // Buildings within this distance of a tile are in its scene (see halo_m()).
+  double halo_m() const { return halo_m_; }
+  // Digests: of a slot's satellites (ids and scene positions to 1 mm), and of the run-wide
+  // parameters a unit depends on (receiver, mask, grid, CP method).
+  const std::string& slot_digest(int slot) const {
+    return slot_digests_[static_cast<std::size_t>(slot)];
+  }
+  const std::string& parameters_digest() const { return parameters_digest_; }
+
+ private:
+  const job::Job& job_;
+  city::CityModel model_;
+  std::unique_ptr<raytrace::SceneFrame> frame_;
+  std::unique_ptr<receiver::MultipathEnvelope> envelope_;
+  std::vector<std::vector<EpochSky>> slots_;
+  std::vector<std::string> slot_digests_;
+  std::string parameters_digest_;
+  double halo_m_ = 0;
+  const MapLayout& layout_;
+};
+
+}  // namespace canyon::map

@@ -1,0 +1,115 @@
+#include "map_layout.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace canyon::map {
+
+std::string slot_id(geo::GpsTime start) {
+  std::string out;
+  for (char c : geo::format_iso8601(start))  // 2026-04-27T14:00:00Z -> 20260427T140000Z
+    if (c != '-' && c != ':') out.push_back(c);
+  return out;
+}
+
+std::string height_label(double agl_m) {
+  char buf[32];
+  if (agl_m == std::floor(agl_m) && agl_m < 1e6) {
+    std::snprintf(buf, sizeof buf, "h%03dm", static_cast<int>(agl_m));
+  } else {
+    std::snprintf(buf, sizeof buf, "h%06.2fm", agl_m);
+  }
+  return buf;
+}
+
+MapLayout::MapLayout(const job::Job& job)
+    : area_(job::working_area(job)),
+      resolution_(job.grid.resolution_m),
+      tile_size_(job.grid.tile_size_cells) {
+  for (long ty = 0; ty < area_.tiles_y; ++ty) {
+    for (long tx = 0; tx < area_.tiles_x; ++tx) {
+      Tile t;
+      t.tx = static_cast<int>(tx);
+      t.ty = static_cast<int>(ty);
+      t.col0 = tx * tile_size_;
+      t.row0 = ty * tile_size_;
+      t.nx = static_cast<int>(std::min<long>(tile_size_, area_.cells_x - t.col0));
+      t.ny = static_cast<int>(std::min<long>(tile_size_, area_.cells_y - t.row0));
+      tiles_.push_back(t);
+    }
+  }
+  for (const auto& s : job.slots()) slots_.push_back({slot_id(s.start), s.start, s.end, s.epochs});
+  for (double h : job.grid.heights_m) heights_.push_back({h, height_label(h)});
+  for (int s = 0; s < static_cast<int>(slots_.size()); ++s)
+    for (int t = 0; t < static_cast<int>(tiles_.size()); ++t)
+      for (int h = 0; h < static_cast<int>(heights_.size()); ++h) units_.push_back({s, h, t});
+}
+
+raytrace::GridLayer MapLayout::layer(const Tile& t, double z) const {
+  raytrace::GridLayer g;
+  g.spacing = resolution_;
+  // Origin + (index + 1/2) * resolution: with a binary-fraction resolution (1, 2, 0.5 m) and an
+  // origin on a multiple of it this is exact, so a cell has the same coordinates in every tiling.
+  g.x0 = area_.origin_x + (static_cast<double>(t.col0) + 0.5) * resolution_;
+  g.y0 = area_.origin_y + (static_cast<double>(t.row0) + 0.5) * resolution_;
+  g.nx = t.nx;
+  g.ny = t.ny;
+  g.z = z;
+  return g;
+}
+
+store::GridDefinition MapLayout::grid_definition() const {
+  store::GridDefinition g;
+  g.crs_wkt = area_.crs_wkt;
+  g.srs_id = area_.epsg;
+  g.srs_name = area_.crs;
+  g.origin_x = area_.origin_x;
+  g.origin_y = area_.origin_y;
+  g.resolution_m = resolution_;
+  g.tile_size = tile_size_;
+  g.cells_x = area_.cells_x;
+  g.cells_y = area_.cells_y;
+  return g;
+}
+
+std::vector<store::TileDef> MapLayout::tile_defs() const {
+  std::vector<store::TileDef> out;
+  for (const Tile& t : tiles_) {
+    const double x0 = area_.origin_x + static_cast<double>(t.col0) * resolution_;
+    const double y0 = area_.origin_y + static_cast<double>(t.row0) * resolution_;
+    out.push_back(
+        {t.tx, t.ty, x0, y0, x0 + t.nx * resolution_, y0 + t.ny * resolution_, t.nx, t.ny});
+  }
+  return out;
+}
+
+store::UnitKey MapLayout::key(const UnitRef& u) const {
+  const Tile& t = tiles_[static_cast<std::size_t>(u.tile)];
+  return {slots_[static_cast<std::size_t>(u.slot)].id, u.height, t.tx, t.ty};
+}
+
+namespace {
+std::string tile_stem(const Tile& t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "t%04d_%04d", t.tx, t.ty);
+  return buf;
+}
+}  // namespace
+
+std::string MapLayout::raster_path(const UnitRef& u, const std::string& fp) const {
+  return "rasters/" + slots_[static_cast<std::size_t>(u.slot)].id + "/" +
+         heights_[static_cast<std::size_t>(u.height)].label + "/" +
+         tile_stem(tiles_[static_cast<std::size_t>(u.tile)]) + "_" + fp.substr(0, 12) + ".tif";
+}
+
+std::string MapLayout::mask_path(const UnitRef& u, const std::string& fp) const {
+  std::string p = raster_path(u, fp);
+  return p.substr(0, p.size() - 4) + "_mask.tif";
+}
+
+std::string MapLayout::mosaic_path(int slot, int height, const std::string& variable) const {
+  return "mosaics/" + slots_[static_cast<std::size_t>(slot)].id + "/" +
+         heights_[static_cast<std::size_t>(height)].label + "/" + variable + ".vrt";
+}
+
+}  // namespace canyon::map

@@ -1,0 +1,36 @@
+#pragma once
+// One work unit (tile x slot x height): at every cell and every epoch of the slot, ray classes
+// (fast engine) -> pseudorange errors (correlator envelope) -> least-squares fix error; then per
+// cell the slot's worst and mean horizontal error, the fewest satellites used, the worst HDOP,
+// and contact points at the worst error radius.
+
+#include <cstdint>
+#include <vector>
+
+#include "canyon/city/contact_points.hpp"
+#include "map_inputs.hpp"
+#include "tile_scene.hpp"
+
+namespace canyon::map {
+
+// Bits of the mask raster.
+enum MaskBit : std::uint8_t {
+  kObstacle = 1,  // the cell is inside a building at this height: no values
+  kNoFix = 2,     // no fix at any epoch of the slot: no error, no CP
+  kNoFixSome = 4  // no fix at some epochs (values are over the epochs with one)
+};
+
+constexpr float kNoData = -9999.0f;
+
+struct UnitResult {
+  int cols = 0, rows = 0;  // rasters are north-up: row 0 is the tile's northern row
+  std::vector<float> error_max_m, error_mean_m, cp, n_sats_used, hdop;
+  std::vector<std::uint8_t> mask;
+  long obstacle_cells = 0, nofix_cells = 0;
+  double pairs = 0;  // (cell, satellite) evaluations
+};
+
+UnitResult predict_unit(const MapInputs& inputs, const MapLayout& layout, const TileScene& scene,
+                        const UnitRef& unit, city::ContactMethod cp_method);
+
+}  // namespace canyon::map
