@@ -40,6 +40,14 @@ add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test
 add_test(NAME cli.city_probe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/city_probe_cli_test.sh"
                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
+canyon_test(city_tests
+  SOURCES city/contact_points_test.cpp
+  DEPS canyon::city)
+
+canyon_test(store_tests
+  SOURCES store/store_test.cpp
+  DEPS canyon::store canyon::core GDAL::GDAL)
+
 canyon_test(receiver_tests
   SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp
   DEPS canyon::receiver)
@@ -47,6 +55,8 @@ add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelop
                                    "$<TARGET_FILE:canyon>")
 
 canyon_test(pipeline_tests
-  SOURCES pipeline/job_file_test.cpp
-  DEPS canyon_job)
+  SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp
+  DEPS canyon_job canyon_map canyon::store canyon::city GDAL::GDAL nlohmann_json::nlohmann_json)
 target_compile_definitions(pipeline_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test.sh"
+                              "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")

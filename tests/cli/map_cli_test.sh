@@ -1,0 +1,155 @@
+#!/usr/bin/env bash
+# End-to-end checks of `canyon map` and `canyon store`: bad jobs fail before any work, kill -9
+# mid-run then re-run gives the same store as a clean run, shards + merge equal a local run,
+# Slurm/Kubernetes variables pick the shard, prune removes old slots.
+set -u
+canyon="$1"
+data="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+
+# A small patch of the Upper East Side: 6 heights x 9 tiles = 54 units, a few seconds.
+job() {  # job NAME STORE [EXTRA_GRID_LINE] [NAV] [START] [BBOX]
+  cat >"$tmp/$1.toml" <<TOML
+[job]
+name = "$1"
+[area]
+bbox = ${6:-[-73.9556, 40.7795, -73.9546, 40.7802]}
+[grid]
+resolution_m = 2
+tile_size_cells = 16
+heights_m = [2, 10, 20, 30, 45, 60]
+${3:-}
+[time]
+start = "${5:-2026-04-27T14:00:00Z}"
+end = "${5:-2026-04-27T14:00:00Z}"
+slot_minutes = 60
+epochs_per_slot = 2
+[buildings]
+files = ["$data/city/manhattan_ues_osm.geojson"]
+[navigation]
+files = ["${4:-$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz}"]
+[output]
+store = "$2"
+TOML
+  # end = start + 1 h (sed keeps the heredoc readable)
+  sed -i "0,/^end = \"\\(.*\\)T14:/s//end = \"\\1T15:/" "$tmp/$1.toml"
+  echo "$tmp/$1.toml"
+}
+
+# Published content of a store: every unit's rasters' checksums, in key order.
+content() {
+  sqlite3 "$1/index.gpkg" "SELECT r.slot_id, r.height_idx, r.tx, r.ty, r.variable, r.sha256
+    FROM rasters r JOIN units u USING (slot_id, height_idx, tx, ty)
+    JOIN expected_units e USING (slot_id, height_idx, tx, ty)
+    WHERE u.fingerprint = e.fingerprint ORDER BY 1, 2, 3, 4, 5"
+}
+
+# --- bad jobs: exit 2, a precise message, nothing written
+bad() {  # bad NAME EXPECTED_WORDS  (job file already at $tmp/NAME.toml)
+  "$canyon" map "$tmp/$1.toml" >/dev/null 2>"$tmp/$1.err"
+  local rc=$?
+  check "bad job $1: exit 2" test $rc -eq 2
+  check "bad job $1: says '$2'" grep -q -- "$2" "$tmp/$1.err"
+  check "bad job $1: no store written" test ! -e "$tmp/$1-store"
+}
+job unknown "$tmp/unknown-store" "colour = 3" >/dev/null
+bad unknown "unknown.toml:9: unknown key 'grid.colour'"
+job wrongtype "$tmp/wrongtype-store" >/dev/null
+sed -i 's/^resolution_m = 2/resolution_m = "two"/' "$tmp/wrongtype.toml"
+bad wrongtype "wrongtype.toml:6: 'grid.resolution_m': expected a number"
+job nonav "$tmp/nonav-store" "" "$data/gnss/brdc1170.26n" "2026-05-20T14:00:00Z" >/dev/null
+bad nonav "no navigation data for the slot starting 2026-05-20T14:00:00Z"
+job outside "$tmp/outside-store" "" "" "" "[-73.90, 40.70, -73.89, 40.71]" >/dev/null
+bad outside "does not overlap the buildings' extent"
+job heights "$tmp/heights-store" >/dev/null
+sed -i 's/^heights_m = .*/heights_m = [2, 30, 10]/' "$tmp/heights.toml"
+bad heights "'grid.heights_m': heights must be strictly increasing"
+
+# --- a clean run, a no-op re-run, a verified store
+clean=$(job clean "$tmp/clean-store")
+"$canyon" map "$clean" --no-progress >"$tmp/clean.out" 2>"$tmp/clean.err"
+check "clean run exit 0" test $? -eq 0
+check "clean run: 54 units computed" grep -q "54 computed, 0 up to date, 0 failed" "$tmp/clean.out"
+check "clean run: says where the store is and how to open it" grep -q "open in QGIS" "$tmp/clean.out"
+"$canyon" map "$clean" --no-progress >"$tmp/rerun.out" 2>"$tmp/rerun.err"
+check "re-run computes nothing and says so" grep -q "nothing to compute" "$tmp/rerun.err"
+check "re-run: 0 computed" grep -q "0 computed, 54 up to date" "$tmp/rerun.out"
+"$canyon" store verify "$tmp/clean-store" >"$tmp/verify.out"
+check "store verify ok" test $? -eq 0
+check "store verify: integrity ok" grep -q "index integrity  ok" "$tmp/verify.out"
+content "$tmp/clean-store" >"$tmp/clean.content"
+check "clean store has 54 x 6 raster rows" test "$(wc -l <"$tmp/clean.content")" -eq 324
+
+# --- kill -9 at several points, then re-run: the store ends identical to the clean run
+killed=$(job killed "$tmp/killed-store")
+trials=0
+survived=0
+for delay in 0.3 0.8 1.3 1.8 2.5; do
+  "$canyon" map "$killed" --no-progress >/dev/null 2>&1 &
+  pid=$!
+  sleep "$delay"
+  kill -9 "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  trials=$((trials + 1))
+  if [ -f "$tmp/killed-store/index.gpkg" ]; then
+    ok=$(sqlite3 "$tmp/killed-store/index.gpkg" "PRAGMA integrity_check")
+    [ "$ok" = "ok" ] && survived=$((survived + 1))
+  else
+    survived=$((survived + 1))  # killed before the index existed
+  fi
+done
+check "index intact after each of $trials kill -9 ($survived)" test "$survived" -eq "$trials"
+"$canyon" map "$killed" --no-progress >"$tmp/resume.out" 2>&1
+check "resume after kill -9 exit 0" test $? -eq 0
+content "$tmp/killed-store" >"$tmp/killed.content"
+check "killed + resumed store equals the clean run" cmp -s "$tmp/clean.content" "$tmp/killed.content"
+check "no .part files left" test -z "$(find "$tmp/killed-store" -name '*.part')"
+"$canyon" store verify "$tmp/killed-store" >/dev/null
+check "killed + resumed store verifies" test $? -eq 0
+
+# --- a corrupted raster is detected and recomputed
+victim=$(find "$tmp/killed-store/rasters" -name '*_mask.tif' | head -1)
+printf 'garbage' | dd of="$victim" bs=1 seek=200 conv=notrunc 2>/dev/null
+"$canyon" store verify "$tmp/killed-store" >/dev/null
+check "store verify catches a corrupted raster" test $? -eq 1
+"$canyon" map "$killed" --no-progress >"$tmp/repair.out" 2>"$tmp/repair.err"
+check "corrupted raster recomputed" grep -q "does not match its checksum" "$tmp/repair.err"
+check "repair: exactly one unit computed" grep -q " 1 computed, 53 up to date" "$tmp/repair.out"
+content "$tmp/killed-store" >"$tmp/repaired.content"
+check "repaired store equals the clean run" cmp -s "$tmp/clean.content" "$tmp/repaired.content"
+
+# --- shards: two by flag, one more via Slurm's variables on a 3-way split, then merge
+sharded=$(job sharded "$tmp/sharded-store")
+"$canyon" map "$sharded" --shard 0/2 --no-progress >"$tmp/s0.out" 2>&1
+check "shard 0/2 exit 0" test $? -eq 0
+check "shard 0/2 computes 27 units" grep -q "27 computed" "$tmp/s0.out"
+check "shard writes its own fragment" test -f "$tmp/sharded-store/fragments/shard-0-of-2.gpkg"
+SLURM_ARRAY_TASK_ID=11 SLURM_ARRAY_TASK_MIN=10 SLURM_ARRAY_TASK_COUNT=2 \
+  "$canyon" map "$sharded" --no-progress >"$tmp/s1.out" 2>&1
+check "Slurm array task 11 of 10-11 is shard 1/2" test -f "$tmp/sharded-store/fragments/shard-1-of-2.gpkg"
+"$canyon" store merge "$tmp/sharded-store" >"$tmp/merge.out"
+check "merge exit 0" test $? -eq 0
+check "merge publishes the slot" grep -q "published 1 slot" "$tmp/merge.out"
+check "fragments removed after merge" test -z "$(ls "$tmp/sharded-store/fragments" 2>/dev/null)"
+content "$tmp/sharded-store" >"$tmp/sharded.content"
+check "sharded + merged store equals the local run" cmp -s "$tmp/clean.content" "$tmp/sharded.content"
+JOB_COMPLETION_INDEX=0 "$canyon" map "$sharded" --no-progress >/dev/null 2>"$tmp/k8s.err"
+check "Kubernetes index without CANYON_SHARD_COUNT: exit 2" test $? -eq 2
+check "... and says what to set" grep -q "CANYON_SHARD_COUNT" "$tmp/k8s.err"
+"$canyon" map "$sharded" --shard 2/2 >/dev/null 2>&1
+check "--shard 2/2 is exit 2" test $? -eq 2
+
+# --- prune: the 2026-04-27 slot is older than 7 days
+"$canyon" store info "$tmp/clean-store" >"$tmp/info.out"
+check "store info lists the published slot" grep -q "20260427T140000Z .* 54/54" "$tmp/info.out"
+"$canyon" store prune "$tmp/clean-store" --older-than 7d >"$tmp/prune.out"
+check "prune exit 0" test $? -eq 0
+check "prune removed the slot" grep -q "pruned 1 slot" "$tmp/prune.out"
+check "prune removed its files" test ! -e "$tmp/clean-store/rasters/20260427T140000Z"
+check "index has no slot left" test "$(sqlite3 "$tmp/clean-store/index.gpkg" 'SELECT count(*) FROM slots')" -eq 0
+"$canyon" store prune "$tmp/clean-store" --older-than soon >/dev/null 2>&1
+check "prune with a bad age: exit 1" test $? -eq 1
+
+finish map
