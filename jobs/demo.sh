@@ -1,37 +1,45 @@
 #!/usr/bin/env bash
-# Demo job on the shared data (../shared/datasets): where every GNSS satellite is over the
-# Upper East Side of Manhattan on 2026-04-27 at 14:00 UTC, from the multi-GNSS broadcast
-# ephemeris; what an almanac predicts for GPS at the same place days ahead; and what a receiver
-# 2 m above a street there sees (blocked, reflected, multipath) and how far its fix is off.
-# (The full map + plan demo replaces this once the map and planner stages exist.)
+# Demo on the shared data (../shared/datasets): the map stage of jobs/demo.toml end to end —
+# the Upper East Side of Manhattan, 2026-04-27 14:00-15:00 UTC, multi-GNSS broadcast ephemeris,
+# 2 m grid, 10 height layers — into a GIS tile store (COG rasters, VRT mosaics, GeoPackage
+# index), then a look at what it holds. Re-running it is a no-op (the store is up to date).
+# The route-planning half of the demo arrives with the planner stage (issue 6).
 # Usage: jobs/demo.sh [path/to/canyon]   (run from the repository root)
 set -euo pipefail
 canyon="${1:-build/release/canyon}"
-data="../shared/datasets/gnss"
-out="${CANYON_DEMO_OUT:-build/demo}"
-mkdir -p "$out"
+job="jobs/demo.toml"
+store="build/demo-store"  # output.store of jobs/demo.toml, relative to the repository
 
-echo "== canyon sky: multi-GNSS broadcast ephemeris, Manhattan UES, 10 deg mask"
-"$canyon" sky --nav "$data/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" \
-  --time 2026-04-27T14:00:00Z --at 40.7736,-73.9566,30 --mask 10 --format table 2>"$out/sky.log"
-"$canyon" sky --nav "$data/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" \
-  --time 2026-04-27T14:00:00Z --at 40.7736,-73.9566,30 --mask 10 --format csv \
-  >"$out/sky_2026-04-27T14.csv" 2>/dev/null
-echo "(satellites without a usable orbit: see $out/sky.log)"
+echo "== canyon job check $job"
+"$canyon" job check "$job"
 
 echo
-echo "== canyon sky: GPS from the YUMA almanac (week 2180), 3 days after its toa"
-"$canyon" sky --nav "$data/almanac.yuma.week0132.147456.txt" \
-  --time 2021-10-21T12:00:00Z --at 40.7736,-73.9566,30 --mask 10 --format table 2>/dev/null
+echo "== canyon map $job"
+"$canyon" map "$job"
 
 echo
-echo "== canyon probe: 2 m above a UES street (Manhattan OSM model): ray classes, reflections, fix"
+echo "== canyon store info $store"
+"$canyon" store info "$store"
+
+slot=$(ls "$store/mosaics" | sort | tail -1)
+vrt="$store/mosaics/$slot/h002m/error_max_m.vrt"
+echo
+echo "== worst horizontal error 2 m above ground, slot $slot (gdalinfo -stats)"
+gdalinfo -stats "$vrt" | grep -E "Size is|STATISTICS_(MINIMUM|MEAN|MAXIMUM)" || true
+
+echo
+echo "== one receiver 2 m above a UES street at 14:00: ray classes, reflections, fix (canyon probe)"
 "$canyon" probe --buildings ../shared/datasets/city/manhattan_ues_osm.geojson \
-  --nav "$data/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time 2026-04-27T14:00:00Z \
-  --at 40.7810,-73.9550,2 --agl --format table
-"$canyon" probe --buildings ../shared/datasets/city/manhattan_ues_osm.geojson \
-  --nav "$data/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time 2026-04-27T14:00:00Z \
-  --at 40.7810,-73.9550,2 --agl --format json >"$out/probe_street.json"
+  --nav ../shared/datasets/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz \
+  --time 2026-04-27T14:00:00Z --at 40.7810,-73.9550,2 --agl --format table | tail -3
 
-echo
-echo "demo outputs in $out/"
+cat <<TXT
+
+The store is at $store:
+  index.gpkg                                   GeoPackage index; layer 'tiles' is the tile grid
+  mosaics/<slot>/<height>/<variable>.vrt       one mosaic per slot, height and variable
+  rasters/<slot>/<height>/t<x>_<y>_<id>.tif    per-tile COGs (5 Float32 bands) + _mask.tif
+Open in QGIS: Layer > Add Layer > Add Raster Layer > $vrt
+  (and Add Vector Layer > $store/index.gpkg for the tile grid). Variables: error_max_m,
+  error_mean_m, cp, n_sats_used, hdop, mask (bits: 1 obstacle, 2 no fix, 4 no fix at some epochs).
+TXT

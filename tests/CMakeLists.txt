@@ -60,3 +60,9 @@ canyon_test(pipeline_tests
 target_compile_definitions(pipeline_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+
+# A real single-node Slurm cluster runs the demo job as a 4-task array (needs root and the Slurm
+# packages scripts/setup installs; ~1 min).
+add_test(NAME cluster.slurm_array COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_array_test.sh"
+                                          "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(cluster.slurm_array PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
