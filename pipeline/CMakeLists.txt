@@ -28,11 +28,12 @@ add_executable(canyon
   cli/job_command.cpp
   cli/map_command.cpp
   cli/store_command.cpp
+  cli/gridbench_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon_map canyon_job canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
+target_link_libraries(canyon PRIVATE canyon_map canyon_job canyon::plan canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

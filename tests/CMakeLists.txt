@@ -48,6 +48,10 @@ canyon_test(store_tests
   SOURCES store/store_test.cpp
   DEPS canyon::store canyon::core GDAL::GDAL)
 
+canyon_test(plan_tests
+  SOURCES plan/search_test.cpp
+  DEPS canyon::plan canyon::core)
+
 canyon_test(receiver_tests
   SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp
   DEPS canyon::receiver)

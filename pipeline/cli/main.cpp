@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   canyon::cli::register_job(app, result);
   canyon::cli::register_map(app, result);
   canyon::cli::register_store(app, result);
+  canyon::cli::register_gridbench(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

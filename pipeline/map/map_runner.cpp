@@ -212,7 +212,11 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
 MapOutcome run_map(const job::Job& job, const MapOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   MapOutcome out;
-  const std::string store_dir = o.store_override.empty() ? job.store : o.store_override;
+  // Absolute, so paths written into mosaics and logs do not depend on the working directory.
+  const std::string store_dir =
+      fs::absolute(o.store_override.empty() ? job.store : o.store_override)
+          .lexically_normal()
+          .string();
   out.store = store_dir;
   const MapLayout layout(job);
   std::cerr << "canyon map: loading buildings and navigation\n";

@@ -3,7 +3,7 @@
 # mid-run then re-run gives the same store as a clean run, shards + merge equal a local run,
 # Slurm/Kubernetes variables pick the shard, prune removes old slots.
 set -u
-canyon="$1"
+canyon="$(realpath "$1")"
 data="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -38,13 +38,6 @@ TOML
   echo "$tmp/$1.toml"
 }
 
-# Published content of a store: every unit's rasters' checksums, in key order.
-content() {
-  sqlite3 "$1/index.gpkg" "SELECT r.slot_id, r.height_idx, r.tx, r.ty, r.variable, r.sha256
-    FROM rasters r JOIN units u USING (slot_id, height_idx, tx, ty)
-    JOIN expected_units e USING (slot_id, height_idx, tx, ty)
-    WHERE u.fingerprint = e.fingerprint ORDER BY 1, 2, 3, 4, 5"
-}
 
 # --- bad jobs: exit 2, a precise message, nothing written
 bad() {  # bad NAME EXPECTED_WORDS  (job file already at $tmp/NAME.toml)
@@ -79,8 +72,18 @@ check "re-run: 0 computed" grep -q "0 computed, 54 up to date" "$tmp/rerun.out"
 "$canyon" store verify "$tmp/clean-store" >"$tmp/verify.out"
 check "store verify ok" test $? -eq 0
 check "store verify: integrity ok" grep -q "index integrity  ok" "$tmp/verify.out"
-content "$tmp/clean-store" >"$tmp/clean.content"
+store_content "$tmp/clean-store" >"$tmp/clean.content"
 check "clean store has 54 x 6 raster rows" test "$(wc -l <"$tmp/clean.content")" -eq 324
+
+# --- a relative --store from another directory; the mosaics still open from anywhere
+(cd "$tmp" && "$canyon" map "$clean" --store rel-store --no-progress >/dev/null 2>&1)
+check "relative --store: exit 0" test $? -eq 0
+store_content "$tmp/rel-store" >"$tmp/rel.content"
+check "relative --store: same content as the clean run" cmp -s "$tmp/clean.content" "$tmp/rel.content"
+vrt=$(find "$tmp/rel-store/mosaics" -name error_max_m.vrt | head -1)
+(cd / && gdalinfo "$vrt" >"$tmp/vrt.info" 2>&1)
+check "mosaic VRT opens from another directory" grep -q "Size is 4[0-9], [34][0-9]" "$tmp/vrt.info"
+check "mosaic VRT refers to its tiles relatively" grep -q 'relativeToVRT="1"' "$vrt"
 
 # --- kill -9 at several points, then re-run: the store ends identical to the clean run
 killed=$(job killed "$tmp/killed-store")
@@ -103,7 +106,7 @@ done
 check "index intact after each of $trials kill -9 ($survived)" test "$survived" -eq "$trials"
 "$canyon" map "$killed" --no-progress >"$tmp/resume.out" 2>&1
 check "resume after kill -9 exit 0" test $? -eq 0
-content "$tmp/killed-store" >"$tmp/killed.content"
+store_content "$tmp/killed-store" >"$tmp/killed.content"
 check "killed + resumed store equals the clean run" cmp -s "$tmp/clean.content" "$tmp/killed.content"
 check "no .part files left" test -z "$(find "$tmp/killed-store" -name '*.part')"
 "$canyon" store verify "$tmp/killed-store" >/dev/null
@@ -117,7 +120,7 @@ check "store verify catches a corrupted raster" test $? -eq 1
 "$canyon" map "$killed" --no-progress >"$tmp/repair.out" 2>"$tmp/repair.err"
 check "corrupted raster recomputed" grep -q "does not match its checksum" "$tmp/repair.err"
 check "repair: exactly one unit computed" grep -q " 1 computed, 53 up to date" "$tmp/repair.out"
-content "$tmp/killed-store" >"$tmp/repaired.content"
+store_content "$tmp/killed-store" >"$tmp/repaired.content"
 check "repaired store equals the clean run" cmp -s "$tmp/clean.content" "$tmp/repaired.content"
 
 # --- shards: two by flag, one more via Slurm's variables on a 3-way split, then merge
@@ -133,7 +136,7 @@ check "Slurm array task 11 of 10-11 is shard 1/2" test -f "$tmp/sharded-store/fr
 check "merge exit 0" test $? -eq 0
 check "merge publishes the slot" grep -q "published 1 slot" "$tmp/merge.out"
 check "fragments removed after merge" test -z "$(ls "$tmp/sharded-store/fragments" 2>/dev/null)"
-content "$tmp/sharded-store" >"$tmp/sharded.content"
+store_content "$tmp/sharded-store" >"$tmp/sharded.content"
 check "sharded + merged store equals the local run" cmp -s "$tmp/clean.content" "$tmp/sharded.content"
 JOB_COMPLETION_INDEX=0 "$canyon" map "$sharded" --no-progress >/dev/null 2>"$tmp/k8s.err"
 check "Kubernetes index without CANYON_SHARD_COUNT: exit 2" test $? -eq 2

@@ -99,14 +99,8 @@ check "merge published the slot" grep -q "published 1 slot" canyon-merge-*.log
 
 "$canyon" map "$repo/jobs/demo.toml" --store "$tmp/local-store" --no-progress >"$tmp/local.out" 2>&1
 check "local run exit 0" test $? -eq 0
-content() {
-  sqlite3 "$1/index.gpkg" "SELECT r.slot_id, r.height_idx, r.tx, r.ty, r.variable, r.sha256
-    FROM rasters r JOIN units u USING (slot_id, height_idx, tx, ty)
-    JOIN expected_units e USING (slot_id, height_idx, tx, ty)
-    WHERE u.fingerprint = e.fingerprint ORDER BY 1, 2, 3, 4, 5"
-}
-content "$tmp/cluster-store" >"$tmp/cluster.content"
-content "$tmp/local-store" >"$tmp/local.content"
+store_content "$tmp/cluster-store" >"$tmp/cluster.content"
+store_content "$tmp/local-store" >"$tmp/local.content"
 check "merged store has every unit ($(wc -l <"$tmp/cluster.content") raster rows)" \
   test "$(wc -l <"$tmp/cluster.content")" -eq "$(wc -l <"$tmp/local.content")"
 check "merged Slurm store equals the local run" cmp -s "$tmp/cluster.content" "$tmp/local.content"

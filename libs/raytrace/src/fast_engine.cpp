@@ -55,7 +55,8 @@ class FastEngine final : public Engine {
       out.cls = SignalClass::BLOCKED;
       return out;
     }
-    return trace_outside(r, s, all_walls_);
+    Hints hints;
+    return trace_outside(r, s, all_walls_, hints);
   }
 
   GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats) const override {
@@ -78,11 +79,12 @@ class FastEngine final : public Engine {
         const int j0 = static_cast<int>(t / tiles_x) * kTile;
         const int i1 = std::min(grid.nx, i0 + kTile), j1 = std::min(grid.ny, j0 + kTile);
         const auto& walls = tile_walls[static_cast<std::size_t>(t)];
+        Hints hints;  // per tile and satellite: neighbouring cells share blockers
         for (int j = j0; j < j1; ++j) {
           for (int i = i0; i < i1; ++i) {
             const std::size_t c = static_cast<std::size_t>(j) * grid.nx + i;
             if (out.inside[c]) continue;
-            const TraceResult tr = trace_outside(grid.cell(i, j), sats[s], walls);
+            const TraceResult tr = trace_outside(grid.cell(i, j), sats[s], walls, hints);
             const std::size_t k = out.at(s, c);
             out.cls[k] = tr.cls;
             if (tr.reflection) {
@@ -150,10 +152,16 @@ class FastEngine final : public Engine {
     }
   }
 
+  // Last blockers found, tried first for the next receiver (see Scene::segment_blocked).
+  struct Hints {
+    int direct = -1, leg1 = -1, leg2 = -1;
+  };
+
   // The receiver is known to be outside every building.
-  TraceResult trace_outside(const Vec3& r, const Vec3& s, const std::vector<int>& walls) const {
+  TraceResult trace_outside(const Vec3& r, const Vec3& s, const std::vector<int>& walls,
+                            Hints& hints) const {
     TraceResult out;
-    out.blocked_by = scene_.segment_blocked(r, s);
+    out.blocked_by = scene_.segment_blocked(r, s, hints.direct);
     thread_local std::vector<Candidate> candidates;
     candidates.clear();
     Candidate c;
@@ -169,9 +177,9 @@ class FastEngine final : public Engine {
       const Vec3 to_p = cand.point - r;
       const double leg1 = to_p.norm();
       const Vec3 leg1_end = r + to_p * ((leg1 - kLegShrink) / leg1);
-      if (scene_.segment_blocked(r, leg1_end) >= 0) continue;
+      if (scene_.segment_blocked(r, leg1_end, hints.leg1) >= 0) continue;
       const Vec3 to_s = (s - cand.point).normalized();
-      if (scene_.segment_blocked(cand.point + kLegShrink * to_s, s) >= 0) continue;
+      if (scene_.segment_blocked(cand.point + kLegShrink * to_s, s, hints.leg2) >= 0) continue;
       out.reflection = Reflection{cand.wall, cand.point, cand.extra};
       break;
     }

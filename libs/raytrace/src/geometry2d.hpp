@@ -54,12 +54,22 @@ inline bool point_in_rings(const std::vector<std::vector<Vec2>>& rings, const Ve
 // touched, or a lies inside).
 inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,
                                     const Vec2& b) {
+  // An edge whose bounding box misses the segment's cannot share a point with it: that cheap
+  // comparison skips the four orientation tests for almost every edge.
+  const double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());
+  const double y0 = std::min(a.y(), b.y()), y1 = std::max(a.y(), b.y());
   bool a_inside = false;
   for (const auto& ring : rings) {
     const std::size_t n = ring.size();
     for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-      if (segments_intersect(a, b, ring[j], ring[i])) return true;
-      if (crosses_ray(ring[j], ring[i], a)) a_inside = !a_inside;
+      const Vec2& c = ring[j];
+      const Vec2& d = ring[i];
+      if (crosses_ray(c, d, a)) a_inside = !a_inside;
+      if (std::max(c.x(), d.x()) < x0 || std::min(c.x(), d.x()) > x1 ||
+          std::max(c.y(), d.y()) < y0 || std::min(c.y(), d.y()) > y1) {
+        continue;
+      }
+      if (segments_intersect(a, b, c, d)) return true;
     }
   }
   return a_inside;

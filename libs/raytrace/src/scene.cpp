@@ -117,6 +117,28 @@ bool segment_hits_prism(const Prism& prism, const Vec3& p, const Vec3& q) {
       std::max(a.y(), b.y()) < prism.min.y() || std::min(a.y(), b.y()) > prism.max.y()) {
     return false;
   }
+  // The segment itself (not only its bounding box) must meet the footprint's box: a diagonal
+  // segment often passes beside a box its bounding box overlaps. Liang-Barsky clipping against
+  // the box widened by 1e-6 m, so rounding can only keep a segment, never drop a touching one.
+  {
+    constexpr double kWiden = 1e-6;
+    double u0 = 0, u1 = 1;
+    const double d[2] = {b.x() - a.x(), b.y() - a.y()};
+    const double o[2] = {a.x(), a.y()};
+    const double lo[2] = {prism.min.x() - kWiden, prism.min.y() - kWiden};
+    const double hi[2] = {prism.max.x() + kWiden, prism.max.y() + kWiden};
+    for (int k = 0; k < 2; ++k) {
+      if (d[k] == 0) {
+        if (o[k] < lo[k] || o[k] > hi[k]) return false;
+        continue;
+      }
+      double ua = (lo[k] - o[k]) / d[k], ub = (hi[k] - o[k]) / d[k];
+      if (ua > ub) std::swap(ua, ub);
+      u0 = std::max(u0, ua);
+      u1 = std::min(u1, ub);
+      if (u0 > u1 + 1e-12) return false;
+    }
+  }
   return detail::segment_touches_polygon(prism.rings, a, b);
 }
 
@@ -133,6 +155,11 @@ int Scene::prism_containing(const Vec3& p) const {
 }
 
 int Scene::segment_blocked(const Vec3& p, const Vec3& q) const {
+  int no_hint = -1;
+  return segment_blocked(p, q, no_hint);
+}
+
+int Scene::segment_blocked(const Vec3& p, const Vec3& q, int& hint) const {
   if (prisms_.empty()) return -1;
   // Only the part of the segment below the tallest roof can hit anything.
   Vec3 a = p, b = q;
@@ -148,6 +175,12 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q) const {
     }
   } else if (p.z() > max_top_) {
     return -1;
+  }
+  // The hinted prism gets the same exact test on the same clipped segment the traversal would
+  // give it: if it is hit, the traversal would have found a blocker too.
+  if (hint >= 0 && static_cast<std::size_t>(hint) < prisms_.size() &&
+      segment_hits_prism(prisms_[static_cast<std::size_t>(hint)], a, b)) {
+    return hint;
   }
   // Amanatides-Woo traversal of the index cells under the 2D projection of a->b.
   thread_local std::vector<unsigned> stamp;
@@ -184,7 +217,10 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q) const {
         for (int i : cells_[cell]) {
           if (stamp[static_cast<std::size_t>(i)] == generation) continue;
           stamp[static_cast<std::size_t>(i)] = generation;
-          if (segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) return i;
+          if (segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) {
+            hint = i;
+            return i;
+          }
         }
       }
     } else if ((cx < 0 && step_x < 0) || (cy < 0 && step_y < 0) || (cx >= nx_ && step_x > 0) ||

@@ -6,6 +6,8 @@
 #include <gdal_utils.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -68,6 +70,31 @@ void create_cog(const std::string& path, GDALDataset& src, const char* resamplin
   commit_part(path);
 }
 
+// GDAL writes a source relative to the VRT only when it lies below the VRT's directory; the
+// store's mosaics/ and rasters/ are siblings, so rewrite absolute sources as ../ paths.
+void relativize_sources(const std::string& vrt_file, const std::filesystem::path& vrt_dir) {
+  std::ifstream in(vrt_file);
+  std::string xml((std::istreambuf_iterator<char>(in)), {});
+  in.close();
+  const std::string open = "<SourceFilename relativeToVRT=\"0\">", close = "</SourceFilename>";
+  std::string out;
+  std::size_t pos = 0;
+  const auto base = std::filesystem::absolute(vrt_dir).lexically_normal();
+  while (true) {
+    const std::size_t a = xml.find(open, pos);
+    if (a == std::string::npos) break;
+    const std::size_t b = xml.find(close, a);
+    if (b == std::string::npos) break;
+    const std::string source = xml.substr(a + open.size(), b - a - open.size());
+    out.append(xml, pos, a - pos);
+    out += "<SourceFilename relativeToVRT=\"1\">" +
+           std::filesystem::path(source).lexically_relative(base).string() + close;
+    pos = b + close.size();
+  }
+  out.append(xml, pos, std::string::npos);
+  std::ofstream(vrt_file, std::ios::trunc) << out;
+}
+
 }  // namespace
 
 void write_float_cog(const std::string& path, const RasterGrid& grid,
@@ -111,14 +138,11 @@ void write_vrt_mosaic(const std::string& path, const std::vector<std::string>& s
   args.AddString("-b");
   args.AddString(std::to_string(band).c_str());
   GDALBuildVRTOptions* opts = GDALBuildVRTOptionsNew(args.List(), nullptr);
-  // GDALBuildVRT resolves relative source names against the current directory; give it
-  // absolute ones and let it write them relative to the VRT.
+  // Absolute names in; relative to the VRT out (relativize_sources), so a store can be moved or
+  // served as a whole.
   std::vector<std::string> absolute;
-  const auto dir = std::filesystem::path(path).parent_path();
-  for (const auto& s : sources) {
-    const std::filesystem::path p(s);
-    absolute.push_back(p.is_absolute() ? s : (dir / p).lexically_normal().string());
-  }
+  for (const auto& s : sources)
+    absolute.push_back(std::filesystem::absolute(s).lexically_normal().string());
   std::vector<const char*> names;
   for (const auto& s : absolute) names.push_back(s.c_str());
   int usage_error = 0;
@@ -131,6 +155,7 @@ void write_vrt_mosaic(const std::string& path, const std::vector<std::string>& s
   GDALClose(out);
   if (CPLGetLastErrorType() >= CE_Failure)
     throw std::runtime_error(path + ": cannot write the VRT: " + gdal_message());
+  relativize_sources(part, std::filesystem::path(path).parent_path());
   commit_part(path);
 }
 

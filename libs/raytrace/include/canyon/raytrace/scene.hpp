@@ -63,6 +63,11 @@ class Scene {
   // First prism (any) intersected by the closed segment p->q, or -1. Exact 2.5D test: the part
   // of the segment within each prism's [base, top] slab, projected to 2D, against the footprint.
   int segment_blocked(const Vec3& p, const Vec3& q) const;
+  // As above, trying prism `hint` first (if >= 0) and storing the blocker found in it. Segments
+  // of neighbouring receivers towards one satellite are mostly blocked by the same building, so
+  // one exact test often replaces the traversal. Whether the segment is blocked is the same as
+  // without the hint; which blocker is returned may differ.
+  int segment_blocked(const Vec3& p, const Vec3& q, int& hint) const;
 
  private:
   const city::CityModel* model_;

@@ -32,8 +32,8 @@ void write_float_cog(const std::string& path, const RasterGrid& grid,
 void write_mask_cog(const std::string& path, const RasterGrid& grid, const std::string& name,
                     const unsigned char* values, const std::vector<std::string>& bit_meanings);
 
-// Builds a VRT mosaic of band `band` of `sources` (paths relative to the VRT's directory or
-// absolute), atomically.
+// Builds a VRT mosaic of band `band` of `sources` (absolute, or relative to the current
+// directory), atomically; the VRT refers to them by paths relative to itself.
 void write_vrt_mosaic(const std::string& path, const std::vector<std::string>& sources, int band,
                       const std::string& description);
 

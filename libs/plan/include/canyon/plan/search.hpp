@@ -1,0 +1,55 @@
+#pragma once
+// Grid search: A* with a binary heap on flat arrays (lazy deletion, no allocation per node,
+// buffers reused between searches by one Searcher), for the conventional cost (step length) and
+// the paper's proposed cost (eq. 11):
+//   step cost = (1 - ka) * |step| + ka * mu * CP(next)          (per step, the paper's)
+//   step cost = ((1 - ka) + ka * mu * CP(next)) * |step|        (per metre, an option)
+// with |step| = 1 or sqrt(2) cells times the cell size. Heuristics: octile distance scaled by
+// the least cost per metre (admissible: routes are optimal for the cost), the paper's Manhattan
+// distance (eq. 9, not admissible on 8-connected grids), or none (Dijkstra).
+// A Searcher is not thread-safe; use one per thread.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "canyon/plan/grid.hpp"
+
+namespace canyon::plan {
+
+enum class Heuristic { Octile, Manhattan, None };
+
+struct CostModel {
+  double cell_m = 1.0;  // cell size
+  double ka = 0.0;      // weight of the CP term; 0 = conventional (distance only)
+  double mu = 3.7;
+  bool per_metre = false;
+  Heuristic heuristic = Heuristic::Octile;
+};
+
+struct SearchResult {
+  bool found = false;
+  std::vector<Cell> path;  // start .. goal
+  double cost = 0;         // total cost under the model
+  double length_m = 0;     // horizontal length of the path
+  long expanded = 0;       // nodes taken off the open list
+};
+
+class Searcher {
+ public:
+  SearchResult search(const Grid& grid, Cell start, Cell goal, const CostModel& model);
+
+ private:
+  struct Entry {
+    double f;
+    unsigned node;
+  };
+  std::vector<double> g_;
+  std::vector<unsigned> parent_;
+  std::vector<unsigned> stamp_;  // generation of the last search that touched the node
+  std::vector<unsigned char> closed_;
+  std::vector<Entry> heap_;
+  unsigned generation_ = 0;
+};
+
+}  // namespace canyon::plan

@@ -1,0 +1,161 @@
+// Grid search against independent references: the Moving AI optimal lengths of the shared
+// Boston and Paris maps (8-connected, no corner cutting), and a plain Dijkstra written here
+// (std::priority_queue, no heuristic, no shared code) for the proposed cost on random grids.
+#include "canyon/plan/search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <queue>
+#include <random>
+
+#include "canyon/core/error.hpp"
+#include "canyon/plan/moving_ai.hpp"
+#include "test_data.hpp"
+
+using namespace canyon;
+
+TEST(GridSearch, ConventionalMatchesMovingAiOptimalLengths) {
+  plan::Searcher searcher;
+  long problems = 0;
+  for (const char* name : {"Boston_0_256", "Boston_0_512", "Paris_1_256"}) {
+    const auto grid = plan::read_moving_ai_map(test::shared(std::string("grids/") + name + ".map"));
+    const auto scen =
+        plan::read_moving_ai_scen(test::shared(std::string("grids/") + name + ".map.scen"));
+    ASSERT_FALSE(scen.empty());
+    double worst = 0;
+    for (const auto& p : scen) {
+      const auto r = searcher.search(grid, p.start, p.goal, {});
+      ASSERT_TRUE(r.found) << name << " " << p.start.x << "," << p.start.y;
+      // The scen files give 8 decimals; 1e-4 also covers the sum of many sqrt(2) steps.
+      worst = std::max(worst, std::abs(r.length_m - p.optimal));
+      EXPECT_NEAR(r.cost, r.length_m, 1e-9);
+      ++problems;
+    }
+    EXPECT_LT(worst, 1e-4) << name;
+    std::printf("%s: %zu problems, worst |length - optimal| = %.2e\n", name, scen.size(), worst);
+  }
+  EXPECT_GT(problems, 1000);
+}
+
+namespace {
+// Reference: Dijkstra over the same moves and cost, from scratch.
+double dijkstra(const plan::Grid& g, plan::Cell s, plan::Cell t, const plan::CostModel& m) {
+  std::vector<double> dist(g.size(), INFINITY);
+  using Q = std::pair<double, std::size_t>;
+  std::priority_queue<Q, std::vector<Q>, std::greater<Q>> q;
+  dist[g.index(s)] = 0;
+  q.push({0, g.index(s)});
+  while (!q.empty()) {
+    auto [d, k] = q.top();
+    q.pop();
+    if (d > dist[k]) continue;
+    const int x = static_cast<int>(k % static_cast<std::size_t>(g.width));
+    const int y = static_cast<int>(k / static_cast<std::size_t>(g.width));
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        if (!dx && !dy) continue;
+        const plan::Cell n{x + dx, y + dy};
+        if (!g.free(n)) continue;
+        if (dx && dy && (!g.free({x + dx, y}) || !g.free({x, y + dy}))) continue;
+        const double len = (dx && dy ? std::sqrt(2.0) : 1.0) * m.cell_m;
+        const double cp = g.cost[g.index(n)];
+        const double step = m.per_metre ? ((1 - m.ka) + m.ka * m.mu * cp) * len
+                                        : (1 - m.ka) * len + m.ka * m.mu * cp;
+        if (d + step < dist[g.index(n)]) {
+          dist[g.index(n)] = d + step;
+          q.push({d + step, g.index(n)});
+        }
+      }
+    }
+  }
+  return dist[g.index(t)];
+}
+}  // namespace
+
+TEST(GridSearch, ProposedCostEqualsDijkstraOnRandomGrids) {
+  std::mt19937 rng(7);
+  plan::Searcher searcher;
+  long compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    plan::Grid g;
+    g.width = 40 + trial % 7;
+    g.height = 35 + trial % 5;
+    g.blocked.resize(g.size());
+    g.cost.resize(g.size());
+    std::uniform_real_distribution<double> u(0, 1);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.blocked[i] = u(rng) < 0.25;
+      g.cost[i] = static_cast<float>(std::floor(u(rng) * 6));  // CP 0..5
+    }
+    plan::CostModel m;
+    m.cell_m = 2.0;
+    m.ka = 0.7;
+    m.per_metre = trial % 2 == 1;
+    const plan::Cell s{static_cast<int>(u(rng) * g.width), static_cast<int>(u(rng) * g.height)};
+    const plan::Cell t{static_cast<int>(u(rng) * g.width), static_cast<int>(u(rng) * g.height)};
+    g.blocked[g.index(s)] = g.blocked[g.index(t)] = 0;
+    const double ref = dijkstra(g, s, t, m);
+    const auto r = searcher.search(g, s, t, m);
+    if (!std::isfinite(ref)) {
+      EXPECT_FALSE(r.found);
+      continue;
+    }
+    ASSERT_TRUE(r.found);
+    EXPECT_NEAR(r.cost, ref, 1e-9 * std::max(1.0, ref)) << "trial " << trial;
+    // The path is valid and its cost is what the search reports.
+    double cost = 0;
+    for (std::size_t i = 1; i < r.path.size(); ++i) {
+      const auto a = r.path[i - 1], b = r.path[i];
+      ASSERT_LE(std::abs(a.x - b.x), 1);
+      ASSERT_LE(std::abs(a.y - b.y), 1);
+      ASSERT_TRUE(g.free(b));
+      const bool diag = a.x != b.x && a.y != b.y;
+      if (diag) {
+        ASSERT_TRUE(g.free({b.x, a.y}) && g.free({a.x, b.y})) << "corner cut";
+      }
+      const double len = (diag ? std::sqrt(2.0) : 1.0) * m.cell_m;
+      const double cp = g.cost[g.index(b)];
+      cost +=
+          m.per_metre ? ((1 - m.ka) + m.ka * m.mu * cp) * len : (1 - m.ka) * len + m.ka * m.mu * cp;
+    }
+    EXPECT_NEAR(cost, r.cost, 1e-9 * std::max(1.0, cost));
+    // Dijkstra mode (no heuristic) agrees and expands at least as many nodes.
+    m.heuristic = plan::Heuristic::None;
+    const auto d = searcher.search(g, s, t, m);
+    EXPECT_NEAR(d.cost, ref, 1e-9 * std::max(1.0, ref));
+    EXPECT_GE(d.expanded, r.expanded);
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
+}
+
+TEST(GridSearch, NoCornerCuttingAndBlockedEnds) {
+  plan::Grid g;
+  g.width = g.height = 3;
+  g.blocked = {0, 1, 0,  //
+               0, 0, 0,  //
+               0, 0, 0};
+  plan::Searcher s;
+  // Around the obstacle at (1,0): with corner cutting (0,0)-(1,1)-(2,0) would be 2 sqrt 2;
+  // without, both diagonals clip (1,0), so the route is four orthogonal steps.
+  const auto r = s.search(g, {0, 0}, {2, 0}, {});
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(r.length_m, 4.0, 1e-12);
+  EXPECT_EQ(r.path.size(), 5u);
+  EXPECT_FALSE(s.search(g, {1, 0}, {2, 2}, {}).found);  // start in an obstacle
+}
+
+TEST(MovingAi, BadFilesNameFileAndLine) {
+  test::ScratchDir dir;
+  const auto bad = dir.write("bad.map", "type octile\nheight 2\nwidth 3\nmap\n...\n.X.\n");
+  try {
+    plan::read_moving_ai_map(bad);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_NE(std::string(e.what()).find("unknown terrain 'X'"), std::string::npos);
+  }
+  const auto short_map = dir.write("short.map", "type octile\nheight 3\nwidth 3\nmap\n...\n");
+  EXPECT_THROW(plan::read_moving_ai_map(short_map), InputError);
+}
