@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Demo on the shared data (../shared/datasets): the map stage of jobs/demo.toml end to end —
+# Demo on the shared data (../shared/datasets), end to end: the map stage of jobs/demo.toml —
 # the Upper East Side of Manhattan, 2026-04-27 14:00-15:00 UTC, multi-GNSS broadcast ephemeris,
 # 2 m grid, 10 height layers — into a GIS tile store (COG rasters, VRT mosaics, GeoPackage
-# index), then a look at what it holds. Re-running it is a no-op (the store is up to date).
-# The route-planning half of the demo arrives with the planner stage (issue 6).
+# index), then the plan stage on jobs/demo-manifest.csv (23 deliveries, 6 from one depot) with
+# the proposed planner and both baselines. Re-running the map is a no-op (the store is up to date).
 # Usage: jobs/demo.sh [path/to/canyon]   (run from the repository root)
 set -euo pipefail
 canyon="${1:-build/release/canyon}"
@@ -33,6 +33,21 @@ echo "== one receiver 2 m above a UES street at 14:00: ray classes, reflections,
   --nav ../shared/datasets/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz \
   --time 2026-04-27T14:00:00Z --at 40.7810,-73.9550,2 --agl --format table | tail -3
 
+echo
+echo "== canyon plan jobs/demo-manifest.csv: chosen height, distance d(h), mean error, mean CP, P(h)"
+"$canyon" plan --store "$store" --manifest jobs/demo-manifest.csv --out build/demo-plan
+python3 - build/demo-plan/metrics.csv <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["chosen"] == "1"]
+print("\nmean over requests (chosen height)   distance   error    CP   (paper Table 3)")
+paper = {"conventional": "183.6 m, 51.9 m, 3.79", "proposed": "241.4 m, 34.0 m, 2.18", "potential": "-"}
+for p in ("conventional", "proposed", "potential"):
+    sel = [r for r in rows if r["planner"] == p]
+    if sel:
+        m = lambda k: sum(float(r[k]) for r in sel) / len(sel)
+        print("  %-13s %2d requests       %6.1f m  %5.1f m  %5.2f   %s" % (p, len(sel), m("distance_m"), m("mean_error_m"), m("mean_cp"), paper[p]))
+PY
+
 cat <<TXT
 
 The store is at $store:
@@ -42,4 +57,6 @@ The store is at $store:
 Open in QGIS: Layer > Add Layer > Add Raster Layer > $vrt
   (and Add Vector Layer > $store/index.gpkg for the tile grid). Variables: error_max_m,
   error_mean_m, cp, n_sats_used, hdop, mask (bits: 1 obstacle, 2 no fix, 4 no fix at some epochs).
+Routes: build/demo-plan/routes.geojson (3D LineStrings, one per request and planner, metrics as
+properties: drag it onto QGIS) and build/demo-plan/metrics.csv (every request x planner x height).
 TXT

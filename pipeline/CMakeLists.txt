@@ -18,6 +18,12 @@ target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::raytrac
                                  PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_map)
 
+# The plan stage: manifests -> routes over a store's published slots (internal library).
+add_library(canyon_planner STATIC plan/slot_layers.cpp plan/manifest.cpp plan/route_planner.cpp)
+target_include_directories(canyon_planner PUBLIC plan)
+target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core)
+canyon_warnings(canyon_planner)
+
 # The one `canyon` executable: a thin layer of subcommands over the libraries.
 add_executable(canyon
   cli/main.cpp
@@ -29,11 +35,12 @@ add_executable(canyon
   cli/map_command.cpp
   cli/store_command.cpp
   cli/gridbench_command.cpp
+  cli/plan_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon_map canyon_job canyon::plan canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
+target_link_libraries(canyon PRIVATE canyon_map canyon_planner canyon_job canyon::plan OpenMP::OpenMP_CXX canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

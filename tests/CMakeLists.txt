@@ -59,8 +59,8 @@ add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelop
                                    "$<TARGET_FILE:canyon>")
 
 canyon_test(pipeline_tests
-  SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp
-  DEPS canyon_job canyon_map canyon::store canyon::city GDAL::GDAL nlohmann_json::nlohmann_json)
+  SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp pipeline/plan_test.cpp
+  DEPS canyon_job canyon_map canyon_planner canyon::store canyon::city GDAL::GDAL nlohmann_json::nlohmann_json)
 target_compile_definitions(pipeline_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
@@ -70,3 +70,5 @@ add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test
 add_test(NAME cluster.slurm_array COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_array_test.sh"
                                           "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(cluster.slurm_array PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+add_test(NAME cli.plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.sh"
+                               "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}")

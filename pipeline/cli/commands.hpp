@@ -15,5 +15,6 @@ void register_job(CLI::App& app, int& result);
 void register_map(CLI::App& app, int& result);
 void register_store(CLI::App& app, int& result);
 void register_gridbench(CLI::App& app, int& result);
+void register_plan(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

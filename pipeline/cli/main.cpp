@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   canyon::cli::register_map(app, result);
   canyon::cli::register_store(app, result);
   canyon::cli::register_gridbench(app, result);
+  canyon::cli::register_plan(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

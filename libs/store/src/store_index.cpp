@@ -388,6 +388,35 @@ std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
   return out;
 }
 
+GridDefinition StoreIndex::grid() const {
+  const sql::Db& db = impl_->db;
+  if (!grid_key()) throw std::runtime_error(db.path() + ": the store has no grid yet");
+  GridDefinition g;
+  g.crs_wkt = meta(db, "crs_wkt");
+  g.srs_id = std::stoi(meta(db, "srs_id"));
+  g.origin_x = std::stod(meta(db, "origin_x"));
+  g.origin_y = std::stod(meta(db, "origin_y"));
+  g.resolution_m = std::stod(meta(db, "resolution_m"));
+  g.tile_size = std::stoi(meta(db, "tile_size_cells"));
+  g.cells_x = std::stol(meta(db, "cells_x"));
+  g.cells_y = std::stol(meta(db, "cells_y"));
+  return g;
+}
+
+std::vector<HeightDef> StoreIndex::heights() const {
+  sql::Stmt s(impl_->db, "SELECT idx, height_m, label FROM heights ORDER BY idx");
+  std::vector<HeightDef> out;
+  while (s.step()) out.push_back({static_cast<int>(s.integer(0)), s.real(1), s.text(2)});
+  return out;
+}
+
+std::optional<SlotState> StoreIndex::published_slot_at(const std::string& utc) const {
+  for (const SlotState& s : slot_states()) {
+    if (s.published_at && s.slot.start_utc <= utc && utc < s.slot.end_utc) return s;
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> StoreIndex::referenced_paths() const {
   sql::Stmt s(impl_->db,
               "SELECT DISTINCT path FROM rasters UNION SELECT DISTINCT path FROM mosaics");

@@ -123,6 +123,12 @@ class StoreIndex {
                const std::vector<MosaicRow>& mosaics);
   std::vector<MosaicRow> mosaics(const std::string& slot) const;
 
+  // Readers. The grid the store was made for (throws if none yet), its height layers, and the
+  // published slot containing `utc` (ISO 8601 Z; start <= utc < end), if any.
+  GridDefinition grid() const;
+  std::vector<HeightDef> heights() const;
+  std::optional<SlotState> published_slot_at(const std::string& utc) const;
+
   // Every raster path the index references (relative to the store).
   std::vector<std::string> referenced_paths() const;
 

@@ -1,0 +1,213 @@
+// canyon plan: batch route planning over a store's published slots.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "canyon/core/error.hpp"
+#include "canyon/geo/crs.hpp"
+#include "canyon/plan/potential_field.hpp"
+#include "canyon/store/durable_file.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "manifest.hpp"
+#include "route_planner.hpp"
+#include "slot_layers.hpp"
+
+namespace canyon::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct PlanFlags {
+  std::string store, manifest, planner = "all", out = "plan-out", heuristic = "octile";
+  double ka = 0.7, mu = 3.7, clearance_m = 0;
+  bool per_metre = false;
+};
+
+std::string num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+int run_plan(const PlanFlags& f) {
+  std::vector<planner::Request> requests;
+  try {
+    requests = planner::read_manifest_csv(f.manifest);
+  } catch (const InputError& e) {
+    std::cerr << "canyon plan: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  planner::PlannerOptions o;
+  o.ka = f.ka;
+  o.mu = f.mu;
+  o.per_metre = f.per_metre;
+  o.heuristic = f.heuristic == "paper" ? plan::Heuristic::Manhattan : plan::Heuristic::Octile;
+  if (f.planner != "all") o.planners = {f.planner};
+  planner::LayerOptions lo;
+  lo.clearance_m = f.clearance_m;
+
+  // Slots: loaded once each; a request whose departure has no published slot fails alone.
+  std::map<std::string, std::shared_ptr<planner::SlotLayers>> by_slot;
+  std::map<std::string, std::vector<std::vector<float>>> distances;
+  std::vector<std::shared_ptr<planner::SlotLayers>> slot_of(requests.size());
+  std::vector<planner::Endpoints> ends(requests.size());
+  std::map<std::string, std::string> slot_error;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    planner::Request& r = requests[i];
+    if (!r.error.empty()) continue;
+    std::shared_ptr<planner::SlotLayers> layers;
+    for (const auto& [id, s] : by_slot)
+      if (s->start_utc <= r.departure_utc && r.departure_utc < s->end_utc) layers = s;
+    if (!layers) {
+      try {
+        layers = std::make_shared<planner::SlotLayers>(
+            planner::load_slot_layers(f.store, r.departure_utc, lo));
+        by_slot[layers->slot_id] = layers;
+        auto& d = distances[layers->slot_id];
+        if (std::find(o.planners.begin(), o.planners.end(), "potential") != o.planners.end())
+          for (const auto& l : layers->layers) d.push_back(plan::obstacle_distance(l.grid));
+        else
+          d.resize(layers->layers.size());
+      } catch (const std::exception& e) {
+        r.error = f.manifest + ":" + std::to_string(r.line) + ": " + e.what();
+        continue;
+      }
+    }
+    slot_of[i] = layers;
+    try {
+      const geo::CoordinateTransform to_grid(geo::Crs::wgs84(),
+                                             geo::Crs::from_user_input(layers->crs_wkt));
+      const geo::XY s = to_grid.apply({r.start_lon, r.start_lat});
+      const geo::XY d = to_grid.apply({r.dest_lon, r.dest_lat});
+      ends[i] = {s.x, s.y, d.x, d.y};
+    } catch (const std::exception& e) {
+      r.error = f.manifest + ":" + std::to_string(r.line) + ": " + e.what();
+    }
+  }
+
+  std::vector<planner::RequestResult> results(requests.size());
+  const long n = static_cast<long>(requests.size());
+#pragma omp parallel
+  {
+    plan::Searcher searcher;  // one per thread: its buffers are reused between requests
+#pragma omp for schedule(dynamic, 1)
+    for (long i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      static const planner::SlotLayers empty;
+      static const std::vector<std::vector<float>> none;
+      const auto& layers = slot_of[k] ? *slot_of[k] : empty;
+      const auto& dist = slot_of[k] ? distances.at(slot_of[k]->slot_id) : none;
+      if (!slot_of[k] && requests[k].error.empty()) requests[k].error = "no slot";
+      results[k] = planner::plan_request(layers, dist, requests[k], ends[k], o, searcher);
+    }
+  }
+
+  // Outputs.
+  fs::create_directories(f.out);
+  nlohmann::ordered_json features = nlohmann::ordered_json::array();
+  std::ostringstream csv;
+  csv << "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,mean_cp,"
+         "p_h,chosen,expanded,reason\n";
+  long failed = 0;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& res = results[i];
+    if (res.status != "ok") ++failed;
+    std::unique_ptr<geo::CoordinateTransform> to_wgs;
+    if (slot_of[i]) {
+      to_wgs = std::make_unique<geo::CoordinateTransform>(
+          geo::Crs::from_user_input(slot_of[i]->crs_wkt), geo::Crs::wgs84());
+    }
+    for (const auto& r : res.routes) {
+      csv << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
+          << (r.found ? "ok" : "failed") << ',' << (r.found ? num(r.distance_m) : "") << ','
+          << (r.found ? num(r.horizontal_m) : "") << ',' << (r.found ? num(r.mean_error_m) : "")
+          << ',' << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
+          << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ',' << r.expanded
+          << ',' << '"' << r.reason << '"' << '\n';
+      if (!r.chosen || !to_wgs) continue;
+      const auto& L = *slot_of[i];
+      nlohmann::ordered_json coords = nlohmann::ordered_json::array();
+      const auto lonlat = [&](double x, double y, double h) {
+        const geo::XY p = to_wgs->apply({x, y});
+        coords.push_back({std::round(p.x * 1e7) / 1e7, std::round(p.y * 1e7) / 1e7, h});
+      };
+      const auto& e = ends[i];
+      lonlat(e.start_x, e.start_y, 0);  // climb
+      for (const auto& c : r.path)
+        lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, r.height_m);
+      lonlat(e.dest_x, e.dest_y, 0);  // descend
+      features.push_back(
+          {{"type", "Feature"},
+           {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
+           {"properties",
+            {{"id", res.request.id},
+             {"planner", r.planner},
+             {"slot", L.slot_id},
+             {"height_m", r.height_m},
+             {"distance_m", r.distance_m},
+             {"horizontal_m", r.horizontal_m},
+             {"mean_error_m", std::isfinite(r.mean_error_m) ? nlohmann::ordered_json(r.mean_error_m)
+                                                            : nlohmann::ordered_json(nullptr)},
+             {"max_error_m", r.max_error_m},
+             {"mean_cp", r.mean_cp},
+             {"p_h", r.p},
+             {"d0_m", res.d0_m},
+             {"ka", res.ka}}}});
+    }
+    if (res.status != "ok") {
+      csv << res.request.id << ",,,failed,,,,,,,0,0,\"" << res.reason << "\"\n";
+      std::printf("%-12s FAILED  %s\n", res.request.id.c_str(), res.reason.c_str());
+      continue;
+    }
+    std::printf("%-12s", res.request.id.c_str());
+    for (const auto& r : res.routes) {
+      if (!r.chosen) continue;
+      std::printf("  %s: h %gm, %.0f m, err %.1f m, CP %.2f, P %.3f", r.planner.c_str(), r.height_m,
+                  r.distance_m, r.mean_error_m, r.mean_cp, r.p);
+    }
+    std::printf("\n");
+  }
+  const nlohmann::ordered_json fc = {{"type", "FeatureCollection"}, {"features", features}};
+  store::write_file_durably((fs::path(f.out) / "routes.geojson").string(), fc.dump() + "\n");
+  store::write_file_durably((fs::path(f.out) / "metrics.csv").string(), csv.str());
+  std::fprintf(stderr,
+               "canyon plan: %zu requests, %ld failed; routes.geojson and metrics.csv in %s\n",
+               results.size(), failed, f.out.c_str());
+  return failed ? kExitBadInput : kExitOk;
+}
+
+}  // namespace
+
+void register_plan(CLI::App& app, int& result) {
+  auto f = std::make_shared<PlanFlags>();
+  CLI::App* c = app.add_subcommand(
+      "plan", "Plan every request of a manifest over a store's published slots, on every height");
+  c->add_option("--store", f->store, "Store directory (written by canyon map)")->required();
+  c->add_option("--manifest", f->manifest,
+                "CSV: id,start_lat,start_lon,dest_lat,dest_lon,departure[,ka,max_height_m]")
+      ->required();
+  c->add_option("--planner", f->planner, "Planner(s)")
+      ->check(CLI::IsMember({"proposed", "conventional", "potential", "all"}));
+  c->add_option("--ka", f->ka, "Weight of the CP term (paper: 0.7)")->check(CLI::Range(0.0, 1.0));
+  c->add_option("--mu", f->mu, "CP scale (paper: 3.7)")->check(CLI::Range(0.0, 1e6));
+  c->add_flag("--per-metre", f->per_metre, "CP cost per metre of step instead of per step");
+  c->add_option("--heuristic", f->heuristic,
+                "octile (admissible: optimal routes) or paper (Manhattan, eq. 9)")
+      ->check(CLI::IsMember({"octile", "paper"}));
+  c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
+      ->check(CLI::Range(0.0, 1000.0));
+  c->add_option("--out", f->out, "Output directory (routes.geojson, metrics.csv)");
+  c->footer("Exit status: 0 every request planned, 1 some failed (their rows say why).");
+  c->callback([f, &result] { result = run_plan(*f); });
+}
+
+}  // namespace canyon::cli

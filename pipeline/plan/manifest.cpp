@@ -1,0 +1,93 @@
+#include "manifest.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "canyon/core/error.hpp"
+#include "canyon/geo/time.hpp"
+
+namespace canyon::planner {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream s(line);
+  while (std::getline(s, cell, ',')) {
+    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\r')) cell.pop_back();
+    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+    out.push_back(cell);
+  }
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+double number(const std::string& text, const char* column, double lo, double hi) {
+  std::size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(std::string(column) + " '" + text + "' is not a number");
+  if (v < lo || v > hi) {
+    throw std::invalid_argument(std::string(column) + " " + text + " is outside [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<Request> read_manifest_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open the manifest");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, 1, "empty manifest");
+  const auto header = split(line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  for (const char* need : {"id", "start_lat", "start_lon", "dest_lat", "dest_lon", "departure"}) {
+    if (!col.count(need))
+      throw InputError(path, 1, std::string("the header has no '") + need + "' column");
+  }
+  std::vector<Request> out;
+  long n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line == "\r" || line[0] == '#') continue;
+    const auto cells = split(line);
+    Request r;
+    r.line = n;
+    const auto get = [&](const char* name) -> std::string {
+      const auto it = col.find(name);
+      if (it == col.end() || it->second >= cells.size()) return "";
+      return cells[it->second];
+    };
+    r.id = get("id");
+    if (r.id.empty()) r.id = "line-" + std::to_string(n);
+    try {
+      if (cells.size() < header.size())
+        throw std::invalid_argument("row has " + std::to_string(cells.size()) +
+                                    " columns, the header " + std::to_string(header.size()));
+      r.start_lat = number(get("start_lat"), "start_lat", -90, 90);
+      r.start_lon = number(get("start_lon"), "start_lon", -180, 180);
+      r.dest_lat = number(get("dest_lat"), "dest_lat", -90, 90);
+      r.dest_lon = number(get("dest_lon"), "dest_lon", -180, 180);
+      r.departure_utc = geo::format_iso8601(geo::parse_iso8601(get("departure")));
+      if (!get("ka").empty()) r.ka = number(get("ka"), "ka", 0, 1);
+      if (!get("max_height_m").empty())
+        r.max_height_m = number(get("max_height_m"), "max_height_m", 0, 10000);
+    } catch (const std::exception& e) {
+      r.error = path + ":" + std::to_string(n) + ": " + e.what();
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace canyon::planner

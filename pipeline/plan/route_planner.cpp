@@ -1,0 +1,135 @@
+#include "route_planner.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "canyon/plan/potential_field.hpp"
+
+namespace canyon::planner {
+namespace {
+
+void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, double d0) {
+  r.distance_m = r.horizontal_m + 2.0 * r.height_m;  // climb from and descend to the ground
+  double err = 0, cp = 0;
+  long n_err = 0;
+  r.max_error_m = 0;
+  for (const auto& c : r.path) {
+    const std::size_t k = layer.grid.index(c);
+    if (std::isfinite(layer.error_m[k])) {
+      err += layer.error_m[k];
+      r.max_error_m = std::max(r.max_error_m, static_cast<double>(layer.error_m[k]));
+      ++n_err;
+    }
+    cp += layer.grid.cost[k];
+  }
+  r.mean_error_m = n_err ? err / static_cast<double>(n_err) : NAN;
+  r.mean_cp = r.path.empty() ? 0 : cp / static_cast<double>(r.path.size());
+  r.p = (1.0 - ka) * r.distance_m / d0 + ka * mu * r.mean_cp;
+}
+
+}  // namespace
+
+RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<float>>& distance,
+                           const Request& req, const Endpoints& e, const PlannerOptions& o,
+                           plan::Searcher& searcher) {
+  RequestResult out;
+  out.request = req;
+  out.ka = req.ka.value_or(o.ka);
+  if (!req.error.empty()) {
+    out.status = "failed";
+    out.reason = req.error;
+    return out;
+  }
+  const auto cell_of = [&](double x, double y) {
+    return plan::Cell{static_cast<int>(std::floor((x - L.left) / L.pixel)),
+                      static_cast<int>(std::floor((L.top - y) / L.pixel))};
+  };
+  out.start = cell_of(e.start_x, e.start_y);
+  out.dest = cell_of(e.dest_x, e.dest_y);
+  const plan::Grid& g0 = L.layers.front().grid;
+  if (!g0.inside(out.start) || !g0.inside(out.dest)) {
+    out.status = "failed";
+    out.reason = std::string(g0.inside(out.start) ? "destination" : "start") +
+                 " is outside the store's area";
+    return out;
+  }
+  out.d0_m = std::hypot(e.dest_x - e.start_x, e.dest_y - e.start_y);
+  if (out.d0_m < L.pixel) {
+    out.status = "failed";
+    out.reason = "start and destination are in the same cell";
+    return out;
+  }
+  // Take-off and landing are vertical from and to the ground: the lowest layer must be free.
+  const plan::Grid& ground = L.layers.front().grid;
+  if (!ground.free(out.start) || !ground.free(out.dest)) {
+    out.status = "failed";
+    out.reason =
+        std::string(ground.free(out.start) ? "destination" : "start") + " is inside a building";
+    return out;
+  }
+  for (const std::string& planner : o.planners) {
+    const std::size_t first = out.routes.size();
+    for (std::size_t h = 0; h < L.layers.size(); ++h) {
+      const SlotLayer& layer = L.layers[h];
+      if (req.max_height_m && layer.height_m > *req.max_height_m) continue;
+      HeightRoute r;
+      r.planner = planner;
+      r.layer = static_cast<int>(h);
+      r.height_m = layer.height_m;
+      // The climb to h and the descent from it cross every layer below h.
+      bool start_free = true, dest_free = true;
+      for (std::size_t k = 0; k <= h; ++k) {
+        start_free = start_free && L.layers[k].grid.free(out.start);
+        dest_free = dest_free && L.layers[k].grid.free(out.dest);
+      }
+      if (!start_free || !dest_free) {
+        r.reason = std::string(start_free ? "destination" : "start") +
+                   " column blocked by a building (or its clearance) up to this height";
+      } else if (planner == "potential") {
+        const auto p = plan::potential_field(layer.grid, distance[h], out.start, out.dest);
+        r.found = p.found;
+        r.reason = p.reason;
+        r.path = p.path;
+        r.horizontal_m = p.length_cells * L.pixel;
+      } else {
+        plan::CostModel m;
+        m.cell_m = L.pixel;
+        if (planner == "proposed") {
+          m.ka = out.ka;
+          m.mu = o.mu;
+          m.per_metre = o.per_metre;
+          m.heuristic = o.heuristic;
+        }
+        const auto s = searcher.search(layer.grid, out.start, out.dest, m);
+        r.found = s.found;
+        r.expanded = s.expanded;
+        if (!s.found) r.reason = "destination unreachable at this height";
+        r.path = s.path;
+        r.horizontal_m = s.length_m;
+      }
+      if (r.found) measure(layer, r, out.ka, o.mu, out.d0_m);
+      out.routes.push_back(std::move(r));
+    }
+    // Height selection: P(h) for the proposed planner, d(h) for the baselines.
+    HeightRoute* best = nullptr;
+    for (std::size_t k = first; k < out.routes.size(); ++k) {
+      HeightRoute& r = out.routes[k];
+      if (!r.found) continue;
+      const double key = planner == "proposed" ? r.p : r.distance_m;
+      const double best_key = best ? (planner == "proposed" ? best->p : best->distance_m)
+                                   : std::numeric_limits<double>::infinity();
+      if (key < best_key) best = &r;  // ties: the lower layer (listed first)
+    }
+    if (best) best->chosen = true;
+  }
+  bool any = false;
+  for (const auto& r : out.routes) any |= r.found;
+  if (!any) {
+    out.status = "failed";
+    out.reason = out.routes.empty() ? "no height layer allowed (max_height_m)"
+                                    : "no route at any height: " + out.routes.front().reason;
+  }
+  return out;
+}
+
+}  // namespace canyon::planner

@@ -1,0 +1,58 @@
+#pragma once
+// One delivery request over a published slot: every planner on every height layer, the paper's
+// height selection (eqs. 12-16), and the metrics of Tables 3-4.
+//   d(h) = horizontal length + |h - h_start| + |h - h_dest|   (start and destination on the ground)
+//   d0   = straight-line distance start-destination
+//   P(h) = (1 - ka) d(h) / d0 + ka mu mean CP(h)
+// The proposed planner picks argmin P(h); the conventional and potential-field baselines pick
+// their shortest d(h).
+
+#include <string>
+#include <vector>
+
+#include "canyon/plan/search.hpp"
+#include "manifest.hpp"
+#include "slot_layers.hpp"
+
+namespace canyon::planner {
+
+struct PlannerOptions {
+  double ka = 0.7, mu = 3.7;
+  bool per_metre = false;
+  plan::Heuristic heuristic = plan::Heuristic::Octile;
+  std::vector<std::string> planners = {"proposed", "conventional", "potential"};
+};
+
+struct HeightRoute {
+  std::string planner;
+  int layer = 0;
+  double height_m = 0;
+  bool found = false;
+  std::string reason;
+  std::vector<plan::Cell> path;
+  double horizontal_m = 0, distance_m = 0;  // distance = d(h)
+  double mean_error_m = 0, max_error_m = 0, mean_cp = 0, p = 0;
+  long expanded = 0;
+  bool chosen = false;
+};
+
+struct RequestResult {
+  Request request;
+  std::string status = "ok";  // ok | failed
+  std::string reason;
+  double d0_m = 0, ka = 0;
+  plan::Cell start, dest;
+  std::vector<HeightRoute> routes;  // planner-major, then height
+};
+
+// Start and destination in grid cells of `layers` (working-CRS coordinates given).
+struct Endpoints {
+  double start_x = 0, start_y = 0, dest_x = 0, dest_y = 0;
+};
+
+RequestResult plan_request(const SlotLayers& layers,
+                           const std::vector<std::vector<float>>& distance, const Request& request,
+                           const Endpoints& endpoints, const PlannerOptions& options,
+                           plan::Searcher& searcher);
+
+}  // namespace canyon::planner

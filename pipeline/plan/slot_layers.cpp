@@ -1,0 +1,84 @@
+#include "slot_layers.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+
+#include "canyon/store/raster_io.hpp"
+#include "canyon/store/store_index.hpp"
+
+namespace canyon::planner {
+
+SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
+                            const LayerOptions& o) {
+  const std::string index_path = (std::filesystem::path(store_dir) / "index.gpkg").string();
+  if (!std::filesystem::exists(index_path))
+    throw std::runtime_error(store_dir + ": not a canyon store (no index.gpkg)");
+  store::StoreIndex index(index_path);
+  const auto slot = index.published_slot_at(utc);
+  if (!slot) throw std::runtime_error(store_dir + ": no published slot contains " + utc);
+  SlotLayers out;
+  out.slot_id = slot->slot.id;
+  out.start_utc = slot->slot.start_utc;
+  out.end_utc = slot->slot.end_utc;
+  std::map<std::pair<int, std::string>, std::string> mosaic;
+  for (const auto& m : index.mosaics(slot->slot.id)) mosaic[{m.height, m.variable}] = m.path;
+  for (const auto& h : index.heights()) {
+    const auto path = [&](const char* variable) {
+      const auto it = mosaic.find({h.idx, variable});
+      if (it == mosaic.end())
+        throw std::runtime_error(store_dir + ": slot " + out.slot_id + " has no " + variable +
+                                 " mosaic for " + h.label);
+      return (std::filesystem::path(store_dir) / it->second).string();
+    };
+    store::RasterGrid g;
+    double nodata = 0;
+    SlotLayer layer;
+    layer.height_m = h.height_m;
+    layer.error_m = store::read_float_band(path("error_max_m"), 1, g, &nodata);
+    layer.cp = store::read_float_band(path("cp"), 1, g, &nodata);
+    const auto mask = store::read_float_band(path("mask"), 1, g);
+    for (auto* v : {&layer.error_m, &layer.cp})
+      for (float& x : *v)
+        if (x == static_cast<float>(nodata)) x = NAN;
+    out.crs_wkt = g.crs_wkt;
+    out.left = g.left;
+    out.top = g.top;
+    out.pixel = g.pixel;
+    plan::Grid& grid = layer.grid;
+    grid.width = g.cols;
+    grid.height = g.rows;
+    grid.blocked.assign(grid.size(), 0);
+    float max_cp = 0;
+    for (float x : layer.cp)
+      if (std::isfinite(x)) max_cp = std::max(max_cp, x);
+    const float penalty = o.nofix_cp >= 0 ? static_cast<float>(o.nofix_cp) : max_cp + 1;
+    grid.cost.assign(grid.size(), 0);
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      const int bits = static_cast<int>(mask[i]);
+      grid.blocked[i] = (bits & 1) ? 1 : 0;
+      grid.cost[i] = std::isfinite(layer.cp[i]) ? layer.cp[i] : penalty;
+    }
+    // Clearance: every cell within clearance_m of an obstacle cell is an obstacle too.
+    const int r = static_cast<int>(std::ceil(o.clearance_m / g.pixel - 1e-9));
+    if (r > 0) {
+      const std::vector<std::uint8_t> base = grid.blocked;
+      for (int y = 0; y < grid.height; ++y) {
+        for (int x = 0; x < grid.width; ++x) {
+          if (!base[grid.index({x, y})]) continue;
+          for (int dy = -r; dy <= r; ++dy)
+            for (int dx = -r; dx <= r; ++dx)
+              if ((dx * dx + dy * dy) * g.pixel * g.pixel <= o.clearance_m * o.clearance_m &&
+                  grid.inside({x + dx, y + dy}))
+                grid.blocked[grid.index({x + dx, y + dy})] = 1;
+        }
+      }
+    }
+    out.layers.push_back(std::move(layer));
+  }
+  if (out.layers.empty()) throw std::runtime_error(store_dir + ": the store has no height layers");
+  return out;
+}
+
+}  // namespace canyon::planner

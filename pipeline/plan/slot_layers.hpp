@@ -1,0 +1,36 @@
+#pragma once
+// The planner's view of a published slot: one planning grid per height layer, read from the
+// slot's VRT mosaics (mask -> obstacles, cp -> step cost, error_max_m -> experienced error).
+// Readers see published slots only, so a map run rewriting the store never shows them a mix.
+
+#include <string>
+#include <vector>
+
+#include "canyon/plan/grid.hpp"
+
+namespace canyon::planner {
+
+struct SlotLayer {
+  double height_m = 0;  // above ground
+  plan::Grid grid;      // blocked = obstacle (+ clearance); cost = CP (no-fix cells: penalty)
+  std::vector<float> error_m;  // error_max_m, NaN where none (obstacle, no fix)
+  std::vector<float> cp;       // CP as mapped, NaN where none
+};
+
+struct SlotLayers {
+  std::string slot_id, start_utc, end_utc;
+  std::string crs_wkt;
+  double left = 0, top = 0, pixel = 1;  // grid cell (x, y): x from west, y = raster row from north
+  std::vector<SlotLayer> layers;
+};
+
+struct LayerOptions {
+  double clearance_m = 0;  // obstacles grown by this distance
+  double nofix_cp = -1;    // CP given to no-fix cells; < 0 = the layer's largest CP + 1
+};
+
+// Throws std::runtime_error naming the store when there is no published slot at `utc`.
+SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
+                            const LayerOptions& options);
+
+}  // namespace canyon::planner

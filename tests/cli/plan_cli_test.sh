@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# End-to-end checks of `canyon plan` on the demo store (built here from jobs/demo.toml, ~30 s):
+# the demo manifest plans with all three planners and the proposed planner beats conventional
+# A* on mean error and CP for a longer distance (the paper's Table 3); broken manifest rows fail
+# alone; output columns; `canyon gridbench` CSV.
+set -u
+canyon="$(realpath "$1")"
+repo="$(realpath "$2")"
+data="$repo/../shared/datasets"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+
+"$canyon" map "$repo/jobs/demo.toml" --store "$tmp/store" --no-progress >/dev/null 2>&1
+check "demo store built" test $? -eq 0
+
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/out" \
+  >"$tmp/summary.txt" 2>"$tmp/plan.err"
+check "demo manifest: exit 0" test $? -eq 0
+check "metrics.csv columns" test "$(head -1 "$tmp/out/metrics.csv")" = \
+  "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,mean_cp,p_h,chosen,expanded,reason"
+check "one summary line per request" test "$(wc -l <"$tmp/summary.txt")" -eq "$(($(wc -l <"$repo/jobs/demo-manifest.csv") - 1))"
+check "proposed vs conventional on >= 20 requests (paper Table 3)" python3 - "$tmp/out" <<'PY'
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1] + "/metrics.csv")) if r["chosen"] == "1"]
+by = {}
+for r in rows:
+    by.setdefault(r["planner"], []).append(r)
+mean = lambda p, k: sum(float(r[k]) for r in by[p]) / len(by[p])
+n = len(by["proposed"])
+assert n >= 20 and len(by["conventional"]) == n, n
+fig = {p: (mean(p, "distance_m"), mean(p, "mean_error_m"), mean(p, "mean_cp")) for p in ("proposed", "conventional")}
+print("  %d requests; conventional A*: %.1f m, error %.1f m, CP %.2f; proposed: %.1f m, error %.1f m, CP %.2f"
+      % (n, *fig["conventional"], *fig["proposed"]))
+print("  (paper Table 3: A* 183.6 m, 51.9 m, 3.79; proposed 241.4 m, 34.0 m, 2.18)")
+assert fig["proposed"][1] < fig["conventional"][1]
+assert fig["proposed"][2] < fig["conventional"][2]
+assert fig["proposed"][0] > fig["conventional"][0]
+gj = json.load(open(sys.argv[1] + "/routes.geojson"))
+assert gj["type"] == "FeatureCollection" and len(gj["features"]) >= 2 * n
+f = gj["features"][0]
+assert f["geometry"]["type"] == "LineString" and len(f["geometry"]["coordinates"][0]) == 3
+assert f["geometry"]["coordinates"][0][2] == 0 and f["geometry"]["coordinates"][1][2] == f["properties"]["height_m"]
+PY
+
+# Broken rows: bad coordinates, unknown date, missing column, start inside a building.
+cat >"$tmp/bad.csv" <<CSV
+id,start_lat,start_lon,dest_lat,dest_lon,departure
+ok1,$(sed -n 2p "$repo/jobs/demo-manifest.csv" | cut -d, -f2-)
+badlat,95.5,-73.9583,40.7778,-73.9589,2026-04-27T14:00:00Z
+nodate,40.780642,-73.958383,40.777774,-73.95892,2026-06-01T14:00:00Z
+short,40.780642,-73.958383,40.777774
+inbuilding,40.778222,-73.954975,40.777774,-73.95892,2026-04-27T14:00:00Z
+CSV
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/bad.csv" --out "$tmp/bad" >"$tmp/bad.txt" 2>&1
+check "broken rows: exit 1" test $? -eq 1
+check "good row planned" grep -q "^ok1 .*proposed" "$tmp/bad.txt"
+check "bad latitude fails with a reason" grep -q "badlat .*FAILED .*bad.csv:3: start_lat 95.5 is outside" "$tmp/bad.txt"
+check "unknown date fails with a reason" grep -q "nodate .*FAILED .*no published slot contains 2026-06-01T14:00:00Z" "$tmp/bad.txt"
+check "missing column fails with a reason" grep -q "short .*FAILED .*bad.csv:5: row has 4 columns" "$tmp/bad.txt"
+check "start in a building fails with a reason" grep -q "inbuilding .*FAILED .*start is inside a building" "$tmp/bad.txt"
+check "broken rows are in metrics.csv too" test "$(grep -c ',failed,' "$tmp/bad/metrics.csv")" -ge 4
+printf 'id,start_lat\n' >"$tmp/header.csv"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/header.csv" >"$tmp/h.txt" 2>&1
+check "bad header: exit 1 and says which column" grep -q "header.csv:1: the header has no 'start_lon' column" "$tmp/h.txt"
+
+# gridbench
+"$canyon" gridbench --map "$data/grids/Paris_1_256.map" --scen "$data/grids/Paris_1_256.map.scen" \
+  --format csv >"$tmp/gb.csv" 2>"$tmp/gb.err"
+check "gridbench exit 0" test $? -eq 0
+check "gridbench csv columns" test "$(head -1 "$tmp/gb.csv")" = "problem,length,optimal,expanded"
+check "gridbench: every length optimal" grep -q "0 differ from the optimal length" "$tmp/gb.err"
+check "gridbench: problem 0 is the first row" test "$(sed -n 2p "$tmp/gb.csv" | cut -d, -f1)" = "0"
+finish plan

@@ -1,0 +1,164 @@
+// The plan stage on a small synthetic store written with the store library: height selection
+// reproduces a hand-computed P(h) table; obstacles and clearance are respected; bad requests
+// fail alone with a reason.
+#include <gtest/gtest.h>
+#include <ogr_spatialref.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "canyon/store/raster_io.hpp"
+#include "canyon/store/store_index.hpp"
+#include "map_runner.hpp"
+#include "route_planner.hpp"
+#include "slot_layers.hpp"
+#include "test_data.hpp"
+
+using namespace canyon;
+
+namespace {
+
+constexpr int kCols = 20, kRows = 5;
+constexpr double kPixel = 2.0, kLeft = 500000, kTop = 4500010;
+
+// One slot, heights 10 m and 50 m, one tile: CP 2 / error 30 m at 10 m, CP 0 / error 5 m at
+// 50 m; at 10 m the column x = 10 is a wall except its bottom row.
+std::string synthetic_store(const test::ScratchDir& dir) {
+  const std::string store = dir.file("store");
+  OGRSpatialReference srs;
+  srs.importFromEPSG(32618);
+  char* wkt = nullptr;
+  srs.exportToWkt(&wkt);
+  store::GridDefinition gd;
+  gd.crs_wkt = wkt;
+  CPLFree(wkt);
+  gd.srs_id = 32618;
+  gd.srs_name = "WGS 84 / UTM zone 18N";
+  gd.origin_x = kLeft;
+  gd.origin_y = kTop - kRows * kPixel;
+  gd.resolution_m = kPixel;
+  gd.tile_size = 256;
+  gd.cells_x = kCols;
+  gd.cells_y = kRows;
+  store::StoreIndex idx(map::index_path(store));
+  idx.define_grid(gd, {{0, 0, kLeft, gd.origin_y, kLeft + kCols * kPixel, kTop, kCols, kRows}});
+  idx.define_slots({{"S", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4}});
+  idx.define_heights({{0, 10.0, "h010m"}, {1, 50.0, "h050m"}});
+  const long run = idx.begin_run({"synthetic", "-", "-", "[]", "", "", 2});
+  idx.set_expected(run, {{{"S", 0, 0, 0}, "f0"}, {{"S", 1, 0, 0}, "f1"}});
+  store::RasterGrid g{gd.crs_wkt, kLeft, kTop, kPixel, kCols, kRows};
+  for (int h = 0; h < 2; ++h) {
+    const std::size_t n = kCols * kRows;
+    std::vector<float> err(n, h == 0 ? 30.f : 5.f), cp(n, h == 0 ? 2.f : 0.f), ones(n, 1.f);
+    std::vector<unsigned char> mask(n, 0);
+    if (h == 0) {
+      for (int row = 0; row < kRows - 1; ++row) {
+        mask[static_cast<std::size_t>(row * kCols + 10)] = 1;
+        err[static_cast<std::size_t>(row * kCols + 10)] =
+            cp[static_cast<std::size_t>(row * kCols + 10)] = -9999.f;
+      }
+    }
+    const std::string rel = "rasters/S/h" + std::to_string(h) + "/t.tif";
+    const std::string mrel = "rasters/S/h" + std::to_string(h) + "/t_mask.tif";
+    store::write_float_cog(store + "/" + rel, g,
+                           {{"error_max_m", "m", "", err.data()},
+                            {"error_mean_m", "m", "", err.data()},
+                            {"cp", "", "", cp.data()},
+                            {"n_sats_used", "", "", ones.data()},
+                            {"hdop", "", "", ones.data()}},
+                           -9999.f);
+    store::write_mask_cog(store + "/" + mrel, g, "mask", mask.data(), {});
+    store::UnitRow u;
+    u.key = {"S", h, 0, 0};
+    u.fingerprint = h == 0 ? "f0" : "f1";
+    u.run_id = run;
+    u.created_at = store::utc_now_iso8601();
+    const char* names[] = {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop"};
+    for (int b = 0; b < 5; ++b) u.rasters.push_back({names[b], rel, b + 1, "x", {}, {}, {}, 0});
+    u.rasters.push_back({"mask", mrel, 1, "y", {}, {}, {}, 0});
+    idx.put_unit(u);
+  }
+  EXPECT_EQ(map::publish_complete_slots(store, run), 1);
+  return store;
+}
+
+planner::Endpoints ends(int sx, int sy, int dx, int dy) {  // cell centres (x from west, y row)
+  const auto x = [](int c) { return kLeft + (c + 0.5) * kPixel; };
+  const auto y = [](int r) { return kTop - (r + 0.5) * kPixel; };
+  return {x(sx), y(sy), x(dx), y(dy)};
+}
+
+}  // namespace
+
+TEST(PlanStage, HeightSelectionMatchesHandComputedTable) {
+  test::ScratchDir dir;
+  const auto layers = planner::load_slot_layers(synthetic_store(dir), "2026-04-27T14:20:00Z", {});
+  ASSERT_EQ(layers.layers.size(), 2u);
+  EXPECT_EQ(layers.slot_id, "S");
+  planner::Request req;
+  req.id = "r";
+  plan::Searcher searcher;
+  planner::PlannerOptions o;
+  o.planners = {"proposed", "conventional"};
+  // Row 4 (the southern row) is open at both heights: a straight 17-step route, 34 m.
+  const auto r = planner::plan_request(layers, {{}, {}}, req, ends(1, 4, 18, 4), o, searcher);
+  ASSERT_EQ(r.status, "ok") << r.reason;
+  ASSERT_EQ(r.routes.size(), 4u);
+  EXPECT_DOUBLE_EQ(r.d0_m, 34.0);
+  // Hand-computed: d(h) = 34 + 2h; P(h) = 0.3 d(h) / 34 + 0.7 * 3.7 * meanCP.
+  const double p10 = 0.3 * 54.0 / 34.0 + 0.7 * 3.7 * 2.0;  // 5.656...
+  const double p50 = 0.3 * 134.0 / 34.0 + 0.0;             // 1.182...
+  const auto& a = r.routes[0];
+  const auto& b = r.routes[1];
+  EXPECT_EQ(a.planner, "proposed");
+  EXPECT_DOUBLE_EQ(a.horizontal_m, 34.0);
+  EXPECT_DOUBLE_EQ(a.distance_m, 54.0);
+  EXPECT_DOUBLE_EQ(a.mean_cp, 2.0);
+  EXPECT_DOUBLE_EQ(a.mean_error_m, 30.0);
+  EXPECT_NEAR(a.p, p10, 1e-12);
+  EXPECT_NEAR(b.p, p50, 1e-12);
+  EXPECT_FALSE(a.chosen);
+  EXPECT_TRUE(b.chosen);  // P(50) < P(10)
+  // The conventional baseline takes the shortest d(h): the 10 m layer.
+  EXPECT_TRUE(r.routes[2].chosen);
+  EXPECT_FALSE(r.routes[3].chosen);
+}
+
+TEST(PlanStage, ObstaclesClearanceAndBadRequests) {
+  test::ScratchDir dir;
+  const std::string store = synthetic_store(dir);
+  const auto layers = planner::load_slot_layers(store, "2026-04-27T14:00:00Z", {});
+  plan::Searcher searcher;
+  planner::PlannerOptions o;
+  o.planners = {"conventional"};
+  planner::Request req;
+  req.id = "r";
+  // Row 0 at 10 m must go round the wall at x = 10 through row 4.
+  const auto r = planner::plan_request(layers, {{}, {}}, req, ends(1, 0, 18, 0), o, searcher);
+  ASSERT_TRUE(r.routes[0].found);
+  // Down 4 rows and back up 4 beside the wall: 8 diagonal + 9 straight steps.
+  EXPECT_NEAR(r.routes[0].horizontal_m, (8 * std::sqrt(2.0) + 9) * kPixel, 1e-9);
+  for (const auto& c : r.routes[0].path) EXPECT_FALSE(c.x == 10 && c.y < 4);
+  // With 2 m of clearance the only gap (row 4 beside the wall) closes at 10 m.
+  planner::LayerOptions lo;
+  lo.clearance_m = 2.0;
+  const auto closed = planner::load_slot_layers(store, "2026-04-27T14:00:00Z", lo);
+  const auto r2 = planner::plan_request(closed, {{}, {}}, req, ends(1, 0, 18, 0), o, searcher);
+  EXPECT_FALSE(r2.routes[0].found);
+  EXPECT_TRUE(r2.routes[1].found);  // 50 m is open
+  // Bad requests fail alone, with a reason.
+  planner::Request bad = req;
+  bad.error = "m.csv:3: start_lat 'x' is not a number";
+  EXPECT_EQ(planner::plan_request(layers, {{}, {}}, bad, ends(1, 0, 18, 0), o, searcher).status,
+            "failed");
+  const auto outside = planner::plan_request(layers, {{}, {}}, req, ends(1, 0, 40, 0), o, searcher);
+  EXPECT_EQ(outside.status, "failed");
+  EXPECT_NE(outside.reason.find("outside the store"), std::string::npos);
+  // Take-off is vertical from the ground: a start inside the wall fails the request.
+  const auto in_wall =
+      planner::plan_request(layers, {{}, {}}, req, ends(10, 1, 18, 0), o, searcher);
+  EXPECT_EQ(in_wall.status, "failed");
+  EXPECT_NE(in_wall.reason.find("start is inside a building"), std::string::npos);
+  EXPECT_TRUE(in_wall.routes.empty());
+  EXPECT_THROW(planner::load_slot_layers(store, "2026-05-01T00:00:00Z", {}), std::runtime_error);
+}
