@@ -41,7 +41,7 @@ std::string num(double v, int digits = 3) {
 int run_plan(const PlanFlags& f) {
   std::vector<planner::Request> requests;
   try {
-    requests = planner::read_manifest_csv(f.manifest);
+    requests = planner::read_manifest(f.manifest);
   } catch (const InputError& e) {
     std::cerr << "canyon plan: error: " << e.what() << '\n';
     return kExitBadInput;
@@ -78,7 +78,7 @@ int run_plan(const PlanFlags& f) {
         else
           d.resize(layers->layers.size());
       } catch (const std::exception& e) {
-        r.error = f.manifest + ":" + std::to_string(r.line) + ": " + e.what();
+        r.error = r.where + ": " + e.what();
         continue;
       }
     }
@@ -90,7 +90,7 @@ int run_plan(const PlanFlags& f) {
       const geo::XY d = to_grid.apply({r.dest_lon, r.dest_lat});
       ends[i] = {s.x, s.y, d.x, d.y};
     } catch (const std::exception& e) {
-      r.error = f.manifest + ":" + std::to_string(r.line) + ": " + e.what();
+      r.error = r.where + ": " + e.what();
     }
   }
 
@@ -193,7 +193,9 @@ void register_plan(CLI::App& app, int& result) {
       "plan", "Plan every request of a manifest over a store's published slots, on every height");
   c->add_option("--store", f->store, "Store directory (written by canyon map)")->required();
   c->add_option("--manifest", f->manifest,
-                "CSV: id,start_lat,start_lon,dest_lat,dest_lon,departure[,ka,max_height_m]")
+                "CSV (id,start_lat,start_lon,dest_lat,dest_lon,departure[,ka,max_height_m]) or "
+                "GeoJSON (.geojson: LineString/MultiPoint start->destination, properties id, "
+                "departure[, ka, max_height_m])")
       ->required();
   c->add_option("--planner", f->planner, "Planner(s)")
       ->check(CLI::IsMember({"proposed", "conventional", "potential", "all"}));

@@ -1,8 +1,10 @@
 #include "manifest.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "canyon/core/error.hpp"
@@ -63,6 +65,7 @@ std::vector<Request> read_manifest_csv(const std::string& path) {
     const auto cells = split(line);
     Request r;
     r.line = n;
+    r.where = path + ":" + std::to_string(n);
     const auto get = [&](const char* name) -> std::string {
       const auto it = col.find(name);
       if (it == col.end() || it->second >= cells.size()) return "";
@@ -88,6 +91,73 @@ std::vector<Request> read_manifest_csv(const std::string& path) {
     out.push_back(r);
   }
   return out;
+}
+
+std::vector<Request> read_manifest_geojson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open the manifest");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path, 0, std::string("not JSON: ") + e.what());
+  }
+  if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" ||
+      !doc.contains("features") || !doc["features"].is_array()) {
+    throw InputError(path, 0, "expected a GeoJSON FeatureCollection");
+  }
+  std::vector<Request> out;
+  long n = 0;
+  for (const auto& f : doc["features"]) {
+    ++n;
+    Request r;
+    r.line = n;
+    r.where = path + ": feature " + std::to_string(n);
+    try {
+      const auto& props = f.contains("properties") && f["properties"].is_object()
+                              ? f["properties"]
+                              : nlohmann::json::object();
+      if (props.contains("id")) {
+        r.id = props["id"].is_string() ? props["id"].get<std::string>() : props["id"].dump();
+      } else {
+        r.id = "feature-" + std::to_string(n);
+      }
+      if (!f.contains("geometry") || !f["geometry"].is_object())
+        throw std::invalid_argument("no geometry");
+      const auto& g = f["geometry"];
+      const std::string type = g.value("type", "");
+      if (type != "LineString" && type != "MultiPoint")
+        throw std::invalid_argument("geometry must be a LineString or a MultiPoint, not '" + type +
+                                    "'");
+      const auto& c = g.at("coordinates");
+      if (!c.is_array() || c.size() < 2) throw std::invalid_argument("needs two positions");
+      const auto pos = [&](const nlohmann::json& p, const char* what, double& lat, double& lon) {
+        if (!p.is_array() || p.size() < 2 || !p[0].is_number() || !p[1].is_number())
+          throw std::invalid_argument(std::string(what) + " is not a [lon, lat] position");
+        lon = number(p[0].dump(), "longitude", -180, 180);
+        lat = number(p[1].dump(), "latitude", -90, 90);
+      };
+      pos(c.front(), "the start", r.start_lat, r.start_lon);
+      pos(c.back(), "the destination", r.dest_lat, r.dest_lon);
+      if (!props.contains("departure") || !props["departure"].is_string())
+        throw std::invalid_argument("no 'departure' property (ISO 8601 string)");
+      r.departure_utc =
+          geo::format_iso8601(geo::parse_iso8601(props["departure"].get<std::string>()));
+      if (props.contains("ka")) r.ka = number(props["ka"].dump(), "ka", 0, 1);
+      if (props.contains("max_height_m"))
+        r.max_height_m = number(props["max_height_m"].dump(), "max_height_m", 0, 10000);
+    } catch (const std::exception& e) {
+      r.error = path + ": feature " + std::to_string(n) + " (" + r.id + "): " + e.what();
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<Request> read_manifest(const std::string& path) {
+  const auto ext = std::filesystem::path(path).extension().string();
+  if (ext == ".geojson" || ext == ".json") return read_manifest_geojson(path);
+  return read_manifest_csv(path);
 }
 
 }  // namespace canyon::planner

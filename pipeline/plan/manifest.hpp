@@ -14,6 +14,7 @@ namespace canyon::planner {
 struct Request {
   std::string id;
   long line = 0;
+  std::string where;  // "FILE:LINE" (CSV) or "FILE: feature N" (GeoJSON), for messages
   double start_lat = 0, start_lon = 0, dest_lat = 0, dest_lon = 0;
   std::string departure_utc;  // ISO 8601 Z
   std::optional<double> ka, max_height_m;
@@ -21,5 +22,14 @@ struct Request {
 };
 
 std::vector<Request> read_manifest_csv(const std::string& path);
+
+// GeoJSON FeatureCollection (RFC 7946, lon/lat): one feature per request, a LineString (first
+// vertex = start, last = destination) or a MultiPoint of two points, properties `id`,
+// `departure` and optionally `ka`, `max_height_m`. A bad feature becomes a request with `error`
+// ("FILE: feature N (id): problem"); `line` holds the 1-based feature number.
+std::vector<Request> read_manifest_geojson(const std::string& path);
+
+// By extension: .geojson / .json -> GeoJSON, anything else -> CSV.
+std::vector<Request> read_manifest(const std::string& path);
 
 }  // namespace canyon::planner

@@ -64,6 +64,26 @@ printf 'id,start_lat\n' >"$tmp/header.csv"
 "$canyon" plan --store "$tmp/store" --manifest "$tmp/header.csv" >"$tmp/h.txt" 2>&1
 check "bad header: exit 1 and says which column" grep -q "header.csv:1: the header has no 'start_lon' column" "$tmp/h.txt"
 
+# GeoJSON manifest: a LineString and a MultiPoint request plan; a Point feature and one without
+# a departure fail alone.
+python3 - "$tmp/m.geojson" <<'PY'
+import json, sys
+a, b, c = [-73.958383, 40.780642], [-73.95892, 40.777774], [-73.95445, 40.776534]
+t = "2026-04-27T14:10:00Z"
+feats = [
+    {"type": "Feature", "properties": {"id": "g1", "departure": t}, "geometry": {"type": "LineString", "coordinates": [a, b]}},
+    {"type": "Feature", "properties": {"id": "g2", "departure": t, "ka": 0.5}, "geometry": {"type": "MultiPoint", "coordinates": [a, c]}},
+    {"type": "Feature", "properties": {"id": "g3", "departure": t}, "geometry": {"type": "Point", "coordinates": a}},
+    {"type": "Feature", "properties": {"id": "g4"}, "geometry": {"type": "LineString", "coordinates": [a, b]}},
+]
+json.dump({"type": "FeatureCollection", "features": feats}, open(sys.argv[1], "w"))
+PY
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/m.geojson" --out "$tmp/gj" >"$tmp/gj.txt" 2>&1
+check "GeoJSON manifest: exit 1 (two bad features)" test $? -eq 1
+check "GeoJSON LineString and MultiPoint requests planned" test "$(grep -cE '^g[12] .*proposed' "$tmp/gj.txt")" -eq 2
+check "GeoJSON Point feature fails with its number" grep -q "g3 .*FAILED .*feature 3 (g3): geometry must be a LineString or a MultiPoint" "$tmp/gj.txt"
+check "GeoJSON feature without departure fails" grep -q "g4 .*FAILED .*no 'departure' property" "$tmp/gj.txt"
+
 # gridbench
 "$canyon" gridbench --map "$data/grids/Paris_1_256.map" --scen "$data/grids/Paris_1_256.map.scen" \
   --format csv >"$tmp/gb.csv" 2>"$tmp/gb.err"
