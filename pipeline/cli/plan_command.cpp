@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 struct PlanFlags {
   std::string store, manifest, planner = "all", out = "plan-out", heuristic = "octile";
   double ka = 0.7, mu = 3.7, clearance_m = 0;
+  int shared_tree_min = 8;  // a full Dijkstra costs about as much as several A* searches
   bool per_metre = false;
 };
 
@@ -94,6 +95,23 @@ int run_plan(const PlanFlags& f) {
     }
   }
 
+  // Depots: one shortest-path tree per shared endpoint, layer and planner.
+  std::map<std::string, planner::SharedTrees> trees;
+  for (const auto& [id, layers] : by_slot) {
+    std::vector<const planner::Request*> rs;
+    std::vector<planner::Endpoints> es;
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      if (slot_of[i] == layers && requests[i].error.empty()) {
+        rs.push_back(&requests[i]);
+        es.push_back(ends[i]);
+      }
+    }
+    trees[id].build(*layers, rs, es, o, f.shared_tree_min);
+    if (trees[id].size())
+      std::fprintf(stderr, "canyon plan: slot %s: %zu shortest-path trees for shared endpoints\n",
+                   id.c_str(), trees[id].size());
+  }
+
   std::vector<planner::RequestResult> results(requests.size());
   const long n = static_cast<long>(requests.size());
 #pragma omp parallel
@@ -107,7 +125,8 @@ int run_plan(const PlanFlags& f) {
       const auto& layers = slot_of[k] ? *slot_of[k] : empty;
       const auto& dist = slot_of[k] ? distances.at(slot_of[k]->slot_id) : none;
       if (!slot_of[k] && requests[k].error.empty()) requests[k].error = "no slot";
-      results[k] = planner::plan_request(layers, dist, requests[k], ends[k], o, searcher);
+      const planner::SharedTrees* shared = slot_of[k] ? &trees.at(slot_of[k]->slot_id) : nullptr;
+      results[k] = planner::plan_request(layers, dist, requests[k], ends[k], o, searcher, shared);
     }
   }
 
@@ -208,6 +227,10 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
       ->check(CLI::Range(0.0, 1000.0));
   c->add_option("--out", f->out, "Output directory (routes.geojson, metrics.csv)");
+  c->add_option("--shared-tree-min", f->shared_tree_min,
+                "Endpoints shared by at least this many requests (a depot) get one shortest-path "
+                "tree per layer instead of a search per request; 0 = never")
+      ->check(CLI::Range(0, 1000000));
   c->footer("Exit status: 0 every request planned, 1 some failed (their rows say why).");
   c->callback([f, &result] { result = run_plan(*f); });
 }

@@ -29,9 +29,68 @@ void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, doubl
 
 }  // namespace
 
+plan::Cell cell_of(const SlotLayers& L, double x, double y) {
+  return plan::Cell{static_cast<int>(std::floor((x - L.left) / L.pixel)),
+                    static_cast<int>(std::floor((L.top - y) / L.pixel))};
+}
+
+plan::CostModel cost_model(const std::string& planner, double ka, const PlannerOptions& o,
+                           double cell_m) {
+  plan::CostModel m;
+  m.cell_m = cell_m;
+  if (planner == "proposed") {
+    m.ka = ka;
+    m.mu = o.mu;
+    m.per_metre = o.per_metre;
+    m.heuristic = o.heuristic;
+  }
+  return m;
+}
+
+void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& requests,
+                        const std::vector<Endpoints>& ends, const PlannerOptions& o,
+                        int min_requests) {
+  if (min_requests <= 0) return;
+  std::map<std::tuple<double, int, int, plan::TreeDirection>, int> count;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const double ka = requests[i]->ka.value_or(o.ka);
+    const plan::Cell s = cell_of(L, ends[i].start_x, ends[i].start_y);
+    const plan::Cell d = cell_of(L, ends[i].dest_x, ends[i].dest_y);
+    ++count[{ka, s.x, s.y, plan::TreeDirection::FromRoot}];
+    ++count[{ka, d.x, d.y, plan::TreeDirection::ToRoot}];
+  }
+  std::vector<Key> keys;
+  for (const auto& [k, n] : count) {
+    if (n < min_requests) continue;
+    const auto& [ka, x, y, dir] = k;
+    for (const std::string& planner : o.planners) {
+      if (planner == "potential") continue;
+      for (int h = 0; h < static_cast<int>(L.layers.size()); ++h)
+        if (L.layers[static_cast<std::size_t>(h)].grid.free({x, y}))
+          keys.emplace_back(planner, h, ka, x, y, dir);
+    }
+  }
+  std::vector<std::unique_ptr<plan::ShortestPathTree>> built(keys.size());
+  const long n = static_cast<long>(keys.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    const auto& [planner, h, ka, x, y, dir] = keys[static_cast<std::size_t>(i)];
+    built[static_cast<std::size_t>(i)] = std::make_unique<plan::ShortestPathTree>(
+        L.layers[static_cast<std::size_t>(h)].grid, plan::Cell{x, y},
+        cost_model(planner, ka, o, L.pixel), dir);
+  }
+  for (std::size_t i = 0; i < keys.size(); ++i) trees_[keys[i]] = std::move(built[i]);
+}
+
+const plan::ShortestPathTree* SharedTrees::find(const std::string& planner, int layer, double ka,
+                                                plan::Cell c, plan::TreeDirection d) const {
+  const auto it = trees_.find({planner, layer, ka, c.x, c.y, d});
+  return it == trees_.end() ? nullptr : it->second.get();
+}
+
 RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<float>>& distance,
                            const Request& req, const Endpoints& e, const PlannerOptions& o,
-                           plan::Searcher& searcher) {
+                           plan::Searcher& searcher, const SharedTrees* trees) {
   RequestResult out;
   out.request = req;
   out.ka = req.ka.value_or(o.ka);
@@ -40,12 +99,8 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
     out.reason = req.error;
     return out;
   }
-  const auto cell_of = [&](double x, double y) {
-    return plan::Cell{static_cast<int>(std::floor((x - L.left) / L.pixel)),
-                      static_cast<int>(std::floor((L.top - y) / L.pixel))};
-  };
-  out.start = cell_of(e.start_x, e.start_y);
-  out.dest = cell_of(e.dest_x, e.dest_y);
+  out.start = cell_of(L, e.start_x, e.start_y);
+  out.dest = cell_of(L, e.dest_x, e.dest_y);
   const plan::Grid& g0 = L.layers.front().grid;
   if (!g0.inside(out.start) || !g0.inside(out.dest)) {
     out.status = "failed";
@@ -92,15 +147,18 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
         r.path = p.path;
         r.horizontal_m = p.length_cells * L.pixel;
       } else {
-        plan::CostModel m;
-        m.cell_m = L.pixel;
-        if (planner == "proposed") {
-          m.ka = out.ka;
-          m.mu = o.mu;
-          m.per_metre = o.per_metre;
-          m.heuristic = o.heuristic;
+        const int hi = static_cast<int>(h);
+        const plan::ShortestPathTree* tree =
+            trees ? trees->find(planner, hi, out.ka, out.start, plan::TreeDirection::FromRoot)
+                  : nullptr;
+        plan::Cell other = out.dest;
+        if (!tree && trees) {
+          tree = trees->find(planner, hi, out.ka, out.dest, plan::TreeDirection::ToRoot);
+          other = out.start;
         }
-        const auto s = searcher.search(layer.grid, out.start, out.dest, m);
+        const auto s = tree ? tree->route(other)
+                            : searcher.search(layer.grid, out.start, out.dest,
+                                              cost_model(planner, out.ka, o, L.pixel));
         r.found = s.found;
         r.expanded = s.expanded;
         if (!s.found) r.reason = "destination unreachable at this height";

@@ -7,10 +7,14 @@
 // The proposed planner picks argmin P(h); the conventional and potential-field baselines pick
 // their shortest d(h).
 
+#include <map>
+#include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "canyon/plan/search.hpp"
+#include "canyon/plan/shortest_path_tree.hpp"
 #include "manifest.hpp"
 #include "slot_layers.hpp"
 
@@ -50,9 +54,33 @@ struct Endpoints {
   double start_x = 0, start_y = 0, dest_x = 0, dest_y = 0;
 };
 
+// Grid cell of a working-CRS point.
+plan::Cell cell_of(const SlotLayers& layers, double x, double y);
+
+// The cost model a planner uses for a request.
+plan::CostModel cost_model(const std::string& planner, double ka, const PlannerOptions& o,
+                           double cell_m);
+
+// Shortest-path trees of shared endpoints (a depot): built once per (planner, layer, ka, cell,
+// direction) and used instead of an A* search by every request starting or ending there.
+class SharedTrees {
+ public:
+  using Key = std::tuple<std::string, int, double, int, int, plan::TreeDirection>;
+  // Endpoints shared by at least `min_requests` of `requests` get trees for every A* planner
+  // and layer, built in parallel.
+  void build(const SlotLayers& layers, const std::vector<const Request*>& requests,
+             const std::vector<Endpoints>& ends, const PlannerOptions& o, int min_requests);
+  const plan::ShortestPathTree* find(const std::string& planner, int layer, double ka, plan::Cell c,
+                                     plan::TreeDirection d) const;
+  std::size_t size() const { return trees_.size(); }
+
+ private:
+  std::map<Key, std::unique_ptr<plan::ShortestPathTree>> trees_;
+};
+
 RequestResult plan_request(const SlotLayers& layers,
                            const std::vector<std::vector<float>>& distance, const Request& request,
                            const Endpoints& endpoints, const PlannerOptions& options,
-                           plan::Searcher& searcher);
+                           plan::Searcher& searcher, const SharedTrees* trees = nullptr);
 
 }  // namespace canyon::planner

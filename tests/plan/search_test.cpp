@@ -11,6 +11,7 @@
 
 #include "canyon/core/error.hpp"
 #include "canyon/plan/moving_ai.hpp"
+#include "canyon/plan/shortest_path_tree.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;
@@ -158,4 +159,47 @@ TEST(MovingAi, BadFilesNameFileAndLine) {
   }
   const auto short_map = dir.write("short.map", "type octile\nheight 3\nwidth 3\nmap\n...\n");
   EXPECT_THROW(plan::read_moving_ai_map(short_map), InputError);
+}
+
+TEST(ShortestPathTree, RoutesCostWhatASearchFinds) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  plan::Searcher searcher;
+  long compared = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    plan::Grid g;
+    g.width = 50;
+    g.height = 40;
+    g.blocked.resize(g.size());
+    g.cost.resize(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.blocked[i] = u(rng) < 0.2;
+      g.cost[i] = static_cast<float>(std::floor(u(rng) * 5));
+    }
+    plan::CostModel m;
+    m.cell_m = 1.5;
+    m.ka = trial % 3 == 0 ? 0.0 : 0.7;  // conventional and proposed
+    m.per_metre = trial % 2 == 1;
+    const plan::Cell depot{25, 20};
+    g.blocked[g.index(depot)] = 0;
+    const plan::ShortestPathTree from(g, depot, m, plan::TreeDirection::FromRoot);
+    const plan::ShortestPathTree to(g, depot, m, plan::TreeDirection::ToRoot);
+    for (int k = 0; k < 20; ++k) {
+      const plan::Cell c{static_cast<int>(u(rng) * g.width), static_cast<int>(u(rng) * g.height)};
+      const auto out = searcher.search(g, depot, c, m);
+      const auto back = searcher.search(g, c, depot, m);
+      const auto t_out = from.route(c), t_back = to.route(c);
+      ASSERT_EQ(out.found, t_out.found);
+      ASSERT_EQ(back.found, t_back.found);
+      if (!out.found) continue;
+      EXPECT_NEAR(t_out.cost, out.cost, 1e-9 * std::max(1.0, out.cost));
+      EXPECT_NEAR(t_back.cost, back.cost, 1e-9 * std::max(1.0, back.cost));
+      EXPECT_EQ(t_out.path.front(), depot);
+      EXPECT_EQ(t_out.path.back(), c);
+      EXPECT_EQ(t_back.path.front(), c);
+      EXPECT_EQ(t_back.path.back(), depot);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 150);
 }

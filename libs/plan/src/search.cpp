@@ -82,12 +82,7 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
       const bool seen = stamp_[k] == generation_;
       if (seen && closed_[k]) continue;
       const double len = mv.length * m.cell_m;
-      double step = len;
-      if (with_cost) {
-        const double cp = grid.cost[k];
-        step = m.per_metre ? ((1.0 - m.ka) + m.ka * m.mu * cp) * len
-                           : (1.0 - m.ka) * len + m.ka * m.mu * cp;
-      }
+      const double step = with_cost ? step_cost(m, len, grid.cost[k]) : len;
       const double ng = g + step;
       if (seen && ng >= g_[k]) continue;
       if (!seen) {

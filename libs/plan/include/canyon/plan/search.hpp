@@ -27,6 +27,13 @@ struct CostModel {
   Heuristic heuristic = Heuristic::Octile;
 };
 
+// Cost of one move of `length_m` into a cell of cost `cp` under the model.
+inline double step_cost(const CostModel& m, double length_m, double cp) {
+  if (m.ka <= 0) return length_m;
+  return m.per_metre ? ((1.0 - m.ka) + m.ka * m.mu * cp) * length_m
+                     : (1.0 - m.ka) * length_m + m.ka * m.mu * cp;
+}
+
 struct SearchResult {
   bool found = false;
   std::vector<Cell> path;  // start .. goal

@@ -1,0 +1,85 @@
+#include "canyon/plan/shortest_path_tree.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace canyon::plan {
+namespace {
+constexpr double kSqrt2 = 1.4142135623730951;
+}
+
+ShortestPathTree::ShortestPathTree(const Grid& g, Cell root, const CostModel& m,
+                                   TreeDirection direction)
+    : width_(g.width), height_(g.height), cell_m_(m.cell_m), root_(root), direction_(direction) {
+  const double inf = std::numeric_limits<double>::infinity();
+  cost_.assign(g.size(), inf);
+  next_.assign(g.size(), 0);
+  if (!g.free(root)) return;
+  const bool with_cost = m.ka > 0 && !g.cost.empty();
+  using Entry = std::pair<double, unsigned>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const auto r = static_cast<unsigned>(g.index(root));
+  cost_[r] = 0;
+  next_[r] = r;
+  open.push({0, r});
+  std::vector<unsigned char> done(g.size(), 0);
+  while (!open.empty()) {
+    const auto [c, u] = open.top();
+    open.pop();
+    if (done[u]) continue;
+    done[u] = 1;
+    ++expanded_;
+    const int x = static_cast<int>(u % static_cast<unsigned>(g.width));
+    const int y = static_cast<int>(u / static_cast<unsigned>(g.width));
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        if (!dx && !dy) continue;
+        const Cell n{x + dx, y + dy};
+        if (!g.free(n)) continue;
+        // The corner rule is symmetric: the same two cells guard n -> u and u -> n.
+        if (dx && dy && (!g.free({x + dx, y}) || !g.free({x, y + dy}))) continue;
+        const auto k = static_cast<unsigned>(g.index(n));
+        if (done[k]) continue;
+        const double len = (dx && dy ? kSqrt2 : 1.0) * m.cell_m;
+        // From the root the move enters n; towards it the move n -> u enters u.
+        const std::size_t entered = direction == TreeDirection::FromRoot ? k : u;
+        const double step = with_cost ? step_cost(m, len, g.cost[entered]) : len;
+        if (c + step < cost_[k]) {
+          cost_[k] = c + step;
+          next_[k] = u;
+          open.push({cost_[k], k});
+        }
+      }
+    }
+  }
+}
+
+bool ShortestPathTree::reaches(Cell c) const {
+  if (c.x < 0 || c.y < 0 || c.x >= width_ || c.y >= height_) return false;
+  return std::isfinite(cost_[static_cast<std::size_t>(c.y) * width_ + c.x]);
+}
+
+SearchResult ShortestPathTree::route(Cell c) const {
+  SearchResult out;
+  if (!reaches(c)) return out;
+  out.found = true;
+  auto k = static_cast<unsigned>(c.y * width_ + c.x);
+  out.cost = cost_[k];
+  while (true) {
+    out.path.push_back({static_cast<int>(k % static_cast<unsigned>(width_)),
+                        static_cast<int>(k / static_cast<unsigned>(width_))});
+    if (next_[k] == k) break;
+    k = next_[k];
+  }
+  // path runs c .. root: that is start first for routes to the root.
+  if (direction_ == TreeDirection::FromRoot) std::reverse(out.path.begin(), out.path.end());
+  for (std::size_t i = 1; i < out.path.size(); ++i) {
+    const bool diagonal = out.path[i].x != out.path[i - 1].x && out.path[i].y != out.path[i - 1].y;
+    out.length_m += (diagonal ? kSqrt2 : 1.0) * cell_m_;
+  }
+  return out;
+}
+
+}  // namespace canyon::plan
