@@ -1,3 +1,3 @@
 canyon_library(plan
-  SOURCES src/search.cpp src/moving_ai.cpp src/potential_field.cpp src/shortest_path_tree.cpp
+  SOURCES src/search.cpp src/moving_ai.cpp src/potential_field.cpp src/shortest_path_tree.cpp src/landmarks.cpp
   PUBLIC_DEPS canyon::core)

@@ -28,7 +28,8 @@ namespace fs = std::filesystem;
 struct PlanFlags {
   std::string store, manifest, planner = "all", out = "plan-out", heuristic = "octile";
   double ka = 0.7, mu = 3.7, clearance_m = 0;
-  int shared_tree_min = 8;  // a full Dijkstra costs about as much as several A* searches
+  int shared_tree_min = 8;
+  int landmarks = 8;  // a full Dijkstra costs about as much as several A* searches
   bool per_metre = false;
 };
 
@@ -107,6 +108,8 @@ int run_plan(const PlanFlags& f) {
       }
     }
     trees[id].build(*layers, rs, es, o, f.shared_tree_min);
+    // Landmarks pay off from a few dozen searches per layer on.
+    if (rs.size() >= 32) trees[id].build_landmarks(*layers, rs, o, f.landmarks);
     if (trees[id].size())
       std::fprintf(stderr, "canyon plan: slot %s: %zu shortest-path trees for shared endpoints\n",
                    id.c_str(), trees[id].size());
@@ -231,6 +234,10 @@ void register_plan(CLI::App& app, int& result) {
                 "Endpoints shared by at least this many requests (a depot) get one shortest-path "
                 "tree per layer instead of a search per request; 0 = never")
       ->check(CLI::Range(0, 1000000));
+  c->add_option("--landmarks", f->landmarks,
+                "ALT landmarks per layer for the proposed planner (batches of >= 32 requests); "
+                "0 = octile heuristic only")
+      ->check(CLI::Range(0, 8));
   c->footer("Exit status: 0 every request planned, 1 some failed (their rows say why).");
   c->callback([f, &result] { result = run_plan(*f); });
 }

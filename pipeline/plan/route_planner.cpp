@@ -1,5 +1,6 @@
 #include "route_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -82,6 +83,34 @@ void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& 
   for (std::size_t i = 0; i < keys.size(); ++i) trees_[keys[i]] = std::move(built[i]);
 }
 
+void SharedTrees::build_landmarks(const SlotLayers& L, const std::vector<const Request*>& requests,
+                                  const PlannerOptions& o, int count) {
+  if (count <= 0 || std::find(o.planners.begin(), o.planners.end(), "proposed") == o.planners.end())
+    return;
+  std::vector<double> kas;
+  for (const Request* r : requests) {
+    const double ka = r->ka.value_or(o.ka);
+    if (std::find(kas.begin(), kas.end(), ka) == kas.end()) kas.push_back(ka);
+  }
+  std::vector<std::pair<int, double>> keys;
+  for (double ka : kas)
+    for (int h = 0; h < static_cast<int>(L.layers.size()); ++h) keys.emplace_back(h, ka);
+  std::vector<std::unique_ptr<plan::Landmarks>> built(keys.size());
+  const long n = static_cast<long>(keys.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < n; ++i) {
+    const auto& [h, ka] = keys[static_cast<std::size_t>(i)];
+    built[static_cast<std::size_t>(i)] = std::make_unique<plan::Landmarks>(
+        L.layers[static_cast<std::size_t>(h)].grid, cost_model("proposed", ka, o, L.pixel), count);
+  }
+  for (std::size_t i = 0; i < keys.size(); ++i) landmarks_[keys[i]] = std::move(built[i]);
+}
+
+const plan::Landmarks* SharedTrees::landmarks(int layer, double ka) const {
+  const auto it = landmarks_.find({layer, ka});
+  return it == landmarks_.end() ? nullptr : it->second.get();
+}
+
 const plan::ShortestPathTree* SharedTrees::find(const std::string& planner, int layer, double ka,
                                                 plan::Cell c, plan::TreeDirection d) const {
   const auto it = trees_.find({planner, layer, ka, c.x, c.y, d});
@@ -156,9 +185,11 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
           tree = trees->find(planner, hi, out.ka, out.dest, plan::TreeDirection::ToRoot);
           other = out.start;
         }
-        const auto s = tree ? tree->route(other)
-                            : searcher.search(layer.grid, out.start, out.dest,
-                                              cost_model(planner, out.ka, o, L.pixel));
+        const auto s =
+            tree ? tree->route(other)
+                 : searcher.search(
+                       layer.grid, out.start, out.dest, cost_model(planner, out.ka, o, L.pixel),
+                       trees && planner == "proposed" ? trees->landmarks(hi, out.ka) : nullptr);
         r.found = s.found;
         r.expanded = s.expanded;
         if (!s.found) r.reason = "destination unreachable at this height";

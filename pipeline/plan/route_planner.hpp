@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "canyon/plan/landmarks.hpp"
 #include "canyon/plan/search.hpp"
 #include "canyon/plan/shortest_path_tree.hpp"
 #include "manifest.hpp"
@@ -74,8 +75,16 @@ class SharedTrees {
                                      plan::TreeDirection d) const;
   std::size_t size() const { return trees_.size(); }
 
+  // ALT landmarks for the proposed planner on every layer, for every ka the requests use
+  // (`count` landmarks each; 0 = none), built in parallel.
+  void build_landmarks(const SlotLayers& layers, const std::vector<const Request*>& requests,
+                       const PlannerOptions& o, int count);
+  const plan::Landmarks* landmarks(int layer, double ka) const;
+  std::size_t landmark_sets() const { return landmarks_.size(); }
+
  private:
   std::map<Key, std::unique_ptr<plan::ShortestPathTree>> trees_;
+  std::map<std::pair<int, double>, std::unique_ptr<plan::Landmarks>> landmarks_;
 };
 
 RequestResult plan_request(const SlotLayers& layers,

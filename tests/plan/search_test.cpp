@@ -10,6 +10,7 @@
 #include <random>
 
 #include "canyon/core/error.hpp"
+#include "canyon/plan/landmarks.hpp"
 #include "canyon/plan/moving_ai.hpp"
 #include "canyon/plan/shortest_path_tree.hpp"
 #include "test_data.hpp"
@@ -202,4 +203,44 @@ TEST(ShortestPathTree, RoutesCostWhatASearchFinds) {
     }
   }
   EXPECT_GT(compared, 150);
+}
+
+TEST(Landmarks, AltBoundedSearchStaysOptimalAndExpandsLess) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0, 1);
+  plan::Searcher searcher;
+  long plain = 0, alt = 0, compared = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    plan::Grid g;
+    g.width = 90;
+    g.height = 70;
+    g.blocked.resize(g.size());
+    g.cost.resize(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.blocked[i] = u(rng) < 0.2;
+      g.cost[i] = static_cast<float>(std::floor(u(rng) * u(rng) * 8));
+    }
+    plan::CostModel m;
+    m.cell_m = 2;
+    m.ka = 0.7;
+    m.per_metre = trial % 2 == 1;
+    const plan::Landmarks lm(g, m, 4);
+    ASSERT_EQ(lm.size(), 4u);
+    for (int k = 0; k < 25; ++k) {
+      const plan::Cell s{static_cast<int>(u(rng) * g.width), static_cast<int>(u(rng) * g.height)};
+      const plan::Cell t{static_cast<int>(u(rng) * g.width), static_cast<int>(u(rng) * g.height)};
+      const auto a = searcher.search(g, s, t, m);
+      const auto b = searcher.search(g, s, t, m, &lm);
+      ASSERT_EQ(a.found, b.found);
+      if (!a.found) continue;
+      EXPECT_NEAR(b.cost, a.cost, 1e-9 * std::max(1.0, a.cost));
+      plain += a.expanded;
+      alt += b.expanded;
+      ++compared;
+    }
+  }
+  std::printf("ALT: %ld searches, %ld nodes expanded with landmarks vs %ld without\n", compared,
+              alt, plain);
+  EXPECT_GT(compared, 80);
+  EXPECT_LT(alt, plain);
 }

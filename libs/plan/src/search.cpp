@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "canyon/plan/landmarks.hpp"
+
 namespace canyon::plan {
 namespace {
 
@@ -23,7 +25,8 @@ double octile(int dx, int dy) {
 
 }  // namespace
 
-SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const CostModel& m) {
+SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const CostModel& m,
+                              const Landmarks* landmarks) {
   SearchResult out;
   if (!grid.free(start) || !grid.free(goal)) return out;
   const std::size_t n = grid.size();
@@ -41,7 +44,12 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
   const bool with_cost = m.ka > 0 && !grid.cost.empty();
   // Least cost of a metre of route: the distance term alone (the CP term is >= 0).
   const double per_cell = (with_cost ? 1.0 - m.ka : 1.0) * m.cell_m;
+  const std::size_t goal_cell = grid.index(goal);
   const auto h = [&](int x, int y) {
+    if (landmarks && m.heuristic == Heuristic::Octile) {
+      return std::max(per_cell * octile(goal.x - x, goal.y - y),
+                      landmarks->lower_bound(grid.index({x, y}), goal_cell));
+    }
     switch (m.heuristic) {
       case Heuristic::Octile:
         return per_cell * octile(goal.x - x, goal.y - y);

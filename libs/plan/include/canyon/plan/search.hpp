@@ -42,9 +42,14 @@ struct SearchResult {
   long expanded = 0;       // nodes taken off the open list
 };
 
+class Landmarks;
+
 class Searcher {
  public:
-  SearchResult search(const Grid& grid, Cell start, Cell goal, const CostModel& model);
+  // `landmarks` (optional) must be built for the same grid and model: their ALT bound is
+  // combined with the model's heuristic.
+  SearchResult search(const Grid& grid, Cell start, Cell goal, const CostModel& model,
+                      const Landmarks* landmarks = nullptr);
 
  private:
   struct Entry {

@@ -1,0 +1,29 @@
+#pragma once
+// ALT lower bounds (A*, landmarks, triangle inequality; Goldberg & Harrelson 2005) for a grid
+// and cost model: exact costs from and to a few landmark cells give, for any u -> t,
+//   cost(u, t) >= max over landmarks L of  max(cost(L, t) - cost(L, u), cost(u, L) - cost(t, L)).
+// The bound is consistent, so A* with it (and the octile bound) still returns optimal routes,
+// and it is far tighter than the octile bound when the CP term dominates the cost.
+
+#include <vector>
+
+#include "canyon/plan/search.hpp"
+
+namespace canyon::plan {
+
+class Landmarks {
+ public:
+  // `count` landmarks: the free cells nearest to the grid's corners and edge midpoints, in that
+  // order (spread on the boundary, where ALT bounds are tightest).
+  Landmarks(const Grid& grid, const CostModel& model, int count = 4);
+
+  double lower_bound(std::size_t from, std::size_t to) const;
+  const CostModel& model() const { return model_; }
+  std::size_t size() const { return from_.size(); }
+
+ private:
+  CostModel model_;
+  std::vector<std::vector<double>> from_, to_;  // per landmark: cost(L, v), cost(v, L)
+};
+
+}  // namespace canyon::plan
