@@ -4,6 +4,7 @@
 //   cost(u, t) >= max over landmarks L of  max(cost(L, t) - cost(L, u), cost(u, L) - cost(t, L)).
 // The bound is consistent, so A* with it (and the octile bound) still returns optimal routes,
 // and it is far tighter than the octile bound when the CP term dominates the cost.
+// Memory: 2 x count doubles per cell (8 landmarks on a 1 M-cell layer: 128 MB).
 
 #include <vector>
 

@@ -23,6 +23,9 @@ class ShortestPathTree {
   // The route between the root and `c`, start first (root..c or c..root); found = false when
   // `c` is unreachable.
   SearchResult route(Cell c) const;
+  // Cost between the root and every cell (index y * width + x), infinite where unreachable;
+  // the tree gives them up (ALT landmarks keep only these).
+  std::vector<double> release_costs() && { return std::move(cost_); }
 
  private:
   int width_ = 0, height_ = 0;
