@@ -37,6 +37,7 @@ add_executable(canyon
   cli/store_command.cpp
   cli/gridbench_command.cpp
   cli/plan_command.cpp
+  cli/sample_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp)

@@ -84,6 +84,44 @@ check "GeoJSON LineString and MultiPoint requests planned" test "$(grep -cE '^g[
 check "GeoJSON Point feature fails with its number" grep -q "g3 .*FAILED .*feature 3 (g3): geometry must be a LineString or a MultiPoint" "$tmp/gj.txt"
 check "GeoJSON feature without departure fails" grep -q "g4 .*FAILED .*no 'departure' property" "$tmp/gj.txt"
 
+# canyon sample against gdallocationinfo (an independent GDAL tool) on the same mosaics.
+printf 'id,lat,lon\np1,40.780642,-73.958383\np2,40.776534,-73.95445\nbldg,40.778222,-73.954975\nfar,40.70,-73.90\n' >"$tmp/pts.csv"
+"$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" >"$tmp/sample.csv"
+check "sample: exit 0" test $? -eq 0
+check "sample columns" test "$(head -1 "$tmp/sample.csv")" = "id,lat,lon,slot,height_m,variable,value,status"
+check "sample: 4 points x 10 heights x 6 variables" test "$(($(wc -l <"$tmp/sample.csv") - 1))" -eq 240
+check "sample equals gdallocationinfo at every height" python3 - "$tmp/sample.csv" "$tmp/store" <<'PY'
+import csv, glob, subprocess, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+checked = 0
+for r in rows:
+    if r["id"] not in ("p1", "p2") or r["variable"] not in ("error_max_m", "cp"):
+        continue
+    h = float(r["height_m"])
+    label = "h%03dm" % int(h)
+    vrt = glob.glob(f"{sys.argv[2]}/mosaics/{r['slot']}/{label}/{r['variable']}.vrt")[0]
+    v = subprocess.run(["gdallocationinfo", "-valonly", "-wgs84", vrt, r["lon"], r["lat"]],
+                       capture_output=True, text=True).stdout.strip()
+    if r["status"] == "ok":
+        assert abs(float(v) - float(r["value"])) < 1e-3, (r, v)
+    else:
+        assert r["status"] == "nodata" and float(v) == -9999, (r, v)
+    checked += 1
+assert checked == 40, checked
+PY
+check "sample: a point in a building is nodata, its mask says obstacle" \
+  grep -q "^bldg,.*,2,mask,1.0000,ok" "$tmp/sample.csv"
+check "sample: a point outside the store says so" grep -q "^far,.*,2,error_max_m,,outside" "$tmp/sample.csv"
+"$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --height 30 --slot 2026-04-27T14:45:00Z \
+  --format json >"$tmp/sample.json"
+check "sample json, one height, one slot" python3 -c "
+import json, sys
+d = json.load(open('$tmp/sample.json'))
+assert len(d) == 24 and all(r['height_m'] == 30 for r in d), len(d)
+"
+"$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --slot 2026-06-01T00:00:00Z >/dev/null 2>&1
+check "sample: no published slot at that time: exit 1" test $? -eq 1
+
 # gridbench
 "$canyon" gridbench --map "$data/grids/Paris_1_256.map" --scen "$data/grids/Paris_1_256.map.scen" \
   --format csv >"$tmp/gb.csv" 2>"$tmp/gb.err"

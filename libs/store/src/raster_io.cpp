@@ -190,4 +190,45 @@ std::vector<float> read_float_band(const std::string& path, int band, RasterGrid
   return out;
 }
 
+RasterSampler::RasterSampler(const std::string& path, int band) : path_(path) {
+  GDALAllRegister();
+  dataset_ = GDALOpen(path.c_str(), GA_ReadOnly);
+  if (!dataset_) throw std::runtime_error(path + ": cannot open: " + gdal_message());
+  auto* ds = static_cast<GDALDataset*>(dataset_);
+  if (band < 1 || band > ds->GetRasterCount()) {
+    GDALClose(ds);
+    throw std::runtime_error(path + ": no band " + std::to_string(band));
+  }
+  band_ = ds->GetRasterBand(band);
+  ds->GetGeoTransform(gt_);
+  cols_ = ds->GetRasterXSize();
+  rows_ = ds->GetRasterYSize();
+  int has = 0;
+  nodata_ = static_cast<GDALRasterBand*>(band_)->GetNoDataValue(&has);
+  has_nodata_ = has != 0;
+}
+
+RasterSampler::~RasterSampler() {
+  if (dataset_) GDALClose(static_cast<GDALDataset*>(dataset_));
+}
+
+RasterSampler::Sample RasterSampler::at(double x, double y) const {
+  Sample s;
+  // North-up rasters only (what the store writes): no rotation terms.
+  const double col = (x - gt_[0]) / gt_[1], row = (y - gt_[3]) / gt_[5];
+  if (!(col >= 0 && row >= 0 && col < cols_ && row < rows_)) return s;
+  float v = 0;
+  if (static_cast<GDALRasterBand*>(band_)->RasterIO(GF_Read, static_cast<int>(col),
+                                                    static_cast<int>(row), 1, 1, &v, 1, 1,
+                                                    GDT_Float32, 0, 0) != CE_None) {
+    throw std::runtime_error(path_ + ": cannot read: " + gdal_message());
+  }
+  s.value = v;
+  s.status =
+      (has_nodata_ && static_cast<double>(v) == static_cast<double>(static_cast<float>(nodata_)))
+          ? Status::NoData
+          : Status::Value;
+  return s;
+}
+
 }  // namespace canyon::store

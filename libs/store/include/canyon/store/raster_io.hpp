@@ -41,4 +41,30 @@ void write_vrt_mosaic(const std::string& path, const std::vector<std::string>& s
 std::vector<float> read_float_band(const std::string& path, int band, RasterGrid& grid,
                                    double* nodata = nullptr);
 
+// Point queries on one band of a raster (like gdallocationinfo): the dataset stays open between
+// queries. Not thread-safe (one per thread).
+class RasterSampler {
+ public:
+  enum class Status { Value, NoData, Outside };
+  struct Sample {
+    Status status = Status::Outside;
+    double value = 0;
+  };
+  RasterSampler(const std::string& path, int band = 1);  // throws std::runtime_error
+  ~RasterSampler();
+  RasterSampler(const RasterSampler&) = delete;
+  RasterSampler& operator=(const RasterSampler&) = delete;
+  // (x, y) in the raster's CRS.
+  Sample at(double x, double y) const;
+
+ private:
+  void* dataset_ = nullptr;  // GDALDatasetH
+  void* band_ = nullptr;     // GDALRasterBandH
+  double gt_[6] = {0, 1, 0, 0, 0, -1};
+  int cols_ = 0, rows_ = 0;
+  bool has_nodata_ = false;
+  double nodata_ = 0;
+  std::string path_;
+};
+
 }  // namespace canyon::store

@@ -1,0 +1,227 @@
+// canyon sample: values at points across a store (like gdallocationinfo, for every published
+// slot, height and variable) — how predictions are compared with field measurements.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "canyon/core/error.hpp"
+#include "canyon/geo/crs.hpp"
+#include "canyon/geo/time.hpp"
+#include "canyon/store/raster_io.hpp"
+#include "canyon/store/store_index.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "map_runner.hpp"
+
+namespace canyon::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct SampleFlags {
+  std::string store, points, slot, height = "all", format = "csv", crs = "EPSG:4326";
+};
+
+struct Point {
+  std::string id;
+  double a = 0, b = 0;  // lat, lon for EPSG:4326 input; else x, y in --crs
+};
+
+// CSV: id + lat,lon (geographic) or x,y (with --crs); GeoJSON: Point features (lon/lat).
+std::vector<Point> read_points(const std::string& path, bool geographic) {
+  std::vector<Point> out;
+  const auto ext = fs::path(path).extension().string();
+  if (ext == ".geojson" || ext == ".json") {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, 0, "cannot open");
+    nlohmann::json doc;
+    try {
+      doc = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(path, 0, std::string("not JSON: ") + e.what());
+    }
+    long n = 0;
+    for (const auto& f : doc.value("features", nlohmann::json::array())) {
+      ++n;
+      const auto& g = f.value("geometry", nlohmann::json::object());
+      if (g.value("type", "") != "Point" || !g.contains("coordinates") ||
+          g["coordinates"].size() < 2 || !g["coordinates"][0].is_number()) {
+        throw InputError(path, 0, "feature " + std::to_string(n) + " is not a Point");
+      }
+      const auto& p = f.value("properties", nlohmann::json::object());
+      Point pt;
+      pt.id = p.contains("id") ? (p["id"].is_string() ? p["id"].get<std::string>() : p["id"].dump())
+                               : "feature-" + std::to_string(n);
+      pt.a = g["coordinates"][1].get<double>();  // lat
+      pt.b = g["coordinates"][0].get<double>();  // lon
+      out.push_back(pt);
+    }
+    return out;
+  }
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream s(line);
+    std::string c;
+    while (std::getline(s, c, ',')) head.push_back(c);
+  }
+  const std::string ka = geographic ? "lat" : "x", kb = geographic ? "lon" : "y";
+  int ia = -1, ib = -1, iid = -1;
+  for (int i = 0; i < static_cast<int>(head.size()); ++i) {
+    if (head[static_cast<std::size_t>(i)] == ka) ia = i;
+    if (head[static_cast<std::size_t>(i)] == kb) ib = i;
+    if (head[static_cast<std::size_t>(i)] == "id") iid = i;
+  }
+  if (ia < 0 || ib < 0)
+    throw InputError(path, 1, "the header needs '" + ka + "' and '" + kb + "' columns");
+  long n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string c;
+    while (std::getline(s, c, ',')) cells.push_back(c);
+    Point p;
+    try {
+      p.a = std::stod(cells.at(static_cast<std::size_t>(ia)));
+      p.b = std::stod(cells.at(static_cast<std::size_t>(ib)));
+    } catch (const std::exception&) {
+      throw InputError(path, n, "bad coordinates '" + line + "'");
+    }
+    p.id = iid >= 0 && static_cast<std::size_t>(iid) < cells.size()
+               ? cells[static_cast<std::size_t>(iid)]
+               : "line-" + std::to_string(n);
+    out.push_back(p);
+  }
+  return out;
+}
+
+int run_sample(const SampleFlags& f) {
+  const std::string index_file = map::index_path(f.store);
+  if (!fs::exists(index_file)) {
+    std::cerr << "canyon sample: error: " << f.store << ": not a canyon store (no index.gpkg)\n";
+    return kExitBadInput;
+  }
+  const geo::Crs input_crs = geo::Crs::from_user_input(f.crs);
+  std::vector<Point> points;
+  try {
+    points = read_points(f.points, input_crs.is_geographic());
+  } catch (const InputError& e) {
+    std::cerr << "canyon sample: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  store::StoreIndex index(index_file);
+  std::vector<store::SlotState> slots;
+  if (f.slot.empty()) {
+    for (const auto& s : index.slot_states())
+      if (s.published_at) slots.push_back(s);
+  } else {
+    std::string utc;
+    try {
+      utc = geo::format_iso8601(geo::parse_iso8601(f.slot));
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "canyon sample: error: --slot: " << e.what() << '\n';
+      return kExitUsage;
+    }
+    if (auto s = index.published_slot_at(utc)) slots.push_back(*s);
+    if (slots.empty()) {
+      std::cerr << "canyon sample: error: " << f.store << ": no published slot contains " << utc
+                << '\n';
+      return kExitBadInput;
+    }
+  }
+  const auto heights = index.heights();
+  std::vector<store::HeightDef> chosen;
+  for (const auto& h : heights) {
+    if (f.height == "all" || std::abs(h.height_m - std::stod(f.height)) < 1e-6) chosen.push_back(h);
+  }
+  if (chosen.empty()) {
+    std::cerr << "canyon sample: error: no height layer " << f.height << " m in the store\n";
+    return kExitUsage;
+  }
+  // Points into the store's CRS (and back to lat/lon for the output).
+  const geo::Crs store_crs = geo::Crs::from_user_input(index.grid().crs_wkt);
+  const geo::CoordinateTransform to_store(input_crs, store_crs),
+      to_wgs(store_crs, geo::Crs::wgs84());
+  std::vector<geo::XY> xy;
+  for (const auto& p : points)
+    xy.push_back(to_store.apply(input_crs.is_geographic() ? geo::XY{p.b, p.a} : geo::XY{p.a, p.b}));
+  nlohmann::ordered_json json = nlohmann::ordered_json::array();
+  if (f.format == "csv") std::printf("id,lat,lon,slot,height_m,variable,value,status\n");
+  for (const auto& slot : slots) {
+    std::map<std::pair<int, std::string>, std::string> mosaic;
+    for (const auto& m : index.mosaics(slot.slot.id)) mosaic[{m.height, m.variable}] = m.path;
+    for (const auto& h : chosen) {
+      for (const char* v : {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "mask"}) {
+        const auto it = mosaic.find({h.idx, v});
+        if (it == mosaic.end()) continue;
+        const store::RasterSampler sampler((fs::path(f.store) / it->second).string());
+        for (std::size_t i = 0; i < points.size(); ++i) {
+          const auto s = sampler.at(xy[i].x, xy[i].y);
+          const geo::XY ll = to_wgs.apply(xy[i]);
+          const char* status = s.status == store::RasterSampler::Status::Value    ? "ok"
+                               : s.status == store::RasterSampler::Status::NoData ? "nodata"
+                                                                                  : "outside";
+          if (f.format == "csv") {
+            char value[32] = "";
+            if (s.status == store::RasterSampler::Status::Value)
+              std::snprintf(value, sizeof value, "%.4f", s.value);
+            std::printf("%s,%.7f,%.7f,%s,%g,%s,%s,%s\n", points[i].id.c_str(), ll.y, ll.x,
+                        slot.slot.id.c_str(), h.height_m, v, value, status);
+          } else {
+            json.push_back({{"id", points[i].id},
+                            {"lat", ll.y},
+                            {"lon", ll.x},
+                            {"slot", slot.slot.id},
+                            {"height_m", h.height_m},
+                            {"variable", v},
+                            {"value", s.status == store::RasterSampler::Status::Value
+                                          ? nlohmann::ordered_json(s.value)
+                                          : nlohmann::ordered_json(nullptr)},
+                            {"status", status}});
+          }
+        }
+      }
+    }
+  }
+  if (f.format == "json") std::cout << json.dump(1) << '\n';
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_sample(CLI::App& app, int& result) {
+  auto f = std::make_shared<SampleFlags>();
+  CLI::App* c = app.add_subcommand(
+      "sample", "Values at points across a store: every published slot, height and variable");
+  c->add_option("--store", f->store, "Store directory")->required();
+  c->add_option("--points", f->points,
+                "CSV (id,lat,lon; or id,x,y with --crs) or GeoJSON Point features")
+      ->required();
+  c->add_option("--slot", f->slot, "Only the published slot containing this instant (ISO 8601)");
+  c->add_option("--height", f->height, "Height layer in metres, or all");
+  c->add_option("--crs", f->crs, "CRS of CSV points (default EPSG:4326: lat,lon columns)");
+  c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
+  c->footer(
+      "One row per point x slot x height x variable; status ok, nodata (no value: an "
+      "obstacle or no fix, see the mask row) or outside (not in the store's area).");
+  c->callback([f, &result] {
+    try {
+      result = run_sample(*f);
+    } catch (const std::exception& e) {
+      std::cerr << "canyon sample: error: " << e.what() << '\n';
+      result = kExitBadInput;
+    }
+  });
+}
+
+}  // namespace canyon::cli
