@@ -11,7 +11,7 @@ canyon_warnings(canyon_job)
 find_package(OpenMP REQUIRED)
 add_library(canyon_map STATIC
   map/map_layout.cpp map/map_inputs.cpp map/tile_scene.cpp map/unit_predictor.cpp
-  map/progress.cpp map/map_runner.cpp)
+  map/progress.cpp map/map_runner.cpp map/qgis_style.cpp)
 target_include_directories(canyon_map PUBLIC map)
 target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::raytrace canyon::receiver
                                         canyon::city canyon::gnss canyon::geo canyon::core

@@ -19,6 +19,7 @@
 #include "map_inputs.hpp"
 #include "map_layout.hpp"
 #include "progress.hpp"
+#include "qgis_style.hpp"
 #include "tile_scene.hpp"
 #include "unit_predictor.hpp"
 
@@ -189,6 +190,12 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
       for (const auto& v : kVariables)
         if (k.second == v.name) description = std::string(v.name) + ": " + v.description;
       store::write_vrt_mosaic((fs::path(store_dir) / rel).string(), files, band[k], description);
+      // QGIS applies <name>.qml next to <name>.vrt as the layer's default style.
+      const std::string style = qgis_style(k.second);
+      if (!style.empty()) {
+        store::write_file_durably((fs::path(store_dir) / rel).replace_extension(".qml").string(),
+                                  style);
+      }
       mosaics.push_back({k.first, k.second, rel});
     }
     index.publish(st.slot.id, st.version, run_id, mosaics);

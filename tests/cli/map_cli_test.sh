@@ -84,6 +84,23 @@ vrt=$(find "$tmp/rel-store/mosaics" -name error_max_m.vrt | head -1)
 (cd / && gdalinfo "$vrt" >"$tmp/vrt.info" 2>&1)
 check "mosaic VRT opens from another directory" grep -q "Size is 4[0-9], [34][0-9]" "$tmp/vrt.info"
 check "mosaic VRT refers to its tiles relatively" grep -q 'relativeToVRT="1"' "$vrt"
+check "every mosaic has a QGIS style beside it, valid XML with its classes" python3 - "$tmp/rel-store" <<'PY'
+import glob, sys, xml.etree.ElementTree as ET
+vrts = glob.glob(sys.argv[1] + "/mosaics/*/*/*.vrt")
+assert len(vrts) == 36, len(vrts)  # 6 heights x 6 variables
+for v in vrts:
+    root = ET.parse(v[:-4] + ".qml").getroot()
+    assert root.tag == "qgis", v
+    r = root.find("pipe/rasterrenderer")
+    assert r is not None and r.get("band") == "1", v
+    if v.endswith("mask.vrt"):
+        assert r.get("type") == "paletted" and len(r.findall("colorPalette/paletteEntry")) == 4
+    else:
+        items = r.findall("rastershader/colorrampshader/item")
+        assert r.get("type") == "singlebandpseudocolor" and len(items) >= 5, v
+        if "error_" in v:
+            assert [i.get("value") for i in items] == ["5", "10", "20", "40", "60", "inf"], v
+PY
 
 # --- kill -9 at several points, then re-run: the store ends identical to the clean run
 killed=$(job killed "$tmp/killed-store")

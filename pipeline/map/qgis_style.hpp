@@ -1,0 +1,13 @@
+#pragma once
+// QGIS layer styles (.qml) for the store's mosaics. QGIS loads `<name>.qml` next to `<name>.vrt`
+// as the layer's default style, so an analyst who opens a mosaic sees the error classes at once.
+
+#include <string>
+
+namespace canyon::map {
+
+// QML text for a store variable (error_max_m, error_mean_m, cp, n_sats_used, hdop, mask);
+// empty for an unknown variable.
+std::string qgis_style(const std::string& variable);
+
+}  // namespace canyon::map
