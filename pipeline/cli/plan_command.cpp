@@ -62,7 +62,11 @@ int run_plan(const PlanFlags& f) {
   std::map<std::string, std::vector<std::vector<float>>> distances;
   std::vector<std::shared_ptr<planner::SlotLayers>> slot_of(requests.size());
   std::vector<planner::Endpoints> ends(requests.size());
-  std::map<std::string, std::string> slot_error;
+  // WGS 84 <-> the store's CRS, made once per slot (PROJ transformations are costly to create).
+  struct Transforms {
+    std::unique_ptr<geo::CoordinateTransform> to_grid, to_wgs;
+  };
+  std::map<std::string, Transforms> transforms;
   for (std::size_t i = 0; i < requests.size(); ++i) {
     planner::Request& r = requests[i];
     if (!r.error.empty()) continue;
@@ -74,6 +78,10 @@ int run_plan(const PlanFlags& f) {
         layers = std::make_shared<planner::SlotLayers>(
             planner::load_slot_layers(f.store, r.departure_utc, lo));
         by_slot[layers->slot_id] = layers;
+        const geo::Crs grid_crs = geo::Crs::from_user_input(layers->crs_wkt);
+        transforms[layers->slot_id] = {
+            std::make_unique<geo::CoordinateTransform>(geo::Crs::wgs84(), grid_crs),
+            std::make_unique<geo::CoordinateTransform>(grid_crs, geo::Crs::wgs84())};
         auto& d = distances[layers->slot_id];
         if (std::find(o.planners.begin(), o.planners.end(), "potential") != o.planners.end())
           for (const auto& l : layers->layers) d.push_back(plan::obstacle_distance(l.grid));
@@ -86,8 +94,7 @@ int run_plan(const PlanFlags& f) {
     }
     slot_of[i] = layers;
     try {
-      const geo::CoordinateTransform to_grid(geo::Crs::wgs84(),
-                                             geo::Crs::from_user_input(layers->crs_wkt));
+      const geo::CoordinateTransform& to_grid = *transforms.at(layers->slot_id).to_grid;
       const geo::XY s = to_grid.apply({r.start_lon, r.start_lat});
       const geo::XY d = to_grid.apply({r.dest_lon, r.dest_lat});
       ends[i] = {s.x, s.y, d.x, d.y};
@@ -143,11 +150,8 @@ int run_plan(const PlanFlags& f) {
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& res = results[i];
     if (res.status != "ok") ++failed;
-    std::unique_ptr<geo::CoordinateTransform> to_wgs;
-    if (slot_of[i]) {
-      to_wgs = std::make_unique<geo::CoordinateTransform>(
-          geo::Crs::from_user_input(slot_of[i]->crs_wkt), geo::Crs::wgs84());
-    }
+    const geo::CoordinateTransform* to_wgs =
+        slot_of[i] ? transforms.at(slot_of[i]->slot_id).to_wgs.get() : nullptr;
     for (const auto& r : res.routes) {
       csv << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
           << (r.found ? "ok" : "failed") << ',' << (r.found ? num(r.distance_m) : "") << ','
