@@ -64,9 +64,8 @@ PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, C
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         if (!dx && !dy) continue;
+        if (!g.can_move(c, dx, dy)) continue;
         const Cell n{c.x + dx, c.y + dy};
-        if (!g.free(n)) continue;
-        if (dx && dy && (!g.free({c.x + dx, c.y}) || !g.free({c.x, c.y + dy}))) continue;
         const double u = potential(n);
         if (u < best) {
           best = u;

@@ -82,10 +82,8 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
     const int y = static_cast<int>(e.node / static_cast<unsigned>(w));
     const double g = g_[e.node];
     for (const Move& mv : kMoves) {
+      if (!grid.can_move({x, y}, mv.dx, mv.dy)) continue;
       const Cell next{x + mv.dx, y + mv.dy};
-      if (!grid.free(next)) continue;
-      if (mv.dx != 0 && mv.dy != 0 && (!grid.free({x + mv.dx, y}) || !grid.free({x, y + mv.dy})))
-        continue;  // no corner cutting
       const unsigned k = static_cast<unsigned>(grid.index(next));
       const bool seen = stamp_[k] == generation_;
       if (seen && closed_[k]) continue;
@@ -112,11 +110,17 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
     if (k == s) break;
   }
   std::reverse(out.path.begin(), out.path.end());
-  for (std::size_t i = 1; i < out.path.size(); ++i) {
-    const bool diagonal = out.path[i].x != out.path[i - 1].x && out.path[i].y != out.path[i - 1].y;
-    out.length_m += (diagonal ? kSqrt2 : 1.0) * m.cell_m;
-  }
+  out.length_m = path_length_cells(out.path) * m.cell_m;
   return out;
+}
+
+double path_length_cells(const std::vector<Cell>& path) {
+  double cells = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const bool diagonal = path[i].x != path[i - 1].x && path[i].y != path[i - 1].y;
+    cells += diagonal ? kSqrt2 : 1.0;
+  }
+  return cells;
 }
 
 }  // namespace canyon::plan

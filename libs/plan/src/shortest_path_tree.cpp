@@ -36,10 +36,9 @@ ShortestPathTree::ShortestPathTree(const Grid& g, Cell root, const CostModel& m,
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         if (!dx && !dy) continue;
-        const Cell n{x + dx, y + dy};
-        if (!g.free(n)) continue;
         // The corner rule is symmetric: the same two cells guard n -> u and u -> n.
-        if (dx && dy && (!g.free({x + dx, y}) || !g.free({x, y + dy}))) continue;
+        if (!g.can_move({x, y}, dx, dy)) continue;
+        const Cell n{x + dx, y + dy};
         const auto k = static_cast<unsigned>(g.index(n));
         if (done[k]) continue;
         const double len = (dx && dy ? kSqrt2 : 1.0) * m.cell_m;
@@ -75,10 +74,7 @@ SearchResult ShortestPathTree::route(Cell c) const {
   }
   // path runs c .. root: that is start first for routes to the root.
   if (direction_ == TreeDirection::FromRoot) std::reverse(out.path.begin(), out.path.end());
-  for (std::size_t i = 1; i < out.path.size(); ++i) {
-    const bool diagonal = out.path[i].x != out.path[i - 1].x && out.path[i].y != out.path[i - 1].y;
-    out.length_m += (diagonal ? kSqrt2 : 1.0) * cell_m_;
-  }
+  out.length_m = path_length_cells(out.path) * cell_m_;
   return out;
 }
 

@@ -28,6 +28,15 @@ struct Grid {
            static_cast<std::size_t>(c.x);
   }
   bool free(Cell c) const { return inside(c) && !blocked[index(c)]; }
+  // The one move rule of every planner: from `c` by (dx, dy) in {-1, 0, 1}^2 the target must be
+  // free, and a diagonal also needs both orthogonal neighbours free (no corner cutting).
+  bool can_move(Cell c, int dx, int dy) const {
+    if (!free({c.x + dx, c.y + dy})) return false;
+    return dx == 0 || dy == 0 || (free({c.x + dx, c.y}) && free({c.x, c.y + dy}));
+  }
 };
+
+// Length of an 8-connected path in cells (1 per straight step, sqrt 2 per diagonal).
+double path_length_cells(const std::vector<Cell>& path);
 
 }  // namespace canyon::plan
