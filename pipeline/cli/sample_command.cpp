@@ -8,15 +8,16 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/geo/time.hpp"
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/store_index.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "manifest.hpp"
 #include "map_runner.hpp"
 
 namespace canyon::cli {
@@ -67,12 +68,7 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
   if (!in) throw InputError(path, 0, "cannot open");
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::stringstream s(line);
-    std::string c;
-    while (std::getline(s, c, ',')) head.push_back(c);
-  }
+  const std::vector<std::string> head = planner::split_csv_row(line);
   const std::string ka = geographic ? "lat" : "x", kb = geographic ? "lon" : "y";
   int ia = -1, ib = -1, iid = -1;
   for (int i = 0; i < static_cast<int>(head.size()); ++i) {
@@ -86,17 +82,17 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
   while (std::getline(in, line)) {
     ++n;
     if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream s(line);
-    std::string c;
-    while (std::getline(s, c, ',')) cells.push_back(c);
+    const std::vector<std::string> cells = planner::split_csv_row(line);
+    const auto cell = [&](int i) {
+      return static_cast<std::size_t>(i) < cells.size()
+                 ? parse_double(cells[static_cast<std::size_t>(i)])
+                 : std::nullopt;
+    };
+    const auto a = cell(ia), b = cell(ib);
+    if (!a || !b) throw InputError(path, n, "bad coordinates '" + line + "'");
     Point p;
-    try {
-      p.a = std::stod(cells.at(static_cast<std::size_t>(ia)));
-      p.b = std::stod(cells.at(static_cast<std::size_t>(ib)));
-    } catch (const std::exception&) {
-      throw InputError(path, n, "bad coordinates '" + line + "'");
-    }
+    p.a = *a;
+    p.b = *b;
     p.id = iid >= 0 && static_cast<std::size_t>(iid) < cells.size()
                ? cells[static_cast<std::size_t>(iid)]
                : "line-" + std::to_string(n);
@@ -152,9 +148,11 @@ int run_sample(const SampleFlags& f) {
   const geo::Crs store_crs = geo::Crs::from_user_input(index.grid().crs_wkt);
   const geo::CoordinateTransform to_store(input_crs, store_crs),
       to_wgs(store_crs, geo::Crs::wgs84());
-  std::vector<geo::XY> xy;
-  for (const auto& p : points)
+  std::vector<geo::XY> xy, lonlat;
+  for (const auto& p : points) {
     xy.push_back(to_store.apply(input_crs.is_geographic() ? geo::XY{p.b, p.a} : geo::XY{p.a, p.b}));
+    lonlat.push_back(to_wgs.apply(xy.back()));
+  }
   nlohmann::ordered_json json = nlohmann::ordered_json::array();
   if (f.format == "csv") std::printf("id,lat,lon,slot,height_m,variable,value,status\n");
   for (const auto& slot : slots) {
@@ -167,7 +165,7 @@ int run_sample(const SampleFlags& f) {
         const store::RasterSampler sampler((fs::path(f.store) / it->second).string());
         for (std::size_t i = 0; i < points.size(); ++i) {
           const auto s = sampler.at(xy[i].x, xy[i].y);
-          const geo::XY ll = to_wgs.apply(xy[i]);
+          const geo::XY& ll = lonlat[i];
           const char* status = s.status == store::RasterSampler::Status::Value    ? "ok"
                                : s.status == store::RasterSampler::Status::NoData ? "nodata"
                                                                                   : "outside";

@@ -8,34 +8,16 @@
 #include <sstream>
 
 #include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
 #include "canyon/geo/time.hpp"
 
 namespace canyon::planner {
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ',')) {
-    while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\r')) cell.pop_back();
-    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
-    out.push_back(cell);
-  }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 double number(const std::string& text, const char* column, double lo, double hi) {
-  std::size_t used = 0;
-  double v = NAN;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument(std::string(column) + " '" + text + "' is not a number");
+  const std::optional<double> parsed = parse_double(text);
+  if (!parsed) throw std::invalid_argument(std::string(column) + " '" + text + "' is not a number");
+  const double v = *parsed;
   if (v < lo || v > hi) {
     throw std::invalid_argument(std::string(column) + " " + text + " is outside [" +
                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -45,12 +27,21 @@ double number(const std::string& text, const char* column, double lo, double hi)
 
 }  // namespace
 
+std::vector<std::string> split_csv_row(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream s(line);
+  while (std::getline(s, cell, ',')) out.emplace_back(trim(cell));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
 std::vector<Request> read_manifest_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open the manifest");
   std::string line;
   if (!std::getline(in, line)) throw InputError(path, 1, "empty manifest");
-  const auto header = split(line);
+  const auto header = split_csv_row(line);
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
   for (const char* need : {"id", "start_lat", "start_lon", "dest_lat", "dest_lon", "departure"}) {
@@ -62,7 +53,7 @@ std::vector<Request> read_manifest_csv(const std::string& path) {
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line == "\r" || line[0] == '#') continue;
-    const auto cells = split(line);
+    const auto cells = split_csv_row(line);
     Request r;
     r.line = n;
     r.where = path + ":" + std::to_string(n);

@@ -23,6 +23,10 @@ struct Request {
 
 std::vector<Request> read_manifest_csv(const std::string& path);
 
+// One CSV row split on commas, every cell trimmed (no quoting: manifests and point lists hold
+// ids, numbers and times).
+std::vector<std::string> split_csv_row(const std::string& line);
+
 // GeoJSON FeatureCollection (RFC 7946, lon/lat): one feature per request, a LineString (first
 // vertex = start, last = destination) or a MultiPoint of two points, properties `id`,
 // `departure` and optionally `ka`, `max_height_m`. A bad feature becomes a request with `error`

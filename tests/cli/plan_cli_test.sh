@@ -121,6 +121,10 @@ assert len(d) == 24 and all(r['height_m'] == 30 for r in d), len(d)
 "
 "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --slot 2026-06-01T00:00:00Z >/dev/null 2>&1
 check "sample: no published slot at that time: exit 1" test $? -eq 1
+printf 'id,lat,lon\np,40.78x,-73.95\n' >"$tmp/badpts.csv"
+"$canyon" sample --store "$tmp/store" --points "$tmp/badpts.csv" >/dev/null 2>"$tmp/badpts.err"
+check "sample: trailing garbage in a coordinate is refused with file:line" \
+  grep -q "badpts.csv:2: bad coordinates" "$tmp/badpts.err"
 
 # gridbench
 "$canyon" gridbench --map "$data/grids/Paris_1_256.map" --scen "$data/grids/Paris_1_256.map.scen" \
