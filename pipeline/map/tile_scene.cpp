@@ -44,8 +44,7 @@ std::string tile_buildings_digest(const city::CityModel& model, const store::Til
 TileScene::TileScene(const city::CityModel& model, const store::TileDef& tile, double halo_m) {
   subset_.crs = model.crs;
   subset_.ground_elevation_m = model.ground_elevation_m;
-  digest_ = select(model, tile, halo_m,
-                   [this](const city::Building& b) { subset_.buildings.push_back(b); });
+  select(model, tile, halo_m, [this](const city::Building& b) { subset_.buildings.push_back(b); });
   scene_ = std::make_unique<raytrace::Scene>(subset_);
   engine_ = raytrace::make_fast_engine(*scene_);
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The buildings a tile's units depend on: every building whose footprint's bounding box comes
-// within the halo of the tile. Their ray-tracing scene and their digest (ids, rings, base, top),
-// so a changed building recomputes exactly the tiles it can influence.
+// within the halo of the tile: their ray-tracing scene, and their digest (ids, rings, base, top)
+// in the unit fingerprints, so a changed building recomputes exactly the tiles it can influence.
 
 #include <memory>
 #include <string>
@@ -24,13 +24,11 @@ class TileScene {
   const city::CityModel& model() const { return subset_; }
   const raytrace::Scene& scene() const { return *scene_; }
   const raytrace::Engine& engine() const { return *engine_; }
-  const std::string& digest() const { return digest_; }
 
  private:
   city::CityModel subset_;
   std::unique_ptr<raytrace::Scene> scene_;
   std::unique_ptr<raytrace::Engine> engine_;
-  std::string digest_;
 };
 
 }  // namespace canyon::map
