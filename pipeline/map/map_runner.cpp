@@ -166,16 +166,17 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
   store::StoreIndex index(index_path(store_dir));
   long published = 0;
   const auto run_start = fs::file_time_type::clock::now();
+  // Raster rows do not change while slots are published: read the referenced set once.
+  std::set<std::string> referenced;
+  for (const auto& p : index.referenced_paths()) referenced.insert(p);
   for (const store::SlotState& st : index.slot_states()) {
     if (!st.needs_publish()) continue;
     const auto rows = index.expected_unit_rows(st.slot.id);
     // Sources per (height, variable), in tile order.
     std::map<std::pair<int, std::string>, std::vector<std::string>> sources;
     std::map<std::pair<int, std::string>, int> band;
-    std::set<int> heights;
     std::map<int, std::string> height_dir;
     for (const auto& u : rows) {
-      heights.insert(u.key.height);
       for (const auto& r : u.rasters) {
         sources[{u.key.height, r.variable}].push_back((fs::path(store_dir) / r.path).string());
         band[{u.key.height, r.variable}] = r.band;
@@ -202,8 +203,6 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
     ++published;
     // Files of this slot no unit references any more (superseded versions), older than this
     // publish: a concurrent shard's fresh files are newer and stay.
-    std::set<std::string> referenced;
-    for (const auto& p : index.referenced_paths()) referenced.insert(p);
     const fs::path slot_dir = fs::path(store_dir) / "rasters" / st.slot.id;
     std::error_code ec;
     for (auto it = fs::recursive_directory_iterator(slot_dir, ec); !ec && it != fs::end(it);
