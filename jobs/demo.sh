@@ -4,6 +4,7 @@
 # 2 m grid, 10 height layers — into a GIS tile store (COG rasters, VRT mosaics, GeoPackage
 # index), then the plan stage on jobs/demo-manifest.csv (23 deliveries, 6 from one depot) with
 # the proposed planner and both baselines. Re-running the map is a no-op (the store is up to date).
+# Last, the HTML report of both (build/demo-report/index.html).
 # Usage: jobs/demo.sh [path/to/canyon]   (run from the repository root)
 set -euo pipefail
 canyon="${1:-build/release/canyon}"
@@ -48,14 +49,19 @@ for p in ("conventional", "proposed", "potential"):
         print("  %-13s %2d requests       %6.1f m  %5.1f m  %5.2f   %s" % (p, len(sel), m("distance_m"), m("mean_error_m"), m("mean_cp"), paper[p]))
 PY
 
+echo
+echo "== canyon report: maps with routes, P(h) tables, error along routes, receiver, sky"
+"$canyon" report --store "$store" --plan build/demo-plan --out build/demo-report --no-progress
+
 cat <<TXT
 
+The report opens from disk (no server, no network): build/demo-report/index.html
 The store is at $store:
   index.gpkg                                   GeoPackage index; layer 'tiles' is the tile grid
   mosaics/<slot>/<height>/<variable>.vrt       one mosaic per slot, height and variable
   rasters/<slot>/<height>/t<x>_<y>_<id>.tif    per-tile COGs (5 Float32 bands) + _mask.tif
-Open in QGIS: Layer > Add Layer > Add Raster Layer > $vrt
-  (and Add Vector Layer > $store/index.gpkg for the tile grid). Variables: error_max_m,
+  canyon.qgs                                   QGIS project: buildings, tile grid, every layer
+Open in QGIS: Project > Open > $store/canyon.qgs, or Layer > Add Raster Layer > $vrt. Variables: error_max_m,
   error_mean_m, cp, n_sats_used, hdop, mask (bits: 1 obstacle, 2 no fix, 4 no fix at some epochs).
 Routes: build/demo-plan/routes.geojson (3D LineStrings, one per request and planner, metrics as
 properties: drag it onto QGIS) and build/demo-plan/metrics.csv (every request x planner x height).

@@ -11,7 +11,7 @@ canyon_warnings(canyon_job)
 find_package(OpenMP REQUIRED)
 add_library(canyon_map STATIC
   map/map_layout.cpp map/map_inputs.cpp map/tile_scene.cpp map/unit_predictor.cpp
-  map/progress.cpp map/map_runner.cpp map/qgis_style.cpp)
+  map/progress.cpp map/map_runner.cpp map/qgis_style.cpp map/style_classes.cpp map/qgis_project.cpp)
 target_include_directories(canyon_map PUBLIC map)
 target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::raytrace canyon::receiver
                                         canyon::city canyon::gnss canyon::geo canyon::core
@@ -24,6 +24,16 @@ target_include_directories(canyon_planner PUBLIC plan)
 target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core OpenMP::OpenMP_CXX
                                      PRIVATE nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_planner)
+
+# The report stage: store + plan outputs -> static HTML with PNG maps and SVG plots (cairo).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
+add_library(canyon_report STATIC
+  report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_builder.cpp)
+target_include_directories(canyon_report PUBLIC report)
+target_link_libraries(canyon_report PUBLIC canyon_map canyon_planner canyon::store canyon::core
+                                    PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+canyon_warnings(canyon_report)
 
 # The one `canyon` executable: a thin layer of subcommands over the libraries.
 add_executable(canyon
@@ -38,11 +48,12 @@ add_executable(canyon
   cli/gridbench_command.cpp
   cli/plan_command.cpp
   cli/sample_command.cpp
+  cli/report_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon_map canyon_planner canyon_job canyon::plan OpenMP::OpenMP_CXX canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
+target_link_libraries(canyon PRIVATE canyon_report canyon_map canyon_planner canyon_job canyon::plan OpenMP::OpenMP_CXX canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

@@ -70,5 +70,15 @@ add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test
 add_test(NAME cluster.slurm_array COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_array_test.sh"
                                           "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}")
 set_tests_properties(cluster.slurm_array PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# The demo store + plan (jobs/demo.toml, jobs/demo-manifest.csv), built once for the tests below.
+set(CANYON_DEMO_FIXTURE "${CMAKE_CURRENT_BINARY_DIR}/demo-fixture")
+add_test(NAME fixture.demo COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_fixture.sh"
+                                   "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+set_tests_properties(fixture.demo PROPERTIES FIXTURES_SETUP demo TIMEOUT 900)
 add_test(NAME cli.plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.sh"
-                               "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}")
+                               "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+set_tests_properties(cli.plan PROPERTIES FIXTURES_REQUIRED demo)
+# The HTML report of the demo, opened in headless Chromium (skipped only without Chromium).
+add_test(NAME cli.report COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_cli_test.sh"
+                                 "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+set_tests_properties(cli.report PROPERTIES FIXTURES_REQUIRED demo SKIP_RETURN_CODE 77)

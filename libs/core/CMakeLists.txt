@@ -1,5 +1,5 @@
 find_package(OpenSSL REQUIRED)
 
 canyon_library(core
-  SOURCES src/error.cpp src/line_reader.cpp src/numbers.cpp src/digest.cpp
+  SOURCES src/error.cpp src/line_reader.cpp src/numbers.cpp src/digest.cpp src/markup.cpp
   PRIVATE_DEPS ZLIB::ZLIB OpenSSL::Crypto)

@@ -121,7 +121,7 @@ int run_map_command(const MapFlags& f) {
   if (!shard) {
     std::printf("published      %ld slot(s) in this run\n", r.slots_published);
     std::printf(
-        "open in QGIS   %s/index.gpkg (layer 'tiles') and "
+        "open in QGIS   %s/canyon.qgs (every published layer, styled), or one mosaic: "
         "%s/mosaics/<slot>/<height>/<variable>.vrt\n",
         r.store.c_str(), r.store.c_str());
   }

@@ -33,6 +33,13 @@ struct PlanFlags {
   bool per_metre = false;
 };
 
+// A CSV field in double quotes, inner quotes doubled (RFC 4180): reasons quote file names.
+std::string csv_quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + '"';
+}
+
 std::string num(double v, int digits = 3) {
   if (!std::isfinite(v)) return "";
   char b[40];
@@ -158,7 +165,7 @@ int run_plan(const PlanFlags& f) {
           << (r.found ? num(r.horizontal_m) : "") << ',' << (r.found ? num(r.mean_error_m) : "")
           << ',' << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
           << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ',' << r.expanded
-          << ',' << '"' << r.reason << '"' << '\n';
+          << ',' << csv_quote(r.reason) << '\n';
       if (!r.chosen || !to_wgs) continue;
       const auto& L = *slot_of[i];
       nlohmann::ordered_json coords = nlohmann::ordered_json::array();
@@ -190,7 +197,7 @@ int run_plan(const PlanFlags& f) {
              {"ka", res.ka}}}});
     }
     if (res.status != "ok") {
-      csv << res.request.id << ",,,failed,,,,,,,0,0,\"" << res.reason << "\"\n";
+      csv << res.request.id << ",,,failed,,,,,,,0,0," << csv_quote(res.reason) << "\n";
       std::printf("%-12s FAILED  %s\n", res.request.id.c_str(), res.reason.c_str());
       continue;
     }

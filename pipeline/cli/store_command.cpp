@@ -12,6 +12,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "map_runner.hpp"
+#include "qgis_project.hpp"
 
 namespace canyon::cli {
 namespace {
@@ -109,6 +110,7 @@ int run_prune(const std::string& store, const std::string& older_than, bool dry_
     fs::remove_all(fs::path(store) / "mosaics" / s, ec);
     std::printf("pruned slot %s\n", s.c_str());
   }
+  if (!slots.empty() && index.grid_key()) map::write_qgis_project(store);
   std::printf("pruned %zu slot(s) ending before %s, %zu file(s)\n", slots.size(), cutoff, removed);
   return kExitOk;
 }

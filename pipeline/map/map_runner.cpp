@@ -19,6 +19,7 @@
 #include "map_inputs.hpp"
 #include "map_layout.hpp"
 #include "progress.hpp"
+#include "qgis_project.hpp"
 #include "qgis_style.hpp"
 #include "tile_scene.hpp"
 #include "unit_predictor.hpp"
@@ -55,13 +56,16 @@ std::string hostname() {
 
 std::string inputs_json(const job::Job& job) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  std::vector<std::string> files = job.building_files;
-  files.insert(files.end(), job.navigation_files.begin(), job.navigation_files.end());
-  for (const auto& f : files) {
-    std::error_code ec;
-    const auto bytes = fs::file_size(f, ec);
-    a.push_back({{"path", f}, {"sha256", sha256_file(f)}, {"bytes", ec ? 0 : bytes}});
-  }
+  auto add = [&](const std::string& role, const std::vector<std::string>& files) {
+    for (const auto& f : files) {
+      std::error_code ec;
+      const auto bytes = fs::file_size(f, ec);
+      a.push_back(
+          {{"role", role}, {"path", f}, {"sha256", sha256_file(f)}, {"bytes", ec ? 0 : bytes}});
+    }
+  };
+  add("buildings", job.building_files);
+  add("navigation", job.navigation_files);
   return a.dump();
 }
 
@@ -211,6 +215,9 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
       const std::string rel = fs::relative(it->path(), store_dir).string();
       if (!referenced.count(rel) && it->last_write_time() < run_start) fs::remove(it->path(), ec);
     }
+  }
+  if (index.grid_key() && (published > 0 || !fs::exists(qgis_project_path(store_dir)))) {
+    write_qgis_project(store_dir);
   }
   return published;
 }

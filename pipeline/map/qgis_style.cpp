@@ -1,98 +1,83 @@
 #include "qgis_style.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <vector>
+
+#include "style_classes.hpp"
 
 namespace canyon::map {
 namespace {
 
-struct Class {
-  const char* value;  // upper bound of the class (QGIS "discrete": value <= bound)
-  const char* colour;
-  const char* label;
-};
-
-std::string header() {
-  return "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
-         "<qgis version=\"3.28.0\" styleCategories=\"AllStyleCategories\">\n  <pipe>\n";
+std::string bound(double v) {
+  if (std::isinf(v)) return "inf";
+  std::ostringstream o;
+  o << v;
+  return o.str();
 }
 
-std::string footer() {
+std::string pipe_tail() {
   return "    <brightnesscontrast brightness=\"0\" contrast=\"0\" gamma=\"1\"/>\n"
          "    <huesaturation saturation=\"0\" colorizeOn=\"0\" grayscaleMode=\"0\"/>\n"
-         "    <rasterresampler maxOversample=\"2\"/>\n  </pipe>\n  <blendMode>0</blendMode>\n"
-         "</qgis>\n";
+         "    <rasterresampler maxOversample=\"2\"/>\n";
 }
 
-std::string pseudocolour(const std::vector<Class>& classes) {
+// QGIS "discrete" shading: a value takes the colour of the first class whose bound it does not
+// exceed, as style_classes() defines.
+std::string pseudocolour(const std::vector<StyleClass>& classes) {
   std::ostringstream o;
-  o << header()
-    << "    <rasterrenderer type=\"singlebandpseudocolor\" band=\"1\" opacity=\"1\" "
+  const std::string top = bound(classes[classes.size() - 2].upper);
+  o << "    <rasterrenderer type=\"singlebandpseudocolor\" band=\"1\" opacity=\"1\" "
        "alphaBand=\"-1\" nodataColor=\"\" classificationMin=\"0\" classificationMax=\""
-    << classes[classes.size() - 2].value << "\">\n"
+    << top << "\">\n"
     << "      <rastershader>\n        <colorrampshader colorRampType=\"DISCRETE\" "
        "classificationMode=\"3\" clip=\"0\" minimumValue=\"0\" maximumValue=\""
-    << classes[classes.size() - 2].value << "\">\n";
-  for (const Class& c : classes) {
-    o << "          <item alpha=\"255\" value=\"" << c.value << "\" label=\"" << c.label
+    << top << "\">\n";
+  for (const StyleClass& c : classes) {
+    o << "          <item alpha=\"255\" value=\"" << bound(c.upper) << "\" label=\"" << c.label
       << "\" color=\"" << c.colour << "\"/>\n";
   }
-  o << "        </colorrampshader>\n      </rastershader>\n    </rasterrenderer>\n" << footer();
+  o << "        </colorrampshader>\n      </rastershader>\n    </rasterrenderer>\n" << pipe_tail();
+  return o.str();
+}
+
+std::string mask_palette() {
+  std::ostringstream o;
+  o << "    <rasterrenderer type=\"paletted\" band=\"1\" opacity=\"1\" alphaBand=\"-1\" "
+       "nodataColor=\"\">\n      <colorPalette>\n"
+    << "        <paletteEntry value=\"0\" color=\"#ffffff\" alpha=\"0\" label=\"fix at every "
+       "epoch\"/>\n"
+    << "        <paletteEntry value=\"1\" color=\"" << kObstacleColour
+    << "\" alpha=\"255\" label=\"obstacle (inside a building)\"/>\n"
+    << "        <paletteEntry value=\"2\" color=\"" << kNoFixColour
+    << "\" alpha=\"255\" label=\"no fix at any epoch\"/>\n"
+    << "        <paletteEntry value=\"4\" color=\"" << kPartialFixColour
+    << "\" alpha=\"255\" label=\"no fix at some epochs\"/>\n"
+    << "      </colorPalette>\n    </rasterrenderer>\n"
+    << pipe_tail();
   return o.str();
 }
 
 }  // namespace
 
+std::string qgis_pipe(const std::string& v) {
+  std::string body;
+  if (const auto& classes = style_classes(v); !classes.empty()) {
+    body = pseudocolour(classes);
+  } else if (v == "mask") {
+    body = mask_palette();
+  } else {
+    return "";
+  }
+  return "  <pipe>\n" + body + "  </pipe>\n";
+}
+
 std::string qgis_style(const std::string& v) {
-  if (v == "error_max_m" || v == "error_mean_m") {
-    // The paper's reading of the maps: under 5 m is fine for a drone, over 60 m is red.
-    return pseudocolour({{"5", "#1a9850", "0 - 5 m"},
-                         {"10", "#91cf60", "5 - 10 m"},
-                         {"20", "#d9ef8b", "10 - 20 m"},
-                         {"40", "#fee08b", "20 - 40 m"},
-                         {"60", "#fc8d59", "40 - 60 m"},
-                         {"inf", "#d73027", "over 60 m"}});
-  }
-  if (v == "cp") {
-    return pseudocolour({{"0", "#f7f7f7", "0"},
-                         {"1", "#fddbc7", "1"},
-                         {"2", "#f4a582", "2"},
-                         {"4", "#d6604d", "3 - 4"},
-                         {"8", "#b2182b", "5 - 8"},
-                         {"inf", "#67001f", "over 8"}});
-  }
-  if (v == "n_sats_used") {
-    return pseudocolour({{"4", "#d73027", "4 (minimum)"},
-                         {"6", "#fc8d59", "5 - 6"},
-                         {"9", "#fee08b", "7 - 9"},
-                         {"14", "#91cf60", "10 - 14"},
-                         {"inf", "#1a9850", "15 or more"}});
-  }
-  if (v == "hdop") {
-    return pseudocolour({{"1", "#1a9850", "up to 1"},
-                         {"2", "#91cf60", "1 - 2"},
-                         {"5", "#fee08b", "2 - 5"},
-                         {"10", "#fc8d59", "5 - 10"},
-                         {"inf", "#d73027", "over 10"}});
-  }
-  if (v == "mask") {
-    std::ostringstream o;
-    o << header()
-      << "    <rasterrenderer type=\"paletted\" band=\"1\" opacity=\"1\" alphaBand=\"-1\" "
-         "nodataColor=\"\">\n      <colorPalette>\n"
-      << "        <paletteEntry value=\"0\" color=\"#ffffff\" alpha=\"0\" label=\"fix at every "
-         "epoch\"/>\n"
-      << "        <paletteEntry value=\"1\" color=\"#7f7f7f\" alpha=\"255\" label=\"obstacle "
-         "(inside a building)\"/>\n"
-      << "        <paletteEntry value=\"2\" color=\"#000000\" alpha=\"255\" label=\"no fix at any "
-         "epoch\"/>\n"
-      << "        <paletteEntry value=\"4\" color=\"#ff7f00\" alpha=\"255\" label=\"no fix at some "
-         "epochs\"/>\n"
-      << "      </colorPalette>\n    </rasterrenderer>\n"
-      << footer();
-    return o.str();
-  }
-  return "";
+  const std::string pipe = qgis_pipe(v);
+  if (pipe.empty()) return "";
+  return "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
+         "<qgis version=\"3.28.0\" styleCategories=\"AllStyleCategories\">\n" +
+         pipe + "  <blendMode>0</blendMode>\n</qgis>\n";
 }
 
 }  // namespace canyon::map

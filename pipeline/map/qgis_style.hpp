@@ -10,4 +10,8 @@ namespace canyon::map {
 // empty for an unknown variable.
 std::string qgis_style(const std::string& variable);
 
+// The <pipe> element of that style (renderer and its settings), as a QGIS project embeds it in
+// each raster layer; empty for an unknown variable.
+std::string qgis_pipe(const std::string& variable);
+
 }  // namespace canyon::map

@@ -102,6 +102,34 @@ for v in vrts:
             assert [i.get("value") for i in items] == ["5", "10", "20", "40", "60", "inf"], v
 PY
 
+check "the store's QGIS project: valid XML, every layer resolvable, grouped by slot and height" python3 - "$tmp/rel-store" <<'PY'
+import os, sys, xml.etree.ElementTree as ET
+store = sys.argv[1]
+root = ET.parse(store + "/canyon.qgs").getroot()
+assert root.tag == "qgis" and root.get("version"), root.attrib
+assert root.find("projectCrs/spatialrefsys/wkt").text.strip().startswith(("PROJCRS", "PROJCS"))
+assert root.find("properties/Paths/Absolute").text == "false"
+layers = {l.find("id").text: l for l in root.findall("projectlayers/maplayer")}
+tree = root.find("layer-tree-group")
+refs = [n.get("id") for n in tree.iter("layer-tree-layer")]
+assert sorted(refs) == sorted(layers), "layer tree and project layers differ"
+for lid, l in layers.items():
+    for tag in ("datasource", "layername", "provider", "srs/spatialrefsys/wkt"):
+        assert l.find(tag) is not None and l.find(tag).text, (lid, tag)
+    src = l.find("datasource").text.split("|")[0]
+    path = os.path.normpath(os.path.join(store, src))
+    assert os.path.exists(path), (lid, path)  # relative to the project file
+    if l.get("type") == "raster":
+        assert l.find("pipe/rasterrenderer") is not None, lid
+names = [l.find("layername").text for l in layers.values()]
+assert any(n.startswith("buildings") for n in names) and "tile grid" in names, names
+slots = tree.findall("layer-tree-group")
+assert len(slots) == 1, len(slots)  # the job has one slot
+heights = slots[0].findall("layer-tree-group")
+assert len(heights) == 6 and all(len(h.findall("layer-tree-layer")) == 6 for h in heights)
+assert sum(1 for n in tree.iter("layer-tree-layer") if n.get("checked") == "Qt::Checked") == 3
+PY
+
 # --- kill -9 at several points, then re-run: the store ends identical to the clean run
 killed=$(job killed "$tmp/killed-store")
 trials=0

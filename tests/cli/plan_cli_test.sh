@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
-# End-to-end checks of `canyon plan` on the demo store (built here from jobs/demo.toml, ~30 s):
+# End-to-end checks of `canyon plan` on the demo store (the fixture.demo test builds it):
 # the demo manifest plans with all three planners and the proposed planner beats conventional
 # A* on mean error and CP for a longer distance (the paper's Table 3); broken manifest rows fail
 # alone; output columns; `canyon gridbench` CSV.
 set -u
 canyon="$(realpath "$1")"
 repo="$(realpath "$2")"
+fixture="$(realpath "$3")"
 data="$repo/../shared/datasets"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/check.sh"
 
-"$canyon" map "$repo/jobs/demo.toml" --store "$tmp/store" --no-progress >/dev/null 2>&1
-check "demo store built" test $? -eq 0
+# The fixture's store, read only here (every output goes to $tmp).
+ln -s "$fixture/store" "$tmp/store"
+check "demo store present" test -f "$tmp/store/index.gpkg"
 
 "$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/out" \
   >"$tmp/summary.txt" 2>"$tmp/plan.err"

@@ -159,6 +159,14 @@ TEST(StoreIndex, SlotPublishedOnlyWhenEveryExpectedUnitMatches) {
   ASSERT_TRUE(idx.unit({"S1", 0, 1, 0}));
   EXPECT_EQ(idx.unit({"S1", 0, 1, 0})->rasters.at(0).sha256, sha256_hex("b"));
   idx.finish_run(run, "done", 4, 0, 0, "");
+  const auto runs = idx.runs();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].id, run);
+  EXPECT_EQ(runs[0].info.job_path, "job.toml");
+  EXPECT_EQ(runs[0].info.units_total, 4);
+  EXPECT_EQ(runs[0].status, "done");
+  EXPECT_EQ(runs[0].units_computed, 4);
+  EXPECT_FALSE(runs[0].finished_at.empty());
   EXPECT_EQ(idx.integrity_check(), "ok");
 }
 

@@ -388,6 +388,34 @@ std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
   return out;
 }
 
+std::vector<RunRecord> StoreIndex::runs() const {
+  sql::Stmt s(impl_->db,
+              "SELECT id, job_name, job_path, job_hash, inputs_json, shard, host, units_total, "
+              "started_at, COALESCE(finished_at, ''), status, message, units_computed, "
+              "units_reused, units_failed FROM runs ORDER BY id");
+  std::vector<RunRecord> out;
+  while (s.step()) {
+    RunRecord r;
+    r.id = static_cast<long>(s.integer(0));
+    r.info = {s.text(1),
+              s.text(2),
+              s.text(3),
+              s.text(4),
+              s.text(5),
+              s.text(6),
+              static_cast<long>(s.integer(7))};
+    r.started_at = s.text(8);
+    r.finished_at = s.text(9);
+    r.status = s.text(10);
+    r.message = s.text(11);
+    r.units_computed = static_cast<long>(s.integer(12));
+    r.units_reused = static_cast<long>(s.integer(13));
+    r.units_failed = static_cast<long>(s.integer(14));
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 GridDefinition StoreIndex::grid() const {
   const sql::Db& db = impl_->db;
   if (!grid_key()) throw std::runtime_error(db.path() + ": the store has no grid yet");

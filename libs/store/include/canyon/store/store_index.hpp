@@ -71,6 +71,14 @@ struct RunInfo {
   long units_total = 0;
 };
 
+// A row of the runs table, as recorded (finished_at empty while running or after a crash).
+struct RunRecord {
+  long id = 0;
+  RunInfo info;
+  std::string started_at, finished_at, status, message;
+  long units_computed = 0, units_reused = 0, units_failed = 0;
+};
+
 struct SlotState {
   SlotDef slot;
   long expected = 0, done = 0;  // units expected / done with the expected fingerprint
@@ -122,6 +130,7 @@ class StoreIndex {
   void publish(const std::string& slot, const std::string& version, long run,
                const std::vector<MosaicRow>& mosaics);
   std::vector<MosaicRow> mosaics(const std::string& slot) const;
+  std::vector<RunRecord> runs() const;  // oldest first
 
   // Readers. The grid the store was made for (throws if none yet), its height layers, and the
   // published slot containing `utc` (ISO 8601 Z; start <= utc < end), if any.

@@ -1,0 +1,52 @@
+// canyon report --store DIR [--plan DIR] [--out DIR]: a static HTML report of a store's slot and
+// the routes planned on it (maps with routes, P(h) tables, error along routes, receiver, sky).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "canyon/core/error.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "report_builder.hpp"
+
+namespace canyon::cli {
+
+void register_report(CLI::App& app, int& result) {
+  auto o = std::make_shared<report::ReportOptions>();
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* c = app.add_subcommand(
+      "report", "Static HTML report of a store's slot and of a plan run on it (opens from disk)");
+  c->add_option("--store", o->store_dir, "Store directory")->required();
+  c->add_option("--plan", o->plan_dir,
+                "Output directory of canyon plan (metrics.csv, routes.geojson)");
+  c->add_option("--out", o->out_dir, "Report directory (default: STORE/report)");
+  c->add_option("--slot", o->slot,
+                "Slot id or an instant inside it (ISO 8601); default: the routes' slot, else the "
+                "first published");
+  c->add_option("--job", o->job_path,
+                "Job file for buildings, receiver and navigation (default: the latest run's)");
+  c->add_option("--max-px", o->max_px, "Longer side of the map images in pixels")
+      ->check(CLI::Range(64, 8000));
+  c->add_flag("--no-progress", *quiet, "No progress lines on stderr");
+  c->footer(
+      "Writes OUT/index.html, OUT/maps/*.png and OUT/plots/*.svg; no JavaScript, no network.");
+  c->callback([o, quiet, &result] {
+    if (o->out_dir.empty()) o->out_dir = (std::filesystem::path(o->store_dir) / "report").string();
+    o->progress = !*quiet;
+    try {
+      const report::ReportOutcome r = report::write_report(*o);
+      for (const auto& n : r.notes) std::cerr << "canyon report: note: " << n << '\n';
+      std::printf(
+          "report         %s\nslot           %s\nmaps           %d\nplots          %d\n"
+          "requests       %d\n",
+          r.index_html.c_str(), r.slot_id.c_str(), r.maps, r.plots, r.requests);
+      result = kExitOk;
+    } catch (const std::exception& e) {
+      std::cerr << "canyon report: error: " << e.what() << '\n';
+      result = kExitBadInput;
+    }
+  });
+}
+
+}  // namespace canyon::cli

@@ -1,0 +1,157 @@
+#include "qgis_project.hpp"
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "canyon/core/markup.hpp"
+#include "canyon/store/durable_file.hpp"
+#include "canyon/store/store_index.hpp"
+#include "qgis_style.hpp"
+
+namespace canyon::map {
+namespace {
+namespace fs = std::filesystem;
+
+struct Layer {
+  std::string id, name, source, provider, type;  // type: raster | vector
+  std::string geometry;                          // vector layers: Polygon
+  std::string body;                              // renderer XML
+};
+
+std::string srs_xml(const store::GridDefinition& g, const std::string& indent) {
+  std::ostringstream o;
+  o << indent << "<spatialrefsys nativeFormat=\"Wkt\">\n"
+    << indent << "  <wkt>" << escape_markup(g.crs_wkt) << "</wkt>\n";
+  if (g.srs_id > 0) o << indent << "  <authid>EPSG:" << g.srs_id << "</authid>\n";
+  o << indent << "  <description>" << escape_markup(g.srs_name) << "</description>\n"
+    << indent << "</spatialrefsys>\n";
+  return o.str();
+}
+
+// A single-symbol polygon renderer: `fill` (or none) with an outline.
+std::string polygon_renderer(const std::string& fill, const std::string& outline) {
+  std::ostringstream o;
+  o << "      <renderer-v2 type=\"singleSymbol\" symbollevels=\"0\" enableorderby=\"0\" "
+       "forceraster=\"0\">\n"
+    << "        <symbols>\n          <symbol type=\"fill\" name=\"0\" alpha=\"1\" "
+       "clip_to_extent=\"1\" force_rhr=\"0\">\n"
+    << "            <layer class=\"SimpleFill\" enabled=\"1\" locked=\"0\" pass=\"0\">\n"
+    << "              <Option type=\"Map\">\n"
+    << "                <Option name=\"color\" type=\"QString\" value=\"" << fill << "\"/>\n"
+    << "                <Option name=\"style\" type=\"QString\" value=\""
+    << (fill.empty() ? "no" : "solid") << "\"/>\n"
+    << "                <Option name=\"outline_color\" type=\"QString\" value=\"" << outline
+    << "\"/>\n"
+    << "                <Option name=\"outline_width\" type=\"QString\" value=\"0.26\"/>\n"
+    << "              </Option>\n            </layer>\n          </symbol>\n        </symbols>\n"
+    << "      </renderer-v2>\n";
+  return o.str();
+}
+
+std::string relative_to_store(const std::string& store_dir, const std::string& path) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec);
+  const fs::path rel = fs::relative(abs, fs::absolute(store_dir), ec);
+  if (ec || rel.empty()) return abs.string();
+  const std::string r = rel.generic_string();
+  return r.rfind("..", 0) == 0 ? r : "./" + r;
+}
+
+}  // namespace
+
+std::string qgis_project_path(const std::string& store_dir) {
+  return (fs::path(store_dir) / "canyon.qgs").string();
+}
+
+std::string write_qgis_project(const std::string& store_dir) {
+  const store::StoreIndex index((fs::path(store_dir) / "index.gpkg").string());
+  const store::GridDefinition grid = index.grid();
+  std::vector<Layer> top_layers;
+  // Buildings of the latest run (inputs_json entries with role "buildings").
+  const auto runs = index.runs();
+  if (!runs.empty()) {
+    const auto inputs = nlohmann::json::parse(runs.back().info.inputs_json, nullptr, false);
+    int k = 0;
+    for (const auto& in : inputs.is_array() ? inputs : nlohmann::json::array()) {
+      if (in.value("role", "") != "buildings") continue;
+      const std::string path = in.value("path", "");
+      top_layers.push_back({"buildings_" + std::to_string(k++),
+                            "buildings: " + fs::path(path).filename().string(),
+                            relative_to_store(store_dir, path), "ogr", "vector", "Polygon",
+                            polygon_renderer("190,190,190,255", "90,90,90,255")});
+    }
+  }
+  top_layers.push_back({"tiles", "tile grid", "./index.gpkg|layername=tiles", "ogr", "vector",
+                        "Polygon", polygon_renderer("", "35,35,200,255")});
+
+  std::ostringstream tree, layers;
+  auto add_layer = [&](const Layer& l, bool visible, const std::string& indent) {
+    tree << indent << "<layer-tree-layer id=\"" << escape_markup(l.id) << "\" name=\""
+         << escape_markup(l.name) << "\" source=\"" << escape_markup(l.source)
+         << "\" providerKey=\"" << l.provider << "\" checked=\""
+         << (visible ? "Qt::Checked" : "Qt::Unchecked") << "\" expanded=\"0\"/>\n";
+    layers << "    <maplayer type=\"" << l.type << "\"";
+    if (!l.geometry.empty()) layers << " geometry=\"" << l.geometry << "\"";
+    layers << ">\n      <id>" << escape_markup(l.id) << "</id>\n      <datasource>"
+           << escape_markup(l.source) << "</datasource>\n      <layername>" << escape_markup(l.name)
+           << "</layername>\n      <srs>\n"
+           << srs_xml(grid, "        ") << "      </srs>\n      <provider>" << l.provider
+           << "</provider>\n"
+           << l.body << "    </maplayer>\n";
+  };
+  for (const Layer& l : top_layers) add_layer(l, true, "    ");
+
+  std::map<int, std::string> labels;
+  for (const auto& h : index.heights()) labels[h.idx] = h.label;
+  bool first_slot = true;
+  for (const auto& st : index.slot_states()) {
+    if (!st.published_version) continue;
+    tree << "    <layer-tree-group name=\"" << escape_markup(st.slot.id) << "\" checked=\""
+         << (first_slot ? "Qt::Checked" : "Qt::Unchecked") << "\" expanded=\"1\">\n";
+    int group = -1;
+    for (const auto& m : index.mosaics(st.slot.id)) {
+      if (m.height != group) {
+        if (group >= 0) tree << "      </layer-tree-group>\n";
+        group = m.height;
+        tree << "      <layer-tree-group name=\"" << escape_markup(labels[m.height])
+             << "\" checked=\"Qt::Checked\" expanded=\"0\">\n";
+      }
+      // Only the worst-error layer of the lowest height of the first slot starts visible.
+      const bool visible =
+          first_slot && m.height == index.heights().front().idx && m.variable == "error_max_m";
+      // A pipe (renderer) per variable; raw mosaics (e.g. an unknown variable) get GDAL's
+      // default grey rendering.
+      add_layer({"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,
+                 m.variable + " " + labels[m.height] + " " + st.slot.id, "./" + m.path, "gdal",
+                 "raster", "", qgis_pipe(m.variable)},
+                visible, "        ");
+    }
+    if (group >= 0) tree << "      </layer-tree-group>\n";
+    tree << "    </layer-tree-group>\n";
+    first_slot = false;
+  }
+
+  std::ostringstream o;
+  o << "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
+    << "<qgis projectname=\"canyon store\" version=\"3.28.0\">\n"
+    << "  <title>canyon store "
+    << escape_markup(fs::weakly_canonical(fs::absolute(store_dir)).filename().string())
+    << "</title>\n"
+    << "  <projectCrs>\n"
+    << srs_xml(grid, "    ") << "  </projectCrs>\n"
+    << "  <layer-tree-group>\n    <customproperties/>\n"
+    << tree.str() << "  </layer-tree-group>\n"
+    << "  <projectlayers>\n"
+    << layers.str() << "  </projectlayers>\n"
+    << "  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n"
+    << "    </Paths>\n  </properties>\n"
+    << "</qgis>\n";
+  const std::string path = qgis_project_path(store_dir);
+  store::write_file_durably(path, o.str());
+  return path;
+}
+
+}  // namespace canyon::map

@@ -1,0 +1,43 @@
+#include "style_classes.hpp"
+
+#include <limits>
+
+namespace canyon::map {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+const std::vector<StyleClass>& style_classes(const std::string& v) {
+  // The paper's reading of the maps: under 5 m is fine for a drone, over 60 m is red.
+  static const std::vector<StyleClass> error = {
+      {5, "#1a9850", "0 - 5 m"},    {10, "#91cf60", "5 - 10 m"},  {20, "#d9ef8b", "10 - 20 m"},
+      {40, "#fee08b", "20 - 40 m"}, {60, "#fc8d59", "40 - 60 m"}, {kInf, "#d73027", "over 60 m"}};
+  static const std::vector<StyleClass> cp = {{0, "#f7f7f7", "0"},     {1, "#fddbc7", "1"},
+                                             {2, "#f4a582", "2"},     {4, "#d6604d", "3 - 4"},
+                                             {8, "#b2182b", "5 - 8"}, {kInf, "#67001f", "over 8"}};
+  static const std::vector<StyleClass> sats = {{4, "#d73027", "4 (minimum)"},
+                                               {6, "#fc8d59", "5 - 6"},
+                                               {9, "#fee08b", "7 - 9"},
+                                               {14, "#91cf60", "10 - 14"},
+                                               {kInf, "#1a9850", "15 or more"}};
+  static const std::vector<StyleClass> hdop = {{1, "#1a9850", "up to 1"},
+                                               {2, "#91cf60", "1 - 2"},
+                                               {5, "#fee08b", "2 - 5"},
+                                               {10, "#fc8d59", "5 - 10"},
+                                               {kInf, "#d73027", "over 10"}};
+  static const std::vector<StyleClass> none;
+  if (v == "error_max_m" || v == "error_mean_m") return error;
+  if (v == "cp") return cp;
+  if (v == "n_sats_used") return sats;
+  if (v == "hdop") return hdop;
+  return none;
+}
+
+const char* class_colour(const std::vector<StyleClass>& classes, double value) {
+  for (const StyleClass& c : classes) {
+    if (value <= c.upper) return c.colour;
+  }
+  return classes.empty() ? "#000000" : classes.back().colour;
+}
+
+}  // namespace canyon::map

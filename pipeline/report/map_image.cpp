@@ -1,0 +1,138 @@
+#include "map_image.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace canyon::report {
+namespace {
+
+std::uint32_t argb(const char* hex) {
+  unsigned v = 0;
+  std::sscanf(hex + 1, "%06x", &v);
+  return 0xff000000u | v;
+}
+
+void set_colour(cairo_t* cr, const std::string& hex, double alpha) {
+  unsigned v = 0;
+  std::sscanf(hex.c_str() + 1, "%06x", &v);
+  cairo_set_source_rgba(cr, ((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0,
+                        alpha);
+}
+
+}  // namespace
+
+void write_map_png(const std::string& path, const MapRaster& r,
+                   const std::vector<MapFootprint>& footprints, const std::vector<MapRoute>& routes,
+                   int max_px) {
+  if (r.cols <= 0 || r.rows <= 0 || !r.values || !r.classes) {
+    throw std::runtime_error(path + ": empty raster, nothing to draw");
+  }
+  // Scale so that the longer side fits max_px; at least 1 pixel per cell for small rasters,
+  // upscaled (up to 4 pixels per cell) so small areas stay readable.
+  const int longer = std::max(r.cols, r.rows);
+  const double scale = std::clamp(static_cast<double>(max_px) / longer, 0.05, 4.0);
+  const int w = std::max(1, static_cast<int>(std::lround(r.cols * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(r.rows * scale)));
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surface);
+    throw std::runtime_error(path + ": cannot allocate a " + std::to_string(w) + " x " +
+                             std::to_string(h) + " image");
+  }
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  const std::uint32_t obstacle = argb(map::kObstacleColour), nofix = argb(map::kNoFixColour);
+  for (int y = 0; y < h; ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    const int cy = std::min(r.rows - 1, static_cast<int>((y + 0.5) / scale));
+    for (int x = 0; x < w; ++x) {
+      const int cx = std::min(r.cols - 1, static_cast<int>((x + 0.5) / scale));
+      const std::size_t i = static_cast<std::size_t>(cy) * r.cols + cx;
+      const float v = r.values[i];
+      if (r.blocked && r.blocked[i]) {
+        row[x] = obstacle;
+      } else if (std::isnan(v)) {
+        row[x] = nofix;
+      } else {
+        row[x] = argb(map::class_colour(*r.classes, v));
+      }
+    }
+  }
+  cairo_surface_mark_dirty(surface);
+
+  cairo_t* cr = cairo_create(surface);
+  const double px_per_m = scale / r.pixel;
+  auto to_px = [&](const XY& p, double& x, double& y) {
+    x = (p.x - r.left) * px_per_m;
+    y = (r.top - p.y) * px_per_m;
+  };
+  cairo_set_line_width(cr, std::max(0.6, 0.8 * scale));
+  cairo_set_source_rgba(cr, 0.15, 0.15, 0.15, 0.9);
+  for (const MapFootprint& f : footprints) {
+    for (const auto& ring : f.rings) {
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        double x, y;
+        to_px(ring[k], x, y);
+        if (k == 0) {
+          cairo_move_to(cr, x, y);
+        } else {
+          cairo_line_to(cr, x, y);
+        }
+      }
+      cairo_close_path(cr);
+    }
+    cairo_stroke(cr);
+  }
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (const MapRoute& route : routes) {
+    if (route.points.size() < 2) continue;
+    // A white casing under each route keeps it visible over every error class.
+    for (int pass = 0; pass < 2; ++pass) {
+      const double dash[] = {8, 5};
+      cairo_set_dash(cr, dash, route.dashed && pass == 1 ? 2 : 0, 0);
+      if (pass == 0) {
+        cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
+        cairo_set_line_width(cr, 5);
+      } else {
+        set_colour(cr, route.colour, 1);
+        cairo_set_line_width(cr, 2.6);
+      }
+      for (std::size_t k = 0; k < route.points.size(); ++k) {
+        double x, y;
+        to_px(route.points[k], x, y);
+        if (k == 0) {
+          cairo_move_to(cr, x, y);
+        } else {
+          cairo_line_to(cr, x, y);
+        }
+      }
+      cairo_stroke(cr);
+    }
+    cairo_set_dash(cr, nullptr, 0, 0);
+    double x, y;  // start: filled circle; destination: ring
+    to_px(route.points.front(), x, y);
+    set_colour(cr, route.colour, 1);
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 4, 0, 2 * M_PI);
+    cairo_fill(cr);
+    to_px(route.points.back(), x, y);
+    cairo_set_line_width(cr, 2);
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 5, 0, 2 * M_PI);
+    cairo_stroke(cr);
+  }
+  cairo_destroy(cr);
+  const cairo_status_t st = cairo_surface_write_to_png(surface, path.c_str());
+  cairo_surface_destroy(surface);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    throw std::runtime_error(path + ": cannot write PNG: " + cairo_status_to_string(st));
+  }
+}
+
+}  // namespace canyon::report

@@ -1,0 +1,31 @@
+#pragma once
+// `canyon report`: a static HTML report of a store's published slot and, optionally, of a plan
+// run on it. One folder (index.html + maps/*.png + plots/*.svg) that opens from disk with no
+// server, no network and no JavaScript.
+
+#include <string>
+#include <vector>
+
+namespace canyon::report {
+
+struct ReportOptions {
+  std::string store_dir;
+  std::string plan_dir;  // canyon plan --out (metrics.csv, routes.geojson); empty = none
+  std::string job_path;  // empty = the job of the store's latest run, if it is still there
+  std::string slot;      // ISO 8601 instant or slot id; empty = the routes' slot, else the first
+  std::string out_dir;
+  int max_px = 640;  // longer side of the map images
+  bool progress = true;
+};
+
+struct ReportOutcome {
+  std::string index_html;
+  std::string slot_id;
+  int maps = 0, plots = 0, requests = 0;
+  std::vector<std::string> notes;  // parts left out and why (e.g. no job file)
+};
+
+// Throws std::runtime_error (or InputError) naming the file at fault.
+ReportOutcome write_report(const ReportOptions& options);
+
+}  // namespace canyon::report

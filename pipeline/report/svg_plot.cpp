@@ -1,0 +1,296 @@
+#include "svg_plot.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace canyon::report {
+namespace {
+
+struct Rgb {
+  double r, g, b;
+};
+
+Rgb parse_colour(const std::string& hex) {
+  unsigned v = 0;
+  if (hex.size() == 7 && hex[0] == '#' && std::sscanf(hex.c_str() + 1, "%06x", &v) == 1) {
+    return {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0};
+  }
+  return {0, 0, 0};
+}
+
+void set_colour(cairo_t* cr, const std::string& hex) {
+  const Rgb c = parse_colour(hex);
+  cairo_set_source_rgb(cr, c.r, c.g, c.b);
+}
+
+// One SVG surface + context, checked and finished on destruction.
+class SvgCanvas {
+ public:
+  SvgCanvas(const std::string& path, double w, double h) : path_(path) {
+    surface_ = cairo_svg_surface_create(path.c_str(), w, h);
+    cr_ = cairo_create(surface_);
+    cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_source_rgb(cr_, 1, 1, 1);
+    cairo_paint(cr_);
+  }
+  ~SvgCanvas() {
+    if (cr_) cairo_destroy(cr_);
+    if (surface_) cairo_surface_destroy(surface_);
+  }
+  SvgCanvas(const SvgCanvas&) = delete;
+  SvgCanvas& operator=(const SvgCanvas&) = delete;
+  cairo_t* cr() const { return cr_; }
+  void finish() {
+    cairo_destroy(cr_);
+    cr_ = nullptr;
+    cairo_surface_finish(surface_);
+    const cairo_status_t st = cairo_surface_status(surface_);
+    cairo_surface_destroy(surface_);
+    surface_ = nullptr;
+    if (st != CAIRO_STATUS_SUCCESS) {
+      throw std::runtime_error(path_ + ": cannot write SVG: " + cairo_status_to_string(st));
+    }
+  }
+
+ private:
+  std::string path_;
+  cairo_surface_t* surface_ = nullptr;
+  cairo_t* cr_ = nullptr;
+};
+
+enum class Align { Left, Centre, Right };
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, Align a,
+          bool bold = false) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  const double dx = a == Align::Left ? 0 : a == Align::Centre ? -e.x_advance / 2 : -e.x_advance;
+  cairo_move_to(cr, x + dx, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+std::string format_tick(double v, double step) {
+  char buf[32];
+  const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < step * 1e-6 ? 0.0 : v);
+  return buf;
+}
+
+void data_range(const LineChart& c, bool x, double& lo, double& hi) {
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  for (const Series& s : c.series) {
+    for (double v : x ? s.x : s.y) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!std::isfinite(lo)) lo = 0, hi = 1;
+  if (hi - lo < 1e-12) hi = lo + 1;
+}
+
+}  // namespace
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!(hi > lo) || target < 1) return out;
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) {
+    out.push_back(v);
+  }
+  return out;
+}
+
+void write_line_chart_svg(const std::string& path, const LineChart& c, int width, int height) {
+  SvgCanvas canvas(path, width, height);
+  cairo_t* cr = canvas.cr();
+  const double left = 64, right = 16, top = 34, bottom = 50;
+  const double pw = width - left - right, ph = height - top - bottom;
+  double x0, x1, y0, y1;
+  data_range(c, true, x0, x1);
+  data_range(c, false, y0, y1);
+  if (!c.y_min) y0 = std::min(0.0, y0);  // error and distance charts read from zero
+  if (!c.y_max) y1 += 0.05 * (y1 - y0);
+  x0 = c.x_min.value_or(x0);
+  x1 = c.x_max.value_or(x1);
+  y0 = c.y_min.value_or(y0);
+  y1 = c.y_max.value_or(y1);
+  auto px = [&](double v) { return left + (v - x0) / (x1 - x0) * pw; };
+  auto py = [&](double v) { return top + ph - (v - y0) / (y1 - y0) * ph; };
+
+  text(cr, left + pw / 2, 20, c.title, 13, Align::Centre, true);
+  // Grid and ticks.
+  cairo_set_line_width(cr, 1);
+  const auto xt = nice_ticks(x0, x1, 6), yt = nice_ticks(y0, y1, 5);
+  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  for (double v : xt) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, px(v), top);
+    cairo_line_to(cr, px(v), top + ph);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    text(cr, px(v), top + ph + 16, format_tick(v, xstep), 11, Align::Centre);
+  }
+  for (double v : yt) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, left, py(v));
+    cairo_line_to(cr, left + pw, py(v));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    text(cr, left - 6, py(v) + 4, format_tick(v, ystep), 11, Align::Right);
+  }
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  cairo_rectangle(cr, left, top, pw, ph);
+  cairo_stroke(cr);
+  text(cr, left + pw / 2, height - 10, c.x_label, 12, Align::Centre);
+  cairo_save(cr);
+  cairo_translate(cr, 16, top + ph / 2);
+  cairo_rotate(cr, -M_PI / 2);
+  text(cr, 0, 0, c.y_label, 12, Align::Centre);
+  cairo_restore(cr);
+
+  // Series, clipped to the plot area.
+  cairo_save(cr);
+  cairo_rectangle(cr, left, top, pw, ph);
+  cairo_clip(cr);
+  cairo_set_line_width(cr, 1.8);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const Series& s : c.series) {
+    set_colour(cr, s.colour);
+    const double dash[] = {6, 4};
+    cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+    bool pen_down = false;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i]) || !std::isfinite(s.x[i])) {
+        pen_down = false;
+        continue;
+      }
+      if (pen_down) {
+        cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+      } else {
+        cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
+        pen_down = true;
+      }
+    }
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+
+  // Legend, top right inside the plot, on a white box sized to the longest name.
+  cairo_set_font_size(cr, 11);
+  double longest = 0;
+  int named = 0;
+  for (const Series& s : c.series) {
+    if (s.name.empty()) continue;
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.name.c_str(), &e);
+    longest = std::max(longest, e.x_advance);
+    ++named;
+  }
+  if (named) {
+    const double box_w = longest + 40, box_x = left + pw - box_w - 6;
+    cairo_new_path(cr);
+    cairo_rectangle(cr, box_x, top + 4, box_w, 16.0 * named + 6);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.7, 0.7, 0.7);
+    cairo_set_line_width(cr, 0.8);
+    cairo_stroke(cr);
+    double ly = top + 18;
+    for (const Series& s : c.series) {
+      if (s.name.empty()) continue;
+      set_colour(cr, s.colour);
+      cairo_set_line_width(cr, 2.5);
+      const double dash[] = {6, 4};
+      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+      cairo_move_to(cr, box_x + 6, ly - 4);
+      cairo_line_to(cr, box_x + 30, ly - 4);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text(cr, box_x + 34, ly, s.name, 11, Align::Left);
+      ly += 16;
+    }
+  }
+  canvas.finish();
+}
+
+void write_sky_plot_svg(const std::string& path, const std::string& title,
+                        const std::vector<SkyPoint>& points, double mask_deg, int size) {
+  SvgCanvas canvas(path, size, size + 24);
+  cairo_t* cr = canvas.cr();
+  const double cx = size / 2.0, cy = size / 2.0 + 24, radius = size / 2.0 - 30;
+  auto at = [&](double az_deg, double el_deg, double& x, double& y) {
+    const double r = radius * (90.0 - el_deg) / 90.0;  // zenith in the centre
+    const double az = az_deg * M_PI / 180.0;
+    x = cx + r * std::sin(az);
+    y = cy - r * std::cos(az);
+  };
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  text(cr, cx, 18, title, 13, Align::Centre, true);
+  cairo_set_line_width(cr, 1);
+  for (double el : {0.0, 30.0, 60.0}) {
+    cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
+    cairo_new_path(cr);
+    cairo_arc(cr, cx, cy, radius * (90 - el) / 90, 0, 2 * M_PI);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+    text(cr, cx + 3, cy - radius * (90 - el) / 90 + 12, format_tick(el, 1) + "\u00b0", 10,
+         Align::Left);
+  }
+  for (int az = 0; az < 360; az += 30) {
+    double x, y;
+    at(az, 0, x, y);
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+    cairo_new_path(cr);
+    cairo_move_to(cr, cx, cy);
+    cairo_line_to(cr, x, y);
+    cairo_stroke(cr);
+  }
+  const char* compass[] = {"N", "E", "S", "W"};
+  for (int k = 0; k < 4; ++k) {
+    double x, y;
+    at(90.0 * k, -12, x, y);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, x, y + 5, compass[k], 13, Align::Centre, true);
+  }
+  if (mask_deg > 0) {
+    const double dash[] = {5, 4};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgb(cr, 0.8, 0.2, 0.2);
+    cairo_new_path(cr);
+    cairo_arc(cr, cx, cy, radius * (90 - mask_deg) / 90, 0, 2 * M_PI);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+  }
+  for (const SkyPoint& p : points) {
+    double x, y;
+    at(p.az_deg, std::max(0.0, p.el_deg), x, y);
+    set_colour(cr, p.colour);
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 5.5, 0, 2 * M_PI);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, x + 7, y + 4, p.id, 10, Align::Left);
+  }
+  canvas.finish();
+}
+
+}  // namespace canyon::report

@@ -1,0 +1,176 @@
+#!/usr/bin/env bash
+# `canyon report` on the demo fixture (store + plan): the folder it writes, its tables against
+# metrics.csv, and the page opened in headless Chromium — loaded with no console errors, every
+# image present and not blank, a screenshot. Exit 77 (skipped) only when Chromium is missing.
+set -u
+canyon="$(realpath "$1")"
+repo="$(realpath "$2")"
+fixture="$(realpath "$3")"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+
+report="$tmp/report"
+"$canyon" report --store "$fixture/store" --plan "$fixture/plan" --out "$report" \
+  >"$tmp/report.out" 2>"$tmp/report.err"
+check "report: exit 0" test $? -eq 0
+check "report: says where it is" grep -q "^report *$report/index.html" "$tmp/report.out"
+check "report: 10 heights x 2 maps" grep -q "^maps *20$" "$tmp/report.out"
+check "report: progress on stderr" grep -q "canyon report: maps: 10 height layer(s)" "$tmp/report.err"
+
+check "every map is a PNG of the right size, not blank; every plot is SVG" python3 - "$report" <<'PY'
+import glob, json, subprocess, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+pngs = sorted(glob.glob(d + "/maps/*.png"))
+assert len(pngs) == 20, len(pngs)
+for p in pngs:
+    info = json.loads(subprocess.check_output(["gdalinfo", "-json", "-stats", p], stderr=subprocess.DEVNULL))
+    assert info["driverShortName"] == "PNG", p
+    w, h = info["size"]
+    assert max(w, h) == 640, (p, w, h)  # --max-px default
+    # Not one flat colour: error/CP classes, obstacles and outlines (150 m is mostly green).
+    assert max(b["stdDev"] for b in info["bands"][:3]) > 2, (p, [b["stdDev"] for b in info["bands"]])
+svgs = sorted(glob.glob(d + "/plots/*.svg"))
+names = {s.split("/")[-1] for s in svgs}
+assert {"envelope.svg", "sky.svg"} <= names and len(svgs) == 2 + 23, sorted(names)
+for s in svgs:
+    root = ET.parse(s).getroot()
+    assert root.tag.endswith("svg"), s
+    assert sum(1 for _ in root.iter()) > 20, s  # drawn, not an empty canvas
+PY
+
+check "tables hold the numbers of metrics.csv; Table 3 means recomputed" python3 - "$report/index.html" "$fixture/plan/metrics.csv" <<'PY'
+import csv, sys
+from html.parser import HTMLParser
+
+class Tables(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.rows, self.t3, self.table, self.row, self.cell = [], {}, None, None, None
+    def handle_starttag(self, tag, a):
+        a = dict(a)
+        if tag == "table":
+            self.table = (a.get("class"), a.get("data-request"))
+        elif tag == "tr" and self.table:
+            self.row = {"_planner": a.get("data-planner"), "_cells": []}
+        elif tag == "td" and self.row is not None:
+            self.cell = [a.get("data-col"), ""]
+    def handle_data(self, data):
+        if self.cell is not None:
+            self.cell[1] += data
+    def handle_endtag(self, tag):
+        if tag == "td" and self.cell is not None:
+            self.row["_cells"].append(tuple(self.cell)); self.cell = None
+        elif tag == "tr" and self.row is not None:
+            if self.table[0] == "metrics" and self.row["_cells"]:
+                r = {k: v for k, v in self.row["_cells"]}; r["id"] = self.table[1]; self.rows.append(r)
+            elif self.table[0] == "table3" and self.row["_planner"]:
+                self.t3[self.row["_planner"]] = [v for _, v in self.row["_cells"]]
+            self.row = None
+        elif tag == "table":
+            self.table = None
+
+p = Tables(); p.feed(open(sys.argv[1], encoding="utf-8").read())
+metrics = list(csv.DictReader(open(sys.argv[2])))
+assert len(p.rows) == len(metrics), (len(p.rows), len(metrics))
+for m, r in zip(metrics, p.rows):
+    assert r["id"] == m["id"], (r, m)
+    for col in ("planner", "height_m", "status", "distance_m", "horizontal_m", "mean_error_m", "max_error_m", "mean_cp", "p_h"):
+        assert r[col] == m[col], (m["id"], col, r[col], m[col])
+    assert (r["chosen"] == "\u2713") == (m["chosen"] == "1"), (m["id"], r["chosen"])
+for planner, cells in p.t3.items():
+    chosen = [m for m in metrics if m["planner"] == planner and m["chosen"] == "1" and m["status"] == "ok"]
+    assert int(cells[1]) == len(chosen), (planner, cells)
+    mean = lambda k: sum(float(m[k]) for m in chosen) / len(chosen)
+    assert abs(float(cells[2]) - mean("distance_m")) <= 0.05, (planner, cells)
+    assert abs(float(cells[3]) - mean("mean_error_m")) <= 0.05, (planner, cells)
+    assert abs(float(cells[4]) - mean("mean_cp")) <= 0.005, (planner, cells)
+assert set(p.t3) == {"proposed", "conventional", "potential"}, p.t3
+print("  %d metrics rows and %d Table-3 rows match metrics.csv" % (len(p.rows), len(p.t3)))
+PY
+
+check "the report is self-contained: relative links only, no script, no network" python3 - "$report/index.html" <<'PY'
+import re, sys
+html = open(sys.argv[1], encoding="utf-8").read()
+assert "<script" not in html.lower()
+links = re.findall(r'(?:src|href)="([^"]+)"', html)
+assert links and all(not re.match(r"^[a-z]+:", l) and not l.startswith("/") for l in links), links
+PY
+
+# A bad plan directory: a clear error naming the file, non-zero exit.
+mkdir -p "$tmp/badplan"
+printf 'id,planner\nD01,proposed,extra\n' >"$tmp/badplan/metrics.csv"
+echo '{"type":"FeatureCollection","features":[]}' >"$tmp/badplan/routes.geojson"
+"$canyon" report --store "$fixture/store" --plan "$tmp/badplan" --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"
+check "bad metrics.csv: exit 1" test $? -eq 1
+check "bad metrics.csv: names file and line" grep -q "badplan/metrics.csv:2: 3 fields, the header has 2" "$tmp/bad.err"
+
+# --- the page in a real browser
+chrome=$(command -v chromium || command -v chromium-browser || command -v google-chrome || true)
+if [ -z "$chrome" ]; then
+  echo "SKIPPED browser checks: no Chromium on this machine (scripts/setup installs Debian's chromium)"
+  finish report
+  exit 77
+fi
+flags=(--headless --no-sandbox --disable-gpu --no-first-run --disable-background-networking
+  --disable-component-update --disable-sync)
+# 1. The report as written: any console message at all is a failure (the page has no script,
+#    so one would come from the browser: a missing file, a blocked resource).
+"$chrome" "${flags[@]}" --user-data-dir="$tmp/profile1" --enable-logging=stderr --v=0 \
+  --window-size=1400,2200 --screenshot="$tmp/screenshot.png" "file://$report/index.html" \
+  >/dev/null 2>"$tmp/chrome1.err"
+check "browser: screenshot taken" test -s "$tmp/screenshot.png"
+check "browser: no console messages" bash -c "! grep -q ':CONSOLE' '$tmp/chrome1.err'"
+check "browser: screenshot is not blank" python3 - "$tmp/screenshot.png" <<'PY'
+import json, subprocess, sys
+info = json.loads(subprocess.check_output(["gdalinfo", "-json", "-stats", sys.argv[1]], stderr=subprocess.DEVNULL))
+assert info["size"] == [1400, 2200], info["size"]
+assert all(b["stdDev"] > 20 for b in info["bands"][:3]), [b["stdDev"] for b in info["bands"]]
+PY
+cp "$tmp/screenshot.png" "$fixture/report-screenshot.png"  # for the README (docs/report.png)
+
+# 2. The same page with a probe added in <head> (a copy, beside the original so relative links
+#    hold): it records load errors and console errors, then, once loaded, checks every image
+#    decoded and is not one flat colour, and writes the verdict into the DOM that --dump-dom
+#    prints.
+python3 - "$report/index.html" "$report/probe.html" <<'PY'
+import sys
+probe = r"""<script>
+var problems = [];
+window.addEventListener('error', function (e) {
+  problems.push('load error: ' + (e.target && (e.target.src || e.target.href) || e.message));
+}, true);
+var origError = console.error;
+console.error = function () { problems.push('console.error: ' + Array.from(arguments).join(' ')); };
+window.addEventListener('load', function () {
+  var imgs = Array.from(document.images), ok = 0;
+  imgs.forEach(function (img) {
+    if (!img.complete || img.naturalWidth === 0) { problems.push('not loaded: ' + img.src); return; }
+    var c = document.createElement('canvas');
+    c.width = Math.min(img.naturalWidth, 400); c.height = Math.min(img.naturalHeight, 400);
+    var g = c.getContext('2d'); g.drawImage(img, 0, 0, c.width, c.height);
+    var d = g.getImageData(0, 0, c.width, c.height).data, seen = {}, n = 0;
+    for (var i = 0; i < d.length; i += 4 * 7) { var k = d[i] + ',' + d[i+1] + ',' + d[i+2]; if (!seen[k]) { seen[k] = 1; n++; } }
+    if (n < 3) problems.push('blank: ' + img.src + ' (' + n + ' colours)'); else ok++;
+  });
+  var pre = document.createElement('pre'); pre.id = 'probe';
+  pre.textContent = 'IMAGES ' + imgs.length + ' OK ' + ok + ' TABLES ' + document.querySelectorAll('table').length + '\n' + problems.join('\n');
+  document.body.appendChild(pre);
+});
+</script>"""
+html = open(sys.argv[1], encoding="utf-8").read().replace("<head>", "<head>\n" + probe, 1)
+open(sys.argv[2], "w", encoding="utf-8").write(html)
+PY
+"$chrome" "${flags[@]}" --user-data-dir="$tmp/profile2" --allow-file-access-from-files \
+  --virtual-time-budget=15000 --dump-dom "file://$report/probe.html" >"$tmp/dom.html" 2>/dev/null
+python3 - "$tmp/dom.html" >"$tmp/probe.txt" <<'PY'
+import html, re, sys
+m = re.search(r'<pre id="probe">(.*?)</pre>', open(sys.argv[1], encoding="utf-8").read(), re.S)
+print(html.unescape(m.group(1)) if m else "NO PROBE OUTPUT")
+PY
+sed 's/^/  /' "$tmp/probe.txt" | head -8
+check "browser: the probe ran" grep -q "^IMAGES " "$tmp/probe.txt"
+check "browser: all 45 images loaded and not blank" grep -q "^IMAGES 45 OK 45 " "$tmp/probe.txt"
+check "browser: no load or console errors" test "$(grep -c . "$tmp/probe.txt")" -eq 1
+check "browser: the tables are in the DOM (Table 3, 23 requests, run facts)" grep -q "TABLES 25$" "$tmp/probe.txt"
+finish report
