@@ -31,6 +31,7 @@ struct PlanFlags {
   int shared_tree_min = 8;
   int landmarks = 8;  // a full Dijkstra costs about as much as several A* searches
   bool per_metre = false;
+  bool smooth = false;
 };
 
 // A CSV field in double quotes, inner quotes doubled (RFC 4180): reasons quote file names.
@@ -61,6 +62,7 @@ int run_plan(const PlanFlags& f) {
   o.per_metre = f.per_metre;
   o.heuristic = f.heuristic == "paper" ? plan::Heuristic::Manhattan : plan::Heuristic::Octile;
   if (f.planner != "all") o.planners = {f.planner};
+  o.smooth = f.smooth;
   planner::LayerOptions lo;
   lo.clearance_m = f.clearance_m;
 
@@ -153,6 +155,12 @@ int run_plan(const PlanFlags& f) {
   std::ostringstream csv;
   csv << "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,mean_cp,"
          "p_h,chosen,expanded,reason\n";
+  // With --smooth: one row per smoothed (chosen) route, grid route vs its shortcut.
+  std::ostringstream smoothing;
+  smoothing << "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"
+               "total_turn_deg_smooth,max_turn_deg_grid,max_turn_deg_smooth,horizontal_grid_m,"
+               "horizontal_smooth_m,cost_grid,cost_smooth,mean_cp_grid,mean_cp_smooth,"
+               "mean_error_grid_m,mean_error_smooth_m\n";
   long failed = 0;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& res = results[i];
@@ -175,8 +183,22 @@ int run_plan(const PlanFlags& f) {
       };
       const auto& e = ends[i];
       lonlat(e.start_x, e.start_y, 0);  // climb
-      for (const auto& c : r.path)
-        lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, r.height_m);
+      if (r.smoothed) {  // points in cell units: x from the west edge, y from the north edge
+        for (const auto& p : r.smoothed->points)
+          lonlat(L.left + p.x * L.pixel, L.top - p.y * L.pixel, r.height_m);
+        const auto& sm = *r.smoothed;
+        smoothing << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
+                  << sm.before.turns << ',' << sm.after.turns << ','
+                  << num(sm.before.total_turn_deg, 1) << ',' << num(sm.after.total_turn_deg, 1)
+                  << ',' << num(sm.before.max_turn_deg, 1) << ',' << num(sm.after.max_turn_deg, 1)
+                  << ',' << num(sm.before.length_m) << ',' << num(sm.after.length_m) << ','
+                  << num(sm.cost_before) << ',' << num(sm.cost_after) << ',' << num(r.mean_cp)
+                  << ',' << num(r.smoothed_mean_cp) << ',' << num(r.mean_error_m) << ','
+                  << num(r.smoothed_mean_error_m) << '\n';
+      } else {
+        for (const auto& c : r.path)
+          lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, r.height_m);
+      }
       lonlat(e.dest_x, e.dest_y, 0);  // descend
       features.push_back(
           {{"type", "Feature"},
@@ -194,7 +216,18 @@ int run_plan(const PlanFlags& f) {
              {"mean_cp", r.mean_cp},
              {"p_h", r.p},
              {"d0_m", res.d0_m},
-             {"ka", res.ka}}}});
+             {"ka", res.ka},
+             {"smoothed", r.smoothed.has_value()}}}});
+      if (r.smoothed) {
+        auto& props = features.back()["properties"];
+        props["turns_grid"] = r.smoothed->before.turns;
+        props["turns"] = r.smoothed->after.turns;
+        props["max_turn_deg_grid"] = r.smoothed->before.max_turn_deg;
+        props["max_turn_deg"] = r.smoothed->after.max_turn_deg;
+        props["horizontal_smoothed_m"] = r.smoothed->after.length_m;
+        props["cost_grid"] = r.smoothed->cost_before;
+        props["cost_smoothed"] = r.smoothed->cost_after;
+      }
     }
     if (res.status != "ok") {
       csv << res.request.id << ",,,failed,,,,,,,0,0," << csv_quote(res.reason) << "\n";
@@ -212,6 +245,8 @@ int run_plan(const PlanFlags& f) {
   const nlohmann::ordered_json fc = {{"type", "FeatureCollection"}, {"features", features}};
   store::write_file_durably((fs::path(f.out) / "routes.geojson").string(), fc.dump() + "\n");
   store::write_file_durably((fs::path(f.out) / "metrics.csv").string(), csv.str());
+  if (f.smooth)
+    store::write_file_durably((fs::path(f.out) / "smoothing.csv").string(), smoothing.str());
   std::fprintf(stderr,
                "canyon plan: %zu requests, %ld failed; routes.geojson and metrics.csv in %s\n",
                results.size(), failed, f.out.c_str());
@@ -235,6 +270,10 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--ka", f->ka, "Weight of the CP term (paper: 0.7)")->check(CLI::Range(0.0, 1.0));
   c->add_option("--mu", f->mu, "CP scale (paper: 3.7)")->check(CLI::Range(0.0, 1e6));
   c->add_flag("--per-metre", f->per_metre, "CP cost per metre of step instead of per step");
+  c->add_flag("--smooth", f->smooth,
+              "Any-angle shortcut of each chosen route (same obstacles and corner rule; cost "
+              "integrated along each segment, never higher); routes.geojson gets the smoothed "
+              "geometry, smoothing.csv the before/after figures");
   c->add_option("--heuristic", f->heuristic,
                 "octile (admissible: optimal routes) or paper (Manhattan, eq. 9)")
       ->check(CLI::IsMember({"octile", "paper"}));

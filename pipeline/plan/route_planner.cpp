@@ -28,6 +28,29 @@ void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, doubl
   r.p = (1.0 - ka) * r.distance_m / d0 + ka * mu * r.mean_cp;
 }
 
+// The chosen route's any-angle shortcut and its length-weighted means along the segments.
+void smooth(const SlotLayer& layer, HeightRoute& r, const plan::CostModel& planner_model) {
+  plan::CostModel m = planner_model;
+  m.per_metre = true;  // a segment's cost is the integral of the per-metre cost along it
+  r.smoothed = plan::smooth_route(layer.grid, m, r.path);
+  double len = 0, cp = 0, err = 0, err_len = 0;
+  const auto& pts = r.smoothed->points;
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    for (const auto& s : plan::cells_touched(pts[k - 1], pts[k])) {
+      if (s.length <= 0) continue;
+      const std::size_t i = layer.grid.index(s.cell);
+      len += s.length;
+      cp += s.length * layer.grid.cost[i];
+      if (std::isfinite(layer.error_m[i])) {
+        err += s.length * layer.error_m[i];
+        err_len += s.length;
+      }
+    }
+  }
+  r.smoothed_mean_cp = len > 0 ? cp / len : 0;
+  r.smoothed_mean_error_m = err_len > 0 ? err / err_len : NAN;
+}
+
 }  // namespace
 
 plan::Cell cell_of(const SlotLayers& L, double x, double y) {
@@ -209,7 +232,13 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
                                    : std::numeric_limits<double>::infinity();
       if (key < best_key) best = &r;  // ties: the lower layer (listed first)
     }
-    if (best) best->chosen = true;
+    if (best) {
+      best->chosen = true;
+      if (o.smooth) {
+        smooth(L.layers[static_cast<std::size_t>(best->layer)], *best,
+               cost_model(planner, out.ka, o, L.pixel));
+      }
+    }
   }
   bool any = false;
   for (const auto& r : out.routes) any |= r.found;

@@ -9,6 +9,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "canyon/plan/landmarks.hpp"
 #include "canyon/plan/search.hpp"
 #include "canyon/plan/shortest_path_tree.hpp"
+#include "canyon/plan/smoothing.hpp"
 #include "manifest.hpp"
 #include "slot_layers.hpp"
 
@@ -26,6 +28,7 @@ struct PlannerOptions {
   bool per_metre = false;
   plan::Heuristic heuristic = plan::Heuristic::Octile;
   std::vector<std::string> planners = {"proposed", "conventional", "potential"};
+  bool smooth = false;  // any-angle shortcut of each planner's chosen route (plan/smoothing.hpp)
 };
 
 struct HeightRoute {
@@ -39,6 +42,11 @@ struct HeightRoute {
   double mean_error_m = 0, max_error_m = 0, mean_cp = 0, p = 0;
   long expanded = 0;
   bool chosen = false;
+  // With PlannerOptions::smooth, on the chosen route: its any-angle shortcut (points in cells)
+  // under the per-metre integral of the planner's cost (distance only for the baselines), and
+  // the length-weighted mean CP and error along its segments.
+  std::optional<plan::SmoothedRoute> smoothed;
+  double smoothed_mean_cp = 0, smoothed_mean_error_m = 0;
 };
 
 struct RequestResult {

@@ -128,6 +128,81 @@ printf 'id,lat,lon\np,40.78x,-73.95\n' >"$tmp/badpts.csv"
 check "sample: trailing garbage in a coordinate is refused with file:line" \
   grep -q "badpts.csv:2: bad coordinates" "$tmp/badpts.err"
 
+# --smooth: any-angle routes with rounded corners, checked against the store's obstacle mask.
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/smooth" \
+  --smooth >/dev/null 2>&1
+check "--smooth: exit 0" test $? -eq 0
+check "--smooth: metrics.csv unchanged by smoothing (height choice is on grid routes)" \
+  cmp -s "$tmp/out/metrics.csv" "$tmp/smooth/metrics.csv"
+check "--smooth: >= 20 requests with fewer turns and a lower max heading change, cost never higher" \
+  python3 - "$tmp/smooth/smoothing.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for planner in ("proposed", "conventional", "potential"):
+    r = [x for x in rows if x["planner"] == planner]
+    better = [x for x in r if int(x["turns_smooth"]) < int(x["turns_grid"])
+              and float(x["max_turn_deg_smooth"]) < float(x["max_turn_deg_grid"])]
+    mean = lambda k: sum(float(x[k]) for x in r) / len(r)
+    print("  %-12s %2d/%d better; turns %.1f -> %.1f, max turn %.1f -> %.1f deg, cost %.1f -> %.1f"
+          % (planner, len(better), len(r), mean("turns_grid"), mean("turns_smooth"),
+             mean("max_turn_deg_grid"), mean("max_turn_deg_smooth"), mean("cost_grid"), mean("cost_smooth")))
+    assert len(r) == 23, len(r)
+    # Cost under the per-metre integral, both ways; 1e-9 relative = summation order.
+    assert all(float(x["cost_smooth"]) <= float(x["cost_grid"]) * (1 + 1e-9) + 1e-9 for x in r)
+    if planner == "proposed":
+        assert len(better) >= 20, len(better)
+PY
+check "--smooth: no smoothed segment enters an obstacle cell (routes rasterised on the mask)" \
+  python3 - "$tmp/smooth/routes.geojson" "$tmp/store" "$tmp" <<'PY'
+import json, math, subprocess, sys
+routes = json.load(open(sys.argv[1]))["features"]
+store = sys.argv[2]
+slot = routes[0]["properties"]["slot"]
+masks, checked = {}, 0
+def mask(h):
+    if h not in masks:
+        vrt = "%s/mosaics/%s/h%03dm/mask.vrt" % (store, slot, round(h))
+        info = json.loads(subprocess.check_output(["gdalinfo", "-json", vrt]))
+        gt = info["geoTransform"]
+        raw = "%s/mask_%03d.bin" % (sys.argv[3], round(h))
+        subprocess.check_call(["gdal_translate", "-q", "-of", "ENVI", "-ot", "Byte", vrt, raw])
+        w, hgt = info["size"]
+        data = open(raw, "rb").read()
+        grid = [data[r * w:(r + 1) * w] for r in range(hgt)]
+        masks[h] = (gt, grid, info["coordinateSystem"]["wkt"])
+    return masks[h]
+def touched(a, b, inset):
+    # Squares the segment a-b enters by more than `inset` cells (Liang-Barsky clipping).
+    out = set()
+    for cy in range(math.floor(min(a[1], b[1])) - 1, math.floor(max(a[1], b[1])) + 2):
+        for cx in range(math.floor(min(a[0], b[0])) - 1, math.floor(max(a[0], b[0])) + 2):
+            t0, t1 = 0.0, 1.0
+            for k, (lo, hi) in enumerate(((cx + inset, cx + 1 - inset), (cy + inset, cy + 1 - inset))):
+                d = b[k] - a[k]
+                if d == 0:
+                    if not lo <= a[k] <= hi: t0, t1 = 1, 0
+                    continue
+                ta, tb = sorted(((lo - a[k]) / d, (hi - a[k]) / d))
+                t0, t1 = max(t0, ta), min(t1, tb)
+            if t0 <= t1: out.add((cx, cy))
+    return out
+for f in routes:
+    p = f["properties"]
+    assert p["smoothed"] is True
+    gt, grid, wkt = mask(p["height_m"])
+    cruise = f["geometry"]["coordinates"][1:-1]
+    pts = "\n".join("%.9f %.9f" % (c[0], c[1]) for c in cruise)
+    xy = subprocess.check_output(["gdaltransform", "-s_srs", "EPSG:4326", "-t_srs", wkt, "-output_xy"],
+                                 input=pts.encode()).decode().split("\n")
+    cells = [((float(l.split()[0]) - gt[0]) / gt[1], (float(l.split()[1]) - gt[3]) / gt[5]) for l in xy if l.strip()]
+    for a, b in zip(cells, cells[1:]):
+        # 0.01 cell (2 cm) inset: GeoJSON stores lon/lat to 1e-7 degree (about 1 cm).
+        for cx, cy in touched(a, b, 0.01):
+            assert grid[cy][cx] & 1 == 0, (p["id"], p["planner"], cx, cy)
+            checked += 1
+print("  %d routes, %d segment-cell contacts checked against the mask" % (len(routes), checked))
+PY
+
 # gridbench
 "$canyon" gridbench --map "$data/grids/Paris_1_256.map" --scen "$data/grids/Paris_1_256.map.scen" \
   --format csv >"$tmp/gb.csv" 2>"$tmp/gb.err"
