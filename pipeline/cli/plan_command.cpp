@@ -15,8 +15,10 @@
 #include "canyon/geo/crs.hpp"
 #include "canyon/plan/potential_field.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "canyon/store/store_index.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "departure_window.hpp"
 #include "manifest.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
@@ -65,6 +67,22 @@ int run_plan(const PlanFlags& f) {
   o.smooth = f.smooth;
   planner::LayerOptions lo;
   lo.clearance_m = f.clearance_m;
+
+  // Departure windows: one candidate request per published slot in the window.
+  std::vector<store::SlotState> slot_states;
+  if (std::any_of(requests.begin(), requests.end(),
+                  [](const planner::Request& r) { return r.departure_end_utc.has_value(); })) {
+    try {
+      slot_states = store::StoreIndex((fs::path(f.store) / "index.gpkg").string()).slot_states();
+    } catch (const std::exception& e) {
+      std::cerr << "canyon plan: error: " << f.store << ": " << e.what() << '\n';
+      return kExitBadInput;
+    }
+  }
+  const planner::DepartureExpansion expansion =
+      planner::expand_departure_windows(requests, slot_states);
+  const std::size_t manifest_size = requests.size();
+  requests = expansion.requests;
 
   // Slots: loaded once each; a request whose departure has no published slot fails alone.
   std::map<std::string, std::shared_ptr<planner::SlotLayers>> by_slot;
@@ -161,8 +179,28 @@ int run_plan(const PlanFlags& f) {
                "total_turn_deg_smooth,max_turn_deg_grid,max_turn_deg_smooth,horizontal_grid_m,"
                "horizontal_smooth_m,cost_grid,cost_smooth,mean_cp_grid,mean_cp_smooth,"
                "mean_error_grid_m,mean_error_smooth_m\n";
+  // Windows: every candidate slot with its key, the chosen one marked.
+  const std::vector<std::size_t> chosen = planner::choose_departures(expansion, results);
+  std::ostringstream departures;
+  departures << "id,window,slot,departure_utc,status,planner,height_m,p_h,distance_m,mean_cp,"
+                "chosen\n";
+  for (std::size_t k = 0; k < requests.size(); ++k) {
+    const auto& req = requests[k];
+    if (!req.departure_end_utc) continue;
+    const auto& res = results[k];
+    const planner::HeightRoute* best = nullptr;
+    for (const auto& r : res.routes)
+      if (r.chosen && (!best || r.planner == "proposed")) best = &r;
+    departures << req.id << ',' << req.departure_window << ','
+               << (slot_of[k] ? slot_of[k]->slot_id : "") << ',' << req.departure_utc << ','
+               << res.status << ',' << (best ? best->planner : "") << ','
+               << (best ? num(best->height_m, 1) : "") << ',' << (best ? num(best->p, 4) : "")
+               << ',' << (best ? num(best->distance_m) : "") << ','
+               << (best ? num(best->mean_cp) : "") << ','
+               << (chosen[expansion.origin[k]] == k ? 1 : 0) << '\n';
+  }
   long failed = 0;
-  for (std::size_t i = 0; i < results.size(); ++i) {
+  for (const std::size_t i : chosen) {
     const auto& res = results[i];
     if (res.status != "ok") ++failed;
     const geo::CoordinateTransform* to_wgs =
@@ -247,9 +285,11 @@ int run_plan(const PlanFlags& f) {
   store::write_file_durably((fs::path(f.out) / "metrics.csv").string(), csv.str());
   if (f.smooth)
     store::write_file_durably((fs::path(f.out) / "smoothing.csv").string(), smoothing.str());
+  if (departures.str().find('\n') + 1 < departures.str().size())
+    store::write_file_durably((fs::path(f.out) / "departures.csv").string(), departures.str());
   std::fprintf(stderr,
                "canyon plan: %zu requests, %ld failed; routes.geojson and metrics.csv in %s\n",
-               results.size(), failed, f.out.c_str());
+               manifest_size, failed, f.out.c_str());
   return failed ? kExitBadInput : kExitOk;
 }
 

@@ -14,6 +14,23 @@
 namespace canyon::planner {
 namespace {
 
+// "T" (an instant) or "T1/T2" (an ISO 8601 interval: depart at the best slot in [T1, T2)).
+void parse_departure(const std::string& text, Request& r) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) {
+    r.departure_utc = geo::format_iso8601(geo::parse_iso8601(text));
+    return;
+  }
+  const geo::GpsTime a = geo::parse_iso8601(text.substr(0, slash));
+  const geo::GpsTime b = geo::parse_iso8601(text.substr(slash + 1));
+  if (!(a < b)) {
+    throw std::invalid_argument("departure window '" + text + "' does not end after it starts");
+  }
+  r.departure_utc = geo::format_iso8601(a);
+  r.departure_end_utc = geo::format_iso8601(b);
+  r.departure_window = r.departure_utc + "/" + *r.departure_end_utc;
+}
+
 double number(const std::string& text, const char* column, double lo, double hi) {
   const std::optional<double> parsed = parse_double(text);
   if (!parsed) throw std::invalid_argument(std::string(column) + " '" + text + "' is not a number");
@@ -72,7 +89,7 @@ std::vector<Request> read_manifest_csv(const std::string& path) {
       r.start_lon = number(get("start_lon"), "start_lon", -180, 180);
       r.dest_lat = number(get("dest_lat"), "dest_lat", -90, 90);
       r.dest_lon = number(get("dest_lon"), "dest_lon", -180, 180);
-      r.departure_utc = geo::format_iso8601(geo::parse_iso8601(get("departure")));
+      parse_departure(get("departure"), r);
       if (!get("ka").empty()) r.ka = number(get("ka"), "ka", 0, 1);
       if (!get("max_height_m").empty())
         r.max_height_m = number(get("max_height_m"), "max_height_m", 0, 10000);
@@ -131,9 +148,8 @@ std::vector<Request> read_manifest_geojson(const std::string& path) {
       pos(c.front(), "the start", r.start_lat, r.start_lon);
       pos(c.back(), "the destination", r.dest_lat, r.dest_lon);
       if (!props.contains("departure") || !props["departure"].is_string())
-        throw std::invalid_argument("no 'departure' property (ISO 8601 string)");
-      r.departure_utc =
-          geo::format_iso8601(geo::parse_iso8601(props["departure"].get<std::string>()));
+        throw std::invalid_argument("no 'departure' property (ISO 8601 instant or START/END)");
+      parse_departure(props["departure"].get<std::string>(), r);
       if (props.contains("ka")) r.ka = number(props["ka"].dump(), "ka", 0, 1);
       if (props.contains("max_height_m"))
         r.max_height_m = number(props["max_height_m"].dump(), "max_height_m", 0, 10000);

@@ -1,7 +1,8 @@
 #pragma once
 // Delivery manifests: CSV with a header naming at least
 //   id,start_lat,start_lon,dest_lat,dest_lon,departure
-// and optionally ka, max_height_m (any column order; other columns are ignored). A row that
+// and optionally ka, max_height_m (any column order; other columns are ignored). `departure` is
+// an ISO 8601 instant or a window START/END. A row that
 // cannot be read becomes a request with `error` set (file, line and problem), so one bad row
 // fails that request, not the batch. A bad header fails the whole file (InputError).
 
@@ -16,7 +17,11 @@ struct Request {
   long line = 0;
   std::string where;  // "FILE:LINE" (CSV) or "FILE: feature N" (GeoJSON), for messages
   double start_lat = 0, start_lon = 0, dest_lat = 0, dest_lon = 0;
-  std::string departure_utc;  // ISO 8601 Z
+  std::string departure_utc;  // ISO 8601 Z; with a window, its start
+  // A departure window (`departure` = "START/END", ISO 8601 interval): the planner tries every
+  // published slot overlapping [START, END) and keeps the best (see departure_window.hpp).
+  std::optional<std::string> departure_end_utc;
+  std::string departure_window;  // "START/END" as normalised, for reports; empty without one
   std::optional<double> ka, max_height_m;
   std::string error;  // non-empty: the row is unusable
 };

@@ -128,6 +128,30 @@ printf 'id,lat,lon\np,40.78x,-73.95\n' >"$tmp/badpts.csv"
 check "sample: trailing garbage in a coordinate is refused with file:line" \
   grep -q "badpts.csv:2: bad coordinates" "$tmp/badpts.err"
 
+# Departure windows (ISO 8601 START/END): every published slot in the window is tried.
+d01=$(sed -n 2p "$repo/jobs/demo-manifest.csv" | cut -d, -f2-5)
+cat >"$tmp/window.csv" <<CSV
+id,start_lat,start_lon,dest_lat,dest_lon,departure
+win,$d01,2026-04-27T13:00:00Z/2026-04-27T16:00:00Z
+nowin,$d01,2026-06-01T00:00:00Z/2026-06-01T02:00:00Z
+backwards,$d01,2026-04-27T16:00:00Z/2026-04-27T13:00:00Z
+CSV
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/window.csv" --out "$tmp/window" --planner proposed \
+  >"$tmp/window.txt" 2>&1
+check "window: exit 1 (two rows fail)" test $? -eq 1
+check "window: departures.csv lists the one slot in the window, chosen" \
+  grep -q "^win,2026-04-27T13:00:00Z/2026-04-27T16:00:00Z,20260427T140000Z,2026-04-27T14:00:00Z,ok,proposed,.*,1$" "$tmp/window/departures.csv"
+check "window: no slot in the window fails with a reason" grep -q "nowin .*FAILED .*no published slot overlaps the departure window" "$tmp/window.txt"
+check "window: a backwards window fails with a reason" grep -q "backwards .*FAILED .*does not end after it starts" "$tmp/window.txt"
+check "window: the planned request equals a fixed departure in that slot" python3 - "$tmp/window/metrics.csv" "$tmp/out/metrics.csv" <<'PY'
+import csv, sys
+win = [r for r in csv.DictReader(open(sys.argv[1])) if r["id"] == "win"]
+fixed = [r for r in csv.DictReader(open(sys.argv[2])) if r["id"] == "D01" and r["planner"] == "proposed"]
+assert len(win) == len(fixed) == 10
+for a, b in zip(win, fixed):
+    assert (a["height_m"], a["p_h"], a["chosen"]) == (b["height_m"], b["p_h"], b["chosen"]), (a, b)
+PY
+
 # --smooth: any-angle routes with rounded corners, checked against the store's obstacle mask.
 "$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/smooth" \
   --smooth >/dev/null 2>&1

@@ -9,6 +9,7 @@
 
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/store_index.hpp"
+#include "departure_window.hpp"
 #include "map_runner.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
@@ -22,8 +23,9 @@ constexpr int kCols = 20, kRows = 5;
 constexpr double kPixel = 2.0, kLeft = 500000, kTop = 4500010;
 
 // One slot, heights 10 m and 50 m, one tile: CP 2 / error 30 m at 10 m, CP 0 / error 5 m at
-// 50 m; at 10 m the column x = 10 is a wall except its bottom row.
-std::string synthetic_store(const test::ScratchDir& dir) {
+// 50 m; at 10 m the column x = 10 is a wall except its bottom row. With `second_slot`, slot "T"
+// (15:00-16:00) follows with the same walls but CP 0 / error 5 m at both heights.
+std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = false) {
   const std::string store = dir.file("store");
   OGRSpatialReference srs;
   srs.importFromEPSG(32618);
@@ -42,14 +44,24 @@ std::string synthetic_store(const test::ScratchDir& dir) {
   gd.cells_y = kRows;
   store::StoreIndex idx(map::index_path(store));
   idx.define_grid(gd, {{0, 0, kLeft, gd.origin_y, kLeft + kCols * kPixel, kTop, kCols, kRows}});
-  idx.define_slots({{"S", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4}});
+  std::vector<store::SlotDef> slots = {{"S", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4}};
+  if (second_slot) slots.push_back({"T", "2026-04-27T15:00:00Z", "2026-04-27T16:00:00Z", 4});
+  idx.define_slots(slots);
   idx.define_heights({{0, 10.0, "h010m"}, {1, 50.0, "h050m"}});
   const long run = idx.begin_run({"synthetic", "-", "-", "[]", "", "", 2});
-  idx.set_expected(run, {{{"S", 0, 0, 0}, "f0"}, {{"S", 1, 0, 0}, "f1"}});
+  std::vector<std::pair<store::UnitKey, std::string>> expected;
+  for (const auto& sl : slots) {
+    expected.push_back({{sl.id, 0, 0, 0}, sl.id + "f0"});
+    expected.push_back({{sl.id, 1, 0, 0}, sl.id + "f1"});
+  }
+  idx.set_expected(run, expected);
   store::RasterGrid g{gd.crs_wkt, kLeft, kTop, kPixel, kCols, kRows};
-  for (int h = 0; h < 2; ++h) {
+  for (std::size_t unit = 0; unit < 2 * slots.size(); ++unit) {
+    const int h = static_cast<int>(unit % 2);
+    const std::string slot = slots[unit / 2].id;
+    const bool busy = h == 0 && slot == "S";  // the only layer with CP and large errors
     const std::size_t n = kCols * kRows;
-    std::vector<float> err(n, h == 0 ? 30.f : 5.f), cp(n, h == 0 ? 2.f : 0.f), ones(n, 1.f);
+    std::vector<float> err(n, busy ? 30.f : 5.f), cp(n, busy ? 2.f : 0.f), ones(n, 1.f);
     std::vector<unsigned char> mask(n, 0);
     if (h == 0) {
       for (int row = 0; row < kRows - 1; ++row) {
@@ -58,8 +70,8 @@ std::string synthetic_store(const test::ScratchDir& dir) {
             cp[static_cast<std::size_t>(row * kCols + 10)] = -9999.f;
       }
     }
-    const std::string rel = "rasters/S/h" + std::to_string(h) + "/t.tif";
-    const std::string mrel = "rasters/S/h" + std::to_string(h) + "/t_mask.tif";
+    const std::string rel = "rasters/" + slot + "/h" + std::to_string(h) + "/t.tif";
+    const std::string mrel = "rasters/" + slot + "/h" + std::to_string(h) + "/t_mask.tif";
     store::write_float_cog(store + "/" + rel, g,
                            {{"error_max_m", "m", "", err.data()},
                             {"error_mean_m", "m", "", err.data()},
@@ -69,8 +81,8 @@ std::string synthetic_store(const test::ScratchDir& dir) {
                            -9999.f);
     store::write_mask_cog(store + "/" + mrel, g, "mask", mask.data(), {});
     store::UnitRow u;
-    u.key = {"S", h, 0, 0};
-    u.fingerprint = h == 0 ? "f0" : "f1";
+    u.key = {slot, h, 0, 0};
+    u.fingerprint = slot + (h == 0 ? "f0" : "f1");
     u.run_id = run;
     u.created_at = store::utc_now_iso8601();
     const char* names[] = {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop"};
@@ -78,7 +90,7 @@ std::string synthetic_store(const test::ScratchDir& dir) {
     u.rasters.push_back({"mask", mrel, 1, "y", {}, {}, {}, 0});
     idx.put_unit(u);
   }
-  EXPECT_EQ(map::publish_complete_slots(store, run), 1);
+  EXPECT_EQ(map::publish_complete_slots(store, run), static_cast<long>(slots.size()));
   return store;
 }
 
@@ -161,4 +173,60 @@ TEST(PlanStage, ObstaclesClearanceAndBadRequests) {
   EXPECT_NE(in_wall.reason.find("start is inside a building"), std::string::npos);
   EXPECT_TRUE(in_wall.routes.empty());
   EXPECT_THROW(planner::load_slot_layers(store, "2026-05-01T00:00:00Z", {}), std::runtime_error);
+}
+
+TEST(PlanStage, DepartureWindowPicksTheSlotWithTheLowestP) {
+  test::ScratchDir dir;
+  const std::string store = synthetic_store(dir, /*second_slot=*/true);
+  const store::StoreIndex index(map::index_path(store));
+  planner::Request fixed;
+  fixed.id = "fixed";
+  fixed.departure_utc = "2026-04-27T14:10:00Z";
+  planner::Request window = fixed;
+  window.id = "window";
+  window.departure_end_utc = "2026-04-27T15:30:00Z";
+  planner::Request late = fixed;  // a window no slot overlaps
+  late.id = "late";
+  late.departure_utc = "2026-04-28T00:00:00Z";
+  late.departure_end_utc = "2026-04-28T01:00:00Z";
+  const auto e = planner::expand_departure_windows({fixed, window, late}, index.slot_states());
+  ASSERT_EQ(e.requests.size(), 4u);                                // fixed, window x {S, T}, late
+  EXPECT_EQ(e.requests[1].departure_utc, "2026-04-27T14:10:00Z");  // the window's start in S
+  EXPECT_EQ(e.requests[2].departure_utc, "2026-04-27T15:00:00Z");  // T's start
+  EXPECT_NE(e.requests[3].error.find("no published slot overlaps the departure window"),
+            std::string::npos);
+
+  planner::PlannerOptions o;
+  o.planners = {"proposed"};
+  plan::Searcher searcher;
+  std::vector<planner::RequestResult> results;
+  std::vector<std::string> slot_ids;
+  for (const auto& r : e.requests) {
+    if (!r.error.empty()) {
+      results.push_back(planner::plan_request({}, {}, r, {}, o, searcher));
+      slot_ids.push_back("");
+      continue;
+    }
+    const auto layers = planner::load_slot_layers(store, r.departure_utc, {});
+    std::vector<std::vector<float>> dist(layers.layers.size());
+    results.push_back(planner::plan_request(layers, dist, r, ends(1, 2, 18, 2), o, searcher));
+    slot_ids.push_back(layers.slot_id);
+  }
+  const auto chosen = planner::choose_departures(e, results);
+  ASSERT_EQ(chosen.size(), 3u);
+  EXPECT_EQ(slot_ids[chosen[0]], "S");  // a fixed departure has no choice
+  // In S the 10 m layer has CP 2, in T none: T wins, at 10 m (shorter climb than 50 m).
+  EXPECT_EQ(slot_ids[chosen[1]], "T");
+  const double key_s = planner::departure_key(results[1]),
+               key_tt = planner::departure_key(results[2]);
+  EXPECT_LT(key_tt, key_s);
+  EXPECT_DOUBLE_EQ(planner::departure_key(results[chosen[1]]), std::min(key_s, key_tt));
+  for (const auto& r : results[chosen[1]].routes)
+    if (r.chosen) {
+      EXPECT_DOUBLE_EQ(r.height_m, 10.0);
+    }
+  EXPECT_EQ(results[chosen[2]].status, "failed");
+  // Equal keys: the earliest slot is kept.
+  const std::vector<planner::RequestResult> same = {results[0], results[2], results[2], results[3]};
+  EXPECT_EQ(planner::choose_departures(e, same)[1], 1u);
 }
