@@ -49,7 +49,7 @@ canyon_test(store_tests
   DEPS canyon::store canyon::core GDAL::GDAL)
 
 canyon_test(plan_tests
-  SOURCES plan/search_test.cpp plan/smoothing_test.cpp
+  SOURCES plan/search_test.cpp plan/smoothing_test.cpp plan/search3d_test.cpp
   DEPS canyon::plan canyon::core)
 
 canyon_test(receiver_tests

@@ -34,6 +34,7 @@ struct PlanFlags {
   int landmarks = 8;  // a full Dijkstra costs about as much as several A* searches
   bool per_metre = false;
   bool smooth = false;
+  bool plan_3d = false;
 };
 
 // A CSV field in double quotes, inner quotes doubled (RFC 4180): reasons quote file names.
@@ -65,6 +66,7 @@ int run_plan(const PlanFlags& f) {
   o.heuristic = f.heuristic == "paper" ? plan::Heuristic::Manhattan : plan::Heuristic::Octile;
   if (f.planner != "all") o.planners = {f.planner};
   o.smooth = f.smooth;
+  o.plan_3d = f.plan_3d;
   planner::LayerOptions lo;
   lo.clearance_m = f.clearance_m;
 
@@ -199,9 +201,32 @@ int run_plan(const PlanFlags& f) {
                << (best ? num(best->mean_cp) : "") << ','
                << (chosen[expansion.origin[k]] == k ? 1 : 0) << '\n';
   }
+  // With --3d: the 3D route next to the chosen 2D + height route, both costed in the 3D graph.
+  std::ostringstream compare3d;
+  compare3d << "id,cost_3d,cost_2d,p_h_3d,p_h_2d,distance_3d_m,distance_2d_m,mean_cp_3d,"
+               "mean_cp_2d,mean_error_3d_m,mean_error_2d_m,max_height_3d_m,height_2d_m,"
+               "layer_changes_3d\n";
   long failed = 0;
   for (const std::size_t i : chosen) {
     const auto& res = results[i];
+    if (f.plan_3d && res.status == "ok") {
+      const planner::HeightRoute *r3 = nullptr, *r2 = nullptr;
+      for (const auto& r : res.routes) {
+        if (r.planner == "proposed-3d" && r.found) r3 = &r;
+        if (r.planner == "proposed" && r.chosen) r2 = &r;
+      }
+      if (r3 && r2) {
+        int changes = 0;
+        for (std::size_t k = 1; k < r3->path_layers.size(); ++k)
+          changes += r3->path_layers[k] != r3->path_layers[k - 1];
+        compare3d << res.request.id << ',' << num(r3->graph_cost) << ',' << num(r2->graph_cost)
+                  << ',' << num(r3->p, 4) << ',' << num(r2->p, 4) << ',' << num(r3->distance_m)
+                  << ',' << num(r2->distance_m) << ',' << num(r3->mean_cp) << ','
+                  << num(r2->mean_cp) << ',' << num(r3->mean_error_m) << ','
+                  << num(r2->mean_error_m) << ',' << num(r3->height_m, 1) << ','
+                  << num(r2->height_m, 1) << ',' << changes << '\n';
+      }
+    }
     if (res.status != "ok") ++failed;
     const geo::CoordinateTransform* to_wgs =
         slot_of[i] ? transforms.at(slot_of[i]->slot_id).to_wgs.get() : nullptr;
@@ -234,8 +259,13 @@ int run_plan(const PlanFlags& f) {
                   << ',' << num(r.smoothed_mean_cp) << ',' << num(r.mean_error_m) << ','
                   << num(r.smoothed_mean_error_m) << '\n';
       } else {
-        for (const auto& c : r.path)
-          lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, r.height_m);
+        for (std::size_t k = 0; k < r.path.size(); ++k) {
+          const auto& c = r.path[k];
+          const double h = r.path_layers.empty()
+                               ? r.height_m
+                               : L.layers[static_cast<std::size_t>(r.path_layers[k])].height_m;
+          lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, h);
+        }
       }
       lonlat(e.dest_x, e.dest_y, 0);  // descend
       features.push_back(
@@ -285,6 +315,8 @@ int run_plan(const PlanFlags& f) {
   store::write_file_durably((fs::path(f.out) / "metrics.csv").string(), csv.str());
   if (f.smooth)
     store::write_file_durably((fs::path(f.out) / "smoothing.csv").string(), smoothing.str());
+  if (f.plan_3d)
+    store::write_file_durably((fs::path(f.out) / "compare3d.csv").string(), compare3d.str());
   if (departures.str().find('\n') + 1 < departures.str().size())
     store::write_file_durably((fs::path(f.out) / "departures.csv").string(), departures.str());
   std::fprintf(stderr,
@@ -310,6 +342,10 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--ka", f->ka, "Weight of the CP term (paper: 0.7)")->check(CLI::Range(0.0, 1.0));
   c->add_option("--mu", f->mu, "CP scale (paper: 3.7)")->check(CLI::Range(0.0, 1e6));
   c->add_flag("--per-metre", f->per_metre, "CP cost per metre of step instead of per step");
+  c->add_flag("--3d", f->plan_3d,
+              "Also plan the proposed cost in 3D over the layer stack (planner proposed-3d: "
+              "moves between adjacent layers cost their height); compare3d.csv compares it with "
+              "the 2D + height choice in the same 3D graph");
   c->add_flag("--smooth", f->smooth,
               "Any-angle shortcut of each chosen route (same obstacles and corner rule; cost "
               "integrated along each segment, never higher); routes.geojson gets the smoothed "

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "canyon/plan/potential_field.hpp"
+#include "canyon/plan/search3d.hpp"
 
 namespace canyon::planner {
 namespace {
@@ -49,6 +50,51 @@ void smooth(const SlotLayer& layer, HeightRoute& r, const plan::CostModel& plann
   }
   r.smoothed_mean_cp = len > 0 ? cp / len : 0;
   r.smoothed_mean_error_m = err_len > 0 ? err / err_len : NAN;
+}
+
+// The proposed cost over the whole layer stack (below max_height_m), as one more route.
+HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const PlannerOptions& o,
+                       std::optional<double> max_height_m) {
+  plan::LayerStack stack;
+  for (const auto& l : L.layers) {
+    if (max_height_m && l.height_m > *max_height_m) break;
+    stack.layers.push_back(&l.grid);
+    stack.heights_m.push_back(l.height_m);
+  }
+  HeightRoute r;
+  r.planner = "proposed-3d";
+  const auto s =
+      plan::search_3d(stack, req.start, req.dest, cost_model("proposed", req.ka, o, L.pixel));
+  r.found = s.found;
+  r.expanded = s.expanded;
+  if (!s.found) {
+    r.reason = "destination unreachable in 3D";
+    return r;
+  }
+  r.graph_cost = s.cost;
+  r.horizontal_m = s.horizontal_m;
+  // Ground -> lowest layer and back, as in d(h), plus the climbs and descents on the way.
+  r.distance_m = s.horizontal_m + s.vertical_m + 2.0 * stack.heights_m.front();
+  double err = 0, cp = 0;
+  long n_err = 0;
+  for (const auto& nd : s.path) {
+    const SlotLayer& layer = L.layers[static_cast<std::size_t>(nd.layer)];
+    r.path.push_back(nd.cell);
+    r.path_layers.push_back(nd.layer);
+    r.height_m = std::max(r.height_m, layer.height_m);
+    const std::size_t k = layer.grid.index(nd.cell);
+    if (std::isfinite(layer.error_m[k])) {
+      err += layer.error_m[k];
+      r.max_error_m = std::max(r.max_error_m, static_cast<double>(layer.error_m[k]));
+      ++n_err;
+    }
+    cp += layer.grid.cost[k];
+  }
+  r.mean_error_m = n_err ? err / static_cast<double>(n_err) : NAN;
+  r.mean_cp = cp / static_cast<double>(s.path.size());
+  r.p = (1.0 - req.ka) * r.distance_m / req.d0_m + req.ka * o.mu * r.mean_cp;
+  r.chosen = true;
+  return r;
 }
 
 }  // namespace
@@ -232,6 +278,15 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
                                    : std::numeric_limits<double>::infinity();
       if (key < best_key) best = &r;  // ties: the lower layer (listed first)
     }
+    if (best && planner == "proposed" && o.plan_3d) {
+      plan::LayerStack stack;
+      for (const auto& l : L.layers) {
+        stack.layers.push_back(&l.grid);
+        stack.heights_m.push_back(l.height_m);
+      }
+      best->graph_cost = plan::lifted_route_cost(stack, best->layer, best->path,
+                                                 cost_model(planner, out.ka, o, L.pixel));
+    }
     if (best) {
       best->chosen = true;
       if (o.smooth) {
@@ -240,6 +295,8 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
       }
     }
   }
+  if (o.plan_3d && std::find(o.planners.begin(), o.planners.end(), "proposed") != o.planners.end())
+    out.routes.push_back(plan_in_3d(L, out, o, req.max_height_m));
   bool any = false;
   for (const auto& r : out.routes) any |= r.found;
   if (!any) {

@@ -7,6 +7,7 @@
 // The proposed planner picks argmin P(h); the conventional and potential-field baselines pick
 // their shortest d(h).
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,6 +30,9 @@ struct PlannerOptions {
   plan::Heuristic heuristic = plan::Heuristic::Octile;
   std::vector<std::string> planners = {"proposed", "conventional", "potential"};
   bool smooth = false;  // any-angle shortcut of each planner's chosen route (plan/smoothing.hpp)
+  // Also plan the proposed cost in 3D over the layer stack (plan/search3d.hpp): a route
+  // "proposed-3d" next to the 2D + height choice, both costed in the same 3D graph.
+  bool plan_3d = false;
 };
 
 struct HeightRoute {
@@ -47,6 +51,11 @@ struct HeightRoute {
   // the length-weighted mean CP and error along its segments.
   std::optional<plan::SmoothedRoute> smoothed;
   double smoothed_mean_cp = 0, smoothed_mean_error_m = 0;
+  // With PlannerOptions::plan_3d: the layer of each path cell ("proposed-3d" routes change
+  // layer; `height_m` is then their highest), and the cost in the 3D graph (for the chosen 2D
+  // proposed route: lifted into it, climb and descent included).
+  std::vector<int> path_layers;
+  double graph_cost = NAN;
 };
 
 struct RequestResult {

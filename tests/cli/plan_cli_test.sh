@@ -152,6 +152,29 @@ for a, b in zip(win, fixed):
     assert (a["height_m"], a["p_h"], a["chosen"]) == (b["height_m"], b["p_h"], b["chosen"]), (a, b)
 PY
 
+# --3d: the proposed cost over the layer stack; never costlier than the 2D + height choice.
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/3d" \
+  --planner proposed --3d >/dev/null 2>&1
+check "--3d: exit 0" test $? -eq 0
+check "--3d: cost_3d <= cost_2d on every request; routes climb and descend between layers" \
+  python3 - "$tmp/3d" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/compare3d.csv")))
+assert len(rows) == 23, len(rows)
+better = sum(float(r["cost_3d"]) < float(r["cost_2d"]) - 1e-6 for r in rows)
+for r in rows:
+    assert float(r["cost_3d"]) <= float(r["cost_2d"]) + 1e-6, r  # 3 decimals written
+mean = lambda k: sum(float(r[k]) for r in rows) / len(rows)
+print("  cost 3D %.1f vs 2D + height %.1f (3D cheaper on %d/23); P(h) %.3f vs %.3f; mean CP %.3f vs %.3f"
+      % (mean("cost_3d"), mean("cost_2d"), better, mean("p_h_3d"), mean("p_h_2d"), mean("mean_cp_3d"), mean("mean_cp_2d")))
+feats = [f for f in json.load(open(sys.argv[1] + "/routes.geojson"))["features"] if f["properties"]["planner"] == "proposed-3d"]
+assert len(feats) == 23
+c = feats[0]["geometry"]["coordinates"]
+assert c[0][2] == 0 and c[-1][2] == 0
+vertical = sum(1 for a, b in zip(c, c[1:]) if a[:2] == b[:2] and a[2] != b[2])
+assert vertical >= 2, vertical  # at least a climb and a descent inside the stack
+PY
+
 # --smooth: any-angle routes with rounded corners, checked against the store's obstacle mask.
 "$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/smooth" \
   --smooth >/dev/null 2>&1
