@@ -53,7 +53,7 @@ canyon_test(plan_tests
   DEPS canyon::plan canyon::core)
 
 canyon_test(receiver_tests
-  SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp
+  SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp receiver/profile_test.cpp
   DEPS canyon::receiver)
 add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelope_cli_test.sh"
                                    "$<TARGET_FILE:canyon>")

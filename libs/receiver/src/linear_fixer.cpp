@@ -165,6 +165,7 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
   double dx[kMaxStates];
   cholesky_solve(nw, layout.states, b, dx);
   finish(dx, out);
+  out.states = layout.states;
   if (with_dops) {
     if (need_unweighted) {
       if (!factorise(nu, layout.states)) return out;
@@ -177,7 +178,7 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
 }
 
 LinearFix LinearFixer::solve_cached(const std::uint8_t* used, const double* weight,
-                                    const double* error, Cache& cache) const {
+                                    const double* error, Cache& cache, double* residuals) const {
   if (los_.size() > 64) return solve(used, weight, error);
   std::uint64_t key = 0;
   for (std::size_t i = 0; i < los_.size(); ++i) {
@@ -218,8 +219,18 @@ LinearFix LinearFixer::solve_cached(const std::uint8_t* used, const double* weig
   double dx[kMaxStates];
   cholesky_solve(e.factor, e.states, b, dx);
   finish(dx, out);
+  out.states = e.states;
   out.hdop = e.hdop;
   out.pdop = e.pdop;
+  if (residuals) {
+    // Row i of H is (-los_i, +1 in its clock column): residual = e_i + los_i . dx - clock.
+    for (std::size_t i = 0; i < los_.size(); ++i) {
+      if (!used[i]) continue;
+      double r = error[i] + los_[i].x() * dx[0] + los_[i].y() * dx[1] + los_[i].z() * dx[2];
+      if (column_[i] >= 0) r -= dx[e.map[static_cast<std::size_t>(column_[i])]];
+      residuals[i] = r;
+    }
+  }
   return out;
 }
 

@@ -24,6 +24,7 @@ struct LinearFix {
   Eigen::Vector3d error_enu{0, 0, 0};
   double error_h_m = 0, error_3d_m = 0, hdop = 0, pdop = 0;
   int n_used = 0;
+  int states = 0;  // unknowns solved for: 3 + one clock per constellation used (estimated mode)
 };
 
 class LinearFixer {
@@ -64,8 +65,10 @@ class LinearFixer {
 
   // As solve(), for at most 64 satellites with per-satellite weights `weight` fixed for the
   // layer; factorisations are memoised in `cache` (one per thread).
+  // With `residuals` (one per satellite), the used satellites' post-fit residuals
+  // e_i - H_i dx are written there (for RAIM).
   LinearFix solve_cached(const std::uint8_t* used, const double* weight, const double* error,
-                         Cache& cache) const;
+                         Cache& cache, double* residuals = nullptr) const;
 
  private:
   std::vector<Eigen::Vector3d> los_;
