@@ -4,7 +4,8 @@ find_package(tomlplusplus CONFIG REQUIRED)
 add_library(canyon_job STATIC job/job_file.cpp)
 target_include_directories(canyon_job PUBLIC job)
 target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core
-                                 PRIVATE canyon::city canyon::gnss tomlplusplus::tomlplusplus)
+                                 PRIVATE canyon::city canyon::gnss canyon::receiver
+                                         tomlplusplus::tomlplusplus)
 canyon_warnings(canyon_job)
 
 # The map stage: job -> work units -> rasters + index (internal library of the pipeline).

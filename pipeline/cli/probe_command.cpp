@@ -13,6 +13,8 @@
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/receiver/position_fix.hpp"
+#include "canyon/receiver/raim.hpp"
+#include "canyon/receiver/receiver_profile.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -33,6 +35,13 @@ struct ProbeOptions {
   std::string clock_mode = "estimated";
   bool elevation_weights = false;
   bool exclude_nlos = false;
+  // --receiver-profile: signal treatment and open-sky floor (the correlator, spacing,
+  // attenuation, bandwidth and mask come from it unless given as flags).
+  std::string profile;
+  receiver::SignalTreatment signals = receiver::SignalTreatment::UseAll;
+  receiver::Cn0Model cn0;
+  receiver::RaimOptions raim;
+  double error_floor_m = 0;
 };
 
 receiver::PathClass path_class(raytrace::SignalClass c) {
@@ -127,7 +136,57 @@ int run_probe(const ProbeOptions& o) {
               << ") is inside a building at that height\n";
     return kExitBadInput;
   }
-  const auto simulated = receiver::simulate_pseudoranges(observations, envelope, pr_options);
+  auto simulated = receiver::simulate_pseudoranges(observations, envelope, pr_options);
+  const geo::Ecef truth = geo::to_ecef(receiver_geo);
+  // The profile's signal treatment, as the map stage applies it.
+  std::vector<double> cn0(observations.size(), NAN);
+  if (o.signals == receiver::SignalTreatment::Cn0Mask) {
+    for (std::size_t k = 0; k < observations.size(); ++k) {
+      const auto& ob = observations[k];
+      cn0[k] =
+          receiver::signal_cn0_dbhz(o.cn0, ob.elevation_rad, (ob.satellite - truth).norm(),
+                                    ob.cls == receiver::PathClass::NLOS, o.receiver.attenuation_db);
+      if (simulated[k].used && cn0[k] < o.cn0.mask_dbhz) {
+        simulated[k].used = false;
+        simulated[k].weight = 0;
+        simulated[k].reason = "below C/N0 mask";
+      }
+    }
+  }
+  int raim_excluded = 0;
+  bool raim_alarm = false;
+  if (o.signals == receiver::SignalTreatment::Raim && !observations.empty()) {
+    std::vector<Eigen::Vector3d> los;
+    std::vector<int> systems;
+    std::vector<std::uint8_t> used;
+    std::vector<double> weight, error;
+    for (std::size_t k = 0; k < observations.size(); ++k) {
+      const auto& look = *sky.satellites[k].look;
+      const double ce = std::cos(look.elevation_rad);
+      los.emplace_back(ce * std::sin(look.azimuth_rad), ce * std::cos(look.azimuth_rad),
+                       std::sin(look.elevation_rad));
+      systems.push_back(observations[k].system);
+      used.push_back(simulated[k].used ? 1 : 0);
+      weight.push_back(simulated[k].used ? simulated[k].weight : 0.0);
+      error.push_back(simulated[k].error_m);
+    }
+    const receiver::LinearFixer fixer(los, systems,
+                                      o.clock_mode == "synchronized"
+                                          ? receiver::ClockMode::Synchronized
+                                          : receiver::ClockMode::Estimated);
+    receiver::LinearFixer::Cache cache;
+    const auto r =
+        receiver::raim_fix(fixer, used.data(), weight.data(), error.data(), cache, o.raim);
+    raim_excluded = r.excluded;
+    raim_alarm = r.alarm;
+    for (std::size_t k = 0; k < observations.size(); ++k) {
+      if (simulated[k].used && !used[k]) {
+        simulated[k].used = false;
+        simulated[k].weight = 0;
+        simulated[k].reason = "excluded by RAIM";
+      }
+    }
+  }
   for (std::size_t k = 0; k < sky.satellites.size(); ++k) {
     const auto& s = sky.satellites[k];
     const auto& r = traces[k];
@@ -162,12 +221,13 @@ int run_probe(const ProbeOptions& o) {
                                    : nlohmann::ordered_json(p.error_m);
     j["used"] = p.used;
     j["weight"] = p.weight;
+    if (!p.used && r.cls != raytrace::SignalClass::BLOCKED) j["not_used_because"] = p.reason;
+    if (o.signals == receiver::SignalTreatment::Cn0Mask && k < cn0.size()) j["cn0_dbhz"] = cn0[k];
     sats.push_back(j);
   }
   receiver::FixOptions fix_options;
   fix_options.clock = o.clock_mode == "synchronized" ? receiver::ClockMode::Synchronized
                                                      : receiver::ClockMode::Estimated;
-  const geo::Ecef truth = geo::to_ecef(receiver_geo);
   const receiver::Fix fix =
       receiver::solve_fix(truth, receiver::used_measurements(observations, simulated), fix_options);
   nlohmann::ordered_json fj;
@@ -181,6 +241,8 @@ int run_probe(const ProbeOptions& o) {
     fj["error_3d_m"] = fix.error_3d_m;
     fj["hdop"] = fix.hdop;
     fj["pdop"] = fix.pdop;
+    // What the map stores: the fix error and the profile's open-sky floor, root-sum-square.
+    fj["error_h_with_floor_m"] = receiver::with_error_floor(fix.error_h_m, o.error_floor_m);
   } else {
     for (const char* k : {"lat", "lon", "h", "error_h_m", "error_3d_m", "hdop", "pdop"})
       fj[k] = nullptr;
@@ -188,6 +250,14 @@ int run_probe(const ProbeOptions& o) {
   }
   fj["n_used"] = fix.n_used;
   fj["clock_mode"] = receiver::to_string(fix_options.clock);
+  fj["receiver_profile"] =
+      o.profile.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.profile);
+  fj["signals"] = receiver::to_string(o.signals);
+  fj["error_floor_m"] = o.error_floor_m;
+  if (o.signals == receiver::SignalTreatment::Raim) {
+    fj["raim_excluded"] = raim_excluded;
+    fj["raim_alarm"] = raim_alarm;
+  }
   out["satellites"] = sats;
   out["fix"] = fj;
   if (o.format == "json") {
@@ -260,10 +330,35 @@ void register_probe(CLI::App& app, int& result) {
   c->add_flag(
       "--exclude-nlos", o->exclude_nlos,
       "Do not use NLOS signals (as a receiver with a C/N0 mask rejecting weak reflections)");
+  c->add_option("--receiver-profile", o->profile,
+                "Named receiver profile (paper, ublox-m8t, smartphone; datasets/"
+                "receiver_profiles.toml): correlator, front end, mask, open-sky error floor and "
+                "signal treatment; explicit flags override it");
   c->add_option("--engine", o->engine, "Ray-tracing engine")
       ->check(CLI::IsMember({"fast", "reference"}));
   c->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"table", "json"}));
-  c->callback([o, &result] { result = run_probe(*o); });
+  c->callback([o, c, &result] {
+    if (!o->profile.empty()) {
+      try {
+        const auto& p = receiver::find_profile(receiver::builtin_profiles(), o->profile);
+        if (!c->count("--correlator"))
+          o->receiver.correlator = receiver::to_string(p.correlator.correlator);
+        if (!c->count("--spacing")) o->receiver.spacing_chips = p.correlator.spacing_chips;
+        if (!c->count("--attenuation-db")) o->receiver.attenuation_db = p.correlator.attenuation_db;
+        if (!c->count("--bandwidth-mhz")) o->receiver.bandwidth_mhz = p.correlator.bandwidth_mhz;
+        if (!c->count("--mask")) o->mask_deg = p.mask_deg;
+        o->signals = p.signals;
+        o->cn0 = p.cn0;
+        o->raim = p.raim;
+        o->error_floor_m = p.error_floor_m;
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "canyon probe: error: " << e.what() << '\n';
+        result = kExitUsage;
+        return;
+      }
+    }
+    result = run_probe(*o);
+  });
 }
 
 }  // namespace canyon::cli

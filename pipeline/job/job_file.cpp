@@ -6,13 +6,16 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
+#include "canyon/receiver/receiver_profile.hpp"
 
 namespace canyon::job {
 namespace {
@@ -264,21 +267,44 @@ Job read_job(const std::string& path) {
   }
 
   const Table rx = section(path, root, "receiver", false);
-  rx.allow({"correlator", "spacing_chips", "attenuation_db", "bandwidth_mhz", "mask_deg",
-            "clock_mode", "max_pdop"});
-  j.receiver.correlator = rx.text("correlator", "strobe");
+  rx.allow({"profile", "profiles_file", "correlator", "spacing_chips", "attenuation_db",
+            "bandwidth_mhz", "mask_deg", "clock_mode", "max_pdop", "error_floor_m", "signals",
+            "cn0_zenith_dbhz", "cn0_horizon_loss_db", "cn0_mask_dbhz", "raim_sigma_m",
+            "raim_false_alarm"});
+  // Defaults: the named profile's values, else the paper's receiver.
+  receiver::ReceiverProfile base = receiver::find_profile(receiver::builtin_profiles(), "paper");
+  j.receiver.profile = rx.text("profile", "");
+  if (!j.receiver.profile.empty()) {
+    std::vector<receiver::ReceiverProfile> custom;
+    const std::string file = rx.text("profiles_file", "");
+    try {
+      if (!file.empty()) {
+        const std::string resolved = resolve(path, file);
+        std::ifstream in(resolved);
+        if (!in) rx.fail(rx.get("profiles_file"), "profiles_file", "cannot open " + resolved);
+        std::stringstream text;
+        text << in.rdbuf();
+        custom = receiver::read_profiles(text.str(), resolved);
+      }
+      base = receiver::find_profile(file.empty() ? receiver::builtin_profiles() : custom,
+                                    j.receiver.profile);
+    } catch (const std::invalid_argument& e) {
+      rx.fail(rx.get(file.empty() ? "profile" : "profiles_file"), "profile", e.what());
+    }
+  }
+  j.receiver.correlator = rx.text("correlator", receiver::to_string(base.correlator.correlator));
   if (j.receiver.correlator != "el" && j.receiver.correlator != "strobe") {
     rx.fail(rx.get("correlator"), "correlator", "expected \"el\" or \"strobe\"");
   }
-  j.receiver.spacing_chips = rx.number("spacing_chips", 0.2);
+  j.receiver.spacing_chips = rx.number("spacing_chips", base.correlator.spacing_chips);
   if (!(j.receiver.spacing_chips > 0 && j.receiver.spacing_chips <= 1)) {
     rx.fail(rx.get("spacing_chips"), "spacing_chips", "must be in (0, 1] chip");
   }
-  j.receiver.attenuation_db = rx.number("attenuation_db", 6.0);
-  j.receiver.bandwidth_mhz = rx.number("bandwidth_mhz", 0.0);
+  j.receiver.attenuation_db = rx.number("attenuation_db", base.correlator.attenuation_db);
+  j.receiver.bandwidth_mhz = rx.number("bandwidth_mhz", base.correlator.bandwidth_mhz);
   if (j.receiver.bandwidth_mhz < 0)
     rx.fail(rx.get("bandwidth_mhz"), "bandwidth_mhz", "must be >= 0 (0 = infinite)");
-  j.receiver.mask_deg = rx.number("mask_deg", 10.0);
+  j.receiver.mask_deg = rx.number("mask_deg", base.mask_deg);
   j.receiver.clock_mode = rx.text("clock_mode", "estimated");
   if (j.receiver.clock_mode != "estimated" && j.receiver.clock_mode != "synchronized") {
     rx.fail(rx.get("clock_mode"), "clock_mode", "expected \"estimated\" or \"synchronized\"");
@@ -287,6 +313,24 @@ Job read_job(const std::string& path) {
   j.receiver.max_pdop = rx.number("max_pdop", 25.0);
   if (j.receiver.max_pdop < 0)
     rx.fail(rx.get("max_pdop"), "max_pdop", "must be >= 0 (0 = no PDOP mask)");
+  j.receiver.error_floor_m = rx.number("error_floor_m", base.error_floor_m);
+  if (j.receiver.error_floor_m < 0)
+    rx.fail(rx.get("error_floor_m"), "error_floor_m", "must be >= 0");
+  j.receiver.signals = rx.text("signals", receiver::to_string(base.signals));
+  try {
+    receiver::signal_treatment_from_string(j.receiver.signals);
+  } catch (const std::invalid_argument& e) {
+    rx.fail(rx.get("signals"), "signals", e.what());
+  }
+  j.receiver.cn0_zenith_dbhz = rx.number("cn0_zenith_dbhz", base.cn0.zenith_dbhz);
+  j.receiver.cn0_horizon_loss_db = rx.number("cn0_horizon_loss_db", base.cn0.horizon_loss_db);
+  j.receiver.cn0_mask_dbhz = rx.number("cn0_mask_dbhz", base.cn0.mask_dbhz);
+  j.receiver.raim_sigma_m = rx.number("raim_sigma_m", base.raim.sigma_m);
+  if (!(j.receiver.raim_sigma_m > 0))
+    rx.fail(rx.get("raim_sigma_m"), "raim_sigma_m", "must be > 0");
+  j.receiver.raim_false_alarm = rx.number("raim_false_alarm", base.raim.false_alarm);
+  if (!(j.receiver.raim_false_alarm > 0 && j.receiver.raim_false_alarm < 0.5))
+    rx.fail(rx.get("raim_false_alarm"), "raim_false_alarm", "must be in (0, 0.5)");
 
   const Table contact = section(path, root, "contact", false);
   contact.allow({"method"});

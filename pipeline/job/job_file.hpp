@@ -45,6 +45,13 @@ struct Receiver {
   // Receivers withhold fixes of poor geometry (u-blox M8: PDOP mask 25 by default); such
   // epochs count as no fix. 0 = report every fix.
   double max_pdop = 25.0;
+  // A named profile (datasets/receiver_profiles.toml, or `profiles_file`) gives the defaults of
+  // every key above and below; keys set in the job override it. Empty: the paper's receiver.
+  std::string profile;
+  double error_floor_m = 0;         // open-sky floor, root-sum-square with the predicted error
+  std::string signals = "use_all";  // use_all | cn0 | raim
+  double cn0_zenith_dbhz = 45, cn0_horizon_loss_db = 10, cn0_mask_dbhz = 0;
+  double raim_sigma_m = 3, raim_false_alarm = 1e-3;
 };
 
 struct Job {

@@ -92,6 +92,12 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   p.update_double(job.receiver.attenuation_db).update_double(job.receiver.bandwidth_mhz);
   p.update_double(job.receiver.mask_deg).update_field(job.receiver.clock_mode);
   p.update_double(job.receiver.max_pdop);
+  // Receiver profile terms (what the profile resolved to, not its name: equal values, equal
+  // units).
+  p.update_double(job.receiver.error_floor_m).update_field(job.receiver.signals);
+  p.update_double(job.receiver.cn0_zenith_dbhz).update_double(job.receiver.cn0_horizon_loss_db);
+  p.update_double(job.receiver.cn0_mask_dbhz).update_double(job.receiver.raim_sigma_m);
+  p.update_double(job.receiver.raim_false_alarm);
   p.update_field(job.contact.method).update_double(halo_m_);
   p.update_field(layout.grid_definition().key());
   p.update_double(model_.ground_elevation_m);

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#include "canyon/receiver/raim.hpp"
+#include "canyon/receiver/receiver_profile.hpp"
+
 namespace canyon::map {
 
 UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const TileScene& ts,
@@ -23,12 +26,31 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   std::vector<std::uint8_t> inside(cells, 0);
   const auto& epochs = in.epochs(u.slot);
   const auto& envelope = in.envelope();
-  const double max_pdop = in.job().receiver.max_pdop;
+  const auto& rx = in.job().receiver;
+  const double max_pdop = rx.max_pdop;
+  const receiver::SignalTreatment treatment = receiver::signal_treatment_from_string(rx.signals);
+  const receiver::Cn0Model cn0{rx.cn0_zenith_dbhz, rx.cn0_horizon_loss_db, rx.cn0_mask_dbhz};
+  const receiver::RaimOptions raim{rx.raim_sigma_m, rx.raim_false_alarm};
   UnitResult out;
   for (const EpochSky& e : epochs) {
     const std::size_t n = e.scene.size();
     out.pairs += static_cast<double>(n) * static_cast<double>(cells);
     const raytrace::GridResult r = ts.engine().trace_grid(grid, e.scene);
+    // C/N0 mask: whether each satellite's direct and reflected-only signals are strong enough,
+    // from its elevation and range at the tile's centre (shared by the tile's cells: over 1 km
+    // the elevation changes by < 0.01 deg and the range by < 1 km of 20,000).
+    std::vector<std::uint8_t> direct_ok(n, 1), reflected_ok(n, 1);
+    if (treatment == receiver::SignalTreatment::Cn0Mask) {
+      const raytrace::Vec3 centre = grid.cell(grid.nx / 2, grid.ny / 2);
+      for (std::size_t s = 0; s < n; ++s) {
+        const raytrace::Vec3 v = e.scene[s] - centre;
+        const double el = std::atan2(v.z(), std::hypot(v.x(), v.y())), range = v.norm();
+        direct_ok[s] =
+            receiver::signal_cn0_dbhz(cn0, el, range, false, rx.attenuation_db) >= cn0.mask_dbhz;
+        reflected_ok[s] =
+            receiver::signal_cn0_dbhz(cn0, el, range, true, rx.attenuation_db) >= cn0.mask_dbhz;
+      }
+    }
 #pragma omp parallel
     {
       receiver::LinearFixer::Cache cache;
@@ -43,7 +65,9 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
         }
         for (std::size_t s = 0; s < n; ++s) {
           const std::size_t k = r.at(s, cell);
-          used[s] = r.cls[k] != raytrace::SignalClass::BLOCKED;
+          used[s] = r.cls[k] == raytrace::SignalClass::BLOCKED ? 0
+                    : r.cls[k] == raytrace::SignalClass::NLOS  ? reflected_ok[s]
+                                                               : direct_ok[s];
           switch (r.cls[k]) {
             case raytrace::SignalClass::MULTIPATH:
               error[s] = envelope.error_m(r.extra_path_m[k]);
@@ -56,9 +80,15 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
           }
         }
         const receiver::LinearFix f =
-            e.fixer->solve_cached(used.data(), e.weights.data(), error.data(), cache);
+            treatment == receiver::SignalTreatment::Raim
+                ? receiver::raim_fix(*e.fixer, used.data(), e.weights.data(), error.data(), cache,
+                                     raim)
+                      .fix
+                : e.fixer->solve_cached(used.data(), e.weights.data(), error.data(), cache);
         if (!f.ok || (max_pdop > 0 && !(f.pdop <= max_pdop))) continue;
-        const auto err = static_cast<float>(f.error_h_m);
+        // The open-sky floor adds in quadrature (0 for the paper's receiver).
+        const auto err =
+            static_cast<float>(receiver::with_error_floor(f.error_h_m, rx.error_floor_m));
         worst[cell] = std::max(worst[cell], err);
         sum[cell] += err;
         ++fixes[cell];

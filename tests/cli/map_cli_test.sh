@@ -190,6 +190,32 @@ check "... and says what to set" grep -q "CANYON_SHARD_COUNT" "$tmp/k8s.err"
 check "--shard 2/2 is exit 2" test $? -eq 2
 
 # --- prune: the 2026-04-27 slot is older than 7 days
+# --- receiver profiles: selected by name; the open-sky floor bounds every error from below
+profile=$(job profile "$tmp/profile-store")
+printf '[receiver]\nprofile = "ublox-m8t"\n' >>"$profile"
+"$canyon" map "$profile" --no-progress >/dev/null 2>"$tmp/profile.err"
+check "profile ublox-m8t: exit 0" test $? -eq 0
+check "profile ublox-m8t: every error >= its 2.5 m floor, the paper's receiver has lower ones" \
+  python3 - "$tmp/profile-store" "$tmp/clean-store" <<'PY'
+import glob, json, subprocess, sys
+def minimum(vrt):
+    info = json.loads(subprocess.check_output(["gdalinfo", "-json", "-stats", vrt], stderr=subprocess.DEVNULL))
+    return info["bands"][0]["minimum"]
+prof = sorted(glob.glob(sys.argv[1] + "/mosaics/*/*/error_max_m.vrt"))
+paper = sorted(glob.glob(sys.argv[2] + "/mosaics/*/*/error_max_m.vrt"))
+assert len(prof) == len(paper) == 6, (len(prof), len(paper))
+lows = [minimum(v) for v in prof]
+assert all(m >= 2.5 - 1e-4 for m in lows), lows  # sqrt(e^2 + 2.5^2) >= 2.5 (float32)
+assert min(minimum(v) for v in paper) < 2.5
+print("  minimum worst error per height, ublox-m8t: " + ", ".join("%.2f" % m for m in lows))
+PY
+bad_profile=$(job badprofile "$tmp/badprofile-store")
+printf '[receiver]\nprofile = "nope"\n' >>"$bad_profile"
+"$canyon" map "$bad_profile" >/dev/null 2>"$tmp/badprofile.err"
+check "unknown profile: exit 2" test $? -eq 2
+check "unknown profile: names file, line and the known profiles" \
+  grep -q "badprofile.toml:2[0-9]: 'receiver.profile': unknown receiver profile 'nope' (known: paper, smartphone, ublox-m8t)" "$tmp/badprofile.err"
+
 "$canyon" store info "$tmp/clean-store" >"$tmp/info.out"
 check "store info lists the published slot" grep -q "20260427T140000Z .* 54/54" "$tmp/info.out"
 "$canyon" store prune "$tmp/clean-store" --older-than 7d >"$tmp/prune.out"
