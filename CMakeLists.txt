@@ -13,6 +13,7 @@ endif()
 option(CANYON_WERROR "Treat project warnings as errors" OFF)
 option(CANYON_BUILD_TESTS "Build the test suite" ON)
 option(CANYON_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(CANYON_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
 
 # ccache pays off on a 2-core machine where the same TUs are rebuilt often.
 find_program(CCACHE_PROGRAM ccache)
@@ -46,6 +47,10 @@ endif()
 
 if(CANYON_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(CANYON_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 add_custom_target(demo

@@ -29,6 +29,7 @@ canyon_test(gnss_tests
     gnss/bad_input_test.cpp
     gnss/signal_geometry_test.cpp
   DEPS canyon::gnss)
+target_compile_definitions(gnss_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
@@ -83,3 +84,9 @@ set_tests_properties(cli.plan PROPERTIES FIXTURES_REQUIRED demo)
 add_test(NAME cli.report COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_cli_test.sh"
                                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
 set_tests_properties(cli.report PROPERTIES FIXTURES_REQUIRED demo SKIP_RETURN_CODE 77)
+
+# Faults during map runs: kill -9 trials, a full disk (tmpfs), readers during rewrites (~3 min).
+add_test(NAME reliability.map_faults
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reliability/map_faults_test.sh"
+                 "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}" 20)
+set_tests_properties(reliability.map_faults PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -1,9 +1,12 @@
 // canyon map JOB: run the map stage (tiles x slots x heights -> rasters + index).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "canyon/core/error.hpp"
 #include "cli_support.hpp"
@@ -23,8 +26,48 @@ extern "C" void on_signal(int) {
 
 struct MapFlags {
   std::string job, store, shard;
-  bool force = false, no_progress = false, no_verify = false;
+  bool force = false, no_progress = false, no_verify = false, yes = false;
+  double max_pairs = 1e11;  // about 3 h at this machine's ~10 M pairs/s
 };
+
+// Upper bound of the store's size for a job: 5 Float32 bands + a Byte mask per cell, layer and
+// slot, uncompressed, plus a third for overviews (DEFLATE usually halves it).
+double store_bytes_estimate(const job::JobSummary& s) {
+  return static_cast<double>(s.cells_x) * static_cast<double>(s.cells_y) *
+         static_cast<double>(s.heights) * static_cast<double>(s.slots) * (5 * 4 + 1) * 4.0 / 3.0;
+}
+
+// Free bytes on the filesystem that will hold `dir` (its nearest existing ancestor).
+double free_bytes(std::filesystem::path dir) {
+  std::error_code ec;
+  dir = std::filesystem::absolute(dir, ec);
+  while (!dir.empty() && !std::filesystem::exists(dir, ec)) dir = dir.parent_path();
+  const auto sp = std::filesystem::space(dir.empty() ? "/" : dir, ec);
+  return ec ? -1.0 : static_cast<double>(sp.available);
+}
+
+// Resource guard: a job larger than --max-pairs, or whose store may not fit on its disk, is
+// stopped before any work with the estimate, unless --yes.
+bool within_limits(const MapFlags& f, const job::Job& job, const job::JobSummary& s) {
+  const double bytes = store_bytes_estimate(s);
+  const double free = free_bytes(f.store.empty() ? job.store : f.store);
+  std::ostringstream why;
+  if (s.pairs > f.max_pairs) {
+    why << "the job needs " << s.pairs << " (cell, satellite) evaluations (" << s.cells_x << " x "
+        << s.cells_y << " cells x " << s.heights << " heights x " << s.slots
+        << " slots x epochs x satellites), more than --max-pairs " << f.max_pairs << " (about "
+        << static_cast<long>(std::ceil(s.pairs / 1e7 / 60)) << " min at 10 M pairs/s)";
+  }
+  if (free >= 0 && bytes > free) {
+    if (!why.str().empty()) why << "; and ";
+    why << "its store may need up to " << static_cast<long>(bytes / 1e6) << " MB, "
+        << static_cast<long>(free / 1e6) << " MB are free there";
+  }
+  if (why.str().empty() || f.yes) return true;
+  std::cerr << "canyon map: " << f.job << ": " << why.str()
+            << ". Nothing was written; run again with --yes to go ahead.\n";
+  return false;
+}
 
 std::optional<long> env_long(const char* name) {
   const char* v = std::getenv(name);
@@ -84,7 +127,9 @@ int run_map_command(const MapFlags& f) {
   job::Job job;
   try {
     job = job::read_job(f.job);
-    job::validate_job(job);  // before any work: a bad job changes nothing in the store
+    // Before any work: a bad or oversized job changes nothing in the store.
+    const job::JobSummary summary = job::validate_job(job);
+    if (!within_limits(f, job, summary)) return kExitUsage;
   } catch (const InputError& e) {
     std::cerr << "canyon map: error: " << e.what() << '\n';
     return kExitUsage;
@@ -145,6 +190,10 @@ void register_map(CLI::App& app, int& result) {
                 "Compute only share K of N (K from 0); default from SLURM_ARRAY_TASK_ID/COUNT "
                 "or JOB_COMPLETION_INDEX + CANYON_SHARD_COUNT");
   c->add_flag("--no-progress", f->no_progress, "No progress output on stderr");
+  c->add_option("--max-pairs", f->max_pairs,
+                "Refuse jobs needing more (cell, satellite) evaluations than this without --yes");
+  c->add_flag("--yes", f->yes,
+              "Go ahead even when the job exceeds --max-pairs or its store may not fit on disk");
   c->add_flag("--no-verify", f->no_verify,
               "Trust reused units' files without re-checking their checksums");
   c->footer(

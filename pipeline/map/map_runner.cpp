@@ -156,6 +156,25 @@ store::UnitRow write_unit(const std::string& store_dir, const MapLayout& layout,
 
 }  // namespace
 
+std::string mosaic_version_dir(const std::string& version) {
+  return "v" + version.substr(0, 12);
+}
+
+bool is_mosaic_version_dir(const std::string& name) {
+  return name.size() == 13 && name[0] == 'v' &&
+         name.find_first_not_of("0123456789abcdef", 1) == std::string::npos;
+}
+
+std::string stable_mosaic_path(const std::string& path) {
+  // mosaics/<slot>/v<version>/<height>/<variable>.vrt -> mosaics/<slot>/<height>/<variable>.vrt
+  const fs::path p(path);
+  std::vector<std::string> parts;
+  for (const auto& c : p) parts.push_back(c.string());
+  if (parts.size() == 5 && parts[0] == "mosaics" && is_mosaic_version_dir(parts[2]))
+    return (fs::path(parts[0]) / parts[1] / parts[3] / parts[4]).string();
+  return path;
+}
+
 std::string index_path(const std::string& store_dir) {
   return (fs::path(store_dir) / "index.gpkg").string();
 }
@@ -187,23 +206,38 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
         height_dir[u.key.height] = fs::path(r.path).parent_path().filename().string();
       }
     }
+    // Readers get mosaics of this version only (mosaics/<slot>/v<version>/...: immutable, as
+    // the tiles they point at), so a reader never mixes two versions of a slot; people get the
+    // stable mosaics/<slot>/<height>/<variable>.vrt, rewritten in place, with its QGIS style.
+    const std::string version_dir = "mosaics/" + st.slot.id + "/" + mosaic_version_dir(st.version);
     std::vector<store::MosaicRow> mosaics;
     for (const auto& [k, files] : sources) {
-      const std::string rel =
-          "mosaics/" + st.slot.id + "/" + height_dir[k.first] + "/" + k.second + ".vrt";
+      const std::string name = height_dir[k.first] + "/" + k.second + ".vrt";
+      const std::string stable = "mosaics/" + st.slot.id + "/" + name;
+      const std::string versioned = version_dir + "/" + name;
       std::string description = k.second;
       for (const auto& v : kVariables)
         if (k.second == v.name) description = std::string(v.name) + ": " + v.description;
-      store::write_vrt_mosaic((fs::path(store_dir) / rel).string(), files, band[k], description);
+      for (const std::string& rel : {versioned, stable})
+        store::write_vrt_mosaic((fs::path(store_dir) / rel).string(), files, band[k], description);
       // QGIS applies <name>.qml next to <name>.vrt as the layer's default style.
       const std::string style = qgis_style(k.second);
       if (!style.empty()) {
-        store::write_file_durably((fs::path(store_dir) / rel).replace_extension(".qml").string(),
+        store::write_file_durably((fs::path(store_dir) / stable).replace_extension(".qml").string(),
                                   style);
       }
-      mosaics.push_back({k.first, k.second, rel});
+      mosaics.push_back({k.first, k.second, versioned});
     }
     index.publish(st.slot.id, st.version, run_id, mosaics);
+    // Earlier versions' mosaics: a reader still on one retries on the new version (see
+    // planner::load_slot_layers).
+    std::error_code vec;
+    for (const auto& e :
+         fs::directory_iterator(fs::path(store_dir) / "mosaics" / st.slot.id, vec)) {
+      const std::string n = e.path().filename().string();
+      if (e.is_directory() && is_mosaic_version_dir(n) && n != mosaic_version_dir(st.version))
+        fs::remove_all(e.path(), vec);
+    }
     ++published;
     // Files of this slot no unit references any more (superseded versions), older than this
     // publish: a concurrent shard's fresh files are newer and stay.

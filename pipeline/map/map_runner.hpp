@@ -41,6 +41,12 @@ MapOutcome run_map(const job::Job& job, const MapOptions& options);
 long publish_complete_slots(const std::string& store_dir, long run_id);
 
 std::string index_path(const std::string& store_dir);
+
+// Published mosaics live in a directory per slot version, "v" + the first 12 hex digits of it;
+// stable_mosaic_path() maps such a path to the slot's in-place copy for people and QGIS.
+std::string mosaic_version_dir(const std::string& version);
+bool is_mosaic_version_dir(const std::string& name);
+std::string stable_mosaic_path(const std::string& path);
 std::string fragment_path(const std::string& store_dir, const Shard& shard);
 
 }  // namespace canyon::map

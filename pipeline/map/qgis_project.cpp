@@ -9,6 +9,7 @@
 #include "canyon/core/markup.hpp"
 #include "canyon/store/durable_file.hpp"
 #include "canyon/store/store_index.hpp"
+#include "map_runner.hpp"
 #include "qgis_style.hpp"
 
 namespace canyon::map {
@@ -125,8 +126,8 @@ std::string write_qgis_project(const std::string& store_dir) {
       // A pipe (renderer) per variable; raw mosaics (e.g. an unknown variable) get GDAL's
       // default grey rendering.
       add_layer({"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,
-                 m.variable + " " + labels[m.height] + " " + st.slot.id, "./" + m.path, "gdal",
-                 "raster", "", qgis_pipe(m.variable)},
+                 m.variable + " " + labels[m.height] + " " + st.slot.id,
+                 "./" + stable_mosaic_path(m.path), "gdal", "raster", "", qgis_pipe(m.variable)},
                 visible, "        ");
     }
     if (group >= 0) tree << "      </layer-tree-group>\n";

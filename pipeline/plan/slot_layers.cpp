@@ -10,14 +10,11 @@
 
 namespace canyon::planner {
 
-SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
-                            const LayerOptions& o) {
-  const std::string index_path = (std::filesystem::path(store_dir) / "index.gpkg").string();
-  if (!std::filesystem::exists(index_path))
-    throw std::runtime_error(store_dir + ": not a canyon store (no index.gpkg)");
-  store::StoreIndex index(index_path);
-  const auto slot = index.published_slot_at(utc);
-  if (!slot) throw std::runtime_error(store_dir + ": no published slot contains " + utc);
+namespace {
+
+// Reads one published version of a slot (the mosaics the index lists for it).
+SlotLayers read_slot(const std::string& store_dir, const store::StoreIndex& index,
+                     const store::SlotState* slot, const LayerOptions& o) {
   SlotLayers out;
   out.slot_id = slot->slot.id;
   out.start_utc = slot->slot.start_utc;
@@ -79,6 +76,38 @@ SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc
   }
   if (out.layers.empty()) throw std::runtime_error(store_dir + ": the store has no height layers");
   return out;
+}
+
+}  // namespace
+
+SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
+                            const LayerOptions& o) {
+  const std::string index_path = (std::filesystem::path(store_dir) / "index.gpkg").string();
+  if (!std::filesystem::exists(index_path))
+    throw std::runtime_error(store_dir + ": not a canyon store (no index.gpkg)");
+  const store::StoreIndex index(index_path);
+  // Optimistic read: the version, the layers, the version again. A map run republishing the
+  // slot meanwhile (new mosaics, earlier versions' removed) shows as a changed version or as
+  // missing files: read the new version. The result is always one complete version.
+  constexpr int kAttempts = 5;
+  for (int attempt = 1;; ++attempt) {
+    const auto slot = index.published_slot_at(utc);
+    if (!slot) throw std::runtime_error(store_dir + ": no published slot contains " + utc);
+    try {
+      SlotLayers out = read_slot(store_dir, index, &*slot, o);
+      const auto again = index.published_slot_at(utc);
+      if (again && again->published_version == slot->published_version) return out;
+    } catch (const std::exception&) {
+      const auto again = index.published_slot_at(utc);
+      const bool republished = again && again->published_version != slot->published_version;
+      if (!republished || attempt >= kAttempts) throw;
+    }
+    if (attempt >= kAttempts) {
+      throw std::runtime_error(store_dir + ": slot " + slot->slot.id +
+                               " was republished during each of " + std::to_string(kAttempts) +
+                               " reads");
+    }
+  }
 }
 
 }  // namespace canyon::planner

@@ -190,6 +190,14 @@ check "... and says what to set" grep -q "CANYON_SHARD_COUNT" "$tmp/k8s.err"
 check "--shard 2/2 is exit 2" test $? -eq 2
 
 # --- prune: the 2026-04-27 slot is older than 7 days
+# --- resource guard: a job over --max-pairs stops before any work, with its estimate
+guard=$(job guard "$tmp/guard-store")
+"$canyon" map "$guard" --max-pairs 1000 >/dev/null 2>"$tmp/guard.err"
+check "guard: exit 2" test $? -eq 2
+check "guard: says the estimate and how to go ahead" \
+  grep -q "guard.toml: the job needs .* (cell, satellite) evaluations (.* cells x 6 heights x 1 slots x epochs x satellites), more than --max-pairs 1000 .*run again with --yes" "$tmp/guard.err"
+check "guard: nothing written" test ! -e "$tmp/guard-store"
+
 # --- receiver profiles: selected by name; the open-sky floor bounds every error from below
 profile=$(job profile "$tmp/profile-store")
 printf '[receiver]\nprofile = "ublox-m8t"\n' >>"$profile"

@@ -2,6 +2,7 @@
 // returns nothing (no partial result).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
 #include <sstream>
 
@@ -137,4 +138,22 @@ TEST(BadInput, MissingFile) {
   NavigationSet nav;
   expect_input_error([&] { load_nav_file(nav, "/nonexistent/brdc.rnx", kRef); },
                      "/nonexistent/brdc.rnx", 0, "cannot open");
+}
+
+// Inputs libFuzzer found crashing (undefined behaviour) before they were fixed, kept in
+// tests/fuzz/regressions/: each must now fail cleanly with an InputError (or load).
+TEST(BadInput, FuzzRegressionsFailCleanly) {
+  const std::filesystem::path dir =
+      std::filesystem::path(CANYON_SOURCE_DIR) / "tests/fuzz/regressions/fuzz_nav";
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    gnss::NavigationSet nav;
+    try {
+      gnss::load_nav_file(nav, e.path().string(), geo::parse_iso8601("2026-04-27T14:00:00Z"));
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find(e.path().filename().string()), std::string::npos);
+    }
+  }
+  EXPECT_GE(files, 1);
 }

@@ -25,6 +25,8 @@ TEST(HeightText, ParsesUnitsAndSentinels) {
   EXPECT_FALSE(parse_height_text("tall"));
   EXPECT_FALSE(parse_height_text("12 storeys"));
   EXPECT_FALSE(parse_height_text(""));
+  EXPECT_FALSE(parse_height_text("1172727"));  // fuzzing regression: implausible, not 1,173 km
+  EXPECT_DOUBLE_EQ(*parse_height_text("828"), 828.0);
 }
 
 // Upper East Side: 1,286 features of which 47 points (ignored) and 1,239 polygons; 1,228 carry

@@ -38,6 +38,9 @@ std::optional<double> parse_height_text(std::string_view text) {
   if (std::abs(*value) == 9999.0 || *value == 0.0 || metres < 0.0 || !std::isfinite(metres)) {
     return std::nullopt;
   }
+  // No structure is 2 km tall (the tallest building is 828 m): such a value is a data error
+  // (found by fuzzing: "1172727" was taken as a 1,173 km building).
+  if (metres > kMaxPlausibleHeightM) return std::nullopt;
   return metres;
 }
 

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace canyon {
@@ -41,6 +42,18 @@ std::optional<long> parse_long(std::string_view field) {
 std::string_view column(std::string_view line, std::size_t pos, std::size_t len) {
   if (pos >= line.size()) return {};
   return line.substr(pos, len);
+}
+
+std::optional<int> to_int(double value) {
+  // Both bounds are exact in double; the open interval keeps the truncation in range.
+  if (!(value > -2147483649.0 && value < 2147483648.0)) return std::nullopt;
+  return static_cast<int>(value);
+}
+
+std::optional<int> to_int(long value) {
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+    return std::nullopt;
+  return static_cast<int>(value);
 }
 
 }  // namespace canyon

@@ -60,8 +60,9 @@ void read_fields(const LineReader& in, const std::string& line, std::size_t star
 
 int parse_int_field(const LineReader& in, std::string_view field, const char* what) {
   const auto value = parse_long(field);
-  if (!value) in.fail(std::string("bad ") + what + " '" + std::string(trim(field)) + "'");
-  return static_cast<int>(*value);
+  const auto i = value ? to_int(*value) : std::nullopt;
+  if (!i) in.fail(std::string("bad ") + what + " '" + std::string(trim(field)) + "'");
+  return *i;
 }
 
 double parse_seconds_field(const LineReader& in, std::string_view field) {
@@ -120,7 +121,7 @@ Header read_header(LineReader& in) {
     if (label == "END OF HEADER") break;
     if (label == "LEAP SECONDS") {
       if (const auto leap = parse_long(column(line, 0, 6)))
-        h.leap_seconds = static_cast<int>(*leap);
+        h.leap_seconds = to_int(*leap).value_or(-1);
     }
   }
   return h;
@@ -191,6 +192,17 @@ class Fields {
     const double v = r_.v[static_cast<std::size_t>(index)];
     return std::isnan(v) ? fallback : v;
   }
+  // An integer-valued field (IODE, health, week, ...): a value no int can hold is an error.
+  int integer(double v, int index, const char* name) const {
+    const auto i = to_int(v);
+    if (!i) {
+      const int line = r_.first_line + (index < 3 ? 0 : 1 + (index - 3) / 4);
+      throw InputError(path_, line,
+                       "record for " + r_.sat.to_string() + ": field '" + name +
+                           "' = " + std::to_string(v) + " is out of range");
+    }
+    return *i;
+  }
 
  private:
   const RawRecord& r_;
@@ -214,7 +226,7 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.af0 = f.required(0, "clock bias");
   e.af1 = f.required(1, "clock drift");
   e.af2 = f.optional(2);
-  e.iode = static_cast<int>(f.optional(3));
+  e.iode = f.integer(f.optional(3), 3, "IODE");
   e.crs = f.required(4, "Crs");
   e.delta_n = f.required(5, "Delta n");
   e.m0 = f.required(6, "M0");
@@ -232,8 +244,8 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.omega_dot = f.required(18, "OMEGA DOT");
   e.idot = f.required(19, "IDOT");
   const double week = f.required(21, "week");
-  e.health = static_cast<int>(f.optional(24));
-  if (r.sat.system == System::Galileo) e.data_source = static_cast<int>(f.optional(20));
+  e.health = f.integer(f.optional(24), 24, "health");
+  if (r.sat.system == System::Galileo) e.data_source = f.integer(f.optional(20), 20, "data source");
   e.healthy = usable_signal_health(r.sat.system, e.health, e.data_source);
   e.tgd = f.optional(25);
   const double fit = f.optional(28);
@@ -254,7 +266,7 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   // Week numbering: GPS/QZSS/IRNSS/Galileo weeks in RINEX are continuous GPS weeks; BeiDou
   // uses BDT weeks. The toe is on the system's own clock.
   geo::GpsTime toe;
-  const int w = static_cast<int>(week);
+  const int w = f.integer(week, 21, "week");
   if (r.sat.system == System::BeiDou) {
     toe = geo::GpsTime::from_week_seconds(w + geo::kBdtWeekOffset, e.toe_sow) - geo::kBdtMinusGpst;
   } else {
@@ -300,7 +312,7 @@ StateVector state_vector(const Fields& f, bool velocity_required) {
           ? 1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"))
           : 1e3 * Eigen::Vector3d(f.optional(4), f.optional(8), f.optional(12));
   v.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
-  v.health = static_cast<int>(f.optional(6));
+  v.health = f.integer(f.optional(6), 6, "health");
   return v;
 }
 
@@ -318,7 +330,7 @@ GlonassEphemeris make_glonass(const RawRecord& r, const std::string& path) {
   e.acceleration = v.acceleration;
   e.health = v.health;
   e.healthy = usable_signal_health(r.sat.system, e.health);
-  e.frequency_number = static_cast<int>(f.optional(10));
+  e.frequency_number = f.integer(f.optional(10), 10, "frequency number");
   const double radius = e.position.norm();
   if (!(radius > 2.0e7 && radius < 3.0e7)) {
     throw InputError(path, r.first_line + 1,

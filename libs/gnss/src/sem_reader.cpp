@@ -53,7 +53,9 @@ std::vector<Almanac> read_sem(const std::string& path, geo::GpsTime reference) {
     in.fail("SEM header: expected the number of almanac records (1-32) first");
   }
   const auto week_toa = numbers_line(in, 2, "the week and time of applicability");
-  const int week10 = static_cast<int>(week_toa[0]);
+  const auto week10_int = to_int(week_toa[0]);
+  if (!week10_int) in.fail("SEM header: bad week/toa");
+  const int week10 = *week10_int;
   const double toa = week_toa[1];
   if (week10 < 0 || toa < 0 || toa >= geo::kSecondsPerWeek) in.fail("SEM header: bad week/toa");
 
@@ -70,7 +72,9 @@ std::vector<Almanac> read_sem(const std::string& path, geo::GpsTime reference) {
     const auto l1 = numbers_line(in, 3, "eccentricity, inclination offset, rate of RA");
     const auto l2 = numbers_line(in, 3, "sqrt(A), Omega0, argument of perigee");
     const auto l3 = numbers_line(in, 3, "mean anomaly, af0, af1");
-    a.health = static_cast<int>(numbers_line(in, 1, "the health")[0]);
+    const auto health = to_int(numbers_line(in, 1, "the health")[0]);
+    if (!health) in.fail("SEM almanac: health out of range");
+    a.health = *health;
     numbers_line(in, 1, "the satellite configuration");
     a.e = l1[0];
     a.i0 = (0.30 + l1[1]) * kSemi;

@@ -69,7 +69,11 @@ void finish(const Block& b, const std::string& path, geo::GpsTime reference,
     throw InputError(path, b.first_line, "YUMA almanac: PRN out of range 1-32");
   }
   a.sat = SatelliteId{System::GPS, static_cast<int>(id)};
-  a.health = static_cast<int>(*b.values[kHealth]);
+  const auto health = to_int(*b.values[kHealth]), week10 = to_int(*b.values[kWeek]);
+  if (!health || !week10 || *week10 < 0) {
+    throw InputError(path, b.first_line, "YUMA almanac: health or week out of range");
+  }
+  a.health = *health;
   a.e = *b.values[kEcc];
   a.toa_sow = *b.values[kToa];
   a.i0 = *b.values[kInc];
@@ -80,7 +84,7 @@ void finish(const Block& b, const std::string& path, geo::GpsTime reference,
   a.m0 = *b.values[kMeanAnom];
   a.af0 = *b.values[kAf0];
   a.af1 = *b.values[kAf1];
-  a.week10 = static_cast<int>(*b.values[kWeek]);
+  a.week10 = *week10;
   a.week = resolve_week10(a.week10 % 1024, reference);
   a.line = static_cast<int>(b.first_line);
   if (!(a.sqrt_a > 4000 && a.sqrt_a < 6000) || !(a.e >= 0 && a.e < 0.1) ||

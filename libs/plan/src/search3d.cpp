@@ -65,7 +65,7 @@ Search3dResult search_3d(const LayerStack& s, Cell start, Cell goal, const CostM
   open.push({h(start, 0), s0});
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   while (!open.empty()) {
-    const auto [f, v] = open.top();
+    const std::uint32_t v = open.top().second;  // (no structured binding: lambdas use it)
     open.pop();
     if (closed[v]) continue;
     closed[v] = 1;

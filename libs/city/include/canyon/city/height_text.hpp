@@ -6,8 +6,9 @@
 
 namespace canyon::city {
 
-// "17.5", "17.5 m", "17.5m", "17,5", "57 ft", "57'" -> metres. Sentinels (-9999, 9999, 0) and
-// negative or non-numeric values -> nullopt (missing).
+// "17.5", "17.5 m", "17.5m", "17,5", "57 ft", "57'" -> metres. Sentinels (-9999, 9999, 0),
+// negative, implausible (> kMaxPlausibleHeightM) or non-numeric values -> nullopt (missing).
+inline constexpr double kMaxPlausibleHeightM = 2000.0;
 std::optional<double> parse_height_text(std::string_view text);
 
 }  // namespace canyon::city

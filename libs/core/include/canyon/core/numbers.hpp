@@ -15,6 +15,11 @@ std::string_view trim(std::string_view text);
 std::optional<double> parse_double(std::string_view field);
 std::optional<long> parse_long(std::string_view field);
 
+// A field value as an int (truncated toward zero, as a cast), or nullopt when it is not finite
+// or outside int's range: casting such a double is undefined behaviour (found by fuzzing).
+std::optional<int> to_int(double value);
+std::optional<int> to_int(long value);
+
 // Column slice that tolerates short lines: returns the part of [pos, pos+len) inside the line.
 std::string_view column(std::string_view line, std::size_t pos, std::size_t len);
 
