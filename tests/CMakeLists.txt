@@ -88,5 +88,6 @@ set_tests_properties(cli.report PROPERTIES FIXTURES_REQUIRED demo SKIP_RETURN_CO
 # Faults during map runs: kill -9 trials, a full disk (tmpfs), readers during rewrites (~3 min).
 add_test(NAME reliability.map_faults
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reliability/map_faults_test.sh"
-                 "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}" 20)
+                 "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}" 20
+                 "${CMAKE_CURRENT_BINARY_DIR}/reliability-figures.csv")
 set_tests_properties(reliability.map_faults PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

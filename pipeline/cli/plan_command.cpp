@@ -35,6 +35,7 @@ struct PlanFlags {
   bool per_metre = false;
   bool smooth = false;
   bool plan_3d = false;
+  double max_memory_mb = 0;
 };
 
 // A CSV field in double quotes, inner quotes doubled (RFC 4180): reasons quote file names.
@@ -69,6 +70,7 @@ int run_plan(const PlanFlags& f) {
   o.plan_3d = f.plan_3d;
   planner::LayerOptions lo;
   lo.clearance_m = f.clearance_m;
+  lo.max_bytes = f.max_memory_mb * 1e6;
 
   // Departure windows: one candidate request per published slot in the window.
   std::vector<store::SlotState> slot_states;
@@ -342,6 +344,10 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--ka", f->ka, "Weight of the CP term (paper: 0.7)")->check(CLI::Range(0.0, 1.0));
   c->add_option("--mu", f->mu, "CP scale (paper: 3.7)")->check(CLI::Range(0.0, 1e6));
   c->add_flag("--per-metre", f->per_metre, "CP cost per metre of step instead of per step");
+  c->add_option("--max-memory-mb", f->max_memory_mb,
+                "Refuse (fail the requests of) a slot whose layers would need more memory; "
+                "default half the physical memory")
+      ->check(CLI::Range(0.0, 1e9));
   c->add_flag("--3d", f->plan_3d,
               "Also plan the proposed cost in 3D over the layer stack (planner proposed-3d: "
               "moves between adjacent layers cost their height); compare3d.csv compares it with "

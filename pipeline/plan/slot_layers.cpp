@@ -1,5 +1,7 @@
 #include "slot_layers.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -78,7 +80,19 @@ SlotLayers read_slot(const std::string& store_dir, const store::StoreIndex& inde
   return out;
 }
 
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+}
+
 }  // namespace
+
+double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights) {
+  // Per cell and layer: error and CP (float each), obstacle flag, cost (float), and the raster
+  // reads (float) while loading; plus one A* searcher's arrays (about 17 bytes per cell).
+  const double cells = static_cast<double>(cells_x) * static_cast<double>(cells_y);
+  return cells * (static_cast<double>(heights) * 17.0 + 17.0);
+}
 
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
                             const LayerOptions& o) {
@@ -86,6 +100,19 @@ SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc
   if (!std::filesystem::exists(index_path))
     throw std::runtime_error(store_dir + ": not a canyon store (no index.gpkg)");
   const store::StoreIndex index(index_path);
+  {
+    const store::GridDefinition g = index.grid();
+    const double need = slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size());
+    const double limit = o.max_bytes > 0 ? o.max_bytes : 0.5 * physical_memory_bytes();
+    if (need > limit) {
+      throw std::runtime_error(
+          store_dir + ": planning on this store needs about " +
+          std::to_string(static_cast<long>(need / 1e6)) + " MB (" + std::to_string(g.cells_x) +
+          " x " + std::to_string(g.cells_y) + " cells x " + std::to_string(index.heights().size()) +
+          " layers), over the limit of " + std::to_string(static_cast<long>(limit / 1e6)) +
+          " MB (--max-memory-mb)");
+    }
+  }
   // Optimistic read: the version, the layers, the version again. A map run republishing the
   // slot meanwhile (new mosaics, earlier versions' removed) shows as a changed version or as
   // missing files: read the new version. The result is always one complete version.

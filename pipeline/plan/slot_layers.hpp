@@ -27,9 +27,16 @@ struct SlotLayers {
 struct LayerOptions {
   double clearance_m = 0;  // obstacles grown by this distance
   double nofix_cp = -1;    // CP given to no-fix cells; < 0 = the layer's largest CP + 1
+  // Memory bound: a slot whose layers would need more than this (bytes, estimated before
+  // reading) is refused with the estimate; 0 = half the machine's physical memory.
+  double max_bytes = 0;
 };
 
-// Throws std::runtime_error naming the store when there is no published slot at `utc`.
+// Bytes a slot's layers take in memory (and what one search over them allocates on top).
+double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights);
+
+// Throws std::runtime_error naming the store when there is no published slot at `utc`, or when
+// the slot would exceed options.max_bytes.
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
                             const LayerOptions& options);
 

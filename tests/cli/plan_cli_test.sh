@@ -250,6 +250,13 @@ for f in routes:
 print("  %d routes, %d segment-cell contacts checked against the mask" % (len(routes), checked))
 PY
 
+# Memory guard: a store too large for the budget fails its requests with the estimate.
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/mem" \
+  --max-memory-mb 1 >"$tmp/mem.txt" 2>&1
+check "memory guard: exit 1" test $? -eq 1
+check "memory guard: every request fails with the estimate" \
+  test "$(grep -c 'planning on this store needs about .* MB (.* cells x 10 layers), over the limit of 1 MB' "$tmp/mem.txt")" -eq 23
+
 # gridbench
 "$canyon" gridbench --map "$data/grids/Paris_1_256.map" --scen "$data/grids/Paris_1_256.map.scen" \
   --format csv >"$tmp/gb.csv" 2>"$tmp/gb.err"

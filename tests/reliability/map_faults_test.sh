@@ -7,11 +7,12 @@
 #     moving it to a roomy disk a re-run completes it identically.
 #  3. Readers during writes: `canyon plan` runs in a loop while a map run rewrites the slot with
 #     another receiver; every plan must succeed as on the old or the new version, never a mix.
-# Usage: map_faults_test.sh CANYON SHARED_DATASETS [TRIALS]
+# Usage: map_faults_test.sh CANYON SHARED_DATASETS [TRIALS] [FIGURES_CSV]
 set -u
 canyon="$(realpath "$1")"
 data="$(realpath "$2")"
 trials="${3:-20}"
+figures_out="${4:-}"
 tmp=$(mktemp -d)
 cleanup() {
   mountpoint -q "$tmp/full" 2>/dev/null && umount "$tmp/full"
@@ -91,7 +92,7 @@ for k in $(seq 1 "$trials"); do
 done
 echo "  kill -9 trials: $survived of $trials ended complete, identical and verified"
 check "every kill -9 trial recovers to the clean store" test "$survived" -eq "$trials"
-echo "kill_trials,$trials,$survived" >"$tmp/figures.csv"
+echo "kill_trials,$trials,$survived,clean run $run_s s" >"$tmp/figures.csv"
 
 # --- 2. disk full
 mkdir -p "$tmp/full"
@@ -116,7 +117,7 @@ if mount -t tmpfs -o size=${small_kb}k tmpfs "$tmp/full" 2>/dev/null; then
   check "disk full: after moving the store, a re-run completes it" test $? -eq 0
   store_content "$tmp/roomy" >"$tmp/roomy.content"
   check "disk full: ... identical to the clean run" cmp -s "$tmp/clean.content" "$tmp/roomy.content"
-  echo "disk_full,exit $rc,consistent" >>"$tmp/figures.csv"
+  echo "disk_full,${small_kb} KiB tmpfs for a ${size_kb} KiB store,exit $rc,$(grep -m1 -io 'no space left on device' "$tmp/full.err")" >>"$tmp/figures.csv"
 else
   echo "  SKIPPED disk-full checks: cannot mount a tmpfs here (needs root / CAP_SYS_ADMIN)"
 fi
@@ -158,4 +159,5 @@ check "readers: every plan during a rewrite is exactly one complete version" tes
 check "readers: enough overlapping reads" test "$reads" -ge 8
 echo "readers,$reads,$saw_a,$saw_b,$bad" >>"$tmp/figures.csv"
 cat "$tmp/figures.csv"
+[ -z "$figures_out" ] || cp "$tmp/figures.csv" "$figures_out"
 finish reliability

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace canyon::geo {
 namespace {
@@ -139,11 +140,25 @@ std::string_view to_string(TimeScale scale) {
   return "?";
 }
 
+// Nanoseconds in an int64 span +-292 years; accept +-280 years of 1980 so sums stay in range.
+constexpr double kMaxAbsSeconds = 280.0 * 365.25 * 86400.0;
+
 GpsTime GpsTime::from_seconds(double seconds_since_epoch) {
+  if (!(std::abs(seconds_since_epoch) <= kMaxAbsSeconds)) {
+    throw std::out_of_range("time " + std::to_string(seconds_since_epoch) +
+                            " s from the GPS epoch is outside +-280 years");
+  }
   return GpsTime(static_cast<std::int64_t>(std::llround(seconds_since_epoch * 1e9)));
 }
 
 GpsTime GpsTime::from_week_seconds(int week, double seconds_of_week) {
+  // Checked in seconds (double) first: the product in int64 nanoseconds overflows (undefined
+  // behaviour) past week ~15,250 (found by fuzzing).
+  const double total = static_cast<double>(week) * 604800.0 + seconds_of_week;
+  if (!(std::abs(total) <= kMaxAbsSeconds)) {
+    throw std::out_of_range("GPS week " + std::to_string(week) + " + " +
+                            std::to_string(seconds_of_week) + " s is outside +-280 years of 1980");
+  }
   return GpsTime(week * kNsPerWeek +
                  static_cast<std::int64_t>(std::llround(seconds_of_week * 1e9)));
 }

@@ -267,6 +267,11 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   // uses BDT weeks. The toe is on the system's own clock.
   geo::GpsTime toe;
   const int w = f.integer(week, 21, "week");
+  if (w < 0 || w > 9999) {  // continuous GPS/BDT weeks: 2,400-odd in 2026
+    throw InputError(path, r.first_line + 5,
+                     "record for " + r.sat.to_string() + ": week " + std::to_string(w) +
+                         " is out of range 0-9999");
+  }
   if (r.sat.system == System::BeiDou) {
     toe = geo::GpsTime::from_week_seconds(w + geo::kBdtWeekOffset, e.toe_sow) - geo::kBdtMinusGpst;
   } else {
