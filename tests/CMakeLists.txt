@@ -13,7 +13,8 @@ function(canyon_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} canyon_test_support GTest::gtest_main)
   canyon_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Labelled by executable: the asan preset runs a subset of executables (see CMakePresets.json).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
 canyon_test(geo_tests

@@ -31,10 +31,12 @@ struct MapFlags {
 };
 
 // Upper bound of the store's size for a job: 5 Float32 bands + a Byte mask per cell, layer and
-// slot, uncompressed, plus a third for overviews (DEFLATE usually halves it).
+// slot, uncompressed, plus a third for overviews (DEFLATE usually halves it); per unit two
+// files' headers and index rows (24 KB), and the index, mosaics and project (1 MB).
 double store_bytes_estimate(const job::JobSummary& s) {
-  return static_cast<double>(s.cells_x) * static_cast<double>(s.cells_y) *
-         static_cast<double>(s.heights) * static_cast<double>(s.slots) * (5 * 4 + 1) * 4.0 / 3.0;
+  const double cells = static_cast<double>(s.cells_x) * static_cast<double>(s.cells_y) *
+                       static_cast<double>(s.heights) * static_cast<double>(s.slots);
+  return cells * (5 * 4 + 1) * 4.0 / 3.0 + static_cast<double>(s.units) * 24e3 + 1e6;
 }
 
 // Free bytes on the filesystem that will hold `dir` (its nearest existing ancestor).
@@ -60,8 +62,9 @@ bool within_limits(const MapFlags& f, const job::Job& job, const job::JobSummary
   }
   if (free >= 0 && bytes > free) {
     if (!why.str().empty()) why << "; and ";
-    why << "its store may need up to " << static_cast<long>(bytes / 1e6) << " MB, "
-        << static_cast<long>(free / 1e6) << " MB are free there";
+    char sizes[96];
+    std::snprintf(sizes, sizeof sizes, "%.1f MB, %.1f MB are free there", bytes / 1e6, free / 1e6);
+    why << "its store may need up to " << sizes;
   }
   if (why.str().empty() || f.yes) return true;
   std::cerr << "canyon map: " << f.job << ": " << why.str()

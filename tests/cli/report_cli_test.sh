@@ -10,7 +10,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/check.sh"
 
-report="$tmp/report"
+# Written beside the fixture (build/release/tests/demo-fixture/report/index.html) and kept: the
+# README's test command ends with the demo's report on disk, as the demo command does.
+report="$fixture/report"
+rm -rf "$report"
 "$canyon" report --store "$fixture/store" --plan "$fixture/plan" --out "$report" \
   >"$tmp/report.out" 2>"$tmp/report.err"
 check "report: exit 0" test $? -eq 0
@@ -163,6 +166,7 @@ open(sys.argv[2], "w", encoding="utf-8").write(html)
 PY
 "$chrome" "${flags[@]}" --user-data-dir="$tmp/profile2" --allow-file-access-from-files \
   --virtual-time-budget=15000 --dump-dom "file://$report/probe.html" >"$tmp/dom.html" 2>/dev/null
+rm -f "$report/probe.html"
 python3 - "$tmp/dom.html" >"$tmp/probe.txt" <<'PY'
 import html, re, sys
 m = re.search(r'<pre id="probe">(.*?)</pre>', open(sys.argv[1], encoding="utf-8").read(), re.S)

@@ -102,12 +102,12 @@ if mount -t tmpfs -o size=${small_kb}k tmpfs "$tmp/full" 2>/dev/null; then
   j=$(job full "$tmp/full/store")
   "$canyon" map "$j" --no-progress >/dev/null 2>"$tmp/guard.err"
   check "disk full: the size guard refuses first, with its estimate" \
-    bash -c "test $? -eq 2 && grep -q 'its store may need up to .* MB, 0 MB are free there' '$tmp/guard.err' && test ! -e '$tmp/full/store'"
+    bash -c "test $? -eq 2 && grep -q 'its store may need up to .* MB, .* MB are free there' '$tmp/guard.err' && test ! -e '$tmp/full/store'"
   "$canyon" map "$j" --yes --no-progress >"$tmp/full.out" 2>"$tmp/full.err"
   rc=$?
-  echo "  disk full (${small_kb} KiB tmpfs, the store needs ${size_kb} KiB): exit $rc; $(grep -m1 -i 'no space' "$tmp/full.err" | cut -c1-150)"
+  echo "  disk full (${small_kb} KiB tmpfs, the store needs ${size_kb} KiB): exit $rc; $(grep -m1 -iE 'no space|disk is full' "$tmp/full.err" | cut -c1-160)"
   check "disk full: the run fails" test $rc -ne 0
-  check "disk full: the error says so" grep -qi "no space left on device" "$tmp/full.err"
+  check "disk full: the error says so" grep -qiE "no space left on device|database or disk is full" "$tmp/full.err"
   "$canyon" store verify "$tmp/full/store" >"$tmp/full.verify" 2>&1
   check "disk full: what was indexed is intact (integrity_check, checksums)" test $? -eq 0
   cp -a "$tmp/full/store" "$tmp/roomy"
@@ -117,7 +117,7 @@ if mount -t tmpfs -o size=${small_kb}k tmpfs "$tmp/full" 2>/dev/null; then
   check "disk full: after moving the store, a re-run completes it" test $? -eq 0
   store_content "$tmp/roomy" >"$tmp/roomy.content"
   check "disk full: ... identical to the clean run" cmp -s "$tmp/clean.content" "$tmp/roomy.content"
-  echo "disk_full,${small_kb} KiB tmpfs for a ${size_kb} KiB store,exit $rc,$(grep -m1 -io 'no space left on device' "$tmp/full.err")" >>"$tmp/figures.csv"
+  echo "disk_full,${small_kb} KiB tmpfs for a ${size_kb} KiB store,exit $rc,$(grep -m1 -ioE 'no space left on device|database or disk is full' "$tmp/full.err" | head -1)" >>"$tmp/figures.csv"
 else
   echo "  SKIPPED disk-full checks: cannot mount a tmpfs here (needs root / CAP_SYS_ADMIN)"
 fi
@@ -154,7 +154,7 @@ for flip in "$b" "$a" "$b" "$a"; do
   done
   wait "$writer"
 done
-echo "  readers during 4 rewrites: $reads plans, $saw_a on the old version, $saw_b on the new, $bad other"
+echo "  readers during 4 rewrites (A -> B -> A -> B -> A): $reads plans, $saw_a saw version A, $saw_b version B, $bad anything else"
 check "readers: every plan during a rewrite is exactly one complete version" test "$bad" -eq 0
 check "readers: enough overlapping reads" test "$reads" -ge 8
 echo "readers,$reads,$saw_a,$saw_b,$bad" >>"$tmp/figures.csv"
