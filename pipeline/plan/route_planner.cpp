@@ -10,13 +10,17 @@
 namespace canyon::planner {
 namespace {
 
-void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, double d0) {
-  r.distance_m = r.horizontal_m + 2.0 * r.height_m;  // climb from and descend to the ground
+// Mean and max error and mean CP over the route's cells (each on its own layer: `layer_of`),
+// then P(h) from r.distance_m. Cells without an error value (no fix) are left out of the
+// error statistics, not of CP.
+template <typename LayerOf>
+void route_statistics(HeightRoute& r, LayerOf&& layer_of, double ka, double mu, double d0) {
   double err = 0, cp = 0;
   long n_err = 0;
   r.max_error_m = 0;
-  for (const auto& c : r.path) {
-    const std::size_t k = layer.grid.index(c);
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const SlotLayer& layer = layer_of(i);
+    const std::size_t k = layer.grid.index(r.path[i]);
     if (std::isfinite(layer.error_m[k])) {
       err += layer.error_m[k];
       r.max_error_m = std::max(r.max_error_m, static_cast<double>(layer.error_m[k]));
@@ -27,6 +31,12 @@ void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, doubl
   r.mean_error_m = n_err ? err / static_cast<double>(n_err) : NAN;
   r.mean_cp = r.path.empty() ? 0 : cp / static_cast<double>(r.path.size());
   r.p = (1.0 - ka) * r.distance_m / d0 + ka * mu * r.mean_cp;
+}
+
+void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, double d0) {
+  r.distance_m = r.horizontal_m + 2.0 * r.height_m;  // climb from and descend to the ground
+  route_statistics(
+      r, [&](std::size_t) -> const SlotLayer& { return layer; }, ka, mu, d0);
 }
 
 // The chosen route's any-angle shortcut and its length-weighted means along the segments.
@@ -75,24 +85,17 @@ HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const Plan
   r.horizontal_m = s.horizontal_m;
   // Ground -> lowest layer and back, as in d(h), plus the climbs and descents on the way.
   r.distance_m = s.horizontal_m + s.vertical_m + 2.0 * stack.heights_m.front();
-  double err = 0, cp = 0;
-  long n_err = 0;
   for (const auto& nd : s.path) {
-    const SlotLayer& layer = L.layers[static_cast<std::size_t>(nd.layer)];
     r.path.push_back(nd.cell);
     r.path_layers.push_back(nd.layer);
-    r.height_m = std::max(r.height_m, layer.height_m);
-    const std::size_t k = layer.grid.index(nd.cell);
-    if (std::isfinite(layer.error_m[k])) {
-      err += layer.error_m[k];
-      r.max_error_m = std::max(r.max_error_m, static_cast<double>(layer.error_m[k]));
-      ++n_err;
-    }
-    cp += layer.grid.cost[k];
+    r.height_m = std::max(r.height_m, L.layers[static_cast<std::size_t>(nd.layer)].height_m);
   }
-  r.mean_error_m = n_err ? err / static_cast<double>(n_err) : NAN;
-  r.mean_cp = cp / static_cast<double>(s.path.size());
-  r.p = (1.0 - req.ka) * r.distance_m / req.d0_m + req.ka * o.mu * r.mean_cp;
+  route_statistics(
+      r,
+      [&](std::size_t i) -> const SlotLayer& {
+        return L.layers[static_cast<std::size_t>(r.path_layers[i])];
+      },
+      req.ka, o.mu, req.d0_m);
   r.chosen = true;
   return r;
 }
