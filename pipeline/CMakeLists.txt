@@ -21,7 +21,7 @@ canyon_warnings(canyon_map)
 
 # The plan stage: manifests -> routes over a store's published slots (internal library).
 add_library(canyon_planner STATIC plan/slot_layers.cpp plan/manifest.cpp plan/route_planner.cpp
-                                   plan/departure_window.cpp)
+                                   plan/departure_window.cpp plan/plan_writer.cpp)
 target_include_directories(canyon_planner PUBLIC plan)
 target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core OpenMP::OpenMP_CXX
                                      PRIVATE nlohmann_json::nlohmann_json)

@@ -8,18 +8,17 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "canyon/core/error.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/plan/potential_field.hpp"
-#include "canyon/store/durable_file.hpp"
 #include "canyon/store/store_index.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "departure_window.hpp"
 #include "manifest.hpp"
+#include "plan_writer.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
 
@@ -37,20 +36,6 @@ struct PlanFlags {
   bool plan_3d = false;
   double max_memory_mb = 0;
 };
-
-// A CSV field in double quotes, inner quotes doubled (RFC 4180): reasons quote file names.
-std::string csv_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + '"';
-}
-
-std::string num(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
 
 int run_plan(const PlanFlags& f) {
   std::vector<planner::Request> requests;
@@ -171,136 +156,24 @@ int run_plan(const PlanFlags& f) {
     }
   }
 
-  // Outputs.
-  fs::create_directories(f.out);
-  nlohmann::ordered_json features = nlohmann::ordered_json::array();
-  std::ostringstream csv;
-  csv << "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,mean_cp,"
-         "p_h,chosen,expanded,reason\n";
-  // With --smooth: one row per smoothed (chosen) route, grid route vs its shortcut.
-  std::ostringstream smoothing;
-  smoothing << "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"
-               "total_turn_deg_smooth,max_turn_deg_grid,max_turn_deg_smooth,horizontal_grid_m,"
-               "horizontal_smooth_m,cost_grid,cost_smooth,mean_cp_grid,mean_cp_smooth,"
-               "mean_error_grid_m,mean_error_smooth_m\n";
-  // Windows: every candidate slot with its key, the chosen one marked.
+  // Outputs: per request (the chosen candidate of a windowed one) its rows and routes, and a
+  // summary line on stdout; every file written at the end.
+  planner::PlanWriter writer;
   const std::vector<std::size_t> chosen = planner::choose_departures(expansion, results);
-  std::ostringstream departures;
-  departures << "id,window,slot,departure_utc,status,planner,height_m,p_h,distance_m,mean_cp,"
-                "chosen\n";
   for (std::size_t k = 0; k < requests.size(); ++k) {
-    const auto& req = requests[k];
-    if (!req.departure_end_utc) continue;
-    const auto& res = results[k];
-    const planner::HeightRoute* best = nullptr;
-    for (const auto& r : res.routes)
-      if (r.chosen && (!best || r.planner == "proposed")) best = &r;
-    departures << req.id << ',' << req.departure_window << ','
-               << (slot_of[k] ? slot_of[k]->slot_id : "") << ',' << req.departure_utc << ','
-               << res.status << ',' << (best ? best->planner : "") << ','
-               << (best ? num(best->height_m, 1) : "") << ',' << (best ? num(best->p, 4) : "")
-               << ',' << (best ? num(best->distance_m) : "") << ','
-               << (best ? num(best->mean_cp) : "") << ','
-               << (chosen[expansion.origin[k]] == k ? 1 : 0) << '\n';
+    if (requests[k].departure_end_utc) {
+      writer.add_departure(requests[k], results[k], slot_of[k] ? slot_of[k]->slot_id : "",
+                           chosen[expansion.origin[k]] == k);
+    }
   }
-  // With --3d: the 3D route next to the chosen 2D + height route, both costed in the 3D graph.
-  std::ostringstream compare3d;
-  compare3d << "id,cost_3d,cost_2d,p_h_3d,p_h_2d,distance_3d_m,distance_2d_m,mean_cp_3d,"
-               "mean_cp_2d,mean_error_3d_m,mean_error_2d_m,max_height_3d_m,height_2d_m,"
-               "layer_changes_3d\n";
   long failed = 0;
   for (const std::size_t i : chosen) {
     const auto& res = results[i];
-    if (f.plan_3d && res.status == "ok") {
-      const planner::HeightRoute *r3 = nullptr, *r2 = nullptr;
-      for (const auto& r : res.routes) {
-        if (r.planner == "proposed-3d" && r.found) r3 = &r;
-        if (r.planner == "proposed" && r.chosen) r2 = &r;
-      }
-      if (r3 && r2) {
-        int changes = 0;
-        for (std::size_t k = 1; k < r3->path_layers.size(); ++k)
-          changes += r3->path_layers[k] != r3->path_layers[k - 1];
-        compare3d << res.request.id << ',' << num(r3->graph_cost) << ',' << num(r2->graph_cost)
-                  << ',' << num(r3->p, 4) << ',' << num(r2->p, 4) << ',' << num(r3->distance_m)
-                  << ',' << num(r2->distance_m) << ',' << num(r3->mean_cp) << ','
-                  << num(r2->mean_cp) << ',' << num(r3->mean_error_m) << ','
-                  << num(r2->mean_error_m) << ',' << num(r3->height_m, 1) << ','
-                  << num(r2->height_m, 1) << ',' << changes << '\n';
-      }
-    }
-    if (res.status != "ok") ++failed;
-    const geo::CoordinateTransform* to_wgs =
-        slot_of[i] ? transforms.at(slot_of[i]->slot_id).to_wgs.get() : nullptr;
-    for (const auto& r : res.routes) {
-      csv << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
-          << (r.found ? "ok" : "failed") << ',' << (r.found ? num(r.distance_m) : "") << ','
-          << (r.found ? num(r.horizontal_m) : "") << ',' << (r.found ? num(r.mean_error_m) : "")
-          << ',' << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
-          << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ',' << r.expanded
-          << ',' << csv_quote(r.reason) << '\n';
-      if (!r.chosen || !to_wgs) continue;
-      const auto& L = *slot_of[i];
-      nlohmann::ordered_json coords = nlohmann::ordered_json::array();
-      const auto lonlat = [&](double x, double y, double h) {
-        const geo::XY p = to_wgs->apply({x, y});
-        coords.push_back({std::round(p.x * 1e7) / 1e7, std::round(p.y * 1e7) / 1e7, h});
-      };
-      const auto& e = ends[i];
-      lonlat(e.start_x, e.start_y, 0);  // climb
-      if (r.smoothed) {  // points in cell units: x from the west edge, y from the north edge
-        for (const auto& p : r.smoothed->points)
-          lonlat(L.left + p.x * L.pixel, L.top - p.y * L.pixel, r.height_m);
-        const auto& sm = *r.smoothed;
-        smoothing << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
-                  << sm.before.turns << ',' << sm.after.turns << ','
-                  << num(sm.before.total_turn_deg, 1) << ',' << num(sm.after.total_turn_deg, 1)
-                  << ',' << num(sm.before.max_turn_deg, 1) << ',' << num(sm.after.max_turn_deg, 1)
-                  << ',' << num(sm.before.length_m) << ',' << num(sm.after.length_m) << ','
-                  << num(sm.cost_before) << ',' << num(sm.cost_after) << ',' << num(r.mean_cp)
-                  << ',' << num(r.smoothed_mean_cp) << ',' << num(r.mean_error_m) << ','
-                  << num(r.smoothed_mean_error_m) << '\n';
-      } else {
-        for (std::size_t k = 0; k < r.path.size(); ++k) {
-          const auto& c = r.path[k];
-          const double h = r.path_layers.empty()
-                               ? r.height_m
-                               : L.layers[static_cast<std::size_t>(r.path_layers[k])].height_m;
-          lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, h);
-        }
-      }
-      lonlat(e.dest_x, e.dest_y, 0);  // descend
-      features.push_back(
-          {{"type", "Feature"},
-           {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
-           {"properties",
-            {{"id", res.request.id},
-             {"planner", r.planner},
-             {"slot", L.slot_id},
-             {"height_m", r.height_m},
-             {"distance_m", r.distance_m},
-             {"horizontal_m", r.horizontal_m},
-             {"mean_error_m", std::isfinite(r.mean_error_m) ? nlohmann::ordered_json(r.mean_error_m)
-                                                            : nlohmann::ordered_json(nullptr)},
-             {"max_error_m", r.max_error_m},
-             {"mean_cp", r.mean_cp},
-             {"p_h", r.p},
-             {"d0_m", res.d0_m},
-             {"ka", res.ka},
-             {"smoothed", r.smoothed.has_value()}}}});
-      if (r.smoothed) {
-        auto& props = features.back()["properties"];
-        props["turns_grid"] = r.smoothed->before.turns;
-        props["turns"] = r.smoothed->after.turns;
-        props["max_turn_deg_grid"] = r.smoothed->before.max_turn_deg;
-        props["max_turn_deg"] = r.smoothed->after.max_turn_deg;
-        props["horizontal_smoothed_m"] = r.smoothed->after.length_m;
-        props["cost_grid"] = r.smoothed->cost_before;
-        props["cost_smoothed"] = r.smoothed->cost_after;
-      }
-    }
+    writer.add_result(res, slot_of[i].get(),
+                      slot_of[i] ? transforms.at(slot_of[i]->slot_id).to_wgs.get() : nullptr,
+                      ends[i]);
     if (res.status != "ok") {
-      csv << res.request.id << ",,,failed,,,,,,,0,0," << csv_quote(res.reason) << "\n";
+      ++failed;
       std::printf("%-12s FAILED  %s\n", res.request.id.c_str(), res.reason.c_str());
       continue;
     }
@@ -312,15 +185,7 @@ int run_plan(const PlanFlags& f) {
     }
     std::printf("\n");
   }
-  const nlohmann::ordered_json fc = {{"type", "FeatureCollection"}, {"features", features}};
-  store::write_file_durably((fs::path(f.out) / "routes.geojson").string(), fc.dump() + "\n");
-  store::write_file_durably((fs::path(f.out) / "metrics.csv").string(), csv.str());
-  if (f.smooth)
-    store::write_file_durably((fs::path(f.out) / "smoothing.csv").string(), smoothing.str());
-  if (f.plan_3d)
-    store::write_file_durably((fs::path(f.out) / "compare3d.csv").string(), compare3d.str());
-  if (departures.str().find('\n') + 1 < departures.str().size())
-    store::write_file_durably((fs::path(f.out) / "departures.csv").string(), departures.str());
+  writer.write(f.out, f.smooth, f.plan_3d);
   std::fprintf(stderr,
                "canyon plan: %zu requests, %ld failed; routes.geojson and metrics.csv in %s\n",
                manifest_size, failed, f.out.c_str());
