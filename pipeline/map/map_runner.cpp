@@ -279,7 +279,10 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o) {
   out.index = o.shard ? fragment_path(store_dir, *o.shard) : index_path(store_dir);
   store::StoreIndex index(out.index);
   std::optional<store::StoreIndex> main_index;
-  if (o.shard && fs::exists(index_path(store_dir))) main_index.emplace(index_path(store_dir));
+  // Shards only read the main index (to reuse its units), as a lock-free snapshot: shards of an
+  // array job may run on many nodes over a network filesystem.
+  if (o.shard && fs::exists(index_path(store_dir)))
+    main_index.emplace(store::StoreIndex::snapshot(index_path(store_dir)));
   try {
     index.define_grid(layout.grid_definition(), layout.tile_defs());
     if (main_index) main_index->define_grid(layout.grid_definition(), layout.tile_defs());

@@ -170,6 +170,27 @@ TEST(StoreIndex, SlotPublishedOnlyWhenEveryExpectedUnitMatches) {
   EXPECT_EQ(idx.integrity_check(), "ok");
 }
 
+TEST(StoreIndex, SnapshotReadsWithoutLocksAndRefusesWrites) {
+  test::ScratchDir dir;
+  const std::string path = dir.file("index.gpkg");
+  {
+    store::StoreIndex idx(path);
+    define(idx);
+    const long run = idx.begin_run({"job", "job.toml", "h", "[]", "", "host", 1});
+    idx.set_expected(run, {{{"S1", 0, 0, 0}, "a"}});
+    idx.put_unit(unit("S1", 0, "a", run));
+  }  // closed: the WAL is checkpointed into the file
+  const auto snap = store::StoreIndex::snapshot(path);
+  ASSERT_TRUE(snap.unit({"S1", 0, 0, 0}));
+  EXPECT_EQ(snap.unit({"S1", 0, 0, 0})->fingerprint, "a");
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));  // no WAL or shm files made
+  EXPECT_FALSE(std::filesystem::exists(path + "-shm"));
+  auto writable = store::StoreIndex::snapshot(path);
+  EXPECT_THROW(writable.begin_run({"job", "job.toml", "h", "[]", "", "host", 1}),
+               std::runtime_error);
+  EXPECT_THROW(store::StoreIndex::snapshot(dir.file("missing.gpkg")), std::runtime_error);
+}
+
 TEST(StoreIndex, PruneAndMerge) {
   test::ScratchDir dir;
   const std::string main_path = dir.file("index.gpkg"), frag_path = dir.file("frag.gpkg");

@@ -1,5 +1,6 @@
 #include "sqlite_db.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace canyon::store::sql {
@@ -14,6 +15,30 @@ Db::Db(const std::string& path, bool read_only) : path_(path) {
   }
   // Concurrent writers (shards on one machine, a merge) wait instead of failing.
   sqlite3_busy_timeout(db_, 60000);
+}
+
+Db Db::immutable(const std::string& path) {
+  // URI: percent-encode what a URI path cannot hold verbatim.
+  std::string uri = "file:";
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#' || c == ' ') {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", static_cast<unsigned char>(c));
+      uri += buf;
+    } else {
+      uri += c;
+    }
+  }
+  uri += "?immutable=1";
+  Db db;
+  db.path_ = path;
+  if (sqlite3_open_v2(uri.c_str(), &db.db_,
+                      SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string msg = db.db_ ? sqlite3_errmsg(db.db_) : "out of memory";
+    throw std::runtime_error(path + ": cannot open the index: " + msg);
+  }
+  return db;
 }
 
 Db::~Db() {

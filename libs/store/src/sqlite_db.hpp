@@ -13,6 +13,9 @@ class Db {
  public:
   Db() = default;
   explicit Db(const std::string& path, bool read_only = false);
+  // Read-only and `immutable=1`: no locks, no -wal/-shm files (for a file nobody writes
+  // meanwhile, possibly on a network filesystem where SQLite's locking does not work).
+  static Db immutable(const std::string& path);
   ~Db();
   Db(Db&& o) noexcept : db_(o.db_), path_(std::move(o.path_)) { o.db_ = nullptr; }
   Db& operator=(Db&& o) noexcept;

@@ -121,6 +121,23 @@ StoreIndex::StoreIndex(const std::string& path) : impl_(std::make_unique<Impl>()
   impl_->version = latest;
 }
 
+StoreIndex StoreIndex::snapshot(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such index");
+  StoreIndex out;
+  out.impl_ = std::make_unique<Impl>();
+  out.impl_->db = sql::Db::immutable(path);
+  const sql::Db& db = out.impl_->db;
+  if (!has_table(db, "store_meta")) throw std::runtime_error(path + ": not a canyon store index");
+  const int version = std::stoi("0" + meta(db, "schema_version"));
+  if (version != latest_schema_version()) {
+    throw std::runtime_error(path + ": index schema version " + std::to_string(version) +
+                             ", this canyon's is " + std::to_string(latest_schema_version()) +
+                             "; run canyon store info on it once to migrate");
+  }
+  out.impl_->version = version;
+  return out;
+}
+
 StoreIndex::~StoreIndex() = default;
 StoreIndex::StoreIndex(StoreIndex&&) noexcept = default;
 

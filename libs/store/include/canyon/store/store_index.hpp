@@ -102,6 +102,11 @@ class StoreIndex {
   // Opens or creates the index at `path` and applies missing migrations. Throws
   // std::runtime_error naming the file (e.g. made by a newer canyon, not a canyon index).
   explicit StoreIndex(const std::string& path);
+  // A read-only snapshot of an existing index at the latest schema version, opened without
+  // locks or WAL files (SQLite `immutable`): what shards use for the main index, which nobody
+  // writes while an array job runs and which may sit on a network filesystem. Commits still
+  // in a crashed writer's WAL are not seen (those units are recomputed). Every write throws.
+  static StoreIndex snapshot(const std::string& path);
   ~StoreIndex();
   StoreIndex(StoreIndex&&) noexcept;
 
@@ -153,6 +158,7 @@ class StoreIndex {
 
  private:
   struct Impl;
+  StoreIndex() = default;
   std::unique_ptr<Impl> impl_;
 };
 
