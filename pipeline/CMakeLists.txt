@@ -34,7 +34,7 @@ add_library(canyon_report STATIC
   report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_builder.cpp)
 target_include_directories(canyon_report PUBLIC report)
 target_link_libraries(canyon_report PUBLIC canyon_map canyon_planner canyon::store canyon::core
-                                    PRIVATE PkgConfig::CAIRO nlohmann_json::nlohmann_json)
+                                    PRIVATE PkgConfig::CAIRO GDAL::GDAL nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_report)
 
 # The one `canyon` executable: a thin layer of subcommands over the libraries.

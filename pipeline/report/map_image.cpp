@@ -1,11 +1,16 @@
 #include "map_image.hpp"
 
 #include <cairo.h>
+#include <cpl_error.h>
+#include <gdal.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+#include <unordered_map>
+#include <vector>
 
 namespace canyon::report {
 namespace {
@@ -21,6 +26,35 @@ void set_colour(cairo_t* cr, const std::string& hex, double alpha) {
   std::sscanf(hex.c_str() + 1, "%06x", &v);
   cairo_set_source_rgba(cr, ((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0,
                         alpha);
+}
+
+// An 8-bit paletted PNG through GDAL (MEM dataset + colour table, CreateCopy to PNG).
+void write_paletted_png(const std::string& path, int w, int h, std::vector<std::uint8_t>& index,
+                        const std::vector<std::uint32_t>& palette) {
+  GDALAllRegister();
+  GDALDriverH mem = GDALGetDriverByName("MEM"), png = GDALGetDriverByName("PNG");
+  if (!mem || !png) throw std::runtime_error(path + ": GDAL has no MEM or PNG driver");
+  GDALDatasetH ds = GDALCreate(mem, "", w, h, 1, GDT_Byte, nullptr);
+  GDALRasterBandH band = GDALGetRasterBand(ds, 1);
+  GDALColorTableH table = GDALCreateColorTable(GPI_RGB);
+  for (std::size_t i = 0; i < palette.size(); ++i) {
+    const GDALColorEntry e{static_cast<short>((palette[i] >> 16) & 255),
+                           static_cast<short>((palette[i] >> 8) & 255),
+                           static_cast<short>(palette[i] & 255), 255};
+    GDALSetColorEntry(table, static_cast<int>(i), &e);
+  }
+  GDALSetRasterColorTable(band, table);
+  GDALDestroyColorTable(table);
+  CPLErr err = GDALRasterIO(band, GF_Write, 0, 0, w, h, index.data(), w, h, GDT_Byte, 0, 0);
+  GDALDatasetH out = err == CE_None
+                         ? GDALCreateCopy(png, path.c_str(), ds, FALSE, nullptr, nullptr, nullptr)
+                         : nullptr;
+  const std::string msg = CPLGetLastErrorMsg();
+  GDALClose(ds);
+  if (!out) throw std::runtime_error(path + ": cannot write PNG: " + msg);
+  GDALClose(out);
+  std::error_code ec;
+  std::filesystem::remove(path + ".aux.xml", ec);  // GDAL's sidecar, not part of the report
 }
 
 }  // namespace
@@ -66,6 +100,9 @@ void write_map_png(const std::string& path, const MapRaster& r,
   cairo_surface_mark_dirty(surface);
 
   cairo_t* cr = cairo_create(surface);
+  // No antialiasing: every pixel keeps one of a few exact colours, so the image is written as
+  // a small paletted PNG (below).
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   const double px_per_m = scale / r.pixel;
   auto to_px = [&](const XY& p, double& x, double& y) {
     x = (p.x - r.left) * px_per_m;
@@ -128,11 +165,39 @@ void write_map_png(const std::string& path, const MapRaster& r,
     cairo_stroke(cr);
   }
   cairo_destroy(cr);
-  const cairo_status_t st = cairo_surface_write_to_png(surface, path.c_str());
-  cairo_surface_destroy(surface);
-  if (st != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(path + ": cannot write PNG: " + cairo_status_to_string(st));
+  cairo_surface_flush(surface);
+  // Palette: the distinct colours of the image (class colours, mask colours, outlines, routes).
+  std::vector<std::uint8_t> index(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<std::uint32_t> palette;
+  std::unordered_map<std::uint32_t, std::uint8_t> slot;
+  bool fits = true;
+  for (int y = 0; y < h && fits; ++y) {
+    const auto* row =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < w; ++x) {
+      const std::uint32_t c = row[x] | 0xff000000u;
+      auto it = slot.find(c);
+      if (it == slot.end()) {
+        if (palette.size() == 256) {
+          fits = false;
+          break;
+        }
+        it = slot.emplace(c, static_cast<std::uint8_t>(palette.size())).first;
+        palette.push_back(c);
+      }
+      index[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+            static_cast<std::size_t>(x)] = it->second;
+    }
   }
+  if (!fits) {  // more than 256 colours (cannot happen without antialiasing): plain RGB PNG
+    const cairo_status_t st = cairo_surface_write_to_png(surface, path.c_str());
+    cairo_surface_destroy(surface);
+    if (st != CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error(path + ": cannot write PNG: " + cairo_status_to_string(st));
+    return;
+  }
+  cairo_surface_destroy(surface);
+  write_paletted_png(path, w, h, index, palette);
 }
 
 }  // namespace canyon::report

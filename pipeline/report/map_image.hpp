@@ -34,7 +34,8 @@ struct MapRoute {
 };
 
 // Writes a PNG of at most `max_px` pixels on the longer side (one pixel per cell when the
-// raster is smaller; nearest cell otherwise). Throws std::runtime_error naming the file.
+// raster is smaller; nearest cell otherwise): drawn with cairo (no antialiasing), written as an
+// 8-bit paletted PNG through GDAL. Throws std::runtime_error naming the file.
 void write_map_png(const std::string& path, const MapRaster& raster,
                    const std::vector<MapFootprint>& footprints, const std::vector<MapRoute>& routes,
                    int max_px = 1000);

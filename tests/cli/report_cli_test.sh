@@ -21,18 +21,22 @@ check "report: says where it is" grep -q "^report *$report/index.html" "$tmp/rep
 check "report: 10 heights x 2 maps" grep -q "^maps *20$" "$tmp/report.out"
 check "report: progress on stderr" grep -q "canyon report: maps: 10 height layer(s)" "$tmp/report.err"
 
-check "every map is a PNG of the right size, not blank; every plot is SVG" python3 - "$report" <<'PY'
+check "every map is a paletted PNG of the right size, not blank; every plot is SVG" python3 - "$report" <<'PY'
 import glob, json, subprocess, sys, xml.etree.ElementTree as ET
 d = sys.argv[1]
 pngs = sorted(glob.glob(d + "/maps/*.png"))
 assert len(pngs) == 20, len(pngs)
 for p in pngs:
-    info = json.loads(subprocess.check_output(["gdalinfo", "-json", "-stats", p], stderr=subprocess.DEVNULL))
+    info = json.loads(subprocess.check_output(["gdalinfo", "-json", "-hist", p], stderr=subprocess.DEVNULL))
     assert info["driverShortName"] == "PNG", p
     w, h = info["size"]
     assert max(w, h) == 640, (p, w, h)  # --max-px default
-    # Not one flat colour: error/CP classes, obstacles and outlines (150 m is mostly green).
-    assert max(b["stdDev"] for b in info["bands"][:3]) > 2, (p, [b["stdDev"] for b in info["bands"]])
+    band = info["bands"][0]
+    assert band.get("colorInterpretation") == "Palette" and "colorTable" in band, p  # paletted
+    counts = band["histogram"]["buckets"]
+    used = [c for c in counts if c > 0]
+    # Not blank: several colours (classes, obstacles, outlines), none covering 99 % of it.
+    assert len(used) >= 3 and max(used) < 0.99 * w * h, (p, len(used), max(used) / (w * h))
 svgs = sorted(glob.glob(d + "/plots/*.svg"))
 names = {s.split("/")[-1] for s in svgs}
 assert {"envelope.svg", "sky.svg"} <= names and len(svgs) == 2 + 23, sorted(names)

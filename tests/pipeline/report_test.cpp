@@ -18,19 +18,34 @@
 namespace canyon {
 namespace {
 
-// The PNG read back through GDAL (not cairo, which wrote it): #rrggbb per pixel, row-major.
+// The PNG read back through GDAL (expanding its palette): #rrggbb per pixel, row-major.
 std::vector<std::string> read_png_rgb(const std::string& path) {
   GDALAllRegister();
   GDALDatasetH ds = GDALOpen(path.c_str(), GA_ReadOnly);
   if (!ds) return {};
   const int w = GDALGetRasterXSize(ds), h = GDALGetRasterYSize(ds);
   std::vector<unsigned char> rgb[3];
-  for (int b = 0; b < 3; ++b) {
-    rgb[b].resize(static_cast<std::size_t>(w) * h);
-    if (GDALRasterIO(GDALGetRasterBand(ds, b + 1), GF_Read, 0, 0, w, h, rgb[b].data(), w, h,
-                     GDT_Byte, 0, 0) != CE_None) {
+  for (auto& v : rgb) v.resize(static_cast<std::size_t>(w) * h);
+  GDALRasterBandH first = GDALGetRasterBand(ds, 1);
+  if (GDALColorTableH table = GDALGetRasterColorTable(first)) {  // paletted: expand
+    std::vector<unsigned char> idx(static_cast<std::size_t>(w) * h);
+    if (GDALRasterIO(first, GF_Read, 0, 0, w, h, idx.data(), w, h, GDT_Byte, 0, 0) != CE_None) {
       GDALClose(ds);
       return {};
+    }
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      const GDALColorEntry* e = GDALGetColorEntry(table, idx[i]);
+      rgb[0][i] = static_cast<unsigned char>(e->c1);
+      rgb[1][i] = static_cast<unsigned char>(e->c2);
+      rgb[2][i] = static_cast<unsigned char>(e->c3);
+    }
+  } else {
+    for (int b = 0; b < 3; ++b) {
+      if (GDALRasterIO(GDALGetRasterBand(ds, b + 1), GF_Read, 0, 0, w, h, rgb[b].data(), w, h,
+                       GDT_Byte, 0, 0) != CE_None) {
+        GDALClose(ds);
+        return {};
+      }
     }
   }
   GDALClose(ds);
