@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <unordered_set>
 
 namespace canyon::plan {
 namespace {
@@ -51,11 +53,16 @@ std::vector<CellSpan> cells_touched(Point2 a, Point2 b) {
     }
   }
   // Boundary touches: at every split point, the cells whose closed square contains it (a line
-  // crossing touches 2 cells, a corner 4).
+  // crossing touches 2 cells, a corner 4), each listed once (a set, not a scan of `out`: the DP
+  // asks for hundreds of long segments per route).
+  std::unordered_set<std::uint64_t> listed;
+  const auto key = [](Cell c) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x)) << 32) |
+           static_cast<std::uint32_t>(c.y);
+  };
+  for (const auto& s : out) listed.insert(key(s.cell));
   auto add_touch = [&](Cell c) {
-    for (const auto& s : out)
-      if (s.cell == c) return;
-    out.push_back({c, 0.0});
+    if (listed.insert(key(c)).second) out.push_back({c, 0.0});
   };
   for (double t : ts) {
     const double px = a.x + t * dx, py = a.y + t * dy;
@@ -75,14 +82,29 @@ bool segment_free(const Grid& grid, Point2 a, Point2 b) {
   return true;
 }
 
-double segment_cost(const Grid& grid, const CostModel& m, Point2 a, Point2 b) {
+namespace {
+
+double spans_cost(const Grid& grid, const CostModel& m, const std::vector<CellSpan>& spans) {
   double cost = 0;
-  for (const CellSpan& s : cells_touched(a, b)) {
+  for (const CellSpan& s : spans) {
     if (s.length <= 0) continue;
     const double cp = (m.ka > 0 && !grid.cost.empty()) ? grid.cost[grid.index(s.cell)] : 0.0;
     cost += s.length * m.cell_m * (m.ka > 0 ? (1.0 - m.ka) + m.ka * m.mu * cp : 1.0);
   }
   return cost;
+}
+
+}  // namespace
+
+double segment_cost(const Grid& grid, const CostModel& m, Point2 a, Point2 b) {
+  return spans_cost(grid, m, cells_touched(a, b));
+}
+
+std::optional<double> free_segment_cost(const Grid& grid, const CostModel& m, Point2 a, Point2 b) {
+  const auto spans = cells_touched(a, b);
+  for (const CellSpan& s : spans)
+    if (!grid.free(s.cell)) return std::nullopt;
+  return spans_cost(grid, m, spans);
 }
 
 RouteShape route_shape(const std::vector<Point2>& p, double cell_m) {
@@ -150,16 +172,18 @@ SmoothedRoute smooth_route(const Grid& grid, const CostModel& model, const std::
   std::vector<Point2> grid_points(n);
   for (std::size_t i = 0; i < n; ++i) grid_points[i] = centre(path[i]);
   out.before = route_shape(grid_points, model.cell_m);
+  // step[i]: the grid route's own step i -> i + 1 (its cost before, and a DP candidate).
+  std::vector<double> step(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) {
+    step[i - 1] = segment_cost(grid, model, grid_points[i - 1], grid_points[i]);
+    out.cost_before += step[i - 1];
+  }
   if (n < 3) {
     out.points = grid_points;
-    for (std::size_t i = 1; i < n; ++i)
-      out.cost_before += segment_cost(grid, model, grid_points[i - 1], grid_points[i]);
     out.cost_after = out.cost_before;
     out.after = out.before;
     return out;
   }
-  for (std::size_t i = 1; i < n; ++i)
-    out.cost_before += segment_cost(grid, model, grid_points[i - 1], grid_points[i]);
   // best[j]: cheapest chain cost to vertex j; hops[j] its vertex count; from[j] its predecessor.
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> best(n, kInf);
@@ -177,9 +201,17 @@ SmoothedRoute smooth_route(const Grid& grid, const CostModel& model, const std::
     if (best[i] == kInf) continue;
     const std::size_t last = std::min(n - 1, i + static_cast<std::size_t>(std::max(1, max_reach)));
     for (std::size_t j = i + 1; j <= last; ++j) {
-      // The route's own step (j = i + 1) is always allowed: the planner checked it.
-      if (j > i + 1 && !segment_free(grid, grid_points[i], grid_points[j])) break;
-      const double c = best[i] + segment_cost(grid, model, grid_points[i], grid_points[j]);
+      // The route's own step (j = i + 1) is always allowed: the planner checked it. One
+      // traversal of the segment gives both whether it is free and its cost.
+      double segment = 0;
+      if (j == i + 1) {
+        segment = step[i];
+      } else if (const auto c = free_segment_cost(grid, model, grid_points[i], grid_points[j])) {
+        segment = *c;
+      } else {
+        break;
+      }
+      const double c = best[i] + segment;
       if (better(c, hops[i] + 1, best[j], hops[j])) {
         best[j] = c;
         hops[j] = hops[i] + 1;

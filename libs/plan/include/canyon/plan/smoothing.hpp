@@ -8,6 +8,7 @@
 //    of (length inside the cell) x ((1 - ka) + ka mu cost(cell)), not only its end cell.
 // Coordinates are in cells: cell (x, y) is the square [x, x+1] x [y, y+1], centre (x+.5, y+.5).
 
+#include <optional>
 #include <vector>
 
 #include "canyon/plan/grid.hpp"
@@ -34,6 +35,9 @@ bool segment_free(const Grid& grid, Point2 a, Point2 b);
 // Integral of the per-metre cost (1 - ka) + ka mu cost(cell) along a-b, in metres-equivalent
 // (cell_m per cell); plain length for ka = 0. The grid's cost field gives cost(cell).
 double segment_cost(const Grid& grid, const CostModel& model, Point2 a, Point2 b);
+// Both at once (one traversal): the cost when the segment is free, nullopt when it is not.
+std::optional<double> free_segment_cost(const Grid& grid, const CostModel& model, Point2 a,
+                                        Point2 b);
 
 struct RouteShape {
   int turns = 0;              // vertices where the heading changes (> 1e-6 rad)
