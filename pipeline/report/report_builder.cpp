@@ -25,6 +25,7 @@
 #include "map_layout.hpp"
 #include "map_runner.hpp"
 #include "plan_outputs.hpp"
+#include "route_planner.hpp"
 #include "slot_layers.hpp"
 #include "style_classes.hpp"
 #include "svg_plot.hpp"
@@ -79,10 +80,6 @@ std::string safe_name(const std::string& id) {
   return out.empty() ? "request" : out;
 }
 
-struct Legend {
-  std::string html;
-};
-
 std::string legend_html(const std::string& variable) {
   std::ostringstream o;
   o << "<ul class=\"legend\">";
@@ -135,14 +132,6 @@ struct Stopwatch {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 };
-
-// Where a cruise vertex (store CRS) falls in the slot's grid, or -1 outside.
-long cell_index(const planner::SlotLayers& L, double x, double y, int cols, int rows) {
-  const long c = static_cast<long>(std::floor((x - L.left) / L.pixel));
-  const long r = static_cast<long>(std::floor((L.top - y) / L.pixel));
-  if (c < 0 || r < 0 || c >= cols || r >= rows) return -1;
-  return r * cols + c;
-}
 
 }  // namespace
 
@@ -416,9 +405,9 @@ ReportOutcome write_report(const ReportOptions& o) {
                  rx.route->planner == "conventional"};
         // Cruise vertices are cell centres at the route's height (the ground ends are not).
         for (std::size_t k = 1; k + 1 < rx.xy.size(); ++k) {
-          const long c = cell_index(layers, rx.xy[k].x, rx.xy[k].y, cols, rows);
+          const plan::Cell c = planner::cell_of(layers, rx.xy[k].x, rx.xy[k].y);
           s.x.push_back(along.back() > 0 ? along[k] / along.back() : 0);
-          s.y.push_back(c >= 0 ? layer->error_m[static_cast<std::size_t>(c)] : NAN);
+          s.y.push_back(layer->grid.inside(c) ? layer->error_m[layer->grid.index(c)] : NAN);
         }
         chart.series.push_back(std::move(s));
       }
