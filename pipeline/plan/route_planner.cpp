@@ -62,15 +62,21 @@ void smooth(const SlotLayer& layer, HeightRoute& r, const plan::CostModel& plann
   r.smoothed_mean_error_m = err_len > 0 ? err / err_len : NAN;
 }
 
-// The proposed cost over the whole layer stack (below max_height_m), as one more route.
-HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const PlannerOptions& o,
-                       std::optional<double> max_height_m) {
+// The slot's layers up to `max_height_m` (all without one), lowest first, as a 3D stack.
+plan::LayerStack layer_stack(const SlotLayers& L, std::optional<double> max_height_m) {
   plan::LayerStack stack;
   for (const auto& l : L.layers) {
     if (max_height_m && l.height_m > *max_height_m) break;
     stack.layers.push_back(&l.grid);
     stack.heights_m.push_back(l.height_m);
   }
+  return stack;
+}
+
+// The proposed cost over the whole layer stack (below max_height_m), as one more route.
+HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const PlannerOptions& o,
+                       std::optional<double> max_height_m) {
+  const plan::LayerStack stack = layer_stack(L, max_height_m);
   HeightRoute r;
   r.planner = "proposed-3d";
   const auto s =
@@ -282,13 +288,9 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
       if (key < best_key) best = &r;  // ties: the lower layer (listed first)
     }
     if (best && planner == "proposed" && o.plan_3d) {
-      plan::LayerStack stack;
-      for (const auto& l : L.layers) {
-        stack.layers.push_back(&l.grid);
-        stack.heights_m.push_back(l.height_m);
-      }
-      best->graph_cost = plan::lifted_route_cost(stack, best->layer, best->path,
-                                                 cost_model(planner, out.ka, o, L.pixel));
+      best->graph_cost =
+          plan::lifted_route_cost(layer_stack(L, req.max_height_m), best->layer, best->path,
+                                  cost_model(planner, out.ka, o, L.pixel));
     }
     if (best) {
       best->chosen = true;

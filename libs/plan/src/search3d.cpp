@@ -122,19 +122,15 @@ double lifted_route_cost(const LayerStack& s, int layer, const std::vector<Cell>
   check_stack(s);
   if (path.empty() || layer < 0 || layer >= static_cast<int>(s.layers.size())) return kInf;
   double cost = 0;
-  // The climb and the descent: one vertical move per layer, each into a free cell.
-  const auto column = [&](Cell c) {
-    for (int k = 1; k <= layer; ++k) {
-      const Grid& g = *s.layers[static_cast<std::size_t>(k)];
-      if (!g.free(c) || !s.layers[static_cast<std::size_t>(k - 1)]->free(c)) return kInf;
-      cost += step_cost(
-          m,
-          s.heights_m[static_cast<std::size_t>(k)] - s.heights_m[static_cast<std::size_t>(k - 1)],
-          cell_cost(g, c, m));
-    }
-    return 0.0;
-  };
-  if (column(path.front()) == kInf) return kInf;
+  // Climb at the first cell: one vertical move per layer, each into a free cell.
+  const Cell c0 = path.front();
+  for (int k = 1; k <= layer; ++k) {
+    const Grid& upper = *s.layers[static_cast<std::size_t>(k)];
+    if (!upper.free(c0) || !s.layers[static_cast<std::size_t>(k - 1)]->free(c0)) return kInf;
+    cost += step_cost(
+        m, s.heights_m[static_cast<std::size_t>(k)] - s.heights_m[static_cast<std::size_t>(k - 1)],
+        cell_cost(upper, c0, m));
+  }
   const Grid& g = *s.layers[static_cast<std::size_t>(layer)];
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Cell a = path[i - 1], b = path[i];
