@@ -12,20 +12,14 @@
 #include <unordered_map>
 #include <vector>
 
+#include "colour.hpp"
+
 namespace canyon::report {
 namespace {
 
+// Opaque pixel of cairo's ARGB32 format.
 std::uint32_t argb(const char* hex) {
-  unsigned v = 0;
-  std::sscanf(hex + 1, "%06x", &v);
-  return 0xff000000u | v;
-}
-
-void set_colour(cairo_t* cr, const std::string& hex, double alpha) {
-  unsigned v = 0;
-  std::sscanf(hex.c_str() + 1, "%06x", &v);
-  cairo_set_source_rgba(cr, ((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0,
-                        alpha);
+  return 0xff000000u | rgb_of(hex);
 }
 
 // An 8-bit paletted PNG through GDAL (MEM dataset + colour table, CreateCopy to PNG).
@@ -137,7 +131,7 @@ void write_map_png(const std::string& path, const MapRaster& r,
         cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
         cairo_set_line_width(cr, 5);
       } else {
-        set_colour(cr, route.colour, 1);
+        set_source_colour(cr, route.colour);
         cairo_set_line_width(cr, 2.6);
       }
       for (std::size_t k = 0; k < route.points.size(); ++k) {
@@ -154,7 +148,7 @@ void write_map_png(const std::string& path, const MapRaster& r,
     cairo_set_dash(cr, nullptr, 0, 0);
     double x, y;  // start: filled circle; destination: ring
     to_px(route.points.front(), x, y);
-    set_colour(cr, route.colour, 1);
+    set_source_colour(cr, route.colour);
     cairo_new_path(cr);
     cairo_arc(cr, x, y, 4, 0, 2 * M_PI);
     cairo_fill(cr);

@@ -9,25 +9,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "colour.hpp"
+
 namespace canyon::report {
 namespace {
-
-struct Rgb {
-  double r, g, b;
-};
-
-Rgb parse_colour(const std::string& hex) {
-  unsigned v = 0;
-  if (hex.size() == 7 && hex[0] == '#' && std::sscanf(hex.c_str() + 1, "%06x", &v) == 1) {
-    return {((v >> 16) & 255) / 255.0, ((v >> 8) & 255) / 255.0, (v & 255) / 255.0};
-  }
-  return {0, 0, 0};
-}
-
-void set_colour(cairo_t* cr, const std::string& hex) {
-  const Rgb c = parse_colour(hex);
-  cairo_set_source_rgb(cr, c.r, c.g, c.b);
-}
 
 // One SVG surface + context, checked and finished on destruction.
 class SvgCanvas {
@@ -172,7 +157,7 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
   cairo_set_line_width(cr, 1.8);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const Series& s : c.series) {
-    set_colour(cr, s.colour);
+    set_source_colour(cr, s.colour);
     const double dash[] = {6, 4};
     cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
     bool pen_down = false;
@@ -216,7 +201,7 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
     double ly = top + 18;
     for (const Series& s : c.series) {
       if (s.name.empty()) continue;
-      set_colour(cr, s.colour);
+      set_source_colour(cr, s.colour);
       cairo_set_line_width(cr, 2.5);
       const double dash[] = {6, 4};
       cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
@@ -283,7 +268,7 @@ void write_sky_plot_svg(const std::string& path, const std::string& title,
   for (const SkyPoint& p : points) {
     double x, y;
     at(p.az_deg, std::max(0.0, p.el_deg), x, y);
-    set_colour(cr, p.colour);
+    set_source_colour(cr, p.colour);
     cairo_new_path(cr);
     cairo_arc(cr, x, y, 5.5, 0, 2 * M_PI);
     cairo_fill(cr);
