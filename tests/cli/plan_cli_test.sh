@@ -252,7 +252,7 @@ PY
 
 # Memory guard: a store too large for the budget fails its requests with the estimate.
 "$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/mem" \
-  --max-memory-mb 1 >"$tmp/mem.txt" 2>&1
+  --max-memory-mb 1 >"$tmp/mem.txt" 2>"$tmp/mem.err"  # apart: stderr would split a stdout line
 check "memory guard: exit 1" test $? -eq 1
 check "memory guard: every request fails with the estimate" \
   test "$(grep -c 'planning on this store needs about .* MB (.* cells x 10 layers), over the limit of 1 MB' "$tmp/mem.txt")" -eq 23
