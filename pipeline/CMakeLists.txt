@@ -21,10 +21,11 @@ canyon_warnings(canyon_map)
 
 # The plan stage: manifests -> routes over a store's published slots (internal library).
 add_library(canyon_planner STATIC plan/slot_layers.cpp plan/manifest.cpp plan/route_planner.cpp
-                                   plan/departure_window.cpp plan/plan_writer.cpp)
+                                   plan/departure_window.cpp plan/plan_writer.cpp
+                                   plan/json_document.cpp)
 target_include_directories(canyon_planner PUBLIC plan)
 target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core OpenMP::OpenMP_CXX
-                                     PRIVATE nlohmann_json::nlohmann_json)
+                                            nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_planner)
 
 # The report stage: store + plan outputs -> static HTML with PNG maps and SVG plots (cairo).

@@ -17,6 +17,7 @@
 #include "canyon/store/store_index.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "json_document.hpp"
 #include "manifest.hpp"
 #include "map_runner.hpp"
 
@@ -38,14 +39,7 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
   std::vector<Point> out;
   const auto ext = fs::path(path).extension().string();
   if (ext == ".geojson" || ext == ".json") {
-    std::ifstream in(path);
-    if (!in) throw InputError(path, 0, "cannot open");
-    nlohmann::json doc;
-    try {
-      doc = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(path, 0, std::string("not JSON: ") + e.what());
-    }
+    const nlohmann::json doc = planner::read_json_document(path);
     long n = 0;
     for (const auto& f : doc.value("features", nlohmann::json::array())) {
       ++n;

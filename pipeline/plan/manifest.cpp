@@ -10,6 +10,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
 #include "canyon/geo/time.hpp"
+#include "json_document.hpp"
 
 namespace canyon::planner {
 namespace {
@@ -102,14 +103,7 @@ std::vector<Request> read_manifest_csv(const std::string& path) {
 }
 
 std::vector<Request> read_manifest_geojson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the manifest");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, 0, std::string("not JSON: ") + e.what());
-  }
+  const nlohmann::json doc = read_json_document(path, "the manifest");
   if (!doc.is_object() || doc.value("type", "") != "FeatureCollection" ||
       !doc.contains("features") || !doc["features"].is_array()) {
     throw InputError(path, 0, "expected a GeoJSON FeatureCollection");

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "json_document.hpp"
+
 namespace canyon::report {
 
 std::vector<std::string> parse_csv_record(const std::string& line) {
@@ -65,14 +67,7 @@ MetricsTable read_metrics_csv(const std::string& path) {
 }
 
 std::vector<PlannedRoute> read_routes_geojson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path + ": not JSON: " + e.what());
-  }
+  const nlohmann::json doc = planner::read_json_document(path);
   std::vector<PlannedRoute> out;
   const auto& features = doc.value("features", nlohmann::json::array());
   for (std::size_t i = 0; i < features.size(); ++i) {
