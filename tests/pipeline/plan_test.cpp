@@ -7,9 +7,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "canyon/core/error.hpp"
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/store_index.hpp"
 #include "departure_window.hpp"
+#include "manifest.hpp"
 #include "map_runner.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
@@ -229,4 +231,19 @@ TEST(PlanStage, DepartureWindowPicksTheSlotWithTheLowestP) {
   // Equal keys: the earliest slot is kept.
   const std::vector<planner::RequestResult> same = {results[0], results[2], results[2], results[3]};
   EXPECT_EQ(planner::choose_departures(e, same)[1], 1u);
+}
+
+// Fuzzing regression: a number too large for a double made nlohmann throw out_of_range, which
+// no reader caught; it is bad input like any other JSON error.
+TEST(PlanStage, GeoJsonNumberOverflowIsAnInputError) {
+  test::ScratchDir dir;
+  const std::string path =
+      dir.write("m.geojson",
+                R"({"type":"FeatureCollection","features":[{"x":6666666666666666e66666666666}]})");
+  try {
+    planner::read_manifest_geojson(path);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": not JSON:"), std::string::npos) << e.what();
+  }
 }
