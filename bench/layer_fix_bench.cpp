@@ -117,32 +117,19 @@ void BM_LinearFixerLayer(benchmark::State& state) {
   const Layer& L = layer();
   const std::size_t n = L.sats.size();
   const receiver::LinearFixer fixer(L.los, L.systems, receiver::ClockMode::Estimated);
-  const bool cached = state.range(0) != 0;
-  std::size_t hits = 0, misses = 0;
   for (auto _ : state) {
     const long cells = static_cast<long>(L.cells);
 #pragma omp parallel
     {
-      receiver::LinearFixer::Cache cache;
       std::vector<double> error(n);
 #pragma omp for schedule(static)
       for (long c = 0; c < cells; ++c) {
         const std::size_t base = static_cast<std::size_t>(c) * n;
         for (std::size_t s = 0; s < n; ++s) error[s] = error_of(L, base + s);
-        const auto f = cached
-                           ? fixer.solve_cached(&L.used[base], L.weight.data(), error.data(), cache)
-                           : fixer.solve(&L.used[base], L.weight.data(), error.data());
-        benchmark::DoNotOptimize(f);
-      }
-#pragma omp critical
-      {
-        hits += cache.hits;
-        misses += cache.misses;
+        benchmark::DoNotOptimize(fixer.solve(&L.used[base], L.weight.data(), error.data()));
       }
     }
   }
-  if (cached)
-    state.counters["hit_rate"] = static_cast<double>(hits) / static_cast<double>(hits + misses);
   state.SetItemsProcessed(static_cast<long>(state.iterations() * L.cells));
   state.counters["threads"] = omp_get_max_threads();
 }
@@ -150,6 +137,5 @@ void BM_LinearFixerLayer(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_GaussNewtonLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_LinearFixerLayer)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_LinearFixerLayer)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LinearFixerLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -174,9 +174,7 @@ int run_probe(const ProbeOptions& o) {
                                       o.clock_mode == "synchronized"
                                           ? receiver::ClockMode::Synchronized
                                           : receiver::ClockMode::Estimated);
-    receiver::LinearFixer::Cache cache;
-    const auto r =
-        receiver::raim_fix(fixer, used.data(), weight.data(), error.data(), cache, o.raim);
+    const auto r = receiver::raim_fix(fixer, used.data(), weight.data(), error.data(), o.raim);
     raim_excluded = r.excluded;
     raim_alarm = r.alarm;
     for (std::size_t k = 0; k < observations.size(); ++k) {

@@ -53,7 +53,6 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
     }
 #pragma omp parallel
     {
-      receiver::LinearFixer::Cache cache;
       std::vector<std::uint8_t> used(n);
       std::vector<double> error(n);
 #pragma omp for schedule(static)
@@ -81,10 +80,9 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
         }
         const receiver::LinearFix f =
             treatment == receiver::SignalTreatment::Raim
-                ? receiver::raim_fix(*e.fixer, used.data(), e.weights.data(), error.data(), cache,
-                                     raim)
+                ? receiver::raim_fix(*e.fixer, used.data(), e.weights.data(), error.data(), raim)
                       .fix
-                : e.fixer->solve_cached(used.data(), e.weights.data(), error.data(), cache);
+                : e.fixer->solve(used.data(), e.weights.data(), error.data());
         if (!f.ok || (max_pdop > 0 && !(f.pdop <= max_pdop))) continue;
         // The open-sky floor adds in quadrature (0 for the paper's receiver).
         const auto err =

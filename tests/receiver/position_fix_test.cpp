@@ -124,6 +124,7 @@ TEST(PositionFix, DopsOfASymmetricGeometry) {
 // 1 cm and 1e-4 relative, for PDOP <= 10. In near-degenerate geometries (PDOP 40 occurs in
 // these random subsets) errors amplify to kilometres and the two linearisation points differ by
 // decimetres; there only ok/no-fix must agree. Too few satellites -> no fix in both.
+#include <algorithm>
 #include <random>
 
 #include "canyon/receiver/linear_fixer.hpp"
@@ -180,45 +181,81 @@ TEST(LinearFixer, AgreesWithGaussNewton) {
   }
 }
 
-// The memoised path gives the same fix as solve() (same arithmetic, factor reused), for repeated
-// and new satellite sets, including no-fix sets, and counts its hits.
-TEST(LinearFixer, CachedSolveMatchesUncached) {
-  const geo::Ecef truth = geo::to_ecef(kTruthGeo);
-  const geo::EnuFrame frame(kTruthGeo);
+// The clock-eliminated 3 x 3 solve against the textbook one: the full (3 + clocks)-state
+// weighted least squares solved densely by Eigen (column-pivoting QR of W^1/2 H), its DOPs from
+// the explicit inverse of H^T H and its residuals e - H x. Same mathematics, independent
+// arithmetic: agreement to 1e-9 relative is rounding only. Random subsets of 4 constellations,
+// unequal and equal weights, and one constellation of 70 satellites (more than the fixer's
+// 64-satellite compaction chunk).
+TEST(LinearFixer, MatchesDenseLeastSquares) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> az(0, 360), el(5, 89), err(-30, 100);
-  std::vector<Eigen::Vector3d> los;
-  std::vector<int> systems;
-  std::vector<double> weight;
-  for (int i = 0; i < 30; ++i) {
-    const auto m = sky({{az(rng), el(rng)}}, "GREC"[i % 4]);
-    los.push_back(frame.rotate_to_enu((m[0].satellite - truth).normalized()));
-    systems.push_back("GREC"[i % 4]);
-    weight.push_back(0.3 + 0.02 * i);
-  }
-  for (ClockMode mode : {ClockMode::Estimated, ClockMode::Synchronized}) {
-    const LinearFixer fixer(los, systems, mode);
-    LinearFixer::Cache cache;
-    std::vector<std::vector<std::uint8_t>> sets;
-    for (int k = 0; k < 20; ++k) {
-      std::vector<std::uint8_t> u(30);
-      for (auto& x : u) x = (rng() % 30) < static_cast<unsigned>(2 + k);
-      sets.push_back(u);
+  std::uniform_real_distribution<double> az(0, 2 * M_PI), el(0.1, 1.5), err(-30, 100), w(0.2, 1);
+  for (const int n : {30, 70}) {
+    const int n_sys = n == 30 ? 4 : 1;
+    std::vector<Eigen::Vector3d> los;
+    std::vector<int> systems;
+    for (int i = 0; i < n; ++i) {
+      const double a = az(rng), e = el(rng);
+      los.emplace_back(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
+      systems.push_back("GREC"[i % n_sys]);
     }
-    for (int trial = 0; trial < 400; ++trial) {
-      const auto& used = sets[static_cast<std::size_t>(trial) % sets.size()];
-      std::vector<double> error(30);
-      for (auto& e : error) e = err(rng);
-      const LinearFix a = fixer.solve(used.data(), weight.data(), error.data());
-      const LinearFix b = fixer.solve_cached(used.data(), weight.data(), error.data(), cache);
-      ASSERT_EQ(a.ok, b.ok) << trial;
-      EXPECT_EQ(a.n_used, b.n_used);
-      if (!a.ok) continue;
-      EXPECT_LT((a.error_enu - b.error_enu).norm(), 1e-9) << trial;
-      EXPECT_NEAR(a.hdop, b.hdop, 1e-9 * a.hdop);
-      EXPECT_NEAR(a.pdop, b.pdop, 1e-9 * a.pdop);
+    for (ClockMode mode : {ClockMode::Estimated, ClockMode::Synchronized}) {
+      const LinearFixer fixer(los, systems, mode);
+      int compared = 0;
+      for (int trial = 0; trial < 200; ++trial) {
+        std::vector<std::uint8_t> used(static_cast<std::size_t>(n));
+        std::vector<double> weight(static_cast<std::size_t>(n)), error(weight.size());
+        for (std::size_t i = 0; i < used.size(); ++i) {
+          used[i] = rng() % 4 != 0;
+          weight[i] = trial % 2 ? w(rng) : 1.0;
+          error[i] = err(rng);
+        }
+        // Dense design matrix: position columns, then one clock column per constellation
+        // present (estimated mode).
+        std::vector<int> clock_of;
+        std::vector<std::size_t> rows;
+        for (std::size_t i = 0; i < used.size(); ++i) {
+          if (!used[i]) continue;
+          rows.push_back(i);
+          if (mode == ClockMode::Estimated &&
+              std::find(clock_of.begin(), clock_of.end(), systems[i]) == clock_of.end())
+            clock_of.push_back(systems[i]);
+        }
+        const auto m = static_cast<Eigen::Index>(rows.size());
+        const auto k = static_cast<Eigen::Index>(3 + clock_of.size());
+        Eigen::MatrixXd h = Eigen::MatrixXd::Zero(m, k);
+        Eigen::VectorXd e(m), sw(m);
+        for (Eigen::Index r = 0; r < m; ++r) {
+          const std::size_t i = rows[static_cast<std::size_t>(r)];
+          h.block<1, 3>(r, 0) = -los[i].transpose();
+          if (mode == ClockMode::Estimated) {
+            const auto c =
+                std::find(clock_of.begin(), clock_of.end(), systems[i]) - clock_of.begin();
+            h(r, 3 + c) = 1;
+          }
+          e(r) = error[i];
+          sw(r) = std::sqrt(weight[i]);
+        }
+        std::vector<double> residual(used.size(), 0.0);
+        const LinearFix fast =
+            fixer.solve(used.data(), weight.data(), error.data(), true, residual.data());
+        const Eigen::MatrixXd q = (h.transpose() * h).inverse();
+        const double pdop = std::sqrt(q.block<3, 3>(0, 0).trace());
+        if (m < k || !std::isfinite(pdop) || pdop > 30) continue;  // near-singular: skip
+        ASSERT_TRUE(fast.ok) << trial;
+        const Eigen::VectorXd x =
+            (sw.asDiagonal() * h).colPivHouseholderQr().solve((sw.asDiagonal() * e).eval());
+        EXPECT_EQ(fast.states, k);
+        EXPECT_EQ(fast.n_used, m);
+        EXPECT_LT((fast.error_enu - x.head<3>()).norm(), 1e-9 * (1 + x.head<3>().norm()));
+        EXPECT_NEAR(fast.pdop, pdop, 1e-9 * pdop);
+        EXPECT_NEAR(fast.hdop, std::sqrt(q(0, 0) + q(1, 1)), 1e-9 * pdop);
+        const Eigen::VectorXd res = e - h * x;
+        for (Eigen::Index r = 0; r < m; ++r)
+          EXPECT_NEAR(residual[rows[static_cast<std::size_t>(r)]], res(r), 1e-8) << trial;
+        ++compared;
+      }
+      EXPECT_GT(compared, 150) << n;
     }
-    EXPECT_EQ(cache.misses, sets.size());
-    EXPECT_EQ(cache.hits, 400 - sets.size());
   }
 }

@@ -100,13 +100,12 @@ TEST(Raim, ExcludesTheBiasedSatelliteAndOnlyIt) {
   const LinearFixer f = fixer(9);
   std::vector<double> w(9, 1.0), e(9, 0.0);
   e[3] = 80;  // an NLOS signal's extra path
-  LinearFixer::Cache cache;
   std::vector<std::uint8_t> all(9, 1);
-  const LinearFix plain = f.solve_cached(all.data(), w.data(), e.data(), cache);
+  const LinearFix plain = f.solve(all.data(), w.data(), e.data());
   ASSERT_TRUE(plain.ok);
   EXPECT_GT(plain.error_3d_m, 10);  // use_all: the bias moves the fix
   std::vector<std::uint8_t> used(9, 1);
-  const RaimFix r = raim_fix(f, used.data(), w.data(), e.data(), cache, {3.0, 1e-3});
+  const RaimFix r = raim_fix(f, used.data(), w.data(), e.data(), {3.0, 1e-3});
   ASSERT_TRUE(r.fix.ok);
   EXPECT_EQ(r.excluded, 1);
   EXPECT_EQ(used[3], 0);
@@ -120,9 +119,8 @@ TEST(Raim, KeepsHealthySignalsAndRaisesAnAlarmWithoutRedundancy) {
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 1.0);  // well inside sigma = 3 m
   for (auto& x : e) x = noise(rng);
-  LinearFixer::Cache cache;
   std::vector<std::uint8_t> used(9, 1);
-  EXPECT_EQ(raim_fix(f, used.data(), w.data(), e.data(), cache, {3.0, 1e-3}).excluded, 0);
+  EXPECT_EQ(raim_fix(f, used.data(), w.data(), e.data(), {3.0, 1e-3}).excluded, 0);
   // 5 satellites, 4 unknowns: one redundant measurement detects the bias but cannot name it.
   std::vector<Eigen::Vector3d> los;
   const double az[5] = {10, 95, 170, 230, 300}, el[5] = {15, 35, 50, 25, 70};
@@ -134,8 +132,7 @@ TEST(Raim, KeepsHealthySignalsAndRaisesAnAlarmWithoutRedundancy) {
   std::vector<double> w5(5, 1.0), e5(5, 0.0);
   e5[2] = 500;
   std::vector<std::uint8_t> used5(5, 1);
-  LinearFixer::Cache cache5;
-  const RaimFix r = raim_fix(f5, used5.data(), w5.data(), e5.data(), cache5, {3.0, 1e-3});
+  const RaimFix r = raim_fix(f5, used5.data(), w5.data(), e5.data(), {3.0, 1e-3});
   EXPECT_TRUE(r.alarm);
   EXPECT_EQ(r.excluded, 0);
 }

@@ -86,16 +86,12 @@ MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, double max_de
     out_phase_[static_cast<std::size_t>(i)] =
         tracking_error_chips(r, config.correlator, config.spacing_chips, -alpha, delta);
   }
-}
-
-double MultipathEnvelope::error_m(double extra_path_m, EnvelopeBound bound) const {
-  const auto& t = bound == EnvelopeBound::InPhase ? in_phase_ : out_phase_;
-  if (!(extra_path_m > 0)) return 0.0;
-  const double x = extra_path_m / kChipLengthM / step_;
-  const std::size_t i = static_cast<std::size_t>(x);
-  if (i + 1 >= t.size()) return 0.0;
-  const double f = x - static_cast<double>(i);
-  return (t[i] * (1 - f) + t[i + 1] * f) * kChipLengthM;
+  for (const auto* t : {&in_phase_, &out_phase_}) {
+    auto& m = t == &in_phase_ ? in_phase_m_ : out_phase_m_;
+    for (double chips : *t) m.push_back(chips * kChipLengthM);
+  }
+  cells_per_m_ = 1.0 / (kChipLengthM * step_);
+  last_cell_ = static_cast<double>(n - 1);
 }
 
 }  // namespace canyon::receiver

@@ -2,235 +2,251 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
+// The unknowns are the position offset dp (3) and one receiver clock per constellation; a
+// satellite's design row is (u_i, 1 in its system's clock column) with u_i = -los_i. The clock
+// columns are indicator vectors, so the normal matrix is [[A, S], [S^T, diag(W)]] with
+//   A = sum w u u^T,   S_s = sum_{i in s} w u,   W_s = sum_{i in s} w,
+// and eliminating the clocks (Schur complement) leaves one 3 x 3 system for the position:
+//   M dp = r - sum_s S_s R_s / W_s,   M = A - sum_s S_s S_s^T / W_s,
+// with r = sum w u e and R_s = sum_{i in s} w e. This is the same solution as the full
+// (3 + systems)-state system, and M^-1 is exactly the position block of (H^T W H)^-1, so HDOP
+// and PDOP come from it too. Per satellite that is ~14 multiply-adds, and a 3 x 3 inverse in
+// closed form per cell instead of a (3 + systems)-sized factorisation and solves.
 namespace canyon::receiver {
 namespace {
 
-constexpr int kMaxStates = 3 + LinearFixer::kMaxSystems;
+constexpr int kSys = LinearFixer::kMaxSystems;
+// Satellites without a clock column (synchronised mode) use this slot: never reduced.
+constexpr int kNoClock = kSys;
 
-// Lower-triangular Cholesky factor in place (a = L L^T, lower triangle used; the diagonal
-// stores 1 / L_jj). False when a pivot
-// falls below 1e-12 of the largest diagonal entry: singular geometry.
-bool cholesky(double (*a)[kMaxStates], int n, double scale) {
-  for (int j = 0; j < n; ++j) {
-    double d = a[j][j];
-    for (int k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
-    if (!(d > 1e-12 * scale)) return false;
-    // The diagonal holds the pivot's reciprocal: the solves then only multiply.
-    const double inv = 1.0 / std::sqrt(d);
-    a[j][j] = inv;
-    for (int i = j + 1; i < n; ++i) {
-      double v = a[i][j];
-      for (int k = 0; k < j; ++k) v -= a[i][k] * a[j][k];
-      a[i][j] = v * inv;
-    }
-  }
-  return true;
-}
-
-void cholesky_solve(const double (*l)[kMaxStates], int n, const double* b, double* x) {
-  double y[kMaxStates];
-  for (int i = 0; i < n; ++i) {
-    double v = b[i];
-    for (int k = 0; k < i; ++k) v -= l[i][k] * y[k];
-    y[i] = v * l[i][i];
-  }
-  for (int i = n - 1; i >= 0; --i) {
-    double v = y[i];
-    for (int k = i + 1; k < n; ++k) v -= l[k][i] * x[k];
-    x[i] = v * l[i][i];
-  }
-}
-
-}  // namespace
-
-LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
-                         const std::vector<int>& system, ClockMode clock)
-    : los_(los_enu), column_(los_enu.size(), -1), clock_(clock) {
-  if (clock == ClockMode::Estimated) {
-    std::vector<int> systems;
-    for (std::size_t i = 0; i < system.size(); ++i) {
-      auto it = std::find(systems.begin(), systems.end(), system[i]);
-      if (it == systems.end()) {
-        if (static_cast<int>(systems.size()) == kMaxSystems)
-          throw std::invalid_argument("too many constellations");
-        systems.push_back(system[i]);
-        it = systems.end() - 1;
-      }
-      column_[i] = 3 + static_cast<int>(it - systems.begin());
-    }
-    n_clock_columns_ = static_cast<int>(systems.size());
-  }
-}
-
-namespace {
-
-// The state layout of one satellite set: position (0-2), then one clock column per constellation
-// that has a used satellite, in order of first use.
-struct Layout {
-  int map[kMaxStates];  // clock column of the fixer -> state index, -1 if unused
-  int states = 3;
-  int n_used = 0;
+// Normal-equation sums of one satellite set: A and r, and per constellation group (in the
+// fixer's group order) its clock slot, W, S and R. Only `groups` entries are meaningful, so
+// nothing needs zeroing per cell.
+struct Sums {
+  double a[6];  // A: xx, xy, xz, yy, yz, zz
+  double r[3];
+  int groups;
+  int system[kSys + 1];
+  double w[kSys + 1], s[kSys + 1][3], rc[kSys + 1];
+  int n_used;
+  double w_min, w_max;  // over the used satellites
 };
 
-Layout make_layout(const std::vector<int>& column, const std::uint8_t* used) {
-  Layout layout;
-  for (int& m : layout.map) m = -1;
-  for (std::size_t i = 0; i < column.size(); ++i) {
-    if (!used[i]) continue;
-    ++layout.n_used;
-    if (column[i] >= 0 && layout.map[column[i]] < 0) layout.map[column[i]] = layout.states++;
-  }
-  return layout;
-}
+// The reduced position system of a set, inverted. `states` counts 3 + clocks present.
+struct Reduced {
+  bool ok = false;
+  int states = 3;
+  double inv[6] = {};  // M^-1, same packing as Sums::a
+  double g[3] = {};    // reduced right-hand side
+};
 
-// Normal equations (lower triangles) of the used satellites: weighted `nw` and right-hand side
-// `b`; when `nu` is given also the unweighted matrix for the DOPs.
-void accumulate(const std::vector<Eigen::Vector3d>& los, const std::vector<int>& column,
-                const Layout& layout, const std::uint8_t* used, const double* weight,
-                const double* error, double (*nw)[kMaxStates], double* b,
-                double (*nu)[kMaxStates]) {
-  for (std::size_t i = 0; i < los.size(); ++i) {
-    if (!used[i]) continue;
-    const double row[3] = {-los[i].x(), -los[i].y(), -los[i].z()};
-    const double wi = weight[i], wei = error ? weight[i] * error[i] : 0.0;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c <= r; ++c) nw[r][c] += wi * row[r] * row[c];
-      if (b) b[r] += row[r] * wei;
-      if (nu) {
-        for (int c = 0; c <= r; ++c) nu[r][c] += row[r] * row[c];
-      }
-    }
-    if (column[i] >= 0) {
-      const int k = layout.map[column[i]];
-      for (int c = 0; c < 3; ++c) nw[k][c] += wi * row[c];
-      nw[k][k] += wi;
-      if (b) b[k] += wei;
-      if (nu) {
-        for (int c = 0; c < 3; ++c) nu[k][c] += row[c];
-        nu[k][k] += 1.0;
-      }
+template <bool kWithError>
+Reduced reduce(const Sums& z) {
+  Reduced out;
+  double m[6];
+  std::copy(std::begin(z.a), std::end(z.a), m);
+  double g[3] = {z.r[0], z.r[1], z.r[2]};
+  double scale = std::max({m[0], m[3], m[5]});
+  for (int k = 0; k < z.groups; ++k) {
+    if (z.system[k] == kNoClock || !(z.w[k] > 0)) continue;
+    ++out.states;
+    scale = std::max(scale, z.w[k]);
+    const double inv = 1.0 / z.w[k];
+    const double* s = z.s[k];
+    m[0] -= s[0] * s[0] * inv;
+    m[1] -= s[0] * s[1] * inv;
+    m[2] -= s[0] * s[2] * inv;
+    m[3] -= s[1] * s[1] * inv;
+    m[4] -= s[1] * s[2] * inv;
+    m[5] -= s[2] * s[2] * inv;
+    if constexpr (kWithError) {
+      const double f = z.rc[k] * inv;
+      g[0] -= s[0] * f;
+      g[1] -= s[1] * f;
+      g[2] -= s[2] * f;
     }
   }
-}
-
-// Factorises in place; false for a singular geometry (see cholesky()).
-bool factorise(double (*a)[kMaxStates], int states) {
-  double scale = 0;
-  for (int r = 0; r < states; ++r) scale = std::max(scale, a[r][r]);
-  return cholesky(a, states, scale);
-}
-
-// HDOP and PDOP from the factor of H^T W H scaled by `w` (1 / weight for equal weights, so the
-// result is the unweighted geometry): only the position block's diagonal, three solves.
-void position_dops(const double (*factor)[kMaxStates], int states, double w, double& hdop,
-                   double& pdop) {
-  double q[3];
-  for (int k = 0; k < 3; ++k) {
-    double unit[kMaxStates] = {}, x[kMaxStates];
-    unit[k] = 1.0;
-    cholesky_solve(factor, states, unit, x);
-    q[k] = x[k] * w;
-  }
-  hdop = std::sqrt(q[0] + q[1]);
-  pdop = std::sqrt(q[0] + q[1] + q[2]);
-}
-
-void finish(const double* dx, LinearFix& out) {
+  // Cofactors of the symmetric 3 x 3; the Cholesky pivots are m00, c22 / m00 and det / c22.
+  // Singular geometry when one falls below 1e-12 of the largest diagonal entry of the full
+  // normal matrix (the same relative test as a factorisation of it).
+  const double c00 = m[3] * m[5] - m[4] * m[4], c01 = m[2] * m[4] - m[1] * m[5],
+               c02 = m[1] * m[4] - m[2] * m[3], c11 = m[0] * m[5] - m[2] * m[2],
+               c12 = m[1] * m[2] - m[0] * m[4], c22 = m[0] * m[3] - m[1] * m[1];
+  const double det = m[0] * c00 + m[1] * c01 + m[2] * c02;
+  const double tol = 1e-12 * scale;
+  if (!(m[0] > tol) || !(c22 > tol * m[0]) || !(det > tol * c22)) return out;
+  const double id = 1.0 / det;
+  out.inv[0] = c00 * id;
+  out.inv[1] = c01 * id;
+  out.inv[2] = c02 * id;
+  out.inv[3] = c11 * id;
+  out.inv[4] = c12 * id;
+  out.inv[5] = c22 * id;
+  std::copy(std::begin(g), std::end(g), out.g);
   out.ok = true;
-  out.error_enu = Eigen::Vector3d(dx[0], dx[1], dx[2]);
-  out.error_h_m = std::sqrt(dx[0] * dx[0] + dx[1] * dx[1]);
+  return out;
+}
+
+void apply(const double* inv, const double* g, double* dp) {
+  dp[0] = inv[0] * g[0] + inv[1] * g[1] + inv[2] * g[2];
+  dp[1] = inv[1] * g[0] + inv[3] * g[1] + inv[4] * g[2];
+  dp[2] = inv[2] * g[0] + inv[4] * g[1] + inv[5] * g[2];
+}
+
+// HDOP and PDOP from the unweighted geometry's M^-1 (`scale` = w0 when the weighted inverse of
+// equal weights w0 is given).
+void dops(const double* inv, double scale, double& hdop, double& pdop) {
+  hdop = std::sqrt(scale * (inv[0] + inv[3]));
+  pdop = std::sqrt(scale * (inv[0] + inv[3] + inv[5]));
+}
+
+void finish(const double* dp, LinearFix& out) {
+  out.ok = true;
+  out.error_enu = Eigen::Vector3d(dp[0], dp[1], dp[2]);
+  out.error_h_m = std::sqrt(dp[0] * dp[0] + dp[1] * dp[1]);
   out.error_3d_m = out.error_enu.norm();
 }
 
 }  // namespace
 
-LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, const double* error,
-                             bool with_dops) const {
-  LinearFix out;
-  const Layout layout = make_layout(column_, used);
-  out.n_used = layout.n_used;
-  if (out.n_used < layout.states) return out;
-  bool equal_weights = true;
-  double w0 = -1;
-  for (std::size_t i = 0; i < los_.size(); ++i) {
-    if (!used[i]) continue;
-    if (w0 < 0) w0 = weight[i];
-    equal_weights = equal_weights && weight[i] == w0;
-  }
-  const bool need_unweighted = with_dops && !equal_weights;
-  double nw[kMaxStates][kMaxStates] = {}, nu[kMaxStates][kMaxStates] = {}, b[kMaxStates] = {};
-  accumulate(los_, column_, layout, used, weight, error, nw, b, need_unweighted ? nu : nullptr);
-  if (!factorise(nw, layout.states)) return out;
-  double dx[kMaxStates];
-  cholesky_solve(nw, layout.states, b, dx);
-  finish(dx, out);
-  out.states = layout.states;
-  if (with_dops) {
-    if (need_unweighted) {
-      if (!factorise(nu, layout.states)) return out;
-      position_dops(nu, layout.states, 1.0, out.hdop, out.pdop);
-    } else {
-      position_dops(nw, layout.states, w0, out.hdop, out.pdop);
+// One constellation at a time, so its sums stay in registers, and over a compacted list of its
+// used satellites: a random 75 % used pattern costs no branch mispredictions.
+template <bool kWithError>
+void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, const double* error,
+                             void* sums) const {
+  Sums& z = *static_cast<Sums*>(sums);
+  double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, r0 = 0, r1 = 0, r2 = 0;
+  double w_min = HUGE_VAL, w_max = -HUGE_VAL;
+  int n_used = 0;
+  z.groups = static_cast<int>(group_begin_.size()) - 1;
+  for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
+    // The group's used satellites first (a branch-free compaction, 64 at a time), then plain
+    // sums over them.
+    double w = 0, s0 = 0, s1 = 0, s2 = 0, rc = 0;
+    for (std::size_t base = group_begin_[g]; base < group_begin_[g + 1]; base += 64) {
+      std::size_t idx[64];
+      std::size_t m = 0;
+      const std::size_t end = std::min(group_begin_[g + 1], base + 64);
+      for (std::size_t j = base; j < end; ++j) {
+        idx[m] = j;
+        m += used[order_[j]] != 0;
+      }
+      n_used += static_cast<int>(m);
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::size_t j = idx[q];
+        const std::size_t p = static_cast<std::size_t>(order_[j]);
+        const double wj = weight ? weight[p] : 1.0;
+        w_min = std::min(w_min, wj);
+        w_max = std::max(w_max, wj);
+        const double x = sorted_[j].u[0], y = sorted_[j].u[1], zz = sorted_[j].u[2];
+        const double wx = wj * x, wy = wj * y, wz = wj * zz;
+        a0 += wx * x;
+        a1 += wx * y;
+        a2 += wx * zz;
+        a3 += wy * y;
+        a4 += wy * zz;
+        a5 += wz * zz;
+        w += wj;
+        s0 += wx;
+        s1 += wy;
+        s2 += wz;
+        if constexpr (kWithError) {
+          const double e = error[p];
+          r0 += wx * e;
+          r1 += wy * e;
+          r2 += wz * e;
+          rc += wj * e;
+        }
+      }
     }
+    const std::size_t k = g;
+    z.system[k] = sorted_[group_begin_[g]].system;
+    z.w[k] = w;
+    z.s[k][0] = s0;
+    z.s[k][1] = s1;
+    z.s[k][2] = s2;
+    z.rc[k] = rc;
   }
-  return out;
+  z.a[0] = a0, z.a[1] = a1, z.a[2] = a2, z.a[3] = a3, z.a[4] = a4, z.a[5] = a5;
+  z.r[0] = r0, z.r[1] = r1, z.r[2] = r2;
+  z.n_used = n_used;
+  z.w_min = w_min;
+  z.w_max = w_max;
 }
 
-LinearFix LinearFixer::solve_cached(const std::uint8_t* used, const double* weight,
-                                    const double* error, Cache& cache, double* residuals) const {
-  if (los_.size() > 64) return solve(used, weight, error);
-  std::uint64_t key = 0;
-  for (std::size_t i = 0; i < los_.size(); ++i) {
-    if (used[i]) key |= std::uint64_t{1} << i;
-  }
-  auto it = cache.entries_.find(key);
-  if (it == cache.entries_.end()) {
-    ++cache.misses;
-    if (cache.entries_.size() >= cache.max_entries_) cache.entries_.clear();
-    Cache::Entry e;
-    const Layout layout = make_layout(column_, used);
-    for (int k = 0; k < kMaxStates; ++k) {
-      e.map[static_cast<std::size_t>(k)] = static_cast<std::int8_t>(layout.map[k]);
+LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
+                         const std::vector<int>& system, ClockMode clock)
+    : rows_(los_enu.size()), clock_(clock) {
+  std::vector<int> systems;
+  for (std::size_t i = 0; i < los_enu.size(); ++i) {
+    Row& row = rows_[i];
+    for (int k = 0; k < 3; ++k) row.u[k] = -los_enu[i][k];
+    row.system = kNoClock;
+    if (clock != ClockMode::Estimated) continue;
+    auto it = std::find(systems.begin(), systems.end(), system.at(i));
+    if (it == systems.end()) {
+      if (static_cast<int>(systems.size()) == kMaxSystems)
+        throw std::invalid_argument("too many constellations");
+      systems.push_back(system[i]);
+      it = systems.end() - 1;
     }
-    e.states = layout.states;
-    double nu[kMaxStates][kMaxStates] = {};
-    accumulate(los_, column_, layout, used, weight, nullptr, e.factor, nullptr, nu);
-    e.ok =
-        layout.n_used >= layout.states && factorise(e.factor, e.states) && factorise(nu, e.states);
-    if (e.ok) position_dops(nu, e.states, 1.0, e.hdop, e.pdop);
-    it = cache.entries_.emplace(key, e).first;
-  } else {
-    ++cache.hits;
+    row.system = static_cast<int>(it - systems.begin());
   }
-  const Cache::Entry& e = it->second;
+  // The rows again, grouped by constellation, for accumulate().
+  order_.resize(rows_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](int a, int b) { return rows_[a].system < rows_[b].system; });
+  for (std::size_t j = 0; j < order_.size(); ++j) {
+    sorted_.push_back(rows_[static_cast<std::size_t>(order_[j])]);
+    if (j == 0 || sorted_[j].system != sorted_[j - 1].system) group_begin_.push_back(j);
+  }
+  group_begin_.push_back(order_.size());
+}
+
+// Post-fit residuals e_i - u_i . dp - clock_s, with the clock of group s recovered from the
+// eliminated equations: clock_s = (R_s - S_s . dp) / W_s.
+void LinearFixer::write_residuals(const void* sums, const double* dp, const std::uint8_t* used,
+                                  const double* error, double* residuals) const {
+  const Sums& z = *static_cast<const Sums*>(sums);
+  for (int g = 0; g < z.groups; ++g) {
+    double clock = 0;
+    if (z.system[g] != kNoClock && z.w[g] > 0) {
+      clock = (z.rc[g] - (z.s[g][0] * dp[0] + z.s[g][1] * dp[1] + z.s[g][2] * dp[2])) / z.w[g];
+    }
+    for (std::size_t j = group_begin_[g]; j < group_begin_[g + 1]; ++j) {
+      const auto p = static_cast<std::size_t>(order_[j]);
+      if (!used[p]) continue;
+      const double* u = sorted_[j].u;
+      residuals[p] = error[p] - (u[0] * dp[0] + u[1] * dp[1] + u[2] * dp[2]) - clock;
+    }
+  }
+}
+
+LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, const double* error,
+                             bool with_dops, double* residuals) const {
   LinearFix out;
-  out.n_used = __builtin_popcountll(key);
-  if (!e.ok) return out;
-  double b[kMaxStates] = {};
-  for (std::size_t i = 0; i < los_.size(); ++i) {
-    if (!used[i]) continue;
-    const double we = weight[i] * error[i];
-    b[0] -= los_[i].x() * we;
-    b[1] -= los_[i].y() * we;
-    b[2] -= los_[i].z() * we;
-    if (column_[i] >= 0) b[e.map[static_cast<std::size_t>(column_[i])]] += we;
+  Sums z;
+  accumulate<true>(used, weight, error, &z);
+  out.n_used = z.n_used;
+  const Reduced red = reduce<true>(z);
+  if (out.n_used < red.states || !red.ok) return out;
+  double dp[3];
+  apply(red.inv, red.g, dp);
+  finish(dp, out);
+  out.states = red.states;
+  if (residuals) write_residuals(&z, dp, used, error, residuals);
+  if (!with_dops) return out;
+  if (z.w_min == z.w_max) {  // equal weights: the geometry is the weighted matrix / w
+    dops(red.inv, z.w_min, out.hdop, out.pdop);
+    return out;
   }
-  double dx[kMaxStates];
-  cholesky_solve(e.factor, e.states, b, dx);
-  finish(dx, out);
-  out.states = e.states;
-  out.hdop = e.hdop;
-  out.pdop = e.pdop;
-  if (residuals) {
-    // Row i of H is (-los_i, +1 in its clock column): residual = e_i + los_i . dx - clock.
-    for (std::size_t i = 0; i < los_.size(); ++i) {
-      if (!used[i]) continue;
-      double r = error[i] + los_[i].x() * dx[0] + los_[i].y() * dx[1] + los_[i].z() * dx[2];
-      if (column_[i] >= 0) r -= dx[e.map[static_cast<std::size_t>(column_[i])]];
-      residuals[i] = r;
-    }
-  }
+  Sums u;
+  accumulate<false>(used, nullptr, nullptr, &u);
+  const Reduced geometry = reduce<false>(u);
+  if (geometry.ok) dops(geometry.inv, 1.0, out.hdop, out.pdop);
   return out;
 }
 

@@ -5,14 +5,14 @@
 namespace canyon::receiver {
 
 RaimFix raim_fix(const LinearFixer& fixer, std::uint8_t* used, const double* weight,
-                 const double* error, LinearFixer::Cache& cache, const RaimOptions& o) {
+                 const double* error, const RaimOptions& o) {
   RaimFix out;
   const std::size_t n = fixer.satellites();
   thread_local std::vector<double> residual;
   residual.assign(n, 0.0);
   const double var = o.sigma_m * o.sigma_m;
   for (;;) {
-    out.fix = fixer.solve_cached(used, weight, error, cache, residual.data());
+    out.fix = fixer.solve(used, weight, error, true, residual.data());
     if (!out.fix.ok) return out;
     const int dof = out.fix.n_used - out.fix.states;
     if (dof < 1) return out;  // no redundancy: nothing to test

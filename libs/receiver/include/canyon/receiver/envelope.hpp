@@ -6,6 +6,7 @@
 // is that error for theta = 0 (a = +alpha, in phase: the upper bound the paper uses) and
 // theta = pi (a = -alpha).
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,16 @@ class MultipathEnvelope {
 
   // Code error in metres for an extra path length in metres (linear interpolation); zero beyond
   // the table (the envelope of both discriminators is 0 past 1 + d chips).
-  double error_m(double extra_path_m, EnvelopeBound bound) const;
+  // Inline: evaluated per (cell, satellite) in the map stage.
+  double error_m(double extra_path_m, EnvelopeBound bound) const {
+    if (!(extra_path_m > 0)) return 0.0;
+    const double x = extra_path_m * cells_per_m_;
+    if (!(x < last_cell_)) return 0.0;  // also keeps the cast below defined for huge inputs
+    const auto& t = bound == EnvelopeBound::InPhase ? in_phase_m_ : out_phase_m_;
+    const auto i = static_cast<std::size_t>(x);
+    const double f = x - static_cast<double>(i);
+    return t[i] + f * (t[i + 1] - t[i]);
+  }
   double error_m(double extra_path_m) const { return error_m(extra_path_m, config_.bound); }
 
   double step_chips() const { return step_; }
@@ -72,6 +82,8 @@ class MultipathEnvelope {
   ReceiverConfig config_;
   double step_;
   std::vector<double> in_phase_, out_phase_;
+  std::vector<double> in_phase_m_, out_phase_m_;  // the same tables in metres
+  double cells_per_m_ = 0, last_cell_ = 0;
 };
 
 }  // namespace canyon::receiver

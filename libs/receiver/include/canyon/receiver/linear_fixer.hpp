@@ -6,13 +6,13 @@
 // with H built from line-of-sight unit vectors in ENU. Those are shared by every cell of a layer
 // at one epoch (the parallax across a 1 km area changes them by 5e-5 rad, i.e. 1 mm of error for
 // a 20 m pseudorange error), so a LinearFixer is built once per (layer, epoch) and solve() only
-// accumulates the normal equations of the satellites a cell uses. Stack-sized matrices: no
-// allocation per fix. Immutable after construction: thread-safe.
+// accumulates the normal equations of the satellites a cell uses, with the clocks eliminated in
+// closed form (one 3 x 3 system per cell; see linear_fixer.cpp). Stack-sized: no allocation per
+// fix. Immutable after construction: thread-safe.
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "canyon/receiver/position_fix.hpp"
@@ -36,44 +36,32 @@ class LinearFixer {
               ClockMode clock);
 
   // `used[i]` non-zero for satellites in the fix, with weight w[i] and pseudorange error e[i].
-  // `with_dops` adds HDOP/PDOP (a second factorisation when weights are not all equal).
+  // `with_dops` adds HDOP/PDOP (a second accumulation when weights are not all equal). With
+  // `residuals` (one per satellite), the used satellites' post-fit residuals e_i - H_i dx are
+  // written there (for RAIM).
   LinearFix solve(const std::uint8_t* used, const double* weight, const double* error,
-                  bool with_dops = true) const;
+                  bool with_dops = true, double* residuals = nullptr) const;
 
-  std::size_t satellites() const { return los_.size(); }
+  std::size_t satellites() const { return rows_.size(); }
 
-  // Per-thread memo of factorised normal matrices keyed by the set of used satellites. Exact
-  // reuse: with weights that depend on the satellite only (1, or its elevation, the same for
-  // every cell of a layer), the normal matrix and the DOPs depend on nothing but the set.
-  class Cache {
-   public:
-    explicit Cache(std::size_t max_entries = 4096) : max_entries_(max_entries) {}
-    std::size_t hits = 0, misses = 0;
-
-   private:
-    friend class LinearFixer;
-    struct Entry {
-      bool ok = false;
-      int states = 0;
-      std::array<std::int8_t, 3 + kMaxSystems> map{};
-      double factor[3 + kMaxSystems][3 + kMaxSystems] = {};  // Cholesky factor, solver layout
-      double hdop = 0, pdop = 0;
-    };
-    std::size_t max_entries_;
-    std::unordered_map<std::uint64_t, Entry> entries_;
+  // One satellite's design row: u = -line of sight (ENU), and its clock slot (kMaxSystems when
+  // no clock is estimated for it).
+  struct Row {
+    double u[3];
+    int system;
   };
 
-  // As solve(), for at most 64 satellites with per-satellite weights `weight` fixed for the
-  // layer; factorisations are memoised in `cache` (one per thread).
-  // With `residuals` (one per satellite), the used satellites' post-fit residuals
-  // e_i - H_i dx are written there (for RAIM).
-  LinearFix solve_cached(const std::uint8_t* used, const double* weight, const double* error,
-                         Cache& cache, double* residuals = nullptr) const;
-
  private:
-  std::vector<Eigen::Vector3d> los_;
-  std::vector<int> column_;  // clock column of each satellite's system (3..), or -1
-  int n_clock_columns_ = 0;
+  template <bool kWithError>
+  void accumulate(const std::uint8_t* used, const double* weight, const double* error,
+                  void* sums) const;
+  void write_residuals(const void* sums, const double* dp, const std::uint8_t* used,
+                       const double* error, double* residuals) const;
+
+  std::vector<Row> rows_;                 // per satellite, in the caller's order
+  std::vector<Row> sorted_;               // the same rows grouped by constellation
+  std::vector<int> order_;                // sorted_[j] is rows_[order_[j]]
+  std::vector<std::size_t> group_begin_;  // constellation groups of sorted_, plus the end
   ClockMode clock_;
 };
 

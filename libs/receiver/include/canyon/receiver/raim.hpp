@@ -21,6 +21,6 @@ struct RaimFix {
 
 // `used` (one flag per satellite) is updated: excluded satellites are cleared.
 RaimFix raim_fix(const LinearFixer& fixer, std::uint8_t* used, const double* weight,
-                 const double* error, LinearFixer::Cache& cache, const RaimOptions& options);
+                 const double* error, const RaimOptions& options);
 
 }  // namespace canyon::receiver
