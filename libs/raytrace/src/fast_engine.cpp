@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "canyon/raytrace/engine.hpp"
+#include "shadow_raster.hpp"
 
 namespace canyon::raytrace {
 namespace {
@@ -21,22 +22,45 @@ struct Candidate {
   Vec3 point;
 };
 
-// Image-method geometry for one wall; false when the wall cannot host the reflection.
-bool reflect(const Wall& w, const Vec3& r, const Vec3& s, Candidate& out) {
-  const double dr = (r.head<2>() - w.a).dot(w.normal);
-  if (dr <= 0) return false;
-  const double ds = (s.head<2>() - w.a).dot(w.normal);
-  if (ds <= 0) return false;
-  Vec3 mirrored = s;
-  mirrored.head<2>() -= 2.0 * ds * w.normal;
-  const double t = dr / (dr + ds);
-  const Vec3 p = r + t * (mirrored - r);
-  if (p.z() < w.base || p.z() > w.top) return false;
+// One wall seen from one satellite: what the image method needs that does not depend on the
+// receiver (the mirrored satellite, its distance from the wall plane), laid out for the
+// candidate loop.
+struct WallImage {
+  Vec2 a, normal, edge_scaled;  // edge_scaled = (b - a) / |b - a|^2
+  Vec3 mirrored;                // the satellite mirrored in the wall's plane
+  double ds;                    // satellite's distance in front of the wall plane (> 0)
+  double base, top;
+  int wall;
+};
+
+WallImage make_image(const Wall& w, int index, const Vec3& s) {
+  WallImage im;
+  im.a = w.a;
+  im.normal = w.normal;
   const Vec2 edge = w.b - w.a;
-  const double u = (p.head<2>() - w.a).dot(edge) / edge.squaredNorm();
+  im.edge_scaled = edge / edge.squaredNorm();
+  im.ds = (s.head<2>() - w.a).dot(w.normal);
+  im.mirrored = s;
+  im.mirrored.head<2>() -= 2.0 * im.ds * w.normal;
+  im.base = w.base;
+  im.top = w.top;
+  im.wall = index;
+  return im;
+}
+
+// Image-method geometry for one wall; false when the wall cannot host the reflection.
+// `direct_length` = |s - r|.
+bool reflect(const WallImage& w, const Vec3& r, double direct_length, Candidate& out) {
+  const double dr = (r.head<2>() - w.a).dot(w.normal);
+  if (dr <= 0 || w.ds <= 0) return false;
+  const double t = dr / (dr + w.ds);
+  const Vec3 p = r + t * (w.mirrored - r);
+  if (p.z() < w.base || p.z() > w.top) return false;
+  const double u = (p.head<2>() - w.a).dot(w.edge_scaled);
   if (u < 0 || u > 1) return false;
-  out.extra = (mirrored - r).norm() - (s - r).norm();
+  out.extra = (w.mirrored - r).norm() - direct_length;
   out.point = p;
+  out.wall = w.wall;
   return true;
 }
 
@@ -55,8 +79,12 @@ class FastEngine final : public Engine {
       out.cls = SignalClass::BLOCKED;
       return out;
     }
+    std::vector<WallImage> images;
+    images.reserve(scene_.walls().size());
+    for (std::size_t i = 0; i < scene_.walls().size(); ++i)
+      images.push_back(make_image(scene_.walls()[i], static_cast<int>(i), s));
     Hints hints;
-    return trace_outside(r, s, all_walls_, hints);
+    return trace_outside(r, s, images, all_walls_, hints, detail::DirectState::Uncertain);
   }
 
   GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats) const override {
@@ -71,8 +99,17 @@ class FastEngine final : public Engine {
     const int tiles_x = (grid.nx + kTile - 1) / kTile, tiles_y = (grid.ny + kTile - 1) / kTile;
     const long tiles = static_cast<long>(tiles_x) * tiles_y;
     std::vector<std::vector<int>> tile_walls(static_cast<std::size_t>(tiles));
+    // The direct path of every cell from the satellites' shadow rasters; only cells on a shadow
+    // edge get the exact segment test.
+    std::vector<std::vector<detail::DirectState>> direct(sats.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long s = 0; s < static_cast<long>(sats.size()); ++s) {
+      direct[static_cast<std::size_t>(s)] =
+          detail::direct_shadow_raster(scene_, grid, sats[static_cast<std::size_t>(s)]);
+    }
+    std::vector<WallImage> images;
     for (std::size_t s = 0; s < sats.size(); ++s) {
-      bin_walls(grid, sats[s], tiles_x, tiles_y, tile_walls);
+      bin_walls(grid, sats[s], tiles_x, tiles_y, tile_walls, images);
 #pragma omp parallel for schedule(dynamic, 1)
       for (long t = 0; t < tiles; ++t) {
         const int i0 = static_cast<int>(t % tiles_x) * kTile;
@@ -84,7 +121,8 @@ class FastEngine final : public Engine {
           for (int i = i0; i < i1; ++i) {
             const std::size_t c = static_cast<std::size_t>(j) * grid.nx + i;
             if (out.inside[c]) continue;
-            const TraceResult tr = trace_outside(grid.cell(i, j), sats[s], walls, hints);
+            const TraceResult tr =
+                trace_outside(grid.cell(i, j), sats[s], images, walls, hints, direct[s][c]);
             const std::size_t k = out.at(s, c);
             out.cls[k] = tr.cls;
             if (tr.reflection) {
@@ -105,8 +143,9 @@ class FastEngine final : public Engine {
   // so R = P - h * d'_xy / |d'_xy|: the wall segment swept along -d'_xy, a parallelogram. Its
   // bounding box, widened by a cell and 1 m for the parallax across the grid, selects the tiles.
   void bin_walls(const GridLayer& grid, const Vec3& sat, int tiles_x, int tiles_y,
-                 std::vector<std::vector<int>>& tile_walls) const {
+                 std::vector<std::vector<int>>& tile_walls, std::vector<WallImage>& images) const {
     for (auto& v : tile_walls) v.clear();
+    images.clear();
     const Vec3 centre(grid.x0 + 0.5 * grid.nx * grid.spacing,
                       grid.y0 + 0.5 * grid.ny * grid.spacing, grid.z);
     const Vec3 d = (sat - centre).normalized();
@@ -144,9 +183,12 @@ class FastEngine final : public Engine {
           std::min(tiles_x - 1, static_cast<int>(std::floor((hi.x() + margin - grid.x0) / tile_m)));
       const int ty1 =
           std::min(tiles_y - 1, static_cast<int>(std::floor((hi.y() + margin - grid.y0) / tile_m)));
+      if (tx0 > tx1 || ty0 > ty1) continue;
+      const int image = static_cast<int>(images.size());
+      images.push_back(make_image(w, static_cast<int>(wi), sat));
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) {
-          tile_walls[static_cast<std::size_t>(ty) * tiles_x + tx].push_back(static_cast<int>(wi));
+          tile_walls[static_cast<std::size_t>(ty) * tiles_x + tx].push_back(image);
         }
       }
     }
@@ -157,19 +199,26 @@ class FastEngine final : public Engine {
     int direct = -1, leg1 = -1, leg2 = -1;
   };
 
-  // The receiver is known to be outside every building.
-  TraceResult trace_outside(const Vec3& r, const Vec3& s, const std::vector<int>& walls,
-                            Hints& hints) const {
+  // The receiver is known to be outside every building. `direct_state` is the shadow raster's
+  // answer for the direct path; the exact test runs only when it is Uncertain (so blocked_by is
+  // only known then: grid results do not keep it).
+  // `walls` indexes `images` (the satellite's wall images).
+  TraceResult trace_outside(const Vec3& r, const Vec3& s, const std::vector<WallImage>& images,
+                            const std::vector<int>& walls, Hints& hints,
+                            detail::DirectState direct_state) const {
     TraceResult out;
-    out.blocked_by = scene_.segment_blocked(r, s, hints.direct);
+    bool direct = direct_state == detail::DirectState::Visible;
+    if (direct_state == detail::DirectState::Uncertain) {
+      out.blocked_by = scene_.segment_blocked(r, s, hints.direct);
+      direct = out.blocked_by < 0;
+    }
     thread_local std::vector<Candidate> candidates;
     candidates.clear();
     Candidate c;
+    const double direct_length = (s - r).norm();
     for (int wi : walls) {
-      if (reflect(scene_.walls()[static_cast<std::size_t>(wi)], r, s, c)) {
-        c.wall = wi;
+      if (reflect(images[static_cast<std::size_t>(wi)], r, direct_length, c))
         candidates.push_back(c);
-      }
     }
     std::sort(candidates.begin(), candidates.end(),
               [](const Candidate& a, const Candidate& b) { return a.extra < b.extra; });
@@ -183,7 +232,6 @@ class FastEngine final : public Engine {
       out.reflection = Reflection{cand.wall, cand.point, cand.extra};
       break;
     }
-    const bool direct = out.blocked_by < 0;
     out.cls = direct ? (out.reflection ? SignalClass::MULTIPATH : SignalClass::LOS)
                      : (out.reflection ? SignalClass::NLOS : SignalClass::BLOCKED);
     return out;

@@ -1,0 +1,140 @@
+// The fast engine's direct-path shadow raster against the exact segment test, cell by cell:
+// every cell the raster calls Visible or Blocked must get that answer from
+// Scene::segment_blocked (the brute-force reference here: one exact 2.5D test per cell), with
+// no exception. Uncertain cells (within 1e-5 m of a shadow edge, or rows through a projected
+// vertex) go to the exact test in the engine, so they cannot disagree; the test also bounds
+// their share, since a raster that leaves everything Uncertain would be correct and useless.
+#include "shadow_raster.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/geo/ellipsoid.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+#include "canyon/raytrace/scene_frame.hpp"
+#include "test_data.hpp"
+
+using namespace canyon;
+using namespace canyon::raytrace;
+using detail::DirectState;
+
+namespace {
+
+struct Tally {
+  std::size_t cells = 0, uncertain = 0, wrong = 0, blocked = 0;
+};
+
+void compare(const Scene& scene, const GridLayer& g, const Vec3& sat, Tally& t) {
+  const auto state = detail::direct_shadow_raster(scene, g, sat);
+  ASSERT_EQ(state.size(), g.size());
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const Vec3 r = g.cell(i, j);
+      if (scene.prism_containing(r) >= 0) continue;  // receivers inside trace nothing
+      const DirectState s = state[static_cast<std::size_t>(j) * g.nx + i];
+      ++t.cells;
+      if (s == DirectState::Uncertain) {
+        ++t.uncertain;
+        continue;
+      }
+      const bool blocked = scene.segment_blocked(r, sat) >= 0;
+      t.blocked += blocked;
+      if (blocked != (s == DirectState::Blocked)) {
+        if (++t.wrong <= 5) {
+          ADD_FAILURE() << "cell " << i << "," << j << " z " << g.z << ": raster says "
+                        << (s == DirectState::Blocked ? "blocked" : "visible");
+        }
+      }
+    }
+  }
+}
+
+city::Building box(const std::string& id, double x0, double y0, double x1, double y1, double top,
+                   double base = 0) {
+  city::Building b;
+  b.id = id;
+  b.footprint.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  b.base_m = base;
+  b.top_m = top;
+  return b;
+}
+
+}  // namespace
+
+// Every satellite above 5 deg at 14:00Z over 200 x 200 m of the shared Manhattan model at 1 m,
+// at street level, 30 m and 60 m.
+TEST(ShadowRaster, AgreesWithTheExactTestOnManhattan) {
+  const auto model = city::load_city({test::shared("city/manhattan_ues_osm.geojson")});
+  const Scene scene(model);
+  GridLayer g;
+  g.spacing = 1.0;
+  g.nx = g.ny = 200;
+  g.x0 = 588110.0;
+  g.y0 = 4514560.0;
+  const SceneFrame frame(model.crs, g.x0 + 100, g.y0 + 100, 0.0);
+  gnss::NavigationSet nav;
+  const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
+  gnss::load_nav_file(nav, test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"), t);
+  nav.finalize();
+  gnss::SkyQuery q;
+  q.time = t;
+  q.observer = frame.origin_geodetic();
+  q.mask_deg = 5;
+  std::vector<Vec3> sats;
+  for (const auto& s : gnss::compute_sky(nav, q).satellites)
+    sats.push_back(frame.from_ecef(s.state.position));
+  ASSERT_GE(sats.size(), 20u);
+  Tally tally;
+  for (double z : {2.0, 30.0, 60.0}) {
+    g.z = z;
+    for (const Vec3& s : sats) compare(scene, g, s, tally);
+  }
+  EXPECT_EQ(tally.wrong, 0u);
+  EXPECT_GT(tally.blocked, tally.cells / 10);  // street canyons: plenty of shadow
+  // Edges are 1-D: the 1e-5 m band holds almost no cell centres; rows through a projected
+  // vertex hold more. Measured: see the printout (bound set well above it).
+  EXPECT_LT(tally.uncertain, tally.cells / 20);
+  std::printf("shadow raster: %zu cells x satellites, %.2f %% uncertain, %.1f %% blocked\n",
+              tally.cells, 100.0 * tally.uncertain / tally.cells,
+              100.0 * tally.blocked / tally.cells);
+}
+
+// Synthetic cases: a courtyard building (a hole), an elevated deck (base above the layer: its
+// shadow starts away from its footprint and receivers under it lose the sky above it), a
+// layer cutting through a building, grid-aligned edges that put cell centres exactly on shadow
+// lines, and low and high satellites in several azimuths.
+TEST(ShadowRaster, AgreesWithTheExactTestOnSyntheticBuildings) {
+  city::CityModel model;
+  model.crs = geo::Crs::from_epsg(32618);
+  city::Building court = box("court", 10, 10, 50, 50, 40);
+  court.footprint.holes = {{{20, 20}, {20, 40}, {40, 40}, {40, 20}}};  // clockwise
+  model.buildings = {court, box("deck", 60, 0, 70, 80, 12, 8),
+                     box("tower", 75.5, 60.25, 90, 75, 90)};
+  const Scene scene(model);
+  GridLayer g;
+  g.spacing = 0.5;
+  g.nx = g.ny = 240;
+  g.x0 = -10;
+  g.y0 = -10;
+  Tally tally;
+  for (double z : {0.0, 5.0, 10.0, 40.0}) {
+    g.z = z;
+    for (double az : {0.0, 37.0, 90.0, 135.0, 200.0, 270.0, 315.0}) {
+      for (double el : {8.0, 30.0, 60.0, 89.0}) {
+        const double a = az * geo::kDegToRad, e = el * geo::kDegToRad;
+        const Vec3 c(50, 50, z);
+        const Vec3 sat =
+            c + 2.0e7 * Vec3(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
+        compare(scene, g, sat, tally);
+      }
+    }
+  }
+  EXPECT_EQ(tally.wrong, 0u);
+  EXPECT_GT(tally.blocked, tally.cells / 20);
+  EXPECT_LT(tally.uncertain, tally.cells / 10);
+  std::printf("synthetic: %zu cells x satellites, %.2f %% uncertain\n", tally.cells,
+              100.0 * tally.uncertain / tally.cells);
+}
