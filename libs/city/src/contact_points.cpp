@@ -14,8 +14,25 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 struct Segment {
   K::Segment_2 seg;
-  int building;  // index among the standing buildings
+  double ax, ay, bx, by;  // the same, as doubles for the floating-point filter
+  int building;           // index among the standing buildings
 };
+
+// Squared distance from (x, y) to the segment, in double precision.
+double squared_distance(const Segment& s, double x, double y) {
+  const double dx = s.bx - s.ax, dy = s.by - s.ay;
+  const double px = x - s.ax, py = y - s.ay;
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0 ? (px * dx + py * dy) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  const double ex = px - t * dx, ey = py - t * dy;
+  return ex * ex + ey * ey;
+}
+
+// Whether a double-precision squared distance d2 decides "d2 <= r2" for sure: its rounding
+// error is far below 1e-6 m^2 for map coordinates (differences of UTM coordinates are exact to
+// ~1e-9 m), so only distances within that band of the radius go to CGAL's exact predicate.
+constexpr double kFilterBand = 1e-6;
 struct Corner {
   K::Point_2 p;
   int building;
@@ -63,7 +80,8 @@ ContactPointIndex::ContactPointIndex(const CityModel& model, double z, double bu
       for (std::size_t i = 0; i < ring.size(); ++i) {
         const Point2& a = ring[i];
         const Point2& c = ring[(i + 1) % ring.size()];
-        m.segments.push_back({K::Segment_2(K::Point_2(a.x, a.y), K::Point_2(c.x, c.y)), standing});
+        m.segments.push_back({K::Segment_2(K::Point_2(a.x, a.y), K::Point_2(c.x, c.y)), a.x, a.y,
+                              c.x, c.y, standing});
         m.corners.push_back({K::Point_2(a.x, a.y), standing});
         x0 = std::min(x0, a.x), y0 = std::min(y0, a.y);
         x1 = std::max(x1, a.x), y1 = std::max(y1, a.y);
@@ -121,7 +139,12 @@ int ContactPointIndex::count(double x, double y, double r, ContactMethod method)
         for (int s : m.seg_buckets[cell]) {
           const Segment& seg = m.segments[static_cast<std::size_t>(s)];
           if (seen(seg.building)) continue;
-          if (within(p, seg.seg, r2) != CGAL::LARGER) found.push_back(seg.building);
+          const double d2 = squared_distance(seg, x, y);
+          const double band = kFilterBand * (1.0 + r2);
+          const bool hit = d2 < r2 - band   ? true
+                           : d2 > r2 + band ? false
+                                            : within(p, seg.seg, r2) != CGAL::LARGER;
+          if (hit) found.push_back(seg.building);
         }
       } else {
         for (int c : m.corner_buckets[cell]) {
