@@ -3,13 +3,23 @@
 # (default: the demo store, 2 m; pass a 1 m store to get 0.79 M-cell layers), once with random
 # start/destination pairs and once with every start at one of 5 depots (shortest-path trees vs
 # a search per request, in the same run). Also `canyon gridbench` on the shared Moving AI maps.
-# Usage: bench/plan_bench.sh [build/release/canyon] [STORE]   (from the repository root)
+# Usage: bench/plan_bench.sh [build/release/canyon] [STORE] [RESOLUTION_M]   (from the repository
+# root). A missing STORE is mapped first from jobs/demo.toml, at RESOLUTION_M when given (0.88 m
+# gives 1066 x 959 = 1.02 M cells per layer, the issue's "1 M-cell layer set").
 set -euo pipefail
 canyon="${1:-build/release/canyon}"
 store="${2:-build/demo-store}"
+resolution="${3:-}"
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-[ -f "$store/index.gpkg" ] || "$canyon" map jobs/demo.toml --store "$store" --no-progress >/dev/null
+trap 'rm -rf "$tmp" jobs/.bench-plan.toml' EXIT
+if [ ! -f "$store/index.gpkg" ]; then
+  job=jobs/demo.toml
+  if [ -n "$resolution" ]; then
+    sed "s/^resolution_m = .*/resolution_m = $resolution/" jobs/demo.toml >jobs/.bench-plan.toml
+    job=jobs/.bench-plan.toml
+  fi
+  "$canyon" map "$job" --store "$store" --no-progress >/dev/null
+fi
 mask=$(ls "$store"/mosaics/*/h002m/mask.vrt | head -1)
 python3 - "$mask" "$tmp" <<'PY'
 import math, random, subprocess, sys

@@ -205,6 +205,55 @@ TEST(ShortestPathTree, RoutesCostWhatASearchFinds) {
   EXPECT_GT(compared, 150);
 }
 
+// Landmarks derive the tree towards a landmark from the tree from it (per-step cost): a route's
+// reverse costs the same but for the CP of its two ends, so
+//   cost(v -> L) = cost(L -> v) - ka mu CP(v) + ka mu CP(L)
+// at every cell. Checked against a second Dijkstra in the other direction, on every cell of
+// random grids; the per-metre variant breaks the identity (which is why it keeps two trees).
+TEST(ShortestPathTree, ReverseTreeIsTheForwardTreeShiftedByEndCosts) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0, 1);
+  long compared = 0, per_metre_differs = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    plan::Grid g;
+    g.width = 60;
+    g.height = 45;
+    g.blocked.resize(g.size());
+    g.cost.resize(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      g.blocked[i] = u(rng) < 0.2;
+      g.cost[i] = static_cast<float>(std::floor(u(rng) * 6));
+    }
+    plan::CostModel m;
+    m.cell_m = 2;
+    m.ka = 0.7;
+    m.per_metre = trial >= 4;
+    const plan::Cell root{30, 22};
+    g.blocked[g.index(root)] = 0;
+    const plan::ShortestPathTree from(g, root, m, plan::TreeDirection::FromRoot);
+    const plan::ShortestPathTree to(g, root, m, plan::TreeDirection::ToRoot);
+    const double w = m.ka * m.mu;
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const plan::Cell c{x, y};
+        ASSERT_EQ(from.reaches(c), to.reaches(c));
+        if (!from.reaches(c)) continue;
+        const double shifted =
+            from.route(c).cost - w * g.cost[g.index(c)] + w * g.cost[g.index(root)];
+        const double back = to.route(c).cost;
+        if (m.per_metre) {
+          per_metre_differs += std::abs(shifted - back) > 1e-6;
+          continue;
+        }
+        EXPECT_NEAR(shifted, back, 1e-9 * std::max(1.0, back)) << x << "," << y;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 4000);
+  EXPECT_GT(per_metre_differs, 100);
+}
+
 TEST(Landmarks, AltBoundedSearchStaysOptimalAndExpandsLess) {
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> u(0, 1);

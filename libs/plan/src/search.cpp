@@ -5,18 +5,12 @@
 #include <limits>
 
 #include "canyon/plan/landmarks.hpp"
+#include "grid_moves.hpp"
 
 namespace canyon::plan {
 namespace {
 
-constexpr double kSqrt2 = 1.4142135623730951;
-
-struct Move {
-  int dx, dy;
-  double length;  // in cells
-};
-constexpr Move kMoves[8] = {{1, 0, 1},      {-1, 0, 1},      {0, 1, 1},       {0, -1, 1},
-                            {1, 1, kSqrt2}, {1, -1, kSqrt2}, {-1, 1, kSqrt2}, {-1, -1, kSqrt2}};
+using detail::kSqrt2;
 
 double octile(int dx, int dy) {
   dx = std::abs(dx), dy = std::abs(dy);
@@ -25,34 +19,36 @@ double octile(int dx, int dy) {
 
 }  // namespace
 
+Searcher::Searcher() = default;
+Searcher::~Searcher() = default;
+Searcher::Searcher(Searcher&&) noexcept = default;
+Searcher& Searcher::operator=(Searcher&&) noexcept = default;
+
 SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const CostModel& m,
                               const Landmarks* landmarks) {
   SearchResult out;
   if (!grid.free(start) || !grid.free(goal)) return out;
   const std::size_t n = grid.size();
-  if (g_.size() != n) {
-    g_.assign(n, 0);
-    parent_.assign(n, 0);
-    stamp_.assign(n, 0);
-    closed_.assign(n, 0);
+  if (node_.size() != n) {
+    node_.assign(n, Node{});
     generation_ = 0;
   }
-  if (++generation_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+  // A node's stamp is 2 * generation while open, + 1 once closed; older stamps mean unseen.
+  if (++generation_ >= 0x7fffffffu) {
+    for (Node& v : node_) v.stamp = 0;
     generation_ = 1;
   }
+  const unsigned open_stamp = 2 * generation_, closed_stamp = open_stamp + 1;
   const bool with_cost = m.ka > 0 && !grid.cost.empty();
   // Least cost of a metre of route: the distance term alone (the CP term is >= 0).
   const double per_cell = (with_cost ? 1.0 - m.ka : 1.0) * m.cell_m;
   const std::size_t goal_cell = grid.index(goal);
-  const auto h = [&](int x, int y) {
-    if (landmarks && m.heuristic == Heuristic::Octile) {
-      return std::max(per_cell * octile(goal.x - x, goal.y - y),
-                      landmarks->lower_bound(grid.index({x, y}), goal_cell));
-    }
+  const auto h = [&](int x, int y, std::size_t k) {
     switch (m.heuristic) {
-      case Heuristic::Octile:
-        return per_cell * octile(goal.x - x, goal.y - y);
+      case Heuristic::Octile: {
+        const double o = per_cell * octile(goal.x - x, goal.y - y);
+        return landmarks ? std::max(o, landmarks->lower_bound(k, goal_cell)) : o;
+      }
       case Heuristic::Manhattan:
         return per_cell * (std::abs(goal.x - x) + std::abs(goal.y - y));
       case Heuristic::None:
@@ -60,51 +56,65 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
     }
     return 0.0;
   };
-  const auto greater = [](const Entry& a, const Entry& b) { return a.f > b.f; };
-  heap_.clear();
-  const unsigned s = static_cast<unsigned>(grid.index(start));
-  const unsigned goal_index = static_cast<unsigned>(grid.index(goal));
-  g_[s] = 0;
-  stamp_[s] = generation_;
-  closed_[s] = 0;
-  parent_[s] = s;
-  heap_.push_back({h(start.x, start.y), s});
+  const auto s = static_cast<unsigned>(grid.index(start));
+  const auto goal_index = static_cast<unsigned>(goal_cell);
   const int w = grid.width;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), greater);
-    const Entry e = heap_.back();
-    heap_.pop_back();
-    if (closed_[e.node]) continue;  // a stale entry (lazy deletion)
-    closed_[e.node] = 1;
-    ++out.expanded;
-    if (e.node == goal_index) break;
-    const int x = static_cast<int>(e.node % static_cast<unsigned>(w));
-    const int y = static_cast<int>(e.node / static_cast<unsigned>(w));
-    const double g = g_[e.node];
-    for (const Move& mv : kMoves) {
-      if (!grid.can_move({x, y}, mv.dx, mv.dy)) continue;
-      const Cell next{x + mv.dx, y + mv.dy};
-      const unsigned k = static_cast<unsigned>(grid.index(next));
-      const bool seen = stamp_[k] == generation_;
-      if (seen && closed_[k]) continue;
-      const double len = mv.length * m.cell_m;
-      const double step = with_cost ? step_cost(m, len, grid.cost[k]) : len;
-      const double ng = g + step;
-      if (seen && ng >= g_[k]) continue;
-      if (!seen) {
-        stamp_[k] = generation_;
-        closed_[k] = 0;
+  const detail::MoveOffsets offsets(w);
+  double step_of_move[8];
+  for (int i = 0; i < 8; ++i) step_of_move[i] = detail::kMoveLength[i] * m.cell_m;
+  const float* cost = with_cost ? grid.cost.data() : nullptr;
+  // An infinite bound at the start (ALT: a landmark reaches one end but not the other) means the
+  // goal is unreachable: no search.
+  const double h_start = h(start.x, start.y, s);
+  if (!std::isfinite(h_start)) return out;
+  const auto run = [&](auto& open) {
+    node_[s] = {0.0, h_start, s, open_stamp};
+    open.push(node_[s].h, s);
+    while (!open.empty()) {
+      const unsigned u = open.pop().second;
+      Node& nu = node_[u];
+      if (nu.stamp == closed_stamp) continue;  // a stale entry (lazy deletion)
+      nu.stamp = closed_stamp;
+      ++out.expanded;
+      if (u == goal_index) break;
+      const int x = static_cast<int>(u % static_cast<unsigned>(w));
+      const int y = static_cast<int>(u / static_cast<unsigned>(w));
+      const double g = nu.g;
+      unsigned moves = detail::allowed_moves(grid, offsets, u, x, y);
+      while (moves) {
+        const int i = __builtin_ctz(moves);
+        moves &= moves - 1;
+        const auto k = static_cast<unsigned>(static_cast<long>(u) + offsets.d[i]);
+        Node& nk = node_[k];
+        if (nk.stamp == closed_stamp) continue;
+        const double len = step_of_move[i];
+        const double ng = g + (cost ? step_cost(m, len, cost[k]) : len);
+        if (nk.stamp == open_stamp) {
+          if (ng >= nk.g) continue;
+        } else {
+          nk.h = h(x + detail::kMoveDx[i], y + detail::kMoveDy[i], k);
+        }
+        nk.g = ng;
+        nk.parent = u;
+        nk.stamp = open_stamp;
+        open.push(ng + nk.h, k);
       }
-      g_[k] = ng;
-      parent_[k] = e.node;
-      heap_.push_back({ng + h(next.x, next.y), k});
-      std::push_heap(heap_.begin(), heap_.end(), greater);
     }
+  };
+  // The octile bound (alone or with landmarks) and none are consistent: f never decreases, so
+  // the monotone radix heap applies. The paper's Manhattan bound is not: a 4-ary heap.
+  if (m.heuristic == Heuristic::Manhattan) {
+    detail::QuadHeap heap(heap_);
+    run(heap);
+  } else {
+    if (!radix_) radix_ = std::make_unique<detail::RadixHeap>();
+    radix_->clear();
+    run(*radix_);
   }
-  if (stamp_[goal_index] != generation_ || !closed_[goal_index]) return out;
+  if (node_[goal_index].stamp != closed_stamp) return out;
   out.found = true;
-  out.cost = g_[goal_index];
-  for (unsigned k = goal_index;; k = parent_[k]) {
+  out.cost = node_[goal_index].g;
+  for (unsigned k = goal_index;; k = node_[k].parent) {
     out.path.push_back({static_cast<int>(k % static_cast<unsigned>(w)),
                         static_cast<int>(k / static_cast<unsigned>(w))});
     if (k == s) break;

@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
+
+#include "grid_moves.hpp"
 
 namespace canyon::plan {
-namespace {
-constexpr double kSqrt2 = 1.4142135623730951;
-}
 
 ShortestPathTree::ShortestPathTree(const Grid& g, Cell root, const CostModel& m,
                                    TreeDirection direction)
@@ -18,38 +16,37 @@ ShortestPathTree::ShortestPathTree(const Grid& g, Cell root, const CostModel& m,
   next_.assign(g.size(), 0);
   if (!g.free(root)) return;
   const bool with_cost = m.ka > 0 && !g.cost.empty();
-  using Entry = std::pair<double, unsigned>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const float* cp = with_cost ? g.cost.data() : nullptr;
+  detail::RadixHeap open;  // Dijkstra's keys never decrease
   const auto r = static_cast<unsigned>(g.index(root));
   cost_[r] = 0;
   next_[r] = r;
-  open.push({0, r});
+  open.push(0, r);
   std::vector<unsigned char> done(g.size(), 0);
+  const detail::MoveOffsets offsets(g.width);
+  double len[8];
+  for (int i = 0; i < 8; ++i) len[i] = detail::kMoveLength[i] * m.cell_m;
+  const bool from_root = direction == TreeDirection::FromRoot;
   while (!open.empty()) {
-    const auto [c, u] = open.top();
-    open.pop();
+    const auto [c, u] = open.pop();
     if (done[u]) continue;
     done[u] = 1;
     ++expanded_;
     const int x = static_cast<int>(u % static_cast<unsigned>(g.width));
     const int y = static_cast<int>(u / static_cast<unsigned>(g.width));
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        if (!dx && !dy) continue;
-        // The corner rule is symmetric: the same two cells guard n -> u and u -> n.
-        if (!g.can_move({x, y}, dx, dy)) continue;
-        const Cell n{x + dx, y + dy};
-        const auto k = static_cast<unsigned>(g.index(n));
-        if (done[k]) continue;
-        const double len = (dx && dy ? kSqrt2 : 1.0) * m.cell_m;
-        // From the root the move enters n; towards it the move n -> u enters u.
-        const std::size_t entered = direction == TreeDirection::FromRoot ? k : u;
-        const double step = with_cost ? step_cost(m, len, g.cost[entered]) : len;
-        if (c + step < cost_[k]) {
-          cost_[k] = c + step;
-          next_[k] = u;
-          open.push({cost_[k], k});
-        }
+    // The corner rule is symmetric: the same two cells guard n -> u and u -> n.
+    unsigned moves = detail::allowed_moves(g, offsets, u, x, y);
+    while (moves) {
+      const int i = __builtin_ctz(moves);
+      moves &= moves - 1;
+      const auto k = static_cast<unsigned>(static_cast<long>(u) + offsets.d[i]);
+      if (done[k]) continue;
+      // From the root the move enters k; towards it the move k -> u enters u.
+      const double step = cp ? step_cost(m, len[i], cp[from_root ? k : u]) : len[i];
+      if (c + step < cost_[k]) {
+        cost_[k] = c + step;
+        next_[k] = u;
+        open.push(cost_[k], k);
       }
     }
   }

@@ -20,11 +20,13 @@ class Landmarks {
 
   double lower_bound(std::size_t from, std::size_t to) const;
   const CostModel& model() const { return model_; }
-  std::size_t size() const { return from_.size(); }
+  std::size_t size() const { return count_; }
 
  private:
   CostModel model_;
-  std::vector<std::vector<double>> from_, to_;  // per landmark: cost(L, v), cost(v, L)
+  std::size_t count_ = 0;
+  // Per cell v, per landmark L: cost(L, v), cost(v, L).
+  std::vector<double> bounds_;
 };
 
 }  // namespace canyon::plan

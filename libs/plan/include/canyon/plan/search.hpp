@@ -1,5 +1,5 @@
 #pragma once
-// Grid search: A* with a binary heap on flat arrays (lazy deletion, no allocation per node,
+// Grid search: A* with a 4-ary heap on flat arrays (lazy deletion, no allocation per node,
 // buffers reused between searches by one Searcher), for the conventional cost (step length) and
 // the paper's proposed cost (eq. 11):
 //   step cost = (1 - ka) * |step| + ka * mu * CP(next)          (per step, the paper's)
@@ -9,6 +9,7 @@
 // distance (eq. 9, not admissible on 8-connected grids), or none (Dijkstra).
 // A Searcher is not thread-safe; use one per thread.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,24 +44,39 @@ struct SearchResult {
 };
 
 class Landmarks;
+namespace detail {
+struct OpenEntry {
+  double key;
+  unsigned node;
+};
+class RadixHeap;
+}  // namespace detail
 
 class Searcher {
  public:
+  Searcher();
+  ~Searcher();
+  Searcher(Searcher&&) noexcept;
+  Searcher& operator=(Searcher&&) noexcept;
+
   // `landmarks` (optional) must be built for the same grid and model: their ALT bound is
   // combined with the model's heuristic.
   SearchResult search(const Grid& grid, Cell start, Cell goal, const CostModel& model,
                       const Landmarks* landmarks = nullptr);
 
  private:
-  struct Entry {
-    double f;
-    unsigned node;
+  // Per-node state in one place: an expansion touches one 24-byte record per neighbour.
+  struct Node {
+    double g = 0;
+    double h = 0;  // the heuristic, computed once per search (ALT bounds read 2 cache lines)
+    unsigned parent = 0;
+    unsigned stamp = 0;  // 2 x generation of the last search that saw it, + 1 once closed
   };
-  std::vector<double> g_;
-  std::vector<unsigned> parent_;
-  std::vector<unsigned> stamp_;  // generation of the last search that touched the node
-  std::vector<unsigned char> closed_;
-  std::vector<Entry> heap_;
+  std::vector<Node> node_;
+  // Open lists, reused between searches: a radix heap for consistent heuristics, else a 4-ary
+  // heap.
+  std::unique_ptr<detail::RadixHeap> radix_;
+  std::vector<detail::OpenEntry> heap_;
   unsigned generation_ = 0;
 };
 
