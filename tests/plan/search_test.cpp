@@ -17,6 +17,27 @@
 
 using namespace canyon;
 
+namespace {
+
+// A random w x h grid: each cell blocked with probability p, then its cost from `cost(u)` with u
+// a uniform [0, 1) draw (in that order per cell: the tests' random sequences depend on it).
+template <class CostOf>
+plan::Grid random_grid(std::mt19937& rng, int w, int h, double p, CostOf cost) {
+  std::uniform_real_distribution<double> u(0, 1);
+  plan::Grid g;
+  g.width = w;
+  g.height = h;
+  g.blocked.resize(g.size());
+  g.cost.resize(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.blocked[i] = u(rng) < p;
+    g.cost[i] = static_cast<float>(cost([&] { return u(rng); }));
+  }
+  return g;
+}
+
+}  // namespace
+
 TEST(GridSearch, ConventionalMatchesMovingAiOptimalLengths) {
   plan::Searcher searcher;
   long problems = 0;
@@ -77,19 +98,12 @@ double dijkstra(const plan::Grid& g, plan::Cell s, plan::Cell t, const plan::Cos
 
 TEST(GridSearch, ProposedCostEqualsDijkstraOnRandomGrids) {
   std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
   plan::Searcher searcher;
   long compared = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    plan::Grid g;
-    g.width = 40 + trial % 7;
-    g.height = 35 + trial % 5;
-    g.blocked.resize(g.size());
-    g.cost.resize(g.size());
-    std::uniform_real_distribution<double> u(0, 1);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.blocked[i] = u(rng) < 0.25;
-      g.cost[i] = static_cast<float>(std::floor(u(rng) * 6));  // CP 0..5
-    }
+    plan::Grid g = random_grid(rng, 40 + trial % 7, 35 + trial % 5, 0.25,
+                               [](auto next) { return std::floor(next() * 6); });  // CP 0..5
     plan::CostModel m;
     m.cell_m = 2.0;
     m.ka = 0.7;
@@ -168,15 +182,7 @@ TEST(ShortestPathTree, RoutesCostWhatASearchFinds) {
   plan::Searcher searcher;
   long compared = 0;
   for (int trial = 0; trial < 12; ++trial) {
-    plan::Grid g;
-    g.width = 50;
-    g.height = 40;
-    g.blocked.resize(g.size());
-    g.cost.resize(g.size());
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.blocked[i] = u(rng) < 0.2;
-      g.cost[i] = static_cast<float>(std::floor(u(rng) * 5));
-    }
+    plan::Grid g = random_grid(rng, 50, 40, 0.2, [](auto next) { return std::floor(next() * 5); });
     plan::CostModel m;
     m.cell_m = 1.5;
     m.ka = trial % 3 == 0 ? 0.0 : 0.7;  // conventional and proposed
@@ -215,15 +221,7 @@ TEST(ShortestPathTree, ReverseTreeIsTheForwardTreeShiftedByEndCosts) {
   std::uniform_real_distribution<double> u(0, 1);
   long compared = 0, per_metre_differs = 0;
   for (int trial = 0; trial < 6; ++trial) {
-    plan::Grid g;
-    g.width = 60;
-    g.height = 45;
-    g.blocked.resize(g.size());
-    g.cost.resize(g.size());
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.blocked[i] = u(rng) < 0.2;
-      g.cost[i] = static_cast<float>(std::floor(u(rng) * 6));
-    }
+    plan::Grid g = random_grid(rng, 60, 45, 0.2, [](auto next) { return std::floor(next() * 6); });
     plan::CostModel m;
     m.cell_m = 2;
     m.ka = 0.7;
@@ -260,15 +258,8 @@ TEST(Landmarks, AltBoundedSearchStaysOptimalAndExpandsLess) {
   plan::Searcher searcher;
   long plain = 0, alt = 0, compared = 0;
   for (int trial = 0; trial < 6; ++trial) {
-    plan::Grid g;
-    g.width = 90;
-    g.height = 70;
-    g.blocked.resize(g.size());
-    g.cost.resize(g.size());
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      g.blocked[i] = u(rng) < 0.2;
-      g.cost[i] = static_cast<float>(std::floor(u(rng) * u(rng) * 8));
-    }
+    plan::Grid g =
+        random_grid(rng, 90, 70, 0.2, [](auto next) { return std::floor(next() * next() * 8); });
     plan::CostModel m;
     m.cell_m = 2;
     m.ka = 0.7;
