@@ -1,6 +1,7 @@
-// Error model + fix over a real ray-traced layer: the fast engine's classes and extra paths on a
-// 100 x 100 m patch of the Manhattan model at 2 m (street level), 32 satellites at
-// 2026-04-27T14:00Z, 10 deg mask; per cell: envelope lookups and the fix (error + HDOP/PDOP).
+// Error model + fix over a real ray-traced layer: the fast engine's classes and extra paths on
+// one map tile's worth of the Manhattan model (256 x 256 cells at 1 m, at 2 m above ground), 32
+// satellites at 2026-04-27T14:00Z, 10 deg mask; per cell: envelope lookups and the fix (error +
+// HDOP/PDOP).
 // Baseline in the same run: solve_fix (iterated Gauss-Newton). Run:
 // build/release/canyon_layer_fix_bench
 #include <benchmark/benchmark.h>
@@ -23,7 +24,7 @@ namespace {
 const std::string kData = CANYON_SHARED_DATASETS;
 
 struct Layer {
-  geo::Ecef truth;  // patch centre (the cells' own positions differ by < 100 m: negligible here)
+  geo::Ecef truth;  // patch centre (the cells' own positions differ by < 200 m: negligible here)
   std::vector<geo::Ecef> sats;
   std::vector<Eigen::Vector3d> los;
   std::vector<int> systems;
@@ -43,11 +44,11 @@ const Layer& layer() {
     const auto e = model.extent();
     raytrace::GridLayer g;
     g.spacing = 1.0;
-    g.nx = g.ny = 100;
-    g.x0 = 0.5 * (e.min_x + e.max_x) - 50;
-    g.y0 = 0.5 * (e.min_y + e.max_y) - 50;
+    g.nx = g.ny = 256;
+    g.x0 = 0.5 * (e.min_x + e.max_x) - 128;
+    g.y0 = 0.5 * (e.min_y + e.max_y) - 128;
     g.z = 2.0;
-    const raytrace::SceneFrame frame(model.crs, g.x0 + 50, g.y0 + 50, 0);
+    const raytrace::SceneFrame frame(model.crs, g.x0 + 128, g.y0 + 128, 0);
     const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
     gnss::NavigationSet nav;
     gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", t);

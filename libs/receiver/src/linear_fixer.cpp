@@ -178,7 +178,7 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
 
 LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
                          const std::vector<int>& system, ClockMode clock)
-    : rows_(los_enu.size()), clock_(clock) {
+    : rows_(los_enu.size()) {
   std::vector<int> systems;
   for (std::size_t i = 0; i < los_enu.size(); ++i) {
     Row& row = rows_[i];

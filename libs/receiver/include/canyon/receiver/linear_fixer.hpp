@@ -62,7 +62,6 @@ class LinearFixer {
   std::vector<Row> sorted_;               // the same rows grouped by constellation
   std::vector<int> order_;                // sorted_[j] is rows_[order_[j]]
   std::vector<std::size_t> group_begin_;  // constellation groups of sorted_, plus the end
-  ClockMode clock_;
 };
 
 }  // namespace canyon::receiver
