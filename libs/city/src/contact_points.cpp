@@ -5,6 +5,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -56,9 +57,12 @@ struct ContactPointIndex::Impl {
   std::size_t standing = 0;
   std::vector<Segment> segments;
   std::vector<Corner> corners;
-  // Per bucket: indices into segments / corners. A segment is listed in every bucket its
-  // bounding box overlaps.
-  std::vector<std::vector<int>> seg_buckets, corner_buckets;
+  // Per standing building: its segments segments[seg_begin[b] .. seg_begin[b + 1]) and its
+  // footprint's bounding box.
+  std::vector<int> seg_begin;
+  std::vector<std::array<double, 4>> box;  // x0, y0, x1, y1
+  // Per bucket: the buildings whose box overlaps it (walls), and the corners in it.
+  std::vector<std::vector<int>> building_buckets, corner_buckets;
 
   int bx(double x) const {
     return std::clamp(static_cast<int>(std::floor((x - min_x) / bucket)), 0, nx - 1);
@@ -76,6 +80,8 @@ ContactPointIndex::ContactPointIndex(const CityModel& model, double z, double bu
   int standing = 0;
   for (const Building& b : model.buildings) {
     if (!(b.base_m <= z && z < b.top_m)) continue;
+    m.seg_begin.push_back(static_cast<int>(m.segments.size()));
+    m.box.push_back({1e300, 1e300, -1e300, -1e300});
     const auto add_ring = [&](const Ring& ring) {
       for (std::size_t i = 0; i < ring.size(); ++i) {
         const Point2& a = ring[i];
@@ -85,6 +91,9 @@ ContactPointIndex::ContactPointIndex(const CityModel& model, double z, double bu
         m.corners.push_back({K::Point_2(a.x, a.y), standing});
         x0 = std::min(x0, a.x), y0 = std::min(y0, a.y);
         x1 = std::max(x1, a.x), y1 = std::max(y1, a.y);
+        auto& bb = m.box.back();
+        bb[0] = std::min(bb[0], a.x), bb[1] = std::min(bb[1], a.y);
+        bb[2] = std::max(bb[2], a.x), bb[3] = std::max(bb[3], a.y);
       }
     };
     add_ring(b.footprint.outer);
@@ -92,17 +101,18 @@ ContactPointIndex::ContactPointIndex(const CityModel& model, double z, double bu
     ++standing;
   }
   m.standing = static_cast<std::size_t>(standing);
+  m.seg_begin.push_back(static_cast<int>(m.segments.size()));
   if (m.segments.empty()) return;
   m.min_x = x0, m.min_y = y0;
   m.nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / bucket_m)));
   m.ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / bucket_m)));
-  m.seg_buckets.resize(static_cast<std::size_t>(m.nx) * static_cast<std::size_t>(m.ny));
-  m.corner_buckets.resize(m.seg_buckets.size());
-  for (std::size_t s = 0; s < m.segments.size(); ++s) {
-    const auto bb = m.segments[s].seg.bbox();
-    for (int j = m.by(bb.ymin()); j <= m.by(bb.ymax()); ++j)
-      for (int i = m.bx(bb.xmin()); i <= m.bx(bb.xmax()); ++i)
-        m.seg_buckets[static_cast<std::size_t>(j * m.nx + i)].push_back(static_cast<int>(s));
+  m.building_buckets.resize(static_cast<std::size_t>(m.nx) * static_cast<std::size_t>(m.ny));
+  m.corner_buckets.resize(m.building_buckets.size());
+  for (std::size_t b = 0; b < m.box.size(); ++b) {
+    const auto& bb = m.box[b];
+    for (int j = m.by(bb[1]); j <= m.by(bb[3]); ++j)
+      for (int i = m.bx(bb[0]); i <= m.bx(bb[2]); ++i)
+        m.building_buckets[static_cast<std::size_t>(j * m.nx + i)].push_back(static_cast<int>(b));
   }
   for (std::size_t c = 0; c < m.corners.size(); ++c) {
     const auto& p = m.corners[c].p;
@@ -128,34 +138,52 @@ int ContactPointIndex::count(double x, double y, double r, ContactMethod method)
   const K::Point_2 p(x, y);
   const K::FT r2 = r * r;
   const auto within = K().compare_squared_distance_2_object();
-  // Distinct buildings found so far: few per cell, so a small linear list beats a hash set.
-  thread_local std::vector<int> found;
-  found.clear();
-  const auto seen = [&](int b) { return std::find(found.begin(), found.end(), b) != found.end(); };
+  // Buildings already decided in this query (found or not): a per-thread stamp per building.
+  thread_local std::vector<unsigned> stamp;
+  thread_local unsigned generation = 0;
+  if (stamp.size() < m.standing) stamp.assign(m.standing, 0), generation = 0;
+  if (++generation == 0) std::fill(stamp.begin(), stamp.end(), 0), generation = 1;
+  const auto seen = [&](int b) { return stamp[static_cast<std::size_t>(b)] == generation; };
+  int found = 0;
   for (int j = m.by(qy0); j <= m.by(qy1); ++j) {
     for (int i = m.bx(qx0); i <= m.bx(qx1); ++i) {
       const std::size_t cell = static_cast<std::size_t>(j * m.nx + i);
       if (method == ContactMethod::ExactWalls) {
-        for (int s : m.seg_buckets[cell]) {
-          const Segment& seg = m.segments[static_cast<std::size_t>(s)];
-          if (seen(seg.building)) continue;
-          const double d2 = squared_distance(seg, x, y);
+        // Per building (once per query): its box first — farther than r means none of its
+        // walls is within r — then its walls until one is.
+        for (int b : m.building_buckets[cell]) {
+          if (seen(b)) continue;
+          stamp[static_cast<std::size_t>(b)] = generation;
+          const auto& bb = m.box[static_cast<std::size_t>(b)];
+          const double dx = std::max({bb[0] - x, 0.0, x - bb[2]});
+          const double dy = std::max({bb[1] - y, 0.0, y - bb[3]});
           const double band = kFilterBand * (1.0 + r2);
-          const bool hit = d2 < r2 - band   ? true
-                           : d2 > r2 + band ? false
-                                            : within(p, seg.seg, r2) != CGAL::LARGER;
-          if (hit) found.push_back(seg.building);
+          bool hit = false;
+          if (dx * dx + dy * dy <= r2 + band) {
+            for (int k = m.seg_begin[static_cast<std::size_t>(b)];
+                 k < m.seg_begin[static_cast<std::size_t>(b) + 1] && !hit; ++k) {
+              const Segment& seg = m.segments[static_cast<std::size_t>(k)];
+              const double d2 = squared_distance(seg, x, y);
+              hit = d2 < r2 - band   ? true
+                    : d2 > r2 + band ? false
+                                     : within(p, seg.seg, r2) != CGAL::LARGER;
+            }
+          }
+          found += hit;
         }
       } else {
         for (int c : m.corner_buckets[cell]) {
           const Corner& corner = m.corners[static_cast<std::size_t>(c)];
           if (seen(corner.building)) continue;
-          if (within(p, corner.p, r2) != CGAL::LARGER) found.push_back(corner.building);
+          if (within(p, corner.p, r2) != CGAL::LARGER) {
+            stamp[static_cast<std::size_t>(corner.building)] = generation;
+            ++found;
+          }
         }
       }
     }
   }
-  return static_cast<int>(found.size());
+  return found;
 }
 
 }  // namespace canyon::city
