@@ -16,15 +16,15 @@
 // closed form per cell instead of a (3 + systems)-sized factorisation and solves.
 namespace canyon::receiver {
 namespace {
-
 constexpr int kSys = LinearFixer::kMaxSystems;
 // Satellites without a clock column (synchronised mode) use this slot: never reduced.
 constexpr int kNoClock = kSys;
+}  // namespace
 
 // Normal-equation sums of one satellite set: A and r, and per constellation group (in the
 // fixer's group order) its clock slot, W, S and R. Only `groups` entries are meaningful, so
 // nothing needs zeroing per cell.
-struct Sums {
+struct LinearFixer::Sums {
   double a[6];  // A: xx, xy, xz, yy, yz, zz
   double r[3];
   int groups;
@@ -33,6 +33,28 @@ struct Sums {
   int n_used;
   double w_min, w_max;  // over the used satellites
 };
+
+namespace {
+
+void apply(const double* inv, const double* g, double* dp) {
+  dp[0] = inv[0] * g[0] + inv[1] * g[1] + inv[2] * g[2];
+  dp[1] = inv[1] * g[0] + inv[3] * g[1] + inv[4] * g[2];
+  dp[2] = inv[2] * g[0] + inv[4] * g[1] + inv[5] * g[2];
+}
+
+// HDOP and PDOP from the unweighted geometry's M^-1 (`scale` = w0 when the weighted inverse of
+// equal weights w0 is given).
+void dops(const double* inv, double scale, double& hdop, double& pdop) {
+  hdop = std::sqrt(scale * (inv[0] + inv[3]));
+  pdop = std::sqrt(scale * (inv[0] + inv[3] + inv[5]));
+}
+
+void finish(const double* dp, LinearFix& out) {
+  out.ok = true;
+  out.error_enu = Eigen::Vector3d(dp[0], dp[1], dp[2]);
+  out.error_h_m = std::sqrt(dp[0] * dp[0] + dp[1] * dp[1]);
+  out.error_3d_m = out.error_enu.norm();
+}
 
 // The reduced position system of a set, inverted. `states` counts 3 + clocks present.
 struct Reduced {
@@ -43,7 +65,7 @@ struct Reduced {
 };
 
 template <bool kWithError>
-Reduced reduce(const Sums& z) {
+Reduced reduce(const LinearFixer::Sums& z) {
   Reduced out;
   double m[6];
   std::copy(std::begin(z.a), std::end(z.a), m);
@@ -89,34 +111,13 @@ Reduced reduce(const Sums& z) {
   return out;
 }
 
-void apply(const double* inv, const double* g, double* dp) {
-  dp[0] = inv[0] * g[0] + inv[1] * g[1] + inv[2] * g[2];
-  dp[1] = inv[1] * g[0] + inv[3] * g[1] + inv[4] * g[2];
-  dp[2] = inv[2] * g[0] + inv[4] * g[1] + inv[5] * g[2];
-}
-
-// HDOP and PDOP from the unweighted geometry's M^-1 (`scale` = w0 when the weighted inverse of
-// equal weights w0 is given).
-void dops(const double* inv, double scale, double& hdop, double& pdop) {
-  hdop = std::sqrt(scale * (inv[0] + inv[3]));
-  pdop = std::sqrt(scale * (inv[0] + inv[3] + inv[5]));
-}
-
-void finish(const double* dp, LinearFix& out) {
-  out.ok = true;
-  out.error_enu = Eigen::Vector3d(dp[0], dp[1], dp[2]);
-  out.error_h_m = std::sqrt(dp[0] * dp[0] + dp[1] * dp[1]);
-  out.error_3d_m = out.error_enu.norm();
-}
-
 }  // namespace
 
 // One constellation at a time, so its sums stay in registers, and over a compacted list of its
 // used satellites: a random 75 % used pattern costs no branch mispredictions.
 template <bool kWithError>
 void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, const double* error,
-                             void* sums) const {
-  Sums& z = *static_cast<Sums*>(sums);
+                             Sums& z) const {
   double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, r0 = 0, r1 = 0, r2 = 0;
   double w_min = HUGE_VAL, w_max = -HUGE_VAL;
   int n_used = 0;
@@ -161,13 +162,12 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
         }
       }
     }
-    const std::size_t k = g;
-    z.system[k] = sorted_[group_begin_[g]].system;
-    z.w[k] = w;
-    z.s[k][0] = s0;
-    z.s[k][1] = s1;
-    z.s[k][2] = s2;
-    z.rc[k] = rc;
+    z.system[g] = sorted_[group_begin_[g]].system;
+    z.w[g] = w;
+    z.s[g][0] = s0;
+    z.s[g][1] = s1;
+    z.s[g][2] = s2;
+    z.rc[g] = rc;
   }
   z.a[0] = a0, z.a[1] = a1, z.a[2] = a2, z.a[3] = a3, z.a[4] = a4, z.a[5] = a5;
   z.r[0] = r0, z.r[1] = r1, z.r[2] = r2;
@@ -177,11 +177,11 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
 }
 
 LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
-                         const std::vector<int>& system, ClockMode clock)
-    : rows_(los_enu.size()) {
+                         const std::vector<int>& system, ClockMode clock) {
+  std::vector<Row> rows(los_enu.size());
   std::vector<int> systems;
   for (std::size_t i = 0; i < los_enu.size(); ++i) {
-    Row& row = rows_[i];
+    Row& row = rows[i];
     for (int k = 0; k < 3; ++k) row.u[k] = -los_enu[i][k];
     row.system = kNoClock;
     if (clock != ClockMode::Estimated) continue;
@@ -194,13 +194,13 @@ LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
     }
     row.system = static_cast<int>(it - systems.begin());
   }
-  // The rows again, grouped by constellation, for accumulate().
-  order_.resize(rows_.size());
+  // Grouped by constellation, for accumulate().
+  order_.resize(rows.size());
   for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
   std::stable_sort(order_.begin(), order_.end(),
-                   [&](int a, int b) { return rows_[a].system < rows_[b].system; });
+                   [&](int a, int b) { return rows[a].system < rows[b].system; });
   for (std::size_t j = 0; j < order_.size(); ++j) {
-    sorted_.push_back(rows_[static_cast<std::size_t>(order_[j])]);
+    sorted_.push_back(rows[static_cast<std::size_t>(order_[j])]);
     if (j == 0 || sorted_[j].system != sorted_[j - 1].system) group_begin_.push_back(j);
   }
   group_begin_.push_back(order_.size());
@@ -208,9 +208,8 @@ LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
 
 // Post-fit residuals e_i - u_i . dp - clock_s, with the clock of group s recovered from the
 // eliminated equations: clock_s = (R_s - S_s . dp) / W_s.
-void LinearFixer::write_residuals(const void* sums, const double* dp, const std::uint8_t* used,
+void LinearFixer::write_residuals(const Sums& z, const double* dp, const std::uint8_t* used,
                                   const double* error, double* residuals) const {
-  const Sums& z = *static_cast<const Sums*>(sums);
   for (int g = 0; g < z.groups; ++g) {
     double clock = 0;
     if (z.system[g] != kNoClock && z.w[g] > 0) {
@@ -229,7 +228,7 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
                              bool with_dops, double* residuals) const {
   LinearFix out;
   Sums z;
-  accumulate<true>(used, weight, error, &z);
+  accumulate<true>(used, weight, error, z);
   out.n_used = z.n_used;
   const Reduced red = reduce<true>(z);
   if (out.n_used < red.states || !red.ok) return out;
@@ -237,14 +236,14 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
   apply(red.inv, red.g, dp);
   finish(dp, out);
   out.states = red.states;
-  if (residuals) write_residuals(&z, dp, used, error, residuals);
+  if (residuals) write_residuals(z, dp, used, error, residuals);
   if (!with_dops) return out;
   if (z.w_min == z.w_max) {  // equal weights: the geometry is the weighted matrix / w
     dops(red.inv, z.w_min, out.hdop, out.pdop);
     return out;
   }
   Sums u;
-  accumulate<false>(used, nullptr, nullptr, &u);
+  accumulate<false>(used, nullptr, nullptr, u);
   const Reduced geometry = reduce<false>(u);
   if (geometry.ok) dops(geometry.inv, 1.0, out.hdop, out.pdop);
   return out;

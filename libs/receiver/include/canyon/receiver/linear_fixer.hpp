@@ -42,25 +42,25 @@ class LinearFixer {
   LinearFix solve(const std::uint8_t* used, const double* weight, const double* error,
                   bool with_dops = true, double* residuals = nullptr) const;
 
-  std::size_t satellites() const { return rows_.size(); }
+  std::size_t satellites() const { return sorted_.size(); }
 
+  struct Sums;  // normal-equation sums of one satellite set (opaque: linear_fixer.cpp)
+
+ private:
   // One satellite's design row: u = -line of sight (ENU), and its clock slot (kMaxSystems when
   // no clock is estimated for it).
   struct Row {
     double u[3];
     int system;
   };
-
- private:
   template <bool kWithError>
   void accumulate(const std::uint8_t* used, const double* weight, const double* error,
-                  void* sums) const;
-  void write_residuals(const void* sums, const double* dp, const std::uint8_t* used,
+                  Sums& z) const;
+  void write_residuals(const Sums& z, const double* dp, const std::uint8_t* used,
                        const double* error, double* residuals) const;
 
-  std::vector<Row> rows_;                 // per satellite, in the caller's order
-  std::vector<Row> sorted_;               // the same rows grouped by constellation
-  std::vector<int> order_;                // sorted_[j] is rows_[order_[j]]
+  std::vector<Row> sorted_;               // the satellites' rows grouped by constellation
+  std::vector<int> order_;                // sorted_[j] is the caller's satellite order_[j]
   std::vector<std::size_t> group_begin_;  // constellation groups of sorted_, plus the end
 };
 
