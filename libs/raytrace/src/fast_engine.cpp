@@ -28,7 +28,8 @@ struct Candidate {
 struct WallImage {
   Vec2 a, normal, edge_scaled;  // edge_scaled = (b - a) / |b - a|^2
   Vec3 mirrored;                // the satellite mirrored in the wall's plane
-  double ds;                    // satellite's distance in front of the wall plane (> 0)
+  double ds;                    // satellite's distance in front of the wall plane: > 0 for
+                                // every image made (walls facing away host no reflection)
   double base, top;
   int wall;
 };
@@ -52,7 +53,7 @@ WallImage make_image(const Wall& w, int index, const Vec3& s) {
 // `direct_length` = |s - r|.
 bool reflect(const WallImage& w, const Vec3& r, double direct_length, Candidate& out) {
   const double dr = (r.head<2>() - w.a).dot(w.normal);
-  if (dr <= 0 || w.ds <= 0) return false;
+  if (dr <= 0) return false;
   const double t = dr / (dr + w.ds);
   const Vec3 p = r + t * (w.mirrored - r);
   if (p.z() < w.base || p.z() > w.top) return false;
@@ -66,10 +67,7 @@ bool reflect(const WallImage& w, const Vec3& r, double direct_length, Candidate&
 
 class FastEngine final : public Engine {
  public:
-  explicit FastEngine(const Scene& scene) : scene_(scene) {
-    all_walls_.resize(scene.walls().size());
-    for (std::size_t i = 0; i < all_walls_.size(); ++i) all_walls_[i] = static_cast<int>(i);
-  }
+  explicit FastEngine(const Scene& scene) : scene_(scene) {}
   const char* name() const override { return "fast"; }
 
   TraceResult trace(const Vec3& r, const Vec3& s) const override {
@@ -79,12 +77,17 @@ class FastEngine final : public Engine {
       out.cls = SignalClass::BLOCKED;
       return out;
     }
+    // Every wall the satellite is in front of is a candidate (no pruning for one pair).
     std::vector<WallImage> images;
-    images.reserve(scene_.walls().size());
-    for (std::size_t i = 0; i < scene_.walls().size(); ++i)
-      images.push_back(make_image(scene_.walls()[i], static_cast<int>(i), s));
+    std::vector<int> candidates;
+    for (std::size_t i = 0; i < scene_.walls().size(); ++i) {
+      const WallImage im = make_image(scene_.walls()[i], static_cast<int>(i), s);
+      if (!(im.ds > 0)) continue;
+      candidates.push_back(static_cast<int>(images.size()));
+      images.push_back(im);
+    }
     Hints hints;
-    return trace_outside(r, s, images, all_walls_, hints, detail::DirectState::Uncertain);
+    return trace_outside(r, s, images, candidates, hints, detail::DirectState::Uncertain);
   }
 
   GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats) const override {
@@ -157,7 +160,8 @@ class FastEngine final : public Engine {
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
       const Wall& w = walls[wi];
       if (w.top < grid.z) continue;
-      if ((sat.head<2>() - w.a).dot(w.normal) <= 0) continue;  // satellite behind the wall
+      const WallImage im = make_image(w, static_cast<int>(wi), sat);
+      if (!(im.ds > 0)) continue;  // satellite behind the wall
       Vec2 lo = w.a.cwiseMin(w.b), hi = w.a.cwiseMax(w.b);
       if (tan_el > 0 && horizontal > 1e-12) {
         const Vec2 dxy = d.head<2>() / horizontal;
@@ -185,7 +189,7 @@ class FastEngine final : public Engine {
           std::min(tiles_y - 1, static_cast<int>(std::floor((hi.y() + margin - grid.y0) / tile_m)));
       if (tx0 > tx1 || ty0 > ty1) continue;
       const int image = static_cast<int>(images.size());
-      images.push_back(make_image(w, static_cast<int>(wi), sat));
+      images.push_back(im);
       for (int ty = ty0; ty <= ty1; ++ty) {
         for (int tx = tx0; tx <= tx1; ++tx) {
           tile_walls[static_cast<std::size_t>(ty) * tiles_x + tx].push_back(image);
@@ -238,7 +242,6 @@ class FastEngine final : public Engine {
   }
 
   const Scene& scene_;
-  std::vector<int> all_walls_;
 };
 
 }  // namespace

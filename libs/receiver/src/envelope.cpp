@@ -86,10 +86,14 @@ MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, double max_de
     out_phase_[static_cast<std::size_t>(i)] =
         tracking_error_chips(r, config.correlator, config.spacing_chips, -alpha, delta);
   }
-  for (const auto* t : {&in_phase_, &out_phase_}) {
-    auto& m = t == &in_phase_ ? in_phase_m_ : out_phase_m_;
-    for (double chips : *t) m.push_back(chips * kChipLengthM);
-  }
+  // error_m() reads metres: the tables once more, scaled.
+  const auto in_metres = [](const std::vector<double>& chips) {
+    std::vector<double> m;
+    for (double c : chips) m.push_back(c * kChipLengthM);
+    return m;
+  };
+  in_phase_m_ = in_metres(in_phase_);
+  out_phase_m_ = in_metres(out_phase_);
   cells_per_m_ = 1.0 / (kChipLengthM * step_);
   last_cell_ = static_cast<double>(n - 1);
 }
