@@ -56,6 +56,8 @@ canyon_test(store_tests
 canyon_test(plan_tests
   SOURCES plan/search_test.cpp plan/smoothing_test.cpp plan/search3d_test.cpp
   DEPS canyon::plan canyon::core)
+# The open-list test reads libs/plan's private header.
+target_include_directories(plan_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/plan/src")
 
 canyon_test(receiver_tests
   SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp receiver/profile_test.cpp

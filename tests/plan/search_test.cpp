@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <queue>
 #include <random>
@@ -13,6 +14,7 @@
 #include "canyon/plan/landmarks.hpp"
 #include "canyon/plan/moving_ai.hpp"
 #include "canyon/plan/shortest_path_tree.hpp"
+#include "grid_moves.hpp"  // the open lists (internal to libs/plan)
 #include "test_data.hpp"
 
 using namespace canyon;
@@ -120,22 +122,34 @@ TEST(GridSearch, ProposedCostEqualsDijkstraOnRandomGrids) {
     ASSERT_TRUE(r.found);
     EXPECT_NEAR(r.cost, ref, 1e-9 * std::max(1.0, ref)) << "trial " << trial;
     // The path is valid and its cost is what the search reports.
-    double cost = 0;
-    for (std::size_t i = 1; i < r.path.size(); ++i) {
-      const auto a = r.path[i - 1], b = r.path[i];
-      ASSERT_LE(std::abs(a.x - b.x), 1);
-      ASSERT_LE(std::abs(a.y - b.y), 1);
-      ASSERT_TRUE(g.free(b));
-      const bool diag = a.x != b.x && a.y != b.y;
-      if (diag) {
-        ASSERT_TRUE(g.free({b.x, a.y}) && g.free({a.x, b.y})) << "corner cut";
+    const auto path_cost = [&](const plan::SearchResult& res) {
+      double cost = 0;
+      for (std::size_t i = 1; i < res.path.size(); ++i) {
+        const auto a = res.path[i - 1], b = res.path[i];
+        EXPECT_LE(std::abs(a.x - b.x), 1);
+        EXPECT_LE(std::abs(a.y - b.y), 1);
+        EXPECT_TRUE(g.free(b));
+        const bool diag = a.x != b.x && a.y != b.y;
+        if (diag) {
+          EXPECT_TRUE(g.free({b.x, a.y}) && g.free({a.x, b.y})) << "corner cut";
+        }
+        const double len = (diag ? std::sqrt(2.0) : 1.0) * m.cell_m;
+        const double cp = g.cost[g.index(b)];
+        cost += m.per_metre ? ((1 - m.ka) + m.ka * m.mu * cp) * len
+                            : (1 - m.ka) * len + m.ka * m.mu * cp;
       }
-      const double len = (diag ? std::sqrt(2.0) : 1.0) * m.cell_m;
-      const double cp = g.cost[g.index(b)];
-      cost +=
-          m.per_metre ? ((1 - m.ka) + m.ka * m.mu * cp) * len : (1 - m.ka) * len + m.ka * m.mu * cp;
-    }
-    EXPECT_NEAR(cost, r.cost, 1e-9 * std::max(1.0, cost));
+      return cost;
+    };
+    EXPECT_NEAR(path_cost(r), r.cost, 1e-9 * std::max(1.0, r.cost));
+    // The paper's Manhattan bound (not admissible on 8-connected grids; searched with the 4-ary
+    // heap): a valid route, costed as reported, never cheaper than the optimum.
+    m.heuristic = plan::Heuristic::Manhattan;
+    const auto paper = searcher.search(g, s, t, m);
+    ASSERT_TRUE(paper.found);
+    EXPECT_EQ(paper.path.front(), s);
+    EXPECT_EQ(paper.path.back(), t);
+    EXPECT_NEAR(path_cost(paper), paper.cost, 1e-9 * std::max(1.0, paper.cost));
+    EXPECT_GE(paper.cost, ref - 1e-9 * std::max(1.0, ref));
     // Dijkstra mode (no heuristic) agrees and expands at least as many nodes.
     m.heuristic = plan::Heuristic::None;
     const auto d = searcher.search(g, s, t, m);
@@ -283,4 +297,43 @@ TEST(Landmarks, AltBoundedSearchStaysOptimalAndExpandsLess) {
               alt, plain);
   EXPECT_GT(compared, 80);
   EXPECT_LT(alt, plain);
+}
+
+// The open lists against std::sort: the 4-ary heap pops any keys in order; the radix heap pops
+// in order when every key pushed is at least the last one popped (Dijkstra, consistent A*),
+// interleaving pushes and pops as a search does, with ties and keys from 0 to 1e6.
+TEST(OpenLists, PopInKeyOrder) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<plan::detail::OpenEntry> storage;
+  plan::detail::QuadHeap quad(storage);
+  std::vector<double> keys;
+  for (int i = 0; i < 5000; ++i) {
+    keys.push_back(i % 7 == 0 ? 42.0 : std::floor(u(rng) * 1e6) / 8);
+    quad.push(keys.back(), static_cast<unsigned>(i));
+  }
+  std::sort(keys.begin(), keys.end());
+  for (double k : keys) {
+    ASSERT_FALSE(quad.empty());
+    EXPECT_EQ(quad.pop().first, k);
+  }
+  EXPECT_TRUE(quad.empty());
+
+  plan::detail::RadixHeap radix;
+  std::vector<double> pushed, popped;
+  double last = 0;
+  for (int round = 0; round < 2000; ++round) {
+    for (int k = 0; k < 3; ++k) {
+      const double key = last + (k == 0 ? 0.0 : std::floor(u(rng) * 64) * 0.125 * (1 + round));
+      radix.push(key, 0);
+      pushed.push_back(key);
+    }
+    last = radix.pop().first;
+    popped.push_back(last);
+  }
+  while (!radix.empty()) popped.push_back(radix.pop().first);
+  ASSERT_EQ(popped.size(), pushed.size());
+  EXPECT_TRUE(std::is_sorted(popped.begin(), popped.end()));
+  std::sort(pushed.begin(), pushed.end());
+  EXPECT_EQ(popped, pushed);
 }

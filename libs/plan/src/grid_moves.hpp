@@ -1,6 +1,7 @@
 #pragma once
-// Internal: the 8-connected move rule of plan::Grid as index arithmetic, and a 4-ary heap, for
-// the search kernels (A*, Dijkstra trees). Same rule as Grid::can_move (no corner cutting), but
+// Internal: the 8-connected move rule of plan::Grid as index arithmetic, the octile distance,
+// and the open lists (a 4-ary heap, a radix heap) of the search kernels (A*, Dijkstra trees,
+// the 3D search). Same rule as Grid::can_move (no corner cutting), but
 // the eight neighbours of a cell are read once per expansion, and interior cells (all but the
 // grid's border) skip the bounds checks.
 
@@ -19,6 +20,12 @@ inline constexpr double kSqrt2 = 1.4142135623730951;
 inline constexpr int kMoveDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 inline constexpr int kMoveDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
 inline constexpr double kMoveLength[8] = {1, 1, 1, 1, kSqrt2, kSqrt2, kSqrt2, kSqrt2};
+
+// Length in cells of the shortest 8-connected path over (dx, dy) with no obstacles.
+inline double octile(int dx, int dy) {
+  dx = dx < 0 ? -dx : dx, dy = dy < 0 ? -dy : dy;
+  return (dx > dy ? dx : dy) + (kSqrt2 - 1.0) * (dx < dy ? dx : dy);
+}
 
 // Index offsets of the eight moves on a grid of width w.
 struct MoveOffsets {
@@ -46,56 +53,51 @@ inline unsigned allowed_moves(const Grid& g, const MoveOffsets& o, std::size_t n
   return (free_bits & 0x0fu) | (free_bits & diag_ok);
 }
 
-// Min-heap of (key, node) on a vector (plan::detail::OpenEntry, search.hpp), lazy deletion by
-// the caller; 4-ary: half the levels of a binary heap, and a node's children share a cache line.
-inline void heap_push(std::vector<OpenEntry>& a, double key, unsigned node) {
-  std::size_t i = a.size();
-  a.push_back({key, node});
-  while (i > 0) {
-    const std::size_t p = (i - 1) / 4;
-    if (!(key < a[p].key)) break;
-    a[i] = a[p];
-    i = p;
-  }
-  a[i] = {key, node};
-}
-
-inline OpenEntry heap_pop(std::vector<OpenEntry>& a);
-
-// The 4-ary heap over a caller's vector, with the RadixHeap interface.
-struct QuadHeap {
-  std::vector<OpenEntry>& a;
-  explicit QuadHeap(std::vector<OpenEntry>& storage) : a(storage) { a.clear(); }
-  bool empty() const { return a.empty(); }
-  void push(double key, unsigned node) { heap_push(a, key, node); }
-  std::pair<double, unsigned> pop() {
-    const OpenEntry e = heap_pop(a);
-    return {e.key, e.node};
-  }
-};
-
-inline OpenEntry heap_pop(std::vector<OpenEntry>& a) {
-  const OpenEntry top = a.front();
-  const OpenEntry last = a.back();
-  a.pop_back();
-  const std::size_t n = a.size();
-  if (n == 0) return top;
-  std::size_t i = 0;
-  for (;;) {
-    const std::size_t c = 4 * i + 1;
-    if (c >= n) break;
-    std::size_t best = c;
-    const std::size_t end = c + 4 < n ? c + 4 : n;
-    for (std::size_t k = c + 1; k < end; ++k) {
-      if (a[k].key < a[best].key) best = k;
+// Min-heap of (key, node) over a caller's vector (reused between searches), lazy deletion by
+// the caller, with the RadixHeap interface; 4-ary: half the levels of a binary heap, and a
+// node's children share a cache line.
+class QuadHeap {
+ public:
+  explicit QuadHeap(std::vector<OpenEntry>& storage) : a_(storage) { a_.clear(); }
+  bool empty() const { return a_.empty(); }
+  void push(double key, unsigned node) {
+    std::size_t i = a_.size();
+    a_.push_back({key, node});
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 4;
+      if (!(key < a_[p].key)) break;
+      a_[i] = a_[p];
+      i = p;
     }
-    if (!(a[best].key < last.key)) break;
-    a[i] = a[best];
-    i = best;
+    a_[i] = {key, node};
   }
-  a[i] = last;
-  return top;
-}
+  // Requires !empty().
+  std::pair<double, unsigned> pop() {
+    const OpenEntry top = a_.front();
+    const OpenEntry last = a_.back();
+    a_.pop_back();
+    const std::size_t n = a_.size();
+    if (n == 0) return {top.key, top.node};
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t c = 4 * i + 1;
+      if (c >= n) break;
+      std::size_t best = c;
+      const std::size_t end = c + 4 < n ? c + 4 : n;
+      for (std::size_t k = c + 1; k < end; ++k) {
+        if (a_[k].key < a_[best].key) best = k;
+      }
+      if (!(a_[best].key < last.key)) break;
+      a_[i] = a_[best];
+      i = best;
+    }
+    a_[i] = last;
+    return {top.key, top.node};
+  }
+
+ private:
+  std::vector<OpenEntry>& a_;
+};
 
 // Monotone priority queue (radix heap, Ahuja et al. 1990) for non-negative double keys that never
 // go below the last key popped: Dijkstra, and A* with a consistent heuristic. The bit pattern

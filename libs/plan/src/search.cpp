@@ -8,16 +8,9 @@
 #include "grid_moves.hpp"
 
 namespace canyon::plan {
-namespace {
 
 using detail::kSqrt2;
-
-double octile(int dx, int dy) {
-  dx = std::abs(dx), dy = std::abs(dy);
-  return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
-}
-
-}  // namespace
+using detail::octile;
 
 Searcher::Searcher() = default;
 Searcher::~Searcher() = default;

@@ -6,16 +6,14 @@
 #include <queue>
 #include <stdexcept>
 
+#include "grid_moves.hpp"
+
 namespace canyon::plan {
 namespace {
 
-constexpr double kSqrt2 = 1.4142135623730951;
+using detail::kSqrt2;
+using detail::octile;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double octile(int dx, int dy) {
-  dx = std::abs(dx), dy = std::abs(dy);
-  return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
-}
 
 double cell_cost(const Grid& g, Cell c, const CostModel& m) {
   return (m.ka > 0 && !g.cost.empty()) ? g.cost[g.index(c)] : 0.0;
