@@ -35,12 +35,12 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
   const bool with_cost = m.ka > 0 && !grid.cost.empty();
   // Least cost of a metre of route: the distance term alone (the CP term is >= 0).
   const double per_cell = (with_cost ? 1.0 - m.ka : 1.0) * m.cell_m;
-  const std::size_t goal_cell = grid.index(goal);
+  const auto goal_index = static_cast<unsigned>(grid.index(goal));
   const auto h = [&](int x, int y, std::size_t k) {
     switch (m.heuristic) {
       case Heuristic::Octile: {
         const double o = per_cell * octile(goal.x - x, goal.y - y);
-        return landmarks ? std::max(o, landmarks->lower_bound(k, goal_cell)) : o;
+        return landmarks ? std::max(o, landmarks->lower_bound(k, goal_index)) : o;
       }
       case Heuristic::Manhattan:
         return per_cell * (std::abs(goal.x - x) + std::abs(goal.y - y));
@@ -50,7 +50,6 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
     return 0.0;
   };
   const auto s = static_cast<unsigned>(grid.index(start));
-  const auto goal_index = static_cast<unsigned>(goal_cell);
   const int w = grid.width;
   const detail::MoveOffsets offsets(w);
   double step_of_move[8];

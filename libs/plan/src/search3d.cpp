@@ -61,7 +61,6 @@ Search3dResult search_3d(const LayerStack& s, Cell start, Cell goal, const CostM
   const std::uint32_t s0 = id(start, 0), goal_id = id(goal, 0);
   g[s0] = 0;
   open.push({h(start, 0), s0});
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   while (!open.empty()) {
     const std::uint32_t v = open.top().second;  // (no structured binding: lambdas use it)
     open.pop();
@@ -83,8 +82,9 @@ Search3dResult search_3d(const LayerStack& s, Cell start, Cell goal, const CostM
       }
     };
     for (int d = 0; d < 8; ++d) {
-      if (!grid.can_move(a.cell, kDx[d], kDy[d])) continue;
-      relax({a.cell.x + kDx[d], a.cell.y + kDy[d]}, a.layer, (d < 4 ? 1.0 : kSqrt2) * m.cell_m);
+      const int dx = detail::kMoveDx[d], dy = detail::kMoveDy[d];
+      if (!grid.can_move(a.cell, dx, dy)) continue;
+      relax({a.cell.x + dx, a.cell.y + dy}, a.layer, detail::kMoveLength[d] * m.cell_m);
     }
     for (int dk : {-1, 1}) {
       const int k = a.layer + dk;
