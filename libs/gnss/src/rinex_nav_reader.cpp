@@ -181,9 +181,8 @@ class Fields {
   double required(int index, const char* name) const {
     const double v = r_.v[static_cast<std::size_t>(index)];
     if (std::isnan(v)) {
-      const int line = r_.first_line + (index < 3 ? 0 : 1 + (index - 3) / 4);
       throw InputError(
-          path_, line,
+          path_, line_of(index),
           "record for " + r_.sat.to_string() + ": missing required field '" + name + "'");
     }
     return v;
@@ -196,13 +195,17 @@ class Fields {
   int integer(double v, int index, const char* name) const {
     const auto i = to_int(v);
     if (!i) {
-      const int line = r_.first_line + (index < 3 ? 0 : 1 + (index - 3) / 4);
-      throw InputError(path_, line,
+      throw InputError(path_, line_of(index),
                        "record for " + r_.sat.to_string() + ": field '" + name +
                            "' = " + std::to_string(v) + " is out of range");
     }
     return *i;
   }
+  int optional_integer(int index, const char* name) const {
+    return integer(optional(index), index, name);
+  }
+  // The file line holding field `index`: three fields on the epoch line, four per line after.
+  int line_of(int index) const { return r_.first_line + (index < 3 ? 0 : 1 + (index - 3) / 4); }
 
  private:
   const RawRecord& r_;
@@ -226,7 +229,7 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.af0 = f.required(0, "clock bias");
   e.af1 = f.required(1, "clock drift");
   e.af2 = f.optional(2);
-  e.iode = f.integer(f.optional(3), 3, "IODE");
+  e.iode = f.optional_integer(3, "IODE");
   e.crs = f.required(4, "Crs");
   e.delta_n = f.required(5, "Delta n");
   e.m0 = f.required(6, "M0");
@@ -244,8 +247,8 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.omega_dot = f.required(18, "OMEGA DOT");
   e.idot = f.required(19, "IDOT");
   const double week = f.required(21, "week");
-  e.health = f.integer(f.optional(24), 24, "health");
-  if (r.sat.system == System::Galileo) e.data_source = f.integer(f.optional(20), 20, "data source");
+  e.health = f.optional_integer(24, "health");
+  if (r.sat.system == System::Galileo) e.data_source = f.optional_integer(20, "data source");
   e.healthy = usable_signal_health(r.sat.system, e.health, e.data_source);
   e.tgd = f.optional(25);
   const double fit = f.optional(28);
@@ -268,7 +271,7 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   geo::GpsTime toe;
   const int w = f.integer(week, 21, "week");
   if (w < 0 || w > 9999) {  // continuous GPS/BDT weeks: 2,400-odd in 2026
-    throw InputError(path, r.first_line + 5,
+    throw InputError(path, f.line_of(21),
                      "record for " + r.sat.to_string() + ": week " + std::to_string(w) +
                          " is out of range 0-9999");
   }
@@ -317,7 +320,7 @@ StateVector state_vector(const Fields& f, bool velocity_required) {
           ? 1e3 * Eigen::Vector3d(f.required(4, "dX"), f.required(8, "dY"), f.required(12, "dZ"))
           : 1e3 * Eigen::Vector3d(f.optional(4), f.optional(8), f.optional(12));
   v.acceleration = 1e3 * Eigen::Vector3d(f.optional(5), f.optional(9), f.optional(13));
-  v.health = f.integer(f.optional(6), 6, "health");
+  v.health = f.optional_integer(6, "health");
   return v;
 }
 
@@ -335,7 +338,7 @@ GlonassEphemeris make_glonass(const RawRecord& r, const std::string& path) {
   e.acceleration = v.acceleration;
   e.health = v.health;
   e.healthy = usable_signal_health(r.sat.system, e.health);
-  e.frequency_number = f.integer(f.optional(10), 10, "frequency number");
+  e.frequency_number = f.optional_integer(10, "frequency number");
   const double radius = e.position.norm();
   if (!(radius > 2.0e7 && radius < 3.0e7)) {
     throw InputError(path, r.first_line + 1,

@@ -4,15 +4,26 @@
 #include <stdexcept>
 
 namespace canyon::store::sql {
+namespace {
 
-Db::Db(const std::string& path, bool read_only) : path_(path) {
-  const int flags = read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
-    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
+// Opens `name` (a path or a file: URI) or throws naming `path`.
+sqlite3* open_or_throw(const std::string& path, const std::string& name, int flags) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(name.c_str(), &db, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
     throw std::runtime_error(path + ": cannot open the index: " + msg);
   }
+  return db;
+}
+
+}  // namespace
+
+Db::Db(const std::string& path, bool read_only)
+    : db_(open_or_throw(
+          path, path,
+          read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE))),
+      path_(path) {
   // Concurrent writers (shards on one machine, a merge) wait instead of failing.
   sqlite3_busy_timeout(db_, 60000);
 }
@@ -32,12 +43,7 @@ Db Db::immutable(const std::string& path) {
   uri += "?immutable=1";
   Db db;
   db.path_ = path;
-  if (sqlite3_open_v2(uri.c_str(), &db.db_,
-                      SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX,
-                      nullptr) != SQLITE_OK) {
-    const std::string msg = db.db_ ? sqlite3_errmsg(db.db_) : "out of memory";
-    throw std::runtime_error(path + ": cannot open the index: " + msg);
-  }
+  db.db_ = open_or_throw(path, uri, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
   return db;
 }
 
