@@ -37,6 +37,9 @@ struct PlanFlags {
   double max_memory_mb = 0;
 };
 
+// Landmarks pay off from a few dozen searches per layer on.
+constexpr std::size_t kLandmarkMinRequests = 32;
+
 int run_plan(const PlanFlags& f) {
   std::vector<planner::Request> requests;
   try {
@@ -72,6 +75,15 @@ int run_plan(const PlanFlags& f) {
       planner::expand_departure_windows(requests, slot_states);
   const std::size_t manifest_size = requests.size();
   requests = expansion.requests;
+  // For the memory estimate: the searchers, and the landmarks a batch will build (an upper
+  // bound: one set per ka of the whole manifest, if a slot gets enough requests to build them).
+  lo.searchers = omp_get_max_threads();
+  if (requests.size() >= kLandmarkMinRequests) {
+    std::vector<const planner::Request*> all;
+    for (const auto& r : requests) all.push_back(&r);
+    lo.landmarks_per_layer =
+        f.landmarks * static_cast<int>(planner::SharedTrees::landmark_kas(all, o).size());
+  }
 
   // Slots: loaded once each; a request whose departure has no published slot fails alone.
   std::map<std::string, std::shared_ptr<planner::SlotLayers>> by_slot;
@@ -131,8 +143,7 @@ int run_plan(const PlanFlags& f) {
       }
     }
     trees[id].build(*layers, rs, es, o, f.shared_tree_min);
-    // Landmarks pay off from a few dozen searches per layer on.
-    if (rs.size() >= 32) trees[id].build_landmarks(*layers, rs, o, f.landmarks);
+    if (rs.size() >= kLandmarkMinRequests) trees[id].build_landmarks(*layers, rs, o, f.landmarks);
     if (trees[id].size())
       std::fprintf(stderr, "canyon plan: slot %s: %zu shortest-path trees for shared endpoints\n",
                    id.c_str(), trees[id].size());

@@ -209,7 +209,8 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
     // Readers get mosaics of this version only (mosaics/<slot>/v<version>/...: immutable, as
     // the tiles they point at), so a reader never mixes two versions of a slot; people get the
     // stable mosaics/<slot>/<height>/<variable>.vrt, rewritten in place, with its QGIS style.
-    const std::string version_dir = "mosaics/" + st.slot.id + "/" + mosaic_version_dir(st.version);
+    const std::string current = mosaic_version_dir(st.version);
+    const std::string version_dir = "mosaics/" + st.slot.id + "/" + current;
     std::vector<store::MosaicRow> mosaics;
     for (const auto& [k, files] : sources) {
       const std::string name = height_dir[k.first] + "/" + k.second + ".vrt";
@@ -235,7 +236,7 @@ long publish_complete_slots(const std::string& store_dir, long run_id) {
     for (const auto& e :
          fs::directory_iterator(fs::path(store_dir) / "mosaics" / st.slot.id, vec)) {
       const std::string n = e.path().filename().string();
-      if (e.is_directory() && is_mosaic_version_dir(n) && n != mosaic_version_dir(st.version))
+      if (e.is_directory() && is_mosaic_version_dir(n) && n != current)
         fs::remove_all(e.path(), vec);
     }
     ++published;

@@ -24,7 +24,9 @@ std::string csv_number(double v, int digits) {
 
 namespace {
 
-std::string num(double v, int digits = 3) { return csv_number(v, digits); }
+std::string num(double v, int digits = 3) {
+  return csv_number(v, digits);
+}
 
 nlohmann::ordered_json or_null(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);

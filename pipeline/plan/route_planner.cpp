@@ -161,15 +161,21 @@ void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& 
   for (std::size_t i = 0; i < keys.size(); ++i) trees_[keys[i]] = std::move(built[i]);
 }
 
-void SharedTrees::build_landmarks(const SlotLayers& L, const std::vector<const Request*>& requests,
-                                  const PlannerOptions& o, int count) {
-  if (count <= 0 || std::find(o.planners.begin(), o.planners.end(), "proposed") == o.planners.end())
-    return;
+std::vector<double> SharedTrees::landmark_kas(const std::vector<const Request*>& requests,
+                                              const PlannerOptions& o) {
   std::vector<double> kas;
+  if (std::find(o.planners.begin(), o.planners.end(), "proposed") == o.planners.end()) return kas;
   for (const Request* r : requests) {
     const double ka = r->ka.value_or(o.ka);
     if (std::find(kas.begin(), kas.end(), ka) == kas.end()) kas.push_back(ka);
   }
+  return kas;
+}
+
+void SharedTrees::build_landmarks(const SlotLayers& L, const std::vector<const Request*>& requests,
+                                  const PlannerOptions& o, int count) {
+  if (count <= 0) return;
+  const std::vector<double> kas = landmark_kas(requests, o);
   std::vector<std::pair<int, double>> keys;
   for (double ka : kas)
     for (int h = 0; h < static_cast<int>(L.layers.size()); ++h) keys.emplace_back(h, ka);

@@ -96,6 +96,10 @@ class SharedTrees {
   // (`count` landmarks each; 0 = none), built in parallel.
   void build_landmarks(const SlotLayers& layers, const std::vector<const Request*>& requests,
                        const PlannerOptions& o, int count);
+  // The kas build_landmarks() builds landmarks for: each ka the requests use, none when the
+  // proposed planner is not planned.
+  static std::vector<double> landmark_kas(const std::vector<const Request*>& requests,
+                                          const PlannerOptions& o);
   const plan::Landmarks* landmarks(int layer, double ka) const;
   std::size_t landmark_sets() const { return landmarks_.size(); }
 

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -87,11 +88,13 @@ double physical_memory_bytes() {
 
 }  // namespace
 
-double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights) {
+double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights, const LayerOptions& o) {
   // Per cell and layer: error and CP (float each), obstacle flag, cost (float), and the raster
-  // reads (float) while loading; plus one A* searcher's arrays (about 17 bytes per cell).
+  // reads (float) while loading, 17 bytes; each ALT landmark two doubles (16 bytes); per
+  // searcher one 24-byte node record per cell.
   const double cells = static_cast<double>(cells_x) * static_cast<double>(cells_y);
-  return cells * (static_cast<double>(heights) * 17.0 + 17.0);
+  const double per_layer = 17.0 + 16.0 * std::max(0, o.landmarks_per_layer);
+  return cells * (static_cast<double>(heights) * per_layer + 24.0 * std::max(1, o.searchers));
 }
 
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
@@ -102,7 +105,7 @@ SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc
   const store::StoreIndex index(index_path);
   {
     const store::GridDefinition g = index.grid();
-    const double need = slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size());
+    const double need = slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size(), o);
     const double limit = o.max_bytes > 0 ? o.max_bytes : 0.5 * physical_memory_bytes();
     if (need > limit) {
       throw std::runtime_error(

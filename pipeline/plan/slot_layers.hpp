@@ -30,10 +30,15 @@ struct LayerOptions {
   // Memory bound: a slot whose layers would need more than this (bytes, estimated before
   // reading) is refused with the estimate; 0 = half the machine's physical memory.
   double max_bytes = 0;
+  // What planning will add per layer, for the estimate: ALT landmarks per layer (all kas) and
+  // concurrent searches (one searcher each).
+  int landmarks_per_layer = 0;
+  int searchers = 1;
 };
 
-// Bytes a slot's layers take in memory (and what one search over them allocates on top).
-double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights);
+// Bytes a slot's layers take in memory, with the landmarks and searchers of `options`.
+double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights,
+                         const LayerOptions& options);
 
 // Throws std::runtime_error naming the store when there is no published slot at `utc`, or when
 // the slot would exceed options.max_bytes.
