@@ -59,10 +59,21 @@ const World& world() {
   return w;
 }
 
-void run(benchmark::State& state, bool fast, const GridLayer& grid) {
+// `reuse`: one result kept across calls, as the map pipeline does across epochs (no allocation,
+// no first touch of fresh pages); else a new result per call.
+void run(benchmark::State& state, bool fast, const GridLayer& grid, bool reuse = false) {
   const World& w = world();
   const auto engine = fast ? make_fast_engine(*w.scene) : make_reference_engine(*w.scene);
-  for (auto _ : state) benchmark::DoNotOptimize(engine->trace_grid(grid, w.satellites));
+  GridResult kept;
+  if (reuse) engine->trace_grid(grid, w.satellites, kept);  // warm-up: sizes the result
+  for (auto _ : state) {
+    if (reuse) {
+      engine->trace_grid(grid, w.satellites, kept);
+      benchmark::DoNotOptimize(kept.cls.data());
+    } else {
+      benchmark::DoNotOptimize(engine->trace_grid(grid, w.satellites));
+    }
+  }
   const double pairs = static_cast<double>(grid.size() * w.satellites.size());
   state.counters["pairs_per_s"] =
       benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
@@ -78,10 +89,14 @@ void BM_FastPatch(benchmark::State& s) {
 void BM_FastWholeModel(benchmark::State& s) {
   run(s, true, world().whole);
 }
+void BM_FastWholeModelReused(benchmark::State& s) {
+  run(s, true, world().whole, true);
+}
 
 }  // namespace
 
 BENCHMARK(BM_ReferencePatch)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_FastPatch)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_FastWholeModel)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_FastWholeModelReused)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_MAIN();

@@ -34,9 +34,10 @@ target_compile_definitions(gnss_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURC
 
 canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
-          raytrace/shadow_raster_test.cpp
+          raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp
   DEPS canyon::raytrace canyon::city canyon::gnss)
-# The shadow raster is internal to libs/raytrace: its test reads the private header.
+# The shadow raster and the grid tracer's parts are internal to libs/raytrace: their tests read
+# the private headers.
 target_include_directories(raytrace_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/raytrace/src")
 
 # End-to-end checks of the CLI: exit codes, messages, output columns.

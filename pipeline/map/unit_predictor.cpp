@@ -32,10 +32,11 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   const receiver::Cn0Model cn0{rx.cn0_zenith_dbhz, rx.cn0_horizon_loss_db, rx.cn0_mask_dbhz};
   const receiver::RaimOptions raim{rx.raim_sigma_m, rx.raim_false_alarm};
   UnitResult out;
+  raytrace::GridResult r;  // one result for every epoch: its storage is reused
   for (const EpochSky& e : epochs) {
     const std::size_t n = e.scene.size();
     out.pairs += static_cast<double>(n) * static_cast<double>(cells);
-    const raytrace::GridResult r = ts.engine().trace_grid(grid, e.scene);
+    ts.engine().trace_grid(grid, e.scene, r);
     // C/N0 mask: whether each satellite's direct and reflected-only signals are strong enough,
     // from its elevation and range at the tile's centre (shared by the tile's cells: over 1 km
     // the elevation changes by < 0.01 deg and the range by < 1 km of 20,000).

@@ -14,6 +14,7 @@
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "manhattan_sky.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;
@@ -45,22 +46,7 @@ Fixture& manhattan() {
 }
 
 std::vector<Vec3> satellites_at(const std::string& iso) {
-  static gnss::NavigationSet nav = [] {
-    gnss::NavigationSet n;
-    gnss::load_nav_file(n, test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"),
-                        geo::parse_iso8601("2026-04-27T12:00:00Z"));
-    n.finalize();
-    return n;
-  }();
-  gnss::SkyQuery q;
-  q.time = geo::parse_iso8601(iso);
-  q.observer = manhattan().frame->origin_geodetic();
-  q.mask_deg = 5;
-  std::vector<Vec3> out;
-  for (const auto& s : gnss::compute_sky(nav, q).satellites) {
-    out.push_back(manhattan().frame->from_ecef(s.state.position));
-  }
-  return out;
+  return test::manhattan_satellites(*manhattan().frame, iso);
 }
 
 }  // namespace

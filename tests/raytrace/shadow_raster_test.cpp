@@ -15,6 +15,7 @@
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "manhattan_sky.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;
@@ -75,17 +76,7 @@ TEST(ShadowRaster, AgreesWithTheExactTestOnManhattan) {
   g.x0 = 588110.0;
   g.y0 = 4514560.0;
   const SceneFrame frame(model.crs, g.x0 + 100, g.y0 + 100, 0.0);
-  gnss::NavigationSet nav;
-  const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
-  gnss::load_nav_file(nav, test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"), t);
-  nav.finalize();
-  gnss::SkyQuery q;
-  q.time = t;
-  q.observer = frame.origin_geodetic();
-  q.mask_deg = 5;
-  std::vector<Vec3> sats;
-  for (const auto& s : gnss::compute_sky(nav, q).satellites)
-    sats.push_back(frame.from_ecef(s.state.position));
+  const std::vector<Vec3> sats = test::manhattan_satellites(frame, "2026-04-27T14:00:00Z");
   ASSERT_GE(sats.size(), 20u);
   Tally tally;
   for (double z : {2.0, 30.0, 60.0}) {

@@ -1,24 +1,58 @@
 #include "canyon/raytrace/engine.hpp"
 
+#include <sys/mman.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 
 namespace canyon::raytrace {
 
-GridResult GridResult::allocate(std::size_t cells, std::size_t satellites) {
-  GridResult out;
-  out.cells = cells;
-  out.satellites = satellites;
-  const std::size_t n = cells * satellites;
-  out.cls.assign(n, SignalClass::BLOCKED);
-  out.extra_path_m.assign(n, std::numeric_limits<float>::quiet_NaN());
-  out.wall.assign(n, -1);
-  out.inside.assign(cells, 0);
-  return out;
+namespace detail {
+
+void* allocate_pair_block(std::size_t bytes) {
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  void* p = nullptr;
+  if (bytes >= 2 * kHuge) {
+    if (posix_memalign(&p, kHuge, bytes) != 0) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+    madvise(p, bytes, MADV_HUGEPAGE);  // advice only: failure changes nothing
+#endif
+    return p;
+  }
+  p = std::malloc(bytes > 0 ? bytes : 1);
+  if (!p) throw std::bad_alloc();
+  return p;
 }
 
-GridResult Engine::trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites) const {
-  GridResult out = GridResult::allocate(grid.size(), satellites.size());
+void free_pair_block(void* p) noexcept {
+  std::free(p);
+}
+
+}  // namespace detail
+
+void GridResult::resize(std::size_t n_cells, std::size_t n_satellites) {
+  cells = n_cells;
+  satellites = n_satellites;
+  const std::size_t n = cells * satellites;
+  cls.resize(n);
+  extra_path_m.resize(n);
+  wall.resize(n);
+  inside.assign(cells, 0);
+}
+
+void GridResult::reset(std::size_t n_cells, std::size_t n_satellites) {
+  resize(n_cells, n_satellites);
+  std::fill(cls.begin(), cls.end(), SignalClass::BLOCKED);
+  std::fill(extra_path_m.begin(), extra_path_m.end(), std::numeric_limits<float>::quiet_NaN());
+  std::fill(wall.begin(), wall.end(), -1);
+}
+
+void Engine::trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites,
+                        GridResult& out) const {
+  out.reset(grid.size(), satellites.size());
   const long total = static_cast<long>(out.cells);
 #pragma omp parallel for schedule(dynamic, 64)
   for (long c = 0; c < total; ++c) {
@@ -38,7 +72,6 @@ GridResult Engine::trace_grid(const GridLayer& grid, const std::vector<Vec3>& sa
       }
     }
   }
-  return out;
 }
 
 }  // namespace canyon::raytrace

@@ -4,6 +4,9 @@
 // (grazing a corner or an edge), which is how the fast engine is expected to differ from the
 // CGAL reference.
 
+#include <algorithm>
+#include <vector>
+
 #include "canyon/raytrace/scene.hpp"
 
 namespace canyon::raytrace::detail {
@@ -73,6 +76,27 @@ inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings,
     }
   }
   return a_inside;
+}
+
+// Convex hull (counter-clockwise, no collinear vertices) by the monotone chain.
+inline std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2& u, const Vec2& v) {
+    return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Vec2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
 }
 
 }  // namespace canyon::raytrace::detail

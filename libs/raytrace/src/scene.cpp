@@ -159,23 +159,156 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q) const {
   return segment_blocked(p, q, no_hint);
 }
 
+namespace {
+
+// Prisms already visited by the current query (an index walk registers a prism in every cell
+// its box overlaps). One set per thread, reset by bumping a generation.
+class Visited {
+ public:
+  static Visited& fresh(const Scene* scene, std::size_t prisms) {
+    thread_local Visited v;
+    if (v.owner_ != scene || v.stamp_.size() != prisms) {
+      v.stamp_.assign(prisms, 0);
+      v.owner_ = scene;
+      v.generation_ = 0;
+    }
+    if (++v.generation_ == 0) {
+      std::fill(v.stamp_.begin(), v.stamp_.end(), 0);
+      v.generation_ = 1;
+    }
+    return v;
+  }
+  // True the first time `i` is seen in this query.
+  bool first(int i) {
+    unsigned& s = stamp_[static_cast<std::size_t>(i)];
+    if (s == generation_) return false;
+    s = generation_;
+    return true;
+  }
+
+ private:
+  std::vector<unsigned> stamp_;
+  unsigned generation_ = 0;
+  const Scene* owner_ = nullptr;
+};
+
+// The part a->b of p->q below `max_top` (nothing above it can be hit); false if none.
+bool clip_below(const Vec3& p, const Vec3& q, double max_top, Vec3& a, Vec3& b) {
+  a = p;
+  b = q;
+  const double dz = q.z() - p.z();
+  if (dz != 0) {
+    const double t_top = (max_top - p.z()) / dz;
+    if (dz > 0) {
+      if (t_top <= 0) return false;
+      if (t_top < 1) b = p + t_top * (q - p);
+    } else {
+      if (t_top >= 1) return false;
+      if (t_top > 0) a = p + t_top * (q - p);
+    }
+  } else if (p.z() > max_top) {
+    return false;
+  }
+  return true;
+}
+
+// Separating-axis test of the box [lo, hi] against a convex polygon (its box axes are checked
+// by the caller's cell walk and again here, then each polygon edge's normal).
+bool box_meets_convex(const Vec2& lo, const Vec2& hi, const std::vector<Vec2>& hull,
+                      const Vec2& hull_lo, const Vec2& hull_hi) {
+  if (hi.x() < hull_lo.x() || lo.x() > hull_hi.x() || hi.y() < hull_lo.y() ||
+      lo.y() > hull_hi.y()) {
+    return false;
+  }
+  const std::size_t n = hull.size();
+  if (n < 2) return true;  // a point inside the box (the box test above)
+  const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  for (std::size_t e = 0; e < (n == 2 ? 1 : n); ++e) {
+    const Vec2 d = hull[(e + 1) % n] - hull[e];
+    const Vec2 axis(-d.y(), d.x());
+    double h0 = 1e300, h1 = -1e300, b0 = 1e300, b1 = -1e300;
+    for (const Vec2& v : hull) {
+      const double t = axis.dot(v);
+      h0 = std::min(h0, t), h1 = std::max(h1, t);
+    }
+    for (const Vec2& v : corners) {
+      const double t = axis.dot(v);
+      b0 = std::min(b0, t), b1 = std::max(b1, t);
+    }
+    if (b1 < h0 || b0 > h1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int Scene::segment_blocked_among(std::span<const int> candidates, const Vec3& p, const Vec3& q,
+                                 int& hint) const {
+  Vec3 a, b;
+  if (!clip_below(p, q, max_top_, a, b)) return -1;
+  if (hint >= 0 && segment_hits_prism(prisms_[static_cast<std::size_t>(hint)], a, b)) return hint;
+  for (int i : candidates) {
+    if (i != hint && segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) {
+      hint = i;
+      return i;
+    }
+  }
+  return -1;
+}
+
+void Scene::prisms_touching(const std::vector<Vec2>& points, double z_lo, double z_hi,
+                            std::vector<int>& out) const {
+  if (prisms_.empty() || points.empty() || z_lo > max_top_) return;
+  constexpr double kWiden = 1e-6;
+  const std::vector<Vec2> hull = detail::convex_hull(points);
+  Vec2 lo = hull[0], hi = hull[0];
+  for (const Vec2& v : hull) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const auto cell_of = [&](double v, double origin, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - origin) / cell_)), 0, n - 1);
+  };
+  const int y0 = cell_of(lo.y() - kWiden, grid_min_.y(), ny_);
+  const int y1 = cell_of(hi.y() + kWiden, grid_min_.y(), ny_);
+  Visited& visited = Visited::fresh(this, prisms_.size());
+  for (int cy = y0; cy <= y1; ++cy) {
+    // The hull's x range within this row of index cells: its vertices in the strip and its
+    // edges' crossings of the strip's two sides.
+    const double s0 = grid_min_.y() + cy * cell_ - kWiden, s1 = s0 + cell_ + 2 * kWiden;
+    double x_lo = 1e300, x_hi = -1e300;
+    const std::size_t n = hull.size();
+    for (std::size_t e = 0; e < n; ++e) {
+      const Vec2& u = hull[e];
+      const Vec2& v = hull[(e + 1) % n];
+      if (u.y() >= s0 && u.y() <= s1) x_lo = std::min(x_lo, u.x()), x_hi = std::max(x_hi, u.x());
+      for (double side : {s0, s1}) {
+        if ((u.y() - side) * (v.y() - side) < 0) {
+          const double x = u.x() + (side - u.y()) * (v.x() - u.x()) / (v.y() - u.y());
+          x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+        }
+      }
+    }
+    if (x_lo > x_hi) continue;
+    const int x0 = cell_of(x_lo - kWiden, grid_min_.x(), nx_);
+    const int x1 = cell_of(x_hi + kWiden, grid_min_.x(), nx_);
+    for (int cx = x0; cx <= x1; ++cx) {
+      const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
+      if (cell_max_top_[c] < z_lo) continue;
+      for (int i : cells_[c]) {
+        if (!visited.first(i)) continue;
+        const Prism& pr = prisms_[static_cast<std::size_t>(i)];
+        if (pr.top < z_lo || pr.base > z_hi) continue;
+        const Vec2 w(kWiden, kWiden);
+        if (!box_meets_convex(pr.min - w, pr.max + w, hull, lo, hi)) continue;
+        out.push_back(i);
+      }
+    }
+  }
+}
+
 int Scene::segment_blocked(const Vec3& p, const Vec3& q, int& hint) const {
   if (prisms_.empty()) return -1;
   // Only the part of the segment below the tallest roof can hit anything.
-  Vec3 a = p, b = q;
-  const double dz = q.z() - p.z();
-  if (dz != 0) {
-    const double t_top = (max_top_ - p.z()) / dz;
-    if (dz > 0) {
-      if (t_top <= 0) return -1;
-      if (t_top < 1) b = p + t_top * (q - p);
-    } else {
-      if (t_top >= 1) return -1;
-      if (t_top > 0) a = p + t_top * (q - p);
-    }
-  } else if (p.z() > max_top_) {
-    return -1;
-  }
+  Vec3 a, b;
+  if (!clip_below(p, q, max_top_, a, b)) return -1;
   // The hinted prism gets the same exact test on the same clipped segment the traversal would
   // give it: if it is hit, the traversal would have found a blocker too.
   if (hint >= 0 && static_cast<std::size_t>(hint) < prisms_.size() &&
@@ -183,18 +316,7 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q, int& hint) const {
     return hint;
   }
   // Amanatides-Woo traversal of the index cells under the 2D projection of a->b.
-  thread_local std::vector<unsigned> stamp;
-  thread_local unsigned generation = 0;
-  thread_local const Scene* owner = nullptr;
-  if (owner != this || stamp.size() != prisms_.size()) {
-    stamp.assign(prisms_.size(), 0);
-    owner = this;
-    generation = 0;
-  }
-  if (++generation == 0) {
-    std::fill(stamp.begin(), stamp.end(), 0);
-    generation = 1;
-  }
+  Visited& visited = Visited::fresh(this, prisms_.size());
   const double ox = (a.x() - grid_min_.x()) / cell_, oy = (a.y() - grid_min_.y()) / cell_;
   const double ex = (b.x() - grid_min_.x()) / cell_, ey = (b.y() - grid_min_.y()) / cell_;
   const double dx = ex - ox, dy = ey - oy;
@@ -215,8 +337,7 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q, int& hint) const {
       const double z_exit = a.z() + t_exit * (b.z() - a.z());
       if (std::min(z_enter, z_exit) <= cell_max_top_[cell]) {
         for (int i : cells_[cell]) {
-          if (stamp[static_cast<std::size_t>(i)] == generation) continue;
-          stamp[static_cast<std::size_t>(i)] = generation;
+          if (!visited.first(i)) continue;
           if (segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) {
             hint = i;
             return i;

@@ -11,6 +11,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "canyon/raytrace/scene.hpp"
@@ -26,17 +28,55 @@ struct GridLayer {
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
 };
 
+// An allocator that leaves elements default-initialised (for these element types: not written)
+// when a vector is sized: a city layer's result is ~30 M pairs (270 MB) that the fast engine
+// writes in full, in parallel, so clearing it first would be a serial pass over all of it.
+namespace detail {
+// Large blocks are 2 MB aligned and advised for transparent huge pages (Linux): one page
+// fault per 2 MB instead of per 4 kB when the result is first written.
+void* allocate_pair_block(std::size_t bytes);
+void free_pair_block(void* p) noexcept;
+}  // namespace detail
+
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  using value_type = T;
+  T* allocate(std::size_t n) { return static_cast<T*>(detail::allocate_pair_block(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t) noexcept { detail::free_pair_block(p); }
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <class U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using PairVector = std::vector<T, DefaultInitAllocator<T>>;
+
 // Results of a grid evaluation, indexed [satellite * grid.size() + j * nx + i].
 struct GridResult {
-  std::vector<SignalClass> cls;
-  std::vector<float> extra_path_m;   // NaN without a reflection
-  std::vector<std::int32_t> wall;    // -1 without a reflection
+  PairVector<SignalClass> cls;
+  PairVector<float> extra_path_m;    // NaN without a reflection
+  PairVector<std::int32_t> wall;     // -1 without a reflection
   std::vector<std::uint8_t> inside;  // per cell (not per satellite): receiver in a building
   std::size_t cells = 0, satellites = 0;
   std::size_t at(std::size_t sat, std::size_t cell) const { return sat * cells + cell; }
 
   // Sized for `cells` x `satellites`, every pair BLOCKED with no reflection, nothing inside.
-  static GridResult allocate(std::size_t cells, std::size_t satellites);
+  void reset(std::size_t cells, std::size_t satellites);
+  // Sized as above, nothing inside, the pairs' values unspecified (for an engine that writes
+  // every pair). Keeps the storage it has: a result reused from one call to the next costs no
+  // allocation and no first touch of fresh pages.
+  void resize(std::size_t cells, std::size_t satellites);
 };
 
 class Engine {
@@ -44,12 +84,20 @@ class Engine {
   virtual ~Engine() = default;
   virtual const char* name() const = 0;
   virtual TraceResult trace(const Vec3& receiver, const Vec3& satellite) const = 0;
-  // Every cell of `grid` against every satellite, in parallel (OpenMP, all cores).
-  virtual GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites) const;
+  // Every cell of `grid` against every satellite, in parallel (OpenMP, all cores), into `out`
+  // (its storage reused: callers tracing many layers or epochs keep one result).
+  virtual void trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites,
+                          GridResult& out) const;
+  GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites) const {
+    GridResult out;
+    trace_grid(grid, satellites, out);
+    return out;
+  }
 };
 
-// Fast engine for whole grids: exact 2.5D segment tests through a uniform grid index, reflection
-// candidates pruned per tile of cells.
+// Fast engine for whole grids: the direct path from each satellite's shadow raster, reflection
+// candidates only on each wall's reflection region, exact 2.5D tests of the legs against short
+// per-wall prism lists (grid_tracer.hpp).
 std::unique_ptr<Engine> make_fast_engine(const Scene& scene);
 // Reference engine: CGAL AABB tree over the triangulated LoD1 mesh, exact predicates, CGAL
 // constructions for mirror points and face intersections, every wall within reach checked.

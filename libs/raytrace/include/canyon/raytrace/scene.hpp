@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,17 @@ class Scene {
   // one exact test often replaces the traversal. Whether the segment is blocked is the same as
   // without the hint; which blocker is returned may differ.
   int segment_blocked(const Vec3& p, const Vec3& q, int& hint) const;
+  // As above, testing only `candidates` (which must include every prism the segment can hit:
+  // see prisms_touching) instead of walking the index. Same answer, same exact test.
+  int segment_blocked_among(std::span<const int> candidates, const Vec3& p, const Vec3& q,
+                            int& hint) const;
+
+  // Appends to `out` (once each) every prism whose height range meets [z_lo, z_hi] and whose
+  // bounding box may meet the convex hull of `points` (2D): a superset of the prisms that any
+  // segment within that hull and height range can hit. Conservative: boxes are widened by
+  // 1e-6 m, so rounding can only add prisms.
+  void prisms_touching(const std::vector<Vec2>& points, double z_lo, double z_hi,
+                       std::vector<int>& out) const;
 
  private:
   const city::CityModel* model_;

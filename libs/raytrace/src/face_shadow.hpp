@@ -1,0 +1,44 @@
+#pragma once
+// The shadow cast on one wall's face by prisms in front of it, seen from a satellite (private to
+// libs/raytrace): where on the face a reflection point's second leg (P -> S) is certainly
+// clear, certainly blocked, or must get the exact test.
+//
+// A leg from P towards S meets prism X exactly when P is in X's central projection from S onto
+// the wall's plane: the union of the projections of the faces of X that face S (its roof and
+// its walls facing S), polygons again since the projection maps lines to lines. They are
+// rasterised on a grid over the face (u along the wall, h height) with a margin of half a cell
+// (scanline_raster.hpp), so a cell that is not Uncertain is wholly in or wholly out of every
+// shadow. Only prisms wholly in front of the plane by more than the legs' 1 mm start offset
+// qualify (others keep the exact test), so the raster's answer is the exact test's.
+
+#include <span>
+#include <vector>
+
+#include "canyon/raytrace/scene.hpp"
+#include "shadow_raster.hpp"
+
+namespace canyon::raytrace::detail {
+
+class FaceShadow {
+ public:
+  // The face of `wall` between heights `low` and its top; `prisms` (each wholly in front of the
+  // wall's plane by more than 1 mm) seen from `sat`, which must be far above every roof.
+  FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, double low,
+             std::span<const int> prisms);
+
+  // State of the point at fraction u along the wall (0 at a, 1 at b) and height h on the face.
+  DirectState at(double u, double h) const {
+    int i = static_cast<int>(u * nu_), j = static_cast<int>((h - low_) * per_m_);
+    i = i < 0 ? 0 : (i >= nu_ ? nu_ - 1 : i);
+    j = j < 0 ? 0 : (j >= nh_ ? nh_ - 1 : j);
+    return state_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nu_) +
+                  static_cast<std::size_t>(i)];
+  }
+
+ private:
+  int nu_ = 1, nh_ = 1;
+  double low_ = 0, per_m_ = 1;  // rows per metre of height
+  std::vector<DirectState> state_;
+};
+
+}  // namespace canyon::raytrace::detail

@@ -1,0 +1,176 @@
+// The fast engine's whole-layer shortcuts, each against brute force on the shared Manhattan
+// model: they may only skip work whose answer is known, never change an answer.
+//  - a wall's reflection region (the cells visited for it) holds every cell where the exact
+//    image-method test finds a reflection point on that wall;
+//  - Scene::prisms_touching lists every prism that a segment within the hull can hit;
+//  - a face shadow raster's Visible / Blocked cells agree with the exact leg test.
+// (`EnginesAgree` checks the assembled engine against the CGAL reference.)
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "canyon/city/city_model.hpp"
+#include "face_shadow.hpp"
+#include "manhattan_sky.hpp"
+#include "wall_image.hpp"
+
+using namespace canyon;
+using namespace canyon::raytrace;
+
+namespace {
+
+struct Manhattan {
+  city::CityModel model;
+  std::unique_ptr<Scene> scene;
+  std::vector<Vec3> sats;
+  GridLayer grid;  // 200 x 200 m at 1 m
+};
+
+const Manhattan& manhattan() {
+  static const Manhattan m = [] {
+    Manhattan x;
+    x.model = city::load_city({test::shared("city/manhattan_ues_osm.geojson")});
+    x.scene = std::make_unique<Scene>(x.model);
+    x.grid.spacing = 1.0;
+    x.grid.nx = x.grid.ny = 200;
+    x.grid.x0 = 588110.0;
+    x.grid.y0 = 4514560.0;
+    const SceneFrame frame(x.model.crs, x.grid.x0 + 100, x.grid.y0 + 100, 0.0);
+    x.sats = test::manhattan_satellites(frame, "2026-04-27T14:00:00Z");
+    return x;
+  }();
+  return m;
+}
+
+}  // namespace
+
+// Every 41st cell against every wall and every 3rd satellite (a brute force over 12,646 walls):
+// where reflect() succeeds, the cell must be in the wall's region span for its row.
+TEST(GridTracerParts, ReflectionRegionHoldsEveryReflectingCell) {
+  const Manhattan& m = manhattan();
+  ASSERT_GE(m.sats.size(), 20u);
+  std::size_t found = 0, missed = 0;
+  for (double z : {2.0, 30.0}) {
+    GridLayer g = m.grid;
+    g.z = z;
+    for (std::size_t si = 0; si < m.sats.size(); si += 3) {
+      const Vec3& s = m.sats[si];
+      for (std::size_t wi = 0; wi < m.scene->walls().size(); ++wi) {
+        const Wall& w = m.scene->walls()[wi];
+        const detail::WallImage im = detail::make_image(w, static_cast<int>(wi), s);
+        if (!(im.ds > 0)) continue;
+        const auto region = detail::reflection_region(im, w.b, g);
+        for (std::size_t c = 0; c < g.size(); c += 41) {
+          const int i = static_cast<int>(c % g.nx), j = static_cast<int>(c / g.nx);
+          detail::Candidate cand;
+          if (!detail::reflect(im, g.cell(i, j), s, cand)) continue;
+          ++found;
+          ASSERT_TRUE(region.has_value()) << "wall " << wi;
+          if (region->everywhere) continue;
+          int i0 = 0, i1 = -1;
+          detail::quad_row_span(region->quad, j, 1e-3, i0, i1);
+          if (i < i0 || i > i1) ++missed;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(missed, 0u);
+  EXPECT_GT(found, 2000u);  // not a vacuous check
+}
+
+// Random convex hulls over the model and random segments inside them (end points are convex
+// combinations of the hull's points, heights within the range): every prism the exact test
+// says a segment hits must be in the hull's list.
+TEST(GridTracerParts, PrismsTouchingListsEveryPrismASegmentCanHit) {
+  const Manhattan& m = manhattan();
+  const Scene& scene = *m.scene;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t hits = 0, missing = 0, listed = 0, hulls = 0;
+  for (int h = 0; h < 300; ++h) {
+    const Vec2 centre(m.grid.x0 + 200 * unit(rng), m.grid.y0 + 200 * unit(rng));
+    std::vector<Vec2> pts;
+    const int n = 2 + static_cast<int>(5 * unit(rng));
+    for (int k = 0; k < n; ++k) {
+      pts.push_back(centre + Vec2(160 * unit(rng) - 80, 160 * unit(rng) - 80));
+    }
+    const double z_lo = 60 * unit(rng), z_hi = z_lo + 100 * unit(rng);
+    std::vector<int> list;
+    scene.prisms_touching(pts, z_lo, z_hi, list);
+    ++hulls;
+    listed += list.size();
+    const auto inside = [&] {
+      std::vector<double> wts(pts.size());
+      double sum = 0;
+      for (double& x : wts) sum += (x = unit(rng));
+      Vec2 p(0, 0);
+      for (std::size_t k = 0; k < pts.size(); ++k) p += pts[k] * (wts[k] / sum);
+      return p;
+    };
+    for (int k = 0; k < 20; ++k) {
+      const Vec2 a = inside(), b = inside();
+      const Vec3 p(a.x(), a.y(), z_lo + (z_hi - z_lo) * unit(rng));
+      const Vec3 q(b.x(), b.y(), z_lo + (z_hi - z_lo) * unit(rng));
+      for (std::size_t i = 0; i < scene.prisms().size(); ++i) {
+        if (!segment_hits_prism(scene.prisms()[i], p, q)) continue;
+        ++hits;
+        if (std::find(list.begin(), list.end(), static_cast<int>(i)) == list.end()) ++missing;
+      }
+    }
+  }
+  EXPECT_EQ(missing, 0u);
+  EXPECT_GT(hits, 500u);
+  // A list is a superset, not everything (1,231 prisms in the model).
+  EXPECT_LT(listed / hulls, scene.prisms().size() / 4);
+}
+
+// Walls facing each of 8 satellites (low to high): the face raster of every prism wholly in
+// front of the wall by more than 2 mm, against the exact test of the leg from 1 mm off a random
+// face point towards the satellite.
+TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
+  const Manhattan& m = manhattan();
+  const Scene& scene = *m.scene;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t points = 0, uncertain = 0, blocked = 0, wrong = 0;
+  std::vector<Vec3> sats = m.sats;
+  std::sort(sats.begin(), sats.end(), [](const Vec3& a, const Vec3& b) { return a.z() < b.z(); });
+  for (std::size_t k = 0; k < sats.size(); k += sats.size() / 8) {
+    const Vec3& s = sats[k];
+    for (std::size_t wi = 0; wi < scene.walls().size(); wi += 97) {
+      const Wall& w = scene.walls()[wi];
+      if (!((s.head<2>() - w.a).dot(w.normal) > 0) || w.top < 30) continue;
+      const double low = std::max(w.base, 30.0);
+      std::vector<int> front;
+      for (std::size_t p = 0; p < scene.prisms().size(); ++p) {
+        bool all = true;
+        for (const Vec2& v : scene.prisms()[p].rings[0]) all &= (v - w.a).dot(w.normal) > 2e-3;
+        if (all) front.push_back(static_cast<int>(p));
+      }
+      const detail::FaceShadow face(scene, w, s, low, front);
+      for (int n = 0; n < 200; ++n) {
+        const double u = unit(rng), h = low + (w.top - low) * unit(rng);
+        const Vec2 xy = w.a + (w.b - w.a) * u;
+        const Vec3 p(xy.x(), xy.y(), h);
+        const Vec3 start = p + 1e-3 * (s - p).normalized();
+        const detail::DirectState st = face.at(u, h);
+        ++points;
+        if (st == detail::DirectState::Uncertain) {
+          ++uncertain;
+          continue;
+        }
+        int hint = -1;
+        const bool hit = scene.segment_blocked_among(front, start, s, hint) >= 0;
+        blocked += hit;
+        if (hit != (st == detail::DirectState::Blocked)) ++wrong;
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(blocked, points / 20);  // low satellites: faces in the shadow of the opposite side
+  EXPECT_LT(uncertain, points / 5);
+  std::printf("face shadow: %zu points, %.1f %% uncertain, %.1f %% blocked\n", points,
+              100.0 * uncertain / points, 100.0 * blocked / points);
+}
