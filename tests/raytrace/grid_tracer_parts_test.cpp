@@ -126,8 +126,9 @@ TEST(GridTracerParts, PrismsTouchingListsEveryPrismASegmentCanHit) {
   EXPECT_LT(listed / hulls, scene.prisms().size() / 4);
 }
 
-// Walls facing each of 8 satellites (low to high): the face raster of every prism wholly in
-// front of the wall by more than 2 mm, against the exact test of the leg from 1 mm off a random
+// Walls facing each of 8 satellites (low to high): the face raster of every prism not wholly
+// behind the wall's plane (neighbours crossing the plane included: clipped, with an Uncertain
+// band where they touch the face), against the exact test of the leg from 1 mm off a random
 // face point towards the satellite.
 TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
   const Manhattan& m = manhattan();
@@ -145,11 +146,15 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
       const double low = std::max(w.base, 30.0);
       std::vector<int> front;
       for (std::size_t p = 0; p < scene.prisms().size(); ++p) {
-        bool all = true;
-        for (const Vec2& v : scene.prisms()[p].rings[0]) all &= (v - w.a).dot(w.normal) > 2e-3;
-        if (all) front.push_back(static_cast<int>(p));
+        bool any = false;
+        for (const Vec2& v : scene.prisms()[p].rings[0]) any |= (v - w.a).dot(w.normal) > 1e-7;
+        if (any) front.push_back(static_cast<int>(p));
       }
-      const detail::FaceShadow face(scene, w, s, low, front);
+      // Parts of prisms nearer the plane than 1e-7 m are out of the legs' reach when the legs
+      // start >= 1e-6 m out (1 mm x the sine of the incidence); else nothing is.
+      const double ds = (s.head<2>() - w.a).dot(w.normal);
+      const double sine = ds / (s - Vec3(w.a.x(), w.a.y(), w.base)).norm();
+      const detail::FaceShadow face(scene, w, s, low, front, 0.5e-3 * sine >= 1e-6 ? 1e-7 : 0.0);
       for (int n = 0; n < 200; ++n) {
         const double u = unit(rng), h = low + (w.top - low) * unit(rng);
         const Vec2 xy = w.a + (w.b - w.a) * u;
@@ -170,7 +175,10 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
   }
   EXPECT_EQ(wrong, 0u);
   EXPECT_GT(blocked, points / 20);  // low satellites: faces in the shadow of the opposite side
-  EXPECT_LT(uncertain, points / 5);
+  // Every prism not behind the wall is on these rasters (the engine's are fewer: those under
+  // the leg sweep): 1 m cells with half-cell margins, bands where neighbours touch the face.
+  // Measured 22.9 %; a raster that is mostly Uncertain would be correct and useless.
+  EXPECT_LT(uncertain, points / 3);
   std::printf("face shadow: %zu points, %.1f %% uncertain, %.1f %% blocked\n", points,
               100.0 * uncertain / points, 100.0 * blocked / points);
 }

@@ -8,15 +8,31 @@
 namespace canyon::raytrace::detail {
 namespace {
 
-constexpr double kCellM = 0.5;           // target cell size on the face
+constexpr double kCellM = 1.0;           // target cell size on the face
 constexpr int kMaxU = 128, kMaxH = 256;  // cells along and up the face, at most
 // Half a cell, plus room for the rounding of the projection (1e-6 cell is ~1e-7 m here).
 constexpr double kMargin = 0.5 + 1e-6;
+constexpr double kClipM = 2e-3;  // twice the legs' 1 mm start offset
+
+// Sutherland-Hodgman of one ring against the half-plane (v - a) . n >= c (even-odd filling
+// copes with the doubled edges it leaves along the clip line of a non-convex ring).
+std::vector<Vec2> clip_ring(const std::vector<Vec2>& ring, const Vec2& a, const Vec2& n, double c) {
+  std::vector<Vec2> out;
+  const std::size_t k = ring.size();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Vec2& p = ring[i];
+    const Vec2& q = ring[(i + 1) % k];
+    const double dp = (p - a).dot(n) - c, dq = (q - a).dot(n) - c;
+    if (dp >= 0) out.push_back(p);
+    if ((dp >= 0) != (dq >= 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
+  }
+  return out;
+}
 
 }  // namespace
 
 FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, double low,
-                       std::span<const int> prisms)
+                       std::span<const int> prisms, double reach)
     : low_(low) {
   const Vec2 edge = wall.b - wall.a;
   const double length = edge.norm();
@@ -37,16 +53,62 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
     const double z = sat.z() + (h - sat.z()) * t;
     return Vec2((q - wall.a).dot(edge_scaled) * nu_ - 0.5, (z - low_) * per_m_ - 0.5);
   };
-  std::vector<std::vector<Vec2>> shape;
+  // How far along the wall (in u) a leg drifts while it gets kClipM out of the plane: the
+  // leg's ground direction is that of S from the wall (the same for every point of the face to
+  // ~1e-5 rad at 20,000 km).
+  const Vec2 dir = (sat.head<2>() - wall.a).normalized();
+  const double out_rate = dir.dot(wall.normal);
+  // (1 % and 1e-6 more for the direction's change over the face and rounding.)
+  const double drift =
+      out_rate > 1e-9 ? 1.01 * kClipM * std::abs(dir.dot(edge)) / length / out_rate / length + 1e-6
+                      : 1e300;
+  std::vector<std::vector<Vec2>> shape, rings;
   for (int p : prisms) {
     const Prism& pr = scene.prisms()[static_cast<std::size_t>(p)];
-    shape.assign(pr.rings.size(), {});
-    for (std::size_t r = 0; r < pr.rings.size(); ++r) {
-      for (const Vec2& v : pr.rings[r]) shape[r].push_back(project(v, pr.top));
+    // The stretch of the wall (u range) where the prism is in reach but within kClipM of the
+    // plane: its vertices and edge crossings in that slab.
+    double u0 = 1e300, u1 = -1e300;
+    const auto in_slab = [&](const Vec2& v) {
+      const double d = (v - wall.a).dot(wall.normal);
+      return d > reach && d <= kClipM;
+    };
+    for (const auto& ring : pr.rings) {
+      for (std::size_t k = 0, n = ring.size(); k < n; ++k) {
+        const Vec2& a = ring[k];
+        const Vec2& b = ring[(k + 1) % n];
+        const double da = (a - wall.a).dot(wall.normal), db = (b - wall.a).dot(wall.normal);
+        const auto add = [&](const Vec2& v) {
+          const double u = (v - wall.a).dot(edge_scaled);
+          u0 = std::min(u0, u), u1 = std::max(u1, u);
+        };
+        if (in_slab(a)) add(a);
+        for (double c : {reach, kClipM}) {
+          if ((da - c) * (db - c) < 0) add(a + (b - a) * ((da - c) / (da - db)));
+        }
+      }
+    }
+    if (u0 <= u1) {
+      const double top = (pr.top - low_) * per_m_ - 0.5 + kMargin;
+      raster.mark_uncertain((u0 - drift) * nu_ - 0.5 - kMargin, (u1 + drift) * nu_ - 0.5 + kMargin,
+                            -1e300, top);
+    }
+    // The part more than kClipM in front: a prism again (rings clipped).
+    rings.clear();
+    for (const auto& ring : pr.rings) {
+      std::vector<Vec2> clipped = clip_ring(ring, wall.a, wall.normal, kClipM);
+      if (clipped.size() >= 3) rings.push_back(std::move(clipped));
+    }
+    if (rings.empty()) continue;
+    shape.assign(rings.size(), {});
+    for (std::size_t r = 0; r < rings.size(); ++r) {
+      for (const Vec2& v : rings[r]) shape[r].push_back(project(v, pr.top));
     }
     raster.fill(shape);  // the roof (with its courtyards)
     shape.assign(1, std::vector<Vec2>(4));
-    for (const auto& ring : pr.rings) {
+    const auto on_clip_line = [&](const Vec2& v) {
+      return std::abs((v - wall.a).dot(wall.normal) - kClipM) < 1e-9;
+    };
+    for (const auto& ring : rings) {
       for (std::size_t k = 0, n = ring.size(); k < n; ++k) {
         const Vec2& a = ring[k];
         const Vec2& b = ring[(k + 1) % n];
@@ -56,7 +118,10 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
         shape[0][1] = project(b, pr.base);
         shape[0][2] = project(b, pr.top);
         shape[0][3] = project(a, pr.top);
-        raster.fill(shape);
+        // An edge along the clip line may be an artefact of clipping a non-convex ring (the
+        // doubled bridge between two pieces), not a face: its quad is only Uncertain.
+        raster.fill(shape, on_clip_line(a) && on_clip_line(b) ? DirectState::Uncertain
+                                                              : DirectState::Blocked);
       }
     }
   }

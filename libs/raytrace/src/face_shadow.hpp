@@ -8,8 +8,11 @@
 // its walls facing S), polygons again since the projection maps lines to lines. They are
 // rasterised on a grid over the face (u along the wall, h height) with a margin of half a cell
 // (scanline_raster.hpp), so a cell that is not Uncertain is wholly in or wholly out of every
-// shadow. Only prisms wholly in front of the plane by more than the legs' 1 mm start offset
-// qualify (others keep the exact test), so the raster's answer is the exact test's.
+// shadow. The legs start 1 mm off P, so only the part of a prism more than 2 mm in front of the
+// plane is rasterised (a prism crossing the plane is clipped there); a leg can reach the thin
+// part nearer the plane only from face points close to where it touches the face, and those
+// get Uncertain: a band over that stretch of the wall, widened by how far along the wall a leg
+// drifts before it is 2 mm out. So the raster's answer is the exact test's.
 
 #include <span>
 #include <vector>
@@ -21,10 +24,12 @@ namespace canyon::raytrace::detail {
 
 class FaceShadow {
  public:
-  // The face of `wall` between heights `low` and its top; `prisms` (each wholly in front of the
-  // wall's plane by more than 1 mm) seen from `sat`, which must be far above every roof.
+  // The face of `wall` between heights `low` and its top; `prisms` seen from `sat`, which must
+  // be far above every roof. `reach`: no leg comes nearer the plane than this (kBehindM when
+  // the incidence is known to be steep enough, else 0): parts of prisms nearer than that
+  // are out of reach.
   FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, double low,
-             std::span<const int> prisms);
+             std::span<const int> prisms, double reach);
 
   // State of the point at fraction u along the wall (0 at a, 1 at b) and height h on the face.
   DirectState at(double u, double h) const {

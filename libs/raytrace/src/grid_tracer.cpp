@@ -26,32 +26,44 @@ constexpr double kBehindM = 1e-7, kMinClearanceM = 1e-6;
 struct ShadowBox {
   int prism;
   double u0, u1, h0, h1;
-  bool on_face_raster;  // wholly in front by more than the legs' start offset (face_shadow.hpp)
+};
+
+// A prism that may block leg 1 of a wall's reflections, and the box of the layer (metres)
+// outside which no receiver's leg can meet it.
+struct LayerBox {
+  int prism;
+  Vec2 lo, hi;
 };
 
 // A wall's face shadow is rasterised once its leg-2 tests reach this count (a raster costs
 // about as much as a few dozen exact tests).
 constexpr int kFaceShadowAfter = 24;
 
+// A wall whose face a cell's reflection point is on; the point itself is computed only for the
+// candidates whose legs get tested.
 struct TileCandidate {
-  int cell;  // within the tile: (j - j0) * kTile + (i - i0)
-  int slot;  // position of the wall in the tile's list
-  Candidate c;
+  double key;  // ds * dr: the cell's candidates sort by it as by their extra path
+  int cell;    // within the tile: (j - j0) * kTile + (i - i0)
+  int slot;    // position of the wall in the tile's list (tiles list walls in index order)
 };
 
 class SatelliteTracer {
  public:
-  SatelliteTracer(const Scene& scene, const GridLayer& grid, const Vec3& sat)
+  // `direct`: storage for the direct-path raster (kept by the caller from one satellite to the
+  // next: a layer's worth of fresh pages per satellite is measurable).
+  SatelliteTracer(const Scene& scene, const GridLayer& grid, const Vec3& sat,
+                  std::vector<DirectState>& direct)
       : scene_(scene),
         grid_(grid),
         sat_(sat),
         tiles_x_((grid.nx + kTile - 1) / kTile),
         tiles_y_((grid.ny + kTile - 1) / kTile),
         // The leg lists assume legs that rise towards a satellite far above every roof.
-        use_lists_(sat.z() - std::max(scene.max_top(), grid.z) > 1e3) {}
+        use_lists_(sat.z() - std::max(scene.max_top(), grid.z) > 1e3),
+        direct_(direct) {}
 
   void run(std::size_t s, GridResult& out) {
-    direct_ = direct_shadow_raster(scene_, grid_, sat_);
+    direct_shadow_raster(scene_, grid_, sat_, direct_);
     bin_walls();
     for (int ty = 0; ty < tiles_y_; ++ty) {
       for (int tx = 0; tx < tiles_x_; ++tx) trace_tile(tx, ty, s, out);
@@ -67,6 +79,8 @@ class SatelliteTracer {
     std::vector<ShadowBox> leg2;  // prisms leg 2 can hit (made on first use)
     int leg2_tests = 0;
     std::optional<FaceShadow> face;
+    bool leg1_ready = false;
+    std::vector<LayerBox> leg1;  // prisms leg 1 can hit from anywhere in the region
   };
 
   // The walls facing the satellite whose reflection region meets the grid, listed per tile.
@@ -162,11 +176,7 @@ class SatelliteTracer {
   ShadowBox shadow_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     constexpr double kInf = std::numeric_limits<double>::infinity();
-    bool in_front = true;
-    for (const Vec2& v : pr.rings[0]) {
-      if (!((v - im.w.a).dot(im.w.normal) > 2 * kLegShrink)) in_front = false;
-    }
-    ShadowBox box{p, -kInf, kInf, -kInf, kInf, in_front};
+    ShadowBox box{p, -kInf, kInf, -kInf, kInf};
     double u0 = kInf, u1 = -kInf, h0 = kInf, h1 = -kInf;
     for (const Vec2& c :
          {pr.min, pr.max, Vec2(pr.min.x(), pr.max.y()), Vec2(pr.max.x(), pr.min.y())}) {
@@ -181,21 +191,71 @@ class SatelliteTracer {
         h0 = std::min(h0, h), h1 = std::max(h1, h);
       }
     }
-    return {p, u0 - 1e-6, u1 + 1e-6, h0 - 1e-6, h1 + 1e-6, in_front};
+    return {p, u0 - 1e-6, u1 + 1e-6, h0 - 1e-6, h1 + 1e-6};
   }
 
-  // Leg 1 runs from a receiver of the tile (at z) to a point of the face: within the hull of
-  // the tile's cell centres and the wall's segment, between z and the wall's top.
-  const std::vector<int>& leg1_list(int slot, const Image& im, const Vec2& lo, const Vec2& hi) {
+  // Leg 1 runs from a receiver of the wall's region (at z) to a point of the face: within the
+  // hull of the region and the wall's segment, between z and the wall's top. Each prism found
+  // gets its box on the layer; a tile's list keeps those whose box meets the tile.
+  const std::vector<LayerBox>& leg1_list(int slot, Image& im, const Vec2& lo, const Vec2& hi) {
     auto& list = leg1_[static_cast<std::size_t>(slot)];
     if (leg1_ready_[static_cast<std::size_t>(slot)]) return list;
     leg1_ready_[static_cast<std::size_t>(slot)] = 1;
     list.clear();
-    const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-    scene_.prisms_touching({lo, hi, Vec2(lo.x(), hi.y()), Vec2(hi.x(), lo.y()), w.a, w.b},
-                           grid_.z - 1e-6, w.top + 1e-6, list);
-    drop_behind(im, list);
+    for (const LayerBox& b : image_leg1_list(im)) {
+      if (b.hi.x() < lo.x() || b.lo.x() > hi.x() || b.hi.y() < lo.y() || b.lo.y() > hi.y()) {
+        continue;
+      }
+      list.push_back(b);
+    }
     return list;
+  }
+
+  const std::vector<LayerBox>& image_leg1_list(Image& im) {
+    if (im.leg1_ready) return im.leg1;
+    im.leg1_ready = true;
+    const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
+    std::vector<Vec2> hull{w.a, w.b};
+    if (im.region.everywhere) {
+      const Vec2 g0(grid_.x0, grid_.y0);
+      const Vec2 g1 = g0 + Vec2(grid_.nx - 1, grid_.ny - 1) * grid_.spacing;
+      for (const Vec2& c : {g0, g1, Vec2(g0.x(), g1.y()), Vec2(g1.x(), g0.y())}) hull.push_back(c);
+    } else {
+      // The region in metres, widened by its span margin (a cell may be that far outside).
+      const double m = kSpanMargin * grid_.spacing;
+      for (const Vec2& q : im.region.quad) {
+        const Vec2 x(grid_.x0 + q.x() * grid_.spacing, grid_.y0 + q.y() * grid_.spacing);
+        for (const Vec2& d : {Vec2(-m, -m), Vec2(m, -m), Vec2(m, m), Vec2(-m, m)}) {
+          hull.push_back(x + d);
+        }
+      }
+    }
+    prisms_.clear();
+    scene_.prisms_touching(hull, grid_.z - 1e-6, w.top + 1e-6, prisms_);
+    drop_behind(im, prisms_);
+    for (int p : prisms_) im.leg1.push_back(layer_box(p, im));
+    return im.leg1;
+  }
+
+  // Where prism p can block leg 1 of image im's reflections, as a box on the layer: a leg from
+  // R that meets the prism at Y (above the layer) has R = the central projection of Y from the
+  // mirrored satellite onto the layer, inside the projection of the prism's box above the
+  // layer, inside the box of its 8 projected corners. Widened by 1e-6 m.
+  LayerBox layer_box(int p, const Image& im) const {
+    const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
+    const Vec3& m = im.w.mirrored;
+    const double z = grid_.z;
+    Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (double h : {std::max(pr.base, z), pr.top}) {
+      const double f = (h - z) / (m.z() - h);
+      for (const Vec2& c :
+           {pr.min, pr.max, Vec2(pr.min.x(), pr.max.y()), Vec2(pr.max.x(), pr.min.y())}) {
+        const Vec2 q = c + (c - m.head<2>()) * f;
+        lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+      }
+    }
+    const Vec2 widen(1e-6, 1e-6);
+    return {p, lo - widen, hi + widen};
   }
 
   void trace_tile(int tx, int ty, std::size_t s, GridResult& out) {
@@ -210,19 +270,22 @@ class SatelliteTracer {
     for (int slot = 0; slot < slots; ++slot) {
       const Image& im =
           images_[static_cast<std::size_t>(tile_images_[static_cast<std::size_t>(begin + slot)])];
+      // Most tiles are wholly inside or outside a region: row spans only where it crosses.
+      const BoxSide side = im.region.everywhere
+                               ? BoxSide::Inside
+                               : box_side(im.region.quad, Vec2(i0, j0), Vec2(i1, j1), kSpanMargin);
+      if (side == BoxSide::Outside) continue;
       for (int j = j0; j <= j1; ++j) {
         int a = i0, b = i1;
-        if (!im.region.everywhere) {
+        if (side == BoxSide::Across) {
           quad_row_span(im.region.quad, j, kSpanMargin, a, b);
           a = std::max(a, i0), b = std::min(b, i1);
         }
         for (int i = a; i <= b; ++i) {
           if (out.inside[static_cast<std::size_t>(j) * nx + i]) continue;
-          TileCandidate tc;
-          if (reflect(im.w, grid_.cell(i, j), sat_, tc.c)) {
-            tc.cell = (j - j0) * kTile + (i - i0);
-            tc.slot = slot;
-            candidates_.push_back(tc);
+          double dr;
+          if (on_face(im.w, grid_.cell(i, j), dr)) {
+            candidates_.push_back({im.w.ds * dr, (j - j0) * kTile + (i - i0), slot});
           }
         }
       }
@@ -266,7 +329,7 @@ class SatelliteTracer {
         TileCandidate* last = by_cell_.data() + first_[static_cast<std::size_t>(local) + 1];
         if (last - first > 1) {
           std::sort(first, last, [](const TileCandidate& p, const TileCandidate& q) {
-            return p.c.extra < q.c.extra || (p.c.extra == q.c.extra && p.c.wall < q.c.wall);
+            return p.key < q.key || (p.key == q.key && p.slot < q.slot);
           });
         }
         const TileCandidate* found = nullptr;
@@ -274,8 +337,9 @@ class SatelliteTracer {
           if (legs_clear(*tc, r, begin, lo, hi)) found = tc;
         }
         if (found) {
-          out.extra_path_m[k] = static_cast<float>(found->c.extra);
-          out.wall[k] = found->c.wall;
+          const WallImage& w = image(begin, found->slot).w;
+          out.extra_path_m[k] = static_cast<float>(extra_path(w, r, sat_, distance_in_front(w, r)));
+          out.wall[k] = w.wall;
         }
         out.cls[k] = direct ? (found ? SignalClass::MULTIPATH : SignalClass::LOS)
                             : (found ? SignalClass::NLOS : SignalClass::BLOCKED);
@@ -283,11 +347,15 @@ class SatelliteTracer {
     }
   }
 
+  Image& image(int begin, int slot) {
+    return images_[static_cast<std::size_t>(tile_images_[static_cast<std::size_t>(begin + slot)])];
+  }
+
   bool legs_clear(const TileCandidate& tc, const Vec3& r, int begin, const Vec2& lo,
                   const Vec2& hi) {
-    Image& im =
-        images_[static_cast<std::size_t>(tile_images_[static_cast<std::size_t>(begin + tc.slot)])];
-    const Vec3& p = tc.c.point;
+    Image& im = image(begin, tc.slot);
+    double u;
+    const Vec3 p = reflection_point(im.w, r, distance_in_front(im.w, r), u);
     // The legs stop 1 mm short of P (computed only when an exact test needs them).
     const auto leg1_end = [&] {
       const Vec3 to_p = p - r;
@@ -301,28 +369,36 @@ class SatelliteTracer {
     }
     // Leg 2 first: its list is shared by every tile, and the face raster and shadow boxes
     // leave few prisms to test.
-    if (!leg2_clear(im, tc.c, leg2_start)) return false;
-    const std::vector<int>& leg1 = leg1_list(tc.slot, im, lo, hi);
-    return leg1.empty() ||
-           scene_.segment_blocked_among(leg1, r, leg1_end(),
-                                        leg1_hint_[static_cast<std::size_t>(tc.slot)]) < 0;
+    if (!leg2_clear(im, u, p.z(), leg2_start)) return false;
+    // Leg 1: the prisms whose layer box holds the receiver.
+    std::array<int, 64> near;
+    std::size_t n = 0;
+    int& hint = leg1_hint_[static_cast<std::size_t>(tc.slot)];
+    for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
+      if (r.x() < b.lo.x() || r.x() > b.hi.x() || r.y() < b.lo.y() || r.y() > b.hi.y()) continue;
+      if (n == near.size()) {
+        if (scene_.segment_blocked_among({near.data(), n}, r, leg1_end(), hint) >= 0) return false;
+        n = 0;
+      }
+      near[n++] = b.prism;
+    }
+    return n == 0 || scene_.segment_blocked_among({near.data(), n}, r, leg1_end(), hint) < 0;
   }
 
+  // Leg 2 of the reflection at (u, h) on image im's face.
   template <class Start>
-  bool leg2_clear(Image& im, const Candidate& c, const Start& leg2_start) {
+  bool leg2_clear(Image& im, double u, double h, const Start& leg2_start) {
     const std::vector<ShadowBox>& leg2 = leg2_list(im);
     if (leg2.empty()) return true;
-    const double u = c.u, h = c.point.z();
     DirectState face = DirectState::Uncertain;
     if (im.face) {
       face = im.face->at(u, h);
     } else if (++im.leg2_tests == kFaceShadowAfter) {
       prisms_.clear();
-      for (const ShadowBox& b : leg2) {
-        if (b.on_face_raster) prisms_.push_back(b.prism);
-      }
+      for (const ShadowBox& b : leg2) prisms_.push_back(b.prism);
       const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-      im.face.emplace(scene_, w, sat_, std::max(w.base, grid_.z), prisms_);
+      im.face.emplace(scene_, w, sat_, std::max(w.base, grid_.z), prisms_,
+                      im.drop_behind ? kBehindM : 0.0);
       face = im.face->at(u, h);
     }
     if (face == DirectState::Blocked) return false;
@@ -337,8 +413,8 @@ class SatelliteTracer {
       n = 0;
       return hit;
     };
+    if (face == DirectState::Visible) return true;
     for (const ShadowBox& b : leg2) {
-      if (face == DirectState::Visible && b.on_face_raster) continue;
       if (u < b.u0 || u > b.u1 || h < b.h0 || h > b.h1) continue;
       near[n++] = b.prism;
       if (n == near.size() && blocked()) return false;
@@ -351,13 +427,13 @@ class SatelliteTracer {
   const Vec3 sat_;
   const int tiles_x_, tiles_y_;
   const bool use_lists_;
-  std::vector<DirectState> direct_;
+  std::vector<DirectState>& direct_;
   std::vector<Image> images_;
   std::vector<int> tile_begin_, tile_images_;  // per tile: indices into images_
   // Per tile (reused): candidates, grouped by cell; leg-1 lists and hints per slot.
   std::vector<TileCandidate> candidates_, by_cell_;
   std::array<int, kTile * kTile + 1> first_{};
-  std::vector<std::vector<int>> leg1_;
+  std::vector<std::vector<LayerBox>> leg1_;
   std::vector<char> leg1_ready_;
   std::vector<int> leg1_hint_;
   int fallback_hint_ = -1;
@@ -368,7 +444,8 @@ class SatelliteTracer {
 
 void trace_satellite(const Scene& scene, const GridLayer& grid, const Vec3& sat, std::size_t s,
                      GridResult& out) {
-  SatelliteTracer(scene, grid, sat).run(s, out);
+  thread_local std::vector<DirectState> direct;
+  SatelliteTracer(scene, grid, sat, direct).run(s, out);
 }
 
 }  // namespace canyon::raytrace::detail

@@ -24,7 +24,11 @@ class Rasteriser {
   Rasteriser(std::vector<DirectState>& state, int nx, int ny, double eps)
       : state_(state), nx_(nx), ny_(ny), eps_(eps) {}
 
-  void fill(const std::vector<std::vector<Vec2>>& rings) {
+  // `inside`: the state the polygon's interior gets (Uncertain for a polygon that may not be a
+  // real shadow).
+  void fill(const std::vector<std::vector<Vec2>>& rings,
+            DirectState inside = DirectState::Blocked) {
+    inside_ = inside;
     double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
     for (const auto& ring : rings) {
       for (const Vec2& v : ring) {
@@ -36,6 +40,13 @@ class Rasteriser {
     const int j0 = std::max(0, static_cast<int>(std::ceil(y_lo - eps_)));
     const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor(y_hi + eps_)));
     for (int j = j0; j <= j1; ++j) row(rings, j, x_lo, x_hi);
+  }
+
+  // Every cell whose centre is in [x0, x1] x [y0, y1] gets at least Uncertain.
+  void mark_uncertain(double x0, double x1, double y0, double y1) {
+    const int j0 = std::max(0, static_cast<int>(std::ceil(y0)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor(std::min(y1, 1e9))));
+    for (int j = j0; j <= j1; ++j) mark(x0, x1, DirectState::Uncertain, j);
   }
 
  private:
@@ -72,7 +83,7 @@ class Rasteriser {
     }
     for (std::size_t k = 0; k + 1 < crossings_.size(); k += 2) {
       mark(crossings_[k].x + crossings_[k].half_width,
-           crossings_[k + 1].x - crossings_[k + 1].half_width, DirectState::Blocked, j,
+           crossings_[k + 1].x - crossings_[k + 1].half_width, inside_, j,
            /*open=*/true);
     }
   }
@@ -95,6 +106,7 @@ class Rasteriser {
   std::vector<DirectState>& state_;
   int nx_, ny_;
   double eps_;
+  DirectState inside_ = DirectState::Blocked;
   std::vector<Crossing> crossings_;
 };
 

@@ -14,13 +14,21 @@ constexpr double kMarginM = 1e-5;
 
 std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLayer& grid,
                                               const Vec3& sat) {
+  std::vector<DirectState> state;
+  direct_shadow_raster(scene, grid, sat, state);
+  return state;
+}
+
+void direct_shadow_raster(const Scene& scene, const GridLayer& grid, const Vec3& sat,
+                          std::vector<DirectState>& state) {
   const double z = grid.z;
   // The satellite must be far above every roof for the central projection (always true for a
   // satellite above the horizon: kilometres at 1 deg of elevation).
   if (!(sat.z() - std::max(z, scene.max_top()) > 1e3)) {
-    return std::vector<DirectState>(grid.size(), DirectState::Uncertain);
+    state.assign(grid.size(), DirectState::Uncertain);
+    return;
   }
-  std::vector<DirectState> state(grid.size(), DirectState::Visible);
+  state.assign(grid.size(), DirectState::Visible);
   Rasteriser raster(state, grid.nx, grid.ny, kMarginM / grid.spacing);
   // Central projection from S onto the plane z of a point at height h, in grid units:
   // R = X + (X - S) (h - z) / (S.z - h) (written so that X's own digits are kept).
@@ -50,7 +58,6 @@ std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLaye
     shape[0][3] = project(w.a, w.top);
     raster.fill(shape);
   }
-  return state;
 }
 
 }  // namespace canyon::raytrace::detail

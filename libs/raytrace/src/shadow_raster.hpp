@@ -24,5 +24,8 @@ enum class DirectState : std::uint8_t { Visible = 0, Uncertain = 1, Blocked = 2 
 // well above every roof (then the projection is not defined everywhere).
 std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLayer& grid,
                                               const Vec3& satellite);
+// The same into `state` (its storage reused).
+void direct_shadow_raster(const Scene& scene, const GridLayer& grid, const Vec3& satellite,
+                          std::vector<DirectState>& state);
 
 }  // namespace canyon::raytrace::detail

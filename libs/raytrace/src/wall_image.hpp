@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "canyon/raytrace/engine.hpp"
+#include "geometry2d.hpp"
 
 namespace canyon::raytrace::detail {
 
@@ -20,6 +21,7 @@ struct WallImage {
   Vec3 mirrored;                // the satellite mirrored in the wall's plane
   double ds;                    // satellite's distance in front of the wall plane: > 0 for
                                 // every image a wall can reflect with
+  double um;                    // the mirrored satellite's position along the wall
   double base, top;
   int wall;
 };
@@ -33,10 +35,30 @@ inline WallImage make_image(const Wall& w, int index, const Vec3& s) {
   im.ds = (s.head<2>() - w.a).dot(w.normal);
   im.mirrored = s;
   im.mirrored.head<2>() -= 2.0 * im.ds * w.normal;
+  im.um = (im.mirrored.head<2>() - w.a).dot(im.edge_scaled);
   im.base = w.base;
   im.top = w.top;
   im.wall = index;
   return im;
+}
+
+// Whether the reflection point of receiver r on wall w's plane is on the face, without
+// computing it: R -> S' crosses the plane at t = dr / (dr + ds) (dr, ds: distances of R and S
+// in front of the plane), where the height is r.z + t (S.z - r.z) and the position along the
+// wall u = ur + t (um - ur). Both range checks are multiplied through by dr + ds > 0, so the
+// test has no division. `dr` is returned (for the key and the point).
+inline double distance_in_front(const WallImage& w, const Vec3& r) {
+  return (r.head<2>() - w.a).dot(w.normal);
+}
+
+inline bool on_face(const WallImage& w, const Vec3& r, double& dr) {
+  dr = distance_in_front(w, r);
+  if (!(dr > 0)) return false;  // receiver behind (or in) the plane
+  const double den = dr + w.ds;
+  const double rise = dr * (w.mirrored.z() - r.z());
+  if (rise < (w.base - r.z()) * den || rise > (w.top - r.z()) * den) return false;
+  const double along = w.ds * (r.head<2>() - w.a).dot(w.edge_scaled) + dr * w.um;
+  return along >= 0 && along <= den;
 }
 
 struct Candidate {
@@ -46,21 +68,30 @@ struct Candidate {
   double u;    // its position along the wall: 0 at a, 1 at b
 };
 
+// The reflection point of a receiver that passed on_face (with its dr), and its position u.
+inline Vec3 reflection_point(const WallImage& w, const Vec3& r, double dr, double& u) {
+  const double t = dr / (dr + w.ds);
+  const double ur = (r.head<2>() - w.a).dot(w.edge_scaled);
+  u = ur + t * (w.um - ur);
+  return r + t * (w.mirrored - r);
+}
+
+// Reflected minus direct path length: |S' - R|^2 - |S - R|^2 = 4 ds dr, so the difference is
+// 4 ds dr / (|S' - R| + |S - R|), free of the cancellation of subtracting two 20,000 km lengths.
+// For one receiver and satellite it grows with ds * dr: candidates sort by that key.
+inline double extra_path(const WallImage& w, const Vec3& r, const Vec3& s, double dr) {
+  return 4.0 * w.ds * dr / ((w.mirrored - r).norm() + (s - r).norm());
+}
+
 // Image-method geometry for one wall; false when the wall cannot host the reflection (receiver
 // behind it, or the point where R -> S' crosses the plane outside the face). `s` is the
 // satellite.
 inline bool reflect(const WallImage& w, const Vec3& r, const Vec3& s, Candidate& out) {
-  const double dr = (r.head<2>() - w.a).dot(w.normal);
-  if (dr <= 0) return false;
-  const double t = dr / (dr + w.ds);
-  const Vec3 p = r + t * (w.mirrored - r);
-  if (p.z() < w.base || p.z() > w.top) return false;
-  const double u = (p.head<2>() - w.a).dot(w.edge_scaled);
-  if (u < 0 || u > 1) return false;
-  out.extra = (w.mirrored - r).norm() - (s - r).norm();
-  out.point = p;
+  double dr;
+  if (!on_face(w, r, dr)) return false;
+  out.point = reflection_point(w, r, dr, out.u);
+  out.extra = extra_path(w, r, s, dr);
   out.wall = w.wall;
-  out.u = u;
   return true;
 }
 
@@ -93,6 +124,35 @@ inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b
   };
   out.quad = {project(w.a, low), project(b, low), project(b, w.top), project(w.a, w.top)};
   return out;
+}
+
+// Where the box [lo, hi] (grid units) lies against the convex quadrilateral `q`: inside by more
+// than `margin` (every cell centre in it is in the region), outside one of its edges by more
+// than `margin` (none is), or across (the row spans decide).
+enum class BoxSide { Inside, Outside, Across };
+
+inline BoxSide box_side(const std::array<Vec2, 4>& q, const Vec2& lo, const Vec2& hi,
+                        double margin) {
+  double area = 0;
+  for (std::size_t e = 0; e < 4; ++e) area += cross(Vec2(0, 0), q[e], q[(e + 1) % 4]);
+  if (!(std::abs(area) > 0)) return BoxSide::Across;
+  const double sign = area > 0 ? 1.0 : -1.0;
+  const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  bool inside = true;
+  for (std::size_t e = 0; e < 4; ++e) {
+    const Vec2& u = q[e];
+    const Vec2 d = q[(e + 1) % 4] - u;
+    const double length = d.norm();
+    if (!(length > 0)) return BoxSide::Across;
+    int out = 0;
+    for (const Vec2& c : corners) {
+      const double dist = sign * (d.x() * (c.y() - u.y()) - d.y() * (c.x() - u.x())) / length;
+      if (dist < -margin) ++out;
+      if (!(dist > margin)) inside = false;
+    }
+    if (out == 4) return BoxSide::Outside;
+  }
+  return inside ? BoxSide::Inside : BoxSide::Across;
 }
 
 // Cells of row j whose centre may lie in the convex quadrilateral `q` (grid units), widened by
