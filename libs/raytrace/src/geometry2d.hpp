@@ -54,9 +54,10 @@ inline bool point_in_rings(const std::vector<std::vector<Vec2>>& rings, const Ve
 }
 
 // One pass over the edges: true if segment ab touches the closed polygon (an edge is crossed or
-// touched, or a lies inside).
+// touched, or a lies inside). `a_may_be_inside`: false when a is known to be outside (e.g. outside
+// the polygon's box), which spares the parity count.
 inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,
-                                    const Vec2& b) {
+                                    const Vec2& b, bool a_may_be_inside = true) {
   // An edge whose bounding box misses the segment's cannot share a point with it: that cheap
   // comparison skips the four orientation tests for almost every edge.
   const double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());
@@ -67,7 +68,7 @@ inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings,
     for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
       const Vec2& c = ring[j];
       const Vec2& d = ring[i];
-      if (crosses_ray(c, d, a)) a_inside = !a_inside;
+      if (a_may_be_inside && crosses_ray(c, d, a)) a_inside = !a_inside;
       if (std::max(c.x(), d.x()) < x0 || std::min(c.x(), d.x()) > x1 ||
           std::max(c.y(), d.y()) < y0 || std::min(c.y(), d.y()) > y1) {
         continue;

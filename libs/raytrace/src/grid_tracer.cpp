@@ -86,7 +86,10 @@ class SatelliteTracer {
   // The walls facing the satellite whose reflection region meets the grid, listed per tile.
   void bin_walls() {
     const auto& walls = scene_.walls();
-    std::vector<std::array<int, 4>> ranges;  // tile ranges tx0, tx1, ty0, ty1 per image
+    struct Range {
+      int image, ty, tx0, tx1;  // tiles tx0..tx1 of tile row ty
+    };
+    std::vector<Range> ranges;
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
       const Wall& w = walls[wi];
       if (w.top < grid_.z) continue;
@@ -96,39 +99,45 @@ class SatelliteTracer {
       const auto region = reflection_region(im.w, w.b, grid_);
       if (!region) continue;
       im.region = *region;
-      int i0 = 0, i1 = grid_.nx - 1, j0 = 0, j1 = grid_.ny - 1;
+      const int image = static_cast<int>(images_.size());
+      const std::size_t before = ranges.size();
+      int ty0 = 0, ty1 = tiles_y_ - 1;
       if (!region->everywhere) {
-        Vec2 lo = region->quad[0], hi = region->quad[0];
-        for (const Vec2& v : region->quad) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-        i0 = std::max(i0, static_cast<int>(std::ceil(std::max(lo.x() - kSpanMargin, -1.0))));
-        j0 = std::max(j0, static_cast<int>(std::ceil(std::max(lo.y() - kSpanMargin, -1.0))));
-        i1 = std::min(i1, static_cast<int>(std::floor(std::min(hi.x() + kSpanMargin, 1e9))));
-        j1 = std::min(j1, static_cast<int>(std::floor(std::min(hi.y() + kSpanMargin, 1e9))));
-        if (i0 > i1 || j0 > j1) continue;
+        double y_lo = 1e300, y_hi = -1e300;
+        for (const Vec2& v : region->quad)
+          y_lo = std::min(y_lo, v.y()), y_hi = std::max(y_hi, v.y());
+        ty0 = std::max(ty0, static_cast<int>(std::floor(std::max(y_lo - 1.0, -1.0) / kTile)));
+        ty1 = std::min(ty1, static_cast<int>(std::floor(std::min(y_hi + 1.0, 1e9) / kTile)));
       }
+      for (int ty = ty0; ty <= ty1; ++ty) {
+        int i0 = 0, i1 = grid_.nx - 1;
+        if (!region->everywhere) {
+          // The tile row's cells that the region's row spans can hold.
+          quad_span(region->quad, ty * kTile, std::min(grid_.ny, (ty + 1) * kTile) - 1, kSpanMargin,
+                    i0, i1);
+          i0 = std::max(i0, 0), i1 = std::min(i1, grid_.nx - 1);
+        }
+        if (i0 <= i1) ranges.push_back({image, ty, i0 / kTile, i1 / kTile});
+      }
+      if (ranges.size() == before) continue;
       const Vec3 foot(w.a.x(), w.a.y(), w.base);
       im.drop_behind = kLegShrink * 0.5 * im.w.ds / (sat_ - foot).norm() >= kMinClearanceM;
       images_.push_back(std::move(im));
-      ranges.push_back({i0 / kTile, i1 / kTile, j0 / kTile, j1 / kTile});
     }
     const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
     tile_begin_.assign(tiles + 1, 0);
-    for (const auto& r : ranges) {
-      for (int ty = r[2]; ty <= r[3]; ++ty) {
-        for (int tx = r[0]; tx <= r[1]; ++tx)
-          ++tile_begin_[static_cast<std::size_t>(ty) * tiles_x_ + tx + 1];
+    for (const Range& r : ranges) {
+      for (int tx = r.tx0; tx <= r.tx1; ++tx) {
+        ++tile_begin_[static_cast<std::size_t>(r.ty) * tiles_x_ + tx + 1];
       }
     }
     for (std::size_t t = 0; t < tiles; ++t) tile_begin_[t + 1] += tile_begin_[t];
     tile_images_.resize(tile_begin_[tiles]);
     std::vector<int> fill(tile_begin_.begin(), tile_begin_.end() - 1);
-    for (std::size_t k = 0; k < ranges.size(); ++k) {
-      const auto& r = ranges[k];
-      for (int ty = r[2]; ty <= r[3]; ++ty) {
-        for (int tx = r[0]; tx <= r[1]; ++tx) {
-          tile_images_[static_cast<std::size_t>(
-              fill[static_cast<std::size_t>(ty) * tiles_x_ + tx]++)] = static_cast<int>(k);
-        }
+    for (const Range& r : ranges) {  // in image order: each tile lists its walls in index order
+      for (int tx = r.tx0; tx <= r.tx1; ++tx) {
+        tile_images_[static_cast<std::size_t>(
+            fill[static_cast<std::size_t>(r.ty) * tiles_x_ + tx]++)] = r.image;
       }
     }
   }
@@ -290,43 +299,59 @@ class SatelliteTracer {
         }
       }
     }
-    // Grouped by cell (counting sort).
-    first_.fill(0);
-    for (const TileCandidate& tc : candidates_) ++first_[static_cast<std::size_t>(tc.cell) + 1];
-    for (std::size_t k = 0; k + 1 < first_.size(); ++k) first_[k + 1] += first_[k];
-    by_cell_.resize(candidates_.size());
-    {
+    // Grouped by cell (counting sort); a tile without candidates (high satellites: most) only
+    // needs the default pass below.
+    const bool any = !candidates_.empty();
+    if (any) {
+      first_.fill(0);
+      for (const TileCandidate& tc : candidates_) ++first_[static_cast<std::size_t>(tc.cell) + 1];
+      for (std::size_t k = 0; k + 1 < first_.size(); ++k) first_[k + 1] += first_[k];
+      by_cell_.resize(candidates_.size());
       std::array<int, kTile* kTile + 1> next = first_;
       for (const TileCandidate& tc : candidates_) {
         by_cell_[static_cast<std::size_t>(next[static_cast<std::size_t>(tc.cell)]++)] = tc;
       }
+      leg1_ready_.assign(static_cast<std::size_t>(slots), 0);
+      leg1_hint_.assign(static_cast<std::size_t>(slots), -1);
+      if (leg1_.size() < static_cast<std::size_t>(slots))
+        leg1_.resize(static_cast<std::size_t>(slots));
     }
-    leg1_ready_.assign(static_cast<std::size_t>(slots), 0);
-    leg1_hint_.assign(static_cast<std::size_t>(slots), -1);
-    if (leg1_.size() < static_cast<std::size_t>(slots))
-      leg1_.resize(static_cast<std::size_t>(slots));
     const Vec2 lo(grid_.x0 + i0 * grid_.spacing, grid_.y0 + j0 * grid_.spacing);
     const Vec2 hi(grid_.x0 + i1 * grid_.spacing, grid_.y0 + j1 * grid_.spacing);
 
     int direct_hint = -1;
     for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-        const std::size_t k = out.at(s, c);
-        out.extra_path_m[k] = std::numeric_limits<float>::quiet_NaN();
-        out.wall[k] = -1;
-        if (out.inside[c]) {
-          out.cls[k] = SignalClass::BLOCKED;
-          continue;
+      const std::size_t row = static_cast<std::size_t>(j) * nx;
+      const std::size_t k0 = out.at(s, row + i0), n = static_cast<std::size_t>(i1 - i0 + 1);
+      // Every cell's answer without reflections first (one branch-free pass the compiler
+      // vectorises); then only the cells with candidates or an uncertain direct path.
+      {
+        SignalClass* cls = out.cls.data() + k0;
+        const std::uint8_t* inside = out.inside.data() + row + i0;
+        const DirectState* direct = direct_.data() + row + i0;
+        for (std::size_t q = 0; q < n; ++q) {
+          cls[q] = !inside[q] && direct[q] == DirectState::Visible ? SignalClass::LOS
+                                                                   : SignalClass::BLOCKED;
         }
+        std::fill_n(out.extra_path_m.data() + k0, n, std::numeric_limits<float>::quiet_NaN());
+        std::fill_n(out.wall.data() + k0, n, -1);
+      }
+      for (int i = i0; i <= i1; ++i) {
+        const std::size_t c = row + i;
+        const int local = (j - j0) * kTile + (i - i0);
+        TileCandidate* first = nullptr;
+        TileCandidate* last = nullptr;
+        if (any) {
+          first = by_cell_.data() + first_[static_cast<std::size_t>(local)];
+          last = by_cell_.data() + first_[static_cast<std::size_t>(local) + 1];
+        }
+        if ((first == last && direct_[c] != DirectState::Uncertain) || out.inside[c]) continue;
+        const std::size_t k = out.at(s, c);
         const Vec3 r = grid_.cell(i, j);
         bool direct = direct_[c] == DirectState::Visible;
         if (direct_[c] == DirectState::Uncertain)
           direct = scene_.segment_blocked(r, sat_, direct_hint) < 0;
         // This cell's candidates by increasing extra path (ties by wall, for determinism).
-        const int local = (j - j0) * kTile + (i - i0);
-        TileCandidate* first = by_cell_.data() + first_[static_cast<std::size_t>(local)];
-        TileCandidate* last = by_cell_.data() + first_[static_cast<std::size_t>(local) + 1];
         if (last - first > 1) {
           std::sort(first, last, [](const TileCandidate& p, const TileCandidate& q) {
             return p.key < q.key || (p.key == q.key && p.slot < q.slot);

@@ -139,7 +139,9 @@ bool segment_hits_prism(const Prism& prism, const Vec3& p, const Vec3& q) {
       if (u0 > u1 + 1e-12) return false;
     }
   }
-  return detail::segment_touches_polygon(prism.rings, a, b);
+  const bool a_in_box = a.x() >= prism.min.x() && a.x() <= prism.max.x() &&
+                        a.y() >= prism.min.y() && a.y() <= prism.max.y();
+  return detail::segment_touches_polygon(prism.rings, a, b, a_in_box);
 }
 
 int Scene::prism_containing(const Vec3& p) const {

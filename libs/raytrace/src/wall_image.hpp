@@ -155,32 +155,45 @@ inline BoxSide box_side(const std::array<Vec2, 4>& q, const Vec2& lo, const Vec2
   return inside ? BoxSide::Inside : BoxSide::Across;
 }
 
-// Cells of row j whose centre may lie in the convex quadrilateral `q` (grid units), widened by
-// `margin` cells so that rounding only adds cells: [i0, i1], empty when i0 > i1.
-inline void quad_row_span(const std::array<Vec2, 4>& q, int j, double margin, int& i0, int& i1) {
-  const double s0 = j - margin, s1 = j + margin;
-  double lo = 1e300, hi = -1e300;
+// The x range of the convex quadrilateral `q` within the strip y0 <= y <= y1 (grid units); empty
+// (lo > hi) when they do not meet.
+inline void quad_strip_range(const std::array<Vec2, 4>& q, double y0, double y1, double& lo,
+                             double& hi) {
+  lo = 1e300, hi = -1e300;
   for (std::size_t e = 0; e < 4; ++e) {
     const Vec2& u = q[e];
     const Vec2& v = q[(e + 1) % 4];
-    // The edge clipped to the strip [s0, s1]: its x range there.
+    // The edge clipped to the strip: its x range there.
     const double ylo = std::min(u.y(), v.y()), yhi = std::max(u.y(), v.y());
-    if (yhi < s0 || ylo > s1) continue;
+    if (yhi < y0 || ylo > y1) continue;
     if (u.y() == v.y()) {
       lo = std::min({lo, u.x(), v.x()}), hi = std::max({hi, u.x(), v.x()});
       continue;
     }
     const double k = (v.x() - u.x()) / (v.y() - u.y());
-    const double ya = std::max(ylo, s0), yb = std::min(yhi, s1);
+    const double ya = std::max(ylo, y0), yb = std::min(yhi, y1);
     const double xa = u.x() + (ya - u.y()) * k, xb = u.x() + (yb - u.y()) * k;
     lo = std::min({lo, xa, xb}), hi = std::max({hi, xa, xb});
   }
+}
+
+// Cells of rows y0..y1 whose centre may lie in `q`, widened by `margin` cells so that rounding
+// only adds cells: columns [i0, i1], empty when i0 > i1.
+inline void quad_span(const std::array<Vec2, 4>& q, int y0, int y1, double margin, int& i0,
+                      int& i1) {
+  double lo, hi;
+  quad_strip_range(q, y0 - margin, y1 + margin, lo, hi);
   if (lo > hi) {
     i0 = 1, i1 = 0;
     return;
   }
   i0 = static_cast<int>(std::ceil(std::max(lo - margin, -1.0)));
   i1 = static_cast<int>(std::floor(std::min(hi + margin, 1e9)));
+}
+
+// The same for one row.
+inline void quad_row_span(const std::array<Vec2, 4>& q, int j, double margin, int& i0, int& i1) {
+  quad_span(q, j, j, margin, i0, i1);
 }
 
 }  // namespace canyon::raytrace::detail
