@@ -7,4 +7,3 @@ canyon_library(raytrace
           src/face_shadow.cpp
   PUBLIC_DEPS canyon::city canyon::geo
   PRIVATE_DEPS CGAL::CGAL OpenMP::OpenMP_CXX)
-set_source_files_properties(src/grid_tracer.cpp PROPERTIES COMPILE_OPTIONS "-g")

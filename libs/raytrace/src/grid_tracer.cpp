@@ -178,17 +178,16 @@ class SatelliteTracer {
 
   // Where prism p's shadow from the satellite can fall on the wall's plane, as a box in (u, h)
   // (u along the wall, h height): a leg from P to S that meets the prism at Y has P = the
-  // central projection of Y from S onto the plane, inside the projection of the prism's box,
-  // inside the box of its 8 projected corners. Only for a box wholly in front of the plane
-  // (else the projection is unbounded: the box is everything). Widened by 1e-6 so that rounding
-  // can only keep a prism.
+  // central projection of Y from S onto the plane, inside the projection of the prism's convex
+  // hull (outer ring x [base, top]), inside the box of its projected vertices. Only for a prism
+  // wholly in front of the plane (else the projection is unbounded: the box is everything).
+  // Widened by 1e-6 so that rounding can only keep a prism.
   ShadowBox shadow_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     constexpr double kInf = std::numeric_limits<double>::infinity();
     ShadowBox box{p, -kInf, kInf, -kInf, kInf};
     double u0 = kInf, u1 = -kInf, h0 = kInf, h1 = -kInf;
-    for (const Vec2& c :
-         {pr.min, pr.max, Vec2(pr.min.x(), pr.max.y()), Vec2(pr.max.x(), pr.min.y())}) {
+    for (const Vec2& c : pr.rings[0]) {
       const double d = (c - im.w.a).dot(im.w.normal);
       if (!(d > kBehindM && d < 0.5 * im.w.ds)) return box;
       const double t = im.w.ds / (im.w.ds - d);  // S + (Y - S) t is on the plane
@@ -248,8 +247,8 @@ class SatelliteTracer {
 
   // Where prism p can block leg 1 of image im's reflections, as a box on the layer: a leg from
   // R that meets the prism at Y (above the layer) has R = the central projection of Y from the
-  // mirrored satellite onto the layer, inside the projection of the prism's box above the
-  // layer, inside the box of its 8 projected corners. Widened by 1e-6 m.
+  // mirrored satellite onto the layer, inside the projection of the prism's convex hull above
+  // the layer, inside the box of its projected vertices. Widened by 1e-6 m.
   LayerBox layer_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     const Vec3& m = im.w.mirrored;
@@ -257,8 +256,7 @@ class SatelliteTracer {
     Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
     for (double h : {std::max(pr.base, z), pr.top}) {
       const double f = (h - z) / (m.z() - h);
-      for (const Vec2& c :
-           {pr.min, pr.max, Vec2(pr.min.x(), pr.max.y()), Vec2(pr.max.x(), pr.min.y())}) {
+      for (const Vec2& c : pr.rings[0]) {
         const Vec2 q = c + (c - m.head<2>()) * f;
         lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
       }
