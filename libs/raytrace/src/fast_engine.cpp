@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "canyon/raytrace/engine.hpp"
 #include "grid_tracer.hpp"
@@ -71,10 +72,21 @@ class FastEngine final : public Engine {
       const Vec3 r = grid.cell(static_cast<int>(c % grid.nx), static_cast<int>(c / grid.nx));
       out.inside[static_cast<std::size_t>(c)] = scene_.prism_containing(r) >= 0 ? 1 : 0;
     }
+    // Longest first: a low satellite costs up to 10x a high one (its reflection regions are
+    // long), so the threads take them by increasing elevation and finish together.
+    const Vec3 centre = grid.cell(grid.nx / 2, grid.ny / 2);
+    std::vector<std::size_t> order(sats.size());
+    std::vector<double> sine(sats.size());
+    for (std::size_t s = 0; s < sats.size(); ++s) {
+      order[s] = s;
+      sine[s] = (sats[s] - centre).normalized().z();
+    }
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return sine[a] < sine[b]; });
 #pragma omp parallel for schedule(dynamic, 1)
-    for (long s = 0; s < static_cast<long>(sats.size()); ++s) {
-      detail::trace_satellite(scene_, grid, sats[static_cast<std::size_t>(s)],
-                              static_cast<std::size_t>(s), out);
+    for (long k = 0; k < static_cast<long>(order.size()); ++k) {
+      const std::size_t s = order[static_cast<std::size_t>(k)];
+      detail::trace_satellite(scene_, grid, sats[s], s, out);
     }
   }
 
