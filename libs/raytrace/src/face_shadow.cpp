@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scanline_raster.hpp"
+#include "wall_image.hpp"
 
 namespace canyon::raytrace::detail {
 namespace {
@@ -43,15 +44,13 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
   state_.assign(static_cast<std::size_t>(nu_) * static_cast<std::size_t>(nh_),
                 DirectState::Visible);
   Rasteriser raster(state_, nu_, nh_, kMargin);
-  const Vec2 edge_scaled = edge / edge.squaredNorm();
-  const double ds = (sat.head<2>() - wall.a).dot(wall.normal);
+  const WallImage image = make_image(wall, 0, sat);
+  const Vec2& edge_scaled = image.edge_scaled;
   // Central projection from S onto the wall's plane of a point in front of it, in raster units
-  // (cell (i, j) centred at (i, j)): S + (Y - S) t with t = ds / (ds - d_Y).
+  // (cell (i, j) centred at (i, j)).
   const auto project = [&](const Vec2& y, double h) {
-    const double t = ds / (ds - (y - wall.a).dot(wall.normal));
-    const Vec2 q = sat.head<2>() + (y - sat.head<2>()) * t;
-    const double z = sat.z() + (h - sat.z()) * t;
-    return Vec2((q - wall.a).dot(edge_scaled) * nu_ - 0.5, (z - low_) * per_m_ - 0.5);
+    const Vec2 uh = project_onto_wall(image, sat, y, h);
+    return Vec2(uh.x() * nu_ - 0.5, (uh.y() - low_) * per_m_ - 0.5);
   };
   // How far along the wall (in u) a leg drifts while it gets kClipM out of the plane: the
   // leg's ground direction is that of S from the wall (the same for every point of the face to

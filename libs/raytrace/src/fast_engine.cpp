@@ -18,8 +18,6 @@ namespace {
 using detail::Candidate;
 using detail::WallImage;
 
-using detail::kLegShrink;
-
 class FastEngine final : public Engine {
  public:
   explicit FastEngine(const Scene& scene) : scene_(scene) {}
@@ -45,11 +43,8 @@ class FastEngine final : public Engine {
       return a.extra < b.extra || (a.extra == b.extra && a.wall < b.wall);
     });
     for (const Candidate& cand : candidates) {
-      const Vec3 to_p = cand.point - r;
-      const double leg1 = to_p.norm();
-      if (scene_.segment_blocked(r, r + to_p * ((leg1 - kLegShrink) / leg1)) >= 0) continue;
-      const Vec3 to_s = (s - cand.point).normalized();
-      if (scene_.segment_blocked(cand.point + kLegShrink * to_s, s) >= 0) continue;
+      if (scene_.segment_blocked(r, detail::leg1_end(r, cand.point)) >= 0) continue;
+      if (scene_.segment_blocked(detail::leg2_start(cand.point, s), s) >= 0) continue;
       out.reflection = Reflection{cand.wall, cand.point, cand.extra};
       break;
     }

@@ -190,13 +190,10 @@ class SatelliteTracer {
     for (const Vec2& c : pr.rings[0]) {
       const double d = (c - im.w.a).dot(im.w.normal);
       if (!(d > kBehindM && d < 0.5 * im.w.ds)) return box;
-      const double t = im.w.ds / (im.w.ds - d);  // S + (Y - S) t is on the plane
-      const Vec2 q = sat_.head<2>() + (c - sat_.head<2>()) * t;
-      const double u = (q - im.w.a).dot(im.w.edge_scaled);
-      u0 = std::min(u0, u), u1 = std::max(u1, u);
       for (double z : {pr.base, pr.top}) {
-        const double h = sat_.z() + (z - sat_.z()) * t;
-        h0 = std::min(h0, h), h1 = std::max(h1, h);
+        const Vec2 uh = project_onto_wall(im.w, sat_, c, z);
+        u0 = std::min(u0, uh.x()), u1 = std::max(u1, uh.x());
+        h0 = std::min(h0, uh.y()), h1 = std::max(h1, uh.y());
       }
     }
     return {p, u0 - 1e-6, u1 + 1e-6, h0 - 1e-6, h1 + 1e-6};
@@ -251,13 +248,11 @@ class SatelliteTracer {
   // the layer, inside the box of its projected vertices. Widened by 1e-6 m.
   LayerBox layer_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
-    const Vec3& m = im.w.mirrored;
     const double z = grid_.z;
     Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
     for (double h : {std::max(pr.base, z), pr.top}) {
-      const double f = (h - z) / (m.z() - h);
       for (const Vec2& c : pr.rings[0]) {
-        const Vec2 q = c + (c - m.head<2>()) * f;
+        const Vec2 q = project_onto_level(c, h, im.w.mirrored, z);
         lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
       }
     }
@@ -379,38 +374,27 @@ class SatelliteTracer {
     Image& im = image(begin, tc.slot);
     double u;
     const Vec3 p = reflection_point(im.w, r, distance_in_front(im.w, r), u);
-    // The legs stop 1 mm short of P (computed only when an exact test needs them).
-    const auto leg1_end = [&] {
-      const Vec3 to_p = p - r;
-      const double length = to_p.norm();
-      return Vec3(r + to_p * ((length - kLegShrink) / length));
-    };
-    const auto leg2_start = [&] { return Vec3(p + kLegShrink * (sat_ - p).normalized()); };
     if (!use_lists_) {
-      return scene_.segment_blocked(r, leg1_end(), fallback_hint_) < 0 &&
-             scene_.segment_blocked(leg2_start(), sat_, fallback_hint_) < 0;
+      return scene_.segment_blocked(r, leg1_end(r, p), fallback_hint_) < 0 &&
+             scene_.segment_blocked(leg2_start(p, sat_), sat_, fallback_hint_) < 0;
     }
     // Leg 2 first: its list is shared by every tile, and the face raster and shadow boxes
     // leave few prisms to test.
-    if (!leg2_clear(im, u, p.z(), leg2_start)) return false;
+    if (!leg2_clear(im, u, p)) return false;
     // Leg 1: the prisms whose layer box holds the receiver.
-    std::array<int, 64> near;
-    std::size_t n = 0;
-    int& hint = leg1_hint_[static_cast<std::size_t>(tc.slot)];
+    near_.clear();
     for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
       if (r.x() < b.lo.x() || r.x() > b.hi.x() || r.y() < b.lo.y() || r.y() > b.hi.y()) continue;
-      if (n == near.size()) {
-        if (scene_.segment_blocked_among({near.data(), n}, r, leg1_end(), hint) >= 0) return false;
-        n = 0;
-      }
-      near[n++] = b.prism;
+      near_.push_back(b.prism);
     }
-    return n == 0 || scene_.segment_blocked_among({near.data(), n}, r, leg1_end(), hint) < 0;
+    return near_.empty() ||
+           scene_.segment_blocked_among(near_, r, leg1_end(r, p),
+                                        leg1_hint_[static_cast<std::size_t>(tc.slot)]) < 0;
   }
 
-  // Leg 2 of the reflection at (u, h) on image im's face.
-  template <class Start>
-  bool leg2_clear(Image& im, double u, double h, const Start& leg2_start) {
+  // Leg 2 of the reflection at p (at u along image im's face).
+  bool leg2_clear(Image& im, double u, const Vec3& p) {
+    const double h = p.z();
     const std::vector<ShadowBox>& leg2 = leg2_list(im);
     if (leg2.empty()) return true;
     DirectState face = DirectState::Uncertain;
@@ -425,24 +409,15 @@ class SatelliteTracer {
       face = im.face->at(u, h);
     }
     if (face == DirectState::Blocked) return false;
-    std::array<int, 64> near;
-    std::size_t n = 0;
-    std::optional<Vec3> start;
-    int no_hint = -1;  // the last blocker is seldom near the next P: no hint
-    const auto blocked = [&] {
-      if (n == 0) return false;
-      if (!start) start = leg2_start();
-      const bool hit = scene_.segment_blocked_among({near.data(), n}, *start, sat_, no_hint) >= 0;
-      n = 0;
-      return hit;
-    };
     if (face == DirectState::Visible) return true;
+    near_.clear();
     for (const ShadowBox& b : leg2) {
       if (u < b.u0 || u > b.u1 || h < b.h0 || h > b.h1) continue;
-      near[n++] = b.prism;
-      if (n == near.size() && blocked()) return false;
+      near_.push_back(b.prism);
     }
-    return !blocked();
+    int no_hint = -1;  // the last blocker is seldom near the next P: no hint
+    return near_.empty() ||
+           scene_.segment_blocked_among(near_, leg2_start(p, sat_), sat_, no_hint) < 0;
   }
 
   const Scene& scene_;
@@ -460,7 +435,8 @@ class SatelliteTracer {
   std::vector<char> leg1_ready_;
   std::vector<int> leg1_hint_;
   int fallback_hint_ = -1;
-  std::vector<int> prisms_;  // scratch
+  std::vector<int> prisms_;  // scratch: list building
+  std::vector<int> near_;    // scratch: the prisms a leg's exact test gets
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "central_projection.hpp"
 #include "scanline_raster.hpp"
 
 namespace canyon::raytrace::detail {
@@ -30,11 +31,9 @@ void direct_shadow_raster(const Scene& scene, const GridLayer& grid, const Vec3&
   }
   state.assign(grid.size(), DirectState::Visible);
   Rasteriser raster(state, grid.nx, grid.ny, kMarginM / grid.spacing);
-  // Central projection from S onto the plane z of a point at height h, in grid units:
-  // R = X + (X - S) (h - z) / (S.z - h) (written so that X's own digits are kept).
+  // Central projection from S onto the plane z of a point at height h, in grid units.
   const auto project = [&](const Vec2& x, double h) {
-    const double f = (h - z) / (sat.z() - h);
-    const Vec2 r = x + (x - sat.head<2>()) * f;
+    const Vec2 r = project_onto_level(x, h, sat, z);
     return Vec2((r.x() - grid.x0) / grid.spacing, (r.y() - grid.y0) / grid.spacing);
   };
   std::vector<std::vector<Vec2>> shape;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "canyon/raytrace/engine.hpp"
+#include "central_projection.hpp"
 #include "geometry2d.hpp"
 
 namespace canyon::raytrace::detail {
@@ -42,15 +43,16 @@ inline WallImage make_image(const Wall& w, int index, const Vec3& s) {
   return im;
 }
 
+// How far r is in front of the wall's plane.
+inline double distance_in_front(const WallImage& w, const Vec3& r) {
+  return (r.head<2>() - w.a).dot(w.normal);
+}
+
 // Whether the reflection point of receiver r on wall w's plane is on the face, without
 // computing it: R -> S' crosses the plane at t = dr / (dr + ds) (dr, ds: distances of R and S
 // in front of the plane), where the height is r.z + t (S.z - r.z) and the position along the
 // wall u = ur + t (um - ur). Both range checks are multiplied through by dr + ds > 0, so the
 // test has no division. `dr` is returned (for the key and the point).
-inline double distance_in_front(const WallImage& w, const Vec3& r) {
-  return (r.head<2>() - w.a).dot(w.normal);
-}
-
 inline bool on_face(const WallImage& w, const Vec3& r, double& dr) {
   dr = distance_in_front(w, r);
   if (!(dr > 0)) return false;  // receiver behind (or in) the plane
@@ -65,7 +67,6 @@ struct Candidate {
   double extra;  // reflected minus direct length
   int wall;
   Vec3 point;  // reflection point
-  double u;    // its position along the wall: 0 at a, 1 at b
 };
 
 // The reflection point of a receiver that passed on_face (with its dr), and its position u.
@@ -74,6 +75,27 @@ inline Vec3 reflection_point(const WallImage& w, const Vec3& r, double dr, doubl
   const double ur = (r.head<2>() - w.a).dot(w.edge_scaled);
   u = ur + t * (w.um - ur);
   return r + t * (w.mirrored - r);
+}
+
+// The legs of the reflection at p: leg 1 (receiver r -> p) ends and leg 2 (p -> satellite s)
+// starts kLegShrink from p.
+inline Vec3 leg1_end(const Vec3& r, const Vec3& p) {
+  const Vec3 to_p = p - r;
+  const double length = to_p.norm();
+  return r + to_p * ((length - kLegShrink) / length);
+}
+
+inline Vec3 leg2_start(const Vec3& p, const Vec3& s) {
+  return p + kLegShrink * (s - p).normalized();
+}
+
+// Central projection from the satellite s onto wall w's plane of a point (y, h) in front of it
+// (between the plane and s): s + (Y - s) t with t = ds / (ds - d_Y), as (u, height), u along the
+// wall (0 at a, 1 at b).
+inline Vec2 project_onto_wall(const WallImage& w, const Vec3& s, const Vec2& y, double h) {
+  const double t = w.ds / (w.ds - (y - w.a).dot(w.normal));
+  const Vec2 q = s.head<2>() + (y - s.head<2>()) * t;
+  return Vec2((q - w.a).dot(w.edge_scaled), s.z() + (h - s.z()) * t);
 }
 
 // Reflected minus direct path length: |S' - R|^2 - |S - R|^2 = 4 ds dr, so the difference is
@@ -87,9 +109,9 @@ inline double extra_path(const WallImage& w, const Vec3& r, const Vec3& s, doubl
 // behind it, or the point where R -> S' crosses the plane outside the face). `s` is the
 // satellite.
 inline bool reflect(const WallImage& w, const Vec3& r, const Vec3& s, Candidate& out) {
-  double dr;
+  double dr, u;
   if (!on_face(w, r, dr)) return false;
-  out.point = reflection_point(w, r, dr, out.u);
+  out.point = reflection_point(w, r, dr, u);
   out.extra = extra_path(w, r, s, dr);
   out.wall = w.wall;
   return true;
@@ -119,7 +141,7 @@ inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b
   }
   const double low = std::max(w.base, z);
   const auto project = [&](const Vec2& x, double h) {
-    const Vec2 r = x + (x - s.head<2>()) * ((h - z) / (s.z() - h));
+    const Vec2 r = project_onto_level(x, h, s, z);
     return Vec2((r.x() - grid.x0) / grid.spacing, (r.y() - grid.y0) / grid.spacing);
   };
   out.quad = {project(w.a, low), project(b, low), project(b, w.top), project(w.a, w.top)};

@@ -28,9 +28,6 @@ struct GridLayer {
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
 };
 
-// An allocator that leaves elements default-initialised (for these element types: not written)
-// when a vector is sized: a city layer's result is ~30 M pairs (270 MB) that the fast engine
-// writes in full, in parallel, so clearing it first would be a serial pass over all of it.
 namespace detail {
 // Large blocks are 2 MB aligned and advised for transparent huge pages (Linux): one page
 // fault per 2 MB instead of per 4 kB when the result is first written.
@@ -38,6 +35,9 @@ void* allocate_pair_block(std::size_t bytes);
 void free_pair_block(void* p) noexcept;
 }  // namespace detail
 
+// An allocator that leaves elements default-initialised (for these element types: not written)
+// when a vector is sized: a city layer's result is ~30 M pairs (270 MB) that the fast engine
+// writes in full, in parallel, so clearing it first would be a serial pass over all of it.
 template <class T>
 struct DefaultInitAllocator : std::allocator<T> {
   using value_type = T;
