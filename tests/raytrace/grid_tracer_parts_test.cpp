@@ -1,9 +1,10 @@
 // The fast engine's whole-layer shortcuts, each against brute force on the shared Manhattan
 // model: they may only skip work whose answer is known, never change an answer.
 //  - a wall's reflection region (the cells visited for it) holds every cell where the exact
-//    image-method test finds a reflection point on that wall;
+//    image-method test finds a reflection point on that wall, and a tile it calls inside or
+//    outside is wholly so;
 //  - Scene::prisms_touching lists every prism that a segment within the hull can hit;
-//  - a face shadow raster's Visible / Blocked cells agree with the exact leg test.
+//  - a face shadow raster's Visible / Blocked cells agree with the exact leg test (both legs).
 // (`EnginesAgree` checks the assembled engine against the CGAL reference.)
 #include <gtest/gtest.h>
 
@@ -70,7 +71,7 @@ TEST(GridTracerParts, ReflectionRegionHoldsEveryReflectingCell) {
           ASSERT_TRUE(region.has_value()) << "wall " << wi;
           if (region->everywhere) continue;
           int i0 = 0, i1 = -1;
-          detail::quad_row_span(region->quad, j, 1e-3, i0, i1);
+          detail::quad_row_span(*region, j, 1e-3, i0, i1);
           if (i < i0 || i > i1) ++missed;
         }
       }
@@ -78,6 +79,43 @@ TEST(GridTracerParts, ReflectionRegionHoldsEveryReflectingCell) {
   }
   EXPECT_EQ(missed, 0u);
   EXPECT_GT(found, 2000u);  // not a vacuous check
+}
+
+// A tile the region test calls Outside holds no cell whose reflection point is on the face, and
+// one it calls Inside only such cells (16 x 16 tiles, as the grid tracer uses).
+TEST(GridTracerParts, TileSidesAgreeWithTheImageTest) {
+  const Manhattan& m = manhattan();
+  const GridLayer& g = m.grid;
+  std::size_t inside = 0, outside = 0, wrong = 0;
+  for (std::size_t si = 0; si < m.sats.size(); si += 4) {
+    const Vec3& s = m.sats[si];
+    for (std::size_t wi = 0; wi < m.scene->walls().size(); wi += 7) {
+      const Wall& w = m.scene->walls()[wi];
+      const detail::WallImage im = detail::make_image(w, static_cast<int>(wi), s);
+      if (!(im.ds > 0)) continue;
+      const auto region = detail::reflection_region(im, w.b, g);
+      if (!region || region->everywhere) continue;
+      for (int j0 = 0; j0 < g.ny; j0 += 16) {
+        for (int i0 = 0; i0 < g.nx; i0 += 16) {
+          const int i1 = std::min(g.nx, i0 + 16) - 1, j1 = std::min(g.ny, j0 + 16) - 1;
+          const auto side = detail::box_side(*region, Vec2(i0, j0), Vec2(i1, j1), 1e-3);
+          if (side == detail::BoxSide::Across) continue;
+          const bool want = side == detail::BoxSide::Inside;
+          (want ? inside : outside) += 1;
+          for (int j = j0; j <= j1; ++j) {
+            for (int i = i0; i <= i1; ++i) {
+              double dr;
+              if (detail::on_face(im, g.cell(i, j), dr) != want) ++wrong;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(inside, 20u);  // not vacuous: both answers occur
+  EXPECT_GT(outside, 1000u);
+  std::printf("tiles: %zu inside, %zu outside\n", inside, outside);
 }
 
 // Random convex hulls over the model and random segments inside them (end points are convex
@@ -128,11 +166,14 @@ TEST(GridTracerParts, PrismsTouchingListsEveryPrismASegmentCanHit) {
 
 // Walls facing each of 8 satellites (low to high): the face raster of every prism not wholly
 // behind the wall's plane (neighbours crossing the plane included: clipped, with an Uncertain
-// band where they touch the face), against the exact test of the leg from 1 mm off a random
-// face point towards the satellite.
-TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
+// band where they touch the face), against the exact test of a leg at a random face point P:
+// leg 2 from 1 mm off P towards the satellite; leg 1 from the receiver R on the 30 m layer
+// whose reflection point is P (R on the line from the mirrored satellite through P) to 1 mm
+// short of P.
+void face_shadow_agrees(bool leg1) {
   const Manhattan& m = manhattan();
   const Scene& scene = *m.scene;
+  constexpr double kLayer = 30.0;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::size_t points = 0, uncertain = 0, blocked = 0, wrong = 0;
@@ -142,8 +183,8 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
     const Vec3& s = sats[k];
     for (std::size_t wi = 0; wi < scene.walls().size(); wi += 97) {
       const Wall& w = scene.walls()[wi];
-      if (!((s.head<2>() - w.a).dot(w.normal) > 0) || w.top < 30) continue;
-      const double low = std::max(w.base, 30.0);
+      if (!((s.head<2>() - w.a).dot(w.normal) > 0) || w.top < kLayer) continue;
+      const double low = std::max(w.base, kLayer);
       std::vector<int> front;
       for (std::size_t p = 0; p < scene.prisms().size(); ++p) {
         bool any = false;
@@ -151,15 +192,28 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
         if (any) front.push_back(static_cast<int>(p));
       }
       // Parts of prisms nearer the plane than 1e-7 m are out of the legs' reach when the legs
-      // start >= 1e-6 m out (1 mm x the sine of the incidence); else nothing is.
+      // end >= 1e-6 m out (1 mm x the sine of the incidence, the same for both legs); else
+      // nothing is.
       const double ds = (s.head<2>() - w.a).dot(w.normal);
       const double sine = ds / (s - Vec3(w.a.x(), w.a.y(), w.base)).norm();
-      const detail::FaceShadow face(scene, w, s, low, front, 0.5e-3 * sine >= 1e-6 ? 1e-7 : 0.0);
+      Vec3 mirrored = s;
+      mirrored.head<2>() -= 2.0 * ds * w.normal;
+      detail::FaceLeg leg{s};
+      if (leg1) leg = {mirrored, true, kLayer};
+      const detail::FaceShadow face(scene, w, leg, low, front, 0.5e-3 * sine >= 1e-6 ? 1e-7 : 0.0);
       for (int n = 0; n < 200; ++n) {
         const double u = unit(rng), h = low + (w.top - low) * unit(rng);
         const Vec2 xy = w.a + (w.b - w.a) * u;
         const Vec3 p(xy.x(), xy.y(), h);
-        const Vec3 start = p + 1e-3 * (s - p).normalized();
+        Vec3 from, to;
+        if (leg1) {
+          from = mirrored + (p - mirrored) * ((mirrored.z() - kLayer) / (mirrored.z() - h));
+          if (scene.prism_containing(from) >= 0) continue;  // receivers in buildings: untraced
+          to = detail::leg1_end(from, p);
+        } else {
+          from = detail::leg2_start(p, s);
+          to = s;
+        }
         const detail::DirectState st = face.at(u, h);
         ++points;
         if (st == detail::DirectState::Uncertain) {
@@ -167,7 +221,7 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
           continue;
         }
         int hint = -1;
-        const bool hit = scene.segment_blocked_among(front, start, s, hint) >= 0;
+        const bool hit = scene.segment_blocked_among(front, from, to, hint) >= 0;
         blocked += hit;
         if (hit != (st == detail::DirectState::Blocked)) ++wrong;
       }
@@ -177,8 +231,18 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTest) {
   EXPECT_GT(blocked, points / 20);  // low satellites: faces in the shadow of the opposite side
   // Every prism not behind the wall is on these rasters (the engine's are fewer: those under
   // the leg sweep): 1 m cells with half-cell margins, bands where neighbours touch the face.
-  // Measured 22.9 %; a raster that is mostly Uncertain would be correct and useless.
-  EXPECT_LT(uncertain, points / 3);
-  std::printf("face shadow: %zu points, %.1f %% uncertain, %.1f %% blocked\n", points,
-              100.0 * uncertain / points, 100.0 * blocked / points);
+  // Measured 22.9 % (leg 2) and 33.0 % (leg 1: more neighbours sharing the wall's plane are in
+  // reach of legs that descend to the layer); a raster that is mostly Uncertain would be
+  // correct and useless.
+  EXPECT_LT(uncertain, points * 2 / 5);
+  std::printf("face shadow, leg %d: %zu points, %.1f %% uncertain, %.1f %% blocked\n", leg1 ? 1 : 2,
+              points, 100.0 * uncertain / points, 100.0 * blocked / points);
+}
+
+TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTestLeg2) {
+  face_shadow_agrees(false);
+}
+
+TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTestLeg1) {
+  face_shadow_agrees(true);
 }

@@ -32,7 +32,7 @@ std::vector<Vec2> clip_ring(const std::vector<Vec2>& ring, const Vec2& a, const 
 
 }  // namespace
 
-FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, double low,
+FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg, double low,
                        std::span<const int> prisms, double reach)
     : low_(low) {
   const Vec2 edge = wall.b - wall.a;
@@ -44,18 +44,20 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
   state_.assign(static_cast<std::size_t>(nu_) * static_cast<std::size_t>(nh_),
                 DirectState::Visible);
   Rasteriser raster(state_, nu_, nh_, kMargin);
-  const WallImage image = make_image(wall, 0, sat);
+  const Vec3& light = leg.light;
+  const WallImage image = make_image(wall, 0, light);  // S' is behind the plane: ds < 0
   const Vec2& edge_scaled = image.edge_scaled;
-  // Central projection from S onto the wall's plane of a point in front of it, in raster units
-  // (cell (i, j) centred at (i, j)).
+  // Central projection from the light onto the wall's plane of a point in front of it, in
+  // raster units (cell (i, j) centred at (i, j)).
   const auto project = [&](const Vec2& y, double h) {
-    const Vec2 uh = project_onto_wall(image, sat, y, h);
+    const Vec2 uh = project_onto_wall(image, light, y, h);
     return Vec2(uh.x() * nu_ - 0.5, (uh.y() - low_) * per_m_ - 0.5);
   };
   // How far along the wall (in u) a leg drifts while it gets kClipM out of the plane: the
-  // leg's ground direction is that of S from the wall (the same for every point of the face to
-  // ~1e-5 rad at 20,000 km).
-  const Vec2 dir = (sat.head<2>() - wall.a).normalized();
+  // leg's ground direction is that of S from the wall, or away from S' (the same for every
+  // point of the face to ~1e-5 rad at 20,000 km).
+  const Vec2 to_light = light.head<2>() - wall.a;
+  const Vec2 dir = (leg.descends ? -to_light : to_light).normalized();
   const double out_rate = dir.dot(wall.normal);
   // (1 % and 1e-6 more for the direction's change over the face and rounding.)
   const double drift =
@@ -64,6 +66,8 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
   std::vector<std::vector<Vec2>> shape, rings;
   for (int p : prisms) {
     const Prism& pr = scene.prisms()[static_cast<std::size_t>(p)];
+    if (pr.top < leg.floor) continue;  // below every leg 1
+    const double base = std::max(pr.base, leg.floor);
     // The stretch of the wall (u range) where the prism is in reach but within kClipM of the
     // plane: its vertices and edge crossings in that slab.
     double u0 = 1e300, u1 = -1e300;
@@ -87,9 +91,10 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
       }
     }
     if (u0 <= u1) {
+      const double bottom = (base - low_) * per_m_ - 0.5 - kMargin;
       const double top = (pr.top - low_) * per_m_ - 0.5 + kMargin;
       raster.mark_uncertain((u0 - drift) * nu_ - 0.5 - kMargin, (u1 + drift) * nu_ - 0.5 + kMargin,
-                            -1e300, top);
+                            leg.descends ? bottom : -1e300, leg.descends ? 1e300 : top);
     }
     // The part more than kClipM in front: a prism again (rings clipped).
     rings.clear();
@@ -111,10 +116,10 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const Vec3& sat, do
       for (std::size_t k = 0, n = ring.size(); k < n; ++k) {
         const Vec2& a = ring[k];
         const Vec2& b = ring[(k + 1) % n];
-        const Vec2 normal(b.y() - a.y(), a.x() - b.x());       // outward (scene.hpp), unnormalised
-        if (!((sat.head<2>() - a).dot(normal) > 0)) continue;  // faces away from S
-        shape[0][0] = project(a, pr.base);
-        shape[0][1] = project(b, pr.base);
+        const Vec2 normal(b.y() - a.y(), a.x() - b.x());  // outward (scene.hpp), unnormalised
+        if (!((light.head<2>() - a).dot(normal) > 0)) continue;  // faces away from the light
+        shape[0][0] = project(a, base);
+        shape[0][1] = project(b, base);
         shape[0][2] = project(b, pr.top);
         shape[0][3] = project(a, pr.top);
         // An edge along the clip line may be an artefact of clipping a non-convex ring (the

@@ -71,16 +71,24 @@ class SatelliteTracer {
   }
 
  private:
+  // The prisms one leg of a wall's reflections can hit, with the box (on the face or on the
+  // layer) outside which each cannot.
+  template <class Box>
+  struct LegList {
+    bool ready = false;  // made on first use
+    std::vector<int> prisms;
+    std::vector<Box> boxes;
+  };
   struct Image {
     WallImage w;
     Region region;
     bool drop_behind = false;  // prisms behind the wall's plane can be left out of its lists
-    bool leg2_ready = false;
-    std::vector<ShadowBox> leg2;  // prisms leg 2 can hit (made on first use)
-    int leg2_tests = 0;
-    std::optional<FaceShadow> face;
-    bool leg1_ready = false;
-    std::vector<LayerBox> leg1;  // prisms leg 1 can hit from anywhere in the region
+    LegList<ShadowBox> leg2;   // prisms leg 2 can hit
+    LegList<LayerBox> leg1;    // prisms leg 1 can hit from anywhere in the region
+    struct Leg {               // a leg's face raster, made after kFaceShadowAfter lookups
+      int tests = 0;
+      std::optional<FaceShadow> face;
+    } leg2_face, leg1_face;
   };
 
   // The walls facing the satellite whose reflection region meets the grid, listed per tile.
@@ -113,8 +121,8 @@ class SatelliteTracer {
         int i0 = 0, i1 = grid_.nx - 1;
         if (!region->everywhere) {
           // The tile row's cells that the region's row spans can hold.
-          quad_span(region->quad, ty * kTile, std::min(grid_.ny, (ty + 1) * kTile) - 1, kSpanMargin,
-                    i0, i1);
+          quad_span(*region, ty * kTile, std::min(grid_.ny, (ty + 1) * kTile) - 1, kSpanMargin, i0,
+                    i1);
           i0 = std::max(i0, 0), i1 = std::min(i1, grid_.nx - 1);
         }
         if (i0 <= i1) ranges.push_back({image, ty, i0 / kTile, i1 / kTile});
@@ -160,19 +168,19 @@ class SatelliteTracer {
   // Leg 2 starts on the face at height >= low = max(base, z) and rises towards S until it is
   // above every roof: its ground track is within the face's bottom edge scaled towards S by
   // F = (max_top - low) / (S.z - low). Each prism found gets its shadow box on the face.
-  const std::vector<ShadowBox>& leg2_list(Image& im) {
-    if (im.leg2_ready) return im.leg2;
-    im.leg2_ready = true;
+  const LegList<ShadowBox>& leg2_list(Image& im) {
+    if (im.leg2.ready) return im.leg2;
+    im.leg2.ready = true;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
     const double low = std::max(w.base, grid_.z), top = scene_.max_top();
     if (!(top > low - 1e-6)) return im.leg2;
     const double f = (top - low) / (sat_.z() - low);
     const Vec2 s = sat_.head<2>();
-    prisms_.clear();
+    std::vector<int>& prisms = im.leg2.prisms;
     scene_.prisms_touching({w.a, w.b, w.a + (s - w.a) * f, w.b + (s - w.b) * f}, low - 1e-6,
-                           top + 1e-6, prisms_);
-    drop_behind(im, prisms_);
-    for (int p : prisms_) im.leg2.push_back(shadow_box(p, im));
+                           top + 1e-6, prisms);
+    drop_behind(im, prisms);
+    for (int p : prisms) im.leg2.boxes.push_back(shadow_box(p, im));
     return im.leg2;
   }
 
@@ -207,7 +215,7 @@ class SatelliteTracer {
     if (leg1_ready_[static_cast<std::size_t>(slot)]) return list;
     leg1_ready_[static_cast<std::size_t>(slot)] = 1;
     list.clear();
-    for (const LayerBox& b : image_leg1_list(im)) {
+    for (const LayerBox& b : image_leg1_list(im).boxes) {
       if (b.hi.x() < lo.x() || b.lo.x() > hi.x() || b.hi.y() < lo.y() || b.lo.y() > hi.y()) {
         continue;
       }
@@ -216,9 +224,9 @@ class SatelliteTracer {
     return list;
   }
 
-  const std::vector<LayerBox>& image_leg1_list(Image& im) {
-    if (im.leg1_ready) return im.leg1;
-    im.leg1_ready = true;
+  const LegList<LayerBox>& image_leg1_list(Image& im) {
+    if (im.leg1.ready) return im.leg1;
+    im.leg1.ready = true;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
     std::vector<Vec2> hull{w.a, w.b};
     if (im.region.everywhere) {
@@ -235,10 +243,10 @@ class SatelliteTracer {
         }
       }
     }
-    prisms_.clear();
-    scene_.prisms_touching(hull, grid_.z - 1e-6, w.top + 1e-6, prisms_);
-    drop_behind(im, prisms_);
-    for (int p : prisms_) im.leg1.push_back(layer_box(p, im));
+    std::vector<int>& prisms = im.leg1.prisms;
+    scene_.prisms_touching(hull, grid_.z - 1e-6, w.top + 1e-6, prisms);
+    drop_behind(im, prisms);
+    for (int p : prisms) im.leg1.boxes.push_back(layer_box(p, im));
     return im.leg1;
   }
 
@@ -275,12 +283,12 @@ class SatelliteTracer {
       // Most tiles are wholly inside or outside a region: row spans only where it crosses.
       const BoxSide side = im.region.everywhere
                                ? BoxSide::Inside
-                               : box_side(im.region.quad, Vec2(i0, j0), Vec2(i1, j1), kSpanMargin);
+                               : box_side(im.region, Vec2(i0, j0), Vec2(i1, j1), kSpanMargin);
       if (side == BoxSide::Outside) continue;
       for (int j = j0; j <= j1; ++j) {
         int a = i0, b = i1;
         if (side == BoxSide::Across) {
-          quad_row_span(im.region.quad, j, kSpanMargin, a, b);
+          quad_row_span(im.region, j, kSpanMargin, a, b);
           a = std::max(a, i0), b = std::min(b, i1);
         }
         for (int i = a; i <= b; ++i) {
@@ -378,9 +386,14 @@ class SatelliteTracer {
       return scene_.segment_blocked(r, leg1_end(r, p), fallback_hint_) < 0 &&
              scene_.segment_blocked(leg2_start(p, sat_), sat_, fallback_hint_) < 0;
     }
-    // Leg 2 first: its list is shared by every tile, and the face raster and shadow boxes
-    // leave few prisms to test.
-    if (!leg2_clear(im, u, p)) return false;
+    // Both face rasters first (a lookup each); the exact tests only for what they leave open,
+    // leg 2's first (its list is shared by every tile, and its shadow boxes leave few prisms).
+    const DirectState leg2 = leg2_state(im, u, p.z());
+    if (leg2 == DirectState::Blocked) return false;
+    const DirectState leg1 = leg1_state(im, u, p.z());
+    if (leg1 == DirectState::Blocked) return false;
+    if (leg2 == DirectState::Uncertain && !leg2_clear(im, u, p)) return false;
+    if (leg1 == DirectState::Visible) return true;
     // Leg 1: the prisms whose layer box holds the receiver.
     near_.clear();
     for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
@@ -392,26 +405,36 @@ class SatelliteTracer {
                                         leg1_hint_[static_cast<std::size_t>(tc.slot)]) < 0;
   }
 
-  // Leg 2 of the reflection at p (at u along image im's face).
+  // What image im's face raster for a leg says at (u, h): Visible when no prism is listed for
+  // the leg; built once the leg has had kFaceShadowAfter lookups, Uncertain until then.
+  DirectState face_state(Image& im, Image::Leg& leg, const std::vector<int>& prisms,
+                         const FaceLeg& light, double u, double h) {
+    if (prisms.empty()) return DirectState::Visible;
+    if (!leg.face) {
+      if (++leg.tests < kFaceShadowAfter) return DirectState::Uncertain;
+      const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
+      leg.face.emplace(scene_, w, light, std::max(w.base, grid_.z), prisms,
+                       im.drop_behind ? kBehindM : 0.0);
+    }
+    return leg.face->at(u, h);
+  }
+
+  DirectState leg2_state(Image& im, double u, double h) {
+    const std::vector<int>& prisms = leg2_list(im).prisms;
+    return face_state(im, im.leg2_face, prisms, FaceLeg{sat_}, u, h);
+  }
+
+  DirectState leg1_state(Image& im, double u, double h) {
+    const std::vector<int>& prisms = image_leg1_list(im).prisms;
+    return face_state(im, im.leg1_face, prisms, FaceLeg{im.w.mirrored, true, grid_.z}, u, h);
+  }
+
+  // Leg 2 of the reflection at p (at u along image im's face), exactly: the prisms whose
+  // shadow box holds the point.
   bool leg2_clear(Image& im, double u, const Vec3& p) {
     const double h = p.z();
-    const std::vector<ShadowBox>& leg2 = leg2_list(im);
-    if (leg2.empty()) return true;
-    DirectState face = DirectState::Uncertain;
-    if (im.face) {
-      face = im.face->at(u, h);
-    } else if (++im.leg2_tests == kFaceShadowAfter) {
-      prisms_.clear();
-      for (const ShadowBox& b : leg2) prisms_.push_back(b.prism);
-      const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-      im.face.emplace(scene_, w, sat_, std::max(w.base, grid_.z), prisms_,
-                      im.drop_behind ? kBehindM : 0.0);
-      face = im.face->at(u, h);
-    }
-    if (face == DirectState::Blocked) return false;
-    if (face == DirectState::Visible) return true;
     near_.clear();
-    for (const ShadowBox& b : leg2) {
+    for (const ShadowBox& b : leg2_list(im).boxes) {
       if (u < b.u0 || u > b.u1 || h < b.h0 || h > b.h1) continue;
       near_.push_back(b.prism);
     }
@@ -435,8 +458,7 @@ class SatelliteTracer {
   std::vector<char> leg1_ready_;
   std::vector<int> leg1_hint_;
   int fallback_hint_ = -1;
-  std::vector<int> prisms_;  // scratch: list building
-  std::vector<int> near_;    // scratch: the prisms a leg's exact test gets
+  std::vector<int> near_;  // scratch: the prisms a leg's exact test gets
 };
 
 }  // namespace

@@ -127,7 +127,30 @@ inline bool reflect(const WallImage& w, const Vec3& r, const Vec3& s, Candidate&
 struct Region {
   bool everywhere = false;
   std::array<Vec2, 4> quad;
+  // Per edge e (quad[e] -> quad[e + 1]), computed once (a region is tested on every tile and
+  // row it may cover): dx/dy (0 for a horizontal edge) and the unit normal pointing into the
+  // quad (zero when the quad is degenerate: then no tile is wholly inside or outside).
+  std::array<double, 4> slope{};
+  std::array<Vec2, 4> inward{};
 };
+
+// Fills a region's per-edge slopes and inward normals from its quad.
+inline void prepare_edges(Region& r) {
+  double area = 0;
+  for (std::size_t e = 0; e < 4; ++e) area += cross(Vec2(0, 0), r.quad[e], r.quad[(e + 1) % 4]);
+  bool degenerate = !(std::abs(area) > 0);
+  const double sign = area > 0 ? 1.0 : -1.0;
+  for (std::size_t e = 0; e < 4; ++e) {
+    const Vec2& u = r.quad[e];
+    const Vec2& v = r.quad[(e + 1) % 4];
+    r.slope[e] = u.y() == v.y() ? 0.0 : (v.x() - u.x()) / (v.y() - u.y());
+    const Vec2 d = v - u;
+    const double length = d.norm();
+    if (!(length > 0)) degenerate = true;
+    r.inward[e] = Vec2(-d.y(), d.x()) * (sign / length);
+  }
+  if (degenerate) r.inward.fill(Vec2(0, 0));
+}
 
 inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b,
                                                const GridLayer& grid) {
@@ -137,6 +160,8 @@ inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b
   const Vec3& s = w.mirrored;
   if (!(s.z() - w.top > 1e3)) {
     out.everywhere = true;
+    out.quad.fill(Vec2::Zero());
+    out.inward.fill(Vec2::Zero());
     return out;
   }
   const double low = std::max(w.base, z);
@@ -145,30 +170,23 @@ inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b
     return Vec2((r.x() - grid.x0) / grid.spacing, (r.y() - grid.y0) / grid.spacing);
   };
   out.quad = {project(w.a, low), project(b, low), project(b, w.top), project(w.a, w.top)};
+  prepare_edges(out);
   return out;
 }
 
-// Where the box [lo, hi] (grid units) lies against the convex quadrilateral `q`: inside by more
+// Where the box [lo, hi] (grid units) lies against the region's quadrilateral: inside by more
 // than `margin` (every cell centre in it is in the region), outside one of its edges by more
 // than `margin` (none is), or across (the row spans decide).
 enum class BoxSide { Inside, Outside, Across };
 
-inline BoxSide box_side(const std::array<Vec2, 4>& q, const Vec2& lo, const Vec2& hi,
-                        double margin) {
-  double area = 0;
-  for (std::size_t e = 0; e < 4; ++e) area += cross(Vec2(0, 0), q[e], q[(e + 1) % 4]);
-  if (!(std::abs(area) > 0)) return BoxSide::Across;
-  const double sign = area > 0 ? 1.0 : -1.0;
+inline BoxSide box_side(const Region& r, const Vec2& lo, const Vec2& hi, double margin) {
+  if (r.inward[0].x() == 0 && r.inward[0].y() == 0) return BoxSide::Across;  // degenerate
   const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
   bool inside = true;
   for (std::size_t e = 0; e < 4; ++e) {
-    const Vec2& u = q[e];
-    const Vec2 d = q[(e + 1) % 4] - u;
-    const double length = d.norm();
-    if (!(length > 0)) return BoxSide::Across;
     int out = 0;
     for (const Vec2& c : corners) {
-      const double dist = sign * (d.x() * (c.y() - u.y()) - d.y() * (c.x() - u.x())) / length;
+      const double dist = (c - r.quad[e]).dot(r.inward[e]);
       if (dist < -margin) ++out;
       if (!(dist > margin)) inside = false;
     }
@@ -179,12 +197,11 @@ inline BoxSide box_side(const std::array<Vec2, 4>& q, const Vec2& lo, const Vec2
 
 // The x range of the convex quadrilateral `q` within the strip y0 <= y <= y1 (grid units); empty
 // (lo > hi) when they do not meet.
-inline void quad_strip_range(const std::array<Vec2, 4>& q, double y0, double y1, double& lo,
-                             double& hi) {
+inline void quad_strip_range(const Region& r, double y0, double y1, double& lo, double& hi) {
   lo = 1e300, hi = -1e300;
   for (std::size_t e = 0; e < 4; ++e) {
-    const Vec2& u = q[e];
-    const Vec2& v = q[(e + 1) % 4];
+    const Vec2& u = r.quad[e];
+    const Vec2& v = r.quad[(e + 1) % 4];
     // The edge clipped to the strip: its x range there.
     const double ylo = std::min(u.y(), v.y()), yhi = std::max(u.y(), v.y());
     if (yhi < y0 || ylo > y1) continue;
@@ -192,7 +209,7 @@ inline void quad_strip_range(const std::array<Vec2, 4>& q, double y0, double y1,
       lo = std::min({lo, u.x(), v.x()}), hi = std::max({hi, u.x(), v.x()});
       continue;
     }
-    const double k = (v.x() - u.x()) / (v.y() - u.y());
+    const double k = r.slope[e];
     const double ya = std::max(ylo, y0), yb = std::min(yhi, y1);
     const double xa = u.x() + (ya - u.y()) * k, xb = u.x() + (yb - u.y()) * k;
     lo = std::min({lo, xa, xb}), hi = std::max({hi, xa, xb});
@@ -201,8 +218,7 @@ inline void quad_strip_range(const std::array<Vec2, 4>& q, double y0, double y1,
 
 // Cells of rows y0..y1 whose centre may lie in `q`, widened by `margin` cells so that rounding
 // only adds cells: columns [i0, i1], empty when i0 > i1.
-inline void quad_span(const std::array<Vec2, 4>& q, int y0, int y1, double margin, int& i0,
-                      int& i1) {
+inline void quad_span(const Region& q, int y0, int y1, double margin, int& i0, int& i1) {
   double lo, hi;
   quad_strip_range(q, y0 - margin, y1 + margin, lo, hi);
   if (lo > hi) {
@@ -214,7 +230,7 @@ inline void quad_span(const std::array<Vec2, 4>& q, int y0, int y1, double margi
 }
 
 // The same for one row.
-inline void quad_row_span(const std::array<Vec2, 4>& q, int j, double margin, int& i0, int& i1) {
+inline void quad_row_span(const Region& q, int j, double margin, int& i0, int& i1) {
   quad_span(q, j, j, margin, i0, i1);
 }
 
