@@ -39,7 +39,37 @@ class Rasteriser {
     if (x_hi < -eps_ || x_lo > nx_ - 1 + eps_) return;
     const int j0 = std::max(0, static_cast<int>(std::ceil(y_lo - eps_)));
     const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor(y_hi + eps_)));
-    for (int j = j0; j <= j1; ++j) row(rings, j, x_lo, x_hi);
+    if (j0 > j1) return;
+    // Each edge's slope and margin once (a polygon spans many rows); the rows within the
+    // margin of a vertex, where crossings are ambiguous: the whole row of this polygon is left
+    // to the exact test there.
+    edges_.clear();
+    vertex_rows_.clear();
+    for (const auto& ring : rings) {
+      const std::size_t n = ring.size();
+      for (std::size_t k = 0, p = n - 1; k < n; p = k++) {
+        const Vec2& a = ring[p];
+        const Vec2& b = ring[k];
+        const int r0 = static_cast<int>(std::ceil(b.y() - eps_));
+        const int r1 = static_cast<int>(std::floor(std::min(b.y() + eps_, 1e9)));
+        for (int r = std::max(r0, j0); r <= std::min(r1, j1); ++r) vertex_rows_.push_back(r);
+        if (a.y() == b.y()) continue;  // crosses no row off its vertices' rows
+        const double k_x = (b.x() - a.x()) / (b.y() - a.y());
+        // The margin measured along the row: eps across the edge is eps * (1 + |dx / dy|)
+        // along it (a conservative bound for shallow edges).
+        edges_.push_back({a.x(), a.y(), b.y(), k_x, eps_ * (1.0 + std::abs(k_x))});
+      }
+    }
+    std::sort(vertex_rows_.begin(), vertex_rows_.end());
+    auto next_vertex_row = vertex_rows_.begin();
+    for (int j = j0; j <= j1; ++j) {
+      while (next_vertex_row != vertex_rows_.end() && *next_vertex_row < j) ++next_vertex_row;
+      if (next_vertex_row != vertex_rows_.end() && *next_vertex_row == j) {
+        mark(x_lo - eps_, x_hi + eps_, DirectState::Uncertain, j);
+      } else {
+        row(j);
+      }
+    }
   }
 
   // Every cell whose centre is in [x0, x1] x [y0, y1] gets at least Uncertain.
@@ -50,34 +80,28 @@ class Rasteriser {
   }
 
  private:
+  struct Edge {
+    double ax, ay, by, k, half_width;  // from (ax, ay) to height by; dx/dy; margin along a row
+  };
   struct Crossing {
     double x, half_width;  // grid units
   };
 
-  void row(const std::vector<std::vector<Vec2>>& rings, int j, double x_lo, double x_hi) {
+  // Row j, which no vertex is near: where the edges cross it, even-odd.
+  void row(int j) {
     const double y = j;
     crossings_.clear();
-    for (const auto& ring : rings) {
-      const std::size_t n = ring.size();
-      for (std::size_t k = 0, p = n - 1; k < n; p = k++) {
-        const Vec2& a = ring[p];
-        const Vec2& b = ring[k];
-        // A vertex on (or within the margin of) the row's line: crossings there are ambiguous,
-        // so the whole row of this polygon is left to the exact test.
-        if (std::abs(b.y() - y) <= eps_) {
-          mark(x_lo - eps_, x_hi + eps_, DirectState::Uncertain, j);
-          return;
-        }
-        if ((a.y() < y) == (b.y() < y)) continue;
-        const double dy = b.y() - a.y(), dx = b.x() - a.x();
-        const double x = a.x() + (y - a.y()) * dx / dy;
-        // The margin measured along the row: eps across the edge is eps * (1 + |dx / dy|)
-        // along it (a conservative bound for shallow edges).
-        crossings_.push_back({x, eps_ * (1.0 + std::abs(dx / dy))});
-      }
+    for (const Edge& e : edges_) {
+      if ((e.ay < y) == (e.by < y)) continue;
+      crossings_.push_back({e.ax + (y - e.ay) * e.k, e.half_width});
     }
-    std::sort(crossings_.begin(), crossings_.end(),
-              [](const Crossing& p, const Crossing& q) { return p.x < q.x; });
+    // Insertion sort: a row crosses few edges (two for a convex polygon).
+    for (std::size_t k = 1; k < crossings_.size(); ++k) {
+      const Crossing c = crossings_[k];
+      std::size_t m = k;
+      for (; m > 0 && crossings_[m - 1].x > c.x; --m) crossings_[m] = crossings_[m - 1];
+      crossings_[m] = c;
+    }
     for (const Crossing& c : crossings_) {
       mark(c.x - c.half_width, c.x + c.half_width, DirectState::Uncertain, j);
     }
@@ -107,6 +131,8 @@ class Rasteriser {
   int nx_, ny_;
   double eps_;
   DirectState inside_ = DirectState::Blocked;
+  std::vector<Edge> edges_;
+  std::vector<int> vertex_rows_;
   std::vector<Crossing> crossings_;
 };
 
