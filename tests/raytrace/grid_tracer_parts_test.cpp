@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "canyon/city/city_model.hpp"
@@ -120,13 +121,14 @@ TEST(GridTracerParts, TileSidesAgreeWithTheImageTest) {
 
 // Random convex hulls over the model and random segments inside them (end points are convex
 // combinations of the hull's points, heights within the range): every prism the exact test
-// says a segment hits must be in the hull's list.
+// says a segment hits must be in the hull's list. Every other hull also has a random sloping
+// floor, and its segments are above it (both end points: the segment and the floor are linear).
 TEST(GridTracerParts, PrismsTouchingListsEveryPrismASegmentCanHit) {
   const Manhattan& m = manhattan();
   const Scene& scene = *m.scene;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::size_t hits = 0, missing = 0, listed = 0, hulls = 0;
+  std::size_t hits = 0, floor_hits = 0, missing = 0, listed = 0, hulls = 0;
   for (int h = 0; h < 300; ++h) {
     const Vec2 centre(m.grid.x0 + 200 * unit(rng), m.grid.y0 + 200 * unit(rng));
     std::vector<Vec2> pts;
@@ -135,8 +137,15 @@ TEST(GridTracerParts, PrismsTouchingListsEveryPrismASegmentCanHit) {
       pts.push_back(centre + Vec2(160 * unit(rng) - 80, 160 * unit(rng) - 80));
     }
     const double z_lo = 60 * unit(rng), z_hi = z_lo + 100 * unit(rng);
+    std::optional<Scene::Floor> floor;
+    if (h % 2) {
+      floor = Scene::Floor{centre, Vec2(unit(rng) - 0.5, unit(rng) - 0.5), z_lo + 20 * unit(rng)};
+    }
+    const auto above = [&](const Vec2& x) {
+      return floor ? std::max(z_lo, floor->z0 + floor->gradient.dot(x - floor->origin)) : z_lo;
+    };
     std::vector<int> list;
-    scene.prisms_touching(pts, z_lo, z_hi, list);
+    scene.prisms_touching(pts, z_lo, z_hi, list, floor);
     ++hulls;
     listed += list.size();
     const auto inside = [&] {
@@ -149,17 +158,25 @@ TEST(GridTracerParts, PrismsTouchingListsEveryPrismASegmentCanHit) {
     };
     for (int k = 0; k < 20; ++k) {
       const Vec2 a = inside(), b = inside();
-      const Vec3 p(a.x(), a.y(), z_lo + (z_hi - z_lo) * unit(rng));
-      const Vec3 q(b.x(), b.y(), z_lo + (z_hi - z_lo) * unit(rng));
+      const double za = above(a), zb = above(b);
+      if (za > z_hi || zb > z_hi) continue;
+      // Over a floor: within 4 m of it (where a floor set too high would lose prisms).
+      const auto height = [&](double z) {
+        return z + std::min(z_hi - z, (floor ? 4.0 : z_hi - z) * unit(rng));
+      };
+      const Vec3 p(a.x(), a.y(), height(za));
+      const Vec3 q(b.x(), b.y(), height(zb));
       for (std::size_t i = 0; i < scene.prisms().size(); ++i) {
         if (!segment_hits_prism(scene.prisms()[i], p, q)) continue;
         ++hits;
+        floor_hits += floor.has_value();
         if (std::find(list.begin(), list.end(), static_cast<int>(i)) == list.end()) ++missing;
       }
     }
   }
   EXPECT_EQ(missing, 0u);
   EXPECT_GT(hits, 500u);
+  EXPECT_GT(floor_hits, 200u);
   // A list is a superset, not everything (1,231 prisms in the model).
   EXPECT_LT(listed / hulls, scene.prisms().size() / 4);
 }

@@ -167,7 +167,9 @@ class SatelliteTracer {
 
   // Leg 2 starts on the face at height >= low = max(base, z) and rises towards S until it is
   // above every roof: its ground track is within the face's bottom edge scaled towards S by
-  // F = (max_top - low) / (S.z - low). Each prism found gets its shadow box on the face.
+  // F = (max_top - low) / (S.z - low). At distance d in front of the wall's plane it is at
+  // least low + (S.z - low) d / ds high, so prisms lower than that are left out too. Each prism
+  // found gets its shadow box on the face.
   const LegList<ShadowBox>& leg2_list(Image& im) {
     if (im.leg2.ready) return im.leg2;
     im.leg2.ready = true;
@@ -177,8 +179,9 @@ class SatelliteTracer {
     const double f = (top - low) / (sat_.z() - low);
     const Vec2 s = sat_.head<2>();
     std::vector<int>& prisms = im.leg2.prisms;
+    const Scene::Floor rising{w.a, w.normal * ((sat_.z() - low) / im.w.ds), low};
     scene_.prisms_touching({w.a, w.b, w.a + (s - w.a) * f, w.b + (s - w.b) * f}, low - 1e-6,
-                           top + 1e-6, prisms);
+                           top + 1e-6, prisms, rising);
     drop_behind(im, prisms);
     for (int p : prisms) im.leg2.boxes.push_back(shadow_box(p, im));
     return im.leg2;

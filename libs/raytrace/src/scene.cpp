@@ -259,7 +259,7 @@ int Scene::segment_blocked_among(std::span<const int> candidates, const Vec3& p,
 }
 
 void Scene::prisms_touching(const std::vector<Vec2>& points, double z_lo, double z_hi,
-                            std::vector<int>& out) const {
+                            std::vector<int>& out, const std::optional<Floor>& floor) const {
   if (prisms_.empty() || points.empty() || z_lo > max_top_) return;
   constexpr double kWiden = 1e-6;
   const std::vector<Vec2> hull = detail::convex_hull(points);
@@ -270,6 +270,14 @@ void Scene::prisms_touching(const std::vector<Vec2>& points, double z_lo, double
   };
   const int y0 = cell_of(lo.y() - kWiden, grid_min_.y(), ny_);
   const int y1 = cell_of(hi.y() + kWiden, grid_min_.y(), ny_);
+  // The floor's lowest point over a box (at the corner its gradient points away from), less
+  // 1e-6 m so that rounding can only keep a prism.
+  const auto floor_over = [&](const Vec2& b_lo, const Vec2& b_hi) {
+    if (!floor) return -1e300;
+    const Vec2 c(floor->gradient.x() > 0 ? b_lo.x() : b_hi.x(),
+                 floor->gradient.y() > 0 ? b_lo.y() : b_hi.y());
+    return floor->z0 + floor->gradient.dot(c - floor->origin) - 1e-6;
+  };
   Visited& visited = Visited::fresh(this, prisms_.size());
   for (int cy = y0; cy <= y1; ++cy) {
     // The hull's x range within this row of index cells: its vertices in the strip and its
@@ -294,10 +302,17 @@ void Scene::prisms_touching(const std::vector<Vec2>& points, double z_lo, double
     for (int cx = x0; cx <= x1; ++cx) {
       const std::size_t c = static_cast<std::size_t>(cy) * nx_ + cx;
       if (cell_max_top_[c] < z_lo) continue;
+      if (floor) {
+        // (Prisms are registered in every cell their box overlaps, so a prism whose part in
+        // this cell is below the floor may still be taken from another cell.)
+        const Vec2 c_lo = grid_min_ + Vec2(cx, cy) * cell_;
+        if (cell_max_top_[c] < floor_over(c_lo, c_lo + Vec2(cell_, cell_))) continue;
+      }
       for (int i : cells_[c]) {
         if (!visited.first(i)) continue;
         const Prism& pr = prisms_[static_cast<std::size_t>(i)];
         if (pr.top < z_lo || pr.base > z_hi) continue;
+        if (pr.top < floor_over(pr.min, pr.max)) continue;
         const Vec2 w(kWiden, kWiden);
         if (!box_meets_convex(pr.min - w, pr.max + w, hull, lo, hi)) continue;
         out.push_back(i);

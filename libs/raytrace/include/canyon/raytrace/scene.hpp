@@ -78,8 +78,15 @@ class Scene {
   // bounding box may meet the convex hull of `points` (2D): a superset of the prisms that any
   // segment within that hull and height range can hit. Conservative: boxes are widened by
   // 1e-6 m, so rounding can only add prisms.
+  // `floor`, when given: the segments are known to be at least that high over each ground
+  // point (a plane, e.g. legs rising from a wall towards a satellite), so prisms lower than it
+  // everywhere over their box are left out too.
+  struct Floor {
+    Vec2 origin{0, 0}, gradient{0, 0};  // height z0 + gradient . (x - origin)
+    double z0 = 0;
+  };
   void prisms_touching(const std::vector<Vec2>& points, double z_lo, double z_hi,
-                       std::vector<int>& out) const;
+                       std::vector<int>& out, const std::optional<Floor>& floor = {}) const;
 
  private:
   const city::CityModel* model_;
