@@ -263,3 +263,34 @@ TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTestLeg2) {
 TEST(GridTracerParts, FaceShadowAgreesWithTheExactLegTestLeg1) {
   face_shadow_agrees(true);
 }
+
+// A result reused from one call to the next (as the map stage does across epochs) gives what a
+// new one gives, whether the layer is the one traced before (its inside mask kept) or not:
+// another height, another origin, another scene over the same model.
+TEST(GridTracerParts, ReusedResultEqualsANewOne) {
+  const Manhattan& m = manhattan();
+  const auto fast = make_fast_engine(*m.scene);
+  const std::vector<Vec3> sats(m.sats.begin(), m.sats.begin() + 6);
+  GridLayer low = m.grid, high = m.grid, shifted = m.grid;
+  low.z = 2.0, high.z = 30.0, shifted.z = 30.0;
+  low.nx = low.ny = high.nx = high.ny = shifted.nx = shifted.ny = 80;
+  shifted.x0 += 37.0;
+  const auto same = [](const GridResult& a, const GridResult& b) {
+    return a.cls == b.cls && a.wall == b.wall && a.inside == b.inside &&
+           std::equal(a.extra_path_m.begin(), a.extra_path_m.end(), b.extra_path_m.begin(),
+                      [](float x, float y) { return x == y || (std::isnan(x) && std::isnan(y)); });
+  };
+  GridResult kept;
+  std::size_t inside_low = 0, inside_high = 0;
+  for (const GridLayer* g : {&low, &high, &high, &shifted, &low}) {
+    fast->trace_grid(*g, sats, kept);
+    const GridResult fresh = fast->trace_grid(*g, sats);
+    EXPECT_TRUE(same(kept, fresh)) << "layer at z " << g->z << ", x0 " << g->x0;
+    std::size_t& n = g == &low ? inside_low : inside_high;
+    n = static_cast<std::size_t>(std::count(fresh.inside.begin(), fresh.inside.end(), 1));
+  }
+  EXPECT_GT(inside_low, inside_high);  // the masks differ: a stale one would be caught
+  const Scene other(m.model);          // same model, another scene: its own mask
+  make_fast_engine(other)->trace_grid(high, sats, kept);
+  EXPECT_TRUE(same(kept, fast->trace_grid(high, sats)));
+}

@@ -33,14 +33,16 @@ void free_pair_block(void* p) noexcept {
 
 }  // namespace detail
 
-void GridResult::resize(std::size_t n_cells, std::size_t n_satellites) {
+void GridResult::resize(std::size_t n_cells, std::size_t n_satellites, bool keep_inside) {
   cells = n_cells;
   satellites = n_satellites;
   const std::size_t n = cells * satellites;
   cls.resize(n);
   extra_path_m.resize(n);
   wall.resize(n);
+  if (keep_inside && inside.size() == cells) return;
   inside.assign(cells, 0);
+  inside_of = {};
 }
 
 void GridResult::reset(std::size_t n_cells, std::size_t n_satellites) {

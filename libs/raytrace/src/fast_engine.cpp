@@ -59,13 +59,18 @@ class FastEngine final : public Engine {
                   GridResult& out) const override {
     // Every pair is written by its satellite's thread (which also spreads the first touch of
     // fresh pages over the threads).
-    out.resize(grid.size(), sats.size());
-    const long cells = static_cast<long>(out.cells);
-    // Receivers inside buildings trace nothing.
+    const GridResult::InsideOf layer{scene_.id(), grid};
+    const bool known = out.inside_of == layer;
+    out.resize(grid.size(), sats.size(), known);
+    if (!known) {
+      // Receivers inside buildings trace nothing.
+      const long cells = static_cast<long>(out.cells);
 #pragma omp parallel for schedule(static)
-    for (long c = 0; c < cells; ++c) {
-      const Vec3 r = grid.cell(static_cast<int>(c % grid.nx), static_cast<int>(c / grid.nx));
-      out.inside[static_cast<std::size_t>(c)] = scene_.prism_containing(r) >= 0 ? 1 : 0;
+      for (long c = 0; c < cells; ++c) {
+        const Vec3 r = grid.cell(static_cast<int>(c % grid.nx), static_cast<int>(c / grid.nx));
+        out.inside[static_cast<std::size_t>(c)] = scene_.prism_containing(r) >= 0 ? 1 : 0;
+      }
+      out.inside_of = layer;
     }
     // Longest first: a low satellite costs up to 10x a high one (its reflection regions are
     // long), so the threads take them by increasing elevation and finish together.

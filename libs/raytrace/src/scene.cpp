@@ -1,6 +1,7 @@
 #include "canyon/raytrace/scene.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "geometry2d.hpp"
@@ -21,8 +22,12 @@ const char* to_string(SignalClass c) {
   return "?";
 }
 
+namespace {
+std::atomic<std::uint64_t> next_scene_id{1};
+}  // namespace
+
 Scene::Scene(const city::CityModel& model, double index_cell_m)
-    : model_(&model), cell_(index_cell_m) {
+    : model_(&model), id_(next_scene_id++), cell_(index_cell_m) {
   for (std::size_t i = 0; i < model.buildings.size(); ++i) {
     const auto& b = model.buildings[i];
     Prism p;

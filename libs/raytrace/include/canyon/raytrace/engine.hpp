@@ -71,12 +71,25 @@ struct GridResult {
   std::size_t cells = 0, satellites = 0;
   std::size_t at(std::size_t sat, std::size_t cell) const { return sat * cells + cell; }
 
+  // The scene (Scene::id) and layer `inside` holds the answer for, if any: an engine tracing
+  // the same layer again (the map stage does, for every epoch of a time slot) keeps it.
+  struct InsideOf {
+    std::uint64_t scene = 0;
+    GridLayer grid;
+    bool operator==(const InsideOf& o) const {
+      return scene == o.scene && grid.x0 == o.grid.x0 && grid.y0 == o.grid.y0 &&
+             grid.spacing == o.grid.spacing && grid.nx == o.grid.nx && grid.ny == o.grid.ny &&
+             grid.z == o.grid.z;
+    }
+  } inside_of;
+
   // Sized for `cells` x `satellites`, every pair BLOCKED with no reflection, nothing inside.
   void reset(std::size_t cells, std::size_t satellites);
-  // Sized as above, nothing inside, the pairs' values unspecified (for an engine that writes
-  // every pair). Keeps the storage it has: a result reused from one call to the next costs no
-  // allocation and no first touch of fresh pages.
-  void resize(std::size_t cells, std::size_t satellites);
+  // Sized as above, the pairs' values unspecified (for an engine that writes every pair);
+  // nothing inside unless `keep_inside` (then `inside` and `inside_of` are left as they are).
+  // Keeps the storage it has: a result reused from one call to the next costs no allocation
+  // and no first touch of fresh pages.
+  void resize(std::size_t cells, std::size_t satellites, bool keep_inside = false);
 };
 
 class Engine {

@@ -4,6 +4,7 @@
 // with a uniform 2D grid index. Immutable after construction: thread-safe.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -54,6 +55,8 @@ class Scene {
   explicit Scene(const city::CityModel& model, double index_cell_m = 16.0);
 
   const city::CityModel& model() const { return *model_; }
+  // Distinct for every scene constructed in the process (copies share it: same content).
+  std::uint64_t id() const { return id_; }
   const std::vector<Prism>& prisms() const { return prisms_; }
   const std::vector<Wall>& walls() const { return walls_; }
   double max_top() const { return max_top_; }
@@ -90,6 +93,7 @@ class Scene {
 
  private:
   const city::CityModel* model_;
+  std::uint64_t id_;
   std::vector<Prism> prisms_;
   std::vector<Wall> walls_;
   double max_top_ = 0;
