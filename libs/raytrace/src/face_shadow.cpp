@@ -15,10 +15,11 @@ constexpr int kMaxU = 128, kMaxH = 256;  // cells along and up the face, at most
 constexpr double kMargin = 0.5 + 1e-6;
 constexpr double kClipM = 2e-3;  // twice the legs' 1 mm start offset
 
-// Sutherland-Hodgman of one ring against the half-plane (v - a) . n >= c (even-odd filling
-// copes with the doubled edges it leaves along the clip line of a non-convex ring).
-std::vector<Vec2> clip_ring(const std::vector<Vec2>& ring, const Vec2& a, const Vec2& n, double c) {
-  std::vector<Vec2> out;
+// Sutherland-Hodgman of one ring against the half-plane (v - a) . n >= c, into `out` (even-odd
+// filling copes with the doubled edges it leaves along the clip line of a non-convex ring).
+void clip_ring(const std::vector<Vec2>& ring, const Vec2& a, const Vec2& n, double c,
+               std::vector<Vec2>& out) {
+  out.clear();
   const std::size_t k = ring.size();
   for (std::size_t i = 0; i < k; ++i) {
     const Vec2& p = ring[i];
@@ -27,8 +28,20 @@ std::vector<Vec2> clip_ring(const std::vector<Vec2>& ring, const Vec2& a, const 
     if (dp >= 0) out.push_back(p);
     if ((dp >= 0) != (dq >= 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
   }
-  return out;
 }
+
+// `rings` as `n` empty rings, keeping their storage.
+void empty_rings(std::vector<std::vector<Vec2>>& rings, std::size_t n) {
+  if (rings.size() < n) rings.resize(n);
+  for (auto& r : rings) r.clear();
+}
+
+// A thread's scratch storage: tens of thousands of face rasters per layer, each of a few
+// polygons, would otherwise allocate for every ring.
+struct Scratch {
+  Rasteriser raster;
+  std::vector<std::vector<Vec2>> clipped, shape;
+};
 
 }  // namespace
 
@@ -43,7 +56,9 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg,
   per_m_ = nh_ / height;
   state_.assign(static_cast<std::size_t>(nu_) * static_cast<std::size_t>(nh_),
                 DirectState::Visible);
-  Rasteriser raster(state_, nu_, nh_, kMargin);
+  thread_local Scratch scratch;
+  Rasteriser& raster = scratch.raster;
+  raster.target(state_, nu_, nh_, kMargin);
   const Vec3& light = leg.light;
   const WallImage image = make_image(wall, 0, light);  // S' is behind the plane: ds < 0
   const Vec2& edge_scaled = image.edge_scaled;
@@ -63,7 +78,8 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg,
   const double drift =
       out_rate > 1e-9 ? 1.01 * kClipM * std::abs(dir.dot(edge)) / length / out_rate / length + 1e-6
                       : 1e300;
-  std::vector<std::vector<Vec2>> shape, rings;
+  std::vector<std::vector<Vec2>>& rings = scratch.clipped;
+  std::vector<std::vector<Vec2>>& shape = scratch.shape;
   for (int p : prisms) {
     const Prism& pr = scene.prisms()[static_cast<std::size_t>(p)];
     if (pr.top < leg.floor) continue;  // below every leg 1
@@ -97,22 +113,25 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg,
                             leg.descends ? bottom : -1e300, leg.descends ? 1e300 : top);
     }
     // The part more than kClipM in front: a prism again (rings clipped).
-    rings.clear();
+    if (rings.size() < pr.rings.size()) rings.resize(pr.rings.size());
+    std::size_t n_rings = 0;
     for (const auto& ring : pr.rings) {
-      std::vector<Vec2> clipped = clip_ring(ring, wall.a, wall.normal, kClipM);
-      if (clipped.size() >= 3) rings.push_back(std::move(clipped));
+      clip_ring(ring, wall.a, wall.normal, kClipM, rings[n_rings]);
+      if (rings[n_rings].size() >= 3) ++n_rings;
     }
-    if (rings.empty()) continue;
-    shape.assign(rings.size(), {});
-    for (std::size_t r = 0; r < rings.size(); ++r) {
+    if (n_rings == 0) continue;
+    empty_rings(shape, n_rings);
+    for (std::size_t r = 0; r < n_rings; ++r) {
       for (const Vec2& v : rings[r]) shape[r].push_back(project(v, pr.top));
     }
-    raster.fill(shape);  // the roof (with its courtyards)
-    shape.assign(1, std::vector<Vec2>(4));
+    raster.fill({shape.data(), n_rings});  // the roof (with its courtyards)
+    empty_rings(shape, 1);
+    shape[0].resize(4);
     const auto on_clip_line = [&](const Vec2& v) {
       return std::abs((v - wall.a).dot(wall.normal) - kClipM) < 1e-9;
     };
-    for (const auto& ring : rings) {
+    for (std::size_t r = 0; r < n_rings; ++r) {
+      const std::vector<Vec2>& ring = rings[r];
       for (std::size_t k = 0, n = ring.size(); k < n; ++k) {
         const Vec2& a = ring[k];
         const Vec2& b = ring[(k + 1) % n];
@@ -124,8 +143,8 @@ FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg,
         shape[0][3] = project(a, pr.top);
         // An edge along the clip line may be an artefact of clipping a non-convex ring (the
         // doubled bridge between two pieces), not a face: its quad is only Uncertain.
-        raster.fill(shape, on_clip_line(a) && on_clip_line(b) ? DirectState::Uncertain
-                                                              : DirectState::Blocked);
+        raster.fill({shape.data(), 1}, on_clip_line(a) && on_clip_line(b) ? DirectState::Uncertain
+                                                                          : DirectState::Blocked);
       }
     }
   }

@@ -329,17 +329,24 @@ class SatelliteTracer {
       const std::size_t k0 = out.at(s, row + i0), n = static_cast<std::size_t>(i1 - i0 + 1);
       // Every cell's answer without reflections first (one branch-free pass the compiler
       // vectorises); then only the cells with candidates or an uncertain direct path.
+      std::uint8_t uncertain = 0;  // any cell of the row with an uncertain direct path
       {
-        SignalClass* cls = out.cls.data() + k0;
+        // (LOS = 0, BLOCKED = 3; Visible = 0: byte arithmetic without branches.)
+        static_assert(static_cast<int>(SignalClass::LOS) == 0 &&
+                      static_cast<int>(SignalClass::BLOCKED) == 3 &&
+                      static_cast<int>(DirectState::Visible) == 0 &&
+                      static_cast<int>(DirectState::Uncertain) == 1);
+        auto* cls = reinterpret_cast<std::uint8_t*>(out.cls.data() + k0);
         const std::uint8_t* inside = out.inside.data() + row + i0;
-        const DirectState* direct = direct_.data() + row + i0;
+        const auto* direct = reinterpret_cast<const std::uint8_t*>(direct_.data() + row + i0);
         for (std::size_t q = 0; q < n; ++q) {
-          cls[q] = !inside[q] && direct[q] == DirectState::Visible ? SignalClass::LOS
-                                                                   : SignalClass::BLOCKED;
+          cls[q] = static_cast<std::uint8_t>(3 * ((inside[q] | direct[q]) != 0));
+          uncertain |= static_cast<std::uint8_t>(direct[q] == 1);
         }
         std::fill_n(out.extra_path_m.data() + k0, n, std::numeric_limits<float>::quiet_NaN());
         std::fill_n(out.wall.data() + k0, n, -1);
       }
+      if (!any && !uncertain) continue;  // the row's answers are those
       for (int i = i0; i <= i1; ++i) {
         const std::size_t c = row + i;
         const int local = (j - j0) * kTile + (i - i0);

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "shadow_raster.hpp"
@@ -21,13 +22,19 @@ namespace canyon::raytrace::detail {
 // `state`, even-odd over its rings; `eps` is the margin in grid units.
 class Rasteriser {
  public:
-  Rasteriser(std::vector<DirectState>& state, int nx, int ny, double eps)
-      : state_(state), nx_(nx), ny_(ny), eps_(eps) {}
+  Rasteriser(std::vector<DirectState>& state, int nx, int ny, double eps) {
+    target(state, nx, ny, eps);
+  }
+  Rasteriser() = default;  // target() before the first fill
+  // Fill into `state` (nx x ny cells, margin eps) from now on. A rasteriser kept from one
+  // raster to the next keeps its scratch storage: no allocation per raster.
+  void target(std::vector<DirectState>& state, int nx, int ny, double eps) {
+    state_ = &state, nx_ = nx, ny_ = ny, eps_ = eps;
+  }
 
   // `inside`: the state the polygon's interior gets (Uncertain for a polygon that may not be a
   // real shadow).
-  void fill(const std::vector<std::vector<Vec2>>& rings,
-            DirectState inside = DirectState::Blocked) {
+  void fill(std::span<const std::vector<Vec2>> rings, DirectState inside = DirectState::Blocked) {
     inside_ = inside;
     double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
     for (const auto& ring : rings) {
@@ -123,13 +130,13 @@ class Rasteriser {
     }
     i0 = std::max(i0, 0);
     i1 = std::min(i1, nx_ - 1);
-    DirectState* out = state_.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_);
+    DirectState* out = state_->data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_);
     for (int i = i0; i <= i1; ++i) out[i] = std::max(out[i], s);
   }
 
-  std::vector<DirectState>& state_;
-  int nx_, ny_;
-  double eps_;
+  std::vector<DirectState>* state_ = nullptr;
+  int nx_ = 0, ny_ = 0;
+  double eps_ = 0;
   DirectState inside_ = DirectState::Blocked;
   std::vector<Edge> edges_;
   std::vector<int> vertex_rows_;
