@@ -7,3 +7,7 @@ canyon_library(raytrace
           src/face_shadow.cpp
   PUBLIC_DEPS canyon::city canyon::geo
   PRIVATE_DEPS CGAL::CGAL OpenMP::OpenMP_CXX)
+# The inner loops are compiled for two instruction sets (src/hot_path.hpp): no multiply-add
+# fusing, so that both give the same results bit for bit (Clang fuses within expressions by
+# default).
+target_compile_options(canyon_raytrace PRIVATE -ffp-contract=off)

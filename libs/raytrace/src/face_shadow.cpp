@@ -48,14 +48,19 @@ struct Scratch {
 FaceShadow::FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg, double low,
                        std::span<const int> prisms, double reach)
     : low_(low) {
-  const Vec2 edge = wall.b - wall.a;
-  const double length = edge.norm();
   const double height = std::max(wall.top - low, 1e-3);
-  nu_ = std::clamp(static_cast<int>(std::ceil(length / kCellM)), 1, kMaxU);
+  nu_ = std::clamp(static_cast<int>(std::ceil((wall.b - wall.a).norm() / kCellM)), 1, kMaxU);
   nh_ = std::clamp(static_cast<int>(std::ceil(height / kCellM)), 1, kMaxH);
   per_m_ = nh_ / height;
   state_.assign(static_cast<std::size_t>(nu_) * static_cast<std::size_t>(nh_),
                 DirectState::Visible);
+  rasterise(scene, wall, leg, prisms, reach);
+}
+
+CANYON_HOT void FaceShadow::rasterise(const Scene& scene, const Wall& wall, const FaceLeg& leg,
+                                      std::span<const int> prisms, double reach) {
+  const Vec2 edge = wall.b - wall.a;
+  const double length = edge.norm();
   thread_local Scratch scratch;
   Rasteriser& raster = scratch.raster;
   raster.target(state_, nu_, nh_, kMargin);

@@ -56,6 +56,9 @@ class FaceShadow {
   }
 
  private:
+  void rasterise(const Scene& scene, const Wall& wall, const FaceLeg& leg,
+                 std::span<const int> prisms, double reach);
+
   int nu_ = 1, nh_ = 1;
   double low_ = 0, per_m_ = 1;  // rows per metre of height
   std::vector<DirectState> state_;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "canyon/raytrace/scene.hpp"
+#include "hot_path.hpp"
 
 namespace canyon::raytrace::detail {
 
@@ -56,8 +57,9 @@ inline bool point_in_rings(const std::vector<std::vector<Vec2>>& rings, const Ve
 // One pass over the edges: true if segment ab touches the closed polygon (an edge is crossed or
 // touched, or a lies inside). `a_may_be_inside`: false when a is known to be outside (e.g. outside
 // the polygon's box), which spares the parity count.
-inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings, const Vec2& a,
-                                    const Vec2& b, bool a_may_be_inside = true) {
+CANYON_HOT inline bool segment_touches_polygon(const std::vector<std::vector<Vec2>>& rings,
+                                               const Vec2& a, const Vec2& b,
+                                               bool a_may_be_inside = true) {
   // An edge whose bounding box misses the segment's cannot share a point with it: that cheap
   // comparison skips the four orientation tests for almost every edge.
   const double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());

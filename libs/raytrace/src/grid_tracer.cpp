@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "face_shadow.hpp"
+#include "hot_path.hpp"
 #include "shadow_raster.hpp"
 #include "wall_image.hpp"
 
@@ -92,7 +93,7 @@ class SatelliteTracer {
   };
 
   // The walls facing the satellite whose reflection region meets the grid, listed per tile.
-  void bin_walls() {
+  CANYON_HOT void bin_walls() {
     const auto& walls = scene_.walls();
     struct Range {
       int image, ty, tx0, tx1;  // tiles tx0..tx1 of tile row ty
@@ -170,7 +171,7 @@ class SatelliteTracer {
   // F = (max_top - low) / (S.z - low). At distance d in front of the wall's plane it is at
   // least low + (S.z - low) d / ds high, so prisms lower than that are left out too. Each prism
   // found gets its shadow box on the face.
-  const LegList<ShadowBox>& leg2_list(Image& im) {
+  CANYON_HOT const LegList<ShadowBox>& leg2_list(Image& im) {
     if (im.leg2.ready) return im.leg2;
     im.leg2.ready = true;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
@@ -227,7 +228,7 @@ class SatelliteTracer {
     return list;
   }
 
-  const LegList<LayerBox>& image_leg1_list(Image& im) {
+  CANYON_HOT const LegList<LayerBox>& image_leg1_list(Image& im) {
     if (im.leg1.ready) return im.leg1;
     im.leg1.ready = true;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
@@ -271,7 +272,7 @@ class SatelliteTracer {
     return {p, lo - widen, hi + widen};
   }
 
-  void trace_tile(int tx, int ty, std::size_t s, GridResult& out) {
+  CANYON_HOT void trace_tile(int tx, int ty, std::size_t s, GridResult& out) {
     const int i0 = tx * kTile, j0 = ty * kTile;
     const int i1 = std::min(grid_.nx, i0 + kTile) - 1, j1 = std::min(grid_.ny, j0 + kTile) - 1;
     const std::size_t t = static_cast<std::size_t>(ty) * tiles_x_ + tx;
@@ -473,8 +474,8 @@ class SatelliteTracer {
 
 }  // namespace
 
-void trace_satellite(const Scene& scene, const GridLayer& grid, const Vec3& sat, std::size_t s,
-                     GridResult& out) {
+CANYON_HOT void trace_satellite(const Scene& scene, const GridLayer& grid, const Vec3& sat,
+                                std::size_t s, GridResult& out) {
   thread_local std::vector<DirectState> direct;
   SatelliteTracer(scene, grid, sat, direct).run(s, out);
 }

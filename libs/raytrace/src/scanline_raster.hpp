@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "hot_path.hpp"
 #include "shadow_raster.hpp"
 
 namespace canyon::raytrace::detail {
@@ -34,7 +35,8 @@ class Rasteriser {
 
   // `inside`: the state the polygon's interior gets (Uncertain for a polygon that may not be a
   // real shadow).
-  void fill(std::span<const std::vector<Vec2>> rings, DirectState inside = DirectState::Blocked) {
+  CANYON_HOT void fill(std::span<const std::vector<Vec2>> rings,
+                       DirectState inside = DirectState::Blocked) {
     inside_ = inside;
     double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
     for (const auto& ring : rings) {
@@ -80,7 +82,7 @@ class Rasteriser {
   }
 
   // Every cell whose centre is in [x0, x1] x [y0, y1] gets at least Uncertain.
-  void mark_uncertain(double x0, double x1, double y0, double y1) {
+  CANYON_HOT void mark_uncertain(double x0, double x1, double y0, double y1) {
     const int j0 = std::max(0, static_cast<int>(std::ceil(y0)));
     const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor(std::min(y1, 1e9))));
     for (int j = j0; j <= j1; ++j) mark(x0, x1, DirectState::Uncertain, j);
@@ -95,7 +97,7 @@ class Rasteriser {
   };
 
   // Row j, which no vertex is near: where the edges cross it, even-odd.
-  void row(int j) {
+  CANYON_HOT void row(int j) {
     const double y = j;
     crossings_.clear();
     for (const Edge& e : edges_) {

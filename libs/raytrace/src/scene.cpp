@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "geometry2d.hpp"
+#include "hot_path.hpp"
 
 namespace canyon::raytrace {
 
@@ -103,7 +104,7 @@ bool point_in_footprint(const Prism& prism, const Vec2& p) {
   return detail::point_in_rings(prism.rings, p);
 }
 
-bool segment_hits_prism(const Prism& prism, const Vec3& p, const Vec3& q) {
+CANYON_HOT bool segment_hits_prism(const Prism& prism, const Vec3& p, const Vec3& q) {
   // Part of the segment inside the prism's height slab [base, top].
   double t0 = 0, t1 = 1;
   const double dz = q.z() - p.z();
@@ -200,7 +201,7 @@ class Visited {
 };
 
 // The part a->b of p->q below `max_top` (nothing above it can be hit); false if none.
-bool clip_below(const Vec3& p, const Vec3& q, double max_top, Vec3& a, Vec3& b) {
+CANYON_HOT bool clip_below(const Vec3& p, const Vec3& q, double max_top, Vec3& a, Vec3& b) {
   a = p;
   b = q;
   const double dz = q.z() - p.z();
@@ -221,8 +222,8 @@ bool clip_below(const Vec3& p, const Vec3& q, double max_top, Vec3& a, Vec3& b) 
 
 // Separating-axis test of the box [lo, hi] against a convex polygon (its box axes are checked
 // by the caller's cell walk and again here, then each polygon edge's normal).
-bool box_meets_convex(const Vec2& lo, const Vec2& hi, const std::vector<Vec2>& hull,
-                      const Vec2& hull_lo, const Vec2& hull_hi) {
+CANYON_HOT bool box_meets_convex(const Vec2& lo, const Vec2& hi, const std::vector<Vec2>& hull,
+                                 const Vec2& hull_lo, const Vec2& hull_hi) {
   if (hi.x() < hull_lo.x() || lo.x() > hull_hi.x() || hi.y() < hull_lo.y() ||
       lo.y() > hull_hi.y()) {
     return false;
@@ -249,8 +250,8 @@ bool box_meets_convex(const Vec2& lo, const Vec2& hi, const std::vector<Vec2>& h
 
 }  // namespace
 
-int Scene::segment_blocked_among(std::span<const int> candidates, const Vec3& p, const Vec3& q,
-                                 int& hint) const {
+CANYON_HOT int Scene::segment_blocked_among(std::span<const int> candidates, const Vec3& p,
+                                            const Vec3& q, int& hint) const {
   Vec3 a, b;
   if (!clip_below(p, q, max_top_, a, b)) return -1;
   if (hint >= 0 && segment_hits_prism(prisms_[static_cast<std::size_t>(hint)], a, b)) return hint;
@@ -263,8 +264,9 @@ int Scene::segment_blocked_among(std::span<const int> candidates, const Vec3& p,
   return -1;
 }
 
-void Scene::prisms_touching(const std::vector<Vec2>& points, double z_lo, double z_hi,
-                            std::vector<int>& out, const std::optional<Floor>& floor) const {
+CANYON_HOT void Scene::prisms_touching(const std::vector<Vec2>& points, double z_lo, double z_hi,
+                                       std::vector<int>& out,
+                                       const std::optional<Floor>& floor) const {
   if (prisms_.empty() || points.empty() || z_lo > max_top_) return;
   constexpr double kWiden = 1e-6;
   const std::vector<Vec2> hull = detail::convex_hull(points);

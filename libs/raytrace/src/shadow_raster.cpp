@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "central_projection.hpp"
+#include "hot_path.hpp"
 #include "scanline_raster.hpp"
 
 namespace canyon::raytrace::detail {
@@ -20,8 +21,8 @@ std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLaye
   return state;
 }
 
-void direct_shadow_raster(const Scene& scene, const GridLayer& grid, const Vec3& sat,
-                          std::vector<DirectState>& state) {
+CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, const Vec3& sat,
+                                     std::vector<DirectState>& state) {
   const double z = grid.z;
   // The satellite must be far above every roof for the central projection (always true for a
   // satellite above the horizon: kilometres at 1 deg of elevation).
