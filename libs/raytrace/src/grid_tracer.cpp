@@ -36,8 +36,8 @@ struct LayerBox {
   Vec2 lo, hi;
 };
 
-// A wall's face shadow is rasterised once its leg-2 tests reach this count (a raster costs
-// about as much as a few dozen exact tests).
+// A wall's face shadow for a leg is rasterised once that leg has had this many lookups (a
+// raster costs about as much as a few dozen exact tests).
 constexpr int kFaceShadowAfter = 24;
 
 // A wall whose face a cell's reflection point is on; the point itself is computed only for the

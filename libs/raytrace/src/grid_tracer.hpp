@@ -9,10 +9,11 @@
 // exact segment test against short prism lists, built once per wall (leg 2, reflection point
 // -> satellite: the prisms under the sweep of the face towards the satellite, each with the box
 // of the face its shadow can fall on) and once per wall and tile of cells (leg 1, receiver ->
-// reflection point: the prisms in the hull of the tile and the wall). A wall with many leg-2
-// tests gets its face's shadow rasterised (face_shadow.hpp), which answers most of them
-// without a test. Every list is a superset of what its legs can hit and the raster is exact
-// outside its margins, so the answers are those of the exact per-pair test.
+// reflection point: the prisms in the hull of the tile and the wall). A wall with many tests
+// of a leg gets that leg's shadows rasterised on its face (face_shadow.hpp: seen from the
+// satellite for leg 2, from the mirrored satellite for leg 1), which answers most of them
+// without a test. Every list is a superset of what its legs can hit and the rasters are exact
+// outside their margins, so the answers are those of the exact per-pair test.
 
 #include <cstddef>
 #include <cstdint>
