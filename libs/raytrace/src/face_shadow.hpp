@@ -7,13 +7,12 @@
 // the wall's plane: the union of the projections of the faces of X that face S (its roof and
 // its walls facing S), polygons again since the projection maps lines to lines. The same holds
 // for a leg from P down to R with the mirrored satellite S' as the light and X cut at R's
-// layer. They are
-// rasterised on a grid over the face (u along the wall, h height) with a margin of half a cell
-// (scanline_raster.hpp), so a cell that is not Uncertain is wholly in or wholly out of every
-// shadow. The legs start 1 mm off P, so only the part of a prism more than 2 mm in front of the
-// plane is rasterised (a prism crossing the plane is clipped there); a leg can reach the thin
-// part nearer the plane only from face points close to where it touches the face, and those
-// get Uncertain: a band over that stretch of the wall (heights from which a leg can pass the
+// layer. They are rasterised on a grid over the face (u along the wall, h height) with a margin
+// of half a cell (scanline_raster.hpp), so a cell that is not Uncertain is wholly in or wholly
+// out of every shadow. The legs start 1 mm off P, so only the part of a prism more than 2 mm in
+// front of the plane is rasterised (a prism crossing the plane is clipped there); a leg can reach
+// the thin part nearer the plane only from face points close to where it touches the face, and
+// those get Uncertain: a band over that stretch of the wall (heights from which a leg can pass the
 // part: below its top for a rising leg, above its bottom for a descending one), widened by how
 // far along the wall a leg drifts before it is 2 mm out. So the raster's answer is the exact
 // test's.

@@ -89,9 +89,10 @@ inline Vec3 leg2_start(const Vec3& p, const Vec3& s) {
   return p + kLegShrink * (s - p).normalized();
 }
 
-// Central projection from the satellite s onto wall w's plane of a point (y, h) in front of it
-// (between the plane and s): s + (Y - s) t with t = ds / (ds - d_Y), as (u, height), u along the
-// wall (0 at a, 1 at b).
+// Central projection from the light s onto wall w's plane of a point (y, h) in front of it:
+// s + (Y - s) t with t = ds / (ds - d_Y), as (u, height), u along the wall (0 at a, 1 at b).
+// `w` must be the image of s (its ds). The light is the satellite (in front: Y between the
+// plane and s) or its mirror image (behind: ds < 0, the plane between s and Y).
 inline Vec2 project_onto_wall(const WallImage& w, const Vec3& s, const Vec2& y, double h) {
   const double t = w.ds / (w.ds - (y - w.a).dot(w.normal));
   const Vec2 q = s.head<2>() + (y - s.head<2>()) * t;

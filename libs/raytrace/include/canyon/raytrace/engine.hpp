@@ -26,6 +26,7 @@ struct GridLayer {
   double z = 0;
   Vec3 cell(int i, int j) const { return {x0 + i * spacing, y0 + j * spacing, z}; }
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
+  bool operator==(const GridLayer&) const = default;
 };
 
 namespace detail {
@@ -76,11 +77,7 @@ struct GridResult {
   struct InsideOf {
     std::uint64_t scene = 0;
     GridLayer grid;
-    bool operator==(const InsideOf& o) const {
-      return scene == o.scene && grid.x0 == o.grid.x0 && grid.y0 == o.grid.y0 &&
-             grid.spacing == o.grid.spacing && grid.nx == o.grid.nx && grid.ny == o.grid.ny &&
-             grid.z == o.grid.z;
-    }
+    bool operator==(const InsideOf&) const = default;
   } inside_of;
 
   // Sized for `cells` x `satellites`, every pair BLOCKED with no reflection, nothing inside.
