@@ -1,44 +1,65 @@
 find_package(tomlplusplus CONFIG REQUIRED)
+find_package(OpenMP REQUIRED)
 
-# Job files of the map stage (internal library of the pipeline).
+# Stages of the pipeline, each an internal static library over libs/ (see docs/architecture.md);
+# the `canyon` executable is a thin layer of subcommands that parse flags and call them.
+
+# Job files of the map stage.
 add_library(canyon_job STATIC job/job_file.cpp)
 target_include_directories(canyon_job PUBLIC job)
-target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core
-                                 PRIVATE canyon::city canyon::gnss canyon::receiver
-                                         tomlplusplus::tomlplusplus)
+target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core canyon::receiver canyon::store
+                                 PRIVATE canyon::city canyon::gnss tomlplusplus::tomlplusplus)
 canyon_warnings(canyon_job)
 
-# The map stage: job -> work units -> rasters + index (internal library of the pipeline).
-find_package(OpenMP REQUIRED)
+# How a store looks in GIS: QGIS styles and project (store decorations), colour classes.
+add_library(canyon_gis STATIC gis/qgis_style.cpp gis/style_classes.cpp gis/qgis_project.cpp)
+target_include_directories(canyon_gis PUBLIC gis)
+target_link_libraries(canyon_gis PUBLIC canyon::store canyon::core
+                                 PRIVATE nlohmann_json::nlohmann_json)
+canyon_warnings(canyon_gis)
+
+# The map stage: job -> work units -> rasters + index.
 add_library(canyon_map STATIC
   map/map_layout.cpp map/map_inputs.cpp map/tile_scene.cpp map/unit_predictor.cpp
-  map/progress.cpp map/map_runner.cpp map/qgis_style.cpp map/style_classes.cpp map/qgis_project.cpp)
+  map/unit_variables.cpp map/progress.cpp map/map_runner.cpp)
 target_include_directories(canyon_map PUBLIC map)
-target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::raytrace canyon::receiver
-                                        canyon::city canyon::gnss canyon::geo canyon::core
-                                 PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::predict canyon::raytrace
+                                        canyon::receiver canyon::city canyon::gnss canyon::geo
+                                        canyon::core
+                                 PRIVATE canyon_gis OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_map)
 
-# The plan stage: manifests -> routes over a store's published slots (internal library).
+# The probe stage: one point, one instant -> ray classes and the per-cell model's fix.
+add_library(canyon_probe STATIC probe/point_probe.cpp)
+target_include_directories(canyon_probe PUBLIC probe)
+target_link_libraries(canyon_probe PUBLIC canyon::predict canyon::city canyon::gnss
+                                          canyon::raytrace canyon::receiver canyon::geo
+                                          canyon::core)
+canyon_warnings(canyon_probe)
+
+# The plan stage: manifests -> routes over a store's published slots.
 add_library(canyon_planner STATIC plan/slot_layers.cpp plan/manifest.cpp plan/route_planner.cpp
                                    plan/departure_window.cpp plan/plan_writer.cpp
                                    plan/json_document.cpp)
 target_include_directories(canyon_planner PUBLIC plan)
-target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core OpenMP::OpenMP_CXX
-                                            nlohmann_json::nlohmann_json)
+target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core
+                                            OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_planner)
 
-# The report stage: store + plan outputs -> static HTML with PNG maps and SVG plots (cairo).
+# The report stage: store + plan outputs (+ the job) -> static HTML with PNG maps and SVG plots.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 add_library(canyon_report STATIC
-  report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_builder.cpp)
+  report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_data.cpp
+  report/report_html.cpp report/report_builder.cpp)
 target_include_directories(canyon_report PUBLIC report)
-target_link_libraries(canyon_report PUBLIC canyon_map canyon_planner canyon::store canyon::core
-                                    PRIVATE PkgConfig::CAIRO GDAL::GDAL nlohmann_json::nlohmann_json)
+target_link_libraries(canyon_report PUBLIC canyon_planner canyon_gis canyon::store canyon::core
+                                    PRIVATE canyon_job canyon::city canyon::gnss canyon::receiver
+                                            PkgConfig::CAIRO GDAL::GDAL
+                                            nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_report)
 
-# The one `canyon` executable: a thin layer of subcommands over the libraries.
+# The one `canyon` executable: a thin layer of subcommands over the stages and libraries.
 add_executable(canyon
   cli/main.cpp
   cli/sky_command.cpp
@@ -54,9 +75,13 @@ add_executable(canyon
   cli/report_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
-  cli/cli_support.cpp)
+  cli/cli_support.cpp
+  cli/stderr_reporter.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon_report canyon_map canyon_planner canyon_job canyon::plan OpenMP::OpenMP_CXX canyon::receiver canyon::raytrace canyon::city canyon::gnss canyon::geo canyon::core CLI11::CLI11
+target_link_libraries(canyon PRIVATE canyon_report canyon_probe canyon_map canyon_planner
+                                     canyon_gis canyon_job canyon::plan OpenMP::OpenMP_CXX
+                                     canyon::receiver canyon::raytrace canyon::city canyon::gnss
+                                     canyon::geo canyon::core CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

@@ -17,6 +17,10 @@ function(canyon_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
+canyon_test(core_tests
+  SOURCES core/csv_test.cpp
+  DEPS canyon::core)
+
 canyon_test(geo_tests
   SOURCES geo/ellipsoid_test.cpp geo/time_test.cpp geo/crs_test.cpp
   DEPS canyon::geo GDAL::GDAL)
@@ -69,7 +73,8 @@ add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelop
 canyon_test(pipeline_tests
   SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp pipeline/plan_test.cpp
           pipeline/report_test.cpp
-  DEPS canyon_job canyon_map canyon_planner canyon_report canyon::store canyon::city GDAL::GDAL nlohmann_json::nlohmann_json)
+  DEPS canyon_job canyon_map canyon_planner canyon_report canyon_gis canyon::store canyon::city
+       GDAL::GDAL nlohmann_json::nlohmann_json)
 target_compile_definitions(pipeline_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")

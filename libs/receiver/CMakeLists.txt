@@ -16,7 +16,7 @@ const char* builtin_profiles_toml() {
 
 canyon_library(receiver
   SOURCES src/correlation.cpp src/envelope.cpp src/pseudorange.cpp src/position_fix.cpp
-          src/linear_fixer.cpp src/receiver_profile.cpp src/raim.cpp
+          src/linear_fixer.cpp src/receiver_settings.cpp src/receiver_profile.cpp src/raim.cpp
           "${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_profiles.cpp"
-  PUBLIC_DEPS canyon::geo Eigen3::Eigen
+  PUBLIC_DEPS canyon::geo canyon::core Eigen3::Eigen
   PRIVATE_DEPS tomlplusplus::tomlplusplus)

@@ -25,6 +25,7 @@ ${migration_list}  };
 
 canyon_library(store
   SOURCES src/durable_file.cpp src/raster_io.cpp src/sqlite_db.cpp src/store_index.cpp
+          src/table_schema.cpp src/index_tables.cpp src/store_paths.cpp src/tile_store.cpp
           src/gpkg_geometry.cpp "${CMAKE_CURRENT_BINARY_DIR}/generated/store_migrations.cpp"
   PUBLIC_DEPS canyon::core
   PRIVATE_DEPS GDAL::GDAL SQLite::SQLite3)

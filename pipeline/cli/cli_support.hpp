@@ -1,6 +1,8 @@
 #pragma once
-// Shared pieces of the subcommands: option parsing helpers and the error-reporting convention
-// (messages "canyon <cmd>: error: FILE:LINE: problem" on stderr, exit 1 for bad input).
+// Shared pieces of the subcommands: option parsing helpers and the conventions every
+// subcommand follows: messages "canyon <cmd>: error: FILE:LINE: problem" on stderr, and the
+// exit status (README, "Exit status"): 0 done, 1 bad input or data, 2 bad usage, 130
+// interrupted.
 
 #include <optional>
 #include <string>
@@ -12,6 +14,7 @@ namespace canyon::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 1;
 inline constexpr int kExitUsage = 2;
+inline constexpr int kExitInterrupted = 130;
 
 // "LAT,LON[,H]" in degrees and metres above the WGS 84 ellipsoid. Throws std::invalid_argument.
 geo::Geodetic parse_lat_lon_height(const std::string& text);

@@ -18,16 +18,23 @@ struct EnvelopeOptions {
 };
 
 int run_envelope(const EnvelopeOptions& o) {
-  const receiver::MultipathEnvelope env(o.receiver.to_config(), 1.5, o.step_chips);
+  receiver::ReceiverSettings rx;
+  try {
+    rx = o.receiver.resolve();
+  } catch (const std::exception& e) {
+    std::cerr << "canyon envelope: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  const receiver::MultipathEnvelope env(rx.correlator_config(), 1.5, o.step_chips);
   const auto& in = env.in_phase_chips();
   const auto& out = env.out_of_phase_chips();
   if (o.format == "json") {
     nlohmann::ordered_json j;
-    j["correlator"] = o.receiver.correlator;
-    j["spacing_chips"] = o.receiver.spacing_chips;
-    j["attenuation_db"] = o.receiver.attenuation_db;
+    j["correlator"] = receiver::to_string(rx.correlator);
+    j["spacing_chips"] = rx.spacing_chips;
+    j["attenuation_db"] = rx.attenuation_db;
     j["alpha"] = env.config().alpha();
-    j["bandwidth_mhz"] = o.receiver.bandwidth_mhz;
+    j["bandwidth_mhz"] = rx.bandwidth_mhz;
     auto& rows = j["envelope"] = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < in.size(); ++i) {
       rows.push_back(
@@ -54,7 +61,7 @@ void register_envelope(CLI::App& app, int& result) {
   CLI::App* c = app.add_subcommand(
       "envelope",
       "Code multipath error envelope of a DLL (in phase and out of phase), 0-1.5 chips");
-  add_receiver_flags(*c, o->receiver);
+  add_receiver_flags(*c, o->receiver, true, false);
   c->add_option("--step", o->step_chips, "Delay step [chips]")->check(CLI::Range(0.0001, 0.1));
   c->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
   c->callback([o, &result] { result = run_envelope(*o); });

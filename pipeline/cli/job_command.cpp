@@ -35,7 +35,7 @@ int run_job_check(const std::string& path) {
     return kExitOk;
   } catch (const InputError& e) {
     std::cerr << "canyon job check: error: " << e.what() << '\n';
-    return kExitUsage;  // a bad job file is exit 2 (as the map stage will document)
+    return kExitBadInput;
   }
 }
 

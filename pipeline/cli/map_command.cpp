@@ -1,7 +1,6 @@
 // canyon map JOB: run the map stage (tiles x slots x heights -> rasters + index).
 #include <CLI/CLI.hpp>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,16 +12,10 @@
 #include "commands.hpp"
 #include "job_file.hpp"
 #include "map_runner.hpp"
+#include "stderr_reporter.hpp"
 
 namespace canyon::cli {
 namespace {
-
-constexpr int kExitInterrupted = 130;
-std::atomic<bool> g_interrupt{false};
-
-extern "C" void on_signal(int) {
-  g_interrupt.store(true);
-}
 
 struct MapFlags {
   std::string job, store, shard;
@@ -83,8 +76,8 @@ std::optional<long> env_long(const char* name) {
 
 // --shard K/N (K from 0), else Slurm's array variables, else Kubernetes' Indexed Job index
 // (with CANYON_SHARD_COUNT, since Kubernetes does not export the completion count).
-std::optional<map::Shard> shard_from(const std::string& flag) {
-  map::Shard s;
+std::optional<store::Shard> shard_from(const std::string& flag) {
+  store::Shard s;
   if (!flag.empty()) {
     const auto slash = flag.find('/');
     try {
@@ -120,7 +113,7 @@ std::optional<map::Shard> shard_from(const std::string& flag) {
 }
 
 int run_map_command(const MapFlags& f) {
-  std::optional<map::Shard> shard;
+  std::optional<store::Shard> shard;
   try {
     shard = shard_from(f.shard);
   } catch (const std::invalid_argument& e) {
@@ -135,23 +128,18 @@ int run_map_command(const MapFlags& f) {
     if (!within_limits(f, job, summary)) return kExitUsage;
   } catch (const InputError& e) {
     std::cerr << "canyon map: error: " << e.what() << '\n';
-    return kExitUsage;
+    return kExitBadInput;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);  // Slurm and Kubernetes stop jobs with SIGTERM
+  watch_interrupts();
   map::MapOptions o;
   o.store_override = f.store;
   o.force = f.force;
   o.shard = shard;
-  o.progress = !f.no_progress;
   o.verify = !f.no_verify;
-  o.interrupt = &g_interrupt;
+  StderrReporter reporter("canyon map", !f.no_progress);
   map::MapOutcome r;
   try {
-    r = map::run_map(job, o);
-  } catch (const InputError& e) {
-    std::cerr << "canyon map: error: " << e.what() << '\n';
-    return kExitUsage;
+    r = map::run_map(job, o, reporter);
   } catch (const std::exception& e) {
     std::cerr << "canyon map: error: " << e.what() << '\n';
     return kExitBadInput;
@@ -200,8 +188,9 @@ void register_map(CLI::App& app, int& result) {
   c->add_flag("--no-verify", f->no_verify,
               "Trust reused units' files without re-checking their checksums");
   c->footer(
-      "Exit status: 0 done, 1 some units failed (or an input failed while loading), 2 bad job "
-      "file or options, 130 interrupted (re-run to resume).");
+      "Exit status: 0 done, 1 bad input (job file, its inputs) or some units failed, 2 bad usage "
+      "(options; a job over the resource guard without --yes), 130 interrupted (re-run to "
+      "resume).");
   c->callback([f, &result] { result = run_map_command(*f); });
 }
 

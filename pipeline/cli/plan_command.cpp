@@ -13,7 +13,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/plan/potential_field.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "departure_window.hpp"
@@ -65,7 +65,7 @@ int run_plan(const PlanFlags& f) {
   if (std::any_of(requests.begin(), requests.end(),
                   [](const planner::Request& r) { return r.departure_end_utc.has_value(); })) {
     try {
-      slot_states = store::StoreIndex((fs::path(f.store) / "index.gpkg").string()).slot_states();
+      slot_states = store::TileStore::open(f.store).index().slot_states();
     } catch (const std::exception& e) {
       std::cerr << "canyon plan: error: " << f.store << ": " << e.what() << '\n';
       return kExitBadInput;

@@ -4,31 +4,45 @@
 
 namespace canyon::cli {
 
-receiver::ReceiverConfig ReceiverFlags::to_config() const {
-  receiver::ReceiverConfig c;
-  c.correlator = receiver::correlator_from_string(correlator);
-  c.spacing_chips = spacing_chips;
-  c.attenuation_db = attenuation_db;
-  c.bandwidth_mhz = bandwidth_mhz;
-  c.bound =
-      bound == "outphase" ? receiver::EnvelopeBound::OutOfPhase : receiver::EnvelopeBound::InPhase;
-  return c;
+receiver::ReceiverSettings ReceiverFlags::resolve() const {
+  std::vector<receiver::SettingValue> given;
+  for (const auto& f : receiver::receiver_fields()) {
+    if (f.flag.empty() || !command) continue;
+    const CLI::Option* option = command->get_option_no_throw(f.flag);
+    if (!option || option->count() == 0) continue;  // not offered by this command, or not given
+    receiver::SettingValue v;
+    v.key = f.key;
+    v.from_text = true;
+    if (f.kind == receiver::SettingField::Kind::Switch)
+      v.value = switches.at(f.key);
+    else
+      v.value = text.at(f.key);
+    given.push_back(std::move(v));
+  }
+  const auto label = [](const std::string& key) { return receiver::find_field(key)->flag; };
+  return receiver::resolve_settings(profile, nullptr, given, "command line", label);
 }
 
-void add_receiver_flags(CLI::App& c, ReceiverFlags& f) {
-  c.add_option("--correlator", f.correlator, "DLL discriminator: el (early-minus-late) or strobe")
-      ->check(CLI::IsMember({"el", "strobe"}));
-  c.add_option("--spacing", f.spacing_chips, "Correlator spacing d [chips] (strobe: d and 2d)")
-      ->check(CLI::Range(0.01, 1.0));
-  c.add_option("--attenuation-db", f.attenuation_db,
-               "Reflection power below the direct signal [dB] (6 dB: amplitude 0.501)")
-      ->check(CLI::Range(0.0, 60.0));
-  c.add_option("--bandwidth-mhz", f.bandwidth_mhz,
-               "Two-sided front-end bandwidth [MHz]; 0 = infinite")
-      ->check(CLI::Range(0.0, 1000.0));
-  c.add_option("--envelope-bound", f.bound,
-               "Envelope used for errors: inphase (upper bound) or outphase")
-      ->check(CLI::IsMember({"inphase", "outphase"}));
+void add_receiver_flags(CLI::App& c, ReceiverFlags& flags, bool envelope_only, bool profile) {
+  flags.command = &c;
+  const receiver::ReceiverSettings defaults;
+  for (const auto& f : receiver::receiver_fields()) {
+    if (f.flag.empty() || (envelope_only && !f.envelope)) continue;
+    if (f.kind == receiver::SettingField::Kind::Switch) {
+      c.add_flag(f.flag, flags.switches[f.key], f.help);
+    } else {
+      c.add_option(f.flag, flags.text[f.key],
+                   f.help + " (" + f.range_text() + "; default " + f.value_text(defaults) + ")");
+    }
+  }
+  if (profile) {
+    std::string names;
+    for (const auto& p : receiver::builtin_profiles()) names += (names.empty() ? "" : ", ") + p.name;
+    c.add_option("--receiver-profile", flags.profile,
+                 "Named receiver profile (" + names +
+                     "; datasets/receiver_profiles.toml): every receiver setting; flags given "
+                     "override it");
+  }
 }
 
 }  // namespace canyon::cli

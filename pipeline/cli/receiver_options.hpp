@@ -1,9 +1,12 @@
 #pragma once
-// Receiver-model flags shared by `canyon envelope`, `canyon probe` and (later) the map stage.
+// Receiver-setting flags, one per field of the receiver configuration's field table
+// (canyon/receiver/receiver_settings.hpp: --correlator, --spacing, --mask, ...), and
+// --receiver-profile. Flags given override the profile's values.
 
+#include <map>
 #include <string>
 
-#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
 
 namespace CLI {
 class App;
@@ -12,15 +15,19 @@ class App;
 namespace canyon::cli {
 
 struct ReceiverFlags {
-  std::string correlator = "strobe";
-  double spacing_chips = 0.2;
-  double attenuation_db = 6.0;
-  double bandwidth_mhz = 0.0;
-  std::string bound = "inphase";
+  std::string profile;                       // --receiver-profile; empty: the paper's receiver
+  std::map<std::string, std::string> text;   // field key -> the flag's text
+  std::map<std::string, bool> switches;      // field key -> a switch flag
+  const CLI::App* command = nullptr;
 
-  receiver::ReceiverConfig to_config() const;
+  // The profile's settings with the flags given applied. Throws InputError ("command line") for
+  // a bad value, std::invalid_argument for an unknown profile.
+  receiver::ReceiverSettings resolve() const;
 };
 
-void add_receiver_flags(CLI::App& command, ReceiverFlags& flags);
+// `envelope_only`: only the correlator and front-end flags (canyon envelope); `profile`: offer
+// --receiver-profile.
+void add_receiver_flags(CLI::App& command, ReceiverFlags& flags, bool envelope_only,
+                        bool profile);
 
 }  // namespace canyon::cli

@@ -9,6 +9,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "report_builder.hpp"
+#include "stderr_reporter.hpp"
 
 namespace canyon::cli {
 
@@ -33,9 +34,9 @@ void register_report(CLI::App& app, int& result) {
       "Writes OUT/index.html, OUT/maps/*.png and OUT/plots/*.svg; no JavaScript, no network.");
   c->callback([o, quiet, &result] {
     if (o->out_dir.empty()) o->out_dir = (std::filesystem::path(o->store_dir) / "report").string();
-    o->progress = !*quiet;
+    StderrReporter reporter("canyon report", false, !*quiet);
     try {
-      const report::ReportOutcome r = report::write_report(*o);
+      const report::ReportOutcome r = report::write_report(*o, reporter);
       for (const auto& n : r.notes) std::cerr << "canyon report: note: " << n << '\n';
       std::printf(
           "report         %s\nslot           %s\nmaps           %d\nplots          %d\n"

@@ -9,17 +9,16 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "canyon/core/csv.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/geo/time.hpp"
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "json_document.hpp"
-#include "manifest.hpp"
-#include "map_runner.hpp"
 
 namespace canyon::cli {
 namespace {
@@ -58,49 +57,43 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
     }
     return out;
   }
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open");
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> head = planner::split_csv_row(line);
+  csv::Reader in(path);
+  csv::Record rec;
+  if (!in.next(rec)) throw InputError(path, 1, "empty (no header)");
+  const std::vector<std::string> head = rec.fields;
   const std::string ka = geographic ? "lat" : "x", kb = geographic ? "lon" : "y";
   int ia = -1, ib = -1, iid = -1;
   for (int i = 0; i < static_cast<int>(head.size()); ++i) {
-    if (head[static_cast<std::size_t>(i)] == ka) ia = i;
-    if (head[static_cast<std::size_t>(i)] == kb) ib = i;
-    if (head[static_cast<std::size_t>(i)] == "id") iid = i;
+    const std::string_view h = trim(head[static_cast<std::size_t>(i)]);
+    if (h == ka) ia = i;
+    if (h == kb) ib = i;
+    if (h == "id") iid = i;
   }
   if (ia < 0 || ib < 0)
-    throw InputError(path, 1, "the header needs '" + ka + "' and '" + kb + "' columns");
-  long n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = planner::split_csv_row(line);
+    throw InputError(path, rec.line, "the header needs '" + ka + "' and '" + kb + "' columns");
+  while (in.next(rec)) {
+    const std::vector<std::string>& cells = rec.fields;
     const auto cell = [&](int i) {
       return static_cast<std::size_t>(i) < cells.size()
                  ? parse_double(cells[static_cast<std::size_t>(i)])
                  : std::nullopt;
     };
     const auto a = cell(ia), b = cell(ib);
-    if (!a || !b) throw InputError(path, n, "bad coordinates '" + line + "'");
+    if (!a || !b) throw InputError(path, rec.line, "bad coordinates '" + csv::join(cells) + "'");
     Point p;
     p.a = *a;
     p.b = *b;
     p.id = iid >= 0 && static_cast<std::size_t>(iid) < cells.size()
-               ? cells[static_cast<std::size_t>(iid)]
-               : "line-" + std::to_string(n);
+               ? std::string(trim(cells[static_cast<std::size_t>(iid)]))
+               : "line-" + std::to_string(rec.line);
     out.push_back(p);
   }
   return out;
 }
 
 int run_sample(const SampleFlags& f) {
-  const std::string index_file = map::index_path(f.store);
-  if (!fs::exists(index_file)) {
-    std::cerr << "canyon sample: error: " << f.store << ": not a canyon store (no index.gpkg)\n";
-    return kExitBadInput;
-  }
+  const store::TileStore store = store::TileStore::open(f.store);
+  const store::StoreIndex& index = store.index();
   const geo::Crs input_crs = geo::Crs::from_user_input(f.crs);
   std::vector<Point> points;
   try {
@@ -109,7 +102,6 @@ int run_sample(const SampleFlags& f) {
     std::cerr << "canyon sample: error: " << e.what() << '\n';
     return kExitBadInput;
   }
-  store::StoreIndex index(index_file);
   std::vector<store::SlotState> slots;
   if (f.slot.empty()) {
     for (const auto& s : index.slot_states())
@@ -156,7 +148,7 @@ int run_sample(const SampleFlags& f) {
       for (const char* v : {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "mask"}) {
         const auto it = mosaic.find({h.idx, v});
         if (it == mosaic.end()) continue;
-        const store::RasterSampler sampler((fs::path(f.store) / it->second).string());
+        const store::RasterSampler sampler(store.absolute(it->second));
         for (std::size_t i = 0; i < points.size(); ++i) {
           const auto s = sampler.at(xy[i].x, xy[i].y);
           const geo::XY& ll = lonlat[i];
@@ -167,7 +159,7 @@ int run_sample(const SampleFlags& f) {
             char value[32] = "";
             if (s.status == store::RasterSampler::Status::Value)
               std::snprintf(value, sizeof value, "%.4f", s.value);
-            std::printf("%s,%.7f,%.7f,%s,%g,%s,%s,%s\n", points[i].id.c_str(), ll.y, ll.x,
+            std::printf("%s,%.7f,%.7f,%s,%g,%s,%s,%s\n", csv::field(points[i].id).c_str(), ll.y, ll.x,
                         slot.slot.id.c_str(), h.height_m, v, value, status);
           } else {
             json.push_back({{"id", points[i].id},

@@ -1,32 +1,22 @@
-// canyon store info|verify|prune|merge STORE: look after a tile store.
+// canyon store info|verify|prune|merge STORE: look after a tile store (libs/store TileStore).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
 #include <iostream>
-#include <set>
 
-#include "canyon/core/digest.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "map_runner.hpp"
 #include "qgis_project.hpp"
 
 namespace canyon::cli {
 namespace {
-namespace fs = std::filesystem;
 
-std::string require_index(const std::string& store) {
-  const std::string p = map::index_path(store);
-  if (!fs::exists(p)) throw std::runtime_error(store + ": not a canyon store (no index.gpkg)");
-  return p;
-}
-
-int run_info(const std::string& store) {
-  store::StoreIndex index(require_index(store));
-  std::printf("store          %s\n", store.c_str());
+int run_info(const std::string& dir) {
+  const store::TileStore store = store::TileStore::open(dir);
+  const store::StoreIndex& index = store.index();
+  std::printf("store          %s\n", dir.c_str());
   std::printf("schema         version %d\n", index.schema_version());
   std::printf("grid           %s\n", index.grid_key().value_or("(none)").c_str());
   std::printf("%-18s %-22s %-22s %9s %-22s\n", "slot", "start_utc", "end_utc", "units",
@@ -39,34 +29,17 @@ int run_info(const std::string& store) {
   return kExitOk;
 }
 
-int run_verify(const std::string& store) {
-  store::StoreIndex index(require_index(store));
-  const std::string integrity = index.integrity_check();
-  long bad = integrity == "ok" ? 0 : 1;
-  std::printf("index integrity  %s\n", integrity.c_str());
-  long files = 0;
-  std::set<std::string> seen;
-  for (const auto& s : index.slot_states()) {
-    for (const auto& u : index.expected_unit_rows(s.slot.id)) {
-      for (const auto& r : u.rasters) {
-        if (!seen.insert(r.path).second) continue;
-        ++files;
-        const std::string full = (fs::path(store) / r.path).string();
-        if (!fs::exists(full)) {
-          std::printf("missing          %s\n", full.c_str());
-          ++bad;
-        } else if (sha256_file(full) != r.sha256) {
-          std::printf("checksum differs %s\n", full.c_str());
-          ++bad;
-        }
-      }
-    }
-  }
-  std::printf("rasters checked  %ld, problems %ld\n", files, bad);
+int run_verify(const std::string& dir) {
+  const store::TileStore::Verified v = store::TileStore::open(dir).verify();
+  std::printf("index integrity  %s\n", v.integrity.c_str());
+  for (const auto& [path, what] : v.problems)
+    std::printf("%-16s %s\n", what == "missing" ? "missing" : "checksum differs", path.c_str());
+  const long bad = (v.integrity == "ok" ? 0 : 1) + static_cast<long>(v.problems.size());
+  std::printf("rasters checked  %ld, problems %ld\n", v.files, bad);
   return bad ? kExitBadInput : kExitOk;
 }
 
-// "7d", "12h", "30m", "90s" -> seconds.
+// "7d", "12h", "30m", "90s" -> seconds; refuses ages that do not fit a time.
 long parse_age(const std::string& text) {
   std::size_t used = 0;
   long n = -1;
@@ -82,69 +55,46 @@ long parse_age(const std::string& text) {
                                    : 0;
   if (n < 0 || scale == 0)
     throw std::invalid_argument("--older-than '" + text + "': expected a number with d, h, m or s");
+  constexpr long kMaxSeconds = 1000L * 366 * 86400;  // a thousand years
+  if (n > kMaxSeconds / scale)
+    throw std::invalid_argument("--older-than '" + text + "': more than a thousand years");
   return n * scale;
 }
 
-int run_prune(const std::string& store, const std::string& older_than, bool dry_run) {
-  store::StoreIndex index(require_index(store));
-  const std::time_t cutoff_t =
-      std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()) -
-      parse_age(older_than);
+std::string utc_before_now(long seconds) {
+  const std::time_t t =
+      std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()) - seconds;
   std::tm tm{};
-  gmtime_r(&cutoff_t, &tm);
-  char cutoff[32];
-  std::strftime(cutoff, sizeof cutoff, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  gmtime_r(&t, &tm);
+  char out[32];
+  std::strftime(out, sizeof out, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return out;
+}
+
+int run_prune(const std::string& dir, const std::string& older_than, bool dry_run) {
+  const std::string cutoff = utc_before_now(parse_age(older_than));
   if (dry_run) {
-    for (const auto& s : index.slot_states())
-      if (s.slot.end_utc <= cutoff) std::printf("would prune slot %s\n", s.slot.id.c_str());
+    for (const auto& s : store::TileStore::open(dir).slots_ending_before(cutoff))
+      std::printf("would prune slot %s\n", s.c_str());
     return kExitOk;
   }
-  // Index rows first (one transaction), then the files: a crash in between leaves only
-  // unreferenced files, which the next prune or publish removes.
-  const auto [paths, slots] = index.prune_before(cutoff);
-  std::size_t removed = 0;
-  std::error_code ec;
-  for (const auto& p : paths) removed += fs::remove(fs::path(store) / p, ec) ? 1 : 0;
-  for (const auto& s : slots) {
-    fs::remove_all(fs::path(store) / "rasters" / s, ec);
-    fs::remove_all(fs::path(store) / "mosaics" / s, ec);
-    std::printf("pruned slot %s\n", s.c_str());
-  }
-  if (!slots.empty() && index.grid_key()) map::write_qgis_project(store);
-  std::printf("pruned %zu slot(s) ending before %s, %zu file(s)\n", slots.size(), cutoff, removed);
+  store::TileStore store = store::TileStore::open_writer(dir, std::nullopt, false);
+  store.set_decorations(gis::qgis_decorations());
+  const store::TileStore::Pruned p = store.prune_before(cutoff);
+  for (const auto& s : p.slots) std::printf("pruned slot %s\n", s.c_str());
+  std::printf("pruned %zu slot(s) ending before %s, %zu file(s)\n", p.slots.size(), cutoff.c_str(),
+              p.files);
   return kExitOk;
 }
 
-int run_merge(const std::string& store) {
-  const fs::path dir = fs::path(store) / "fragments";
-  std::vector<std::string> fragments;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".gpkg") fragments.push_back(e.path().string());
-  std::sort(fragments.begin(), fragments.end());
-  if (fragments.empty()) {
-    std::cerr << "canyon store merge: error: no shard fragments in " << dir.string() << '\n';
-    return kExitBadInput;
-  }
-  long units = 0;
-  {
-    store::StoreIndex index(map::index_path(store));
-    for (const auto& f : fragments) {
-      const long n = index.merge_fragment(f);
-      std::printf("merged %ld unit(s) from %s\n", n, f.c_str());
-      units += n;
-    }
-  }
-  const long published = map::publish_complete_slots(store, 0);
-  // Fragments are removed only after their rows are committed to the index and the slots are
-  // published: a crash before this point merges them again, harmlessly.
-  for (const auto& f : fragments) {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(f + suffix, ec);
-  }
-  std::printf("merged %ld unit(s) from %zu fragment(s); published %ld slot(s)\n", units,
-              fragments.size(), published);
-  store::StoreIndex index(map::index_path(store));
-  for (const auto& s : index.slot_states()) {
+int run_merge(const std::string& dir) {
+  store::TileStore store = store::TileStore::open_writer(dir, std::nullopt, false);
+  store.set_decorations(gis::qgis_decorations());
+  const store::TileStore::Merged m = store.merge_fragments();
+  for (const auto& [f, n] : m.fragments) std::printf("merged %ld unit(s) from %s\n", n, f.c_str());
+  std::printf("merged %ld unit(s) from %zu fragment(s); published %ld slot(s)\n", m.units,
+              m.fragments.size(), m.published);
+  for (const auto& s : store.index().slot_states()) {
     if (!s.complete()) {
       std::printf("slot %s incomplete: %ld of %ld units (a shard failed? re-run it, then merge)\n",
                   s.slot.id.c_str(), s.done, s.expected);
@@ -158,7 +108,7 @@ int run_merge(const std::string& store) {
 void register_store(CLI::App& app, int& result) {
   CLI::App* st = app.add_subcommand("store", "Inspect and maintain a tile store");
   st->require_subcommand(1);
-  auto store = std::make_shared<std::string>();
+  auto dir = std::make_shared<std::string>();
   auto older = std::make_shared<std::string>();
   auto dry = std::make_shared<bool>(false);
   const auto guarded = [&result](auto fn) {
@@ -172,21 +122,23 @@ void register_store(CLI::App& app, int& result) {
     };
   };
   CLI::App* info = st->add_subcommand("info", "Slots, their units and publication");
-  info->add_option("STORE", *store, "Store directory")->required();
-  info->callback(guarded([store] { return run_info(*store); }));
+  info->add_option("STORE", *dir, "Store directory")->required();
+  info->callback(guarded([dir] { return run_info(*dir); }));
   CLI::App* verify =
       st->add_subcommand("verify", "Index integrity and every published raster's checksum");
-  verify->add_option("STORE", *store, "Store directory")->required();
-  verify->callback(guarded([store] { return run_verify(*store); }));
+  verify->add_option("STORE", *dir, "Store directory")->required();
+  verify->callback(guarded([dir] { return run_verify(*dir); }));
   CLI::App* prune = st->add_subcommand("prune", "Remove slots that ended long ago");
-  prune->add_option("STORE", *store, "Store directory")->required();
+  prune->add_option("STORE", *dir, "Store directory")->required();
   prune->add_option("--older-than", *older, "Age of the slot's end, e.g. 7d, 12h")->required();
   prune->add_flag("--dry-run", *dry, "Only list the slots that would go");
-  prune->callback(guarded([store, older, dry] { return run_prune(*store, *older, *dry); }));
+  prune->callback(guarded([dir, older, dry] { return run_prune(*dir, *older, *dry); }));
   CLI::App* merge =
       st->add_subcommand("merge", "Merge shard fragments into the index and publish slots");
-  merge->add_option("STORE", *store, "Store directory")->required();
-  merge->callback(guarded([store] { return run_merge(*store); }));
+  merge->add_option("STORE", *dir, "Store directory")->required();
+  merge->callback(guarded([dir] { return run_merge(*dir); }));
+  st->footer("Exit status: 0 done, 1 bad input (not a store, a bad age, problems found), 2 bad "
+             "usage.");
 }
 
 }  // namespace canyon::cli

@@ -15,7 +15,7 @@
 #include "canyon/geo/crs.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
-#include "canyon/receiver/receiver_profile.hpp"
+#include "canyon/receiver/settings_toml.hpp"
 
 namespace canyon::job {
 namespace {
@@ -157,6 +157,30 @@ std::vector<std::string> expand_nav(const Table& t, const std::string& job_path,
   return out;
 }
 
+// [receiver]: `profile` and `profiles_file` pick the defaults, every other key is a receiver
+// setting (one table of fields: canyon/receiver/receiver_settings.hpp) overriding them.
+void read_receiver(const toml::table& root, const std::string& path, Job& j) {
+  const Table rx = section(path, root, "receiver", false);
+  const auto label = [](const std::string& key) { return "'receiver." + key + "'"; };
+  j.receiver_profile = rx.text("profile", "");
+  const std::string file = rx.text("profiles_file", "");
+  if (!file.empty() && j.receiver_profile.empty())
+    rx.fail(rx.get("profiles_file"), "profiles_file", "needs a 'profile' to take from it");
+  std::vector<receiver::ReceiverProfile> custom;
+  if (!file.empty()) custom = receiver::read_profiles_file(resolve(path, file));
+  static const toml::table empty;
+  const toml::node* node = root.get("receiver");
+  const toml::table& table = node && node->is_table() ? *node->as_table() : empty;
+  const auto values =
+      receiver::settings_from_toml(table, path, label, {"profile", "profiles_file"});
+  try {
+    j.receiver = receiver::resolve_settings(j.receiver_profile, file.empty() ? nullptr : &custom,
+                                            values, path, label);
+  } catch (const std::invalid_argument& e) {  // an unknown profile name
+    rx.fail(rx.get("profile"), "profile", e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<Job::Slot> Job::slots() const {
@@ -266,71 +290,7 @@ Job read_job(const std::string& path) {
     for (auto& file : expand_nav(nav, path, f)) j.navigation_files.push_back(std::move(file));
   }
 
-  const Table rx = section(path, root, "receiver", false);
-  rx.allow({"profile", "profiles_file", "correlator", "spacing_chips", "attenuation_db",
-            "bandwidth_mhz", "mask_deg", "clock_mode", "max_pdop", "error_floor_m", "signals",
-            "cn0_zenith_dbhz", "cn0_horizon_loss_db", "cn0_mask_dbhz", "raim_sigma_m",
-            "raim_false_alarm"});
-  // Defaults: the named profile's values, else the paper's receiver.
-  receiver::ReceiverProfile base = receiver::find_profile(receiver::builtin_profiles(), "paper");
-  j.receiver.profile = rx.text("profile", "");
-  if (!j.receiver.profile.empty()) {
-    std::vector<receiver::ReceiverProfile> custom;
-    const std::string file = rx.text("profiles_file", "");
-    try {
-      if (!file.empty()) {
-        const std::string resolved = resolve(path, file);
-        std::ifstream in(resolved);
-        if (!in) rx.fail(rx.get("profiles_file"), "profiles_file", "cannot open " + resolved);
-        std::stringstream text;
-        text << in.rdbuf();
-        custom = receiver::read_profiles(text.str(), resolved);
-      }
-      base = receiver::find_profile(file.empty() ? receiver::builtin_profiles() : custom,
-                                    j.receiver.profile);
-    } catch (const std::invalid_argument& e) {
-      rx.fail(rx.get(file.empty() ? "profile" : "profiles_file"), "profile", e.what());
-    }
-  }
-  j.receiver.correlator = rx.text("correlator", receiver::to_string(base.correlator.correlator));
-  if (j.receiver.correlator != "el" && j.receiver.correlator != "strobe") {
-    rx.fail(rx.get("correlator"), "correlator", "expected \"el\" or \"strobe\"");
-  }
-  j.receiver.spacing_chips = rx.number("spacing_chips", base.correlator.spacing_chips);
-  if (!(j.receiver.spacing_chips > 0 && j.receiver.spacing_chips <= 1)) {
-    rx.fail(rx.get("spacing_chips"), "spacing_chips", "must be in (0, 1] chip");
-  }
-  j.receiver.attenuation_db = rx.number("attenuation_db", base.correlator.attenuation_db);
-  j.receiver.bandwidth_mhz = rx.number("bandwidth_mhz", base.correlator.bandwidth_mhz);
-  if (j.receiver.bandwidth_mhz < 0)
-    rx.fail(rx.get("bandwidth_mhz"), "bandwidth_mhz", "must be >= 0 (0 = infinite)");
-  j.receiver.mask_deg = rx.number("mask_deg", base.mask_deg);
-  j.receiver.clock_mode = rx.text("clock_mode", "estimated");
-  if (j.receiver.clock_mode != "estimated" && j.receiver.clock_mode != "synchronized") {
-    rx.fail(rx.get("clock_mode"), "clock_mode", "expected \"estimated\" or \"synchronized\"");
-  }
-
-  j.receiver.max_pdop = rx.number("max_pdop", 25.0);
-  if (j.receiver.max_pdop < 0)
-    rx.fail(rx.get("max_pdop"), "max_pdop", "must be >= 0 (0 = no PDOP mask)");
-  j.receiver.error_floor_m = rx.number("error_floor_m", base.error_floor_m);
-  if (j.receiver.error_floor_m < 0)
-    rx.fail(rx.get("error_floor_m"), "error_floor_m", "must be >= 0");
-  j.receiver.signals = rx.text("signals", receiver::to_string(base.signals));
-  try {
-    receiver::signal_treatment_from_string(j.receiver.signals);
-  } catch (const std::invalid_argument& e) {
-    rx.fail(rx.get("signals"), "signals", e.what());
-  }
-  j.receiver.cn0_zenith_dbhz = rx.number("cn0_zenith_dbhz", base.cn0.zenith_dbhz);
-  j.receiver.cn0_horizon_loss_db = rx.number("cn0_horizon_loss_db", base.cn0.horizon_loss_db);
-  j.receiver.cn0_mask_dbhz = rx.number("cn0_mask_dbhz", base.cn0.mask_dbhz);
-  j.receiver.raim_sigma_m = rx.number("raim_sigma_m", base.raim.sigma_m);
-  if (!(j.receiver.raim_sigma_m > 0))
-    rx.fail(rx.get("raim_sigma_m"), "raim_sigma_m", "must be > 0");
-  j.receiver.raim_false_alarm = rx.number("raim_false_alarm", base.raim.false_alarm);
-  if (!(j.receiver.raim_false_alarm > 0 && j.receiver.raim_false_alarm < 0.5))
-    rx.fail(rx.get("raim_false_alarm"), "raim_false_alarm", "must be in (0, 0.5)");
+  read_receiver(root, path, j);
 
   const Table contact = section(path, root, "contact", false);
   contact.allow({"method"});
@@ -394,6 +354,24 @@ WorkingArea working_area(const Job& j) {
   w.centre_lon = 0.5 * (lon0 + lon1);
   w.centre_lat = 0.5 * (lat0 + lat1);
   return w;
+}
+
+store::GridDefinition store_grid(const Job& job, const WorkingArea& area) {
+  store::GridDefinition g;
+  g.crs_wkt = area.crs_wkt;
+  g.srs_id = area.epsg;
+  g.srs_name = area.crs;
+  g.origin_x = area.origin_x;
+  g.origin_y = area.origin_y;
+  g.resolution_m = job.grid.resolution_m;
+  g.tile_size = job.grid.tile_size_cells;
+  g.cells_x = area.cells_x;
+  g.cells_y = area.cells_y;
+  return g;
+}
+
+store::GridDefinition store_grid(const Job& job) {
+  return store_grid(job, working_area(job));
 }
 
 JobSummary validate_job(const Job& j) {

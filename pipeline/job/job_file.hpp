@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "canyon/geo/time.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
+#include "canyon/store/store_index.hpp"
 
 namespace canyon::job {
 
@@ -35,25 +37,6 @@ struct TimeWindow {
   int epochs_per_slot = 4;
 };
 
-struct Receiver {
-  std::string correlator = "strobe";
-  double spacing_chips = 0.2;
-  double attenuation_db = 6.0;
-  double bandwidth_mhz = 0.0;
-  double mask_deg = 10.0;
-  std::string clock_mode = "estimated";
-  // Receivers withhold fixes of poor geometry (u-blox M8: PDOP mask 25 by default); such
-  // epochs count as no fix. 0 = report every fix.
-  double max_pdop = 25.0;
-  // A named profile (datasets/receiver_profiles.toml, or `profiles_file`) gives the defaults of
-  // every key above and below; keys set in the job override it. Empty: the paper's receiver.
-  std::string profile;
-  double error_floor_m = 0;         // open-sky floor, root-sum-square with the predicted error
-  std::string signals = "use_all";  // use_all | cn0 | raim
-  double cn0_zenith_dbhz = 45, cn0_horizon_loss_db = 10, cn0_mask_dbhz = 0;
-  double raim_sigma_m = 3, raim_false_alarm = 1e-3;
-};
-
 struct Job {
   std::string path;  // the job file
   std::string name;
@@ -63,7 +46,10 @@ struct Job {
   std::vector<std::string> building_files;  // resolved relative to the job file's directory
   std::string height_attribute;
   std::vector<std::string> navigation_files;
-  Receiver receiver;
+  // [receiver]: a named profile (datasets/receiver_profiles.toml, or `profiles_file`) gives
+  // the defaults of every setting; keys set in the job override it. No profile: the paper's.
+  receiver::ReceiverSettings receiver;
+  std::string receiver_profile;
   Contact contact;
   std::string store;  // output store directory
 
@@ -92,6 +78,11 @@ struct WorkingArea {
   double centre_lon = 0, centre_lat = 0;
 };
 WorkingArea working_area(const Job& job);
+
+// The grid a store made by this job records (and must hold to be reused by it): the working
+// area's CRS, origin, resolution, tile size and cell counts.
+store::GridDefinition store_grid(const Job& job, const WorkingArea& area);
+store::GridDefinition store_grid(const Job& job);
 
 // Checks the job against its inputs before any work: building and navigation files load, the area
 // overlaps the buildings' extent, and every epoch of every slot has at least 4 satellites above

@@ -12,7 +12,7 @@ namespace canyon::map {
 namespace {
 // Version of the unit computation: bump when the physics or the raster content changes, so
 // stores made by an older canyon are recomputed rather than trusted.
-constexpr const char* kUnitModelVersion = "canyon-map-unit/1";
+constexpr const char* kUnitModelVersion = "canyon-map-unit/2";
 }  // namespace
 
 MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), layout_(layout) {
@@ -27,19 +27,11 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   frame_ = std::make_unique<raytrace::SceneFrame>(
       model_.crs, 0.5 * (a.min_x + a.max_x), 0.5 * (a.min_y + a.max_y), -model_.ground_elevation_m);
 
-  receiver::ReceiverConfig rc;
-  rc.correlator = receiver::correlator_from_string(job.receiver.correlator);
-  rc.spacing_chips = job.receiver.spacing_chips;
-  rc.attenuation_db = job.receiver.attenuation_db;
-  rc.bandwidth_mhz = job.receiver.bandwidth_mhz;
-  envelope_ = std::make_unique<receiver::MultipathEnvelope>(rc);
+  envelope_ = std::make_unique<receiver::MultipathEnvelope>(job.receiver.correlator_config());
 
   gnss::NavigationSet nav;
   for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, job.time.start);
   nav.finalize();
-  const receiver::ClockMode clock = job.receiver.clock_mode == "synchronized"
-                                        ? receiver::ClockMode::Synchronized
-                                        : receiver::ClockMode::Estimated;
   const geo::EnuFrame enu(frame_->origin_geodetic());
   for (const Slot& slot : layout.slots()) {
     std::vector<EpochSky> epochs;
@@ -52,19 +44,21 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
       q.explain_unavailable = false;
       EpochSky e;
       e.time = t;
-      std::vector<Eigen::Vector3d> los;
+      predict::EpochSatellites sats;
       digest.update_int(t.ns());
       for (const auto& s : gnss::compute_sky(nav, q).satellites) {
         const geo::Ecef& p = *s.apparent_position;
         e.ids.push_back(s.sat.to_string());
         e.scene.push_back(frame_->from_ecef(p));
-        e.systems.push_back(static_cast<char>(s.sat.system));
-        e.weights.push_back(1.0);
-        los.push_back(enu.rotate_to_enu((p - enu.origin_ecef()).normalized()));
+        const Eigen::Vector3d to_sat = p - enu.origin_ecef();
+        sats.los_enu.push_back(enu.rotate_to_enu(to_sat.normalized()));
+        sats.systems.push_back(static_cast<char>(s.sat.system));
+        sats.elevation_rad.push_back(s.look->elevation_rad);
+        sats.range_m.push_back(to_sat.norm());
         digest.update_field(e.ids.back());
         for (int k = 0; k < 3; ++k) digest.update_int(std::llround(e.scene.back()[k] * 1000.0));
       }
-      e.fixer = std::make_unique<receiver::LinearFixer>(los, e.systems, clock);
+      e.model = std::make_unique<predict::EpochModel>(job.receiver, *envelope_, sats);
       epochs.push_back(std::move(e));
     }
     slots_.push_back(std::move(epochs));
@@ -88,16 +82,9 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
 
   Sha256 p;
   p.update_field(kUnitModelVersion);
-  p.update_field(job.receiver.correlator).update_double(job.receiver.spacing_chips);
-  p.update_double(job.receiver.attenuation_db).update_double(job.receiver.bandwidth_mhz);
-  p.update_double(job.receiver.mask_deg).update_field(job.receiver.clock_mode);
-  p.update_double(job.receiver.max_pdop);
-  // Receiver profile terms (what the profile resolved to, not its name: equal values, equal
-  // units).
-  p.update_double(job.receiver.error_floor_m).update_field(job.receiver.signals);
-  p.update_double(job.receiver.cn0_zenith_dbhz).update_double(job.receiver.cn0_horizon_loss_db);
-  p.update_double(job.receiver.cn0_mask_dbhz).update_double(job.receiver.raim_sigma_m);
-  p.update_double(job.receiver.raim_false_alarm);
+  // Every receiver setting (what the profile resolved to, not its name: equal values, equal
+  // units), through the one field table.
+  receiver::add_to_digest(p, job.receiver);
   p.update_field(job.contact.method).update_double(halo_m_);
   p.update_field(layout.grid_definition().key());
   p.update_double(model_.ground_elevation_m);

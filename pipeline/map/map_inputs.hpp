@@ -10,21 +10,20 @@
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "canyon/predict/epoch_model.hpp"
 #include "canyon/receiver/envelope.hpp"
-#include "canyon/receiver/linear_fixer.hpp"
 #include "job_file.hpp"
 #include "map_layout.hpp"
 
 namespace canyon::map {
 
-// Satellites above the mask at the area's centre at one epoch.
+// Satellites above the mask at the area's centre at one epoch, and the per-cell model of that
+// epoch seen from there (see canyon/predict/epoch_model.hpp for why one place serves the area).
 struct EpochSky {
   geo::GpsTime time;
   std::vector<std::string> ids;
   std::vector<raytrace::Vec3> scene;  // where the received signal left, in the scene frame
-  std::vector<int> systems;
-  std::vector<double> weights;  // 1 (equal weights, as the paper)
-  std::unique_ptr<receiver::LinearFixer> fixer;
+  std::unique_ptr<predict::EpochModel> model;
 };
 
 class MapInputs {

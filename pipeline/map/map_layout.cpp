@@ -24,6 +24,7 @@ std::string height_label(double agl_m) {
 
 MapLayout::MapLayout(const job::Job& job)
     : area_(job::working_area(job)),
+      grid_(job::store_grid(job, area_)),
       resolution_(job.grid.resolution_m),
       tile_size_(job.grid.tile_size_cells) {
   for (long ty = 0; ty < area_.tiles_y; ++ty) {
@@ -59,17 +60,7 @@ raytrace::GridLayer MapLayout::layer(const Tile& t, double z) const {
 }
 
 store::GridDefinition MapLayout::grid_definition() const {
-  store::GridDefinition g;
-  g.crs_wkt = area_.crs_wkt;
-  g.srs_id = area_.epsg;
-  g.srs_name = area_.crs;
-  g.origin_x = area_.origin_x;
-  g.origin_y = area_.origin_y;
-  g.resolution_m = resolution_;
-  g.tile_size = tile_size_;
-  g.cells_x = area_.cells_x;
-  g.cells_y = area_.cells_y;
-  return g;
+  return grid_;
 }
 
 std::vector<store::TileDef> MapLayout::tile_defs() const {
@@ -86,30 +77,6 @@ std::vector<store::TileDef> MapLayout::tile_defs() const {
 store::UnitKey MapLayout::key(const UnitRef& u) const {
   const Tile& t = tiles_[static_cast<std::size_t>(u.tile)];
   return {slots_[static_cast<std::size_t>(u.slot)].id, u.height, t.tx, t.ty};
-}
-
-namespace {
-std::string tile_stem(const Tile& t) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "t%04d_%04d", t.tx, t.ty);
-  return buf;
-}
-}  // namespace
-
-std::string MapLayout::raster_path(const UnitRef& u, const std::string& fp) const {
-  return "rasters/" + slots_[static_cast<std::size_t>(u.slot)].id + "/" +
-         heights_[static_cast<std::size_t>(u.height)].label + "/" +
-         tile_stem(tiles_[static_cast<std::size_t>(u.tile)]) + "_" + fp.substr(0, 12) + ".tif";
-}
-
-std::string MapLayout::mask_path(const UnitRef& u, const std::string& fp) const {
-  std::string p = raster_path(u, fp);
-  return p.substr(0, p.size() - 4) + "_mask.tif";
-}
-
-std::string MapLayout::mosaic_path(int slot, int height, const std::string& variable) const {
-  return "mosaics/" + slots_[static_cast<std::size_t>(slot)].id + "/" +
-         heights_[static_cast<std::size_t>(height)].label + "/" + variable + ".vrt";
 }
 
 }  // namespace canyon::map

@@ -1,7 +1,7 @@
 #pragma once
-// How a map job splits into work units (tile x slot x height), and where each unit's files go.
-// Everything here is a pure function of the job: two runs of the same job, or the shards of one
-// run, agree on the units, their order and their paths.
+// How a map job splits into work units (tile x slot x height). Everything here is a pure
+// function of the job: two runs of the same job, or the shards of one run, agree on the units
+// and their order (the tile store names their files).
 
 #include <string>
 #include <vector>
@@ -51,14 +51,9 @@ class MapLayout {
   std::vector<store::TileDef> tile_defs() const;
   store::UnitKey key(const UnitRef& u) const;
 
-  // Store-relative paths: deterministic from (slot, height, tile) and the unit's fingerprint,
-  // so a re-computed unit never overwrites a file a published mosaic still points at.
-  std::string raster_path(const UnitRef& u, const std::string& fingerprint) const;
-  std::string mask_path(const UnitRef& u, const std::string& fingerprint) const;
-  std::string mosaic_path(int slot, int height, const std::string& variable) const;
-
  private:
   job::WorkingArea area_;
+  store::GridDefinition grid_;
   double resolution_ = 1;
   int tile_size_ = 256;
   std::vector<Tile> tiles_;

@@ -2,11 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "canyon/core/csv.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
 #include "canyon/geo/time.hpp"
@@ -45,34 +44,40 @@ double number(const std::string& text, const char* column, double lo, double hi)
 
 }  // namespace
 
-std::vector<std::string> split_csv_row(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream s(line);
-  while (std::getline(s, cell, ',')) out.emplace_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 std::vector<Request> read_manifest_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the manifest");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, 1, "empty manifest");
-  const auto header = split_csv_row(line);
+  csv::Reader in(path);
+  csv::Record rec;
+  const auto trimmed = [](std::vector<std::string>& fields) {
+    for (auto& f : fields) f = std::string(trim(f));
+  };
+  if (!in.next(rec)) throw InputError(path, 1, "empty manifest");
+  trimmed(rec.fields);
+  const std::vector<std::string> header = rec.fields;
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
   for (const char* need : {"id", "start_lat", "start_lon", "dest_lat", "dest_lon", "departure"}) {
     if (!col.count(need))
-      throw InputError(path, 1, std::string("the header has no '") + need + "' column");
+      throw InputError(path, rec.line, std::string("the header has no '") + need + "' column");
   }
   std::vector<Request> out;
-  long n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty() || line == "\r" || line[0] == '#') continue;
-    const auto cells = split_csv_row(line);
+  for (;;) {
     Request r;
+    try {
+      if (!in.next(rec)) break;
+    } catch (const InputError& e) {
+      // An unterminated quote swallows the rest of the file: that request fails, the others
+      // before it stand.
+      r.line = e.line();
+      r.where = path + ":" + std::to_string(e.line());
+      r.id = "line-" + std::to_string(e.line());
+      r.error = e.what();
+      out.push_back(r);
+      break;
+    }
+    trimmed(rec.fields);
+    if (!rec.fields.empty() && !rec.fields[0].empty() && rec.fields[0][0] == '#') continue;
+    const long n = rec.line;
+    const auto& cells = rec.fields;
     r.line = n;
     r.where = path + ":" + std::to_string(n);
     const auto get = [&](const char* name) -> std::string {

@@ -26,11 +26,9 @@ struct Request {
   std::string error;  // non-empty: the row is unusable
 };
 
+// RFC 4180 (canyon/core/csv.hpp): ids with commas, quotes or line breaks in double quotes;
+// cells are trimmed; rows whose first cell starts with '#' are comments.
 std::vector<Request> read_manifest_csv(const std::string& path);
-
-// One CSV row split on commas, every cell trimmed (no quoting: manifests and point lists hold
-// ids, numbers and times).
-std::vector<std::string> split_csv_row(const std::string& line);
 
 // GeoJSON FeatureCollection (RFC 7946, lon/lat): one feature per request, a LineString (first
 // vertex = start, last = destination) or a MultiPoint of two points, properties `id`,

@@ -5,27 +5,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "canyon/core/csv.hpp"
 #include "canyon/store/durable_file.hpp"
 
 namespace canyon::planner {
 
-std::string csv_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + '"';
-}
-
-std::string csv_number(double v, int digits) {
-  if (!std::isfinite(v)) return "";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
-
 namespace {
 
 std::string num(double v, int digits = 3) {
-  return csv_number(v, digits);
+  return csv::number(v, digits);
 }
 
 nlohmann::ordered_json or_null(double v) {
@@ -41,15 +29,16 @@ struct PlanWriter::Impl {
 
   void metrics_rows(const RequestResult& res) {
     for (const auto& r : res.routes) {
-      metrics << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
+      metrics << csv::field(res.request.id) << ',' << r.planner << ',' << num(r.height_m, 1) << ','
               << (r.found ? "ok" : "failed") << ',' << (r.found ? num(r.distance_m) : "") << ','
               << (r.found ? num(r.horizontal_m) : "") << ',' << (r.found ? num(r.mean_error_m) : "")
               << ',' << (r.found ? num(r.max_error_m) : "") << ','
               << (r.found ? num(r.mean_cp) : "") << ',' << (r.found ? num(r.p, 4) : "") << ','
-              << (r.chosen ? 1 : 0) << ',' << r.expanded << ',' << csv_quote(r.reason) << '\n';
+              << (r.chosen ? 1 : 0) << ',' << r.expanded << ',' << csv::quoted(r.reason) << '\n';
     }
     if (res.status != "ok") {
-      metrics << res.request.id << ",,,failed,,,,,,,0,0," << csv_quote(res.reason) << "\n";
+      metrics << csv::field(res.request.id) << ",,,failed,,,,,,,0,0," << csv::quoted(res.reason)
+              << "\n";
     }
   }
 
@@ -65,7 +54,7 @@ struct PlanWriter::Impl {
     int changes = 0;
     for (std::size_t k = 1; k < r3->path_layers.size(); ++k)
       changes += r3->path_layers[k] != r3->path_layers[k - 1];
-    compare3d << res.request.id << ',' << num(r3->graph_cost) << ',' << num(r2->graph_cost) << ','
+    compare3d << csv::field(res.request.id) << ',' << num(r3->graph_cost) << ',' << num(r2->graph_cost) << ','
               << num(r3->p, 4) << ',' << num(r2->p, 4) << ',' << num(r3->distance_m) << ','
               << num(r2->distance_m) << ',' << num(r3->mean_cp) << ',' << num(r2->mean_cp) << ','
               << num(r3->mean_error_m) << ',' << num(r2->mean_error_m) << ','
@@ -74,7 +63,7 @@ struct PlanWriter::Impl {
 
   void smoothing_row(const RequestResult& res, const HeightRoute& r) {
     const auto& sm = *r.smoothed;
-    smoothing << res.request.id << ',' << r.planner << ',' << num(r.height_m, 1) << ','
+    smoothing << csv::field(res.request.id) << ',' << r.planner << ',' << num(r.height_m, 1) << ','
               << sm.before.turns << ',' << sm.after.turns << ',' << num(sm.before.total_turn_deg, 1)
               << ',' << num(sm.after.total_turn_deg, 1) << ',' << num(sm.before.max_turn_deg, 1)
               << ',' << num(sm.after.max_turn_deg, 1) << ',' << num(sm.before.length_m) << ','
@@ -169,7 +158,7 @@ void PlanWriter::add_departure(const Request& c, const RequestResult& res,
   const HeightRoute* best = nullptr;  // the proposed planner's choice, else the first planner's
   for (const auto& r : res.routes)
     if (r.chosen && (!best || r.planner == "proposed")) best = &r;
-  impl_->departures << c.id << ',' << c.departure_window << ',' << slot_id << ',' << c.departure_utc
+  impl_->departures << csv::field(c.id) << ',' << c.departure_window << ',' << slot_id << ',' << c.departure_utc
                     << ',' << res.status << ',' << (best ? best->planner : "") << ','
                     << (best ? num(best->height_m, 1) : "") << ',' << (best ? num(best->p, 4) : "")
                     << ',' << (best ? num(best->distance_m) : "") << ','

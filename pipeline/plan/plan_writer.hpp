@@ -3,7 +3,8 @@
 // end: routes.geojson (the chosen 3D route per request and planner), metrics.csv (every
 // request x planner x height), and with the options that make them smoothing.csv (--smooth),
 // compare3d.csv (--3d) and departures.csv (departure windows). Column names are a contract
-// (README, schemas); new columns go at the end.
+// (README, schemas); new columns go at the end. Cells through canyon/core/csv.hpp (quoting,
+// formula-injection guard).
 
 #include <memory>
 #include <sstream>
@@ -37,10 +38,5 @@ class PlanWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// A CSV field in double quotes, inner quotes doubled (RFC 4180).
-std::string csv_quote(const std::string& s);
-// Fixed-point text of a number, empty for NaN/inf (an empty CSV cell).
-std::string csv_number(double v, int digits = 3);
 
 }  // namespace canyon::planner

@@ -9,15 +9,17 @@
 #include <stdexcept>
 
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/tile_store.hpp"
 
 namespace canyon::planner {
 
 namespace {
 
 // Reads one published version of a slot (the mosaics the index lists for it).
-SlotLayers read_slot(const std::string& store_dir, const store::StoreIndex& index,
-                     const store::SlotState* slot, const LayerOptions& o) {
+SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot,
+                     const LayerOptions& o) {
+  const store::StoreIndex& index = store.index();
+  const std::string& store_dir = store.dir();
   SlotLayers out;
   out.slot_id = slot->slot.id;
   out.start_utc = slot->slot.start_utc;
@@ -30,7 +32,7 @@ SlotLayers read_slot(const std::string& store_dir, const store::StoreIndex& inde
       if (it == mosaic.end())
         throw std::runtime_error(store_dir + ": slot " + out.slot_id + " has no " + variable +
                                  " mosaic for " + h.label);
-      return (std::filesystem::path(store_dir) / it->second).string();
+      return store.absolute(it->second);
     };
     store::RasterGrid g;
     double nodata = 0;
@@ -99,10 +101,8 @@ double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights, const 
 
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
                             const LayerOptions& o) {
-  const std::string index_path = (std::filesystem::path(store_dir) / "index.gpkg").string();
-  if (!std::filesystem::exists(index_path))
-    throw std::runtime_error(store_dir + ": not a canyon store (no index.gpkg)");
-  const store::StoreIndex index(index_path);
+  const store::TileStore store = store::TileStore::open(store_dir);
+  const store::StoreIndex& index = store.index();
   {
     const store::GridDefinition g = index.grid();
     const double need = slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size(), o);
@@ -124,7 +124,7 @@ SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc
     const auto slot = index.published_slot_at(utc);
     if (!slot) throw std::runtime_error(store_dir + ": no published slot contains " + utc);
     try {
-      SlotLayers out = read_slot(store_dir, index, &*slot, o);
+      SlotLayers out = read_slot(store, &*slot, o);
       const auto again = index.published_slot_at(utc);
       if (again && again->published_version == slot->published_version) return out;
     } catch (const std::exception&) {

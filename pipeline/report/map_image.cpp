@@ -74,7 +74,7 @@ void write_map_png(const std::string& path, const MapRaster& r,
   cairo_surface_flush(surface);
   unsigned char* data = cairo_image_surface_get_data(surface);
   const int stride = cairo_image_surface_get_stride(surface);
-  const std::uint32_t obstacle = argb(map::kObstacleColour), nofix = argb(map::kNoFixColour);
+  const std::uint32_t obstacle = argb(gis::kObstacleColour), nofix = argb(gis::kNoFixColour);
   for (int y = 0; y < h; ++y) {
     auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
     const int cy = std::min(r.rows - 1, static_cast<int>((y + 0.5) / scale));
@@ -87,7 +87,7 @@ void write_map_png(const std::string& path, const MapRaster& r,
       } else if (std::isnan(v)) {
         row[x] = nofix;
       } else {
-        row[x] = argb(map::class_colour(*r.classes, v));
+        row[x] = argb(gis::class_colour(*r.classes, v));
       }
     }
   }

@@ -20,7 +20,7 @@ struct MapRaster {
   const std::uint8_t* blocked = nullptr;  // rows x cols, 1 = obstacle (may be null)
   int cols = 0, rows = 0;
   double left = 0, top = 0, pixel = 1;
-  const std::vector<map::StyleClass>* classes = nullptr;
+  const std::vector<gis::StyleClass>* classes = nullptr;
 };
 
 struct MapFootprint {

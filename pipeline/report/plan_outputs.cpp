@@ -1,69 +1,61 @@
 #include "plan_outputs.hpp"
 
-#include <fstream>
+#include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "canyon/core/csv.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
 #include "json_document.hpp"
 
 namespace canyon::report {
 
-std::vector<std::string> parse_csv_record(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        out.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
+std::vector<MetricsRow> read_metrics_csv(const std::string& path) {
+  csv::Reader in(path);
+  csv::Record rec;
+  if (!in.next(rec)) throw InputError(path, 0, "empty (no header)");
+  const std::vector<std::string> columns = rec.fields;
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < columns.size(); ++i) col[columns[i]] = i;
+  std::vector<MetricsRow> out;
+  while (in.next(rec)) {
+    if (rec.fields.size() != columns.size()) {
+      throw InputError(path, rec.line,
+                       std::to_string(rec.fields.size()) + " fields, the header has " +
+                           std::to_string(columns.size()));
     }
+    const auto text = [&](const char* name) -> const std::string& {
+      const auto it = col.find(name);
+      if (it == col.end()) throw InputError(path, 1, std::string("no '") + name + "' column");
+      return rec.fields[it->second];
+    };
+    const auto number = [&](const char* name) {
+      const std::string& t = text(name);
+      if (t.empty()) return static_cast<double>(NAN);
+      const auto v = parse_double(t);
+      if (!v) throw InputError(path, rec.line, std::string(name) + " '" + t + "' is not a number");
+      return *v;
+    };
+    MetricsRow r;
+    r.id = text("id");
+    r.planner = text("planner");
+    r.status = text("status");
+    r.reason = text("reason");
+    r.height_m = number("height_m");
+    r.distance_m = number("distance_m");
+    r.horizontal_m = number("horizontal_m");
+    r.mean_error_m = number("mean_error_m");
+    r.max_error_m = number("max_error_m");
+    r.mean_cp = number("mean_cp");
+    r.p_h = number("p_h");
+    r.chosen = text("chosen") == "1";
+    const double expanded = number("expanded");
+    r.expanded = std::isfinite(expanded) ? static_cast<long>(expanded) : 0;
+    out.push_back(std::move(r));
   }
-  if (quoted) throw std::invalid_argument("unterminated quoted field");
   return out;
-}
-
-MetricsTable read_metrics_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  MetricsTable t;
-  std::string line;
-  long n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    try {
-      cells = parse_csv_record(line);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": " + e.what());
-    }
-    if (t.columns.empty()) {
-      t.columns = cells;
-      continue;
-    }
-    if (cells.size() != t.columns.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(n) + ": " +
-                               std::to_string(cells.size()) + " fields, the header has " +
-                               std::to_string(t.columns.size()));
-    }
-    std::map<std::string, std::string> row;
-    for (std::size_t k = 0; k < cells.size(); ++k) row[t.columns[k]] = cells[k];
-    t.rows.push_back(std::move(row));
-  }
-  if (t.columns.empty()) throw std::runtime_error(path + ": empty (no header)");
-  return t;
 }
 
 std::vector<PlannedRoute> read_routes_geojson(const std::string& path) {
@@ -86,7 +78,7 @@ std::vector<PlannedRoute> read_routes_geojson(const std::string& path) {
       }
       out.push_back(std::move(r));
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(path + ": feature " + std::to_string(i) + ": " + e.what());
+      throw InputError(path, 0, "feature " + std::to_string(i) + ": " + e.what());
     }
   }
   return out;

@@ -1,16 +1,18 @@
 #pragma once
-// Reading back what `canyon plan` wrote (metrics.csv, routes.geojson), for the report.
+// Reading back what `canyon plan` wrote (metrics.csv, routes.geojson), typed, for the report.
 
-#include <map>
 #include <string>
 #include <vector>
 
 namespace canyon::report {
 
-// metrics.csv: one row per request x planner x height, cells by column name, as written.
-struct MetricsTable {
-  std::vector<std::string> columns;
-  std::vector<std::map<std::string, std::string>> rows;
+// One row of metrics.csv (a request x planner x height); NaN where the cell is empty.
+struct MetricsRow {
+  std::string id, planner, status, reason;
+  double height_m = 0, distance_m = 0, horizontal_m = 0, mean_error_m = 0, max_error_m = 0;
+  double mean_cp = 0, p_h = 0;
+  bool chosen = false;
+  long expanded = 0;
 };
 
 struct PlannedRoute {
@@ -19,11 +21,9 @@ struct PlannedRoute {
   std::vector<double> lon, lat, h;  // the 3D LineString: climb, cruise, descent
 };
 
-// Throws std::runtime_error naming the file and line.
-MetricsTable read_metrics_csv(const std::string& path);
+// Throws InputError naming the file and line (a missing column, a bad number, a row with
+// another field count than the header).
+std::vector<MetricsRow> read_metrics_csv(const std::string& path);
 std::vector<PlannedRoute> read_routes_geojson(const std::string& path);
-
-// One CSV record (RFC 4180 quoting: "a ""b"", c" is one cell).
-std::vector<std::string> parse_csv_record(const std::string& line);
 
 }  // namespace canyon::report

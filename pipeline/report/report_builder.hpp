@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "canyon/core/reporter.hpp"
+
 namespace canyon::report {
 
 struct ReportOptions {
@@ -15,7 +17,6 @@ struct ReportOptions {
   std::string slot;      // ISO 8601 instant or slot id; empty = the routes' slot, else the first
   std::string out_dir;
   int max_px = 640;  // longer side of the map images
-  bool progress = true;
 };
 
 struct ReportOutcome {
@@ -25,7 +26,8 @@ struct ReportOutcome {
   std::vector<std::string> notes;  // parts left out and why (e.g. no job file)
 };
 
-// Throws std::runtime_error (or InputError) naming the file at fault.
-ReportOutcome write_report(const ReportOptions& options);
+// Gathers the data (report_data.hpp), then renders it (report_html.hpp); progress lines go to
+// `reporter`. Throws std::runtime_error (or InputError) naming the file at fault.
+ReportOutcome write_report(const ReportOptions& options, Reporter& reporter);
 
 }  // namespace canyon::report

@@ -48,7 +48,8 @@ for s in sats:
     if s["class"] == "LOS":
         assert s["pseudorange_error_m"] == 0
     if s["class"] == "NLOS":
-        assert abs(s["pseudorange_error_m"] - s["reflection"]["extra_path_m"]) < 1e-9
+        # The error is the extra path as the map holds it (float: 1e-7 relative).
+        assert abs(s["pseudorange_error_m"] - s["reflection"]["extra_path_m"]) <= 1e-6 * max(1, s["reflection"]["extra_path_m"]), s
     blocked = s["class"] in ("NLOS", "BLOCKED")
     assert (s["direct_blocked_by"] is not None) == blocked, s
     refl = s["reflection"]

@@ -24,7 +24,7 @@ check "unknown correlator exit 2" test $? -eq 2
 "$canyon" envelope --spacing 3 >/dev/null 2>&1
 check "spacing out of range exit 2" test $? -eq 2
 # Job files: the shipped ones validate (their data paths are relative to the job file), a bad one
-# is exit 2 with file and line.
+# is exit 1 (bad input) with file and line.
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 "$canyon" job check "$repo/jobs/demo.toml" >"$tmp/job.txt" 2>&1
 check "demo job valid" test $? -eq 0
@@ -33,7 +33,7 @@ check "demo job units" grep -q "work units     40" "$tmp/job.txt"
 check "kwuntong job valid" test $? -eq 0
 sed 's/^heights_m = .*/heights_m = [30, 10]/' "$repo/jobs/demo.toml" >"$tmp/bad.toml"
 "$canyon" job check "$tmp/bad.toml" >/dev/null 2>"$tmp/e.txt"
-check "bad job exit 2" test $? -eq 2
+check "bad job exit 1" test $? -eq 1
 check "bad job message" grep -q "bad.toml:14: 'grid.heights_m': heights must be strictly increasing" "$tmp/e.txt"
 
 finish "envelope and job"

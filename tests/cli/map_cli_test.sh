@@ -39,11 +39,11 @@ TOML
 }
 
 
-# --- bad jobs: exit 2, a precise message, nothing written
+# --- bad jobs: exit 1 (bad input), a precise message, nothing written
 bad() {  # bad NAME EXPECTED_WORDS  (job file already at $tmp/NAME.toml)
   "$canyon" map "$tmp/$1.toml" >/dev/null 2>"$tmp/$1.err"
   local rc=$?
-  check "bad job $1: exit 2" test $rc -eq 2
+  check "bad job $1: exit 1" test $rc -eq 1
   check "bad job $1: says '$2'" grep -q -- "$2" "$tmp/$1.err"
   check "bad job $1: no store written" test ! -e "$tmp/$1-store"
 }
@@ -220,7 +220,7 @@ PY
 bad_profile=$(job badprofile "$tmp/badprofile-store")
 printf '[receiver]\nprofile = "nope"\n' >>"$bad_profile"
 "$canyon" map "$bad_profile" >/dev/null 2>"$tmp/badprofile.err"
-check "unknown profile: exit 2" test $? -eq 2
+check "unknown profile: exit 1" test $? -eq 1
 check "unknown profile: names file, line and the known profiles" \
   grep -q "badprofile.toml:2[0-9]: 'receiver.profile': unknown receiver profile 'nope' (known: paper, smartphone, ublox-m8t)" "$tmp/badprofile.err"
 

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "canyon/city/height_text.hpp"
-#include "canyon/receiver/receiver_profile.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
 #include "fuzz_input.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -92,7 +92,13 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
   expect_error(variant(dir, "bbox =", "bbox = [-73.96, 40.77, -73.95]"), false, 7,
                "expected [min_x, min_y, max_x, max_y]");
   expect_error(variant(dir, "correlator =", "correlator = \"rake\""), false, 30,
-               "expected \"el\" or \"strobe\"");
+               "'receiver.correlator': 'rake': expected one of el, strobe");
+  expect_error(variant(dir, "mask_deg =", "mask_deg = nan"), false, 34,
+               "'receiver.mask_deg': must be in [0, 89], not nan");
+  expect_error(variant(dir, "attenuation_db =", "attenuation_db = -3"), false, 32,
+               "'receiver.attenuation_db': must be in [0, 60], not -3");
+  expect_error(variant(dir, "clock_mode =", "clock_mode = \"atomic\""), false, 35,
+               "'receiver.clock_mode': 'atomic': expected one of estimated, synchronized");
   expect_error(variant(dir, "epochs_per_slot", "epochs_per_slot = = 4"), false, 20, "TOML syntax");
   // Against the inputs: area far from the buildings; navigation that does not cover the slot.
   expect_error(variant(dir, "bbox =", "bbox = [-73.90, 40.70, -73.89, 40.71]"), true, 0,

@@ -11,7 +11,7 @@
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/tile_store.hpp"
 #include "job_file.hpp"
 #include "map_layout.hpp"
 #include "map_runner.hpp"
@@ -55,15 +55,15 @@ store = ")" + dir.file(name + "-store") +
 
 map::MapOutcome run(const std::string& job_path, bool force = false) {
   map::MapOptions o;
-  o.progress = false;
   o.force = force;
-  return map::run_map(job::read_job(job_path), o);
+  return map::run_map(job::read_job(job_path), o, null_reporter());
 }
 
 // The published mosaic of a variable at a height, as one array.
 std::vector<float> mosaic(const std::string& store_dir, int height, const std::string& variable,
                           store::RasterGrid& g) {
-  store::StoreIndex idx(map::index_path(store_dir));
+  const store::TileStore store = store::TileStore::open(store_dir);
+  const store::StoreIndex& idx = store.index();
   const auto slots = idx.slot_states();
   EXPECT_EQ(slots.size(), 1u);
   for (const auto& m : idx.mosaics(slots.at(0).slot.id)) {
@@ -137,7 +137,8 @@ TEST(MapStage, TiledEqualsUntiledAndRerunIsNoOp) {
 TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
   test::ScratchDir dir;
   const auto r = run(small_job(dir, "s", 32));
-  store::StoreIndex idx(map::index_path(r.store));
+  const store::TileStore store = store::TileStore::open(r.store);
+  const store::StoreIndex& idx = store.index();
   EXPECT_EQ(idx.integrity_check(), "ok");
   GDALAllRegister();
   long files = 0;

@@ -9,10 +9,9 @@
 
 #include "canyon/core/error.hpp"
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/tile_store.hpp"
 #include "departure_window.hpp"
 #include "manifest.hpp"
-#include "map_runner.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
 #include "test_data.hpp"
@@ -44,8 +43,9 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
   gd.tile_size = 256;
   gd.cells_x = kCols;
   gd.cells_y = kRows;
-  store::StoreIndex idx(map::index_path(store));
-  idx.define_grid(gd, {{0, 0, kLeft, gd.origin_y, kLeft + kCols * kPixel, kTop, kCols, kRows}});
+  store::TileStore ts = store::TileStore::open_writer(store);
+  store::StoreIndex& idx = ts.index();
+  ts.define_grid(gd, {{0, 0, kLeft, gd.origin_y, kLeft + kCols * kPixel, kTop, kCols, kRows}});
   std::vector<store::SlotDef> slots = {{"S", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4}};
   if (second_slot) slots.push_back({"T", "2026-04-27T15:00:00Z", "2026-04-27T16:00:00Z", 4});
   idx.define_slots(slots);
@@ -58,6 +58,11 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
   }
   idx.set_expected(run, expected);
   store::RasterGrid g{gd.crs_wkt, kLeft, kTop, kPixel, kCols, kRows};
+  const std::vector<store::VariableDef> variables = {
+      {"error_max_m", "m", "", "values", 1}, {"error_mean_m", "m", "", "values", 2},
+      {"cp", "", "", "values", 3},           {"n_sats_used", "", "", "values", 4},
+      {"hdop", "", "", "values", 5},         {"mask", "", "", "mask", 1}};
+  idx.define_variables(variables);
   for (std::size_t unit = 0; unit < 2 * slots.size(); ++unit) {
     const int h = static_cast<int>(unit % 2);
     const std::string slot = slots[unit / 2].id;
@@ -72,27 +77,21 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
             cp[static_cast<std::size_t>(row * kCols + 10)] = -9999.f;
       }
     }
-    const std::string rel = "rasters/" + slot + "/h" + std::to_string(h) + "/t.tif";
-    const std::string mrel = "rasters/" + slot + "/h" + std::to_string(h) + "/t_mask.tif";
-    store::write_float_cog(store + "/" + rel, g,
-                           {{"error_max_m", "m", "", err.data()},
-                            {"error_mean_m", "m", "", err.data()},
-                            {"cp", "", "", cp.data()},
-                            {"n_sats_used", "", "", ones.data()},
-                            {"hdop", "", "", ones.data()}},
-                           -9999.f);
-    store::write_mask_cog(store + "/" + mrel, g, "mask", mask.data(), {});
+    store::UnitData d;
+    d.grid = g;
+    d.bands = {{"error_max_m", "m", "", err.data()},
+               {"error_mean_m", "m", "", err.data()},
+               {"cp", "", "", cp.data()},
+               {"n_sats_used", "", "", ones.data()},
+               {"hdop", "", "", ones.data()}};
+    d.mask = mask.data();
     store::UnitRow u;
     u.key = {slot, h, 0, 0};
     u.fingerprint = slot + (h == 0 ? "f0" : "f1");
     u.run_id = run;
-    u.created_at = store::utc_now_iso8601();
-    const char* names[] = {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop"};
-    for (int b = 0; b < 5; ++b) u.rasters.push_back({names[b], rel, b + 1, "x", {}, {}, {}, 0});
-    u.rasters.push_back({"mask", mrel, 1, "y", {}, {}, {}, 0});
-    idx.put_unit(u);
+    ts.write_unit(u, d, variables);
   }
-  EXPECT_EQ(map::publish_complete_slots(store, run), static_cast<long>(slots.size()));
+  EXPECT_EQ(ts.publish_complete_slots(run), static_cast<long>(slots.size()));
   return store;
 }
 
@@ -180,7 +179,8 @@ TEST(PlanStage, ObstaclesClearanceAndBadRequests) {
 TEST(PlanStage, DepartureWindowPicksTheSlotWithTheLowestP) {
   test::ScratchDir dir;
   const std::string store = synthetic_store(dir, /*second_slot=*/true);
-  const store::StoreIndex index(map::index_path(store));
+  const store::TileStore ts = store::TileStore::open(store);
+  const store::StoreIndex& index = ts.index();
   planner::Request fixed;
   fixed.id = "fixed";
   fixed.departure_utc = "2026-04-27T14:10:00Z";

@@ -58,14 +58,6 @@ std::vector<std::string> read_png_rgb(const std::string& path) {
   return out;
 }
 
-TEST(Report, CsvRecordsFollowRfc4180) {
-  EXPECT_EQ(report::parse_csv_record("a,b,,c"), (std::vector<std::string>{"a", "b", "", "c"}));
-  EXPECT_EQ(report::parse_csv_record("D1,\"x, \"\"y\"\" z\",3"),
-            (std::vector<std::string>{"D1", "x, \"y\" z", "3"}));
-  EXPECT_EQ(report::parse_csv_record("\"\""), (std::vector<std::string>{""}));
-  EXPECT_THROW(report::parse_csv_record("a,\"open"), std::invalid_argument);
-}
-
 TEST(Report, NiceTicksCoverTheRangeWithRoundSteps) {
   for (auto [lo, hi] : {std::pair{0.0, 1.0}, {0.0, 439.6}, {-14.7, 14.7}, {3.2, 3.9}}) {
     const auto t = report::nice_ticks(lo, hi, 6);
@@ -95,7 +87,7 @@ TEST(Report, MapPixelsTakeTheStyleClassColours) {
   r.left = 0;
   r.top = 1;
   r.pixel = 1;
-  r.classes = &map::style_classes("error_max_m");
+  r.classes = &gis::style_classes("error_max_m");
   const std::string png = dir.file("m.png");
   report::write_map_png(png, r, {}, {}, 4);  // one pixel per cell
   ASSERT_TRUE(std::filesystem::exists(png));
@@ -103,8 +95,8 @@ TEST(Report, MapPixelsTakeTheStyleClassColours) {
   ASSERT_EQ(colours.size(), 4u);
   EXPECT_EQ(colours[0], "#1a9850");
   EXPECT_EQ(colours[1], "#d73027");
-  EXPECT_EQ(colours[2], map::kObstacleColour);
-  EXPECT_EQ(colours[3], map::kNoFixColour);
+  EXPECT_EQ(colours[2], gis::kObstacleColour);
+  EXPECT_EQ(colours[3], gis::kNoFixColour);
 }
 
 }  // namespace

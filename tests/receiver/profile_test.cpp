@@ -1,14 +1,18 @@
-// Receiver profiles, the C/N0 model, the chi-square threshold and RAIM, against exact values:
-// the profile file as written, the model's closed form, tabulated chi-square quantiles, and a
+// Receiver settings and profiles, the C/N0 model, the chi-square threshold and RAIM, against
+// exact values: the profile file as written, one field table covering every setting (and the
+// fingerprint over all of them), the model's closed form, tabulated chi-square quantiles, and a
 // constructed geometry where one satellite carries a known bias.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <set>
 
+#include "canyon/core/digest.hpp"
+#include "canyon/core/error.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
 #include "canyon/receiver/raim.hpp"
-#include "canyon/receiver/receiver_profile.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
 
 using namespace canyon;
 using namespace canyon::receiver;
@@ -16,20 +20,25 @@ using namespace canyon::receiver;
 TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   const auto& all = builtin_profiles();
   ASSERT_EQ(all.size(), 3u);
-  const auto& paper = find_profile(all, "paper");
-  EXPECT_EQ(paper.correlator.correlator, Correlator::Strobe);
-  EXPECT_DOUBLE_EQ(paper.correlator.spacing_chips, 0.2);
-  EXPECT_DOUBLE_EQ(paper.correlator.attenuation_db, 6);
+  const auto& paper = find_profile(all, "paper").settings;
+  EXPECT_EQ(paper.correlator, Correlator::Strobe);
+  EXPECT_DOUBLE_EQ(paper.spacing_chips, 0.2);
+  EXPECT_DOUBLE_EQ(paper.attenuation_db, 6);
   EXPECT_EQ(paper.signals, SignalTreatment::UseAll);
   EXPECT_DOUBLE_EQ(paper.error_floor_m, 0);
-  const auto& ublox = find_profile(all, "ublox-m8t");
+  const auto& ublox = find_profile(all, "ublox-m8t").settings;
   EXPECT_EQ(ublox.signals, SignalTreatment::Raim);
   EXPECT_DOUBLE_EQ(ublox.error_floor_m, 2.5);
   EXPECT_DOUBLE_EQ(ublox.mask_deg, 5);
-  const auto& phone = find_profile(all, "smartphone");
+  const auto& phone = find_profile(all, "smartphone").settings;
   EXPECT_EQ(phone.signals, SignalTreatment::Cn0Mask);
-  EXPECT_DOUBLE_EQ(phone.cn0.mask_dbhz, 28);
-  EXPECT_DOUBLE_EQ(phone.correlator.bandwidth_mhz, 2);
+  EXPECT_DOUBLE_EQ(phone.cn0_mask_dbhz, 28);
+  EXPECT_DOUBLE_EQ(phone.bandwidth_mhz, 2);
+  // The paper profile is the defaults (what a job without a profile gets).
+  Sha256 a, b;
+  add_to_digest(a, paper);
+  add_to_digest(b, ReceiverSettings{});
+  EXPECT_EQ(a.hex(), b.hex());
   try {
     find_profile(all, "nope");
     FAIL();
@@ -43,19 +52,118 @@ TEST(ReceiverProfiles, BadFilesNameTheLineProfileAndKey) {
   const auto message = [](const std::string& text) {
     try {
       read_profiles(text, "p.toml");
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message("[a]\ncorrelator = \"el\"\nspacing = 0.1\n"),
-            "p.toml:3: profile 'a': spacing: unknown key");
+  EXPECT_EQ(message("[a]\ncorrelator = \"el\"\nspacing = 0.1\n").rfind(
+                "p.toml:3: profile 'a': spacing: unknown key", 0),
+            0u);
   EXPECT_EQ(message("[a]\nsignals = \"all\"\n"),
-            "p.toml:2: profile 'a': signals: unknown signal treatment 'all' (expected use_all, cn0 "
-            "or raim)");
-  EXPECT_NE(message("[a]\nmask_deg = 95\n").find("p.toml:2: profile 'a': mask_deg: must be in"),
-            std::string::npos);
+            "p.toml:2: profile 'a': signals: 'all': expected one of use_all, cn0, raim");
+  EXPECT_EQ(message("[a]\nmask_deg = 95\n"),
+            "p.toml:2: profile 'a': mask_deg: must be in [0, 89], not 95");
+  EXPECT_EQ(message("[a]\nmask_deg = nan\n"),
+            "p.toml:2: profile 'a': mask_deg: must be in [0, 89], not nan");
+  EXPECT_EQ(message("[a]\nexclude_nlos = 1\n"),
+            "p.toml:2: profile 'a': exclude_nlos: expected true or false");
   EXPECT_NE(message("[a\n").find("p.toml:1:"), std::string::npos);
+}
+
+namespace {
+// Counts an aggregate's members: the largest N for which T{x1, ..., xN} compiles.
+struct AnyValue {
+  template <class T>
+  operator T() const;
+};
+template <class T, class... A>
+constexpr std::size_t member_count(A... a) {
+  if constexpr (requires { T{a..., AnyValue{}}; })
+    return member_count<T>(a..., AnyValue{});
+  else
+    return sizeof...(A);
+}
+
+std::string digest(const ReceiverSettings& s) {
+  Sha256 d;
+  add_to_digest(d, s);
+  return d.hex();
+}
+
+// Another accepted value of the field than the one `s` has.
+double other_value(const SettingField& f, const ReceiverSettings& s) {
+  const double v = f.get(s);
+  switch (f.kind) {
+    case SettingField::Kind::Number:
+      return v < f.hi ? std::min(f.hi, v + 0.5 * (f.hi - v)) : 0.5 * (f.lo + f.hi);
+    case SettingField::Kind::Choice:
+      return v + 1 < static_cast<double>(f.choices.size()) ? v + 1 : 0;
+    case SettingField::Kind::Switch:
+      return v != 0 ? 0 : 1;
+  }
+  return v;
+}
+}  // namespace
+
+TEST(ReceiverSettings, OneFieldPerMemberAndEachChangesTheFingerprint) {
+  // A member added to ReceiverSettings without a field fails here: the fingerprint (and every
+  // parser) would not see it.
+  EXPECT_EQ(member_count<ReceiverSettings>(), receiver_fields().size());
+  std::set<std::string> keys, flags;
+  const ReceiverSettings base;
+  const std::string d0 = digest(base);
+  for (const auto& f : receiver_fields()) {
+    EXPECT_TRUE(keys.insert(f.key).second) << f.key;
+    if (!f.flag.empty()) {
+      EXPECT_TRUE(flags.insert(f.flag).second) << f.flag;
+    }
+    ReceiverSettings changed = base;
+    f.set(changed, other_value(f, base));
+    EXPECT_NE(f.get(changed), f.get(base)) << f.key;
+    EXPECT_NE(digest(changed), d0) << f.key << " does not change the fingerprint";
+    // Only this field changed: every other field reads as before.
+    for (const auto& g : receiver_fields()) {
+      if (g.key != f.key) {
+        EXPECT_EQ(g.get(changed), g.get(base)) << f.key << " moved " << g.key;
+      }
+    }
+  }
+}
+
+TEST(ReceiverSettings, EverySourceParsesAndChecksTheSameWay) {
+  // The same value from TOML (a profile), from command-line text and as a setting value.
+  for (const auto& f : receiver_fields()) {
+    if (f.kind != SettingField::Kind::Number) continue;
+    ReceiverSettings from_toml = read_profiles("[p]\n" + f.key + " = " +
+                                                   f.value_text(ReceiverSettings{}) + "\n",
+                                               "p.toml")
+                                     .front()
+                                     .settings;
+    ReceiverSettings from_text;
+    apply_settings(from_text, {{f.key, f.value_text(ReceiverSettings{}), 0, true}}, "cli",
+                   [](const std::string& k) { return k; });
+    EXPECT_EQ(f.get(from_toml), f.get(from_text)) << f.key;
+    // Just above the range: refused by both.
+    const double above = f.hi + std::max(1.0, std::abs(f.hi));
+    EXPECT_THROW(apply_settings(from_text, {{f.key, above, 0, false}}, "x",
+                                [](const std::string& k) { return k; }),
+                 InputError)
+        << f.key;
+    EXPECT_THROW(apply_settings(from_text, {{f.key, std::to_string(above), 0, true}}, "x",
+                                [](const std::string& k) { return k; }),
+                 InputError)
+        << f.key;
+  }
+  // Overrides apply over the profile's values.
+  const ReceiverSettings s = resolve_settings(
+      "ublox-m8t", nullptr, {{"mask_deg", 12.0, 3, false}}, "job.toml",
+      [](const std::string& k) { return k; });
+  EXPECT_DOUBLE_EQ(s.mask_deg, 12);
+  EXPECT_EQ(s.signals, SignalTreatment::Raim);
+  EXPECT_THROW(resolve_settings("nope", nullptr, {}, "job.toml",
+                                [](const std::string& k) { return k; }),
+               std::invalid_argument);
 }
 
 TEST(ReceiverProfiles, Cn0ModelClosedForm) {

@@ -231,11 +231,11 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
   accumulate<true>(used, weight, error, z);
   out.n_used = z.n_used;
   const Reduced red = reduce<true>(z);
+  out.states = red.states;  // also when unsolved: the caller can say "N satellites for M unknowns"
   if (out.n_used < red.states || !red.ok) return out;
   double dp[3];
   apply(red.inv, red.g, dp);
   finish(dp, out);
-  out.states = red.states;
   if (residuals) write_residuals(z, dp, used, error, residuals);
   if (!with_dops) return out;
   if (z.w_min == z.w_max) {  // equal weights: the geometry is the weighted matrix / w

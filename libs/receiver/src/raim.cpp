@@ -1,8 +1,56 @@
 #include "canyon/receiver/raim.hpp"
 
+#include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace canyon::receiver {
+
+namespace {
+
+// Regularised upper incomplete gamma Q(a, x): a series for P = 1 - Q below a + 1, Lentz's
+// continued fraction above (both to 1e-15 relative).
+double gamma_q(double a, double x) {
+  if (x <= 0) return 1.0;
+  const double log_prefix = a * std::log(x) - x - std::lgamma(a);
+  if (x < a + 1) {
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++n) {
+      term *= x / (a + n);
+      sum += term;
+    }
+    return 1.0 - sum * std::exp(log_prefix);
+  }
+  constexpr double tiny = 1e-300;
+  double b = x + 1 - a, c = 1 / tiny, d = 1 / b, f = d;
+  for (int i = 1; i < 1000; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::abs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double delta = d * c;
+    f *= delta;
+    if (std::abs(delta - 1) < 1e-16) break;
+  }
+  return std::exp(log_prefix) * f;
+}
+
+}  // namespace
+
+double chi2_threshold(double p, int dof) {
+  if (dof < 1 || !(p > 0 && p < 1)) throw std::invalid_argument("chi2_threshold: bad arguments");
+  // P(chi2_k > x) = Q(k/2, x/2), decreasing in x: bisection.
+  double lo = 0, hi = 10.0 * dof + 100;
+  while (gamma_q(0.5 * dof, 0.5 * hi) > p) hi *= 2;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (gamma_q(0.5 * dof, 0.5 * mid) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 RaimFix raim_fix(const LinearFixer& fixer, std::uint8_t* used, const double* weight,
                  const double* error, const RaimOptions& o) {

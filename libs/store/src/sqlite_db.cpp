@@ -129,6 +129,14 @@ long long Stmt::integer(int col) const {
 bool Stmt::is_null(int col) const {
   return sqlite3_column_type(stmt_, col) == SQLITE_NULL;
 }
+int Stmt::type(int col) const {
+  return sqlite3_column_type(stmt_, col);
+}
+std::string Stmt::blob(int col) const {
+  const void* p = sqlite3_column_blob(stmt_, col);
+  const int n = sqlite3_column_bytes(stmt_, col);
+  return p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(n)) : std::string();
+}
 
 Transaction::Transaction(Db& db) : db_(db) {
   db_.exec("BEGIN IMMEDIATE");

@@ -58,6 +58,8 @@ class Stmt {
   double real(int col) const;
   long long integer(int col) const;
   bool is_null(int col) const;
+  int type(int col) const;  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
+  std::string blob(int col) const;
 
  private:
   const Db& db_;

@@ -3,6 +3,7 @@
 #include <ogr_spatialref.h>
 
 #include <chrono>
+#include <functional>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "canyon/core/digest.hpp"
 #include "gpkg_geometry.hpp"
+#include "index_tables.hpp"
 #include "sqlite_db.hpp"
 #include "store_migrations.hpp"
 
@@ -35,8 +37,9 @@ std::string meta(const sql::Db& db, const char* key) {
 }
 
 void set_meta(const sql::Db& db, const std::string& key, const std::string& value) {
-  sql::Stmt s(db, "INSERT OR REPLACE INTO store_meta(key, value) VALUES (?, ?)");
-  s.bind(1, key).bind(2, value).run();
+  sql::Stmt s(db, meta_table().insert_sql().c_str());
+  meta_table().bind_row(s, {key, value});
+  s.run();
 }
 
 bool has_table(const sql::Db& db, const char* name) {
@@ -118,6 +121,12 @@ StoreIndex::StoreIndex(const std::string& path) : impl_(std::make_unique<Impl>()
     }
     tx.commit();
   }
+  {
+    // Tables and columns declared since the v1 migration (index_tables.cpp).
+    sql::Transaction tx(db);
+    ensure_tables(db);
+    tx.commit();
+  }
   impl_->version = latest;
 }
 
@@ -174,13 +183,11 @@ void StoreIndex::define_grid(const GridDefinition& g, const std::vector<TileDef>
   }
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   {
-    sql::Stmt s(db,
-                "INSERT INTO tiles (geom, tx, ty, x_min, y_min, x_max, y_max, nx, ny) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    sql::Stmt s(db, tiles_table().insert_sql("INSERT", "fid").c_str());
     for (const TileDef& t : tiles) {
-      s.bind_blob(1, gpkg_rectangle(srs, t.x_min, t.y_min, t.x_max, t.y_max));
-      s.bind(2, t.tx).bind(3, t.ty).bind(4, t.x_min).bind(5, t.y_min).bind(6, t.x_max);
-      s.bind(7, t.y_max).bind(8, t.nx).bind(9, t.ny).run();
+      tiles_table().bind_row(s, {0, gpkg_rectangle(srs, t.x_min, t.y_min, t.x_max, t.y_max), t},
+                             "fid");
+      s.run();
       x0 = std::min(x0, t.x_min), y0 = std::min(y0, t.y_min);
       x1 = std::max(x1, t.x_max), y1 = std::max(y1, t.y_max);
     }
@@ -207,11 +214,16 @@ void StoreIndex::define_grid(const GridDefinition& g, const std::vector<TileDef>
   tx.commit();
 }
 
+namespace {
+// A slot defined again keeps its publication (published_* columns), takes the new end/epochs.
+constexpr const char* kSlotUpsert =
+    "INSERT INTO slots (id, start_utc, end_utc, epochs) VALUES (?, ?, ?, ?) "
+    "ON CONFLICT(id) DO UPDATE SET end_utc = excluded.end_utc, epochs = excluded.epochs";
+}  // namespace
+
 void StoreIndex::define_slots(const std::vector<SlotDef>& slots) {
   sql::Transaction tx(impl_->db);
-  sql::Stmt s(impl_->db,
-              "INSERT INTO slots (id, start_utc, end_utc, epochs) VALUES (?, ?, ?, ?) "
-              "ON CONFLICT(id) DO UPDATE SET end_utc = excluded.end_utc, epochs = excluded.epochs");
+  sql::Stmt s(impl_->db, kSlotUpsert);
   for (const SlotDef& d : slots)
     s.bind(1, d.id).bind(2, d.start_utc).bind(3, d.end_utc).bind(4, d.epochs).run();
   tx.commit();
@@ -219,17 +231,39 @@ void StoreIndex::define_slots(const std::vector<SlotDef>& slots) {
 
 void StoreIndex::define_heights(const std::vector<HeightDef>& heights) {
   sql::Transaction tx(impl_->db);
-  sql::Stmt s(impl_->db, "INSERT OR REPLACE INTO heights (idx, height_m, label) VALUES (?, ?, ?)");
-  for (const HeightDef& h : heights) s.bind(1, h.idx).bind(2, h.height_m).bind(3, h.label).run();
+  sql::Stmt s(impl_->db, heights_table().insert_sql().c_str());
+  for (const HeightDef& h : heights) {
+    heights_table().bind_row(s, h);
+    s.run();
+  }
   tx.commit();
 }
 
+void StoreIndex::define_variables(const std::vector<VariableDef>& variables) {
+  sql::Transaction tx(impl_->db);
+  sql::Stmt s(impl_->db, variables_table().insert_sql().c_str());
+  for (const VariableDef& v : variables) {
+    variables_table().bind_row(s, v);
+    s.run();
+  }
+  tx.commit();
+}
+
+std::vector<VariableDef> StoreIndex::variables() const {
+  sql::Stmt s(impl_->db, variables_table().select_sql("ORDER BY file DESC, band").c_str());
+  std::vector<VariableDef> out;
+  while (s.step()) out.push_back(variables_table().read_row(s));
+  return out;
+}
+
 long StoreIndex::begin_run(const RunInfo& r) {
-  sql::Stmt s(impl_->db,
-              "INSERT INTO runs (job_name, job_path, job_hash, inputs_json, shard, host, "
-              "started_at, status, units_total) VALUES (?, ?, ?, ?, ?, ?, ?, 'running', ?)");
-  s.bind(1, r.job_name).bind(2, r.job_path).bind(3, r.job_hash).bind(4, r.inputs_json);
-  s.bind(5, r.shard).bind(6, r.host).bind(7, utc_now_iso8601()).bind(8, r.units_total).run();
+  RunRecord rec;
+  rec.info = r;
+  rec.started_at = utc_now_iso8601();
+  rec.status = "running";
+  sql::Stmt s(impl_->db, runs_table().insert_sql("INSERT", "id").c_str());
+  runs_table().bind_row(s, rec, "id");
+  s.run();
   return static_cast<long>(sqlite3_last_insert_rowid(impl_->db.raw()));
 }
 
@@ -244,61 +278,40 @@ void StoreIndex::finish_run(long run, const std::string& status, long computed, 
 
 void StoreIndex::set_expected(long run, const std::vector<std::pair<UnitKey, std::string>>& units) {
   sql::Transaction tx(impl_->db);
-  sql::Stmt s(impl_->db,
-              "INSERT OR REPLACE INTO expected_units (slot_id, height_idx, tx, ty, fingerprint, "
-              "run_id) VALUES (?, ?, ?, ?, ?, ?)");
-  for (const auto& [k, fp] : units)
-    s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty).bind(5, fp).bind(6, run).run();
+  sql::Stmt s(impl_->db, expected_table().insert_sql().c_str());
+  for (const auto& [k, fp] : units) {
+    expected_table().bind_row(s, {k, fp, run});
+    s.run();
+  }
   tx.commit();
 }
 
 namespace {
+constexpr const char* kUnitKeyWhere = "WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ?";
+
+void bind_key(sql::Stmt& s, const UnitKey& k) {
+  s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty);
+}
+
 std::vector<RasterRow> raster_rows(const sql::Db& db, const UnitKey& k) {
   sql::Stmt s(db,
-              "SELECT variable, path, band, sha256, min, mean, max, valid_cells FROM rasters "
-              "WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ? ORDER BY variable");
-  s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty);
+              rasters_table().select_sql(std::string(kUnitKeyWhere) + " ORDER BY variable").c_str());
+  bind_key(s, k);
   std::vector<RasterRow> out;
-  while (s.step()) {
-    RasterRow r;
-    r.variable = s.text(0);
-    r.path = s.text(1);
-    r.band = static_cast<int>(s.integer(2));
-    r.sha256 = s.text(3);
-    if (!s.is_null(4)) r.min = s.real(4);
-    if (!s.is_null(5)) r.mean = s.real(5);
-    if (!s.is_null(6)) r.max = s.real(6);
-    r.valid_cells = static_cast<long>(s.integer(7));
-    out.push_back(r);
-  }
+  while (s.step()) out.push_back(rasters_table().read_row(s).raster);
   return out;
 }
 
 UnitRow unit_from(const sql::Db& db, const sql::Stmt& s) {
-  UnitRow u;
-  u.key = {s.text(0), static_cast<int>(s.integer(1)), static_cast<int>(s.integer(2)),
-           static_cast<int>(s.integer(3))};
-  u.fingerprint = s.text(4);
-  u.run_id = static_cast<long>(s.integer(5));
-  u.created_at = s.text(6);
-  u.compute_s = s.real(7);
-  u.cells = static_cast<long>(s.integer(8));
-  u.obstacle_cells = static_cast<long>(s.integer(9));
-  u.nofix_cells = static_cast<long>(s.integer(10));
+  UnitRow u = units_table().read_row(s);
   u.rasters = raster_rows(db, u.key);
   return u;
 }
-
-constexpr const char* kUnitColumns =
-    "u.slot_id, u.height_idx, u.tx, u.ty, u.fingerprint, u.run_id, u.created_at, u.compute_s, "
-    "u.cells, u.obstacle_cells, u.nofix_cells";
 }  // namespace
 
 std::optional<UnitRow> StoreIndex::unit(const UnitKey& k) const {
-  const std::string q = std::string("SELECT ") + kUnitColumns +
-                        " FROM units u WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ?";
-  sql::Stmt s(impl_->db, q.c_str());
-  s.bind(1, k.slot).bind(2, k.height).bind(3, k.tx).bind(4, k.ty);
+  sql::Stmt s(impl_->db, units_table().select_sql(kUnitKeyWhere).c_str());
+  bind_key(s, k);
   if (!s.step()) return std::nullopt;
   return unit_from(impl_->db, s);
 }
@@ -307,27 +320,18 @@ void StoreIndex::put_unit(const UnitRow& u) {
   sql::Db& db = impl_->db;
   sql::Transaction tx(db);
   {
-    sql::Stmt s(db,
-                "INSERT OR REPLACE INTO units (slot_id, height_idx, tx, ty, fingerprint, run_id, "
-                "created_at, compute_s, cells, obstacle_cells, nofix_cells) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    s.bind(1, u.key.slot).bind(2, u.key.height).bind(3, u.key.tx).bind(4, u.key.ty);
-    s.bind(5, u.fingerprint).bind(6, u.run_id).bind(7, u.created_at).bind(8, u.compute_s);
-    s.bind(9, u.cells).bind(10, u.obstacle_cells).bind(11, u.nofix_cells).run();
+    sql::Stmt s(db, units_table().insert_sql().c_str());
+    units_table().bind_row(s, u);
+    s.run();
   }
   {
-    sql::Stmt d(db,
-                "DELETE FROM rasters WHERE slot_id = ? AND height_idx = ? AND tx = ? AND ty = ?");
-    d.bind(1, u.key.slot).bind(2, u.key.height).bind(3, u.key.tx).bind(4, u.key.ty).run();
-    sql::Stmt s(db,
-                "INSERT INTO rasters (slot_id, height_idx, tx, ty, variable, path, band, sha256, "
-                "min, mean, max, valid_cells, created_at) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    sql::Stmt d(db, (std::string("DELETE FROM rasters ") + kUnitKeyWhere).c_str());
+    bind_key(d, u.key);
+    d.run();
+    sql::Stmt s(db, rasters_table().insert_sql("INSERT").c_str());
     for (const RasterRow& r : u.rasters) {
-      s.bind(1, u.key.slot).bind(2, u.key.height).bind(3, u.key.tx).bind(4, u.key.ty);
-      s.bind(5, r.variable).bind(6, r.path).bind(7, r.band).bind(8, r.sha256);
-      s.bind_opt(9, r.min).bind_opt(10, r.mean).bind_opt(11, r.max);
-      s.bind(12, r.valid_cells).bind(13, u.created_at).run();
+      rasters_table().bind_row(s, {u.key, r, u.created_at});
+      s.run();
     }
   }
   tx.commit();
@@ -336,14 +340,13 @@ void StoreIndex::put_unit(const UnitRow& u) {
 std::vector<SlotState> StoreIndex::slot_states() const {
   const sql::Db& db = impl_->db;
   std::vector<SlotState> out;
-  sql::Stmt s(db,
-              "SELECT id, start_utc, end_utc, epochs, published_version, published_at FROM slots "
-              "ORDER BY start_utc");
+  sql::Stmt s(db, slots_table().select_sql("ORDER BY start_utc").c_str());
   while (s.step()) {
+    const SlotRecord r = slots_table().read_row(s);
     SlotState st;
-    st.slot = {s.text(0), s.text(1), s.text(2), static_cast<int>(s.integer(3))};
-    if (!s.is_null(4)) st.published_version = s.text(4);
-    if (!s.is_null(5)) st.published_at = s.text(5);
+    st.slot = r.slot;
+    st.published_version = r.published_version;
+    st.published_at = r.published_at;
     out.push_back(st);
   }
   sql::Stmt e(db,
@@ -365,10 +368,9 @@ std::vector<SlotState> StoreIndex::slot_states() const {
 }
 
 std::vector<UnitRow> StoreIndex::expected_unit_rows(const std::string& slot) const {
-  const std::string q = std::string("SELECT ") + kUnitColumns +
-                        " FROM units u JOIN expected_units e USING (slot_id, height_idx, tx, ty) "
-                        "WHERE u.slot_id = ? AND u.fingerprint = e.fingerprint "
-                        "ORDER BY u.height_idx, u.ty, u.tx";
+  const std::string q = units_table().select_sql(
+      "WHERE u.slot_id = ? AND u.fingerprint = e.fingerprint ORDER BY u.height_idx, u.ty, u.tx",
+      "units u JOIN expected_units e USING (slot_id, height_idx, tx, ty)", "u.");
   sql::Stmt s(impl_->db, q.c_str());
   s.bind(1, slot);
   std::vector<UnitRow> out;
@@ -383,10 +385,11 @@ void StoreIndex::publish(const std::string& slot, const std::string& version, lo
   {
     sql::Stmt d(db, "DELETE FROM mosaics WHERE slot_id = ?");
     d.bind(1, slot).run();
-    sql::Stmt s(db,
-                "INSERT INTO mosaics (slot_id, height_idx, variable, path) VALUES (?, ?, ?, ?)");
-    for (const MosaicRow& m : mosaics)
-      s.bind(1, slot).bind(2, m.height).bind(3, m.variable).bind(4, m.path).run();
+    sql::Stmt s(db, mosaics_table().insert_sql("INSERT").c_str());
+    for (const MosaicRow& m : mosaics) {
+      mosaics_table().bind_row(s, {slot, m});
+      s.run();
+    }
   }
   sql::Stmt p(db,
               "UPDATE slots SET published_at = ?, published_run = ?, published_version = ? "
@@ -397,39 +400,17 @@ void StoreIndex::publish(const std::string& slot, const std::string& version, lo
 
 std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
   sql::Stmt s(impl_->db,
-              "SELECT height_idx, variable, path FROM mosaics WHERE slot_id = ? "
-              "ORDER BY height_idx, variable");
+              mosaics_table().select_sql("WHERE slot_id = ? ORDER BY height_idx, variable").c_str());
   s.bind(1, slot);
   std::vector<MosaicRow> out;
-  while (s.step()) out.push_back({static_cast<int>(s.integer(0)), s.text(1), s.text(2)});
+  while (s.step()) out.push_back(mosaics_table().read_row(s).mosaic);
   return out;
 }
 
 std::vector<RunRecord> StoreIndex::runs() const {
-  sql::Stmt s(impl_->db,
-              "SELECT id, job_name, job_path, job_hash, inputs_json, shard, host, units_total, "
-              "started_at, COALESCE(finished_at, ''), status, message, units_computed, "
-              "units_reused, units_failed FROM runs ORDER BY id");
+  sql::Stmt s(impl_->db, runs_table().select_sql("ORDER BY id").c_str());
   std::vector<RunRecord> out;
-  while (s.step()) {
-    RunRecord r;
-    r.id = static_cast<long>(s.integer(0));
-    r.info = {s.text(1),
-              s.text(2),
-              s.text(3),
-              s.text(4),
-              s.text(5),
-              s.text(6),
-              static_cast<long>(s.integer(7))};
-    r.started_at = s.text(8);
-    r.finished_at = s.text(9);
-    r.status = s.text(10);
-    r.message = s.text(11);
-    r.units_computed = static_cast<long>(s.integer(12));
-    r.units_reused = static_cast<long>(s.integer(13));
-    r.units_failed = static_cast<long>(s.integer(14));
-    out.push_back(std::move(r));
-  }
+  while (s.step()) out.push_back(runs_table().read_row(s));
   return out;
 }
 
@@ -449,9 +430,9 @@ GridDefinition StoreIndex::grid() const {
 }
 
 std::vector<HeightDef> StoreIndex::heights() const {
-  sql::Stmt s(impl_->db, "SELECT idx, height_m, label FROM heights ORDER BY idx");
+  sql::Stmt s(impl_->db, heights_table().select_sql("ORDER BY idx").c_str());
   std::vector<HeightDef> out;
-  while (s.step()) out.push_back({static_cast<int>(s.integer(0)), s.real(1), s.text(2)});
+  while (s.step()) out.push_back(heights_table().read_row(s));
   return out;
 }
 
@@ -499,6 +480,73 @@ std::pair<std::vector<std::string>, std::vector<std::string>> StoreIndex::prune_
   return {paths, slots};
 }
 
+namespace {
+
+// Copies every row of `from`.table into the main one with `verb`, through the table's
+// declared columns (so a column added to the declaration is merged too).
+template <class Row>
+void copy_rows(sql::Db& db, const sql::Table<Row>& t, const std::string& from,
+               const std::string& verb, const std::string& skip = "",
+               const std::function<void(Row&)>& edit = {}) {
+  sql::Stmt read(db, t.select_sql("", from + "." + t.name).c_str());
+  sql::Stmt write(db, t.insert_sql(verb, skip).c_str());
+  while (read.step()) {
+    Row r = t.read_row(read);
+    if (edit) edit(r);
+    t.bind_row(write, r, skip);
+    write.run();
+  }
+}
+
+// The rows of an attached fragment index `from` merged into the main one: GeoPackage
+// definitions, grid and tiles kept where present, slots defined (their publication kept),
+// heights and variables replaced, runs appended with new ids (units and expectations follow
+// their run), units and their raster rows replacing the main index's.
+long merge_attached(sql::Db& db, const std::string& from) {
+  db.exec("INSERT OR IGNORE INTO gpkg_spatial_ref_sys SELECT * FROM " + from +
+          ".gpkg_spatial_ref_sys;"
+          "INSERT OR IGNORE INTO gpkg_contents SELECT * FROM " + from + ".gpkg_contents;"
+          "INSERT OR IGNORE INTO gpkg_geometry_columns SELECT * FROM " + from +
+          ".gpkg_geometry_columns;");
+  copy_rows(db, meta_table(), from, "INSERT OR IGNORE");
+  copy_rows(db, tiles_table(), from, "INSERT OR IGNORE", "fid");
+  {
+    sql::Stmt read(db, slots_table().select_sql("", from + ".slots").c_str());
+    sql::Stmt write(db, kSlotUpsert);
+    while (read.step()) {
+      const SlotDef d = slots_table().read_row(read).slot;
+      write.bind(1, d.id).bind(2, d.start_utc).bind(3, d.end_utc).bind(4, d.epochs).run();
+    }
+  }
+  copy_rows(db, heights_table(), from, "INSERT OR REPLACE");
+  copy_rows(db, variables_table(), from, "INSERT OR REPLACE");
+  std::map<long, long> run_ids;
+  {
+    sql::Stmt read(db, runs_table().select_sql("ORDER BY id", from + ".runs").c_str());
+    sql::Stmt write(db, runs_table().insert_sql("INSERT", "id").c_str());
+    while (read.step()) {
+      const RunRecord r = runs_table().read_row(read);
+      runs_table().bind_row(write, r, "id");
+      write.run();
+      run_ids[r.id] = static_cast<long>(sqlite3_last_insert_rowid(db.raw()));
+    }
+  }
+  copy_rows<ExpectedRecord>(db, expected_table(), from, "INSERT OR REPLACE", "",
+                            [&](ExpectedRecord& e) { e.run_id = run_ids[e.run_id]; });
+  long merged = 0;
+  copy_rows<UnitRow>(db, units_table(), from, "INSERT OR REPLACE", "", [&](UnitRow& u) {
+    u.run_id = run_ids[u.run_id];
+    ++merged;
+  });
+  db.exec("DELETE FROM rasters WHERE EXISTS (SELECT 1 FROM " + from +
+          ".units f WHERE f.slot_id = rasters.slot_id AND f.height_idx = rasters.height_idx AND "
+          "f.tx = rasters.tx AND f.ty = rasters.ty)");
+  copy_rows(db, rasters_table(), from, "INSERT");
+  return merged;
+}
+
+}  // namespace
+
 long StoreIndex::merge_fragment(const std::string& fragment_path) {
   sql::Db& db = impl_->db;
   {
@@ -517,68 +565,7 @@ long StoreIndex::merge_fragment(const std::string& fragment_path) {
   long merged = 0;
   try {
     sql::Transaction tx(db);
-    db.exec(
-        "INSERT OR IGNORE INTO gpkg_spatial_ref_sys SELECT * FROM frag.gpkg_spatial_ref_sys;"
-        "INSERT OR IGNORE INTO gpkg_contents SELECT * FROM frag.gpkg_contents;"
-        "INSERT OR IGNORE INTO gpkg_geometry_columns SELECT * FROM frag.gpkg_geometry_columns;"
-        "INSERT OR IGNORE INTO store_meta SELECT * FROM frag.store_meta;"
-        "INSERT OR IGNORE INTO tiles (geom, tx, ty, x_min, y_min, x_max, y_max, nx, ny) "
-        "  SELECT geom, tx, ty, x_min, y_min, x_max, y_max, nx, ny FROM frag.tiles;"
-        "INSERT INTO slots (id, start_utc, end_utc, epochs) "
-        "  SELECT id, start_utc, end_utc, epochs FROM frag.slots WHERE true "
-        "  ON CONFLICT(id) DO UPDATE SET end_utc = excluded.end_utc, epochs = excluded.epochs;"
-        "INSERT OR REPLACE INTO heights SELECT * FROM frag.heights;");
-    // Runs get new ids here; units follow their run.
-    std::map<long long, long long> run_ids;
-    {
-      sql::Stmt r(db,
-                  "SELECT id, job_name, job_path, job_hash, inputs_json, shard, host, started_at, "
-                  "finished_at, status, units_total, units_computed, units_reused, units_failed, "
-                  "message FROM frag.runs ORDER BY id");
-      sql::Stmt ins(db,
-                    "INSERT INTO runs (job_name, job_path, job_hash, inputs_json, shard, host, "
-                    "started_at, finished_at, status, units_total, units_computed, units_reused, "
-                    "units_failed, message) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-      while (r.step()) {
-        for (int c = 1; c <= 14; ++c) {
-          if (r.is_null(c)) {
-            ins.bind_null(c);
-          } else if (c >= 10 && c <= 13) {
-            ins.bind(c, r.integer(c));
-          } else {
-            ins.bind(c, r.text(c));
-          }
-        }
-        ins.run();
-        run_ids[r.integer(0)] = sqlite3_last_insert_rowid(db.raw());
-      }
-    }
-    {
-      sql::Stmt e(
-          db, "SELECT slot_id, height_idx, tx, ty, fingerprint, run_id FROM frag.expected_units");
-      sql::Stmt ins(db, "INSERT OR REPLACE INTO expected_units VALUES (?, ?, ?, ?, ?, ?)");
-      while (e.step()) {
-        ins.bind(1, e.text(0)).bind(2, e.integer(1)).bind(3, e.integer(2)).bind(4, e.integer(3));
-        ins.bind(5, e.text(4)).bind(6, run_ids[e.integer(5)]).run();
-      }
-    }
-    {
-      sql::Stmt u(db,
-                  "SELECT slot_id, height_idx, tx, ty, fingerprint, run_id, created_at, compute_s, "
-                  "cells, obstacle_cells, nofix_cells FROM frag.units");
-      sql::Stmt ins(db, "INSERT OR REPLACE INTO units VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-      while (u.step()) {
-        ins.bind(1, u.text(0)).bind(2, u.integer(1)).bind(3, u.integer(2)).bind(4, u.integer(3));
-        ins.bind(5, u.text(4)).bind(6, run_ids[u.integer(5)]).bind(7, u.text(6)).bind(8, u.real(7));
-        ins.bind(9, u.integer(8)).bind(10, u.integer(9)).bind(11, u.integer(10)).run();
-        ++merged;
-      }
-    }
-    db.exec(
-        "DELETE FROM rasters WHERE EXISTS (SELECT 1 FROM frag.units f WHERE "
-        "  f.slot_id = rasters.slot_id AND f.height_idx = rasters.height_idx AND "
-        "  f.tx = rasters.tx AND f.ty = rasters.ty);"
-        "INSERT INTO rasters SELECT * FROM frag.rasters;");
+    merged = merge_attached(db, "frag");
     tx.commit();
   } catch (...) {
     db.exec("DETACH DATABASE frag");

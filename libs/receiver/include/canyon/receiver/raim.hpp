@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "canyon/receiver/linear_fixer.hpp"
-#include "canyon/receiver/receiver_profile.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
 
 namespace canyon::receiver {
 
@@ -18,6 +18,9 @@ struct RaimFix {
   int excluded = 0;    // satellites removed by the test
   bool alarm = false;  // the test still fails but nothing more can be excluded
 };
+
+// The x with P(chi2_dof > x) = p, from the regularised incomplete gamma function (to ~1e-12).
+double chi2_threshold(double p, int dof);
 
 // `used` (one flag per satellite) is updated: excluded satellites are cleared.
 RaimFix raim_fix(const LinearFixer& fixer, std::uint8_t* used, const double* weight,

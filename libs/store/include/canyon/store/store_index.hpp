@@ -88,6 +88,15 @@ struct SlotState {
   bool needs_publish() const { return complete() && published_version != version; }
 };
 
+// A variable of the units' rasters: its band in the unit's Float32 file ("values") or the
+// byte mask file ("mask"), unit and meaning. The map stage declares them; publishing names
+// mosaics after them.
+struct VariableDef {
+  std::string name, unit, description;
+  std::string file = "values";  // values | mask
+  int band = 1;
+};
+
 struct MosaicRow {
   int height = 0;
   std::string variable, path;
@@ -119,6 +128,8 @@ class StoreIndex {
   std::optional<std::string> grid_key() const;
   void define_slots(const std::vector<SlotDef>& slots);
   void define_heights(const std::vector<HeightDef>& heights);
+  void define_variables(const std::vector<VariableDef>& variables);
+  std::vector<VariableDef> variables() const;
 
   long begin_run(const RunInfo& run);
   void finish_run(long run, const std::string& status, long computed, long reused, long failed,

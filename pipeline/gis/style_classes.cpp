@@ -2,7 +2,7 @@
 
 #include <limits>
 
-namespace canyon::map {
+namespace canyon::gis {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }
@@ -40,4 +40,4 @@ const char* class_colour(const std::vector<StyleClass>& classes, double value) {
   return classes.empty() ? "#000000" : classes.back().colour;
 }
 
-}  // namespace canyon::map
+}  // namespace canyon::gis

@@ -7,12 +7,10 @@
 #include <vector>
 
 #include "canyon/core/markup.hpp"
-#include "canyon/store/durable_file.hpp"
 #include "canyon/store/store_index.hpp"
-#include "map_runner.hpp"
 #include "qgis_style.hpp"
 
-namespace canyon::map {
+namespace canyon::gis {
 namespace {
 namespace fs = std::filesystem;
 
@@ -52,23 +50,19 @@ std::string polygon_renderer(const std::string& fill, const std::string& outline
   return o.str();
 }
 
-std::string relative_to_store(const std::string& store_dir, const std::string& path) {
-  std::error_code ec;
-  const fs::path abs = fs::absolute(path, ec);
-  const fs::path rel = fs::relative(abs, fs::absolute(store_dir), ec);
-  if (ec || rel.empty()) return abs.string();
-  const std::string r = rel.generic_string();
-  return r.rfind("..", 0) == 0 ? r : "./" + r;
-}
-
 }  // namespace
 
-std::string qgis_project_path(const std::string& store_dir) {
-  return (fs::path(store_dir) / "canyon.qgs").string();
+std::string QgisDecorations::mosaic_style(const std::string& variable) const {
+  return qgis_style(variable);
 }
 
-std::string write_qgis_project(const std::string& store_dir) {
-  const store::StoreIndex index((fs::path(store_dir) / "index.gpkg").string());
+std::shared_ptr<const store::StoreDecorations> qgis_decorations() {
+  static const auto d = std::make_shared<const QgisDecorations>();
+  return d;
+}
+
+std::string QgisDecorations::project(const store::TileStore& store) const {
+  const store::StoreIndex& index = store.index();
   const store::GridDefinition grid = index.grid();
   std::vector<Layer> top_layers;
   // Buildings of the latest run (inputs_json entries with role "buildings").
@@ -81,11 +75,12 @@ std::string write_qgis_project(const std::string& store_dir) {
       const std::string path = in.value("path", "");
       top_layers.push_back({"buildings_" + std::to_string(k++),
                             "buildings: " + fs::path(path).filename().string(),
-                            relative_to_store(store_dir, path), "ogr", "vector", "Polygon",
+                            store.relative_to_store(path), "ogr", "vector", "Polygon",
                             polygon_renderer("190,190,190,255", "90,90,90,255")});
     }
   }
-  top_layers.push_back({"tiles", "tile grid", "./index.gpkg|layername=tiles", "ogr", "vector",
+  top_layers.push_back({"tiles", "tile grid",
+                        store.relative_to_store(index.path()) + "|layername=tiles", "ogr", "vector",
                         "Polygon", polygon_renderer("", "35,35,200,255")});
 
   std::ostringstream tree, layers;
@@ -127,7 +122,8 @@ std::string write_qgis_project(const std::string& store_dir) {
       // default grey rendering.
       add_layer({"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,
                  m.variable + " " + labels[m.height] + " " + st.slot.id,
-                 "./" + stable_mosaic_path(m.path), "gdal", "raster", "", qgis_pipe(m.variable)},
+                 "./" + store::TileStore::stable_mosaic(m.path), "gdal", "raster", "",
+                 qgis_pipe(m.variable)},
                 visible, "        ");
     }
     if (group >= 0) tree << "      </layer-tree-group>\n";
@@ -139,7 +135,7 @@ std::string write_qgis_project(const std::string& store_dir) {
   o << "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
     << "<qgis projectname=\"canyon store\" version=\"3.28.0\">\n"
     << "  <title>canyon store "
-    << escape_markup(fs::weakly_canonical(fs::absolute(store_dir)).filename().string())
+    << escape_markup(fs::weakly_canonical(store.dir()).filename().string())
     << "</title>\n"
     << "  <projectCrs>\n"
     << srs_xml(grid, "    ") << "  </projectCrs>\n"
@@ -150,9 +146,7 @@ std::string write_qgis_project(const std::string& store_dir) {
     << "  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n"
     << "    </Paths>\n  </properties>\n"
     << "</qgis>\n";
-  const std::string path = qgis_project_path(store_dir);
-  store::write_file_durably(path, o.str());
-  return path;
+  return o.str();
 }
 
-}  // namespace canyon::map
+}  // namespace canyon::gis

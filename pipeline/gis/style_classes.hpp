@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace canyon::map {
+namespace canyon::gis {
 
 struct StyleClass {
   double upper;        // upper bound of the class (value <= upper); +inf for the last class
@@ -25,4 +25,4 @@ inline constexpr const char* kObstacleColour = "#7f7f7f";
 inline constexpr const char* kNoFixColour = "#000000";
 inline constexpr const char* kPartialFixColour = "#ff7f00";
 
-}  // namespace canyon::map
+}  // namespace canyon::gis

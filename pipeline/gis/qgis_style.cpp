@@ -6,7 +6,7 @@
 
 #include "style_classes.hpp"
 
-namespace canyon::map {
+namespace canyon::gis {
 namespace {
 
 std::string bound(double v) {
@@ -80,4 +80,4 @@ std::string qgis_style(const std::string& v) {
          pipe + "  <blendMode>0</blendMode>\n</qgis>\n";
 }
 
-}  // namespace canyon::map
+}  // namespace canyon::gis

@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace canyon::map {
+namespace canyon::gis {
 
 // QML text for a store variable (error_max_m, error_mean_m, cp, n_sats_used, hdop, mask);
 // empty for an unknown variable.
@@ -14,4 +14,4 @@ std::string qgis_style(const std::string& variable);
 // each raster layer; empty for an unknown variable.
 std::string qgis_pipe(const std::string& variable);
 
-}  // namespace canyon::map
+}  // namespace canyon::gis

@@ -1,0 +1,83 @@
+#pragma once
+// The one per-cell prediction of canyon, used by the map stage for every cell of a layer and by
+// `canyon probe` for one point: ray classes -> pseudorange errors (the correlator envelope for
+// MULTIPATH, the extra path for NLOS) -> which signals the receiver uses (mask, C/N0 mask,
+// NLOS exclusion) -> least-squares fix (RAIM where the profile has it) -> PDOP mask -> the
+// open-sky error floor.
+//
+// An EpochModel holds everything shared by the cells of one epoch seen from one place: the
+// satellites' lines of sight, weights and C/N0 verdicts, and the linear fixer. The map builds
+// one per epoch for its whole area, seen from the area's centre (the parallax across 1 km moves
+// a line of sight by 5e-5 rad: 1 mm of fix error for a 20 m pseudorange error, and C/N0 by
+// < 0.01 dB); the probe builds one at its point. Immutable after construction: thread-safe.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "canyon/raytrace/scene.hpp"
+#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/linear_fixer.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
+
+namespace canyon::predict {
+
+// One epoch's satellites as seen from the place the model is built for.
+struct EpochSatellites {
+  std::vector<Eigen::Vector3d> los_enu;  // unit vectors place -> satellite, local ENU
+  std::vector<int> systems;              // constellation keys (one clock each)
+  std::vector<double> elevation_rad;     // for the mask, weights and C/N0
+  std::vector<double> range_m;           // for the C/N0 link budget
+};
+
+// What happened to one satellite's signal at a cell (filled on request: the probe lists it).
+struct SatelliteOutcome {
+  bool used = false;
+  double weight = 0;
+  double error_m = 0;   // pseudorange error (0 for LOS; meaningless when blocked)
+  double cn0_dbhz = 0;  // modelled C/N0 of the tracked signal (NaN unless signals = cn0)
+  const char* reason = "";  // why not used: blocked, below mask, below C/N0 mask, ...
+};
+
+struct CellPrediction {
+  bool fix = false;         // a fix the receiver reports (solved, and within the PDOP mask)
+  std::string reason;       // why not, when !fix
+  double error_h_m = 0;     // horizontal error with the open-sky floor (what the map stores)
+  double fix_error_h_m = 0; // the least-squares fix's horizontal error alone
+  Eigen::Vector3d error_enu{0, 0, 0};  // fix - truth, ENU
+  double hdop = 0, pdop = 0;
+  int n_used = 0;
+  int raim_excluded = 0;
+  bool raim_alarm = false;
+};
+
+class EpochModel {
+ public:
+  EpochModel(const receiver::ReceiverSettings& settings,
+             const receiver::MultipathEnvelope& envelope, const EpochSatellites& satellites);
+
+  std::size_t satellites() const { return weight_.size(); }
+
+  // Per-cell working storage (one per thread), so a prediction allocates nothing.
+  struct Scratch {
+    std::vector<std::uint8_t> used;
+    std::vector<double> error;
+  };
+
+  // The prediction at a cell whose satellite s has ray class cls[s * stride] and reflection
+  // extra path extra_m[s * stride] (the ray tracer's layout: stride = cells of the layer).
+  // With `outcomes` (one per satellite), each signal's fate is written there.
+  CellPrediction predict(const raytrace::SignalClass* cls, const float* extra_m,
+                         std::size_t stride, Scratch& scratch,
+                         SatelliteOutcome* outcomes = nullptr) const;
+
+ private:
+  const receiver::ReceiverSettings settings_;
+  const receiver::MultipathEnvelope& envelope_;
+  receiver::LinearFixer fixer_;
+  std::vector<double> weight_, cn0_direct_, cn0_reflected_;
+  std::vector<std::uint8_t> above_mask_, direct_ok_, reflected_ok_;
+};
+
+}  // namespace canyon::predict

@@ -1,0 +1,150 @@
+#pragma once
+// One receiver configuration: every setting of the modelled receiver, typed, with one table of
+// fields (name, flag, range or choices) that every source is parsed and range-checked against:
+// map jobs' [receiver] tables, receiver-profile files and command-line flags. A profile gives
+// defaults, a job's keys or a command's flags override them (resolve_settings()).
+//
+// The unit fingerprint of the map stage digests every field through the same table
+// (add_to_digest), so a new field cannot be left out of it: a test enumerates the struct's
+// members and fails if the table misses one.
+
+#include <functional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/position_fix.hpp"
+
+namespace canyon {
+class Sha256;
+}
+
+namespace canyon::receiver {
+
+enum class SignalTreatment {
+  UseAll,   // every received signal above the mask (the paper)
+  Cn0Mask,  // drop signals whose modelled C/N0 is below a mask (weak reflected-only signals)
+  Raim,     // residual test; exclude the worst outlier while the fix fails it
+};
+SignalTreatment signal_treatment_from_string(const std::string& name);  // use_all|cn0|raim
+const char* to_string(SignalTreatment t);
+const char* to_string(EnvelopeBound b);  // inphase | outphase
+
+// C/N0 of a received signal:
+//   zenith_dbhz - horizon_loss_db (1 - sin el) - 20 log10(range / 20,200 km)
+//   - attenuation_db (reflection-only signals, NLOS)
+// i.e. the open-sky zenith value, an antenna pattern falling linearly in (1 - sin el) to
+// `horizon_loss_db` at the horizon, free-space loss relative to a GPS satellite at zenith, and
+// the reflection loss. A MULTIPATH signal is tracked on its direct component: no reflection loss.
+struct Cn0Model {
+  double zenith_dbhz = 45;
+  double horizon_loss_db = 10;
+  double mask_dbhz = 0;  // signals below are not used
+};
+double signal_cn0_dbhz(const Cn0Model& model, double elevation_rad, double range_m,
+                       bool reflection_only, double attenuation_db);
+
+struct RaimOptions {
+  double sigma_m = 3.0;       // 1-sigma pseudorange error of a healthy signal
+  double false_alarm = 1e-3;  // probability the test fails on healthy signals
+};
+
+// Flat on purpose (scalars and enums only): the field table covers each member, and a test
+// counts the members.
+struct ReceiverSettings {
+  // Correlator and front end: the multipath error envelope.
+  Correlator correlator = Correlator::Strobe;
+  double spacing_chips = 0.2;
+  double attenuation_db = 6.0;  // reflection power below the direct signal
+  double bandwidth_mhz = 0.0;   // two-sided; 0 = infinite
+  EnvelopeBound envelope_bound = EnvelopeBound::InPhase;
+  // Which signals are used, and how they are weighted.
+  double mask_deg = 10.0;
+  SignalTreatment signals = SignalTreatment::UseAll;
+  bool exclude_nlos = false;       // drop NLOS signals whatever their C/N0
+  bool elevation_weights = false;  // weights sin^2(el); else 1 (the paper)
+  double cn0_zenith_dbhz = 45, cn0_horizon_loss_db = 10, cn0_mask_dbhz = 0;
+  double raim_sigma_m = 3, raim_false_alarm = 1e-3;
+  // The fix.
+  ClockMode clock_mode = ClockMode::Estimated;
+  // Receivers withhold fixes of poor geometry (u-blox M8: PDOP mask 25 by default); such
+  // epochs count as no fix. 0 = report every fix.
+  double max_pdop = 25.0;
+  double error_floor_m = 0;  // open-sky horizontal error, root-sum-square with the prediction
+
+  ReceiverConfig correlator_config() const;
+  Cn0Model cn0() const { return {cn0_zenith_dbhz, cn0_horizon_loss_db, cn0_mask_dbhz}; }
+  RaimOptions raim() const { return {raim_sigma_m, raim_false_alarm}; }
+};
+
+// One setting: its key in TOML (jobs and profiles), its command-line flag, and what it accepts.
+struct SettingField {
+  enum class Kind { Number, Choice, Switch };
+  std::string key;   // e.g. spacing_chips
+  std::string flag;  // e.g. --spacing; empty: no flag
+  std::string help;
+  Kind kind = Kind::Number;
+  double lo = 0, hi = 0;  // Number: accepted range
+  bool lo_open = false;   // Number: lo itself excluded
+  std::vector<std::string> choices;  // Choice: names; the value is the index
+  bool envelope = false;  // part of the correlator/front-end group (canyon envelope's flags)
+  // The value as a number (Choice: the index; Switch: 0 or 1), and its setter.
+  std::function<double(const ReceiverSettings&)> get;
+  std::function<void(ReceiverSettings&, double)> set;
+
+  std::string range_text() const;  // "in [0.01, 1]", "one of el, strobe", "true or false"
+  std::string value_text(const ReceiverSettings& s) const;  // as it would be written in TOML
+};
+const std::vector<SettingField>& receiver_fields();
+const SettingField* find_field(const std::string& key);
+const SettingField* find_field_by_flag(const std::string& flag);
+
+// A value given for a setting: from TOML a number, a boolean or a string; from the command
+// line always text (parsed by the field's kind).
+struct SettingValue {
+  std::string key;
+  std::variant<double, bool, std::string> value;
+  long line = 0;  // where it was written (0 = not tied to a line)
+  bool from_text = false;
+};
+
+// Applies `values` to `settings` in order. Throws InputError(file, value.line,
+// label(key) + ": problem") for an unknown key, a wrong type or a value out of range.
+void apply_settings(ReceiverSettings& settings, const std::vector<SettingValue>& values,
+                    const std::string& file,
+                    const std::function<std::string(const std::string& key)>& label);
+
+// Every field, by its key and value, into a digest (the map stage's unit fingerprint).
+void add_to_digest(Sha256& digest, const ReceiverSettings& settings);
+
+// Named receiver profiles (datasets/receiver_profiles.toml is the built-in set, compiled in;
+// format: schemas/receiver_profiles.md). A profile sets any of the fields above.
+struct ReceiverProfile {
+  std::string name, description;
+  ReceiverSettings settings;
+};
+
+// Throws InputError naming `source`, the line, the profile and the key.
+std::vector<ReceiverProfile> read_profiles(const std::string& toml_text, const std::string& source);
+// Reads a profiles file; throws InputError naming it.
+std::vector<ReceiverProfile> read_profiles_file(const std::string& path);
+const std::vector<ReceiverProfile>& builtin_profiles();  // paper, ublox-m8t, smartphone
+// Throws std::invalid_argument listing the known names.
+const ReceiverProfile& find_profile(const std::vector<ReceiverProfile>& profiles,
+                                    const std::string& name);
+
+// The settings of `profile` (empty: the defaults, i.e. the paper's receiver) from the built-in
+// set or `profiles` when given, with `overrides` applied on top. Throws what find_profile and
+// apply_settings throw.
+ReceiverSettings resolve_settings(const std::string& profile,
+                                  const std::vector<ReceiverProfile>* profiles,
+                                  const std::vector<SettingValue>& overrides,
+                                  const std::string& file,
+                                  const std::function<std::string(const std::string&)>& label);
+
+// The predicted (multipath/NLOS) horizontal error combined with the open-sky floor:
+// sqrt(e^2 + floor^2). Independent error sources add in quadrature; with floor 0 it is e.
+double with_error_floor(double error_m, double floor_m);
+
+}  // namespace canyon::receiver

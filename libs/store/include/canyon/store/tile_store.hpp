@@ -1,0 +1,133 @@
+#pragma once
+// The tile store: one folder of rasters, mosaics and an index. TileStore is the only code that
+// knows the folder's file names (store_paths.hpp) and changes files in it: it writes units,
+// publishes slots (VRT mosaics of one version each), prunes, merges shard fragments, verifies
+// checksums and clears what an interrupted run left. Stages call it; they never build a path.
+//
+// Access: a reader (open) works on an existing store and never writes it; a writer
+// (open_writer) creates the store if needed; a shard writer keeps its rows in its own fragment
+// index and reads the main index only as an immutable snapshot, until `canyon store merge`.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "canyon/store/raster_io.hpp"
+#include "canyon/store/store_index.hpp"
+
+namespace canyon::store {
+
+struct Shard {
+  int index = 0, count = 1;  // 0-based index of `count`
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+class TileStore;
+
+// What a store shows people beside its data: a style file next to each stable mosaic and a
+// project opening every published layer. The pipeline provides them (QGIS); the store decides
+// where they go and when they are rewritten.
+class StoreDecorations {
+ public:
+  virtual ~StoreDecorations() = default;
+  // Text of the style of `variable`'s mosaics (QGIS applies <name>.qml beside <name>.vrt);
+  // empty: none.
+  virtual std::string mosaic_style(const std::string& variable) const = 0;
+  // The project file's text for the store as it is now.
+  virtual std::string project(const TileStore& store) const = 0;
+};
+
+// One unit's rasters, as computed: Float32 bands (nodata where no value) and a byte mask.
+struct UnitData {
+  RasterGrid grid;
+  std::vector<FloatBand> bands;  // band order of the values file
+  float nodata = -9999.0f;
+  std::string mask_name = "mask";
+  const unsigned char* mask = nullptr;
+  std::vector<std::string> mask_bits;  // meaning of bit 0, 1, ...
+};
+
+class TileStore {
+ public:
+  // A reader of an existing store: throws std::runtime_error "DIR: not a canyon store (no
+  // index.gpkg)" when there is none.
+  static TileStore open(const std::string& dir);
+  // The writer of a store (created if missing, unless `create` is false: then a missing store
+  // is refused as by open()), or with `shard` one shard of an array job.
+  static TileStore open_writer(const std::string& dir, std::optional<Shard> shard = std::nullopt,
+                               bool create = true);
+  ~TileStore();
+  TileStore(TileStore&&) noexcept;
+  TileStore& operator=(TileStore&&) noexcept;
+
+  const std::string& dir() const;  // absolute, normalised
+  const std::optional<Shard>& shard() const;
+  StoreIndex& index();  // this handle's index: the store's, or the shard's fragment
+  const StoreIndex& index() const;
+  // Shards: the main index as an immutable snapshot, if the store has one.
+  const StoreIndex* main_index() const;
+
+  void set_decorations(std::shared_ptr<const StoreDecorations> decorations);
+
+  // The grid the store is for: recorded the first time, afterwards it must be the same (also
+  // the main index's, for a shard). Throws std::invalid_argument describing both.
+  void define_grid(const GridDefinition& grid, const std::vector<TileDef>& tiles);
+
+  // Paths, relative to the store unless said otherwise.
+  std::string absolute(const std::string& relative) const;
+  std::string index_file() const;    // absolute path of this handle's index
+  std::string project_file() const;  // absolute
+  static std::string stable_mosaic(const std::string& versioned_mosaic);
+  // `path` (absolute or relative to the working directory) as a project would refer to it
+  // from the store folder: "./in/store" or "../outside", or absolute when on another root.
+  std::string relative_to_store(const std::string& path) const;
+
+  // Writes a unit's rasters (atomically, under names carrying `row.fingerprint`), then its
+  // index row with their checksums and band statistics (`row` gives key, run and timings;
+  // `variables` name the bands: values-file bands in order, then the mask). Returns the row.
+  UnitRow write_unit(UnitRow row, const UnitData& data, const std::vector<VariableDef>& variables);
+  // A unit row with `fingerprint` (this index, then a shard's main index) whose files are all
+  // in place, checksums re-checked when `verify`; otherwise nullopt and, in `why`, what is
+  // wrong with a row that has the fingerprint.
+  std::optional<UnitRow> reusable_unit(const UnitKey& key, const std::string& fingerprint,
+                                       bool verify, std::string& why) const;
+
+  // Removes the store's own unfinished files (`*.part`) left by an interrupted run.
+  std::size_t remove_stray_parts() const;
+  // Publishes every complete slot (a VRT mosaic per height and variable, styles, the project);
+  // returns slots published.
+  long publish_complete_slots(long run_id);
+  // Rewrites the project file (when decorations are set and the grid is defined).
+  void write_project() const;
+
+  struct Pruned {
+    std::vector<std::string> slots;
+    std::size_t files = 0;
+  };
+  std::vector<std::string> slots_ending_before(const std::string& cutoff_utc) const;
+  Pruned prune_before(const std::string& cutoff_utc);
+
+  struct Merged {
+    std::vector<std::pair<std::string, long>> fragments;  // path, units merged
+    long units = 0, published = 0;
+  };
+  // Merges every shard fragment into the index, publishes, then removes the fragments. Throws
+  // std::runtime_error when there is none.
+  Merged merge_fragments();
+
+  struct Verified {
+    std::string integrity;  // "ok" when sound
+    long files = 0;
+    std::vector<std::pair<std::string, std::string>> problems;  // absolute path, what
+  };
+  Verified verify() const;
+
+ private:
+  TileStore();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace canyon::store

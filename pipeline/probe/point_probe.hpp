@@ -1,0 +1,74 @@
+#pragma once
+// The probe stage (`canyon probe`): one receiver point at one instant, every satellite above the
+// horizon traced against the city (direct path, blocking building, shortest wall reflection),
+// and the receiver's fix there by the same per-cell model the map stage applies to every cell
+// (libs/predict), seen from the point itself.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/city/contact_points.hpp"
+#include "canyon/geo/ellipsoid.hpp"
+#include "canyon/geo/time.hpp"
+#include "canyon/predict/epoch_model.hpp"
+#include "canyon/raytrace/scene.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
+
+namespace canyon::probe {
+
+struct ProbeRequest {
+  std::vector<std::string> buildings;
+  city::LoadOptions load;
+  std::vector<std::string> navigation;
+  geo::GpsTime time;
+  // Latitude, longitude and height: above the ellipsoid, or with `agl` above the model's ground.
+  geo::Geodetic at;
+  bool agl = false;
+  double ground_height_m = 0;  // ellipsoidal height of the model's ground datum
+  bool reference_engine = false;
+  receiver::ReceiverSettings receiver;
+  city::ContactMethod contact_method = city::ContactMethod::ExactWalls;
+};
+
+struct ProbeReflection {
+  std::string building;
+  int edge = 0;
+  geo::Geodetic point;
+  double extra_path_m = 0;
+};
+
+struct ProbeSatellite {
+  std::string sat;
+  double az_deg = 0, el_deg = 0;
+  raytrace::SignalClass cls = raytrace::SignalClass::BLOCKED;
+  std::optional<std::string> blocked_by;  // a building blocking the direct path
+  std::optional<ProbeReflection> reflection;
+  predict::SatelliteOutcome outcome;
+};
+
+struct ProbeResult {
+  geo::Geodetic receiver;  // where it was evaluated
+  double h_agl = 0;        // above the model's ground datum
+  double x = 0, y = 0;     // in the model's CRS
+  std::string crs, time_utc, engine;
+  std::vector<ProbeSatellite> satellites;
+  predict::CellPrediction prediction;
+  std::optional<geo::Geodetic> fix_position;  // truth + the fix error, when there is a fix
+  double error_3d_m = 0;
+  // Buildings standing at the receiver's height whose walls lie within the fix's horizontal
+  // error (with the floor): what the map's `cp` holds for one epoch.
+  std::optional<int> contact_points;
+};
+
+// The point is inside a building at its height: nothing to trace.
+struct InsideBuilding : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws InputError for unreadable inputs and InsideBuilding.
+ProbeResult probe_point(const ProbeRequest& request);
+
+}  // namespace canyon::probe

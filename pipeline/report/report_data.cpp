@@ -1,0 +1,214 @@
+#include "report_data.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/geo/crs.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+#include "canyon/receiver/envelope.hpp"
+#include "canyon/store/tile_store.hpp"
+#include "job_file.hpp"
+
+namespace canyon::report {
+namespace {
+namespace fs = std::filesystem;
+
+std::string system_colour(char letter) {
+  switch (letter) {
+    case 'G':
+      return "#1f77b4";
+    case 'R':
+      return "#d62728";
+    case 'E':
+      return "#2ca02c";
+    case 'C':
+      return "#ff7f0e";
+    case 'J':
+      return "#9467bd";
+    case 'I':
+      return "#8c564b";
+    default:
+      return "#7f7f7f";
+  }
+}
+
+PlanSection read_plan(const std::string& dir) {
+  PlanSection p;
+  p.rows = read_metrics_csv((fs::path(dir) / "metrics.csv").string());
+  p.routes = read_routes_geojson((fs::path(dir) / "routes.geojson").string());
+  std::set<std::string> failed;
+  for (const auto& r : p.rows) {
+    if (std::find(p.ids.begin(), p.ids.end(), r.id) == p.ids.end()) p.ids.push_back(r.id);
+    if (r.status != "ok") failed.insert(r.id);
+  }
+  p.failed_requests = static_cast<long>(failed.size());
+  for (const std::string planner : {"proposed", "conventional", "potential"}) {
+    PlannerMeans m;
+    m.planner = planner;
+    double e = 0;
+    for (const auto& r : p.rows) {
+      if (r.planner != planner || !r.chosen || r.status != "ok") continue;
+      ++m.requests;
+      m.distance_m += r.distance_m;
+      m.cp += r.mean_cp;
+      if (std::isfinite(r.mean_error_m)) e += r.mean_error_m, ++m.with_error;
+    }
+    if (!m.requests) continue;
+    m.distance_m /= m.requests;
+    m.cp /= m.requests;
+    if (m.with_error) m.error_m = e / m.with_error;
+    p.table3.push_back(m);
+  }
+  return p;
+}
+
+// The published slot the report is about: --slot, else the routes' slot, else the first.
+store::SlotState choose_slot(const store::StoreIndex& index, const ReportOptions& o,
+                             const std::optional<PlanSection>& plan) {
+  const std::string routes_slot =
+      plan && !plan->routes.empty() ? plan->routes.front().slot : std::string();
+  for (const auto& st : index.slot_states()) {
+    if (!st.published_version) continue;
+    const bool wanted =
+        !o.slot.empty()
+            ? (st.slot.id == o.slot || (st.slot.start_utc <= o.slot && o.slot < st.slot.end_utc))
+            : (!routes_slot.empty() ? st.slot.id == routes_slot : true);
+    if (wanted) return st;
+  }
+  throw std::runtime_error(o.store_dir + ": no published slot" +
+                           (o.slot.empty() ? std::string() : " matching '" + o.slot + "'") +
+                           (routes_slot.empty() ? ""
+                                                : " (the routes were planned on slot " +
+                                                      routes_slot + ")"));
+}
+
+std::vector<MapFootprint> footprints_in(const city::CityModel& model,
+                                        const planner::SlotLayers& layers) {
+  const int cols = layers.layers.empty() ? 0 : layers.layers.front().grid.width;
+  const int rows = layers.layers.empty() ? 0 : layers.layers.front().grid.height;
+  const double x0 = layers.left, x1 = layers.left + cols * layers.pixel;
+  const double y1 = layers.top, y0 = layers.top - rows * layers.pixel;
+  std::vector<MapFootprint> out;
+  for (const auto& b : model.buildings) {
+    double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
+    for (const auto& p : b.footprint.outer) {
+      bx0 = std::min(bx0, p.x), bx1 = std::max(bx1, p.x);
+      by0 = std::min(by0, p.y), by1 = std::max(by1, p.y);
+    }
+    if (bx1 < x0 || bx0 > x1 || by1 < y0 || by0 > y1) continue;
+    MapFootprint f;
+    auto add = [&](const city::Ring& ring) {
+      std::vector<XY> r;
+      for (const auto& p : ring) r.push_back({p.x, p.y});
+      f.rings.push_back(std::move(r));
+    };
+    add(b.footprint.outer);
+    for (const auto& hole : b.footprint.holes) add(hole);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+ReceiverSection receiver_section(const job::Job& job, const store::SlotState& slot) {
+  ReceiverSection r;
+  const receiver::MultipathEnvelope env(job.receiver.correlator_config());
+  r.correlator = receiver::to_string(job.receiver.correlator);
+  r.spacing_chips = job.receiver.spacing_chips;
+  r.attenuation_db = job.receiver.attenuation_db;
+  r.in_phase = {"in phase (upper bound)", "#d73027", {}, {}, false};
+  r.out_of_phase = {"out of phase", "#1f3fff", {}, {}, true};
+  for (std::size_t i = 0; i < env.in_phase_chips().size(); i += 5) {
+    const double delay_m = static_cast<double>(i) * env.step_chips() * receiver::kChipLengthM;
+    r.in_phase.x.push_back(delay_m);
+    r.in_phase.y.push_back(env.in_phase_chips()[i] * receiver::kChipLengthM);
+    r.out_of_phase.x.push_back(delay_m);
+    r.out_of_phase.y.push_back(env.out_of_phase_chips()[i] * receiver::kChipLengthM);
+  }
+  gnss::NavigationSet nav;
+  const geo::GpsTime t = geo::parse_iso8601(slot.slot.start_utc);
+  for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, t);
+  nav.finalize();
+  const job::WorkingArea area = job::working_area(job);
+  gnss::SkyQuery q;
+  q.time = t;
+  q.observer = geo::Geodetic::from_degrees(area.centre_lat, area.centre_lon, 0);
+  q.mask_deg = 0;
+  q.explain_unavailable = false;
+  r.mask_deg = job.receiver.mask_deg;
+  for (const auto& s : gnss::compute_sky(nav, q).satellites) {
+    if (!s.look) continue;
+    const std::string sid = s.sat.to_string();
+    const double el = s.look->elevation_rad * 180 / M_PI;
+    if (el >= r.mask_deg) ++r.above_mask, ++r.per_system[sid[0]];
+    r.sky.push_back({sid, s.look->azimuth_rad * 180 / M_PI, el, system_colour(sid[0])});
+  }
+  return r;
+}
+
+// The job: buildings, receiver and navigation. Optional: the store is readable without it.
+void add_job_parts(ReportData& d, const ReportOptions& o, Reporter& reporter) {
+  std::string job_path = o.job_path;
+  if (job_path.empty() && !d.runs.empty()) job_path = d.runs.back().info.job_path;
+  if (job_path.empty() || !fs::exists(job_path)) {
+    d.notes.push_back("No job file (" +
+                      (job_path.empty() ? std::string("none recorded") : job_path + " is gone") +
+                      "): buildings, receiver envelope and sky plot are left out. Pass --job.");
+    return;
+  }
+  reporter.info("job " + job_path + ": loading buildings and navigation");
+  const job::Job job = job::read_job(job_path);
+  if (job::store_grid(job).key() != d.grid.key()) {
+    d.notes.push_back("The job " + job_path +
+                      " no longer describes this store's grid: buildings, receiver envelope and "
+                      "sky plot are left out.");
+    return;
+  }
+  city::LoadOptions load;
+  load.height_attribute = job.height_attribute;
+  load.target_crs = job::working_area(job).crs;
+  d.footprints = footprints_in(city::load_city(job.building_files, load), d.layers);
+  d.receiver = receiver_section(job, d.slot);
+}
+
+}  // namespace
+
+ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
+  const store::TileStore store = store::TileStore::open(o.store_dir);
+  const store::StoreIndex& index = store.index();
+  ReportData d;
+  d.store_dir = store.dir();
+  d.grid = index.grid();
+  d.runs = index.runs();
+  d.heights = index.heights();
+  // Plan outputs first: they name the slot their routes were planned on.
+  if (!o.plan_dir.empty()) d.plan = read_plan(o.plan_dir);
+  d.slot = choose_slot(index, o, d.plan);
+  reporter.info("slot " + d.slot.slot.id + ": reading the layers");
+  d.layers = planner::load_slot_layers(o.store_dir, d.slot.slot.start_utc, planner::LayerOptions{});
+  add_job_parts(d, o, reporter);
+  if (d.plan && !d.plan->routes.empty()) {
+    const geo::CoordinateTransform to_store(geo::Crs::wgs84(),
+                                            geo::Crs::from_user_input(d.layers.crs_wkt));
+    for (const auto& r : d.plan->routes) {
+      if (r.slot != d.slot.slot.id) continue;
+      RouteXY rx{&r, {}};
+      for (std::size_t k = 0; k < r.lon.size(); ++k) {
+        const geo::XY p = to_store.apply({r.lon[k], r.lat[k]});
+        rx.xy.push_back({p.x, p.y});
+      }
+      d.planners_seen.insert(r.planner);
+      d.routes.push_back(std::move(rx));
+    }
+  }
+  for (const auto& u : index.expected_unit_rows(d.slot.slot.id)) {
+    d.unit_compute_s += u.compute_s;
+    d.unit_cells += u.cells;
+    ++d.units;
+  }
+  return d;
+}
+
+}  // namespace canyon::report

@@ -1,0 +1,77 @@
+#pragma once
+// What the HTML report shows, gathered as typed data from the store, the plan outputs and the
+// job (report_data.cpp) before anything is drawn or written (report_html.cpp).
+
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "canyon/core/reporter.hpp"
+#include "canyon/store/store_index.hpp"
+#include "map_image.hpp"
+#include "plan_outputs.hpp"
+#include "report_builder.hpp"
+#include "slot_layers.hpp"
+#include "svg_plot.hpp"
+
+namespace canyon::report {
+
+// A route of the plan in the store's CRS.
+struct RouteXY {
+  const PlannedRoute* route = nullptr;
+  std::vector<XY> xy;
+};
+
+// Table 3: means over the requests of each planner's chosen route.
+struct PlannerMeans {
+  std::string planner;
+  int requests = 0, with_error = 0;
+  double distance_m = 0, error_m = NAN, cp = 0;
+};
+
+struct PlanSection {
+  std::vector<MetricsRow> rows;
+  std::vector<PlannedRoute> routes;
+  std::vector<std::string> ids;  // requests, in the order of metrics.csv
+  std::vector<PlannerMeans> table3;
+  long failed_requests = 0;  // with a failed planner or height
+};
+
+struct ReceiverSection {
+  std::string correlator;
+  double spacing_chips = 0, attenuation_db = 0;
+  Series in_phase, out_of_phase;  // the envelope in metres against the extra path
+  std::vector<SkyPoint> sky;
+  double mask_deg = 0;
+  int above_mask = 0;
+  std::map<char, int> per_system;
+};
+
+struct RunFacts {
+  std::vector<std::pair<std::string, std::string>> rows;  // label, HTML value
+};
+
+struct ReportData {
+  std::string store_dir;  // absolute
+  store::GridDefinition grid;
+  std::vector<store::HeightDef> heights;
+  store::SlotState slot;
+  planner::SlotLayers layers;
+  std::vector<MapFootprint> footprints;  // inside the mapped extent (needs the job)
+  std::optional<PlanSection> plan;
+  std::vector<RouteXY> routes;  // the plan's routes on this slot
+  std::set<std::string> planners_seen;
+  std::optional<ReceiverSection> receiver;  // needs the job
+  std::vector<store::RunRecord> runs;
+  double unit_compute_s = 0;
+  long unit_cells = 0, units = 0;
+  std::vector<std::string> notes;  // parts left out and why
+};
+
+// Throws std::runtime_error / InputError naming the file at fault.
+ReportData gather_report(const ReportOptions& options, Reporter& reporter);
+
+}  // namespace canyon::report
