@@ -38,9 +38,9 @@ target_link_libraries(canyon_probe PUBLIC canyon::predict canyon::city canyon::g
 canyon_warnings(canyon_probe)
 
 # The plan stage: manifests -> routes over a store's published slots.
-add_library(canyon_planner STATIC plan/slot_layers.cpp plan/manifest.cpp plan/route_planner.cpp
-                                   plan/departure_window.cpp plan/plan_writer.cpp
-                                   plan/json_document.cpp)
+add_library(canyon_planner STATIC plan/planner_kind.cpp plan/slot_layers.cpp plan/manifest.cpp
+                                   plan/route_planner.cpp plan/departure_window.cpp
+                                   plan/plan_writer.cpp plan/plan_batch.cpp plan/json_document.cpp)
 target_include_directories(canyon_planner PUBLIC plan)
 target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core
                                             OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

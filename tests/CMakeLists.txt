@@ -47,6 +47,9 @@ target_include_directories(raytrace_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/ra
 # End-to-end checks of the CLI: exit codes, messages, output columns.
 add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+# The exit-status convention, every subcommand (README, "Exit status").
+add_test(NAME cli.exit_status COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_status_test.sh"
+                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 add_test(NAME cli.city_probe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/city_probe_cli_test.sh"
                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
@@ -54,9 +57,12 @@ canyon_test(city_tests
   SOURCES city/contact_points_test.cpp
   DEPS canyon::city)
 
+find_package(SQLite3 REQUIRED)
 canyon_test(store_tests
-  SOURCES store/store_test.cpp
-  DEPS canyon::store canyon::core GDAL::GDAL)
+  SOURCES store/store_test.cpp store/table_schema_test.cpp
+  DEPS canyon::store canyon::core GDAL::GDAL SQLite::SQLite3)
+# The table declarations are internal to libs/store: their test reads the private headers.
+target_include_directories(store_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/store/src")
 
 canyon_test(plan_tests
   SOURCES plan/search_test.cpp plan/smoothing_test.cpp plan/search3d_test.cpp
@@ -92,6 +98,11 @@ set_tests_properties(fixture.demo PROPERTIES FIXTURES_SETUP demo TIMEOUT 900)
 add_test(NAME cli.plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.sh"
                                "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
 set_tests_properties(cli.plan PROPERTIES FIXTURES_REQUIRED demo)
+# canyon probe at cell centres of the demo store equals the map's cells (one per-cell model).
+add_test(NAME cli.probe_equals_map
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_equals_map_test.sh"
+                 "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+set_tests_properties(cli.probe_equals_map PROPERTIES FIXTURES_REQUIRED demo)
 # The HTML report of the demo, opened in headless Chromium (skipped only without Chromium).
 add_test(NAME cli.report COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_cli_test.sh"
                                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")

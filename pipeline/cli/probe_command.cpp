@@ -44,7 +44,8 @@ Json satellite_json(const probe::ProbeSatellite& s, bool with_cn0) {
     j["reflection"] = {
         {"building", r.building},
         {"edge", r.edge},
-        {"point", {{"lat", r.point.lat_deg()}, {"lon", r.point.lon_deg()}, {"h", r.point.height_m}}},
+        {"point",
+         {{"lat", r.point.lat_deg()}, {"lon", r.point.lon_deg()}, {"h", r.point.height_m}}},
         {"extra_path_m", r.extra_path_m}};
   } else {
     j["reflection"] = nullptr;
@@ -91,7 +92,8 @@ Json fix_json(const probe::ProbeResult& r, const receiver::ReceiverSettings& rx,
   return fj;
 }
 
-void print_table(const probe::ProbeResult& r, const Json& sats, const receiver::ReceiverSettings& rx) {
+void print_table(const probe::ProbeResult& r, const Json& sats,
+                 const receiver::ReceiverSettings& rx) {
   std::printf("receiver %.7f, %.7f, h %.2f m (%.2f m above ground), %s, engine %s\n",
               r.receiver.lat_deg(), r.receiver.lon_deg(), r.receiver.height_m, r.h_agl,
               r.time_utc.c_str(), r.engine.c_str());
@@ -160,10 +162,14 @@ int run_probe(const ProbeFlags& f) {
   for (const auto& s : r.satellites) sats.push_back(satellite_json(s, cn0));
   if (f.format == "json") {
     Json out;
-    out["receiver"] = {{"lat", r.receiver.lat_deg()}, {"lon", r.receiver.lon_deg()},
-                       {"h", r.receiver.height_m},    {"h_agl", r.h_agl},
-                       {"x", r.x},                    {"y", r.y},
-                       {"crs", r.crs},                {"time_utc", r.time_utc},
+    out["receiver"] = {{"lat", r.receiver.lat_deg()},
+                       {"lon", r.receiver.lon_deg()},
+                       {"h", r.receiver.height_m},
+                       {"h_agl", r.h_agl},
+                       {"x", r.x},
+                       {"y", r.y},
+                       {"crs", r.crs},
+                       {"time_utc", r.time_utc},
                        {"engine", r.engine}};
     out["satellites"] = sats;
     out["fix"] = fix_json(r, q.receiver, f.receiver.profile);
@@ -198,7 +204,8 @@ void register_probe(CLI::App& app, int& result) {
   c->add_option("--engine", f->engine, "Ray-tracing engine")
       ->check(CLI::IsMember({"fast", "reference"}));
   c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"table", "json"}));
-  c->footer("Exit status: 0 done, 1 bad input (a file, or a point inside a building), 2 bad usage.");
+  c->footer(
+      "Exit status: 0 done, 1 bad input (a file, or a point inside a building), 2 bad usage.");
   c->callback([f, &result] { result = run_probe(*f); });
 }
 

@@ -37,7 +37,8 @@ void add_receiver_flags(CLI::App& c, ReceiverFlags& flags, bool envelope_only, b
   }
   if (profile) {
     std::string names;
-    for (const auto& p : receiver::builtin_profiles()) names += (names.empty() ? "" : ", ") + p.name;
+    for (const auto& p : receiver::builtin_profiles())
+      names += (names.empty() ? "" : ", ") + p.name;
     c.add_option("--receiver-profile", flags.profile,
                  "Named receiver profile (" + names +
                      "; datasets/receiver_profiles.toml): every receiver setting; flags given "

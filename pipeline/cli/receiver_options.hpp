@@ -15,9 +15,9 @@ class App;
 namespace canyon::cli {
 
 struct ReceiverFlags {
-  std::string profile;                       // --receiver-profile; empty: the paper's receiver
-  std::map<std::string, std::string> text;   // field key -> the flag's text
-  std::map<std::string, bool> switches;      // field key -> a switch flag
+  std::string profile;                      // --receiver-profile; empty: the paper's receiver
+  std::map<std::string, std::string> text;  // field key -> the flag's text
+  std::map<std::string, bool> switches;     // field key -> a switch flag
   const CLI::App* command = nullptr;
 
   // The profile's settings with the flags given applied. Throws InputError ("command line") for
@@ -27,7 +27,6 @@ struct ReceiverFlags {
 
 // `envelope_only`: only the correlator and front-end flags (canyon envelope); `profile`: offer
 // --receiver-profile.
-void add_receiver_flags(CLI::App& command, ReceiverFlags& flags, bool envelope_only,
-                        bool profile);
+void add_receiver_flags(CLI::App& command, ReceiverFlags& flags, bool envelope_only, bool profile);
 
 }  // namespace canyon::cli

@@ -159,8 +159,8 @@ int run_sample(const SampleFlags& f) {
             char value[32] = "";
             if (s.status == store::RasterSampler::Status::Value)
               std::snprintf(value, sizeof value, "%.4f", s.value);
-            std::printf("%s,%.7f,%.7f,%s,%g,%s,%s,%s\n", csv::field(points[i].id).c_str(), ll.y, ll.x,
-                        slot.slot.id.c_str(), h.height_m, v, value, status);
+            std::printf("%s,%.7f,%.7f,%s,%g,%s,%s,%s\n", csv::field(points[i].id).c_str(), ll.y,
+                        ll.x, slot.slot.id.c_str(), h.height_m, v, value, status);
           } else {
             json.push_back({{"id", points[i].id},
                             {"lat", ll.y},

@@ -177,8 +177,7 @@ void register_sky(CLI::App& app, int& result) {
   sky->add_option("--nav", options->nav_files,
                   "Navigation file: RINEX 2/3 nav (gzip ok), YUMA or SEM almanac; repeatable. "
                   "The format is detected from the content")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   sky->add_option("--time", options->time,
                   "Instant, ISO 8601 with a scale: 2026-04-27T12:00:00Z (UTC), "
                   "'2026-04-27T12:00:00 GPST', or an offset like +08:00")

@@ -63,8 +63,8 @@ bool StderrReporter::progress(const ProgressUpdate& u) {
     constexpr int kWidth = 30;
     std::string bar(static_cast<std::size_t>(frac * kWidth), '#');
     bar.resize(kWidth, '.');
-    std::fprintf(stderr, "\r%s [%s] %3.0f%% %s, ETA %s   %s", step.c_str(), bar.c_str(),
-                 100 * frac, detail.c_str(), eta_text, u.last ? "\n" : "");
+    std::fprintf(stderr, "\r%s [%s] %3.0f%% %s, ETA %s   %s", step.c_str(), bar.c_str(), 100 * frac,
+                 detail.c_str(), eta_text, u.last ? "\n" : "");
     drawn_ = !u.last;
   } else {
     std::fprintf(stderr, "%s: %3.0f%% %s, %.0f s elapsed, ETA %s\n", step.c_str(), 100 * frac,

@@ -108,37 +108,37 @@ int run_merge(const std::string& dir) {
 void register_store(CLI::App& app, int& result) {
   CLI::App* st = app.add_subcommand("store", "Inspect and maintain a tile store");
   st->require_subcommand(1);
-  auto dir = std::make_shared<std::string>();
-  auto older = std::make_shared<std::string>();
-  auto dry = std::make_shared<bool>(false);
-  const auto guarded = [&result](auto fn) {
-    return [fn, &result] {
+  st->footer(
+      "Exit status: 0 done, 1 bad input (not a store, a bad age, problems found), 2 bad usage.");
+  struct Flags {
+    std::string dir, older;
+    bool dry = false;
+  };
+  auto f = std::make_shared<Flags>();
+  // Each maintenance command takes the store directory and reports errors the same way.
+  const auto command = [&](const char* name, const char* help, auto run) {
+    CLI::App* c = st->add_subcommand(name, help);
+    c->add_option("STORE", f->dir, "Store directory")->required();
+    c->callback([f, run, &result] {
       try {
-        result = fn();
+        result = run(*f);
       } catch (const std::exception& e) {
         std::cerr << "canyon store: error: " << e.what() << '\n';
         result = kExitBadInput;
       }
-    };
+    });
+    return c;
   };
-  CLI::App* info = st->add_subcommand("info", "Slots, their units and publication");
-  info->add_option("STORE", *dir, "Store directory")->required();
-  info->callback(guarded([dir] { return run_info(*dir); }));
-  CLI::App* verify =
-      st->add_subcommand("verify", "Index integrity and every published raster's checksum");
-  verify->add_option("STORE", *dir, "Store directory")->required();
-  verify->callback(guarded([dir] { return run_verify(*dir); }));
-  CLI::App* prune = st->add_subcommand("prune", "Remove slots that ended long ago");
-  prune->add_option("STORE", *dir, "Store directory")->required();
-  prune->add_option("--older-than", *older, "Age of the slot's end, e.g. 7d, 12h")->required();
-  prune->add_flag("--dry-run", *dry, "Only list the slots that would go");
-  prune->callback(guarded([dir, older, dry] { return run_prune(*dir, *older, *dry); }));
-  CLI::App* merge =
-      st->add_subcommand("merge", "Merge shard fragments into the index and publish slots");
-  merge->add_option("STORE", *dir, "Store directory")->required();
-  merge->callback(guarded([dir] { return run_merge(*dir); }));
-  st->footer("Exit status: 0 done, 1 bad input (not a store, a bad age, problems found), 2 bad "
-             "usage.");
+  command("info", "Slots, their units and publication",
+          [](const Flags& x) { return run_info(x.dir); });
+  command("verify", "Index integrity and every published raster's checksum",
+          [](const Flags& x) { return run_verify(x.dir); });
+  CLI::App* prune = command("prune", "Remove slots that ended long ago",
+                            [](const Flags& x) { return run_prune(x.dir, x.older, x.dry); });
+  prune->add_option("--older-than", f->older, "Age of the slot's end, e.g. 7d, 12h")->required();
+  prune->add_flag("--dry-run", f->dry, "Only list the slots that would go");
+  command("merge", "Merge shard fragments into the index and publish slots",
+          [](const Flags& x) { return run_merge(x.dir); });
 }
 
 }  // namespace canyon::cli

@@ -135,8 +135,7 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
   o << "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
     << "<qgis projectname=\"canyon store\" version=\"3.28.0\">\n"
     << "  <title>canyon store "
-    << escape_markup(fs::weakly_canonical(store.dir()).filename().string())
-    << "</title>\n"
+    << escape_markup(fs::weakly_canonical(store.dir()).filename().string()) << "</title>\n"
     << "  <projectCrs>\n"
     << srs_xml(grid, "    ") << "  </projectCrs>\n"
     << "  <layer-tree-group>\n    <customproperties/>\n"

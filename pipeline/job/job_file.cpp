@@ -196,31 +196,9 @@ std::vector<Job::Slot> Job::slots() const {
   return out;
 }
 
-Job read_job(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, static_cast<long>(e.source().begin.line),
-                     std::string("TOML syntax: ") + std::string(e.description()));
-  }
-  for (const auto& [key, value] : root) {
-    static const std::set<std::string> tables = {
-        "job", "area", "grid", "time", "buildings", "navigation", "receiver", "contact", "output"};
-    if (!tables.count(std::string(key.str()))) {
-      throw InputError(
-          path, line_of(value),
-          "unknown table '" + std::string(key.str()) +
-              "' (allowed: job, area, grid, time, buildings, navigation, receiver, contact, "
-              "output)");
-    }
-  }
-  Job j;
-  j.path = path;
-  const Table job = section(path, root, "job", false);
-  job.allow({"name"});
-  j.name = job.text("name", std::filesystem::path(path).stem().string());
+namespace {
 
+void read_area(const toml::table& root, const std::string& path, Job& j) {
   const Table area = section(path, root, "area", true);
   area.allow({"bbox", "crs", "working_crs"});
   const auto bbox = area.numbers("bbox");
@@ -235,7 +213,9 @@ Job read_job(const std::string& path) {
   if (!(j.area.min_x < j.area.max_x && j.area.min_y < j.area.max_y)) {
     area.fail(area.get("bbox"), "bbox", "min must be below max on both axes");
   }
+}
 
+void read_grid(const toml::table& root, const std::string& path, Job& j) {
   const Table grid = section(path, root, "grid", true);
   grid.allow({"resolution_m", "tile_size_cells", "heights_m", "halo_m"});
   j.grid.resolution_m = grid.number("resolution_m");
@@ -264,7 +244,9 @@ Job read_job(const std::string& path) {
       grid.fail(h, "halo_m", "expected \"auto\" or a distance >= 0 in metres");
     }
   }
+}
 
+void read_time(const toml::table& root, const std::string& path, Job& j) {
   const Table time = section(path, root, "time", true);
   time.allow({"start", "end", "slot_minutes", "epochs_per_slot"});
   j.time.start = time.time("start");
@@ -278,7 +260,10 @@ Job read_job(const std::string& path) {
     time.fail(time.get("epochs_per_slot"), "epochs_per_slot", "must be a whole number >= 1");
   }
   j.time.epochs_per_slot = static_cast<int>(epochs);
+}
 
+// [buildings] and [navigation]: the input files, resolved against the job file's folder.
+void read_inputs(const toml::table& root, const std::string& path, Job& j) {
   const Table buildings = section(path, root, "buildings", true);
   buildings.allow({"files", "height_attribute"});
   for (const auto& f : buildings.strings("files")) j.building_files.push_back(resolve(path, f));
@@ -289,9 +274,9 @@ Job read_job(const std::string& path) {
   for (const auto& f : nav.strings("files")) {
     for (auto& file : expand_nav(nav, path, f)) j.navigation_files.push_back(std::move(file));
   }
+}
 
-  read_receiver(root, path, j);
-
+void read_contact_and_output(const toml::table& root, const std::string& path, Job& j) {
   const Table contact = section(path, root, "contact", false);
   contact.allow({"method"});
   j.contact.method = contact.text("method", "exact");
@@ -302,6 +287,44 @@ Job read_job(const std::string& path) {
   const Table output = section(path, root, "output", true);
   output.allow({"store"});
   j.store = resolve(path, output.text("store"));
+}
+
+void check_tables(const toml::table& root, const std::string& path) {
+  for (const auto& [key, value] : root) {
+    static const std::set<std::string> tables = {
+        "job", "area", "grid", "time", "buildings", "navigation", "receiver", "contact", "output"};
+    if (!tables.count(std::string(key.str()))) {
+      throw InputError(
+          path, line_of(value),
+          "unknown table '" + std::string(key.str()) +
+              "' (allowed: job, area, grid, time, buildings, navigation, receiver, contact, "
+              "output)");
+    }
+  }
+}
+
+}  // namespace
+
+Job read_job(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(path, static_cast<long>(e.source().begin.line),
+                     std::string("TOML syntax: ") + std::string(e.description()));
+  }
+  check_tables(root, path);
+  Job j;
+  j.path = path;
+  const Table job = section(path, root, "job", false);
+  job.allow({"name"});
+  j.name = job.text("name", std::filesystem::path(path).stem().string());
+  read_area(root, path, j);
+  read_grid(root, path, j);
+  read_time(root, path, j);
+  read_inputs(root, path, j);
+  read_receiver(root, path, j);
+  read_contact_and_output(root, path, j);
   return j;
 }
 

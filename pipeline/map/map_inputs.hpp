@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "canyon/city/city_model.hpp"
-#include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/predict/epoch_model.hpp"
+#include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/receiver/envelope.hpp"
 #include "job_file.hpp"
 #include "map_layout.hpp"

@@ -179,9 +179,8 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o, Reporter& reporter)
   reporter.info("loading buildings and navigation");
   const MapInputs inputs(job, layout);
 
-  store::TileStore store =
-      store::TileStore::open_writer(o.store_override.empty() ? job.store : o.store_override,
-                                    o.shard);
+  store::TileStore store = store::TileStore::open_writer(
+      o.store_override.empty() ? job.store : o.store_override, o.shard);
   store.set_decorations(gis::qgis_decorations());
   out.store = store.dir();
   out.index = store.index_file();

@@ -33,8 +33,7 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
           inside[cell] = 1;
           continue;
         }
-        stats[cell].add(
-            model.predict(&r.cls[cell], &r.extra_path_m[cell], r.cells, scratch));
+        stats[cell].add(model.predict(&r.cls[cell], &r.extra_path_m[cell], r.cells, scratch));
       }
     }
   }

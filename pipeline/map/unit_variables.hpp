@@ -16,7 +16,6 @@ const std::vector<store::VariableDef>& unit_variables();
 
 // The unit's rasters and its index row (run `run`, `seconds` of compute).
 void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef& unit,
-                const std::string& fingerprint, const UnitResult& result, long run,
-                double seconds);
+                const std::string& fingerprint, const UnitResult& result, long run, double seconds);
 
 }  // namespace canyon::map

@@ -42,7 +42,7 @@ double departure_key(const RequestResult& res) {
   const HeightRoute* first = nullptr;
   for (const auto& r : res.routes) {
     if (!r.chosen) continue;
-    if (r.planner == "proposed") return r.p;
+    if (r.planner == PlannerKind::Proposed) return r.p;
     if (!first) first = &r;
   }
   return first ? first->distance_m : kInf;

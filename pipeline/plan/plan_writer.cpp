@@ -29,12 +29,13 @@ struct PlanWriter::Impl {
 
   void metrics_rows(const RequestResult& res) {
     for (const auto& r : res.routes) {
-      metrics << csv::field(res.request.id) << ',' << r.planner << ',' << num(r.height_m, 1) << ','
-              << (r.found ? "ok" : "failed") << ',' << (r.found ? num(r.distance_m) : "") << ','
-              << (r.found ? num(r.horizontal_m) : "") << ',' << (r.found ? num(r.mean_error_m) : "")
-              << ',' << (r.found ? num(r.max_error_m) : "") << ','
-              << (r.found ? num(r.mean_cp) : "") << ',' << (r.found ? num(r.p, 4) : "") << ','
-              << (r.chosen ? 1 : 0) << ',' << r.expanded << ',' << csv::quoted(r.reason) << '\n';
+      metrics << csv::field(res.request.id) << ',' << to_string(r.planner) << ','
+              << num(r.height_m, 1) << ',' << (r.found ? "ok" : "failed") << ','
+              << (r.found ? num(r.distance_m) : "") << ',' << (r.found ? num(r.horizontal_m) : "")
+              << ',' << (r.found ? num(r.mean_error_m) : "") << ','
+              << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
+              << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ','
+              << r.expanded << ',' << csv::quoted(r.reason) << '\n';
     }
     if (res.status != "ok") {
       metrics << csv::field(res.request.id) << ",,,failed,,,,,,,0,0," << csv::quoted(res.reason)
@@ -47,29 +48,31 @@ struct PlanWriter::Impl {
     if (res.status != "ok") return;
     const HeightRoute *r3 = nullptr, *r2 = nullptr;
     for (const auto& r : res.routes) {
-      if (r.planner == "proposed-3d" && r.found) r3 = &r;
-      if (r.planner == "proposed" && r.chosen) r2 = &r;
+      if (r.planner == PlannerKind::Proposed3d && r.found) r3 = &r;
+      if (r.planner == PlannerKind::Proposed && r.chosen) r2 = &r;
     }
     if (!r3 || !r2) return;
     int changes = 0;
     for (std::size_t k = 1; k < r3->path_layers.size(); ++k)
       changes += r3->path_layers[k] != r3->path_layers[k - 1];
-    compare3d << csv::field(res.request.id) << ',' << num(r3->graph_cost) << ',' << num(r2->graph_cost) << ','
-              << num(r3->p, 4) << ',' << num(r2->p, 4) << ',' << num(r3->distance_m) << ','
-              << num(r2->distance_m) << ',' << num(r3->mean_cp) << ',' << num(r2->mean_cp) << ','
-              << num(r3->mean_error_m) << ',' << num(r2->mean_error_m) << ','
-              << num(r3->height_m, 1) << ',' << num(r2->height_m, 1) << ',' << changes << '\n';
+    compare3d << csv::field(res.request.id) << ',' << num(r3->graph_cost) << ','
+              << num(r2->graph_cost) << ',' << num(r3->p, 4) << ',' << num(r2->p, 4) << ','
+              << num(r3->distance_m) << ',' << num(r2->distance_m) << ',' << num(r3->mean_cp) << ','
+              << num(r2->mean_cp) << ',' << num(r3->mean_error_m) << ',' << num(r2->mean_error_m)
+              << ',' << num(r3->height_m, 1) << ',' << num(r2->height_m, 1) << ',' << changes
+              << '\n';
   }
 
   void smoothing_row(const RequestResult& res, const HeightRoute& r) {
     const auto& sm = *r.smoothed;
-    smoothing << csv::field(res.request.id) << ',' << r.planner << ',' << num(r.height_m, 1) << ','
-              << sm.before.turns << ',' << sm.after.turns << ',' << num(sm.before.total_turn_deg, 1)
-              << ',' << num(sm.after.total_turn_deg, 1) << ',' << num(sm.before.max_turn_deg, 1)
-              << ',' << num(sm.after.max_turn_deg, 1) << ',' << num(sm.before.length_m) << ','
-              << num(sm.after.length_m) << ',' << num(sm.cost_before) << ',' << num(sm.cost_after)
-              << ',' << num(r.mean_cp) << ',' << num(r.smoothed_mean_cp) << ','
-              << num(r.mean_error_m) << ',' << num(r.smoothed_mean_error_m) << '\n';
+    smoothing << csv::field(res.request.id) << ',' << to_string(r.planner) << ','
+              << num(r.height_m, 1) << ',' << sm.before.turns << ',' << sm.after.turns << ','
+              << num(sm.before.total_turn_deg, 1) << ',' << num(sm.after.total_turn_deg, 1) << ','
+              << num(sm.before.max_turn_deg, 1) << ',' << num(sm.after.max_turn_deg, 1) << ','
+              << num(sm.before.length_m) << ',' << num(sm.after.length_m) << ','
+              << num(sm.cost_before) << ',' << num(sm.cost_after) << ',' << num(r.mean_cp) << ','
+              << num(r.smoothed_mean_cp) << ',' << num(r.mean_error_m) << ','
+              << num(r.smoothed_mean_error_m) << '\n';
   }
 
   // The chosen route as a 3D LineString: climb at the start, the cruise (cell centres, the
@@ -99,7 +102,7 @@ struct PlanWriter::Impl {
                         {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
                         {"properties",
                          {{"id", res.request.id},
-                          {"planner", r.planner},
+                          {"planner", to_string(r.planner)},
                           {"slot", L.slot_id},
                           {"height_m", r.height_m},
                           {"distance_m", r.distance_m},
@@ -157,9 +160,10 @@ void PlanWriter::add_departure(const Request& c, const RequestResult& res,
   impl_->any_departure = true;
   const HeightRoute* best = nullptr;  // the proposed planner's choice, else the first planner's
   for (const auto& r : res.routes)
-    if (r.chosen && (!best || r.planner == "proposed")) best = &r;
-  impl_->departures << csv::field(c.id) << ',' << c.departure_window << ',' << slot_id << ',' << c.departure_utc
-                    << ',' << res.status << ',' << (best ? best->planner : "") << ','
+    if (r.chosen && (!best || r.planner == PlannerKind::Proposed)) best = &r;
+  impl_->departures << csv::field(c.id) << ',' << c.departure_window << ',' << slot_id << ','
+                    << c.departure_utc << ',' << res.status << ','
+                    << (best ? to_string(best->planner) : "") << ','
                     << (best ? num(best->height_m, 1) : "") << ',' << (best ? num(best->p, 4) : "")
                     << ',' << (best ? num(best->distance_m) : "") << ','
                     << (best ? num(best->mean_cp) : "") << ',' << (chosen ? 1 : 0) << '\n';

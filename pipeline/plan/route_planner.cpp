@@ -78,9 +78,9 @@ HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const Plan
                        std::optional<double> max_height_m) {
   const plan::LayerStack stack = layer_stack(L, max_height_m);
   HeightRoute r;
-  r.planner = "proposed-3d";
-  const auto s =
-      plan::search_3d(stack, req.start, req.dest, cost_model("proposed", req.ka, o, L.pixel));
+  r.planner = PlannerKind::Proposed3d;
+  const auto s = plan::search_3d(stack, req.start, req.dest,
+                                 cost_model(PlannerKind::Proposed, req.ka, o, L.pixel));
   r.found = s.found;
   r.expanded = s.expanded;
   if (!s.found) {
@@ -113,11 +113,14 @@ plan::Cell cell_of(const SlotLayers& L, double x, double y) {
                     static_cast<int>(std::floor((L.top - y) / L.pixel))};
 }
 
-plan::CostModel cost_model(const std::string& planner, double ka, const PlannerOptions& o,
-                           double cell_m) {
+bool plans(const PlannerOptions& o, PlannerKind k) {
+  return std::find(o.planners.begin(), o.planners.end(), k) != o.planners.end();
+}
+
+plan::CostModel cost_model(PlannerKind planner, double ka, const PlannerOptions& o, double cell_m) {
   plan::CostModel m;
   m.cell_m = cell_m;
-  if (planner == "proposed") {
+  if (planner == PlannerKind::Proposed) {
     m.ka = ka;
     m.mu = o.mu;
     m.per_metre = o.per_metre;
@@ -142,8 +145,8 @@ void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& 
   for (const auto& [k, n] : count) {
     if (n < min_requests) continue;
     const auto& [ka, x, y, dir] = k;
-    for (const std::string& planner : o.planners) {
-      if (planner == "potential") continue;
+    for (const PlannerKind planner : o.planners) {
+      if (planner == PlannerKind::Potential) continue;
       for (int h = 0; h < static_cast<int>(L.layers.size()); ++h)
         if (L.layers[static_cast<std::size_t>(h)].grid.free({x, y}))
           keys.emplace_back(planner, h, ka, x, y, dir);
@@ -164,7 +167,7 @@ void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& 
 std::vector<double> SharedTrees::landmark_kas(const std::vector<const Request*>& requests,
                                               const PlannerOptions& o) {
   std::vector<double> kas;
-  if (std::find(o.planners.begin(), o.planners.end(), "proposed") == o.planners.end()) return kas;
+  if (!plans(o, PlannerKind::Proposed)) return kas;
   for (const Request* r : requests) {
     const double ka = r->ka.value_or(o.ka);
     if (std::find(kas.begin(), kas.end(), ka) == kas.end()) kas.push_back(ka);
@@ -184,8 +187,9 @@ void SharedTrees::build_landmarks(const SlotLayers& L, const std::vector<const R
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
     const auto& [h, ka] = keys[static_cast<std::size_t>(i)];
-    built[static_cast<std::size_t>(i)] = std::make_unique<plan::Landmarks>(
-        L.layers[static_cast<std::size_t>(h)].grid, cost_model("proposed", ka, o, L.pixel), count);
+    built[static_cast<std::size_t>(i)] =
+        std::make_unique<plan::Landmarks>(L.layers[static_cast<std::size_t>(h)].grid,
+                                          cost_model(PlannerKind::Proposed, ka, o, L.pixel), count);
   }
   for (std::size_t i = 0; i < keys.size(); ++i) landmarks_[keys[i]] = std::move(built[i]);
 }
@@ -195,11 +199,111 @@ const plan::Landmarks* SharedTrees::landmarks(int layer, double ka) const {
   return it == landmarks_.end() ? nullptr : it->second.get();
 }
 
-const plan::ShortestPathTree* SharedTrees::find(const std::string& planner, int layer, double ka,
+const plan::ShortestPathTree* SharedTrees::find(PlannerKind planner, int layer, double ka,
                                                 plan::Cell c, plan::TreeDirection d) const {
   const auto it = trees_.find({planner, layer, ka, c.x, c.y, d});
   return it == trees_.end() ? nullptr : it->second.get();
 }
+
+namespace {
+
+// Why a request cannot be planned at all (empty: it can): outside the area, one cell long, or
+// starting or ending inside a building (take-off and landing are vertical from the ground).
+std::string request_problem(const SlotLayers& L, RequestResult& out, const Endpoints& e) {
+  out.start = cell_of(L, e.start_x, e.start_y);
+  out.dest = cell_of(L, e.dest_x, e.dest_y);
+  const plan::Grid& ground = L.layers.front().grid;
+  if (!ground.inside(out.start) || !ground.inside(out.dest))
+    return std::string(ground.inside(out.start) ? "destination" : "start") +
+           " is outside the store's area";
+  out.d0_m = std::hypot(e.dest_x - e.start_x, e.dest_y - e.start_y);
+  if (out.d0_m < L.pixel) return "start and destination are in the same cell";
+  if (!ground.free(out.start) || !ground.free(out.dest))
+    return std::string(ground.free(out.start) ? "destination" : "start") + " is inside a building";
+  return "";
+}
+
+// One planner's route on layer h (its climb and descent cross every layer below h).
+HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<float>>& distance,
+                           const RequestResult& out, PlannerKind planner, std::size_t h,
+                           const PlannerOptions& o, plan::Searcher& searcher,
+                           const SharedTrees* trees) {
+  const SlotLayer& layer = L.layers[h];
+  HeightRoute r;
+  r.planner = planner;
+  r.layer = static_cast<int>(h);
+  r.height_m = layer.height_m;
+  bool start_free = true, dest_free = true;
+  for (std::size_t k = 0; k <= h; ++k) {
+    start_free = start_free && L.layers[k].grid.free(out.start);
+    dest_free = dest_free && L.layers[k].grid.free(out.dest);
+  }
+  if (!start_free || !dest_free) {
+    r.reason = std::string(start_free ? "destination" : "start") +
+               " column blocked by a building (or its clearance) up to this height";
+    return r;
+  }
+  if (planner == PlannerKind::Potential) {
+    const auto p = plan::potential_field(layer.grid, distance[h], out.start, out.dest);
+    r.found = p.found;
+    r.reason = p.reason;
+    r.path = p.path;
+    r.horizontal_m = p.length_cells * L.pixel;
+  } else {
+    const int hi = static_cast<int>(h);
+    // A depot's shortest-path tree serves its requests without a search.
+    const plan::ShortestPathTree* tree =
+        trees ? trees->find(planner, hi, out.ka, out.start, plan::TreeDirection::FromRoot)
+              : nullptr;
+    plan::Cell other = out.dest;
+    if (!tree && trees) {
+      tree = trees->find(planner, hi, out.ka, out.dest, plan::TreeDirection::ToRoot);
+      other = out.start;
+    }
+    const plan::Landmarks* landmarks =
+        trees && planner == PlannerKind::Proposed ? trees->landmarks(hi, out.ka) : nullptr;
+    const auto s = tree ? tree->route(other)
+                        : searcher.search(layer.grid, out.start, out.dest,
+                                          cost_model(planner, out.ka, o, L.pixel), landmarks);
+    r.found = s.found;
+    r.expanded = s.expanded;
+    if (!s.found) r.reason = "destination unreachable at this height";
+    r.path = s.path;
+    r.horizontal_m = s.length_m;
+  }
+  if (r.found) measure(layer, r, out.ka, o.mu, out.d0_m);
+  return r;
+}
+
+// Height selection among routes [first, end): P(h) for the proposed planner, d(h) for the
+// baselines; ties go to the lower layer (listed first). The chosen route is marked, lifted into
+// the 3D graph (--3d) and smoothed (--smooth).
+void choose_height(const SlotLayers& L, RequestResult& out, std::size_t first, PlannerKind planner,
+                   const PlannerOptions& o) {
+  const bool by_p = planner == PlannerKind::Proposed;
+  HeightRoute* best = nullptr;
+  for (std::size_t k = first; k < out.routes.size(); ++k) {
+    HeightRoute& r = out.routes[k];
+    if (!r.found) continue;
+    const double key = by_p ? r.p : r.distance_m;
+    const double best_key =
+        best ? (by_p ? best->p : best->distance_m) : std::numeric_limits<double>::infinity();
+    if (key < best_key) best = &r;
+  }
+  if (!best) return;
+  best->chosen = true;
+  if (by_p && o.plan_3d) {
+    best->graph_cost =
+        plan::lifted_route_cost(layer_stack(L, out.request.max_height_m), best->layer, best->path,
+                                cost_model(planner, out.ka, o, L.pixel));
+  }
+  if (o.smooth) {
+    smooth(L.layers[static_cast<std::size_t>(best->layer)], *best,
+           cost_model(planner, out.ka, o, L.pixel));
+  }
+}
+
+}  // namespace
 
 RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<float>>& distance,
                            const Request& req, const Endpoints& e, const PlannerOptions& o,
@@ -207,106 +311,20 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
   RequestResult out;
   out.request = req;
   out.ka = req.ka.value_or(o.ka);
-  if (!req.error.empty()) {
+  out.reason = req.error.empty() ? request_problem(L, out, e) : req.error;
+  if (!out.reason.empty()) {
     out.status = "failed";
-    out.reason = req.error;
     return out;
   }
-  out.start = cell_of(L, e.start_x, e.start_y);
-  out.dest = cell_of(L, e.dest_x, e.dest_y);
-  const plan::Grid& g0 = L.layers.front().grid;
-  if (!g0.inside(out.start) || !g0.inside(out.dest)) {
-    out.status = "failed";
-    out.reason = std::string(g0.inside(out.start) ? "destination" : "start") +
-                 " is outside the store's area";
-    return out;
-  }
-  out.d0_m = std::hypot(e.dest_x - e.start_x, e.dest_y - e.start_y);
-  if (out.d0_m < L.pixel) {
-    out.status = "failed";
-    out.reason = "start and destination are in the same cell";
-    return out;
-  }
-  // Take-off and landing are vertical from and to the ground: the lowest layer must be free.
-  const plan::Grid& ground = L.layers.front().grid;
-  if (!ground.free(out.start) || !ground.free(out.dest)) {
-    out.status = "failed";
-    out.reason =
-        std::string(ground.free(out.start) ? "destination" : "start") + " is inside a building";
-    return out;
-  }
-  for (const std::string& planner : o.planners) {
+  for (const PlannerKind planner : o.planners) {
     const std::size_t first = out.routes.size();
     for (std::size_t h = 0; h < L.layers.size(); ++h) {
-      const SlotLayer& layer = L.layers[h];
-      if (req.max_height_m && layer.height_m > *req.max_height_m) continue;
-      HeightRoute r;
-      r.planner = planner;
-      r.layer = static_cast<int>(h);
-      r.height_m = layer.height_m;
-      // The climb to h and the descent from it cross every layer below h.
-      bool start_free = true, dest_free = true;
-      for (std::size_t k = 0; k <= h; ++k) {
-        start_free = start_free && L.layers[k].grid.free(out.start);
-        dest_free = dest_free && L.layers[k].grid.free(out.dest);
-      }
-      if (!start_free || !dest_free) {
-        r.reason = std::string(start_free ? "destination" : "start") +
-                   " column blocked by a building (or its clearance) up to this height";
-      } else if (planner == "potential") {
-        const auto p = plan::potential_field(layer.grid, distance[h], out.start, out.dest);
-        r.found = p.found;
-        r.reason = p.reason;
-        r.path = p.path;
-        r.horizontal_m = p.length_cells * L.pixel;
-      } else {
-        const int hi = static_cast<int>(h);
-        const plan::ShortestPathTree* tree =
-            trees ? trees->find(planner, hi, out.ka, out.start, plan::TreeDirection::FromRoot)
-                  : nullptr;
-        plan::Cell other = out.dest;
-        if (!tree && trees) {
-          tree = trees->find(planner, hi, out.ka, out.dest, plan::TreeDirection::ToRoot);
-          other = out.start;
-        }
-        const auto s =
-            tree ? tree->route(other)
-                 : searcher.search(
-                       layer.grid, out.start, out.dest, cost_model(planner, out.ka, o, L.pixel),
-                       trees && planner == "proposed" ? trees->landmarks(hi, out.ka) : nullptr);
-        r.found = s.found;
-        r.expanded = s.expanded;
-        if (!s.found) r.reason = "destination unreachable at this height";
-        r.path = s.path;
-        r.horizontal_m = s.length_m;
-      }
-      if (r.found) measure(layer, r, out.ka, o.mu, out.d0_m);
-      out.routes.push_back(std::move(r));
+      if (req.max_height_m && L.layers[h].height_m > *req.max_height_m) continue;
+      out.routes.push_back(plan_at_height(L, distance, out, planner, h, o, searcher, trees));
     }
-    // Height selection: P(h) for the proposed planner, d(h) for the baselines.
-    HeightRoute* best = nullptr;
-    for (std::size_t k = first; k < out.routes.size(); ++k) {
-      HeightRoute& r = out.routes[k];
-      if (!r.found) continue;
-      const double key = planner == "proposed" ? r.p : r.distance_m;
-      const double best_key = best ? (planner == "proposed" ? best->p : best->distance_m)
-                                   : std::numeric_limits<double>::infinity();
-      if (key < best_key) best = &r;  // ties: the lower layer (listed first)
-    }
-    if (best && planner == "proposed" && o.plan_3d) {
-      best->graph_cost =
-          plan::lifted_route_cost(layer_stack(L, req.max_height_m), best->layer, best->path,
-                                  cost_model(planner, out.ka, o, L.pixel));
-    }
-    if (best) {
-      best->chosen = true;
-      if (o.smooth) {
-        smooth(L.layers[static_cast<std::size_t>(best->layer)], *best,
-               cost_model(planner, out.ka, o, L.pixel));
-      }
-    }
+    choose_height(L, out, first, planner, o);
   }
-  if (o.plan_3d && std::find(o.planners.begin(), o.planners.end(), "proposed") != o.planners.end())
+  if (o.plan_3d && plans(o, PlannerKind::Proposed))
     out.routes.push_back(plan_in_3d(L, out, o, req.max_height_m));
   bool any = false;
   for (const auto& r : out.routes) any |= r.found;

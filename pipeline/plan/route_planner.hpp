@@ -20,6 +20,7 @@
 #include "canyon/plan/shortest_path_tree.hpp"
 #include "canyon/plan/smoothing.hpp"
 #include "manifest.hpp"
+#include "planner_kind.hpp"
 #include "slot_layers.hpp"
 
 namespace canyon::planner {
@@ -28,15 +29,18 @@ struct PlannerOptions {
   double ka = 0.7, mu = 3.7;
   bool per_metre = false;
   plan::Heuristic heuristic = plan::Heuristic::Octile;
-  std::vector<std::string> planners = {"proposed", "conventional", "potential"};
+  std::vector<PlannerKind> planners = batch_planners();
   bool smooth = false;  // any-angle shortcut of each planner's chosen route (plan/smoothing.hpp)
   // Also plan the proposed cost in 3D over the layer stack (plan/search3d.hpp): a route
   // "proposed-3d" next to the 2D + height choice, both costed in the same 3D graph.
   bool plan_3d = false;
 };
 
+// Whether the batch runs planner `k`.
+bool plans(const PlannerOptions& o, PlannerKind k);
+
 struct HeightRoute {
-  std::string planner;
+  PlannerKind planner = PlannerKind::Proposed;
   int layer = 0;
   double height_m = 0;
   bool found = false;
@@ -76,19 +80,18 @@ struct Endpoints {
 plan::Cell cell_of(const SlotLayers& layers, double x, double y);
 
 // The cost model a planner uses for a request.
-plan::CostModel cost_model(const std::string& planner, double ka, const PlannerOptions& o,
-                           double cell_m);
+plan::CostModel cost_model(PlannerKind planner, double ka, const PlannerOptions& o, double cell_m);
 
 // Shortest-path trees of shared endpoints (a depot): built once per (planner, layer, ka, cell,
 // direction) and used instead of an A* search by every request starting or ending there.
 class SharedTrees {
  public:
-  using Key = std::tuple<std::string, int, double, int, int, plan::TreeDirection>;
+  using Key = std::tuple<PlannerKind, int, double, int, int, plan::TreeDirection>;
   // Endpoints shared by at least `min_requests` of `requests` get trees for every A* planner
   // and layer, built in parallel.
   void build(const SlotLayers& layers, const std::vector<const Request*>& requests,
              const std::vector<Endpoints>& ends, const PlannerOptions& o, int min_requests);
-  const plan::ShortestPathTree* find(const std::string& planner, int layer, double ka, plan::Cell c,
+  const plan::ShortestPathTree* find(PlannerKind planner, int layer, double ka, plan::Cell c,
                                      plan::TreeDirection d) const;
   std::size_t size() const { return trees_.size(); }
 

@@ -62,8 +62,7 @@ ProbeResult probe_point(const ProbeRequest& q) {
   for (const auto& s : sky.satellites) {
     const geo::Ecef& p = *s.apparent_position;
     const raytrace::TraceResult r = engine->trace(receiver, frame.from_ecef(p));
-    if (r.receiver_inside)
-      throw InsideBuilding("the receiver is inside a building at that height");
+    if (r.receiver_inside) throw InsideBuilding("the receiver is inside a building at that height");
     ProbeSatellite ps;
     ps.sat = s.sat.to_string();
     ps.az_deg = s.look->azimuth_rad * geo::kRadToDeg;
@@ -72,9 +71,9 @@ ProbeResult probe_point(const ProbeRequest& q) {
     if (r.blocked_by >= 0) ps.blocked_by = building_id(model, scene, r.blocked_by);
     if (r.reflection) {
       const auto& wall = scene.walls()[static_cast<std::size_t>(r.reflection->wall)];
-      ps.reflection = ProbeReflection{building_id(model, scene, wall.prism), wall.edge,
-                                      frame.to_geodetic(r.reflection->point),
-                                      r.reflection->extra_path_m};
+      ps.reflection =
+          ProbeReflection{building_id(model, scene, wall.prism), wall.edge,
+                          frame.to_geodetic(r.reflection->point), r.reflection->extra_path_m};
     }
     out.satellites.push_back(std::move(ps));
     const Eigen::Vector3d to_sat = p - enu.origin_ecef();

@@ -11,6 +11,7 @@
 #include "canyon/receiver/envelope.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "job_file.hpp"
+#include "planner_kind.hpp"
 
 namespace canyon::report {
 namespace {
@@ -45,7 +46,8 @@ PlanSection read_plan(const std::string& dir) {
     if (r.status != "ok") failed.insert(r.id);
   }
   p.failed_requests = static_cast<long>(failed.size());
-  for (const std::string planner : {"proposed", "conventional", "potential"}) {
+  for (const planner::PlannerKind kind : planner::batch_planners()) {
+    const std::string planner = to_string(kind);
     PlannerMeans m;
     m.planner = planner;
     double e = 0;
@@ -78,11 +80,10 @@ store::SlotState choose_slot(const store::StoreIndex& index, const ReportOptions
             : (!routes_slot.empty() ? st.slot.id == routes_slot : true);
     if (wanted) return st;
   }
-  throw std::runtime_error(o.store_dir + ": no published slot" +
-                           (o.slot.empty() ? std::string() : " matching '" + o.slot + "'") +
-                           (routes_slot.empty() ? ""
-                                                : " (the routes were planned on slot " +
-                                                      routes_slot + ")"));
+  throw std::runtime_error(
+      o.store_dir + ": no published slot" +
+      (o.slot.empty() ? std::string() : " matching '" + o.slot + "'") +
+      (routes_slot.empty() ? "" : " (the routes were planned on slot " + routes_slot + ")"));
 }
 
 std::vector<MapFootprint> footprints_in(const city::CityModel& model,

@@ -9,6 +9,7 @@
 
 #include "canyon/core/markup.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "planner_kind.hpp"
 #include "route_planner.hpp"
 #include "style_classes.hpp"
 
@@ -16,13 +17,28 @@ namespace canyon::report {
 namespace {
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kPlanners = {"proposed", "conventional", "potential"};
+using planner::PlannerKind;
 
-std::string planner_colour(const std::string& p) {
-  if (p == "proposed") return "#1f3fff";
-  if (p == "conventional") return "#6a3d9a";
-  if (p == "potential") return "#e7298a";
+std::string planner_colour(const std::string& name) {
+  try {
+    switch (planner::planner_from_string(name)) {
+      case PlannerKind::Proposed:
+        return "#1f3fff";
+      case PlannerKind::Conventional:
+        return "#6a3d9a";
+      case PlannerKind::Potential:
+        return "#e7298a";
+      case PlannerKind::Proposed3d:
+        break;
+    }
+  } catch (const std::invalid_argument&) {
+  }
   return "#444444";
+}
+
+// Baselines are drawn dashed.
+bool dashed(const std::string& name) {
+  return name == to_string(PlannerKind::Conventional);
 }
 
 std::string fixed(double v, int digits) {
@@ -67,7 +83,8 @@ std::string legend_html(const std::string& variable) {
 std::string planner_legend_html(const std::set<std::string>& planners) {
   std::ostringstream o;
   o << "<ul class=\"legend\">";
-  for (const auto& p : kPlanners) {
+  for (const PlannerKind k : planner::batch_planners()) {
+    const std::string p = to_string(k);
     if (!planners.count(p)) continue;
     o << "<li><span class=\"line\" style=\"background:" << planner_colour(p) << "\"></span>" << p
       << " route</li>";
@@ -125,8 +142,7 @@ struct Renderer {
       std::vector<MapRoute> on_layer;
       for (const auto& rx : d.routes) {
         if (std::abs(rx.route->height_m - layer.height_m) > 1e-6) continue;
-        on_layer.push_back(
-            {rx.xy, planner_colour(rx.route->planner), rx.route->planner == "conventional"});
+        on_layer.push_back({rx.xy, planner_colour(rx.route->planner), dashed(rx.route->planner)});
       }
       body << "<h3>" << fixed(layer.height_m, 1) << " m above ground (" << h(label) << ")"
            << (on_layer.empty() ? std::string()
@@ -173,12 +189,16 @@ struct Renderer {
       const char* title;
       bool text;
     };
-    static const Col kColumns[] = {
-        {"planner", "planner", true},         {"height_m", "height (m)", false},
-        {"status", "status", true},           {"distance_m", "d(h) (m)", false},
-        {"horizontal_m", "horizontal (m)", false}, {"mean_error_m", "mean error (m)", false},
-        {"max_error_m", "max error (m)", false},   {"mean_cp", "mean CP", false},
-        {"p_h", "P(h)", false},               {"chosen", "chosen", false}};
+    static const Col kColumns[] = {{"planner", "planner", true},
+                                   {"height_m", "height (m)", false},
+                                   {"status", "status", true},
+                                   {"distance_m", "d(h) (m)", false},
+                                   {"horizontal_m", "horizontal (m)", false},
+                                   {"mean_error_m", "mean error (m)", false},
+                                   {"max_error_m", "max error (m)", false},
+                                   {"mean_cp", "mean CP", false},
+                                   {"p_h", "P(h)", false},
+                                   {"chosen", "chosen", false}};
     body << "<table class=\"metrics\" data-request=\"" << h(id) << "\"><tr>";
     for (const auto& c : kColumns)
       body << "<th" << (c.text ? " class=\"text\"" : "") << ">" << c.title << "</th>";
@@ -235,7 +255,7 @@ struct Renderer {
                planner_colour(rx.route->planner),
                {},
                {},
-               rx.route->planner == "conventional"};
+               dashed(rx.route->planner)};
       // Cruise vertices are cell centres at the route's height (the ground ends are not).
       for (std::size_t k = 1; k + 1 < rx.xy.size(); ++k) {
         const plan::Cell c = planner::cell_of(d.layers, rx.xy[k].x, rx.xy[k].y);
@@ -271,9 +291,9 @@ struct Renderer {
   void receiver(std::ostringstream& body, const ReceiverSection& r) {
     body << "<h2 id=\"receiver\">Receiver model and sky</h2>\n<div class=\"request\">\n";
     LineChart chart;
-    chart.title = "Multipath error envelope: " + r.correlator + ", d = " +
-                  fixed(r.spacing_chips, 2) + " chip, reflection " + fixed(r.attenuation_db, 1) +
-                  " dB weaker";
+    chart.title = "Multipath error envelope: " + r.correlator +
+                  ", d = " + fixed(r.spacing_chips, 2) + " chip, reflection " +
+                  fixed(r.attenuation_db, 1) + " dB weaker";
     chart.x_label = "extra path of the reflection (m)";
     chart.y_label = "code tracking error (m)";
     chart.series = {r.in_phase, r.out_of_phase};
@@ -371,8 +391,7 @@ ReportOutcome render_report(const ReportData& d, const ReportOptions& o, Reporte
     r.receiver(body, *d.receiver);
   }
   const double seconds =
-      gather_seconds +
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      gather_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
        << "<title>canyon report: " << h(d.slot.slot.id) << "</title>\n<style>" << kStyle

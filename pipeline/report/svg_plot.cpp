@@ -84,6 +84,46 @@ void data_range(const LineChart& c, bool x, double& lo, double& hi) {
   if (hi - lo < 1e-12) hi = lo + 1;
 }
 
+// The legend, top right inside the plot (right edge `right`, top `top`), on a white box sized
+// to the longest name.
+void draw_legend(cairo_t* cr, const LineChart& c, double right, double top) {
+  cairo_set_font_size(cr, 11);
+  double longest = 0;
+  int named = 0;
+  for (const Series& s : c.series) {
+    if (s.name.empty()) continue;
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.name.c_str(), &e);
+    longest = std::max(longest, e.x_advance);
+    ++named;
+  }
+  if (named) {
+    const double box_w = longest + 40, box_x = right - box_w - 6;
+    cairo_new_path(cr);
+    cairo_rectangle(cr, box_x, top + 4, box_w, 16.0 * named + 6);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.7, 0.7, 0.7);
+    cairo_set_line_width(cr, 0.8);
+    cairo_stroke(cr);
+    double ly = top + 18;
+    for (const Series& s : c.series) {
+      if (s.name.empty()) continue;
+      set_source_colour(cr, s.colour);
+      cairo_set_line_width(cr, 2.5);
+      const double dash[] = {6, 4};
+      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+      cairo_move_to(cr, box_x + 6, ly - 4);
+      cairo_line_to(cr, box_x + 30, ly - 4);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+      text(cr, box_x + 34, ly, s.name, 11, Align::Left);
+      ly += 16;
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
@@ -178,42 +218,7 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
   cairo_restore(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
 
-  // Legend, top right inside the plot, on a white box sized to the longest name.
-  cairo_set_font_size(cr, 11);
-  double longest = 0;
-  int named = 0;
-  for (const Series& s : c.series) {
-    if (s.name.empty()) continue;
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, s.name.c_str(), &e);
-    longest = std::max(longest, e.x_advance);
-    ++named;
-  }
-  if (named) {
-    const double box_w = longest + 40, box_x = left + pw - box_w - 6;
-    cairo_new_path(cr);
-    cairo_rectangle(cr, box_x, top + 4, box_w, 16.0 * named + 6);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0.7, 0.7, 0.7);
-    cairo_set_line_width(cr, 0.8);
-    cairo_stroke(cr);
-    double ly = top + 18;
-    for (const Series& s : c.series) {
-      if (s.name.empty()) continue;
-      set_source_colour(cr, s.colour);
-      cairo_set_line_width(cr, 2.5);
-      const double dash[] = {6, 4};
-      cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
-      cairo_move_to(cr, box_x + 6, ly - 4);
-      cairo_line_to(cr, box_x + 30, ly - 4);
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-      text(cr, box_x + 34, ly, s.name, 11, Align::Left);
-      ly += 16;
-    }
-  }
+  draw_legend(cr, c, left + pw, top);
   canvas.finish();
 }
 

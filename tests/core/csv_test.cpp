@@ -1,12 +1,13 @@
 // The one CSV reader/writer (RFC 4180): quoted commas, quotes and line breaks; line numbers of
 // records in errors; writing quotes only what needs it and guards against formula injection;
 // what it writes reads back as the same fields.
+#include "canyon/core/csv.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "canyon/core/csv.hpp"
 #include "canyon/core/error.hpp"
 
 using namespace canyon;

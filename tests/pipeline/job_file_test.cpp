@@ -80,26 +80,31 @@ TEST(JobFile, SlotsAndEpochs) {
 TEST(JobFile, BadJobsFailWithFileLineAndKey) {
   test::ScratchDir dir;
   // Line numbers refer to jobs/demo.toml (the replaced line keeps its number).
-  expect_error(variant(dir, "resolution_m", "resolution = 2.0"), false, 12,
-               "unknown key 'grid.resolution'");
-  expect_error(variant(dir, "resolution_m", "resolution_m = \"2 m\""), false, 12,
-               "'grid.resolution_m': expected a number");
-  expect_error(variant(dir, "heights_m", "heights_m = [2, 30, 10]"), false, 14,
-               "strictly increasing");
-  expect_error(variant(dir, "start =", "start = \"2026-04-27T14:00:00\""), false, 17, "append 'Z'");
-  expect_error(variant(dir, "[output]", "[outputs]"), false, 0, "unknown table 'outputs'");
-  expect_error(variant(dir, "store =", ""), false, 0, "'output.store': missing");
-  expect_error(variant(dir, "bbox =", "bbox = [-73.96, 40.77, -73.95]"), false, 7,
-               "expected [min_x, min_y, max_x, max_y]");
-  expect_error(variant(dir, "correlator =", "correlator = \"rake\""), false, 30,
-               "'receiver.correlator': 'rake': expected one of el, strobe");
-  expect_error(variant(dir, "mask_deg =", "mask_deg = nan"), false, 34,
-               "'receiver.mask_deg': must be in [0, 89], not nan");
-  expect_error(variant(dir, "attenuation_db =", "attenuation_db = -3"), false, 32,
-               "'receiver.attenuation_db': must be in [0, 60], not -3");
-  expect_error(variant(dir, "clock_mode =", "clock_mode = \"atomic\""), false, 35,
-               "'receiver.clock_mode': 'atomic': expected one of estimated, synchronized");
-  expect_error(variant(dir, "epochs_per_slot", "epochs_per_slot = = 4"), false, 20, "TOML syntax");
+  struct Case {
+    const char* line_starting;
+    const char* with;
+    long line;
+    const char* words;
+  };
+  const Case cases[] = {
+      {"resolution_m", "resolution = 2.0", 12, "unknown key 'grid.resolution'"},
+      {"resolution_m", "resolution_m = \"2 m\"", 12, "'grid.resolution_m': expected a number"},
+      {"heights_m", "heights_m = [2, 30, 10]", 14, "strictly increasing"},
+      {"start =", "start = \"2026-04-27T14:00:00\"", 17, "append 'Z'"},
+      {"[output]", "[outputs]", 0, "unknown table 'outputs'"},
+      {"store =", "", 0, "'output.store': missing"},
+      {"bbox =", "bbox = [-73.96, 40.77, -73.95]", 7, "expected [min_x, min_y, max_x, max_y]"},
+      {"correlator =", "correlator = \"rake\"", 30,
+       "'receiver.correlator': 'rake': expected one of el, strobe"},
+      {"mask_deg =", "mask_deg = nan", 34, "'receiver.mask_deg': must be in [0, 89], not nan"},
+      {"attenuation_db =", "attenuation_db = -3", 32,
+       "'receiver.attenuation_db': must be in [0, 60], not -3"},
+      {"clock_mode =", "clock_mode = \"atomic\"", 35,
+       "'receiver.clock_mode': 'atomic': expected one of estimated, synchronized"},
+      {"epochs_per_slot", "epochs_per_slot = = 4", 20, "TOML syntax"},
+  };
+  for (const Case& c : cases)
+    expect_error(variant(dir, c.line_starting, c.with), false, c.line, c.words);
   // Against the inputs: area far from the buildings; navigation that does not cover the slot.
   expect_error(variant(dir, "bbox =", "bbox = [-73.90, 40.70, -73.89, 40.71]"), true, 0,
                "does not overlap the buildings' extent");

@@ -112,7 +112,7 @@ TEST(PlanStage, HeightSelectionMatchesHandComputedTable) {
   req.id = "r";
   plan::Searcher searcher;
   planner::PlannerOptions o;
-  o.planners = {"proposed", "conventional"};
+  o.planners = {planner::PlannerKind::Proposed, planner::PlannerKind::Conventional};
   // Row 4 (the southern row) is open at both heights: a straight 17-step route, 34 m.
   const auto r = planner::plan_request(layers, {{}, {}}, req, ends(1, 4, 18, 4), o, searcher);
   ASSERT_EQ(r.status, "ok") << r.reason;
@@ -123,7 +123,7 @@ TEST(PlanStage, HeightSelectionMatchesHandComputedTable) {
   const double p50 = 0.3 * 134.0 / 34.0 + 0.0;             // 1.182...
   const auto& a = r.routes[0];
   const auto& b = r.routes[1];
-  EXPECT_EQ(a.planner, "proposed");
+  EXPECT_EQ(a.planner, planner::PlannerKind::Proposed);
   EXPECT_DOUBLE_EQ(a.horizontal_m, 34.0);
   EXPECT_DOUBLE_EQ(a.distance_m, 54.0);
   EXPECT_DOUBLE_EQ(a.mean_cp, 2.0);
@@ -143,7 +143,7 @@ TEST(PlanStage, ObstaclesClearanceAndBadRequests) {
   const auto layers = planner::load_slot_layers(store, "2026-04-27T14:00:00Z", {});
   plan::Searcher searcher;
   planner::PlannerOptions o;
-  o.planners = {"conventional"};
+  o.planners = {planner::PlannerKind::Conventional};
   planner::Request req;
   req.id = "r";
   // Row 0 at 10 m must go round the wall at x = 10 through row 4.
@@ -199,7 +199,7 @@ TEST(PlanStage, DepartureWindowPicksTheSlotWithTheLowestP) {
             std::string::npos);
 
   planner::PlannerOptions o;
-  o.planners = {"proposed"};
+  o.planners = {planner::PlannerKind::Proposed};
   plan::Searcher searcher;
   std::vector<planner::RequestResult> results;
   std::vector<std::string> slot_ids;

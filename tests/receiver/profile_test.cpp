@@ -57,8 +57,8 @@ TEST(ReceiverProfiles, BadFilesNameTheLineProfileAndKey) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message("[a]\ncorrelator = \"el\"\nspacing = 0.1\n").rfind(
-                "p.toml:3: profile 'a': spacing: unknown key", 0),
+  EXPECT_EQ(message("[a]\ncorrelator = \"el\"\nspacing = 0.1\n")
+                .rfind("p.toml:3: profile 'a': spacing: unknown key", 0),
             0u);
   EXPECT_EQ(message("[a]\nsignals = \"all\"\n"),
             "p.toml:2: profile 'a': signals: 'all': expected one of use_all, cn0, raim");
@@ -135,11 +135,10 @@ TEST(ReceiverSettings, EverySourceParsesAndChecksTheSameWay) {
   // The same value from TOML (a profile), from command-line text and as a setting value.
   for (const auto& f : receiver_fields()) {
     if (f.kind != SettingField::Kind::Number) continue;
-    ReceiverSettings from_toml = read_profiles("[p]\n" + f.key + " = " +
-                                                   f.value_text(ReceiverSettings{}) + "\n",
-                                               "p.toml")
-                                     .front()
-                                     .settings;
+    ReceiverSettings from_toml =
+        read_profiles("[p]\n" + f.key + " = " + f.value_text(ReceiverSettings{}) + "\n", "p.toml")
+            .front()
+            .settings;
     ReceiverSettings from_text;
     apply_settings(from_text, {{f.key, f.value_text(ReceiverSettings{}), 0, true}}, "cli",
                    [](const std::string& k) { return k; });
@@ -156,14 +155,13 @@ TEST(ReceiverSettings, EverySourceParsesAndChecksTheSameWay) {
         << f.key;
   }
   // Overrides apply over the profile's values.
-  const ReceiverSettings s = resolve_settings(
-      "ublox-m8t", nullptr, {{"mask_deg", 12.0, 3, false}}, "job.toml",
-      [](const std::string& k) { return k; });
+  const ReceiverSettings s = resolve_settings("ublox-m8t", nullptr, {{"mask_deg", 12.0, 3, false}},
+                                              "job.toml", [](const std::string& k) { return k; });
   EXPECT_DOUBLE_EQ(s.mask_deg, 12);
   EXPECT_EQ(s.signals, SignalTreatment::Raim);
-  EXPECT_THROW(resolve_settings("nope", nullptr, {}, "job.toml",
-                                [](const std::string& k) { return k; }),
-               std::invalid_argument);
+  EXPECT_THROW(
+      resolve_settings("nope", nullptr, {}, "job.toml", [](const std::string& k) { return k; }),
+      std::invalid_argument);
 }
 
 TEST(ReceiverProfiles, Cn0ModelClosedForm) {

@@ -116,193 +116,221 @@ geo::Crs choose_target(OGRLayer& layer, const OGRSpatialReference& source,
                            std::max(y[0], y[1]));
 }
 
+std::optional<geo::Crs> requested_target(const LoadOptions& options) {
+  if (options.target_crs.empty()) return std::nullopt;
+  geo::Crs target = geo::Crs::wgs84();
+  try {
+    target = geo::Crs::from_user_input(options.target_crs);
+  } catch (const std::exception& e) {
+    throw InputError("", 0, e.what());
+  }
+  if (!target.is_projected())
+    throw InputError("", 0, "target CRS '" + options.target_crs + "' is not projected (metric)");
+  return target;
+}
+
+std::vector<OGRLayer*> selected_layers(GDALDataset& ds, const LoadOptions& options,
+                                       const std::string& file) {
+  std::vector<OGRLayer*> layers;
+  if (options.layers.empty()) {
+    for (auto* l : ds.GetLayers()) layers.push_back(l);
+  } else {
+    for (const auto& name : options.layers) {
+      OGRLayer* l = ds.GetLayerByName(name.c_str());
+      if (!l)
+        throw InputError(file, 0, "no layer '" + name + "' (layers: " + layer_names(ds) + ")");
+      layers.push_back(l);
+    }
+  }
+  if (layers.empty()) throw InputError(file, 0, "no layers");
+  return layers;
+}
+
+// The layer's attributes for heights and ids; throws when it offers no height at all.
+LayerContext layer_context(OGRLayer& layer, const std::string& file, const LoadOptions& options) {
+  const std::string lname = layer.GetName();
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  LayerContext ctx{file, lname, options};
+  ctx.height_field =
+      options.height_attribute.empty()
+          ? find_field(defn, {"height", "measuredHeight", "Height", "building:height", "HEIGHT"})
+          : defn->GetFieldIndex(options.height_attribute.c_str());
+  if (!options.height_attribute.empty() && ctx.height_field < 0 &&
+      options.height_source != HeightSource::Levels &&
+      options.height_source != HeightSource::GeometryZ) {
+    throw InputError(file, 0,
+                     "layer '" + lname + "' has no attribute '" + options.height_attribute + "'");
+  }
+  ctx.levels_field = defn->GetFieldIndex("building:levels");
+  ctx.id_field = options.id_attribute.empty() ? find_field(defn, {"id", "@id", "gml_id", "osm_id"})
+                                              : defn->GetFieldIndex(options.id_attribute.c_str());
+  const bool layer_3d = OGR_GT_HasZ(layer.GetGeomType()) != 0;
+  const bool any_source = ctx.height_field >= 0 ||
+                          (options.levels_fallback && ctx.levels_field >= 0) || layer_3d ||
+                          layer.GetGeomType() == wkbUnknown;
+  if (!any_source) {
+    throw InputError(file, 0,
+                     "layer '" + lname +
+                         "' has no height source: no height attribute (height, "
+                         "measuredHeight, Height), no building:levels and no Z (--height-attr)");
+  }
+  return ctx;
+}
+
+// The feature's roof elevation by the chosen height source (base: its lowest Z, else 0).
+std::optional<double> feature_top(OGRFeature& feature, const LayerContext& ctx,
+                                  const detail::Extracted& ex, double base) {
+  const LoadOptions& options = ctx.options;
+  const bool z_range = ex.has_z && ex.max_z - ex.min_z > 0.5;
+  const auto from_attribute = [&]() -> std::optional<double> {
+    if (auto h = field_height(feature, ctx.height_field)) return base + *h;
+    if (options.levels_fallback || options.height_source == HeightSource::Levels) {
+      if (auto l = field_height(feature, ctx.levels_field))
+        return base + *l * options.storey_height_m;
+    }
+    return std::nullopt;
+  };
+  switch (options.height_source) {
+    case HeightSource::Auto:
+      return z_range ? std::optional<double>(ex.max_z) : from_attribute();
+    case HeightSource::Attribute:
+      return from_attribute();
+    case HeightSource::Levels:
+      if (auto l = field_height(feature, ctx.levels_field))
+        return base + *l * options.storey_height_m;
+      return std::nullopt;
+    case HeightSource::GeometryZ:
+      if (z_range) return ex.max_z;
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+// Loads files one after another into one model: the CRS, de-duplication and unique ids span
+// the files.
+class Loader {
+ public:
+  explicit Loader(const LoadOptions& options)
+      : options_(options), target_(requested_target(options)) {}
+
+  void load_file(const std::string& file) {
+    DatasetPtr ds = open_vector(file);
+    const std::size_t before = model_.buildings.size();
+    for (OGRLayer* layer : selected_layers(*ds, options_, file)) load_layer(*layer, file);
+    if (model_.buildings.size() == before)
+      throw InputError(file, 0, "no buildings loaded (all features skipped: see the report)");
+  }
+
+  CityModel finish() {
+    model_.crs = *target_;
+    model_.ground_elevation_m = any_base_from_z_ ? lowest_z_base_ : 0.0;
+    model_.report.buildings = model_.buildings.size();
+    return std::move(model_);
+  }
+
+ private:
+  // The transformation from the layer's CRS (or --assume-crs) to the model's.
+  std::unique_ptr<OGRCoordinateTransformation> to_model(OGRLayer& layer, const std::string& file) {
+    const std::string lname = layer.GetName();
+    const OGRSpatialReference* layer_srs = layer.GetSpatialRef();
+    OGRSpatialReference assumed;
+    if (!layer_srs) {
+      if (options_.assume_crs.empty() ||
+          assumed.SetFromUserInput(options_.assume_crs.c_str()) != OGRERR_NONE) {
+        throw InputError(file, 0,
+                         "layer '" + lname +
+                             "' has no CRS (no .prj / srsName): give the CRS it is in "
+                             "(--assume-crs EPSG:...)");
+      }
+      layer_srs = &assumed;
+    }
+    OGRSpatialReference source(*layer_srs);
+    source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    if (!target_) target_ = choose_target(layer, source, file);
+    std::unique_ptr<OGRCoordinateTransformation> ct(
+        OGRCreateCoordinateTransformation(&source, &target_->ogr()));
+    if (!ct) throw InputError(file, 0, "no transformation from layer '" + lname + "' CRS");
+    return ct;
+  }
+
+  void load_layer(OGRLayer& layer, const std::string& file) {
+    if (layer.GetFeatureCount(TRUE) == 0)
+      throw InputError(file, 0, "layer '" + std::string(layer.GetName()) + "' is empty");
+    const auto ct = to_model(layer, file);
+    const LayerContext ctx = layer_context(layer, file, options_);
+    layer.ResetReading();
+    for (auto& feature : layer) add_feature(*feature, ctx, *ct);
+  }
+
+  void drop(std::size_t& counter, const LayerContext& ctx, long fid, const std::string& id,
+            const std::string& why) {
+    ++counter;
+    model_.report.dropped.push_back({ctx.file, ctx.layer, fid, id, why});
+  }
+
+  void add_feature(OGRFeature& feature, const LayerContext& ctx, OGRCoordinateTransformation& ct) {
+    LoadReport& report = model_.report;
+    ++report.features_read;
+    const long fid = static_cast<long>(feature.GetFID());
+    std::string id = ctx.id_field >= 0 && feature.IsFieldSetAndNotNull(ctx.id_field)
+                         ? feature.GetFieldAsString(ctx.id_field)
+                         : ctx.layer + ":" + std::to_string(fid);
+    OGRGeometry* geom = feature.GetGeometryRef();
+    if (!geom || geom->IsEmpty() || !detail::is_polygonal(geom->getGeometryType())) {
+      ++report.non_polygon_ignored;
+      return;
+    }
+    std::unique_ptr<OGRGeometry> g(geom->clone());
+    if (g->transform(&ct) != OGRERR_NONE)
+      return drop(report.invalid_skipped, ctx, fid, id, "cannot be reprojected");
+    detail::Extracted ex = detail::extract_footprints(*g);
+    if (!ex.rejection.empty()) return drop(report.invalid_skipped, ctx, fid, id, ex.rejection);
+    const double base = ex.has_z ? ex.min_z : 0.0;
+    const std::optional<double> top = feature_top(feature, ctx, ex, base);
+    if (!top || *top <= base)
+      return drop(report.no_height_skipped, ctx, fid, id, "no usable height");
+    if (!seen_keys_.insert(footprint_key(id, ex.parts)).second)
+      return drop(report.duplicates_dropped, ctx, fid, id, "duplicate (same id and geometry)");
+    if (!ex.repairs.empty()) {
+      std::string what;
+      for (const auto& r : ex.repairs) what += (what.empty() ? "" : "; ") + r;
+      report.repaired.push_back({ctx.file, ctx.layer, fid, id, what});
+    }
+    if (ex.has_z) {
+      any_base_from_z_ = true;
+      lowest_z_base_ = std::min(lowest_z_base_, base);
+    }
+    // Unique ids: a repeated id with another geometry gets its layer:fid appended.
+    if (id_uses_[id]++ > 0) id += "@" + ctx.layer + ":" + std::to_string(fid);
+    for (std::size_t k = 0; k < ex.parts.size(); ++k) {
+      Building b;
+      b.id = ex.parts.size() == 1 ? id : id + "#" + std::to_string(k + 1);
+      b.layer = ctx.layer;
+      b.file = ctx.file;
+      b.feature = fid;
+      b.footprint = std::move(ex.parts[k]);
+      b.base_m = base;
+      b.top_m = *top;
+      model_.buildings.push_back(std::move(b));
+    }
+  }
+
+  const LoadOptions& options_;
+  std::optional<geo::Crs> target_;
+  CityModel model_;
+  std::set<std::string> seen_keys_;
+  std::map<std::string, int> id_uses_;
+  bool any_base_from_z_ = false;
+  double lowest_z_base_ = 1e300;
+};
+
 }  // namespace
 
 CityModel load_city(const std::vector<std::string>& files, const LoadOptions& options) {
   if (files.empty()) throw InputError("", 0, "no building files given");
-  CityModel model;
-  std::optional<geo::Crs> target;
-  if (!options.target_crs.empty()) {
-    try {
-      target = geo::Crs::from_user_input(options.target_crs);
-    } catch (const std::exception& e) {
-      throw InputError("", 0, e.what());
-    }
-    if (!target->is_projected()) {
-      throw InputError("", 0, "target CRS '" + options.target_crs + "' is not projected (metric)");
-    }
-  }
-  std::set<std::string> seen_keys;
-  std::map<std::string, int> id_uses;
-  bool any_base_from_z = false;
-  double lowest_z_base = 1e300;
-
-  for (const auto& file : files) {
-    DatasetPtr ds = open_vector(file);
-    std::vector<OGRLayer*> layers;
-    if (options.layers.empty()) {
-      for (auto* l : ds->GetLayers()) layers.push_back(l);
-    } else {
-      for (const auto& name : options.layers) {
-        OGRLayer* l = ds->GetLayerByName(name.c_str());
-        if (!l) {
-          throw InputError(file, 0, "no layer '" + name + "' (layers: " + layer_names(*ds) + ")");
-        }
-        layers.push_back(l);
-      }
-    }
-    if (layers.empty()) throw InputError(file, 0, "no layers");
-    const std::size_t buildings_before = model.buildings.size();
-
-    for (OGRLayer* layer : layers) {
-      const std::string lname = layer->GetName();
-      if (layer->GetFeatureCount(TRUE) == 0) {
-        throw InputError(file, 0, "layer '" + lname + "' is empty");
-      }
-      const OGRSpatialReference* layer_srs = layer->GetSpatialRef();
-      OGRSpatialReference assumed;
-      if (!layer_srs) {
-        if (options.assume_crs.empty() ||
-            assumed.SetFromUserInput(options.assume_crs.c_str()) != OGRERR_NONE) {
-          throw InputError(file, 0,
-                           "layer '" + lname +
-                               "' has no CRS (no .prj / srsName): give the CRS it is in "
-                               "(--assume-crs EPSG:...)");
-        }
-        layer_srs = &assumed;
-      }
-      OGRSpatialReference source(*layer_srs);
-      source.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-      if (!target) target = choose_target(*layer, source, file);
-      std::unique_ptr<OGRCoordinateTransformation> ct(
-          OGRCreateCoordinateTransformation(&source, &target->ogr()));
-      if (!ct) throw InputError(file, 0, "no transformation from layer '" + lname + "' CRS");
-
-      OGRFeatureDefn* defn = layer->GetLayerDefn();
-      LayerContext ctx{file, lname, options};
-      ctx.height_field = options.height_attribute.empty()
-                             ? find_field(defn, {"height", "measuredHeight", "Height",
-                                                 "building:height", "HEIGHT"})
-                             : defn->GetFieldIndex(options.height_attribute.c_str());
-      if (!options.height_attribute.empty() && ctx.height_field < 0 &&
-          options.height_source != HeightSource::Levels &&
-          options.height_source != HeightSource::GeometryZ) {
-        throw InputError(
-            file, 0, "layer '" + lname + "' has no attribute '" + options.height_attribute + "'");
-      }
-      ctx.levels_field = defn->GetFieldIndex("building:levels");
-      ctx.id_field = options.id_attribute.empty()
-                         ? find_field(defn, {"id", "@id", "gml_id", "osm_id"})
-                         : defn->GetFieldIndex(options.id_attribute.c_str());
-      const bool layer_3d = OGR_GT_HasZ(layer->GetGeomType()) != 0;
-      const bool any_source = ctx.height_field >= 0 ||
-                              (options.levels_fallback && ctx.levels_field >= 0) || layer_3d ||
-                              layer->GetGeomType() == wkbUnknown;
-      if (!any_source) {
-        throw InputError(
-            file, 0,
-            "layer '" + lname +
-                "' has no height source: no height attribute (height, "
-                "measuredHeight, Height), no building:levels and no Z (--height-attr)");
-      }
-
-      layer->ResetReading();
-      for (auto& feature : *layer) {
-        ++model.report.features_read;
-        const long fid = static_cast<long>(feature->GetFID());
-        std::string id = ctx.id_field >= 0 && feature->IsFieldSetAndNotNull(ctx.id_field)
-                             ? feature->GetFieldAsString(ctx.id_field)
-                             : lname + ":" + std::to_string(fid);
-        OGRGeometry* geom = feature->GetGeometryRef();
-        if (!geom || geom->IsEmpty() || !detail::is_polygonal(geom->getGeometryType())) {
-          ++model.report.non_polygon_ignored;
-          continue;
-        }
-        std::unique_ptr<OGRGeometry> g(geom->clone());
-        if (g->transform(ct.get()) != OGRERR_NONE) {
-          ++model.report.invalid_skipped;
-          model.report.dropped.push_back({file, lname, fid, id, "cannot be reprojected"});
-          continue;
-        }
-        detail::Extracted ex = detail::extract_footprints(*g);
-        if (!ex.rejection.empty()) {
-          ++model.report.invalid_skipped;
-          model.report.dropped.push_back({file, lname, fid, id, ex.rejection});
-          continue;
-        }
-        // Heights.
-        const bool z_range = ex.has_z && ex.max_z - ex.min_z > 0.5;
-        double base = ex.has_z ? ex.min_z : 0.0;
-        std::optional<double> top;
-        const auto from_attribute = [&]() -> std::optional<double> {
-          if (auto h = field_height(*feature, ctx.height_field)) return base + *h;
-          if (options.levels_fallback || options.height_source == HeightSource::Levels) {
-            if (auto l = field_height(*feature, ctx.levels_field)) {
-              return base + *l * options.storey_height_m;
-            }
-          }
-          return std::nullopt;
-        };
-        switch (options.height_source) {
-          case HeightSource::Auto:
-            top = z_range ? std::optional<double>(ex.max_z) : from_attribute();
-            break;
-          case HeightSource::Attribute:
-            top = from_attribute();
-            break;
-          case HeightSource::Levels:
-            if (auto l = field_height(*feature, ctx.levels_field)) {
-              top = base + *l * options.storey_height_m;
-            }
-            break;
-          case HeightSource::GeometryZ:
-            if (z_range) top = ex.max_z;
-            break;
-        }
-        if (!top || *top <= base) {
-          ++model.report.no_height_skipped;
-          model.report.dropped.push_back({file, lname, fid, id, "no usable height"});
-          continue;
-        }
-        const std::string key = footprint_key(id, ex.parts);
-        if (!seen_keys.insert(key).second) {
-          ++model.report.duplicates_dropped;
-          model.report.dropped.push_back(
-              {file, lname, fid, id, "duplicate (same id and geometry)"});
-          continue;
-        }
-        if (!ex.repairs.empty()) {
-          std::string what;
-          for (const auto& r : ex.repairs) what += (what.empty() ? "" : "; ") + r;
-          model.report.repaired.push_back({file, lname, fid, id, what});
-        }
-        if (ex.has_z) {
-          any_base_from_z = true;
-          lowest_z_base = std::min(lowest_z_base, base);
-        }
-        // Unique ids: a repeated id with another geometry gets its layer:fid appended.
-        if (id_uses[id]++ > 0) id += "@" + lname + ":" + std::to_string(fid);
-        for (std::size_t k = 0; k < ex.parts.size(); ++k) {
-          Building b;
-          b.id = ex.parts.size() == 1 ? id : id + "#" + std::to_string(k + 1);
-          b.layer = lname;
-          b.file = file;
-          b.feature = fid;
-          b.footprint = std::move(ex.parts[k]);
-          b.base_m = base;
-          b.top_m = *top;
-          model.buildings.push_back(std::move(b));
-        }
-      }
-    }
-    if (model.buildings.size() == buildings_before) {
-      throw InputError(file, 0, "no buildings loaded (all features skipped: see the report)");
-    }
-  }
-  model.crs = *target;
-  model.ground_elevation_m = any_base_from_z ? lowest_z_base : 0.0;
-  model.report.buildings = model.buildings.size();
-  return model;
+  Loader loader(options);
+  for (const auto& file : files) loader.load_file(file);
+  return loader.finish();
 }
 
 }  // namespace canyon::city

@@ -1,6 +1,7 @@
 #include "canyon/core/numbers.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -54,6 +55,16 @@ std::optional<int> to_int(long value) {
   if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
     return std::nullopt;
   return static_cast<int>(value);
+}
+
+}  // namespace canyon
+
+namespace canyon {
+
+std::string format_g(double value, int digits) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+  return buf;
 }
 
 }  // namespace canyon

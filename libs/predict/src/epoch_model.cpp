@@ -11,9 +11,7 @@ using receiver::SignalTreatment;
 
 EpochModel::EpochModel(const receiver::ReceiverSettings& s,
                        const receiver::MultipathEnvelope& envelope, const EpochSatellites& sats)
-    : settings_(s),
-      envelope_(envelope),
-      fixer_(sats.los_enu, sats.systems, s.clock_mode) {
+    : settings_(s), envelope_(envelope), fixer_(sats.los_enu, sats.systems, s.clock_mode) {
   const std::size_t n = sats.los_enu.size();
   const double mask = s.mask_deg * M_PI / 180.0;
   weight_.resize(n);
@@ -39,9 +37,8 @@ EpochModel::EpochModel(const receiver::ReceiverSettings& s,
   }
 }
 
-CellPrediction EpochModel::predict(const SignalClass* cls, const float* extra_m,
-                                   std::size_t stride, Scratch& scratch,
-                                   SatelliteOutcome* outcomes) const {
+CellPrediction EpochModel::predict(const SignalClass* cls, const float* extra_m, std::size_t stride,
+                                   Scratch& scratch, SatelliteOutcome* outcomes) const {
   const std::size_t n = weight_.size();
   scratch.used.resize(n);
   scratch.error.resize(n);
@@ -66,7 +63,7 @@ CellPrediction EpochModel::predict(const SignalClass* cls, const float* extra_m,
     SatelliteOutcome& o = outcomes[s];
     o.error_m = error[s];
     o.cn0_dbhz = nlos ? cn0_reflected_[s] : cn0_direct_[s];
-    o.reason = c == SignalClass::BLOCKED                   ? "blocked"
+    o.reason = c == SignalClass::BLOCKED                    ? "blocked"
                : !above_mask_[s]                            ? "below mask"
                : nlos && settings_.exclude_nlos             ? "nlos excluded"
                : !(nlos ? reflected_ok_[s] : direct_ok_[s]) ? "below C/N0 mask"

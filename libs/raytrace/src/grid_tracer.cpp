@@ -272,6 +272,10 @@ class SatelliteTracer {
     return {p, lo - widen, hi + widen};
   }
 
+  // One tile x one satellite: the per-tile loop, ~40 % of the map stage's tracing time
+  // (docs/benchmarks.md, "Ray tracing"). Kept as one function of about 110 lines on purpose:
+  // its whole-model output is checked bit for bit against the reference build after every
+  // change, and splitting it is a performance change to be measured, not a tidy-up.
   CANYON_HOT void trace_tile(int tx, int ty, std::size_t s, GridResult& out) {
     const int i0 = tx * kTile, j0 = ty * kTile;
     const int i1 = std::min(grid_.nx, i0 + kTile) - 1, j1 = std::min(grid_.ny, j0 + kTile) - 1;

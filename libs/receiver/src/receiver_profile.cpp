@@ -13,10 +13,10 @@
 
 namespace canyon::receiver {
 
-std::vector<SettingValue> settings_from_toml(const toml::table& t, const std::string& file,
-                                             const std::function<std::string(const std::string&)>&
-                                                 label,
-                                             const std::vector<std::string>& skip) {
+std::vector<SettingValue> settings_from_toml(
+    const toml::table& t, const std::string& file,
+    const std::function<std::string(const std::string&)>& label,
+    const std::vector<std::string>& skip) {
   std::vector<SettingValue> out;
   for (const auto& [k, node] : t) {
     const std::string key(k.str());
@@ -101,7 +101,8 @@ ReceiverSettings resolve_settings(const std::string& profile,
                                   const std::string& file,
                                   const std::function<std::string(const std::string&)>& label) {
   ReceiverSettings s;
-  if (!profile.empty()) s = find_profile(profiles ? *profiles : builtin_profiles(), profile).settings;
+  if (!profile.empty())
+    s = find_profile(profiles ? *profiles : builtin_profiles(), profile).settings;
   apply_settings(s, overrides, file, label);
   return s;
 }

@@ -10,24 +10,20 @@
 
 namespace canyon::receiver {
 
+namespace {
+// Indexed by SignalTreatment (the names jobs and profiles use).
+constexpr const char* kTreatments[] = {"use_all", "cn0", "raim"};
+}  // namespace
+
 SignalTreatment signal_treatment_from_string(const std::string& name) {
-  if (name == "use_all") return SignalTreatment::UseAll;
-  if (name == "cn0") return SignalTreatment::Cn0Mask;
-  if (name == "raim") return SignalTreatment::Raim;
+  for (int k = 0; k < 3; ++k)
+    if (name == kTreatments[k]) return static_cast<SignalTreatment>(k);
   throw std::invalid_argument("unknown signal treatment '" + name +
                               "' (expected use_all, cn0 or raim)");
 }
 
 const char* to_string(SignalTreatment t) {
-  switch (t) {
-    case SignalTreatment::UseAll:
-      return "use_all";
-    case SignalTreatment::Cn0Mask:
-      return "cn0";
-    case SignalTreatment::Raim:
-      return "raim";
-  }
-  return "?";
+  return kTreatments[static_cast<int>(t)];
 }
 
 const char* to_string(EnvelopeBound b) {
@@ -103,9 +99,7 @@ SettingField toggle(const char* key, const char* flag, bool ReceiverSettings::*m
 }
 
 std::string shortest(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.15g", v);
-  return b;
+  return format_g(v, 15);
 }
 
 }  // namespace
@@ -238,8 +232,8 @@ void apply_settings(ReceiverSettings& s, const std::vector<SettingValue>& values
     if (!f) {
       std::string known;
       for (const auto& k : receiver_fields()) known += (known.empty() ? "" : ", ") + k.key;
-      throw InputError(file, v.line, label(v.key) + ": unknown key (receiver settings: " + known +
-                                         ")");
+      throw InputError(file, v.line,
+                       label(v.key) + ": unknown key (receiver settings: " + known + ")");
     }
     try {
       f->set(s, field_value(*f, v));

@@ -3,142 +3,127 @@
 namespace canyon::store {
 namespace {
 
-using sql::as_int;
-using sql::as_real;
 using sql::as_text;
 using sql::Column;
+using sql::int_column;
+using sql::real_column;
 using sql::Table;
+using sql::text_column;
 using sql::Value;
 
-// The four key columns of a unit-keyed table, reading `key` of the record.
 template <class Row>
-std::vector<Column<Row>> unit_key_columns(UnitKey Row::*key) {
-  return {
-      {"slot_id", "TEXT NOT NULL", [key](const Row& r) { return Value((r.*key).slot); },
-       [key](Row& r, const Value& v) { (r.*key).slot = as_text(v); }},
-      {"height_idx", "INTEGER NOT NULL",
-       [key](const Row& r) { return Value(static_cast<long long>((r.*key).height)); },
-       [key](Row& r, const Value& v) { (r.*key).height = static_cast<int>(as_int(v)); }},
-      {"tx", "INTEGER NOT NULL",
-       [key](const Row& r) { return Value(static_cast<long long>((r.*key).tx)); },
-       [key](Row& r, const Value& v) { (r.*key).tx = static_cast<int>(as_int(v)); }},
-      {"ty", "INTEGER NOT NULL",
-       [key](const Row& r) { return Value(static_cast<long long>((r.*key).ty)); },
-       [key](Row& r, const Value& v) { (r.*key).ty = static_cast<int>(as_int(v)); }},
-  };
-}
+using Columns = std::vector<Column<Row>>;
 
 template <class Row>
-std::vector<Column<Row>> operator+(std::vector<Column<Row>> a, std::vector<Column<Row>> b) {
-  for (auto& c : b) a.push_back(std::move(c));
+Columns<Row> operator+(Columns<Row> a, const Columns<Row>& b) {
+  a.insert(a.end(), b.begin(), b.end());
   return a;
 }
 
-// A column of a member of a member (r.*outer).*inner.
-template <class Row, class Outer, class T>
-Column<Row> nested(const char* name, const char* type, Outer Row::*outer, T Outer::*inner) {
-  return {name, type,
-          [outer, inner](const Row& r) {
-            if constexpr (std::is_same_v<T, std::string>) {
-              return Value((r.*outer).*inner);
-            } else if constexpr (std::is_same_v<T, double>) {
-              return Value((r.*outer).*inner);
-            } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-              const auto& o = (r.*outer).*inner;
-              return o ? Value(*o) : Value(std::monostate{});
-            } else {
-              return Value(static_cast<long long>((r.*outer).*inner));
-            }
-          },
-          [outer, inner](Row& r, const Value& v) {
-            if constexpr (std::is_same_v<T, std::string>) {
-              (r.*outer).*inner = as_text(v);
-            } else if constexpr (std::is_same_v<T, double>) {
-              (r.*outer).*inner = as_real(v);
-            } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-              (r.*outer).*inner = sql::as_opt_real(v);
-            } else {
-              (r.*outer).*inner = static_cast<T>(as_int(v));
-            }
-          }};
+// The columns of a struct, as columns of a record holding it in `member`.
+template <class Row, class Inner>
+Columns<Row> embed(Inner Row::*member, const Columns<Inner>& inner) {
+  Columns<Row> out;
+  for (const auto& c : inner) {
+    out.push_back({c.name, c.type, [member, get = c.get](const Row& r) { return get(r.*member); },
+                   [member, set = c.set](Row& r, const Value& v) { set(r.*member, v); }});
+  }
+  return out;
+}
+
+constexpr const char* kText = "TEXT NOT NULL";
+constexpr const char* kInt = "INTEGER NOT NULL";
+constexpr const char* kReal = "REAL NOT NULL";
+
+// A unit's key: the first columns of every unit-keyed table.
+const Columns<UnitKey>& key_columns() {
+  static const Columns<UnitKey> c = {text_column("slot_id", kText, &UnitKey::slot),
+                                     int_column("height_idx", kInt, &UnitKey::height),
+                                     int_column("tx", kInt, &UnitKey::tx),
+                                     int_column("ty", kInt, &UnitKey::ty)};
+  return c;
 }
 
 }  // namespace
 
 const Table<MetaRecord>& meta_table() {
   static const Table<MetaRecord> t{"store_meta",
-                                   {sql::text_column("key", "TEXT PRIMARY KEY", &MetaRecord::key),
-                                    sql::text_column("value", "TEXT NOT NULL", &MetaRecord::value)},
+                                   {text_column("key", "TEXT PRIMARY KEY", &MetaRecord::key),
+                                    text_column("value", kText, &MetaRecord::value)},
                                    ""};
   return t;
 }
 
 const Table<RunRecord>& runs_table() {
   using R = RunRecord;
+  static const Columns<RunInfo> job = {
+      text_column("job_name", kText, &RunInfo::job_name),
+      text_column("job_path", kText, &RunInfo::job_path),
+      text_column("job_hash", kText, &RunInfo::job_hash),
+      text_column("inputs_json", kText, &RunInfo::inputs_json),
+      text_column("shard", "TEXT NOT NULL DEFAULT ''", &RunInfo::shard),
+      text_column("host", "TEXT NOT NULL DEFAULT ''", &RunInfo::host)};
+  static const Columns<R> times = {
+      text_column("started_at", kText, &R::started_at),
+      // NULL while running (or after a crash); read as "".
+      {"finished_at", "TEXT",
+       [](const R& r) { return r.finished_at.empty() ? Value() : Value(r.finished_at); },
+       [](R& r, const Value& v) { r.finished_at = as_text(v); }},
+      text_column("status", kText, &R::status)};
+  static const Columns<R> counts = {
+      int_column("units_computed", "INTEGER NOT NULL DEFAULT 0", &R::units_computed),
+      int_column("units_reused", "INTEGER NOT NULL DEFAULT 0", &R::units_reused),
+      int_column("units_failed", "INTEGER NOT NULL DEFAULT 0", &R::units_failed),
+      text_column("message", "TEXT NOT NULL DEFAULT ''", &R::message)};
   static const Table<R> t{
       "runs",
-      {sql::int_column("id", "INTEGER PRIMARY KEY AUTOINCREMENT", &R::id),
-       nested("job_name", "TEXT NOT NULL", &R::info, &RunInfo::job_name),
-       nested("job_path", "TEXT NOT NULL", &R::info, &RunInfo::job_path),
-       nested("job_hash", "TEXT NOT NULL", &R::info, &RunInfo::job_hash),
-       nested("inputs_json", "TEXT NOT NULL", &R::info, &RunInfo::inputs_json),
-       nested("shard", "TEXT NOT NULL DEFAULT ''", &R::info, &RunInfo::shard),
-       nested("host", "TEXT NOT NULL DEFAULT ''", &R::info, &RunInfo::host),
-       sql::text_column("started_at", "TEXT NOT NULL", &R::started_at),
-       // NULL while running (or after a crash); read as "".
-       {"finished_at", "TEXT",
-        [](const R& r) { return r.finished_at.empty() ? Value() : Value(r.finished_at); },
-        [](R& r, const Value& v) { r.finished_at = as_text(v); }},
-       sql::text_column("status", "TEXT NOT NULL", &R::status),
-       nested("units_total", "INTEGER NOT NULL DEFAULT 0", &R::info, &RunInfo::units_total),
-       sql::int_column("units_computed", "INTEGER NOT NULL DEFAULT 0", &R::units_computed),
-       sql::int_column("units_reused", "INTEGER NOT NULL DEFAULT 0", &R::units_reused),
-       sql::int_column("units_failed", "INTEGER NOT NULL DEFAULT 0", &R::units_failed),
-       sql::text_column("message", "TEXT NOT NULL DEFAULT ''", &R::message)},
+      Columns<R>{int_column("id", "INTEGER PRIMARY KEY AUTOINCREMENT", &R::id)} +
+          embed(&R::info, job) + times +
+          embed(&R::info, Columns<RunInfo>{int_column("units_total", "INTEGER NOT NULL DEFAULT 0",
+                                                      &RunInfo::units_total)}) +
+          counts,
       ""};
   return t;
 }
 
 const Table<SlotRecord>& slots_table() {
   using R = SlotRecord;
+  static const Columns<SlotDef> slot = {text_column("id", "TEXT PRIMARY KEY", &SlotDef::id),
+                                        text_column("start_utc", kText, &SlotDef::start_utc),
+                                        text_column("end_utc", kText, &SlotDef::end_utc),
+                                        int_column("epochs", kInt, &SlotDef::epochs)};
   static const Table<R> t{
       "slots",
-      {nested("id", "TEXT PRIMARY KEY", &R::slot, &SlotDef::id),
-       nested("start_utc", "TEXT NOT NULL", &R::slot, &SlotDef::start_utc),
-       nested("end_utc", "TEXT NOT NULL", &R::slot, &SlotDef::end_utc),
-       nested("epochs", "INTEGER NOT NULL", &R::slot, &SlotDef::epochs),
-       sql::opt_text_column("published_at", "TEXT", &R::published_at),
-       sql::opt_real_column("published_run", "INTEGER", &R::published_run),
-       sql::opt_text_column("published_version", "TEXT", &R::published_version)},
+      embed(&R::slot, slot) +
+          Columns<R>{sql::opt_text_column("published_at", "TEXT", &R::published_at),
+                     sql::opt_real_column("published_run", "INTEGER", &R::published_run),
+                     sql::opt_text_column("published_version", "TEXT", &R::published_version)},
       ""};
   return t;
 }
 
 const Table<HeightDef>& heights_table() {
-  static const Table<HeightDef> t{
-      "heights",
-      {sql::int_column("idx", "INTEGER PRIMARY KEY", &HeightDef::idx),
-       sql::real_column("height_m", "REAL NOT NULL", &HeightDef::height_m),
-       sql::text_column("label", "TEXT NOT NULL UNIQUE", &HeightDef::label)},
-      ""};
+  static const Table<HeightDef> t{"heights",
+                                  {int_column("idx", "INTEGER PRIMARY KEY", &HeightDef::idx),
+                                   real_column("height_m", kReal, &HeightDef::height_m),
+                                   text_column("label", "TEXT NOT NULL UNIQUE", &HeightDef::label)},
+                                  ""};
   return t;
 }
 
 const Table<TileRecord>& tiles_table() {
   using R = TileRecord;
+  static const Columns<TileDef> tile = {
+      int_column("tx", kInt, &TileDef::tx),         int_column("ty", kInt, &TileDef::ty),
+      real_column("x_min", kReal, &TileDef::x_min), real_column("y_min", kReal, &TileDef::y_min),
+      real_column("x_max", kReal, &TileDef::x_max), real_column("y_max", kReal, &TileDef::y_max),
+      int_column("nx", kInt, &TileDef::nx),         int_column("ny", kInt, &TileDef::ny)};
   static const Table<R> t{
       "tiles",
-      {sql::int_column("fid", "INTEGER PRIMARY KEY AUTOINCREMENT", &R::fid),
-       {"geom", "POLYGON", [](const R& r) { return Value(sql::Blob{r.geom}); },
-        [](R& r, const Value& v) { r.geom = as_text(v); }},
-       nested("tx", "INTEGER NOT NULL", &R::tile, &TileDef::tx),
-       nested("ty", "INTEGER NOT NULL", &R::tile, &TileDef::ty),
-       nested("x_min", "REAL NOT NULL", &R::tile, &TileDef::x_min),
-       nested("y_min", "REAL NOT NULL", &R::tile, &TileDef::y_min),
-       nested("x_max", "REAL NOT NULL", &R::tile, &TileDef::x_max),
-       nested("y_max", "REAL NOT NULL", &R::tile, &TileDef::y_max),
-       nested("nx", "INTEGER NOT NULL", &R::tile, &TileDef::nx),
-       nested("ny", "INTEGER NOT NULL", &R::tile, &TileDef::ny)},
+      Columns<R>{int_column("fid", "INTEGER PRIMARY KEY AUTOINCREMENT", &R::fid),
+                 {"geom", "POLYGON", [](const R& r) { return Value(sql::Blob{r.geom}); },
+                  [](R& r, const Value& v) { r.geom = as_text(v); }}} +
+          embed(&R::tile, tile),
       "UNIQUE (tx, ty)"};
   return t;
 }
@@ -147,72 +132,65 @@ const Table<ExpectedRecord>& expected_table() {
   using R = ExpectedRecord;
   static const Table<R> t{
       "expected_units",
-      unit_key_columns(&R::key) +
-          std::vector<Column<R>>{
-              sql::text_column("fingerprint", "TEXT NOT NULL", &R::fingerprint),
-              sql::int_column("run_id", "INTEGER NOT NULL", &R::run_id)},
+      embed(&R::key, key_columns()) + Columns<R>{text_column("fingerprint", kText, &R::fingerprint),
+                                                 int_column("run_id", kInt, &R::run_id)},
       "PRIMARY KEY (slot_id, height_idx, tx, ty)"};
   return t;
 }
 
 const Table<UnitRow>& units_table() {
   using R = UnitRow;
-  static const Table<R> t{
-      "units",
-      unit_key_columns(&R::key) +
-          std::vector<Column<R>>{
-              sql::text_column("fingerprint", "TEXT NOT NULL", &R::fingerprint),
-              sql::int_column("run_id", "INTEGER NOT NULL", &R::run_id),
-              sql::text_column("created_at", "TEXT NOT NULL", &R::created_at),
-              sql::real_column("compute_s", "REAL NOT NULL", &R::compute_s),
-              sql::int_column("cells", "INTEGER NOT NULL", &R::cells),
-              sql::int_column("obstacle_cells", "INTEGER NOT NULL", &R::obstacle_cells),
-              sql::int_column("nofix_cells", "INTEGER NOT NULL", &R::nofix_cells)},
-      "PRIMARY KEY (slot_id, height_idx, tx, ty)"};
+  static const Table<R> t{"units",
+                          embed(&R::key, key_columns()) +
+                              Columns<R>{text_column("fingerprint", kText, &R::fingerprint),
+                                         int_column("run_id", kInt, &R::run_id),
+                                         text_column("created_at", kText, &R::created_at),
+                                         real_column("compute_s", kReal, &R::compute_s),
+                                         int_column("cells", kInt, &R::cells),
+                                         int_column("obstacle_cells", kInt, &R::obstacle_cells),
+                                         int_column("nofix_cells", kInt, &R::nofix_cells)},
+                          "PRIMARY KEY (slot_id, height_idx, tx, ty)"};
   return t;
 }
 
 const Table<RasterRecord>& rasters_table() {
   using R = RasterRecord;
-  static const Table<R> t{
-      "rasters",
-      unit_key_columns(&R::key) +
-          std::vector<Column<R>>{
-              nested("variable", "TEXT NOT NULL", &R::raster, &RasterRow::variable),
-              nested("path", "TEXT NOT NULL", &R::raster, &RasterRow::path),
-              nested("band", "INTEGER NOT NULL", &R::raster, &RasterRow::band),
-              nested("sha256", "TEXT NOT NULL", &R::raster, &RasterRow::sha256),
-              nested("min", "REAL", &R::raster, &RasterRow::min),
-              nested("mean", "REAL", &R::raster, &RasterRow::mean),
-              nested("max", "REAL", &R::raster, &RasterRow::max),
-              nested("valid_cells", "INTEGER NOT NULL", &R::raster, &RasterRow::valid_cells),
-              sql::text_column("created_at", "TEXT NOT NULL", &R::created_at)},
-      "PRIMARY KEY (slot_id, height_idx, tx, ty, variable)"};
+  static const Columns<RasterRow> raster = {
+      text_column("variable", kText, &RasterRow::variable),
+      text_column("path", kText, &RasterRow::path),
+      int_column("band", kInt, &RasterRow::band),
+      text_column("sha256", kText, &RasterRow::sha256),
+      sql::opt_real_column("min", "REAL", &RasterRow::min),
+      sql::opt_real_column("mean", "REAL", &RasterRow::mean),
+      sql::opt_real_column("max", "REAL", &RasterRow::max),
+      int_column("valid_cells", kInt, &RasterRow::valid_cells)};
+  static const Table<R> t{"rasters",
+                          embed(&R::key, key_columns()) + embed(&R::raster, raster) +
+                              Columns<R>{text_column("created_at", kText, &R::created_at)},
+                          "PRIMARY KEY (slot_id, height_idx, tx, ty, variable)"};
   return t;
 }
 
 const Table<MosaicRecord>& mosaics_table() {
   using R = MosaicRecord;
+  static const Columns<MosaicRow> mosaic = {int_column("height_idx", kInt, &MosaicRow::height),
+                                            text_column("variable", kText, &MosaicRow::variable),
+                                            text_column("path", kText, &MosaicRow::path)};
   static const Table<R> t{
-      "mosaics",
-      {sql::text_column("slot_id", "TEXT NOT NULL", &R::slot),
-       nested("height_idx", "INTEGER NOT NULL", &R::mosaic, &MosaicRow::height),
-       nested("variable", "TEXT NOT NULL", &R::mosaic, &MosaicRow::variable),
-       nested("path", "TEXT NOT NULL", &R::mosaic, &MosaicRow::path)},
+      "mosaics", Columns<R>{text_column("slot_id", kText, &R::slot)} + embed(&R::mosaic, mosaic),
       "PRIMARY KEY (slot_id, height_idx, variable)"};
   return t;
 }
 
 const Table<VariableDef>& variables_table() {
   using R = VariableDef;
-  static const Table<R> t{
-      "variables",
-      {sql::text_column("name", "TEXT PRIMARY KEY", &R::name),
-       sql::text_column("unit", "TEXT NOT NULL DEFAULT ''", &R::unit),
-       sql::text_column("description", "TEXT NOT NULL DEFAULT ''", &R::description),
-       sql::text_column("file", "TEXT NOT NULL DEFAULT 'values'", &R::file),
-       sql::int_column("band", "INTEGER NOT NULL DEFAULT 1", &R::band)},
-      ""};
+  static const Table<R> t{"variables",
+                          {text_column("name", "TEXT PRIMARY KEY", &R::name),
+                           text_column("unit", "TEXT NOT NULL DEFAULT ''", &R::unit),
+                           text_column("description", "TEXT NOT NULL DEFAULT ''", &R::description),
+                           text_column("file", "TEXT NOT NULL DEFAULT 'values'", &R::file),
+                           int_column("band", "INTEGER NOT NULL DEFAULT 1", &R::band)},
+                          ""};
   return t;
 }
 

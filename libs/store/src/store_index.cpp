@@ -3,15 +3,16 @@
 #include <ogr_spatialref.h>
 
 #include <chrono>
-#include <functional>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include "canyon/core/digest.hpp"
+#include "canyon/core/numbers.hpp"
 #include "gpkg_geometry.hpp"
 #include "index_tables.hpp"
 #include "sqlite_db.hpp"
@@ -49,9 +50,7 @@ bool has_table(const sql::Db& db, const char* name) {
 }
 
 std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return format_g(v, 17);
 }
 
 }  // namespace
@@ -231,29 +230,18 @@ void StoreIndex::define_slots(const std::vector<SlotDef>& slots) {
 
 void StoreIndex::define_heights(const std::vector<HeightDef>& heights) {
   sql::Transaction tx(impl_->db);
-  sql::Stmt s(impl_->db, heights_table().insert_sql().c_str());
-  for (const HeightDef& h : heights) {
-    heights_table().bind_row(s, h);
-    s.run();
-  }
+  sql::insert_rows(impl_->db, heights_table(), heights);
   tx.commit();
 }
 
 void StoreIndex::define_variables(const std::vector<VariableDef>& variables) {
   sql::Transaction tx(impl_->db);
-  sql::Stmt s(impl_->db, variables_table().insert_sql().c_str());
-  for (const VariableDef& v : variables) {
-    variables_table().bind_row(s, v);
-    s.run();
-  }
+  sql::insert_rows(impl_->db, variables_table(), variables);
   tx.commit();
 }
 
 std::vector<VariableDef> StoreIndex::variables() const {
-  sql::Stmt s(impl_->db, variables_table().select_sql("ORDER BY file DESC, band").c_str());
-  std::vector<VariableDef> out;
-  while (s.step()) out.push_back(variables_table().read_row(s));
-  return out;
+  return sql::select_rows(impl_->db, variables_table(), "ORDER BY file DESC, band");
 }
 
 long StoreIndex::begin_run(const RunInfo& r) {
@@ -294,8 +282,8 @@ void bind_key(sql::Stmt& s, const UnitKey& k) {
 }
 
 std::vector<RasterRow> raster_rows(const sql::Db& db, const UnitKey& k) {
-  sql::Stmt s(db,
-              rasters_table().select_sql(std::string(kUnitKeyWhere) + " ORDER BY variable").c_str());
+  sql::Stmt s(
+      db, rasters_table().select_sql(std::string(kUnitKeyWhere) + " ORDER BY variable").c_str());
   bind_key(s, k);
   std::vector<RasterRow> out;
   while (s.step()) out.push_back(rasters_table().read_row(s).raster);
@@ -399,8 +387,9 @@ void StoreIndex::publish(const std::string& slot, const std::string& version, lo
 }
 
 std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
-  sql::Stmt s(impl_->db,
-              mosaics_table().select_sql("WHERE slot_id = ? ORDER BY height_idx, variable").c_str());
+  sql::Stmt s(
+      impl_->db,
+      mosaics_table().select_sql("WHERE slot_id = ? ORDER BY height_idx, variable").c_str());
   s.bind(1, slot);
   std::vector<MosaicRow> out;
   while (s.step()) out.push_back(mosaics_table().read_row(s).mosaic);
@@ -408,10 +397,7 @@ std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
 }
 
 std::vector<RunRecord> StoreIndex::runs() const {
-  sql::Stmt s(impl_->db, runs_table().select_sql("ORDER BY id").c_str());
-  std::vector<RunRecord> out;
-  while (s.step()) out.push_back(runs_table().read_row(s));
-  return out;
+  return sql::select_rows(impl_->db, runs_table(), "ORDER BY id");
 }
 
 GridDefinition StoreIndex::grid() const {
@@ -430,10 +416,7 @@ GridDefinition StoreIndex::grid() const {
 }
 
 std::vector<HeightDef> StoreIndex::heights() const {
-  sql::Stmt s(impl_->db, heights_table().select_sql("ORDER BY idx").c_str());
-  std::vector<HeightDef> out;
-  while (s.step()) out.push_back(heights_table().read_row(s));
-  return out;
+  return sql::select_rows(impl_->db, heights_table(), "ORDER BY idx");
 }
 
 std::optional<SlotState> StoreIndex::published_slot_at(const std::string& utc) const {
@@ -482,22 +465,6 @@ std::pair<std::vector<std::string>, std::vector<std::string>> StoreIndex::prune_
 
 namespace {
 
-// Copies every row of `from`.table into the main one with `verb`, through the table's
-// declared columns (so a column added to the declaration is merged too).
-template <class Row>
-void copy_rows(sql::Db& db, const sql::Table<Row>& t, const std::string& from,
-               const std::string& verb, const std::string& skip = "",
-               const std::function<void(Row&)>& edit = {}) {
-  sql::Stmt read(db, t.select_sql("", from + "." + t.name).c_str());
-  sql::Stmt write(db, t.insert_sql(verb, skip).c_str());
-  while (read.step()) {
-    Row r = t.read_row(read);
-    if (edit) edit(r);
-    t.bind_row(write, r, skip);
-    write.run();
-  }
-}
-
 // The rows of an attached fragment index `from` merged into the main one: GeoPackage
 // definitions, grid and tiles kept where present, slots defined (their publication kept),
 // heights and variables replaced, runs appended with new ids (units and expectations follow
@@ -505,11 +472,13 @@ void copy_rows(sql::Db& db, const sql::Table<Row>& t, const std::string& from,
 long merge_attached(sql::Db& db, const std::string& from) {
   db.exec("INSERT OR IGNORE INTO gpkg_spatial_ref_sys SELECT * FROM " + from +
           ".gpkg_spatial_ref_sys;"
-          "INSERT OR IGNORE INTO gpkg_contents SELECT * FROM " + from + ".gpkg_contents;"
-          "INSERT OR IGNORE INTO gpkg_geometry_columns SELECT * FROM " + from +
-          ".gpkg_geometry_columns;");
-  copy_rows(db, meta_table(), from, "INSERT OR IGNORE");
-  copy_rows(db, tiles_table(), from, "INSERT OR IGNORE", "fid");
+          "INSERT OR IGNORE INTO gpkg_contents SELECT * FROM " +
+          from +
+          ".gpkg_contents;"
+          "INSERT OR IGNORE INTO gpkg_geometry_columns SELECT * FROM " +
+          from + ".gpkg_geometry_columns;");
+  sql::copy_rows(db, meta_table(), from, "INSERT OR IGNORE");
+  sql::copy_rows(db, tiles_table(), from, "INSERT OR IGNORE", "fid");
   {
     sql::Stmt read(db, slots_table().select_sql("", from + ".slots").c_str());
     sql::Stmt write(db, kSlotUpsert);
@@ -518,8 +487,8 @@ long merge_attached(sql::Db& db, const std::string& from) {
       write.bind(1, d.id).bind(2, d.start_utc).bind(3, d.end_utc).bind(4, d.epochs).run();
     }
   }
-  copy_rows(db, heights_table(), from, "INSERT OR REPLACE");
-  copy_rows(db, variables_table(), from, "INSERT OR REPLACE");
+  sql::copy_rows(db, heights_table(), from, "INSERT OR REPLACE");
+  sql::copy_rows(db, variables_table(), from, "INSERT OR REPLACE");
   std::map<long, long> run_ids;
   {
     sql::Stmt read(db, runs_table().select_sql("ORDER BY id", from + ".runs").c_str());
@@ -531,17 +500,17 @@ long merge_attached(sql::Db& db, const std::string& from) {
       run_ids[r.id] = static_cast<long>(sqlite3_last_insert_rowid(db.raw()));
     }
   }
-  copy_rows<ExpectedRecord>(db, expected_table(), from, "INSERT OR REPLACE", "",
-                            [&](ExpectedRecord& e) { e.run_id = run_ids[e.run_id]; });
+  sql::copy_rows<ExpectedRecord>(db, expected_table(), from, "INSERT OR REPLACE", "",
+                                 [&](ExpectedRecord& e) { e.run_id = run_ids[e.run_id]; });
   long merged = 0;
-  copy_rows<UnitRow>(db, units_table(), from, "INSERT OR REPLACE", "", [&](UnitRow& u) {
+  sql::copy_rows<UnitRow>(db, units_table(), from, "INSERT OR REPLACE", "", [&](UnitRow& u) {
     u.run_id = run_ids[u.run_id];
     ++merged;
   });
   db.exec("DELETE FROM rasters WHERE EXISTS (SELECT 1 FROM " + from +
           ".units f WHERE f.slot_id = rasters.slot_id AND f.height_idx = rasters.height_idx AND "
           "f.tx = rasters.tx AND f.ty = rasters.ty)");
-  copy_rows(db, rasters_table(), from, "INSERT");
+  sql::copy_rows(db, rasters_table(), from, "INSERT");
   return merged;
 }
 

@@ -75,15 +75,13 @@ Column<Row> real_column(const char* name, const char* type, double Row::*m) {
 }
 template <class Row>
 Column<Row> opt_real_column(const char* name, const char* type, std::optional<double> Row::*m) {
-  return {name, type,
-          [m](const Row& r) { return r.*m ? Value(*(r.*m)) : Value(std::monostate{}); },
+  return {name, type, [m](const Row& r) { return r.*m ? Value(*(r.*m)) : Value(std::monostate{}); },
           [m](Row& r, const Value& v) { r.*m = as_opt_real(v); }};
 }
 template <class Row>
 Column<Row> opt_text_column(const char* name, const char* type,
                             std::optional<std::string> Row::*m) {
-  return {name, type,
-          [m](const Row& r) { return r.*m ? Value(*(r.*m)) : Value(std::monostate{}); },
+  return {name, type, [m](const Row& r) { return r.*m ? Value(*(r.*m)) : Value(std::monostate{}); },
           [m](Row& r, const Value& v) { r.*m = as_opt_text(v); }};
 }
 
@@ -137,6 +135,44 @@ struct Table {
   // Creates the table if it is missing, and adds declared columns an older index lacks.
   void ensure(Db& db) const;
 };
+
+// Every row `tail` (WHERE ... ORDER BY ...) selects; `bind` binds its parameters.
+template <class Row>
+std::vector<Row> select_rows(const Db& db, const Table<Row>& t, const std::string& tail = "",
+                             const std::function<void(Stmt&)>& bind = {}) {
+  Stmt s(db, t.select_sql(tail).c_str());
+  if (bind) bind(s);
+  std::vector<Row> out;
+  while (s.step()) out.push_back(t.read_row(s));
+  return out;
+}
+
+// Inserts `rows` with `verb`.
+template <class Row>
+void insert_rows(Db& db, const Table<Row>& t, const std::vector<Row>& rows,
+                 const std::string& verb = "INSERT OR REPLACE") {
+  Stmt s(db, t.insert_sql(verb).c_str());
+  for (const Row& r : rows) {
+    t.bind_row(s, r);
+    s.run();
+  }
+}
+
+// Copies every row of `from_schema`.table (an attached database) into the main one with
+// `verb` ("INSERT OR REPLACE", ...), through the table's declared columns, so a column added to
+// the declaration is merged too; `edit` may change each row on the way (e.g. remap ids).
+template <class Row>
+void copy_rows(Db& db, const Table<Row>& t, const std::string& from_schema, const std::string& verb,
+               const std::string& skip = "", const std::function<void(Row&)>& edit = {}) {
+  Stmt read(db, t.select_sql("", from_schema + "." + t.name).c_str());
+  Stmt write(db, t.insert_sql(verb, skip).c_str());
+  while (read.step()) {
+    Row r = t.read_row(read);
+    if (edit) edit(r);
+    t.bind_row(write, r, skip);
+    write.run();
+  }
+}
 
 // Column names of an existing table, in order (PRAGMA table_info); empty if there is none.
 std::vector<std::string> table_columns(const Db& db, const std::string& table,

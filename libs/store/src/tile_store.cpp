@@ -48,8 +48,7 @@ TileStore TileStore::open(const std::string& dir) {
   return s;
 }
 
-TileStore TileStore::open_writer(const std::string& dir, std::optional<Shard> shard,
-                                 bool create) {
+TileStore TileStore::open_writer(const std::string& dir, std::optional<Shard> shard, bool create) {
   TileStore s;
   s.impl_->dir = normalised(dir);
   s.impl_->shard = shard;
@@ -250,7 +249,8 @@ long TileStore::publish_complete_slots(long run_id) {
     std::vector<MosaicRow> mosaics;
     for (const auto& [k, files] : sources) {
       const std::string& label = labels.at(k.first);
-      const std::string versioned = paths::versioned_mosaic(st.slot.id, st.version, label, k.second);
+      const std::string versioned =
+          paths::versioned_mosaic(st.slot.id, st.version, label, k.second);
       const std::string stable = paths::stable_mosaic(st.slot.id, label, k.second);
       const auto d = descriptions.find(k.second);
       const std::string description = d == descriptions.end() ? k.second : d->second;
@@ -268,10 +268,11 @@ long TileStore::publish_complete_slots(long run_id) {
     // planner::load_slot_layers).
     const std::string current = paths::version_dir(st.version);
     std::error_code vec;
-    for (const auto& e : fs::directory_iterator(
-             fs::path(impl_->dir) / paths::kMosaics / st.slot.id, vec)) {
+    for (const auto& e :
+         fs::directory_iterator(fs::path(impl_->dir) / paths::kMosaics / st.slot.id, vec)) {
       const std::string n = e.path().filename().string();
-      if (e.is_directory() && paths::is_version_dir(n) && n != current) fs::remove_all(e.path(), vec);
+      if (e.is_directory() && paths::is_version_dir(n) && n != current)
+        fs::remove_all(e.path(), vec);
     }
     ++published;
     // Files of this slot no unit references any more (superseded versions), older than this
@@ -324,8 +325,7 @@ TileStore::Merged TileStore::merge_fragments() {
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".gpkg") fragments.push_back(e.path().string());
   std::sort(fragments.begin(), fragments.end());
-  if (fragments.empty())
-    throw std::runtime_error("no shard fragments in " + dir.string());
+  if (fragments.empty()) throw std::runtime_error("no shard fragments in " + dir.string());
   Merged out;
   for (const auto& f : fragments) {
     const long n = impl_->index->merge_fragment(f);

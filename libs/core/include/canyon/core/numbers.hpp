@@ -3,6 +3,7 @@
 // std::from_chars is locale-independent and reports trailing garbage, unlike strtod/atof.
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace canyon {
@@ -19,6 +20,9 @@ std::optional<long> parse_long(std::string_view field);
 // or outside int's range: casting such a double is undefined behaviour (found by fuzzing).
 std::optional<int> to_int(double value);
 std::optional<int> to_int(long value);
+
+// `%.*g` text of a number: digits = 17 round-trips a double exactly, 15 reads as written.
+std::string format_g(double value, int digits = 17);
 
 // Column slice that tolerates short lines: returns the part of [pos, pos+len) inside the line.
 std::string_view column(std::string_view line, std::size_t pos, std::size_t len);

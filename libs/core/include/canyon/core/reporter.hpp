@@ -11,10 +11,10 @@ namespace canyon {
 enum class Severity { Info, Warning };
 
 struct ProgressUpdate {
-  std::string_view step;    // what is progressing, e.g. "canyon map"
+  std::string_view step;       // what is progressing, e.g. "canyon map"
   double done = 0, total = 0;  // in any unit of work (cells, requests)
-  std::string_view detail;  // e.g. "3/40 units, 1.2e5 cells/s"
-  bool last = false;        // the step's final update (done or stopped)
+  std::string_view detail;     // e.g. "3/40 units, 1.2e5 cells/s"
+  bool last = false;           // the step's final update (done or stopped)
 };
 
 class Reporter {

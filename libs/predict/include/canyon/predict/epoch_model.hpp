@@ -35,16 +35,16 @@ struct EpochSatellites {
 struct SatelliteOutcome {
   bool used = false;
   double weight = 0;
-  double error_m = 0;   // pseudorange error (0 for LOS; meaningless when blocked)
-  double cn0_dbhz = 0;  // modelled C/N0 of the tracked signal (NaN unless signals = cn0)
+  double error_m = 0;       // pseudorange error (0 for LOS; meaningless when blocked)
+  double cn0_dbhz = 0;      // modelled C/N0 of the tracked signal (NaN unless signals = cn0)
   const char* reason = "";  // why not used: blocked, below mask, below C/N0 mask, ...
 };
 
 struct CellPrediction {
-  bool fix = false;         // a fix the receiver reports (solved, and within the PDOP mask)
-  std::string reason;       // why not, when !fix
-  double error_h_m = 0;     // horizontal error with the open-sky floor (what the map stores)
-  double fix_error_h_m = 0; // the least-squares fix's horizontal error alone
+  bool fix = false;          // a fix the receiver reports (solved, and within the PDOP mask)
+  std::string reason;        // why not, when !fix
+  double error_h_m = 0;      // horizontal error with the open-sky floor (what the map stores)
+  double fix_error_h_m = 0;  // the least-squares fix's horizontal error alone
   Eigen::Vector3d error_enu{0, 0, 0};  // fix - truth, ENU
   double hdop = 0, pdop = 0;
   int n_used = 0;
@@ -68,9 +68,8 @@ class EpochModel {
   // The prediction at a cell whose satellite s has ray class cls[s * stride] and reflection
   // extra path extra_m[s * stride] (the ray tracer's layout: stride = cells of the layer).
   // With `outcomes` (one per satellite), each signal's fate is written there.
-  CellPrediction predict(const raytrace::SignalClass* cls, const float* extra_m,
-                         std::size_t stride, Scratch& scratch,
-                         SatelliteOutcome* outcomes = nullptr) const;
+  CellPrediction predict(const raytrace::SignalClass* cls, const float* extra_m, std::size_t stride,
+                         Scratch& scratch, SatelliteOutcome* outcomes = nullptr) const;
 
  private:
   const receiver::ReceiverSettings settings_;

@@ -85,8 +85,8 @@ struct SettingField {
   std::string flag;  // e.g. --spacing; empty: no flag
   std::string help;
   Kind kind = Kind::Number;
-  double lo = 0, hi = 0;  // Number: accepted range
-  bool lo_open = false;   // Number: lo itself excluded
+  double lo = 0, hi = 0;             // Number: accepted range
+  bool lo_open = false;              // Number: lo itself excluded
   std::vector<std::string> choices;  // Choice: names; the value is the index
   bool envelope = false;  // part of the correlator/front-end group (canyon envelope's flags)
   // The value as a number (Choice: the index; Switch: 0 or 1), and its setter.

@@ -1,0 +1,37 @@
+#pragma once
+// The plan stage (`canyon plan`): every request of a manifest over a store's published slots,
+// each planned by every planner on every height layer (route_planner.hpp), with the slots
+// loaded once each, depots served by shared shortest-path trees, ALT landmarks for large
+// batches, requests planned in parallel, and the outputs written at the end (plan_writer.hpp).
+// One bad request fails that request, not the batch.
+
+#include <string>
+#include <vector>
+
+#include "canyon/core/reporter.hpp"
+#include "route_planner.hpp"
+#include "slot_layers.hpp"
+
+namespace canyon::planner {
+
+struct PlanBatchOptions {
+  std::string store, manifest, out;
+  PlannerOptions planner;
+  LayerOptions layers;      // clearance, memory bound (searchers and landmarks are set here)
+  int shared_tree_min = 8;  // endpoints shared by this many requests get a tree; 0 = never
+  int landmarks = 8;        // ALT landmarks per layer (batches of >= 32 requests); 0 = none
+};
+
+struct PlanBatchOutcome {
+  std::size_t manifest_requests = 0;
+  long failed = 0;
+  // One per manifest request, in manifest order: its result (for a departure window, the
+  // chosen slot's).
+  std::vector<RequestResult> results;
+};
+
+// Throws InputError for a manifest that cannot be read at all (a bad header); std::exception
+// when the outputs cannot be written.
+PlanBatchOutcome run_plan_batch(const PlanBatchOptions& options, Reporter& reporter);
+
+}  // namespace canyon::planner

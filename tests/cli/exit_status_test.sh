@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# One exit-status convention for every subcommand (README, "Exit status"): 0 done, 1 bad input
+# or data (a file that cannot be read or is wrong, a failed request or unit), 2 bad usage (an
+# unknown flag, a value out of range), 130 interrupted (SIGINT/SIGTERM; the map stage keeps its
+# finished units and a re-run resumes).
+set -u
+canyon="$(realpath "$1")"
+data="$(realpath "$2")"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+
+status() {  # status WANT NAME COMMAND...: runs COMMAND, checks its exit status
+  local want="$1" name="$2"
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  check "$name: exit $want (got $rc)" test "$rc" -eq "$want"
+}
+nav="$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"
+city="$data/city/manhattan_broadway_osm.geojson"
+t="2026-04-27T14:00:00Z"
+
+# Usage: an unknown flag, or a value out of its range, for every subcommand.
+for cmd in sky city probe envelope job map store gridbench plan sample report; do
+  status 2 "$cmd --no-such-flag" "$canyon" "$cmd" --no-such-flag
+done
+status 2 "sky: time without a scale" "$canyon" sky --nav "$nav" --time 2026-04-27T14:00:00
+status 2 "probe: --spacing out of range" "$canyon" probe --buildings "$city" --nav "$nav" \
+  --time "$t" --at 40.7359,-73.9911,2 --agl --spacing 3
+status 2 "envelope: unknown correlator" "$canyon" envelope --correlator rake
+status 2 "plan: --ka out of range" "$canyon" plan --store "$tmp" --manifest "$tmp/m.csv" --ka 2
+
+# Bad input: a file that is missing or is not what it should be.
+status 1 "sky: missing nav file" "$canyon" sky --nav "$tmp/none.rnx" --time "$t"
+status 1 "city info: missing file" "$canyon" city info "$tmp/none.geojson"
+status 1 "probe: missing buildings" "$canyon" probe --buildings "$tmp/none.geojson" --nav "$nav" \
+  --time "$t" --at 40.7359,-73.9911,2 --agl
+printf 'not toml [\n' >"$tmp/bad.toml"
+status 1 "job check: bad job file" "$canyon" job check "$tmp/bad.toml"
+status 1 "map: bad job file" "$canyon" map "$tmp/bad.toml"
+status 1 "store info: not a store" "$canyon" store info "$tmp"
+status 1 "store verify: not a store" "$canyon" store verify "$tmp"
+status 1 "store merge: not a store" "$canyon" store merge "$tmp"
+status 1 "store prune: not a store" "$canyon" store prune "$tmp" --older-than 1d
+status 1 "gridbench: missing map" "$canyon" gridbench --map "$tmp/none.map" --scen "$tmp/none.scen"
+status 1 "plan: not a store" "$canyon" plan --store "$tmp" --manifest "$tmp/none.csv"
+printf 'id,lat,lon\np,40.7,-73.9\n' >"$tmp/points.csv"
+status 1 "sample: not a store" "$canyon" sample --store "$tmp" --points "$tmp/points.csv"
+status 1 "report: not a store" "$canyon" report --store "$tmp"
+
+# Done.
+status 0 "sky" "$canyon" sky --nav "$nav" --time "$t"
+status 0 "envelope" "$canyon" envelope
+
+# Interrupted: SIGINT while a map job computes gives 130; a re-run resumes and completes.
+cat >"$tmp/long.toml" <<TOML
+[area]
+bbox = [-73.9556, 40.7795, -73.9536, 40.7810]
+[grid]
+resolution_m = 1
+tile_size_cells = 16
+heights_m = [2, 10, 20, 30, 45, 60, 80, 100]
+[time]
+start = "2026-04-27T14:00:00Z"
+end = "2026-04-27T15:00:00Z"
+epochs_per_slot = 4
+[buildings]
+files = ["$data/city/manhattan_ues_osm.geojson"]
+[navigation]
+files = ["$nav"]
+[output]
+store = "$tmp/long-store"
+TOML
+"$canyon" map "$tmp/long.toml" --no-progress >"$tmp/long.out" 2>"$tmp/long.err" &
+pid=$!
+for _ in $(seq 1 200); do  # until the first unit is written
+  [ -n "$(find "$tmp/long-store/rasters" -name '*.tif' 2>/dev/null | head -1)" ] && break
+  sleep 0.1
+done
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+check "map: SIGINT is exit 130 (got $rc)" test "$rc" -eq 130
+check "map: says how to resume" grep -q "interrupted; completed units are kept, re-run to resume" "$tmp/long.err"
+"$canyon" map "$tmp/long.toml" --no-progress >"$tmp/resume.out" 2>"$tmp/resume.err"
+check "map: the re-run completes (exit 0)" test $? -eq 0
+check "map: the re-run reuses the finished units" grep -qE "[0-9]+ computed, [1-9][0-9]* up to date, 0 failed" "$tmp/resume.out"
+
+finish "exit status"
