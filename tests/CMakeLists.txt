@@ -54,7 +54,7 @@ add_test(NAME cli.city_probe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/city_
                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
 canyon_test(city_tests
-  SOURCES city/contact_points_test.cpp
+  SOURCES city/contact_points_test.cpp city/load_bounds_test.cpp
   DEPS canyon::city)
 
 find_package(SQLite3 REQUIRED)
@@ -114,3 +114,13 @@ add_test(NAME reliability.map_faults
                  "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}" 20
                  "${CMAKE_CURRENT_BINARY_DIR}/reliability-figures.csv")
 set_tests_properties(reliability.map_faults PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Store safety: symlinked slots, others' files, paths out of the store, two writers, height
+# labels, mixed jobs, read-only mounts, a killed --force rewrite, a 3,000-row manifest in bounded
+# memory with ids of any text (~2 min; uses the demo fixture; mounts need root, else skipped).
+add_test(NAME reliability.store_safety
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reliability/store_safety_test.sh"
+                 "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}" "${CANYON_DEMO_FIXTURE}"
+                 "${PROJECT_SOURCE_DIR}")
+set_tests_properties(reliability.store_safety PROPERTIES FIXTURES_REQUIRED demo TIMEOUT 900
+                                                         RUN_SERIAL TRUE)

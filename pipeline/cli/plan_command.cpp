@@ -44,12 +44,11 @@ int run_plan(PlanFlags& f) {
   StderrReporter reporter("canyon plan", false);
   planner::PlanBatchOutcome out;
   try {
-    out = planner::run_plan_batch(o, reporter);
+    out = planner::run_plan_batch(o, reporter, print_summary);
   } catch (const std::exception& e) {
     std::cerr << "canyon plan: error: " << e.what() << '\n';
     return kExitBadInput;
   }
-  for (const auto& r : out.results) print_summary(r);
   std::fprintf(stderr,
                "canyon plan: %zu requests, %ld failed; routes.geojson and metrics.csv in %s\n",
                out.manifest_requests, out.failed, o.out.c_str());

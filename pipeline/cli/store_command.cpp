@@ -84,6 +84,18 @@ int run_prune(const std::string& dir, const std::string& older_than, bool dry_ru
   for (const auto& s : p.slots) std::printf("pruned slot %s\n", s.c_str());
   std::printf("pruned %zu slot(s) ending before %s, %zu file(s)\n", p.slots.size(), cutoff.c_str(),
               p.files);
+  for (const auto& problem : store.cleanup_problems())
+    std::cerr << "canyon store: error: " << dir << ": " << problem << '\n';
+  return store.cleanup_problems().empty() ? kExitOk : kExitBadInput;
+}
+
+// Opening a store as its writer applies what this canyon's index has beyond the store's.
+int run_upgrade(const std::string& dir) {
+  const store::TileStore store = store::TileStore::open_writer(dir, std::nullopt, false);
+  std::printf(
+      "store          %s\nschema         version %d, every table and column this canyon "
+      "declares\n",
+      dir.c_str(), store.index().schema_version());
   return kExitOk;
 }
 
@@ -139,6 +151,8 @@ void register_store(CLI::App& app, int& result) {
   prune->add_flag("--dry-run", f->dry, "Only list the slots that would go");
   command("merge", "Merge shard fragments into the index and publish slots",
           [](const Flags& x) { return run_merge(x.dir); });
+  command("upgrade", "Bring a store made by an older canyon up to this one's index",
+          [](const Flags& x) { return run_upgrade(x.dir); });
 }
 
 }  // namespace canyon::cli

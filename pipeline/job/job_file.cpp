@@ -12,13 +12,22 @@
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
 #include "canyon/receiver/settings_toml.hpp"
+#include "canyon/store/tile_store.hpp"
 
 namespace canyon::job {
 namespace {
+
+// Bounds of a job, checked before anything is sized by them (the limits say why).
+constexpr double kMinResolutionM = 0.1;   // finer than LoD1/LoD2 models or a phone's position
+constexpr double kMaxHeightM = 2000;      // as the building heights' plausibility bound
+constexpr double kMaxSlots = 100000;      // > 10 years of hourly slots
+constexpr double kMaxCellsPerAxis = 1e6;  // 1,000 km at 1 m
+constexpr double kMaxUnits = 1e7;         // tiles x slots x heights
 
 long line_of(const toml::node& n) {
   return static_cast<long>(n.source().begin.line);
@@ -59,8 +68,22 @@ class Table {
       if (fallback) return *fallback;
       fail(nullptr, key, "missing");
     }
-    if (auto v = n->value<double>()) return *v;  // integers convert too
+    if (auto v = n->value<double>()) {  // integers convert too
+      if (!std::isfinite(*v)) fail(n, key, "must be a finite number (not inf or nan)");
+      return *v;
+    }
     fail(n, key, "expected a number");
+  }
+  // number() within [lo, hi].
+  double number_in(const char* key, double lo, double hi,
+                   std::optional<double> fallback = std::nullopt) const {
+    const double v = number(key, fallback);
+    if (!(v >= lo && v <= hi)) {
+      fail(get(key), key,
+           "must be in [" + format_g(lo, 15) + ", " + format_g(hi, 15) + "], not " +
+               format_g(v, 15));
+    }
+    return v;
   }
   std::string text(const char* key, std::optional<std::string> fallback = std::nullopt) const {
     const toml::node* n = get(key);
@@ -79,6 +102,7 @@ class Table {
     for (const auto& e : *a) {
       auto v = e.value<double>();
       if (!v) fail(&e, key, "expected numbers only");
+      if (!std::isfinite(*v)) fail(&e, key, "must be finite numbers (not inf or nan)");
       out.push_back(*v);
     }
     return out;
@@ -218,9 +242,7 @@ void read_area(const toml::table& root, const std::string& path, Job& j) {
 void read_grid(const toml::table& root, const std::string& path, Job& j) {
   const Table grid = section(path, root, "grid", true);
   grid.allow({"resolution_m", "tile_size_cells", "heights_m", "halo_m"});
-  j.grid.resolution_m = grid.number("resolution_m");
-  if (!(j.grid.resolution_m > 0))
-    grid.fail(grid.get("resolution_m"), "resolution_m", "must be > 0");
+  j.grid.resolution_m = grid.number_in("resolution_m", kMinResolutionM, 1000);
   const double tile = grid.number("tile_size_cells", 256);
   if (!(tile >= 16 && tile <= 8192 && tile == std::floor(tile))) {
     grid.fail(grid.get("tile_size_cells"), "tile_size_cells", "must be a whole number in 16..8192");
@@ -228,20 +250,31 @@ void read_grid(const toml::table& root, const std::string& path, Job& j) {
   j.grid.tile_size_cells = static_cast<int>(tile);
   j.grid.heights_m = grid.numbers("heights_m");
   for (std::size_t i = 0; i < j.grid.heights_m.size(); ++i) {
-    if (j.grid.heights_m[i] < 0)
-      grid.fail(grid.get("heights_m"), "heights_m", "heights must be >= 0");
-    if (i > 0 && !(j.grid.heights_m[i] > j.grid.heights_m[i - 1])) {
+    const double h = j.grid.heights_m[i];
+    if (!(h >= 0 && h <= kMaxHeightM)) {
+      grid.fail(
+          grid.get("heights_m"), "heights_m",
+          "heights must be in [0, " + format_g(kMaxHeightM, 15) + "] m, not " + format_g(h, 15));
+    }
+    if (i > 0 && !(h > j.grid.heights_m[i - 1])) {
       grid.fail(grid.get("heights_m"), "heights_m", "heights must be strictly increasing");
+    }
+    // Each layer has its own folder in the store: labels must differ.
+    if (i > 0 && store::height_label(h) == store::height_label(j.grid.heights_m[i - 1])) {
+      grid.fail(grid.get("heights_m"), "heights_m",
+                "heights " + format_g(j.grid.heights_m[i - 1], 15) + " and " + format_g(h, 15) +
+                    " m share the layer name " + store::height_label(h) +
+                    ": give heights at least 1 cm apart");
     }
   }
 
   if (const toml::node* h = grid.get("halo_m")) {
     if (h->value<std::string>() == std::optional<std::string>("auto")) {
       j.grid.halo_m = -1;
-    } else if (auto v = h->value<double>(); v && *v >= 0) {
+    } else if (auto v = h->value<double>(); v && *v >= 0 && *v <= 1e5) {
       j.grid.halo_m = *v;
     } else {
-      grid.fail(h, "halo_m", "expected \"auto\" or a distance >= 0 in metres");
+      grid.fail(h, "halo_m", "expected \"auto\" or a distance in [0, 100000] metres");
     }
   }
 }
@@ -252,14 +285,20 @@ void read_time(const toml::table& root, const std::string& path, Job& j) {
   j.time.start = time.time("start");
   j.time.end = time.time("end");
   if (!(j.time.start < j.time.end)) time.fail(time.get("end"), "end", "must be after start");
-  j.time.slot_minutes = time.number("slot_minutes", 60);
-  if (!(j.time.slot_minutes > 0))
-    time.fail(time.get("slot_minutes"), "slot_minutes", "must be > 0");
+  j.time.slot_minutes = time.number_in("slot_minutes", 1, 7 * 24 * 60, 60);
   const double epochs = time.number("epochs_per_slot", 4);
   if (!(epochs >= 1 && epochs <= 3600 && epochs == std::floor(epochs))) {
     time.fail(time.get("epochs_per_slot"), "epochs_per_slot", "must be a whole number >= 1");
   }
   j.time.epochs_per_slot = static_cast<int>(epochs);
+  // Counted before any loop makes them: a job of millions of slots is a typo, not a night.
+  const double slots = std::ceil((j.time.end - j.time.start) / (j.time.slot_minutes * 60.0));
+  if (slots > kMaxSlots) {
+    time.fail(time.get("end"), "end",
+              "the window makes " + format_g(slots, 15) + " slots of " +
+                  format_g(j.time.slot_minutes, 15) + " min, more than " + format_g(kMaxSlots, 15) +
+                  ": split the job");
+  }
 }
 
 // [buildings] and [navigation]: the input files, resolved against the job file's folder.
@@ -370,10 +409,28 @@ WorkingArea working_area(const Job& j) {
   const double res = j.grid.resolution_m;
   w.origin_x = std::floor(w.min_x / res) * res;
   w.origin_y = std::floor(w.min_y / res) * res;
+  // Counted in doubles first: a continent at 10 cm must be refused, not overflow a long.
+  const double nx = std::ceil((w.max_x - w.origin_x) / res),
+               ny = std::ceil((w.max_y - w.origin_y) / res);
+  if (!(nx <= kMaxCellsPerAxis && ny <= kMaxCellsPerAxis)) {
+    throw InputError(j.path, 0,
+                     "the area is " + format_g(nx, 15) + " x " + format_g(ny, 15) + " cells of " +
+                         format_g(res, 15) + " m, more than " + format_g(kMaxCellsPerAxis, 15) +
+                         " per axis: a smaller area or a coarser grid");
+  }
   w.cells_x = std::max(1L, static_cast<long>(std::ceil((w.max_x - w.origin_x) / res)));
   w.cells_y = std::max(1L, static_cast<long>(std::ceil((w.max_y - w.origin_y) / res)));
   w.tiles_x = (w.cells_x + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
   w.tiles_y = (w.cells_y + j.grid.tile_size_cells - 1) / j.grid.tile_size_cells;
+  const double units = static_cast<double>(w.tiles_x) * static_cast<double>(w.tiles_y) *
+                       std::ceil((j.time.end - j.time.start) / (j.time.slot_minutes * 60.0)) *
+                       static_cast<double>(j.grid.heights_m.size());
+  if (units > kMaxUnits) {
+    throw InputError(j.path, 0,
+                     "the job makes " + format_g(units, 15) +
+                         " work units (tiles x slots x heights), more than " +
+                         format_g(kMaxUnits, 15) + ": split it, or use larger tiles");
+  }
   w.centre_lon = 0.5 * (lon0 + lon1);
   w.centre_lat = 0.5 * (lat0 + lat1);
   return w;
@@ -398,6 +455,11 @@ store::GridDefinition store_grid(const Job& job) {
 }
 
 JobSummary validate_job(const Job& j) {
+  try {
+    store::TileStore::check_writable_folder(j.store);
+  } catch (const std::runtime_error& e) {
+    throw InputError(j.path, 0, std::string("output.store: ") + e.what());
+  }
   JobSummary s;
   const WorkingArea w = working_area(j);
   s.working_crs = w.crs;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "canyon/store/tile_store.hpp"
+
 namespace canyon::map {
 
 std::string slot_id(geo::GpsTime start) {
@@ -10,16 +12,6 @@ std::string slot_id(geo::GpsTime start) {
   for (char c : geo::format_iso8601(start))  // 2026-04-27T14:00:00Z -> 20260427T140000Z
     if (c != '-' && c != ':') out.push_back(c);
   return out;
-}
-
-std::string height_label(double agl_m) {
-  char buf[32];
-  if (agl_m == std::floor(agl_m) && agl_m < 1e6) {
-    std::snprintf(buf, sizeof buf, "h%03dm", static_cast<int>(agl_m));
-  } else {
-    std::snprintf(buf, sizeof buf, "h%06.2fm", agl_m);
-  }
-  return buf;
 }
 
 MapLayout::MapLayout(const job::Job& job)
@@ -40,7 +32,7 @@ MapLayout::MapLayout(const job::Job& job)
     }
   }
   for (const auto& s : job.slots()) slots_.push_back({slot_id(s.start), s.start, s.end, s.epochs});
-  for (double h : job.grid.heights_m) heights_.push_back({h, height_label(h)});
+  for (double h : job.grid.heights_m) heights_.push_back({h, store::height_label(h)});
   for (int s = 0; s < static_cast<int>(slots_.size()); ++s)
     for (int t = 0; t < static_cast<int>(tiles_.size()); ++t)
       for (int h = 0; h < static_cast<int>(heights_.size()); ++h) units_.push_back({s, h, t});

@@ -63,6 +63,5 @@ class MapLayout {
 };
 
 std::string slot_id(geo::GpsTime start);
-std::string height_label(double agl_m);
 
 }  // namespace canyon::map

@@ -184,6 +184,9 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o, Reporter& reporter)
   store.set_decorations(gis::qgis_decorations());
   out.store = store.dir();
   out.index = store.index_file();
+  if (const long died = store.died_runs())
+    reporter.warn(std::to_string(died) +
+                  " earlier run(s) of this store ended without finishing (killed?): resuming");
   if (const std::size_t strays = store.remove_stray_parts())
     reporter.info("removed " + std::to_string(strays) +
                   " unfinished file(s) of an interrupted run");
@@ -212,6 +215,7 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o, Reporter& reporter)
   store.index().finish_run(run, status, out.computed, out.reused, out.failed,
                            out.interrupted ? "interrupted; re-run to resume" : "");
   if (!o.shard && !out.interrupted) out.slots_published = store.publish_complete_slots(run);
+  for (const auto& problem : store.cleanup_problems()) reporter.warn(problem);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

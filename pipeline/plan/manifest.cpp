@@ -44,67 +44,117 @@ double number(const std::string& text, const char* column, double lo, double hi)
 
 }  // namespace
 
-std::vector<Request> read_manifest_csv(const std::string& path) {
-  csv::Reader in(path);
-  csv::Record rec;
-  const auto trimmed = [](std::vector<std::string>& fields) {
-    for (auto& f : fields) f = std::string(trim(f));
-  };
-  if (!in.next(rec)) throw InputError(path, 1, "empty manifest");
-  trimmed(rec.fields);
-  const std::vector<std::string> header = rec.fields;
+namespace {
+
+// The header's columns; throws InputError when a required one is missing.
+std::map<std::string, std::size_t> manifest_columns(const std::string& path, csv::Record& rec) {
+  for (auto& f : rec.fields) f = std::string(trim(f));
   std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  for (std::size_t i = 0; i < rec.fields.size(); ++i) col[rec.fields[i]] = i;
   for (const char* need : {"id", "start_lat", "start_lon", "dest_lat", "dest_lon", "departure"}) {
     if (!col.count(need))
       throw InputError(path, rec.line, std::string("the header has no '") + need + "' column");
   }
-  std::vector<Request> out;
-  for (;;) {
-    Request r;
-    try {
-      if (!in.next(rec)) break;
-    } catch (const InputError& e) {
-      // An unterminated quote swallows the rest of the file: that request fails, the others
-      // before it stand.
-      r.line = e.line();
-      r.where = path + ":" + std::to_string(e.line());
-      r.id = "line-" + std::to_string(e.line());
-      r.error = e.what();
-      out.push_back(r);
-      break;
-    }
-    trimmed(rec.fields);
-    if (!rec.fields.empty() && !rec.fields[0].empty() && rec.fields[0][0] == '#') continue;
-    const long n = rec.line;
-    const auto& cells = rec.fields;
-    r.line = n;
-    r.where = path + ":" + std::to_string(n);
-    const auto get = [&](const char* name) -> std::string {
-      const auto it = col.find(name);
-      if (it == col.end() || it->second >= cells.size()) return "";
-      return cells[it->second];
-    };
-    r.id = get("id");
-    if (r.id.empty()) r.id = "line-" + std::to_string(n);
-    try {
-      if (cells.size() < header.size())
-        throw std::invalid_argument("row has " + std::to_string(cells.size()) +
-                                    " columns, the header " + std::to_string(header.size()));
-      r.start_lat = number(get("start_lat"), "start_lat", -90, 90);
-      r.start_lon = number(get("start_lon"), "start_lon", -180, 180);
-      r.dest_lat = number(get("dest_lat"), "dest_lat", -90, 90);
-      r.dest_lon = number(get("dest_lon"), "dest_lon", -180, 180);
-      parse_departure(get("departure"), r);
-      if (!get("ka").empty()) r.ka = number(get("ka"), "ka", 0, 1);
-      if (!get("max_height_m").empty())
-        r.max_height_m = number(get("max_height_m"), "max_height_m", 0, 10000);
-    } catch (const std::exception& e) {
-      r.error = path + ":" + std::to_string(n) + ": " + e.what();
-    }
-    out.push_back(r);
+  return col;
+}
+
+// One data row as a request (with `error` set when it cannot be used).
+Request request_of(const std::string& path, const std::map<std::string, std::size_t>& col,
+                   std::size_t header_size, const csv::Record& rec) {
+  const long n = rec.line;
+  const auto& cells = rec.fields;
+  Request r;
+  r.line = n;
+  r.where = path + ":" + std::to_string(n);
+  const auto get = [&](const char* name) -> std::string {
+    const auto it = col.find(name);
+    if (it == col.end() || it->second >= cells.size()) return "";
+    return cells[it->second];
+  };
+  r.id = get("id");
+  if (r.id.empty()) r.id = "line-" + std::to_string(n);
+  try {
+    if (cells.size() < header_size)
+      throw std::invalid_argument("row has " + std::to_string(cells.size()) +
+                                  " columns, the header " + std::to_string(header_size));
+    r.start_lat = number(get("start_lat"), "start_lat", -90, 90);
+    r.start_lon = number(get("start_lon"), "start_lon", -180, 180);
+    r.dest_lat = number(get("dest_lat"), "dest_lat", -90, 90);
+    r.dest_lon = number(get("dest_lon"), "dest_lon", -180, 180);
+    parse_departure(get("departure"), r);
+    if (!get("ka").empty()) r.ka = number(get("ka"), "ka", 0, 1);
+    if (!get("max_height_m").empty())
+      r.max_height_m = number(get("max_height_m"), "max_height_m", 0, 10000);
+  } catch (const std::exception& e) {
+    r.error = path + ":" + std::to_string(n) + ": " + e.what();
   }
-  return out;
+  return r;
+}
+
+}  // namespace
+
+struct ManifestReader::Impl {
+  std::string path;
+  // CSV
+  std::unique_ptr<csv::Reader> csv;
+  std::map<std::string, std::size_t> columns;
+  std::size_t header_size = 0;
+  bool broken = false;  // an unterminated quote ended the file
+  // GeoJSON
+  std::vector<Request> parsed;
+  std::size_t next = 0;
+
+  bool next_csv(std::vector<Request>& out, std::size_t max) {
+    csv::Record rec;
+    while (out.size() < max && !broken) {
+      try {
+        if (!csv->next(rec)) break;
+      } catch (const InputError& e) {
+        // An unterminated quote swallows the rest of the file: that request fails, the others
+        // before it stand.
+        Request r;
+        r.line = e.line();
+        r.where = path + ":" + std::to_string(e.line());
+        r.id = "line-" + std::to_string(e.line());
+        r.error = e.what();
+        out.push_back(r);
+        broken = true;
+        break;
+      }
+      for (auto& f : rec.fields) f = std::string(trim(f));
+      if (!rec.fields.empty() && !rec.fields[0].empty() && rec.fields[0][0] == '#') continue;
+      out.push_back(request_of(path, columns, header_size, rec));
+    }
+    return !out.empty();
+  }
+};
+
+ManifestReader::ManifestReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  const auto ext = std::filesystem::path(path).extension().string();
+  if (ext == ".geojson" || ext == ".json") {
+    impl_->parsed = read_manifest_geojson(path);
+    return;
+  }
+  impl_->csv = std::make_unique<csv::Reader>(path);
+  csv::Record header;
+  if (!impl_->csv->next(header)) throw InputError(path, 1, "empty manifest");
+  impl_->columns = manifest_columns(path, header);
+  impl_->header_size = header.fields.size();
+}
+
+ManifestReader::~ManifestReader() = default;
+
+bool ManifestReader::next(std::vector<Request>& out, std::size_t max) {
+  out.clear();
+  if (impl_->csv) return impl_->next_csv(out, max);
+  while (out.size() < max && impl_->next < impl_->parsed.size())
+    out.push_back(std::move(impl_->parsed[impl_->next++]));
+  return !out.empty();
+}
+
+std::vector<Request> read_manifest_csv(const std::string& path) {
+  return read_manifest(path);
 }
 
 std::vector<Request> read_manifest_geojson(const std::string& path) {
@@ -161,9 +211,11 @@ std::vector<Request> read_manifest_geojson(const std::string& path) {
 }
 
 std::vector<Request> read_manifest(const std::string& path) {
-  const auto ext = std::filesystem::path(path).extension().string();
-  if (ext == ".geojson" || ext == ".json") return read_manifest_geojson(path);
-  return read_manifest_csv(path);
+  ManifestReader reader(path);
+  std::vector<Request> all, chunk;
+  while (reader.next(chunk, 4096))
+    for (auto& r : chunk) all.push_back(std::move(r));
+  return all;
 }
 
 }  // namespace canyon::planner

@@ -6,6 +6,7 @@
 // cannot be read becomes a request with `error` set (file, line and problem), so one bad row
 // fails that request, not the batch. A bad header fails the whole file (InputError).
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,7 +29,7 @@ struct Request {
 
 // RFC 4180 (canyon/core/csv.hpp): ids with commas, quotes or line breaks in double quotes;
 // cells are trimmed; rows whose first cell starts with '#' are comments.
-std::vector<Request> read_manifest_csv(const std::string& path);
+std::vector<Request> read_manifest_csv(const std::string& path);  // read_manifest for CSV
 
 // GeoJSON FeatureCollection (RFC 7946, lon/lat): one feature per request, a LineString (first
 // vertex = start, last = destination) or a MultiPoint of two points, properties `id`,
@@ -36,7 +37,25 @@ std::vector<Request> read_manifest_csv(const std::string& path);
 // ("FILE: feature N (id): problem"); `line` holds the 1-based feature number.
 std::vector<Request> read_manifest_geojson(const std::string& path);
 
-// By extension: .geojson / .json -> GeoJSON, anything else -> CSV.
+// A manifest read in chunks, so a batch of any size plans in bounded memory: CSV is streamed
+// row by row; GeoJSON (one JSON document) is parsed once and its features handed out in chunks.
+// By extension: .geojson / .json -> GeoJSON, anything else -> CSV. The constructor throws
+// InputError for a file that cannot be read at all (missing, bad header, not GeoJSON).
+class ManifestReader {
+ public:
+  explicit ManifestReader(const std::string& path);
+  ~ManifestReader();
+  ManifestReader(const ManifestReader&) = delete;
+  ManifestReader& operator=(const ManifestReader&) = delete;
+  // Up to `max` more requests into `out` (cleared first); false when none are left.
+  bool next(std::vector<Request>& out, std::size_t max);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The whole manifest at once (ManifestReader).
 std::vector<Request> read_manifest(const std::string& path);
 
 }  // namespace canyon::planner

@@ -3,8 +3,11 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
+#include <new>
+#include <set>
 
 #include "canyon/geo/crs.hpp"
 #include "canyon/plan/potential_field.hpp"
@@ -18,92 +21,166 @@ namespace {
 
 // Landmarks pay off from a few dozen searches per layer on.
 constexpr std::size_t kLandmarkMinRequests = 32;
+// Requests planned together: enough to share depot trees and landmarks and keep both cores
+// busy; few enough that their results stay small next to the layers.
+constexpr std::size_t kMaxChunk = 2048;
 
 // A published slot as the batch uses it: its layers, obstacle distances for the potential
-// field, and WGS 84 <-> store CRS transformations (made once: PROJ objects are costly).
+// field, WGS 84 <-> store CRS transformations (made once: PROJ objects are costly), and the
+// depot trees (per chunk) and landmarks (kept) built on it.
 struct LoadedSlot {
   std::shared_ptr<SlotLayers> layers;
   std::vector<std::vector<float>> distance;
   std::unique_ptr<geo::CoordinateTransform> to_grid, to_wgs;
   SharedTrees trees;
+  double layer_bytes = 0;
 };
 
-// Each request's slot (loaded once each) and endpoints in the store's CRS; a request whose
-// departure has no published slot, or whose slot cannot be loaded, fails alone.
-struct Assignment {
-  std::map<std::string, LoadedSlot> slots;
-  std::vector<LoadedSlot*> slot_of;
-  std::vector<Endpoints> ends;
+// The batch: its slots (loaded once each) and the memory they and a chunk's results take.
+class Batch {
+ public:
+  Batch(const PlanBatchOptions& o, Reporter& reporter) : o_(o), reporter_(reporter) {
+    const store::TileStore store = store::TileStore::open(o.store);
+    grid_ = store.index().grid();
+    heights_ = store.index().heights().size();
+    slot_states_ = store.index().slot_states();
+    layer_options_ = o.layers;
+    layer_options_.searchers = omp_get_max_threads();
+  }
+
+  // Plans one chunk of manifest requests (in manifest order) and hands each result on.
+  void plan_chunk(const std::vector<Request>& manifest_chunk, PlanWriter& writer,
+                  const std::function<void(const RequestResult&)>& on_result,
+                  PlanBatchOutcome& out);
+
+  // How many requests fit in memory at a time next to the slots: the results of one request
+  // are at most planners x heights routes of up to width + height cells (12 B each).
+  // A route's result: its record and 12 B per cell of path (cell and layer).
+  static double route_bytes(double cells) { return 400.0 + 12.0 * cells; }
+  double routes_per_request() const {
+    return static_cast<double>(o_.planner.planners.size() + (o_.planner.plan_3d ? 1 : 0)) *
+           static_cast<double>(heights_);
+  }
+  double span_cells() const { return static_cast<double>(grid_.cells_x + grid_.cells_y); }
+  double request_bytes() const { return routes_per_request() * route_bytes(span_cells()); }
+  std::size_t chunk_size() const {
+    const double per_request = request_bytes();
+    const double one_slot =
+        slot_layers_bytes(grid_.cells_x, grid_.cells_y, heights_, with_landmarks(1));
+    const double room = memory_limit(layer_options_) - one_slot - held_bytes();
+    return static_cast<std::size_t>(
+        std::clamp(room / per_request, 1.0, static_cast<double>(kMaxChunk)));
+  }
+
+ private:
+  LayerOptions with_landmarks(std::size_t kas) const {
+    LayerOptions lo = layer_options_;
+    lo.landmarks_per_layer = o_.landmarks * static_cast<int>(kas);
+    return lo;
+  }
+  double held_bytes() const {
+    double b = 0;
+    for (const auto& [id, s] : slots_)
+      b += s.layer_bytes + s.trees.bytes(grid_.cells_x * grid_.cells_y, o_.landmarks);
+    return b;
+  }
+  LoadedSlot* slot_containing(const std::string& utc) {
+    for (auto& [id, s] : slots_)
+      if (s.layers->start_utc <= utc && utc < s.layers->end_utc) return &s;
+    return nullptr;
+  }
+  LoadedSlot& load_slot(const std::string& utc, double results_bytes);
+  void assign(std::vector<Request>& requests, std::vector<LoadedSlot*>& slot_of,
+              std::vector<Endpoints>& ends, double results_bytes);
+  void build_shared(const std::vector<Request>& requests, const std::vector<LoadedSlot*>& slot_of,
+                    const std::vector<Endpoints>& ends, double results_bytes);
+  std::vector<RequestResult> plan_all(std::vector<Request>& requests,
+                                      const std::vector<LoadedSlot*>& slot_of,
+                                      const std::vector<Endpoints>& ends) const;
+
+  const PlanBatchOptions& o_;
+  Reporter& reporter_;
+  store::GridDefinition grid_;
+  std::size_t heights_ = 0;
+  std::vector<store::SlotState> slot_states_;
+  LayerOptions layer_options_;
+  std::set<double> kas_;  // every ka the batch has planned so far (landmark sets)
+  std::map<std::string, LoadedSlot> slots_;
 };
 
-LoadedSlot* slot_containing(Assignment& a, const std::string& utc) {
-  for (auto& [id, s] : a.slots)
-    if (s.layers->start_utc <= utc && utc < s.layers->end_utc) return &s;
-  return nullptr;
-}
-
-LoadedSlot& load_slot(Assignment& a, const PlanBatchOptions& o, const LayerOptions& lo,
-                      const std::string& utc) {
-  auto layers = std::make_shared<SlotLayers>(load_slot_layers(o.store, utc, lo));
+LoadedSlot& Batch::load_slot(const std::string& utc, double results_bytes) {
+  LayerOptions lo = with_landmarks(std::max<std::size_t>(1, kas_.size()));
+  lo.other_bytes = held_bytes() + results_bytes;
+  auto layers = std::make_shared<SlotLayers>(load_slot_layers(o_.store, utc, lo));
   LoadedSlot s;  // complete before it joins the batch's slots
   s.layers = layers;
+  s.layer_bytes =
+      slot_layers_bytes(grid_.cells_x, grid_.cells_y, layers->layers.size(), with_landmarks(0));
   const geo::Crs grid_crs = geo::Crs::from_user_input(layers->crs_wkt);
   s.to_grid = std::make_unique<geo::CoordinateTransform>(geo::Crs::wgs84(), grid_crs);
   s.to_wgs = std::make_unique<geo::CoordinateTransform>(grid_crs, geo::Crs::wgs84());
-  if (plans(o.planner, PlannerKind::Potential)) {
+  if (plans(o_.planner, PlannerKind::Potential)) {
     for (const auto& l : layers->layers) s.distance.push_back(plan::obstacle_distance(l.grid));
   } else {
     s.distance.resize(layers->layers.size());
   }
-  return a.slots[layers->slot_id] = std::move(s);
+  return slots_[layers->slot_id] = std::move(s);
 }
 
-Assignment assign_slots(std::vector<Request>& requests, const PlanBatchOptions& o,
-                        const LayerOptions& lo) {
-  Assignment a;
-  a.slot_of.assign(requests.size(), nullptr);
-  a.ends.resize(requests.size());
+// Each request's slot and endpoints in the store's CRS; a request whose departure has no
+// published slot, or whose slot cannot be loaded, fails alone.
+void Batch::assign(std::vector<Request>& requests, std::vector<LoadedSlot*>& slot_of,
+                   std::vector<Endpoints>& ends, double results_bytes) {
+  slot_of.assign(requests.size(), nullptr);
+  ends.assign(requests.size(), {});
   for (std::size_t i = 0; i < requests.size(); ++i) {
     Request& r = requests[i];
     if (!r.error.empty()) continue;
-    LoadedSlot* s = slot_containing(a, r.departure_utc);
+    kas_.insert(r.ka.value_or(o_.planner.ka));
+    LoadedSlot* s = slot_containing(r.departure_utc);
     try {
-      if (!s) s = &load_slot(a, o, lo, r.departure_utc);
+      if (!s) s = &load_slot(r.departure_utc, results_bytes);
       const geo::XY start = s->to_grid->apply({r.start_lon, r.start_lat});
       const geo::XY dest = s->to_grid->apply({r.dest_lon, r.dest_lat});
-      a.ends[i] = {start.x, start.y, dest.x, dest.y};
-      a.slot_of[i] = s;
+      ends[i] = {start.x, start.y, dest.x, dest.y};
+      slot_of[i] = s;
     } catch (const std::exception& e) {
       r.error = r.where + ": " + e.what();
     }
   }
-  return a;
 }
 
-// Depots: one shortest-path tree per shared endpoint, layer and planner; landmarks.
-void build_shared(Assignment& a, const std::vector<Request>& requests, const PlanBatchOptions& o,
-                  Reporter& reporter) {
-  for (auto& [id, slot] : a.slots) {
+// Depots of the chunk: one shortest-path tree per shared endpoint, layer and planner;
+// landmarks for large chunks.
+void Batch::build_shared(const std::vector<Request>& requests,
+                         const std::vector<LoadedSlot*>& slot_of,
+                         const std::vector<Endpoints>& ends, double results_bytes) {
+  for (auto& [id, slot] : slots_) {
     std::vector<const Request*> rs;
     std::vector<Endpoints> es;
     for (std::size_t i = 0; i < requests.size(); ++i) {
-      if (a.slot_of[i] == &slot && requests[i].error.empty()) {
+      if (slot_of[i] == &slot && requests[i].error.empty()) {
         rs.push_back(&requests[i]);
-        es.push_back(a.ends[i]);
+        es.push_back(ends[i]);
       }
     }
-    slot.trees.build(*slot.layers, rs, es, o.planner, o.shared_tree_min);
     if (rs.size() >= kLandmarkMinRequests)
-      slot.trees.build_landmarks(*slot.layers, rs, o.planner, o.landmarks);
+      slot.trees.build_landmarks(*slot.layers, rs, o_.planner, o_.landmarks);
+    // Trees get what memory the layers, landmarks, searchers and results leave.
+    const double searchers =
+        24.0 * static_cast<double>(grid_.cells_x * grid_.cells_y) * layer_options_.searchers;
+    const double room = memory_limit(layer_options_) - held_bytes() - results_bytes - searchers;
+    slot.trees.build(*slot.layers, rs, es, o_.planner, o_.shared_tree_min, std::max(room, 1.0));
     if (slot.trees.size()) {
-      reporter.info("slot " + id + ": " + std::to_string(slot.trees.size()) +
-                    " shortest-path trees for shared endpoints");
+      reporter_.info("slot " + id + ": " + std::to_string(slot.trees.size()) +
+                     " shortest-path trees for shared endpoints");
     }
   }
 }
 
-std::vector<RequestResult> plan_all(std::vector<Request>& requests, const Assignment& a,
-                                    const PlanBatchOptions& o) {
+std::vector<RequestResult> Batch::plan_all(std::vector<Request>& requests,
+                                           const std::vector<LoadedSlot*>& slot_of,
+                                           const std::vector<Endpoints>& ends) const {
   std::vector<RequestResult> results(requests.size());
   const long n = static_cast<long>(requests.size());
 #pragma omp parallel
@@ -114,61 +191,78 @@ std::vector<RequestResult> plan_all(std::vector<Request>& requests, const Assign
       const auto k = static_cast<std::size_t>(i);
       static const SlotLayers empty;
       static const std::vector<std::vector<float>> none;
-      const LoadedSlot* s = a.slot_of[k];
+      const LoadedSlot* s = slot_of[k];
       if (!s && requests[k].error.empty()) requests[k].error = "no slot";
-      results[k] = plan_request(s ? *s->layers : empty, s ? s->distance : none, requests[k],
-                                a.ends[k], o.planner, searcher, s ? &s->trees : nullptr);
+      try {
+        results[k] = plan_request(s ? *s->layers : empty, s ? s->distance : none, requests[k],
+                                  ends[k], o_.planner, searcher, s ? &s->trees : nullptr);
+      } catch (const std::bad_alloc&) {
+        // One request too large for the memory left fails alone.
+        results[k] = RequestResult{};
+        results[k].request = requests[k];
+        results[k].status = "failed";
+        results[k].reason = requests[k].where + ": out of memory planning this request";
+      }
     }
   }
   return results;
 }
 
-}  // namespace
-
-PlanBatchOutcome run_plan_batch(const PlanBatchOptions& o, Reporter& reporter) {
-  std::vector<Request> requests = read_manifest(o.manifest);
-  PlanBatchOutcome out;
-  out.manifest_requests = requests.size();
+void Batch::plan_chunk(const std::vector<Request>& manifest_chunk, PlanWriter& writer,
+                       const std::function<void(const RequestResult&)>& on_result,
+                       PlanBatchOutcome& out) {
   // Departure windows: one candidate request per published slot in the window.
-  std::vector<store::SlotState> slot_states;
-  const bool windows = std::any_of(requests.begin(), requests.end(), [](const Request& r) {
-    return r.departure_end_utc.has_value();
-  });
-  if (windows) slot_states = store::TileStore::open(o.store).index().slot_states();
-  const DepartureExpansion expansion = expand_departure_windows(requests, slot_states);
-  requests = expansion.requests;
-  // For the memory estimate: the searchers, and the landmarks a batch will build (an upper
-  // bound: one set per ka of the whole manifest, if a slot gets enough requests to build them).
-  LayerOptions lo = o.layers;
-  lo.searchers = omp_get_max_threads();
-  if (requests.size() >= kLandmarkMinRequests) {
-    std::vector<const Request*> all;
-    for (const auto& r : requests) all.push_back(&r);
-    lo.landmarks_per_layer =
-        o.landmarks * static_cast<int>(SharedTrees::landmark_kas(all, o.planner).size());
+  const DepartureExpansion expansion = expand_departure_windows(manifest_chunk, slot_states_);
+  std::vector<Request> requests = expansion.requests;
+  std::vector<LoadedSlot*> slot_of;
+  std::vector<Endpoints> ends;
+  assign(requests, slot_of, ends, static_cast<double>(requests.size()) * request_bytes());
+  // Now that the endpoints are known: routes of about three times their Manhattan distance (a
+  // generous detour) per planner and height, for the memory left to depot trees.
+  double results_bytes = 0;
+  for (std::size_t k = 0; k < requests.size(); ++k) {
+    const double cells =
+        (std::abs(ends[k].dest_x - ends[k].start_x) + std::abs(ends[k].dest_y - ends[k].start_y)) /
+        grid_.resolution_m;
+    results_bytes += routes_per_request() * route_bytes(std::min(3.0 * cells, span_cells()));
   }
-  Assignment a = assign_slots(requests, o, lo);
-  build_shared(a, requests, o, reporter);
-  const std::vector<RequestResult> results = plan_all(requests, a, o);
-
-  // Outputs: per request (the chosen candidate of a windowed one) its rows and routes.
-  PlanWriter writer;
+  build_shared(requests, slot_of, ends, results_bytes);
+  const std::vector<RequestResult> results = plan_all(requests, slot_of, ends);
   const std::vector<std::size_t> chosen = choose_departures(expansion, results);
   for (std::size_t k = 0; k < requests.size(); ++k) {
     if (requests[k].departure_end_utc) {
-      writer.add_departure(requests[k], results[k],
-                           a.slot_of[k] ? a.slot_of[k]->layers->slot_id : "",
+      writer.add_departure(requests[k], results[k], slot_of[k] ? slot_of[k]->layers->slot_id : "",
                            chosen[expansion.origin[k]] == k);
     }
   }
   for (const std::size_t i : chosen) {
-    const LoadedSlot* s = a.slot_of[i];
+    const LoadedSlot* s = slot_of[i];
     writer.add_result(results[i], s ? s->layers.get() : nullptr, s ? s->to_wgs.get() : nullptr,
-                      a.ends[i]);
+                      ends[i]);
     if (results[i].status != "ok") ++out.failed;
-    out.results.push_back(results[i]);
+    if (on_result) on_result(results[i]);
   }
-  writer.write(o.out, o.planner.smooth, o.planner.plan_3d);
+  out.manifest_requests += manifest_chunk.size();
+  // A chunk's depot trees are for its requests: free them before the next chunk is sized.
+  for (auto& [id, slot] : slots_) slot.trees.clear_trees();
+}
+
+}  // namespace
+
+PlanBatchOutcome run_plan_batch(const PlanBatchOptions& o, Reporter& reporter,
+                                const std::function<void(const RequestResult&)>& on_result) {
+  ManifestReader manifest(o.manifest);
+  Batch batch(o, reporter);
+  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d);
+  PlanBatchOutcome out;
+  std::vector<Request> chunk;
+  while (manifest.next(chunk, batch.chunk_size())) {
+    batch.plan_chunk(chunk, writer, on_result, out);
+    if (!reporter.progress({"canyon plan", static_cast<double>(out.manifest_requests), 0,
+                            std::to_string(out.manifest_requests) + " requests planned", false}))
+      throw std::runtime_error("interrupted: nothing written");
+  }
+  writer.finish();
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "canyon/core/csv.hpp"
@@ -22,24 +23,60 @@ nlohmann::ordered_json or_null(double v) {
 
 }  // namespace
 
+namespace fs = std::filesystem;
+
+// One output file, written as the batch goes to its temporary name beside the final one and
+// renamed into place (fsync first) when the batch is done; removed if it never finishes.
+class OutputFile {
+ public:
+  OutputFile(const std::string& dir, const char* name, const char* header)
+      : path_((fs::path(dir) / name).string()), out_(store::part_path(path_), std::ios::binary) {
+    if (!out_) throw std::runtime_error(store::part_path(path_) + ": cannot create");
+    out_ << header;
+  }
+  ~OutputFile() {
+    if (committed_) return;
+    out_.close();
+    std::error_code ec;
+    fs::remove(store::part_path(path_), ec);
+  }
+  std::ofstream& stream() { return out_; }
+  void commit() {
+    out_.close();
+    if (!out_) throw std::runtime_error(store::part_path(path_) + ": write failed");
+    store::commit_part(path_);
+    committed_ = true;
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
 struct PlanWriter::Impl {
-  nlohmann::ordered_json features = nlohmann::ordered_json::array();
-  std::ostringstream metrics, smoothing, compare3d, departures;
-  bool any_departure = false;
+  std::string dir;
+  bool smoothing_on = false, compare3d_on = false;
+  std::unique_ptr<OutputFile> routes_file, metrics_file, smoothing_file, compare3d_file,
+      departures_file;
+  bool any_feature = false, any_departure = false;
+  std::ostream& routes() { return routes_file->stream(); }
+  std::ostream& metrics_out() { return metrics_file->stream(); }
 
   void metrics_rows(const RequestResult& res) {
     for (const auto& r : res.routes) {
-      metrics << csv::field(res.request.id) << ',' << to_string(r.planner) << ','
-              << num(r.height_m, 1) << ',' << (r.found ? "ok" : "failed") << ','
-              << (r.found ? num(r.distance_m) : "") << ',' << (r.found ? num(r.horizontal_m) : "")
-              << ',' << (r.found ? num(r.mean_error_m) : "") << ','
-              << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
-              << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ','
-              << r.expanded << ',' << csv::quoted(r.reason) << '\n';
+      metrics_out() << csv::field(res.request.id) << ',' << to_string(r.planner) << ','
+                    << num(r.height_m, 1) << ',' << (r.found ? "ok" : "failed") << ','
+                    << (r.found ? num(r.distance_m) : "") << ','
+                    << (r.found ? num(r.horizontal_m) : "") << ','
+                    << (r.found ? num(r.mean_error_m) : "") << ','
+                    << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
+                    << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ','
+                    << r.expanded << ',' << csv::quoted(r.reason) << '\n';
     }
     if (res.status != "ok") {
-      metrics << csv::field(res.request.id) << ",,,failed,,,,,,,0,0," << csv::quoted(res.reason)
-              << "\n";
+      metrics_out() << csv::field(res.request.id) << ",,,failed,,,,,,,0,0,"
+                    << csv::quoted(res.reason) << "\n";
     }
   }
 
@@ -55,24 +92,27 @@ struct PlanWriter::Impl {
     int changes = 0;
     for (std::size_t k = 1; k < r3->path_layers.size(); ++k)
       changes += r3->path_layers[k] != r3->path_layers[k - 1];
-    compare3d << csv::field(res.request.id) << ',' << num(r3->graph_cost) << ','
-              << num(r2->graph_cost) << ',' << num(r3->p, 4) << ',' << num(r2->p, 4) << ','
-              << num(r3->distance_m) << ',' << num(r2->distance_m) << ',' << num(r3->mean_cp) << ','
-              << num(r2->mean_cp) << ',' << num(r3->mean_error_m) << ',' << num(r2->mean_error_m)
-              << ',' << num(r3->height_m, 1) << ',' << num(r2->height_m, 1) << ',' << changes
-              << '\n';
+    compare3d_file->stream() << csv::field(res.request.id) << ',' << num(r3->graph_cost) << ','
+                             << num(r2->graph_cost) << ',' << num(r3->p, 4) << ',' << num(r2->p, 4)
+                             << ',' << num(r3->distance_m) << ',' << num(r2->distance_m) << ','
+                             << num(r3->mean_cp) << ',' << num(r2->mean_cp) << ','
+                             << num(r3->mean_error_m) << ',' << num(r2->mean_error_m) << ','
+                             << num(r3->height_m, 1) << ',' << num(r2->height_m, 1) << ','
+                             << changes << '\n';
   }
 
   void smoothing_row(const RequestResult& res, const HeightRoute& r) {
     const auto& sm = *r.smoothed;
-    smoothing << csv::field(res.request.id) << ',' << to_string(r.planner) << ','
-              << num(r.height_m, 1) << ',' << sm.before.turns << ',' << sm.after.turns << ','
-              << num(sm.before.total_turn_deg, 1) << ',' << num(sm.after.total_turn_deg, 1) << ','
-              << num(sm.before.max_turn_deg, 1) << ',' << num(sm.after.max_turn_deg, 1) << ','
-              << num(sm.before.length_m) << ',' << num(sm.after.length_m) << ','
-              << num(sm.cost_before) << ',' << num(sm.cost_after) << ',' << num(r.mean_cp) << ','
-              << num(r.smoothed_mean_cp) << ',' << num(r.mean_error_m) << ','
-              << num(r.smoothed_mean_error_m) << '\n';
+    smoothing_file->stream() << csv::field(res.request.id) << ',' << to_string(r.planner) << ','
+                             << num(r.height_m, 1) << ',' << sm.before.turns << ','
+                             << sm.after.turns << ',' << num(sm.before.total_turn_deg, 1) << ','
+                             << num(sm.after.total_turn_deg, 1) << ','
+                             << num(sm.before.max_turn_deg, 1) << ','
+                             << num(sm.after.max_turn_deg, 1) << ',' << num(sm.before.length_m)
+                             << ',' << num(sm.after.length_m) << ',' << num(sm.cost_before) << ','
+                             << num(sm.cost_after) << ',' << num(r.mean_cp) << ','
+                             << num(r.smoothed_mean_cp) << ',' << num(r.mean_error_m) << ','
+                             << num(r.smoothed_mean_error_m) << '\n';
   }
 
   // The chosen route as a 3D LineString: climb at the start, the cruise (cell centres, the
@@ -98,24 +138,24 @@ struct PlanWriter::Impl {
       }
     }
     lonlat(e.dest_x, e.dest_y, 0);
-    features.push_back({{"type", "Feature"},
-                        {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
-                        {"properties",
-                         {{"id", res.request.id},
-                          {"planner", to_string(r.planner)},
-                          {"slot", L.slot_id},
-                          {"height_m", r.height_m},
-                          {"distance_m", r.distance_m},
-                          {"horizontal_m", r.horizontal_m},
-                          {"mean_error_m", or_null(r.mean_error_m)},
-                          {"max_error_m", r.max_error_m},
-                          {"mean_cp", r.mean_cp},
-                          {"p_h", r.p},
-                          {"d0_m", res.d0_m},
-                          {"ka", res.ka},
-                          {"smoothed", r.smoothed.has_value()}}}});
+    nlohmann::ordered_json f = {{"type", "Feature"},
+                                {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
+                                {"properties",
+                                 {{"id", res.request.id},
+                                  {"planner", to_string(r.planner)},
+                                  {"slot", L.slot_id},
+                                  {"height_m", r.height_m},
+                                  {"distance_m", r.distance_m},
+                                  {"horizontal_m", r.horizontal_m},
+                                  {"mean_error_m", or_null(r.mean_error_m)},
+                                  {"max_error_m", r.max_error_m},
+                                  {"mean_cp", r.mean_cp},
+                                  {"p_h", r.p},
+                                  {"d0_m", res.d0_m},
+                                  {"ka", res.ka},
+                                  {"smoothed", r.smoothed.has_value()}}}};
     if (r.smoothed) {
-      auto& props = features.back()["properties"];
+      auto& props = f["properties"];
       props["turns_grid"] = r.smoothed->before.turns;
       props["turns"] = r.smoothed->after.turns;
       props["max_turn_deg_grid"] = r.smoothed->before.max_turn_deg;
@@ -124,21 +164,39 @@ struct PlanWriter::Impl {
       props["cost_grid"] = r.smoothed->cost_before;
       props["cost_smoothed"] = r.smoothed->cost_after;
     }
+    // As one FeatureCollection's compact dump would write it, a feature at a time.
+    routes() << (any_feature ? "," : "") << f.dump();
+    any_feature = true;
   }
 };
 
-PlanWriter::PlanWriter() : impl_(std::make_unique<Impl>()) {
-  impl_->metrics << "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,"
-                    "mean_cp,p_h,chosen,expanded,reason\n";
-  impl_->smoothing << "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"
-                      "total_turn_deg_smooth,max_turn_deg_grid,max_turn_deg_smooth,"
-                      "horizontal_grid_m,horizontal_smooth_m,cost_grid,cost_smooth,mean_cp_grid,"
-                      "mean_cp_smooth,mean_error_grid_m,mean_error_smooth_m\n";
-  impl_->compare3d << "id,cost_3d,cost_2d,p_h_3d,p_h_2d,distance_3d_m,distance_2d_m,mean_cp_3d,"
-                      "mean_cp_2d,mean_error_3d_m,mean_error_2d_m,max_height_3d_m,height_2d_m,"
-                      "layer_changes_3d\n";
-  impl_->departures << "id,window,slot,departure_utc,status,planner,height_m,p_h,distance_m,"
-                       "mean_cp,chosen\n";
+PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d)
+    : impl_(std::make_unique<Impl>()) {
+  fs::create_directories(dir);
+  Impl& m = *impl_;
+  m.dir = dir;
+  m.smoothing_on = smoothing;
+  m.compare3d_on = compare3d;
+  m.routes_file = std::make_unique<OutputFile>(dir, "routes.geojson",
+                                               "{\"type\":\"FeatureCollection\",\"features\":[");
+  m.metrics_file = std::make_unique<OutputFile>(
+      dir, "metrics.csv",
+      "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,"
+      "mean_cp,p_h,chosen,expanded,reason\n");
+  m.smoothing_file = std::make_unique<OutputFile>(
+      dir, "smoothing.csv",
+      "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"
+      "total_turn_deg_smooth,max_turn_deg_grid,max_turn_deg_smooth,"
+      "horizontal_grid_m,horizontal_smooth_m,cost_grid,cost_smooth,mean_cp_grid,"
+      "mean_cp_smooth,mean_error_grid_m,mean_error_smooth_m\n");
+  m.compare3d_file = std::make_unique<OutputFile>(
+      dir, "compare3d.csv",
+      "id,cost_3d,cost_2d,p_h_3d,p_h_2d,distance_3d_m,distance_2d_m,mean_cp_3d,"
+      "mean_cp_2d,mean_error_3d_m,mean_error_2d_m,max_height_3d_m,height_2d_m,"
+      "layer_changes_3d\n");
+  m.departures_file = std::make_unique<OutputFile>(
+      dir, "departures.csv",
+      "id,window,slot,departure_utc,status,planner,height_m,p_h,distance_m,mean_cp,chosen\n");
 }
 
 PlanWriter::~PlanWriter() = default;
@@ -161,27 +219,22 @@ void PlanWriter::add_departure(const Request& c, const RequestResult& res,
   const HeightRoute* best = nullptr;  // the proposed planner's choice, else the first planner's
   for (const auto& r : res.routes)
     if (r.chosen && (!best || r.planner == PlannerKind::Proposed)) best = &r;
-  impl_->departures << csv::field(c.id) << ',' << c.departure_window << ',' << slot_id << ','
-                    << c.departure_utc << ',' << res.status << ','
-                    << (best ? to_string(best->planner) : "") << ','
-                    << (best ? num(best->height_m, 1) : "") << ',' << (best ? num(best->p, 4) : "")
-                    << ',' << (best ? num(best->distance_m) : "") << ','
-                    << (best ? num(best->mean_cp) : "") << ',' << (chosen ? 1 : 0) << '\n';
+  impl_->departures_file->stream()
+      << csv::field(c.id) << ',' << c.departure_window << ',' << slot_id << ',' << c.departure_utc
+      << ',' << res.status << ',' << (best ? to_string(best->planner) : "") << ','
+      << (best ? num(best->height_m, 1) : "") << ',' << (best ? num(best->p, 4) : "") << ','
+      << (best ? num(best->distance_m) : "") << ',' << (best ? num(best->mean_cp) : "") << ','
+      << (chosen ? 1 : 0) << '\n';
 }
 
-void PlanWriter::write(const std::string& dir, bool smoothing, bool compare3d) const {
-  namespace fs = std::filesystem;
-  fs::create_directories(dir);
-  const nlohmann::ordered_json fc = {{"type", "FeatureCollection"}, {"features", impl_->features}};
-  store::write_file_durably((fs::path(dir) / "routes.geojson").string(), fc.dump() + "\n");
-  store::write_file_durably((fs::path(dir) / "metrics.csv").string(), impl_->metrics.str());
-  if (smoothing)
-    store::write_file_durably((fs::path(dir) / "smoothing.csv").string(), impl_->smoothing.str());
-  if (compare3d)
-    store::write_file_durably((fs::path(dir) / "compare3d.csv").string(), impl_->compare3d.str());
-  if (impl_->any_departure) {
-    store::write_file_durably((fs::path(dir) / "departures.csv").string(), impl_->departures.str());
-  }
+void PlanWriter::finish() {
+  Impl& m = *impl_;
+  m.routes() << "]}\n";
+  m.routes_file->commit();
+  m.metrics_file->commit();
+  if (m.smoothing_on) m.smoothing_file->commit();
+  if (m.compare3d_on) m.compare3d_file->commit();
+  if (m.any_departure) m.departures_file->commit();
 }
 
 }  // namespace canyon::planner

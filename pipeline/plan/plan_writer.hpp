@@ -1,10 +1,11 @@
 #pragma once
-// The files `canyon plan` writes, collected request by request and written atomically at the
-// end: routes.geojson (the chosen 3D route per request and planner), metrics.csv (every
-// request x planner x height), and with the options that make them smoothing.csv (--smooth),
-// compare3d.csv (--3d) and departures.csv (departure windows). Column names are a contract
-// (README, schemas); new columns go at the end. Cells through canyon/core/csv.hpp (quoting,
-// formula-injection guard).
+// The files `canyon plan` writes, streamed request by request (a batch of any size holds only
+// the requests in hand) into temporary files renamed into place by finish(), so a batch that
+// fails midway leaves the previous outputs as they were: routes.geojson (the chosen 3D route per
+// request and planner), metrics.csv (every request x planner x height), and with the options that
+// make them smoothing.csv (--smooth), compare3d.csv (--3d) and departures.csv (departure windows).
+// Column names are a contract (README, schemas); new columns go at the end. Cells through
+// canyon/core/csv.hpp (quoting, formula-injection guard).
 
 #include <memory>
 #include <sstream>
@@ -19,8 +20,10 @@ namespace canyon::planner {
 
 class PlanWriter {
  public:
-  PlanWriter();
-  ~PlanWriter();
+  // Creates `dir`; the optional files are kept only when asked for and, for departures.csv,
+  // when a request had a window.
+  PlanWriter(const std::string& dir, bool smoothing, bool compare3d);
+  ~PlanWriter();  // without finish(): the temporary files are removed
 
   // One planned request (the chosen candidate of a windowed one). `layers` and `to_wgs` are
   // null when the request never got a slot.
@@ -30,9 +33,8 @@ class PlanWriter {
   void add_departure(const Request& candidate, const RequestResult& result,
                      const std::string& slot_id, bool chosen);
 
-  // Writes the files into `dir` (created); the optional ones only when asked for and, for
-  // departures.csv, when a request had a window.
-  void write(const std::string& dir, bool smoothing, bool compare3d) const;
+  // Renames the files into place.
+  void finish();
 
  private:
   struct Impl;

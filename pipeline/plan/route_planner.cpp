@@ -131,7 +131,8 @@ plan::CostModel cost_model(PlannerKind planner, double ka, const PlannerOptions&
 
 void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& requests,
                         const std::vector<Endpoints>& ends, const PlannerOptions& o,
-                        int min_requests) {
+                        int min_requests, double max_bytes) {
+  trees_.clear();  // the previous call's depots
   if (min_requests <= 0) return;
   std::map<std::tuple<double, int, int, plan::TreeDirection>, int> count;
   for (std::size_t i = 0; i < requests.size(); ++i) {
@@ -141,15 +142,27 @@ void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& 
     ++count[{ka, s.x, s.y, plan::TreeDirection::FromRoot}];
     ++count[{ka, d.x, d.y, plan::TreeDirection::ToRoot}];
   }
+  // The most shared endpoints first, while their trees fit in `max_bytes` (the others are
+  // searched per request: the same cost, perhaps another of the equally cheap routes).
+  std::vector<std::pair<int, std::tuple<double, int, int, plan::TreeDirection>>> shared;
+  for (const auto& [k, n] : count)
+    if (n >= min_requests) shared.emplace_back(-n, k);
+  std::sort(shared.begin(), shared.end());
+  const double tree_bytes =
+      L.layers.empty() ? 0 : 12.0 * static_cast<double>(L.layers.front().grid.size());
   std::vector<Key> keys;
-  for (const auto& [k, n] : count) {
-    if (n < min_requests) continue;
+  for (const auto& [minus_n, k] : shared) {
     const auto& [ka, x, y, dir] = k;
+    const std::size_t before = keys.size();
     for (const PlannerKind planner : o.planners) {
       if (planner == PlannerKind::Potential) continue;
       for (int h = 0; h < static_cast<int>(L.layers.size()); ++h)
         if (L.layers[static_cast<std::size_t>(h)].grid.free({x, y}))
           keys.emplace_back(planner, h, ka, x, y, dir);
+    }
+    if (max_bytes > 0 && static_cast<double>(keys.size()) * tree_bytes > max_bytes) {
+      keys.resize(before);
+      break;
     }
   }
   std::vector<std::unique_ptr<plan::ShortestPathTree>> built(keys.size());
@@ -181,7 +194,8 @@ void SharedTrees::build_landmarks(const SlotLayers& L, const std::vector<const R
   const std::vector<double> kas = landmark_kas(requests, o);
   std::vector<std::pair<int, double>> keys;
   for (double ka : kas)
-    for (int h = 0; h < static_cast<int>(L.layers.size()); ++h) keys.emplace_back(h, ka);
+    for (int h = 0; h < static_cast<int>(L.layers.size()); ++h)
+      if (!landmarks_.count({h, ka})) keys.emplace_back(h, ka);  // kept from earlier chunks
   std::vector<std::unique_ptr<plan::Landmarks>> built(keys.size());
   const long n = static_cast<long>(keys.size());
 #pragma omp parallel for schedule(dynamic, 1)
@@ -192,6 +206,12 @@ void SharedTrees::build_landmarks(const SlotLayers& L, const std::vector<const R
                                           cost_model(PlannerKind::Proposed, ka, o, L.pixel), count);
   }
   for (std::size_t i = 0; i < keys.size(); ++i) landmarks_[keys[i]] = std::move(built[i]);
+}
+
+double SharedTrees::bytes(long cells, int landmarks_each) const {
+  return static_cast<double>(cells) *
+         (12.0 * static_cast<double>(trees_.size()) +
+          16.0 * landmarks_each * static_cast<double>(landmarks_.size()));
 }
 
 const plan::Landmarks* SharedTrees::landmarks(int layer, double ka) const {

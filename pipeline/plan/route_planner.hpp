@@ -88,15 +88,18 @@ class SharedTrees {
  public:
   using Key = std::tuple<PlannerKind, int, double, int, int, plan::TreeDirection>;
   // Endpoints shared by at least `min_requests` of `requests` get trees for every A* planner
-  // and layer, built in parallel.
+  // and layer, built in parallel (replacing the trees of an earlier call); the most shared
+  // first, as long as they fit in `max_bytes` (0: no bound).
   void build(const SlotLayers& layers, const std::vector<const Request*>& requests,
-             const std::vector<Endpoints>& ends, const PlannerOptions& o, int min_requests);
+             const std::vector<Endpoints>& ends, const PlannerOptions& o, int min_requests,
+             double max_bytes = 0);
+  void clear_trees() { trees_.clear(); }
   const plan::ShortestPathTree* find(PlannerKind planner, int layer, double ka, plan::Cell c,
                                      plan::TreeDirection d) const;
   std::size_t size() const { return trees_.size(); }
 
   // ALT landmarks for the proposed planner on every layer, for every ka the requests use
-  // (`count` landmarks each; 0 = none), built in parallel.
+  // (`count` landmarks each; 0 = none), built in parallel; kept across calls.
   void build_landmarks(const SlotLayers& layers, const std::vector<const Request*>& requests,
                        const PlannerOptions& o, int count);
   // The kas build_landmarks() builds landmarks for: each ka the requests use, none when the
@@ -105,6 +108,8 @@ class SharedTrees {
                                           const PlannerOptions& o);
   const plan::Landmarks* landmarks(int layer, double ka) const;
   std::size_t landmark_sets() const { return landmarks_.size(); }
+  // Bytes the trees and landmarks take (12 B per cell and tree, 16 per cell and landmark).
+  double bytes(long cells_per_layer, int landmarks_each) const;
 
  private:
   std::map<Key, std::unique_ptr<plan::ShortestPathTree>> trees_;

@@ -99,14 +99,19 @@ double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights, const 
   return cells * (static_cast<double>(heights) * per_layer + 24.0 * std::max(1, o.searchers));
 }
 
+double memory_limit(const LayerOptions& o) {
+  return o.max_bytes > 0 ? o.max_bytes : 0.5 * physical_memory_bytes();
+}
+
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
                             const LayerOptions& o) {
   const store::TileStore store = store::TileStore::open(store_dir);
   const store::StoreIndex& index = store.index();
   {
     const store::GridDefinition g = index.grid();
-    const double need = slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size(), o);
-    const double limit = o.max_bytes > 0 ? o.max_bytes : 0.5 * physical_memory_bytes();
+    const double need =
+        slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size(), o) + o.other_bytes;
+    const double limit = memory_limit(o);
     if (need > limit) {
       throw std::runtime_error(
           store_dir + ": planning on this store needs about " +

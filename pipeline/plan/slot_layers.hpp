@@ -34,7 +34,13 @@ struct LayerOptions {
   // concurrent searches (one searcher each).
   int landmarks_per_layer = 0;
   int searchers = 1;
+  // What the batch already holds or will hold besides this slot's layers (other slots, depot
+  // trees, the results of the requests in hand), counted against max_bytes too.
+  double other_bytes = 0;
 };
+
+// The memory bound options mean: max_bytes, or half the machine's physical memory.
+double memory_limit(const LayerOptions& options);
 
 // Bytes a slot's layers take in memory, with the landmarks and searchers of `options`.
 double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights,

@@ -233,5 +233,13 @@ check "prune removed its files" test ! -e "$tmp/clean-store/rasters/20260427T140
 check "index has no slot left" test "$(sqlite3 "$tmp/clean-store/index.gpkg" 'SELECT count(*) FROM slots')" -eq 0
 "$canyon" store prune "$tmp/clean-store" --older-than soon >/dev/null 2>&1
 check "prune with a bad age: exit 1" test $? -eq 1
+"$canyon" store prune "$tmp/clean-store" --older-than 144115188075855507d >/dev/null 2>"$tmp/age.err"
+check "prune with an age that overflows: exit 1, said so" \
+  bash -c "test $? -eq 1 && grep -q 'more than a thousand years' '$tmp/age.err'"
+many=$(job many "$tmp/many-store")
+sed -i 's/^end = .*/end = "2046-04-27T14:00:00Z"/; s/^slot_minutes = 60/slot_minutes = 1/' "$many"
+timeout 20 "$canyon" job check "$many" >/dev/null 2>"$tmp/many.err"
+check "ten million one-minute slots: refused at once (exit 1)" test $? -eq 1
+check "... saying how many" grep -q "slots of 1 min, more than 100000: split the job" "$tmp/many.err"
 
 finish map

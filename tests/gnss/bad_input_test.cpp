@@ -68,6 +68,16 @@ TEST(BadInput, TruncatedGzipStream) {
   expect_input_error([&] { read_rinex_nav(path); }, path, -1, "");
 }
 
+TEST(BadInput, GzipCutBeforeItsTrailerIsTruncatedNotShort) {
+  // Cut before the CRC/size trailer, the content decompresses completely and parses as a whole
+  // file: only zlib's end-of-stream check (as `gzip -t`) tells it is cut short.
+  test::ScratchDir dir;
+  const std::string gz =
+      test::read_text(test::shared("gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"));
+  const std::string path = dir.write("cut-trailer.rnx.gz", gz.substr(0, gz.size() - 8));
+  expect_input_error([&] { read_rinex_nav(path); }, path, -1, "truncated gzip file");
+}
+
 TEST(BadInput, WrongHeader) {
   test::ScratchDir dir;
   auto lines = lines_of(test::read_text(test::shared("gnss/brdc1820.10n")));

@@ -102,6 +102,17 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
       {"clock_mode =", "clock_mode = \"atomic\"", 35,
        "'receiver.clock_mode': 'atomic': expected one of estimated, synchronized"},
       {"epochs_per_slot", "epochs_per_slot = = 4", 20, "TOML syntax"},
+      // Numbers that would size loops or arrays are checked first (finite, in range).
+      {"resolution_m", "resolution_m = inf", 12, "'grid.resolution_m': must be a finite number"},
+      {"resolution_m", "resolution_m = 0.001", 12,
+       "'grid.resolution_m': must be in [0.1, 1000], not 0.001"},
+      {"attenuation_db", "attenuation_db = nan", 32,
+       "'receiver.attenuation_db': must be in [0, 60], not nan"},
+      {"slot_minutes", "slot_minutes = 0.0001", 19,
+       "'time.slot_minutes': must be in [1, 10080], not 0.0001"},
+      {"heights_m", "heights_m = [2, 2001]", 14, "heights must be in [0, 2000] m, not 2001"},
+      {"heights_m", "heights_m = [2, 1e308]", 14, "heights must be in [0, 2000] m, not 1e+308"},
+      {"heights_m", "heights_m = [2, inf]", 14, "must be finite numbers"},
   };
   for (const Case& c : cases)
     expect_error(variant(dir, c.line_starting, c.with), false, c.line, c.words);

@@ -247,3 +247,32 @@ TEST(PlanStage, GeoJsonNumberOverflowIsAnInputError) {
     EXPECT_NE(std::string(e.what()).find(path + ": not JSON:"), std::string::npos) << e.what();
   }
 }
+
+TEST(PlanStage, ManifestCsvIsRfc4180) {
+  test::ScratchDir dir;
+  // Quoted commas, doubled quotes and a line break inside an id; a row after them; then an
+  // unterminated quote, which fails that request only.
+  const std::string path =
+      dir.write("m.csv",
+                "id,start_lat,start_lon,dest_lat,dest_lon,departure\n"
+                "\"a, b\",40.78,-73.95,40.77,-73.96,2026-04-27T14:00:00Z\n"
+                "\"say \"\"hi\"\"\nthere\",40.78,-73.95,40.77,-73.96,2026-04-27T14:00:00Z\n"
+                "plain,40.78,-73.95,40.77,-73.96,2026-04-27T14:00:00Z\n"
+                "\"open,40.78,-73.95,40.77,-73.96,2026-04-27T14:00:00Z\n");
+  const auto rs = planner::read_manifest(path);
+  ASSERT_EQ(rs.size(), 4u);
+  EXPECT_EQ(rs[0].id, "a, b");
+  EXPECT_TRUE(rs[0].error.empty()) << rs[0].error;
+  EXPECT_EQ(rs[1].id, "say \"hi\"\nthere");
+  EXPECT_TRUE(rs[1].error.empty()) << rs[1].error;
+  EXPECT_EQ(rs[2].id, "plain");
+  EXPECT_EQ(rs[2].line, 5);  // after the quoted line break
+  EXPECT_EQ(rs[3].error, path + ":6: unterminated quoted field");
+  // Read in chunks, the same requests.
+  planner::ManifestReader reader(path);
+  std::vector<planner::Request> chunk, all;
+  while (reader.next(chunk, 1))
+    for (auto& r : chunk) all.push_back(r);
+  ASSERT_EQ(all.size(), rs.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].id, rs[i].id);
+}

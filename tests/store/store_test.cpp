@@ -294,8 +294,13 @@ TEST(DurableFile, ReplacesAtomicallyAndCleansStrays) {
   store::write_file_durably(p, "one");
   store::write_file_durably(p, "two");
   EXPECT_EQ(test::read_text(p), "two");
-  { std::ofstream(dir.file("a/c.tif.part")) << "half"; }
-  EXPECT_EQ(store::remove_stray_parts(dir.file("a")), 1u);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("a/c.tif.part")));
+  // The temporary name is canyon's own: another program's "*.part" file is never touched.
+  EXPECT_EQ(store::part_path(dir.file("a/c.tif")), dir.file("a/.canyon-part.c.tif"));
+  { std::ofstream(store::part_path(dir.file("a/c.tif"))) << "half"; }
+  { std::ofstream(dir.file("a/movie.mkv.part")) << "someone else's download"; }
+  EXPECT_TRUE(store::remove_part_of(dir.file("a/c.tif")));
+  EXPECT_FALSE(store::remove_part_of(dir.file("a/c.tif")));
+  EXPECT_FALSE(std::filesystem::exists(store::part_path(dir.file("a/c.tif"))));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("a/movie.mkv.part")));
   EXPECT_TRUE(std::filesystem::exists(p));
 }

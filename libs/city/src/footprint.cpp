@@ -101,6 +101,82 @@ void collect_patches(const OGRGeometry& g, std::vector<const OGRPolygon*>& patch
   }
 }
 
+// Bounds of one feature, before any expensive work (docs/reliability.md): the largest real
+// footprints have a few thousand vertices and a handful of self-crossings when invalid.
+constexpr long kMaxVertices = 20000;
+constexpr long kMaxCrossings = 64;
+constexpr long kMaxPieces = 500;
+
+void rings_of(const OGRGeometry& g, std::vector<const OGRLinearRing*>& rings) {
+  switch (wkbFlatten(g.getGeometryType())) {
+    case wkbPolygon:
+      for (const auto* r : *g.toPolygon()) rings.push_back(r);
+      break;
+    case wkbMultiPolygon:
+    case wkbGeometryCollection:
+      for (const auto* p : *g.toGeometryCollection()) rings_of(*p, rings);
+      break;
+    default:
+      break;
+  }
+}
+
+long vertex_count(const OGRGeometry& g) {
+  std::vector<const OGRLinearRing*> rings;
+  rings_of(g, rings);
+  long n = 0;
+  for (const auto* r : rings) n += r->getNumPoints();
+  return n;
+}
+
+long polygon_count(const OGRGeometry& g) {
+  const auto t = wkbFlatten(g.getGeometryType());
+  if (t == wkbPolygon) return 1;
+  if (t == wkbMultiPolygon || t == wkbGeometryCollection) {
+    long n = 0;
+    for (const auto* p : *g.toGeometryCollection()) n += polygon_count(*p);
+    return n;
+  }
+  return 0;
+}
+
+// Proper crossings between non-adjacent edges of all rings, counted up to `stop` + 1 (pairs of
+// edges, brute force over at most kMaxVertices^2 / 2 cheap tests, with a bounding-box reject).
+long self_crossings(const OGRGeometry& g, long stop) {
+  struct Edge {
+    double ax, ay, bx, by;
+  };
+  std::vector<const OGRLinearRing*> rings;
+  rings_of(g, rings);
+  std::vector<Edge> edges;
+  for (const auto* r : rings)
+    for (int i = 0; i + 1 < r->getNumPoints(); ++i)
+      edges.push_back({r->getX(i), r->getY(i), r->getX(i + 1), r->getY(i + 1)});
+  const auto orient = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    const double v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    return (v > 0) - (v < 0);
+  };
+  long n = 0;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const Edge& e = edges[i];
+    for (std::size_t j = i + 2; j < edges.size(); ++j) {
+      const Edge& f = edges[j];
+      if (std::max(e.ax, e.bx) < std::min(f.ax, f.bx) ||
+          std::max(f.ax, f.bx) < std::min(e.ax, e.bx) ||
+          std::max(e.ay, e.by) < std::min(f.ay, f.by) ||
+          std::max(f.ay, f.by) < std::min(e.ay, e.by))
+        continue;
+      if (orient(e.ax, e.ay, e.bx, e.by, f.ax, f.ay) * orient(e.ax, e.ay, e.bx, e.by, f.bx, f.by) <
+              0 &&
+          orient(f.ax, f.ay, f.bx, f.by, e.ax, e.ay) * orient(f.ax, f.ay, f.bx, f.by, e.bx, e.by) <
+              0 &&
+          ++n > stop)
+        return n;
+    }
+  }
+  return n;
+}
+
 }  // namespace
 
 bool is_polygonal(OGRwkbGeometryType type) {
@@ -156,10 +232,24 @@ Extracted extract_footprints(const OGRGeometry& geometry) {
   }
   // GEOS reports why a geometry is invalid through GDAL's error handler; the reason is carried
   // in our own report instead of being printed.
+  const long vertices = vertex_count(*flat);
+  if (vertices > kMaxVertices) {
+    out.rejection = std::to_string(vertices) + " vertices, more than " +
+                    std::to_string(kMaxVertices) + " (not a building outline)";
+    return out;
+  }
   CPLPushErrorHandler(CPLQuietErrorHandler);
   const bool valid = flat->IsValid() != 0;
   CPLPopErrorHandler();
   if (!valid) {
+    // MakeValid's work grows with the crossings (a random 500-vertex ring: minutes and
+    // thousands of pieces): count them first, cheaply, and refuse a tangle.
+    const long crossings = self_crossings(*flat, kMaxCrossings);
+    if (crossings > kMaxCrossings) {
+      out.rejection = "invalid polygon with more than " + std::to_string(kMaxCrossings) +
+                      " self-intersections: not repaired (not a building outline)";
+      return out;
+    }
     auto repaired = own(flat->MakeValid());
     if (!repaired || repaired->IsEmpty()) {
       out.rejection = "invalid polygon (self-intersection) could not be repaired";
@@ -167,6 +257,10 @@ Extracted extract_footprints(const OGRGeometry& geometry) {
     }
     add_repair(out, "invalid polygon repaired (self-intersection)");
     flat = std::move(repaired);
+  }
+  if (polygon_count(*flat) > kMaxPieces) {
+    out.rejection = "more than " + std::to_string(kMaxPieces) + " polygons (not a building)";
+    return out;
   }
   add_polygonal(*flat, out, planar);
   if (out.parts.empty()) out.rejection = "no polygon with an area";

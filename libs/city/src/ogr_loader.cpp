@@ -68,7 +68,10 @@ std::optional<double> field_height(OGRFeature& f, int index) {
   const OGRFieldType type = f.GetFieldDefnRef(index)->GetType();
   if (type == OFTReal || type == OFTInteger || type == OFTInteger64) {
     const double v = f.GetFieldAsDouble(index);
-    if (!std::isfinite(v) || v <= 0 || std::abs(v) == 9999.0) return std::nullopt;
+    // As for text heights: not finite, not positive, the 9999 sentinel or implausibly tall is
+    // missing (docs/reliability.md).
+    if (!std::isfinite(v) || v <= 0 || std::abs(v) == 9999.0 || v > kMaxPlausibleHeightM)
+      return std::nullopt;
     return v;
   }
   return parse_height_text(f.GetFieldAsString(index));

@@ -45,10 +45,16 @@ bool LineReader::next(std::string& line) {
                          std::string("read error: ") + (message ? message : "unknown"));
       }
       if (impl_->size == 0) {
-        // gzread returns 0 both at a clean end and on a truncated gzip stream.
+        // gzread returns 0 both at a clean end and on a truncated gzip stream; zlib tells them
+        // apart by Z_BUF_ERROR ("unexpected end of file"), as `gzip -t` does.
         int code = 0;
         const char* message = gzerror(impl_->file, &code);
-        if (code != Z_OK && code != Z_BUF_ERROR) {
+        if (code == Z_BUF_ERROR) {
+          throw InputError(path_, line_number_ + 1,
+                           "truncated gzip file (unexpected end of file): the file was cut short, "
+                           "e.g. by an interrupted download");
+        }
+        if (code != Z_OK) {
           throw InputError(path_, line_number_ + 1,
                            std::string("decompression error: ") + (message ? message : ""));
         }

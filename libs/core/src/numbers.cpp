@@ -1,8 +1,8 @@
 #include "canyon/core/numbers.hpp"
 
 #include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 

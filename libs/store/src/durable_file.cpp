@@ -31,7 +31,8 @@ void fsync_path(const std::string& path, int flags) {
 }  // namespace
 
 std::string part_path(const std::string& path) {
-  return path + ".part";
+  const fs::path p(path);
+  return (p.parent_path() / (".canyon-part." + p.filename().string())).string();
 }
 
 void commit_part(const std::string& path) {
@@ -65,18 +66,9 @@ void write_file_durably(const std::string& path, const std::string& content) {
   commit_part(path);
 }
 
-std::size_t remove_stray_parts(const std::string& dir) {
-  std::size_t n = 0;
+bool remove_part_of(const std::string& path) {
   std::error_code ec;
-  if (!fs::exists(dir, ec)) return 0;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
-       it.increment(ec)) {
-    if (it->is_regular_file(ec) && it->path().extension() == ".part") {
-      fs::remove(it->path(), ec);
-      ++n;
-    }
-  }
-  return n;
+  return fs::remove(part_path(path), ec);
 }
 
 }  // namespace canyon::store

@@ -194,6 +194,29 @@ const Table<VariableDef>& variables_table() {
   return t;
 }
 
+const Table<FileRecord>& files_table() {
+  using R = FileRecord;
+  static const Table<R> t{
+      "files",
+      {text_column("path", "TEXT PRIMARY KEY", &R::path), text_column("kind", kText, &R::kind),
+       text_column("slot_id", "TEXT NOT NULL DEFAULT ''", &R::slot),
+       sql::opt_text_column("sha256", "TEXT", &R::sha256),
+       int_column("run_id", "INTEGER NOT NULL DEFAULT 0", &R::run_id),
+       text_column("created_at", kText, &R::created_at)},
+      ""};
+  return t;
+}
+
+const Table<PublishedFile>& published_files_table() {
+  using R = PublishedFile;
+  static const Table<R> t{
+      "published_files",
+      {text_column("slot_id", kText, &R::slot), text_column("path", kText, &R::path),
+       text_column("sha256", kText, &R::sha256)},
+      "PRIMARY KEY (slot_id, path)"};
+  return t;
+}
+
 namespace {
 template <class F>
 void for_each_table(F&& f) {
@@ -207,6 +230,8 @@ void for_each_table(F&& f) {
   f(rasters_table());
   f(mosaics_table());
   f(variables_table());
+  f(files_table());
+  f(published_files_table());
 }
 }  // namespace
 

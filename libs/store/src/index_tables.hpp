@@ -34,6 +34,9 @@ struct RasterRecord {
   RasterRow raster;
   std::string created_at;
 };
+struct PublishedFile {
+  std::string slot, path, sha256;
+};
 struct MosaicRecord {
   std::string slot;
   MosaicRow mosaic;
@@ -49,6 +52,8 @@ const sql::Table<UnitRow>& units_table();
 const sql::Table<RasterRecord>& rasters_table();
 const sql::Table<MosaicRecord>& mosaics_table();
 const sql::Table<VariableDef>& variables_table();
+const sql::Table<FileRecord>& files_table();
+const sql::Table<PublishedFile>& published_files_table();
 
 // Creates every declared table and column an index lacks (after the SQL migrations).
 void ensure_tables(sql::Db& db);

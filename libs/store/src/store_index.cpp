@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -129,20 +130,57 @@ StoreIndex::StoreIndex(const std::string& path) : impl_(std::make_unique<Impl>()
   impl_->version = latest;
 }
 
+namespace {
+// A reader's index must be what this canyon reads: the latest schema, every declared column.
+void check_readable(const sql::Db& db, const std::string& path) {
+  if (!has_table(db, "store_meta")) throw std::runtime_error(path + ": not a canyon store index");
+  const int version = std::stoi("0" + meta(db, "schema_version"));
+  if (version > StoreIndex::latest_schema_version()) {
+    throw std::runtime_error(path + ": index schema version " + std::to_string(version) +
+                             " is newer than this canyon's (" +
+                             std::to_string(StoreIndex::latest_schema_version()) +
+                             "); use a newer canyon");
+  }
+  const auto missing = missing_columns(db);
+  if (version < StoreIndex::latest_schema_version() || !missing.empty()) {
+    throw std::runtime_error(path + ": made by an older canyon (schema version " +
+                             std::to_string(version) +
+                             (missing.empty() ? "" : ", without " + missing.front()) +
+                             "): upgrade it once with `canyon store upgrade` where it is "
+                             "writable");
+  }
+}
+}  // namespace
+
+StoreIndex StoreIndex::open_read_only(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such index");
+  StoreIndex out;
+  out.impl_ = std::make_unique<Impl>();
+  try {
+    out.impl_->db = sql::Db(path, true);
+    check_readable(out.impl_->db, path);
+  } catch (const std::runtime_error& e) {
+    // On read-only media SQLite cannot create the WAL index (-shm) a reader needs; the file is
+    // then not being written, so reading it as immutable is safe. Errors about the content
+    // (not an index, another version) stand.
+    const std::string what = e.what();
+    if (what.find("unable to open") == std::string::npos &&
+        what.find("readonly") == std::string::npos)
+      throw;
+    out.impl_->db = sql::Db::immutable(path);
+    check_readable(out.impl_->db, path);
+  }
+  out.impl_->version = latest_schema_version();
+  return out;
+}
+
 StoreIndex StoreIndex::snapshot(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such index");
   StoreIndex out;
   out.impl_ = std::make_unique<Impl>();
   out.impl_->db = sql::Db::immutable(path);
-  const sql::Db& db = out.impl_->db;
-  if (!has_table(db, "store_meta")) throw std::runtime_error(path + ": not a canyon store index");
-  const int version = std::stoi("0" + meta(db, "schema_version"));
-  if (version != latest_schema_version()) {
-    throw std::runtime_error(path + ": index schema version " + std::to_string(version) +
-                             ", this canyon's is " + std::to_string(latest_schema_version()) +
-                             "; run canyon store info on it once to migrate");
-  }
-  out.impl_->version = version;
+  check_readable(out.impl_->db, path);
+  out.impl_->version = latest_schema_version();
   return out;
 }
 
@@ -229,6 +267,24 @@ void StoreIndex::define_slots(const std::vector<SlotDef>& slots) {
 }
 
 void StoreIndex::define_heights(const std::vector<HeightDef>& heights) {
+  const std::vector<HeightDef> have = this->heights();
+  if (!have.empty()) {
+    const auto text = [](const std::vector<HeightDef>& hs) {
+      std::string out;
+      for (const auto& h : hs) out += (out.empty() ? "" : ", ") + format_g(h.height_m, 15);
+      return "[" + out + "] m";
+    };
+    bool same = have.size() == heights.size();
+    for (std::size_t i = 0; same && i < have.size(); ++i)
+      same = have[i].idx == heights[i].idx && have[i].height_m == heights[i].height_m &&
+             have[i].label == heights[i].label;
+    if (!same) {
+      throw std::invalid_argument(impl_->db.path() + ": the store's height layers are " +
+                                  text(have) + ", the job's " + text(heights) +
+                                  ": use another store for this job");
+    }
+    return;
+  }
   sql::Transaction tx(impl_->db);
   sql::insert_rows(impl_->db, heights_table(), heights);
   tx.commit();
@@ -266,12 +322,24 @@ void StoreIndex::finish_run(long run, const std::string& status, long computed, 
 
 void StoreIndex::set_expected(long run, const std::vector<std::pair<UnitKey, std::string>>& units) {
   sql::Transaction tx(impl_->db);
+  std::set<std::string> slots;
+  for (const auto& u : units) slots.insert(u.first.slot);
+  sql::Stmt d(impl_->db, "DELETE FROM expected_units WHERE slot_id = ?");
+  for (const auto& slot : slots) d.bind(1, slot).run();
   sql::Stmt s(impl_->db, expected_table().insert_sql().c_str());
   for (const auto& [k, fp] : units) {
     expected_table().bind_row(s, {k, fp, run});
     s.run();
   }
   tx.commit();
+}
+
+long StoreIndex::mark_unfinished_runs(const std::string& message) {
+  sql::Stmt s(impl_->db,
+              "UPDATE runs SET status = 'died', finished_at = ?, message = ? "
+              "WHERE status = 'running'");
+  s.bind(1, utc_now_iso8601()).bind(2, message).run();
+  return static_cast<long>(sqlite3_changes(impl_->db.raw()));
 }
 
 namespace {
@@ -317,9 +385,12 @@ void StoreIndex::put_unit(const UnitRow& u) {
     bind_key(d, u.key);
     d.run();
     sql::Stmt s(db, rasters_table().insert_sql("INSERT").c_str());
+    sql::Stmt f(db, files_table().insert_sql().c_str());
     for (const RasterRow& r : u.rasters) {
       rasters_table().bind_row(s, {u.key, r, u.created_at});
       s.run();
+      files_table().bind_row(f, {r.path, "unit", u.key.slot, r.sha256, u.run_id, u.created_at});
+      f.run();
     }
   }
   tx.commit();
@@ -367,9 +438,17 @@ std::vector<UnitRow> StoreIndex::expected_unit_rows(const std::string& slot) con
 }
 
 void StoreIndex::publish(const std::string& slot, const std::string& version, long run,
-                         const std::vector<MosaicRow>& mosaics) {
+                         const std::vector<MosaicRow>& mosaics,
+                         const std::vector<std::pair<std::string, std::string>>& unit_files) {
   sql::Db& db = impl_->db;
   sql::Transaction tx(db);
+  {
+    sql::Stmt d(db, "DELETE FROM published_files WHERE slot_id = ?");
+    d.bind(1, slot).run();
+    std::vector<PublishedFile> rows;
+    for (const auto& [path, sha] : unit_files) rows.push_back({slot, path, sha});
+    sql::insert_rows(db, published_files_table(), rows);
+  }
   {
     sql::Stmt d(db, "DELETE FROM mosaics WHERE slot_id = ?");
     d.bind(1, slot).run();
@@ -426,6 +505,42 @@ std::optional<SlotState> StoreIndex::published_slot_at(const std::string& utc) c
   return std::nullopt;
 }
 
+void StoreIndex::record_files(const std::vector<FileRecord>& files) {
+  sql::Transaction tx(impl_->db);
+  sql::insert_rows(impl_->db, files_table(), files);
+  tx.commit();
+}
+
+std::vector<FileRecord> StoreIndex::files() const {
+  return sql::select_rows(impl_->db, files_table(), "ORDER BY path");
+}
+
+std::vector<FileRecord> StoreIndex::garbage_files() const {
+  return sql::select_rows(
+      impl_->db, files_table(),
+      "WHERE (kind IN ('unit', 'mosaic') AND path NOT IN (SELECT path FROM rasters) "
+      "  AND path NOT IN (SELECT path FROM published_files) "
+      "  AND path NOT IN (SELECT path FROM mosaics)) "
+      "OR (slot_id != '' AND slot_id NOT IN (SELECT id FROM slots)) ORDER BY path");
+}
+
+void StoreIndex::forget_files(const std::vector<std::string>& paths) {
+  sql::Transaction tx(impl_->db);
+  sql::Stmt d(impl_->db, "DELETE FROM files WHERE path = ?");
+  for (const auto& p : paths) d.bind(1, p).run();
+  tx.commit();
+}
+
+std::vector<std::pair<std::string, std::string>> StoreIndex::published_files(
+    const std::string& slot) const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& f :
+       sql::select_rows(impl_->db, published_files_table(), "WHERE slot_id = ? ORDER BY path",
+                        [&](sql::Stmt& s) { s.bind(1, slot); }))
+    out.emplace_back(f.path, f.sha256);
+  return out;
+}
+
 std::vector<std::string> StoreIndex::referenced_paths() const {
   sql::Stmt s(impl_->db,
               "SELECT DISTINCT path FROM rasters UNION SELECT DISTINCT path FROM mosaics");
@@ -453,6 +568,7 @@ std::pair<std::vector<std::string>, std::vector<std::string>> StoreIndex::prune_
     }
     for (const char* q :
          {"DELETE FROM rasters WHERE slot_id = ?", "DELETE FROM units WHERE slot_id = ?",
+          "DELETE FROM published_files WHERE slot_id = ?",
           "DELETE FROM expected_units WHERE slot_id = ?", "DELETE FROM mosaics WHERE slot_id = ?",
           "DELETE FROM slots WHERE id = ?"}) {
       sql::Stmt s(db, q);
@@ -500,6 +616,9 @@ long merge_attached(sql::Db& db, const std::string& from) {
       run_ids[r.id] = static_cast<long>(sqlite3_last_insert_rowid(db.raw()));
     }
   }
+  // A slot's expectation is one run's: the fragment's replaces the store's for its slots.
+  db.exec("DELETE FROM expected_units WHERE slot_id IN (SELECT DISTINCT slot_id FROM " + from +
+          ".expected_units)");
   sql::copy_rows<ExpectedRecord>(db, expected_table(), from, "INSERT OR REPLACE", "",
                                  [&](ExpectedRecord& e) { e.run_id = run_ids[e.run_id]; });
   long merged = 0;
@@ -511,6 +630,8 @@ long merge_attached(sql::Db& db, const std::string& from) {
           ".units f WHERE f.slot_id = rasters.slot_id AND f.height_idx = rasters.height_idx AND "
           "f.tx = rasters.tx AND f.ty = rasters.ty)");
   sql::copy_rows(db, rasters_table(), from, "INSERT");
+  sql::copy_rows<FileRecord>(db, files_table(), from, "INSERT OR REPLACE", "",
+                             [&](FileRecord& f) { f.run_id = run_ids[f.run_id]; });
   return merged;
 }
 

@@ -2,10 +2,27 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <vector>
 
 namespace canyon::store::paths {
 namespace fs = std::filesystem;
+
+const std::string& checked(const std::string& relative) {
+  const fs::path p(relative);
+  bool ok = !relative.empty() && p.is_relative() && relative.find('\0') == std::string::npos;
+  for (const auto& c : p) ok = ok && !c.empty() && c != "." && c != "..";
+  if (!ok) {
+    throw std::runtime_error("the index holds an unsafe path '" + relative +
+                             "' (not a plain path inside the store): refusing to use it");
+  }
+  return relative;
+}
+
+std::string fragment_lock(int index, int count) {
+  return std::string(kFragments) + "/.canyon-lock.shard-" + std::to_string(index) + "-of-" +
+         std::to_string(count);
+}
 
 std::string fragment(int index, int count) {
   return std::string(kFragments) + "/shard-" + std::to_string(index) + "-of-" +

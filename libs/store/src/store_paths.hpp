@@ -24,8 +24,14 @@ inline constexpr const char* kProject = "canyon.qgs";
 inline constexpr const char* kFragments = "fragments";
 inline constexpr const char* kRasters = "rasters";
 inline constexpr const char* kMosaics = "mosaics";
+inline constexpr const char* kLock = ".canyon-lock";  // the writer lock (never deleted)
+
+// A path read from the index, checked before anything opens or deletes it: relative, no "." or
+// ".." component, no empty component. Throws std::runtime_error naming it otherwise.
+const std::string& checked(const std::string& relative);
 
 std::string fragment(int index, int count);
+std::string fragment_lock(int index, int count);
 std::string unit_values(const UnitKey& key, const std::string& height_label,
                         const std::string& fingerprint);
 std::string unit_mask(const UnitKey& key, const std::string& height_label,

@@ -1,7 +1,14 @@
 #include "canyon/store/tile_store.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -14,12 +21,96 @@
 namespace canyon::store {
 namespace fs = std::filesystem;
 
+std::string height_label(double h) {
+  char buf[32];
+  if (h == std::floor(h) && h < 1e6) {
+    std::snprintf(buf, sizeof buf, "h%03dm", static_cast<int>(h));
+  } else {
+    std::snprintf(buf, sizeof buf, "h%06.2fm", h);
+  }
+  return buf;
+}
+
+namespace {
+
+std::string host_name() {
+  char buf[256] = {0};
+  return ::gethostname(buf, sizeof buf - 1) == 0 ? buf : "?";
+}
+
+// An exclusive advisory lock (flock) on a file of the store, held while the object lives; the
+// kernel releases it when the process ends, however it ends. The file says who holds it.
+class FileLock {
+ public:
+  FileLock(const std::string& path, const std::string& what) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw std::runtime_error(path + ": cannot open the writer lock: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      char holder[512] = {0};
+      const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+      ::close(fd_);
+      if (e == EWOULDBLOCK) {
+        std::string who = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "";
+        while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+        throw std::runtime_error(what + " is being written by another canyon" +
+                                 (who.empty() ? "" : " (" + who + ")") +
+                                 ": one writer at a time; wait for it to finish, or stop it");
+      }
+      throw std::runtime_error(path + ": cannot lock: " + std::strerror(e));
+    }
+    const std::string me = "pid " + std::to_string(::getpid()) + " on " + host_name() + " since " +
+                           utc_now_iso8601() + "\n";
+    if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
+      // the holder's description is a courtesy: the lock itself is held
+    }
+  }
+  ~FileLock() { ::close(fd_); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+std::string normalised(const std::string& dir) {
+  return fs::absolute(dir).lexically_normal().string();
+}
+
+bool is_store(const fs::path& dir) {
+  return fs::exists(dir / paths::kIndex) || fs::is_directory(dir / paths::kFragments) ||
+         fs::exists(dir / paths::kLock);
+}
+
+void require_store(const std::string& dir, const fs::path& abs) {
+  if (!fs::exists(abs / paths::kIndex))
+    throw std::runtime_error(dir + ": not a canyon store (no index.gpkg)");
+}
+
+// A writer writes only into a new or empty folder or into a canyon store: never into `/` or a
+// home folder given by mistake.
+void require_empty_or_store(const std::string& dir, const fs::path& abs) {
+  std::error_code ec;
+  if (!fs::exists(abs, ec)) return;
+  if (!fs::is_directory(abs, ec)) throw std::runtime_error(dir + ": not a folder");
+  if (is_store(abs) || fs::directory_iterator(abs, ec) == fs::directory_iterator()) return;
+  throw std::runtime_error(dir +
+                           ": not empty and not a canyon store (no index.gpkg): refusing to "
+                           "write into it; give a new or empty folder");
+}
+
+}  // namespace
+
 struct TileStore::Impl {
   std::string dir;
   std::optional<Shard> shard;
+  std::unique_ptr<FileLock> lock;
   std::unique_ptr<StoreIndex> index;
   std::unique_ptr<StoreIndex> main;  // shards: the main index's snapshot
   std::shared_ptr<const StoreDecorations> decorations;
+  long died_runs = 0;
+  std::vector<std::string> problems;  // ledger entries refused by the clean-up
 };
 
 TileStore::TileStore() : impl_(std::make_unique<Impl>()) {}
@@ -27,44 +118,49 @@ TileStore::~TileStore() = default;
 TileStore::TileStore(TileStore&&) noexcept = default;
 TileStore& TileStore::operator=(TileStore&&) noexcept = default;
 
-namespace {
-std::string normalised(const std::string& dir) {
-  return fs::absolute(dir).lexically_normal().string();
+void TileStore::check_writable_folder(const std::string& dir) {
+  require_empty_or_store(dir, normalised(dir));
 }
-}  // namespace
-
-namespace {
-void require_store(const std::string& dir, const std::string& index) {
-  if (!fs::exists(index)) throw std::runtime_error(dir + ": not a canyon store (no index.gpkg)");
-}
-}  // namespace
 
 TileStore TileStore::open(const std::string& dir) {
   TileStore s;
   s.impl_->dir = normalised(dir);
-  const std::string index = s.absolute(paths::kIndex);
-  require_store(dir, index);
-  s.impl_->index = std::make_unique<StoreIndex>(index);
+  require_store(dir, s.impl_->dir);
+  s.impl_->index =
+      std::make_unique<StoreIndex>(StoreIndex::open_read_only(s.absolute(paths::kIndex)));
   return s;
 }
 
 TileStore TileStore::open_writer(const std::string& dir, std::optional<Shard> shard, bool create) {
   TileStore s;
-  s.impl_->dir = normalised(dir);
-  s.impl_->shard = shard;
+  Impl& m = *s.impl_;
+  m.dir = normalised(dir);
+  m.shard = shard;
+  const fs::path abs(m.dir);
+  if (create) {
+    require_empty_or_store(dir, abs);
+  } else if (!is_store(abs)) {
+    require_store(dir, abs);
+  }
+  fs::create_directories(abs);
   const std::string main = s.absolute(paths::kIndex);
-  // A folder that only has shard fragments yet (an array job before its merge) is a store too.
-  if (!create && !fs::is_directory(s.absolute(paths::kFragments))) require_store(dir, main);
-  fs::create_directories(s.impl_->dir);
   if (shard) {
-    s.impl_->index =
-        std::make_unique<StoreIndex>(s.absolute(paths::fragment(shard->index, shard->count)));
+    fs::create_directories(abs / paths::kFragments);
+    m.lock =
+        std::make_unique<FileLock>(s.absolute(paths::fragment_lock(shard->index, shard->count)),
+                                   dir + " (shard " + shard->text() + ")");
+    m.index = std::make_unique<StoreIndex>(s.absolute(paths::fragment(shard->index, shard->count)));
     // Shards only read the main index (to reuse its units), as a lock-free snapshot: the shards
     // of an array job may run on many nodes over a network filesystem.
-    if (fs::exists(main)) s.impl_->main = std::make_unique<StoreIndex>(StoreIndex::snapshot(main));
+    if (fs::exists(main)) m.main = std::make_unique<StoreIndex>(StoreIndex::snapshot(main));
   } else {
-    s.impl_->index = std::make_unique<StoreIndex>(main);
+    m.lock = std::make_unique<FileLock>(s.absolute(paths::kLock), dir);
+    m.index = std::make_unique<StoreIndex>(main);
   }
+  // With the lock held, a run still marked running is one whose process died.
+  m.died_runs = m.index->mark_unfinished_runs(
+      "the process ended without finishing (killed, or the machine stopped)");
+  s.backfill_ledger();
   return s;
 }
 
@@ -100,7 +196,15 @@ void TileStore::define_grid(const GridDefinition& grid, const std::vector<TileDe
 }
 
 std::string TileStore::absolute(const std::string& relative) const {
-  return (fs::path(impl_->dir) / relative).string();
+  return (fs::path(impl_->dir) / paths::checked(relative)).string();
+}
+
+long TileStore::died_runs() const {
+  return impl_->died_runs;
+}
+
+const std::vector<std::string>& TileStore::cleanup_problems() const {
+  return impl_->problems;
 }
 
 std::string TileStore::index_file() const {
@@ -161,6 +265,10 @@ UnitRow TileStore::write_unit(UnitRow row, const UnitData& d,
   const std::string label = height_label(*impl_->index, row.key.height);
   const std::string values = paths::unit_values(row.key, label, row.fingerprint);
   const std::string mask = paths::unit_mask(row.key, label, row.fingerprint);
+  // The ledger first: a crash between here and the unit's row leaves files canyon knows.
+  const std::string now = utc_now_iso8601();
+  impl_->index->record_files({{values, "unit", row.key.slot, std::nullopt, row.run_id, now},
+                              {mask, "unit", row.key.slot, std::nullopt, row.run_id, now}});
   write_float_cog(absolute(values), d.grid, d.bands, d.nodata);
   write_mask_cog(absolute(mask), d.grid, d.mask_name, d.mask, d.mask_bits);
   const std::string values_sha = sha256_file(absolute(values));
@@ -218,80 +326,134 @@ std::optional<UnitRow> TileStore::reusable_unit(const UnitKey& key, const std::s
 }
 
 std::size_t TileStore::remove_stray_parts() const {
-  return store::remove_stray_parts(impl_->dir);
+  std::size_t n = 0;
+  for (const FileRecord& f : impl_->index->files()) n += remove_part_of(absolute(f.path)) ? 1 : 0;
+  return n;
+}
+
+void TileStore::backfill_ledger() {
+  StoreIndex& index = *impl_->index;
+  if (!index.files().empty()) return;
+  std::vector<FileRecord> files;
+  const std::string now = utc_now_iso8601();
+  const auto slot_of = [](const std::string& path) {
+    const fs::path p(path);
+    auto it = p.begin();
+    return ++it != p.end() ? it->string() : std::string();
+  };
+  for (const std::string& p : index.referenced_paths()) {
+    const bool mosaic = p.rfind(std::string(paths::kMosaics) + "/", 0) == 0;
+    files.push_back({p, mosaic ? "mosaic" : "unit", slot_of(p), std::nullopt, 0, now});
+    if (mosaic) {
+      const std::string stable = paths::stable_of(p);
+      files.push_back({stable, "stable", slot_of(p), std::nullopt, 0, now});
+      files.push_back({fs::path(stable).replace_extension(".qml").string(), "style", slot_of(p),
+                       std::nullopt, 0, now});
+    }
+  }
+  if (files.empty()) return;
+  files.push_back({paths::kProject, "project", "", std::nullopt, 0, now});
+  index.record_files(files);
+}
+
+namespace {
+// Removes the now empty folders above a deleted file, up to the store's top-level folders;
+// never a link (an operator's folder moved elsewhere stays linked).
+void remove_empty_parents(const fs::path& store, fs::path dir) {
+  std::error_code ec;
+  while (dir.has_parent_path() && dir.parent_path() != store && dir != store &&
+         dir.string().size() > store.string().size()) {
+    if (fs::is_symlink(dir, ec) || !fs::is_directory(dir, ec) || !fs::is_empty(dir, ec)) return;
+    if (!fs::remove(dir, ec)) return;
+    dir = dir.parent_path();
+  }
+}
+}  // namespace
+
+std::size_t TileStore::collect_garbage() {
+  std::vector<std::string> gone;
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (const FileRecord& f : impl_->index->garbage_files()) {
+    fs::path p;
+    try {
+      p = absolute(f.path);
+    } catch (const std::runtime_error& e) {
+      impl_->problems.push_back(e.what());  // never followed; reported, the rest goes on
+      continue;
+    }
+    remove_part_of(p.string());
+    // GDAL's statistics sidecar of this very file (written by a reader's `gdalinfo -stats`)
+    // belongs to it and goes with it.
+    fs::remove(p.string() + ".aux.xml", ec);
+    if (fs::remove(p, ec)) ++removed;
+    if (ec) continue;  // still there (e.g. no permission): kept in the ledger, tried next time
+    gone.push_back(f.path);
+    remove_empty_parents(impl_->dir, p.parent_path());
+  }
+  impl_->index->forget_files(gone);
+  return removed;
 }
 
 long TileStore::publish_complete_slots(long run_id) {
   StoreIndex& index = *impl_->index;
   long published = 0;
-  const auto run_start = fs::file_time_type::clock::now();
-  // Raster rows do not change while slots are published: read the referenced set once.
-  std::set<std::string> referenced;
-  for (const auto& p : index.referenced_paths()) referenced.insert(p);
   std::map<int, std::string> labels;
   for (const auto& h : index.heights()) labels[h.idx] = h.label;
   std::map<std::string, std::string> descriptions;
   for (const auto& v : index.variables()) descriptions[v.name] = v.name + ": " + v.description;
   for (const SlotState& st : index.slot_states()) {
     if (!st.needs_publish()) continue;
-    // Sources per (height, variable), in tile order.
+    // Sources per (height, variable), in tile order; the version's unit files.
     std::map<std::pair<int, std::string>, std::vector<std::string>> sources;
     std::map<std::pair<int, std::string>, int> band;
+    std::map<std::string, std::string> unit_files;
     for (const auto& u : index.expected_unit_rows(st.slot.id)) {
       for (const auto& r : u.rasters) {
         sources[{u.key.height, r.variable}].push_back(absolute(r.path));
         band[{u.key.height, r.variable}] = r.band;
+        unit_files[r.path] = r.sha256;
       }
     }
     // Readers get mosaics of this version only (mosaics/<slot>/v<version>/...: immutable, as
     // the tiles they point at), so a reader never mixes two versions of a slot; people get the
     // stable mosaics/<slot>/<height>/<variable>.vrt, rewritten in place, with its style.
     std::vector<MosaicRow> mosaics;
+    std::vector<FileRecord> written;
+    const std::string now = utc_now_iso8601();
     for (const auto& [k, files] : sources) {
       const std::string& label = labels.at(k.first);
       const std::string versioned =
           paths::versioned_mosaic(st.slot.id, st.version, label, k.second);
       const std::string stable = paths::stable_mosaic(st.slot.id, label, k.second);
+      const std::string style = fs::path(stable).replace_extension(".qml").string();
+      index.record_files({{versioned, "mosaic", st.slot.id, std::nullopt, run_id, now},
+                          {stable, "stable", st.slot.id, std::nullopt, run_id, now},
+                          {style, "style", st.slot.id, std::nullopt, run_id, now}});
       const auto d = descriptions.find(k.second);
       const std::string description = d == descriptions.end() ? k.second : d->second;
       for (const std::string& rel : {versioned, stable})
         write_vrt_mosaic(absolute(rel), files, band[k], description);
       if (impl_->decorations) {
-        const std::string style = impl_->decorations->mosaic_style(k.second);
-        if (!style.empty())
-          write_file_durably(fs::path(absolute(stable)).replace_extension(".qml").string(), style);
+        const std::string text = impl_->decorations->mosaic_style(k.second);
+        if (!text.empty()) write_file_durably(absolute(style), text);
       }
       mosaics.push_back({k.first, k.second, versioned});
     }
-    index.publish(st.slot.id, st.version, run_id, mosaics);
-    // Earlier versions' mosaics: a reader still on one retries on the new version (see
-    // planner::load_slot_layers).
-    const std::string current = paths::version_dir(st.version);
-    std::error_code vec;
-    for (const auto& e :
-         fs::directory_iterator(fs::path(impl_->dir) / paths::kMosaics / st.slot.id, vec)) {
-      const std::string n = e.path().filename().string();
-      if (e.is_directory() && paths::is_version_dir(n) && n != current)
-        fs::remove_all(e.path(), vec);
-    }
+    index.publish(st.slot.id, st.version, run_id, mosaics, {unit_files.begin(), unit_files.end()});
     ++published;
-    // Files of this slot no unit references any more (superseded versions), older than this
-    // publish: a concurrent shard's fresh files are newer and stay.
-    const fs::path slot_dir = fs::path(impl_->dir) / paths::kRasters / st.slot.id;
-    std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(slot_dir, ec); !ec && it != fs::end(it);
-         it.increment(ec)) {
-      if (!it->is_regular_file()) continue;
-      const std::string rel = fs::relative(it->path(), impl_->dir).string();
-      if (!referenced.count(rel) && it->last_write_time() < run_start) fs::remove(it->path(), ec);
-    }
   }
+  // Earlier versions' mosaics and unit files nothing refers to any more (a reader still on an
+  // old version retries on the new one: see planner::load_slot_layers).
+  if (published) collect_garbage();
   if (index.grid_key() && (published > 0 || !fs::exists(project_file()))) write_project();
   return published;
 }
 
 void TileStore::write_project() const {
   if (!impl_->decorations || !impl_->index->grid_key()) return;
+  impl_->index->record_files(
+      {{paths::kProject, "project", "", std::nullopt, 0, utc_now_iso8601()}});
   write_file_durably(project_file(), impl_->decorations->project(*this));
 }
 
@@ -303,31 +465,35 @@ std::vector<std::string> TileStore::slots_ending_before(const std::string& cutof
 }
 
 TileStore::Pruned TileStore::prune_before(const std::string& cutoff) {
-  // Index rows first (one transaction), then the files: a crash in between leaves only
-  // unreferenced files, which the next prune or publish removes.
-  const auto [files, slots] = impl_->index->prune_before(cutoff);
+  // Index rows first (one transaction), then the files the ledger has for those slots: a crash
+  // in between leaves ledger rows of gone slots, which the next prune or publish deletes.
   Pruned out;
-  out.slots = slots;
-  std::error_code ec;
-  for (const auto& p : files) out.files += fs::remove(absolute(p), ec) ? 1 : 0;
-  for (const auto& s : slots) {
-    fs::remove_all(fs::path(impl_->dir) / paths::kRasters / s, ec);
-    fs::remove_all(fs::path(impl_->dir) / paths::kMosaics / s, ec);
-  }
-  if (!slots.empty()) write_project();
+  out.slots = impl_->index->prune_before(cutoff).second;
+  out.files = collect_garbage();
+  if (!out.slots.empty()) write_project();
   return out;
 }
 
 TileStore::Merged TileStore::merge_fragments() {
   const fs::path dir = fs::path(impl_->dir) / paths::kFragments;
-  std::vector<std::string> fragments;
+  std::vector<std::pair<std::string, Shard>> fragments;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".gpkg") fragments.push_back(e.path().string());
-  std::sort(fragments.begin(), fragments.end());
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    Shard sh;
+    char tail[8] = {0};
+    const std::string name = e.path().filename().string();
+    if (std::sscanf(name.c_str(), "shard-%d-of-%d.gpk%1s", &sh.index, &sh.count, tail) == 3 &&
+        name == fs::path(paths::fragment(sh.index, sh.count)).filename().string())
+      fragments.emplace_back(e.path().string(), sh);
+  }
+  std::sort(fragments.begin(), fragments.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   if (fragments.empty()) throw std::runtime_error("no shard fragments in " + dir.string());
   Merged out;
-  for (const auto& f : fragments) {
+  for (const auto& [f, sh] : fragments) {
+    // A shard still running holds its lock: merging now would miss its last units.
+    const FileLock running(absolute(paths::fragment_lock(sh.index, sh.count)),
+                           impl_->dir + " (shard " + sh.text() + ")");
     const long n = impl_->index->merge_fragment(f);
     out.fragments.emplace_back(f, n);
     out.units += n;
@@ -335,7 +501,7 @@ TileStore::Merged TileStore::merge_fragments() {
   out.published = publish_complete_slots(0);
   // Fragments are removed only after their rows are committed to the index and the slots are
   // published: a crash before this point merges them again, harmlessly.
-  for (const auto& f : fragments) {
+  for (const auto& [f, sh] : fragments) {
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(f + suffix, ec);
   }
   return out;
@@ -343,20 +509,23 @@ TileStore::Merged TileStore::merge_fragments() {
 
 TileStore::Verified TileStore::verify() const {
   Verified out;
-  out.integrity = impl_->index->integrity_check();
-  std::set<std::string> seen;
-  for (const auto& s : impl_->index->slot_states()) {
-    for (const auto& u : impl_->index->expected_unit_rows(s.slot.id)) {
-      for (const auto& r : u.rasters) {
-        if (!seen.insert(r.path).second) continue;
-        ++out.files;
-        const std::string full = absolute(r.path);
-        if (!fs::exists(full)) {
-          out.problems.emplace_back(full, "missing");
-        } else if (sha256_file(full) != r.sha256) {
-          out.problems.emplace_back(full, "checksum differs");
-        }
-      }
+  const StoreIndex& index = *impl_->index;
+  out.integrity = index.integrity_check();
+  // What readers use (every published version's unit files), and what the next publish will
+  // use (the units each slot expects).
+  std::map<std::string, std::string> files;
+  for (const auto& s : index.slot_states()) {
+    for (const auto& [path, sha] : index.published_files(s.slot.id)) files.emplace(path, sha);
+    for (const auto& u : index.expected_unit_rows(s.slot.id))
+      for (const auto& r : u.rasters) files.emplace(r.path, r.sha256);
+  }
+  for (const auto& [path, sha] : files) {
+    ++out.files;
+    const std::string full = absolute(path);
+    if (!fs::exists(full)) {
+      out.problems.emplace_back(full, "missing");
+    } else if (sha256_file(full) != sha) {
+      out.problems.emplace_back(full, "checksum differs");
     }
   }
   return out;

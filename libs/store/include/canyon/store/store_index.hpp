@@ -97,6 +97,17 @@ struct VariableDef {
   int band = 1;
 };
 
+// A file the store wrote, or is about to write (recorded first): the ledger the clean-up and
+// prune go by, so canyon never deletes a file it did not make.
+struct FileRecord {
+  std::string path;  // relative to the store
+  std::string kind;  // unit | mosaic (a published version's VRT) | stable | style | project
+  std::string slot;  // the slot it belongs to; "" for store-wide files
+  std::optional<std::string> sha256;  // unit files, once written
+  long run_id = 0;
+  std::string created_at;
+};
+
 struct MosaicRow {
   int height = 0;
   std::string variable, path;
@@ -111,6 +122,11 @@ class StoreIndex {
   // Opens or creates the index at `path` and applies missing migrations. Throws
   // std::runtime_error naming the file (e.g. made by a newer canyon, not a canyon index).
   explicit StoreIndex(const std::string& path);
+  // An existing index, read only (SQLite mode=ro; on read-only media, where SQLite cannot make
+  // the WAL's shared-memory file, `immutable`: nobody writes there). Never migrated: an index
+  // an older canyon made, lacking declared tables or columns, is refused with a message. Every
+  // write throws.
+  static StoreIndex open_read_only(const std::string& path);
   // A read-only snapshot of an existing index at the latest schema version, opened without
   // locks or WAL files (SQLite `immutable`): what shards use for the main index, which nobody
   // writes while an array job runs and which may sit on a network filesystem. Commits still
@@ -127,6 +143,8 @@ class StoreIndex {
   void define_grid(const GridDefinition& grid, const std::vector<TileDef>& tiles);
   std::optional<std::string> grid_key() const;
   void define_slots(const std::vector<SlotDef>& slots);
+  // Records the height layers the first time; afterwards they must be the same (a store's
+  // layers are shared by all its slots): throws std::invalid_argument naming both lists.
   void define_heights(const std::vector<HeightDef>& heights);
   void define_variables(const std::vector<VariableDef>& variables);
   std::vector<VariableDef> variables() const;
@@ -135,16 +153,33 @@ class StoreIndex {
   void finish_run(long run, const std::string& status, long computed, long reused, long failed,
                   const std::string& message);
 
-  // Replaces the expected fingerprints of the given units.
+  // The units a run expects: for every slot among `units`, replaces that slot's whole
+  // expectation (so a slot's version is always one run's units, never a mix of two jobs').
   void set_expected(long run, const std::vector<std::pair<UnitKey, std::string>>& units);
+  // Runs still marked `running` (their process died: the caller holds the writer lock) are
+  // marked `died` with `message`; returns how many.
+  long mark_unfinished_runs(const std::string& message);
   std::optional<UnitRow> unit(const UnitKey& key) const;
-  void put_unit(const UnitRow& unit);  // one transaction: the unit and its raster rows
+  // One transaction: the unit, its raster rows, and their files' checksums in the ledger.
+  void put_unit(const UnitRow& unit);
+
+  // The file ledger.
+  void record_files(const std::vector<FileRecord>& files);  // insert or replace
+  std::vector<FileRecord> files() const;
+  // Files of the ledger nothing needs any more: unit files and versioned mosaics no current
+  // unit, published version or mosaic row refers to, and every file of a slot that is gone.
+  std::vector<FileRecord> garbage_files() const;
+  void forget_files(const std::vector<std::string>& paths);
+  // The unit files (path and checksum) of the slot's published version: what readers use.
+  std::vector<std::pair<std::string, std::string>> published_files(const std::string& slot) const;
 
   std::vector<SlotState> slot_states() const;
   // Unit rows of a slot with the expected fingerprint (what a publish would contain).
   std::vector<UnitRow> expected_unit_rows(const std::string& slot) const;
+  // One transaction: the slot's mosaics, the unit files of this version, published_* set.
   void publish(const std::string& slot, const std::string& version, long run,
-               const std::vector<MosaicRow>& mosaics);
+               const std::vector<MosaicRow>& mosaics,
+               const std::vector<std::pair<std::string, std::string>>& unit_files = {});
   std::vector<MosaicRow> mosaics(const std::string& slot) const;
   std::vector<RunRecord> runs() const;  // oldest first
 

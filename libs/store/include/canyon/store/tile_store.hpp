@@ -4,9 +4,19 @@
 // publishes slots (VRT mosaics of one version each), prunes, merges shard fragments, verifies
 // checksums and clears what an interrupted run left. Stages call it; they never build a path.
 //
-// Access: a reader (open) works on an existing store and never writes it; a writer
-// (open_writer) creates the store if needed; a shard writer keeps its rows in its own fragment
-// index and reads the main index only as an immutable snapshot, until `canyon store merge`.
+// Access: a reader (open) works on an existing store and never writes it (its index opened read
+// only; read-only media work); a writer (open_writer) creates the store if needed and holds the
+// store's writer lock (flock on `.canyon-lock`, released by the kernel if the process dies) for
+// its whole life, so a second writer is refused with the first one named; a shard writer keeps
+// its rows in its own fragment index under its own lock and reads the main index only as an
+// immutable snapshot, until `canyon store merge`.
+//
+// Deleting: the store deletes only files its ledger (the index's `files` table) records as
+// written by canyon and no longer needed, at paths checked to be plain paths inside the store,
+// and its own temporary files (".canyon-part.*") and GDAL's statistics sidecars
+// ("<file>.aux.xml") of those paths; it never walks a folder to
+// delete what it finds, never follows a link out, and refuses to write into a folder that is
+// neither empty nor a canyon store.
 
 #include <memory>
 #include <optional>
@@ -18,6 +28,10 @@
 #include "canyon/store/store_index.hpp"
 
 namespace canyon::store {
+
+// A height layer's directory name in the store: "h%03dm" for whole metres, "h%06.2fm" else.
+// Two heights of one job must not share a label (the job reader refuses them).
+std::string height_label(double height_m);
 
 struct Shard {
   int index = 0, count = 1;  // 0-based index of `count`
@@ -58,6 +72,9 @@ class TileStore {
   // is refused as by open()), or with `shard` one shard of an array job.
   static TileStore open_writer(const std::string& dir, std::optional<Shard> shard = std::nullopt,
                                bool create = true);
+  // Throws std::runtime_error when `dir` is neither missing, empty, nor a canyon store: what
+  // open_writer() refuses, checked by `canyon job check` before any work.
+  static void check_writable_folder(const std::string& dir);
   ~TileStore();
   TileStore(TileStore&&) noexcept;
   TileStore& operator=(TileStore&&) noexcept;
@@ -94,8 +111,12 @@ class TileStore {
   std::optional<UnitRow> reusable_unit(const UnitKey& key, const std::string& fingerprint,
                                        bool verify, std::string& why) const;
 
-  // Removes the store's own unfinished files (`*.part`) left by an interrupted run.
+  // Removes the temporary files of the ledger's files left by an interrupted run.
   std::size_t remove_stray_parts() const;
+  // Runs of this index a dead process left `running`, now marked `died` (set by open_writer).
+  long died_runs() const;
+  // Ledger entries the clean-up refused to touch (paths that lead out of the store), so far.
+  const std::vector<std::string>& cleanup_problems() const;
   // Publishes every complete slot (a VRT mosaic per height and variable, styles, the project);
   // returns slots published.
   long publish_complete_slots(long run_id);
@@ -126,6 +147,8 @@ class TileStore {
 
  private:
   TileStore();
+  void backfill_ledger();  // stores made before the ledger: record what their index references
+  std::size_t collect_garbage();  // deletes the ledger's files nothing needs; returns how many
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
