@@ -59,3 +59,10 @@ add_custom_target(demo
   WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
   USES_TERMINAL
   COMMENT "Running the demo job on the shared data")
+# The second demo city (PLATEAU Shibuya: terrain, raised viaducts), ~5 min on 2 cores.
+add_custom_target(demo-shibuya
+  COMMAND bash "${PROJECT_SOURCE_DIR}/jobs/shibuya.sh" "$<TARGET_FILE:canyon>"
+  DEPENDS canyon
+  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  USES_TERMINAL
+  COMMENT "Running the Shibuya demo job on the shared data")

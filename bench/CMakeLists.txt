@@ -24,3 +24,10 @@ target_link_libraries(canyon_layer_fix_bench PRIVATE canyon::receiver canyon::ra
 target_compile_definitions(canyon_layer_fix_bench PRIVATE
   CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
 canyon_warnings(canyon_layer_fix_bench)
+
+add_executable(canyon_banded_bench banded_bench.cpp)
+target_link_libraries(canyon_banded_bench PRIVATE canyon::raytrace canyon::city canyon::gnss
+                                                  benchmark::benchmark)
+target_compile_definitions(canyon_banded_bench PRIVATE
+  CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
+canyon_warnings(canyon_banded_bench)

@@ -8,7 +8,8 @@ find_package(OpenMP REQUIRED)
 add_library(canyon_job STATIC job/job_file.cpp)
 target_include_directories(canyon_job PUBLIC job)
 target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core canyon::receiver canyon::store
-                                 PRIVATE canyon::city canyon::gnss tomlplusplus::tomlplusplus)
+                                        canyon::city
+                                 PRIVATE canyon::gnss tomlplusplus::tomlplusplus)
 canyon_warnings(canyon_job)
 
 # How a store looks in GIS: QGIS styles and project (store decorations), colour classes.

@@ -22,7 +22,7 @@ canyon_test(core_tests
   DEPS canyon::core)
 
 canyon_test(geo_tests
-  SOURCES geo/ellipsoid_test.cpp geo/time_test.cpp geo/crs_test.cpp
+  SOURCES geo/ellipsoid_test.cpp geo/time_test.cpp geo/crs_test.cpp geo/geoid_test.cpp
   DEPS canyon::geo GDAL::GDAL)
 
 canyon_test(gnss_tests
@@ -39,6 +39,8 @@ target_compile_definitions(gnss_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURC
 canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
           raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp
+          raytrace/terrain_test.cpp raytrace/lod2_columns_test.cpp
+          raytrace/banded_layer_test.cpp
   DEPS canyon::raytrace canyon::city canyon::gnss)
 # The shadow raster and the grid tracer's parts are internal to libs/raytrace: their tests read
 # the private headers.
@@ -53,9 +55,14 @@ add_test(NAME cli.exit_status COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/exit
 add_test(NAME cli.city_probe COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/city_probe_cli_test.sh"
                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
+# The second demo city (jobs/shibuya.toml) on a reduced grid.
+add_test(NAME cli.shibuya COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/shibuya_cli_test.sh"
+                                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_SHARED_DATASETS}")
+
 canyon_test(city_tests
-  SOURCES city/contact_points_test.cpp city/load_bounds_test.cpp
-  DEPS canyon::city)
+  SOURCES city/contact_points_test.cpp city/load_bounds_test.cpp city/terrain_test.cpp
+          city/snap_test.cpp city/plateau_test.cpp
+  DEPS canyon::city canyon::geo GDAL::GDAL)
 
 find_package(SQLite3 REQUIRED)
 canyon_test(store_tests

@@ -4,7 +4,7 @@ find_package(OpenMP REQUIRED)
 canyon_library(raytrace
   SOURCES src/scene.cpp src/engine.cpp src/fast_engine.cpp src/reference_engine.cpp
           src/scene_frame.cpp src/shadow_raster.cpp src/grid_tracer.cpp
-          src/face_shadow.cpp
+          src/face_shadow.cpp src/banded_layer.cpp src/terrain_occluders.cpp
   PUBLIC_DEPS canyon::city canyon::geo
   PRIVATE_DEPS CGAL::CGAL OpenMP::OpenMP_CXX)
 # The inner loops are compiled for two instruction sets (src/hot_path.hpp): no multiply-add

@@ -36,12 +36,13 @@ int run_city_info(const CityInfoOptions& o) {
     return kExitBadInput;
   }
   std::vector<double> heights;
-  std::size_t holes = 0, elevated = 0;
+  std::size_t holes = 0, bridges = 0;
   for (const auto& b : model.buildings) {
     heights.push_back(b.top_m - b.base_m);
     holes += b.footprint.holes.size();
-    if (b.base_m > model.ground_elevation_m + 0.5) ++elevated;
+    bridges += b.structure == "bridge";
   }
+  const city::Terrain& ground = *model.terrain;
   const auto e = model.extent();
   const auto& r = model.report;
   if (o.format == "json") {
@@ -50,14 +51,26 @@ int run_city_info(const CityInfoOptions& o) {
     j["crs"] = {{"name", model.crs.name()}, {"epsg", model.crs.epsg() ? *model.crs.epsg() : 0}};
     j["extent"] = {{"min_x", e.min_x}, {"min_y", e.min_y}, {"max_x", e.max_x}, {"max_y", e.max_y}};
     j["ground_elevation_m"] = model.ground_elevation_m;
+    j["ground"] = {{"source", city::to_string(ground.source())},
+                   {"description", ground.description()},
+                   {"min_m", ground.min()},
+                   {"max_m", ground.max()},
+                   {"relief_m", ground.max() - ground.min()},
+                   {"step_m", ground.source() == city::GroundSource::Flat ? 0.0 : ground.step()},
+                   {"filled_cells", ground.filled_cells()}};
     j["counts"] = {{"features_read", r.features_read},
                    {"buildings", r.buildings},
                    {"holes", holes},
-                   {"elevated_structures", elevated},
+                   {"standing", r.standing},
+                   {"raised_structures", r.raised},
+                   {"elevated_structures", r.raised},
+                   {"bridge_parts", bridges},
+                   {"solid_columns", r.solid_columns},
                    {"non_polygon_ignored", r.non_polygon_ignored},
                    {"no_height_skipped", r.no_height_skipped},
                    {"duplicates_dropped", r.duplicates_dropped},
                    {"invalid_skipped", r.invalid_skipped},
+                   {"underground_skipped", r.underground_skipped},
                    {"repaired", r.repaired.size()}};
     j["height_m"] = {{"min", percentile(heights, 0)},
                      {"median", percentile(heights, 0.5)},
@@ -84,16 +97,22 @@ int run_city_info(const CityInfoOptions& o) {
       model.crs.epsg() ? (" (EPSG:" + std::to_string(*model.crs.epsg()) + ")").c_str() : "");
   std::printf("extent           x %.1f .. %.1f, y %.1f .. %.1f (%.0f x %.0f m)\n", e.min_x, e.max_x,
               e.min_y, e.max_y, e.max_x - e.min_x, e.max_y - e.min_y);
-  std::printf("ground datum     %.2f m\n", model.ground_elevation_m);
+  std::printf("ground           %s: %s, %.2f .. %.2f m (relief %.2f m)\n",
+              city::to_string(ground.source()), ground.description().c_str(), ground.min(),
+              ground.max(), ground.max() - ground.min());
+  if (ground.filled_cells())
+    std::printf("                 %ld DEM cells without data filled\n", ground.filled_cells());
   std::printf("features read    %zu\n", r.features_read);
-  std::printf("buildings        %zu (%zu courtyard holes, %zu elevated structures)\n", r.buildings,
-              holes, elevated);
+  std::printf(
+      "buildings        %zu (%zu courtyard holes): %zu standing, %zu raised structures; "
+      "%zu bridge parts, %zu LoD2 solid columns\n",
+      r.buildings, holes, r.standing, r.raised, bridges, r.solid_columns);
   std::printf("height [m]       min %.1f, median %.1f, p95 %.1f, max %.1f\n",
               percentile(heights, 0), percentile(heights, 0.5), percentile(heights, 0.95),
               percentile(heights, 1));
   std::printf("ignored          %zu non-polygon features\n", r.non_polygon_ignored);
-  std::printf("dropped          %zu without height, %zu duplicates, %zu invalid\n",
-              r.no_height_skipped, r.duplicates_dropped, r.invalid_skipped);
+  std::printf("dropped          %zu without height, %zu duplicates, %zu invalid, %zu underground\n",
+              r.no_height_skipped, r.duplicates_dropped, r.invalid_skipped, r.underground_skipped);
   std::printf("repaired         %zu\n", r.repaired.size());
   auto list = [&](const char* title, const std::vector<city::LoadIssue>& v) {
     if (v.empty()) return;

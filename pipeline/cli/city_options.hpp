@@ -19,6 +19,9 @@ struct CityLoadFlags {
   double storey_height_m = 3.0;
   std::string target_crs;
   std::string assume_crs;
+  std::string terrain, terrain_vertical = "orthometric", model_vertical = "orthometric";
+  std::string geoid = "egm96_15.gtx";
+  double raised_threshold_m = 2.5, solid_step_m = 1.0;
 
   city::LoadOptions to_options() const;
 };

@@ -26,7 +26,9 @@ int run_job_check(const std::string& path) {
     std::printf("time           %s .. %s: %zu slot(s) of %g min, %d epochs each\n",
                 geo::format_iso8601(j.time.start).c_str(), geo::format_iso8601(j.time.end).c_str(),
                 s.slots, j.time.slot_minutes, j.time.epochs_per_slot);
-    std::printf("buildings      %zu\n", s.buildings);
+    std::printf("buildings      %zu (%zu raised structures)\n", s.buildings, s.raised);
+    std::printf("ground         %s, %.2f .. %.2f m\n", s.ground.c_str(), s.ground_min_m,
+                s.ground_max_m);
     std::printf("satellites     %zu-%zu above %.0f deg at the area centre\n", s.min_satellites,
                 s.max_satellites, j.receiver.mask_deg);
     std::printf("work units     %zu (tiles x slots x heights)\n", s.units);

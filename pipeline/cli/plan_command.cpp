@@ -92,6 +92,10 @@ void register_plan(CLI::App& app, int& result) {
       ->check(CLI::IsMember({"octile", "paper"}));
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
       ->check(CLI::Range(0.0, 1000.0));
+  c->add_option("--snap-m", b.planner.snap_m,
+                "An endpoint in a building cell of the ground layer at most this far [m] from "
+                "a free cell moves there (with a warning); 0 = the request fails")
+      ->check(CLI::Range(0.0, 100.0));
   c->add_option("--out", b.out, "Output directory (routes.geojson, metrics.csv)");
   c->add_option("--shared-tree-min", b.shared_tree_min,
                 "Endpoints shared by at least this many requests (a depot) get one shortest-path "

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "canyon/city/snap.hpp"
 #include "canyon/core/error.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
@@ -24,7 +25,8 @@ struct ProbeFlags {
   std::vector<std::string> nav;
   std::string time, at, engine = "fast", format = "table", contact_method = "exact";
   bool agl = false;
-  double ground_height_m = 0.0;
+  std::optional<double> ground_height_m;
+  double snap_m = 3;
   ReceiverFlags receiver;
 };
 
@@ -145,17 +147,24 @@ int run_probe(const ProbeFlags& f) {
   q.navigation = f.nav;
   q.agl = f.agl;
   q.ground_height_m = f.ground_height_m;
+  q.snap_m = f.snap_m;
   q.reference_engine = f.engine == "reference";
   probe::ProbeResult r;
   try {
     r = probe::probe_point(q);
-  } catch (const probe::InsideBuilding&) {
-    std::cerr << "canyon probe: error: the receiver (" << f.at
-              << ") is inside a building at that height\n";
+  } catch (const probe::InsideBuilding& e) {
+    std::cerr << "canyon probe: error: the receiver (" << f.at << ") is " << e.what() << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "canyon probe: error: " << e.what() << '\n';
     return kExitBadInput;
+  }
+  if (r.snapped_m > 0) {
+    std::fprintf(stderr,
+                 "canyon probe: warning: the receiver (%s) was %.2f m inside building %s: moved "
+                 "%.2f m out (%.2f m beyond its wall)\n",
+                 f.at.c_str(), r.snapped_m - city::kSnapClearanceM, r.snapped_from.c_str(),
+                 r.snapped_m, city::kSnapClearanceM);
   }
   const bool cn0 = q.receiver.signals == receiver::SignalTreatment::Cn0Mask;
   Json sats = Json::array();
@@ -166,6 +175,13 @@ int run_probe(const ProbeFlags& f) {
                        {"lon", r.receiver.lon_deg()},
                        {"h", r.receiver.height_m},
                        {"h_agl", r.h_agl},
+                       // The ground under it: elevation in the city model's vertical reference
+                       // and its ellipsoidal height (h - h_agl).
+                       {"ground_elevation_m", r.ground_m},
+                       {"ground_h", r.receiver.height_m - r.h_agl},
+                       // Moved out of a footprint by this much (0: not moved), and whose.
+                       {"snapped_m", r.snapped_m},
+                       {"snapped_from", r.snapped_m > 0 ? Json(r.snapped_from) : Json(nullptr)},
                        {"x", r.x},
                        {"y", r.y},
                        {"crs", r.crs},
@@ -196,7 +212,12 @@ void register_probe(CLI::App& app, int& result) {
       ->required();
   c->add_flag("--agl", f->agl, "H in --at is metres above the local ground");
   c->add_option("--ground-height", f->ground_height_m,
-                "Ellipsoidal height of the model's ground datum [m] (default 0)");
+                "Ellipsoidal height of the model's ground datum [m] for sources whose heights "
+                "are above the ground (default 0); sources with elevations use the geoid");
+  c->add_option("--snap-m", f->snap_m,
+                "A point at most this far inside a footprint is moved out (0.25 m beyond the "
+                "wall, with a warning); 0 = refuse it")
+      ->check(CLI::Range(0.0, 100.0));
   add_receiver_flags(*c, f->receiver, false, true);
   c->add_option("--contact-method", f->contact_method,
                 "Contact points at the fix's error radius: exact (walls) or corners (the paper's)")

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "canyon/core/csv.hpp"
@@ -26,6 +27,7 @@ namespace fs = std::filesystem;
 
 struct SampleFlags {
   std::string store, points, slot, height = "all", format = "csv", crs = "EPSG:4326";
+  double snap_m = 3.0;
 };
 
 struct Point {
@@ -91,6 +93,48 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
   return out;
 }
 
+// A point in an obstacle cell of the lowest layer (a surveyed point a metre inside a
+// footprint) moves to the centre of the nearest free cell within `snap_m`, as planner endpoints
+// do; returns the shift (0: not moved), and warns naming the point. Farther: kept where it is
+// (its rows say nodata, the mask row says obstacle), with a warning.
+double snap_point(const store::RasterSampler& mask, const store::GridDefinition& g, const Point& p,
+                  geo::XY& xy, double snap_m) {
+  const auto obstacle = [&](double x, double y) {
+    const auto s = mask.at(x, y);
+    return s.status != store::RasterSampler::Status::Value || (static_cast<int>(s.value) & 1) != 0;
+  };
+  const auto here = mask.at(xy.x, xy.y);
+  if (here.status != store::RasterSampler::Status::Value || !(static_cast<int>(here.value) & 1))
+    return 0;
+  const double px = g.resolution_m;
+  const long ci = static_cast<long>(std::floor((xy.x - g.origin_x) / px));
+  const long cj = static_cast<long>(std::floor((xy.y - g.origin_y) / px));
+  const long r = static_cast<long>(std::ceil(snap_m / px)) + 1;
+  double best = INFINITY;
+  geo::XY to = xy;
+  for (long dj = -r; dj <= r; ++dj) {
+    for (long di = -r; di <= r; ++di) {
+      const double x = g.origin_x + (static_cast<double>(ci + di) + 0.5) * px;
+      const double y = g.origin_y + (static_cast<double>(cj + dj) + 0.5) * px;
+      const double d = std::hypot(x - xy.x, y - xy.y);
+      if (d < best && !obstacle(x, y)) best = d, to = {x, y};
+    }
+  }
+  if (best <= snap_m) {
+    std::fprintf(stderr,
+                 "canyon sample: warning: point %s is in a building cell of the lowest layer: "
+                 "moved %.2f m to the nearest free cell\n",
+                 p.id.c_str(), best);
+    xy = to;
+    return best;
+  }
+  std::fprintf(stderr,
+               "canyon sample: warning: point %s is inside a building, no free cell within "
+               "--snap-m %.1f m: sampled where it is\n",
+               p.id.c_str(), snap_m);
+  return 0;
+}
+
 int run_sample(const SampleFlags& f) {
   const store::TileStore store = store::TileStore::open(f.store);
   const store::StoreIndex& index = store.index();
@@ -135,9 +179,22 @@ int run_sample(const SampleFlags& f) {
   const geo::CoordinateTransform to_store(input_crs, store_crs),
       to_wgs(store_crs, geo::Crs::wgs84());
   std::vector<geo::XY> xy, lonlat;
-  for (const auto& p : points) {
+  std::vector<double> snapped(points.size(), 0.0);
+  // Obstacles from the lowest layer's mask of the first slot sampled (buildings do not move
+  // between slots).
+  std::unique_ptr<store::RasterSampler> lowest_mask;
+  if (f.snap_m > 0 && !slots.empty()) {
+    for (const auto& m : index.mosaics(slots.front().slot.id))
+      if (m.height == heights.front().idx && m.variable == "mask")
+        lowest_mask = std::make_unique<store::RasterSampler>(store.absolute(m.path));
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point& p = points[i];
     xy.push_back(to_store.apply(input_crs.is_geographic() ? geo::XY{p.b, p.a} : geo::XY{p.a, p.b}));
+    // Rows keep the point's own coordinates (the key a user joins on); the values are read at
+    // the moved point, and JSON says by how much.
     lonlat.push_back(to_wgs.apply(xy.back()));
+    if (lowest_mask) snapped[i] = snap_point(*lowest_mask, index.grid(), p, xy.back(), f.snap_m);
   }
   nlohmann::ordered_json json = nlohmann::ordered_json::array();
   if (f.format == "csv") std::printf("id,lat,lon,slot,height_m,variable,value,status\n");
@@ -145,7 +202,8 @@ int run_sample(const SampleFlags& f) {
     std::map<std::pair<int, std::string>, std::string> mosaic;
     for (const auto& m : index.mosaics(slot.slot.id)) mosaic[{m.height, m.variable}] = m.path;
     for (const auto& h : chosen) {
-      for (const char* v : {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "mask"}) {
+      for (const char* v :
+           {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "ground_m", "mask"}) {
         const auto it = mosaic.find({h.idx, v});
         if (it == mosaic.end()) continue;
         const store::RasterSampler sampler(store.absolute(it->second));
@@ -171,7 +229,8 @@ int run_sample(const SampleFlags& f) {
                             {"value", s.status == store::RasterSampler::Status::Value
                                           ? nlohmann::ordered_json(s.value)
                                           : nlohmann::ordered_json(nullptr)},
-                            {"status", status}});
+                            {"status", status},
+                            {"snapped_m", snapped[i]}});
           }
         }
       }
@@ -195,6 +254,10 @@ void register_sample(CLI::App& app, int& result) {
   c->add_option("--height", f->height, "Height layer in metres, or all");
   c->add_option("--crs", f->crs, "CRS of CSV points (default EPSG:4326: lat,lon columns)");
   c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
+  c->add_option("--snap-m", f->snap_m,
+                "A point in a building cell of the lowest layer at most this far [m] from a free "
+                "cell is sampled there (with a warning; snapped_m in JSON); 0 = where it is")
+      ->check(CLI::Range(0.0, 100.0));
   c->footer(
       "One row per point x slot x height x variable; status ok, nodata (no value: an "
       "obstacle or no fix, see the mask row) or outside (not in the store's area).");

@@ -25,11 +25,19 @@ const std::vector<StyleClass>& style_classes(const std::string& v) {
                                                {5, "#fee08b", "2 - 5"},
                                                {10, "#fc8d59", "5 - 10"},
                                                {kInf, "#d73027", "over 10"}};
+  // Ground elevation: steps fine enough for a city's relief (a valley of 20 m shows as two or
+  // three classes), green low to brown high.
+  static const std::vector<StyleClass> ground = {
+      {0, "#1a9850", "0 m or below"},  {10, "#66bd63", "0 - 10 m"},
+      {20, "#a6d96a", "10 - 20 m"},    {30, "#d9ef8b", "20 - 30 m"},
+      {50, "#fee08b", "30 - 50 m"},    {100, "#fdae61", "50 - 100 m"},
+      {250, "#d8843c", "100 - 250 m"}, {kInf, "#8c510a", "over 250 m"}};
   static const std::vector<StyleClass> none;
   if (v == "error_max_m" || v == "error_mean_m") return error;
   if (v == "cp") return cp;
   if (v == "n_sats_used") return sats;
   if (v == "hdop") return hdop;
+  if (v == "ground_m") return ground;
   return none;
 }
 

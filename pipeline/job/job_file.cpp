@@ -241,7 +241,13 @@ void read_area(const toml::table& root, const std::string& path, Job& j) {
 
 void read_grid(const toml::table& root, const std::string& path, Job& j) {
   const Table grid = section(path, root, "grid", true);
-  grid.allow({"resolution_m", "tile_size_cells", "heights_m", "halo_m"});
+  grid.allow({"resolution_m", "tile_size_cells", "heights_m", "heights_reference", "halo_m"});
+  j.grid.heights_reference = grid.text("heights_reference", "ground");
+  if (j.grid.heights_reference != "ground" && j.grid.heights_reference != "geoid" &&
+      j.grid.heights_reference != "ellipsoid") {
+    grid.fail(grid.get("heights_reference"), "heights_reference",
+              "expected \"ground\", \"geoid\" or \"ellipsoid\"");
+  }
   j.grid.resolution_m = grid.number_in("resolution_m", kMinResolutionM, 1000);
   const double tile = grid.number("tile_size_cells", 256);
   if (!(tile >= 16 && tile <= 8192 && tile == std::floor(tile))) {
@@ -251,7 +257,8 @@ void read_grid(const toml::table& root, const std::string& path, Job& j) {
   j.grid.heights_m = grid.numbers("heights_m");
   for (std::size_t i = 0; i < j.grid.heights_m.size(); ++i) {
     const double h = j.grid.heights_m[i];
-    if (!(h >= 0 && h <= kMaxHeightM)) {
+    const double lowest = j.grid.heights_reference == "ground" ? 0 : -500;  // altitudes: Dead Sea
+    if (!(h >= lowest && h <= kMaxHeightM + (lowest < 0 ? 7000 : 0))) {
       grid.fail(
           grid.get("heights_m"), "heights_m",
           "heights must be in [0, " + format_g(kMaxHeightM, 15) + "] m, not " + format_g(h, 15));
@@ -304,9 +311,25 @@ void read_time(const toml::table& root, const std::string& path, Job& j) {
 // [buildings] and [navigation]: the input files, resolved against the job file's folder.
 void read_inputs(const toml::table& root, const std::string& path, Job& j) {
   const Table buildings = section(path, root, "buildings", true);
-  buildings.allow({"files", "height_attribute"});
+  buildings.allow({"files", "height_attribute", "vertical_reference"});
   for (const auto& f : buildings.strings("files")) j.building_files.push_back(resolve(path, f));
   j.height_attribute = buildings.text("height_attribute", "");
+  const auto vertical = [](const Table& t, const char* key) {
+    try {
+      return city::vertical_reference_from_string(t.text(key, "orthometric"));
+    } catch (const std::invalid_argument& e) {
+      t.fail(t.get(key), key, e.what());
+    }
+  };
+  j.terrain.model_vertical = vertical(buildings, "vertical_reference");
+  const Table terrain = section(path, root, "terrain", false);
+  terrain.allow({"file", "vertical", "geoid", "step_m"});
+  if (terrain.get("file")) j.terrain.dem = resolve(path, terrain.text("file"));
+  j.terrain.dem_vertical = vertical(terrain, "vertical");
+  j.terrain.geoid = terrain.text("geoid", "egm96_15.gtx");
+  if (j.terrain.geoid.find('/') != std::string::npos)
+    j.terrain.geoid = resolve(path, j.terrain.geoid);
+  j.terrain.step_m = terrain.number_in("step_m", 0, 1000, 0);
 
   const Table nav = section(path, root, "navigation", true);
   nav.allow({"files"});
@@ -330,14 +353,15 @@ void read_contact_and_output(const toml::table& root, const std::string& path, J
 
 void check_tables(const toml::table& root, const std::string& path) {
   for (const auto& [key, value] : root) {
-    static const std::set<std::string> tables = {
-        "job", "area", "grid", "time", "buildings", "navigation", "receiver", "contact", "output"};
+    static const std::set<std::string> tables = {"job",       "area",    "grid",       "time",
+                                                 "buildings", "terrain", "navigation", "receiver",
+                                                 "contact",   "output"};
     if (!tables.count(std::string(key.str()))) {
       throw InputError(
           path, line_of(value),
           "unknown table '" + std::string(key.str()) +
-              "' (allowed: job, area, grid, time, buildings, navigation, receiver, contact, "
-              "output)");
+              "' (allowed: job, area, grid, time, buildings, terrain, navigation, receiver, "
+              "contact, output)");
     }
   }
 }
@@ -436,6 +460,14 @@ WorkingArea working_area(const Job& j) {
   return w;
 }
 
+city::LoadOptions city_load_options(const Job& job, const WorkingArea& area) {
+  city::LoadOptions load;
+  load.height_attribute = job.height_attribute;
+  load.target_crs = area.crs;
+  load.terrain = job.terrain;
+  return load;
+}
+
 store::GridDefinition store_grid(const Job& job, const WorkingArea& area) {
   store::GridDefinition g;
   g.crs_wkt = area.crs_wkt;
@@ -471,11 +503,13 @@ JobSummary validate_job(const Job& j) {
   s.tiles = w.tiles_x * w.tiles_y;
 
   // Buildings: they load and the area overlaps them.
-  city::LoadOptions load;
-  load.height_attribute = j.height_attribute;
-  load.target_crs = s.working_crs;
-  const city::CityModel model = city::load_city(j.building_files, load);
+  const city::CityModel model = city::load_city(j.building_files, city_load_options(j, w));
   s.buildings = model.buildings.size();
+  s.raised = model.report.raised;
+  s.ground =
+      std::string(city::to_string(model.terrain->source())) + ": " + model.terrain->description();
+  s.ground_min_m = model.terrain->min();
+  s.ground_max_m = model.terrain->max();
   const auto e = model.extent();
   if (e.max_x < x0 || e.min_x > x1 || e.max_y < y0 || e.min_y > y1) {
     throw InputError(j.path, 0,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "canyon/city/city_model.hpp"
 #include "canyon/geo/time.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
 #include "canyon/store/store_index.hpp"
@@ -21,7 +22,10 @@ struct Area {
 struct Grid {
   double resolution_m = 2.0;
   int tile_size_cells = 256;
-  std::vector<double> heights_m;  // above ground, strictly increasing
+  std::vector<double> heights_m;  // strictly increasing, in `heights_reference`
+  // ground: above the local ground (the default; layers follow the terrain); geoid or
+  // ellipsoid: fixed altitudes (cells whose ground reaches the layer are obstacles).
+  std::string heights_reference = "ground";
   // Buildings within this distance of a tile are part of its scene; < 0 = auto (the exact reach
   // of blocking and reflections above the mask, see map_layout.hpp).
   double halo_m = -1;
@@ -45,6 +49,9 @@ struct Job {
   TimeWindow time;
   std::vector<std::string> building_files;  // resolved relative to the job file's directory
   std::string height_attribute;
+  // [terrain] (a DEM, its vertical reference, the geoid grid) and [buildings]
+  // vertical_reference; no DEM: the buildings' base elevations, else flat.
+  city::TerrainOptions terrain;
   std::vector<std::string> navigation_files;
   // [receiver]: a named profile (datasets/receiver_profiles.toml, or `profiles_file`) gives
   // the defaults of every setting; keys set in the job override it. No profile: the paper's.
@@ -79,6 +86,9 @@ struct WorkingArea {
 };
 WorkingArea working_area(const Job& job);
 
+// How the job's building sources (and terrain) load into its working CRS.
+city::LoadOptions city_load_options(const Job& job, const WorkingArea& area);
+
 // The grid a store made by this job records (and must hold to be reused by it): the working
 // area's CRS, origin, resolution, tile size and cell counts.
 store::GridDefinition store_grid(const Job& job, const WorkingArea& area);
@@ -93,7 +103,9 @@ struct JobSummary {
   long cells_x = 0, cells_y = 0, tiles = 0;
   std::size_t slots = 0, heights = 0, units = 0;       // units = tiles x slots x heights
   std::size_t min_satellites = 0, max_satellites = 0;  // above the mask over all epochs
-  std::size_t buildings = 0;
+  std::size_t buildings = 0, raised = 0;
+  std::string ground;  // the ground's source and description (city::Terrain)
+  double ground_min_m = 0, ground_max_m = 0;
   double pairs = 0;  // (cell, satellite) evaluations of the whole job, all epochs and heights
 };
 JobSummary validate_job(const Job& job);

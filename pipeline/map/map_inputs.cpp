@@ -1,9 +1,12 @@
 #include "map_inputs.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "canyon/core/digest.hpp"
 #include "canyon/core/error.hpp"
+#include "canyon/geo/geoid.hpp"
 #include "canyon/geo/local_frame.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
@@ -12,14 +15,11 @@ namespace canyon::map {
 namespace {
 // Version of the unit computation: bump when the physics or the raster content changes, so
 // stores made by an older canyon are recomputed rather than trusted.
-constexpr const char* kUnitModelVersion = "canyon-map-unit/2";
+constexpr const char* kUnitModelVersion = "canyon-map-unit/3";
 }  // namespace
 
 MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), layout_(layout) {
-  city::LoadOptions load;
-  load.height_attribute = job.height_attribute;
-  load.target_crs = layout.area().crs;
-  model_ = city::load_city(job.building_files, load);
+  model_ = city::load_city(job.building_files, job::city_load_options(job, layout.area()));
 
   // Scene z = 0 is the ellipsoid: the model's ground datum sits at ellipsoidal height 0. Over a
   // 20,000 km satellite range a few tens of metres of datum offset move look angles by < 1e-5 deg.
@@ -69,7 +69,17 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   // height z only within (top - z) / tan(mask) horizontally (a reflection point on a wall at
   // distance d is at z + d tan(el) <= top, and the legs' blockers lie within that reach too).
   // The mask is lowered by 0.1 deg because a cell's elevations differ slightly from the centre's.
-  double max_top = model_.ground_elevation_m;
+  // Fixed altitudes: above the geoid are the scene's own heights when the model is orthometric;
+  // above the ellipsoid they are lower by the geoid undulation at the area's centre (it
+  // changes by centimetres over a city).
+  const bool orthometric = job.terrain.model_vertical == city::VerticalReference::Orthometric;
+  if ((job.grid.heights_reference == "ellipsoid") == orthometric &&
+      job.grid.heights_reference != "ground") {
+    const geo::Geodetic c = frame_->origin_geodetic();
+    const double n = geo::Geoid(job.terrain.geoid).undulation(c.lon_deg(), c.lat_deg());
+    altitude_offset_ = orthometric ? -n : n;
+  }
+  double max_top = model_.terrain->max();
   for (const auto& b : model_.buildings) max_top = std::max(max_top, b.top_m);
   const double mask = (job.receiver.mask_deg - 0.1) * geo::kDegToRad;
   if (job.grid.halo_m >= 0) {
@@ -77,7 +87,7 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   } else if (mask <= 0) {
     halo_m_ = 1e7;  // every building
   } else {
-    halo_m_ = std::max(0.0, max_top - layer_z(0)) / std::tan(mask) + 2 * job.grid.resolution_m;
+    halo_m_ = std::max(0.0, max_top - lowest_z(0)) / std::tan(mask) + 2 * job.grid.resolution_m;
   }
 
   Sha256 p;
@@ -87,14 +97,55 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   receiver::add_to_digest(p, job.receiver);
   p.update_field(job.contact.method).update_double(halo_m_);
   p.update_field(layout.grid_definition().key());
-  p.update_double(model_.ground_elevation_m);
+  p.update_double(model_.ground_elevation_m).update_field(job.grid.heights_reference);
+  p.update_double(altitude_offset_);
+  // The ground: it places every receiver and occludes.
+  const city::Terrain& t = *model_.terrain;
+  p.update_field(city::to_string(t.source())).update_double(t.min());
+  p.update_int(t.nx()).update_int(t.ny()).update_double(t.grid_x0()).update_double(t.grid_y0());
+  p.update_double(t.step());
+  for (int j = 0; j < t.ny(); ++j)
+    for (int i = 0; i < t.nx(); ++i) p.update_double(t.node(i, j));
   parameters_digest_ = p.hex();
 }
 
 MapInputs::~MapInputs() = default;
 
-double MapInputs::layer_z(int height) const {
-  return model_.ground_elevation_m + layout_.heights()[static_cast<std::size_t>(height)].agl_m;
+MapInputs::Elevations MapInputs::layer_elevations(const raytrace::GridLayer& grid,
+                                                  int height) const {
+  const double h = layout_.heights()[static_cast<std::size_t>(height)].agl_m;
+  const bool above_ground = job_.grid.heights_reference == "ground";
+  Elevations e;
+  e.z.resize(grid.size());
+  e.below_ground.assign(grid.size(), 0);
+  const city::Terrain& t = *model_.terrain;
+  for (int j = 0; j < grid.ny; ++j) {
+    for (int i = 0; i < grid.nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +
+                            static_cast<std::size_t>(i);
+      const raytrace::Vec3 p = grid.cell(i, j);
+      const double ground = t.at(p.x(), p.y());
+      e.z[c] = above_ground ? ground + h : altitude_offset_ + h;
+      e.below_ground[c] = !above_ground && ground >= e.z[c];
+    }
+  }
+  return e;
+}
+
+raytrace::TerrainOcclusion MapInputs::terrain_occlusion(const store::TileDef& tile) const {
+  raytrace::TerrainOcclusion o;
+  o.receivers = std::array<double, 4>{tile.x_min, tile.y_min, tile.x_max, tile.y_max};
+  // Heights above the ground: the lowest layer's; fixed altitudes may come down to the ground.
+  double lowest = 1e300;
+  for (const auto& h : layout_.heights()) lowest = std::min(lowest, h.agl_m);
+  o.receiver_agl_m = job_.grid.heights_reference == "ground" ? std::max(0.0, lowest) : 0.0;
+  o.mask_deg = std::max(0.0, job_.receiver.mask_deg - 0.1);  // as for the halo
+  return o;
+}
+
+double MapInputs::lowest_z(int height) const {
+  const double h = layout_.heights()[static_cast<std::size_t>(height)].agl_m;
+  return job_.grid.heights_reference == "ground" ? model_.terrain->min() + h : altitude_offset_ + h;
 }
 
 }  // namespace canyon::map

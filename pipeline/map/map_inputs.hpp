@@ -4,6 +4,7 @@
 // same scene coordinates), the satellites of every epoch of every slot, the receiver envelope.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,8 +40,18 @@ class MapInputs {
   const std::vector<EpochSky>& epochs(int slot) const {
     return slots_[static_cast<std::size_t>(slot)];
   }
-  // Scene elevation of a height layer: the model's ground datum + the height above ground.
-  double layer_z(int height) const;
+  // Scene elevation of each receiver of a layer (grid order): the local ground + the height
+  // (heights_reference ground), or the height as a fixed altitude; `below_ground` marks cells
+  // whose ground reaches a fixed altitude (obstacles).
+  struct Elevations {
+    std::vector<double> z;
+    std::vector<std::uint8_t> below_ground;
+  };
+  Elevations layer_elevations(const raytrace::GridLayer& grid, int height) const;
+  // The terrain that may occlude the receivers of a tile (any of its layers).
+  raytrace::TerrainOcclusion terrain_occlusion(const store::TileDef& tile) const;
+  // The lowest receiver elevation of a height layer anywhere in the area.
+  double lowest_z(int height) const;
   // Buildings within this distance of a tile are in its scene (see halo_m()).
   double halo_m() const { return halo_m_; }
   // Digests: of a slot's satellites (ids and scene positions to 1 mm), and of the run-wide
@@ -59,6 +70,7 @@ class MapInputs {
   std::vector<std::string> slot_digests_;
   std::string parameters_digest_;
   double halo_m_ = 0;
+  double altitude_offset_ = 0;  // scene z of altitude 0 in the heights' reference
   const MapLayout& layout_;
 };
 

@@ -44,7 +44,8 @@ std::string inputs_json(const job::Job& job) {
 }
 
 // The job's grid, slots, heights and variables recorded in the store, and this run begun.
-long define_run(store::TileStore& store, const job::Job& job, const MapLayout& layout) {
+long define_run(store::TileStore& store, const job::Job& job, const MapLayout& layout,
+                const MapInputs& inputs) {
   store::StoreIndex& index = store.index();
   try {
     store.define_grid(layout.grid_definition(), layout.tile_defs());
@@ -58,9 +59,13 @@ long define_run(store::TileStore& store, const job::Job& job, const MapLayout& l
   }
   index.define_slots(slot_defs);
   std::vector<store::HeightDef> height_defs;
-  for (std::size_t h = 0; h < layout.heights().size(); ++h)
-    height_defs.push_back(
-        {static_cast<int>(h), layout.heights()[h].agl_m, layout.heights()[h].label});
+  const bool above_ground = job.grid.heights_reference == "ground";
+  for (std::size_t h = 0; h < layout.heights().size(); ++h) {
+    store::HeightDef d{static_cast<int>(h), layout.heights()[h].agl_m, layout.heights()[h].label,
+                       job.grid.heights_reference, std::nullopt};
+    if (!above_ground) d.elevation_m = inputs.lowest_z(static_cast<int>(h));
+    height_defs.push_back(d);
+  }
   index.define_heights(height_defs);
   index.define_variables(unit_variables());
 
@@ -88,7 +93,10 @@ std::vector<std::string> unit_fingerprints(const MapInputs& inputs, const MapLay
     d.update_field(inputs.parameters_digest()).update_field(inputs.slot_digest(u.slot));
     d.update_field(tile_digest[static_cast<std::size_t>(u.tile)]);
     d.update_int(t.tx).update_int(t.ty).update_int(t.nx).update_int(t.ny);
-    d.update_double(inputs.layer_z(u.height));
+    // The receivers' elevations: the height and the ground under the tile.
+    const auto e = inputs.layer_elevations(
+        layout.layer(layout.tiles()[static_cast<std::size_t>(u.tile)], 0), u.height);
+    for (double z : e.z) d.update_double(z);
     out.push_back(d.hex());
   }
   return out;
@@ -150,8 +158,9 @@ void compute_units(store::TileStore& store, const MapInputs& inputs, const MapLa
     try {
       if (scene_tile != u.tile) {
         scene.reset();
-        scene = std::make_unique<TileScene>(
-            inputs.model(), tile_defs[static_cast<std::size_t>(u.tile)], inputs.halo_m());
+        const store::TileDef& td = tile_defs[static_cast<std::size_t>(u.tile)];
+        scene = std::make_unique<TileScene>(inputs.model(), td, inputs.halo_m(),
+                                            inputs.terrain_occlusion(td));
         scene_tile = u.tile;
       }
       const UnitResult r = predict_unit(inputs, layout, *scene, u, cp_method);
@@ -190,7 +199,7 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o, Reporter& reporter)
   if (const std::size_t strays = store.remove_stray_parts())
     reporter.info("removed " + std::to_string(strays) +
                   " unfinished file(s) of an interrupted run");
-  const long run = define_run(store, job, layout);
+  const long run = define_run(store, job, layout, inputs);
   const std::vector<std::string> fingerprint = unit_fingerprints(inputs, layout);
   {
     std::vector<std::pair<store::UnitKey, std::string>> expected;

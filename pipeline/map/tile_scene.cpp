@@ -24,6 +24,7 @@ std::string select(const city::CityModel& model, const store::TileDef& tile, dou
     if (bx1 < x0 || bx0 > x1 || by1 < y0 || by0 > y1) continue;
     take(b);
     d.update_field(b.id).update_double(b.base_m).update_double(b.top_m);
+    d.update_int(b.raised ? 1 : 0);
     const auto ring = [&](const city::Ring& r) {
       d.update_int(static_cast<long long>(r.size()));
       for (const auto& p : r) d.update_double(p.x).update_double(p.y);
@@ -41,11 +42,16 @@ std::string tile_buildings_digest(const city::CityModel& model, const store::Til
   return select(model, tile, halo_m, [](const city::Building&) {});
 }
 
-TileScene::TileScene(const city::CityModel& model, const store::TileDef& tile, double halo_m) {
+TileScene::TileScene(const city::CityModel& model, const store::TileDef& tile, double halo_m,
+                     const raytrace::TerrainOcclusion& occlusion) {
   subset_.crs = model.crs;
+  subset_.terrain = model.terrain;
+  subset_.solids = model.solids;
   subset_.ground_elevation_m = model.ground_elevation_m;
   select(model, tile, halo_m, [this](const city::Building& b) { subset_.buildings.push_back(b); });
-  scene_ = std::make_unique<raytrace::Scene>(subset_);
+  raytrace::SceneOptions options;
+  options.terrain = occlusion;
+  scene_ = std::make_unique<raytrace::Scene>(subset_, options);
   engine_ = raytrace::make_fast_engine(*scene_);
 }
 

@@ -19,7 +19,9 @@ std::string tile_buildings_digest(const city::CityModel& model, const store::Til
 
 class TileScene {
  public:
-  TileScene(const city::CityModel& model, const store::TileDef& tile, double halo_m);
+  // `occlusion`: the terrain that may occlude the tile's receivers (MapInputs).
+  TileScene(const city::CityModel& model, const store::TileDef& tile, double halo_m,
+            const raytrace::TerrainOcclusion& occlusion = {});
 
   const city::CityModel& model() const { return subset_; }
   const raytrace::Scene& scene() const { return *scene_; }

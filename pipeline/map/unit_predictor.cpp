@@ -6,22 +6,25 @@
 #include <cmath>
 
 #include "canyon/predict/cell_statistics.hpp"
+#include "canyon/raytrace/banded_layer.hpp"
 
 namespace canyon::map {
 
 namespace {
 
-// Every epoch of the slot: trace the layer, then the per-cell prediction (libs/predict) of
-// every cell, accumulated into the cell's statistics. `inside` marks cells in a building.
+// Every epoch of the slot: trace the layer (band by band where the receivers' elevations
+// differ), then the per-cell prediction (libs/predict) of every cell, accumulated into the
+// cell's statistics. `inside` marks cells in a building (or below the ground).
 void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace::GridLayer& grid,
-                       const UnitRef& u, std::vector<predict::CellStatistics>& stats,
+                       const raytrace::Banding& banding, const UnitRef& u,
+                       std::vector<predict::CellStatistics>& stats,
                        std::vector<std::uint8_t>& inside, UnitResult& out) {
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
-  raytrace::GridResult r;  // one result for every epoch: its storage is reused
+  raytrace::GridResult r, band_result;  // reused for every epoch (and band)
   for (const EpochSky& e : in.epochs(u.slot)) {
     out.pairs += static_cast<double>(e.scene.size()) * static_cast<double>(cells);
-    ts.engine().trace_grid(grid, e.scene, r);
+    raytrace::trace_banded(ts.engine(), grid, banding, e.scene, r, band_result);
     const predict::EpochModel& model = *e.model;
 #pragma omp parallel
     {
@@ -44,26 +47,32 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
 UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const TileScene& ts,
                         const UnitRef& u, city::ContactMethod cp_method) {
   const Tile& tile = layout.tiles()[static_cast<std::size_t>(u.tile)];
-  const double z = in.layer_z(u.height);
-  const raytrace::GridLayer grid = layout.layer(tile, z);
+  const raytrace::GridLayer grid = layout.layer(tile, 0);
+  const MapInputs::Elevations elevations = in.layer_elevations(grid, u.height);
+  const raytrace::Banding banding = raytrace::band_cells(elevations.z);
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
 
   // Per-cell statistics over the slot's epochs, in grid order (row j from the south).
   std::vector<predict::CellStatistics> stats(cells);
-  std::vector<std::uint8_t> inside(cells, 0);
+  std::vector<std::uint8_t> inside = elevations.below_ground;
   UnitResult out;
-  accumulate_epochs(in, ts, grid, u, stats, inside, out);
+  accumulate_epochs(in, ts, grid, banding, u, stats, inside, out);
 
-  // Contact points at the worst error radius. The radius is capped at the halo: walls farther
-  // than that are not in the tile's scene, and an untiled run applies the same cap.
-  const city::ContactPointIndex cp_index(ts.model(), z);
+  // Contact points at the worst error radius, among the buildings standing at the cell's
+  // elevation (one index per band). The radius is capped at the halo: walls farther than that
+  // are not in the tile's scene, and an untiled run applies the same cap.
+  std::vector<std::unique_ptr<city::ContactPointIndex>> cp_index;
+  for (double z : banding.band_z)
+    cp_index.push_back(std::make_unique<city::ContactPointIndex>(ts.model(), z));
   const double cap = in.halo_m();
   out.cols = grid.nx;
   out.rows = grid.ny;
   for (auto* v : {&out.error_max_m, &out.error_mean_m, &out.cp, &out.n_sats_used, &out.hdop})
     v->assign(cells, kNoData);
   out.mask.assign(cells, 0);
+  out.ground_m.assign(cells, kNoData);
+  const city::Terrain& terrain = *ts.model().terrain;
   const int nepochs = static_cast<int>(in.epochs(u.slot).size());
   long obstacles = 0, nofix = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : obstacles, nofix)
@@ -74,6 +83,10 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
         static_cast<std::size_t>(grid.ny - 1 - j) * static_cast<std::size_t>(grid.nx) +
         static_cast<std::size_t>(i);
     const predict::CellStatistics& st = stats[cell];
+    {
+      const raytrace::Vec3 g = grid.cell(i, j);
+      out.ground_m[o] = static_cast<float>(terrain.at(g.x(), g.y()));
+    }
     if (inside[cell]) {
       out.mask[o] = kObstacle;
       ++obstacles;
@@ -90,8 +103,9 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
     out.n_sats_used[o] = st.min_used;
     out.hdop[o] = st.max_hdop;
     const raytrace::Vec3 p = grid.cell(i, j);
-    out.cp[o] = static_cast<float>(
-        cp_index.count(p.x(), p.y(), std::min<double>(st.worst, cap), cp_method));
+    out.cp[o] =
+        static_cast<float>(cp_index[static_cast<std::size_t>(banding.band_of_cell[cell])]->count(
+            p.x(), p.y(), std::min<double>(st.worst, cap), cp_method));
   }
   out.obstacle_cells = obstacles;
   out.nofix_cells = nofix;

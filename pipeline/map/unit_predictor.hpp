@@ -25,6 +25,7 @@ constexpr float kNoData = -9999.0f;
 struct UnitResult {
   int cols = 0, rows = 0;  // rasters are north-up: row 0 is the tile's northern row
   std::vector<float> error_max_m, error_mean_m, cp, n_sats_used, hdop;
+  std::vector<float> ground_m;  // every cell, obstacles included
   std::vector<std::uint8_t> mask;
   long obstacle_cells = 0, nofix_cells = 0;
   double pairs = 0;  // (cell, satellite) evaluations

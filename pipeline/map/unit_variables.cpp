@@ -12,6 +12,10 @@ const std::vector<store::VariableDef>& unit_variables() {
        "values", 3},
       {"n_sats_used", "", "fewest satellites used in a fix over the slot's epochs", "values", 4},
       {"hdop", "", "worst HDOP over the slot's epochs", "values", 5},
+      {"ground_m", "m",
+       "ground elevation under the cell (the city model's vertical reference): where a layer "
+       "above the ground lies, and where take-off and landing start",
+       "values", 6},
       {"mask", "",
        "bit flags: 1 obstacle (inside a building), 2 no fix at any epoch, "
        "4 no fix at some epochs",
@@ -30,8 +34,8 @@ void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef&
   d.grid.top = layout.area().origin_y + static_cast<double>(t.row0 + t.ny) * d.grid.pixel;
   d.grid.cols = r.cols;
   d.grid.rows = r.rows;
-  const std::vector<const std::vector<float>*> values = {&r.error_max_m, &r.error_mean_m, &r.cp,
-                                                         &r.n_sats_used, &r.hdop};
+  const std::vector<const std::vector<float>*> values = {
+      &r.error_max_m, &r.error_mean_m, &r.cp, &r.n_sats_used, &r.hdop, &r.ground_m};
   const auto& vars = unit_variables();
   for (std::size_t b = 0; b < values.size(); ++b)
     d.bands.push_back({vars[b].name, vars[b].unit, vars[b].description, values[b]->data()});

@@ -11,7 +11,8 @@
 
 namespace canyon::map {
 
-// error_max_m, error_mean_m, cp, n_sats_used, hdop (bands 1-5 of the values file), mask.
+// error_max_m, error_mean_m, cp, n_sats_used, hdop, ground_m (bands 1-6 of the values file),
+// mask.
 const std::vector<store::VariableDef>& unit_variables();
 
 // The unit's rasters and its index row (run `run`, `seconds` of compute).

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <new>
@@ -90,6 +91,7 @@ class Batch {
     return nullptr;
   }
   LoadedSlot& load_slot(const std::string& utc, double results_bytes);
+  void snap(Request& r, const SlotLayers& layers, Endpoints& e);
   void assign(std::vector<Request>& requests, std::vector<LoadedSlot*>& slot_of,
               std::vector<Endpoints>& ends, double results_bytes);
   void build_shared(const std::vector<Request>& requests, const std::vector<LoadedSlot*>& slot_of,
@@ -129,6 +131,31 @@ LoadedSlot& Batch::load_slot(const std::string& utc, double results_bytes) {
 
 // Each request's slot and endpoints in the store's CRS; a request whose departure has no
 // published slot, or whose slot cannot be loaded, fails alone.
+// Endpoints just inside a building (survey and footprint errors of a metre or two) move to the
+// nearest free cell of the ground layer within --snap-m, with a warning; farther ones keep
+// their cell and the request fails, saying how far the nearest free cell is.
+void Batch::snap(Request& r, const SlotLayers& layers, Endpoints& e) {
+  const auto one = [&](const char* which, double& x, double& y, double& shifted) {
+    double beyond = 0;
+    if (const auto s = snap_endpoint(layers, x, y, o_.planner.snap_m, beyond)) {
+      x = s->x, y = s->y, shifted = s->shift_m;
+      char text[64];
+      std::snprintf(text, sizeof text, "%.2f", s->shift_m);
+      reporter_.warn(r.where + " (" + r.id + "): the " + which +
+                     " is in a building cell of the ground layer: moved " + text +
+                     " m to the nearest free cell");
+    } else if (beyond > 0) {
+      char text[96];
+      std::snprintf(text, sizeof text, "%.1f m from the nearest free cell (--snap-m %.1f)", beyond,
+                    o_.planner.snap_m);
+      r.error = r.where + ": the " + which + " is inside a building, " +
+                (std::isfinite(beyond) ? std::string(text) : std::string("far from any free cell"));
+    }
+  };
+  one("start", e.start_x, e.start_y, e.start_snapped_m);
+  if (r.error.empty()) one("destination", e.dest_x, e.dest_y, e.dest_snapped_m);
+}
+
 void Batch::assign(std::vector<Request>& requests, std::vector<LoadedSlot*>& slot_of,
                    std::vector<Endpoints>& ends, double results_bytes) {
   slot_of.assign(requests.size(), nullptr);
@@ -143,6 +170,7 @@ void Batch::assign(std::vector<Request>& requests, std::vector<LoadedSlot*>& slo
       const geo::XY start = s->to_grid->apply({r.start_lon, r.start_lat});
       const geo::XY dest = s->to_grid->apply({r.dest_lon, r.dest_lat});
       ends[i] = {start.x, start.y, dest.x, dest.y};
+      snap(r, *s->layers, ends[i]);
       slot_of[i] = s;
     } catch (const std::exception& e) {
       r.error = r.where + ": " + e.what();

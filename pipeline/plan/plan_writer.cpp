@@ -115,6 +115,12 @@ struct PlanWriter::Impl {
                              << num(r.smoothed_mean_error_m) << '\n';
   }
 
+  // The ground elevation under a cell (null for stores without the ground_m band).
+  static nlohmann::ordered_json ground(const SlotLayers& L, plan::Cell c) {
+    if (L.ground_m.empty() || !L.layers.front().grid.inside(c)) return nullptr;
+    return L.ground_m[L.layers.front().grid.index(c)];
+  }
+
   // The chosen route as a 3D LineString: climb at the start, the cruise (cell centres, the
   // smoothed points, or the 3D route's nodes at their layers' heights), descent.
   void feature(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
@@ -138,22 +144,30 @@ struct PlanWriter::Impl {
       }
     }
     lonlat(e.dest_x, e.dest_y, 0);
-    nlohmann::ordered_json f = {{"type", "Feature"},
-                                {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
-                                {"properties",
-                                 {{"id", res.request.id},
-                                  {"planner", to_string(r.planner)},
-                                  {"slot", L.slot_id},
-                                  {"height_m", r.height_m},
-                                  {"distance_m", r.distance_m},
-                                  {"horizontal_m", r.horizontal_m},
-                                  {"mean_error_m", or_null(r.mean_error_m)},
-                                  {"max_error_m", r.max_error_m},
-                                  {"mean_cp", r.mean_cp},
-                                  {"p_h", r.p},
-                                  {"d0_m", res.d0_m},
-                                  {"ka", res.ka},
-                                  {"smoothed", r.smoothed.has_value()}}}};
+    nlohmann::ordered_json f = {
+        {"type", "Feature"},
+        {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
+        {"properties",
+         {{"id", res.request.id},
+          {"planner", to_string(r.planner)},
+          {"slot", L.slot_id},
+          {"height_m", r.height_m},
+          {"distance_m", r.distance_m},
+          {"horizontal_m", r.horizontal_m},
+          {"mean_error_m", or_null(r.mean_error_m)},
+          {"max_error_m", r.max_error_m},
+          {"mean_cp", r.mean_cp},
+          {"p_h", r.p},
+          {"d0_m", res.d0_m},
+          {"ka", res.ka},
+          {"vertical_m", r.vertical_m},
+          {"height_reference",
+           L.layers[static_cast<std::size_t>(r.layer)].elevation_m ? "fixed altitude" : "ground"},
+          {"start_ground_m", ground(L, res.start)},
+          {"dest_ground_m", ground(L, res.dest)},
+          {"start_snapped_m", e.start_snapped_m},
+          {"dest_snapped_m", e.dest_snapped_m},
+          {"smoothed", r.smoothed.has_value()}}}};
     if (r.smoothed) {
       auto& props = f["properties"];
       props["turns_grid"] = r.smoothed->before.turns;

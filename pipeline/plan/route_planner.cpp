@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "canyon/plan/potential_field.hpp"
@@ -33,10 +34,40 @@ void route_statistics(HeightRoute& r, LayerOf&& layer_of, double ka, double mu, 
   r.p = (1.0 - ka) * r.distance_m / d0 + ka * mu * r.mean_cp;
 }
 
-void measure(const SlotLayer& layer, HeightRoute& r, double ka, double mu, double d0) {
-  r.distance_m = r.horizontal_m + 2.0 * r.height_m;  // climb from and descend to the ground
-  route_statistics(
-      r, [&](std::size_t) -> const SlotLayer& { return layer; }, ka, mu, d0);
+double ground_at(const SlotLayers& L, plan::Cell c) {
+  return L.ground_m.empty() ? 0.0 : static_cast<double>(L.ground_m[L.layers.front().grid.index(c)]);
+}
+
+// Take-off from the ground at the start up to `layer`, and landing from it at the destination:
+// the layer's height above the ground, or a fixed altitude's height above the real ground
+// under each endpoint.
+double climb_and_descent(const SlotLayers& L, const SlotLayer& layer, plan::Cell start,
+                         plan::Cell dest) {
+  if (!layer.elevation_m || L.ground_m.empty()) return 2.0 * layer.height_m;
+  return std::max(0.0, *layer.elevation_m - ground_at(L, start)) +
+         std::max(0.0, *layer.elevation_m - ground_at(L, dest));
+}
+
+// A layer above the ground rises and falls with it: the vertical distance flown along the
+// path's cells (0 over flat ground and for fixed altitudes).
+double terrain_following_m(const SlotLayers& L, const std::vector<plan::Cell>& path,
+                           const std::function<const SlotLayer&(std::size_t)>& layer_of) {
+  if (L.ground_m.empty()) return 0;
+  double v = 0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if (layer_of(k).elevation_m || layer_of(k - 1).elevation_m) continue;
+    v += std::abs(ground_at(L, path[k]) - ground_at(L, path[k - 1]));
+  }
+  return v;
+}
+
+void measure(const SlotLayers& L, const SlotLayer& layer, const RequestResult& req, HeightRoute& r,
+             double mu) {
+  const auto layer_of = [&](std::size_t) -> const SlotLayer& { return layer; };
+  r.vertical_m =
+      climb_and_descent(L, layer, req.start, req.dest) + terrain_following_m(L, r.path, layer_of);
+  r.distance_m = r.horizontal_m + r.vertical_m;
+  route_statistics(r, layer_of, req.ka, mu, req.d0_m);
 }
 
 // The chosen route's any-angle shortcut and its length-weighted means along the segments.
@@ -89,19 +120,20 @@ HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const Plan
   }
   r.graph_cost = s.cost;
   r.horizontal_m = s.horizontal_m;
-  // Ground -> lowest layer and back, as in d(h), plus the climbs and descents on the way.
-  r.distance_m = s.horizontal_m + s.vertical_m + 2.0 * stack.heights_m.front();
   for (const auto& nd : s.path) {
     r.path.push_back(nd.cell);
     r.path_layers.push_back(nd.layer);
     r.height_m = std::max(r.height_m, L.layers[static_cast<std::size_t>(nd.layer)].height_m);
   }
-  route_statistics(
-      r,
-      [&](std::size_t i) -> const SlotLayer& {
-        return L.layers[static_cast<std::size_t>(r.path_layers[i])];
-      },
-      req.ka, o.mu, req.d0_m);
+  const auto layer_of = [&](std::size_t i) -> const SlotLayer& {
+    return L.layers[static_cast<std::size_t>(r.path_layers[i])];
+  };
+  // Ground -> lowest layer and back, as in d(h), plus the climbs and descents on the way and
+  // the ground's own rise and fall under layers that follow it.
+  r.vertical_m = s.vertical_m + climb_and_descent(L, L.layers.front(), req.start, req.dest) +
+                 terrain_following_m(L, r.path, layer_of);
+  r.distance_m = s.horizontal_m + r.vertical_m;
+  route_statistics(r, layer_of, req.ka, o.mu, req.d0_m);
   r.chosen = true;
   return r;
 }
@@ -111,6 +143,32 @@ HeightRoute plan_in_3d(const SlotLayers& L, const RequestResult& req, const Plan
 plan::Cell cell_of(const SlotLayers& L, double x, double y) {
   return plan::Cell{static_cast<int>(std::floor((x - L.left) / L.pixel)),
                     static_cast<int>(std::floor((L.top - y) / L.pixel))};
+}
+
+std::optional<Snap> snap_endpoint(const SlotLayers& L, double x, double y, double snap_m,
+                                  double& beyond_m) {
+  beyond_m = 0;
+  const plan::Grid& ground = L.layers.front().grid;
+  const plan::Cell c = cell_of(L, x, y);
+  if (!ground.inside(c) || ground.free(c)) return std::nullopt;
+  // Every cell whose centre can be within the search radius; the nearest free centre wins
+  // (ties: the first in row order, so the answer does not depend on anything else).
+  const double radius = std::max(snap_m, 50.0);  // farther than 50 m: just "far"
+  const int r = static_cast<int>(std::ceil(radius / L.pixel)) + 1;
+  double best = std::numeric_limits<double>::infinity();
+  Snap s;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const plan::Cell q{c.x + dx, c.y + dy};
+      if (!ground.free(q)) continue;
+      const double cx = L.left + (q.x + 0.5) * L.pixel, cy = L.top - (q.y + 0.5) * L.pixel;
+      const double d = std::hypot(cx - x, cy - y);
+      if (d < best) best = d, s = {cx, cy, d};
+    }
+  }
+  if (best <= snap_m) return s;
+  beyond_m = best;
+  return std::nullopt;
 }
 
 bool plans(const PlannerOptions& o, PlannerKind k) {
@@ -291,7 +349,7 @@ HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<fl
     r.path = s.path;
     r.horizontal_m = s.length_m;
   }
-  if (r.found) measure(layer, r, out.ka, o.mu, out.d0_m);
+  if (r.found) measure(L, layer, out, r, o.mu);
   return r;
 }
 

@@ -1,7 +1,10 @@
 #pragma once
 // One delivery request over a published slot: every planner on every height layer, the paper's
 // height selection (eqs. 12-16), and the metrics of Tables 3-4.
-//   d(h) = horizontal length + |h - h_start| + |h - h_dest|   (start and destination on the ground)
+//   d(h) = horizontal length + climb + descent + the ground's rise and fall under the route
+//          (start and destination on the ground; a layer above the ground climbs h at each end
+//          and follows the ground; a fixed altitude climbs from the real ground under each
+//          endpoint: the map's ground_m band)
 //   d0   = straight-line distance start-destination
 //   P(h) = (1 - ka) d(h) / d0 + ka mu mean CP(h)
 // The proposed planner picks argmin P(h); the conventional and potential-field baselines pick
@@ -34,6 +37,9 @@ struct PlannerOptions {
   // Also plan the proposed cost in 3D over the layer stack (plan/search3d.hpp): a route
   // "proposed-3d" next to the 2D + height choice, both costed in the same 3D graph.
   bool plan_3d = false;
+  // An endpoint in an obstacle cell of the ground layer (a building, grown by the clearance)
+  // at most this far [m] from a free cell's centre moves there (snap_endpoint); 0: refused.
+  double snap_m = 3.0;
 };
 
 // Whether the batch runs planner `k`.
@@ -47,6 +53,7 @@ struct HeightRoute {
   std::string reason;
   std::vector<plan::Cell> path;
   double horizontal_m = 0, distance_m = 0;  // distance = d(h)
+  double vertical_m = 0;  // of d(h): take-off, landing, layer changes, the ground's rise and fall
   double mean_error_m = 0, max_error_m = 0, mean_cp = 0, p = 0;
   long expanded = 0;
   bool chosen = false;
@@ -74,7 +81,18 @@ struct RequestResult {
 // Start and destination in grid cells of `layers` (working-CRS coordinates given).
 struct Endpoints {
   double start_x = 0, start_y = 0, dest_x = 0, dest_y = 0;
+  double start_snapped_m = 0, dest_snapped_m = 0;  // how far snap_endpoint moved each
 };
+
+// An endpoint (working-CRS x, y) in an obstacle cell of the ground layer: the centre of the
+// nearest free cell, when it is within `snap_m`, and the shift; nothing when the point's cell
+// is free or outside the area. Otherwise the distance to the nearest free cell (or infinity)
+// in `beyond_m`.
+struct Snap {
+  double x = 0, y = 0, shift_m = 0;
+};
+std::optional<Snap> snap_endpoint(const SlotLayers& layers, double x, double y, double snap_m,
+                                  double& beyond_m);
 
 // Grid cell of a working-CRS point.
 plan::Cell cell_of(const SlotLayers& layers, double x, double y);

@@ -38,6 +38,10 @@ SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot
     double nodata = 0;
     SlotLayer layer;
     layer.height_m = h.height_m;
+    layer.elevation_m = h.elevation_m;
+    if (out.layers.empty() && mosaic.count({h.idx, "ground_m"})) {
+      out.ground_m = store::read_float_band(path("ground_m"), 1, g, &nodata);
+    }
     layer.error_m = store::read_float_band(path("error_max_m"), 1, g, &nodata);
     layer.cp = store::read_float_band(path("cp"), 1, g, &nodata);
     const auto mask = store::read_float_band(path("mask"), 1, g);
@@ -93,10 +97,10 @@ double physical_memory_bytes() {
 double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights, const LayerOptions& o) {
   // Per cell and layer: error and CP (float each), obstacle flag, cost (float), and the raster
   // reads (float) while loading, 17 bytes; each ALT landmark two doubles (16 bytes); per
-  // searcher one 24-byte node record per cell.
+  // searcher one 24-byte node record per cell; the ground (float) once.
   const double cells = static_cast<double>(cells_x) * static_cast<double>(cells_y);
   const double per_layer = 17.0 + 16.0 * std::max(0, o.landmarks_per_layer);
-  return cells * (static_cast<double>(heights) * per_layer + 24.0 * std::max(1, o.searchers));
+  return cells * (static_cast<double>(heights) * per_layer + 24.0 * std::max(1, o.searchers) + 4.0);
 }
 
 double memory_limit(const LayerOptions& o) {

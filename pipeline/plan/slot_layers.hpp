@@ -3,6 +3,7 @@
 // slot's VRT mosaics (mask -> obstacles, cp -> step cost, error_max_m -> experienced error).
 // Readers see published slots only, so a map run rewriting the store never shows them a mix.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,8 +12,11 @@
 namespace canyon::planner {
 
 struct SlotLayer {
-  double height_m = 0;  // above ground
-  plan::Grid grid;      // blocked = obstacle (+ clearance); cost = CP (no-fix cells: penalty)
+  double height_m = 0;  // above the ground, or a fixed altitude (elevation_m set)
+  // A fixed-altitude layer's elevation in the vertical reference of SlotLayers::ground_m
+  // (heights_reference geoid or ellipsoid); unset: the layer follows the ground.
+  std::optional<double> elevation_m;
+  plan::Grid grid;  // blocked = obstacle (+ clearance); cost = CP (no-fix cells: penalty)
   std::vector<float> error_m;  // error_max_m, NaN where none (obstacle, no fix)
   std::vector<float> cp;       // CP as mapped, NaN where none
 };
@@ -22,6 +26,9 @@ struct SlotLayers {
   std::string crs_wkt;
   double left = 0, top = 0, pixel = 1;  // grid cell (x, y): x from west, y = raster row from north
   std::vector<SlotLayer> layers;
+  // Ground elevation per cell (the map's ground_m band; empty for stores from before it:
+  // flat ground, climbs of the layer's height).
+  std::vector<float> ground_m;
 };
 
 struct LayerOptions {

@@ -1,7 +1,12 @@
 #include "point_probe.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <stdexcept>
 
+#include "canyon/city/snap.hpp"
+#include "canyon/geo/geoid.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/engine.hpp"
@@ -14,8 +19,9 @@ std::string crs_name(const geo::Crs& crs) {
   return crs.epsg() ? "EPSG:" + std::to_string(*crs.epsg()) : crs.name();
 }
 
-const std::string& building_id(const city::CityModel& model, const raytrace::Scene& scene,
-                               int prism) {
+// The building of a prism, or "terrain".
+std::string building_id(const city::CityModel& model, const raytrace::Scene& scene, int prism) {
+  if (prism < 0 || prism >= scene.building_prisms()) return "terrain";
   return model
       .buildings[static_cast<std::size_t>(scene.prisms()[static_cast<std::size_t>(prism)].building)]
       .id;
@@ -29,21 +35,54 @@ ProbeResult probe_point(const ProbeRequest& q) {
   for (const auto& f : q.navigation) gnss::load_nav_file(nav, f, q.time);
   nav.finalize();
 
-  // Scene z is elevation in the city model's datum: its ground is at ellipsoidal height
-  // ground_height_m; heights with `agl` are above that ground.
-  const double z0 = q.ground_height_m - model.ground_elevation_m;
+  // Scene z is elevation in the city model's vertical reference. Its ellipsoidal height: with
+  // elevations in the sources (a DEM or base elevations, orthometric), z + N from the geoid;
+  // with heights relative to the ground, the ground datum at --ground-height (default 0).
   const geo::CoordinateTransform to_crs(geo::Crs::wgs84(), model.crs);
-  const geo::XY xy = to_crs.apply({q.at.lon_deg(), q.at.lat_deg()});
-  const double z = q.agl ? model.ground_elevation_m + q.at.height_m : q.at.height_m - z0;
+  geo::XY xy = to_crs.apply({q.at.lon_deg(), q.at.lat_deg()});
+  const bool absolute = model.terrain->source() != city::GroundSource::Flat;
+  double z0 = q.ground_height_m.value_or(0.0) - model.ground_elevation_m;
+  if (absolute && !q.ground_height_m) {
+    z0 = q.load.terrain.model_vertical == city::VerticalReference::Orthometric
+             ? geo::Geoid(q.load.terrain.geoid).undulation(q.at.lon_deg(), q.at.lat_deg())
+             : 0.0;
+  }
+  const double ground = model.terrain->at(xy.x, xy.y);
+  double z = q.agl ? ground + q.at.height_m : q.at.height_m - z0;
+  ProbeResult out;
+  // Surveyed points and footprints both carry metre-level errors: a point just inside a wall is
+  // moved out; a deeper one is refused naming the building.
+  const city::SnapResult snap = city::snap_outside(model, xy.x, xy.y, z, q.snap_m);
+  if (snap.was_inside && !snap.moved) {
+    char what[200];
+    std::snprintf(what, sizeof what, "inside a building (%s) at that height, %.2f m from its wall",
+                  snap.building.c_str(), snap.depth_m);
+    throw InsideBuilding(
+        std::string(what) +
+        (snap.depth_m <= q.snap_m
+             ? " (no free point within --snap-m)"
+             : " (beyond --snap-m " + std::to_string(q.snap_m).substr(0, 4) + " m)"));
+  }
+  if (snap.moved) {
+    xy = {snap.x, snap.y};
+    out.snapped_m = snap.shift_m;
+    out.snapped_from = snap.building;
+    // A height above the ground stays above the ground where the point now is.
+    if (q.agl) z = model.terrain->at(xy.x, xy.y) + q.at.height_m;
+  }
   const raytrace::SceneFrame frame(model.crs, xy.x, xy.y, z0);
-  const raytrace::Scene scene(model);
+  // Terrain occludes every satellite listed (down to the horizon: the probe lists them all).
+  raytrace::SceneOptions scene_options;
+  scene_options.terrain.receivers = std::array<double, 4>{xy.x, xy.y, xy.x, xy.y};
+  scene_options.terrain.receiver_agl_m = std::max(0.0, z - model.terrain->at(xy.x, xy.y));
+  const raytrace::Scene scene(model, scene_options);
   const auto engine = q.reference_engine ? raytrace::make_reference_engine(scene)
                                          : raytrace::make_fast_engine(scene);
   const raytrace::Vec3 receiver(xy.x, xy.y, z);
 
-  ProbeResult out;
   out.receiver = frame.to_geodetic(receiver);
-  out.h_agl = z - model.ground_elevation_m;
+  out.ground_m = model.terrain->at(xy.x, xy.y);
+  out.h_agl = z - out.ground_m;
   out.x = xy.x;
   out.y = xy.y;
   out.crs = crs_name(model.crs);
@@ -68,7 +107,7 @@ ProbeResult probe_point(const ProbeRequest& q) {
     ps.az_deg = s.look->azimuth_rad * geo::kRadToDeg;
     ps.el_deg = s.look->elevation_rad * geo::kRadToDeg;
     ps.cls = r.cls;
-    if (r.blocked_by >= 0) ps.blocked_by = building_id(model, scene, r.blocked_by);
+    if (r.blocked_by != -1) ps.blocked_by = building_id(model, scene, r.blocked_by);
     if (r.reflection) {
       const auto& wall = scene.walls()[static_cast<std::size_t>(r.reflection->wall)];
       ps.reflection =

@@ -26,8 +26,11 @@ struct ProbeRequest {
   geo::GpsTime time;
   // Latitude, longitude and height: above the ellipsoid, or with `agl` above the model's ground.
   geo::Geodetic at;
-  bool agl = false;
-  double ground_height_m = 0;  // ellipsoidal height of the model's ground datum
+  bool agl = false;  // at.height_m is above the local ground (the terrain at the point)
+  // Ellipsoidal height of the model's ground datum when its heights are relative (sources
+  // without elevations); with elevations, the geoid grid of `load.terrain` converts them.
+  std::optional<double> ground_height_m;
+  double snap_m = 3;  // a point at most this far inside a footprint is moved out
   bool reference_engine = false;
   receiver::ReceiverSettings receiver;
   city::ContactMethod contact_method = city::ContactMethod::ExactWalls;
@@ -50,9 +53,12 @@ struct ProbeSatellite {
 };
 
 struct ProbeResult {
-  geo::Geodetic receiver;  // where it was evaluated
-  double h_agl = 0;        // above the model's ground datum
-  double x = 0, y = 0;     // in the model's CRS
+  geo::Geodetic receiver;    // where it was evaluated (ellipsoidal height)
+  double ground_m = 0;       // the ground elevation under it (the model's vertical reference)
+  double h_agl = 0;          // above that ground
+  double x = 0, y = 0;       // in the model's CRS
+  double snapped_m = 0;      // how far it was moved out of a footprint (0: not)
+  std::string snapped_from;  // the building it was moved out of
   std::string crs, time_utc, engine;
   std::vector<ProbeSatellite> satellites;
   predict::CellPrediction prediction;
@@ -63,7 +69,7 @@ struct ProbeResult {
   std::optional<int> contact_points;
 };
 
-// The point is inside a building at its height: nothing to trace.
+// The point is inside a building at its height, deeper than the snapping tolerance.
 struct InsideBuilding : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

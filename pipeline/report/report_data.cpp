@@ -167,10 +167,9 @@ void add_job_parts(ReportData& d, const ReportOptions& o, Reporter& reporter) {
                       "sky plot are left out.");
     return;
   }
-  city::LoadOptions load;
-  load.height_attribute = job.height_attribute;
-  load.target_crs = job::working_area(job).crs;
-  d.footprints = footprints_in(city::load_city(job.building_files, load), d.layers);
+  d.footprints = footprints_in(
+      city::load_city(job.building_files, job::city_load_options(job, job::working_area(job))),
+      d.layers);
   d.receiver = receiver_section(job, d.slot);
 }
 

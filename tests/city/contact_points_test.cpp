@@ -1,12 +1,14 @@
 // Contact points against independent references: an analytic square, and a brute-force count
-// over every wall of every building (plain double arithmetic, no index, no CGAL) on random cells
-// of the shared Manhattan model.
+// over every wall of every building (plain double arithmetic, no index, no CGAL; a source
+// feature counts once) on random cells of the shared Manhattan and PLATEAU Shibuya models.
 #include "canyon/city/contact_points.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <set>
+#include <tuple>
 
 #include "test_data.hpp"
 
@@ -31,7 +33,7 @@ double point_segment_distance(double px, double py, const geo::XY& a, const geo:
   return std::hypot(px - (a.x + t * dx), py - (a.y + t * dy));
 }
 
-// Brute force: distance to every edge of every ring; a building counts when it stands at z.
+// Brute force: distance to every edge of every ring.
 double wall_distance(const city::Building& b, double x, double y) {
   double d = INFINITY;
   const auto ring = [&](const city::Ring& r) {
@@ -75,38 +77,66 @@ TEST(ContactPoints, AnalyticSquare) {
   EXPECT_EQ(idx.count(105, -1, 95.01, exact), 1);
 }
 
-TEST(ContactPoints, MatchesBruteForceOnManhattan) {
-  const auto model = city::load_city({test::shared("city/manhattan_ues_osm.geojson")});
+// The parts of one source feature (a multi-polygon's polygons) are one building: counted once.
+TEST(ContactPoints, PartsOfOneFeatureCountOnce) {
+  city::CityModel m;
+  m.buildings = {square("a#1", 0, 0, 10, 30), square("a#2", 20, 0, 10, 30),
+                 square("b", 40, 0, 10, 30)};
+  for (auto& b : m.buildings) b.file = "f.geojson", b.layer = "l";
+  m.buildings[0].feature = m.buildings[1].feature = 7;
+  m.buildings[2].feature = 8;
+  const city::ContactPointIndex idx(m, 10.0);
+  EXPECT_EQ(idx.buildings(), 3u);
+  for (const auto method : {city::ContactMethod::ExactWalls, city::ContactMethod::SampledCorners}) {
+    // Walls 5 m away, corners 7.07 m: both methods see both neighbours within 7.1 m.
+    EXPECT_EQ(idx.count(15, 5, 7.1, method), 1) << "both parts of feature 7";
+    EXPECT_EQ(idx.count(35, 5, 7.1, method), 2) << "a part of 7 and b";
+  }
+}
+
+// Brute force over the structures (source features) standing at z.
+void expect_brute_force(const city::CityModel& model, const std::vector<double>& zs, int per_z,
+                        double r_max, std::uint64_t seed) {
   const auto e = model.extent();
-  std::mt19937_64 rng(20261214);
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(e.min_x, e.max_x), uy(e.min_y, e.max_y);
-  std::uniform_real_distribution<double> ur(0.5, 120.0);
-  long cells = 0, positive = 0, corner_less = 0;
-  for (double z : {2.0, 45.0}) {
+  std::uniform_real_distribution<double> ur(0.5, r_max);
+  long cells = 0, positive = 0, merged = 0;
+  for (double z : zs) {
     const city::ContactPointIndex idx(model, z);
-    for (int k = 0; k < 150; ++k) {
+    for (int k = 0; k < per_z; ++k) {
       const double x = ux(rng), y = uy(rng), r = ur(rng);
-      int brute_walls = 0, brute_corners = 0;
+      std::set<std::tuple<std::string, std::string, long>> walls, corners;
+      long parts = 0;
       for (const auto& b : model.buildings) {
         if (!(b.base_m <= z && z < b.top_m)) continue;
-        // Tolerance: the brute force rounds; skip the (measure-zero) cases within 1 um of r.
         const double dw = wall_distance(b, x, y), dc = corner_distance(b, x, y);
         ASSERT_GT(std::abs(dw - r), 1e-6);
-        brute_walls += dw <= r;
-        brute_corners += dc <= r;
+        if (dw <= r) walls.insert({b.file, b.layer, b.feature}), ++parts;
+        if (dc <= r) corners.insert({b.file, b.layer, b.feature});
       }
-      EXPECT_EQ(idx.count(x, y, r, city::ContactMethod::ExactWalls), brute_walls)
+      EXPECT_EQ(idx.count(x, y, r, city::ContactMethod::ExactWalls), static_cast<int>(walls.size()))
           << "cell " << x << "," << y << " r " << r << " z " << z;
-      EXPECT_EQ(idx.count(x, y, r, city::ContactMethod::SampledCorners), brute_corners);
+      EXPECT_EQ(idx.count(x, y, r, city::ContactMethod::SampledCorners),
+                static_cast<int>(corners.size()));
       ++cells;
-      positive += brute_walls > 0;
-      corner_less += brute_corners < brute_walls;
+      positive += !walls.empty();
+      merged += parts > static_cast<long>(walls.size());
     }
   }
-  std::printf(
-      "CP vs brute force: %ld random cells (2 heights), %ld with CP > 0, sampled corners "
-      "undercount %ld of them\n",
-      cells, positive, corner_less);
-  EXPECT_GE(cells, 200);
+  std::printf("CP vs brute force: %ld random cells, %ld with CP > 0, %ld with parts merged\n",
+              cells, positive, merged);
   EXPECT_GT(positive, cells / 3);  // the test exercises real counts, not only zeros
+}
+
+// PLATEAU Shibuya with the LoD2 bridges: a viaduct's columns are one structure.
+TEST(ContactPoints, MatchesBruteForceOnPlateauStructures) {
+  const auto model = city::load_city({test::shared("city/shibuya_plateau_lod1.gpkg"),
+                                      test::shared("city/shibuya_plateau_bridges.gpkg")});
+  expect_brute_force(model, {16.0, 25.0}, 60, 60.0, 19);
+}
+
+TEST(ContactPoints, MatchesBruteForceOnManhattan) {
+  const auto model = city::load_city({test::shared("city/manhattan_ues_osm.geojson")});
+  expect_brute_force(model, {2.0, 45.0}, 150, 120.0, 20261214);
 }

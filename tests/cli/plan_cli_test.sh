@@ -61,6 +61,17 @@ check "bad latitude fails with a reason" grep -q "badlat .*FAILED .*bad.csv:3: s
 check "unknown date fails with a reason" grep -q "nodate .*FAILED .*no published slot contains 2026-06-01T14:00:00Z" "$tmp/bad.txt"
 check "missing column fails with a reason" grep -q "short .*FAILED .*bad.csv:5: row has 4 columns" "$tmp/bad.txt"
 check "start in a building fails with a reason" grep -q "inbuilding .*FAILED .*start is inside a building" "$tmp/bad.txt"
+check "start in a building: how far the nearest free cell is" grep -q "inbuilding .*FAILED .*the start is inside a building, 3\.[0-9] m from the nearest free cell (--snap-m 3\.0)" "$tmp/bad.txt"
+# With a wider snapping tolerance that start moves out of the building, with a warning, and the
+# route starts at the moved point (routes.geojson: start_snapped_m).
+grep -E "^(id|inbuilding)," "$tmp/bad.csv" >"$tmp/snap.csv"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/snap.csv" --snap-m 5 --planner proposed \
+  --out "$tmp/snap" >"$tmp/snap.txt" 2>&1
+check "snapped start: exit 0" test $? -eq 0
+check "snapped start: warning with the shift" grep -q "snap.csv:2 (inbuilding): the start is in a building cell of the ground layer: moved 3\.[0-9][0-9] m" "$tmp/snap.txt"
+check "snapped start: routes.geojson says so" python3 -c "
+import json; f = json.load(open('$tmp/snap/routes.geojson'))['features'][0]['properties']
+assert 3.0 < f['start_snapped_m'] <= 5 and f['dest_snapped_m'] == 0, f"
 check "broken rows are in metrics.csv too" test "$(grep -c ',failed,' "$tmp/bad/metrics.csv")" -ge 4
 printf 'id,start_lat\n' >"$tmp/header.csv"
 "$canyon" plan --store "$tmp/store" --manifest "$tmp/header.csv" >"$tmp/h.txt" 2>&1
@@ -91,7 +102,8 @@ printf 'id,lat,lon\np1,40.780642,-73.958383\np2,40.776534,-73.95445\nbldg,40.778
 "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" >"$tmp/sample.csv"
 check "sample: exit 0" test $? -eq 0
 check "sample columns" test "$(head -1 "$tmp/sample.csv")" = "id,lat,lon,slot,height_m,variable,value,status"
-check "sample: 4 points x 10 heights x 6 variables" test "$(($(wc -l <"$tmp/sample.csv") - 1))" -eq 240
+check "sample: 4 points x 10 heights x 7 variables" test "$(($(wc -l <"$tmp/sample.csv") - 1))" -eq 280
+check "sample: the ground under a point (flat demo ground)" grep -q "^p1,.*,2,ground_m,0.0000,ok" "$tmp/sample.csv"
 check "sample equals gdallocationinfo at every height" python3 - "$tmp/sample.csv" "$tmp/store" <<'PY'
 import csv, glob, subprocess, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
@@ -119,7 +131,19 @@ check "sample: a point outside the store says so" grep -q "^far,.*,2,error_max_m
 check "sample json, one height, one slot" python3 -c "
 import json, sys
 d = json.load(open('$tmp/sample.json'))
-assert len(d) == 24 and all(r['height_m'] == 30 for r in d), len(d)
+assert len(d) == 28 and all(r['height_m'] == 30 for r in d), len(d)
+assert all(r['snapped_m'] == 0 for r in d)
+"
+# The point in a building is 3.7 m from a free cell: beyond the default --snap-m 3 it is
+# sampled where it is (above); within --snap-m 5 it is sampled at that free cell, with a warning.
+"$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --height 2 --snap-m 5 \
+  --format json >"$tmp/snap.json" 2>"$tmp/snap.err"
+check "sample --snap-m 5: warning names the point" grep -q "point bldg is in a building cell of the lowest layer: moved 3\.[0-9][0-9] m" "$tmp/snap.err"
+check "sample --snap-m 5: sampled outside the building" python3 -c "
+import json
+d = [r for r in json.load(open('$tmp/snap.json')) if r['id'] == 'bldg']
+mask = [r for r in d if r['variable'] == 'mask'][0]
+assert int(mask['value']) & 1 == 0 and 3 < mask['snapped_m'] <= 5, mask
 "
 "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --slot 2026-06-01T00:00:00Z >/dev/null 2>&1
 check "sample: no published slot at that time: exit 1" test $? -eq 1

@@ -21,7 +21,8 @@ using namespace canyon;
 
 namespace {
 
-const char* kVariables[] = {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "mask"};
+const char* kVariables[] = {"error_max_m", "error_mean_m", "cp",  "n_sats_used",
+                            "hdop",        "ground_m",     "mask"};
 
 // ~85 m x 78 m of the Upper East Side at 2 m, two heights, one 30-min slot of 2 epochs.
 std::string small_job(const test::ScratchDir& dir, const std::string& name, int tile,
@@ -158,8 +159,8 @@ TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
           EXPECT_EQ(ds->GetRasterBand(1)->GetRasterDataType(), GDT_Byte);
           EXPECT_STREQ(ds->GetRasterBand(1)->GetDescription(), "mask");
         } else {
-          ASSERT_EQ(ds->GetRasterCount(), 5);
-          for (int b = 1; b <= 5; ++b) {
+          ASSERT_EQ(ds->GetRasterCount(), 6);
+          for (int b = 1; b <= 6; ++b) {
             int has = 0;
             EXPECT_EQ(ds->GetRasterBand(b)->GetNoDataValue(&has), -9999.0);
             EXPECT_TRUE(has);
@@ -171,7 +172,7 @@ TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
         ++files;
       }
     }
-    EXPECT_EQ(idx.mosaics(st.slot.id).size(), 12u);  // 6 variables x 2 heights
+    EXPECT_EQ(idx.mosaics(st.slot.id).size(), 14u);  // 7 variables x 2 heights
   }
   EXPECT_EQ(files, 2 * 2 * 4);  // (Float32 + mask) x 2 heights x 2 x 2 tiles
 }

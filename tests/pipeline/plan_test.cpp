@@ -49,7 +49,7 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
   std::vector<store::SlotDef> slots = {{"S", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4}};
   if (second_slot) slots.push_back({"T", "2026-04-27T15:00:00Z", "2026-04-27T16:00:00Z", 4});
   idx.define_slots(slots);
-  idx.define_heights({{0, 10.0, "h010m"}, {1, 50.0, "h050m"}});
+  idx.define_heights({{0, 10.0, "h010m", "ground", {}}, {1, 50.0, "h050m", "ground", {}}});
   const long run = idx.begin_run({"synthetic", "-", "-", "[]", "", "", 2});
   std::vector<std::pair<store::UnitKey, std::string>> expected;
   for (const auto& sl : slots) {
@@ -173,6 +173,24 @@ TEST(PlanStage, ObstaclesClearanceAndBadRequests) {
   EXPECT_EQ(in_wall.status, "failed");
   EXPECT_NE(in_wall.reason.find("start is inside a building"), std::string::npos);
   EXPECT_TRUE(in_wall.routes.empty());
+  // The batch first moves such an endpoint to the nearest free cell within --snap-m: from the
+  // wall cell (10, 1) the free cells (9, 1) and (11, 1) are 2 m away (one cell); the first in
+  // row order wins. Within 1.5 m there is none: refused, saying how far the nearest is.
+  const planner::Endpoints w = ends(10, 1, 18, 0);
+  double beyond = -1;
+  const auto moved = planner::snap_endpoint(layers, w.start_x, w.start_y, 3.0, beyond);
+  ASSERT_TRUE(moved);
+  EXPECT_NEAR(moved->x, ends(9, 1, 0, 0).start_x, 1e-9);
+  EXPECT_NEAR(moved->y, w.start_y, 1e-9);
+  EXPECT_NEAR(moved->shift_m, 2.0, 1e-9);
+  const auto moved_route = planner::plan_request(
+      layers, {{}, {}}, req, {moved->x, moved->y, w.dest_x, w.dest_y}, o, searcher);
+  EXPECT_EQ(moved_route.status, "ok");
+  EXPECT_FALSE(planner::snap_endpoint(layers, w.start_x, w.start_y, 1.5, beyond));
+  EXPECT_NEAR(beyond, 2.0, 1e-9);
+  // A free endpoint is not moved.
+  EXPECT_FALSE(planner::snap_endpoint(layers, w.dest_x, w.dest_y, 3.0, beyond));
+  EXPECT_EQ(beyond, 0);
   EXPECT_THROW(planner::load_slot_layers(store, "2026-05-01T00:00:00Z", {}), std::runtime_error);
 }
 
@@ -275,4 +293,47 @@ TEST(PlanStage, ManifestCsvIsRfc4180) {
     for (auto& r : chunk) all.push_back(r);
   ASSERT_EQ(all.size(), rs.size());
   for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].id, rs[i].id);
+}
+
+// Climb and descent from the real ground (the map's ground_m band). One row of 20 cells at
+// 2 m over ground rising 0.5 m per cell eastwards (0 .. 9.5 m), no obstacles, CP 0. A layer 10 m
+// above the ground climbs 10 m at each end and follows the ground: 9.5 m of rise on the way
+// east. A fixed altitude of 30 m climbs from the start's ground (0.5 m) and descends to the
+// destination's (9.0 m), flat in between.
+TEST(PlanStage, ClimbAndDescentFromTheRealGround) {
+  planner::SlotLayers L;
+  L.left = kLeft, L.top = kTop, L.pixel = kPixel;
+  for (int x = 0; x < 20; ++x) L.ground_m.push_back(0.5f * static_cast<float>(x));
+  for (const double h : {10.0, 30.0}) {
+    planner::SlotLayer layer;
+    layer.height_m = h;
+    if (h == 30.0) layer.elevation_m = 30.0;
+    layer.grid.width = 20, layer.grid.height = 1;
+    layer.grid.blocked.assign(20, 0);
+    layer.grid.cost.assign(20, 0.f);
+    layer.error_m.assign(20, 1.f);
+    layer.cp.assign(20, 0.f);
+    L.layers.push_back(layer);
+  }
+  plan::Searcher searcher;
+  planner::PlannerOptions o;
+  o.planners = {planner::PlannerKind::Conventional};
+  planner::Request req;
+  req.id = "slope";
+  const auto r = planner::plan_request(L, {{}, {}}, req, ends(1, 0, 18, 0), o, searcher);
+  ASSERT_EQ(r.status, "ok") << r.reason;
+  ASSERT_EQ(r.routes.size(), 2u);
+  const auto& follow = r.routes[0];
+  const auto& fixed = r.routes[1];
+  ASSERT_TRUE(follow.found && fixed.found);
+  EXPECT_NEAR(follow.horizontal_m, 17 * kPixel, 1e-9);
+  EXPECT_NEAR(follow.vertical_m, 10 + 10 + (9.0 - 0.5), 1e-6);
+  EXPECT_NEAR(follow.distance_m, 34 + 28.5, 1e-6);
+  EXPECT_NEAR(fixed.vertical_m, (30 - 0.5) + (30 - 9.0), 1e-6);
+  EXPECT_NEAR(fixed.distance_m, 34 + 50.5, 1e-6);
+  // Without the ground band (a store from before it) the climbs are the layers' heights.
+  L.ground_m.clear();
+  const auto flat = planner::plan_request(L, {{}, {}}, req, ends(1, 0, 18, 0), o, searcher);
+  EXPECT_NEAR(flat.routes[0].distance_m, 34 + 20, 1e-9);
+  EXPECT_NEAR(flat.routes[1].distance_m, 34 + 60, 1e-9);
 }

@@ -6,30 +6,14 @@
 
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/raytrace/engine.hpp"
+#include "synthetic_scene.hpp"
 
 using namespace canyon;
 using namespace canyon::raytrace;
+using canyon::test::box;
+using canyon::test::satellite;
 
 namespace {
-
-constexpr double kSatDistance = 2.0e7;  // a real, finite satellite distance [m]
-
-city::Building box(const std::string& id, double x0, double y0, double x1, double y1, double top,
-                   double base = 0) {
-  city::Building b;
-  b.id = id;
-  b.footprint.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};  // counter-clockwise
-  b.base_m = base;
-  b.top_m = top;
-  return b;
-}
-
-// Satellite at azimuth/elevation (degrees, grid frame) from `r`, at kSatDistance.
-Vec3 satellite(const Vec3& r, double az_deg, double el_deg) {
-  const double az = az_deg * geo::kDegToRad, el = el_deg * geo::kDegToRad;
-  return r + kSatDistance *
-                 Vec3(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
-}
 
 class Analytic : public ::testing::TestWithParam<const char*> {
  protected:
@@ -89,7 +73,7 @@ TEST_P(Analytic, InfiniteWallExtraPathFormula) {
         const double ce = std::cos(el * geo::kDegToRad), se = std::sin(el * geo::kDegToRad);
         const double cd = std::cos((az - 270.0) * geo::kDegToRad);
         EXPECT_NEAR(t.reflection->point.z(),
-                    2 + d * kSatDistance * se / (2 * d + kSatDistance * ce * cd), 1e-3);
+                    2 + d * test::kSatDistance * se / (2 * d + test::kSatDistance * ce * cd), 1e-3);
       }
     }
   }

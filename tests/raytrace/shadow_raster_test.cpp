@@ -16,10 +16,12 @@
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
 #include "manhattan_sky.hpp"
+#include "synthetic_scene.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;
 using namespace canyon::raytrace;
+using canyon::test::box;
 using detail::DirectState;
 
 namespace {
@@ -51,16 +53,6 @@ void compare(const Scene& scene, const GridLayer& g, const Vec3& sat, Tally& t) 
       }
     }
   }
-}
-
-city::Building box(const std::string& id, double x0, double y0, double x1, double y1, double top,
-                   double base = 0) {
-  city::Building b;
-  b.id = id;
-  b.footprint.outer = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  b.base_m = base;
-  b.top_m = top;
-  return b;
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ void define(store::StoreIndex& idx) {
   idx.define_grid(grid(), tiles());
   idx.define_slots({{"S1", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4},
                     {"S2", "2026-04-27T15:00:00Z", "2026-04-27T16:00:00Z", 4}});
-  idx.define_heights({{0, 2.0, "h002m"}});
+  idx.define_heights({{0, 2.0, "h002m", "ground", {}}});
 }
 
 store::UnitRow unit(const std::string& slot, int tx, const std::string& fp, long run) {

@@ -7,7 +7,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <string>
+#include <tuple>
 
 namespace canyon::city {
 namespace {
@@ -55,6 +58,10 @@ struct ContactPointIndex::Impl {
   double min_x = 0, min_y = 0, bucket = 16;
   int nx = 0, ny = 0;
   std::size_t standing = 0;
+  // Per standing building: the structure it is a part of (the parts of one source feature —
+  // a multi-polygon's polygons, a decomposed solid's columns — are one structure, counted once).
+  std::vector<int> structure_of;
+  std::size_t structures = 0;
   std::vector<Segment> segments;
   std::vector<Corner> corners;
   // Per standing building: its segments segments[seg_begin[b] .. seg_begin[b + 1]) and its
@@ -78,8 +85,14 @@ ContactPointIndex::ContactPointIndex(const CityModel& model, double z, double bu
   m.bucket = bucket_m;
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   int standing = 0;
+  std::map<std::tuple<std::string, std::string, long>, int> structure;
   for (const Building& b : model.buildings) {
     if (!(b.base_m <= z && z < b.top_m)) continue;
+    // A building without a source feature (built in code) is a structure of its own.
+    const auto key = b.feature >= 0 ? std::make_tuple(b.file, b.layer, b.feature)
+                                    : std::make_tuple(std::string(), b.id, -1L);
+    const auto [it, fresh] = structure.emplace(key, static_cast<int>(structure.size()));
+    m.structure_of.push_back(it->second);
     m.seg_begin.push_back(static_cast<int>(m.segments.size()));
     m.box.push_back({1e300, 1e300, -1e300, -1e300});
     const auto add_ring = [&](const Ring& ring) {
@@ -101,6 +114,7 @@ ContactPointIndex::ContactPointIndex(const CityModel& model, double z, double bu
     ++standing;
   }
   m.standing = static_cast<std::size_t>(standing);
+  m.structures = structure.size();
   m.seg_begin.push_back(static_cast<int>(m.segments.size()));
   if (m.segments.empty()) return;
   m.min_x = x0, m.min_y = y0;
@@ -138,13 +152,25 @@ int ContactPointIndex::count(double x, double y, double r, ContactMethod method)
   const K::Point_2 p(x, y);
   const K::FT r2 = r * r;
   const auto within = K().compare_squared_distance_2_object();
-  // Buildings already decided in this query (found or not): a per-thread stamp per building.
-  thread_local std::vector<unsigned> stamp;
+  // Buildings already decided in this query (found or not), and structures already counted:
+  // per-thread stamps.
+  thread_local std::vector<unsigned> stamp, counted;
   thread_local unsigned generation = 0;
-  if (stamp.size() < m.standing) stamp.assign(m.standing, 0), generation = 0;
-  if (++generation == 0) std::fill(stamp.begin(), stamp.end(), 0), generation = 1;
+  if (stamp.size() < m.standing || counted.size() < m.structures) {
+    stamp.assign(m.standing, 0), counted.assign(m.structures, 0), generation = 0;
+  }
+  if (++generation == 0) {
+    std::fill(stamp.begin(), stamp.end(), 0), std::fill(counted.begin(), counted.end(), 0);
+    generation = 1;
+  }
   const auto seen = [&](int b) { return stamp[static_cast<std::size_t>(b)] == generation; };
   int found = 0;
+  const auto count_structure_of = [&](int b) {
+    const auto s = static_cast<std::size_t>(m.structure_of[static_cast<std::size_t>(b)]);
+    if (counted[s] == generation) return;
+    counted[s] = generation;
+    ++found;
+  };
   for (int j = m.by(qy0); j <= m.by(qy1); ++j) {
     for (int i = m.bx(qx0); i <= m.bx(qx1); ++i) {
       const std::size_t cell = static_cast<std::size_t>(j * m.nx + i);
@@ -169,7 +195,7 @@ int ContactPointIndex::count(double x, double y, double r, ContactMethod method)
                                      : within(p, seg.seg, r2) != CGAL::LARGER;
             }
           }
-          found += hit;
+          if (hit) count_structure_of(b);
         }
       } else {
         for (int c : m.corner_buckets[cell]) {
@@ -177,7 +203,7 @@ int ContactPointIndex::count(double x, double y, double r, ContactMethod method)
           if (seen(corner.building)) continue;
           if (within(p, corner.p, r2) != CGAL::LARGER) {
             stamp[static_cast<std::size_t>(corner.building)] = generation;
-            ++found;
+            count_structure_of(corner.building);
           }
         }
       }

@@ -186,7 +186,39 @@ bool is_polygonal(OGRwkbGeometryType type) {
          t == wkbGeometryCollection;
 }
 
-Extracted extract_footprints(const OGRGeometry& geometry) {
+namespace {
+
+// Whether every patch is horizontal (a planar footprint set, e.g. a multi-part LoD1 footprint
+// with its ground elevation as Z).
+bool all_horizontal(const std::vector<const OGRPolygon*>& patches) {
+  for (const auto* p : patches) {
+    OGREnvelope3D e;
+    p->getEnvelope(&e);
+    if (e.MaxZ - e.MinZ > 0.01) return false;
+  }
+  return true;
+}
+
+// Whether a solid is one prism: every face vertical, or horizontal at its lowest or highest
+// level (an LoD1 block).
+bool is_prism(const std::vector<const OGRPolygon*>& patches, double min_z, double max_z) {
+  for (const auto* p : patches) {
+    OGREnvelope3D e;
+    p->getEnvelope(&e);
+    const bool horizontal = e.MaxZ - e.MinZ < 0.01;
+    if (horizontal && (std::abs(e.MinZ - min_z) < 0.05 || std::abs(e.MaxZ - max_z) < 0.05))
+      continue;
+    auto flat = own(p->clone());
+    flat->flattenTo2D();
+    if (!horizontal && flat->toPolygon()->get_Area() < 1e-4) continue;  // a wall
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Extracted extract_footprints(const OGRGeometry& geometry, const ExtractOptions& options) {
   Extracted out;
   OGREnvelope3D env;
   geometry.getEnvelope(&env);
@@ -196,16 +228,42 @@ Extracted extract_footprints(const OGRGeometry& geometry) {
 
   GeomPtr flat = own(nullptr);
   const auto type = wkbFlatten(geometry.getGeometryType());
-  const bool planar = type == wkbPolygon || type == wkbMultiPolygon || type == wkbCurvePolygon;
+  std::vector<const OGRPolygon*> patches;
+  collect_patches(geometry, patches);
+  bool planar = type == wkbPolygon || type == wkbCurvePolygon ||
+                (type == wkbMultiPolygon && (!out.has_z || all_horizontal(patches)));
+  if (!planar && out.has_z && !is_prism(patches, env.MinZ, env.MaxZ)) {
+    const Decomposition d = decompose_solid(patches, options.solid_step_m, options.solid_dz_m);
+    out.columns = d.columns;
+    out.odd_columns = d.odd_columns;
+    for (const auto* patch : patches) {
+      const OGRLinearRing* ring = patch->getExteriorRing();
+      if (!ring || ring->getNumPoints() < 4) continue;
+      std::vector<std::array<double, 3>> face;
+      for (int k = 0; k + 1 < ring->getNumPoints(); ++k)
+        face.push_back({ring->getX(k), ring->getY(k), ring->getZ(k)});
+      out.faces.push_back(std::move(face));
+    }
+    if (out.columns.empty())
+      out.rejection = "3D solid with no closed volume (column decomposition)";
+    return out;
+  }
+  out.planar = planar;
+  if (planar && out.has_z) {
+    for (const auto* patch : patches) {
+      const OGRLinearRing* ring = patch->getExteriorRing();
+      if (!ring) continue;
+      for (int k = 0; k + 1 < ring->getNumPoints(); ++k)
+        out.ground_vertices.push_back({ring->getX(k), ring->getY(k), ring->getZ(k)});
+    }
+  }
   if (planar) {
     flat = own(geometry.clone());
     if (type == wkbCurvePolygon) flat = own(OGRGeometryFactory::forceToPolygon(flat.release()));
     flat->flattenTo2D();
   } else {
-    // A solid: union the lowest horizontal faces (the ground face); failing that, every face
-    // that is not vertical (non-zero projected area).
-    std::vector<const OGRPolygon*> patches;
-    collect_patches(geometry, patches);
+    // A prism solid: union the lowest horizontal faces (the ground face); failing that, every
+    // face that is not vertical (non-zero projected area).
     OGRMultiPolygon ground, any;
     for (const auto* p : patches) {
       OGREnvelope3D e;

@@ -15,6 +15,7 @@
 #include "canyon/city/height_text.hpp"
 #include "canyon/core/error.hpp"
 #include "footprint.hpp"
+#include "solid_columns.hpp"
 
 namespace canyon::city {
 namespace {
@@ -98,6 +99,9 @@ struct LayerContext {
   int height_field = -1;
   int levels_field = -1;
   int id_field = -1;
+  // Raised-structure hints (CityGML/PLATEAU class, OSM tags).
+  int type_field = -1, bridge_field = -1, man_made_field = -1, min_height_field = -1,
+      min_level_field = -1, layer_field = -1;
 };
 
 // Chooses the model CRS from the first layer's extent when none is given.
@@ -165,6 +169,12 @@ LayerContext layer_context(OGRLayer& layer, const std::string& file, const LoadO
                      "layer '" + lname + "' has no attribute '" + options.height_attribute + "'");
   }
   ctx.levels_field = defn->GetFieldIndex("building:levels");
+  ctx.type_field = find_field(defn, {"type", "class_name", "gml_class"});
+  ctx.bridge_field = defn->GetFieldIndex("bridge");
+  ctx.man_made_field = defn->GetFieldIndex("man_made");
+  ctx.min_height_field = find_field(defn, {"min_height", "building:min_height"});
+  ctx.min_level_field = defn->GetFieldIndex("building:min_level");
+  ctx.layer_field = defn->GetFieldIndex("layer");
   ctx.id_field = options.id_attribute.empty() ? find_field(defn, {"id", "@id", "gml_id", "osm_id"})
                                               : defn->GetFieldIndex(options.id_attribute.c_str());
   const bool layer_3d = OGR_GT_HasZ(layer.GetGeomType()) != 0;
@@ -184,7 +194,8 @@ LayerContext layer_context(OGRLayer& layer, const std::string& file, const LoadO
 std::optional<double> feature_top(OGRFeature& feature, const LayerContext& ctx,
                                   const detail::Extracted& ex, double base) {
   const LoadOptions& options = ctx.options;
-  const bool z_range = ex.has_z && ex.max_z - ex.min_z > 0.5;
+  // A solid's Z range is its height; a footprint's is the slope of the ground under it.
+  const bool z_range = ex.has_z && !ex.planar && ex.max_z - ex.min_z > 0.5;
   const auto from_attribute = [&]() -> std::optional<double> {
     if (auto h = field_height(feature, ctx.height_field)) return base + *h;
     if (options.levels_fallback || options.height_source == HeightSource::Levels) {
@@ -226,7 +237,12 @@ class Loader {
 
   CityModel finish() {
     model_.crs = *target_;
-    model_.ground_elevation_m = any_base_from_z_ ? lowest_z_base_ : 0.0;
+    model_.solids = std::make_shared<const std::vector<SolidFaces>>(std::move(solids_));
+    model_.terrain = std::make_shared<const Terrain>(make_terrain());
+    settle_on_terrain();
+    model_.ground_elevation_m = model_.terrain->source() == GroundSource::Flat
+                                    ? (any_base_from_z_ ? lowest_z_base_ : model_.terrain->min())
+                                    : model_.terrain->min();
     model_.report.buildings = model_.buildings.size();
     return std::move(model_);
   }
@@ -283,11 +299,19 @@ class Loader {
       ++report.non_polygon_ignored;
       return;
     }
+    // OSM's layer < 0: underground (a car park below a plaza), not an obstacle above ground.
+    if (ctx.layer_field >= 0 && feature.IsFieldSetAndNotNull(ctx.layer_field) &&
+        feature.GetFieldAsInteger(ctx.layer_field) < 0) {
+      return drop(report.underground_skipped, ctx, fid, id, "underground (layer < 0)");
+    }
     std::unique_ptr<OGRGeometry> g(geom->clone());
     if (g->transform(&ct) != OGRERR_NONE)
       return drop(report.invalid_skipped, ctx, fid, id, "cannot be reprojected");
-    detail::Extracted ex = detail::extract_footprints(*g);
+    detail::Extracted ex =
+        detail::extract_footprints(*g, {options_.solid_step_m, options_.solid_dz_m});
     if (!ex.rejection.empty()) return drop(report.invalid_skipped, ctx, fid, id, ex.rejection);
+    const std::string structure = structure_of(feature, ctx);
+    if (!ex.columns.empty()) return add_solid(std::move(ex), ctx, fid, id, structure);
     const double base = ex.has_z ? ex.min_z : 0.0;
     const std::optional<double> top = feature_top(feature, ctx, ex, base);
     if (!top || *top <= base)
@@ -305,6 +329,7 @@ class Loader {
     }
     // Unique ids: a repeated id with another geometry gets its layer:fid appended.
     if (id_uses_[id]++ > 0) id += "@" + ctx.layer + ":" + std::to_string(fid);
+    const std::optional<double> min_height = min_height_of(feature, ctx);
     for (std::size_t k = 0; k < ex.parts.size(); ++k) {
       Building b;
       b.id = ex.parts.size() == 1 ? id : id + "#" + std::to_string(k + 1);
@@ -314,13 +339,150 @@ class Loader {
       b.footprint = std::move(ex.parts[k]);
       b.base_m = base;
       b.top_m = *top;
+      b.structure = structure;
       model_.buildings.push_back(std::move(b));
+      Origin o{ex.has_z, false, min_height};
+      if (!ex.ground_vertices.empty()) {  // the feature's own outline Z, with its first part
+        o.ground_from_outline = true;
+        o.ground_first = ground_vertices_.size();
+        if (k == 0) {
+          for (const auto& v : ex.ground_vertices) ground_vertices_.push_back({v[0], v[1], v[2]});
+          o.ground_count = ex.ground_vertices.size();
+        }
+      }
+      origin_.push_back(o);
+    }
+  }
+
+  // "bridge" from a CityGML/PLATEAU class (brid:Bridge) or OSM's bridge=* / man_made=bridge.
+  static std::string structure_of(OGRFeature& f, const LayerContext& ctx) {
+    const auto text = [&](int i) {
+      return i >= 0 && f.IsFieldSetAndNotNull(i) ? std::string(f.GetFieldAsString(i)) : "";
+    };
+    const std::string type = text(ctx.type_field), bridge = text(ctx.bridge_field);
+    const bool is_bridge =
+        type.find("Bridge") != std::string::npos || type.find("brid:") != std::string::npos ||
+        (!bridge.empty() && bridge != "no") || text(ctx.man_made_field) == "bridge";
+    return is_bridge ? "bridge" : "building";
+  }
+
+  // OSM's min_height (m) or building:min_level (storeys): the part starts that high.
+  std::optional<double> min_height_of(OGRFeature& f, const LayerContext& ctx) const {
+    if (auto h = field_height(f, ctx.min_height_field)) return h;
+    if (auto l = field_height(f, ctx.min_level_field)) return *l * options_.storey_height_m;
+    return std::nullopt;
+  }
+
+  // The columns of a decomposed LoD2 solid: one part each, with its own z-interval.
+  void add_solid(detail::Extracted ex, const LayerContext& ctx, long fid, std::string id,
+                 const std::string& structure) {
+    LoadReport& report = model_.report;
+    std::vector<Footprint> parts;
+    for (const auto& c : ex.columns) parts.push_back(c.footprint);
+    if (!seen_keys_.insert(footprint_key(id, parts) + "|solid").second) {
+      ++report.duplicates_dropped;
+      report.dropped.push_back({ctx.file, ctx.layer, fid, id, "duplicate (same id and geometry)"});
+      return;
+    }
+    if (ex.odd_columns) {
+      report.repaired.push_back(
+          {ctx.file, ctx.layer, fid, id,
+           std::to_string(ex.odd_columns) +
+               " columns of an unclosed surface closed (crossings paired from "
+               "the top, the lowest one a 1 m slab)"});
+    }
+    if (id_uses_[id]++ > 0) id += "@" + ctx.layer + ":" + std::to_string(fid);
+    const int solid = static_cast<int>(solids_.size());
+    solids_.push_back({id, std::move(ex.faces)});
+    for (std::size_t k = 0; k < ex.columns.size(); ++k) {
+      Building b;
+      b.id = id + "#c" + std::to_string(k + 1);
+      b.layer = ctx.layer;
+      b.file = ctx.file;
+      b.feature = fid;
+      b.footprint = std::move(ex.columns[k].footprint);
+      b.base_m = ex.columns[k].z_lo;
+      b.top_m = ex.columns[k].z_hi;
+      b.structure = structure;
+      b.solid = solid;
+      b.open_surface = ex.columns[k].open_surface;
+      model_.buildings.push_back(std::move(b));
+      origin_.push_back({true, true, std::nullopt});
+    }
+    report.solid_columns += ex.columns.size();
+    any_base_from_z_ = true;
+    lowest_z_base_ = std::min(lowest_z_base_, ex.min_z);
+  }
+
+  // What the loader knows of each building beyond the Building itself.
+  struct Origin {
+    bool base_from_z = false;          // its base is the source's Z (else 0)
+    bool solid_part = false;           // a column of a decomposed LoD2 solid
+    std::optional<double> min_height;  // OSM min_height / building:min_level
+    // Its outline's vertices with their own Z in ground_vertices_ (a 3D footprint on a slope).
+    bool ground_from_outline = false;
+    std::size_t ground_first = 0, ground_count = 0;
+  };
+
+  Terrain make_terrain() const {
+    const auto e = model_.extent();
+    const double margin = 50;
+    if (!options_.terrain.dem.empty()) {
+      return Terrain::from_dem(options_.terrain, *target_, e.min_x - margin, e.min_y - margin,
+                               e.max_x + margin, e.max_y + margin);
+    }
+    // The bases of what stands on the ground (not bridges, not solid parts) are ground points.
+    std::vector<GroundPoint> points;
+    for (std::size_t k = 0; k < model_.buildings.size(); ++k) {
+      const Building& b = model_.buildings[k];
+      const Origin& o = origin_[k];
+      if (!o.base_from_z || o.solid_part || b.structure != "building" || o.min_height) continue;
+      if (o.ground_from_outline) {
+        points.insert(
+            points.end(), ground_vertices_.begin() + static_cast<long>(o.ground_first),
+            ground_vertices_.begin() + static_cast<long>(o.ground_first + o.ground_count));
+        continue;
+      }
+      for (const auto& p : b.footprint.outer) points.push_back({p.x, p.y, b.base_m});
+    }
+    if (points.size() < 3) return Terrain::flat(any_base_from_z_ ? lowest_z_base_ : 0.0);
+    const double span = std::max(e.max_x - e.min_x, e.max_y - e.min_y) + 2 * margin;
+    return Terrain::from_points(points, e.min_x - margin, e.min_y - margin, e.max_x + margin,
+                                e.max_y + margin, std::max(2.0, span / 2000));
+  }
+
+  // Buildings reach down to the lowest ground under them; raised structures (a base clearly
+  // above the ground, or a source's min_height) keep their base. Heights of sources without
+  // base elevations are above the ground.
+  void settle_on_terrain() {
+    const Terrain& t = *model_.terrain;
+    for (std::size_t k = 0; k < model_.buildings.size(); ++k) {
+      Building& b = model_.buildings[k];
+      const Origin& o = origin_[k];
+      const auto [g_lo, g_hi] = t.range_over(b.footprint);
+      b.ground_m = g_lo;
+      if (!o.base_from_z) {
+        const double height = b.top_m - b.base_m;  // the source's height above the ground
+        // A min_height below the threshold (a low passage) or above the top (a tagging error)
+        // leaves the part standing.
+        const double lift = o.min_height.value_or(0.0);
+        b.raised = lift > options_.raised_threshold_m && lift < height;
+        b.base_m = g_lo + (b.raised ? lift : 0.0);
+        b.top_m = g_lo + height;
+      } else {
+        b.raised = b.base_m > g_hi + options_.raised_threshold_m;
+        if (!b.raised) b.base_m = std::min(b.base_m, g_lo);
+      }
+      ++(b.raised ? model_.report.raised : model_.report.standing);
     }
   }
 
   const LoadOptions& options_;
   std::optional<geo::Crs> target_;
   CityModel model_;
+  std::vector<Origin> origin_;  // one per building
+  std::vector<GroundPoint> ground_vertices_;
+  std::vector<SolidFaces> solids_;
   std::set<std::string> seen_keys_;
   std::map<std::string, int> id_uses_;
   bool any_base_from_z_ = false;

@@ -9,6 +9,7 @@
 #include "face_shadow.hpp"
 #include "hot_path.hpp"
 #include "shadow_raster.hpp"
+#include "shadow_reach.hpp"
 #include "wall_image.hpp"
 
 namespace canyon::raytrace::detail {
@@ -99,9 +100,11 @@ class SatelliteTracer {
       int image, ty, tx0, tx1;  // tiles tx0..tx1 of tile row ty
     };
     std::vector<Range> ranges;
+    const ShadowReach reach(grid_, sat_, scene_.max_top());
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
       const Wall& w = walls[wi];
       if (w.top < grid_.z) continue;
+      if (!reach.may_reach(w.a, w.b, w.top, 0)) continue;
       Image im;
       im.w = make_image(w, static_cast<int>(wi), sat_);
       if (!(im.w.ds > 0)) continue;  // satellite behind (or in) the wall's plane

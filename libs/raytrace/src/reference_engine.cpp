@@ -3,7 +3,13 @@
 // footprint with holes) into a CGAL AABB tree with exact predicates (EPICK). Reflection
 // candidates are every wall whose face comes within reach of the receiver; the mirror point and
 // the reflection point are CGAL constructions, independent of the fast engine's arithmetic.
-// This is the only translation unit that includes CGAL (compile time on 2 cores).
+// Columns of decomposed LoD2 solids (CityModel::solids) block as the solid's original faces
+// (each face triangulated in its own plane by a constrained Delaunay triangulation), so that
+// comparing the engines measures the decomposition; their walls stay the reflectors.
+// The terrain that may occlude (terrain_occluders.hpp) is the terrain grid itself, two
+// triangles per grid cell through its nodes, blocking but not reflecting.
+// This is the only translation unit of libs/raytrace that includes CGAL (compile time on 2
+// cores).
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -13,6 +19,7 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <list>
 #include <optional>
@@ -77,8 +84,24 @@ class ReferenceEngine final : public Engine {
  public:
   explicit ReferenceEngine(const Scene& scene) : scene_(scene) {
     const double ground = scene.model().ground_elevation_m;
-    for (std::size_t p = 0; p < scene.prisms().size(); ++p) {
+    const auto& buildings = scene.model().buildings;
+    const auto& solids = *scene.model().solids;
+    // Whether prism p is a column of a solid whose faces are traced instead.
+    const auto column = [&](int p) {
+      const int s =
+          buildings[static_cast<std::size_t>(scene.prisms()[static_cast<std::size_t>(p)].building)]
+              .solid;
+      return s >= 0 && static_cast<std::size_t>(s) < solids.size();
+    };
+    std::vector<char> solid_added(solids.size(), 0);
+    for (std::size_t p = 0; p < static_cast<std::size_t>(scene.building_prisms()); ++p) {
       const Prism& pr = scene.prisms()[p];
+      if (column(static_cast<int>(p))) {
+        const auto s =
+            static_cast<std::size_t>(buildings[static_cast<std::size_t>(pr.building)].solid);
+        if (!solid_added[s]) add_solid(solids[s], static_cast<int>(p));
+        solid_added[s] = 1;
+      }
       Cdt cdt;
       for (const auto& ring : pr.rings) {
         for (std::size_t k = 0; k < ring.size(); ++k) {
@@ -95,6 +118,7 @@ class ReferenceEngine final : public Engine {
         rings.push_back(std::move(poly));
       }
       footprints_.push_back(std::move(rings));
+      if (column(static_cast<int>(p))) continue;
       for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
         if (!f->info().inside()) continue;
         auto lift = [&](int i, double z) {
@@ -111,12 +135,15 @@ class ReferenceEngine final : public Engine {
       const Wall& wall = scene.walls()[w];
       const Point3 a0(wall.a.x(), wall.a.y(), wall.base), b0(wall.b.x(), wall.b.y(), wall.base);
       const Point3 a1(wall.a.x(), wall.a.y(), wall.top), b1(wall.b.x(), wall.b.y(), wall.top);
-      wall_first_triangle_.push_back(triangles_.size());
-      add(Triangle3(a0, b0, b1), wall.prism);
-      add(Triangle3(a0, b1, a1), wall.prism);
+      wall_triangles_.push_back({Triangle3(a0, b0, b1), Triangle3(a0, b1, a1)});
+      if (!column(wall.prism)) {
+        add(Triangle3(a0, b0, b1), wall.prism);
+        add(Triangle3(a0, b1, a1), wall.prism);
+      }
       // Oriented so that the positive side is the outward side: normal = (b-a) x up.
       wall_planes_.emplace_back(a0, b0, a1);
     }
+    add_terrain(scene.terrain());
     tree_.insert(triangles_.begin(), triangles_.end());
     tree_.build();
     tree_.accelerate_distance_queries();
@@ -165,7 +192,7 @@ class ReferenceEngine final : public Engine {
       const Segment3 path(r, mirrored);
       std::optional<Point3> p;
       for (std::size_t t = 0; t < 2 && !p; ++t) {
-        const auto& tri = triangles_[wall_first_triangle_[w] + t];
+        const auto& tri = wall_triangles_[w][t];
         if (auto x = CGAL::intersection(path, tri)) {
           if (const Point3* q = boost::get<Point3>(&*x)) p = *q;
         }
@@ -184,7 +211,7 @@ class ReferenceEngine final : public Engine {
       out.reflection = Reflection{f.wall, Vec3(f.p.x(), f.p.y(), f.p.z()), f.extra};
       break;
     }
-    const bool direct = out.blocked_by < 0;
+    const bool direct = out.blocked_by == -1;
     out.cls = direct ? (out.reflection ? SignalClass::MULTIPATH : SignalClass::LOS)
                      : (out.reflection ? SignalClass::NLOS : SignalClass::BLOCKED);
     return out;
@@ -195,6 +222,75 @@ class ReferenceEngine final : public Engine {
     if (t.is_degenerate()) return;
     triangles_.push_back(t);
     prism_of_.push_back(prism);
+  }
+
+  // A solid's faces, each triangulated in its plane (projected along its normal's largest
+  // component, constrained Delaunay on the outline, triangles inside it lifted back onto the
+  // plane), blocking as `prism` (one of its columns).
+  void add_solid(const city::SolidFaces& solid, int prism) {
+    for (const auto& face : solid.faces) {
+      if (face.size() < 3) continue;
+      // Newell's normal.
+      double n[3] = {0, 0, 0};
+      for (std::size_t k = 0; k < face.size(); ++k) {
+        const auto& a = face[k];
+        const auto& b = face[(k + 1) % face.size()];
+        n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+        n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+        n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+      }
+      const int drop = std::abs(n[0]) > std::abs(n[1]) ? (std::abs(n[0]) > std::abs(n[2]) ? 0 : 2)
+                                                       : (std::abs(n[1]) > std::abs(n[2]) ? 1 : 2);
+      if (std::abs(n[drop]) < 1e-12) continue;  // degenerate
+      const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+      const double d = n[0] * face[0][0] + n[1] * face[0][1] + n[2] * face[0][2];
+      const auto lift = [&](const K::Point_2& q) {
+        double p3[3];
+        p3[u] = q.x(), p3[v] = q.y();
+        p3[drop] = (d - n[u] * p3[u] - n[v] * p3[v]) / n[drop];
+        return Point3(p3[0], p3[1], p3[2]);
+      };
+      if (face.size() == 3) {
+        add(Triangle3(Point3(face[0][0], face[0][1], face[0][2]),
+                      Point3(face[1][0], face[1][1], face[1][2]),
+                      Point3(face[2][0], face[2][1], face[2][2])),
+            prism);
+        continue;
+      }
+      Cdt cdt;
+      for (std::size_t k = 0; k < face.size(); ++k) {
+        const auto& a = face[k];
+        const auto& b = face[(k + 1) % face.size()];
+        const K::Point_2 pa(a[u], a[v]), pb(b[u], b[v]);
+        if (pa != pb) cdt.insert_constraint(pa, pb);
+      }
+      mark_domains(cdt);
+      for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+        if (!f->info().inside()) continue;
+        add(Triangle3(lift(f->vertex(0)->point()), lift(f->vertex(1)->point()),
+                      lift(f->vertex(2)->point())),
+            prism);
+      }
+    }
+  }
+
+  // Each terrain grid cell that may rise above a receiver's line of sight: two triangles.
+  void add_terrain(const TerrainOccluders& occluders) {
+    if (occluders.empty()) return;
+    const city::Terrain& t = *occluders.terrain();
+    const double step = t.step();
+    for (int j = 0; j + 1 < t.ny(); ++j) {
+      for (int i = 0; i + 1 < t.nx(); ++i) {
+        const double z00 = t.node(i, j), z10 = t.node(i + 1, j), z01 = t.node(i, j + 1),
+                     z11 = t.node(i + 1, j + 1);
+        if (!occluders.may_block(i, j, std::max({z00, z10, z01, z11}))) continue;
+        const double x = t.grid_x0() + i * step, y = t.grid_y0() + j * step;
+        const Point3 p00(x, y, z00), p10(x + step, y, z10), p01(x, y + step, z01),
+            p11(x + step, y + step, z11);
+        add(Triangle3(p00, p10, p11), TraceResult::kTerrain);
+        add(Triangle3(p00, p11, p01), TraceResult::kTerrain);
+      }
+    }
   }
 
   // The leg stops 1 mm short of the reflection point (same convention as the fast engine).
@@ -209,7 +305,7 @@ class ReferenceEngine final : public Engine {
   // Closed prism membership with CGAL's exact bounded-side predicate on each ring.
   bool inside(const Point3& r) const {
     const K::Point_2 q(r.x(), r.y());
-    for (std::size_t p = 0; p < footprints_.size(); ++p) {
+    for (std::size_t p = 0; p < footprints_.size(); ++p) {  // the buildings' prisms
       const Prism& pr = scene_.prisms()[p];
       if (r.z() < pr.base || r.z() > pr.top) continue;
       if (r.x() < pr.min.x() || r.x() > pr.max.x() || r.y() < pr.min.y() || r.y() > pr.max.y())
@@ -228,7 +324,7 @@ class ReferenceEngine final : public Engine {
   const Scene& scene_;
   std::vector<Triangle3> triangles_;
   std::vector<int> prism_of_;
-  std::vector<std::size_t> wall_first_triangle_;
+  std::vector<std::array<Triangle3, 2>> wall_triangles_;  // per wall, for the reflection point
   std::vector<Plane3> wall_planes_;
   std::vector<std::vector<Polygon2>> footprints_;  // per prism: outer ring, then holes
   Tree tree_;

@@ -28,7 +28,10 @@ std::atomic<std::uint64_t> next_scene_id{1};
 }  // namespace
 
 Scene::Scene(const city::CityModel& model, double index_cell_m)
-    : model_(&model), id_(next_scene_id++), cell_(index_cell_m) {
+    : Scene(model, SceneOptions{index_cell_m, {}}) {}
+
+Scene::Scene(const city::CityModel& model, const SceneOptions& options)
+    : model_(&model), id_(next_scene_id++), cell_(options.index_cell_m) {
   for (std::size_t i = 0; i < model.buildings.size(); ++i) {
     const auto& b = model.buildings[i];
     Prism p;
@@ -65,6 +68,31 @@ Scene::Scene(const city::CityModel& model, double index_cell_m)
         w.top = p.top;
         walls_.push_back(w);
       }
+    }
+    max_top_ = std::max(max_top_, p.top);
+    prisms_.push_back(std::move(p));
+  }
+  building_prisms_ = static_cast<int>(prisms_.size());
+  if (model.terrain) terrain_ = TerrainOccluders(*model.terrain, options.terrain);
+  for (const auto& blk : terrain_.blocks()) {
+    Prism p;
+    p.rings.push_back(
+        {Vec2(blk.x0, blk.y0), Vec2(blk.x1, blk.y0), Vec2(blk.x1, blk.y1), Vec2(blk.x0, blk.y1)});
+    p.base = terrain_.base();
+    p.top = blk.top;
+    p.min = Vec2(blk.x0, blk.y0);
+    p.max = Vec2(blk.x1, blk.y1);
+    for (int k = 0; k < 4; ++k) {
+      Wall w;
+      w.prism = static_cast<int>(prisms_.size());
+      w.edge = k;
+      w.a = p.rings[0][static_cast<std::size_t>(k)];
+      w.b = p.rings[0][static_cast<std::size_t>((k + 1) % 4)];
+      const Vec2 t = (w.b - w.a).normalized();
+      w.normal = Vec2(t.y(), -t.x());
+      w.base = p.base;
+      w.top = p.top;
+      terrain_walls_.push_back(w);
     }
     max_top_ = std::max(max_top_, p.top);
     prisms_.push_back(std::move(p));

@@ -103,11 +103,14 @@ const Table<SlotRecord>& slots_table() {
 }
 
 const Table<HeightDef>& heights_table() {
-  static const Table<HeightDef> t{"heights",
-                                  {int_column("idx", "INTEGER PRIMARY KEY", &HeightDef::idx),
-                                   real_column("height_m", kReal, &HeightDef::height_m),
-                                   text_column("label", "TEXT NOT NULL UNIQUE", &HeightDef::label)},
-                                  ""};
+  static const Table<HeightDef> t{
+      "heights",
+      {int_column("idx", "INTEGER PRIMARY KEY", &HeightDef::idx),
+       real_column("height_m", kReal, &HeightDef::height_m),
+       text_column("label", "TEXT NOT NULL UNIQUE", &HeightDef::label),
+       sql::opt_text_column("reference", "TEXT", &HeightDef::reference),
+       sql::opt_real_column("elevation_m", "REAL", &HeightDef::elevation_m)},
+      ""};
   return t;
 }
 

@@ -277,7 +277,8 @@ void StoreIndex::define_heights(const std::vector<HeightDef>& heights) {
     bool same = have.size() == heights.size();
     for (std::size_t i = 0; same && i < have.size(); ++i)
       same = have[i].idx == heights[i].idx && have[i].height_m == heights[i].height_m &&
-             have[i].label == heights[i].label;
+             have[i].label == heights[i].label &&
+             have[i].reference.value_or("ground") == heights[i].reference.value_or("ground");
     if (!same) {
       throw std::invalid_argument(impl_->db.path() + ": the store's height layers are " +
                                   text(have) + ", the job's " + text(heights) +

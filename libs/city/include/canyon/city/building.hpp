@@ -20,14 +20,27 @@ struct Footprint {
   std::vector<Ring> holes;
 };
 
+// Whether (x, y) is inside the ring (even-odd crossing rule; a point on an edge may go either
+// way) and inside the footprint (its outer ring, none of its holes).
+bool ring_contains(const Ring& ring, double x, double y);
+bool footprint_contains(const Footprint& footprint, double x, double y);
+
 struct Building {
   std::string id;     // feature id from the source (attribute or FID), unique per model
   std::string layer;  // source layer name
   std::string file;   // source file
   long feature = -1;  // OGR feature id in its layer
   Footprint footprint;
-  double base_m = 0;  // elevation of the bottom face
-  double top_m = 0;   // elevation of the flat roof
+  double base_m = 0;    // elevation of the bottom face
+  double top_m = 0;     // elevation of the flat roof
+  double ground_m = 0;  // lowest ground under the footprint (the terrain's)
+  bool raised = false;  // a deck, bridge or overhang: its base is above the ground, signals
+                        // and drones pass under it; otherwise it stands on the ground
+  std::string structure = "building";  // building | bridge (from the source's class)
+  int solid = -1;  // a column of CityModel::solids[solid] (a decomposed LoD2 solid), or -1
+  // ... from a surface that bounds no closed volume there (an unclosed deck, a free-standing
+  // vertical face): its extent is the decomposition's closing rule, not the source's volume.
+  bool open_surface = false;
 };
 
 }  // namespace canyon::city

@@ -2,7 +2,8 @@
 // Contact points (the paper's Algorithm 1): for a cell at layer elevation z with positioning
 // error radius r, the number of buildings standing at that elevation (base <= z < top) whose
 // walls come within r of the cell. A drone flying there with a fix off by up to r could touch
-// each of them.
+// each of them. A building is a source feature: the parts of one (the polygons of a
+// multi-polygon, the columns of a decomposed LoD2 solid) count once.
 //
 // Exact method: the distance from the cell to each building's footprint boundary (outer ring and
 // holes), compared with r by CGAL's filtered exact predicate (no rounding in the comparison).
@@ -32,7 +33,7 @@ class ContactPointIndex {
   // Buildings within distance r (closed) of (x, y) by `method`. r < 0 gives 0.
   int count(double x, double y, double r, ContactMethod method) const;
 
-  std::size_t buildings() const;  // buildings standing at z
+  std::size_t buildings() const;  // building parts standing at z
 
  private:
   struct Impl;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "canyon/city/city_model.hpp"
+#include "canyon/raytrace/terrain_occluders.hpp"
 
 namespace canyon::raytrace {
 
@@ -18,7 +19,7 @@ using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 
 struct Prism {
-  int building = -1;                     // index into CityModel::buildings
+  int building = -1;                     // index into CityModel::buildings; -1: terrain
   std::vector<std::vector<Vec2>> rings;  // [0] outer (CCW), then holes (CW)
   double base = 0, top = 0;
   Vec2 min{0, 0}, max{0, 0};  // 2D bounding box
@@ -45,21 +46,40 @@ struct Reflection {
 
 struct TraceResult {
   SignalClass cls = SignalClass::LOS;
-  int blocked_by = -1;  // prism blocking the direct path (one of them), -1 if visible
+  // Prism blocking the direct path (one of them; Scene::prisms()), -1 if visible, kTerrain
+  // when the reference engine's terrain triangles block it.
+  int blocked_by = -1;
+  static constexpr int kTerrain = -2;
   std::optional<Reflection> reflection;  // the shortest valid single-bounce path
   bool receiver_inside = false;          // receiver inside a building: nothing is traced
+};
+
+struct SceneOptions {
+  double index_cell_m = 16.0;
+  // Terrain occluders (terrain_occluders.hpp): none unless the receivers' region is given.
+  TerrainOcclusion terrain;
 };
 
 class Scene {
  public:
   explicit Scene(const city::CityModel& model, double index_cell_m = 16.0);
+  // The buildings' prisms and walls, then the terrain's occluding blocks as prisms without
+  // walls (terrain does not reflect here: its reflections are diffuse and weak).
+  Scene(const city::CityModel& model, const SceneOptions& options);
 
   const city::CityModel& model() const { return *model_; }
   // Distinct for every scene constructed in the process (copies share it: same content).
   std::uint64_t id() const { return id_; }
   const std::vector<Prism>& prisms() const { return prisms_; }
+  // The buildings' walls (the reflectors).
   const std::vector<Wall>& walls() const { return walls_; }
+  // The terrain blocks' walls: they cast shadows but do not reflect.
+  const std::vector<Wall>& terrain_walls() const { return terrain_walls_; }
   double max_top() const { return max_top_; }
+  // The terrain that may occlude (empty without terrain or without TerrainOcclusion).
+  const TerrainOccluders& terrain() const { return terrain_; }
+  // Prisms [0, building_prisms()) are buildings; the rest terrain blocks.
+  int building_prisms() const { return building_prisms_; }
 
   // Prism containing the point (closed: on a wall or roof counts), or -1.
   int prism_containing(const Vec3& p) const;
@@ -95,8 +115,10 @@ class Scene {
   const city::CityModel* model_;
   std::uint64_t id_;
   std::vector<Prism> prisms_;
-  std::vector<Wall> walls_;
+  std::vector<Wall> walls_, terrain_walls_;
   double max_top_ = 0;
+  TerrainOccluders terrain_;
+  int building_prisms_ = 0;
   // Uniform grid over the prisms' extent.
   Vec2 grid_min_{0, 0};
   double cell_ = 16.0;

@@ -39,6 +39,12 @@ struct HeightDef {
   int idx = 0;
   double height_m = 0;
   std::string label;
+  // What height_m is above: "ground" (the local ground: the layer follows it), "geoid" or
+  // "ellipsoid" (a fixed altitude). Unset in stores from before terrain: the ground.
+  std::optional<std::string> reference;
+  // A fixed altitude's elevation in the vertical reference of the `ground_m` band (so a
+  // planner can climb from the real ground to it); unset for layers above the ground.
+  std::optional<double> elevation_m;
 };
 
 struct UnitKey {
