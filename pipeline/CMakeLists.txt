@@ -38,6 +38,14 @@ target_link_libraries(canyon_probe PUBLIC canyon::predict canyon::city canyon::g
                                           canyon::core)
 canyon_warnings(canyon_probe)
 
+# The validation stage: sites x epochs of the probe's prediction, compared with measurements.
+add_library(canyon_validate STATIC validate/sites_csv.cpp validate/rank_statistics.cpp
+                                    validate/validation.cpp)
+target_include_directories(canyon_validate PUBLIC validate)
+target_link_libraries(canyon_validate PUBLIC canyon_probe canyon::core
+                                      PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+canyon_warnings(canyon_validate)
+
 # The plan stage: manifests -> routes over a store's published slots.
 add_library(canyon_planner STATIC plan/planner_kind.cpp plan/slot_layers.cpp plan/manifest.cpp
                                    plan/route_planner.cpp plan/departure_window.cpp
@@ -74,12 +82,13 @@ add_executable(canyon
   cli/plan_command.cpp
   cli/sample_command.cpp
   cli/report_command.cpp
+  cli/validate_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp
   cli/stderr_reporter.cpp)
 target_include_directories(canyon PRIVATE cli)
-target_link_libraries(canyon PRIVATE canyon_report canyon_probe canyon_map canyon_planner
+target_link_libraries(canyon PRIVATE canyon_report canyon_validate canyon_probe canyon_map canyon_planner
                                      canyon_gis canyon_job canyon::plan OpenMP::OpenMP_CXX
                                      canyon::receiver canyon::raytrace canyon::city canyon::gnss
                                      canyon::geo canyon::core CLI11::CLI11

@@ -9,12 +9,17 @@ target_compile_definitions(canyon_test_support PUBLIC
 target_link_libraries(canyon_test_support PUBLIC GTest::gtest)
 
 function(canyon_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} canyon_test_support GTest::gtest_main)
   canyon_warnings(${name})
   # Labelled by executable: the asan preset runs a subset of executables (see CMakePresets.json).
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  # TIMEOUT: for executables with a long reference computation (the preset's default is 600 s).
+  if(ARG_TIMEOUT)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name} TIMEOUT ${ARG_TIMEOUT})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+  endif()
 endfunction()
 
 canyon_test(core_tests
@@ -41,7 +46,10 @@ canyon_test(raytrace_tests
           raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp
           raytrace/terrain_test.cpp raytrace/lod2_columns_test.cpp
           raytrace/banded_layer_test.cpp
-  DEPS canyon::raytrace canyon::city canyon::gnss)
+  DEPS canyon::raytrace canyon::city canyon::gnss
+  # The CGAL reference engine over 9.2 M pairs of the Manhattan layer takes ~6 min alone on 2
+  # cores, and runs beside other tests.
+  TIMEOUT 1500)
 # The shadow raster and the grid tracer's parts are internal to libs/raytrace: their tests read
 # the private headers.
 target_include_directories(raytrace_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/raytrace/src")
@@ -82,6 +90,13 @@ canyon_test(receiver_tests
   DEPS canyon::receiver)
 add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelope_cli_test.sh"
                                    "$<TARGET_FILE:canyon>")
+
+canyon_test(validate_tests
+  SOURCES validate/rank_statistics_test.cpp
+  DEPS canyon_validate)
+# The validation stage end to end: outputs, bad sites files.
+add_test(NAME cli.validate COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_cli_test.sh"
+                                   "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
 canyon_test(pipeline_tests
   SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp pipeline/plan_test.cpp

@@ -18,5 +18,6 @@ void register_gridbench(CLI::App& app, int& result);
 void register_plan(CLI::App& app, int& result);
 void register_sample(CLI::App& app, int& result);
 void register_report(CLI::App& app, int& result);
+void register_validate(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

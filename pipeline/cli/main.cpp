@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   canyon::cli::register_plan(app, result);
   canyon::cli::register_sample(app, result);
   canyon::cli::register_report(app, result);
+  canyon::cli::register_validate(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

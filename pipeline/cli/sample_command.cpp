@@ -93,12 +93,12 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
   return out;
 }
 
-// A point in an obstacle cell of the lowest layer (a surveyed point a metre inside a
-// footprint) moves to the centre of the nearest free cell within `snap_m`, as planner endpoints
-// do; returns the shift (0: not moved), and warns naming the point. Farther: kept where it is
-// (its rows say nodata, the mask row says obstacle), with a warning.
+// A point in an obstacle cell of a layer (a surveyed point a metre inside a footprint) is read
+// at the centre of the nearest free cell of that layer within `snap_m`, as planner endpoints
+// are moved; returns the shift (0: not moved), and warns naming the point. Farther: read where
+// it is (its rows say nodata, the mask row says obstacle), with a warning.
 double snap_point(const store::RasterSampler& mask, const store::GridDefinition& g, const Point& p,
-                  geo::XY& xy, double snap_m) {
+                  double height_m, geo::XY& xy, double snap_m) {
   const auto obstacle = [&](double x, double y) {
     const auto s = mask.at(x, y);
     return s.status != store::RasterSampler::Status::Value || (static_cast<int>(s.value) & 1) != 0;
@@ -122,16 +122,16 @@ double snap_point(const store::RasterSampler& mask, const store::GridDefinition&
   }
   if (best <= snap_m) {
     std::fprintf(stderr,
-                 "canyon sample: warning: point %s is in a building cell of the lowest layer: "
-                 "moved %.2f m to the nearest free cell\n",
-                 p.id.c_str(), best);
+                 "canyon sample: warning: point %s is in a building cell at %g m: read %.2f m "
+                 "away, at the nearest free cell\n",
+                 p.id.c_str(), height_m, best);
     xy = to;
     return best;
   }
   std::fprintf(stderr,
-               "canyon sample: warning: point %s is inside a building, no free cell within "
-               "--snap-m %.1f m: sampled where it is\n",
-               p.id.c_str(), snap_m);
+               "canyon sample: warning: point %s is inside a building at %g m, no free cell "
+               "within --snap-m %.1f m: sampled where it is\n",
+               p.id.c_str(), height_m, snap_m);
   return 0;
 }
 
@@ -178,30 +178,43 @@ int run_sample(const SampleFlags& f) {
   const geo::Crs store_crs = geo::Crs::from_user_input(index.grid().crs_wkt);
   const geo::CoordinateTransform to_store(input_crs, store_crs),
       to_wgs(store_crs, geo::Crs::wgs84());
-  std::vector<geo::XY> xy, lonlat;
-  std::vector<double> snapped(points.size(), 0.0);
-  // Obstacles from the lowest layer's mask of the first slot sampled (buildings do not move
-  // between slots).
-  std::unique_ptr<store::RasterSampler> lowest_mask;
-  if (f.snap_m > 0 && !slots.empty()) {
-    for (const auto& m : index.mosaics(slots.front().slot.id))
-      if (m.height == heights.front().idx && m.variable == "mask")
-        lowest_mask = std::make_unique<store::RasterSampler>(store.absolute(m.path));
-  }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Point& p = points[i];
-    xy.push_back(to_store.apply(input_crs.is_geographic() ? geo::XY{p.b, p.a} : geo::XY{p.a, p.b}));
+  std::vector<geo::XY> xy0, lonlat;
+  for (const auto& p : points) {
+    xy0.push_back(
+        to_store.apply(input_crs.is_geographic() ? geo::XY{p.b, p.a} : geo::XY{p.a, p.b}));
     // Rows keep the point's own coordinates (the key a user joins on); the values are read at
-    // the moved point, and JSON says by how much.
-    lonlat.push_back(to_wgs.apply(xy.back()));
-    if (lowest_mask) snapped[i] = snap_point(*lowest_mask, index.grid(), p, xy.back(), f.snap_m);
+    // the snapped point, and JSON says how far it is.
+    lonlat.push_back(to_wgs.apply(xy0.back()));
   }
+  // Where each point is read at each height: snapped out of that layer's obstacles (the first
+  // slot's mask: buildings do not move between slots), decided once per height.
+  struct Reading {
+    std::vector<geo::XY> xy;
+    std::vector<double> snapped_m;
+  };
+  std::map<int, Reading> reading;
+  const auto reading_at = [&](const store::HeightDef& h, const std::string& mask_path) {
+    auto [it, fresh] = reading.try_emplace(h.idx);
+    if (!fresh) return it->second;
+    it->second.xy = xy0;
+    it->second.snapped_m.assign(points.size(), 0.0);
+    if (f.snap_m > 0 && !mask_path.empty()) {
+      const store::RasterSampler mask(store.absolute(mask_path));
+      for (std::size_t i = 0; i < points.size(); ++i)
+        it->second.snapped_m[i] =
+            snap_point(mask, index.grid(), points[i], h.height_m, it->second.xy[i], f.snap_m);
+    }
+    return it->second;
+  };
   nlohmann::ordered_json json = nlohmann::ordered_json::array();
   if (f.format == "csv") std::printf("id,lat,lon,slot,height_m,variable,value,status\n");
   for (const auto& slot : slots) {
     std::map<std::pair<int, std::string>, std::string> mosaic;
     for (const auto& m : index.mosaics(slot.slot.id)) mosaic[{m.height, m.variable}] = m.path;
     for (const auto& h : chosen) {
+      const auto mask_it = mosaic.find({h.idx, "mask"});
+      const Reading& at = reading_at(h, mask_it == mosaic.end() ? "" : mask_it->second);
+      const std::vector<geo::XY>& xy = at.xy;
       for (const char* v :
            {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "ground_m", "mask"}) {
         const auto it = mosaic.find({h.idx, v});
@@ -230,7 +243,7 @@ int run_sample(const SampleFlags& f) {
                                           ? nlohmann::ordered_json(s.value)
                                           : nlohmann::ordered_json(nullptr)},
                             {"status", status},
-                            {"snapped_m", snapped[i]}});
+                            {"snapped_m", at.snapped_m[i]}});
           }
         }
       }
@@ -255,8 +268,8 @@ void register_sample(CLI::App& app, int& result) {
   c->add_option("--crs", f->crs, "CRS of CSV points (default EPSG:4326: lat,lon columns)");
   c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
   c->add_option("--snap-m", f->snap_m,
-                "A point in a building cell of the lowest layer at most this far [m] from a free "
-                "cell is sampled there (with a warning; snapped_m in JSON); 0 = where it is")
+                "A point in a building cell of a layer at most this far [m] from a free cell of "
+                "that layer is read there (with a warning; snapped_m in JSON); 0 = where it is")
       ->check(CLI::Range(0.0, 100.0));
   c->footer(
       "One row per point x slot x height x variable; status ok, nodata (no value: an "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 #include "canyon/city/snap.hpp"
@@ -29,12 +30,27 @@ std::string building_id(const city::CityModel& model, const raytrace::Scene& sce
 
 }  // namespace
 
-ProbeResult probe_point(const ProbeRequest& q) {
-  const city::CityModel model = city::load_city(q.buildings, q.load);
-  gnss::NavigationSet nav;
-  for (const auto& f : q.navigation) gnss::load_nav_file(nav, f, q.time);
-  nav.finalize();
+ProbeWorld load_probe_world(const ProbeRequest& q) {
+  ProbeWorld w;
+  w.model = city::load_city(q.buildings, q.load);
+  for (const auto& f : q.navigation) gnss::load_nav_file(w.nav, f, q.time);
+  w.nav.finalize();
+  return w;
+}
 
+struct ProbeSite::Parts {
+  std::unique_ptr<raytrace::SceneFrame> frame;
+  std::unique_ptr<raytrace::Scene> scene;
+  std::unique_ptr<raytrace::Engine> engine;
+  std::unique_ptr<city::ContactPointIndex> cp;
+};
+
+ProbeSite::ProbeSite() = default;
+ProbeSite::~ProbeSite() = default;
+ProbeSite::ProbeSite(ProbeSite&&) noexcept = default;
+
+ProbeSite prepare_site(const ProbeWorld& w, const ProbeRequest& q) {
+  const city::CityModel& model = w.model;
   // Scene z is elevation in the city model's vertical reference. Its ellipsoidal height: with
   // elevations in the sources (a DEM or base elevations, orthometric), z + N from the geoid;
   // with heights relative to the ground, the ground datum at --ground-height (default 0).
@@ -49,7 +65,8 @@ ProbeResult probe_point(const ProbeRequest& q) {
   }
   const double ground = model.terrain->at(xy.x, xy.y);
   double z = q.agl ? ground + q.at.height_m : q.at.height_m - z0;
-  ProbeResult out;
+  ProbeSite site;
+  ProbeResult& out = site.base;
   // Surveyed points and footprints both carry metre-level errors: a point just inside a wall is
   // moved out; a deeper one is refused naming the building.
   const city::SnapResult snap = city::snap_outside(model, xy.x, xy.y, z, q.snap_m);
@@ -70,37 +87,50 @@ ProbeResult probe_point(const ProbeRequest& q) {
     // A height above the ground stays above the ground where the point now is.
     if (q.agl) z = model.terrain->at(xy.x, xy.y) + q.at.height_m;
   }
-  const raytrace::SceneFrame frame(model.crs, xy.x, xy.y, z0);
+  site.parts_ = std::make_unique<ProbeSite::Parts>();
+  ProbeSite::Parts& parts = *site.parts_;
+  parts.frame = std::make_unique<raytrace::SceneFrame>(model.crs, xy.x, xy.y, z0);
   // Terrain occludes every satellite listed (down to the horizon: the probe lists them all).
   raytrace::SceneOptions scene_options;
   scene_options.terrain.receivers = std::array<double, 4>{xy.x, xy.y, xy.x, xy.y};
   scene_options.terrain.receiver_agl_m = std::max(0.0, z - model.terrain->at(xy.x, xy.y));
-  const raytrace::Scene scene(model, scene_options);
-  const auto engine = q.reference_engine ? raytrace::make_reference_engine(scene)
-                                         : raytrace::make_fast_engine(scene);
-  const raytrace::Vec3 receiver(xy.x, xy.y, z);
-
-  out.receiver = frame.to_geodetic(receiver);
+  parts.scene = std::make_unique<raytrace::Scene>(model, scene_options);
+  parts.engine = q.reference_engine ? raytrace::make_reference_engine(*parts.scene)
+                                    : raytrace::make_fast_engine(*parts.scene);
+  parts.cp = std::make_unique<city::ContactPointIndex>(model, z);
+  site.receiver_xyz = raytrace::Vec3(xy.x, xy.y, z);
+  out.receiver = parts.frame->to_geodetic(site.receiver_xyz);
   out.ground_m = model.terrain->at(xy.x, xy.y);
   out.h_agl = z - out.ground_m;
   out.x = xy.x;
   out.y = xy.y;
   out.crs = crs_name(model.crs);
-  out.time_utc = geo::format_iso8601(q.time);
-  out.engine = engine->name();
+  out.engine = parts.engine->name();
+  site.envelope = std::make_unique<receiver::MultipathEnvelope>(q.receiver.correlator_config());
+  return site;
+}
+
+ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeRequest& q,
+                        const geo::GpsTime& time) {
+  const city::CityModel& model = w.model;
+  const ProbeSite::Parts& parts = *site.parts_;
+  const raytrace::Scene& scene = *parts.scene;
+  ProbeResult out = site.base;
+  out.time_utc = geo::format_iso8601(time);
+  const raytrace::Vec3& receiver = site.receiver_xyz;
 
   gnss::SkyQuery sq;
-  sq.time = q.time;
+  sq.time = time;
   sq.observer = out.receiver;
   sq.mask_deg = 0.0;  // list everything above the horizon; the receiver's mask decides "used"
-  const gnss::Sky sky = gnss::compute_sky(nav, sq);
+  const gnss::Sky sky = gnss::compute_sky(w.nav, sq);
   const geo::EnuFrame enu(out.receiver);
   predict::EpochSatellites sats;
   std::vector<raytrace::SignalClass> cls;
   std::vector<float> extra;
   for (const auto& s : sky.satellites) {
     const geo::Ecef& p = *s.apparent_position;
-    const raytrace::TraceResult r = engine->trace(receiver, frame.from_ecef(p));
+    const raytrace::TraceResult r = parts.engine->trace(receiver, parts.frame->from_ecef(p));
     if (r.receiver_inside) throw InsideBuilding("the receiver is inside a building at that height");
     ProbeSatellite ps;
     ps.sat = s.sat.to_string();
@@ -110,9 +140,9 @@ ProbeResult probe_point(const ProbeRequest& q) {
     if (r.blocked_by != -1) ps.blocked_by = building_id(model, scene, r.blocked_by);
     if (r.reflection) {
       const auto& wall = scene.walls()[static_cast<std::size_t>(r.reflection->wall)];
-      ps.reflection =
-          ProbeReflection{building_id(model, scene, wall.prism), wall.edge,
-                          frame.to_geodetic(r.reflection->point), r.reflection->extra_path_m};
+      ps.reflection = ProbeReflection{building_id(model, scene, wall.prism), wall.edge,
+                                      parts.frame->to_geodetic(r.reflection->point),
+                                      r.reflection->extra_path_m};
     }
     out.satellites.push_back(std::move(ps));
     const Eigen::Vector3d to_sat = p - enu.origin_ecef();
@@ -125,8 +155,7 @@ ProbeResult probe_point(const ProbeRequest& q) {
     extra.push_back(r.reflection ? static_cast<float>(r.reflection->extra_path_m) : NAN);
   }
 
-  const receiver::MultipathEnvelope envelope(q.receiver.correlator_config());
-  const predict::EpochModel model_here(q.receiver, envelope, sats);
+  const predict::EpochModel model_here(q.receiver, *site.envelope, sats);
   predict::EpochModel::Scratch scratch;
   std::vector<predict::SatelliteOutcome> outcomes(sats.los_enu.size());
   out.prediction = model_here.predict(cls.data(), extra.data(), 1, scratch, outcomes.data());
@@ -135,10 +164,15 @@ ProbeResult probe_point(const ProbeRequest& q) {
   out.error_3d_m = p.error_enu.norm();
   if (p.fix) {
     out.fix_position = geo::to_geodetic(enu.to_ecef(p.error_enu));
-    const city::ContactPointIndex cp(model, z);
-    out.contact_points = cp.count(xy.x, xy.y, p.error_h_m, q.contact_method);
+    out.contact_points = parts.cp->count(out.x, out.y, p.error_h_m, q.contact_method);
   }
   return out;
+}
+
+ProbeResult probe_point(const ProbeRequest& q) {
+  const ProbeWorld world = load_probe_world(q);
+  const ProbeSite site = prepare_site(world, q);
+  return probe_epoch(world, site, q, q.time);
 }
 
 }  // namespace canyon::probe

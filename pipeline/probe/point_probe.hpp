@@ -4,6 +4,7 @@
 // and the receiver's fix there by the same per-cell model the map stage applies to every cell
 // (libs/predict), seen from the point itself.
 
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -13,8 +14,10 @@
 #include "canyon/city/contact_points.hpp"
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/geo/time.hpp"
+#include "canyon/gnss/navigation_set.hpp"
 #include "canyon/predict/epoch_model.hpp"
 #include "canyon/raytrace/scene.hpp"
+#include "canyon/receiver/envelope.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
 
 namespace canyon::probe {
@@ -76,5 +79,35 @@ struct InsideBuilding : std::runtime_error {
 
 // Throws InputError for unreadable inputs and InsideBuilding.
 ProbeResult probe_point(const ProbeRequest& request);
+
+// The same in three steps, for many points and instants (canyon validate): the city model and
+// the navigation data loaded once; a point's scene prepared once (snapped out of a footprint,
+// its ground, its terrain occluders); then any instant.
+struct ProbeWorld {
+  city::CityModel model;
+  gnss::NavigationSet nav;
+};
+ProbeWorld load_probe_world(const ProbeRequest& request);  // buildings, load, navigation, time
+
+class ProbeSite {
+ public:
+  ProbeSite();
+  ~ProbeSite();
+  ProbeSite(ProbeSite&&) noexcept;
+  ProbeResult base;  // the point's fields (receiver, ground, snapping, CRS, engine)
+  raytrace::Vec3 receiver_xyz{0, 0, 0};
+  std::unique_ptr<receiver::MultipathEnvelope> envelope;
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+  friend ProbeSite prepare_site(const ProbeWorld&, const ProbeRequest&);
+  friend ProbeResult probe_epoch(const ProbeWorld&, const ProbeSite&, const ProbeRequest&,
+                                 const geo::GpsTime&);
+};
+// Throws InsideBuilding for a point inside a building beyond request.snap_m.
+ProbeSite prepare_site(const ProbeWorld& world, const ProbeRequest& request);  // request.at
+ProbeResult probe_epoch(const ProbeWorld& world, const ProbeSite& site, const ProbeRequest& request,
+                        const geo::GpsTime& time);
 
 }  // namespace canyon::probe

@@ -22,7 +22,7 @@ city="$data/city/manhattan_broadway_osm.geojson"
 t="2026-04-27T14:00:00Z"
 
 # Usage: an unknown flag, or a value out of its range, for every subcommand.
-for cmd in sky city probe envelope job map store gridbench plan sample report; do
+for cmd in sky city probe envelope job map store gridbench plan sample report validate; do
   status 2 "$cmd --no-such-flag" "$canyon" "$cmd" --no-such-flag
 done
 status 2 "sky: time without a scale" "$canyon" sky --nav "$nav" --time 2026-04-27T14:00:00
@@ -48,6 +48,8 @@ status 1 "plan: not a store" "$canyon" plan --store "$tmp" --manifest "$tmp/none
 printf 'id,lat,lon\np,40.7,-73.9\n' >"$tmp/points.csv"
 status 1 "sample: not a store" "$canyon" sample --store "$tmp" --points "$tmp/points.csv"
 status 1 "report: not a store" "$canyon" report --store "$tmp"
+status 1 "validate: missing sites file" "$canyon" validate --sites "$tmp/none.csv" \
+  --buildings "$city" --nav "$nav" --from "$t" --to "$t" --out "$tmp/v"
 
 # Done.
 status 0 "sky" "$canyon" sky --nav "$nav" --time "$t"

@@ -138,7 +138,7 @@ assert all(r['snapped_m'] == 0 for r in d)
 # sampled where it is (above); within --snap-m 5 it is sampled at that free cell, with a warning.
 "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --height 2 --snap-m 5 \
   --format json >"$tmp/snap.json" 2>"$tmp/snap.err"
-check "sample --snap-m 5: warning names the point" grep -q "point bldg is in a building cell of the lowest layer: moved 3\.[0-9][0-9] m" "$tmp/snap.err"
+check "sample --snap-m 5: warning names the point" grep -q "point bldg is in a building cell at 2 m: read 3\.[0-9][0-9] m away" "$tmp/snap.err"
 check "sample --snap-m 5: sampled outside the building" python3 -c "
 import json
 d = [r for r in json.load(open('$tmp/snap.json')) if r['id'] == 'bldg']

@@ -1,0 +1,94 @@
+// canyon validate: the probe's prediction at every site of a sites CSV over a time window,
+// summarised like a measurement and compared with the measured columns (the validation stage,
+// pipeline/validate).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "canyon/core/error.hpp"
+#include "city_options.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "receiver_options.hpp"
+#include "stderr_reporter.hpp"
+#include "validation.hpp"
+
+namespace canyon::cli {
+namespace {
+
+struct ValidateFlags {
+  std::string sites, from, to, out, engine = "fast";
+  std::vector<std::string> buildings, nav;
+  CityLoadFlags load;
+  ReceiverFlags receiver;
+  double step_s = 60, snap_m = 3;
+  bool no_progress = false;
+};
+
+int run_validate(const ValidateFlags& f) {
+  validate::ValidationOptions o;
+  try {
+    o.from = geo::parse_iso8601(f.from);
+    o.to = geo::parse_iso8601(f.to);
+    o.probe.receiver = f.receiver.resolve();
+  } catch (const std::exception& e) {
+    std::cerr << "canyon validate: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  if (o.to - o.from < 0) {
+    std::cerr << "canyon validate: error: --to " << f.to << " is before --from " << f.from << '\n';
+    return kExitUsage;
+  }
+  o.sites = f.sites;
+  o.out = f.out;
+  o.step_s = f.step_s;
+  o.receiver_profile = f.receiver.profile.empty() ? "paper" : f.receiver.profile;
+  o.probe.buildings = f.buildings;
+  o.probe.load = f.load.to_options();
+  o.probe.navigation = f.nav;
+  o.probe.snap_m = f.snap_m;
+  o.probe.reference_engine = f.engine == "reference";
+  StderrReporter reporter("canyon validate", !f.no_progress);
+  try {
+    const auto r = validate::run_validation(o, reporter);
+    std::printf("sites          %zu (%zu predicted, %zu outside the model or inside a building)\n",
+                r.sites, r.predicted, r.sites - r.predicted);
+    std::printf("epochs         %zu per site, every %g s\n", r.epochs, o.step_s);
+    std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "canyon validate: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_validate(CLI::App& app, int& result) {
+  auto f = std::make_shared<ValidateFlags>();
+  CLI::App* c = app.add_subcommand(
+      "validate",
+      "Predicted error percentiles at measured sites over a time window, compared with the "
+      "measurements (rank correlation, AUC of the worst sites, bias, RMSE)");
+  c->add_option("--sites", f->sites,
+                "Sites CSV: site_id,lat,lon; optional height_agl_m, class and measured columns "
+                "(err_p50_m, err_p95_m, ...)")
+      ->required();
+  c->add_option("--buildings", f->buildings, "Building source(s) (any OGR format)")->required();
+  add_city_load_flags(*c, f->load);
+  c->add_option("--nav", f->nav, "Navigation file(s): RINEX nav, YUMA, SEM")->required();
+  c->add_option("--from", f->from, "Window start, ISO 8601 with a scale")->required();
+  c->add_option("--to", f->to, "Window end (inclusive), ISO 8601 with a scale")->required();
+  c->add_option("--step-s", f->step_s, "Seconds between epochs")->check(CLI::Range(1.0, 86400.0));
+  c->add_option("--snap-m", f->snap_m,
+                "A site at most this far inside a footprint is moved out (0.25 m beyond the wall)")
+      ->check(CLI::Range(0.0, 100.0));
+  add_receiver_flags(*c, f->receiver, false, true);
+  c->add_option("--engine", f->engine, "Ray-tracing engine")
+      ->check(CLI::IsMember({"fast", "reference"}));
+  c->add_option("--out", f->out, "Output directory (sites.csv, summary.json)")->required();
+  c->add_flag("--no-progress", f->no_progress, "No progress bar on stderr");
+  c->footer("Exit status: 0 done, 1 bad input (a file), 2 bad usage.");
+  c->callback([f, &result] { result = run_validate(*f); });
+}
+
+}  // namespace canyon::cli

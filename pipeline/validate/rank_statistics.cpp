@@ -1,0 +1,99 @@
+#include "rank_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace canyon::validate {
+
+std::vector<double> average_ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> rank(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    const double r = 0.5 * static_cast<double>(i + j) + 1.0;  // mean of ranks i+1 .. j+1
+    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = r;
+    i = j + 1;
+  }
+  return rank;
+}
+
+namespace {
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n;
+  const double mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : NAN;
+}
+
+// tau-b = (concordant - discordant) / sqrt((n0 - ties_a) (n0 - ties_b)), O(n^2): sites are tens.
+double kendall_tau_b(const std::vector<double>& a, const std::vector<double>& b) {
+  double c = 0, d = 0, ta = 0, tb = 0, n0 = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      const double x = a[i] - a[j], y = b[i] - b[j];
+      n0 += 1;
+      if (x == 0) ta += 1;
+      if (y == 0) tb += 1;
+      if (x == 0 || y == 0) continue;
+      (x * y > 0 ? c : d) += 1;
+    }
+  }
+  const double den = std::sqrt((n0 - ta) * (n0 - tb));
+  return den > 0 ? (c - d) / den : NAN;
+}
+
+}  // namespace
+
+Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
+                    double worst_fraction) {
+  std::vector<double> p, m;
+  for (std::size_t i = 0; i < predicted.size() && i < measured.size(); ++i) {
+    if (std::isfinite(predicted[i]) && std::isfinite(measured[i]))
+      p.push_back(predicted[i]), m.push_back(measured[i]);
+  }
+  Agreement a;
+  a.n = p.size();
+  if (a.n < 3) {
+    a.spearman = a.kendall = a.auc_worst = a.bias_m = a.rmse_m = NAN;
+    return a;
+  }
+  a.spearman = pearson(average_ranks(p), average_ranks(m));
+  a.kendall = kendall_tau_b(p, m);
+  double sum = 0, sq = 0;
+  for (std::size_t i = 0; i < a.n; ++i) sum += p[i] - m[i], sq += (p[i] - m[i]) * (p[i] - m[i]);
+  a.bias_m = sum / static_cast<double>(a.n);
+  a.rmse_m = std::sqrt(sq / static_cast<double>(a.n));
+  // Worst sites: the ceil(fraction * n) largest measured values (a tie at the cut joins them).
+  a.worst = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(worst_fraction * static_cast<double>(a.n) - 1e-9)));
+  std::vector<double> sorted = m;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  const double cut = sorted[a.worst - 1];
+  std::vector<double> pos, neg;
+  for (std::size_t i = 0; i < a.n; ++i) (m[i] >= cut ? pos : neg).push_back(p[i]);
+  a.worst = pos.size();
+  if (neg.empty()) {
+    a.auc_worst = NAN;
+    return a;
+  }
+  // Mann-Whitney: the chance a worst site is predicted worse than another (ties count half).
+  double wins = 0;
+  for (double x : pos)
+    for (double y : neg) wins += x > y ? 1.0 : (x == y ? 0.5 : 0.0);
+  a.auc_worst = wins / (static_cast<double>(pos.size()) * static_cast<double>(neg.size()));
+  return a;
+}
+
+}  // namespace canyon::validate

@@ -1,0 +1,27 @@
+#pragma once
+// Agreement between a prediction and a measurement over sites: rank correlations (how well the
+// prediction orders places by their real error), the AUC of finding the worst sites, and the
+// error of the values themselves. Pairs with a missing (NaN) value on either side are left out.
+
+#include <cstddef>
+#include <vector>
+
+namespace canyon::validate {
+
+struct Agreement {
+  std::size_t n = 0;              // pairs used
+  double spearman = 0;            // Pearson correlation of the ranks (ties: average ranks)
+  double kendall = 0;             // Kendall's tau-b (ties on either side accounted)
+  double auc_worst = 0;           // AUC of the prediction for the worst `worst_fraction` sites
+  std::size_t worst = 0;          // how many sites count as worst (at least 1)
+  double bias_m = 0, rmse_m = 0;  // of prediction - measurement
+};
+
+// Average ranks, 1-based (ties get the mean of the ranks they span).
+std::vector<double> average_ranks(const std::vector<double>& v);
+
+// NaN when fewer than 3 pairs (or a side is constant): no correlation to speak of.
+Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
+                    double worst_fraction = 0.3);
+
+}  // namespace canyon::validate

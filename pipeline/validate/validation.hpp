@@ -1,0 +1,34 @@
+#pragma once
+// The validation stage (`canyon validate`): the per-point prediction of `canyon probe` at every
+// site and every epoch of a window, summarised like a measurement (percentiles of the
+// horizontal error over the epochs, the fraction without a fix), then compared with the
+// measured columns of the sites file (rank_statistics.hpp).
+//   DIR/sites.csv     one row per site: predictions, then the carried (measured) columns
+//   DIR/summary.json  per measured column: agreement overall and per class; inputs, settings
+
+#include <string>
+#include <vector>
+
+#include "canyon/core/reporter.hpp"
+#include "canyon/geo/time.hpp"
+#include "point_probe.hpp"
+
+namespace canyon::validate {
+
+struct ValidationOptions {
+  std::string sites;
+  probe::ProbeRequest probe;     // buildings, load, navigation, receiver, snap_m, engine
+  std::string receiver_profile;  // as named, for the summary
+  geo::GpsTime from, to;
+  double step_s = 60;
+  std::string out;
+};
+
+struct ValidationOutcome {
+  std::size_t sites = 0, predicted = 0, epochs = 0;
+};
+
+// Throws InputError for bad inputs (the sites file, buildings, navigation).
+ValidationOutcome run_validation(const ValidationOptions& options, Reporter& reporter);
+
+}  // namespace canyon::validate

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# End-to-end checks of `canyon validate` on the PLATEAU Shibuya model with made-up
+# "measurements" (never the shared measured sites: those are for calibration only): the
+# outputs' columns and per-site statuses, the summary's rank correlation recomputed
+# independently from sites.csv, and bad sites files refused naming file, line and column.
+set -u
+canyon="$(realpath "$1")"
+data="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+
+args=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" "$data/city/shibuya_plateau_bridges.gpkg"
+      --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"
+      --from 2026-04-27T19:00:00Z --to 2026-04-27T19:10:00Z --step-s 300 --no-progress)
+# Five street points of jobs/shibuya-manifest.csv, and Tokyo Tower (outside the model).
+cat >"$tmp/sites.csv" <<'CSV'
+site_id,class,lat,lon,err_p50_m,err_p95_m,note
+s1,open,35.659052,139.700623,2.0,9.0,depot
+s2,street,35.657765,139.698302,4.0,20.0,"a, quoted note"
+s3,street,35.660419,139.698613,3.0,15.0,
+s4,alley,35.657286,139.700652,6.0,30.0,
+s5,alley,35.659237,139.702675,5.0,25.0,
+tower,open,35.658581,139.745433,1.0,3.0,far away
+CSV
+"$canyon" validate --sites "$tmp/sites.csv" "${args[@]}" --out "$tmp/out" >"$tmp/out.txt" 2>"$tmp/out.err"
+check "validate exit 0" test $? -eq 0
+check "sites.csv columns: predictions, carried columns, status" test \
+  "$(head -1 "$tmp/out/sites.csv")" = \
+  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,status"
+check "one row per site" test "$(($(wc -l <"$tmp/out/sites.csv") - 1))" -eq 6
+check "a site outside the model has that status, with a warning" grep -q "^tower,.*,outside$" "$tmp/out/sites.csv"
+check "the warning names the file and line" grep -q "sites.csv:7: site tower: outside the buildings' extent" "$tmp/out.err"
+check "summary: statistics recomputed from sites.csv" python3 - "$tmp/out" <<'PY'
+import csv, json, math, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1] + "/sites.csv")) if r["status"] == "ok"]
+assert len(rows) == 5, len(rows)
+assert rows[1]["note"] == "a, quoted note"
+for r in rows:
+    assert float(r["pred_p95_m"]) >= float(r["pred_p50_m"]) >= 0, r
+    assert 0 <= float(r["nofix_frac"]) <= 1 and float(r["n_used_mean"]) >= 4, r
+def ranks(v):
+    order = sorted(range(len(v)), key=lambda i: v[i])
+    r = [0.0] * len(v); i = 0
+    while i < len(v):
+        j = i
+        while j + 1 < len(v) and v[order[j + 1]] == v[order[i]]: j += 1
+        for k in range(i, j + 1): r[order[k]] = (i + j) / 2 + 1
+        i = j + 1
+    return r
+def pearson(a, b):
+    ma, mb = sum(a) / len(a), sum(b) / len(b)
+    s = sum((x - ma) * (y - mb) for x, y in zip(a, b))
+    return s / math.sqrt(sum((x - ma) ** 2 for x in a) * sum((y - mb) ** 2 for y in b))
+p = [float(r["pred_p95_m"]) for r in rows]; m = [float(r["err_p95_m"]) for r in rows]
+s = json.load(open(sys.argv[1] + "/summary.json"))
+e = s["measured"]["err_p95_m"]
+assert e["prediction"] == "pred_p95_m" and e["all"]["n"] == 5, e
+# sites.csv rounds to 1 mm: the ranks (hence Spearman) are those of the summary unless two
+# predictions tie within a millimetre.
+assert abs(e["all"]["spearman"] - pearson(ranks(p), ranks(m))) < 1e-9, (e, p, m)
+bias = sum(x - y for x, y in zip(p, m)) / len(p)
+assert abs(e["all"]["bias_m"] - bias) < 5e-3, (e["all"]["bias_m"], bias)
+assert set(e["by_class"]) == {"open", "street", "alley"}, e["by_class"]
+assert "note" not in s["measured"] and s["window"]["epochs"] == 3 and s["sites"]["predicted"] == 5
+assert s["receiver"]["profile"] == "paper" and s["receiver"]["settings"]["spacing_chips"]
+PY
+
+# Bad sites files: exit 1, file, line and column named, nothing written.
+bad() {  # bad NAME EXPECTED  (the file is $tmp/NAME.csv)
+  "$canyon" validate --sites "$tmp/$1.csv" "${args[@]}" --out "$tmp/$1-out" >/dev/null 2>"$tmp/$1.err"
+  local rc=$?
+  check "bad sites $1: exit 1" test $rc -eq 1
+  check "bad sites $1: says '$2'" grep -qF -- "$2" "$tmp/$1.err"
+  check "bad sites $1: nothing written" test ! -e "$tmp/$1-out"
+}
+printf 'site_id,lon\ns1,139.70\n' >"$tmp/nolat.csv"
+bad nolat "nolat.csv:1: no 'lat' column"
+printf 'site_id,lat,lon\ns1,35.659,139.70\ns2,35.659,east\n' >"$tmp/badnum.csv"
+bad badnum "badnum.csv:3: column 'lon': 'east' is not a number in [-180, 180]"
+printf 'site_id,lat,lon\ns1,35.659,139.70\ns1,35.658,139.70\n' >"$tmp/dup.csv"
+bad dup "dup.csv:3: duplicate site_id 's1'"
+"$canyon" validate --sites "$tmp/sites.csv" "${args[@]}" --from 2026-04-27T20:00:00Z --out "$tmp/x" >/dev/null 2>&1
+check "--to before --from: exit 2" test $? -eq 2
+
+finish validate
