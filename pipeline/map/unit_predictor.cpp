@@ -22,9 +22,11 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
   raytrace::GridResult r, band_result;  // reused for every epoch (and band)
+  // The bands' blocks depend on the cells' elevations only: found once for every epoch.
+  const auto rects = raytrace::banding_rectangles(grid, banding);
   for (const EpochSky& e : in.epochs(u.slot)) {
     out.pairs += static_cast<double>(e.scene.size()) * static_cast<double>(cells);
-    raytrace::trace_banded(ts.engine(), grid, banding, e.scene, r, band_result);
+    raytrace::trace_banded(ts.engine(), grid, banding, e.scene, r, band_result, rects);
     const predict::EpochModel& model = *e.model;
 #pragma omp parallel
     {

@@ -115,12 +115,6 @@ struct PlanWriter::Impl {
                              << num(r.smoothed_mean_error_m) << '\n';
   }
 
-  // The ground elevation under a cell (null for stores without the ground_m band).
-  static nlohmann::ordered_json ground(const SlotLayers& L, plan::Cell c) {
-    if (L.ground_m.empty() || !L.layers.front().grid.inside(c)) return nullptr;
-    return L.ground_m[L.layers.front().grid.index(c)];
-  }
-
   // The chosen route as a 3D LineString: climb at the start, the cruise (cell centres, the
   // smoothed points, or the 3D route's nodes at their layers' heights), descent.
   void feature(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
@@ -163,8 +157,8 @@ struct PlanWriter::Impl {
           {"vertical_m", r.vertical_m},
           {"height_reference",
            L.layers[static_cast<std::size_t>(r.layer)].elevation_m ? "fixed altitude" : "ground"},
-          {"start_ground_m", ground(L, res.start)},
-          {"dest_ground_m", ground(L, res.dest)},
+          {"start_ground_m", or_null(ground_at(L, res.start).value_or(NAN))},
+          {"dest_ground_m", or_null(ground_at(L, res.dest).value_or(NAN))},
           {"start_snapped_m", e.start_snapped_m},
           {"dest_snapped_m", e.dest_snapped_m},
           {"smoothed", r.smoothed.has_value()}}}};

@@ -34,18 +34,14 @@ void route_statistics(HeightRoute& r, LayerOf&& layer_of, double ka, double mu, 
   r.p = (1.0 - ka) * r.distance_m / d0 + ka * mu * r.mean_cp;
 }
 
-double ground_at(const SlotLayers& L, plan::Cell c) {
-  return L.ground_m.empty() ? 0.0 : static_cast<double>(L.ground_m[L.layers.front().grid.index(c)]);
-}
-
 // Take-off from the ground at the start up to `layer`, and landing from it at the destination:
 // the layer's height above the ground, or a fixed altitude's height above the real ground
 // under each endpoint.
 double climb_and_descent(const SlotLayers& L, const SlotLayer& layer, plan::Cell start,
                          plan::Cell dest) {
   if (!layer.elevation_m || L.ground_m.empty()) return 2.0 * layer.height_m;
-  return std::max(0.0, *layer.elevation_m - ground_at(L, start)) +
-         std::max(0.0, *layer.elevation_m - ground_at(L, dest));
+  return std::max(0.0, *layer.elevation_m - ground_at(L, start).value_or(0.0)) +
+         std::max(0.0, *layer.elevation_m - ground_at(L, dest).value_or(0.0));
 }
 
 // A layer above the ground rises and falls with it: the vertical distance flown along the
@@ -56,7 +52,7 @@ double terrain_following_m(const SlotLayers& L, const std::vector<plan::Cell>& p
   double v = 0;
   for (std::size_t k = 1; k < path.size(); ++k) {
     if (layer_of(k).elevation_m || layer_of(k - 1).elevation_m) continue;
-    v += std::abs(ground_at(L, path[k]) - ground_at(L, path[k - 1]));
+    v += std::abs(ground_at(L, path[k]).value_or(0.0) - ground_at(L, path[k - 1]).value_or(0.0));
   }
   return v;
 }

@@ -103,6 +103,12 @@ double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights, const 
   return cells * (static_cast<double>(heights) * per_layer + 24.0 * std::max(1, o.searchers) + 4.0);
 }
 
+std::optional<double> ground_at(const SlotLayers& L, plan::Cell c) {
+  if (L.ground_m.empty() || L.layers.empty() || !L.layers.front().grid.inside(c))
+    return std::nullopt;
+  return static_cast<double>(L.ground_m[L.layers.front().grid.index(c)]);
+}
+
 double memory_limit(const LayerOptions& o) {
   return o.max_bytes > 0 ? o.max_bytes : 0.5 * physical_memory_bytes();
 }

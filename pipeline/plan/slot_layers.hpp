@@ -46,6 +46,10 @@ struct LayerOptions {
   double other_bytes = 0;
 };
 
+// The ground elevation under cell `c` (the map's ground_m band); nothing for stores from before
+// it or outside the grid.
+std::optional<double> ground_at(const SlotLayers& layers, plan::Cell c);
+
 // The memory bound options mean: max_bytes, or half the machine's physical memory.
 double memory_limit(const LayerOptions& options);
 

@@ -121,15 +121,20 @@ void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& ba
   }
 }
 
-void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& banding,
-                  const std::vector<Vec3>& sats, GridResult& out, GridResult& scratch) {
-  std::vector<std::vector<CellRect>> rects;
+std::vector<std::vector<CellRect>> banding_rectangles(const GridLayer& grid,
+                                                      const Banding& banding) {
   // Measured on the Shibuya job (docs/benchmarks.md): 2,000 cells per call was the fastest of
   // 500, 1,000, 2,000, 4,000, 16,000.
-  constexpr double k = 2000.0;
+  constexpr double kCallCostCells = 2000.0;
+  std::vector<std::vector<CellRect>> rects;
   for (std::size_t b = 0; b < banding.band_z.size(); ++b)
-    rects.push_back(band_rectangles(grid, banding, static_cast<int>(b), k));
-  trace_banded(engine, grid, banding, sats, out, scratch, rects);
+    rects.push_back(band_rectangles(grid, banding, static_cast<int>(b), kCallCostCells));
+  return rects;
+}
+
+void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& banding,
+                  const std::vector<Vec3>& sats, GridResult& out, GridResult& scratch) {
+  trace_banded(engine, grid, banding, sats, out, scratch, banding_rectangles(grid, banding));
 }
 
 }  // namespace canyon::raytrace

@@ -2,9 +2,10 @@
 // A layer whose receivers stand at their own elevations (a flight level above a sloping
 // ground): cells are grouped into bands of elevation `band_m` wide (counted from the lowest),
 // each band traced as one planar layer at the band's elevation on the bounding rectangles of
-// its cells within blocks of the layer (band_rectangles), and its cells' results kept. A receiver is moved by at most band_m / 2 vertically
-// (0.25 m at the default: below the accuracy of LoD1 heights and of a ground TIN, docs/terrain.md).
-// One band, when every cell has the same elevation: exactly Engine::trace_grid at that elevation.
+// its cells within blocks of the layer (band_rectangles), and its cells' results kept. A receiver
+// is moved by at most band_m / 2 vertically (0.25 m at the default: below the accuracy of LoD1
+// heights and of a ground TIN, docs/terrain.md). One band, when every cell has the same elevation:
+// exactly Engine::trace_grid at that elevation.
 
 #include <vector>
 
@@ -30,6 +31,10 @@ struct CellRect {
 // cost of one engine call in cells traced).
 std::vector<CellRect> band_rectangles(const GridLayer& grid, const Banding& banding, int band,
                                       double call_cost_cells);
+
+// Every band's rectangles (band_rectangles at the measured call cost): what trace_banded uses.
+std::vector<std::vector<CellRect>> banding_rectangles(const GridLayer& grid,
+                                                      const Banding& banding);
 
 // Traces every cell of `grid` (its z ignored) at its band's elevation, band `b` on `rects[b]`.
 void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& banding,
