@@ -31,3 +31,8 @@ target_link_libraries(canyon_banded_bench PRIVATE canyon::raytrace canyon::city 
 target_compile_definitions(canyon_banded_bench PRIVATE
   CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
 canyon_warnings(canyon_banded_bench)
+
+add_executable(canyon_receiver_model_bench receiver_model_bench.cpp)
+target_link_libraries(canyon_receiver_model_bench PRIVATE canyon::predict canyon::receiver
+                                                          benchmark::benchmark)
+canyon_warnings(canyon_receiver_model_bench)

@@ -59,10 +59,11 @@ The report opens from disk (no server, no network): build/demo-report/index.html
 The store is at $store:
   index.gpkg                                   GeoPackage index; layer 'tiles' is the tile grid
   mosaics/<slot>/<height>/<variable>.vrt       one mosaic per slot, height and variable
-  rasters/<slot>/<height>/t<x>_<y>_<id>.tif    per-tile COGs (5 Float32 bands) + _mask.tif
+  rasters/<slot>/<height>/t<x>_<y>_<id>.tif    per-tile COGs (9 Float32 bands) + _mask.tif
   canyon.qgs                                   QGIS project: buildings, tile grid, every layer
 Open in QGIS: Project > Open > $store/canyon.qgs, or Layer > Add Raster Layer > $vrt. Variables: error_max_m,
-  error_mean_m, cp, n_sats_used, hdop, mask (bits: 1 obstacle, 2 no fix, 4 no fix at some epochs).
+  error_mean_m, error_p50_m, error_p95_m, nofix_frac, cp, n_sats_used, hdop, ground_m, mask (bits:
+  1 obstacle, 2 no fix, 4 no fix at some epochs).
 Routes: build/demo-plan/routes.geojson (3D LineStrings, one per request and planner, metrics as
 properties: drag it onto QGIS) and build/demo-plan/metrics.csv (every request x planner x height).
 TXT

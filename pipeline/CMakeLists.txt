@@ -40,9 +40,10 @@ canyon_warnings(canyon_probe)
 
 # The validation stage: sites x epochs of the probe's prediction, compared with measurements.
 add_library(canyon_validate STATIC validate/sites_csv.cpp validate/rank_statistics.cpp
-                                    validate/validation.cpp)
+                                    validate/validation.cpp validate/validation_outputs.cpp
+                                    validate/store_validation.cpp)
 target_include_directories(canyon_validate PUBLIC validate)
-target_link_libraries(canyon_validate PUBLIC canyon_probe canyon::core
+target_link_libraries(canyon_validate PUBLIC canyon_probe canyon::store canyon::core
                                       PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_validate)
 
@@ -60,9 +61,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 add_library(canyon_report STATIC
   report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_data.cpp
-  report/report_html.cpp report/report_builder.cpp)
+  report/report_html.cpp report/report_builder.cpp report/validation_section.cpp)
 target_include_directories(canyon_report PUBLIC report)
-target_link_libraries(canyon_report PUBLIC canyon_planner canyon_gis canyon::store canyon::core
+target_link_libraries(canyon_report PUBLIC canyon_planner canyon_validate canyon_gis canyon::store
+                                           canyon::core
                                     PRIVATE canyon_job canyon::city canyon::gnss canyon::receiver
                                             PkgConfig::CAIRO GDAL::GDAL
                                             nlohmann_json::nlohmann_json)

@@ -87,7 +87,8 @@ target_include_directories(plan_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/plan/s
 
 canyon_test(receiver_tests
   SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp receiver/profile_test.cpp
-  DEPS canyon::receiver)
+          receiver/signal_test.cpp receiver/link_budget_test.cpp
+  DEPS canyon::receiver canyon::predict)
 add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelope_cli_test.sh"
                                    "$<TARGET_FILE:canyon>")
 
@@ -125,6 +126,10 @@ add_test(NAME cli.probe_equals_map
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_equals_map_test.sh"
                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
 set_tests_properties(cli.probe_equals_map PROPERTIES FIXTURES_REQUIRED demo)
+add_test(NAME cli.validate_store
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_store_test.sh"
+                 "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+set_tests_properties(cli.validate_store PROPERTIES FIXTURES_REQUIRED demo)
 # The HTML report of the demo, opened in headless Chromium (skipped only without Chromium).
 add_test(NAME cli.report COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_cli_test.sh"
                                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")

@@ -15,7 +15,7 @@ namespace {
 
 struct PlanFlags {
   planner::PlanBatchOptions batch;
-  std::string planner = "all", heuristic = "octile";
+  std::string planner = "all", heuristic = "octile", error_stat = "p95";
   double clearance_m = 0, max_memory_mb = 0;
 };
 
@@ -40,6 +40,7 @@ int run_plan(PlanFlags& f) {
       f.heuristic == "paper" ? plan::Heuristic::Manhattan : plan::Heuristic::Octile;
   if (f.planner != "all") o.planner.planners = {planner::planner_from_string(f.planner)};
   o.layers.clearance_m = f.clearance_m;
+  o.layers.error_variable = planner::error_variable(f.error_stat);
   o.layers.max_bytes = f.max_memory_mb * 1e6;
   StderrReporter reporter("canyon plan", false);
   planner::PlanBatchOutcome out;
@@ -90,6 +91,11 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--heuristic", f->heuristic,
                 "octile (admissible: optimal routes) or paper (Manhattan, eq. 9)")
       ->check(CLI::IsMember({"octile", "paper"}));
+  c->add_option("--error-stat", f->error_stat,
+                "Error statistic over a slot's epochs the routes' error figures read (store band "
+                "error_p95_m, error_p50_m, error_mean_m or error_max_m; max: canyon before the "
+                "time statistics)")
+      ->check(CLI::IsMember({"p50", "p95", "mean", "max"}));
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
       ->check(CLI::Range(0.0, 1000.0));
   c->add_option("--snap-m", b.planner.snap_m,

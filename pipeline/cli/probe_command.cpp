@@ -34,7 +34,7 @@ Json or_null(const std::optional<std::string>& s) {
   return s ? Json(*s) : Json(nullptr);
 }
 
-Json satellite_json(const probe::ProbeSatellite& s, bool with_cn0) {
+Json satellite_json(const probe::ProbeSatellite& s) {
   Json j;
   j["sat"] = s.sat;
   j["az_deg"] = s.az_deg;
@@ -57,7 +57,12 @@ Json satellite_json(const probe::ProbeSatellite& s, bool with_cn0) {
   j["used"] = s.outcome.used;
   j["weight"] = s.outcome.weight;
   if (!s.outcome.used && !blocked) j["not_used_because"] = s.outcome.reason;
-  if (with_cn0) j["cn0_dbhz"] = s.outcome.cn0_dbhz;
+  // The tracked signal and its modelled C/N0 (the reflection's for NLOS), and how much weaker
+  // than the direct signal the reflection arrives.
+  j["signal"] = receiver::to_string(s.outcome.signal);
+  j["cn0_dbhz"] = blocked ? Json(nullptr) : Json(s.outcome.cn0_dbhz);
+  if (s.reflection && std::isfinite(s.outcome.reflection_loss_db))
+    j["reflection"]["loss_db"] = s.outcome.reflection_loss_db;
   return j;
 }
 
@@ -166,9 +171,8 @@ int run_probe(const ProbeFlags& f) {
                  f.at.c_str(), r.snapped_m - city::kSnapClearanceM, r.snapped_from.c_str(),
                  r.snapped_m, city::kSnapClearanceM);
   }
-  const bool cn0 = q.receiver.signals == receiver::SignalTreatment::Cn0Mask;
   Json sats = Json::array();
-  for (const auto& s : r.satellites) sats.push_back(satellite_json(s, cn0));
+  for (const auto& s : r.satellites) sats.push_back(satellite_json(s));
   if (f.format == "json") {
     Json out;
     out["receiver"] = {{"lat", r.receiver.lat_deg()},

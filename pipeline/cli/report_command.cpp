@@ -22,6 +22,9 @@ void register_report(CLI::App& app, int& result) {
   c->add_option("--plan", o->plan_dir,
                 "Output directory of canyon plan (metrics.csv, routes.geojson)");
   c->add_option("--out", o->out_dir, "Report directory (default: STORE/report)");
+  c->add_option("--validation", o->validation_dir,
+                "A canyon validate output directory (sites.csv, summary.json): adds predicted vs "
+                "measured scatter plots, ROC curves and the per-class agreement table");
   c->add_option("--slot", o->slot,
                 "Slot id or an instant inside it (ISO 8601); default: the routes' slot, else the "
                 "first published");

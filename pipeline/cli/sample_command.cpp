@@ -15,6 +15,7 @@
 #include "canyon/core/numbers.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/geo/time.hpp"
+#include "canyon/store/free_cell.hpp"
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
@@ -99,34 +100,16 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
 // it is (its rows say nodata, the mask row says obstacle), with a warning.
 double snap_point(const store::RasterSampler& mask, const store::GridDefinition& g, const Point& p,
                   double height_m, geo::XY& xy, double snap_m) {
-  const auto obstacle = [&](double x, double y) {
-    const auto s = mask.at(x, y);
-    return s.status != store::RasterSampler::Status::Value || (static_cast<int>(s.value) & 1) != 0;
-  };
-  const auto here = mask.at(xy.x, xy.y);
-  if (here.status != store::RasterSampler::Status::Value || !(static_cast<int>(here.value) & 1))
+  if (!store::in_obstacle(mask, xy.x, xy.y) ||
+      mask.at(xy.x, xy.y).status != store::RasterSampler::Status::Value)
     return 0;
-  const double px = g.resolution_m;
-  const long ci = static_cast<long>(std::floor((xy.x - g.origin_x) / px));
-  const long cj = static_cast<long>(std::floor((xy.y - g.origin_y) / px));
-  const long r = static_cast<long>(std::ceil(snap_m / px)) + 1;
-  double best = INFINITY;
-  geo::XY to = xy;
-  for (long dj = -r; dj <= r; ++dj) {
-    for (long di = -r; di <= r; ++di) {
-      const double x = g.origin_x + (static_cast<double>(ci + di) + 0.5) * px;
-      const double y = g.origin_y + (static_cast<double>(cj + dj) + 0.5) * px;
-      const double d = std::hypot(x - xy.x, y - xy.y);
-      if (d < best && !obstacle(x, y)) best = d, to = {x, y};
-    }
-  }
-  if (best <= snap_m) {
+  if (const auto to = store::nearest_free_cell(mask, g, xy.x, xy.y, snap_m)) {
     std::fprintf(stderr,
                  "canyon sample: warning: point %s is in a building cell at %g m: read %.2f m "
                  "away, at the nearest free cell\n",
-                 p.id.c_str(), height_m, best);
-    xy = to;
-    return best;
+                 p.id.c_str(), height_m, to->distance_m);
+    xy = {to->x, to->y};
+    return to->distance_m;
   }
   std::fprintf(stderr,
                "canyon sample: warning: point %s is inside a building at %g m, no free cell "
@@ -215,8 +198,8 @@ int run_sample(const SampleFlags& f) {
       const auto mask_it = mosaic.find({h.idx, "mask"});
       const Reading& at = reading_at(h, mask_it == mosaic.end() ? "" : mask_it->second);
       const std::vector<geo::XY>& xy = at.xy;
-      for (const char* v :
-           {"error_max_m", "error_mean_m", "cp", "n_sats_used", "hdop", "ground_m", "mask"}) {
+      for (const char* v : {"error_max_m", "error_mean_m", "error_p50_m", "error_p95_m", "cp",
+                            "n_sats_used", "hdop", "nofix_frac", "ground_m", "mask"}) {
         const auto it = mosaic.find({h.idx, v});
         if (it == mosaic.end()) continue;
         const store::RasterSampler sampler(store.absolute(it->second));

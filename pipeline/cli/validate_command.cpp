@@ -16,7 +16,7 @@ namespace canyon::cli {
 namespace {
 
 struct ValidateFlags {
-  std::string sites, from, to, out, engine = "fast";
+  std::string sites, from, to, out, engine = "fast", store, slot;
   std::vector<std::string> buildings, nav;
   CityLoadFlags load;
   ReceiverFlags receiver;
@@ -24,7 +24,35 @@ struct ValidateFlags {
   bool no_progress = false;
 };
 
+int run_store_validate(const ValidateFlags& f) {
+  validate::StoreValidationOptions o;
+  o.sites = f.sites;
+  o.store = f.store;
+  o.slot = f.slot;
+  o.snap_m = f.snap_m;
+  o.out = f.out;
+  StderrReporter reporter("canyon validate", !f.no_progress);
+  try {
+    const auto r = validate::run_store_validation(o, reporter);
+    std::printf("sites          %zu (%zu predicted, %zu outside the store or inside a building)\n",
+                r.sites, r.predicted, r.sites - r.predicted);
+    std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  } catch (const std::invalid_argument& e) {  // a bad --slot time
+    std::cerr << "canyon validate: error: --slot: " << e.what() << '\n';
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "canyon validate: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 int run_validate(const ValidateFlags& f) {
+  if (!f.store.empty()) return run_store_validate(f);
+  if (f.buildings.empty() || f.nav.empty() || f.from.empty() || f.to.empty()) {
+    std::cerr << "canyon validate: error: give --buildings, --nav, --from and --to (or --store)\n";
+    return kExitUsage;
+  }
   validate::ValidationOptions o;
   try {
     o.from = geo::parse_iso8601(f.from);
@@ -73,11 +101,19 @@ void register_validate(CLI::App& app, int& result) {
                 "Sites CSV: site_id,lat,lon; optional height_agl_m, class and measured columns "
                 "(err_p50_m, err_p95_m, ...)")
       ->required();
-  c->add_option("--buildings", f->buildings, "Building source(s) (any OGR format)")->required();
+  auto* store = c->add_option("--store", f->store,
+                              "Read the predictions from a map store's bands instead of probing "
+                              "(no --buildings, --nav, --from, --to)");
+  c->add_option("--slot", f->slot,
+                "With --store: a time in the published slot to read (default: the only one)")
+      ->needs(store);
+  auto* buildings =
+      c->add_option("--buildings", f->buildings, "Building source(s) (any OGR format)");
   add_city_load_flags(*c, f->load);
-  c->add_option("--nav", f->nav, "Navigation file(s): RINEX nav, YUMA, SEM")->required();
-  c->add_option("--from", f->from, "Window start, ISO 8601 with a scale")->required();
-  c->add_option("--to", f->to, "Window end (inclusive), ISO 8601 with a scale")->required();
+  auto* nav = c->add_option("--nav", f->nav, "Navigation file(s): RINEX nav, YUMA, SEM");
+  auto* from = c->add_option("--from", f->from, "Window start, ISO 8601 with a scale");
+  auto* to = c->add_option("--to", f->to, "Window end (inclusive), ISO 8601 with a scale");
+  for (auto* opt : {buildings, nav, from, to}) opt->excludes(store);
   c->add_option("--step-s", f->step_s, "Seconds between epochs")->check(CLI::Range(1.0, 86400.0));
   c->add_option("--snap-m", f->snap_m,
                 "A site at most this far inside a footprint is moved out (0.25 m beyond the wall)")
@@ -87,7 +123,9 @@ void register_validate(CLI::App& app, int& result) {
       ->check(CLI::IsMember({"fast", "reference"}));
   c->add_option("--out", f->out, "Output directory (sites.csv, summary.json)")->required();
   c->add_flag("--no-progress", f->no_progress, "No progress bar on stderr");
-  c->footer("Exit status: 0 done, 1 bad input (a file), 2 bad usage.");
+  c->footer(
+      "Either --buildings, --nav, --from and --to (probe every site over the window) or --store "
+      "[--slot] (read a map store).\nExit status: 0 done, 1 bad input (a file), 2 bad usage.");
   c->callback([f, &result] { result = run_validate(*f); });
 }
 

@@ -108,6 +108,9 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
     tree << "    <layer-tree-group name=\"" << escape_markup(st.slot.id) << "\" checked=\""
          << (first_slot ? "Qt::Checked" : "Qt::Unchecked") << "\" expanded=\"1\">\n";
     int group = -1;
+    bool has_p95 = false;
+    for (const auto& m : index.mosaics(st.slot.id))
+      has_p95 = has_p95 || m.variable == "error_p95_m";
     for (const auto& m : index.mosaics(st.slot.id)) {
       if (m.height != group) {
         if (group >= 0) tree << "      </layer-tree-group>\n";
@@ -115,9 +118,11 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
         tree << "      <layer-tree-group name=\"" << escape_markup(labels[m.height])
              << "\" checked=\"Qt::Checked\" expanded=\"0\">\n";
       }
-      // Only the worst-error layer of the lowest height of the first slot starts visible.
-      const bool visible =
-          first_slot && m.height == index.heights().front().idx && m.variable == "error_max_m";
+      // Only the error layer the planner reads by default (the slot's 95th percentile; the
+      // worst error in stores written before it) of the lowest height of the first slot starts
+      // visible.
+      const bool visible = first_slot && m.height == index.heights().front().idx &&
+                           m.variable == (has_p95 ? "error_p95_m" : "error_max_m");
       // A pipe (renderer) per variable; raw mosaics (e.g. an unknown variable) get GDAL's
       // default grey rendering.
       add_layer({"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,

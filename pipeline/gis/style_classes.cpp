@@ -32,8 +32,16 @@ const std::vector<StyleClass>& style_classes(const std::string& v) {
       {20, "#a6d96a", "10 - 20 m"},    {30, "#d9ef8b", "20 - 30 m"},
       {50, "#fee08b", "30 - 50 m"},    {100, "#fdae61", "50 - 100 m"},
       {250, "#d8843c", "100 - 250 m"}, {kInf, "#8c510a", "over 250 m"}};
+  // Share of epochs without a fix.
+  static const std::vector<StyleClass> nofix = {{0, "#1a9850", "always a fix"},
+                                                {0.1, "#91cf60", "up to 10 %"},
+                                                {0.25, "#fee08b", "10 - 25 %"},
+                                                {0.5, "#fc8d59", "25 - 50 %"},
+                                                {kInf, "#d73027", "over 50 %"}};
   static const std::vector<StyleClass> none;
-  if (v == "error_max_m" || v == "error_mean_m") return error;
+  if (v == "error_max_m" || v == "error_mean_m" || v == "error_p50_m" || v == "error_p95_m")
+    return error;
+  if (v == "nofix_frac") return nofix;
   if (v == "cp") return cp;
   if (v == "n_sats_used") return sats;
   if (v == "hdop") return hdop;

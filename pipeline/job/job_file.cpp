@@ -213,8 +213,13 @@ std::vector<Job::Slot> Job::slots() const {
   for (geo::GpsTime t = time.start; t < time.end; t = t + slot_s) {
     Slot s{t, std::min(t + slot_s, time.end), {}};
     const double span = s.end - s.start;
-    for (int k = 0; k < time.epochs_per_slot; ++k)
-      s.epochs.push_back(s.start + span * k / time.epochs_per_slot);
+    if (time.epoch_step_s > 0) {
+      for (long k = 0; time.epoch_step_s * static_cast<double>(k) < span; ++k)
+        s.epochs.push_back(s.start + time.epoch_step_s * static_cast<double>(k));
+    } else {
+      for (int k = 0; k < time.epochs_per_slot; ++k)
+        s.epochs.push_back(s.start + span * k / time.epochs_per_slot);
+    }
     out.push_back(s);
   }
   return out;
@@ -288,7 +293,7 @@ void read_grid(const toml::table& root, const std::string& path, Job& j) {
 
 void read_time(const toml::table& root, const std::string& path, Job& j) {
   const Table time = section(path, root, "time", true);
-  time.allow({"start", "end", "slot_minutes", "epochs_per_slot"});
+  time.allow({"start", "end", "slot_minutes", "epochs_per_slot", "epoch_step_s"});
   j.time.start = time.time("start");
   j.time.end = time.time("end");
   if (!(j.time.start < j.time.end)) time.fail(time.get("end"), "end", "must be after start");
@@ -298,6 +303,16 @@ void read_time(const toml::table& root, const std::string& path, Job& j) {
     time.fail(time.get("epochs_per_slot"), "epochs_per_slot", "must be a whole number >= 1");
   }
   j.time.epochs_per_slot = static_cast<int>(epochs);
+  if (time.get("epoch_step_s")) {
+    if (time.get("epochs_per_slot"))
+      time.fail(time.get("epoch_step_s"), "epoch_step_s",
+                "give epochs_per_slot or epoch_step_s, not both");
+    j.time.epoch_step_s = time.number_in("epoch_step_s", 1, 86400, 60);
+    const double per_slot = std::ceil(j.time.slot_minutes * 60.0 / j.time.epoch_step_s);
+    if (per_slot > 3600)
+      time.fail(time.get("epoch_step_s"), "epoch_step_s",
+                "makes " + format_g(per_slot, 15) + " epochs per slot, more than 3600");
+  }
   // Counted before any loop makes them: a job of millions of slots is a typo, not a night.
   const double slots = std::ceil((j.time.end - j.time.start) / (j.time.slot_minutes * 60.0));
   if (slots > kMaxSlots) {
@@ -340,10 +355,16 @@ void read_inputs(const toml::table& root, const std::string& path, Job& j) {
 
 void read_contact_and_output(const toml::table& root, const std::string& path, Job& j) {
   const Table contact = section(path, root, "contact", false);
-  contact.allow({"method"});
+  contact.allow({"method", "error_stat"});
   j.contact.method = contact.text("method", "exact");
   if (j.contact.method != "exact" && j.contact.method != "corners") {
     contact.fail(contact.get("method"), "method", "expected \"exact\" or \"corners\"");
+  }
+  j.contact.error_stat = contact.text("error_stat", "p95");
+  if (j.contact.error_stat != "p50" && j.contact.error_stat != "p95" &&
+      j.contact.error_stat != "mean" && j.contact.error_stat != "max") {
+    contact.fail(contact.get("error_stat"), "error_stat",
+                 "expected \"p50\", \"p95\", \"mean\" or \"max\"");
   }
 
   const Table output = section(path, root, "output", true);

@@ -33,12 +33,16 @@ struct Grid {
 
 struct Contact {
   std::string method = "exact";  // exact | corners (the paper's sampled-corner variant)
+  // The error statistic over a slot's epochs whose radius the contact points are counted in:
+  // p50 | p95 | mean | max (max: the worst epoch, canyon before the time statistics).
+  std::string error_stat = "p95";
 };
 
 struct TimeWindow {
   geo::GpsTime start, end;
   double slot_minutes = 60;
   int epochs_per_slot = 4;
+  double epoch_step_s = 0;  // > 0: epochs every this many seconds instead of epochs_per_slot
 };
 
 struct Job {

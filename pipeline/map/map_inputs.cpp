@@ -15,7 +15,7 @@ namespace canyon::map {
 namespace {
 // Version of the unit computation: bump when the physics or the raster content changes, so
 // stores made by an older canyon are recomputed rather than trusted.
-constexpr const char* kUnitModelVersion = "canyon-map-unit/3";
+constexpr const char* kUnitModelVersion = "canyon-map-unit/4";
 }  // namespace
 
 MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), layout_(layout) {
@@ -27,7 +27,7 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   frame_ = std::make_unique<raytrace::SceneFrame>(
       model_.crs, 0.5 * (a.min_x + a.max_x), 0.5 * (a.min_y + a.max_y), -model_.ground_elevation_m);
 
-  envelope_ = std::make_unique<receiver::MultipathEnvelope>(job.receiver.correlator_config());
+  receiver_ = std::make_unique<receiver::ReceiverModel>(job.receiver);
 
   gnss::NavigationSet nav;
   for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, job.time.start);
@@ -53,12 +53,13 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
         const Eigen::Vector3d to_sat = p - enu.origin_ecef();
         sats.los_enu.push_back(enu.rotate_to_enu(to_sat.normalized()));
         sats.systems.push_back(static_cast<char>(s.sat.system));
+        sats.prns.push_back(s.sat.prn);
         sats.elevation_rad.push_back(s.look->elevation_rad);
         sats.range_m.push_back(to_sat.norm());
         digest.update_field(e.ids.back());
         for (int k = 0; k < 3; ++k) digest.update_int(std::llround(e.scene.back()[k] * 1000.0));
       }
-      e.model = std::make_unique<predict::EpochModel>(job.receiver, *envelope_, sats);
+      e.model = std::make_unique<predict::EpochModel>(*receiver_, sats);
       epochs.push_back(std::move(e));
     }
     slots_.push_back(std::move(epochs));
@@ -95,7 +96,7 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   // Every receiver setting (what the profile resolved to, not its name: equal values, equal
   // units), through the one field table.
   receiver::add_to_digest(p, job.receiver);
-  p.update_field(job.contact.method).update_double(halo_m_);
+  p.update_field(job.contact.method).update_field(job.contact.error_stat).update_double(halo_m_);
   p.update_field(layout.grid_definition().key());
   p.update_double(model_.ground_elevation_m).update_field(job.grid.heights_reference);
   p.update_double(altitude_offset_);

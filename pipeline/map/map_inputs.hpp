@@ -12,7 +12,7 @@
 #include "canyon/city/city_model.hpp"
 #include "canyon/predict/epoch_model.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
-#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/receiver_model.hpp"
 #include "job_file.hpp"
 #include "map_layout.hpp"
 
@@ -36,7 +36,7 @@ class MapInputs {
   const job::Job& job() const { return job_; }
   const city::CityModel& model() const { return model_; }
   const raytrace::SceneFrame& frame() const { return *frame_; }
-  const receiver::MultipathEnvelope& envelope() const { return *envelope_; }
+  const receiver::ReceiverModel& receiver_model() const { return *receiver_; }
   const std::vector<EpochSky>& epochs(int slot) const {
     return slots_[static_cast<std::size_t>(slot)];
   }
@@ -65,7 +65,7 @@ class MapInputs {
   const job::Job& job_;
   city::CityModel model_;
   std::unique_ptr<raytrace::SceneFrame> frame_;
-  std::unique_ptr<receiver::MultipathEnvelope> envelope_;
+  std::unique_ptr<receiver::ReceiverModel> receiver_;
   std::vector<std::vector<EpochSky>> slots_;
   std::vector<std::string> slot_digests_;
   std::string parameters_digest_;

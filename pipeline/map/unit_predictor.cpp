@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "canyon/core/percentile.hpp"
 #include "canyon/predict/cell_statistics.hpp"
 #include "canyon/raytrace/banded_layer.hpp"
 
@@ -14,17 +15,21 @@ namespace {
 
 // Every epoch of the slot: trace the layer (band by band where the receivers' elevations
 // differ), then the per-cell prediction (libs/predict) of every cell, accumulated into the
-// cell's statistics. `inside` marks cells in a building (or below the ground).
+// cell's statistics and its error of that epoch (`errors`, [cell * epochs + epoch], NaN
+// without a fix). `inside` marks cells in a building (or below the ground).
 void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace::GridLayer& grid,
                        const raytrace::Banding& banding, const UnitRef& u,
-                       std::vector<predict::CellStatistics>& stats,
+                       std::vector<predict::CellStatistics>& stats, std::vector<float>& errors,
                        std::vector<std::uint8_t>& inside, UnitResult& out) {
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
   raytrace::GridResult r, band_result;  // reused for every epoch (and band)
   // The bands' blocks depend on the cells' elevations only: found once for every epoch.
   const auto rects = raytrace::banding_rectangles(grid, banding);
-  for (const EpochSky& e : in.epochs(u.slot)) {
+  const auto& epochs = in.epochs(u.slot);
+  const std::size_t nepochs = epochs.size();
+  for (std::size_t k = 0; k < nepochs; ++k) {
+    const EpochSky& e = epochs[k];
     out.pairs += static_cast<double>(e.scene.size()) * static_cast<double>(cells);
     raytrace::trace_banded(ts.engine(), grid, banding, e.scene, r, band_result, rects);
     const predict::EpochModel& model = *e.model;
@@ -38,7 +43,11 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
           inside[cell] = 1;
           continue;
         }
-        stats[cell].add(model.predict(&r.cls[cell], &r.extra_path_m[cell], r.cells, scratch));
+        const predict::CellRays rays{&r.cls[cell], &r.extra_path_m[cell], &r.wall[cell], r.cells,
+                                     &ts.scene().walls()};
+        const predict::CellPrediction p = model.predict(rays, scratch);
+        stats[cell].add(p);
+        if (p.fix) errors[cell * nepochs + k] = static_cast<float>(p.error_h_m);
       }
     }
   }
@@ -59,7 +68,9 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   std::vector<predict::CellStatistics> stats(cells);
   std::vector<std::uint8_t> inside = elevations.below_ground;
   UnitResult out;
-  accumulate_epochs(in, ts, grid, banding, u, stats, inside, out);
+  const std::size_t nepochs_all = in.epochs(u.slot).size();
+  std::vector<float> errors(cells * nepochs_all, NAN);
+  accumulate_epochs(in, ts, grid, banding, u, stats, errors, inside, out);
 
   // Contact points at the worst error radius, among the buildings standing at the cell's
   // elevation (one index per band). The radius is capped at the halo: walls farther than that
@@ -70,8 +81,10 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   const double cap = in.halo_m();
   out.cols = grid.nx;
   out.rows = grid.ny;
-  for (auto* v : {&out.error_max_m, &out.error_mean_m, &out.cp, &out.n_sats_used, &out.hdop})
+  for (auto* v : {&out.error_max_m, &out.error_mean_m, &out.cp, &out.n_sats_used, &out.hdop,
+                  &out.error_p50_m, &out.error_p95_m, &out.nofix_frac})
     v->assign(cells, kNoData);
+  const std::string& stat = in.job().contact.error_stat;
   out.mask.assign(cells, 0);
   out.ground_m.assign(cells, kNoData);
   const city::Terrain& terrain = *ts.model().terrain;
@@ -79,6 +92,7 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   long obstacles = 0, nofix = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : obstacles, nofix)
   for (long c = 0; c < ncells; ++c) {
+    thread_local std::vector<float> sorted;
     const auto cell = static_cast<std::size_t>(c);
     const int i = static_cast<int>(c % grid.nx), j = static_cast<int>(c / grid.nx);
     const std::size_t o =
@@ -94,20 +108,35 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
       ++obstacles;
       continue;
     }
+    out.nofix_frac[o] = static_cast<float>(nepochs - st.fixes) / static_cast<float>(nepochs);
     if (st.fixes == 0) {
       out.mask[o] = kNoFix;
       ++nofix;
       continue;
     }
+    sorted.clear();
+    for (std::size_t k = 0; k < nepochs_all; ++k) {
+      const float v = errors[cell * nepochs_all + k];
+      if (!std::isnan(v)) sorted.push_back(v);
+    }
+    std::sort(sorted.begin(), sorted.end());
+    const std::span<const float> fixes(sorted);
+    out.error_p50_m[o] = static_cast<float>(percentile_of_sorted(fixes, 0.50));
+    out.error_p95_m[o] = static_cast<float>(percentile_of_sorted(fixes, 0.95));
     if (st.fixes < nepochs) out.mask[o] = kNoFixSome;
     out.error_max_m[o] = st.worst;
     out.error_mean_m[o] = st.mean();
     out.n_sats_used[o] = st.min_used;
     out.hdop[o] = st.max_hdop;
     const raytrace::Vec3 p = grid.cell(i, j);
+    // The contact radius: the job's statistic of the error over the slot.
+    const double radius = stat == "max"    ? st.worst
+                          : stat == "mean" ? st.mean()
+                          : stat == "p50"  ? out.error_p50_m[o]
+                                           : out.error_p95_m[o];
     out.cp[o] =
         static_cast<float>(cp_index[static_cast<std::size_t>(banding.band_of_cell[cell])]->count(
-            p.x(), p.y(), std::min<double>(st.worst, cap), cp_method));
+            p.x(), p.y(), std::min<double>(radius, cap), cp_method));
   }
   out.obstacle_cells = obstacles;
   out.nofix_cells = nofix;

@@ -26,6 +26,9 @@ struct UnitResult {
   int cols = 0, rows = 0;  // rasters are north-up: row 0 is the tile's northern row
   std::vector<float> error_max_m, error_mean_m, cp, n_sats_used, hdop;
   std::vector<float> ground_m;  // every cell, obstacles included
+  // Percentiles of the horizontal error over the epochs with a fix; the fraction of epochs
+  // without one (every cell that is not an obstacle).
+  std::vector<float> error_p50_m, error_p95_m, nofix_frac;
   std::vector<std::uint8_t> mask;
   long obstacle_cells = 0, nofix_cells = 0;
   double pairs = 0;  // (cell, satellite) evaluations

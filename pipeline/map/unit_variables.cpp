@@ -8,7 +8,9 @@ const std::vector<store::VariableDef>& unit_variables() {
        1},
       {"error_mean_m", "m", "mean horizontal positioning error over the slot's epochs with a fix",
        "values", 2},
-      {"cp", "", "contact points: buildings whose walls are within the worst error radius",
+      {"cp", "",
+       "contact points: buildings whose walls are within the error radius (the job's "
+       "contact.error_stat of the error over the slot)",
        "values", 3},
       {"n_sats_used", "", "fewest satellites used in a fix over the slot's epochs", "values", 4},
       {"hdop", "", "worst HDOP over the slot's epochs", "values", 5},
@@ -16,6 +18,14 @@ const std::vector<store::VariableDef>& unit_variables() {
        "ground elevation under the cell (the city model's vertical reference): where a layer "
        "above the ground lies, and where take-off and landing start",
        "values", 6},
+      {"error_p50_m", "m",
+       "median horizontal positioning error over the slot's epochs with a fix (linear "
+       "interpolation between order statistics)",
+       "values", 7},
+      {"error_p95_m", "m",
+       "95th percentile of the horizontal positioning error over the slot's epochs with a fix",
+       "values", 8},
+      {"nofix_frac", "", "fraction of the slot's epochs without a fix", "values", 9},
       {"mask", "",
        "bit flags: 1 obstacle (inside a building), 2 no fix at any epoch, "
        "4 no fix at some epochs",
@@ -35,7 +45,8 @@ void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef&
   d.grid.cols = r.cols;
   d.grid.rows = r.rows;
   const std::vector<const std::vector<float>*> values = {
-      &r.error_max_m, &r.error_mean_m, &r.cp, &r.n_sats_used, &r.hdop, &r.ground_m};
+      &r.error_max_m, &r.error_mean_m, &r.cp,          &r.n_sats_used, &r.hdop,
+      &r.ground_m,    &r.error_p50_m,  &r.error_p95_m, &r.nofix_frac};
   const auto& vars = unit_variables();
   for (std::size_t b = 0; b < values.size(); ++b)
     d.bands.push_back({vars[b].name, vars[b].unit, vars[b].description, values[b]->data()});

@@ -11,8 +11,8 @@
 
 namespace canyon::map {
 
-// error_max_m, error_mean_m, cp, n_sats_used, hdop, ground_m (bands 1-6 of the values file),
-// mask.
+// error_max_m, error_mean_m, cp, n_sats_used, hdop, ground_m, error_p50_m, error_p95_m,
+// nofix_frac (bands 1-9 of the values file), mask.
 const std::vector<store::VariableDef>& unit_variables();
 
 // The unit's rasters and its index row (run `run`, `seconds` of compute).

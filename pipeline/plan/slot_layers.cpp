@@ -13,6 +13,12 @@
 
 namespace canyon::planner {
 
+std::string error_variable(const std::string& stat) {
+  if (stat == "p50" || stat == "p95" || stat == "mean" || stat == "max")
+    return "error_" + stat + "_m";
+  throw std::invalid_argument("unknown error statistic '" + stat + "' (p50, p95, mean, max)");
+}
+
 namespace {
 
 // Reads one published version of a slot (the mosaics the index lists for it).
@@ -27,11 +33,15 @@ SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot
   std::map<std::pair<int, std::string>, std::string> mosaic;
   for (const auto& m : index.mosaics(slot->slot.id)) mosaic[{m.height, m.variable}] = m.path;
   for (const auto& h : index.heights()) {
-    const auto path = [&](const char* variable) {
+    const auto path = [&](const std::string& variable) {
       const auto it = mosaic.find({h.idx, variable});
       if (it == mosaic.end())
-        throw std::runtime_error(store_dir + ": slot " + out.slot_id + " has no " + variable +
-                                 " mosaic for " + h.label);
+        throw std::runtime_error(
+            store_dir + ": slot " + out.slot_id + " has no " + variable + " mosaic for " + h.label +
+            (variable == "error_p95_m" || variable == "error_p50_m"
+                 ? " (a store written before the time statistics: map it again, or plan with "
+                   "--error-stat max)"
+                 : ""));
       return store.absolute(it->second);
     };
     store::RasterGrid g;
@@ -42,7 +52,7 @@ SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot
     if (out.layers.empty() && mosaic.count({h.idx, "ground_m"})) {
       out.ground_m = store::read_float_band(path("ground_m"), 1, g, &nodata);
     }
-    layer.error_m = store::read_float_band(path("error_max_m"), 1, g, &nodata);
+    layer.error_m = store::read_float_band(path(o.error_variable), 1, g, &nodata);
     layer.cp = store::read_float_band(path("cp"), 1, g, &nodata);
     const auto mask = store::read_float_band(path("mask"), 1, g);
     for (auto* v : {&layer.error_m, &layer.cp})

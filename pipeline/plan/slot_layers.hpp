@@ -1,7 +1,8 @@
 #pragma once
 // The planner's view of a published slot: one planning grid per height layer, read from the
-// slot's VRT mosaics (mask -> obstacles, cp -> step cost, error_max_m -> experienced error).
-// Readers see published slots only, so a map run rewriting the store never shows them a mix.
+// slot's VRT mosaics (mask -> obstacles, cp -> step cost, an error statistic, error_p95_m by
+// default -> experienced error). Readers see published slots only, so a map run rewriting the store
+// never shows them a mix.
 
 #include <optional>
 #include <string>
@@ -17,7 +18,7 @@ struct SlotLayer {
   // (heights_reference geoid or ellipsoid); unset: the layer follows the ground.
   std::optional<double> elevation_m;
   plan::Grid grid;  // blocked = obstacle (+ clearance); cost = CP (no-fix cells: penalty)
-  std::vector<float> error_m;  // error_max_m, NaN where none (obstacle, no fix)
+  std::vector<float> error_m;  // the chosen error statistic, NaN where none (obstacle, no fix)
   std::vector<float> cp;       // CP as mapped, NaN where none
 };
 
@@ -31,9 +32,14 @@ struct SlotLayers {
   std::vector<float> ground_m;
 };
 
+// The store variable of an error statistic: p50, p95, mean, max -> error_p50_m, ...
+std::string error_variable(const std::string& stat);
+
 struct LayerOptions {
   double clearance_m = 0;  // obstacles grown by this distance
-  double nofix_cp = -1;    // CP given to no-fix cells; < 0 = the layer's largest CP + 1
+  // The error band read as the routes' experienced error (error_variable()).
+  std::string error_variable = "error_p95_m";
+  double nofix_cp = -1;  // CP given to no-fix cells; < 0 = the layer's largest CP + 1
   // Memory bound: a slot whose layers would need more than this (bytes, estimated before
   // reading) is refused with the estimate; 0 = half the machine's physical memory.
   double max_bytes = 0;

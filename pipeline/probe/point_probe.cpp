@@ -35,6 +35,7 @@ ProbeWorld load_probe_world(const ProbeRequest& q) {
   w.model = city::load_city(q.buildings, q.load);
   for (const auto& f : q.navigation) gnss::load_nav_file(w.nav, f, q.time);
   w.nav.finalize();
+  w.receiver = std::make_shared<const receiver::ReceiverModel>(q.receiver);
   return w;
 }
 
@@ -106,7 +107,7 @@ ProbeSite prepare_site(const ProbeWorld& w, const ProbeRequest& q) {
   out.y = xy.y;
   out.crs = crs_name(model.crs);
   out.engine = parts.engine->name();
-  site.envelope = std::make_unique<receiver::MultipathEnvelope>(q.receiver.correlator_config());
+  site.receiver = w.receiver;
   return site;
 }
 
@@ -128,6 +129,7 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
   predict::EpochSatellites sats;
   std::vector<raytrace::SignalClass> cls;
   std::vector<float> extra;
+  std::vector<std::int32_t> walls;
   for (const auto& s : sky.satellites) {
     const geo::Ecef& p = *s.apparent_position;
     const raytrace::TraceResult r = parts.engine->trace(receiver, parts.frame->from_ecef(p));
@@ -148,17 +150,20 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
     const Eigen::Vector3d to_sat = p - enu.origin_ecef();
     sats.los_enu.push_back(enu.rotate_to_enu(to_sat.normalized()));
     sats.systems.push_back(static_cast<char>(s.sat.system));
+    sats.prns.push_back(s.sat.prn);
     sats.elevation_rad.push_back(s.look->elevation_rad);
     sats.range_m.push_back(to_sat.norm());
     cls.push_back(r.cls);
     // As the grid tracer stores it (float): the map and the probe see the same extra path.
     extra.push_back(r.reflection ? static_cast<float>(r.reflection->extra_path_m) : NAN);
+    walls.push_back(r.reflection ? r.reflection->wall : -1);
   }
 
-  const predict::EpochModel model_here(q.receiver, *site.envelope, sats);
+  const predict::EpochModel model_here(*site.receiver, sats);
   predict::EpochModel::Scratch scratch;
   std::vector<predict::SatelliteOutcome> outcomes(sats.los_enu.size());
-  out.prediction = model_here.predict(cls.data(), extra.data(), 1, scratch, outcomes.data());
+  const predict::CellRays rays{cls.data(), extra.data(), walls.data(), 1, &scene.walls()};
+  out.prediction = model_here.predict(rays, scratch, outcomes.data());
   for (std::size_t k = 0; k < outcomes.size(); ++k) out.satellites[k].outcome = outcomes[k];
   const predict::CellPrediction& p = out.prediction;
   out.error_3d_m = p.error_enu.norm();

@@ -17,7 +17,7 @@
 #include "canyon/gnss/navigation_set.hpp"
 #include "canyon/predict/epoch_model.hpp"
 #include "canyon/raytrace/scene.hpp"
-#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/receiver_model.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
 
 namespace canyon::probe {
@@ -86,8 +86,12 @@ ProbeResult probe_point(const ProbeRequest& request);
 struct ProbeWorld {
   city::CityModel model;
   gnss::NavigationSet nav;
+  // Built once from the request's receiver settings (its envelopes take up to seconds with
+  // the Fresnel model): every site prepared in this world shares it.
+  std::shared_ptr<const receiver::ReceiverModel> receiver;
 };
-ProbeWorld load_probe_world(const ProbeRequest& request);  // buildings, load, navigation, time
+// Buildings, load, navigation, time, receiver.
+ProbeWorld load_probe_world(const ProbeRequest& request);
 
 class ProbeSite {
  public:
@@ -96,7 +100,7 @@ class ProbeSite {
   ProbeSite(ProbeSite&&) noexcept;
   ProbeResult base;  // the point's fields (receiver, ground, snapping, CRS, engine)
   raytrace::Vec3 receiver_xyz{0, 0, 0};
-  std::unique_ptr<receiver::MultipathEnvelope> envelope;
+  std::shared_ptr<const receiver::ReceiverModel> receiver;  // the world's
 
  private:
   struct Parts;

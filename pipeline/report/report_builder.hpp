@@ -12,9 +12,10 @@ namespace canyon::report {
 
 struct ReportOptions {
   std::string store_dir;
-  std::string plan_dir;  // canyon plan --out (metrics.csv, routes.geojson); empty = none
-  std::string job_path;  // empty = the job of the store's latest run, if it is still there
-  std::string slot;      // ISO 8601 instant or slot id; empty = the routes' slot, else the first
+  std::string plan_dir;        // canyon plan --out (metrics.csv, routes.geojson); empty = none
+  std::string validation_dir;  // canyon validate --out (sites.csv, summary.json); empty = none
+  std::string job_path;        // empty = the job of the store's latest run, if it is still there
+  std::string slot;  // ISO 8601 instant or slot id; empty = the routes' slot, else the first
   std::string out_dir;
   int max_px = 640;  // longer side of the map images
 };

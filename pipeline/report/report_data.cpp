@@ -185,6 +185,7 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
   d.heights = index.heights();
   // Plan outputs first: they name the slot their routes were planned on.
   if (!o.plan_dir.empty()) d.plan = read_plan(o.plan_dir);
+  if (!o.validation_dir.empty()) d.validation = read_validation(o.validation_dir);
   d.slot = choose_slot(index, o, d.plan);
   reporter.info("slot " + d.slot.slot.id + ": reading the layers");
   d.layers = planner::load_slot_layers(o.store_dir, d.slot.slot.start_utc, planner::LayerOptions{});

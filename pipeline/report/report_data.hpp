@@ -16,6 +16,7 @@
 #include "report_builder.hpp"
 #include "slot_layers.hpp"
 #include "svg_plot.hpp"
+#include "validation_section.hpp"
 
 namespace canyon::report {
 
@@ -64,7 +65,8 @@ struct ReportData {
   std::optional<PlanSection> plan;
   std::vector<RouteXY> routes;  // the plan's routes on this slot
   std::set<std::string> planners_seen;
-  std::optional<ReceiverSection> receiver;  // needs the job
+  std::optional<ReceiverSection> receiver;      // needs the job
+  std::optional<ValidationSection> validation;  // --validation DIR
   std::vector<store::RunRecord> runs;
   double unit_compute_s = 0;
   long unit_cells = 0, units = 0;

@@ -127,8 +127,8 @@ struct Renderer {
     const int cols = layers.layers.empty() ? 0 : layers.layers.front().grid.width;
     const int rows = layers.layers.empty() ? 0 : layers.layers.front().grid.height;
     body << "<h2 id=\"maps\">Predicted error and contact points per height layer</h2>\n"
-         << "<p>Worst horizontal positioning error over the slot's epochs "
-            "(<code>error_max_m</code>) and contact points (<code>cp</code>: buildings taller "
+         << "<p>95th percentile of the horizontal positioning error over the slot's epochs "
+            "(<code>error_p95_m</code>) and contact points (<code>cp</code>: buildings taller "
             "than the layer whose walls lie within the error radius), as mapped for slot <b>"
          << h(d.slot.slot.id) << "</b> (" << h(d.slot.slot.start_utc) << " to "
          << h(d.slot.slot.end_utc)
@@ -148,7 +148,7 @@ struct Renderer {
            << (on_layer.empty() ? std::string()
                                 : ", " + std::to_string(on_layer.size()) + " route(s)")
            << "</h3>\n<div class=\"maps\">\n";
-      for (const std::string variable : {"error_max_m", "cp"}) {
+      for (const std::string variable : {"error_p95_m", "cp"}) {
         const std::string file = "maps/" + safe_name(label) + "_" + variable + ".png";
         MapRaster raster;
         raster.values = variable == "cp" ? layer.cp.data() : layer.error_m.data();
@@ -390,6 +390,11 @@ ReportOutcome render_report(const ReportData& d, const ReportOptions& o, Reporte
     reporter.info("receiver envelope and sky plot");
     r.receiver(body, *d.receiver);
   }
+  if (d.validation) {
+    reporter.info("validation: " + std::to_string(d.validation->columns.size()) +
+                  " measured column(s)");
+    out.plots += write_validation_section(body, *d.validation, o.out_dir);
+  }
   const double seconds =
       gather_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream page;
@@ -399,6 +404,7 @@ ReportOutcome render_report(const ReportData& d, const ReportOptions& o, Reporte
        << "</h1>\n<nav><a href=\"#maps\">Maps</a>"
        << (d.plan ? "<a href=\"#routes\">Routes</a>" : "")
        << (d.receiver ? "<a href=\"#receiver\">Receiver and sky</a>" : "")
+       << (d.validation ? "<a href=\"#validation\">Validation</a>" : "")
        << "<a href=\"#run\">Run facts</a></nav>\n";
   for (const auto& n : out.notes) page << "<p class=\"note\">" << h(n) << "</p>\n";
   page << body.str() << r.facts(seconds) << "</body>\n</html>\n";

@@ -70,11 +70,20 @@ std::string format_tick(double v, double step) {
   return buf;
 }
 
+// An axis value as plotted: log10 on a logarithmic axis (NaN for values <= 0).
+double axis_value(double v, bool log) {
+  if (!log) return v;
+  return v > 0 ? std::log10(v) : NAN;
+}
+
+// The plotted range of the x or y values (log10 of them on a logarithmic axis).
 void data_range(const LineChart& c, bool x, double& lo, double& hi) {
+  const bool log = x ? c.log_x : c.log_y;
   lo = std::numeric_limits<double>::infinity();
   hi = -lo;
   for (const Series& s : c.series) {
-    for (double v : x ? s.x : s.y) {
+    for (double raw : x ? s.x : s.y) {
+      const double v = axis_value(raw, log);
       if (!std::isfinite(v)) continue;
       lo = std::min(lo, v);
       hi = std::max(hi, v);
@@ -82,6 +91,7 @@ void data_range(const LineChart& c, bool x, double& lo, double& hi) {
   }
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   if (hi - lo < 1e-12) hi = lo + 1;
+  if (log) lo -= 0.05 * (hi - lo), hi += 0.05 * (hi - lo);  // keep points off the frame
 }
 
 // The legend, top right inside the plot (right edge `right`, top `top`), on a white box sized
@@ -113,9 +123,15 @@ void draw_legend(cairo_t* cr, const LineChart& c, double right, double top) {
       cairo_set_line_width(cr, 2.5);
       const double dash[] = {6, 4};
       cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
-      cairo_move_to(cr, box_x + 6, ly - 4);
-      cairo_line_to(cr, box_x + 30, ly - 4);
-      cairo_stroke(cr);
+      if (s.markers) {
+        cairo_new_path(cr);
+        cairo_arc(cr, box_x + 18, ly - 4, 4.0, 0, 2 * M_PI);
+        cairo_fill(cr);
+      } else {
+        cairo_move_to(cr, box_x + 6, ly - 4);
+        cairo_line_to(cr, box_x + 30, ly - 4);
+        cairo_stroke(cr);
+      }
       cairo_set_dash(cr, nullptr, 0, 0);
       cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
       text(cr, box_x + 34, ly, s.name, 11, Align::Left);
@@ -125,6 +141,17 @@ void draw_legend(cairo_t* cr, const LineChart& c, double right, double top) {
 }
 
 }  // namespace
+
+std::vector<double> log_ticks(double lo, double hi) {
+  std::vector<double> out;
+  if (!(lo > 0 && hi > lo)) return out;
+  for (int k = static_cast<int>(std::floor(std::log10(lo))); k <= std::ceil(std::log10(hi)); ++k)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = m * std::pow(10.0, k);
+      if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9)) out.push_back(v);
+    }
+  return out;
+}
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   std::vector<double> out;
@@ -150,27 +177,39 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
   double x0, x1, y0, y1;
   data_range(c, true, x0, x1);
   data_range(c, false, y0, y1);
-  if (!c.y_min) y0 = std::min(0.0, y0);  // error and distance charts read from zero
-  if (!c.y_max) y1 += 0.05 * (y1 - y0);
-  x0 = c.x_min.value_or(x0);
-  x1 = c.x_max.value_or(x1);
-  y0 = c.y_min.value_or(y0);
-  y1 = c.y_max.value_or(y1);
-  auto px = [&](double v) { return left + (v - x0) / (x1 - x0) * pw; };
-  auto py = [&](double v) { return top + ph - (v - y0) / (y1 - y0) * ph; };
+  if (!c.y_min && !c.log_y) y0 = std::min(0.0, y0);  // error and distance charts read from zero
+  if (!c.y_max && !c.log_y) y1 += 0.05 * (y1 - y0);
+  if (c.x_min) x0 = axis_value(*c.x_min, c.log_x);
+  if (c.x_max) x1 = axis_value(*c.x_max, c.log_x);
+  if (c.y_min) y0 = axis_value(*c.y_min, c.log_y);
+  if (c.y_max) y1 = axis_value(*c.y_max, c.log_y);
+  // Positions of data values (log10 taken on logarithmic axes).
+  auto px = [&](double v) { return left + (axis_value(v, c.log_x) - x0) / (x1 - x0) * pw; };
+  auto py = [&](double v) { return top + ph - (axis_value(v, c.log_y) - y0) / (y1 - y0) * ph; };
 
   text(cr, left + pw / 2, 20, c.title, 13, Align::Centre, true);
   // Grid and ticks.
   cairo_set_line_width(cr, 1);
-  const auto xt = nice_ticks(x0, x1, 6), yt = nice_ticks(y0, y1, 5);
-  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  // Ticks in data units: 1-2-5 decades on a logarithmic axis.
+  const auto xt =
+      c.log_x ? log_ticks(std::pow(10.0, x0), std::pow(10.0, x1)) : nice_ticks(x0, x1, 6);
+  const auto yt =
+      c.log_y ? log_ticks(std::pow(10.0, y0), std::pow(10.0, y1)) : nice_ticks(y0, y1, 5);
+  const auto label = [](double v, const std::vector<double>& ticks, bool log) {
+    if (log) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g", v);
+      return std::string(buf);
+    }
+    return format_tick(v, ticks.size() > 1 ? ticks[1] - ticks[0] : 1);
+  };
   for (double v : xt) {
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
     cairo_move_to(cr, px(v), top);
     cairo_line_to(cr, px(v), top + ph);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text(cr, px(v), top + ph + 16, format_tick(v, xstep), 11, Align::Centre);
+    text(cr, px(v), top + ph + 16, label(v, xt, c.log_x), 11, Align::Centre);
   }
   for (double v : yt) {
     cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
@@ -178,7 +217,7 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
     cairo_line_to(cr, left + pw, py(v));
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text(cr, left - 6, py(v) + 4, format_tick(v, ystep), 11, Align::Right);
+    text(cr, left - 6, py(v) + 4, label(v, yt, c.log_y), 11, Align::Right);
   }
   cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
   cairo_rectangle(cr, left, top, pw, ph);
@@ -200,9 +239,20 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
     set_source_colour(cr, s.colour);
     const double dash[] = {6, 4};
     cairo_set_dash(cr, dash, s.dashed ? 2 : 0, 0);
+    if (s.markers) {
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        const double x = px(s.x[i]), y = py(s.y[i]);
+        if (!std::isfinite(x) || !std::isfinite(y)) continue;
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, x, y, 4.0, 0, 2 * M_PI);
+      }
+      cairo_fill(cr);
+      continue;
+    }
     bool pen_down = false;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!std::isfinite(s.y[i]) || !std::isfinite(s.x[i])) {
+      if (!std::isfinite(axis_value(s.y[i], c.log_y)) ||
+          !std::isfinite(axis_value(s.x[i], c.log_x))) {
         pen_down = false;
         continue;
       }

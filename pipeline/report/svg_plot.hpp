@@ -14,12 +14,15 @@ struct Series {
   std::string colour;        // #rrggbb
   std::vector<double> x, y;  // NaN in y breaks the line
   bool dashed = false;
+  bool markers = false;  // points (circles), no line: a scatter
 };
 
 struct LineChart {
   std::string title, x_label, y_label;
   std::vector<Series> series;
   std::optional<double> x_min, x_max, y_min, y_max;  // default: the data's range, padded
+  // Logarithmic axes (values <= 0 are left out), ticks at 1, 2, 5 x 10^k.
+  bool log_x = false, log_y = false;
 };
 
 // Throws std::runtime_error naming the file when cairo cannot write it.
@@ -40,5 +43,7 @@ void write_sky_plot_svg(const std::string& path, const std::string& title,
 
 // "Nice" tick positions (1, 2, 5 x 10^k steps) covering [lo, hi] with about `target` ticks.
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+// Ticks of a logarithmic axis over [lo, hi] (lo > 0): 1, 2, 5 x 10^k within the range.
+std::vector<double> log_ticks(double lo, double hi);
 
 }  // namespace canyon::report

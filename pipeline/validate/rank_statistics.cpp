@@ -56,13 +56,59 @@ double kendall_tau_b(const std::vector<double>& a, const std::vector<double>& b)
 
 }  // namespace
 
-Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
-                    double worst_fraction) {
-  std::vector<double> p, m;
+namespace {
+
+// The finite pairs.
+void finite_pairs(const std::vector<double>& predicted, const std::vector<double>& measured,
+                  std::vector<double>& p, std::vector<double>& m) {
   for (std::size_t i = 0; i < predicted.size() && i < measured.size(); ++i) {
     if (std::isfinite(predicted[i]) && std::isfinite(measured[i]))
       p.push_back(predicted[i]), m.push_back(measured[i]);
   }
+}
+
+// Worst sites: the ceil(fraction * n) largest measured values (a tie at the cut joins them).
+std::vector<bool> worst_sites(const std::vector<double>& m, double worst_fraction) {
+  const std::size_t k = std::max<std::size_t>(
+      1,
+      static_cast<std::size_t>(std::ceil(worst_fraction * static_cast<double>(m.size()) - 1e-9)));
+  std::vector<double> sorted = m;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  const double cut = sorted[k - 1];
+  std::vector<bool> worst;
+  for (double v : m) worst.push_back(v >= cut);
+  return worst;
+}
+
+}  // namespace
+
+std::vector<RocPoint> roc_worst(const std::vector<double>& predicted,
+                                const std::vector<double>& measured, double worst_fraction) {
+  std::vector<double> p, m;
+  finite_pairs(predicted, measured, p, m);
+  if (p.size() < 3) return {};
+  const std::vector<bool> worst = worst_sites(m, worst_fraction);
+  const double npos = static_cast<double>(std::count(worst.begin(), worst.end(), true));
+  const double nneg = static_cast<double>(worst.size()) - npos;
+  if (npos == 0 || nneg == 0) return {};
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
+  std::vector<RocPoint> roc = {{0, 0}};
+  double tp = 0, fp = 0;
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    for (; j < order.size() && p[order[j]] == p[order[i]]; ++j) (worst[order[j]] ? tp : fp) += 1;
+    roc.push_back({fp / nneg, tp / npos});
+    i = j;
+  }
+  return roc;
+}
+
+Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
+                    double worst_fraction) {
+  std::vector<double> p, m;
+  finite_pairs(predicted, measured, p, m);
   Agreement a;
   a.n = p.size();
   if (a.n < 3) {
@@ -75,14 +121,9 @@ Agreement agreement(const std::vector<double>& predicted, const std::vector<doub
   for (std::size_t i = 0; i < a.n; ++i) sum += p[i] - m[i], sq += (p[i] - m[i]) * (p[i] - m[i]);
   a.bias_m = sum / static_cast<double>(a.n);
   a.rmse_m = std::sqrt(sq / static_cast<double>(a.n));
-  // Worst sites: the ceil(fraction * n) largest measured values (a tie at the cut joins them).
-  a.worst = std::max<std::size_t>(
-      1, static_cast<std::size_t>(std::ceil(worst_fraction * static_cast<double>(a.n) - 1e-9)));
-  std::vector<double> sorted = m;
-  std::sort(sorted.begin(), sorted.end(), std::greater<>());
-  const double cut = sorted[a.worst - 1];
+  const std::vector<bool> worst = worst_sites(m, worst_fraction);
   std::vector<double> pos, neg;
-  for (std::size_t i = 0; i < a.n; ++i) (m[i] >= cut ? pos : neg).push_back(p[i]);
+  for (std::size_t i = 0; i < a.n; ++i) (worst[i] ? pos : neg).push_back(p[i]);
   a.worst = pos.size();
   if (neg.empty()) {
     a.auc_worst = NAN;

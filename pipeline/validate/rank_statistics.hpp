@@ -24,4 +24,14 @@ std::vector<double> average_ranks(const std::vector<double>& v);
 Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
                     double worst_fraction = 0.3);
 
+// The ROC curve of the prediction as a detector of the worst sites (the same worst set as
+// agreement()): from (0, 0) to (1, 1), one point per distinct predicted value, highest first;
+// predictions tied across both sets give a diagonal segment, so the area under the curve
+// (trapezoids) is agreement()'s auc_worst. Empty when there are fewer than 3 pairs.
+struct RocPoint {
+  double false_positive_rate = 0, true_positive_rate = 0;
+};
+std::vector<RocPoint> roc_worst(const std::vector<double>& predicted,
+                                const std::vector<double>& measured, double worst_fraction = 0.3);
+
 }  // namespace canyon::validate

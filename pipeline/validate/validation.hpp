@@ -31,4 +31,17 @@ struct ValidationOutcome {
 // Throws InputError for bad inputs (the sites file, buildings, navigation).
 ValidationOutcome run_validation(const ValidationOptions& options, Reporter& reporter);
 
+// The same comparison from a map store (`canyon validate --store`): each site read from one
+// published slot's bands (error_p50_m, error_p95_m, error_mean_m, nofix_frac) at the height
+// layer nearest its height_agl_m, snapped out of obstacle cells as `canyon sample` does.
+struct StoreValidationOptions {
+  std::string sites, store;
+  std::string slot;  // a time in the slot (ISO 8601); empty: the store's only published slot
+  double snap_m = 3;
+  std::string out;
+};
+// Throws InputError for a bad sites file, std::runtime_error for a store without the bands or
+// the slot.
+ValidationOutcome run_store_validation(const StoreValidationOptions& options, Reporter& reporter);
+
 }  // namespace canyon::validate

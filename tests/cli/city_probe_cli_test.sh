@@ -39,7 +39,12 @@ classes = {s["class"] for s in sats}
 assert classes <= {"LOS", "MULTIPATH", "NLOS", "BLOCKED"} and len(classes) >= 3, classes
 for s in sats:
     assert set(s) == {"sat", "az_deg", "el_deg", "class", "direct_blocked_by", "reflection",
-                      "pseudorange_error_m", "used", "weight"}, set(s)
+                      "pseudorange_error_m", "used", "weight", "signal", "cn0_dbhz"}, set(s)
+    # The paper's receiver: one C/A envelope for every system, a fixed 6 dB reflection.
+    assert s["signal"] == "L1CA", s
+    if s["reflection"] is not None:
+        assert abs(s["reflection"]["loss_db"] - 6.0) < 1e-9, s
+    assert (s["cn0_dbhz"] is None) == (s["class"] == "BLOCKED"), s
     assert s["el_deg"] >= 0
     if s["used"]:
         assert s["el_deg"] >= 5 and s["class"] != "BLOCKED" and s["weight"] > 0
@@ -55,7 +60,7 @@ for s in sats:
     refl = s["reflection"]
     assert (refl is not None) == (s["class"] in ("MULTIPATH", "NLOS")), s
     if refl:
-        assert set(refl) == {"building", "edge", "point", "extra_path_m"}
+        assert set(refl) == {"building", "edge", "point", "extra_path_m", "loss_db"}
         assert refl["extra_path_m"] > 0 and set(refl["point"]) == {"lat", "lon", "h"}
 f = d["fix"]
 assert set(f) >= {"status", "lat", "lon", "h", "error_h_m", "error_3d_m", "hdop", "pdop", "n_used", "clock_mode"}

@@ -73,7 +73,7 @@ check "re-run: 0 computed" grep -q "0 computed, 54 up to date" "$tmp/rerun.out"
 check "store verify ok" test $? -eq 0
 check "store verify: integrity ok" grep -q "index integrity  ok" "$tmp/verify.out"
 store_content "$tmp/clean-store" >"$tmp/clean.content"
-check "clean store has 54 x 7 raster rows" test "$(wc -l <"$tmp/clean.content")" -eq 378
+check "clean store has 54 x 10 raster rows" test "$(wc -l <"$tmp/clean.content")" -eq 540
 
 # --- a relative --store from another directory; the mosaics still open from anywhere
 (cd "$tmp" && "$canyon" map "$clean" --store rel-store --no-progress >/dev/null 2>&1)
@@ -87,7 +87,7 @@ check "mosaic VRT refers to its tiles relatively" grep -q 'relativeToVRT="1"' "$
 check "every mosaic has a QGIS style beside it, valid XML with its classes" python3 - "$tmp/rel-store" <<'PY'
 import glob, sys, xml.etree.ElementTree as ET
 vrts = glob.glob(sys.argv[1] + "/mosaics/*/*/*.vrt")
-assert len(vrts) == 42, len(vrts)  # 6 heights x 7 variables
+assert len(vrts) == 60, len(vrts)  # 6 heights x 10 variables
 for v in vrts:
     root = ET.parse(v[:-4] + ".qml").getroot()
     assert root.tag == "qgis", v
@@ -126,7 +126,7 @@ assert any(n.startswith("buildings") for n in names) and "tile grid" in names, n
 slots = tree.findall("layer-tree-group")
 assert len(slots) == 1, len(slots)  # the job has one slot
 heights = slots[0].findall("layer-tree-group")
-assert len(heights) == 6 and all(len(h.findall("layer-tree-layer")) == 7 for h in heights)
+assert len(heights) == 6 and all(len(h.findall("layer-tree-layer")) == 10 for h in heights)
 assert sum(1 for n in tree.iter("layer-tree-layer") if n.get("checked") == "Qt::Checked") == 3
 PY
 
@@ -222,7 +222,7 @@ printf '[receiver]\nprofile = "nope"\n' >>"$bad_profile"
 "$canyon" map "$bad_profile" >/dev/null 2>"$tmp/badprofile.err"
 check "unknown profile: exit 1" test $? -eq 1
 check "unknown profile: names file, line and the known profiles" \
-  grep -q "badprofile.toml:2[0-9]: 'receiver.profile': unknown receiver profile 'nope' (known: paper, smartphone, ublox-m8t)" "$tmp/badprofile.err"
+  grep -q "badprofile.toml:2[0-9]: 'receiver.profile': unknown receiver profile 'nope' (known: paper, smartphone, smartphone-l1l5, survey-grade, ublox-m8t)" "$tmp/badprofile.err"
 
 "$canyon" store info "$tmp/clean-store" >"$tmp/info.out"
 check "store info lists the published slot" grep -q "20260427T140000Z .* 54/54" "$tmp/info.out"

@@ -102,14 +102,14 @@ printf 'id,lat,lon\np1,40.780642,-73.958383\np2,40.776534,-73.95445\nbldg,40.778
 "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" >"$tmp/sample.csv"
 check "sample: exit 0" test $? -eq 0
 check "sample columns" test "$(head -1 "$tmp/sample.csv")" = "id,lat,lon,slot,height_m,variable,value,status"
-check "sample: 4 points x 10 heights x 7 variables" test "$(($(wc -l <"$tmp/sample.csv") - 1))" -eq 280
+check "sample: 4 points x 10 heights x 10 variables" test "$(($(wc -l <"$tmp/sample.csv") - 1))" -eq 400
 check "sample: the ground under a point (flat demo ground)" grep -q "^p1,.*,2,ground_m,0.0000,ok" "$tmp/sample.csv"
 check "sample equals gdallocationinfo at every height" python3 - "$tmp/sample.csv" "$tmp/store" <<'PY'
 import csv, glob, subprocess, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 checked = 0
 for r in rows:
-    if r["id"] not in ("p1", "p2") or r["variable"] not in ("error_max_m", "cp"):
+    if r["id"] not in ("p1", "p2") or r["variable"] not in ("error_max_m", "error_p95_m", "cp", "nofix_frac"):
         continue
     h = float(r["height_m"])
     label = "h%03dm" % int(h)
@@ -121,7 +121,7 @@ for r in rows:
     else:
         assert r["status"] == "nodata" and float(v) == -9999, (r, v)
     checked += 1
-assert checked == 40, checked
+assert checked == 80, checked  # 2 points x 10 heights x 4 variables
 PY
 check "sample: a point in a building is nodata, its mask says obstacle" \
   grep -q "^bldg,.*,2,mask,1.0000,ok" "$tmp/sample.csv"
@@ -131,7 +131,7 @@ check "sample: a point outside the store says so" grep -q "^far,.*,2,error_max_m
 check "sample json, one height, one slot" python3 -c "
 import json, sys
 d = json.load(open('$tmp/sample.json'))
-assert len(d) == 28 and all(r['height_m'] == 30 for r in d), len(d)
+assert len(d) == 40 and all(r['height_m'] == 30 for r in d), len(d)
 assert all(r['snapped_m'] == 0 for r in d)
 "
 # The point in a building is 3.7 m from a free cell: beyond the default --snap-m 3 it is

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # `canyon probe` and `canyon map` apply one per-cell model (libs/predict): probed at a cell
 # centre of the demo store, at each of the slot's epochs with the job's receiver settings, the
-# probe's fixes give that cell's stored values: worst and mean error, fewest satellites, worst
-# HDOP, contact points (CP grows with the radius, so the cell's CP is the probe's largest) and
-# the no-fix bits.
+# probe's fixes give that cell's stored values: worst, mean, median and 95th-percentile error
+# (percentiles by linear interpolation between order statistics, computed here independently),
+# the no-fix fraction, fewest satellites, worst HDOP, contact points (the map counts them at the
+# p95 radius, which lies between the second-largest and the largest epoch error: CP grows with
+# the radius, so the cell's CP lies between the probe's CPs at those two epochs) and the no-fix
+# bits.
 #
 # Tolerances, and why: the map sees the satellites from the area's centre (one model per epoch
 # for the whole area), the probe from its point: up to ~600 m apart here, which turns each line
@@ -78,18 +81,31 @@ for c in csv.DictReader(open(cells)):
         continue
     err = [f["error_h_with_floor_m"] for f in fixes]
     close = lambda a, b, rel, ab: abs(a - b) <= rel * abs(b) + ab
+    def pct(v, q):  # Hyndman-Fan type 7
+        v = sorted(v)
+        hh = q * (len(v) - 1)
+        lo = int(hh)
+        hi = min(lo + 1, len(v) - 1)
+        return v[lo] + (hh - lo) * (v[hi] - v[lo])
     checks = {
         "error_max_m": (max(err), 1e-3, 0.005),
         "error_mean_m": (sum(err) / len(err), 1e-3, 0.005),
+        "error_p50_m": (pct(err, 0.5), 1e-3, 0.005),
+        "error_p95_m": (pct(err, 0.95), 1e-3, 0.005),
+        "nofix_frac": ((4 - len(fixes)) / 4, 0, 1e-4),
         "hdop": (max(f["hdop"] for f in fixes), 1e-3, 1e-4),
     }
     for v, (want, rel, ab) in checks.items():
         got = float(val(v))
-        dev = abs(got - want) if v.endswith("_m") else abs(got - want) / abs(want)
+        dev = abs(got - want) if v.endswith("_m") or v == "nofix_frac" else abs(got - want) / abs(want)
         worst[v] = max(worst.get(v, 0), dev)
         assert close(got, want, rel, ab), (c["id"], v, got, want)
     assert int(float(val("n_sats_used"))) == min(f["n_used"] for f in fixes), c["id"]
-    assert int(float(val("cp"))) == max(f["contact_points"] for f in fixes), (c["id"], val("cp"), [f["contact_points"] for f in fixes])
+    by_error = sorted(fixes, key=lambda f: f["error_h_with_floor_m"])
+    cp_lo = by_error[-2]["contact_points"] if len(by_error) > 1 else by_error[-1]["contact_points"]
+    cp_hi = max(f["contact_points"] for f in fixes)
+    cp = int(float(val("cp")))
+    assert min(cp_lo, cp_hi) <= cp <= cp_hi, (c["id"], cp, [f["contact_points"] for f in fixes])
     compared += 1
 print("  %d cells x 4 epochs: probe == map (errors, HDOP, satellites, CP, mask bits); largest "
       "deviations (m; HDOP relative): %s" % (compared, ", ".join("%s %.1e" % kv for kv in sorted(worst.items()))))

@@ -14,8 +14,20 @@ trap 'rm -rf "$tmp"' EXIT
 # README's test command ends with the demo's report on disk, as the demo command does.
 report="$fixture/report"
 rm -rf "$report"
-"$canyon" report --store "$fixture/store" --plan "$fixture/plan" --out "$report" \
-  >"$tmp/report.out" 2>"$tmp/report.err"
+# A validation directory (canyon validate --store) at the manifest's start points with made-up
+# "measured" errors (never the shared measured sites), for the report's validation section.
+python3 - "$repo/jobs/demo-manifest.csv" >"$tmp/sites.csv" <<'PY'
+import csv, sys
+print("site_id,class,lat,lon,err_p50_m,err_p95_m")
+for k, r in enumerate(csv.DictReader(open(sys.argv[1]))):
+    print("%s,%s,%s,%s,%.1f,%.1f" % (r["id"], ("open", "street", "alley")[k % 3], r["start_lat"],
+                                     r["start_lon"], 1 + k % 4, 5 + (k * 7) % 30))
+PY
+"$canyon" validate --sites "$tmp/sites.csv" --store "$fixture/store" --out "$tmp/validation" \
+  --no-progress >/dev/null 2>"$tmp/validate.err"
+check "validate --store for the report: exit 0" test $? -eq 0
+"$canyon" report --store "$fixture/store" --plan "$fixture/plan" --validation "$tmp/validation" \
+  --out "$report" >"$tmp/report.out" 2>"$tmp/report.err"
 check "report: exit 0" test $? -eq 0
 check "report: says where it is" grep -q "^report *$report/index.html" "$tmp/report.out"
 check "report: 10 heights x 2 maps" grep -q "^maps *20$" "$tmp/report.out"
@@ -39,11 +51,46 @@ for p in pngs:
     assert len(used) >= 3 and max(used) < 0.99 * w * h, (p, len(used), max(used) / (w * h))
 svgs = sorted(glob.glob(d + "/plots/*.svg"))
 names = {s.split("/")[-1] for s in svgs}
-assert {"envelope.svg", "sky.svg"} <= names and len(svgs) == 2 + 23, sorted(names)
+assert {"envelope.svg", "sky.svg"} <= names and len(svgs) == 2 + 23 + 4, sorted(names)
+for col in ("err_p50_m", "err_p95_m"):
+    assert {"validation_%s_scatter.svg" % col, "validation_%s_roc.svg" % col} <= names, names
 for s in svgs:
     root = ET.parse(s).getroot()
     assert root.tag.endswith("svg"), s
     assert sum(1 for _ in root.iter()) > 20, s  # drawn, not an empty canvas
+PY
+
+check "validation tables hold summary.json's figures; its AUC is the ROC's area from sites.csv" python3 - "$report/index.html" "$tmp/validation" <<'PY'
+import csv, json, re, sys
+page = open(sys.argv[1], encoding="utf-8").read()
+summary = json.load(open(sys.argv[2] + "/summary.json"))
+rows = list(csv.DictReader(open(sys.argv[2] + "/sites.csv")))
+assert 'id="validation"' in page and 'href="#validation"' in page
+for col, entry in summary["measured"].items():
+    m = re.search(r'<table class="metrics validation" data-validation="%s">(.*?)</table>' % col, page, re.S)
+    assert m, col
+    cells = re.findall(r"<tr><td class=\"text\">([^<]*)</td>((?:<td>[^<]*</td>)+)</tr>", m.group(1))
+    table = {name: re.findall(r"<td>([^<]*)</td>", rest) for name, rest in cells}
+    want = [("all", entry["all"])] + list(entry["by_class"].items())
+    assert [n for n, _ in want] == list(table), (list(table), want)
+    for name, a in want:
+        got = table[name]
+        assert int(got[0]) == a["n"], (name, got, a)
+        for i, key, dec in ((1, "spearman", 2), (3, "auc_worst30", 2), (4, "bias_m", 1)):
+            if a[key] is None:
+                assert got[i] == "&ndash;", (name, key, got)
+            else:
+                assert abs(float(got[i]) - a[key]) <= 0.5 * 10 ** -dec + 1e-12, (name, key, got, a)
+    # AUC recomputed here: Mann-Whitney over the worst ceil(0.3 n) measured sites.
+    pred = entry["prediction"]
+    pairs = [(float(r[pred]), float(r[col])) for r in rows if r[pred] and r[col]]
+    if entry["all"]["auc_worst30"] is not None:
+        k = max(1, -(-3 * len(pairs) // 10))
+        cut = sorted((m for _, m in pairs), reverse=True)[k - 1]
+        pos = [p for p, m in pairs if m >= cut]
+        neg = [p for p, m in pairs if m < cut]
+        auc = sum(1.0 if x > y else 0.5 if x == y else 0.0 for x in pos for y in neg) / (len(pos) * len(neg))
+        assert abs(auc - entry["all"]["auc_worst30"]) < 1e-9, (auc, entry["all"])
 PY
 
 check "tables hold the numbers of metrics.csv; Table 3 means recomputed" python3 - "$report/index.html" "$fixture/plan/metrics.csv" <<'PY'
@@ -178,7 +225,7 @@ print(html.unescape(m.group(1)) if m else "NO PROBE OUTPUT")
 PY
 sed 's/^/  /' "$tmp/probe.txt" | head -8
 check "browser: the probe ran" grep -q "^IMAGES " "$tmp/probe.txt"
-check "browser: all 45 images loaded and not blank" grep -q "^IMAGES 45 OK 45 " "$tmp/probe.txt"
+check "browser: all 49 images loaded and not blank" grep -q "^IMAGES 49 OK 49 " "$tmp/probe.txt"
 check "browser: no load or console errors" test "$(grep -c . "$tmp/probe.txt")" -eq 1
-check "browser: the tables are in the DOM (Table 3, 23 requests, run facts)" grep -q "TABLES 25$" "$tmp/probe.txt"
+check "browser: the tables are in the DOM (Table 3, 23 requests, 2 validation, run facts)" grep -q "TABLES 27$" "$tmp/probe.txt"
 finish report

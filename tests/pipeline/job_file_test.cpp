@@ -75,6 +75,27 @@ TEST(JobFile, SlotsAndEpochs) {
   EXPECT_DOUBLE_EQ(slots[2].end - slots[2].start, 1800.0);
   ASSERT_EQ(slots[0].epochs.size(), 4u);
   EXPECT_DOUBLE_EQ(slots[0].epochs[1] - slots[0].epochs[0], 900.0);  // every 15 min
+  EXPECT_EQ(j.contact.error_stat, "p95");  // the default statistic of CP and the planner
+}
+
+TEST(JobFile, EpochStepAndErrorStatistic) {
+  test::ScratchDir dir;
+  const job::Job j = job::read_job(variant(dir, "epochs_per_slot", "epoch_step_s = 30"));
+  const auto slots = j.slots();
+  ASSERT_EQ(slots.size(), 1u);
+  ASSERT_EQ(slots[0].epochs.size(), 120u);
+  EXPECT_DOUBLE_EQ(slots[0].epochs[1] - slots[0].epochs[0], 30.0);
+  EXPECT_DOUBLE_EQ(slots[0].epochs.back() - slots[0].start, 3570.0);
+  const job::Job m =
+      job::read_job(variant(dir, "[output]", "[contact]\nerror_stat = \"max\"\n[output]"));
+  EXPECT_EQ(m.contact.error_stat, "max");
+  // Both ways of giving the epochs, or a bad statistic: refused naming the line.
+  expect_error(variant(dir, "epochs_per_slot", "epochs_per_slot = 4\nepoch_step_s = 30"), false, 21,
+               "give epochs_per_slot or epoch_step_s, not both");
+  expect_error(variant(dir, "epochs_per_slot", "epoch_step_s = 0.5"), false, 20,
+               "'time.epoch_step_s': must be in [1, 86400], not 0.5");
+  expect_error(variant(dir, "[output]", "[contact]\nerror_stat = \"p99\"\n[output]"), false, 0,
+               "expected \"p50\", \"p95\", \"mean\" or \"max\"");
 }
 
 TEST(JobFile, BadJobsFailWithFileLineAndKey) {

@@ -21,8 +21,8 @@ using namespace canyon;
 
 namespace {
 
-const char* kVariables[] = {"error_max_m", "error_mean_m", "cp",  "n_sats_used",
-                            "hdop",        "ground_m",     "mask"};
+const char* kVariables[] = {"error_max_m", "error_mean_m", "cp",          "n_sats_used", "hdop",
+                            "ground_m",    "error_p50_m",  "error_p95_m", "nofix_frac",  "mask"};
 
 // ~85 m x 78 m of the Upper East Side at 2 m, two heights, one 30-min slot of 2 epochs.
 std::string small_job(const test::ScratchDir& dir, const std::string& name, int tile,
@@ -159,8 +159,8 @@ TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
           EXPECT_EQ(ds->GetRasterBand(1)->GetRasterDataType(), GDT_Byte);
           EXPECT_STREQ(ds->GetRasterBand(1)->GetDescription(), "mask");
         } else {
-          ASSERT_EQ(ds->GetRasterCount(), 6);
-          for (int b = 1; b <= 6; ++b) {
+          ASSERT_EQ(ds->GetRasterCount(), 9);
+          for (int b = 1; b <= 9; ++b) {
             int has = 0;
             EXPECT_EQ(ds->GetRasterBand(b)->GetNoDataValue(&has), -9999.0);
             EXPECT_TRUE(has);
@@ -172,7 +172,7 @@ TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
         ++files;
       }
     }
-    EXPECT_EQ(idx.mosaics(st.slot.id).size(), 14u);  // 7 variables x 2 heights
+    EXPECT_EQ(idx.mosaics(st.slot.id).size(), 20u);  // 10 variables x 2 heights
   }
   EXPECT_EQ(files, 2 * 2 * 4);  // (Float32 + mask) x 2 heights x 2 x 2 tiles
 }

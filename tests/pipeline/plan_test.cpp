@@ -58,10 +58,13 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
   }
   idx.set_expected(run, expected);
   store::RasterGrid g{gd.crs_wkt, kLeft, kTop, kPixel, kCols, kRows};
-  const std::vector<store::VariableDef> variables = {
-      {"error_max_m", "m", "", "values", 1}, {"error_mean_m", "m", "", "values", 2},
-      {"cp", "", "", "values", 3},           {"n_sats_used", "", "", "values", 4},
-      {"hdop", "", "", "values", 5},         {"mask", "", "", "mask", 1}};
+  const std::vector<store::VariableDef> variables = {{"error_max_m", "m", "", "values", 1},
+                                                     {"error_mean_m", "m", "", "values", 2},
+                                                     {"cp", "", "", "values", 3},
+                                                     {"n_sats_used", "", "", "values", 4},
+                                                     {"hdop", "", "", "values", 5},
+                                                     {"error_p95_m", "m", "", "values", 6},
+                                                     {"mask", "", "", "mask", 1}};
   idx.define_variables(variables);
   for (std::size_t unit = 0; unit < 2 * slots.size(); ++unit) {
     const int h = static_cast<int>(unit % 2);
@@ -83,7 +86,8 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
                {"error_mean_m", "m", "", err.data()},
                {"cp", "", "", cp.data()},
                {"n_sats_used", "", "", ones.data()},
-               {"hdop", "", "", ones.data()}};
+               {"hdop", "", "", ones.data()},
+               {"error_p95_m", "m", "", err.data()}};
     d.mask = mask.data();
     store::UnitRow u;
     u.key = {slot, h, 0, 0};

@@ -11,6 +11,7 @@
 #include "canyon/core/digest.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
+#include "canyon/receiver/link_budget.hpp"
 #include "canyon/receiver/raim.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
 
@@ -19,7 +20,7 @@ using namespace canyon::receiver;
 
 TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   const auto& all = builtin_profiles();
-  ASSERT_EQ(all.size(), 3u);
+  ASSERT_EQ(all.size(), 5u);
   const auto& paper = find_profile(all, "paper").settings;
   EXPECT_EQ(paper.correlator, Correlator::Strobe);
   EXPECT_DOUBLE_EQ(paper.spacing_chips, 0.2);
@@ -34,6 +35,18 @@ TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   EXPECT_EQ(phone.signals, SignalTreatment::Cn0Mask);
   EXPECT_DOUBLE_EQ(phone.cn0_mask_dbhz, 28);
   EXPECT_DOUBLE_EQ(phone.bandwidth_mhz, 2);
+  // The physical profiles: each system on its own signal, link-budget C/N0, Fresnel walls.
+  for (const char* name : {"ublox-m8t", "smartphone-l1l5", "survey-grade"}) {
+    const auto& s = find_profile(all, name).settings;
+    EXPECT_TRUE(s.per_signal) << name;
+    EXPECT_EQ(s.cn0_model, Cn0Source::LinkBudget) << name;
+    EXPECT_EQ(s.reflection_model, ReflectionModel::Fresnel) << name;
+    EXPECT_GT(s.tracking_threshold_dbhz, 0) << name;
+  }
+  const auto& l1l5 = find_profile(all, "smartphone-l1l5").settings;
+  EXPECT_TRUE(l1l5.dual_frequency);
+  EXPECT_EQ(builtin_antennas()[static_cast<std::size_t>(l1l5.antenna)].name, "phone");
+  EXPECT_FALSE(find_profile(all, "ublox-m8t").settings.dual_frequency);
   // The paper profile is the defaults (what a job without a profile gets).
   Sha256 a, b;
   add_to_digest(a, paper);
@@ -43,7 +56,9 @@ TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
     find_profile(all, "nope");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known: paper, smartphone, ublox-m8t"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(
+                  "known: paper, smartphone, smartphone-l1l5, survey-grade, ublox-m8t"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -55,3 +55,36 @@ TEST(RankStatistics, MissingValuesAreLeftOutAndTooFewIsNan) {
   EXPECT_EQ(b.n, 2u);
   EXPECT_TRUE(std::isnan(b.spearman) && std::isnan(b.auc_worst));
 }
+
+// The ROC curve's trapezoid area equals the Mann-Whitney AUC, ties included (a brute-force
+// count over every worst / other pair is the reference), on random data with many ties.
+TEST(RankStatistics, RocAreaIsTheAuc) {
+  unsigned seed = 7;
+  const auto next = [&seed] { return (seed = seed * 1103515245u + 12345u) >> 16; };
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> p, m;
+    const int n = 5 + trial % 20;
+    for (int i = 0; i < n; ++i) {
+      p.push_back(static_cast<double>(next() % 6));  // ties on purpose
+      m.push_back(static_cast<double>(next() % 9));
+    }
+    const canyon::validate::Agreement a = agreement(p, m);
+    const auto roc = canyon::validate::roc_worst(p, m);
+    if (std::isnan(a.auc_worst)) {
+      EXPECT_TRUE(roc.empty());
+      continue;
+    }
+    ASSERT_GE(roc.size(), 2u);
+    EXPECT_EQ(roc.front().false_positive_rate, 0.0);
+    EXPECT_EQ(roc.back().true_positive_rate, 1.0);
+    EXPECT_EQ(roc.back().false_positive_rate, 1.0);
+    double area = 0;
+    for (std::size_t i = 1; i < roc.size(); ++i) {
+      EXPECT_GE(roc[i].false_positive_rate, roc[i - 1].false_positive_rate);
+      EXPECT_GE(roc[i].true_positive_rate, roc[i - 1].true_positive_rate);
+      area += (roc[i].false_positive_rate - roc[i - 1].false_positive_rate) * 0.5 *
+              (roc[i].true_positive_rate + roc[i - 1].true_positive_rate);
+    }
+    EXPECT_NEAR(area, a.auc_worst, 1e-12) << "trial " << trial;
+  }
+}

@@ -9,82 +9,115 @@ namespace canyon::predict {
 using raytrace::SignalClass;
 using receiver::SignalTreatment;
 
-EpochModel::EpochModel(const receiver::ReceiverSettings& s,
-                       const receiver::MultipathEnvelope& envelope, const EpochSatellites& sats)
-    : settings_(s), envelope_(envelope), fixer_(sats.los_enu, sats.systems, s.clock_mode) {
+EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites& sats)
+    : rx_(rx),
+      settings_(rx.settings()),
+      fixer_(sats.los_enu, sats.systems, rx.settings().clock_mode) {
+  const receiver::ReceiverSettings& s = settings_;
   const std::size_t n = sats.los_enu.size();
   const double mask = s.mask_deg * M_PI / 180.0;
+  signal_.resize(n);
+  los_h_.resize(n);
+  elevation_ = sats.elevation_rad;
   weight_.resize(n);
   above_mask_.resize(n);
-  direct_ok_.assign(n, 1);
-  reflected_ok_.assign(n, 1);
-  cn0_direct_.assign(n, NAN);
-  cn0_reflected_.assign(n, NAN);
-  const bool cn0 = s.signals == SignalTreatment::Cn0Mask;
+  system_used_.resize(n);
+  direct_ok_.resize(n);
+  reflected_ok_.resize(n);
+  cn0_direct_.resize(n);
+  cn0_reflected_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double el = sats.elevation_rad[i];
+    const char system = static_cast<char>(sats.systems[i]);
+    const int prn = i < sats.prns.size() ? sats.prns[i] : 0;
+    signal_[i] = rx.signal_for(system, prn);
+    los_h_[i] = sats.los_enu[i].head<2>();
     above_mask_[i] = el >= mask;
+    system_used_[i] = s.uses_system(system);
     const double sin_el = std::sin(el);
-    weight_[i] = s.elevation_weights ? sin_el * sin_el : 1.0;
-    if (!cn0) continue;
-    // A MULTIPATH signal is tracked on its direct component; an NLOS one on the reflection.
-    cn0_direct_[i] =
-        receiver::signal_cn0_dbhz(s.cn0(), el, sats.range_m[i], false, s.attenuation_db);
-    cn0_reflected_[i] =
-        receiver::signal_cn0_dbhz(s.cn0(), el, sats.range_m[i], true, s.attenuation_db);
-    direct_ok_[i] = cn0_direct_[i] >= s.cn0_mask_dbhz;
-    reflected_ok_[i] = cn0_reflected_[i] >= s.cn0_mask_dbhz;
+    // A MULTIPATH signal is tracked on its direct component; an NLOS one on the reflection
+    // (here at the fixed attenuation; the Fresnel model replaces it per wall in predict()).
+    cn0_direct_[i] = rx.direct_cn0_dbhz(system, signal_[i], el, sats.range_m[i]);
+    cn0_reflected_[i] = cn0_direct_[i] - s.attenuation_db;
+    direct_ok_[i] = rx.usable(cn0_direct_[i]);
+    reflected_ok_[i] = rx.usable(cn0_reflected_[i]);
+    weight_[i] = s.cn0_weights ? 1.0 / rx.pseudorange_variance_m2(signal_[i], cn0_direct_[i], el)
+                 : s.elevation_weights ? sin_el * sin_el
+                                       : 1.0;
   }
 }
 
-CellPrediction EpochModel::predict(const SignalClass* cls, const float* extra_m, std::size_t stride,
-                                   Scratch& scratch, SatelliteOutcome* outcomes) const {
+CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
+                                   SatelliteOutcome* outcomes) const {
   const std::size_t n = weight_.size();
   scratch.used.resize(n);
   scratch.error.resize(n);
+  scratch.weight.resize(n);
   std::uint8_t* used = scratch.used.data();
   double* error = scratch.error.data();
+  double* weight = scratch.weight.data();
+  const bool per_wall = rx_.fresnel() && rays.wall && rays.walls;
+  const std::size_t stride = rays.stride;
   for (std::size_t s = 0; s < n; ++s) {
-    const SignalClass c = cls[s * stride];
+    const SignalClass c = rays.cls[s * stride];
     const bool nlos = c == SignalClass::NLOS;
+    const bool reflected = nlos || c == SignalClass::MULTIPATH;
+    double loss = settings_.attenuation_db;
+    if (reflected && per_wall) {
+      const std::int32_t w = rays.wall[s * stride];
+      if (w >= 0) {
+        const Eigen::Vector2d& normal = (*rays.walls)[static_cast<std::size_t>(w)].normal;
+        loss = rx_.reflection_loss_db(signal_[s], elevation_[s], std::abs(los_h_[s].dot(normal)));
+      }
+    }
     switch (c) {
       case SignalClass::MULTIPATH:
-        error[s] = envelope_.error_m(extra_m[s * stride]);
+        error[s] = per_wall ? rx_.multipath_error_m(signal_[s], rays.extra_m[s * stride], loss)
+                            : rx_.envelope(signal_[s]).error_m(rays.extra_m[s * stride]);
         break;
       case SignalClass::NLOS:
-        error[s] = extra_m[s * stride];
+        error[s] = rays.extra_m[s * stride];
         break;
       default:
         error[s] = 0.0;
     }
-    used[s] = c != SignalClass::BLOCKED && above_mask_[s] &&
-              (nlos ? reflected_ok_[s] && !settings_.exclude_nlos : direct_ok_[s]);
+    const double cn0 =
+        nlos ? (per_wall ? cn0_direct_[s] - loss : cn0_reflected_[s]) : cn0_direct_[s];
+    const bool tracked = nlos ? (per_wall ? rx_.usable(cn0) : reflected_ok_[s]) : direct_ok_[s];
+    used[s] = c != SignalClass::BLOCKED && above_mask_[s] && system_used_[s] && tracked &&
+              !(nlos && settings_.exclude_nlos);
+    weight[s] = settings_.cn0_weights && nlos
+                    ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s])
+                    : weight_[s];
     if (!outcomes) continue;
     SatelliteOutcome& o = outcomes[s];
     o.error_m = error[s];
-    o.cn0_dbhz = nlos ? cn0_reflected_[s] : cn0_direct_[s];
-    o.reason = c == SignalClass::BLOCKED                    ? "blocked"
-               : !above_mask_[s]                            ? "below mask"
-               : nlos && settings_.exclude_nlos             ? "nlos excluded"
-               : !(nlos ? reflected_ok_[s] : direct_ok_[s]) ? "below C/N0 mask"
-                                                            : "";
+    o.cn0_dbhz = cn0;
+    o.signal = signal_[s];
+    o.reflection_loss_db = reflected ? loss : NAN;
+    o.reason = c == SignalClass::BLOCKED        ? "blocked"
+               : !system_used_[s]               ? "system not used"
+               : !above_mask_[s]                ? "below mask"
+               : nlos && settings_.exclude_nlos ? "nlos excluded"
+               : !tracked ? (cn0 < settings_.tracking_threshold_dbhz ? "below tracking threshold"
+                                                                     : "below C/N0 mask")
+                          : "";
   }
   CellPrediction out;
   receiver::LinearFix f;
   if (settings_.signals == SignalTreatment::Raim) {
-    const receiver::RaimFix r =
-        receiver::raim_fix(fixer_, used, weight_.data(), error, settings_.raim());
+    const receiver::RaimFix r = receiver::raim_fix(fixer_, used, weight, error, settings_.raim());
     f = r.fix;
     out.raim_excluded = r.excluded;
     out.raim_alarm = r.alarm;
   } else {
-    f = fixer_.solve(used, weight_.data(), error);
+    f = fixer_.solve(used, weight, error);
   }
   if (outcomes) {
     for (std::size_t s = 0; s < n; ++s) {
       SatelliteOutcome& o = outcomes[s];
       o.used = used[s] != 0;
-      o.weight = o.used ? weight_[s] : 0.0;
+      o.weight = o.used ? weight[s] : 0.0;
       if (!o.used && !*o.reason) o.reason = "excluded by RAIM";
     }
   }

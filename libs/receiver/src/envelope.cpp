@@ -74,7 +74,7 @@ MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, double max_de
   if (!(config.spacing_chips > 0 && config.spacing_chips <= 1.0)) {
     throw std::invalid_argument("correlator spacing must be in (0, 1] chip");
   }
-  const CorrelationFunction r(config.bandwidth_mhz);
+  const CorrelationFunction r(config.signal, config.bandwidth_mhz);
   const double alpha = config.alpha();
   const int n = static_cast<int>(std::round(max_delay / step)) + 1;
   in_phase_.resize(static_cast<std::size_t>(n));
@@ -86,15 +86,19 @@ MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, double max_de
     out_phase_[static_cast<std::size_t>(i)] =
         tracking_error_chips(r, config.correlator, config.spacing_chips, -alpha, delta);
   }
-  // error_m() reads metres: the tables once more, scaled.
-  const auto in_metres = [](const std::vector<double>& chips) {
+  // error_m() reads metres: the tables once more, scaled. The C/A chip as canyon has always
+  // rounded it (to the millimetre: 1e-6 relative), so the paper's maps stay bit for bit.
+  const double chip_m =
+      config.signal == Signal::L1CA ? kChipLengthM : receiver::chip_length_m(config.signal);
+  chip_m_ = chip_m;
+  const auto in_metres = [chip_m](const std::vector<double>& chips) {
     std::vector<double> m;
-    for (double c : chips) m.push_back(c * kChipLengthM);
+    for (double c : chips) m.push_back(c * chip_m);
     return m;
   };
   in_phase_m_ = in_metres(in_phase_);
   out_phase_m_ = in_metres(out_phase_);
-  cells_per_m_ = 1.0 / (kChipLengthM * step_);
+  cells_per_m_ = 1.0 / (chip_m * step_);
   last_cell_ = static_cast<double>(n - 1);
 }
 

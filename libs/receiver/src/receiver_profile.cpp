@@ -40,14 +40,17 @@ std::vector<SettingValue> settings_from_toml(
   return out;
 }
 
-std::vector<ReceiverProfile> read_profiles(const std::string& text, const std::string& source) {
-  toml::table root;
+toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     throw InputError(source, static_cast<long>(e.source().begin.line),
                      std::string(e.description()));
   }
+}
+
+std::vector<ReceiverProfile> read_profiles(const std::string& text, const std::string& source) {
+  const toml::table root = parse_toml(text, source);
   std::vector<ReceiverProfile> out;
   for (const auto& [name_key, node] : root) {
     ReceiverProfile p;

@@ -7,6 +7,7 @@
 #include "canyon/core/digest.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
+#include "canyon/receiver/link_budget.hpp"
 
 namespace canyon::receiver {
 
@@ -41,6 +42,23 @@ double with_error_floor(double error_m, double floor_m) {
   return std::hypot(error_m, floor_m);
 }
 
+bool ReceiverSettings::uses_system(char letter) const {
+  switch (letter) {
+    case 'G':
+      return use_gps;
+    case 'R':
+      return use_glonass;
+    case 'E':
+      return use_galileo;
+    case 'C':
+      return use_beidou;
+    case 'J':
+      return use_qzss;
+    default:
+      return true;
+  }
+}
+
 ReceiverConfig ReceiverSettings::correlator_config() const {
   ReceiverConfig c;
   c.correlator = correlator;
@@ -48,6 +66,7 @@ ReceiverConfig ReceiverSettings::correlator_config() const {
   c.attenuation_db = attenuation_db;
   c.bandwidth_mhz = bandwidth_mhz;
   c.bound = envelope_bound;
+  c.signal = Signal::L1CA;
   return c;
 }
 
@@ -170,6 +189,47 @@ const std::vector<SettingField>& receiver_fields() {
              "Fixes with a larger PDOP are withheld (no fix); 0 = no PDOP mask"),
       number("error_floor_m", "--error-floor-m", &S::error_floor_m, 0.0, 1000.0,
              "Open-sky horizontal error [m], root-sum-square with the predicted error"),
+      toggle("per_signal", "--per-signal", &S::per_signal,
+             "Each system on its own signal (L1 C/A, E1 CBOC, B1I, GLONASS L1OF); false: the GPS "
+             "C/A envelope for every system"),
+      toggle("dual_frequency", "--dual-frequency", &S::dual_frequency,
+             "Track L5 / E5a / B2a (BPSK(10)) where the satellite has it (per_signal)"),
+      number("spacing_boc_chips", "--spacing-boc", &S::spacing_boc_chips, 0.01, 0.3,
+             "Correlator spacing for BOC signals (E1, B1C) [chips] (per_signal)", true),
+      number("bandwidth_l5_mhz", "--bandwidth-l5-mhz", &S::bandwidth_l5_mhz, 0.0, 1000.0,
+             "Two-sided L5/E5a front-end bandwidth [MHz]; 0 = infinite", true),
+      choice("cn0_model", "--cn0-model", &S::cn0_model, {"simple", "link_budget"},
+             "C/N0 source: simple (zenith value and horizon loss) or link_budget (ICD power, "
+             "free-space loss, antenna pattern, noise)"),
+      choice("antenna", "--antenna", &S::antenna, builtin_antenna_names(),
+             "Receive-antenna gain pattern (datasets/antenna_patterns.toml)"),
+      number("noise_figure_db", "--noise-figure-db", &S::noise_figure_db, 0.0, 20.0,
+             "Receiver noise figure [dB] (link_budget)"),
+      number("antenna_noise_k", "--antenna-noise-k", &S::antenna_noise_k, 0.0, 1000.0,
+             "Antenna noise temperature [K] (link_budget)"),
+      number("implementation_loss_db", "--implementation-loss-db", &S::implementation_loss_db, 0.0,
+             20.0, "Correlation, quantisation and filtering losses [dB] (link_budget)"),
+      number("tracking_threshold_dbhz", "--tracking-threshold-dbhz", &S::tracking_threshold_dbhz,
+             0.0, 80.0, "Signals with a lower C/N0 are not tracked [dB-Hz]; 0 = none"),
+      choice("reflection_model", "--reflection-model", &S::reflection_model, {"fixed", "fresnel"},
+             "Reflection power: fixed (attenuation_db) or fresnel (wall material, incidence "
+             "angle, polarisation, antenna)"),
+      choice("wall_material", "--wall-material", &S::wall_material, material_names(),
+             "Wall material for the Fresnel coefficients (ITU-R P.2040-3)"),
+      toggle("cn0_weights", "--cn0-weights", &S::cn0_weights,
+             "Weight pseudoranges by 1/sigma^2 from the DLL noise at the C/N0 and sigma_ure / sin "
+             "el"),
+      number("dll_bandwidth_hz", "--dll-bandwidth-hz", &S::dll_bandwidth_hz, 0.01, 100.0,
+             "Code loop noise bandwidth [Hz] (cn0_weights)"),
+      number("coherent_ms", "--coherent-ms", &S::coherent_ms, 0.5, 1000.0,
+             "Coherent integration time [ms] (cn0_weights)"),
+      toggle("use_gps", "--use-gps", &S::use_gps, "Use GPS satellites"),
+      toggle("use_glonass", "--use-glonass", &S::use_glonass, "Use GLONASS satellites"),
+      toggle("use_galileo", "--use-galileo", &S::use_galileo, "Use Galileo satellites"),
+      toggle("use_beidou", "--use-beidou", &S::use_beidou, "Use BeiDou satellites"),
+      toggle("use_qzss", "--use-qzss", &S::use_qzss, "Use QZSS satellites"),
+      number("sigma_ure_m", "--sigma-ure-m", &S::sigma_ure_m, 0.0, 100.0,
+             "Zenith range error besides the DLL noise [m], scaled by 1 / sin el (cn0_weights)"),
   };
   return fields;
 }

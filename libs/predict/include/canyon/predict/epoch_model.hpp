@@ -17,16 +17,16 @@
 #include <vector>
 
 #include "canyon/raytrace/scene.hpp"
-#include "canyon/receiver/envelope.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
-#include "canyon/receiver/receiver_settings.hpp"
+#include "canyon/receiver/receiver_model.hpp"
 
 namespace canyon::predict {
 
 // One epoch's satellites as seen from the place the model is built for.
 struct EpochSatellites {
   std::vector<Eigen::Vector3d> los_enu;  // unit vectors place -> satellite, local ENU
-  std::vector<int> systems;              // constellation keys (one clock each)
+  std::vector<int> systems;              // constellation keys (RINEX letters; one clock each)
+  std::vector<int> prns;                 // with the system: which signals the satellite has
   std::vector<double> elevation_rad;     // for the mask, weights and C/N0
   std::vector<double> range_m;           // for the C/N0 link budget
 };
@@ -35,9 +35,22 @@ struct EpochSatellites {
 struct SatelliteOutcome {
   bool used = false;
   double weight = 0;
-  double error_m = 0;       // pseudorange error (0 for LOS; meaningless when blocked)
-  double cn0_dbhz = 0;      // modelled C/N0 of the tracked signal (NaN unless signals = cn0)
+  double error_m = 0;   // pseudorange error (0 for LOS; meaningless when blocked)
+  double cn0_dbhz = 0;  // modelled C/N0 of the tracked signal (the reflection's when NLOS)
+  double reflection_loss_db = NAN;  // the reflection's power below the direct signal, if any
+  receiver::Signal signal = receiver::Signal::L1CA;
   const char* reason = "";  // why not used: blocked, below mask, below C/N0 mask, ...
+};
+
+// One cell's rays, in the ray tracer's layout (satellite s at [s * stride]): class, the
+// reflection's extra path and wall (index into `walls`; -1 without a reflection). Without
+// walls the reflections are taken at the fixed attenuation.
+struct CellRays {
+  const raytrace::SignalClass* cls = nullptr;
+  const float* extra_m = nullptr;
+  const std::int32_t* wall = nullptr;
+  std::size_t stride = 1;
+  const std::vector<raytrace::Wall>* walls = nullptr;
 };
 
 struct CellPrediction {
@@ -54,29 +67,34 @@ struct CellPrediction {
 
 class EpochModel {
  public:
-  EpochModel(const receiver::ReceiverSettings& settings,
-             const receiver::MultipathEnvelope& envelope, const EpochSatellites& satellites);
+  EpochModel(const receiver::ReceiverModel& receiver, const EpochSatellites& satellites);
 
   std::size_t satellites() const { return weight_.size(); }
 
   // Per-cell working storage (one per thread), so a prediction allocates nothing.
   struct Scratch {
     std::vector<std::uint8_t> used;
-    std::vector<double> error;
+    std::vector<double> error, weight;
   };
 
-  // The prediction at a cell whose satellite s has ray class cls[s * stride] and reflection
-  // extra path extra_m[s * stride] (the ray tracer's layout: stride = cells of the layer).
-  // With `outcomes` (one per satellite), each signal's fate is written there.
+  // The prediction at a cell. With `outcomes` (one per satellite), each signal's fate is
+  // written there.
+  CellPrediction predict(const CellRays& rays, Scratch& scratch,
+                         SatelliteOutcome* outcomes = nullptr) const;
+  // Without walls: reflections at the fixed attenuation.
   CellPrediction predict(const raytrace::SignalClass* cls, const float* extra_m, std::size_t stride,
-                         Scratch& scratch, SatelliteOutcome* outcomes = nullptr) const;
+                         Scratch& scratch, SatelliteOutcome* outcomes = nullptr) const {
+    return predict(CellRays{cls, extra_m, nullptr, stride, nullptr}, scratch, outcomes);
+  }
 
  private:
-  const receiver::ReceiverSettings settings_;
-  const receiver::MultipathEnvelope& envelope_;
+  const receiver::ReceiverModel& rx_;
+  const receiver::ReceiverSettings& settings_;
   receiver::LinearFixer fixer_;
-  std::vector<double> weight_, cn0_direct_, cn0_reflected_;
-  std::vector<std::uint8_t> above_mask_, direct_ok_, reflected_ok_;
+  std::vector<receiver::Signal> signal_;
+  std::vector<Eigen::Vector2d> los_h_;  // horizontal part of the line of sight (east, north)
+  std::vector<double> elevation_, weight_, cn0_direct_, cn0_reflected_, variance_floor_;
+  std::vector<std::uint8_t> above_mask_, system_used_, direct_ok_, reflected_ok_;
 };
 
 }  // namespace canyon::predict

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "canyon/receiver/signal.hpp"
+
 namespace canyon::receiver {
 
 inline constexpr double kChipLengthM = 293.052;  // GPS C/A chip: c / 1.023 MHz
@@ -29,23 +31,39 @@ struct ReceiverConfig {
   double attenuation_db = 6.0;  // reflection power below the direct signal
   double bandwidth_mhz = 0.0;   // two-sided front-end bandwidth; 0 = infinite
   EnvelopeBound bound = EnvelopeBound::InPhase;
+  Signal signal = Signal::L1CA;  // chip rate and chip shape (spacing is in its chips)
 
   double alpha() const;  // amplitude ratio 10^(-dB/20)
 };
 
-// Correlation function of the C/A code, normalised to 1 at 0, in chips: the ideal triangle, or
-// the triangle band-limited by an ideal filter of the given two-sided bandwidth (the inverse
-// Fourier transform of the code's sinc^2 spectrum over |f| <= B/2), tabulated once.
+// Correlation function of a signal's spreading code (a random code: chips uncorrelated),
+// normalised to 1 at 0, in that signal's chips. Infinite bandwidth: exact, piecewise linear
+// (BPSK: the triangle 1 - |tau|; a BOC waveform of k segments: (-1)^j (1 - j/k) at tau = j/k,
+// linear between). Band-limited by an ideal filter of two-sided bandwidth B: the inverse Fourier
+// transform of the chip shape's power spectrum over |f| <= B/2 (signal_power_spectrum),
+// tabulated once.
 class CorrelationFunction {
  public:
-  explicit CorrelationFunction(double bandwidth_mhz);
+  explicit CorrelationFunction(double bandwidth_mhz);  // GPS L1 C/A
+  CorrelationFunction(Signal signal, double bandwidth_mhz);
   double operator()(double tau_chips) const;
 
  private:
+  double ideal(double tau) const;
+  const SignalSpec* spec_;
   double bandwidth_mhz_;
   double step_ = 0;
   std::vector<double> table_;  // tau from 0 (symmetric)
 };
+
+// Power spectral density of the chip shape of `spec` at frequency x (in units of the chip rate),
+// normalised so that its integral over all x is 1: sinc^2(x) for BPSK; for a BOC waveform of k
+// segments |sum_i (-1)^i e^{-j 2 pi x i/k}|^2 sinc^2(x/k) / k^2 (= [sin(pi x) tan(pi x/k) /
+// (pi x)]^2 for even k); the mixes power-weighted.
+double signal_power_spectrum(const SignalSpec& spec, double x);
+
+// The infinite-bandwidth correlation of one BOC waveform of k segments (k = 1: BPSK), exact.
+double boc_correlation(int segments, double tau_chips);
 
 // Tracking error in chips for a reflection with coefficient a (= +-alpha) and delay delta
 // (chips), solved by bracketing the discriminator's zero crossing and bisection (1e-10 chip).
@@ -61,7 +79,8 @@ class MultipathEnvelope {
   const ReceiverConfig& config() const { return config_; }
 
   // Code error in metres for an extra path length in metres (linear interpolation); zero beyond
-  // the table (the envelope of both discriminators is 0 past 1 + d chips).
+  // the table (the envelope of both discriminators is 0 past 1 + d chips). Metres of the
+  // configured signal's chips.
   // Inline: evaluated per (cell, satellite) in the map stage.
   double error_m(double extra_path_m, EnvelopeBound bound) const {
     if (!(extra_path_m > 0)) return 0.0;
@@ -75,6 +94,7 @@ class MultipathEnvelope {
   double error_m(double extra_path_m) const { return error_m(extra_path_m, config_.bound); }
 
   double step_chips() const { return step_; }
+  double chip_length_m() const { return chip_m_; }
   const std::vector<double>& in_phase_chips() const { return in_phase_; }
   const std::vector<double>& out_of_phase_chips() const { return out_phase_; }
 
@@ -84,6 +104,7 @@ class MultipathEnvelope {
   std::vector<double> in_phase_, out_phase_;
   std::vector<double> in_phase_m_, out_phase_m_;  // the same tables in metres
   double cells_per_m_ = 0, last_cell_ = 0;
+  double chip_m_ = kChipLengthM;
 };
 
 }  // namespace canyon::receiver

@@ -31,6 +31,18 @@ SignalTreatment signal_treatment_from_string(const std::string& name);  // use_a
 const char* to_string(SignalTreatment t);
 const char* to_string(EnvelopeBound b);  // inphase | outphase
 
+// Where a signal's C/N0 comes from.
+enum class Cn0Source {
+  Simple,      // zenith value, linear antenna loss to the horizon (Cn0Model below)
+  LinkBudget,  // ICD power, free-space loss, antenna pattern, noise (link_budget.hpp)
+};
+// How much of a signal a wall's reflection keeps.
+enum class ReflectionModel {
+  Fixed,    // attenuation_db below the direct signal, for every wall and angle (the paper)
+  Fresnel,  // the wall material's Fresnel coefficients at the incidence angle, RHCP -> LHCP,
+            // the antenna's co- and cross-polar gains (link_budget.hpp)
+};
+
 // C/N0 of a received signal:
 //   zenith_dbhz - horizon_loss_db (1 - sin el) - 20 log10(range / 20,200 km)
 //   - attenuation_db (reflection-only signals, NLOS)
@@ -72,6 +84,32 @@ struct ReceiverSettings {
   // epochs count as no fix. 0 = report every fix.
   double max_pdop = 25.0;
   double error_floor_m = 0;  // open-sky horizontal error, root-sum-square with the prediction
+  // Signals (signal.hpp): each system's own signal, or the GPS C/A envelope for all (the
+  // paper); L5-band signals where the satellite has one.
+  bool per_signal = false;
+  bool dual_frequency = false;
+  double bandwidth_l5_mhz = 0.0;  // two-sided, L5/E5a front end; 0 = infinite
+  // BOC signals (E1, B1C) need a spacing narrower than their main peak (zeros at 1/3 chip).
+  double spacing_boc_chips = 0.2;
+  // Link budget (link_budget.hpp).
+  Cn0Source cn0_model = Cn0Source::Simple;
+  int antenna = 1;  // index into builtin_antennas(): geodetic, patch, phone
+  double noise_figure_db = 2.0;
+  double antenna_noise_k = 130.0;  // antenna temperature: half sky (~10 K), half ground (~290 K)
+  double implementation_loss_db = 1.5;
+  double tracking_threshold_dbhz = 0;  // signals below are lost; 0 = none
+  // Reflections.
+  ReflectionModel reflection_model = ReflectionModel::Fixed;
+  int wall_material = 0;  // index into materials(): concrete, brick, glass, wood, metal
+  // Weights 1 / sigma^2, sigma^2 = DLL thermal noise at the signal's C/N0 + (sigma_ure / sin el)^2.
+  bool cn0_weights = false;
+  double dll_bandwidth_hz = 1.0;
+  double coherent_ms = 20.0;
+  double sigma_ure_m = 0.0;
+  // Constellations the receiver uses (u-blox M8: at most three at once, chosen by configuration).
+  bool use_gps = true, use_glonass = true, use_galileo = true, use_beidou = true, use_qzss = true;
+
+  bool uses_system(char rinex_letter) const;  // SBAS, NavIC: always (when in the sky)
 
   ReceiverConfig correlator_config() const;
   Cn0Model cn0() const { return {cn0_zenith_dbhz, cn0_horizon_loss_db, cn0_mask_dbhz}; }

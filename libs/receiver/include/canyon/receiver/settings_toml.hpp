@@ -12,6 +12,9 @@
 
 namespace canyon::receiver {
 
+// `text` parsed as TOML; a syntax error throws InputError naming `source` and the line.
+toml::table parse_toml(const std::string& text, const std::string& source);
+
 // The entries of `table` as setting values (keys in `skip` left out). Throws InputError for a
 // value that is neither a number, a string nor a boolean.
 std::vector<SettingValue> settings_from_toml(

@@ -1,0 +1,69 @@
+#pragma once
+// The modelled receiver, built once from its settings: which signal each satellite is tracked
+// on, the code-multipath envelope of each of those signals, the C/N0 of a direct signal, the
+// power a wall's reflection keeps, and the pseudorange variance a receiver would weight by.
+// The map builds one per run, the probe one per site. Immutable after construction:
+// thread-safe.
+//
+// With the fixed reflection model an envelope is tabulated per signal at attenuation_db (the
+// paper's receiver: one envelope, GPS C/A). With the Fresnel model the attenuation differs per
+// wall and angle: envelopes are tabulated at 1, 2, ..., 40 dB and interpolated linearly in dB;
+// a reflection keeping more than -1 dB is taken at 1 dB (no real wall reflects all of a signal:
+// roughness, finite size), one weaker than 40 dB scales the 40 dB envelope by its amplitude
+// (the envelope is proportional to the amplitude ratio for small ratios).
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "canyon/receiver/envelope.hpp"
+#include "canyon/receiver/link_budget.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
+
+namespace canyon::receiver {
+
+class ReceiverModel {
+ public:
+  explicit ReceiverModel(const ReceiverSettings& settings);
+  ~ReceiverModel();
+  const ReceiverSettings& settings() const { return settings_; }
+
+  Signal signal_for(char system, int prn) const {
+    return tracked_signal(system, prn, settings_.per_signal, settings_.dual_frequency);
+  }
+
+  // The envelope of `s` at the fixed attenuation (settings.attenuation_db).
+  const MultipathEnvelope& envelope(Signal s) const;
+
+  // C/N0 [dB-Hz] of the direct signal of a satellite at `elevation_rad` and `range_m`.
+  double direct_cn0_dbhz(char system, Signal s, double elevation_rad, double range_m) const;
+
+  // Power of a reflection below its direct signal at the antenna output [dB]: attenuation_db
+  // (fixed model), or from the wall's Fresnel coefficients at grazing-angle sine `sin_grazing`
+  // and the antenna's co-/cross-polar gains at `elevation_rad`.
+  double reflection_loss_db(Signal s, double elevation_rad, double sin_grazing) const;
+  bool fresnel() const { return settings_.reflection_model == ReflectionModel::Fresnel; }
+
+  // Code error [m] of a direct signal plus a reflection `loss_db` weaker and `extra_m` longer.
+  double multipath_error_m(Signal s, double extra_m, double loss_db) const;
+
+  // Pseudorange variance [m^2] of a signal tracked at `cn0_dbhz` from `elevation_rad`: the
+  // early-minus-late DLL's thermal noise (Kaplan & Hegarty, 2nd ed., eq. 5.87, BPSK form; for
+  // BOC signals an upper bound) at the settings' spacing, loop bandwidth and integration time,
+  // in the signal's chips, plus (sigma_ure / sin el)^2.
+  double pseudorange_variance_m2(Signal s, double cn0_dbhz, double elevation_rad) const;
+
+  // Whether a signal tracked at `cn0_dbhz` is used: above the tracking threshold, and above the
+  // C/N0 mask when the signals are screened by it.
+  bool usable(double cn0_dbhz) const;
+
+ private:
+  ReceiverSettings settings_;
+  const AntennaPattern* antenna_;
+  double noise_dbw_hz_ = 0;
+  std::array<std::unique_ptr<MultipathEnvelope>, kSignals> fixed_;
+  std::array<std::vector<MultipathEnvelope>, kSignals> levels_;  // Fresnel: 1..40 dB
+  std::array<std::vector<double>, kSignals> co_, cross_;         // Fresnel: vs sin grazing
+};
+
+}  // namespace canyon::receiver

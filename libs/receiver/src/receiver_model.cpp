@@ -1,0 +1,121 @@
+#include "canyon/receiver/receiver_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace canyon::receiver {
+namespace {
+
+constexpr int kLevels = 40;          // Fresnel envelopes at 1, 2, ..., 40 dB
+constexpr int kFresnelSteps = 2000;  // sin(grazing) in [0, 1]
+
+std::vector<Signal> signals_used(const ReceiverSettings& s) {
+  if (!s.per_signal) return {Signal::L1CA};
+  std::vector<Signal> out = {Signal::L1CA, Signal::E1, Signal::B1I, Signal::G1};
+  if (s.dual_frequency) out.push_back(Signal::L5);
+  return out;
+}
+
+ReceiverConfig config_for(const ReceiverSettings& s, Signal signal, double attenuation_db) {
+  ReceiverConfig c = s.correlator_config();
+  c.signal = signal;
+  c.attenuation_db = attenuation_db;
+  const SignalSpec& spec = signal_spec(signal);
+  if (spec.segments_a > 1) c.spacing_chips = s.spacing_boc_chips;
+  if (spec.l5_band) c.bandwidth_mhz = s.bandwidth_l5_mhz;
+  return c;
+}
+
+}  // namespace
+
+ReceiverModel::ReceiverModel(const ReceiverSettings& s)
+    : settings_(s), antenna_(&builtin_antennas().at(static_cast<std::size_t>(s.antenna))) {
+  noise_dbw_hz_ = noise_density_dbw_hz(s.antenna_noise_k, s.noise_figure_db);
+  const Material& material = materials().at(static_cast<std::size_t>(s.wall_material));
+  for (Signal sig : signals_used(s)) {
+    const int k = static_cast<int>(sig);
+    fixed_[k] = std::make_unique<MultipathEnvelope>(config_for(s, sig, s.attenuation_db));
+    if (!fresnel()) continue;
+    for (int level = 1; level <= kLevels; ++level)
+      levels_[k].emplace_back(config_for(s, sig, level));
+    const auto eps = relative_permittivity(material, signal_spec(sig).carrier_mhz);
+    for (int i = 0; i <= kFresnelSteps; ++i) {
+      const CircularReflection r = circular_reflection(eps, static_cast<double>(i) / kFresnelSteps);
+      co_[k].push_back(r.co);
+      cross_[k].push_back(r.cross);
+    }
+  }
+}
+
+ReceiverModel::~ReceiverModel() = default;
+
+const MultipathEnvelope& ReceiverModel::envelope(Signal s) const {
+  const auto& e = fixed_[static_cast<int>(s)];
+  return e ? *e : *fixed_[static_cast<int>(Signal::L1CA)];
+}
+
+double ReceiverModel::direct_cn0_dbhz(char system, Signal s, double el, double range_m) const {
+  if (settings_.cn0_model == Cn0Source::Simple)
+    return signal_cn0_dbhz(settings_.cn0(), el, range_m, false, 0.0);
+  // The ICD's minimum holds at the worst geometry: the range at its reference elevation on this
+  // satellite's orbit. Free-space loss scales it to the real range.
+  const SignalPower p = icd_power(system, s);
+  const double ref_range =
+      range_at_elevation(orbit_radius(range_m, el), p.reference_elevation_deg * M_PI / 180.0);
+  const double received = p.min_dbw + 20.0 * std::log10(ref_range / range_m);
+  return received + antenna_->rhcp(std::max(0.0, el)) - noise_dbw_hz_ -
+         settings_.implementation_loss_db;
+}
+
+double ReceiverModel::reflection_loss_db(Signal s, double el, double sin_grazing) const {
+  if (!fresnel()) return settings_.attenuation_db;
+  const int k = static_cast<int>(s);
+  const auto& co = co_[k].empty() ? co_[0] : co_[k];
+  const auto& cross = cross_[k].empty() ? cross_[0] : cross_[k];
+  const double x = std::clamp(sin_grazing, 0.0, 1.0) * kFresnelSteps;
+  const auto i = std::min(static_cast<std::size_t>(x), static_cast<std::size_t>(kFresnelSteps - 1));
+  const double f = x - static_cast<double>(i);
+  const double c = co[i] + f * (co[i + 1] - co[i]);
+  const double xp = cross[i] + f * (cross[i + 1] - cross[i]);
+  // The antenna's gains at the reflection's elevation relative to its RHCP gain there.
+  const double el_clamped = std::max(0.0, el);
+  const double lhcp_rel =
+      std::pow(10.0, (antenna_->lhcp(el_clamped) - antenna_->rhcp(el_clamped)) / 10.0);
+  const double kept = c + xp * lhcp_rel;
+  return kept > 0 ? -10.0 * std::log10(kept) : 200.0;
+}
+
+double ReceiverModel::multipath_error_m(Signal s, double extra_m, double loss_db) const {
+  const int k = static_cast<int>(s);
+  if (!fresnel() || levels_[k].empty()) return envelope(s).error_m(extra_m);
+  const auto& lv = levels_[k];
+  if (loss_db >= kLevels) {
+    // Proportional to the amplitude ratio below the last level.
+    return lv.back().error_m(extra_m) * std::pow(10.0, -(loss_db - kLevels) / 20.0);
+  }
+  const double x = std::max(loss_db, 1.0) - 1.0;  // level index, fractional
+  const auto i = std::min(static_cast<std::size_t>(x), lv.size() - 2);
+  const double f = x - static_cast<double>(i);
+  const double a = lv[i].error_m(extra_m), b = lv[i + 1].error_m(extra_m);
+  return a + f * (b - a);
+}
+
+double ReceiverModel::pseudorange_variance_m2(Signal s, double cn0_dbhz, double el) const {
+  const double c = std::pow(10.0, cn0_dbhz / 10.0);  // C/N0 in Hz
+  const SignalSpec& spec = signal_spec(s);
+  const double d = spec.segments_a > 1 ? settings_.spacing_boc_chips : settings_.spacing_chips;
+  const double t = settings_.coherent_ms * 1e-3;
+  const double chips2 =
+      settings_.dll_bandwidth_hz * d / (2.0 * c) * (1.0 + 2.0 / (t * (2.0 - d) * c));
+  const double chip_m = chip_length_m(s);
+  const double sin_el = std::max(std::sin(el), 0.05);  // 3 deg: keeps the variance finite
+  const double ure = settings_.sigma_ure_m / sin_el;
+  return chips2 * chip_m * chip_m + ure * ure;
+}
+
+bool ReceiverModel::usable(double cn0) const {
+  if (!(cn0 >= settings_.tracking_threshold_dbhz)) return false;
+  return settings_.signals != SignalTreatment::Cn0Mask || cn0 >= settings_.cn0_mask_dbhz;
+}
+
+}  // namespace canyon::receiver

@@ -1,0 +1,195 @@
+#include "validation_section.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "canyon/core/csv.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/core/markup.hpp"
+#include "canyon/core/numbers.hpp"
+#include "rank_statistics.hpp"
+#include "svg_plot.hpp"
+
+namespace canyon::report {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// Class colours: the report's categorical palette, in first-seen order.
+const char* class_colour(std::size_t k) {
+  static const char* kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
+                                   "#e7298a", "#66a61e", "#e6ab02"};
+  return kColours[k % 6];
+}
+
+std::string cell(const Json& j, const char* key, int decimals) {
+  if (!j.contains(key) || !j[key].is_number()) return "&ndash;";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", decimals, j[key].get<double>());
+  return b;
+}
+
+}  // namespace
+
+ValidationSection read_validation(const std::string& dir) {
+  ValidationSection v;
+  v.dir = dir;
+  const std::string summary_path = dir + "/summary.json";
+  std::ifstream in(summary_path);
+  if (!in) throw InputError(summary_path, 0, "cannot open (write it with canyon validate)");
+  Json summary;
+  try {
+    summary = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError(summary_path, 0, std::string("not JSON: ") + e.what());
+  }
+  if (!summary.is_object() || !summary.contains("measured") || !summary["measured"].is_object())
+    throw InputError(summary_path, 0, "no \"measured\" object: not a canyon validate summary");
+  for (const char* k : {"sites", "window", "inputs", "receiver"})
+    if (summary.contains(k)) v.run[k] = summary[k];
+
+  const std::string sites_path = dir + "/sites.csv";
+  csv::Reader reader(sites_path);
+  csv::Record header, rec;
+  if (!reader.next(header)) throw InputError(sites_path, 1, "empty file");
+  const auto column = [&](const std::string& name) -> long {
+    for (std::size_t i = 0; i < header.fields.size(); ++i)
+      if (header.fields[i] == name) return static_cast<long>(i);
+    return -1;
+  };
+  const long id_col = column("site_id"), class_col = column("class");
+  if (id_col < 0) throw InputError(sites_path, 1, "no site_id column");
+  for (const auto& [name, entry] : summary["measured"].items()) {
+    ValidationColumn c;
+    c.measured = name;
+    c.prediction = entry.value("prediction", "");
+    if (column(c.measured) < 0 || column(c.prediction) < 0)
+      throw InputError(
+          sites_path, 1,
+          "no " + c.measured + " or " + c.prediction + " column (summary.json has it)");
+    c.all = entry.value("all", Json::object());
+    if (entry.contains("by_class"))
+      for (const auto& [cls, a] : entry["by_class"].items()) c.by_class.emplace_back(cls, a);
+    v.columns.push_back(std::move(c));
+  }
+  while (reader.next(rec)) {
+    if (rec.fields.size() != header.fields.size())
+      throw InputError(sites_path, rec.line,
+                       std::to_string(rec.fields.size()) + " fields, the header has " +
+                           std::to_string(header.fields.size()));
+    for (ValidationColumn& c : v.columns) {
+      const auto number = [&](const std::string& col) {
+        const std::string& t = rec.fields[static_cast<std::size_t>(column(col))];
+        if (t.empty()) return static_cast<double>(NAN);
+        const auto d = parse_double(t);
+        if (!d) throw InputError(sites_path, rec.line, col + ": not a number: '" + t + "'");
+        return *d;
+      };
+      c.site.push_back(rec.fields[static_cast<std::size_t>(id_col)]);
+      c.cls.push_back(class_col >= 0 ? rec.fields[static_cast<std::size_t>(class_col)] : "");
+      c.predicted_m.push_back(number(c.prediction));
+      c.measured_m.push_back(number(c.measured));
+    }
+  }
+  return v;
+}
+
+int write_validation_section(std::ostringstream& body, const ValidationSection& v,
+                             const std::string& out_dir) {
+  const auto h = [](const std::string& s) { return escape_markup(s); };
+  int plots = 0;
+  body << "<h2 id=\"validation\">Validation against measured errors</h2>\n";
+  const Json& run = v.run;
+  body << "<p>From <code>" << h(v.dir) << "</code>: ";
+  if (run.contains("sites"))
+    body << run["sites"].value("predicted", 0) << " of " << run["sites"].value("count", 0)
+         << " sites predicted";
+  if (run.contains("inputs"))
+    body << ", from the " << h(run["inputs"].value("source", std::string("probe")));
+  if (run.contains("window"))
+    body << ", " << h(run["window"].value("from", std::string())) << " to "
+         << h(run["window"].value("to", std::string()));
+  if (run.contains("receiver"))
+    body << ", receiver <b>" << h(run["receiver"].value("profile", std::string())) << "</b>";
+  body << ". Spearman and Kendall: rank agreement of the prediction with the measurement; AUC: "
+          "the chance that one of the 30 % of sites with the largest measured error is "
+          "predicted worse than another site (0.5: chance).</p>\n";
+  for (const ValidationColumn& c : v.columns) {
+    body << "<h3>" << h(c.prediction) << " against " << h(c.measured)
+         << "</h3>\n<div class=\"maps\">\n";
+    // Scatter, one series per class, and the 1:1 line over the data's range.
+    LineChart scatter;
+    scatter.title = "Predicted vs measured (" + c.measured + ")";
+    scatter.x_label = "measured " + c.measured + " (log)";
+    scatter.y_label = "predicted " + c.prediction + " (log)";
+    scatter.log_x = scatter.log_y = true;
+    std::vector<std::string> classes;
+    for (const auto& k : c.cls)
+      if (std::find(classes.begin(), classes.end(), k) == classes.end()) classes.push_back(k);
+    double lo = INFINITY, hi = 0;
+    for (std::size_t k = 0; k < classes.size(); ++k) {
+      Series s;
+      s.name = classes[k].empty() ? "(no class)" : classes[k];
+      s.colour = class_colour(k);
+      s.markers = true;
+      for (std::size_t i = 0; i < c.site.size(); ++i) {
+        if (c.cls[i] != classes[k]) continue;
+        if (!(c.predicted_m[i] > 0) || !(c.measured_m[i] > 0)) continue;
+        s.x.push_back(c.measured_m[i]);
+        s.y.push_back(c.predicted_m[i]);
+        lo = std::min({lo, c.measured_m[i], c.predicted_m[i]});
+        hi = std::max({hi, c.measured_m[i], c.predicted_m[i]});
+      }
+      scatter.series.push_back(std::move(s));
+    }
+    if (hi > 0) {
+      scatter.series.push_back({"1:1", "#888888", {lo, hi}, {lo, hi}, true, false});
+      scatter.x_min = scatter.y_min = lo / 1.3;
+      scatter.x_max = scatter.y_max = hi * 1.3;
+    }
+    const std::string base = "plots/validation_" + c.measured;
+    write_line_chart_svg((fs::path(out_dir) / (base + "_scatter.svg")).string(), scatter, 520, 460);
+    // ROC of the worst 30 %.
+    const auto roc = validate::roc_worst(c.predicted_m, c.measured_m);
+    LineChart rc;
+    rc.title = "ROC: finding the worst 30 % of sites (" + c.measured + ")";
+    rc.x_label = "false positive rate";
+    rc.y_label = "true positive rate";
+    rc.x_min = rc.y_min = 0.0;
+    rc.x_max = rc.y_max = 1.0;
+    Series curve{
+        "prediction (AUC " + cell(c.all, "auc_worst30", 2) + ")", "#d73027", {}, {}, false, false};
+    for (const auto& p : roc) {
+      curve.x.push_back(p.false_positive_rate);
+      curve.y.push_back(p.true_positive_rate);
+    }
+    rc.series = {curve, {"chance", "#888888", {0, 1}, {0, 1}, true, false}};
+    write_line_chart_svg((fs::path(out_dir) / (base + "_roc.svg")).string(), rc, 460, 460);
+    plots += 2;
+    body << "<figure><img src=\"" << base << "_scatter.svg\" alt=\"predicted against measured "
+         << h(c.measured)
+         << "\"><figcaption>Each site: measured (x) and predicted (y), log axes; "
+            "dashed: equal.</figcaption></figure>\n"
+         << "<figure><img src=\"" << base << "_roc.svg\" alt=\"ROC curve for " << h(c.measured)
+         << "\"><figcaption>" << roc.size() << " points; dashed: chance.</figcaption></figure>\n"
+         << "</div>\n";
+    body << "<table class=\"metrics validation\" data-validation=\"" << h(c.measured)
+         << "\"><tr><th class=\"text\">sites</th><th>n</th><th>Spearman</th><th>Kendall</th>"
+            "<th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th></tr>\n";
+    const auto row = [&](const std::string& name, const Json& a) {
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << cell(a, "n", 0) << "</td><td>"
+           << cell(a, "spearman", 2) << "</td><td>" << cell(a, "kendall", 2) << "</td><td>"
+           << cell(a, "auc_worst30", 2) << "</td><td>" << cell(a, "bias_m", 1) << "</td><td>"
+           << cell(a, "rmse_m", 1) << "</td></tr>\n";
+    };
+    row("all", c.all);
+    for (const auto& [cls, a] : c.by_class) row(cls, a);
+    body << "</table>\n";
+  }
+  return plots;
+}
+
+}  // namespace canyon::report

@@ -1,0 +1,119 @@
+#include "validation_outputs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "canyon/core/csv.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
+#include "rank_statistics.hpp"
+
+namespace canyon::validate {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+std::string num(double v, int decimals = 3) {
+  if (!std::isfinite(v)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+Json agreement_json(const Agreement& a) {
+  const auto j = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  return {{"n", a.n},
+          {"spearman", j(a.spearman)},
+          {"kendall", j(a.kendall)},
+          {"auc_worst30", j(a.auc_worst)},
+          {"worst_sites", a.worst},
+          {"bias_m", j(a.bias_m)},
+          {"rmse_m", j(a.rmse_m)}};
+}
+
+// The prediction column a measured column is compared with: err_<stat>_m -> pred_<stat>_m.
+std::string prediction_for(const std::string& measured) {
+  for (const char* stat : {"p50", "p95", "mean"})
+    if (measured == std::string("err_") + stat + "_m") return std::string("pred_") + stat + "_m";
+  return "";
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  {
+    std::ofstream f(path + ".part");
+    f << text;
+    f.close();
+    if (!f) throw InputError(path, 0, "cannot write");
+  }
+  fs::rename(path + ".part", path);
+}
+
+}  // namespace
+
+std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
+                                     const std::vector<SiteSummary>& rows, Json run) {
+  fs::create_directories(out_dir);
+  std::size_t predicted_sites = 0;
+  std::map<std::string, std::vector<double>> predicted;
+  std::string csv_text =
+      "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,"
+      "n_nlos_used_mean,pred_cn0_mean_dbhz";
+  for (const auto& c : sites.carried_columns) csv_text += ',' + csv::field(c);
+  csv_text += ",status\n";
+  for (std::size_t i = 0; i < sites.sites.size(); ++i) {
+    const Site& s = sites.sites[i];
+    const SiteSummary& p = rows[i];
+    predicted["pred_p50_m"].push_back(p.p50_m);
+    predicted["pred_p95_m"].push_back(p.p95_m);
+    predicted["pred_mean_m"].push_back(p.mean_m);
+    if (p.status == "ok") ++predicted_sites;
+    csv_text += csv::field(s.id) + ',' + csv::field(s.cls) + ',' + num(p.snapped_m) + ',' +
+                num(p.p50_m) + ',' + num(p.p95_m) + ',' + num(p.mean_m) + ',' +
+                num(p.nofix_frac, 4) + ',' + num(p.n_used_mean, 2) + ',' +
+                num(p.n_nlos_used_mean, 2) + ',' + num(p.cn0_mean_dbhz, 2);
+    for (const auto& v : s.carried) csv_text += ',' + csv::field(v);
+    csv_text += ',' + p.status + '\n';
+  }
+  write_file(out_dir + "/sites.csv", csv_text);
+
+  // Every measured column with a matching prediction, overall and per class.
+  Json measured = Json::object();
+  for (std::size_t c = 0; c < sites.carried_columns.size(); ++c) {
+    const std::string& name = sites.carried_columns[c];
+    const std::string pname = prediction_for(name);
+    if (pname.empty()) continue;
+    std::vector<double> meas;
+    for (const Site& s : sites.sites) {
+      const auto v = parse_double(s.carried[c]);
+      meas.push_back(v ? *v : NAN);
+    }
+    Json entry = {{"prediction", pname},
+                  {"all", agreement_json(agreement(predicted[pname], meas))}};
+    std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_class;
+    for (std::size_t i = 0; i < sites.sites.size(); ++i) {
+      auto& [pp, mm] = by_class[sites.sites[i].cls];
+      pp.push_back(predicted[pname][i]);
+      mm.push_back(meas[i]);
+    }
+    Json classes = Json::object();
+    for (const auto& [cls, v] : by_class)
+      classes[cls.empty() ? "(none)" : cls] = agreement_json(agreement(v.first, v.second));
+    entry["by_class"] = classes;
+    measured[name] = entry;
+  }
+  run["sites"]["predicted"] = predicted_sites;
+  run["statistics"] =
+      "pred_p50_m/pred_p95_m: percentiles (linear interpolation) of the horizontal error over "
+      "the epochs with a fix; nofix_frac: epochs without one. Spearman: ranks with ties "
+      "averaged; Kendall: tau-b; auc_worst30: Mann-Whitney AUC of the prediction for the 30 % "
+      "of sites with the largest measured value; bias and RMSE of prediction - measurement.";
+  run["measured"] = measured;
+  write_file(out_dir + "/summary.json", run.dump(2) + "\n");
+  return predicted_sites;
+}
+
+}  // namespace canyon::validate

@@ -1,0 +1,33 @@
+#pragma once
+// The outputs of `canyon validate`, whichever way the predictions were made (the probe over a
+// window, or a map store's bands): DIR/sites.csv (one row per site: the predictions, then the
+// carried columns, then the status) and DIR/summary.json (per measured column the agreement
+// with its prediction, overall and per class, and the run's inputs), each written beside and
+// renamed into place.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sites_csv.hpp"
+
+namespace canyon::validate {
+
+// What is predicted at one site. NaN: not predicted (no fix ever, outside the model, or a
+// quantity the source does not hold, e.g. a store has no per-epoch satellite counts).
+struct SiteSummary {
+  std::string status = "ok";  // ok | outside | inside-building
+  std::string detail;         // why, when not ok
+  double snapped_m = 0;
+  double p50_m = NAN, p95_m = NAN, mean_m = NAN, nofix_frac = NAN;
+  double n_used_mean = NAN, n_nlos_used_mean = NAN, cn0_mean_dbhz = NAN;
+};
+
+// `run` holds the summary's sites/window/inputs/receiver objects (written first, in that
+// order); the comparison is added as "measured". Throws InputError naming a file it cannot
+// write. Returns how many sites were predicted (status ok).
+std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
+                                     const std::vector<SiteSummary>& rows,
+                                     nlohmann::ordered_json run);
+
+}  // namespace canyon::validate

@@ -1,0 +1,176 @@
+// The link budget and the reflection model against closed forms: Fresnel coefficients at normal
+// and grazing incidence, a perfect conductor, the Brewster angle; the noise density of a 290 K
+// load; the orbit geometry; and what the per-cell prediction does with them (a reflection's
+// loss, the tracking threshold, C/N0 weights).
+#include "canyon/receiver/link_budget.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "canyon/predict/epoch_model.hpp"
+#include "canyon/receiver/receiver_model.hpp"
+
+using namespace canyon;
+using namespace canyon::receiver;
+
+TEST(LinkBudget, FresnelClosedForms) {
+  // Lossless dielectric, eps = 4 (n = 2): normal incidence reflects (n-1)^2/(n+1)^2 = 1/9 of the
+  // power, all of it converted to LHCP.
+  const CircularReflection normal = circular_reflection({4.0, 0.0}, 1.0);
+  EXPECT_NEAR(normal.co, 0.0, 1e-12);
+  EXPECT_NEAR(normal.cross, 1.0 / 9.0, 1e-12);
+  // Grazing: everything reflected, polarisation kept.
+  const CircularReflection grazing = circular_reflection({4.0, 0.0}, 0.0);
+  EXPECT_NEAR(grazing.co, 1.0, 1e-12);
+  EXPECT_NEAR(grazing.cross, 0.0, 1e-12);
+  // Brewster (tan of the grazing angle = 1/n): the parallel component vanishes, so co and
+  // cross polar parts are equal, |G_h|^2 / 4 each, with G_h = (sin g - sqrt(eps - cos^2 g)) /
+  // (sin g + sqrt(eps - cos^2 g)) = -(n^2 - 1)/(n^2 + 1) = -0.6.
+  const double sin_b = 1.0 / std::sqrt(5.0);
+  const CircularReflection b = circular_reflection({4.0, 0.0}, sin_b);
+  EXPECT_NEAR(b.co, b.cross, 1e-12);
+  EXPECT_NEAR(b.co, 0.36 / 4, 1e-12);
+  // Metal (sigma = 1e7 S/m, |eps| ~ 1e8) keeps all the power but ~2 / (sqrt|eps| sin g) of the
+  // parallel part: < 1e-3 for sin g >= 0.3; normal incidence flips it to LHCP.
+  const auto metal = relative_permittivity(materials().back(), 1575.42);
+  for (double s : {0.3, 0.7, 1.0}) {
+    const CircularReflection m = circular_reflection(metal, s);
+    EXPECT_NEAR(m.co + m.cross, 1.0, 1e-3) << s;
+  }
+  EXPECT_NEAR(circular_reflection(metal, 1.0).cross, 1.0, 1e-3);
+  // Concrete at L1 (ITU-R P.2040-3: eps' = 5.24, sigma = 0.0462 f^0.7822): eps'' = 17.98 sigma / f.
+  const auto eps = relative_permittivity(materials().front(), 1575.42);
+  EXPECT_NEAR(eps.real(), 5.24, 1e-12);
+  EXPECT_NEAR(eps.imag(), -17.98 * 0.0462 * std::pow(1.57542, 0.7822) / 1.57542, 1e-9);
+}
+
+TEST(LinkBudget, NoiseAndGeometry) {
+  // k * 290 K = -203.98 dBW/Hz (-174 dBm/Hz).
+  EXPECT_NEAR(noise_density_dbw_hz(290.0, 0.0), -203.98, 0.01);
+  // A 3.01 dB noise figure doubles 290 K of antenna temperature.
+  EXPECT_NEAR(noise_density_dbw_hz(290.0, 10 * std::log10(2.0)), -203.98 + 3.01, 0.01);
+  // Zenith range is orbit radius minus the Earth's radius; range and radius invert each other.
+  const double r = 26559.7e3;
+  EXPECT_NEAR(range_at_elevation(r, M_PI / 2), r - 6371e3, 1e-6);
+  for (double el_deg : {5.0, 30.0, 60.0}) {
+    const double el = el_deg * M_PI / 180;
+    EXPECT_NEAR(orbit_radius(range_at_elevation(r, el), el), r, 1e-3);
+  }
+}
+
+TEST(LinkBudget, DirectCn0AtZenith) {
+  ReceiverSettings s;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.per_signal = true;
+  s.antenna = 2;  // phone
+  ASSERT_EQ(builtin_antennas()[2].name, "phone");
+  const ReceiverModel rx(s);
+  // GPS L1 C/A at zenith: -158.5 dBW at 5 deg (range 25,235 km on a 26,560 km orbit), so
+  // +20 log10(25,235 / 20,189) = +1.94 dB at zenith; phone -4.5 dBic; N0 of 130 K + 170 K
+  // (2 dB noise figure) = -203.83 dBW/Hz; 1.5 dB implementation loss: 41.27 dB-Hz.
+  const double r = 26559.7e3;
+  const double zenith = range_at_elevation(r, M_PI / 2);
+  const double ref = range_at_elevation(r, 5 * M_PI / 180);
+  const double n0 = 10 * std::log10(1.380649e-23 * (130 + 290 * (std::pow(10, 0.2) - 1)));
+  const double expected = -158.5 + 20 * std::log10(ref / zenith) - 4.5 - n0 - 1.5;
+  EXPECT_NEAR(rx.direct_cn0_dbhz('G', Signal::L1CA, M_PI / 2, zenith), expected, 1e-9);
+  EXPECT_NEAR(expected, 41.27, 0.01);
+  // BeiDou B1I is specified 4.5 dB weaker.
+  EXPECT_LT(rx.direct_cn0_dbhz('C', Signal::B1I, M_PI / 2, zenith),
+            rx.direct_cn0_dbhz('G', Signal::L1CA, M_PI / 2, zenith) - 4.0);
+}
+
+// One satellite due east at 30 deg reflected off a wall facing it (normal (1, 0): incidence
+// angle from the normal 30 deg, sin grazing = cos 30 deg), as an NLOS signal; four LOS
+// satellites for a fix.
+TEST(LinkBudget, ReflectionLossAndTrackingThresholdInTheFix) {
+  ReceiverSettings s;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.reflection_model = ReflectionModel::Fresnel;
+  s.antenna = 2;  // phone: equal RHCP and LHCP gains
+  s.mask_deg = 5;
+  s.max_pdop = 0;
+  s.clock_mode = ClockMode::Synchronized;
+  predict::EpochSatellites sats;
+  const double r = 26559.7e3;
+  const auto add = [&](double az_deg, double el_deg) {
+    const double az = az_deg * M_PI / 180, el = el_deg * M_PI / 180;
+    sats.los_enu.emplace_back(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el),
+                              std::sin(el));
+    sats.systems.push_back('G');
+    sats.prns.push_back(static_cast<int>(sats.prns.size()) + 1);
+    sats.elevation_rad.push_back(el);
+    sats.range_m.push_back(range_at_elevation(r, el));
+  };
+  add(90, 30);  // the reflected one
+  for (double az : {0.0, 120.0, 240.0}) add(az, 50);
+  add(0, 85);
+  std::vector<raytrace::Wall> walls(1);
+  walls[0].normal = {1.0, 0.0};
+  std::vector<raytrace::SignalClass> cls(5, raytrace::SignalClass::LOS);
+  cls[0] = raytrace::SignalClass::NLOS;
+  std::vector<float> extra(5, NAN);
+  extra[0] = 12.0f;
+  std::vector<std::int32_t> wall(5, -1);
+  wall[0] = 0;
+  const predict::CellRays rays{cls.data(), extra.data(), wall.data(), 1, &walls};
+
+  const double sin_g = std::cos(30 * M_PI / 180);
+  const CircularReflection refl =
+      circular_reflection(relative_permittivity(materials().front(), 1575.42), sin_g);
+  const double loss = -10 * std::log10(refl.co + refl.cross);  // phone: LHCP gain = RHCP gain
+
+  std::vector<predict::SatelliteOutcome> out(5);
+  predict::EpochModel::Scratch scratch;
+  const ReceiverModel rx(s);
+  const predict::EpochModel m(rx, sats);
+  predict::CellPrediction p = m.predict(rays, scratch, out.data());
+  EXPECT_NEAR(out[0].reflection_loss_db, loss, 0.01);
+  const double direct = rx.direct_cn0_dbhz('G', Signal::L1CA, 30 * M_PI / 180, sats.range_m[0]);
+  EXPECT_NEAR(out[0].cn0_dbhz, direct - loss, 0.01);
+  EXPECT_TRUE(out[0].used);
+  EXPECT_EQ(p.n_used, 5);
+  EXPECT_GT(p.error_h_m, 1.0);  // 12 m of NLOS error in the fix
+
+  // A tracking threshold just above the reflection's C/N0 loses it (and only it).
+  s.tracking_threshold_dbhz = out[0].cn0_dbhz + 0.1;
+  const ReceiverModel rx2(s);
+  const predict::EpochModel m2(rx2, sats);
+  p = m2.predict(rays, scratch, out.data());
+  EXPECT_FALSE(out[0].used);
+  EXPECT_STREQ(out[0].reason, "below tracking threshold");
+  EXPECT_EQ(p.n_used, 4);
+  EXPECT_NEAR(p.error_h_m, 0.0, 1e-9);
+
+  // C/N0 weights: the weak reflection weighs less than a strong direct signal.
+  s.tracking_threshold_dbhz = 0;
+  s.cn0_weights = true;
+  s.sigma_ure_m = 1.0;
+  const ReceiverModel rx3(s);
+  const predict::EpochModel m3(rx3, sats);
+  m3.predict(rays, scratch, out.data());
+  EXPECT_LT(out[0].weight, out[4].weight);
+  // And the fixed model ignores the wall: the settings' 6 dB.
+  s.reflection_model = ReflectionModel::Fixed;
+  const ReceiverModel rx4(s);
+  const predict::EpochModel m4(rx4, sats);
+  m4.predict(rays, scratch, out.data());
+  EXPECT_NEAR(out[0].cn0_dbhz, direct - 6.0, 1e-9);
+}
+
+TEST(LinkBudget, AntennaPatternsAreData) {
+  const auto& a = builtin_antennas();
+  ASSERT_EQ(a.size(), 3u);
+  for (const auto& p : a) {
+    // Co-polar gain at zenith above the horizon's; LHCP never above RHCP.
+    EXPECT_GT(p.rhcp(M_PI / 2), p.rhcp(0.0)) << p.name;
+    for (double el = 0; el <= M_PI / 2; el += 0.1) EXPECT_LE(p.lhcp(el), p.rhcp(el)) << p.name;
+  }
+  EXPECT_EQ(ReceiverSettings{}.antenna, 1);
+  EXPECT_EQ(a[1].name, "patch");
+  EXPECT_THROW(read_antenna_patterns("[x]\nelevation_deg = [0, 90]\nrhcp_dbic = [1]\n"
+                                     "lhcp_dbic = [1, 2]\n",
+                                     "bad.toml"),
+               std::runtime_error);
+}
