@@ -174,3 +174,26 @@ TEST(LinkBudget, AntennaPatternsAreData) {
                                      "bad.toml"),
                std::runtime_error);
 }
+
+// Rayleigh roughness: smooth walls keep everything; 5 cm of relief at L1 and sin g = 0.5 keeps
+// exp(-8 (pi 0.05 0.5 / 0.1903)^2)^2 = -11.84 dB of the power (computed here from the
+// wavelength c / 1575.42 MHz); grazing incidence keeps it all. In the model the loss adds to the
+// Fresnel loss in dB.
+TEST(LinkBudget, RoughWallsLoseTheSpecularPart) {
+  EXPECT_DOUBLE_EQ(roughness_power_factor(0.0, 0.7, 1575.42), 1.0);
+  EXPECT_DOUBLE_EQ(roughness_power_factor(0.05, 0.0, 1575.42), 1.0);
+  const double lambda = 299792458.0 / 1575.42e6;
+  const double x = M_PI * 0.05 * 0.5 / lambda;
+  EXPECT_NEAR(roughness_power_factor(0.05, 0.5, 1575.42), std::exp(-16 * x * x), 1e-15);
+  EXPECT_NEAR(10 * std::log10(roughness_power_factor(0.05, 0.5, 1575.42)), -11.84, 0.01);
+  ReceiverSettings s;
+  s.reflection_model = ReflectionModel::Fresnel;
+  s.antenna = 2;  // phone
+  const ReceiverModel smooth(s);
+  s.wall_roughness_m = 0.05;
+  const ReceiverModel rough(s);
+  const double el = 30 * M_PI / 180;
+  EXPECT_NEAR(rough.reflection_loss_db(Signal::L1CA, el, 0.5) -
+                  smooth.reflection_loss_db(Signal::L1CA, el, 0.5),
+              -10 * std::log10(roughness_power_factor(0.05, 0.5, 1575.42)), 0.01);
+}

@@ -20,6 +20,8 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
   los_h_.resize(n);
   elevation_ = sats.elevation_rad;
   weight_.resize(n);
+  weight_reflected_.resize(n);
+  cross_polar_.resize(n);
   above_mask_.resize(n);
   system_used_.resize(n);
   direct_ok_.resize(n);
@@ -44,6 +46,10 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
     weight_[i] = s.cn0_weights ? 1.0 / rx.pseudorange_variance_m2(signal_[i], cn0_direct_[i], el)
                  : s.elevation_weights ? sin_el * sin_el
                                        : 1.0;
+    weight_reflected_[i] = s.cn0_weights
+                               ? 1.0 / rx.pseudorange_variance_m2(signal_[i], cn0_reflected_[i], el)
+                               : weight_[i];
+    cross_polar_[i] = rx.fresnel() ? rx.cross_polar_ratio(el) : 0.0;
   }
 }
 
@@ -67,7 +73,8 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
       const std::int32_t w = rays.wall[s * stride];
       if (w >= 0) {
         const Eigen::Vector2d& normal = (*rays.walls)[static_cast<std::size_t>(w)].normal;
-        loss = rx_.reflection_loss_db(signal_[s], elevation_[s], std::abs(los_h_[s].dot(normal)));
+        loss =
+            rx_.reflection_loss_db_at(signal_[s], cross_polar_[s], std::abs(los_h_[s].dot(normal)));
       }
     }
     switch (c) {
@@ -86,9 +93,11 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
     const bool tracked = nlos ? (per_wall ? rx_.usable(cn0) : reflected_ok_[s]) : direct_ok_[s];
     used[s] = c != SignalClass::BLOCKED && above_mask_[s] && system_used_[s] && tracked &&
               !(nlos && settings_.exclude_nlos);
-    weight[s] = settings_.cn0_weights && nlos
-                    ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s])
-                    : weight_[s];
+    // An NLOS signal is weighted at its reflection's C/N0: per wall with the Fresnel model.
+    weight[s] = !nlos ? weight_[s]
+                : !(settings_.cn0_weights && per_wall)
+                    ? weight_reflected_[s]
+                    : 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s]);
     if (!outcomes) continue;
     SatelliteOutcome& o = outcomes[s];
     o.error_m = error[s];

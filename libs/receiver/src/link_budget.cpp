@@ -126,6 +126,13 @@ CircularReflection circular_reflection(std::complex<double> eps, double sin_g) {
   return {std::norm(0.5 * (gv + gh)), std::norm(0.5 * (gv - gh))};
 }
 
+double roughness_power_factor(double rms_m, double sin_g, double frequency_mhz) {
+  const double lambda = 299792458.0 / (frequency_mhz * 1e6);
+  const double x = kPi * rms_m * sin_g / lambda;
+  const double amplitude = std::exp(-8.0 * x * x);
+  return amplitude * amplitude;
+}
+
 SignalPower icd_power(char system, Signal s) {
   // Minimum received power, 0 dBic (RHCP) user antenna, total of data and pilot components:
   // IS-GPS-200N Table 3-Va (L1 C/A -158.5 dBW, el >= 5 deg); IS-GPS-705 (L5: I5 and Q5 -157.9

@@ -38,11 +38,14 @@ ReceiverModel::ReceiverModel(const ReceiverSettings& s)
     if (!fresnel()) continue;
     for (int level = 1; level <= kLevels; ++level)
       levels_[k].emplace_back(config_for(s, sig, level));
-    const auto eps = relative_permittivity(material, signal_spec(sig).carrier_mhz);
+    const double carrier_mhz = signal_spec(sig).carrier_mhz;
+    const auto eps = relative_permittivity(material, carrier_mhz);
     for (int i = 0; i <= kFresnelSteps; ++i) {
-      const CircularReflection r = circular_reflection(eps, static_cast<double>(i) / kFresnelSteps);
-      co_[k].push_back(r.co);
-      cross_[k].push_back(r.cross);
+      const double sin_g = static_cast<double>(i) / kFresnelSteps;
+      const CircularReflection r = circular_reflection(eps, sin_g);
+      const double rough = roughness_power_factor(s.wall_roughness_m, sin_g, carrier_mhz);
+      co_[k].push_back(r.co * rough);
+      cross_[k].push_back(r.cross * rough);
     }
   }
 }
@@ -67,7 +70,16 @@ double ReceiverModel::direct_cn0_dbhz(char system, Signal s, double el, double r
          settings_.implementation_loss_db;
 }
 
+double ReceiverModel::cross_polar_ratio(double el) const {
+  const double e = std::max(0.0, el);
+  return std::pow(10.0, (antenna_->lhcp(e) - antenna_->rhcp(e)) / 10.0);
+}
+
 double ReceiverModel::reflection_loss_db(Signal s, double el, double sin_grazing) const {
+  return reflection_loss_db_at(s, cross_polar_ratio(el), sin_grazing);
+}
+
+double ReceiverModel::reflection_loss_db_at(Signal s, double lhcp_rel, double sin_grazing) const {
   if (!fresnel()) return settings_.attenuation_db;
   const int k = static_cast<int>(s);
   const auto& co = co_[k].empty() ? co_[0] : co_[k];
@@ -77,10 +89,6 @@ double ReceiverModel::reflection_loss_db(Signal s, double el, double sin_grazing
   const double f = x - static_cast<double>(i);
   const double c = co[i] + f * (co[i + 1] - co[i]);
   const double xp = cross[i] + f * (cross[i + 1] - cross[i]);
-  // The antenna's gains at the reflection's elevation relative to its RHCP gain there.
-  const double el_clamped = std::max(0.0, el);
-  const double lhcp_rel =
-      std::pow(10.0, (antenna_->lhcp(el_clamped) - antenna_->rhcp(el_clamped)) / 10.0);
   const double kept = c + xp * lhcp_rel;
   return kept > 0 ? -10.0 * std::log10(kept) : 200.0;
 }

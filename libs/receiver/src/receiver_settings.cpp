@@ -216,6 +216,9 @@ const std::vector<SettingField>& receiver_fields() {
              "angle, polarisation, antenna)"),
       choice("wall_material", "--wall-material", &S::wall_material, material_names(),
              "Wall material for the Fresnel coefficients (ITU-R P.2040-3)"),
+      number("wall_roughness_m", "--wall-roughness-m", &S::wall_roughness_m, 0.0, 1.0,
+             "RMS facade relief [m]: specular reflections lose exp(-8 (pi h sin g / lambda)^2) "
+             "of their amplitude (fresnel); 0 = smooth walls"),
       toggle("cn0_weights", "--cn0-weights", &S::cn0_weights,
              "Weight pseudoranges by 1/sigma^2 from the DLL noise at the C/N0 and sigma_ure / sin "
              "el"),

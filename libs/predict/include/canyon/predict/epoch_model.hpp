@@ -93,7 +93,10 @@ class EpochModel {
   receiver::LinearFixer fixer_;
   std::vector<receiver::Signal> signal_;
   std::vector<Eigen::Vector2d> los_h_;  // horizontal part of the line of sight (east, north)
-  std::vector<double> elevation_, weight_, cn0_direct_, cn0_reflected_, variance_floor_;
+  // Per satellite: elevation, weight of the direct signal and of an NLOS signal at the fixed
+  // attenuation, C/N0 of both, and the antenna's LHCP/RHCP ratio (Fresnel reflections).
+  std::vector<double> elevation_, weight_, weight_reflected_, cn0_direct_, cn0_reflected_,
+      cross_polar_;
   std::vector<std::uint8_t> above_mask_, system_used_, direct_ok_, reflected_ok_;
 };
 

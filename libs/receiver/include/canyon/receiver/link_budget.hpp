@@ -53,6 +53,11 @@ struct CircularReflection {
 // RHCP incident at grazing angle with sine `sin_grazing` in [0, 1].
 CircularReflection circular_reflection(std::complex<double> eps, double sin_grazing);
 
+// The power fraction the specular reflection keeps off a surface of RMS relief `rms_m`
+// (Rayleigh roughness; Ament / Beckmann-Spizzichino, e.g. Rappaport, Wireless Communications,
+// sec. 4.8): the amplitude factor exp(-8 (pi rms sin g / lambda)^2), squared.
+double roughness_power_factor(double rms_m, double sin_grazing, double frequency_mhz);
+
 // Minimum received power [dBW] (ICD, 0 dBic antenna, data + pilot where both exist) and the
 // elevation it is specified at, for a signal of a system (RINEX letter).
 struct SignalPower {

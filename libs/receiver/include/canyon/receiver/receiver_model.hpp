@@ -42,6 +42,10 @@ class ReceiverModel {
   // (fixed model), or from the wall's Fresnel coefficients at grazing-angle sine `sin_grazing`
   // and the antenna's co-/cross-polar gains at `elevation_rad`.
   double reflection_loss_db(Signal s, double elevation_rad, double sin_grazing) const;
+  // The same with the antenna's LHCP/RHCP gain ratio at the elevation given (linear:
+  // cross_polar_ratio(elevation_rad)), for callers that evaluate many walls per satellite.
+  double reflection_loss_db_at(Signal s, double lhcp_to_rhcp, double sin_grazing) const;
+  double cross_polar_ratio(double elevation_rad) const;
   bool fresnel() const { return settings_.reflection_model == ReflectionModel::Fresnel; }
 
   // Code error [m] of a direct signal plus a reflection `loss_db` weaker and `extra_m` longer.

@@ -101,6 +101,9 @@ struct ReceiverSettings {
   // Reflections.
   ReflectionModel reflection_model = ReflectionModel::Fixed;
   int wall_material = 0;  // index into materials(): concrete, brick, glass, wood, metal
+  // RMS height of the facade's relief (windows, ledges, balconies) [m]: the specular part of a
+  // reflection keeps exp(-8 (pi h sin g / lambda)^2) of its amplitude (Rayleigh roughness).
+  double wall_roughness_m = 0;
   // Weights 1 / sigma^2, sigma^2 = DLL thermal noise at the signal's C/N0 + (sigma_ure / sin el)^2.
   bool cn0_weights = false;
   double dll_bandwidth_hz = 1.0;
