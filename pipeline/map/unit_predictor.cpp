@@ -84,7 +84,13 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   for (auto* v : {&out.error_max_m, &out.error_mean_m, &out.cp, &out.n_sats_used, &out.hdop,
                   &out.error_p50_m, &out.error_p95_m, &out.nofix_frac})
     v->assign(cells, kNoData);
-  const std::string& stat = in.job().contact.error_stat;
+  // The contact radius statistic, decided once for the unit (not per cell).
+  enum class Radius { Max, Mean, P50, P95 };
+  const std::string& stat_name = in.job().contact.error_stat;
+  const Radius stat = stat_name == "max"    ? Radius::Max
+                      : stat_name == "mean" ? Radius::Mean
+                      : stat_name == "p50"  ? Radius::P50
+                                            : Radius::P95;
   out.mask.assign(cells, 0);
   out.ground_m.assign(cells, kNoData);
   const city::Terrain& terrain = *ts.model().terrain;
@@ -130,10 +136,10 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
     out.hdop[o] = st.max_hdop;
     const raytrace::Vec3 p = grid.cell(i, j);
     // The contact radius: the job's statistic of the error over the slot.
-    const double radius = stat == "max"    ? st.worst
-                          : stat == "mean" ? st.mean()
-                          : stat == "p50"  ? out.error_p50_m[o]
-                                           : out.error_p95_m[o];
+    const double radius = stat == Radius::Max    ? st.worst
+                          : stat == Radius::Mean ? st.mean()
+                          : stat == Radius::P50  ? out.error_p50_m[o]
+                                                 : out.error_p95_m[o];
     out.cp[o] =
         static_cast<float>(cp_index[static_cast<std::size_t>(banding.band_of_cell[cell])]->count(
             p.x(), p.y(), std::min<double>(radius, cap), cp_method));

@@ -1,6 +1,7 @@
 // `canyon validate --store`: the sites read from a map store's bands instead of probed.
 #include <cmath>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "canyon/core/error.hpp"
@@ -59,6 +60,8 @@ ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter
   out.epochs = 0;
   std::vector<SiteSummary> rows;
   std::map<int, int> layer_use;  // height index -> sites read there
+  // One sampler per (layer, variable), opened at its first site: sites share layers.
+  std::map<std::pair<int, std::string>, std::unique_ptr<store::RasterSampler>> samplers;
   for (const Site& site : sites.sites) {
     SiteSummary r;
     // The layer nearest the site's height above the ground.
@@ -67,16 +70,19 @@ ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter
       if (std::abs(c.height_m - site.height_agl_m) < std::abs(h->height_m - site.height_agl_m))
         h = &c;
     ++layer_use[h->idx];
-    const auto path = [&](const char* variable) {
+    const auto sampler = [&](const char* variable) -> const store::RasterSampler& {
+      auto& s = samplers[{h->idx, variable}];
+      if (s) return *s;
       const auto it = mosaic.find({h->idx, variable});
       if (it == mosaic.end())
         throw std::runtime_error(o.store + ": slot " + slot.slot.id + " has no " + variable +
                                  " mosaic for " + h->label +
                                  " (a store written before the time statistics: map it again)");
-      return st.absolute(it->second);
+      s = std::make_unique<store::RasterSampler>(st.absolute(it->second));
+      return *s;
     };
     const geo::XY xy = to_store.apply({site.lon, site.lat});
-    const store::RasterSampler mask(path("mask"));
+    const store::RasterSampler& mask = sampler("mask");
     if (mask.at(xy.x, xy.y).status == store::RasterSampler::Status::Outside) {
       r.status = "outside";
       r.detail = "outside the store's area";
@@ -92,7 +98,7 @@ ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter
     }
     r.snapped_m = free->distance_m;
     const auto read = [&](const char* variable) {
-      const auto s = store::RasterSampler(path(variable)).at(free->x, free->y);
+      const auto s = sampler(variable).at(free->x, free->y);
       return s.status == store::RasterSampler::Status::Value ? s.value : NAN;
     };
     r.p50_m = read("error_p50_m");
