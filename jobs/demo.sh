@@ -35,18 +35,31 @@ echo "== one receiver 2 m above a UES street at 14:00: ray classes, reflections,
   --time 2026-04-27T14:00:00Z --at 40.7810,-73.9550,2 --agl --format table | tail -3
 
 echo
-echo "== canyon plan jobs/demo-manifest.csv: chosen height, distance d(h), mean error, mean CP, P(h)"
-"$canyon" plan --store "$store" --manifest jobs/demo-manifest.csv --out build/demo-plan
-python3 - build/demo-plan/metrics.csv <<'PY'
+echo "== canyon plan jobs/demo-manifest.csv: every planner on every height, P(h) heights, ka sweep"
+"$canyon" plan --store "$store" --manifest jobs/demo-manifest.csv --out build/demo-plan --ka-sweep
+python3 - build/demo-plan <<'PY'
 import csv, sys
-rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["chosen"] == "1"]
-print("\nmean over requests (chosen height)   distance   error    CP   (paper Table 3)")
-paper = {"conventional": "183.6 m, 51.9 m, 3.79", "proposed": "241.4 m, 34.0 m, 2.18", "potential": "-"}
-for p in ("conventional", "proposed", "potential"):
-    sel = [r for r in rows if r["planner"] == p]
-    if sel:
-        m = lambda k: sum(float(r[k]) for r in sel) / len(sel)
-        print("  %-13s %2d requests       %6.1f m  %5.1f m  %5.2f   %s" % (p, len(sel), m("distance_m"), m("mean_error_m"), m("mean_cp"), paper[p]))
+d = sys.argv[1]
+comp = list(csv.DictReader(open(d + "/comparison.csv")))
+pair = {(r["basis"], r["height_m"], r["planner"], r["metric"]): r for r in csv.DictReader(open(d + "/paired.csv"))}
+def rel(basis, h, planner, metric):
+    r = pair.get((basis, h, planner, metric))
+    if not r or not r["relative_pct"]:
+        return "   -"
+    return "%+6.1f %% [%+.1f, %+.1f]" % (float(r["relative_pct"]), float(r["relative_low_pct"] or "nan"), float(r["relative_high_pct"] or "nan"))
+print("\nTable 3 analogue, one height (30 m): all planners on the same requests; vs conventional with bootstrap 95 % intervals")
+print("  (paper Table 3, one height: A* 183.6 m, 51.9 m, CP 3.79; proposed 241.4 m (+31 %), 34.0 m (-35 %), CP 2.18)")
+for r in comp:
+    if r["basis"] == "height" and r["height_m"] == "30.0":
+        print("  %-13s n %2s  %7s m  error %6s m  CP %6s   distance %s  error %s" % (r["planner"], r["n"], r["mean_distance_m"], r["mean_error_m"], r["mean_cp"],
+              rel("height", "30.0", r["planner"], "distance_m"), rel("height", "30.0", r["planner"], "mean_error_m")))
+print("\nTable 4 analogue: each planner at its own argmin P(h) height (n requests, excluded)")
+for r in comp:
+    if r["basis"] == "chosen":
+        print("  %-13s n %2s (%s excluded)  h %5s m  %7s m  error %6s m  CP %6s  P(h) %s" % (r["planner"], r["n"], r["excluded"], r["mean_height_m"], r["mean_distance_m"], r["mean_error_m"], r["mean_cp"], r["mean_p_h"]))
+print("\nTable 5 analogue: the proposed planner over ka (mu 3.7), P(h) height")
+for r in csv.DictReader(open(d + "/ka_sweep.csv")):
+    print("  ka %s  %8s m  error %6s m  CP %6s  h %5s m" % (r["ka"], r["mean_distance_m"], r["mean_error_m"], r["mean_cp"], r["mean_height_m"]))
 PY
 
 echo
@@ -65,5 +78,6 @@ Open in QGIS: Project > Open > $store/canyon.qgs, or Layer > Add Raster Layer > 
   error_mean_m, error_p50_m, error_p95_m, nofix_frac, cp, n_sats_used, hdop, ground_m, mask (bits:
   1 obstacle, 2 no fix, 4 no fix at some epochs).
 Routes: build/demo-plan/routes.geojson (3D LineStrings, one per request and planner, metrics as
-properties: drag it onto QGIS) and build/demo-plan/metrics.csv (every request x planner x height).
+properties: drag it onto QGIS), build/demo-plan/metrics.csv (every request x planner x height),
+comparison.csv and paired.csv (Tables 3-4 with bootstrap intervals), ka_sweep.csv (Table 5).
 TXT

@@ -50,7 +50,7 @@ canyon_warnings(canyon_validate)
 # The plan stage: manifests -> routes over a store's published slots.
 add_library(canyon_planner STATIC plan/planner_kind.cpp plan/slot_layers.cpp plan/manifest.cpp
                                    plan/route_planner.cpp plan/departure_window.cpp
-                                   plan/plan_writer.cpp plan/plan_batch.cpp plan/json_document.cpp)
+                                   plan/plan_writer.cpp plan/plan_comparison.cpp plan/plan_batch.cpp plan/ka_sweep.cpp plan/json_document.cpp)
 target_include_directories(canyon_planner PUBLIC plan)
 target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core
                                             OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
@@ -61,7 +61,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 add_library(canyon_report STATIC
   report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_data.cpp
-  report/report_html.cpp report/report_builder.cpp report/validation_section.cpp)
+  report/report_html.cpp report/report_builder.cpp report/validation_section.cpp
+  report/comparison_section.cpp)
 target_include_directories(canyon_report PUBLIC report)
 target_link_libraries(canyon_report PUBLIC canyon_planner canyon_validate canyon_gis canyon::store
                                            canyon::core

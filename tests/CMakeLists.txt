@@ -45,7 +45,7 @@ canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
           raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp
           raytrace/terrain_test.cpp raytrace/lod2_columns_test.cpp
-          raytrace/banded_layer_test.cpp
+          raytrace/banded_layer_test.cpp raytrace/diffraction_test.cpp
   DEPS canyon::raytrace canyon::city canyon::gnss
   # The CGAL reference engine over 9.2 M pairs of the Manhattan layer takes ~6 min alone on 2
   # cores, and runs beside other tests.
@@ -81,6 +81,7 @@ target_include_directories(store_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/store
 
 canyon_test(plan_tests
   SOURCES plan/search_test.cpp plan/smoothing_test.cpp plan/search3d_test.cpp
+          plan/potential_field_test.cpp
   DEPS canyon::plan canyon::core)
 # The open-list test reads libs/plan's private header.
 target_include_directories(plan_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/plan/src")
@@ -121,6 +122,11 @@ set_tests_properties(fixture.demo PROPERTIES FIXTURES_SETUP demo TIMEOUT 900)
 add_test(NAME cli.plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.sh"
                                "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
 set_tests_properties(cli.plan PROPERTIES FIXTURES_REQUIRED demo)
+# The per-metre CP cost gives the same routes' figures at 1, 2 and 4 m (~1 min).
+add_test(NAME cli.plan_resolution
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_resolution_test.sh"
+                 "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(cli.plan_resolution PROPERTIES TIMEOUT 900)
 # canyon probe at cell centres of the demo store equals the map's cells (one per-cell model).
 add_test(NAME cli.probe_equals_map
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/probe_equals_map_test.sh"

@@ -7,6 +7,7 @@
 #include "canyon/core/error.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "ka_sweep.hpp"
 #include "plan_batch.hpp"
 #include "stderr_reporter.hpp"
 
@@ -15,7 +16,10 @@ namespace {
 
 struct PlanFlags {
   planner::PlanBatchOptions batch;
-  std::string planner = "all", heuristic = "octile", error_stat = "p95";
+  std::string potential_escape = "best-first", baseline_height = "p-of-h";
+  std::string planner = "all", heuristic = "octile", error_stat = "p95", cp_cost = "per-metre";
+  bool per_metre = false;  // the flag of before --cp-cost (per metre is now the default)
+  bool ka_sweep = false;
   double clearance_m = 0, max_memory_mb = 0;
 };
 
@@ -38,6 +42,13 @@ int run_plan(PlanFlags& f) {
   planner::PlanBatchOptions& o = f.batch;
   o.planner.heuristic =
       f.heuristic == "paper" ? plan::Heuristic::Manhattan : plan::Heuristic::Octile;
+  if (f.per_metre && f.cp_cost == "per-cell") {
+    std::cerr << "canyon plan: --per-metre contradicts --cp-cost per-cell\n";
+    return kExitUsage;
+  }
+  o.planner.per_metre = f.cp_cost == "per-metre";
+  o.planner.potential_escape = f.potential_escape == "best-first";
+  o.planner.baseline_by_p = f.baseline_height == "p-of-h";
   if (f.planner != "all") o.planner.planners = {planner::planner_from_string(f.planner)};
   o.layers.clearance_m = f.clearance_m;
   o.layers.error_variable = planner::error_variable(f.error_stat);
@@ -51,8 +62,22 @@ int run_plan(PlanFlags& f) {
     return kExitBadInput;
   }
   std::fprintf(stderr,
-               "canyon plan: %zu requests, %ld failed; routes.geojson and metrics.csv in %s\n",
+               "canyon plan: %zu requests, %ld failed; routes.geojson, metrics.csv, "
+               "comparison.csv and paired.csv in %s\n",
                out.manifest_requests, out.failed, o.out.c_str());
+  if (f.ka_sweep) {
+    try {
+      const auto rows = planner::run_ka_sweep(o, planner::default_ka_sweep(), reporter);
+      std::fprintf(stderr, "canyon plan: ka sweep (mu %g, %ld requests solved at every ka):\n",
+                   o.planner.mu, rows.empty() ? 0L : rows.front().n);
+      for (const auto& r : rows)
+        std::fprintf(stderr, "  ka %.1f: %.0f m, err %.1f m, CP %.3f, h %.0f m\n", r.ka,
+                     r.mean_distance_m, r.mean_error_m, r.mean_cp, r.mean_height_m);
+    } catch (const std::exception& e) {
+      std::cerr << "canyon plan: error: ka sweep: " << e.what() << '\n';
+      return kExitBadInput;
+    }
+  }
   return out.failed ? kExitBadInput : kExitOk;
 }
 
@@ -75,7 +100,12 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--ka", b.planner.ka, "Weight of the CP term (paper: 0.7)")
       ->check(CLI::Range(0.0, 1.0));
   c->add_option("--mu", b.planner.mu, "CP scale (paper: 3.7)")->check(CLI::Range(0.0, 1e6));
-  c->add_flag("--per-metre", b.planner.per_metre, "CP cost per metre of step instead of per step");
+  c->add_option("--cp-cost", f->cp_cost,
+                "per-metre: CP integrated along each step, ((1-ka) + ka mu CP) |step| (the same "
+                "trade-off at any grid resolution); per-cell: (1-ka) |step| + ka mu CP per cell "
+                "entered (the paper's eq. 11)")
+      ->check(CLI::IsMember({"per-metre", "per-cell"}));
+  c->add_flag("--per-metre", f->per_metre, "Same as --cp-cost per-metre (the default)");
   c->add_option("--max-memory-mb", f->max_memory_mb,
                 "Refuse (fail the requests of) a slot whose layers would need more memory; "
                 "default half the physical memory")
@@ -89,20 +119,36 @@ void register_plan(CLI::App& app, int& result) {
               "integrated along each segment, never higher); routes.geojson gets the smoothed "
               "geometry, smoothing.csv the before/after figures");
   c->add_option("--heuristic", f->heuristic,
-                "octile (admissible: optimal routes) or paper (Manhattan, eq. 9)")
+                "octile (admissible: optimal routes) or paper (F = G + M, M the unscaled Manhattan "
+                "distance, eq. 9: inadmissible; metrics.csv gives the cost gap to the optimum)")
       ->check(CLI::IsMember({"octile", "paper"}));
   c->add_option("--error-stat", f->error_stat,
                 "Error statistic over a slot's epochs the routes' error figures read (store band "
                 "error_p95_m, error_p50_m, error_mean_m or error_max_m; max: canyon before the "
                 "time statistics)")
       ->check(CLI::IsMember({"p50", "p95", "mean", "max"}));
+  c->add_flag("--ka-sweep", f->ka_sweep,
+              "Also plan the proposed planner at ka = 0, 0.1, ..., 1 (mu fixed, every request at "
+              "that ka) and write ka_sweep.csv: mean distance, error, CP and height per ka (the "
+              "paper's Table 5)");
+  c->add_option("--baseline-height", f->baseline_height,
+                "Height of the baselines (conventional, potential): p-of-h (argmin P(h), as the "
+                "proposed planner: the paper's Table 4) or shortest (their shortest d(h))")
+      ->check(CLI::IsMember({"p-of-h", "shortest"}));
+  c->add_option(
+       "--potential-escape", f->potential_escape,
+       "Local minima of the potential field: best-first (the basin flooded in order of "
+       "potential to a lower cell, then the descent goes on; Barraquand & Latombe) or none "
+       "(the route fails there, the paper's baseline)")
+      ->check(CLI::IsMember({"best-first", "none"}));
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
       ->check(CLI::Range(0.0, 1000.0));
   c->add_option("--snap-m", b.planner.snap_m,
                 "An endpoint in a building cell of the ground layer at most this far [m] from "
                 "a free cell moves there (with a warning); 0 = the request fails")
       ->check(CLI::Range(0.0, 100.0));
-  c->add_option("--out", b.out, "Output directory (routes.geojson, metrics.csv)");
+  c->add_option("--out", b.out,
+                "Output directory (routes.geojson, metrics.csv, comparison.csv, paired.csv)");
   c->add_option("--shared-tree-min", b.shared_tree_min,
                 "Endpoints shared by at least this many requests (a depot) get one shortest-path "
                 "tree per layer instead of a search per request; 0 = never")

@@ -52,7 +52,18 @@ Json satellite_json(const probe::ProbeSatellite& s) {
   } else {
     j["reflection"] = nullptr;
   }
-  const bool blocked = s.cls == raytrace::SignalClass::BLOCKED;
+  // A blocked satellite whose signal is tracked over the roof edges (receiver.diffraction) has an
+  // error and a C/N0 like any other.
+  const bool diffracted = std::isfinite(s.outcome.diffraction_loss_db);
+  const bool blocked = s.cls == raytrace::SignalClass::BLOCKED && !diffracted;
+  if (s.diffraction) {
+    j["diffraction"] = {{"edges", s.diffraction->edges()},
+                        {"excess_path_m", s.diffraction->excess_m},
+                        {"tracked", diffracted}};
+    if (diffracted) j["diffraction"]["loss_db"] = s.outcome.diffraction_loss_db;
+  } else {
+    j["diffraction"] = nullptr;
+  }
   j["pseudorange_error_m"] = blocked ? Json(nullptr) : Json(s.outcome.error_m);
   j["used"] = s.outcome.used;
   j["weight"] = s.outcome.weight;

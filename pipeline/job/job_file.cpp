@@ -203,6 +203,13 @@ void read_receiver(const toml::table& root, const std::string& path, Job& j) {
   } catch (const std::invalid_argument& e) {  // an unknown profile name
     rx.fail(rx.get("profile"), "profile", e.what());
   }
+  // Diffraction paths are traced per point (probe, validate); the grid engine has none yet.
+  if (j.receiver.diffraction) {
+    const bool here = rx.get("diffraction") != nullptr;
+    rx.fail(rx.get(here ? "diffraction" : "profile"), here ? "diffraction" : "profile",
+            "roof-edge diffraction is traced by 'canyon probe' and 'canyon validate' only: the "
+            "map stage does not trace diffraction paths (set diffraction = false)");
+  }
 }
 
 }  // namespace

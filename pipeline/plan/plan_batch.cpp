@@ -163,7 +163,7 @@ void Batch::assign(std::vector<Request>& requests, std::vector<LoadedSlot*>& slo
   for (std::size_t i = 0; i < requests.size(); ++i) {
     Request& r = requests[i];
     if (!r.error.empty()) continue;
-    kas_.insert(r.ka.value_or(o_.planner.ka));
+    kas_.insert(request_ka(r, o_.planner));
     LoadedSlot* s = slot_containing(r.departure_utc);
     try {
       if (!s) s = &load_slot(r.departure_utc, results_bytes);
@@ -281,7 +281,7 @@ PlanBatchOutcome run_plan_batch(const PlanBatchOptions& o, Reporter& reporter,
                                 const std::function<void(const RequestResult&)>& on_result) {
   ManifestReader manifest(o.manifest);
   Batch batch(o, reporter);
-  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d);
+  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d, o.planner.planners);
   PlanBatchOutcome out;
   std::vector<Request> chunk;
   while (manifest.next(chunk, batch.chunk_size())) {

@@ -8,6 +8,7 @@
 
 #include "canyon/core/csv.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "plan_comparison.hpp"
 
 namespace canyon::planner {
 
@@ -60,6 +61,9 @@ struct PlanWriter::Impl {
   std::unique_ptr<OutputFile> routes_file, metrics_file, smoothing_file, compare3d_file,
       departures_file;
   bool any_feature = false, any_departure = false;
+  // Every request's figures, for comparison.csv and paired.csv (a few dozen bytes per route).
+  std::vector<PlannerKind> planners;
+  std::vector<RequestFigures> figures;
   std::ostream& routes() { return routes_file->stream(); }
   std::ostream& metrics_out() { return metrics_file->stream(); }
 
@@ -72,11 +76,13 @@ struct PlanWriter::Impl {
                     << (r.found ? num(r.mean_error_m) : "") << ','
                     << (r.found ? num(r.max_error_m) : "") << ',' << (r.found ? num(r.mean_cp) : "")
                     << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ','
-                    << r.expanded << ',' << csv::quoted(r.reason) << '\n';
+                    << r.expanded << ',' << csv::quoted(r.reason) << ','
+                    << (r.found && std::isfinite(r.cost) ? num(r.cost, 4) : "") << ','
+                    << (std::isfinite(r.optimal_cost) ? num(r.optimal_cost, 4) : "") << '\n';
     }
     if (res.status != "ok") {
       metrics_out() << csv::field(res.request.id) << ",,,failed,,,,,,,0,0,"
-                    << csv::quoted(res.reason) << "\n";
+                    << csv::quoted(res.reason) << ",,\n";
     }
   }
 
@@ -162,6 +168,7 @@ struct PlanWriter::Impl {
           {"start_snapped_m", e.start_snapped_m},
           {"dest_snapped_m", e.dest_snapped_m},
           {"smoothed", r.smoothed.has_value()}}}};
+    if (r.planner == PlannerKind::Potential) f["properties"]["local_minima"] = r.local_minima;
     if (r.smoothed) {
       auto& props = f["properties"];
       props["turns_grid"] = r.smoothed->before.turns;
@@ -178,11 +185,13 @@ struct PlanWriter::Impl {
   }
 };
 
-PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d)
+PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
+                       const std::vector<PlannerKind>& planners)
     : impl_(std::make_unique<Impl>()) {
   fs::create_directories(dir);
   Impl& m = *impl_;
   m.dir = dir;
+  m.planners = planners;
   m.smoothing_on = smoothing;
   m.compare3d_on = compare3d;
   m.routes_file = std::make_unique<OutputFile>(dir, "routes.geojson",
@@ -190,7 +199,7 @@ PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d)
   m.metrics_file = std::make_unique<OutputFile>(
       dir, "metrics.csv",
       "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,"
-      "mean_cp,p_h,chosen,expanded,reason\n");
+      "mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost\n");
   m.smoothing_file = std::make_unique<OutputFile>(
       dir, "smoothing.csv",
       "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"
@@ -211,6 +220,7 @@ PlanWriter::~PlanWriter() = default;
 
 void PlanWriter::add_result(const RequestResult& res, const SlotLayers* layers,
                             const geo::CoordinateTransform* to_wgs, const Endpoints& ends) {
+  impl_->figures.push_back(figures_of(res));
   impl_->compare3d_row(res);
   impl_->metrics_rows(res);
   if (!layers || !to_wgs) return;
@@ -238,8 +248,15 @@ void PlanWriter::add_departure(const Request& c, const RequestResult& res,
 void PlanWriter::finish() {
   Impl& m = *impl_;
   m.routes() << "]}\n";
+  const Comparison c = compare(m.figures, m.planners);
+  OutputFile comparison(m.dir, "comparison.csv", "");
+  comparison.stream() << comparison_csv(c);
+  OutputFile paired(m.dir, "paired.csv", "");
+  paired.stream() << paired_csv(c);
   m.routes_file->commit();
   m.metrics_file->commit();
+  comparison.commit();
+  paired.commit();
   if (m.smoothing_on) m.smoothing_file->commit();
   if (m.compare3d_on) m.compare3d_file->commit();
   if (m.any_departure) m.departures_file->commit();

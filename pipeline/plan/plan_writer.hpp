@@ -3,7 +3,8 @@
 // the requests in hand) into temporary files renamed into place by finish(), so a batch that
 // fails midway leaves the previous outputs as they were: routes.geojson (the chosen 3D route per
 // request and planner), metrics.csv (every request x planner x height), and with the options that
-// make them smoothing.csv (--smooth), compare3d.csv (--3d) and departures.csv (departure windows).
+// make them smoothing.csv (--smooth), compare3d.csv (--3d) and departures.csv (departure windows);
+// at the end comparison.csv and paired.csv (plan_comparison.hpp) from every request's figures.
 // Column names are a contract (README, schemas); new columns go at the end. Cells through
 // canyon/core/csv.hpp (quoting, formula-injection guard).
 
@@ -22,7 +23,9 @@ class PlanWriter {
  public:
   // Creates `dir`; the optional files are kept only when asked for and, for departures.csv,
   // when a request had a window.
-  PlanWriter(const std::string& dir, bool smoothing, bool compare3d);
+  // `planners`: those the batch runs (comparison.csv and paired.csv compare them).
+  PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
+             const std::vector<PlannerKind>& planners);
   ~PlanWriter();  // without finish(): the temporary files are removed
 
   // One planned request (the chosen candidate of a windowed one). `layers` and `to_wgs` are

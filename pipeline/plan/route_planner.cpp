@@ -190,7 +190,7 @@ void SharedTrees::build(const SlotLayers& L, const std::vector<const Request*>& 
   if (min_requests <= 0) return;
   std::map<std::tuple<double, int, int, plan::TreeDirection>, int> count;
   for (std::size_t i = 0; i < requests.size(); ++i) {
-    const double ka = requests[i]->ka.value_or(o.ka);
+    const double ka = request_ka(*requests[i], o);
     const plan::Cell s = cell_of(L, ends[i].start_x, ends[i].start_y);
     const plan::Cell d = cell_of(L, ends[i].dest_x, ends[i].dest_y);
     ++count[{ka, s.x, s.y, plan::TreeDirection::FromRoot}];
@@ -236,7 +236,7 @@ std::vector<double> SharedTrees::landmark_kas(const std::vector<const Request*>&
   std::vector<double> kas;
   if (!plans(o, PlannerKind::Proposed)) return kas;
   for (const Request* r : requests) {
-    const double ka = r->ka.value_or(o.ka);
+    const double ka = request_ka(*r, o);
     if (std::find(kas.begin(), kas.end(), ka) == kas.end()) kas.push_back(ka);
   }
   return kas;
@@ -318,14 +318,21 @@ HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<fl
     return r;
   }
   if (planner == PlannerKind::Potential) {
-    const auto p = plan::potential_field(layer.grid, distance[h], out.start, out.dest);
+    plan::PotentialOptions po;
+    po.escape = o.potential_escape;
+    const auto p = plan::potential_field(layer.grid, distance[h], out.start, out.dest, po);
     r.found = p.found;
+    r.local_minima = p.local_minima;
     r.reason = p.reason;
     r.path = p.path;
     r.horizontal_m = p.length_cells * L.pixel;
   } else {
     const int hi = static_cast<int>(h);
     // A depot's shortest-path tree serves its requests without a search.
+    // The paper's heuristic is searched as such (a tree or ALT bound would give the optimum).
+    const plan::CostModel model = cost_model(planner, out.ka, o, L.pixel);
+    const bool paper = model.heuristic == plan::Heuristic::Manhattan;
+    if (paper) trees = nullptr;
     const plan::ShortestPathTree* tree =
         trees ? trees->find(planner, hi, out.ka, out.start, plan::TreeDirection::FromRoot)
               : nullptr;
@@ -337,10 +344,15 @@ HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<fl
     const plan::Landmarks* landmarks =
         trees && planner == PlannerKind::Proposed ? trees->landmarks(hi, out.ka) : nullptr;
     const auto s = tree ? tree->route(other)
-                        : searcher.search(layer.grid, out.start, out.dest,
-                                          cost_model(planner, out.ka, o, L.pixel), landmarks);
+                        : searcher.search(layer.grid, out.start, out.dest, model, landmarks);
     r.found = s.found;
     r.expanded = s.expanded;
+    r.cost = s.cost;
+    if (paper && s.found) {
+      plan::CostModel optimal = model;
+      optimal.heuristic = plan::Heuristic::Octile;
+      r.optimal_cost = searcher.search(layer.grid, out.start, out.dest, optimal).cost;
+    }
     if (!s.found) r.reason = "destination unreachable at this height";
     r.path = s.path;
     r.horizontal_m = s.length_m;
@@ -349,12 +361,13 @@ HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<fl
   return r;
 }
 
-// Height selection among routes [first, end): P(h) for the proposed planner, d(h) for the
-// baselines; ties go to the lower layer (listed first). The chosen route is marked, lifted into
+// Height selection among routes [first, end): P(h) for the proposed planner, for the
+// baselines P(h) or d(h) (PlannerOptions::baseline_by_p); ties go to the lower layer (listed
+// first). The chosen route is marked, lifted into
 // the 3D graph (--3d) and smoothed (--smooth).
 void choose_height(const SlotLayers& L, RequestResult& out, std::size_t first, PlannerKind planner,
                    const PlannerOptions& o) {
-  const bool by_p = planner == PlannerKind::Proposed;
+  const bool by_p = planner == PlannerKind::Proposed || o.baseline_by_p;
   HeightRoute* best = nullptr;
   for (std::size_t k = first; k < out.routes.size(); ++k) {
     HeightRoute& r = out.routes[k];
@@ -366,7 +379,7 @@ void choose_height(const SlotLayers& L, RequestResult& out, std::size_t first, P
   }
   if (!best) return;
   best->chosen = true;
-  if (by_p && o.plan_3d) {
+  if (planner == PlannerKind::Proposed && o.plan_3d) {
     best->graph_cost =
         plan::lifted_route_cost(layer_stack(L, out.request.max_height_m), best->layer, best->path,
                                 cost_model(planner, out.ka, o, L.pixel));
@@ -384,7 +397,7 @@ RequestResult plan_request(const SlotLayers& L, const std::vector<std::vector<fl
                            plan::Searcher& searcher, const SharedTrees* trees) {
   RequestResult out;
   out.request = req;
-  out.ka = req.ka.value_or(o.ka);
+  out.ka = request_ka(req, o);
   out.reason = req.error.empty() ? request_problem(L, out, e) : req.error;
   if (!out.reason.empty()) {
     out.status = "failed";

@@ -8,7 +8,7 @@
 //   d0   = straight-line distance start-destination
 //   P(h) = (1 - ka) d(h) / d0 + ka mu mean CP(h)
 // The proposed planner picks argmin P(h); the conventional and potential-field baselines pick
-// their shortest d(h).
+// theirs by P(h) too (Table 4's rule), or their shortest d(h) (--baseline-height shortest).
 
 #include <cmath>
 #include <map>
@@ -30,9 +30,17 @@ namespace canyon::planner {
 
 struct PlannerOptions {
   double ka = 0.7, mu = 3.7;
-  bool per_metre = false;
+  bool force_ka = false;  // every request at `ka`, the manifest's own ka ignored (ka sweeps)
+  // CP per metre of route (resolution invariant) or per cell entered (the paper's eq. 11).
+  bool per_metre = true;
   plan::Heuristic heuristic = plan::Heuristic::Octile;
   std::vector<PlannerKind> planners = batch_planners();
+  // Heights of the baselines: by P(h) like the proposed planner (the paper's Table 4), or their
+  // shortest d(h) (false).
+  bool baseline_by_p = true;
+  // The potential field escapes local minima best-first (plan/potential_field.hpp);
+  // false: it stops in them, as the paper's baseline.
+  bool potential_escape = true;
   bool smooth = false;  // any-angle shortcut of each planner's chosen route (plan/smoothing.hpp)
   // Also plan the proposed cost in 3D over the layer stack (plan/search3d.hpp): a route
   // "proposed-3d" next to the 2D + height choice, both costed in the same 3D graph.
@@ -41,6 +49,11 @@ struct PlannerOptions {
   // at most this far [m] from a free cell's centre moves there (snap_endpoint); 0: refused.
   double snap_m = 3.0;
 };
+
+// The ka a request is planned with.
+inline double request_ka(const Request& r, const PlannerOptions& o) {
+  return o.force_ka ? o.ka : r.ka.value_or(o.ka);
+}
 
 // Whether the batch runs planner `k`.
 bool plans(const PlannerOptions& o, PlannerKind k);
@@ -56,6 +69,11 @@ struct HeightRoute {
   double vertical_m = 0;  // of d(h): take-off, landing, layer changes, the ground's rise and fall
   double mean_error_m = 0, max_error_m = 0, mean_cp = 0, p = 0;
   long expanded = 0;
+  long local_minima = 0;  // potential field: local minima met (escaped, with the escape)
+  // The route's cost under its planner's model, and with the paper's (inadmissible) heuristic
+  // the optimum's for the same request and layer (an admissible search): cost / optimum - 1 is
+  // what the heuristic gives away.
+  double cost = NAN, optimal_cost = NAN;
   bool chosen = false;
   // With PlannerOptions::smooth, on the chosen route: its any-angle shortcut (points in cells)
   // under the per-metre integral of the planner's cost (distance only for the baselines), and

@@ -130,6 +130,8 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
   std::vector<raytrace::SignalClass> cls;
   std::vector<float> extra;
   std::vector<std::int32_t> walls;
+  std::vector<raytrace::DiffractionPath> diffraction;
+  const bool diffract = site.receiver->settings().diffraction;
   for (const auto& s : sky.satellites) {
     const geo::Ecef& p = *s.apparent_position;
     const raytrace::TraceResult r = parts.engine->trace(receiver, parts.frame->from_ecef(p));
@@ -157,12 +159,19 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
     // As the grid tracer stores it (float): the map and the probe see the same extra path.
     extra.push_back(r.reflection ? static_cast<float>(r.reflection->extra_path_m) : NAN);
     walls.push_back(r.reflection ? r.reflection->wall : -1);
+    diffraction.push_back(
+        diffract &&
+                (r.cls == raytrace::SignalClass::BLOCKED || r.cls == raytrace::SignalClass::NLOS)
+            ? raytrace::roof_diffraction(scene, receiver, parts.frame->from_ecef(p))
+            : raytrace::DiffractionPath{});
+    if (diffraction.back().valid()) out.satellites.back().diffraction = diffraction.back();
   }
 
   const predict::EpochModel model_here(*site.receiver, sats);
   predict::EpochModel::Scratch scratch;
   std::vector<predict::SatelliteOutcome> outcomes(sats.los_enu.size());
-  const predict::CellRays rays{cls.data(), extra.data(), walls.data(), 1, &scene.walls()};
+  const predict::CellRays rays{cls.data(), extra.data(),   walls.data(),
+                               1,          &scene.walls(), diffraction.data()};
   out.prediction = model_here.predict(rays, scratch, outcomes.data());
   for (std::size_t k = 0; k < outcomes.size(); ++k) out.satellites[k].outcome = outcomes[k];
   const predict::CellPrediction& p = out.prediction;

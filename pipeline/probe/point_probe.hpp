@@ -52,6 +52,8 @@ struct ProbeSatellite {
   raytrace::SignalClass cls = raytrace::SignalClass::BLOCKED;
   std::optional<std::string> blocked_by;  // a building blocking the direct path
   std::optional<ProbeReflection> reflection;
+  // The path over the roof edges (receiver.diffraction; BLOCKED and NLOS rays).
+  std::optional<raytrace::DiffractionPath> diffraction;
   predict::SatelliteOutcome outcome;
 };
 

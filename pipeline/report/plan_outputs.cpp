@@ -1,6 +1,7 @@
 #include "plan_outputs.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -11,6 +12,26 @@
 #include "json_document.hpp"
 
 namespace canyon::report {
+
+CsvRows read_csv_rows(const std::string& path) {
+  CsvRows out;
+  if (!std::filesystem::exists(path)) return out;
+  csv::Reader in(path);
+  csv::Record rec;
+  if (!in.next(rec)) throw InputError(path, 0, "empty (no header)");
+  const std::vector<std::string> columns = rec.fields;
+  while (in.next(rec)) {
+    if (rec.fields.size() != columns.size()) {
+      throw InputError(path, rec.line,
+                       std::to_string(rec.fields.size()) + " fields, the header has " +
+                           std::to_string(columns.size()));
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < columns.size(); ++i) row[columns[i]] = rec.fields[i];
+    out.push_back(std::move(row));
+  }
+  return out;
+}
 
 std::vector<MetricsRow> read_metrics_csv(const std::string& path) {
   csv::Reader in(path);

@@ -1,6 +1,7 @@
 #pragma once
 // Reading back what `canyon plan` wrote (metrics.csv, routes.geojson), typed, for the report.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,12 @@ struct PlannedRoute {
 // Throws InputError naming the file and line (a missing column, a bad number, a row with
 // another field count than the header).
 std::vector<MetricsRow> read_metrics_csv(const std::string& path);
+
+// A small CSV of the plan (comparison.csv, paired.csv, ka_sweep.csv) as rows of column ->
+// text; empty when the file does not exist (a plan of an older canyon). Throws InputError for
+// a row with another field count than the header.
+using CsvRows = std::vector<std::map<std::string, std::string>>;
+CsvRows read_csv_rows(const std::string& path);
 std::vector<PlannedRoute> read_routes_geojson(const std::string& path);
 
 }  // namespace canyon::report

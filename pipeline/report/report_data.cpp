@@ -40,6 +40,9 @@ PlanSection read_plan(const std::string& dir) {
   PlanSection p;
   p.rows = read_metrics_csv((fs::path(dir) / "metrics.csv").string());
   p.routes = read_routes_geojson((fs::path(dir) / "routes.geojson").string());
+  p.comparison = read_csv_rows((fs::path(dir) / "comparison.csv").string());
+  p.paired = read_csv_rows((fs::path(dir) / "paired.csv").string());
+  p.ka_sweep = read_csv_rows((fs::path(dir) / "ka_sweep.csv").string());
   std::set<std::string> failed;
   for (const auto& r : p.rows) {
     if (std::find(p.ids.begin(), p.ids.end(), r.id) == p.ids.end()) p.ids.push_back(r.id);

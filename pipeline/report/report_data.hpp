@@ -38,6 +38,8 @@ struct PlanSection {
   std::vector<PlannedRoute> routes;
   std::vector<std::string> ids;  // requests, in the order of metrics.csv
   std::vector<PlannerMeans> table3;
+  // The plan's comparisons (plan_comparison.hpp) and ka sweep, as written; empty without them.
+  CsvRows comparison, paired, ka_sweep;
   long failed_requests = 0;  // with a failed planner or height
 };
 

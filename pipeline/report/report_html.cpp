@@ -9,6 +9,7 @@
 
 #include "canyon/core/markup.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "comparison_section.hpp"
 #include "planner_kind.hpp"
 #include "route_planner.hpp"
 #include "style_classes.hpp"
@@ -171,7 +172,7 @@ struct Renderer {
   }
 
   void table3(std::ostringstream& body, const PlanSection& p) {
-    body << "<h3>Planner comparison (the paper's Table 3): mean over requests, chosen "
+    body << "<h3>Planner summary: mean over the requests each planner solved, at its chosen "
             "height</h3>\n<table class=\"table3\"><tr><th class=\"text\">planner</th>"
             "<th>requests</th><th>distance (m)</th><th>mean error (m)</th><th>mean CP</th></tr>\n";
     for (const auto& m : p.table3) {
@@ -277,6 +278,7 @@ struct Renderer {
   void routes(std::ostringstream& body, const PlanSection& p) {
     body << "<h2 id=\"routes\">Routes</h2>\n";
     table3(body, p);
+    out.plots += write_comparison_section(body, p.comparison, p.paired, p.ka_sweep, o.out_dir);
     out.requests = static_cast<int>(p.ids.size());
     std::set<std::string> used_names;
     for (const auto& id : p.ids) {

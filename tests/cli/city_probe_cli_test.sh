@@ -39,7 +39,8 @@ classes = {s["class"] for s in sats}
 assert classes <= {"LOS", "MULTIPATH", "NLOS", "BLOCKED"} and len(classes) >= 3, classes
 for s in sats:
     assert set(s) == {"sat", "az_deg", "el_deg", "class", "direct_blocked_by", "reflection",
-                      "pseudorange_error_m", "used", "weight", "signal", "cn0_dbhz"}, set(s)
+                      "pseudorange_error_m", "used", "weight", "signal", "cn0_dbhz", "diffraction"}, set(s)
+    assert s["diffraction"] is None, s  # traced only with --diffraction
     # The paper's receiver: one C/A envelope for every system, a fixed 6 dB reflection.
     assert s["signal"] == "L1CA", s
     if s["reflection"] is not None:
@@ -66,6 +67,34 @@ f = d["fix"]
 assert set(f) >= {"status", "lat", "lon", "h", "error_h_m", "error_3d_m", "hdop", "pdop", "n_used", "clock_mode"}
 assert f["status"] == "ok" and f["clock_mode"] == "estimated"
 assert f["n_used"] == sum(1 for s in sats if s["used"])
+PY
+# Roof-edge diffraction (--diffraction): every BLOCKED or NLOS satellite gets its path over the
+# roof edges; the receiver (threshold 20 dB-Hz) tracks a diffracted signal only above its
+# threshold, with the path's excess length as its error (nothing beside a BLOCKED one).
+"$canyon" probe "${args[@]}" --at 40.7775,-73.9540,1.5 --agl --receiver-profile smartphone-l1l5 \
+  --diffraction --format json >"$tmp/pd.json" 2>/dev/null
+check "probe --diffraction exit 0" test $? -eq 0
+check "diffraction in the probe" python3 - "$tmp/p.json" "$tmp/pd.json" <<'PY'
+import json, sys
+plain = json.load(open(sys.argv[1]))["satellites"]
+sats = json.load(open(sys.argv[2]))["satellites"]
+tracked = 0
+for s in sats:
+    d = s["diffraction"]
+    if s["class"] in ("LOS", "MULTIPATH"):
+        assert d is None, s
+        continue
+    assert d is not None and 1 <= d["edges"] <= 3 and d["excess_path_m"] > 0, s
+    if d["tracked"]:
+        tracked += 1
+        assert s["used"] and s["cn0_dbhz"] >= 20 and d["loss_db"] > 0, s
+        if s["class"] == "BLOCKED":
+            assert abs(s["pseudorange_error_m"] - d["excess_path_m"]) < 1e-6, s
+    elif s["class"] == "BLOCKED":
+        assert s["cn0_dbhz"] is None and not s["used"], s
+assert tracked >= 1, "no diffracted signal tracked"
+# Same sky and classes as without diffraction.
+assert [(s["sat"], s["class"]) for s in sats] == [(s["sat"], s["class"]) for s in plain]
 PY
 # Both engines agree at this point.
 "$canyon" probe "${args[@]}" --at 40.7775,-73.9540,1.5 --agl --engine reference --format json >"$tmp/r.json" 2>/dev/null

@@ -7,6 +7,6 @@ repo="$(realpath "$2")"
 out="$3"
 mkdir -p "$out"
 "$canyon" map "$repo/jobs/demo.toml" --store "$out/store" --no-progress >"$out/map.log" 2>&1
-"$canyon" plan --store "$out/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$out/plan" \
+"$canyon" plan --store "$out/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$out/plan" --ka-sweep \
   >"$out/plan.log" 2>&1
 echo "demo fixture ready in $out"

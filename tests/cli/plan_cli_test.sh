@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # End-to-end checks of `canyon plan` on the demo store (the fixture.demo test builds it):
-# the demo manifest plans with all three planners and the proposed planner beats conventional
-# A* on mean error and CP for a longer distance (the paper's Table 3); broken manifest rows fail
-# alone; output columns; `canyon gridbench` CSV.
+# the demo manifest plans with all three planners; the comparisons (comparison.csv, paired.csv)
+# equal what metrics.csv gives; the paper's Table 3 at one height with paired bootstrap
+# intervals; the potential field's escape; the paper's heuristic against the optimum; the ka
+# sweep (Table 5); broken manifest rows fail alone; output columns; `canyon gridbench` CSV.
 set -u
 canyon="$(realpath "$1")"
 repo="$(realpath "$2")"
@@ -20,30 +21,149 @@ check "demo store present" test -f "$tmp/store/index.gpkg"
   >"$tmp/summary.txt" 2>"$tmp/plan.err"
 check "demo manifest: exit 0" test $? -eq 0
 check "metrics.csv columns" test "$(head -1 "$tmp/out/metrics.csv")" = \
-  "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,mean_cp,p_h,chosen,expanded,reason"
+  "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost"
 check "one summary line per request" test "$(wc -l <"$tmp/summary.txt")" -eq "$(($(wc -l <"$repo/jobs/demo-manifest.csv") - 1))"
-check "proposed vs conventional on >= 20 requests (paper Table 3)" python3 - "$tmp/out" <<'PY'
+check "comparison.csv and paired.csv columns" test "$(head -1 "$tmp/out/comparison.csv"),$(head -1 "$tmp/out/paired.csv")" = \
+  "basis,height_m,planner,n,excluded,mean_distance_m,mean_error_m,mean_cp,mean_height_m,mean_p_h,basis,height_m,planner,reference,metric,n,mean_difference,difference_low,difference_high,relative_pct,relative_low_pct,relative_high_pct"
+# comparison.csv from metrics.csv, independently: per basis (each height, the chosen routes),
+# the requests every planner solved there, their means; the P(h) rule picks each planner's
+# argmin; the routes.geojson features are the chosen routes.
+check "comparisons equal metrics.csv; P(h) picks the argmin for every planner" python3 - "$tmp/out" <<'PY'
 import csv, json, sys
-rows = [r for r in csv.DictReader(open(sys.argv[1] + "/metrics.csv")) if r["chosen"] == "1"]
+d = sys.argv[1]
+m = [r for r in csv.DictReader(open(d + "/metrics.csv")) if r["planner"]]
+planners = ["proposed", "conventional", "potential"]
+ids = sorted({r["id"] for r in m})
 by = {}
-for r in rows:
-    by.setdefault(r["planner"], []).append(r)
-mean = lambda p, k: sum(float(r[k]) for r in by[p]) / len(by[p])
-n = len(by["proposed"])
-assert n >= 20 and len(by["conventional"]) == n, n
-fig = {p: (mean(p, "distance_m"), mean(p, "mean_error_m"), mean(p, "mean_cp")) for p in ("proposed", "conventional")}
-print("  %d requests; conventional A*: %.1f m, error %.1f m, CP %.2f; proposed: %.1f m, error %.1f m, CP %.2f"
-      % (n, *fig["conventional"], *fig["proposed"]))
-print("  (paper Table 3: A* 183.6 m, 51.9 m, 3.79; proposed 241.4 m, 34.0 m, 2.18)")
-assert fig["proposed"][1] < fig["conventional"][1]
-assert fig["proposed"][2] < fig["conventional"][2]
-assert fig["proposed"][0] > fig["conventional"][0]
-gj = json.load(open(sys.argv[1] + "/routes.geojson"))
-assert gj["type"] == "FeatureCollection" and len(gj["features"]) >= 2 * n
-f = gj["features"][0]
-assert f["geometry"]["type"] == "LineString" and len(f["geometry"]["coordinates"][0]) == 3
-assert f["geometry"]["coordinates"][0][2] == 0 and f["geometry"]["coordinates"][1][2] == f["properties"]["height_m"]
+for r in m:
+    by.setdefault((r["id"], r["planner"]), []).append(r)
+# The argmin of P(h) among each planner's solved heights (ties: the lower layer).
+for key, rows in by.items():
+    ok = [r for r in rows if r["status"] == "ok"]
+    if not ok:
+        continue
+    best = min(ok, key=lambda r: (float(r["p_h"]), float(r["height_m"])))
+    chosen = [r for r in rows if r["chosen"] == "1"]
+    assert len(chosen) == 1 and chosen[0]["height_m"] == best["height_m"], (key, chosen, best["height_m"])
+comp = list(csv.DictReader(open(d + "/comparison.csv")))
+bases = sorted({r["height_m"] for r in m if r["height_m"]}, key=float) + ["chosen"]
+checked = 0
+for b in bases:
+    pick = lambda rows: [r for r in rows if (r["chosen"] == "1" if b == "chosen" else r["height_m"] == b) and r["status"] == "ok"]
+    common = [i for i in ids if all(pick(by.get((i, p), [])) for p in planners)]
+    listed = [i for i in ids if b == "chosen" or any(r["height_m"] == b for p in planners for r in by.get((i, p), []))]
+    failed_all = [r["id"] for r in csv.DictReader(open(d + "/metrics.csv")) if not r["planner"]]
+    for p in planners:
+        row = [c for c in comp if c["planner"] == p and (c["basis"] == "chosen" if b == "chosen" else c["basis"] == "height" and c["height_m"] == b)]
+        assert len(row) == 1, (b, p)
+        row = row[0]
+        n_excl = len(listed) - len(common) + (len(failed_all) if b == "chosen" else 0)
+        assert int(row["n"]) == len(common) and int(row["excluded"]) == n_excl, (b, p, row, len(common), n_excl)
+        for col, key in (("mean_distance_m", "distance_m"), ("mean_error_m", "mean_error_m"), ("mean_cp", "mean_cp")):
+            v = [float(pick(by[(i, p)])[0][key]) for i in common]
+            assert abs(float(row[col]) - sum(v) / len(v)) <= 1e-3 + 1e-6 * abs(sum(v) / len(v)), (b, p, col)
+        checked += 1
+assert checked == 3 * len(bases), checked
+print("  %d (basis, planner) rows checked against metrics.csv" % checked)
+gj = json.load(open(d + "/routes.geojson"))
+chosen = {(r["id"], r["planner"]): float(r["height_m"]) for r in m if r["chosen"] == "1"}
+assert gj["type"] == "FeatureCollection" and len(gj["features"]) == len(chosen)
+for f in gj["features"]:
+    q = f["properties"]
+    assert chosen[(q["id"], q["planner"])] == q["height_m"], q
+    c = f["geometry"]["coordinates"]
+    assert f["geometry"]["type"] == "LineString" and len(c[0]) == 3
+    assert c[0][2] == 0 and c[1][2] == q["height_m"]
+    assert ("local_minima" in q) == (q["planner"] == "potential")
 PY
+# The paper's Table 3 at one height (30 m: every request solved by all three), with the paired
+# bootstrap intervals: the proposed cost trades distance for error and CP, each interval
+# excluding 0; paired.csv's relative change is the ratio of the means.
+check "Table 3 at 30 m: proposed vs conventional, paired intervals" python3 - "$tmp/out" <<'PY'
+import csv, sys
+d = sys.argv[1]
+comp = {(r["basis"], r["height_m"], r["planner"]): r for r in csv.DictReader(open(d + "/comparison.csv"))}
+pair = {(r["basis"], r["height_m"], r["planner"], r["metric"]): r for r in csv.DictReader(open(d + "/paired.csv"))}
+c, p = comp[("height", "30.0", "conventional")], comp[("height", "30.0", "proposed")]
+assert int(p["n"]) >= 20
+for metric, col, sign in (("distance_m", "mean_distance_m", 1), ("mean_error_m", "mean_error_m", -1), ("mean_cp", "mean_cp", -1)):
+    r = pair[("height", "30.0", "proposed", metric)]
+    v, lo, hi = float(r["relative_pct"]), float(r["relative_low_pct"]), float(r["relative_high_pct"])
+    assert lo <= v <= hi, r
+    assert abs(v - 100 * (float(p[col]) / float(c[col]) - 1)) < 0.02, (r, p[col], c[col])
+    assert (lo > 0) if sign > 0 else (hi < 0), (metric, r)
+    print("  30 m, %d requests: %s conventional %s, proposed %s: %+.1f %% [%+.1f, %+.1f]" % (int(p["n"]), metric, c[col], p[col], v, lo, hi))
+print("  (paper Table 3, one height: +31 % distance for -35 % error, CP 3.79 -> 2.18)")
+PY
+# The potential field with its best-first escape reaches the goal in >= 90 % of the requests
+# A* solves at every height (an unreachable goal fails for every planner).
+check "potential field arrives in >= 90 % of solvable requests at every height" python3 - "$tmp/out" <<'PY'
+import csv, sys
+m = [r for r in csv.DictReader(open(sys.argv[1] + "/metrics.csv")) if r["planner"]]
+ok = {(r["id"], r["planner"], r["height_m"]): r["status"] == "ok" for r in m}
+for h in sorted({r["height_m"] for r in m}, key=float):
+    solvable = [i for (i, p, hh), v in ok.items() if p == "conventional" and hh == h and v]
+    arrived = [i for i in solvable if ok.get((i, "potential", h))]
+    every = len({i for (i, p, hh) in ok if hh == h})
+    print("  %5s m: %d of %d solvable (%d requests)" % (h, len(arrived), len(solvable), every))
+    assert len(arrived) >= 0.9 * len(solvable), h
+PY
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/none" \
+  --planner potential --potential-escape none >/dev/null 2>&1
+check "without the escape the paper's field stops in local minima" python3 - "$tmp/none" "$tmp/out" <<'PY'
+import csv, sys
+m = [r for r in csv.DictReader(open(sys.argv[1] + "/metrics.csv")) if r["planner"] == "potential"]
+w = [r for r in csv.DictReader(open(sys.argv[2] + "/metrics.csv")) if r["planner"] == "potential"]
+stuck = [r for r in m if r["reason"].startswith("local minimum")]
+arrived = sum(r["status"] == "ok" for r in m)
+arrived_escape = sum(r["status"] == "ok" for r in w)
+print("  (request, height) routes: %d of %d end in a local minimum without the escape; arrived %d without, %d with it" % (len(stuck), len(m), arrived, arrived_escape))
+assert stuck and arrived < 0.9 * arrived_escape
+PY
+# --heuristic paper: F = G + M with the unscaled Manhattan distance, inadmissible: no route
+# cheaper than the optimum (1e-9 relative: summation order), the gap and the expansions
+# reported.
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/paper" \
+  --planner proposed --heuristic paper --shared-tree-min 2 >/dev/null 2>&1
+check "paper heuristic: never below the optimum, gap and expansions reported" python3 - "$tmp/paper" "$tmp/out" <<'PY'
+import csv, sys
+paper = [r for r in csv.DictReader(open(sys.argv[1] + "/metrics.csv")) if r["planner"] == "proposed" and r["status"] == "ok"]
+octile = {(r["id"], r["height_m"]): r for r in csv.DictReader(open(sys.argv[2] + "/metrics.csv")) if r["planner"] == "proposed" and r["status"] == "ok"}
+assert len(paper) > 100
+gaps = []
+for r in paper:
+    cost, best = float(r["cost"]), float(r["optimal_cost"])
+    assert cost >= best * (1 - 1e-9), r
+    assert int(r["expanded"]) > 0
+    o = octile[(r["id"], r["height_m"])]
+    assert abs(float(o["cost"]) - best) <= 1e-3 + 1e-7 * best, (r, o["cost"])  # the same optimum
+    assert o["optimal_cost"] == ""
+    gaps.append(cost / best - 1)
+print("  %d routes: cost gap mean %.2f %%, max %.1f %%, %d above the optimum" % (len(gaps), 100 * sum(gaps) / len(gaps), 100 * max(gaps), sum(g > 1e-9 for g in gaps)))
+print("  expansions: paper %d, octile %d" % (sum(int(r["expanded"]) for r in paper), sum(int(o["expanded"]) for o in octile.values())))
+assert max(gaps) > 0  # inadmissible: it does give something away here
+PY
+# Table 5: the ka sweep. ka = 0 is conventional A* with its shortest d(h) exactly; mean CP does
+# not rise with ka beyond noise (height choices switch discretely: allowed 0.01 + 10 %).
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/sweep" \
+  --planner conventional --baseline-height shortest --ka-sweep >/dev/null 2>"$tmp/sweep.err"
+check "ka sweep: ka = 0 is conventional A*, CP falls with ka" python3 - "$tmp/sweep" <<'PY'
+import csv, sys
+d = sys.argv[1]
+sweep = list(csv.DictReader(open(d + "/ka_sweep.csv")))
+assert [r["ka"] for r in sweep] == ["%.2f" % (k / 10) for k in range(11)], [r["ka"] for r in sweep]
+conv = [r for r in csv.DictReader(open(d + "/metrics.csv")) if r["chosen"] == "1"]
+assert int(sweep[0]["n"]) == len(conv)
+mean_d = sum(float(r["distance_m"]) for r in conv) / len(conv)
+assert abs(float(sweep[0]["mean_distance_m"]) - mean_d) <= 1e-3, (sweep[0], mean_d)
+cp = [float(r["mean_cp"]) for r in sweep]
+for a, b in zip(cp, cp[1:]):
+    assert b <= a + 0.01 + 0.1 * a, cp
+assert cp[-1] < cp[0]
+for r in sweep:
+    print("  ka %s: %s m, error %s m, CP %s, h %s m" % (r["ka"], r["mean_distance_m"], r["mean_error_m"], r["mean_cp"], r["mean_height_m"]))
+PY
+check "ka sweep leaves no scratch directory" test ! -e "$tmp/sweep/.ka-sweep"
 
 # Broken rows: bad coordinates, unknown date, missing column, start inside a building.
 cat >"$tmp/bad.csv" <<CSV

@@ -51,7 +51,7 @@ for p in pngs:
     assert len(used) >= 3 and max(used) < 0.99 * w * h, (p, len(used), max(used) / (w * h))
 svgs = sorted(glob.glob(d + "/plots/*.svg"))
 names = {s.split("/")[-1] for s in svgs}
-assert {"envelope.svg", "sky.svg"} <= names and len(svgs) == 2 + 23 + 4, sorted(names)
+assert {"envelope.svg", "sky.svg", "ka_sweep.svg"} <= names and len(svgs) == 3 + 23 + 4, sorted(names)
 for col in ("err_p50_m", "err_p95_m"):
     assert {"validation_%s_scatter.svg" % col, "validation_%s_roc.svg" % col} <= names, names
 for s in svgs:
@@ -143,6 +143,30 @@ assert set(p.t3) == {"proposed", "conventional", "potential"}, p.t3
 print("  %d metrics rows and %d Table-3 rows match metrics.csv" % (len(p.rows), len(p.t3)))
 PY
 
+check "comparison and ka-sweep tables hold comparison.csv and ka_sweep.csv" python3 - "$report/index.html" "$fixture/plan" <<'PY'
+import csv, re, sys
+page = open(sys.argv[1], encoding="utf-8").read()
+comp = list(csv.DictReader(open(sys.argv[2] + "/comparison.csv")))
+sweep = list(csv.DictReader(open(sys.argv[2] + "/ka_sweep.csv")))
+rows = 0
+for basis in ("height", "chosen"):
+    t = re.search(r'<table class="comparison" data-basis="%s">(.*?)</table>' % basis, page, re.S).group(1)
+    for tr in re.findall(r'<tr data-planner="([^"]*)" data-height="([^"]*)">(.*?)</tr>', t, re.S):
+        planner, height, cells = tr
+        c = {k: v for k, v in re.findall(r'<td data-col="([^"]+)">([^<]*)</td>', cells)}
+        want = [r for r in comp if r["basis"] == basis and r["planner"] == planner and r["height_m"] == height]
+        assert len(want) == 1, (basis, planner, height)
+        for k, v in c.items():
+            assert want[0][k] == v, (basis, planner, height, k, v, want[0][k])
+        rows += 1
+assert rows == len(comp), (rows, len(comp))
+t = re.search(r'<table class="ka-sweep">(.*?)</table>', page, re.S).group(1)
+got = [dict(re.findall(r'<td data-col="([^"]+)">([^<]*)</td>', tr)) for tr in re.findall(r"<tr>(.*?)</tr>", t, re.S)[1:]]
+assert got == [dict(r) for r in sweep], (got[:2], sweep[:2])
+assert 'src="plots/ka_sweep.svg"' in page
+print("  %d comparison rows and %d ka-sweep rows as in the CSV files" % (rows, len(got)))
+PY
+
 check "the report is self-contained: relative links only, no script, no network" python3 - "$report/index.html" <<'PY'
 import re, sys
 html = open(sys.argv[1], encoding="utf-8").read()
@@ -225,7 +249,7 @@ print(html.unescape(m.group(1)) if m else "NO PROBE OUTPUT")
 PY
 sed 's/^/  /' "$tmp/probe.txt" | head -8
 check "browser: the probe ran" grep -q "^IMAGES " "$tmp/probe.txt"
-check "browser: all 49 images loaded and not blank" grep -q "^IMAGES 49 OK 49 " "$tmp/probe.txt"
+check "browser: all 50 images loaded and not blank" grep -q "^IMAGES 50 OK 50 " "$tmp/probe.txt"
 check "browser: no load or console errors" test "$(grep -c . "$tmp/probe.txt")" -eq 1
-check "browser: the tables are in the DOM (Table 3, 23 requests, 2 validation, run facts)" grep -q "TABLES 27$" "$tmp/probe.txt"
+check "browser: the tables are in the DOM (summary, Tables 3-5, 23 requests, 2 validation, run facts)" grep -q "TABLES 30$" "$tmp/probe.txt"
 finish report

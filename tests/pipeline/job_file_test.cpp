@@ -134,6 +134,10 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
       {"heights_m", "heights_m = [2, 2001]", 14, "heights must be in [0, 2000] m, not 2001"},
       {"heights_m", "heights_m = [2, 1e308]", 14, "heights must be in [0, 2000] m, not 1e+308"},
       {"heights_m", "heights_m = [2, inf]", 14, "must be finite numbers"},
+      // Diffraction paths are traced per point only: the map refuses them, naming the key.
+      {"clock_mode =", "clock_mode = \"estimated\"\ndiffraction = true", 36,
+       "'receiver.diffraction': roof-edge diffraction is traced by 'canyon probe' and 'canyon "
+       "validate' only"},
   };
   for (const Case& c : cases)
     expect_error(variant(dir, c.line_starting, c.with), false, c.line, c.words);

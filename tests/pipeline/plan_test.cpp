@@ -6,12 +6,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "canyon/core/error.hpp"
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "departure_window.hpp"
 #include "manifest.hpp"
+#include "plan_comparison.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
 #include "test_data.hpp"
@@ -136,9 +138,17 @@ TEST(PlanStage, HeightSelectionMatchesHandComputedTable) {
   EXPECT_NEAR(b.p, p50, 1e-12);
   EXPECT_FALSE(a.chosen);
   EXPECT_TRUE(b.chosen);  // P(50) < P(10)
-  // The conventional baseline takes the shortest d(h): the 10 m layer.
-  EXPECT_TRUE(r.routes[2].chosen);
-  EXPECT_FALSE(r.routes[3].chosen);
+  // By P(h) (the default, Table 4's rule) the conventional baseline's own routes give the same
+  // P values and the same choice; by its shortest d(h) it takes the 10 m layer.
+  EXPECT_NEAR(r.routes[2].p, p10, 1e-12);
+  EXPECT_NEAR(r.routes[3].p, p50, 1e-12);
+  EXPECT_FALSE(r.routes[2].chosen);
+  EXPECT_TRUE(r.routes[3].chosen);
+  o.baseline_by_p = false;
+  const auto s = planner::plan_request(layers, {{}, {}}, req, ends(1, 4, 18, 4), o, searcher);
+  EXPECT_TRUE(s.routes[1].chosen);  // the proposed planner is not affected
+  EXPECT_TRUE(s.routes[2].chosen);
+  EXPECT_FALSE(s.routes[3].chosen);
 }
 
 TEST(PlanStage, ObstaclesClearanceAndBadRequests) {
@@ -340,4 +350,71 @@ TEST(PlanStage, ClimbAndDescentFromTheRealGround) {
   const auto flat = planner::plan_request(L, {{}, {}}, req, ends(1, 0, 18, 0), o, searcher);
   EXPECT_NEAR(flat.routes[0].distance_m, 34 + 20, 1e-9);
   EXPECT_NEAR(flat.routes[1].distance_m, 34 + 60, 1e-9);
+}
+
+// The bootstrap intervals of paired.csv against the normal theory they approximate: for 400
+// draws of N(10, 2), the 95 % interval of the mean is 10 +- 1.96 * 2 / 20 (half width 0.196);
+// the percentile bootstrap's half width agrees within 15 % (its own Monte-Carlo and sampling
+// noise at 2,000 resamples), and it is centred on the sample mean within 0.03. The relative
+// change of a sample against itself is 0 with a zero-width interval; against twice itself,
+// +100 %. The same inputs give the same interval (fixed seed).
+TEST(PlanComparison, BootstrapIntervalsAgreeWithNormalTheory) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(10.0, 2.0);
+  std::vector<double> x(400);
+  for (double& v : x) v = n(rng);
+  double mean = 0, var = 0;
+  for (double v : x) mean += v / 400;
+  for (double v : x) var += (v - mean) * (v - mean) / 399;
+  const planner::Estimate e = planner::bootstrap_mean(x);
+  EXPECT_NEAR(e.value, mean, 1e-12);
+  const double half = 1.96 * std::sqrt(var / 400);
+  EXPECT_NEAR(0.5 * (e.high - e.low), half, 0.15 * half);
+  EXPECT_NEAR(0.5 * (e.high + e.low), mean, 0.03);
+  const planner::Estimate again = planner::bootstrap_mean(x);
+  EXPECT_EQ(again.low, e.low);
+  EXPECT_EQ(again.high, e.high);
+  const planner::Estimate same = planner::bootstrap_relative(x, x);
+  EXPECT_DOUBLE_EQ(same.value, 0.0);
+  EXPECT_NEAR(same.low, 0.0, 1e-12);
+  EXPECT_NEAR(same.high, 0.0, 1e-12);
+  std::vector<double> twice = x;
+  for (double& v : twice) v *= 2;
+  const planner::Estimate doubled = planner::bootstrap_relative(twice, x);
+  EXPECT_NEAR(doubled.value, 100.0, 1e-9);
+  EXPECT_NEAR(doubled.low, 100.0, 1e-9);
+  // One value: no interval.
+  EXPECT_TRUE(std::isnan(planner::bootstrap_mean({3.0}).low));
+}
+
+// Requests one planner did not solve at a height leave that height's comparison (counted as
+// excluded) but stay in the others.
+TEST(PlanComparison, MeansOverTheRequestsEveryPlannerSolved) {
+  using planner::PlannerKind;
+  const auto route = [](PlannerKind k, double h, bool found, bool chosen, double d) {
+    return planner::RouteFigures{k, h, found, chosen, d, d / 100, d / 1000, 0};
+  };
+  std::vector<planner::RequestFigures> q = {
+      {"a",
+       {route(PlannerKind::Proposed, 10, true, true, 100),
+        route(PlannerKind::Conventional, 10, true, true, 80)}},
+      {"b",
+       {route(PlannerKind::Proposed, 10, true, true, 300),
+        route(PlannerKind::Conventional, 10, false, false, 0)}},
+      {"c", {}},  // failed outright
+  };
+  const auto c = planner::compare(q, {PlannerKind::Proposed, PlannerKind::Conventional});
+  ASSERT_EQ(c.rows.size(), 4u);  // height 10 and chosen, two planners each
+  EXPECT_EQ(c.rows[0].basis, "height");
+  EXPECT_EQ(c.rows[0].n, 1);
+  EXPECT_EQ(c.rows[0].excluded, 1);  // b (c was never planned at 10 m)
+  EXPECT_DOUBLE_EQ(c.rows[0].mean_distance_m, 100);
+  EXPECT_DOUBLE_EQ(c.rows[1].mean_distance_m, 80);
+  EXPECT_EQ(c.rows[2].basis, "chosen");
+  EXPECT_EQ(c.rows[2].n, 1);
+  EXPECT_EQ(c.rows[2].excluded, 2);  // b and c
+  ASSERT_FALSE(c.paired.empty());
+  EXPECT_EQ(c.paired[0].metric, "distance_m");
+  EXPECT_DOUBLE_EQ(c.paired[0].difference.value, 20);
+  EXPECT_DOUBLE_EQ(c.paired[0].relative_pct.value, 25);
 }

@@ -135,6 +135,7 @@ TEST(Search3d, LiftedCostOfAFlatRouteIsItsClimbCruiseAndDescent) {
   m.cell_m = 2;
   m.ka = 0.5;
   m.mu = 2;
+  m.per_metre = false;
   const std::vector<Cell> path = {{0, 0}, {1, 0}, {2, 0}};
   // Per step: (1 - ka) length + ka mu cp. Climb 30 m, two 2 m steps, descent 30 m.
   EXPECT_DOUBLE_EQ(plan::lifted_route_cost(s, 1, path, m),

@@ -14,6 +14,21 @@
 using namespace canyon;
 using namespace canyon::receiver;
 
+namespace {
+
+// One GPS satellite of a 26,560 km orbit at the given azimuth and elevation (degrees).
+void add_gps_satellite(predict::EpochSatellites& sats, double az_deg, double el_deg) {
+  const double r = 26559.7e3;
+  const double az = az_deg * M_PI / 180, el = el_deg * M_PI / 180;
+  sats.los_enu.emplace_back(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
+  sats.systems.push_back('G');
+  sats.prns.push_back(static_cast<int>(sats.prns.size()) + 1);
+  sats.elevation_rad.push_back(el);
+  sats.range_m.push_back(range_at_elevation(r, el));
+}
+
+}  // namespace
+
 TEST(LinkBudget, FresnelClosedForms) {
   // Lossless dielectric, eps = 4 (n = 2): normal incidence reflects (n-1)^2/(n+1)^2 = 1/9 of the
   // power, all of it converted to LHCP.
@@ -93,16 +108,7 @@ TEST(LinkBudget, ReflectionLossAndTrackingThresholdInTheFix) {
   s.max_pdop = 0;
   s.clock_mode = ClockMode::Synchronized;
   predict::EpochSatellites sats;
-  const double r = 26559.7e3;
-  const auto add = [&](double az_deg, double el_deg) {
-    const double az = az_deg * M_PI / 180, el = el_deg * M_PI / 180;
-    sats.los_enu.emplace_back(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el),
-                              std::sin(el));
-    sats.systems.push_back('G');
-    sats.prns.push_back(static_cast<int>(sats.prns.size()) + 1);
-    sats.elevation_rad.push_back(el);
-    sats.range_m.push_back(range_at_elevation(r, el));
-  };
+  const auto add = [&](double az_deg, double el_deg) { add_gps_satellite(sats, az_deg, el_deg); };
   add(90, 30);  // the reflected one
   for (double az : {0.0, 120.0, 240.0}) add(az, 50);
   add(0, 85);
@@ -196,4 +202,129 @@ TEST(LinkBudget, RoughWallsLoseTheSpecularPart) {
   EXPECT_NEAR(rough.reflection_loss_db(Signal::L1CA, el, 0.5) -
                   smooth.reflection_loss_db(Signal::L1CA, el, 0.5),
               -10 * std::log10(roughness_power_factor(0.05, 0.5, 1575.42)), 0.01);
+}
+
+// The knife-edge loss of ITU-R P.526 eq. (31) against the exact Fresnel-integral form
+// J(v) = -20 log10(|(1 + j)/2 * integral_v^inf exp(-j pi t^2 / 2) dt|), integrated here by
+// Simpson's rule (C and S from 0 to v, 20,000 steps: error < 1e-8). The approximation is
+// stated to within about 1 dB: the test allows 0.6 dB (its largest deviation on [-0.7, 6] is
+// 0.5 dB, near v = -0.3) and checks the grazing value (6.02 dB exactly, 6.03 approximated).
+TEST(LinkBudget, KnifeEdgeLossAgainstFresnelIntegrals) {
+  const auto fresnel = [](double v) {
+    const int n = 20000;
+    const double h = v / n;
+    double c = 0, s = 0;
+    for (int k = 0; k <= n; ++k) {
+      const double t = k * h, w = (k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2);
+      c += w * std::cos(M_PI * t * t / 2);
+      s += w * std::sin(M_PI * t * t / 2);
+    }
+    return std::pair<double, double>(c * h / 3, s * h / 3);
+  };
+  double worst = 0;
+  for (double v = -0.7; v <= 6.0; v += 0.05) {
+    const auto [c, s] = fresnel(v);
+    const double amplitude = std::sqrt(0.5) * std::hypot(0.5 - c, 0.5 - s);
+    const double exact = -20 * std::log10(amplitude);
+    worst = std::max(worst, std::abs(knife_edge_loss_db(v) - exact));
+    EXPECT_NEAR(knife_edge_loss_db(v), exact, 0.6) << v;
+  }
+  EXPECT_GT(worst, 0.05);  // it is an approximation: the comparison is not with itself
+  EXPECT_NEAR(knife_edge_loss_db(0.0), 6.03, 0.01);
+  EXPECT_DOUBLE_EQ(knife_edge_loss_db(-1.0), 0.0);
+  // Deep shadow: the Fresnel integrals' asymptote 20 log10(pi sqrt(2) v) within 0.15 dB at
+  // v = 10 (the approximation runs 0.1 dB below it there).
+  EXPECT_NEAR(knife_edge_loss_db(10.0), 20 * std::log10(M_PI * std::sqrt(2.0) * 10.0), 0.15);
+}
+
+// A blocked satellite with a roof-edge path: tracked with receiver.diffraction when the
+// diffracted signal clears the tracking threshold, at the direct C/N0 less the knife-edge loss,
+// with the excess path as its error; lost when the edge is deep; and an NLOS satellite keeps
+// its reflection when the reflection is the stronger of the two.
+TEST(LinkBudget, DiffractedSignalsInTheFix) {
+  ReceiverSettings s;
+  s.per_signal = true;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.antenna = 2;  // phone
+  s.reflection_model = ReflectionModel::Fresnel;
+  s.mask_deg = 5;
+  s.tracking_threshold_dbhz = 20;
+  s.diffraction = true;
+  predict::EpochSatellites sats;
+  const auto add = [&](double az_deg, double el_deg) { add_gps_satellite(sats, az_deg, el_deg); };
+  add(90, 30);  // blocked, with a roof-edge path
+  add(90, 40);  // NLOS off the wall facing east, with a roof-edge path
+  for (double az : {0.0, 120.0, 240.0}) add(az, 50);
+  add(0, 85);
+  const std::size_t n = sats.los_enu.size();
+  std::vector<raytrace::Wall> walls(1);
+  walls[0].normal = {1.0, 0.0};
+  std::vector<raytrace::SignalClass> cls(n, raytrace::SignalClass::LOS);
+  cls[0] = raytrace::SignalClass::BLOCKED;
+  cls[1] = raytrace::SignalClass::NLOS;
+  std::vector<float> extra(n, NAN);
+  extra[1] = 15.0f;
+  std::vector<std::int32_t> wall(n, -1);
+  wall[1] = 0;
+  std::vector<raytrace::DiffractionPath> paths(n);
+  // v = 0.5 at L1: v sqrt(lambda) = 0.5 sqrt(0.1903); excess 3 cm.
+  const double lambda = 299792458.0 / 1575.42e6;
+  paths[0].v_sqrt_m[0] = static_cast<float>(0.5 * std::sqrt(lambda));
+  paths[0].excess_m = 0.03f;
+  paths[1] = paths[0];
+  predict::CellRays rays{cls.data(), extra.data(), wall.data(), 1, &walls, paths.data()};
+
+  const ReceiverModel rx(s);
+  const predict::EpochModel m(rx, sats);
+  predict::EpochModel::Scratch scratch;
+  std::vector<predict::SatelliteOutcome> out(n);
+  predict::CellPrediction p = m.predict(rays, scratch, out.data());
+  const double j = knife_edge_loss_db(0.5);
+  const double direct = rx.direct_cn0_dbhz('G', Signal::L1CA, 30 * M_PI / 180, sats.range_m[0]);
+  EXPECT_TRUE(out[0].used);
+  EXPECT_NEAR(out[0].cn0_dbhz, direct - j, 1e-3);
+  EXPECT_NEAR(out[0].diffraction_loss_db, j, 1e-3);
+  EXPECT_NEAR(out[0].error_m, 0.03, 1e-6);
+  // Satellite 1 (NLOS): the wall reflects it at near-normal incidence (sin g = cos 40 deg), at
+  // least 8 dB down for concrete: a grazing edge (v = 0, 6 dB) is the stronger path, so the
+  // receiver tracks it, with the excess plus the reflection's multipath error at the relative
+  // delay and power as its error; behind a deep edge (v = 3, 23 dB) the reflection wins.
+  const double loss1 =
+      rx.reflection_loss_db(Signal::L1CA, 40 * M_PI / 180, std::cos(40 * M_PI / 180));
+  paths[1].v_sqrt_m[0] = 0.0f;
+  ASSERT_LT(knife_edge_loss_db(0.0), loss1);
+  p = m.predict(rays, scratch, out.data());
+  EXPECT_NEAR(out[1].diffraction_loss_db, knife_edge_loss_db(0.0), 1e-3);
+  EXPECT_NEAR(
+      out[1].error_m,
+      0.03 + rx.multipath_error_m(Signal::L1CA, 15.0 - 0.03, loss1 - knife_edge_loss_db(0.0)),
+      1e-4);
+  EXPECT_LT(out[1].error_m, 15.0);
+  paths[1].v_sqrt_m[0] = static_cast<float>(3 * std::sqrt(lambda));
+  ASSERT_GT(knife_edge_loss_db(3.0), loss1);
+  p = m.predict(rays, scratch, out.data());
+  EXPECT_TRUE(std::isnan(out[1].diffraction_loss_db));
+  EXPECT_NEAR(out[1].error_m, 15.0, 1e-6);
+  EXPECT_NEAR(out[1].reflection_loss_db, loss1, 1e-6);
+  EXPECT_EQ(p.n_used, 6);
+
+  // Without diffraction (setting off, or no paths given) the blocked satellite is lost.
+  s.diffraction = false;
+  const ReceiverModel rx_off(s);
+  const predict::EpochModel m_off(rx_off, sats);
+  p = m_off.predict(rays, scratch, out.data());
+  EXPECT_FALSE(out[0].used);
+  EXPECT_STREQ(out[0].reason, "blocked");
+  EXPECT_EQ(p.n_used, 5);
+  rays.diffraction = nullptr;
+  p = m.predict(rays, scratch, out.data());
+  EXPECT_FALSE(out[0].used);
+
+  // A deep edge (v = 8: J = 31 dB) leaves the diffracted signal below the 20 dB-Hz threshold.
+  rays.diffraction = paths.data();
+  paths[0].v_sqrt_m[0] = static_cast<float>(8 * std::sqrt(lambda));
+  ASSERT_LT(direct - knife_edge_loss_db(8), 20);
+  p = m.predict(rays, scratch, out.data());
+  EXPECT_FALSE(out[0].used);
+  EXPECT_STREQ(out[0].reason, "blocked");
 }

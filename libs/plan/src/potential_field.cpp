@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
+#include <string>
+#include <utility>
 
 namespace canyon::plan {
 
@@ -34,6 +38,48 @@ std::vector<float> obstacle_distance(const Grid& g) {
   return d;
 }
 
+namespace {
+
+// Best-first flood of a local minimum's basin: cells in order of potential from `from`, until
+// one lower than `level` or the goal is taken off the queue; the moves from `from` to it (not
+// including `from`), or none if the reachable cells hold neither.
+template <typename Potential>
+std::vector<Cell> flood_basin(const Grid& g, Cell from, Cell goal, double level,
+                              const Potential& potential, long& flooded) {
+  std::vector<int> parent(g.size(), -2);  // -2 unseen; -1 the root
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const int root = static_cast<int>(g.index(from));
+  parent[static_cast<std::size_t>(root)] = -1;
+  open.push({potential(from), root});
+  while (!open.empty()) {
+    const auto [u, k] = open.top();
+    open.pop();
+    const Cell c{k % g.width, k / g.width};
+    ++flooded;
+    if (k != root && (u < level || c == goal)) {
+      std::vector<Cell> moves;
+      for (int i = k; i != root; i = parent[static_cast<std::size_t>(i)])
+        moves.push_back({i % g.width, i / g.width});
+      std::reverse(moves.begin(), moves.end());
+      return moves;
+    }
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        if ((!dx && !dy) || !g.can_move(c, dx, dy)) continue;
+        const Cell n{c.x + dx, c.y + dy};
+        const auto j = g.index(n);
+        if (parent[j] != -2) continue;
+        parent[j] = k;
+        open.push({potential(n), static_cast<int>(j)});
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, Cell start,
                                 Cell goal, const PotentialOptions& o) {
   PotentialResult out;
@@ -50,6 +96,9 @@ PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, C
     }
     return u;
   };
+  const auto move_length = [](Cell a, Cell b) {
+    return (a.x != b.x && a.y != b.y) ? std::sqrt(2.0) : 1.0;
+  };
   const long limit = o.max_steps > 0 ? o.max_steps : 4L * (g.width + g.height);
   Cell c = start;
   out.path.push_back(c);
@@ -58,9 +107,9 @@ PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, C
       out.found = true;
       return out;
     }
-    double best = potential(c);
+    const double here = potential(c);
+    double best = here;
     Cell next = c;
-    bool moved = false;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         if (!dx && !dy) continue;
@@ -70,15 +119,29 @@ PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, C
         if (u < best) {
           best = u;
           next = n;
-          moved = true;
         }
       }
     }
-    if (!moved) {
-      out.reason = "local minimum at (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
-      return out;
+    if (next == c) {
+      ++out.local_minima;
+      const std::string at = " at (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+      if (!o.escape) {
+        out.reason = "local minimum" + at;
+        return out;
+      }
+      const std::vector<Cell> way = flood_basin(g, c, goal, here, potential, out.flooded);
+      if (way.empty()) {
+        out.reason = "local minimum" + at + ": no lower cell and no goal reachable from it";
+        return out;
+      }
+      for (const Cell& w : way) {
+        out.length_cells += move_length(c, w);
+        c = w;
+        out.path.push_back(c);
+      }
+      continue;
     }
-    out.length_cells += (next.x != c.x && next.y != c.y) ? std::sqrt(2.0) : 1.0;
+    out.length_cells += move_length(c, next);
     c = next;
     out.path.push_back(c);
   }

@@ -34,7 +34,7 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
   const unsigned open_stamp = 2 * generation_, closed_stamp = open_stamp + 1;
   const bool with_cost = m.ka > 0 && !grid.cost.empty();
   // Least cost of a metre of route: the distance term alone (the CP term is >= 0).
-  const double per_cell = (with_cost ? 1.0 - m.ka : 1.0) * m.cell_m;
+  const double per_cell = (with_cost ? distance_weight(m) : 1.0) * m.cell_m;
   const auto goal_index = static_cast<unsigned>(grid.index(goal));
   const auto h = [&](int x, int y, std::size_t k) {
     switch (m.heuristic) {
@@ -43,7 +43,10 @@ SearchResult Searcher::search(const Grid& grid, Cell start, Cell goal, const Cos
         return landmarks ? std::max(o, landmarks->lower_bound(k, goal_index)) : o;
       }
       case Heuristic::Manhattan:
-        return per_cell * (std::abs(goal.x - x) + std::abs(goal.y - y));
+        // The paper's F = G + M (eq. 9): M the Manhattan distance in metres, not scaled by the
+        // least cost per metre; an overestimate of the remaining cost, so routes may cost more
+        // than the optimum.
+        return m.cell_m * (std::abs(goal.x - x) + std::abs(goal.y - y));
       case Heuristic::None:
         return 0.0;
     }

@@ -42,7 +42,7 @@ Search3dResult search_3d(const LayerStack& s, Cell start, Cell goal, const CostM
   std::vector<double> g(n, kInf);
   std::vector<std::uint32_t> parent(n, 0);
   std::vector<std::uint8_t> closed(n, 0);
-  const double floor_rate = m.ka > 0 ? 1.0 - m.ka : 1.0;  // least cost per metre
+  const double floor_rate = distance_weight(m);  // least cost per metre
   const auto h = [&](Cell c, int k) {
     return floor_rate * (m.cell_m * octile(goal.x - c.x, goal.y - c.y) +
                          (s.heights_m[static_cast<std::size_t>(k)] - s.heights_m[0]));

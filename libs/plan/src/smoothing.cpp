@@ -89,7 +89,7 @@ double spans_cost(const Grid& grid, const CostModel& m, const std::vector<CellSp
   for (const CellSpan& s : spans) {
     if (s.length <= 0) continue;
     const double cp = (m.ka > 0 && !grid.cost.empty()) ? grid.cost[grid.index(s.cell)] : 0.0;
-    cost += s.length * m.cell_m * (m.ka > 0 ? (1.0 - m.ka) + m.ka * m.mu * cp : 1.0);
+    cost += s.length * m.cell_m * (m.ka > 0 ? distance_weight(m) + m.ka * m.mu * cp : 1.0);
   }
   return cost;
 }

@@ -33,6 +33,8 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
     const char system = static_cast<char>(sats.systems[i]);
     const int prn = i < sats.prns.size() ? sats.prns[i] : 0;
     signal_[i] = rx.signal_for(system, prn);
+    inv_sqrt_lambda_.push_back(
+        1.0 / std::sqrt(299792458.0 / (receiver::signal_spec(signal_[i]).carrier_mhz * 1e6)));
     los_h_[i] = sats.los_enu[i].head<2>();
     above_mask_[i] = el >= mask;
     system_used_[i] = s.uses_system(system);
@@ -63,13 +65,14 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
   double* error = scratch.error.data();
   double* weight = scratch.weight.data();
   const bool per_wall = rx_.fresnel() && rays.wall && rays.walls;
+  const bool diffract = settings_.diffraction && rays.diffraction;
   const std::size_t stride = rays.stride;
   for (std::size_t s = 0; s < n; ++s) {
     const SignalClass c = rays.cls[s * stride];
-    const bool nlos = c == SignalClass::NLOS;
-    const bool reflected = nlos || c == SignalClass::MULTIPATH;
+    const bool nlos_ray = c == SignalClass::NLOS;
+    const bool reflection = nlos_ray || c == SignalClass::MULTIPATH;
     double loss = settings_.attenuation_db;
-    if (reflected && per_wall) {
+    if (reflection && per_wall) {
       const std::int32_t w = rays.wall[s * stride];
       if (w >= 0) {
         const Eigen::Vector2d& normal = (*rays.walls)[static_cast<std::size_t>(w)].normal;
@@ -77,6 +80,27 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
             rx_.reflection_loss_db_at(signal_[s], cross_polar_[s], std::abs(los_h_[s].dot(normal)));
       }
     }
+    // A signal diffracted over the roof edges (receiver.diffraction) is tracked where it is above
+    // the threshold and stronger than the reflection (if any); its error is the path's excess
+    // length plus, with a reflection beside it, that reflection's multipath error at their
+    // relative delay and power.
+    double diffraction_loss = NAN, diffraction_excess = 0;
+    if (diffract && (c == SignalClass::BLOCKED || nlos_ray)) {
+      const raytrace::DiffractionPath& d = rays.diffraction[s * stride];
+      if (d.valid()) {
+        double j = 0;
+        for (float g : d.v_sqrt_m) {
+          if (!std::isnan(g)) j += receiver::knife_edge_loss_db(g * inv_sqrt_lambda_[s]);
+        }
+        diffraction_loss = j;
+        diffraction_excess = d.excess_m;
+      }
+    }
+    const bool diffracted = !std::isnan(diffraction_loss) &&
+                            rx_.usable(cn0_direct_[s] - diffraction_loss) &&
+                            (!nlos_ray || diffraction_loss < loss);
+    const bool nlos = nlos_ray && !diffracted;
+    const bool reflected = nlos || c == SignalClass::MULTIPATH;
     switch (c) {
       case SignalClass::MULTIPATH:
         error[s] = per_wall ? rx_.multipath_error_m(signal_[s], rays.extra_m[s * stride], loss)
@@ -88,13 +112,28 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
       default:
         error[s] = 0.0;
     }
-    const double cn0 =
-        nlos ? (per_wall ? cn0_direct_[s] - loss : cn0_reflected_[s]) : cn0_direct_[s];
-    const bool tracked = nlos ? (per_wall ? rx_.usable(cn0) : reflected_ok_[s]) : direct_ok_[s];
-    used[s] = c != SignalClass::BLOCKED && above_mask_[s] && system_used_[s] && tracked &&
-              !(nlos && settings_.exclude_nlos);
+    double cn0 = nlos ? (per_wall ? cn0_direct_[s] - loss : cn0_reflected_[s]) : cn0_direct_[s];
+    bool tracked = nlos ? (per_wall ? rx_.usable(cn0) : reflected_ok_[s]) : direct_ok_[s];
+    if (diffracted) {
+      cn0 = cn0_direct_[s] - diffraction_loss;
+      tracked = true;
+      error[s] = diffraction_excess;
+      if (nlos_ray) {
+        // The reflection beside it, `loss - diffraction_loss` dB weaker, delayed by
+        // the difference of the two excess paths.
+        error[s] +=
+            per_wall
+                ? rx_.multipath_error_m(signal_[s], rays.extra_m[s * stride] - diffraction_excess,
+                                        loss - diffraction_loss)
+                : rx_.envelope(signal_[s]).error_m(rays.extra_m[s * stride] - diffraction_excess);
+      }
+    }
+    used[s] = (c != SignalClass::BLOCKED || diffracted) && above_mask_[s] && system_used_[s] &&
+              tracked && !(nlos && settings_.exclude_nlos);
     // An NLOS signal is weighted at its reflection's C/N0: per wall with the Fresnel model.
-    weight[s] = !nlos ? weight_[s]
+    weight[s] = diffracted && settings_.cn0_weights
+                    ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s])
+                : !nlos ? weight_[s]
                 : !(settings_.cn0_weights && per_wall)
                     ? weight_reflected_[s]
                     : 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s]);
@@ -104,10 +143,11 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
     o.cn0_dbhz = cn0;
     o.signal = signal_[s];
     o.reflection_loss_db = reflected ? loss : NAN;
-    o.reason = c == SignalClass::BLOCKED        ? "blocked"
-               : !system_used_[s]               ? "system not used"
-               : !above_mask_[s]                ? "below mask"
-               : nlos && settings_.exclude_nlos ? "nlos excluded"
+    o.diffraction_loss_db = diffracted ? diffraction_loss : NAN;
+    o.reason = c == SignalClass::BLOCKED && !diffracted ? "blocked"
+               : !system_used_[s]                       ? "system not used"
+               : !above_mask_[s]                        ? "below mask"
+               : nlos && settings_.exclude_nlos         ? "nlos excluded"
                : !tracked ? (cn0 < settings_.tracking_threshold_dbhz ? "below tracking threshold"
                                                                      : "below C/N0 mask")
                           : "";

@@ -133,6 +133,12 @@ double roughness_power_factor(double rms_m, double sin_g, double frequency_mhz) 
   return amplitude * amplitude;
 }
 
+double knife_edge_loss_db(double v) {
+  if (v <= -0.78) return 0.0;
+  const double a = v - 0.1;
+  return 6.9 + 20.0 * std::log10(std::sqrt(a * a + 1.0) + a);
+}
+
 SignalPower icd_power(char system, Signal s) {
   // Minimum received power, 0 dBic (RHCP) user antenna, total of data and pilot components:
   // IS-GPS-200N Table 3-Va (L1 C/A -158.5 dBW, el >= 5 deg); IS-GPS-705 (L5: I5 and Q5 -157.9

@@ -219,6 +219,9 @@ const std::vector<SettingField>& receiver_fields() {
       number("wall_roughness_m", "--wall-roughness-m", &S::wall_roughness_m, 0.0, 1.0,
              "RMS facade relief [m]: specular reflections lose exp(-8 (pi h sin g / lambda)^2) "
              "of their amplitude (fresnel); 0 = smooth walls"),
+      toggle("diffraction", "--diffraction", &S::diffraction,
+             "Track signals of blocked satellites diffracted over roof edges (ITU-R P.526 knife "
+             "edges, Deygout), where stronger than the reflection"),
       toggle("cn0_weights", "--cn0-weights", &S::cn0_weights,
              "Weight pseudoranges by 1/sigma^2 from the DLL noise at the C/N0 and sigma_ure / sin "
              "el"),

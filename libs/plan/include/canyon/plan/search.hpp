@@ -2,13 +2,17 @@
 // Grid search: A* with a 4-ary heap on flat arrays (lazy deletion, no allocation per node,
 // buffers reused between searches by one Searcher), for the conventional cost (step length) and
 // the paper's proposed cost (eq. 11):
-//   step cost = (1 - ka) * |step| + ka * mu * CP(next)          (per step, the paper's)
-//   step cost = ((1 - ka) + ka * mu * CP(next)) * |step|        (per metre, an option)
-// with |step| = 1 or sqrt(2) cells times the cell size. Heuristics: octile distance scaled by
-// the least cost per metre (admissible: routes are optimal for the cost), the paper's Manhattan
-// distance (eq. 9, not admissible on 8-connected grids), or none (Dijkstra).
+//   step cost = (1 - ka) * |step| + ka * mu * CP(next)          (per cell entered, the paper's)
+//   step cost = ((1 - ka) + ka * mu * CP(next)) * |step|        (per metre, the default)
+// with |step| = 1 or sqrt(2) cells times the cell size. Per metre, a route's CP term is CP
+// integrated along it: the same whatever the grid's resolution; per step it is summed over the
+// cells entered, so its weight per metre grows as the cells shrink. Heuristics: octile
+// distance scaled by the least cost per metre (admissible: routes are optimal for the cost),
+// the paper's unscaled Manhattan distance in metres (F = G + M, eq. 9: inadmissible, routes may
+// cost more than the optimum), or none (Dijkstra).
 // A Searcher is not thread-safe; use one per thread.
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,15 +28,23 @@ struct CostModel {
   double cell_m = 1.0;  // cell size
   double ka = 0.0;      // weight of the CP term; 0 = conventional (distance only)
   double mu = 3.7;
-  bool per_metre = false;
+  bool per_metre = true;
   Heuristic heuristic = Heuristic::Octile;
 };
+
+// Weight of distance in the cost, 1 - ka; at ka = 1 a tiny one, so that among routes of equal
+// CP the shorter wins (with none, every CP-free route costs 0 and the search returns whichever
+// it meets first, kilometres long).
+inline constexpr double kDistanceTieBreak = 1e-6;
+inline double distance_weight(const CostModel& m) {
+  return m.ka > 0 ? std::max(1.0 - m.ka, kDistanceTieBreak) : 1.0;
+}
 
 // Cost of one move of `length_m` into a cell of cost `cp` under the model.
 inline double step_cost(const CostModel& m, double length_m, double cp) {
   if (m.ka <= 0) return length_m;
-  return m.per_metre ? ((1.0 - m.ka) + m.ka * m.mu * cp) * length_m
-                     : (1.0 - m.ka) * length_m + m.ka * m.mu * cp;
+  const double w = distance_weight(m);
+  return m.per_metre ? (w + m.ka * m.mu * cp) * length_m : w * length_m + m.ka * m.mu * cp;
 }
 
 struct SearchResult {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "canyon/raytrace/diffraction.hpp"
 #include "canyon/raytrace/scene.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
 #include "canyon/receiver/receiver_model.hpp"
@@ -37,7 +38,8 @@ struct SatelliteOutcome {
   double weight = 0;
   double error_m = 0;   // pseudorange error (0 for LOS; meaningless when blocked)
   double cn0_dbhz = 0;  // modelled C/N0 of the tracked signal (the reflection's when NLOS)
-  double reflection_loss_db = NAN;  // the reflection's power below the direct signal, if any
+  double reflection_loss_db = NAN;   // the reflection's power below the direct signal, if any
+  double diffraction_loss_db = NAN;  // the diffracted signal's, if one is tracked
   receiver::Signal signal = receiver::Signal::L1CA;
   const char* reason = "";  // why not used: blocked, below mask, below C/N0 mask, ...
 };
@@ -51,6 +53,8 @@ struct CellRays {
   const std::int32_t* wall = nullptr;
   std::size_t stride = 1;
   const std::vector<raytrace::Wall>* walls = nullptr;
+  // Roof-edge diffraction paths of BLOCKED and NLOS rays (receiver.diffraction), or none.
+  const raytrace::DiffractionPath* diffraction = nullptr;
 };
 
 struct CellPrediction {
@@ -92,7 +96,8 @@ class EpochModel {
   const receiver::ReceiverSettings& settings_;
   receiver::LinearFixer fixer_;
   std::vector<receiver::Signal> signal_;
-  std::vector<Eigen::Vector2d> los_h_;  // horizontal part of the line of sight (east, north)
+  std::vector<double> inv_sqrt_lambda_;  // 1 / sqrt(carrier wavelength [m]): v from v sqrt(lambda)
+  std::vector<Eigen::Vector2d> los_h_;   // horizontal part of the line of sight (east, north)
   // Per satellite: elevation, weight of the direct signal and of an NLOS signal at the fixed
   // attenuation, C/N0 of both, and the antenna's LHCP/RHCP ratio (Fresnel reflections).
   std::vector<double> elevation_, weight_, weight_reflected_, cn0_direct_, cn0_reflected_,

@@ -58,6 +58,11 @@ CircularReflection circular_reflection(std::complex<double> eps, double sin_graz
 // sec. 4.8): the amplitude factor exp(-8 (pi rms sin g / lambda)^2), squared.
 double roughness_power_factor(double rms_m, double sin_grazing, double frequency_mhz);
 
+// Loss of a single knife edge [dB] against free space for the Fresnel-Kirchhoff parameter v:
+// ITU-R P.526-15 eq. (31), J(v) = 6.9 + 20 log10(sqrt((v - 0.1)^2 + 1) + v - 0.1) for v > -0.78,
+// 0 below (accurate to ~1 dB against the Fresnel integrals).
+double knife_edge_loss_db(double v);
+
 // Minimum received power [dBW] (ICD, 0 dBic antenna, data + pilot where both exist) and the
 // elevation it is specified at, for a signal of a system (RINEX letter).
 struct SignalPower {

@@ -104,6 +104,10 @@ struct ReceiverSettings {
   // RMS height of the facade's relief (windows, ledges, balconies) [m]: the specular part of a
   // reflection keeps exp(-8 (pi h sin g / lambda)^2) of its amplitude (Rayleigh roughness).
   double wall_roughness_m = 0;
+  // Signals of blocked satellites diffracted over roof edges (ITU-R P.526 knife edges, Deygout
+  // construction; raytrace/diffraction.hpp): tracked where stronger than the tracking threshold
+  // and than the reflection, with the path's excess length as their error.
+  bool diffraction = false;
   // Weights 1 / sigma^2, sigma^2 = DLL thermal noise at the signal's C/N0 + (sigma_ure / sin el)^2.
   bool cn0_weights = false;
   double dll_bandwidth_hz = 1.0;

@@ -1,0 +1,118 @@
+#include "comparison_section.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "canyon/core/markup.hpp"
+#include "svg_plot.hpp"
+
+namespace canyon::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string h(const std::string& s) {
+  return escape_markup(s);
+}
+
+std::string get(const std::map<std::string, std::string>& row, const char* key) {
+  const auto it = row.find(key);
+  return it == row.end() ? std::string() : it->second;
+}
+
+// "+75.5 % [+47.8, +107.1]" from paired.csv's relative columns.
+std::string relative(const std::map<std::string, std::string>& row) {
+  const std::string v = get(row, "relative_pct");
+  if (v.empty()) return "&ndash;";
+  const auto sign = [](const std::string& s) { return s.empty() || s[0] == '-' ? s : "+" + s; };
+  return sign(v) + " % [" +
+         (get(row, "relative_low_pct").empty() ? "&ndash;" : sign(get(row, "relative_low_pct"))) +
+         ", " +
+         (get(row, "relative_high_pct").empty() ? "&ndash;" : sign(get(row, "relative_high_pct"))) +
+         "]";
+}
+
+void comparison_table(std::ostringstream& body, const CsvRows& comparison, const CsvRows& paired,
+                      const std::string& basis) {
+  body << "<table class=\"comparison\" data-basis=\"" << basis << "\"><tr>"
+       << (basis == "height" ? "<th>height (m)</th>" : "")
+       << "<th class=\"text\">planner</th><th>requests</th><th>excluded</th><th>distance (m)</th>"
+          "<th>mean error (m)</th><th>mean CP</th>"
+       << (basis == "chosen" ? "<th>mean height (m)</th>" : "")
+       << "<th>distance vs conventional</th><th>error vs conventional</th>"
+          "<th>CP vs conventional</th></tr>\n";
+  for (const auto& r : comparison) {
+    if (get(r, "basis") != basis) continue;
+    const std::string planner = get(r, "planner");
+    const auto diff = [&](const char* metric) {
+      for (const auto& p : paired) {
+        if (get(p, "basis") == basis && get(p, "height_m") == get(r, "height_m") &&
+            get(p, "planner") == planner && get(p, "metric") == metric)
+          return relative(p);
+      }
+      return std::string(planner == "conventional" ? "(reference)" : "&ndash;");
+    };
+    body << "<tr data-planner=\"" << h(planner) << "\" data-height=\"" << h(get(r, "height_m"))
+         << "\">";
+    if (basis == "height") body << "<td data-col=\"height_m\">" << h(get(r, "height_m")) << "</td>";
+    body << "<td class=\"text\">" << h(planner) << "</td>";
+    for (const char* col : {"n", "excluded", "mean_distance_m", "mean_error_m", "mean_cp"})
+      body << "<td data-col=\"" << col << "\">" << h(get(r, col)) << "</td>";
+    if (basis == "chosen")
+      body << "<td data-col=\"mean_height_m\">" << h(get(r, "mean_height_m")) << "</td>";
+    body << "<td>" << diff("distance_m") << "</td><td>" << diff("mean_error_m") << "</td><td>"
+         << diff("mean_cp") << "</td></tr>\n";
+  }
+  body << "</table>\n";
+}
+
+}  // namespace
+
+int write_comparison_section(std::ostringstream& body, const CsvRows& comparison,
+                             const CsvRows& paired, const CsvRows& ka_sweep,
+                             const std::string& out_dir) {
+  if (comparison.empty()) return 0;
+  body << "<h3>Same height (the paper's Table 3): every planner on the requests all of them "
+          "solved at that height</h3>\n"
+          "<p class=\"note\">Means over the requests every planner solved at the height; the "
+          "others are counted as excluded. Differences against conventional A* are relative "
+          "changes of the means with percentile-bootstrap 95 % intervals over the requests "
+          "(paired.csv).</p>\n";
+  comparison_table(body, comparison, paired, "height");
+  body << "<h3>Each planner at its chosen height (Table 4's rule)</h3>\n";
+  comparison_table(body, comparison, paired, "chosen");
+  if (ka_sweep.empty()) return 0;
+  body << "<h3>The weight of CP (the paper's Table 5): the proposed planner at ka = 0 &hellip; "
+          "1</h3>\n<table class=\"ka-sweep\"><tr><th>ka</th><th>mu</th><th>requests</th>"
+          "<th>excluded</th><th>distance (m)</th><th>mean error (m)</th><th>mean CP</th>"
+          "<th>mean height (m)</th></tr>\n";
+  LineChart chart;
+  chart.title = "Trade-off over ka (proposed planner, P(h) height)";
+  chart.x_label = "mean distance d(h) (m)";
+  chart.y_label = "mean error along the route (m)";
+  Series s{"ka = 0 ... 1", "#d62728", {}, {}, false, false};
+  for (const auto& r : ka_sweep) {
+    body << "<tr>";
+    for (const char* col : {"ka", "mu", "n", "excluded", "mean_distance_m", "mean_error_m",
+                            "mean_cp", "mean_height_m"})
+      body << "<td data-col=\"" << col << "\">" << h(get(r, col)) << "</td>";
+    body << "</tr>\n";
+    try {
+      s.x.push_back(std::stod(get(r, "mean_distance_m")));
+      s.y.push_back(std::stod(get(r, "mean_error_m")));
+    } catch (const std::exception&) {  // an empty cell: no point
+    }
+  }
+  body << "</table>\n";
+  Series points = s;
+  points.name = "each ka (0 = conventional A*)";
+  points.markers = true;
+  chart.series = {s, points};
+  fs::create_directories(fs::path(out_dir) / "plots");
+  write_line_chart_svg((fs::path(out_dir) / "plots" / "ka_sweep.svg").string(), chart, 560, 360);
+  body << "<figure><img src=\"plots/ka_sweep.svg\" alt=\"mean error against mean distance over "
+          "ka\"></figure>\n";
+  return 1;
+}
+
+}  // namespace canyon::report
