@@ -15,7 +15,7 @@ canyon_warnings(canyon_job)
 # How a store looks in GIS: QGIS styles and project (store decorations), colour classes.
 add_library(canyon_gis STATIC gis/qgis_style.cpp gis/style_classes.cpp gis/qgis_project.cpp)
 target_include_directories(canyon_gis PUBLIC gis)
-target_link_libraries(canyon_gis PUBLIC canyon::store canyon::core
+target_link_libraries(canyon_gis PUBLIC canyon::store canyon::core canyon::geo
                                  PRIVATE nlohmann_json::nlohmann_json)
 canyon_warnings(canyon_gis)
 

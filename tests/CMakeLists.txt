@@ -141,6 +141,15 @@ add_test(NAME cli.report COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_cl
                                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
 set_tests_properties(cli.report PROPERTIES FIXTURES_REQUIRED demo SKIP_RETURN_CODE 77)
 
+# The demo store's QGIS project and the plan's routes opened, checked and rendered in real QGIS
+# (Debian's python3-qgis under the system python, offscreen; ~40 s). PNGs in qgis-renders/.
+add_test(NAME gis.qgis_project
+         COMMAND env QT_QPA_PLATFORM=offscreen
+                 /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/gis/qgis_project_test.py"
+                 "${CANYON_DEMO_FIXTURE}/store" "${CANYON_DEMO_FIXTURE}/plan"
+                 "${CMAKE_CURRENT_BINARY_DIR}/qgis-renders")
+set_tests_properties(gis.qgis_project PROPERTIES FIXTURES_REQUIRED demo TIMEOUT 600)
+
 # Faults during map runs: kill -9 trials, a full disk (tmpfs), readers during rewrites (~3 min).
 add_test(NAME reliability.map_faults
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reliability/map_faults_test.sh"

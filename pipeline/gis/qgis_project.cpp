@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "canyon/core/markup.hpp"
+#include "canyon/geo/crs.hpp"
 #include "canyon/store/store_index.hpp"
 #include "qgis_style.hpp"
 
@@ -18,16 +19,35 @@ struct Layer {
   std::string id, name, source, provider, type;  // type: raster | vector
   std::string geometry;                          // vector layers: Polygon
   std::string body;                              // renderer XML
+  std::string srs;                               // <spatialrefsys> of the source, or empty
 };
 
-std::string srs_xml(const store::GridDefinition& g, const std::string& indent) {
+std::string srs_xml(const std::string& wkt, int epsg, const std::string& name,
+                    const std::string& indent) {
   std::ostringstream o;
   o << indent << "<spatialrefsys nativeFormat=\"Wkt\">\n"
-    << indent << "  <wkt>" << escape_markup(g.crs_wkt) << "</wkt>\n";
-  if (g.srs_id > 0) o << indent << "  <authid>EPSG:" << g.srs_id << "</authid>\n";
-  o << indent << "  <description>" << escape_markup(g.srs_name) << "</description>\n"
+    << indent << "  <wkt>" << escape_markup(wkt) << "</wkt>\n";
+  if (epsg > 0) {
+    o << indent << "  <srid>" << epsg << "</srid>\n"
+      << indent << "  <authid>EPSG:" << epsg << "</authid>\n";
+  }
+  o << indent << "  <description>" << escape_markup(name) << "</description>\n"
     << indent << "</spatialrefsys>\n";
   return o.str();
+}
+
+// The CRS the layer's source declares (never the grid's by assumption: a GeoJSON of buildings
+// is in EPSG:4326 whatever the grid), empty when the source declares none or cannot be read
+// now (QGIS then reports the layer itself).
+std::string source_srs_xml(const std::string& path, const std::string& layer,
+                           const std::string& indent) {
+  try {
+    const auto crs = geo::Crs::of_dataset(path, layer);
+    if (!crs) return "";
+    return srs_xml(crs->to_wkt(), crs->epsg().value_or(0), crs->name(), indent);
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 
 // A single-symbol polygon renderer: `fill` (or none) with an outline.
@@ -76,12 +96,14 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
       top_layers.push_back({"buildings_" + std::to_string(k++),
                             "buildings: " + fs::path(path).filename().string(),
                             store.relative_to_store(path), "ogr", "vector", "Polygon",
-                            polygon_renderer("190,190,190,255", "90,90,90,255")});
+                            polygon_renderer("190,190,190,255", "90,90,90,255"),
+                            source_srs_xml(path, "", "        ")});
     }
   }
   top_layers.push_back({"tiles", "tile grid",
                         store.relative_to_store(index.path()) + "|layername=tiles", "ogr", "vector",
-                        "Polygon", polygon_renderer("", "35,35,200,255")});
+                        "Polygon", polygon_renderer("", "35,35,200,255"),
+                        source_srs_xml(index.path(), "tiles", "        ")});
 
   std::ostringstream tree, layers;
   auto add_layer = [&](const Layer& l, bool visible, const std::string& indent) {
@@ -93,10 +115,9 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
     if (!l.geometry.empty()) layers << " geometry=\"" << l.geometry << "\"";
     layers << ">\n      <id>" << escape_markup(l.id) << "</id>\n      <datasource>"
            << escape_markup(l.source) << "</datasource>\n      <layername>" << escape_markup(l.name)
-           << "</layername>\n      <srs>\n"
-           << srs_xml(grid, "        ") << "      </srs>\n      <provider>" << l.provider
-           << "</provider>\n"
-           << l.body << "    </maplayer>\n";
+           << "</layername>\n";
+    if (!l.srs.empty()) layers << "      <srs>\n" << l.srs << "      </srs>\n";
+    layers << "      <provider>" << l.provider << "</provider>\n" << l.body << "    </maplayer>\n";
   };
   for (const Layer& l : top_layers) add_layer(l, true, "    ");
 
@@ -125,11 +146,12 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
                            m.variable == (has_p95 ? "error_p95_m" : "error_max_m");
       // A pipe (renderer) per variable; raw mosaics (e.g. an unknown variable) get GDAL's
       // default grey rendering.
-      add_layer({"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,
-                 m.variable + " " + labels[m.height] + " " + st.slot.id,
-                 "./" + store::TileStore::stable_mosaic(m.path), "gdal", "raster", "",
-                 qgis_pipe(m.variable)},
-                visible, "        ");
+      const std::string mosaic = store::TileStore::stable_mosaic(m.path);
+      add_layer(
+          {"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,
+           m.variable + " " + labels[m.height] + " " + st.slot.id, "./" + mosaic, "gdal", "raster",
+           "", qgis_pipe(m.variable), source_srs_xml(store.absolute(mosaic), "", "        ")},
+          visible, "        ");
     }
     if (group >= 0) tree << "      </layer-tree-group>\n";
     tree << "    </layer-tree-group>\n";
@@ -138,17 +160,20 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
 
   std::ostringstream o;
   o << "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
-    << "<qgis projectname=\"canyon store\" version=\"3.28.0\">\n"
+    << "<qgis projectname=\"canyon store\" version=\"" << kQgisVersion << "\">\n"
     << "  <title>canyon store "
     << escape_markup(fs::weakly_canonical(store.dir()).filename().string()) << "</title>\n"
     << "  <projectCrs>\n"
-    << srs_xml(grid, "    ") << "  </projectCrs>\n"
+    << srs_xml(grid.crs_wkt, grid.srs_id, grid.srs_name, "    ") << "  </projectCrs>\n"
     << "  <layer-tree-group>\n    <customproperties/>\n"
     << tree.str() << "  </layer-tree-group>\n"
     << "  <projectlayers>\n"
     << layers.str() << "  </projectlayers>\n"
     << "  <properties>\n    <Paths>\n      <Absolute type=\"bool\">false</Absolute>\n"
-    << "    </Paths>\n  </properties>\n"
+    << "    </Paths>\n"
+    // Without it QGIS ignores <projectCrs> and the project has no CRS.
+    << "    <SpatialRefSys>\n      <ProjectionsEnabled type=\"int\">1</ProjectionsEnabled>\n"
+    << "    </SpatialRefSys>\n  </properties>\n"
     << "</qgis>\n";
   return o.str();
 }

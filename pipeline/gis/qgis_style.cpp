@@ -76,8 +76,9 @@ std::string qgis_style(const std::string& v) {
   const std::string pipe = qgis_pipe(v);
   if (pipe.empty()) return "";
   return "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
-         "<qgis version=\"3.28.0\" styleCategories=\"AllStyleCategories\">\n" +
-         pipe + "  <blendMode>0</blendMode>\n</qgis>\n";
+         "<qgis version=\"" +
+         std::string(kQgisVersion) + "\" styleCategories=\"AllStyleCategories\">\n" + pipe +
+         "  <blendMode>0</blendMode>\n</qgis>\n";
 }
 
 }  // namespace canyon::gis

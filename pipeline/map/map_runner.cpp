@@ -40,6 +40,12 @@ std::string inputs_json(const job::Job& job) {
   };
   add("buildings", job.building_files);
   add("navigation", job.navigation_files);
+  if (!job.terrain.dem.empty()) add("terrain", {job.terrain.dem});
+  // The ground_m band (and fixed altitudes) are in the city model's vertical reference; the
+  // planner needs it (and the geoid) to write routes as ellipsoidal heights.
+  a.push_back({{"role", "ground"},
+               {"vertical_reference", city::to_string(job.terrain.model_vertical)},
+               {"geoid", job.terrain.geoid}});
   return a.dump();
 }
 

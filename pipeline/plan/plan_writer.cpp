@@ -4,9 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "canyon/core/csv.hpp"
+#include "canyon/geo/geoid.hpp"
 #include "canyon/store/durable_file.hpp"
 #include "plan_comparison.hpp"
 
@@ -64,7 +67,34 @@ struct PlanWriter::Impl {
   // Every request's figures, for comparison.csv and paired.csv (a few dozen bytes per route).
   std::vector<PlannerKind> planners;
   std::vector<RequestFigures> figures;
+  // Geoid grids by name (opened once; nullptr when PROJ cannot use it, said once on stderr).
+  std::map<std::string, std::unique_ptr<geo::Geoid>> geoids;
   std::ostream& routes() { return routes_file->stream(); }
+
+  // What must be added to a height in the ground band's vertical reference to make it an
+  // ellipsoidal height at (lon, lat): N for an orthometric ground, 0 for an ellipsoidal one;
+  // nothing when the store does not record the reference (or the geoid is unavailable).
+  std::optional<double> to_ellipsoid(const SlotLayers& L, double lon, double lat) {
+    if (L.ground_m.empty() || L.ground_vertical.empty()) return std::nullopt;
+    if (L.ground_vertical == "ellipsoidal") return 0.0;
+    auto it = geoids.find(L.geoid);
+    if (it == geoids.end()) {
+      std::unique_ptr<geo::Geoid> g;
+      try {
+        g = std::make_unique<geo::Geoid>(L.geoid);
+      } catch (const std::exception& e) {
+        std::cerr << "canyon plan: routes.geojson z stays the height above ground: " << e.what()
+                  << "\n";
+      }
+      it = geoids.emplace(L.geoid, std::move(g)).first;
+    }
+    if (!it->second) return std::nullopt;
+    try {
+      return it->second->undulation(lon, lat);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
   std::ostream& metrics_out() { return metrics_file->stream(); }
 
   void metrics_rows(const RequestResult& res) {
@@ -122,28 +152,48 @@ struct PlanWriter::Impl {
   }
 
   // The chosen route as a 3D LineString: climb at the start, the cruise (cell centres, the
-  // smoothed points, or the 3D route's nodes at their layers' heights), descent.
+  // smoothed points, or the 3D route's nodes at their layers' heights), descent. z is what the
+  // GeoJSON CRS (RFC 7946: WGS 84, EPSG:4979) says: metres above the ellipsoid, i.e. the ground
+  // (or a fixed altitude) plus the flight height, plus the geoid undulation where the ground is
+  // orthometric. The undulation is taken once, at the start: it changes by centimetres over a
+  // route in a city. Stores that do not record the ground's reference keep z = height above
+  // ground, said in z_reference.
   void feature(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
-               const geo::CoordinateTransform& to_wgs, const Endpoints& e) {
-    nlohmann::ordered_json coords = nlohmann::ordered_json::array();
-    const auto lonlat = [&](double x, double y, double h) {
-      const geo::XY p = to_wgs.apply({x, y});
-      coords.push_back({std::round(p.x * 1e7) / 1e7, std::round(p.y * 1e7) / 1e7, h});
+               const geo::CoordinateTransform* to_wgs_ptr, const Endpoints& e) {
+    const geo::CoordinateTransform& to_wgs = *to_wgs_ptr;
+    const geo::XY start_ll = to_wgs.apply({e.start_x, e.start_y});
+    const std::optional<double> offset = to_ellipsoid(L, start_ll.x, start_ll.y);
+    const auto cell_of = [&](double x, double y) {
+      return plan::Cell{static_cast<int>(std::floor((x - L.left) / L.pixel)),
+                        static_cast<int>(std::floor((L.top - y) / L.pixel))};
     };
-    lonlat(e.start_x, e.start_y, 0);
+    // z of a point flown at `layer` (nullptr: on the ground) over (x, y).
+    const auto z_at = [&](double x, double y, const SlotLayer* layer) {
+      const double above = layer ? layer->height_m : 0.0;
+      if (!offset) return above;  // as the store's heights say, nothing more known
+      if (layer && layer->elevation_m) return *layer->elevation_m + *offset;
+      return ground_at(L, cell_of(x, y)).value_or(0.0) + above + *offset;
+    };
+    nlohmann::ordered_json coords = nlohmann::ordered_json::array();
+    const auto lonlat = [&](double x, double y, const SlotLayer* layer) {
+      const geo::XY p = to_wgs.apply({x, y});
+      coords.push_back({std::round(p.x * 1e7) / 1e7, std::round(p.y * 1e7) / 1e7,
+                        std::round(z_at(x, y, layer) * 1e3) / 1e3});
+    };
+    const SlotLayer* cruise = &L.layers[static_cast<std::size_t>(r.layer)];
+    lonlat(e.start_x, e.start_y, nullptr);
     if (r.smoothed) {  // points in cell units: x from the west edge, y from the north edge
       for (const auto& p : r.smoothed->points)
-        lonlat(L.left + p.x * L.pixel, L.top - p.y * L.pixel, r.height_m);
+        lonlat(L.left + p.x * L.pixel, L.top - p.y * L.pixel, cruise);
     } else {
       for (std::size_t k = 0; k < r.path.size(); ++k) {
         const auto& c = r.path[k];
-        const double h = r.path_layers.empty()
-                             ? r.height_m
-                             : L.layers[static_cast<std::size_t>(r.path_layers[k])].height_m;
-        lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, h);
+        const SlotLayer* layer =
+            r.path_layers.empty() ? cruise : &L.layers[static_cast<std::size_t>(r.path_layers[k])];
+        lonlat(L.left + (c.x + 0.5) * L.pixel, L.top - (c.y + 0.5) * L.pixel, layer);
       }
     }
-    lonlat(e.dest_x, e.dest_y, 0);
+    lonlat(e.dest_x, e.dest_y, nullptr);
     nlohmann::ordered_json f = {
         {"type", "Feature"},
         {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
@@ -163,6 +213,8 @@ struct PlanWriter::Impl {
           {"vertical_m", r.vertical_m},
           {"height_reference",
            L.layers[static_cast<std::size_t>(r.layer)].elevation_m ? "fixed altitude" : "ground"},
+          {"z_reference", offset ? "ellipsoid" : "ground"},
+          {"geoid_undulation_m", offset ? or_null(*offset) : nlohmann::ordered_json(nullptr)},
           {"start_ground_m", or_null(ground_at(L, res.start).value_or(NAN))},
           {"dest_ground_m", or_null(ground_at(L, res.dest).value_or(NAN))},
           {"start_snapped_m", e.start_snapped_m},
@@ -227,7 +279,7 @@ void PlanWriter::add_result(const RequestResult& res, const SlotLayers* layers,
   for (const auto& r : res.routes) {
     if (!r.chosen) continue;
     if (r.smoothed) impl_->smoothing_row(res, r);
-    impl_->feature(res, r, *layers, *to_wgs, ends);
+    impl_->feature(res, r, *layers, to_wgs, ends);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "canyon/store/raster_io.hpp"
@@ -32,6 +33,15 @@ SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot
   out.end_utc = slot->slot.end_utc;
   std::map<std::pair<int, std::string>, std::string> mosaic;
   for (const auto& m : index.mosaics(slot->slot.id)) mosaic[{m.height, m.variable}] = m.path;
+  const auto runs = index.runs();
+  if (!runs.empty()) {
+    const auto inputs = nlohmann::json::parse(runs.back().info.inputs_json, nullptr, false);
+    for (const auto& in : inputs.is_array() ? inputs : nlohmann::json::array()) {
+      if (in.value("role", "") != "ground") continue;
+      out.ground_vertical = in.value("vertical_reference", "");
+      out.geoid = in.value("geoid", "");
+    }
+  }
   for (const auto& h : index.heights()) {
     const auto path = [&](const std::string& variable) {
       const auto it = mosaic.find({h.idx, variable});

@@ -30,6 +30,10 @@ struct SlotLayers {
   // Ground elevation per cell (the map's ground_m band; empty for stores from before it:
   // flat ground, climbs of the layer's height).
   std::vector<float> ground_m;
+  // The vertical reference of ground_m and of fixed altitudes ("orthometric" or "ellipsoidal",
+  // the map run's city model's) and the geoid grid between them; empty for stores from before
+  // it was recorded.
+  std::string ground_vertical, geoid;
 };
 
 // The store variable of an error statistic: p50, p95, mean, max -> error_p50_m, ...

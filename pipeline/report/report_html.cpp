@@ -351,6 +351,11 @@ struct Renderer {
       const auto in = nlohmann::json::parse(r.info.inputs_json, nullptr, false);
       if (in.is_array()) {
         for (const auto& f : in) {
+          if (!f.contains("path")) {  // the ground's vertical reference, not a file
+            fact("ground heights", h(f.value("vertical_reference", "")) + " (geoid <code>" +
+                                       h(f.value("geoid", "")) + "</code>)");
+            continue;
+          }
           fact("input " + f.value("role", std::string("file")),
                "<code>" + h(f.value("path", "")) + "</code>, " +
                    std::to_string(f.value("bytes", 0L)) + " bytes, SHA-256 <code>" +

@@ -73,8 +73,27 @@ for f in gj["features"]:
     assert chosen[(q["id"], q["planner"])] == q["height_m"], q
     c = f["geometry"]["coordinates"]
     assert f["geometry"]["type"] == "LineString" and len(c[0]) == 3
-    assert c[0][2] == 0 and c[1][2] == q["height_m"]
     assert ("local_minima" in q) == (q["planner"] == "potential")
+PY
+# routes.geojson z is what its CRS (RFC 7946, EPSG:4979) says: metres above the WGS 84
+# ellipsoid = ground + flight height + N, N (EGM96, the demo's geoid) from PROJ's cs2cs
+# (EPSG:4979 -> WGS 84 + EGM96 height), not canyon; 2 mm for z's 1 mm rounding and cs2cs's
+# 4 decimals. The demo has no DEM: the ground is 0 m (orthometric) under every cell.
+check "routes.geojson z: ellipsoidal heights" python3 - "$tmp/out/routes.geojson" <<'PY'
+import json, subprocess, sys
+feats = json.load(open(sys.argv[1]))["features"]
+pts = "\n".join(f"{f['geometry']['coordinates'][0][1]} {f['geometry']['coordinates'][0][0]} 0" for f in feats)
+out = subprocess.run(["cs2cs", "-f", "%.4f", "EPSG:4979", "EPSG:4326+5773"], input=pts,
+                     capture_output=True, text=True, check=True).stdout.split("\n")
+for f, line in zip(feats, out):
+    n = -float(line.split()[2])  # H = h - N with h = 0
+    q, c = f["properties"], f["geometry"]["coordinates"]
+    assert q["z_reference"] == "ellipsoid" and abs(q["geoid_undulation_m"] - n) < 2e-3, (q, n)
+    assert -33.5 < n < -31.5, n  # Manhattan: about -32.5 m
+    assert abs(c[0][2] - (q["start_ground_m"] + n)) < 2e-3, (c[0], q)
+    assert abs(c[-1][2] - (q["dest_ground_m"] + n)) < 2e-3, (c[-1], q)
+    if q["planner"] != "proposed-3d":
+        assert all(abs(p[2] - (q["height_m"] + n)) < 2e-3 for p in c[1:-1]), q
 PY
 # The paper's Table 3 at one height (30 m: every request solved by all three), with the paired
 # bootstrap intervals: the proposed cost trades distance for error and CP, each interval
@@ -314,7 +333,10 @@ print("  cost 3D %.1f vs 2D + height %.1f (3D cheaper on %d/23); P(h) %.3f vs %.
 feats = [f for f in json.load(open(sys.argv[1] + "/routes.geojson"))["features"] if f["properties"]["planner"] == "proposed-3d"]
 assert len(feats) == 23
 c = feats[0]["geometry"]["coordinates"]
-assert c[0][2] == 0 and c[-1][2] == 0
+# Take-off and landing on the ground (ellipsoidal z: the same flat ground at both ends).
+q = feats[0]["properties"]
+assert abs(c[0][2] - (q["start_ground_m"] + q["geoid_undulation_m"])) < 2e-3, (c[0], q)
+assert abs(c[-1][2] - (q["dest_ground_m"] + q["geoid_undulation_m"])) < 2e-3, (c[-1], q)
 vertical = sum(1 for a, b in zip(c, c[1:]) if a[:2] == b[:2] and a[2] != b[2])
 assert vertical >= 2, vertical  # at least a climb and a descent inside the stack
 PY

@@ -1,8 +1,11 @@
 #include "canyon/geo/crs.hpp"
 
+#include <gdal_priv.h>
 #include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
 
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +39,26 @@ Crs Crs::from_epsg(int code) {
 
 Crs Crs::wgs84() {
   return from_epsg(4326);
+}
+
+std::optional<Crs> Crs::of_dataset(const std::string& path, const std::string& layer) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  if (!ds) throw std::runtime_error(path + ": cannot open as a GIS dataset");
+  const OGRSpatialReference* srs = nullptr;
+  if (ds->GetRasterCount() > 0) {
+    srs = ds->GetSpatialRef();
+  } else {
+    OGRLayer* l = layer.empty() ? (ds->GetLayerCount() > 0 ? ds->GetLayer(0) : nullptr)
+                                : ds->GetLayerByName(layer.c_str());
+    if (!l) throw std::runtime_error(path + ": no layer '" + layer + "'");
+    srs = l->GetSpatialRef();
+  }
+  if (!srs) return std::nullopt;
+  auto copy = std::shared_ptr<OGRSpatialReference>(srs->Clone());
+  copy->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return Crs(std::move(copy));
 }
 
 bool Crs::is_geographic() const {

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -446,15 +448,23 @@ long TileStore::publish_complete_slots(long run_id) {
   // Earlier versions' mosaics and unit files nothing refers to any more (a reader still on an
   // old version retries on the new one: see planner::load_slot_layers).
   if (published) collect_garbage();
-  if (index.grid_key() && (published > 0 || !fs::exists(project_file()))) write_project();
+  // Also when nothing was published: a project written by an older canyon (or for another
+  // run's inputs) is brought up to date; an unchanged one is not touched.
+  if (index.grid_key()) write_project();
   return published;
 }
 
 void TileStore::write_project() const {
   if (!impl_->decorations || !impl_->index->grid_key()) return;
+  const std::string text = impl_->decorations->project(*this);
+  {
+    std::ifstream in(project_file(), std::ios::binary);
+    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in && old == text) return;
+  }
   impl_->index->record_files(
       {{paths::kProject, "project", "", std::nullopt, 0, utc_now_iso8601()}});
-  write_file_durably(project_file(), impl_->decorations->project(*this));
+  write_file_durably(project_file(), text);
 }
 
 std::vector<std::string> TileStore::slots_ending_before(const std::string& cutoff) const {

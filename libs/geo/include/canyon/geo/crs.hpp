@@ -35,6 +35,11 @@ class Crs {
 
   const OGRSpatialReference& ogr() const { return *srs_; }
 
+  // The CRS a GIS dataset declares: a raster's, or the named (else the first) vector layer's.
+  // nullopt when it declares none. Throws std::runtime_error naming the path (and layer) when
+  // it cannot be opened or has no such layer.
+  static std::optional<Crs> of_dataset(const std::string& path, const std::string& layer = "");
+
  private:
   explicit Crs(std::shared_ptr<OGRSpatialReference> srs) : srs_(std::move(srs)) {}
   std::shared_ptr<OGRSpatialReference> srs_;  // immutable after construction
