@@ -50,7 +50,7 @@ canyon_warnings(canyon_validate)
 # The plan stage: manifests -> routes over a store's published slots.
 add_library(canyon_planner STATIC plan/planner_kind.cpp plan/slot_layers.cpp plan/manifest.cpp
                                    plan/route_planner.cpp plan/departure_window.cpp
-                                   plan/plan_writer.cpp plan/plan_comparison.cpp plan/plan_batch.cpp plan/ka_sweep.cpp plan/json_document.cpp)
+                                   plan/plan_writer.cpp plan/mission_waypoints.cpp plan/mission_files.cpp plan/plan_comparison.cpp plan/plan_batch.cpp plan/ka_sweep.cpp plan/json_document.cpp)
 target_include_directories(canyon_planner PUBLIC plan)
 target_link_libraries(canyon_planner PUBLIC canyon::plan canyon::store canyon::geo canyon::core
                                             OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

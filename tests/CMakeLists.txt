@@ -122,6 +122,11 @@ set_tests_properties(fixture.demo PROPERTIES FIXTURES_SETUP demo TIMEOUT 900)
 add_test(NAME cli.plan COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_cli_test.sh"
                                "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
 set_tests_properties(cli.plan PROPERTIES FIXTURES_REQUIRED demo)
+# Ground-control missions (QGroundControl .plan, QGC WPL 110, KML) parsed back against the
+# routes and the store's rasters (~1 min).
+add_test(NAME cli.plan_mission COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_mission_test.sh"
+                                       "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+set_tests_properties(cli.plan_mission PROPERTIES FIXTURES_REQUIRED demo TIMEOUT 600)
 # The per-metre CP cost gives the same routes' figures at 1, 2 and 4 m (~1 min).
 add_test(NAME cli.plan_resolution
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/plan_resolution_test.sh"

@@ -21,6 +21,7 @@ struct PlanFlags {
   bool per_metre = false;  // the flag of before --cp-cost (per metre is now the default)
   bool ka_sweep = false;
   double clearance_m = 0, max_memory_mb = 0;
+  std::string mission, mission_altitude = "relative";
 };
 
 // One summary line per request on stdout: each planner's chosen height and figures.
@@ -47,6 +48,13 @@ int run_plan(PlanFlags& f) {
     return kExitUsage;
   }
   o.planner.per_metre = f.cp_cost == "per-metre";
+  try {
+    if (!f.mission.empty()) planner::parse_mission_formats(f.mission, o.mission);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "canyon plan: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  o.mission.amsl = f.mission_altitude == "amsl";
   o.planner.potential_escape = f.potential_escape == "best-first";
   o.planner.baseline_by_p = f.baseline_height == "p-of-h";
   if (f.planner != "all") o.planner.planners = {planner::planner_from_string(f.planner)};
@@ -141,6 +149,14 @@ void register_plan(CLI::App& app, int& result) {
        "potential to a lower cell, then the descent goes on; Barraquand & Latombe) or none "
        "(the route fails there, the paper's baseline)")
       ->check(CLI::IsMember({"best-first", "none"}));
+  c->add_option("--mission", f->mission,
+                "Also write, for each chosen route, ground-control missions in OUT/missions/: "
+                "qgc (QGroundControl .plan), wpl (MAVLink 'QGC WPL 110' .waypoints), kml (Google "
+                "Earth); comma-separated");
+  c->add_option("--mission-altitude", f->mission_altitude,
+                "Mission altitudes: relative (above the home position, the start's ground) or "
+                "amsl (above mean sea level, through the store's geoid)")
+      ->check(CLI::IsMember({"relative", "amsl"}));
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
       ->check(CLI::Range(0.0, 1000.0));
   c->add_option("--snap-m", b.planner.snap_m,

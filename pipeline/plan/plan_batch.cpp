@@ -281,7 +281,7 @@ PlanBatchOutcome run_plan_batch(const PlanBatchOptions& o, Reporter& reporter,
                                 const std::function<void(const RequestResult&)>& on_result) {
   ManifestReader manifest(o.manifest);
   Batch batch(o, reporter);
-  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d, o.planner.planners);
+  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d, o.planner.planners, o.mission);
   PlanBatchOutcome out;
   std::vector<Request> chunk;
   while (manifest.next(chunk, batch.chunk_size())) {

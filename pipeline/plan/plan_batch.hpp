@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "canyon/core/reporter.hpp"
+#include "mission_files.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
 
@@ -23,6 +24,7 @@ struct PlanBatchOptions {
   LayerOptions layers;      // clearance, memory bound (searchers and landmarks are set here)
   int shared_tree_min = 8;  // endpoints shared by this many requests get a tree; 0 = never
   int landmarks = 8;        // ALT landmarks per layer (batches of >= 32 requests); 0 = none
+  MissionOptions mission;   // ground-control files per chosen route (none by default)
 };
 
 struct PlanBatchOutcome {

@@ -11,6 +11,7 @@
 #include "canyon/core/csv.hpp"
 #include "canyon/geo/geoid.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "mission_files.hpp"
 #include "plan_comparison.hpp"
 
 namespace canyon::planner {
@@ -66,6 +67,24 @@ struct PlanWriter::Impl {
   bool any_feature = false, any_departure = false;
   // Every request's figures, for comparison.csv and paired.csv (a few dozen bytes per route).
   std::vector<PlannerKind> planners;
+  MissionOptions mission;
+  std::string missions_dir;
+  bool mission_warned = false;
+
+  // The route's mission files (PlanWriter's `mission` formats); a store that cannot give them
+  // (AMSL asked of a store without its ground's reference) is said once, routes go on.
+  void mission_files(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
+                     const geo::CoordinateTransform& to_wgs, const Endpoints& e) {
+    const geo::XY start = to_wgs.apply({e.start_x, e.start_y});
+    try {
+      write_mission_files(missions_dir, mission, res.request.id, to_string(r.planner), L,
+                          mission_path(L, r), to_wgs, e, res.start, res.dest,
+                          undulation(L, start.x, start.y));
+    } catch (const std::invalid_argument& err) {
+      if (!mission_warned) std::cerr << "canyon plan: no mission files: " << err.what() << "\n";
+      mission_warned = true;
+    }
+  }
   std::vector<RequestFigures> figures;
   // Geoid grids by name (opened once; nullptr when PROJ cannot use it, said once on stderr).
   std::map<std::string, std::unique_ptr<geo::Geoid>> geoids;
@@ -77,6 +96,12 @@ struct PlanWriter::Impl {
   std::optional<double> to_ellipsoid(const SlotLayers& L, double lon, double lat) {
     if (L.ground_m.empty() || L.ground_vertical.empty()) return std::nullopt;
     if (L.ground_vertical == "ellipsoidal") return 0.0;
+    return undulation(L, lon, lat);
+  }
+  // The geoid's N at (lon, lat) from the store's geoid grid; nothing when the store does not
+  // record it or PROJ cannot use it.
+  std::optional<double> undulation(const SlotLayers& L, double lon, double lat) {
+    if (L.ground_vertical.empty()) return std::nullopt;
     auto it = geoids.find(L.geoid);
     if (it == geoids.end()) {
       std::unique_ptr<geo::Geoid> g;
@@ -238,10 +263,15 @@ struct PlanWriter::Impl {
 };
 
 PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
-                       const std::vector<PlannerKind>& planners)
+                       const std::vector<PlannerKind>& planners, const MissionOptions& mission)
     : impl_(std::make_unique<Impl>()) {
   fs::create_directories(dir);
   Impl& m = *impl_;
+  m.mission = mission;
+  if (mission.any()) {
+    m.missions_dir = (fs::path(dir) / "missions").string();
+    fs::create_directories(m.missions_dir);
+  }
   m.dir = dir;
   m.planners = planners;
   m.smoothing_on = smoothing;
@@ -280,6 +310,7 @@ void PlanWriter::add_result(const RequestResult& res, const SlotLayers* layers,
     if (!r.chosen) continue;
     if (r.smoothed) impl_->smoothing_row(res, r);
     impl_->feature(res, r, *layers, to_wgs, ends);
+    if (impl_->mission.any()) impl_->mission_files(res, r, *layers, *to_wgs, ends);
   }
 }
 

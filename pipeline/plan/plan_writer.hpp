@@ -14,6 +14,7 @@
 
 #include "canyon/geo/crs.hpp"
 #include "manifest.hpp"
+#include "mission_files.hpp"
 #include "route_planner.hpp"
 #include "slot_layers.hpp"
 
@@ -23,9 +24,11 @@ class PlanWriter {
  public:
   // Creates `dir`; the optional files are kept only when asked for and, for departures.csv,
   // when a request had a window.
-  // `planners`: those the batch runs (comparison.csv and paired.csv compare them).
+  // `planners`: those the batch runs (comparison.csv and paired.csv compare them). `mission`:
+  // the ground-control files of each chosen route, in dir/missions/ (mission_files.hpp), each
+  // written atomically as its request is done.
   PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
-             const std::vector<PlannerKind>& planners);
+             const std::vector<PlannerKind>& planners, const MissionOptions& mission = {});
   ~PlanWriter();  // without finish(): the temporary files are removed
 
   // One planned request (the chosen candidate of a windowed one). `layers` and `to_wgs` are
