@@ -57,6 +57,9 @@ target_include_directories(raytrace_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/ra
 # End-to-end checks of the CLI: exit codes, messages, output columns.
 add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+# RINEX 4 navigation: the shared RINEX 3 file rewritten as RINEX 4 gives the same sky.
+add_test(NAME cli.sky_rinex4 COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_rinex4_test.sh"
+                                     "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 # The exit-status convention, every subcommand (README, "Exit status").
 add_test(NAME cli.exit_status COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_status_test.sh"
                                       "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")

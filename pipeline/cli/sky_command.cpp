@@ -141,6 +141,7 @@ int run_sky(const SkyOptions& o) {
     return kExitBadInput;
   }
   nav.finalize();
+  for (const auto& note : nav.notes()) std::cerr << "canyon sky: note: " << note << '\n';
   for (const auto& s : nav.screened()) {
     std::cerr << "canyon sky: warning: " << s.file << ':' << s.line << ": " << s.sat.to_string()
               << " record at " << geo::format_iso8601(s.epoch, geo::TimeScale::GPST)

@@ -1,4 +1,4 @@
-// Navigation inputs through the format detector: RINEX nav 2/3 (plain or gzip), YUMA, SEM.
+// Navigation inputs through the format detector: RINEX nav 2/3/4 (plain or gzip), YUMA, SEM.
 #include "canyon/gnss/nav_file.hpp"
 #include "fuzz_input.hpp"
 

@@ -51,9 +51,19 @@ NavFormat detect_nav_format(const std::string& path) {
 
 void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime reference) {
   switch (detect_nav_format(path)) {
-    case NavFormat::RinexNav:
-      nav.add(read_rinex_nav(path).records, path);
+    case NavFormat::RinexNav: {
+      RinexNavFile f = read_rinex_nav(path);
+      if (!f.skipped.empty()) {
+        std::string note = path + ": RINEX " + std::to_string(f.version).substr(0, 4) +
+                           " records read and not used:";
+        for (const auto& [what, count] : f.skipped)
+          note += " " + std::to_string(count) + " " + what + ",";
+        note.back() = ' ';
+        nav.add_note(note + "(orbits from the legacy messages)");
+      }
+      nav.add(std::move(f.records), path);
       return;
+    }
     case NavFormat::Yuma:
       nav.add(read_yuma(path, reference), path);
       return;

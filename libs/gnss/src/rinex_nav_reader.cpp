@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "canyon/core/error.hpp"
 #include "canyon/core/line_reader.hpp"
@@ -20,6 +22,18 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxFields = 3 + 4 * 8;
+
+// Where a field is, for its error: a line of a RINEX 4 record read ahead of the parser (the
+// LineReader is past it by then). The same interface as LineReader's.
+struct LineAt {
+  const LineReader& reader;
+  int line;
+  LineAt(const LineReader& r, int l) : reader(r), line(l) {}
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw InputError(reader.path(), line, problem);
+  }
+  long line_number() const { return line; }
+};
 
 struct RawRecord {
   SatelliteId sat;
@@ -41,7 +55,8 @@ int lines_per_record(System system, double version) {
 }
 
 // Reads `count` fields of width 19 from `line` starting at `start`; blank -> NaN.
-void read_fields(const LineReader& in, const std::string& line, std::size_t start, int count,
+template <class Where>
+void read_fields(const Where& in, const std::string& line, std::size_t start, int count,
                  double* out) {
   for (int i = 0; i < count; ++i) {
     const std::string_view field = column(line, start + 19 * static_cast<std::size_t>(i), 19);
@@ -58,14 +73,16 @@ void read_fields(const LineReader& in, const std::string& line, std::size_t star
   }
 }
 
-int parse_int_field(const LineReader& in, std::string_view field, const char* what) {
+template <class Where>
+int parse_int_field(const Where& in, std::string_view field, const char* what) {
   const auto value = parse_long(field);
   const auto i = value ? to_int(*value) : std::nullopt;
   if (!i) in.fail(std::string("bad ") + what + " '" + std::string(trim(field)) + "'");
   return *i;
 }
 
-double parse_seconds_field(const LineReader& in, std::string_view field) {
+template <class Where>
+double parse_seconds_field(const Where& in, std::string_view field) {
   const auto value = parse_double(field);
   if (!value) in.fail("bad epoch seconds '" + std::string(trim(field)) + "'");
   return *value;
@@ -89,7 +106,7 @@ Header read_header(LineReader& in) {
   if (!version) in.fail("bad RINEX version '" + std::string(trim(column(line, 0, 9))) + "'");
   h.version = *version;
   h.type = line[20];
-  if (h.version >= 4.0) in.fail("RINEX 4 navigation files are not supported (only 2.x, 3.0x)");
+  if (h.version >= 5.0) in.fail("RINEX navigation above version 4 is not supported");
   if (h.version < 2.0) in.fail("RINEX version below 2 is not supported");
   if (h.version < 3.0) {
     switch (h.type) {
@@ -132,8 +149,8 @@ bool is_blank(std::string_view s) {
 }
 
 // Parses the epoch line of a record. Returns false for a blank line (tolerated between records).
-bool parse_epoch_line(const LineReader& in, const std::string& line, const Header& h,
-                      RawRecord& rec) {
+template <class Where>
+bool parse_epoch_line(const Where& in, const std::string& line, const Header& h, RawRecord& rec) {
   if (is_blank(line)) return false;
   std::size_t values_at = 0;
   if (h.version < 3.0) {
@@ -365,6 +382,126 @@ SbasEphemeris make_sbas(const RawRecord& r, const std::string& path) {
   return e;
 }
 
+// RINEX 4 (4.00-4.02, section 5.4 and tables A5-A37): every record starts with a line
+// "> TYP SVN MSG" ('>' in column 1, record type in 3-5: EPH, STO, EOP or ION; the satellite in
+// 7-9; the message type in 11-14), and its data lines follow up to the next '>'. EPH records of
+// the legacy messages keep the RINEX 3 layout; those are the orbits canyon computes.
+struct V4Message {
+  System system;
+  const char* message;
+  int lines;  // data lines including the epoch line
+};
+constexpr V4Message kV4Used[] = {
+    {System::GPS, "LNAV", 8},     {System::QZSS, "LNAV", 8},    {System::Galileo, "INAV", 8},
+    {System::Galileo, "FNAV", 8}, {System::BeiDou, "D1", 8},    {System::BeiDou, "D2", 8},
+    {System::IRNSS, "LNAV", 8},   {System::GLONASS, "FDMA", 5}, {System::SBAS, "SBAS", 4},
+};
+// Messages of the modernised signals: read as records (their lines) and counted, not computed
+// (canyon's orbits are the legacy messages', which every satellite still broadcasts).
+constexpr std::pair<System, const char*> kV4Counted[] = {
+    {System::GPS, "CNAV"},    {System::GPS, "CNV2"},    {System::QZSS, "CNAV"},
+    {System::QZSS, "CNV2"},   {System::BeiDou, "CNV1"}, {System::BeiDou, "CNV2"},
+    {System::BeiDou, "CNV3"}, {System::IRNSS, "L1NV"},
+};
+
+bool v4_record_start(const std::string& line) {
+  return !line.empty() && line[0] == '>';
+}
+
+RinexNavFile read_rinex4_nav(LineReader& in, const Header& h, RinexNavFile out) {
+  const std::string& path = out.path;
+  std::string line;
+  bool have = in.next(line);
+  while (have) {
+    if (is_blank(line)) {
+      have = in.next(line);
+      continue;
+    }
+    if (!v4_record_start(line))
+      in.fail("expected a record line '> EPH|STO|EOP|ION <satellite> <message>', found '" +
+              std::string(trim(column(line, 0, 20))) + "'");
+    const int start_line = static_cast<int>(in.line_number());
+    const std::string type(trim(column(line, 2, 3)));
+    const std::string sv(trim(column(line, 6, 3)));
+    const std::string message(trim(column(line, 10, 4)));
+    // The record's data lines, up to the next record or the end of the file.
+    std::vector<std::string> body;
+    while ((have = in.next(line)) && !v4_record_start(line)) {
+      if (is_blank(line)) continue;
+      // Only a record's first data line starts in column 1; a later one that does is a record
+      // whose '>' line is missing.
+      if (!body.empty() && !is_blank(column(line, 0, 4)))
+        in.fail("a record begins here without its '> EPH|STO|EOP|ION' line");
+      body.push_back(line);
+    }
+    if (type == "STO" || type == "EOP" || type == "ION") {
+      if (body.empty())
+        throw InputError(path, start_line, "> " + type + " record without data lines");
+      ++out.skipped[type + " " + message];
+      continue;
+    }
+    if (type != "EPH")
+      throw InputError(path, start_line,
+                       "unknown record type '" + type + "' (EPH, STO, EOP or ION)");
+    const auto sys = sv.empty() ? std::nullopt : system_from_letter(sv[0]);
+    if (!sys) throw InputError(path, start_line, "bad satellite '" + sv + "' in '> EPH'");
+    if (h.system != 'M' && sv[0] != h.system)
+      throw InputError(path, start_line,
+                       "record for system '" + std::string(1, sv[0]) + "' in a '" +
+                           std::string(1, h.system) + "'-only file");
+    const V4Message* used = nullptr;
+    for (const V4Message& m : kV4Used)
+      if (m.system == *sys && message == m.message) used = &m;
+    if (!used) {
+      bool counted = false;
+      for (const auto& [system, name] : kV4Counted) counted |= system == *sys && message == name;
+      if (!counted)
+        throw InputError(
+            path, start_line,
+            "unknown navigation message '" + message + "' for " + sv + " (RINEX 4.02 table 5)");
+      if (body.empty())
+        throw InputError(path, start_line, "> EPH " + sv + " " + message + " without data lines");
+      ++out.skipped["EPH " + std::string(1, sv[0]) + " " + message];
+      continue;
+    }
+    if (static_cast<int>(body.size()) != used->lines)
+      throw InputError(path, start_line,
+                       "> EPH " + sv + " " + message + " record has " +
+                           std::to_string(body.size()) + " data lines, " + message + " has " +
+                           std::to_string(used->lines));
+    // The data lines are a RINEX 3 record: parse them as such, with their own line numbers.
+    RawRecord rec;
+    const LineAt at(in, start_line + 1);
+    if (!parse_epoch_line(at, body[0], h, rec))
+      throw InputError(path, start_line + 1, "blank epoch line");
+    rec.first_line = start_line + 1;
+    if (rec.sat.to_string() != sv)
+      throw InputError(path, start_line + 1,
+                       "epoch line is for " + rec.sat.to_string() + ", the record line for " + sv);
+    for (int k = 1; k < used->lines; ++k) {
+      const LineAt cont(in, start_line + 1 + k);
+      if (!is_blank(column(body[static_cast<std::size_t>(k)], 0, 4)))
+        throw InputError(path, start_line + 1 + k,
+                         "record for " + sv + ": continuation line does not start with 4 blanks");
+      read_fields(cont, body[static_cast<std::size_t>(k)], 4, 4, rec.v.data() + 3 + 4 * (k - 1));
+    }
+    switch (rec.sat.system) {
+      case System::GLONASS:
+        out.records.emplace_back(make_glonass(rec, path));
+        break;
+      case System::SBAS:
+        out.records.emplace_back(make_sbas(rec, path));
+        break;
+      default:
+        out.records.emplace_back(make_kepler(rec, path));
+        break;
+    }
+  }
+  if (out.records.empty())
+    throw InputError(path, in.line_number(), "no navigation records after the header");
+  return out;
+}
+
 }  // namespace
 
 RinexNavFile read_rinex_nav(const std::string& path) {
@@ -375,6 +512,7 @@ RinexNavFile read_rinex_nav(const std::string& path) {
   out.version = h.version;
   out.system = h.system;
   out.leap_seconds = h.leap_seconds;
+  if (h.version >= 4.0) return read_rinex4_nav(in, h, std::move(out));
 
   const std::size_t continuation_indent = h.version < 3.0 ? 3 : 4;
   std::string line;

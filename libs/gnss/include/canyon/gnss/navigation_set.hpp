@@ -17,6 +17,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "canyon/gnss/almanac.hpp"
@@ -57,6 +58,10 @@ class NavigationSet {
 
   std::vector<SatelliteId> satellites() const;
   const std::vector<ScreenedRecord>& screened() const { return screened_; }
+  // What the readers read and did not use (e.g. a RINEX 4 file's CNAV and STO records), one
+  // line per file, for the commands to report.
+  void add_note(std::string note) { notes_.push_back(std::move(note)); }
+  const std::vector<std::string>& notes() const { return notes_; }
   std::size_t ephemeris_count() const;
   std::size_t almanac_count() const;
 
@@ -75,6 +80,7 @@ class NavigationSet {
   std::map<SatelliteId, std::vector<Entry>> almanacs_;
   std::map<SatelliteId, double> max_validity_ephemeris_, max_validity_almanac_;
   std::vector<ScreenedRecord> screened_;
+  std::vector<std::string> notes_;
   std::map<SatelliteId, int> screened_count_;
   bool finalized_ = false;
 };
