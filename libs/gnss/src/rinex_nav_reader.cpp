@@ -382,6 +382,18 @@ SbasEphemeris make_sbas(const RawRecord& r, const std::string& path) {
   return e;
 }
 
+// The ephemeris of a parsed record, by its system's layout.
+Ephemeris make_record(const RawRecord& rec, const std::string& path) {
+  switch (rec.sat.system) {
+    case System::GLONASS:
+      return make_glonass(rec, path);
+    case System::SBAS:
+      return make_sbas(rec, path);
+    default:
+      return make_kepler(rec, path);
+  }
+}
+
 // RINEX 4 (4.00-4.02, section 5.4 and tables A5-A37): every record starts with a line
 // "> TYP SVN MSG" ('>' in column 1, record type in 3-5: EPH, STO, EOP or ION; the satellite in
 // 7-9; the message type in 11-14), and its data lines follow up to the next '>'. EPH records of
@@ -485,17 +497,7 @@ RinexNavFile read_rinex4_nav(LineReader& in, const Header& h, RinexNavFile out) 
                          "record for " + sv + ": continuation line does not start with 4 blanks");
       read_fields(cont, body[static_cast<std::size_t>(k)], 4, 4, rec.v.data() + 3 + 4 * (k - 1));
     }
-    switch (rec.sat.system) {
-      case System::GLONASS:
-        out.records.emplace_back(make_glonass(rec, path));
-        break;
-      case System::SBAS:
-        out.records.emplace_back(make_sbas(rec, path));
-        break;
-      default:
-        out.records.emplace_back(make_kepler(rec, path));
-        break;
-    }
+    out.records.push_back(make_record(rec, path));
   }
   if (out.records.empty())
     throw InputError(path, in.line_number(), "no navigation records after the header");
@@ -535,17 +537,7 @@ RinexNavFile read_rinex_nav(const std::string& path) {
       }
       read_fields(in, line, continuation_indent, 4, rec.v.data() + 3 + 4 * (k - 1));
     }
-    switch (rec.sat.system) {
-      case System::GLONASS:
-        out.records.emplace_back(make_glonass(rec, path));
-        break;
-      case System::SBAS:
-        out.records.emplace_back(make_sbas(rec, path));
-        break;
-      default:
-        out.records.emplace_back(make_kepler(rec, path));
-        break;
-    }
+    out.records.push_back(make_record(rec, path));
   }
   if (out.records.empty()) {
     throw InputError(path, in.line_number(), "no navigation records after the header");
