@@ -13,10 +13,11 @@ target_link_libraries(canyon_job PUBLIC canyon::geo canyon::core canyon::receive
 canyon_warnings(canyon_job)
 
 # How a store looks in GIS: QGIS styles and project (store decorations), colour classes.
-add_library(canyon_gis STATIC gis/qgis_style.cpp gis/style_classes.cpp gis/qgis_project.cpp)
+add_library(canyon_gis STATIC gis/qgis_style.cpp gis/style_classes.cpp gis/qgis_project.cpp
+                              gis/store_export.cpp)
 target_include_directories(canyon_gis PUBLIC gis)
 target_link_libraries(canyon_gis PUBLIC canyon::store canyon::core canyon::geo
-                                 PRIVATE nlohmann_json::nlohmann_json)
+                                 PRIVATE nlohmann_json::nlohmann_json GDAL::GDAL)
 canyon_warnings(canyon_gis)
 
 # The map stage: job -> work units -> rasters + index.

@@ -158,6 +158,15 @@ add_test(NAME gis.qgis_project
                  "${CMAKE_CURRENT_BINARY_DIR}/qgis-renders")
 set_tests_properties(gis.qgis_project PROPERTIES FIXTURES_REQUIRED demo TIMEOUT 600)
 
+# canyon store export: COGs checked with GDAL against the store's mosaics, the STAC catalogue
+# against the STAC 1.0.0 and extension schemas vendored in schemas/vendor/ (system python:
+# Debian's python3-gdal, -numpy, -jsonschema; ~20 s).
+add_test(NAME gis.stac_export
+         COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/gis/stac_export_test.py"
+                 "$<TARGET_FILE:canyon>" "${CANYON_DEMO_FIXTURE}/store"
+                 "${CMAKE_CURRENT_BINARY_DIR}/stac-export" "${PROJECT_SOURCE_DIR}/schemas")
+set_tests_properties(gis.stac_export PROPERTIES FIXTURES_REQUIRED demo TIMEOUT 600)
+
 # Faults during map runs: kill -9 trials, a full disk (tmpfs), readers during rewrites (~3 min).
 add_test(NAME reliability.map_faults
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/reliability/map_faults_test.sh"

@@ -1,4 +1,5 @@
-// canyon store info|verify|prune|merge STORE: look after a tile store (libs/store TileStore).
+// canyon store info|verify|prune|merge|upgrade|export STORE: look after a tile store (libs/store
+// TileStore).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "qgis_project.hpp"
+#include "store_export.hpp"
 
 namespace canyon::cli {
 namespace {
@@ -115,6 +117,17 @@ int run_merge(const std::string& dir) {
   return kExitOk;
 }
 
+int run_export(const std::string& dir, const std::string& out, const std::string& slot) {
+  const gis::ExportResult r =
+      gis::export_store(dir, out, slot.empty() ? std::nullopt : std::optional<std::string>(slot),
+                        [](const std::string& what) {
+                          std::fprintf(stderr, "canyon store export: %s\n", what.c_str());
+                        });
+  std::printf("exported %d item(s): %d COG(s) written, %d up to date; catalogue %s/catalog.json\n",
+              r.items, r.cogs_written, r.cogs_kept, out.c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 void register_store(CLI::App& app, int& result) {
@@ -123,7 +136,7 @@ void register_store(CLI::App& app, int& result) {
   st->footer(
       "Exit status: 0 done, 1 bad input (not a store, a bad age, problems found), 2 bad usage.");
   struct Flags {
-    std::string dir, older;
+    std::string dir, older, out, slot;
     bool dry = false;
   };
   auto f = std::make_shared<Flags>();
@@ -153,6 +166,13 @@ void register_store(CLI::App& app, int& result) {
           [](const Flags& x) { return run_merge(x.dir); });
   command("upgrade", "Bring a store made by an older canyon up to this one's index",
           [](const Flags& x) { return run_upgrade(x.dir); });
+  CLI::App* exp =
+      command("export",
+              "One Cloud-Optimised GeoTIFF per published (slot, height, variable) and a STAC 1.0.0 "
+              "catalogue over them",
+              [](const Flags& x) { return run_export(x.dir, x.out, x.slot); });
+  exp->add_option("--out", f->out, "Output directory (catalog.json, <slot>/...)")->required();
+  exp->add_option("--slot", f->slot, "Only this published slot (id)");
 }
 
 }  // namespace canyon::cli

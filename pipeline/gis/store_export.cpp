@@ -1,0 +1,220 @@
+#include "store_export.hpp"
+
+#include <gdal_priv.h>
+#include <gdal_utils.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <vector>
+
+#include "canyon/geo/crs.hpp"
+#include "canyon/store/durable_file.hpp"
+#include "canyon/store/tile_store.hpp"
+
+namespace canyon::gis {
+namespace {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kStacVersion = "1.0.0";
+constexpr const char* kProjectionExt =
+    "https://stac-extensions.github.io/projection/v1.1.0/schema.json";
+constexpr const char* kRasterExt = "https://stac-extensions.github.io/raster/v1.1.0/schema.json";
+constexpr const char* kCogType = "image/tiff; application=geotiff; profile=cloud-optimized";
+// Metadata item naming the store mosaic a COG was made from (a versioned, immutable VRT).
+constexpr const char* kSourceKey = "CANYON_SOURCE_MOSAIC";
+
+struct GdalDeleter {
+  void operator()(GDALDatasetH d) const { GDALClose(d); }
+};
+using Dataset = std::unique_ptr<void, GdalDeleter>;
+
+// STAC raster extension's data_type from GDAL's.
+std::string stac_data_type(GDALDataType t) {
+  switch (t) {
+    case GDT_Byte:
+      return "uint8";
+    case GDT_UInt16:
+      return "uint16";
+    case GDT_Int16:
+      return "int16";
+    case GDT_UInt32:
+      return "uint32";
+    case GDT_Int32:
+      return "int32";
+    case GDT_Float32:
+      return "float32";
+    case GDT_Float64:
+      return "float64";
+    default:
+      return "other";
+  }
+}
+
+// True when `cog` exists and was made from `source`.
+bool up_to_date(const std::string& cog, const std::string& source) {
+  if (!fs::exists(cog)) return false;
+  Dataset d(GDALOpen(cog.c_str(), GA_ReadOnly));
+  if (!d) return false;
+  const char* v = GDALGetMetadataItem(d.get(), kSourceKey, nullptr);
+  return v && source == v;
+}
+
+void write_cog(const std::string& source_vrt, const std::string& source_key,
+               const std::string& cog) {
+  Dataset src(GDALOpen(source_vrt.c_str(), GA_ReadOnly));
+  if (!src) throw std::runtime_error(source_vrt + ": cannot open (" + CPLGetLastErrorMsg() + ")");
+  const std::string mo = std::string(kSourceKey) + "=" + source_key;
+  // Nearest-neighbour overviews: every overview value is a value of the map (an averaged error
+  // or CP would be one no cell has).
+  const char* argv[] = {
+      "-of", "COG",           "-co",  "COMPRESS=DEFLATE",   "-co", "PREDICTOR=YES",
+      "-co", "BLOCKSIZE=256", "-co",  "RESAMPLING=NEAREST", "-co", "OVERVIEWS=AUTO",
+      "-mo", mo.c_str(),      nullptr};
+  std::unique_ptr<GDALTranslateOptions, decltype(&GDALTranslateOptionsFree)> options(
+      GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr), GDALTranslateOptionsFree);
+  const std::string part = store::part_path(cog);
+  int usage_error = 0;
+  Dataset out(GDALTranslate(part.c_str(), src.get(), options.get(), &usage_error));
+  if (!out || usage_error) {
+    std::error_code ec;
+    fs::remove(part, ec);
+    throw std::runtime_error(cog + ": GDAL could not write the COG (" + CPLGetLastErrorMsg() + ")");
+  }
+  out.reset();  // closed: the file is complete
+  store::commit_part(cog);
+}
+
+Json asset_of(const std::string& cog_abs, const std::string& href, const std::string& title,
+              const store::VariableDef* var, double resolution_m) {
+  Dataset d(GDALOpen(cog_abs.c_str(), GA_ReadOnly));
+  if (!d) throw std::runtime_error(cog_abs + ": cannot open the COG just written");
+  GDALRasterBandH b = GDALGetRasterBand(d.get(), 1);
+  int has_nodata = 0;
+  const double nodata = GDALGetRasterNoDataValue(b, &has_nodata);
+  Json band = {{"data_type", stac_data_type(GDALGetRasterDataType(b))},
+               {"spatial_resolution", resolution_m}};
+  if (has_nodata) band["nodata"] = nodata;
+  if (var && !var->unit.empty()) band["unit"] = var->unit;
+  Json a = {{"href", href}, {"type", kCogType}, {"title", title}, {"roles", {"data"}}};
+  if (var && !var->description.empty()) a["description"] = var->description;
+  a["raster:bands"] = Json::array({band});
+  return a;
+}
+
+}  // namespace
+
+ExportResult export_store(const std::string& store_dir, const std::string& out_dir,
+                          const std::optional<std::string>& only_slot,
+                          const std::function<void(const std::string&)>& progress) {
+  GDALAllRegister();
+  const store::TileStore store = store::TileStore::open(store_dir);
+  const store::StoreIndex& index = store.index();
+  const store::GridDefinition g = index.grid();
+  std::map<int, std::string> labels;
+  for (const auto& h : index.heights()) labels[h.idx] = h.label;
+  std::map<std::string, store::VariableDef> vars;
+  for (const auto& v : index.variables()) vars[v.name] = v;
+
+  // Footprint in WGS 84: the grid's corners (a UTM grid of a city is a near-rectangle there).
+  const geo::Crs grid_crs = geo::Crs::from_user_input(g.crs_wkt);
+  const geo::CoordinateTransform to_wgs(grid_crs, geo::Crs::wgs84());
+  const double x0 = g.origin_x, y0 = g.origin_y;
+  const double x1 = x0 + g.resolution_m * static_cast<double>(g.cells_x);
+  const double y1 = y0 + g.resolution_m * static_cast<double>(g.cells_y);
+  std::vector<geo::XY> ring = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  to_wgs.apply(ring);
+  double lon_min = 180, lon_max = -180, lat_min = 90, lat_max = -90;
+  Json coords = Json::array();
+  for (const auto& p : ring) {
+    lon_min = std::min(lon_min, p.x), lon_max = std::max(lon_max, p.x);
+    lat_min = std::min(lat_min, p.y), lat_max = std::max(lat_max, p.y);
+    coords.push_back({p.x, p.y});
+  }
+  coords.push_back(coords.front());
+
+  fs::create_directories(out_dir);
+  ExportResult result;
+  Json catalog_links =
+      Json::array({{{"rel", "root"}, {"href", "./catalog.json"}, {"type", "application/json"}}});
+  bool found = !only_slot;
+  for (const auto& st : index.slot_states()) {
+    if (!st.published_version) continue;
+    const fs::path slot_dir = fs::path(out_dir) / st.slot.id;
+    const std::string item_name = st.slot.id + ".json";
+    const Json item_link = {{"rel", "item"},
+                            {"href", "./" + st.slot.id + "/" + item_name},
+                            {"type", "application/geo+json"},
+                            {"title", st.slot.id}};
+    if (only_slot && st.slot.id != *only_slot) {
+      // Not exported this time: still catalogued if an earlier export wrote it.
+      if (fs::exists(slot_dir / item_name)) catalog_links.push_back(item_link);
+      continue;
+    }
+    found = true;
+    Json assets = Json::object();
+    for (const auto& m : index.mosaics(st.slot.id)) {
+      const std::string label = labels[m.height];
+      const std::string rel = label + "/" + m.variable + ".tif";
+      const std::string cog = (slot_dir / rel).string();
+      fs::create_directories(fs::path(cog).parent_path());
+      if (up_to_date(cog, m.path)) {
+        ++result.cogs_kept;
+      } else {
+        if (progress) progress(st.slot.id + "/" + rel);
+        write_cog(store.absolute(m.path), m.path, cog);
+        ++result.cogs_written;
+      }
+      const auto v = vars.find(m.variable);
+      assets[label + "_" + m.variable] =
+          asset_of(cog, "./" + rel, m.variable + " " + label,
+                   v == vars.end() ? nullptr : &v->second, g.resolution_m);
+    }
+    Json props = {{"datetime", nullptr},
+                  {"start_datetime", st.slot.start_utc},
+                  {"end_datetime", st.slot.end_utc},
+                  {"proj:shape", {g.cells_y, g.cells_x}},
+                  {"proj:transform", {g.resolution_m, 0.0, x0, 0.0, -g.resolution_m, y1}},
+                  {"proj:bbox", {x0, y0, x1, y1}}};
+    if (g.srs_id > 0) {
+      props["proj:epsg"] = g.srs_id;
+    } else {
+      props["proj:epsg"] = nullptr;
+      props["proj:wkt2"] = g.crs_wkt;
+    }
+    props["canyon:published_version"] = *st.published_version;
+    Json item = {{"type", "Feature"},
+                 {"stac_version", kStacVersion},
+                 {"stac_extensions", {kProjectionExt, kRasterExt}},
+                 {"id", st.slot.id},
+                 {"geometry", {{"type", "Polygon"}, {"coordinates", {coords}}}},
+                 {"bbox", {lon_min, lat_min, lon_max, lat_max}},
+                 {"properties", props},
+                 {"links",
+                  {{{"rel", "root"}, {"href", "../catalog.json"}, {"type", "application/json"}},
+                   {{"rel", "parent"}, {"href", "../catalog.json"}, {"type", "application/json"}}}},
+                 {"assets", assets}};
+    store::write_file_durably((slot_dir / item_name).string(), item.dump(2) + "\n");
+    catalog_links.push_back(item_link);
+    ++result.items;
+  }
+  if (!found)
+    throw std::invalid_argument("slot " + *only_slot + " is not published in " + store_dir);
+  const Json catalog = {
+      {"type", "Catalog"},
+      {"stac_version", kStacVersion},
+      {"id", "canyon-" + fs::weakly_canonical(store_dir).filename().string()},
+      {"description",
+       "GNSS positioning error and contact-point maps (canyon), one item per published time "
+       "slot, one Cloud-Optimised GeoTIFF per height layer and variable"},
+      {"links", catalog_links}};
+  store::write_file_durably((fs::path(out_dir) / "catalog.json").string(), catalog.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace canyon::gis
