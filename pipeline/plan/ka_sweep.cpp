@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -35,6 +34,7 @@ std::vector<KaSweepRow> run_ka_sweep(const PlanBatchOptions& options,
     o.planner.force_ka = true;
     o.planner.plan_3d = false;
     o.planner.smooth = false;
+    o.mission = {};  // the sweep's routes are figures only: no mission files in its scratch
     o.out = (scratch / ("ka-" + csv::number(kas[k], 2))).string();
     reporter.info("ka sweep: ka = " + csv::number(kas[k], 2));
     run_plan_batch(o, reporter, [&](const RequestResult& r) {
@@ -79,14 +79,8 @@ std::vector<KaSweepRow> run_ka_sweep(const PlanBatchOptions& options,
     }
     rows.push_back(row);
   }
-  const std::string path = (fs::path(options.out) / "ka_sweep.csv").string();
-  {
-    std::ofstream out(store::part_path(path), std::ios::binary);
-    out << ka_sweep_csv(rows, options.planner.mu);
-    out.close();
-    if (!out) throw std::runtime_error(store::part_path(path) + ": write failed");
-  }
-  store::commit_part(path);
+  store::write_file_durably((fs::path(options.out) / "ka_sweep.csv").string(),
+                            ka_sweep_csv(rows, options.planner.mu));
   return rows;
 }
 

@@ -86,12 +86,15 @@ void write_mission_files(const std::string& dir, const MissionOptions& o, const 
   // Orthometric = value in the ground's reference less N where that reference is the ellipsoid.
   const double to_msl = amsl_known && L.ground_vertical == "ellipsoidal" ? -*undulation_m : 0.0;
   const double home_ground = ground_or_zero(L, start);
-  const auto surface = [&](const MissionPoint& p) {
+  // Per waypoint: the ground under it and the surface flown there (ground + flight height, or
+  // the layer's fixed altitude), in the ground band's reference.
+  std::vector<double> grounds, surfaces;
+  for (const MissionPoint& p : path.points) {
     const SlotLayer& layer = L.layers[static_cast<std::size_t>(p.layer)];
-    if (layer.elevation_m) return *layer.elevation_m;
     const plan::Cell c{static_cast<int>(std::floor(p.at.x)), static_cast<int>(std::floor(p.at.y))};
-    return ground_or_zero(L, c) + layer.height_m;
-  };
+    grounds.push_back(ground_or_zero(L, c));
+    surfaces.push_back(layer.elevation_m ? *layer.elevation_m : grounds.back() + layer.height_m);
+  }
   const auto lonlat = [&](double x, double y) { return to_wgs.apply({x, y}); };
   const auto alt = [&](double in_ground_reference) {
     return o.amsl ? in_ground_reference + to_msl : in_ground_reference - home_ground;
@@ -101,8 +104,6 @@ void write_mission_files(const std::string& dir, const MissionOptions& o, const 
   std::vector<Item> items;
   const geo::XY home = lonlat(ends.start_x, ends.start_y);
   const geo::XY land = lonlat(ends.dest_x, ends.dest_y);
-  std::vector<double> surfaces;
-  for (const MissionPoint& p : path.points) surfaces.push_back(surface(p));
   items.push_back({kCmdTakeoff, home.y, home.x, alt(surfaces.empty() ? home_ground : surfaces[0])});
   for (std::size_t k = 0; k < path.points.size(); ++k) {
     const geo::XY ll =
@@ -170,11 +171,8 @@ void write_mission_files(const std::string& dir, const MissionOptions& o, const 
     coords << fixed(home.x, 8) << ',' << fixed(home.y, 8) << ','
            << fixed(kml_alt(home_ground, home_ground), 3);
     for (std::size_t k = 1; k + 1 < items.size(); ++k) {
-      const MissionPoint& p = path.points[k - 1];
-      const plan::Cell c{static_cast<int>(std::floor(p.at.x)),
-                         static_cast<int>(std::floor(p.at.y))};
       coords << ' ' << fixed(items[k].lon, 8) << ',' << fixed(items[k].lat, 8) << ','
-             << fixed(kml_alt(surfaces[k - 1], ground_or_zero(L, c)), 3);
+             << fixed(kml_alt(surfaces[k - 1], grounds[k - 1]), 3);
     }
     const double dest_ground = ground_or_zero(L, dest);
     coords << ' ' << fixed(land.x, 8) << ',' << fixed(land.y, 8) << ','

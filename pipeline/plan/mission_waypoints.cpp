@@ -7,8 +7,10 @@
 namespace canyon::planner {
 namespace {
 
-// CP and ground along one straight leg on a layer.
+// CP and ground along one straight leg on a layer, and whether the leg is free (every cell it
+// touches inside the grid and no obstacle: plan::segment_free's rule, in the same traversal).
 struct LegStats {
+  bool free = true;
   double length = 0, cp_integral = 0, max_cp = 0;
   double ground_min = std::numeric_limits<double>::infinity();
   double ground_max = -std::numeric_limits<double>::infinity();
@@ -18,6 +20,7 @@ LegStats leg_stats(const SlotLayers& L, int layer, plan::Point2 a, plan::Point2 
   const plan::Grid& g = L.layers[static_cast<std::size_t>(layer)].grid;
   LegStats s;
   for (const plan::CellSpan& span : plan::cells_touched(a, b)) {
+    s.free = s.free && g.free(span.cell);
     if (!g.inside(span.cell)) continue;
     const std::size_t i = g.index(span.cell);
     const double cp = g.cost.empty() ? 0.0 : static_cast<double>(g.cost[i]);
@@ -68,7 +71,6 @@ std::vector<MissionPoint> collinear_dropped(const std::vector<MissionPoint>& pts
 void thin_run(const SlotLayers& L, const std::vector<MissionPoint>& pts, std::size_t s,
               std::size_t e, std::vector<MissionPoint>& out) {
   const int layer = pts[s].layer;
-  const plan::Grid& g = L.layers[static_cast<std::size_t>(layer)].grid;
   const bool follows_ground =
       !L.layers[static_cast<std::size_t>(layer)].elevation_m && !L.ground_m.empty();
   std::size_t i = s;
@@ -81,8 +83,8 @@ void thin_run(const SlotLayers& L, const std::vector<MissionPoint>& pts, std::si
       run.length += step.length;
       run.cp_integral += step.cp_integral;
       run.max_cp = std::max(run.max_cp, step.max_cp);
-      if (!plan::segment_free(g, pts[i].at, pts[k].at)) break;
       const LegStats leg = leg_stats(L, layer, pts[i].at, pts[k].at);
+      if (!leg.free) break;
       const double leg_mean = leg.length > 0 ? leg.cp_integral / leg.length : 0;
       const double run_mean = run.length > 0 ? run.cp_integral / run.length : 0;
       if (leg_mean > run_mean + kMissionCpTolerance || leg.max_cp > run.max_cp) break;

@@ -5,9 +5,11 @@
 #include <map>
 #include <random>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "canyon/core/csv.hpp"
+#include "canyon/core/percentile.hpp"
 
 namespace canyon::planner {
 namespace {
@@ -19,19 +21,14 @@ double mean(const std::vector<double>& x) {
   return s / static_cast<double>(x.size());
 }
 
-// The 2.5 % and 97.5 % points of `v` (type 7, as core/percentile.hpp).
+// The 2.5 % and 97.5 % points of `v` (type 7, core/percentile.hpp).
 Estimate interval(double value, std::vector<double> v) {
   Estimate e{value, NAN, NAN};
   if (v.empty()) return e;
   std::sort(v.begin(), v.end());
-  const auto at = [&](double q) {
-    const double h = q * static_cast<double>(v.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(h));
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-  };
-  e.low = at(0.025);
-  e.high = at(0.975);
+  const std::span<const double> sorted(v);
+  e.low = percentile_of_sorted(sorted, 0.025);
+  e.high = percentile_of_sorted(sorted, 0.975);
   return e;
 }
 

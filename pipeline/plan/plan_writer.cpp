@@ -65,39 +65,16 @@ struct PlanWriter::Impl {
   std::unique_ptr<OutputFile> routes_file, metrics_file, smoothing_file, compare3d_file,
       departures_file;
   bool any_feature = false, any_departure = false;
-  // Every request's figures, for comparison.csv and paired.csv (a few dozen bytes per route).
   std::vector<PlannerKind> planners;
+  // Every request's figures, for comparison.csv and paired.csv (a few dozen bytes per route).
+  std::vector<RequestFigures> figures;
   MissionOptions mission;
   std::string missions_dir;
   bool mission_warned = false;
-
-  // The route's mission files (PlanWriter's `mission` formats); a store that cannot give them
-  // (AMSL asked of a store without its ground's reference) is said once, routes go on.
-  void mission_files(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
-                     const geo::CoordinateTransform& to_wgs, const Endpoints& e) {
-    const geo::XY start = to_wgs.apply({e.start_x, e.start_y});
-    try {
-      write_mission_files(missions_dir, mission, res.request.id, to_string(r.planner), L,
-                          mission_path(L, r), to_wgs, e, res.start, res.dest,
-                          undulation(L, start.x, start.y));
-    } catch (const std::invalid_argument& err) {
-      if (!mission_warned) std::cerr << "canyon plan: no mission files: " << err.what() << "\n";
-      mission_warned = true;
-    }
-  }
-  std::vector<RequestFigures> figures;
   // Geoid grids by name (opened once; nullptr when PROJ cannot use it, said once on stderr).
   std::map<std::string, std::unique_ptr<geo::Geoid>> geoids;
   std::ostream& routes() { return routes_file->stream(); }
 
-  // What must be added to a height in the ground band's vertical reference to make it an
-  // ellipsoidal height at (lon, lat): N for an orthometric ground, 0 for an ellipsoidal one;
-  // nothing when the store does not record the reference (or the geoid is unavailable).
-  std::optional<double> to_ellipsoid(const SlotLayers& L, double lon, double lat) {
-    if (L.ground_m.empty() || L.ground_vertical.empty()) return std::nullopt;
-    if (L.ground_vertical == "ellipsoidal") return 0.0;
-    return undulation(L, lon, lat);
-  }
   // The geoid's N at (lon, lat) from the store's geoid grid; nothing when the store does not
   // record it or PROJ cannot use it.
   std::optional<double> undulation(const SlotLayers& L, double lon, double lat) {
@@ -108,8 +85,9 @@ struct PlanWriter::Impl {
       try {
         g = std::make_unique<geo::Geoid>(L.geoid);
       } catch (const std::exception& e) {
-        std::cerr << "canyon plan: routes.geojson z stays the height above ground: " << e.what()
-                  << "\n";
+        std::cerr << "canyon plan: no geoid (routes.geojson z stays the height above ground, "
+                     "missions get no AMSL altitudes): "
+                  << e.what() << "\n";
       }
       it = geoids.emplace(L.geoid, std::move(g)).first;
     }
@@ -118,6 +96,20 @@ struct PlanWriter::Impl {
       return it->second->undulation(lon, lat);
     } catch (const std::exception&) {
       return std::nullopt;
+    }
+  }
+
+  // The route's mission files (PlanWriter's `mission` formats); a store that cannot give them
+  // (AMSL asked of a store without its ground's reference) is said once, routes go on.
+  void mission_files(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
+                     const geo::CoordinateTransform& to_wgs, const Endpoints& e,
+                     std::optional<double> undulation_m) {
+    try {
+      write_mission_files(missions_dir, mission, res.request.id, to_string(r.planner), L,
+                          mission_path(L, r), to_wgs, e, res.start, res.dest, undulation_m);
+    } catch (const std::invalid_argument& err) {
+      if (!mission_warned) std::cerr << "canyon plan: no mission files: " << err.what() << "\n";
+      mission_warned = true;
     }
   }
   std::ostream& metrics_out() { return metrics_file->stream(); }
@@ -182,22 +174,22 @@ struct PlanWriter::Impl {
   // (or a fixed altitude) plus the flight height, plus the geoid undulation where the ground is
   // orthometric. The undulation is taken once, at the start: it changes by centimetres over a
   // route in a city. Stores that do not record the ground's reference keep z = height above
-  // ground, said in z_reference.
+  // ground, said in z_reference. `undulation_m`: N at the request's start (undulation()).
   void feature(const RequestResult& res, const HeightRoute& r, const SlotLayers& L,
-               const geo::CoordinateTransform* to_wgs_ptr, const Endpoints& e) {
-    const geo::CoordinateTransform& to_wgs = *to_wgs_ptr;
-    const geo::XY start_ll = to_wgs.apply({e.start_x, e.start_y});
-    const std::optional<double> offset = to_ellipsoid(L, start_ll.x, start_ll.y);
-    const auto cell_of = [&](double x, double y) {
-      return plan::Cell{static_cast<int>(std::floor((x - L.left) / L.pixel)),
-                        static_cast<int>(std::floor((L.top - y) / L.pixel))};
-    };
+               const geo::CoordinateTransform& to_wgs, const Endpoints& e,
+               std::optional<double> undulation_m) {
+    // What turns a height in the ground band's vertical reference into an ellipsoidal one: N
+    // for an orthometric ground, 0 for an ellipsoidal one, nothing when the store does not
+    // record the reference.
+    std::optional<double> offset;
+    if (!L.ground_m.empty() && L.ground_vertical == "ellipsoidal") offset = 0.0;
+    if (!L.ground_m.empty() && L.ground_vertical == "orthometric") offset = undulation_m;
     // z of a point flown at `layer` (nullptr: on the ground) over (x, y).
     const auto z_at = [&](double x, double y, const SlotLayer* layer) {
       const double above = layer ? layer->height_m : 0.0;
       if (!offset) return above;  // as the store's heights say, nothing more known
       if (layer && layer->elevation_m) return *layer->elevation_m + *offset;
-      return ground_at(L, cell_of(x, y)).value_or(0.0) + above + *offset;
+      return ground_at(L, cell_of(L, x, y)).value_or(0.0) + above + *offset;
     };
     nlohmann::ordered_json coords = nlohmann::ordered_json::array();
     const auto lonlat = [&](double x, double y, const SlotLayer* layer) {
@@ -306,11 +298,16 @@ void PlanWriter::add_result(const RequestResult& res, const SlotLayers* layers,
   impl_->compare3d_row(res);
   impl_->metrics_rows(res);
   if (!layers || !to_wgs) return;
+  // The geoid at the start, once per request: every route of it takes off there.
+  const geo::XY start = to_wgs->apply({ends.start_x, ends.start_y});
+  const bool needs_geoid = layers->ground_vertical == "orthometric" || impl_->mission.any();
+  const std::optional<double> n =
+      needs_geoid ? impl_->undulation(*layers, start.x, start.y) : std::nullopt;
   for (const auto& r : res.routes) {
     if (!r.chosen) continue;
     if (r.smoothed) impl_->smoothing_row(res, r);
-    impl_->feature(res, r, *layers, to_wgs, ends);
-    if (impl_->mission.any()) impl_->mission_files(res, r, *layers, *to_wgs, ends);
+    impl_->feature(res, r, *layers, *to_wgs, ends, n);
+    if (impl_->mission.any()) impl_->mission_files(res, r, *layers, *to_wgs, ends, n);
   }
 }
 

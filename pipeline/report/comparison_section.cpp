@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "canyon/core/markup.hpp"
+#include "canyon/core/numbers.hpp"
 #include "svg_plot.hpp"
 
 namespace canyon::report {
@@ -25,11 +26,11 @@ std::string relative(const std::map<std::string, std::string>& row) {
   const std::string v = get(row, "relative_pct");
   if (v.empty()) return "&ndash;";
   const auto sign = [](const std::string& s) { return s.empty() || s[0] == '-' ? s : "+" + s; };
-  return sign(v) + " % [" +
-         (get(row, "relative_low_pct").empty() ? "&ndash;" : sign(get(row, "relative_low_pct"))) +
-         ", " +
-         (get(row, "relative_high_pct").empty() ? "&ndash;" : sign(get(row, "relative_high_pct"))) +
-         "]";
+  const auto bound = [&](const char* key) {
+    const std::string b = get(row, key);
+    return b.empty() ? std::string("&ndash;") : sign(b);
+  };
+  return sign(v) + " % [" + bound("relative_low_pct") + ", " + bound("relative_high_pct") + "]";
 }
 
 void comparison_table(std::ostringstream& body, const CsvRows& comparison, const CsvRows& paired,
@@ -97,10 +98,11 @@ int write_comparison_section(std::ostringstream& body, const CsvRows& comparison
                             "mean_cp", "mean_height_m"})
       body << "<td data-col=\"" << col << "\">" << h(get(r, col)) << "</td>";
     body << "</tr>\n";
-    try {
-      s.x.push_back(std::stod(get(r, "mean_distance_m")));
-      s.y.push_back(std::stod(get(r, "mean_error_m")));
-    } catch (const std::exception&) {  // an empty cell: no point
+    const auto d = parse_double(get(r, "mean_distance_m"));
+    const auto e = parse_double(get(r, "mean_error_m"));
+    if (d && e) {  // an empty cell: no point
+      s.x.push_back(*d);
+      s.y.push_back(*e);
     }
   }
   body << "</table>\n";

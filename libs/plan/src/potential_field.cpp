@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <queue>
 #include <string>
 #include <utility>
@@ -40,29 +41,46 @@ std::vector<float> obstacle_distance(const Grid& g) {
 
 namespace {
 
+// The flood's per-cell parents, kept across the floods of one descent: allocated once for the
+// grid, and only the cells a flood touched are reset after it (a basin is small, the grid is
+// not).
+struct FloodScratch {
+  std::vector<int> parent;  // -2 unseen; -1 the root
+  std::vector<std::size_t> touched;
+  explicit FloodScratch(std::size_t cells) : parent(cells, -2) {}
+  void reset() {
+    for (std::size_t i : touched) parent[i] = -2;
+    touched.clear();
+  }
+};
+
 // Best-first flood of a local minimum's basin: cells in order of potential from `from`, until
 // one lower than `level` or the goal is taken off the queue; the moves from `from` to it (not
 // including `from`), or none if the reachable cells hold neither.
 template <typename Potential>
 std::vector<Cell> flood_basin(const Grid& g, Cell from, Cell goal, double level,
-                              const Potential& potential, long& flooded) {
-  std::vector<int> parent(g.size(), -2);  // -2 unseen; -1 the root
+                              const Potential& potential, FloodScratch& scratch, long& flooded) {
+  std::vector<int>& parent = scratch.parent;
+  const auto visit = [&](std::size_t j, int from_cell) {
+    parent[j] = from_cell;
+    scratch.touched.push_back(j);
+  };
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   const int root = static_cast<int>(g.index(from));
-  parent[static_cast<std::size_t>(root)] = -1;
+  visit(static_cast<std::size_t>(root), -1);
   open.push({potential(from), root});
+  std::vector<Cell> moves;
   while (!open.empty()) {
     const auto [u, k] = open.top();
     open.pop();
     const Cell c{k % g.width, k / g.width};
     ++flooded;
     if (k != root && (u < level || c == goal)) {
-      std::vector<Cell> moves;
       for (int i = k; i != root; i = parent[static_cast<std::size_t>(i)])
         moves.push_back({i % g.width, i / g.width});
       std::reverse(moves.begin(), moves.end());
-      return moves;
+      break;
     }
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
@@ -70,12 +88,13 @@ std::vector<Cell> flood_basin(const Grid& g, Cell from, Cell goal, double level,
         const Cell n{c.x + dx, c.y + dy};
         const auto j = g.index(n);
         if (parent[j] != -2) continue;
-        parent[j] = k;
+        visit(j, k);
         open.push({potential(n), static_cast<int>(j)});
       }
     }
   }
-  return {};
+  scratch.reset();
+  return moves;
 }
 
 }  // namespace
@@ -100,6 +119,7 @@ PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, C
     return (a.x != b.x && a.y != b.y) ? std::sqrt(2.0) : 1.0;
   };
   const long limit = o.max_steps > 0 ? o.max_steps : 4L * (g.width + g.height);
+  std::optional<FloodScratch> scratch;  // made at the first local minimum
   Cell c = start;
   out.path.push_back(c);
   for (long step = 0; step < limit; ++step) {
@@ -129,7 +149,8 @@ PotentialResult potential_field(const Grid& g, const std::vector<float>& dist, C
         out.reason = "local minimum" + at;
         return out;
       }
-      const std::vector<Cell> way = flood_basin(g, c, goal, here, potential, out.flooded);
+      if (!scratch) scratch.emplace(g.size());
+      const std::vector<Cell> way = flood_basin(g, c, goal, here, potential, *scratch, out.flooded);
       if (way.empty()) {
         out.reason = "local minimum" + at + ": no lower cell and no goal reachable from it";
         return out;

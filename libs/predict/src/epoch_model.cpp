@@ -33,8 +33,7 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
     const char system = static_cast<char>(sats.systems[i]);
     const int prn = i < sats.prns.size() ? sats.prns[i] : 0;
     signal_[i] = rx.signal_for(system, prn);
-    inv_sqrt_lambda_.push_back(
-        1.0 / std::sqrt(299792458.0 / (receiver::signal_spec(signal_[i]).carrier_mhz * 1e6)));
+    inv_sqrt_lambda_.push_back(1.0 / std::sqrt(receiver::carrier_wavelength_m(signal_[i])));
     los_h_[i] = sats.los_enu[i].head<2>();
     above_mask_[i] = el >= mask;
     system_used_[i] = s.uses_system(system);

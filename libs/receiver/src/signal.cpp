@@ -39,6 +39,10 @@ double chip_length_m(Signal s) {
   return kSpeedOfLight / (signal_spec(s).chip_rate_mhz * 1e6);
 }
 
+double carrier_wavelength_m(Signal s) {
+  return kSpeedOfLight / (signal_spec(s).carrier_mhz * 1e6);
+}
+
 bool has_l5_signal(char system, int prn) {
   switch (system) {
     case 'E':

@@ -45,6 +45,8 @@ const char* to_string(Signal s);
 Signal signal_from_string(const std::string& name);
 // c / chip rate, metres.
 double chip_length_m(Signal s);
+// Carrier wavelength [m].
+double carrier_wavelength_m(Signal s);
 
 // The signal a receiver tracks for a satellite of `system` (RINEX letter G, R, E, C, J) and
 // `prn`: the first-frequency signal, or its L5-band signal when `l5` and the satellite
