@@ -36,6 +36,7 @@ canyon_test(gnss_tests
     gnss/multi_gnss_test.cpp
     gnss/almanac_test.cpp
     gnss/rinex_reader_test.cpp
+    gnss/civil_message_test.cpp
     gnss/bad_input_test.cpp
     gnss/signal_geometry_test.cpp
   DEPS canyon::gnss)

@@ -1,5 +1,8 @@
 // Keplerian broadcast orbits: IS-GPS-200 Table 20-IV (GPS, QZSS, IRNSS), Galileo OS SIS ICD
-// section 5.1.1, BDS-SIS-ICD section 5.2.4 (including the GEO transformation).
+// section 5.1.1, BDS-SIS-ICD section 5.2.4 (including the GEO transformation); the civil
+// messages' drifting semi-major axis and mean motion from IS-GPS-200 Table 30-II (CNAV,
+// CNAV-2) and BDS-SIS-ICD-B1C section 7.8 (B-CNAV), which reduce to the legacy equations when
+// a_dot and delta_n_dot are 0.
 #include <cmath>
 
 #include "canyon/geo/ellipsoid.hpp"
@@ -15,9 +18,12 @@ struct KeplerPosition {
 
 KeplerPosition kepler_position(const KeplerEphemeris& eph, geo::GpsTime t) {
   const OrbitConstants k = orbit_constants(eph.sat.system);
-  const double a = eph.sqrt_a * eph.sqrt_a;
+  const double a0 = eph.sqrt_a * eph.sqrt_a;
   const double tk = t - eph.toe;
-  const double n = std::sqrt(k.mu / (a * a * a)) + eph.delta_n;
+  // Legacy messages: a_dot = delta_n_dot = 0, so a == a0 and n is the legacy mean motion bit
+  // for bit (x + 0.0 == x).
+  const double a = a0 + eph.a_dot * tk;
+  const double n = std::sqrt(k.mu / (a0 * a0 * a0)) + (eph.delta_n + 0.5 * eph.delta_n_dot * tk);
   const double m = eph.m0 + n * tk;
 
   // Newton iteration on Kepler's equation; converges quadratically for e < 0.1.

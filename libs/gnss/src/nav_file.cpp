@@ -53,14 +53,17 @@ void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime ref
   switch (detect_nav_format(path)) {
     case NavFormat::RinexNav: {
       RinexNavFile f = read_rinex_nav(path);
-      if (!f.skipped.empty()) {
-        std::string note = path + ": RINEX " + std::to_string(f.version).substr(0, 4) +
-                           " records read and not used:";
-        for (const auto& [what, count] : f.skipped)
-          note += " " + std::to_string(count) + " " + what + ",";
-        note.back() = ' ';
-        nav.add_note(note + "(orbits from the legacy messages)");
-      }
+      auto add_counts = [&](const std::map<std::string, int>& counts, const char* what) {
+        if (counts.empty()) return;
+        std::string note =
+            path + ": RINEX " + std::to_string(f.version).substr(0, 4) + " " + what + ":";
+        for (const auto& [kind, count] : counts)
+          note += " " + std::to_string(count) + " " + kind + ",";
+        note.pop_back();
+        nav.add_note(note);
+      };
+      add_counts(f.used, "records used");
+      add_counts(f.skipped, "records read and not used");
       nav.add(std::move(f.records), path);
       return;
     }

@@ -21,7 +21,7 @@ namespace canyon::gnss {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kMaxFields = 3 + 4 * 8;
+constexpr int kMaxFields = 3 + 4 * 9;  // GPS CNAV-2 and B-CNAV1/2: nine orbit lines
 
 // Where a field is, for its error: a line of a RINEX 4 record read ahead of the parser (the
 // LineReader is past it by then). The same interface as LineReader's.
@@ -237,8 +237,9 @@ geo::GpsTime epoch_to_gpst(const RawRecord& r, const std::string& path) {
   }
 }
 
-KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
-  const Fields f(r, path);
+// The fields every Keplerian layout shares (legacy and civil): the clock on the epoch line,
+// then Crs ... sqrt(A) (4-10) and Cic ... IDOT (12-19); sqrt(A) and e checked.
+KeplerEphemeris kepler_common(const RawRecord& r, const std::string& path, const Fields& f) {
   KeplerEphemeris e;
   e.sat = r.sat;
   e.line = r.first_line;
@@ -246,7 +247,6 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.af0 = f.required(0, "clock bias");
   e.af1 = f.required(1, "clock drift");
   e.af2 = f.optional(2);
-  e.iode = f.optional_integer(3, "IODE");
   e.crs = f.required(4, "Crs");
   e.delta_n = f.required(5, "Delta n");
   e.m0 = f.required(6, "M0");
@@ -254,7 +254,6 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.e = f.required(8, "e");
   e.cus = f.required(9, "Cus");
   e.sqrt_a = f.required(10, "sqrt(A)");
-  e.toe_sow = f.required(11, "Toe");
   e.cic = f.required(12, "Cic");
   e.omega0 = f.required(13, "OMEGA0");
   e.cis = f.required(14, "Cis");
@@ -263,13 +262,6 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   e.omega = f.required(17, "omega");
   e.omega_dot = f.required(18, "OMEGA DOT");
   e.idot = f.required(19, "IDOT");
-  const double week = f.required(21, "week");
-  e.health = f.optional_integer(24, "health");
-  if (r.sat.system == System::Galileo) e.data_source = f.optional_integer(20, "data source");
-  e.healthy = usable_signal_health(r.sat.system, e.health, e.data_source);
-  e.tgd = f.optional(25);
-  const double fit = f.optional(28);
-
   if (!(e.sqrt_a > 1000.0 && e.sqrt_a < 10000.0)) {
     throw InputError(path, r.first_line + 2,
                      "record for " + r.sat.to_string() + ": sqrt(A) " + std::to_string(e.sqrt_a) +
@@ -279,6 +271,21 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
     throw InputError(path, r.first_line + 2,
                      "record for " + r.sat.to_string() + ": eccentricity out of range");
   }
+  return e;
+}
+
+KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
+  const Fields f(r, path);
+  KeplerEphemeris e = kepler_common(r, path, f);
+  e.iode = f.optional_integer(3, "IODE");
+  e.toe_sow = f.required(11, "Toe");
+  const double week = f.required(21, "week");
+  e.health = f.optional_integer(24, "health");
+  if (r.sat.system == System::Galileo) e.data_source = f.optional_integer(20, "data source");
+  e.healthy = usable_signal_health(r.sat.system, e.health, e.data_source);
+  e.tgd = f.optional(25);
+  const double fit = f.optional(28);
+
   if (!(e.toe_sow >= 0.0 && e.toe_sow <= geo::kSecondsPerWeek)) {
     throw InputError(path, r.first_line + 3,
                      "record for " + r.sat.to_string() + ": Toe outside the week");
@@ -320,6 +327,73 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
       e.validity_s = 2 * 3600.0;
       break;
   }
+  return e;
+}
+
+// The civil messages in RINEX 4 (4.00-4.02 tables A8-A9 GPS CNAV/CNAV-2, A13-A14 QZSS, A17-A19
+// BeiDou CNV1-3). Their first four orbit lines share the legacy positions, except that
+// ADOT takes IODE's place (field 3); then IDOT and Delta n0 dot (19, 20). GPS and QZSS carry no
+// toe: it equals toc (IS-GPS-200 30.3.3.1.1: one reference time per CEI data set), and field
+// 11 holds t_op, the time of prediction. BeiDou keeps toe in field 11, with SatType (21) and
+// t_op (22) after Delta n0 dot.
+struct CnavLayout {
+  bool beidou;
+  int health;  // index of the health field
+  int tgd;     // the group delay of the signal the message rides on
+  int iode;    // -1: none
+};
+constexpr CnavLayout kGpsCnav{false, 24, 25, -1};
+constexpr CnavLayout kBdsCnv1{true, 32, 29, 38};  // TGD_B1Cp; IODE on the ninth orbit line
+constexpr CnavLayout kBdsCnv2{true, 32, 30, 38};  // TGD_B2ap
+constexpr CnavLayout kBdsCnv3{true, 28, 30, -1};  // TGD_B2bI
+
+// A B-CNAV record of a GEO satellite (SatType 1): canyon applies the BDS GEO rotation to D2
+// records only, and BDS-3 GEOs broadcast B1I/B3I (D2) anyway, so such records are counted, not
+// computed.
+bool is_beidou_cnav_geo(const RawRecord& r) {
+  const double sat_type = r.v[21];
+  return sat_type == 1.0 || is_beidou_geo(r.sat);
+}
+
+KeplerEphemeris make_cnav(const RawRecord& r, const std::string& path, const CnavLayout& l) {
+  const Fields f(r, path);
+  KeplerEphemeris e = kepler_common(r, path, f);
+  e.a_dot = f.required(3, "ADOT");
+  e.delta_n_dot = f.required(20, "Delta n0 dot");
+  // The civil health word is one flag per signal (GPS/QZSS: L1, L2, L5; B-CNAV: the
+  // satellite): any flag set refuses the record, since canyon's profiles use L1 and L5.
+  e.health = f.optional_integer(l.health, "health");
+  e.healthy = e.health == 0;
+  e.tgd = f.optional(l.tgd);
+  if (l.iode >= 0) e.iode = f.optional_integer(l.iode, "IODE");
+  // IS-GPS-200 Table 30-I: ADOT is 25 signed bits at 2^-21 m/s, so |ADOT| < 8 m/s (B-CNAV uses
+  // the same field). A larger value is not a broadcast one.
+  if (!(std::abs(e.a_dot) < 8.0)) {
+    throw InputError(path, r.first_line + 1,
+                     "record for " + r.sat.to_string() + ": ADOT " + std::to_string(e.a_dot) +
+                         " m/s is outside the message's range (|ADOT| < 8 m/s)");
+  }
+  if (!l.beidou) {
+    e.toe = e.toc;
+    e.toe_sow = e.toc.seconds_of_week();
+    // IS-GPS-200 / IS-GPS-705 section 30.3.3.1.1: a CNAV ephemeris fits a 3-hour interval.
+    e.validity_s = 1.5 * 3600.0;
+    return e;
+  }
+  e.toe_sow = f.required(11, "toe");
+  if (!(e.toe_sow >= 0.0 && e.toe_sow <= geo::kSecondsPerWeek)) {
+    throw InputError(path, f.line_of(11),
+                     "record for " + r.sat.to_string() + ": toe outside the week");
+  }
+  // No week field: toe is the instant of that BDT second of week nearest to toc.
+  const geo::GpsTime toc_bdt = e.toc + geo::kBdtMinusGpst;
+  geo::GpsTime toe =
+      geo::GpsTime::from_week_seconds(toc_bdt.week(), e.toe_sow) - geo::kBdtMinusGpst;
+  const double gap = toe - e.toc;
+  if (gap > geo::kSecondsPerWeek / 2) toe = toe - geo::kSecondsPerWeek;
+  if (gap < -geo::kSecondsPerWeek / 2) toe = toe + geo::kSecondsPerWeek;
+  e.toe = toe;
+  e.validity_s = 2 * 3600.0;  // as the D1 records: B-CNAV refreshes hourly
   return e;
 }
 
@@ -397,7 +471,8 @@ Ephemeris make_record(const RawRecord& rec, const std::string& path) {
 // RINEX 4 (4.00-4.02, section 5.4 and tables A5-A37): every record starts with a line
 // "> TYP SVN MSG" ('>' in column 1, record type in 3-5: EPH, STO, EOP or ION; the satellite in
 // 7-9; the message type in 11-14), and its data lines follow up to the next '>'. EPH records of
-// the legacy messages keep the RINEX 3 layout; those are the orbits canyon computes.
+// the legacy messages keep the RINEX 3 layout (make_record); the civil ones have their own
+// (make_cnav).
 struct V4Message {
   System system;
   const char* message;
@@ -408,12 +483,23 @@ constexpr V4Message kV4Used[] = {
     {System::Galileo, "FNAV", 8}, {System::BeiDou, "D1", 8},    {System::BeiDou, "D2", 8},
     {System::IRNSS, "LNAV", 8},   {System::GLONASS, "FDMA", 5}, {System::SBAS, "SBAS", 4},
 };
-// Messages of the modernised signals: read as records (their lines) and counted, not computed
-// (canyon's orbits are the legacy messages', which every satellite still broadcasts).
+// The civil messages canyon computes (make_cnav), and their line counts.
+struct V4CivilMessage {
+  System system;
+  const char* message;
+  int lines;
+  const CnavLayout* layout;
+};
+constexpr V4CivilMessage kV4Civil[] = {
+    {System::GPS, "CNAV", 9, &kGpsCnav},     {System::GPS, "CNV2", 10, &kGpsCnav},
+    {System::QZSS, "CNAV", 9, &kGpsCnav},    {System::QZSS, "CNV2", 10, &kGpsCnav},
+    {System::BeiDou, "CNV1", 10, &kBdsCnv1}, {System::BeiDou, "CNV2", 10, &kBdsCnv2},
+    {System::BeiDou, "CNV3", 9, &kBdsCnv3},
+};
+// Read as records and counted, not computed: NavIC's L1 SPS message (its layout is new in 4.02
+// and canyon has no fixture for it; every NavIC satellite still broadcasts LNAV).
 constexpr std::pair<System, const char*> kV4Counted[] = {
-    {System::GPS, "CNAV"},    {System::GPS, "CNV2"},    {System::QZSS, "CNAV"},
-    {System::QZSS, "CNV2"},   {System::BeiDou, "CNV1"}, {System::BeiDou, "CNV2"},
-    {System::BeiDou, "CNV3"}, {System::IRNSS, "L1NV"},
+    {System::IRNSS, "L1NV"},
 };
 
 bool v4_record_start(const std::string& line) {
@@ -464,7 +550,10 @@ RinexNavFile read_rinex4_nav(LineReader& in, const Header& h, RinexNavFile out) 
     const V4Message* used = nullptr;
     for (const V4Message& m : kV4Used)
       if (m.system == *sys && message == m.message) used = &m;
-    if (!used) {
+    const V4CivilMessage* civil = nullptr;
+    for (const V4CivilMessage& m : kV4Civil)
+      if (m.system == *sys && message == m.message) civil = &m;
+    if (!used && !civil) {
       bool counted = false;
       for (const auto& [system, name] : kV4Counted) counted |= system == *sys && message == name;
       if (!counted)
@@ -476,11 +565,12 @@ RinexNavFile read_rinex4_nav(LineReader& in, const Header& h, RinexNavFile out) 
       ++out.skipped["EPH " + std::string(1, sv[0]) + " " + message];
       continue;
     }
-    if (static_cast<int>(body.size()) != used->lines)
+    const int lines = used ? used->lines : civil->lines;
+    if (static_cast<int>(body.size()) != lines)
       throw InputError(path, start_line,
                        "> EPH " + sv + " " + message + " record has " +
                            std::to_string(body.size()) + " data lines, " + message + " has " +
-                           std::to_string(used->lines));
+                           std::to_string(lines));
     // The data lines are a RINEX 3 record: parse them as such, with their own line numbers.
     RawRecord rec;
     const LineAt at(in, start_line + 1);
@@ -490,14 +580,23 @@ RinexNavFile read_rinex4_nav(LineReader& in, const Header& h, RinexNavFile out) 
     if (rec.sat.to_string() != sv)
       throw InputError(path, start_line + 1,
                        "epoch line is for " + rec.sat.to_string() + ", the record line for " + sv);
-    for (int k = 1; k < used->lines; ++k) {
+    for (int k = 1; k < lines; ++k) {
       const LineAt cont(in, start_line + 1 + k);
       if (!is_blank(column(body[static_cast<std::size_t>(k)], 0, 4)))
         throw InputError(path, start_line + 1 + k,
                          "record for " + sv + ": continuation line does not start with 4 blanks");
       read_fields(cont, body[static_cast<std::size_t>(k)], 4, 4, rec.v.data() + 3 + 4 * (k - 1));
     }
-    out.records.push_back(make_record(rec, path));
+    const std::string kind = "EPH " + std::string(1, sv[0]) + " " + message;
+    if (used) {
+      out.records.push_back(make_record(rec, path));
+    } else if (civil->layout->beidou && is_beidou_cnav_geo(rec)) {
+      ++out.skipped[kind + " GEO"];
+      continue;
+    } else {
+      out.records.push_back(make_cnav(rec, path, *civil->layout));
+    }
+    ++out.used[kind];
   }
   if (out.records.empty())
     throw InputError(path, in.line_number(), "no navigation records after the header");

@@ -23,7 +23,12 @@ struct KeplerEphemeris {
   double cic = 0, omega0 = 0, cis = 0;
   double i0 = 0, crc = 0, omega = 0, omega_dot = 0;
   double idot = 0;
-  double tgd = 0;  // GPS TGD / Galileo BGD E5a-E1 / BeiDou TGD1 [s]
+  // The civil messages (GPS/QZSS CNAV and CNAV-2, BeiDou B-CNAV1/2/3) let the semi-major axis
+  // and the mean-motion difference drift linearly from toe (IS-GPS-200 Table 30-II, BDS-SIS-ICD
+  // B1C section 7.8); the legacy messages have neither, and these stay 0.
+  double a_dot = 0;        // [m/s]
+  double delta_n_dot = 0;  // [rad/s^2]
+  double tgd = 0;  // GPS TGD / Galileo BGD E5a-E1 / BeiDou TGD1 (B-CNAV: TGD of its pilot) [s]
   int iode = 0;
   int health = 0;            // raw health word as broadcast
   bool healthy = true;       // usable for the open L1/E1/B1 signal (see usable_signal_health)
