@@ -36,3 +36,11 @@ add_executable(canyon_receiver_model_bench receiver_model_bench.cpp)
 target_link_libraries(canyon_receiver_model_bench PRIVATE canyon::predict canyon::receiver
                                                           benchmark::benchmark)
 canyon_warnings(canyon_receiver_model_bench)
+
+# Issue 24's measurements (not a Google Benchmark: it prints the tables of docs/forecast.md).
+add_executable(canyon_forecast_study forecast_study.cpp)
+target_link_libraries(canyon_forecast_study PRIVATE canyon::raytrace canyon::city canyon::gnss)
+target_compile_definitions(canyon_forecast_study PRIVATE
+  CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
+canyon_warnings(canyon_forecast_study)
+

@@ -37,6 +37,8 @@ canyon_test(gnss_tests
     gnss/almanac_test.cpp
     gnss/rinex_reader_test.cpp
     gnss/civil_message_test.cpp
+    gnss/extrapolation_test.cpp
+    gnss/sp3_orbit_test.cpp
     gnss/bad_input_test.cpp
     gnss/signal_geometry_test.cpp
   DEPS canyon::gnss)
@@ -61,6 +63,8 @@ add_test(NAME cli.sky COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_cli_test
 # RINEX 4 navigation: the shared RINEX 3 file rewritten as RINEX 4 gives the same sky.
 add_test(NAME cli.sky_rinex4 COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sky_rinex4_test.sh"
                                      "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+add_test(NAME cli.nightly COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/nightly_test.sh"
+                                  "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_SHARED_DATASETS}")
 # The exit-status convention, every subcommand (README, "Exit status").
 add_test(NAME cli.exit_status COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_status_test.sh"
                                       "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")

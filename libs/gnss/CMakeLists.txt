@@ -9,6 +9,7 @@ canyon_library(gnss
     src/yuma_reader.cpp
     src/sem_reader.cpp
     src/sp3_reader.cpp
+    src/sp3_orbit.cpp
     src/nav_file.cpp
     src/navigation_set.cpp
     src/signal_geometry.cpp

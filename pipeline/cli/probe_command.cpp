@@ -23,6 +23,7 @@ struct ProbeFlags {
   std::vector<std::string> buildings;
   CityLoadFlags load;
   std::vector<std::string> nav;
+  double extrapolate_h = 0;
   std::string time, at, engine = "fast", format = "table", contact_method = "exact";
   bool agl = false;
   std::optional<double> ground_height_m;
@@ -161,6 +162,7 @@ int run_probe(const ProbeFlags& f) {
   q.buildings = f.buildings;
   q.load = f.load.to_options();
   q.navigation = f.nav;
+  q.extrapolate_h = f.extrapolate_h;
   q.agl = f.agl;
   q.ground_height_m = f.ground_height_m;
   q.snap_m = f.snap_m;
@@ -220,6 +222,10 @@ void register_probe(CLI::App& app, int& result) {
   c->add_option("--buildings", f->buildings, "Building source(s) (any OGR format)")->required();
   add_city_load_flags(*c, f->load);
   c->add_option("--nav", f->nav, "Navigation file(s): RINEX nav, YUMA, SEM")->required();
+  c->add_option("--extrapolate-h", f->extrapolate_h,
+                "Propagate broadcast records up to this many hours past their validity "
+                "(GLONASS at most 4 h, SBAS never); 0 = off")
+      ->check(CLI::Range(0.0, 168.0));
   c->add_option("--time", f->time, "Instant, ISO 8601 with a scale (…Z, +hh:mm, ' GPST')")
       ->required();
   c->add_option("--at", f->at,

@@ -1,5 +1,6 @@
 // canyon sky: the satellites at a time, seen from a place.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,7 @@ struct SkyOptions {
   std::string time;
   std::string at;
   double mask_deg = 0.0;
+  double extrapolate_h = 0.0;
   std::string format = "table";
 };
 
@@ -30,13 +32,14 @@ std::string fixed(double v, int decimals) {
 }
 
 std::string sci(double v) {
+  if (std::isnan(v)) return "";  // an SP3 sample without a clock, and no broadcast record
   char out[64];
   std::snprintf(out, sizeof out, "%.12e", v);
   return out;
 }
 
 struct Row {
-  std::string sat, source, x, y, z, clock, az, el;
+  std::string sat, source, x, y, z, clock, az, el, age_h;
 };
 
 Row to_row(const gnss::SkySatellite& s) {
@@ -47,7 +50,8 @@ Row to_row(const gnss::SkySatellite& s) {
         fixed(s.state.position.z(), 3),
         sci(s.state.clock_s),
         "",
-        ""};
+        "",
+        fixed(s.age_s / 3600.0, 3)};
   if (s.look) {
     r.az = fixed(s.look->azimuth_rad * geo::kRadToDeg, 4);
     r.el = fixed(s.look->elevation_rad * geo::kRadToDeg, 4);
@@ -56,23 +60,24 @@ Row to_row(const gnss::SkySatellite& s) {
 }
 
 void write_csv(const gnss::Sky& sky) {
-  std::cout << "sat,source,x_m,y_m,z_m,clock_s,az_deg,el_deg\n";
+  std::cout << "sat,source,x_m,y_m,z_m,clock_s,az_deg,el_deg,age_h\n";
   for (const auto& s : sky.satellites) {
     const Row r = to_row(s);
     std::cout << r.sat << ',' << r.source << ',' << r.x << ',' << r.y << ',' << r.z << ','
-              << r.clock << ',' << r.az << ',' << r.el << '\n';
+              << r.clock << ',' << r.az << ',' << r.el << ',' << r.age_h << '\n';
   }
 }
 
 void write_table(const gnss::Sky& sky, const gnss::SkyQuery& q) {
   std::printf("%s (%s)\n", geo::format_iso8601(q.time, geo::TimeScale::UTC).c_str(),
               geo::format_iso8601(q.time, geo::TimeScale::GPST).c_str());
-  std::printf("%-4s %-9s %15s %15s %15s %19s %9s %8s\n", "sat", "source", "x_m", "y_m", "z_m",
-              "clock_s", "az_deg", "el_deg");
+  std::printf("%-4s %-12s %15s %15s %15s %19s %9s %8s %8s\n", "sat", "source", "x_m", "y_m", "z_m",
+              "clock_s", "az_deg", "el_deg", "age_h");
   for (const auto& s : sky.satellites) {
     const Row r = to_row(s);
-    std::printf("%-4s %-9s %15s %15s %15s %19s %9s %8s\n", r.sat.c_str(), r.source.c_str(),
-                r.x.c_str(), r.y.c_str(), r.z.c_str(), r.clock.c_str(), r.az.c_str(), r.el.c_str());
+    std::printf("%-4s %-12s %15s %15s %15s %19s %9s %8s %8s\n", r.sat.c_str(), r.source.c_str(),
+                r.x.c_str(), r.y.c_str(), r.z.c_str(), r.clock.c_str(), r.az.c_str(), r.el.c_str(),
+                r.age_h.c_str());
   }
   std::printf("%zu satellite(s)\n", sky.satellites.size());
 }
@@ -89,6 +94,7 @@ void write_json(const gnss::Sky& sky, const gnss::SkyQuery& q, const gnss::Navig
   } else {
     out["observer"] = nullptr;
   }
+  out["extrapolate_h"] = nav.extrapolation_hours();
   auto& sats = out["satellites"] = nlohmann::ordered_json::array();
   for (const auto& s : sky.satellites) {
     nlohmann::ordered_json j;
@@ -98,6 +104,7 @@ void write_json(const gnss::Sky& sky, const gnss::SkyQuery& q, const gnss::Navig
     j["y_m"] = s.state.position.y();
     j["z_m"] = s.state.position.z();
     j["clock_s"] = s.state.clock_s;
+    j["age_h"] = s.age_s / 3600.0;
     if (s.look) {
       j["az_deg"] = s.look->azimuth_rad * geo::kRadToDeg;
       j["el_deg"] = s.look->elevation_rad * geo::kRadToDeg;
@@ -134,6 +141,7 @@ int run_sky(const SkyOptions& o) {
   query.mask_deg = o.mask_deg;
 
   gnss::NavigationSet nav;
+  nav.set_extrapolation_hours(o.extrapolate_h);
   try {
     for (const auto& path : o.nav_files) gnss::load_nav_file(nav, path, query.time);
   } catch (const InputError& e) {
@@ -176,8 +184,8 @@ void register_sky(CLI::App& app, int& result) {
       "Satellite positions and clocks at a time (from RINEX nav, YUMA or SEM files), and their "
       "azimuth/elevation from a place");
   sky->add_option("--nav", options->nav_files,
-                  "Navigation file: RINEX 2/3 nav (gzip ok), YUMA or SEM almanac; repeatable. "
-                  "The format is detected from the content")
+                  "Navigation file: RINEX 2/3/4 nav (gzip ok), YUMA or SEM almanac, SP3 precise "
+                  "or predicted orbits; repeatable. The format is detected from the content")
       ->required();
   sky->add_option("--time", options->time,
                   "Instant, ISO 8601 with a scale: 2026-04-27T12:00:00Z (UTC), "
@@ -188,6 +196,10 @@ void register_sky(CLI::App& app, int& result) {
   sky->add_option("--mask", options->mask_deg,
                   "Elevation mask in degrees (with --at): only satellites at or above it")
       ->check(CLI::Range(-90.0, 90.0));
+  sky->add_option("--extrapolate-h", options->extrapolate_h,
+                  "Propagate broadcast records up to this many hours past their validity "
+                  "(source 'extrapolated'; GLONASS at most 4 h, SBAS never); 0 = off")
+      ->check(CLI::Range(0.0, 168.0));
   sky->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"table", "csv", "json"}));
   sky->callback([options, &result] { result = run_sky(*options); });

@@ -28,6 +28,19 @@ int run_info(const std::string& dir) {
                 s.slot.end_utc.c_str(), s.done, s.expected,
                 s.published_at ? s.published_at->c_str() : "not published");
   }
+  // Where each slot's orbits came from (stores made before canyon recorded it have no table).
+  for (const auto& s : index.slot_states()) {
+    std::vector<store::SlotOrbit> orbits;
+    try {
+      orbits = index.slot_orbits(s.slot.id);
+    } catch (const std::exception&) {
+      std::printf("orbits         %s: not recorded (store made by an older canyon)\n",
+                  s.slot.id.c_str());
+      continue;
+    }
+    std::printf("orbits         %s: %s\n", s.slot.id.c_str(),
+                store::summarize_orbits(orbits).c_str());
+  }
   return kExitOk;
 }
 

@@ -20,7 +20,7 @@ struct ValidateFlags {
   std::vector<std::string> buildings, nav;
   CityLoadFlags load;
   ReceiverFlags receiver;
-  double step_s = 60, snap_m = 3;
+  double step_s = 60, snap_m = 3, extrapolate_h = 0;
   bool no_progress = false;
 };
 
@@ -73,6 +73,7 @@ int run_validate(const ValidateFlags& f) {
   o.probe.buildings = f.buildings;
   o.probe.load = f.load.to_options();
   o.probe.navigation = f.nav;
+  o.probe.extrapolate_h = f.extrapolate_h;
   o.probe.snap_m = f.snap_m;
   o.probe.reference_engine = f.engine == "reference";
   StderrReporter reporter("canyon validate", !f.no_progress);
@@ -111,6 +112,10 @@ void register_validate(CLI::App& app, int& result) {
       c->add_option("--buildings", f->buildings, "Building source(s) (any OGR format)");
   add_city_load_flags(*c, f->load);
   auto* nav = c->add_option("--nav", f->nav, "Navigation file(s): RINEX nav, YUMA, SEM");
+  c->add_option("--extrapolate-h", f->extrapolate_h,
+                "Propagate broadcast records up to this many hours past their validity "
+                "(GLONASS at most 4 h, SBAS never); 0 = off")
+      ->check(CLI::Range(0.0, 168.0));
   auto* from = c->add_option("--from", f->from, "Window start, ISO 8601 with a scale");
   auto* to = c->add_option("--to", f->to, "Window end (inclusive), ISO 8601 with a scale");
   for (auto* opt : {buildings, nav, from, to}) opt->excludes(store);

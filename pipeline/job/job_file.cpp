@@ -354,7 +354,8 @@ void read_inputs(const toml::table& root, const std::string& path, Job& j) {
   j.terrain.step_m = terrain.number_in("step_m", 0, 1000, 0);
 
   const Table nav = section(path, root, "navigation", true);
-  nav.allow({"files"});
+  nav.allow({"files", "extrapolate_hours"});
+  j.extrapolate_hours = nav.number_in("extrapolate_hours", 0, 168, 0);
   for (const auto& f : nav.strings("files")) {
     for (auto& file : expand_nav(nav, path, f)) j.navigation_files.push_back(std::move(file));
   }
@@ -546,8 +547,12 @@ JobSummary validate_job(const Job& j) {
                          std::to_string(e.max_y) + " in " + s.working_crs + ")");
   }
 
-  // Navigation: every epoch of every slot has >= 4 satellites above the mask at the centre.
+  // Navigation: every epoch of every slot has >= 4 satellites above the mask at the centre,
+  // and not a thin sky: at least half the MEO satellites the navigation files' constellations
+  // put above the mask (gnss::visible_fraction). A sky that misses them has orbits that do not
+  // cover the epoch (tomorrow's map from tonight's file, without extrapolation).
   gnss::NavigationSet nav;
+  nav.set_extrapolation_hours(j.extrapolate_hours);
   for (const auto& f : j.navigation_files) gnss::load_nav_file(nav, f, j.time.start);
   nav.finalize();
   const auto slots = j.slots();
@@ -558,17 +563,53 @@ JobSummary validate_job(const Job& j) {
   gnss::SkyQuery q;
   q.observer = geo::Geodetic::from_degrees(w.centre_lat, w.centre_lon, 0);
   q.mask_deg = j.receiver.mask_deg;
+  constexpr double kMeoMaxRadius = 30'000e3;  // GPS, GLONASS, Galileo, BeiDou MEO
+  const auto radii = nav.orbit_radii();
+  double expected_meo = 0;
+  std::size_t meo_satellites = 0;
+  for (const auto& [sat, r] : radii) {
+    if (r >= kMeoMaxRadius) continue;
+    expected_meo += gnss::visible_fraction(r, j.receiver.mask_deg);
+    ++meo_satellites;
+  }
+  const std::string hint =
+      j.extrapolate_hours > 0
+          ? " (navigation.files cover another time? extrapolate_hours = " +
+                format_g(j.extrapolate_hours, 6) + " does not reach it)"
+          : " (navigation.files cover another time? for tomorrow's maps from tonight's file set "
+            "[navigation] extrapolate_hours)";
   double satellite_epochs = 0;
   for (const auto& slot : slots) {
     for (const auto& t : slot.epochs) {
       q.time = t;
-      const std::size_t n = gnss::compute_sky(nav, q).satellites.size();
+      const gnss::Sky sky = gnss::compute_sky(nav, q);
+      const std::size_t n = sky.satellites.size();
       if (n < 4) {
         throw InputError(j.path, 0,
                          "no navigation data for the slot starting " +
                              geo::format_iso8601(slot.start) + ": only " + std::to_string(n) +
-                             " satellites above the mask at " + geo::format_iso8601(t) +
-                             " (navigation.files cover another time?)");
+                             " satellites above the mask at " + geo::format_iso8601(t) + hint);
+      }
+      std::size_t meo = 0;
+      for (const auto& sat : sky.satellites) {
+        const auto r = radii.find(sat.sat);
+        meo += r != radii.end() && r->second < kMeoMaxRadius;
+      }
+      if (expected_meo >= 8 && static_cast<double>(meo) < 0.5 * expected_meo) {
+        std::string example;
+        for (const auto& [sat, reason] : sky.unavailable) {
+          const auto r = radii.find(sat);
+          if (r == radii.end() || r->second >= kMeoMaxRadius) continue;
+          example = "; e.g. " + sat.to_string() + ": " + reason;
+          break;
+        }
+        throw InputError(j.path, 0,
+                         "thin sky for the slot starting " + geo::format_iso8601(slot.start) +
+                             ": at " + geo::format_iso8601(t) + " " + std::to_string(meo) +
+                             " MEO satellites are above the " + format_g(j.receiver.mask_deg, 6) +
+                             " deg mask where the navigation files' " +
+                             std::to_string(meo_satellites) + " healthy MEO satellites put ~" +
+                             format_g(std::round(expected_meo), 6) + example + hint);
       }
       s.min_satellites = std::min(s.min_satellites, n);
       s.max_satellites = std::max(s.max_satellites, n);

@@ -57,6 +57,9 @@ struct Job {
   // vertical_reference; no DEM: the buildings' base elevations, else flat.
   city::TerrainOptions terrain;
   std::vector<std::string> navigation_files;
+  // [navigation] extrapolate_hours: broadcast records propagated up to this far past their
+  // validity (0: off), see gnss::NavigationSet.
+  double extrapolate_hours = 0;
   // [receiver]: a named profile (datasets/receiver_profiles.toml, or `profiles_file`) gives
   // the defaults of every setting; keys set in the job override it. No profile: the paper's.
   receiver::ReceiverSettings receiver;

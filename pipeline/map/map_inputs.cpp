@@ -30,6 +30,7 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   receiver_ = std::make_unique<receiver::ReceiverModel>(job.receiver);
 
   gnss::NavigationSet nav;
+  nav.set_extrapolation_hours(job.extrapolate_hours);
   for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, job.time.start);
   nav.finalize();
   const geo::EnuFrame enu(frame_->origin_geodetic());
@@ -49,6 +50,8 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
       for (const auto& s : gnss::compute_sky(nav, q).satellites) {
         const geo::Ecef& p = *s.apparent_position;
         e.ids.push_back(s.sat.to_string());
+        e.sources.push_back(s.source);
+        e.age_s.push_back(s.age_s);
         e.scene.push_back(frame_->from_ecef(p));
         const Eigen::Vector3d to_sat = p - enu.origin_ecef();
         sats.los_enu.push_back(enu.rotate_to_enu(to_sat.normalized()));

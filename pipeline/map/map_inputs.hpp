@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "canyon/city/city_model.hpp"
+#include "canyon/gnss/navigation_set.hpp"
 #include "canyon/predict/epoch_model.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/receiver/receiver_model.hpp"
@@ -23,7 +24,9 @@ namespace canyon::map {
 struct EpochSky {
   geo::GpsTime time;
   std::vector<std::string> ids;
-  std::vector<raytrace::Vec3> scene;  // where the received signal left, in the scene frame
+  std::vector<raytrace::Vec3> scene;       // where the received signal left, in the scene frame
+  std::vector<gnss::OrbitSource> sources;  // per satellite: where its orbit came from
+  std::vector<double> age_s;               // and its record's age (epoch - reference epoch)
   std::unique_ptr<predict::EpochModel> model;
 };
 

@@ -26,6 +26,7 @@ struct ProbeRequest {
   std::vector<std::string> buildings;
   city::LoadOptions load;
   std::vector<std::string> navigation;
+  double extrapolate_h = 0;  // broadcast records propagated this far past their validity
   geo::GpsTime time;
   // Latitude, longitude and height: above the ellipsoid, or with `agl` above the model's ground.
   geo::Geodetic at;

@@ -132,6 +132,7 @@ ReceiverSection receiver_section(const job::Job& job, const store::SlotState& sl
     r.out_of_phase.y.push_back(env.out_of_phase_chips()[i] * receiver::kChipLengthM);
   }
   gnss::NavigationSet nav;
+  nav.set_extrapolation_hours(job.extrapolate_hours);
   const geo::GpsTime t = geo::parse_iso8601(slot.slot.start_utc);
   for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, t);
   nav.finalize();
@@ -190,6 +191,13 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
   if (!o.plan_dir.empty()) d.plan = read_plan(o.plan_dir);
   if (!o.validation_dir.empty()) d.validation = read_validation(o.validation_dir);
   d.slot = choose_slot(index, o, d.plan);
+  try {
+    d.orbits = index.slot_orbits(d.slot.slot.id);
+  } catch (const std::exception&) {
+    d.notes.push_back(
+        "The store was made by an older canyon: its slots' orbit sources are not "
+        "recorded.");
+  }
   reporter.info("slot " + d.slot.slot.id + ": reading the layers");
   d.layers = planner::load_slot_layers(o.store_dir, d.slot.slot.start_utc, planner::LayerOptions{});
   add_job_parts(d, o, reporter);

@@ -70,6 +70,7 @@ struct ReportData {
   std::optional<ReceiverSection> receiver;      // needs the job
   std::optional<ValidationSection> validation;  // --validation DIR
   std::vector<store::RunRecord> runs;
+  std::vector<store::SlotOrbit> orbits;  // the slot's orbit sources (empty: not recorded)
   double unit_compute_s = 0;
   long unit_cells = 0, units = 0;
   std::vector<std::string> notes;  // parts left out and why

@@ -335,6 +335,7 @@ struct Renderer {
                      std::to_string(s.slot.epochs) + " epochs");
     fact("published", h(s.published_at.value_or("")) + ", version <code>" +
                           h(s.published_version.value_or("")) + "</code>");
+    if (!d.orbits.empty()) fact("orbits", h(store::summarize_orbits(d.orbits)));
     fact("units of the slot", std::to_string(d.units) + " (tile &times; height), " +
                                   std::to_string(d.unit_cells) + " cells, " +
                                   fixed(d.unit_compute_s, 1) + " s of compute");

@@ -146,6 +146,7 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
                       {"buildings", o.probe.buildings},
                       {"terrain", o.probe.load.terrain.dem},
                       {"navigation", o.probe.navigation},
+                      {"extrapolate_h", o.probe.extrapolate_h},
                       {"engine", o.probe.reference_engine ? "reference" : "fast"},
                       {"snap_m", o.probe.snap_m}}},
                     {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};

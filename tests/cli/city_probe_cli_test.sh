@@ -29,6 +29,15 @@ args=(--buildings "$data/city/manhattan_ues_osm.geojson" --nav "$data/gnss/BRDM0
       --time 2026-04-27T14:00:00Z --mask 5)
 "$canyon" probe "${args[@]}" --at 40.7775,-73.9540,1.5 --agl --format json >"$tmp/p.json" 2>"$tmp/e.txt"
 check "probe exit 0" test $? -eq 0
+# The next day: no orbit without --extrapolate-h, a fix with it.
+next=(--buildings "$data/city/manhattan_ues_osm.geojson" --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"
+      --time 2026-04-28T14:00:00Z --mask 5 --at 40.7775,-73.9540,1.5 --agl --format json)
+"$canyon" probe "${next[@]}" >"$tmp/n0.json" 2>/dev/null
+check "next day without extrapolation: no fix, no satellite" python3 -c "
+import json; d = json.load(open('$tmp/n0.json')); assert d['fix']['status'] == 'no_fix' and not d['satellites']"
+"$canyon" probe "${next[@]}" --extrapolate-h 24 >"$tmp/n1.json" 2>/dev/null
+check "next day extrapolated: a fix from 20+ satellites" python3 -c "
+import json; d = json.load(open('$tmp/n1.json')); assert d['fix']['status'] == 'ok' and len(d['satellites']) >= 20"
 check "probe json contract" python3 - "$tmp/p.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))

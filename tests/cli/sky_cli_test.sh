@@ -12,7 +12,7 @@ trap 'rm -rf "$tmp"' EXIT
 "$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --format csv \
   >"$tmp/out.csv" 2>"$tmp/err.txt"
 check "csv exit 0" test $? -eq 0
-check "csv header" test "$(head -1 "$tmp/out.csv")" = "sat,source,x_m,y_m,z_m,clock_s,az_deg,el_deg"
+check "csv header" test "$(head -1 "$tmp/out.csv")" = "sat,source,x_m,y_m,z_m,clock_s,az_deg,el_deg,age_h"
 check "csv rows" test "$(tail -n +2 "$tmp/out.csv" | wc -l)" -ge 25
 check "no az/el without --at" test -z "$(tail -n +2 "$tmp/out.csv" | awk -F, '$7!="" || $8!=""')"
 check "G01 screened and reported" grep -q "G01 record at .* screened out" "$tmp/err.txt"
@@ -56,6 +56,29 @@ check "time without scale exit 2" test $? -eq 2
 check "time message" grep -q "append 'Z'" "$tmp/e.txt"
 "$canyon" sky --nav "$data/brdc1820.10n" --time 2010-07-01T06:00:00Z --at 95,0 >/dev/null 2>&1
 check "bad --at exit 2" test $? -eq 2
+# Extrapolation (--extrapolate-h): the day after the BRDM file is empty without it; with it every
+# GPS/Galileo/BeiDou satellite is there, labelled, with its record's age; GLONASS beyond 4 h not.
+brdm="$data/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"
+"$canyon" sky --nav "$brdm" --time 2026-04-28T20:00:00Z --format csv >"$tmp/x0.csv" 2>"$tmp/x0.err"
+check "next day without extrapolation: no satellite" test "$(tail -n +2 "$tmp/x0.csv" | wc -l)" -eq 0
+check "next day without extrapolation: says it is off" grep -q "beyond its validity (extrapolation is off)" "$tmp/x0.err"
+"$canyon" sky --nav "$brdm" --time 2026-04-28T20:00:00Z --extrapolate-h 30 --format csv >"$tmp/x1.csv" 2>"$tmp/x1.err"
+check "next day extrapolated: 80 or more satellites" test "$(tail -n +2 "$tmp/x1.csv" | wc -l)" -ge 80
+check "next day extrapolated: all labelled" test "$(tail -n +2 "$tmp/x1.csv" | cut -d, -f2 | sort -u)" = "extrapolated"
+check "next day extrapolated: ages 20-26 h" test -z "$(tail -n +2 "$tmp/x1.csv" | awk -F, '$9 < 20 || $9 > 26')"
+check "next day extrapolated: no GLONASS, no SBAS" test -z "$(tail -n +2 "$tmp/x1.csv" | grep '^[RS]')"
+check "GLONASS refused by its bound" grep -q "R05: nearest healthy record .* beyond its validity and the 4.00 h extrapolation limit" "$tmp/x1.err"
+"$canyon" sky --nav "$brdm" --time 2026-04-28T20:00:00Z --extrapolate-h 30 --format json >"$tmp/x1.json" 2>/dev/null
+check "json: extrapolate_h and age_h, schema valid" /usr/bin/python3 -c "
+import json, jsonschema
+d = json.load(open('$tmp/x1.json'))
+jsonschema.validate(d, json.load(open('$schema')))
+assert d['extrapolate_h'] == 30
+assert all(s['source'] == 'extrapolated' and 20 <= s['age_h'] <= 26 for s in d['satellites'])
+"
+"$canyon" sky --nav "$brdm" --time 2026-04-28T20:00:00Z --extrapolate-h -1 >/dev/null 2>&1
+check "negative --extrapolate-h: exit 2" test $? -eq 2
+
 "$canyon" sky --help >"$tmp/help.txt" 2>&1
 check "help exit 0" test $? -eq 0
 check "help lists --nav" grep -q -- "--nav" "$tmp/help.txt"

@@ -6,6 +6,7 @@
 #include "canyon/core/line_reader.hpp"
 #include "canyon/core/numbers.hpp"
 #include "canyon/gnss/rinex_nav.hpp"
+#include "canyon/gnss/sp3.hpp"
 
 namespace canyon::gnss {
 
@@ -73,8 +74,33 @@ void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime ref
     case NavFormat::Sem:
       nav.add(read_sem(path, reference), path);
       return;
-    case NavFormat::Sp3:
-      throw InputError(path, 1, "SP3 precise orbits are not a navigation input for this command");
+    case NavFormat::Sp3: {
+      const Sp3File f = read_sp3(path);
+      if (f.time_system != "GPS")
+        nav.add_note(path + ": SP3 time system " + f.time_system + ", converted to GPST");
+      if (!f.missing.empty()) {
+        std::string note = path + ": SP3: " + std::to_string(f.missing.size()) +
+                           " position(s) flagged missing (0.000000) skipped:";
+        for (std::size_t k = 0; k < f.missing.size() && k < 5; ++k)
+          note += " " + f.missing[k].first.to_string() + " at " +
+                  geo::format_iso8601(f.missing[k].second, geo::TimeScale::GPST) + ",";
+        note.pop_back();
+        if (f.missing.size() > 5) note += ", ...";
+        nav.add_note(note);
+      }
+      std::size_t predicted = 0, clockless = 0;
+      for (const auto& [sat, samples] : f.samples)
+        for (const auto& s : samples) predicted += s.predicted, clockless += !s.clock_s;
+      if (predicted)
+        nav.add_note(path + ": SP3: " + std::to_string(predicted) +
+                     " predicted position(s) (source sp3-predicted)");
+      if (clockless)
+        nav.add_note(
+            path + ": SP3: " + std::to_string(clockless) +
+            " sample(s) without a clock (999999.999999): the broadcast clock is used there");
+      nav.add(f);
+      return;
+    }
     case NavFormat::Unknown:
       break;
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -24,7 +25,18 @@ std::string hours(double seconds) {
 }  // namespace
 
 std::string_view to_string(OrbitSource source) {
-  return source == OrbitSource::Broadcast ? "ephemeris" : "almanac";
+  switch (source) {
+    case OrbitSource::Sp3:
+      return "sp3";
+    case OrbitSource::Sp3Predicted:
+      return "sp3-predicted";
+    case OrbitSource::Broadcast:
+      return "ephemeris";
+    case OrbitSource::Extrapolated:
+      return "extrapolated";
+    default:
+      return "almanac";
+  }
 }
 
 void NavigationSet::add(std::vector<Ephemeris> records, const std::string& file) {
@@ -38,6 +50,23 @@ void NavigationSet::add(std::vector<Ephemeris> records, const std::string& file)
 void NavigationSet::add(const std::vector<Almanac>& almanacs, const std::string& file) {
   for (const auto& a : almanacs) almanacs_[a.sat].push_back(Entry{to_kepler(a), file});
   finalized_ = false;
+}
+
+void NavigationSet::add(const Sp3File& sp3) {
+  for (const auto& [sat, samples] : sp3.samples) {
+    Sp3Track t{sat, sp3.path, sp3.interval_s, samples};
+    std::stable_sort(t.samples.begin(), t.samples.end(),
+                     [](const Sp3Sample& a, const Sp3Sample& b) { return a.time < b.time; });
+    sp3_[sat].push_back(std::move(t));
+  }
+  finalized_ = false;
+}
+
+SatelliteState NavigationSet::Selection::evaluate(geo::GpsTime t) const {
+  if (!sp3) return gnss::evaluate(*record, t);
+  SatelliteState s = interpolate(*sp3, t);
+  if (std::isnan(s.clock_s) && record) s.clock_s = gnss::evaluate(*record, t).clock_s;
+  return s;
 }
 
 void NavigationSet::finalize() {
@@ -128,20 +157,20 @@ void NavigationSet::screen(std::vector<Entry>& entries) {
   entries = std::move(kept);
 }
 
-const NavigationSet::Entry* NavigationSet::nearest_valid(const std::vector<Entry>& entries,
-                                                         double max_validity, geo::GpsTime t) {
-  const geo::GpsTime from = t - max_validity;
+const NavigationSet::Entry* NavigationSet::nearest_healthy(const std::vector<Entry>& entries,
+                                                           double window, geo::GpsTime t,
+                                                           bool within_validity) {
   auto it = std::lower_bound(
-      entries.begin(), entries.end(), from,
+      entries.begin(), entries.end(), t - window,
       [](const Entry& e, geo::GpsTime x) { return reference_epoch(e.record) < x; });
   const Entry* best = nullptr;
   double best_gap = 0;
   for (; it != entries.end(); ++it) {
     const double signed_gap = reference_epoch(it->record) - t;
-    if (signed_gap > max_validity) break;
+    if (signed_gap > window) break;
     if (!is_healthy(it->record)) continue;
     const double gap = std::abs(signed_gap);
-    if (gap > validity_of(it->record)) continue;
+    if (within_validity && gap > validity_of(it->record)) continue;
     // Ties (same distance before and after) go to the later record: the newer upload.
     if (!best || gap <= best_gap) {
       best = &*it;
@@ -151,17 +180,65 @@ const NavigationSet::Entry* NavigationSet::nearest_valid(const std::vector<Entry
   return best;
 }
 
+double NavigationSet::extrapolation_limit(const SatelliteId& sat) const {
+  switch (sat.system) {
+    case System::GLONASS:
+      return std::min(extrapolate_s_, kGlonassExtrapolationLimit);
+    case System::SBAS:  // a GEO's 6-minute state vector: not a model to propagate
+      return 0.0;
+    default:
+      return extrapolate_s_;
+  }
+}
+
 std::optional<NavigationSet::Selection> NavigationSet::select(const SatelliteId& sat,
                                                               geo::GpsTime t) const {
   if (!finalized_) throw std::logic_error("NavigationSet::select before finalize()");
+  if (auto it = sp3_.find(sat); it != sp3_.end()) {
+    // Observed samples before predicted ones; among equals, the later file (a newer product).
+    const Sp3Track* best = nullptr;
+    bool best_predicted = true;
+    for (const Sp3Track& track : it->second) {
+      if (sp3_gap(track, t)) continue;
+      const bool predicted = sp3_predicted(track, t);
+      if (!best || (best_predicted && !predicted) || predicted == best_predicted) {
+        best = &track;
+        best_predicted = predicted;
+      }
+    }
+    if (best) {
+      const Ephemeris* clock = nullptr;
+      if (auto e = ephemerides_.find(sat); e != ephemerides_.end())
+        if (const Entry* n = nearest_healthy(e->second, max_validity_ephemeris_.at(sat), t, true))
+          clock = &n->record;
+      double age = 0;
+      const auto& s = best->samples;
+      if (best_predicted) {
+        const auto last =
+            std::find_if(s.rbegin(), s.rend(), [](const Sp3Sample& x) { return !x.predicted; });
+        age = t - (last != s.rend() ? last->time : s.front().time);
+      } else {
+        const auto after = std::upper_bound(
+            s.begin(), s.end(), t, [](geo::GpsTime x, const Sp3Sample& a) { return x < a.time; });
+        age = t - (after == s.begin() ? s.front().time : std::prev(after)->time);
+      }
+      return Selection{clock, best_predicted ? OrbitSource::Sp3Predicted : OrbitSource::Sp3, age,
+                       best};
+    }
+  }
   if (auto it = ephemerides_.find(sat); it != ephemerides_.end()) {
-    if (const Entry* e = nearest_valid(it->second, max_validity_ephemeris_.at(sat), t)) {
-      return Selection{&e->record, OrbitSource::Broadcast};
+    if (const Entry* e = nearest_healthy(it->second, max_validity_ephemeris_.at(sat), t, true)) {
+      return Selection{&e->record, OrbitSource::Broadcast, t - reference_epoch(e->record)};
+    }
+    if (const double limit = extrapolation_limit(sat); limit > 0) {
+      if (const Entry* e = nearest_healthy(it->second, limit, t, false)) {
+        return Selection{&e->record, OrbitSource::Extrapolated, t - reference_epoch(e->record)};
+      }
     }
   }
   if (auto it = almanacs_.find(sat); it != almanacs_.end()) {
-    if (const Entry* e = nearest_valid(it->second, max_validity_almanac_.at(sat), t)) {
-      return Selection{&e->record, OrbitSource::Almanac};
+    if (const Entry* e = nearest_healthy(it->second, max_validity_almanac_.at(sat), t, true)) {
+      return Selection{&e->record, OrbitSource::Almanac, t - reference_epoch(e->record)};
     }
   }
   return std::nullopt;
@@ -172,7 +249,7 @@ std::optional<SatelliteState> NavigationSet::state(const SatelliteId& sat, geo::
   const auto chosen = select(sat, t);
   if (!chosen) return std::nullopt;
   if (source) *source = chosen->source;
-  return evaluate(*chosen->record, t);
+  return chosen->evaluate(t);
 }
 
 std::string NavigationSet::unavailable_reason(const SatelliteId& sat, geo::GpsTime t) const {
@@ -190,11 +267,27 @@ std::string NavigationSet::unavailable_reason(const SatelliteId& sat, geo::GpsTi
     }
   }
   std::string reason;
-  if (total == 0 && screened_count_.count(sat) == 0) return "no records";
+  std::string sp3_reason;
+  if (auto it = sp3_.find(sat); it != sp3_.end()) {
+    for (const Sp3Track& track : it->second)
+      if (const auto why = sp3_gap(track, t)) sp3_reason = *why + "; ";
+  }
+  if (total == 0 && screened_count_.count(sat) == 0)
+    return sp3_reason.empty() ? "no records" : sp3_reason + "no broadcast records";
+  reason = sp3_reason;
   if (healthy == 0) {
-    reason = "all " + std::to_string(total) + " records unhealthy";
+    reason += "all " + std::to_string(total) + " records unhealthy";
   } else {
-    reason = "nearest healthy record " + hours(nearest_gap) + " away, beyond its validity";
+    reason += "nearest healthy record " + hours(nearest_gap) + " away, beyond its validity";
+    const double limit = extrapolation_limit(sat);
+    if (limit > 0) {
+      reason += " and the " + hours(limit) + " extrapolation limit";
+    } else if (extrapolate_s_ > 0) {
+      reason += " (" + std::string(sat.system == System::SBAS ? "SBAS" : "this system") +
+                " is not extrapolated)";
+    } else {
+      reason += " (extrapolation is off)";
+    }
   }
   if (auto it = screened_count_.find(sat); it != screened_count_.end()) {
     reason += "; " + std::to_string(it->second) + " inconsistent record(s) screened out";
@@ -207,7 +300,26 @@ std::vector<SatelliteId> NavigationSet::satellites() const {
   for (const auto& [sat, _] : ephemerides_) all.insert(sat);
   for (const auto& [sat, _] : almanacs_) all.insert(sat);
   for (const auto& [sat, _] : screened_count_) all.insert(sat);
+  for (const auto& [sat, _] : sp3_) all.insert(sat);
   return {all.begin(), all.end()};
+}
+
+std::map<SatelliteId, double> NavigationSet::orbit_radii() const {
+  std::map<SatelliteId, double> out;
+  for (const auto& [sat, tracks] : sp3_)
+    for (const Sp3Track& track : tracks)
+      if (!track.samples.empty()) out[sat] = track.samples.front().position.norm();
+  for (const auto* table : {&ephemerides_, &almanacs_}) {
+    for (const auto& [sat, entries] : *table) {
+      if (out.count(sat)) continue;
+      for (const auto& e : entries) {
+        if (!is_healthy(e.record)) continue;
+        out[sat] = evaluate(e.record, reference_epoch(e.record)).position.norm();
+        break;
+      }
+    }
+  }
+  return out;
 }
 
 std::size_t NavigationSet::ephemeris_count() const {

@@ -1,5 +1,8 @@
 #include "canyon/gnss/sky.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "canyon/gnss/signal_geometry.hpp"
 
 namespace canyon::gnss {
@@ -19,12 +22,13 @@ Sky compute_sky(const NavigationSet& nav, const SkyQuery& query) {
     SkySatellite entry;
     entry.sat = sat;
     entry.source = chosen->source;
-    entry.state = evaluate(*chosen->record, query.time);
+    entry.age_s = chosen->age_s;
+    entry.state = chosen->evaluate(query.time);
     if (frame) {
-      const Ephemeris& record = *chosen->record;
+      const NavigationSet::Selection& orbit = *chosen;
       const auto path =
-          signal_path([&record](geo::GpsTime t) { return evaluate(record, t); },
-                      frame->origin_ecef(), query.time, orbit_constants(sat.system).omega_e);
+          signal_path([&orbit](geo::GpsTime t) { return orbit.evaluate(t); }, frame->origin_ecef(),
+                      query.time, orbit_constants(sat.system).omega_e);
       entry.look = geo::look_angles(*frame, path.satellite_in_receive_frame);
       entry.apparent_position = path.satellite_in_receive_frame;
       if (entry.look->elevation_rad * geo::kRadToDeg < query.mask_deg) continue;
@@ -32,6 +36,14 @@ Sky compute_sky(const NavigationSet& nav, const SkyQuery& query) {
     sky.satellites.push_back(entry);
   }
   return sky;
+}
+
+double visible_fraction(double orbit_radius_m, double mask_deg) {
+  constexpr double kEarthRadius = 6371e3;  // mean radius: the cap is a design figure
+  const double m = mask_deg * geo::kDegToRad;
+  const double psi =
+      std::acos(std::clamp(kEarthRadius * std::cos(m) / orbit_radius_m, -1.0, 1.0)) - m;
+  return psi > 0 ? 0.5 * (1.0 - std::cos(psi)) : 0.0;
 }
 
 }  // namespace canyon::gnss

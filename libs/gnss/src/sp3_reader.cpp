@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "canyon/core/error.hpp"
 #include "canyon/core/line_reader.hpp"
@@ -47,7 +49,11 @@ Sp3File read_sp3(const std::string& path) {
   while (in.next(line)) {
     if (line.starts_with("%c") && !time_system_seen) {
       time_system_seen = true;
-      if (out.version >= 'c') scale = sp3_time_scale(column(line, 9, 3), in);
+      if (out.version >= 'c') {
+        scale = sp3_time_scale(column(line, 9, 3), in);
+        const std::string_view code = trim(column(line, 9, 3));
+        if (!code.empty() && code != "ccc") out.time_system = std::string(code);
+      }
       continue;
     }
     if (line.starts_with("EOF")) break;
@@ -84,15 +90,30 @@ Sp3File read_sp3(const std::string& path) {
         xyz[k] = *v;
       }
       const auto clock = parse_double(column(line, 46, 14));
-      if (xyz[0] == 0.0 && xyz[1] == 0.0 && xyz[2] == 0.0) continue;  // flagged bad
+      const SatelliteId sat{*system, static_cast<int>(prn)};
+      if (xyz[0] == 0.0 && xyz[1] == 0.0 && xyz[2] == 0.0) {  // flagged missing
+        out.missing.emplace_back(sat, epoch);
+        continue;
+      }
       Sp3Sample s;
+      s.predicted = line.size() > 79 && line[79] == 'P';
       s.time = epoch;
       s.position = 1e3 * geo::Ecef(xyz[0], xyz[1], xyz[2]);
       if (clock && std::abs(*clock) < 999999.0) s.clock_s = *clock * 1e-6;
-      out.samples[SatelliteId{*system, static_cast<int>(prn)}].push_back(s);
+      out.samples[sat].push_back(s);
     }
   }
   if (out.epochs.empty()) throw InputError(path, in.line_number(), "SP3 file has no epochs");
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < out.epochs.size(); ++k) {
+    const double gap = out.epochs[k] - out.epochs[k - 1];
+    if (!(gap > 0)) throw InputError(path, 0, "SP3 epochs not in increasing time order");
+    gaps.push_back(gap);
+  }
+  if (!gaps.empty()) {
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+    out.interval_s = gaps[gaps.size() / 2];
+  }
   return out;
 }
 

@@ -220,6 +220,18 @@ const Table<PublishedFile>& published_files_table() {
   return t;
 }
 
+const Table<SlotOrbit>& slot_orbits_table() {
+  using R = SlotOrbit;
+  static const Table<R> t{
+      "slot_orbits",
+      {text_column("slot_id", kText, &R::slot), text_column("sat", kText, &R::sat),
+       text_column("source", kText, &R::source), int_column("epochs", kInt, &R::epochs),
+       real_column("age_min_h", kReal, &R::age_min_h),
+       real_column("age_max_h", kReal, &R::age_max_h)},
+      "PRIMARY KEY (slot_id, sat)"};
+  return t;
+}
+
 namespace {
 template <class F>
 void for_each_table(F&& f) {
@@ -235,6 +247,7 @@ void for_each_table(F&& f) {
   f(variables_table());
   f(files_table());
   f(published_files_table());
+  f(slot_orbits_table());
 }
 }  // namespace
 

@@ -54,6 +54,7 @@ const sql::Table<MosaicRecord>& mosaics_table();
 const sql::Table<VariableDef>& variables_table();
 const sql::Table<FileRecord>& files_table();
 const sql::Table<PublishedFile>& published_files_table();
+const sql::Table<SlotOrbit>& slot_orbits_table();
 
 // Creates every declared table and column an index lacks (after the SQL migrations).
 void ensure_tables(sql::Db& db);

@@ -2,6 +2,7 @@
 
 #include <ogr_spatialref.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -127,6 +128,10 @@ StoreIndex::StoreIndex(const std::string& path) : impl_(std::make_unique<Impl>()
     ensure_tables(db);
     tx.commit();
   }
+  // A new or migrated index: its header (application_id 'GPKG', set by the first migration) is
+  // still in the WAL, and GDAL's GeoPackage driver reads the header from the main file (it
+  // warns "bad application_id" otherwise): checkpoint it there now.
+  if (version < latest) db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
   impl_->version = latest;
 }
 
@@ -476,6 +481,47 @@ std::vector<MosaicRow> StoreIndex::mosaics(const std::string& slot) const {
   return out;
 }
 
+std::string summarize_orbits(const std::vector<SlotOrbit>& orbits) {
+  std::map<std::string, int> count;
+  double age_lo = 1e300, age_hi = -1e300;
+  for (const auto& o : orbits) {
+    ++count[o.source];
+    if (o.source != "ephemeris" && o.source != "sp3") {
+      age_lo = std::min(age_lo, o.age_min_h);
+      age_hi = std::max(age_hi, o.age_max_h);
+    }
+  }
+  std::string text = std::to_string(orbits.size()) + " satellites:";
+  const char* sep = " ";
+  for (const char* source : {"sp3", "sp3-predicted", "ephemeris", "extrapolated", "almanac"}) {
+    if (!count.count(source)) continue;
+    text += sep + std::to_string(count[source]) + " " + source;
+    sep = ", ";
+  }
+  if (age_hi >= age_lo) {
+    char ages[96];
+    std::snprintf(ages, sizeof ages, " (records %.1f to %.1f h old)", age_lo, age_hi);
+    text += ages;
+  }
+  return text;
+}
+
+void StoreIndex::set_slot_orbits(const std::string& slot, const std::vector<SlotOrbit>& orbits) {
+  sql::Transaction tx(impl_->db);
+  sql::Stmt d(impl_->db, "DELETE FROM slot_orbits WHERE slot_id = ?");
+  d.bind(1, slot).run();
+  sql::insert_rows(impl_->db, slot_orbits_table(), orbits);
+  tx.commit();
+}
+
+std::vector<SlotOrbit> StoreIndex::slot_orbits(const std::string& slot) const {
+  sql::Stmt s(impl_->db, slot_orbits_table().select_sql("WHERE slot_id = ? ORDER BY sat").c_str());
+  s.bind(1, slot);
+  std::vector<SlotOrbit> out;
+  while (s.step()) out.push_back(slot_orbits_table().read_row(s));
+  return out;
+}
+
 std::vector<RunRecord> StoreIndex::runs() const {
   return sql::select_rows(impl_->db, runs_table(), "ORDER BY id");
 }
@@ -570,6 +616,7 @@ std::pair<std::vector<std::string>, std::vector<std::string>> StoreIndex::prune_
     for (const char* q :
          {"DELETE FROM rasters WHERE slot_id = ?", "DELETE FROM units WHERE slot_id = ?",
           "DELETE FROM published_files WHERE slot_id = ?",
+          "DELETE FROM slot_orbits WHERE slot_id = ?",
           "DELETE FROM expected_units WHERE slot_id = ?", "DELETE FROM mosaics WHERE slot_id = ?",
           "DELETE FROM slots WHERE id = ?"}) {
       sql::Stmt s(db, q);
@@ -605,6 +652,9 @@ long merge_attached(sql::Db& db, const std::string& from) {
     }
   }
   sql::copy_rows(db, heights_table(), from, "INSERT OR REPLACE");
+  db.exec("DELETE FROM slot_orbits WHERE slot_id IN (SELECT DISTINCT slot_id FROM " + from +
+          ".slot_orbits)");
+  sql::copy_rows(db, slot_orbits_table(), from, "INSERT OR REPLACE");
   sql::copy_rows(db, variables_table(), from, "INSERT OR REPLACE");
   std::map<long, long> run_ids;
   {

@@ -13,7 +13,7 @@ std::string_view to_string(NavFormat format);
 // Reads the (decompressed) start of the file. Throws InputError if it cannot be read.
 NavFormat detect_nav_format(const std::string& path);
 
-// Adds a RINEX nav, YUMA or SEM file to `nav`. Almanac weeks (10-bit) are resolved against
+// Adds a RINEX nav, YUMA, SEM or SP3 file to `nav`. Almanac weeks (10-bit) are resolved against
 // `reference`. Throws InputError for an unknown format or bad content. Call nav.finalize() after
 // the last file.
 void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime reference);

@@ -3,9 +3,15 @@
 // files, screened and indexed per satellite. Immutable after finalize(): every const member is
 // thread-safe.
 //
-// Selection rule for a satellite at time t: the broadcast record nearest in time (by toe, tb or
-// t0) among healthy, consistent records whose validity covers t; failing that, the nearest
-// healthy almanac within its validity; failing that, none (with a reason).
+// Selection rule for a satellite at time t, the most precise source first: an SP3 file's
+// samples interpolated to t ("sp3", or "sp3-predicted" where the window holds predicted
+// samples: an ultra-rapid file's second half), where they cover t without a gap; failing that,
+// the broadcast record nearest in time (by toe, tb or t0) among healthy, consistent records
+// whose validity covers t; failing that, with
+// extrapolation on (set_extrapolation_hours), the nearest healthy, consistent record at most
+// that many hours away, propagated by its own model ("extrapolated"; GLONASS at most
+// kGlonassExtrapolationLimit away, SBAS never); failing that, the nearest healthy almanac
+// within its validity; failing that, none (with a reason).
 //
 // Screening: health flags are not enough. A record can be flagged healthy and still describe
 // another orbit (the shared 2010-07-01 file has a "healthy" PRN 01 record ~20,000 km off).
@@ -23,10 +29,13 @@
 #include "canyon/gnss/almanac.hpp"
 #include "canyon/gnss/ephemeris.hpp"
 #include "canyon/gnss/orbit.hpp"
+#include "canyon/gnss/sp3.hpp"
 
 namespace canyon::gnss {
 
-enum class OrbitSource { Broadcast, Almanac };  // printed as "ephemeris" / "almanac"
+// In order of precision; printed as "sp3", "sp3-predicted", "ephemeris", "extrapolated" and
+// "almanac".
+enum class OrbitSource { Sp3, Sp3Predicted, Broadcast, Extrapolated, Almanac };
 std::string_view to_string(OrbitSource source);
 
 struct ScreenedRecord {
@@ -40,15 +49,32 @@ struct ScreenedRecord {
 class NavigationSet {
  public:
   static constexpr double kConsistencyThreshold = 5000.0;  // [m]
+  // GLONASS records are integrated (ICD Appendix A.3.1.2) with the luni-solar acceleration held
+  // at its value at tb; its ~5e-6 m/s^2 alone puts a record 0.5 km off after 4 h
+  // (a t^2 / 2) and it grows quadratically, so GLONASS is not extrapolated beyond 4 h.
+  static constexpr double kGlonassExtrapolationLimit = 4 * 3600.0;  // [s]
+
+  // Extrapolation of broadcast records past their validity, up to `hours` (0: off, the default).
+  void set_extrapolation_hours(double hours) { extrapolate_s_ = hours * 3600.0; }
+  double extrapolation_hours() const { return extrapolate_s_ / 3600.0; }
 
   void add(std::vector<Ephemeris> records, const std::string& file);
   void add(const std::vector<Almanac>& almanacs, const std::string& file);
+  void add(const Sp3File& sp3);
   // Sorts, removes duplicates (same satellite and epoch, same orbit within 1 m) and screens.
   void finalize();
 
   struct Selection {
+    // The broadcast record or almanac; for an SP3 source, the broadcast record valid at t that
+    // gives the clock where the SP3 has none (or null).
     const Ephemeris* record;
     OrbitSource source;
+    // t minus the record's reference epoch (toe, tb, t0 or the almanac's toa); for SP3, t minus
+    // the sample before it, or for sp3-predicted minus the track's last observed sample.
+    double age_s;
+    const Sp3Track* sp3 = nullptr;  // the SP3 samples, for an SP3 source
+    // The state at t (close to the time it was selected for: light-time iterations).
+    SatelliteState evaluate(geo::GpsTime t) const;
   };
   std::optional<Selection> select(const SatelliteId& sat, geo::GpsTime t) const;
   std::optional<SatelliteState> state(const SatelliteId& sat, geo::GpsTime t,
@@ -57,6 +83,9 @@ class NavigationSet {
   std::string unavailable_reason(const SatelliteId& sat, geo::GpsTime t) const;
 
   std::vector<SatelliteId> satellites() const;
+  // The satellites with at least one healthy record kept by the screening (broadcast or
+  // almanac), with the radius of their orbit at that record's epoch [m].
+  std::map<SatelliteId, double> orbit_radii() const;
   const std::vector<ScreenedRecord>& screened() const { return screened_; }
   // What the readers read and did not use (e.g. a RINEX 4 file's CNAV and STO records), one
   // line per file, for the commands to report.
@@ -70,18 +99,22 @@ class NavigationSet {
     Ephemeris record;
     std::string file;
   };
-  // `entries` sorted by reference epoch; `max_validity` bounds every entry's validity, so only
-  // the records within that window of t are examined (binary search for its start).
-  static const Entry* nearest_valid(const std::vector<Entry>& entries, double max_validity,
-                                    geo::GpsTime t);
+  // The healthy entry nearest to t among those at most `window` from it (binary search for the
+  // window's start in `entries`, sorted by reference epoch); with `within_validity`, only one
+  // whose own validity covers t (the window then bounds every entry's validity).
+  static const Entry* nearest_healthy(const std::vector<Entry>& entries, double window,
+                                      geo::GpsTime t, bool within_validity);
+  double extrapolation_limit(const SatelliteId& sat) const;
   void screen(std::vector<Entry>& entries);
 
   std::map<SatelliteId, std::vector<Entry>> ephemerides_;
   std::map<SatelliteId, std::vector<Entry>> almanacs_;
+  std::map<SatelliteId, std::vector<Sp3Track>> sp3_;
   std::map<SatelliteId, double> max_validity_ephemeris_, max_validity_almanac_;
   std::vector<ScreenedRecord> screened_;
   std::vector<std::string> notes_;
   std::map<SatelliteId, int> screened_count_;
+  double extrapolate_s_ = 0;
   bool finalized_ = false;
 };
 

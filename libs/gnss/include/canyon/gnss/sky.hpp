@@ -22,6 +22,7 @@ struct SkyQuery {
 struct SkySatellite {
   SatelliteId sat;
   OrbitSource source = OrbitSource::Broadcast;
+  double age_s = 0;               // query time minus the record's reference epoch
   SatelliteState state;           // at the query time, no light time (IGS convention)
   std::optional<geo::AzEl> look;  // from the light-time and Earth-rotation corrected position
   // With an observer: that corrected position (where the received signal left the satellite,
@@ -35,5 +36,12 @@ struct Sky {
 };
 
 Sky compute_sky(const NavigationSet& nav, const SkyQuery& query);
+
+// The fraction of a constellation's satellites above elevation `mask_deg` from a point on the
+// Earth, for satellites spread uniformly over a sphere of radius `orbit_radius_m` (a MEO
+// constellation's design; GEO and IGSO are regional and are not): the spherical cap of
+// Earth-central half-angle psi = acos(R cos(mask) / r) - mask, (1 - cos psi) / 2. GPS at 10 deg:
+// 0.30, i.e. ~9 of 31 in view.
+double visible_fraction(double orbit_radius_m, double mask_deg);
 
 }  // namespace canyon::gnss

@@ -35,6 +35,17 @@ struct SlotDef {
   std::string id, start_utc, end_utc;
   int epochs = 0;
 };
+// Where a slot's orbit of one satellite came from: over the epochs it was above the mask, its
+// source ("ephemeris", "extrapolated", "almanac"; the least precise if they differ) and the
+// range of its record's age (epoch minus the record's reference epoch, hours).
+struct SlotOrbit {
+  std::string slot, sat, source;
+  int epochs = 0;
+  double age_min_h = 0, age_max_h = 0;
+};
+// "30 satellites: 23 ephemeris, 7 extrapolated (records 2.0 to 2.0 h old)" (ages of the
+// sp3-predicted, extrapolated and almanac orbits).
+std::string summarize_orbits(const std::vector<SlotOrbit>& orbits);
 struct HeightDef {
   int idx = 0;
   double height_m = 0;
@@ -187,6 +198,9 @@ class StoreIndex {
                const std::vector<MosaicRow>& mosaics,
                const std::vector<std::pair<std::string, std::string>>& unit_files = {});
   std::vector<MosaicRow> mosaics(const std::string& slot) const;
+  // The orbits the latest run defining the slot used (replaced as a whole).
+  void set_slot_orbits(const std::string& slot, const std::vector<SlotOrbit>& orbits);
+  std::vector<SlotOrbit> slot_orbits(const std::string& slot) const;
   std::vector<RunRecord> runs() const;  // oldest first
 
   // Readers. The grid the store was made for (throws if none yet), its height layers, and the

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The nightly recipe (jobs/cron/nightly.sh) for the day after the shared BRDM file: a copy of the
+# demo job (one height, 8 m, 4 six-hour slots, one epoch each) mapped from that file alone. With
+# the script's default extrapolation every slot is published with the satellites it should
+# have (those `canyon sky --extrapolate-h` lists above the mask at the slot's epoch, each
+# recorded with source "extrapolated" and its age); with NIGHTLY_EXTRAPOLATE_H=0 the job fails
+# (exit 1) and says why. Usage: nightly_test.sh CANYON SOURCE_DIR SHARED_DATASETS
+set -u
+canyon="$1"
+src="$2"
+shared="$3"
+here="$(cd "$(dirname "$0")" && pwd)"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$here/check.sh"
+sed -e 's/^resolution_m = .*/resolution_m = 8.0/' -e 's/^heights_m = .*/heights_m = [30]/' \
+  -e 's/^slot_minutes = .*/slot_minutes = 360/' -e 's/^epochs_per_slot = .*/epochs_per_slot = 1/' \
+  -e "s|\.\./\.\./shared/datasets|$shared|g" -e "s|^store = .*|store = \"$tmp/store\"|" \
+  "$src/jobs/demo.toml" >"$tmp/job.toml"
+export NIGHTLY_DAY=2026-04-28  # the shared BRDM file is 2026-04-27's
+
+# KEEP: slots of April 2026 are older than the default week; keep them to look at.
+keep=100000d
+NIGHTLY_EXTRAPOLATE_H=0 bash "$src/jobs/cron/nightly.sh" "$canyon" "$tmp/job.toml" "$keep" >"$tmp/off.out" 2>"$tmp/off.err"
+check "without extrapolation: exit 1" test $? -eq 1
+# 00:00 is still within the last records' validity; 06:00 is not.
+check "without extrapolation: says why" grep -q "no navigation data for the slot starting 2026-04-28T06:00:00Z: only 0 satellites.*extrapolate_hours" "$tmp/off.err"
+check "without extrapolation: nothing published" test ! -e "$tmp/store/index.gpkg" -o -z "$(sqlite3 "$tmp/store/index.gpkg" 'SELECT id FROM slots WHERE published_at IS NOT NULL' 2>/dev/null)"
+
+bash "$src/jobs/cron/nightly.sh" "$canyon" "$tmp/job.toml" "$keep" >"$tmp/on.out" 2>"$tmp/on.err"
+check "with extrapolation: exit 0" test $? -eq 0
+check "with extrapolation: no warning on stderr (GDAL reads the index's header)" test -z "$(grep -i warning "$tmp/on.err")"
+check "four slots published" test "$(sqlite3 "$tmp/store/index.gpkg" 'SELECT count(*) FROM slots WHERE published_at IS NOT NULL')" -eq 4
+"$canyon" store info "$tmp/store" >"$tmp/info.txt"
+check "store info shows the orbits" grep -q "^orbits .*satellites: .*extrapolated (records" "$tmp/info.txt"
+"$canyon" report --store "$tmp/store" --out "$tmp/report" --slot 2026-04-28T12:00:00Z >/dev/null 2>&1
+check "the report shows them" grep -q "orbits</th><td class=\"text\">[0-9]* satellites: [0-9]* extrapolated (records 1[0-9].[0-9] to" "$tmp/report/index.html"
+for hour in 00 06 12 18; do
+  t="2026-04-28T$hour:00:00Z"
+  slot=$(sqlite3 "$tmp/store/index.gpkg" "SELECT id FROM slots WHERE start_utc = '$t'")
+  "$canyon" sky --nav "$shared/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time "$t" \
+    --at 40.77825,-73.9545,0 --mask 10 --extrapolate-h 36 --format csv 2>/dev/null |
+    tail -n +2 | cut -d, -f1 | sort >"$tmp/sky.txt"
+  sqlite3 "$tmp/store/index.gpkg" "SELECT sat FROM slot_orbits WHERE slot_id = '$slot' ORDER BY sat" >"$tmp/slot.txt"
+  check "slot $t: $(wc -l <"$tmp/slot.txt") satellites, at least 20" test "$(wc -l <"$tmp/slot.txt")" -ge 20
+  check "slot $t: the satellites sky lists above the mask" cmp -s "$tmp/sky.txt" "$tmp/slot.txt"
+  # At 00:00 the file's last records are still valid (source ephemeris); later, all extrapolated.
+  if [ "$hour" != 00 ]; then
+    check "slot $t: every orbit extrapolated, aged 2-24.5 h" test -z "$(sqlite3 "$tmp/store/index.gpkg" \
+      "SELECT sat FROM slot_orbits WHERE slot_id = '$slot' AND (source != 'extrapolated' OR age_min_h < 2 OR age_max_h > 24.5)")"
+  fi
+done
+check "GLONASS only where within its 4 h bound" test -z "$(sqlite3 "$tmp/store/index.gpkg" \
+  "SELECT sat FROM slot_orbits WHERE sat LIKE 'R%' AND age_max_h > 4")"
+
+# With a (predicted) SP3 covering the day: its orbits take precedence for GPS (source
+# sp3-predicted), broadcast extrapolation for the others. The fixture: the BRDM file's GPS
+# orbits propagated to the day every 15 min, written as an SP3 flagged predicted.
+brdm="$shared/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"
+: >"$tmp/sky.txt"
+for m in $(seq 0 15 1440); do
+  t=$(date -u -d "2026-04-28T00:00:00Z + $m minutes" +%Y-%m-%dT%H:%M:%S)
+  echo "# $t" >>"$tmp/sky.txt"
+  "$canyon" sky --nav "$brdm" --time "$t GPST" --extrapolate-h 36 --format csv 2>/dev/null >>"$tmp/sky.txt"
+done
+python3 "$here/../gnss/sky_to_sp3.py" "$tmp/sky.txt" "$tmp/ultra.sp3" --predicted
+rm -rf "$tmp/store"
+NIGHTLY_SP3="$tmp/ultra.sp3" bash "$src/jobs/cron/nightly.sh" "$canyon" "$tmp/job.toml" "$keep" >"$tmp/sp3.out" 2>"$tmp/sp3.err"
+check "with an SP3: exit 0" test $? -eq 0
+check "with an SP3: GPS from it, labelled sp3-predicted" test -z "$(sqlite3 "$tmp/store/index.gpkg" \
+  "SELECT sat FROM slot_orbits WHERE sat LIKE 'G%' AND source != 'sp3-predicted'")"
+check "with an SP3: 20+ GPS orbits from it" test "$(sqlite3 "$tmp/store/index.gpkg" \
+  "SELECT count(*) FROM slot_orbits WHERE source = 'sp3-predicted'")" -ge 20
+"$canyon" store info "$tmp/store" >"$tmp/info2.txt"
+check "with an SP3: store info counts them" grep -q "^orbits .*satellites: [0-9]* sp3-predicted, .* extrapolated (records" "$tmp/info2.txt"
+check "with an SP3: the others extrapolated" test "$(sqlite3 "$tmp/store/index.gpkg" \
+  "SELECT count(*) FROM slot_orbits WHERE sat NOT LIKE 'G%' AND source = 'extrapolated'")" -ge 20
+finish nightly
