@@ -44,3 +44,9 @@ target_compile_definitions(canyon_forecast_study PRIVATE
   CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
 canyon_warnings(canyon_forecast_study)
 
+# Issue 23 groundwork (prints a table for docs/benchmarks.md).
+add_executable(canyon_coherence_study coherence_study.cpp)
+target_link_libraries(canyon_coherence_study PRIVATE canyon::raytrace canyon::city canyon::gnss)
+target_compile_definitions(canyon_coherence_study PRIVATE
+  CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
+canyon_warnings(canyon_coherence_study)

@@ -1,0 +1,133 @@
+// Issue 23 groundwork: how much of a layer's ray-tracing answer changes from one epoch to the
+// next, i.e. what an incremental tracer could skip. The Manhattan model at 1 m, receivers 2 m
+// above the ground datum, every satellite above 10 deg, epochs every STEP seconds over
+// 2026-04-27 14:00-15:00 UTC, each traced from scratch by the fast engine; per pair of
+// consecutive epochs, for the satellites in both skies: the fraction of (cell, satellite) pairs
+// whose class changes, whose reflecting wall changes, of cells with any such change, and the
+// largest extra-path change where the wall stays the same; and the time per epoch.
+// Run: build/release/canyon_coherence_study [STEP_S=60]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "canyon/city/city_model.hpp"
+#include "canyon/gnss/nav_file.hpp"
+#include "canyon/gnss/sky.hpp"
+#include "canyon/raytrace/engine.hpp"
+#include "canyon/raytrace/scene_frame.hpp"
+
+using namespace canyon;
+
+namespace {
+
+const std::string kData = CANYON_SHARED_DATASETS;
+
+struct Epoch {
+  std::vector<std::string> ids;
+  std::vector<raytrace::Vec3> sats;
+  raytrace::GridResult result;
+  double seconds = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double step = argc > 1 ? std::atof(argv[1]) : 60.0;
+  const city::CityModel model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
+  const raytrace::Scene scene(model);
+  const auto e = model.extent();
+  const raytrace::SceneFrame frame(model.crs, 0.5 * (e.min_x + e.max_x), 0.5 * (e.min_y + e.max_y),
+                                   0);
+  raytrace::GridLayer grid;
+  grid.spacing = 1.0;
+  grid.x0 = e.min_x;
+  grid.y0 = e.min_y;
+  grid.nx = static_cast<int>(e.max_x - e.min_x);
+  grid.ny = static_cast<int>(e.max_y - e.min_y);
+  grid.z = 2.0;
+  gnss::NavigationSet nav;
+  const geo::GpsTime start = geo::parse_iso8601("2026-04-27T14:00:00Z");
+  gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", start);
+  nav.finalize();
+  const auto engine = raytrace::make_fast_engine(scene);
+
+  std::printf(
+      "Manhattan model, %d x %d cells at 1 m, z = 2 m, epochs every %.0f s, 14:00-15:00 UTC\n\n",
+      grid.nx, grid.ny, step);
+  std::printf(
+      "| epochs | satellites | trace s/epoch | class changes (mean / max) | wall changes "
+      "(mean / max) | cells with a change (mean / max) | extra path change, same wall, max (m) "
+      "|\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  Epoch prev, cur;
+  std::vector<double> cls_f, wall_f, cell_f, secs;
+  double extra_max = 0;
+  std::size_t sats_total = 0;
+  const int n = static_cast<int>(std::lround(3600.0 / step));
+  for (int k = 0; k <= n; ++k) {
+    gnss::SkyQuery q;
+    q.time = start + k * step;
+    q.observer = frame.origin_geodetic();
+    q.mask_deg = 10;
+    q.explain_unavailable = false;
+    cur.ids.clear();
+    cur.sats.clear();
+    for (const auto& s : gnss::compute_sky(nav, q).satellites) {
+      cur.ids.push_back(s.sat.to_string());
+      cur.sats.push_back(frame.from_ecef(*s.apparent_position));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    engine->trace_grid(grid, cur.sats, cur.result);
+    cur.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    secs.push_back(cur.seconds);
+    sats_total += cur.sats.size();
+    if (k > 0) {
+      std::map<std::string, std::size_t> before;
+      for (std::size_t s = 0; s < prev.ids.size(); ++s) before[prev.ids[s]] = s;
+      std::size_t pairs = 0, cls = 0, wall = 0;
+      std::vector<char> changed(cur.result.cells, 0);
+      for (std::size_t s = 0; s < cur.ids.size(); ++s) {
+        const auto it = before.find(cur.ids[s]);
+        if (it == before.end()) continue;
+        for (std::size_t c = 0; c < cur.result.cells; ++c) {
+          if (cur.result.inside[c]) continue;
+          const std::size_t a = prev.result.at(it->second, c), b = cur.result.at(s, c);
+          ++pairs;
+          const bool dc = prev.result.cls[a] != cur.result.cls[b];
+          const bool dw = prev.result.wall[a] != cur.result.wall[b];
+          cls += dc;
+          wall += dw;
+          changed[c] |= static_cast<char>(dc || dw);
+          if (!dw && cur.result.wall[b] >= 0)
+            extra_max =
+                std::max(extra_max, static_cast<double>(std::abs(prev.result.extra_path_m[a] -
+                                                                 cur.result.extra_path_m[b])));
+        }
+      }
+      std::size_t street = 0, any = 0;
+      for (std::size_t c = 0; c < cur.result.cells; ++c)
+        if (!cur.result.inside[c]) ++street, any += changed[c];
+      cls_f.push_back(100.0 * static_cast<double>(cls) / static_cast<double>(pairs));
+      wall_f.push_back(100.0 * static_cast<double>(wall) / static_cast<double>(pairs));
+      cell_f.push_back(100.0 * static_cast<double>(any) / static_cast<double>(street));
+    }
+    std::swap(prev, cur);
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  auto max = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  std::printf(
+      "| %d | %.1f mean | %.3f | %.3f %% / %.3f %% | %.3f %% / %.3f %% | %.2f %% / %.2f %% | %.3f "
+      "|\n",
+      n + 1, static_cast<double>(sats_total) / (n + 1), mean(secs), mean(cls_f), max(cls_f),
+      mean(wall_f), max(wall_f), mean(cell_f), max(cell_f), extra_max);
+  return 0;
+}
