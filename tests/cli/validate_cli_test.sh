@@ -83,4 +83,24 @@ bad dup "dup.csv:3: duplicate site_id 's1'"
 "$canyon" validate --sites "$tmp/sites.csv" "${args[@]}" --from 2026-04-27T20:00:00Z --out "$tmp/x" >/dev/null 2>&1
 check "--to before --from: exit 2" test $? -eq 2
 
+# The next day from the same file: only with --extrapolate-h, recorded in the summary's inputs.
+next=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" "$data/city/shibuya_plateau_bridges.gpkg"
+      --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"
+      --from 2026-04-28T19:00:00Z --to 2026-04-28T19:00:00Z --no-progress)
+"$canyon" validate --sites "$tmp/sites.csv" "${next[@]}" --extrapolate-h 30 --out "$tmp/next" >/dev/null 2>&1
+check "next day extrapolated: exit 0" test $? -eq 0
+check "next day extrapolated: fixes from 4+ satellites, extrapolate_h recorded" python3 - "$tmp/next" <<'PY'
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1] + "/sites.csv")) if r["status"] == "ok"]
+assert len(rows) == 5 and all(float(r["n_used_mean"]) >= 4 for r in rows), rows
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert json.dumps(s).count('"extrapolate_h": 30') == 1, s
+PY
+"$canyon" validate --sites "$tmp/sites.csv" "${next[@]}" --out "$tmp/next0" >/dev/null 2>&1
+check "next day without extrapolation: no site has a fix" python3 - "$tmp/next0" <<'PY'
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1] + "/sites.csv")) if r["status"] == "ok"]
+assert all(float(r["nofix_frac"]) == 1 for r in rows), rows
+PY
+
 finish validate

@@ -183,6 +183,21 @@ TEST(Sp3Orbit, BadInputIsSkippedSaidOrConverted) {
   EXPECT_NE(utc.notes().front().find("SP3 time system UTC, converted to GPST"), std::string::npos);
   EXPECT_NEAR(read_sp3(dir.file("utc.sp3")).epochs.front() - read_sp3(igs_path()).epochs.front(),
               15.0, 1e-6);
+  // A satellite twice in one epoch: refused, naming the line (the interpolation's nodes must
+  // be distinct).
+  lines = lines_of(igs_path());
+  lines.insert(lines.begin() + 23, lines[23]);  // PG01 of the first epoch (line 24), again
+  try {
+    read_sp3(dir.write("twice.sp3", joined(lines)));
+    ADD_FAILURE() << "a repeated position record accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("twice.sp3:25: second position record for G01 in one epoch"),
+        std::string::npos)
+        << e.what();
+  }
+  for (auto& l : lines)
+    if (l.starts_with("%c G  cc GPS")) l.replace(9, 3, "UTC");
   // An unknown one: refused by name.
   for (auto& l : lines)
     if (l.starts_with("%c G  cc UTC")) l.replace(9, 3, "XYZ");

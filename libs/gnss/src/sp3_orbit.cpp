@@ -75,6 +75,7 @@ std::optional<std::string> sp3_gap(const Sp3Track& track, geo::GpsTime t) {
 }
 
 bool sp3_predicted(const Sp3Track& track, geo::GpsTime t) {
+  if (track.samples.size() < static_cast<std::size_t>(kSp3Window)) return false;  // no window
   const std::size_t first = window_start(track, t);
   for (int j = 0; j < kSp3Window; ++j)
     if (track.samples[first + static_cast<std::size_t>(j)].predicted) return true;

@@ -91,6 +91,9 @@ Sp3File read_sp3(const std::string& path) {
       }
       const auto clock = parse_double(column(line, 46, 14));
       const SatelliteId sat{*system, static_cast<int>(prn)};
+      if (const auto it = out.samples.find(sat);
+          it != out.samples.end() && !it->second.empty() && it->second.back().time == epoch)
+        in.fail("second position record for " + sat.to_string() + " in one epoch");
       if (xyz[0] == 0.0 && xyz[1] == 0.0 && xyz[2] == 0.0) {  // flagged missing
         out.missing.emplace_back(sat, epoch);
         continue;

@@ -52,7 +52,8 @@ inline constexpr int kSp3Window = 10;
 // the samples bracketing t more than 2 intervals apart, or the window spanning more than 12),
 // or nothing when it can.
 std::optional<std::string> sp3_gap(const Sp3Track& track, geo::GpsTime t);
-// Whether the window used at t holds a predicted sample (an ultra-rapid file's second half).
+// Whether the window used at t holds a predicted sample (an ultra-rapid file's second half);
+// false for a track too short to interpolate.
 bool sp3_predicted(const Sp3Track& track, geo::GpsTime t);
 // The interpolated position (and velocity, by a 1 s central difference) at t; clock_s is NaN
 // unless both samples bracketing t have one. Call only where sp3_gap is empty.
