@@ -20,6 +20,7 @@
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "manhattan_layer.hpp"
 
 using namespace canyon;
 
@@ -38,23 +39,13 @@ struct Epoch {
 
 int main(int argc, char** argv) {
   const double step = argc > 1 ? std::atof(argv[1]) : 60.0;
-  const city::CityModel model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
-  const raytrace::Scene scene(model);
-  const auto e = model.extent();
-  const raytrace::SceneFrame frame(model.crs, 0.5 * (e.min_x + e.max_x), 0.5 * (e.min_y + e.max_y),
-                                   0);
-  raytrace::GridLayer grid;
-  grid.spacing = 1.0;
-  grid.x0 = e.min_x;
-  grid.y0 = e.min_y;
-  grid.nx = static_cast<int>(e.max_x - e.min_x);
-  grid.ny = static_cast<int>(e.max_y - e.min_y);
-  grid.z = 2.0;
+  const bench::ManhattanLayer l(kData, 1.0, 2.0);
+  const raytrace::GridLayer& grid = l.grid;
   gnss::NavigationSet nav;
   const geo::GpsTime start = geo::parse_iso8601("2026-04-27T14:00:00Z");
   gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", start);
   nav.finalize();
-  const auto engine = raytrace::make_fast_engine(scene);
+  const auto engine = raytrace::make_fast_engine(*l.scene);
 
   std::printf(
       "Manhattan model, %d x %d cells at 1 m, z = 2 m, epochs every %.0f s, 14:00-15:00 UTC\n\n",
@@ -70,17 +61,9 @@ int main(int argc, char** argv) {
   std::size_t sats_total = 0;
   const int n = static_cast<int>(std::lround(3600.0 / step));
   for (int k = 0; k <= n; ++k) {
-    gnss::SkyQuery q;
-    q.time = start + k * step;
-    q.observer = frame.origin_geodetic();
-    q.mask_deg = 10;
-    q.explain_unavailable = false;
-    cur.ids.clear();
-    cur.sats.clear();
-    for (const auto& s : gnss::compute_sky(nav, q).satellites) {
-      cur.ids.push_back(s.sat.to_string());
-      cur.sats.push_back(frame.from_ecef(*s.apparent_position));
-    }
+    const bench::SceneSky sky = bench::scene_sky(nav, *l.frame, start + k * step, 10);
+    cur.ids = sky.ids;
+    cur.sats = sky.positions;
     const auto t0 = std::chrono::steady_clock::now();
     engine->trace_grid(grid, cur.sats, cur.result);
     cur.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

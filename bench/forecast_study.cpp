@@ -25,6 +25,7 @@
 #include "canyon/gnss/sp3.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "manhattan_layer.hpp"
 
 using namespace canyon;
 
@@ -90,42 +91,21 @@ void orbit_growth() {
   std::printf("\n");
 }
 
-struct Layer {
-  city::CityModel model;
-  std::unique_ptr<raytrace::Scene> scene;
-  std::unique_ptr<raytrace::SceneFrame> frame;
-  raytrace::GridLayer grid;
-};
-
-// The satellites above 10 deg at t, by id, in the scene frame.
-std::map<std::string, raytrace::Vec3> sky(const gnss::NavigationSet& nav, const Layer& l,
-                                          geo::GpsTime t, int* extrapolated = nullptr) {
-  gnss::SkyQuery q;
-  q.time = t;
-  q.observer = l.frame->origin_geodetic();
-  q.mask_deg = 10;
-  q.explain_unavailable = false;
+// The satellites above 10 deg at t, by id, in the scene frame; counts the extrapolated ones.
+std::map<std::string, raytrace::Vec3> sky(const gnss::NavigationSet& nav,
+                                          const bench::ManhattanLayer& l, geo::GpsTime t,
+                                          int* extrapolated = nullptr) {
+  const bench::SceneSky sky = bench::scene_sky(nav, *l.frame, t, 10);
   std::map<std::string, raytrace::Vec3> out;
-  for (const auto& s : gnss::compute_sky(nav, q).satellites) {
-    out[s.sat.to_string()] = l.frame->from_ecef(*s.apparent_position);
-    if (extrapolated && s.source == gnss::OrbitSource::Extrapolated) ++*extrapolated;
+  for (std::size_t s = 0; s < sky.ids.size(); ++s) {
+    out[sky.ids[s]] = sky.positions[s];
+    if (extrapolated && sky.sources[s] == gnss::OrbitSource::Extrapolated) ++*extrapolated;
   }
   return out;
 }
 
 void map_effect() {
-  Layer l;
-  l.model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
-  l.scene = std::make_unique<raytrace::Scene>(l.model);
-  const auto e = l.model.extent();
-  l.frame = std::make_unique<raytrace::SceneFrame>(l.model.crs, 0.5 * (e.min_x + e.max_x),
-                                                   0.5 * (e.min_y + e.max_y), 0);
-  l.grid.spacing = 1.0;
-  l.grid.x0 = e.min_x;
-  l.grid.y0 = e.min_y;
-  l.grid.nx = static_cast<int>(e.max_x - e.min_x);
-  l.grid.ny = static_cast<int>(e.max_y - e.min_y);
-  l.grid.z = 2.0;
+  const bench::ManhattanLayer l(kData, 1.0, 2.0);
   const std::string path = kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz";
   const geo::GpsTime t = geo::parse_iso8601("2026-04-27T23:30:00 GPST");
   gnss::NavigationSet truth_nav;

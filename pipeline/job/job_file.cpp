@@ -563,6 +563,7 @@ JobSummary validate_job(const Job& j) {
   gnss::SkyQuery q;
   q.observer = geo::Geodetic::from_degrees(w.centre_lat, w.centre_lon, 0);
   q.mask_deg = j.receiver.mask_deg;
+  q.explain_unavailable = false;              // asked of nav only for the epoch a failure names
   constexpr double kMeoMaxRadius = 30'000e3;  // GPS, GLONASS, Galileo, BeiDou MEO
   const auto radii = nav.orbit_radii();
   double expected_meo = 0;
@@ -597,10 +598,9 @@ JobSummary validate_job(const Job& j) {
       }
       if (expected_meo >= 8 && static_cast<double>(meo) < 0.5 * expected_meo) {
         std::string example;
-        for (const auto& [sat, reason] : sky.unavailable) {
-          const auto r = radii.find(sat);
-          if (r == radii.end() || r->second >= kMeoMaxRadius) continue;
-          example = "; e.g. " + sat.to_string() + ": " + reason;
+        for (const auto& [sat, r] : radii) {
+          if (r >= kMeoMaxRadius || nav.select(sat, t)) continue;
+          example = "; e.g. " + sat.to_string() + ": " + nav.unavailable_reason(sat, t);
           break;
         }
         throw InputError(j.path, 0,

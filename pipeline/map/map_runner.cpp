@@ -50,6 +50,31 @@ std::string inputs_json(const job::Job& job) {
   return a.dump();
 }
 
+// A slot's orbits: per satellite above the mask, its least precise source over the slot's
+// epochs (gnss::OrbitSource is in order of precision) and the range of its records' ages.
+std::vector<store::SlotOrbit> slot_orbits(const MapInputs& inputs, int slot,
+                                          const std::string& id) {
+  std::map<std::string, std::pair<store::SlotOrbit, gnss::OrbitSource>> by_sat;
+  for (const EpochSky& e : inputs.epochs(slot)) {
+    for (std::size_t s = 0; s < e.ids.size(); ++s) {
+      const double age_h = e.age_s[s] / 3600.0;
+      auto [it, fresh] = by_sat.try_emplace(e.ids[s]);
+      auto& [o, worst] = it->second;
+      if (fresh) o = {id, e.ids[s], "", 0, age_h, age_h}, worst = e.sources[s];
+      worst = std::max(worst, e.sources[s]);
+      ++o.epochs;
+      o.age_min_h = std::min(o.age_min_h, age_h);
+      o.age_max_h = std::max(o.age_max_h, age_h);
+    }
+  }
+  std::vector<store::SlotOrbit> rows;
+  for (auto& [_, entry] : by_sat) {
+    entry.first.source = std::string(gnss::to_string(entry.second));
+    rows.push_back(std::move(entry.first));
+  }
+  return rows;
+}
+
 // The job's grid, slots, heights and variables recorded in the store, and this run begun.
 long define_run(store::TileStore& store, const job::Job& job, const MapLayout& layout,
                 const MapInputs& inputs) {
@@ -65,29 +90,9 @@ long define_run(store::TileStore& store, const job::Job& job, const MapLayout& l
                          static_cast<int>(s.epochs.size())});
   }
   index.define_slots(slot_defs);
-  // Each slot's orbits: per satellite, its least precise source over the slot's epochs (the
-  // enum's order: ephemeris, extrapolated, almanac) and the range of its records' ages.
-  for (std::size_t k = 0; k < layout.slots().size(); ++k) {
-    std::map<std::string, std::pair<store::SlotOrbit, gnss::OrbitSource>> by_sat;
-    for (const EpochSky& e : inputs.epochs(static_cast<int>(k))) {
-      for (std::size_t s = 0; s < e.ids.size(); ++s) {
-        const double age_h = e.age_s[s] / 3600.0;
-        auto [it, fresh] = by_sat.try_emplace(e.ids[s]);
-        auto& [o, worst] = it->second;
-        if (fresh) o = {slot_defs[k].id, e.ids[s], "", 0, age_h, age_h}, worst = e.sources[s];
-        worst = std::max(worst, e.sources[s]);
-        ++o.epochs;
-        o.age_min_h = std::min(o.age_min_h, age_h);
-        o.age_max_h = std::max(o.age_max_h, age_h);
-      }
-    }
-    std::vector<store::SlotOrbit> rows;
-    for (auto& [_, entry] : by_sat) {
-      entry.first.source = std::string(gnss::to_string(entry.second));
-      rows.push_back(std::move(entry.first));
-    }
-    index.set_slot_orbits(slot_defs[k].id, rows);
-  }
+  for (std::size_t k = 0; k < layout.slots().size(); ++k)
+    index.set_slot_orbits(slot_defs[k].id,
+                          slot_orbits(inputs, static_cast<int>(k), slot_defs[k].id));
   std::vector<store::HeightDef> height_defs;
   const bool above_ground = job.grid.heights_reference == "ground";
   for (std::size_t h = 0; h < layout.heights().size(); ++h) {

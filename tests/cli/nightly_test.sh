@@ -27,6 +27,14 @@ check "without extrapolation: exit 1" test $? -eq 1
 check "without extrapolation: says why" grep -q "no navigation data for the slot starting 2026-04-28T06:00:00Z: only 0 satellites.*extrapolate_hours" "$tmp/off.err"
 check "without extrapolation: nothing published" test ! -e "$tmp/store/index.gpkg" -o -z "$(sqlite3 "$tmp/store/index.gpkg" 'SELECT id FROM slots WHERE published_at IS NOT NULL' 2>/dev/null)"
 
+# A thin sky: at 02:00 the file's Galileo records are still valid (4 h) but GPS, GLONASS and
+# BeiDou are not; without extrapolation the job is refused, saying so (not mapped from 9).
+sed -e 's/^start = .*/start = "2026-04-28T02:00:00Z"/' -e 's/^end = .*/end = "2026-04-28T03:00:00Z"/' \
+  -e 's/^slot_minutes = .*/slot_minutes = 60/' "$tmp/job.toml" >"$tmp/thin.toml"
+"$canyon" job check "$tmp/thin.toml" >/dev/null 2>"$tmp/thin.err"
+check "thin sky: exit 1" test $? -eq 1
+check "thin sky: says why" grep -q "thin sky for the slot starting 2026-04-28T02:00:00Z: at 2026-04-28T02:00:00Z [0-9] MEO satellites are above the 10 deg mask where the navigation files' [0-9]* healthy MEO satellites put ~3[0-9]; e.g. G01: nearest healthy record 4.00 h away, beyond its validity (extrapolation is off)" "$tmp/thin.err"
+
 bash "$src/jobs/cron/nightly.sh" "$canyon" "$tmp/job.toml" "$keep" >"$tmp/on.out" 2>"$tmp/on.err"
 check "with extrapolation: exit 0" test $? -eq 0
 check "with extrapolation: no warning on stderr (GDAL reads the index's header)" test -z "$(grep -i warning "$tmp/on.err")"

@@ -196,6 +196,22 @@ TEST(Sp3Orbit, BadInputIsSkippedSaidOrConverted) {
         std::string::npos)
         << e.what();
   }
+  // Epochs out of order: refused at the epoch line.
+  lines = lines_of(igs_path());
+  std::size_t first = 0, second = 0;
+  for (std::size_t k = 0; k < lines.size() && !second; ++k)
+    if (lines[k].starts_with("*")) (first ? second : first) = k;
+  lines[second] = lines[first];
+  try {
+    read_sp3(dir.write("order.sp3", joined(lines)));
+    ADD_FAILURE() << "a repeated epoch accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("order.sp3:" + std::to_string(second + 1) +
+                                   ": epoch not after the previous one (2010-07-01T00:00:00 GPST)"),
+        std::string::npos)
+        << e.what();
+  }
   for (auto& l : lines)
     if (l.starts_with("%c G  cc GPS")) l.replace(9, 3, "UTC");
   // An unknown one: refused by name.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -53,12 +52,8 @@ void NavigationSet::add(const std::vector<Almanac>& almanacs, const std::string&
 }
 
 void NavigationSet::add(const Sp3File& sp3) {
-  for (const auto& [sat, samples] : sp3.samples) {
-    Sp3Track t{sat, sp3.path, sp3.interval_s, samples};
-    std::stable_sort(t.samples.begin(), t.samples.end(),
-                     [](const Sp3Sample& a, const Sp3Sample& b) { return a.time < b.time; });
-    sp3_[sat].push_back(std::move(t));
-  }
+  for (const auto& [sat, samples] : sp3.samples)
+    sp3_[sat].push_back(Sp3Track{sat, sp3.path, sp3.interval_s, samples});
   finalized_ = false;
 }
 
@@ -211,19 +206,8 @@ std::optional<NavigationSet::Selection> NavigationSet::select(const SatelliteId&
       if (auto e = ephemerides_.find(sat); e != ephemerides_.end())
         if (const Entry* n = nearest_healthy(e->second, max_validity_ephemeris_.at(sat), t, true))
           clock = &n->record;
-      double age = 0;
-      const auto& s = best->samples;
-      if (best_predicted) {
-        const auto last =
-            std::find_if(s.rbegin(), s.rend(), [](const Sp3Sample& x) { return !x.predicted; });
-        age = t - (last != s.rend() ? last->time : s.front().time);
-      } else {
-        const auto after = std::upper_bound(
-            s.begin(), s.end(), t, [](geo::GpsTime x, const Sp3Sample& a) { return x < a.time; });
-        age = t - (after == s.begin() ? s.front().time : std::prev(after)->time);
-      }
-      return Selection{clock, best_predicted ? OrbitSource::Sp3Predicted : OrbitSource::Sp3, age,
-                       best};
+      return Selection{clock, best_predicted ? OrbitSource::Sp3Predicted : OrbitSource::Sp3,
+                       sp3_age_s(*best, t, best_predicted), best};
     }
   }
   if (auto it = ephemerides_.find(sat); it != ephemerides_.end()) {

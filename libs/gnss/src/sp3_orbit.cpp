@@ -10,24 +10,27 @@
 namespace canyon::gnss {
 namespace {
 
+// The index of the first sample at or after t.
+std::size_t first_at_or_after(const Sp3Track& track, geo::GpsTime t) {
+  const auto& s = track.samples;
+  return static_cast<std::size_t>(
+      std::lower_bound(s.begin(), s.end(), t,
+                       [](const Sp3Sample& a, geo::GpsTime x) { return a.time < x; }) -
+      s.begin());
+}
+
 // The first sample of the window used at t: kSp3Window samples centred on t where the track
 // allows, shifted inwards at its ends.
 std::size_t window_start(const Sp3Track& track, geo::GpsTime t) {
-  const auto& s = track.samples;
-  const auto after = std::lower_bound(
-      s.begin(), s.end(), t, [](const Sp3Sample& a, geo::GpsTime x) { return a.time < x; });
-  const long i = static_cast<long>(after - s.begin());
-  const long n = static_cast<long>(s.size());
+  const long i = static_cast<long>(first_at_or_after(track, t));
+  const long n = static_cast<long>(track.samples.size());
   return static_cast<std::size_t>(std::clamp(i - kSp3Window / 2, 0L, n - kSp3Window));
 }
 
-// The two samples around t (lo <= t <= hi), as indices.
+// The two samples around t (lo <= t <= hi), as indices; t within the track.
 std::pair<std::size_t, std::size_t> bracket(const Sp3Track& track, geo::GpsTime t) {
-  const auto& s = track.samples;
-  const auto after = std::lower_bound(
-      s.begin(), s.end(), t, [](const Sp3Sample& a, geo::GpsTime x) { return a.time < x; });
-  const std::size_t hi = static_cast<std::size_t>(after - s.begin());
-  if (hi < s.size() && s[hi].time == t) return {hi, hi};
+  const std::size_t hi = first_at_or_after(track, t);
+  if (hi < track.samples.size() && track.samples[hi].time == t) return {hi, hi};
   return {hi - 1, hi};
 }
 
@@ -80,6 +83,16 @@ bool sp3_predicted(const Sp3Track& track, geo::GpsTime t) {
   for (int j = 0; j < kSp3Window; ++j)
     if (track.samples[first + static_cast<std::size_t>(j)].predicted) return true;
   return false;
+}
+
+double sp3_age_s(const Sp3Track& track, geo::GpsTime t, bool predicted) {
+  const auto& s = track.samples;
+  if (predicted) {
+    const auto last =
+        std::find_if(s.rbegin(), s.rend(), [](const Sp3Sample& x) { return !x.predicted; });
+    return t - (last != s.rend() ? last->time : s.front().time);
+  }
+  return t - s[bracket(track, t).first].time;
 }
 
 SatelliteState interpolate(const Sp3Track& track, geo::GpsTime t) {

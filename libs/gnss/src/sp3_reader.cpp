@@ -11,8 +11,8 @@
 namespace canyon::gnss {
 namespace {
 
+// `code`: the %c line's time-system field, trimmed.
 geo::TimeScale sp3_time_scale(std::string_view code, const LineReader& in) {
-  code = trim(code);
   if (code.empty() || code == "GPS" || code == "ccc") return geo::TimeScale::GPST;
   if (code == "GLO" || code == "UTC") return geo::TimeScale::UTC;
   if (code == "GAL") return geo::TimeScale::GST;
@@ -50,8 +50,8 @@ Sp3File read_sp3(const std::string& path) {
     if (line.starts_with("%c") && !time_system_seen) {
       time_system_seen = true;
       if (out.version >= 'c') {
-        scale = sp3_time_scale(column(line, 9, 3), in);
         const std::string_view code = trim(column(line, 9, 3));
+        scale = sp3_time_scale(code, in);
         if (!code.empty() && code != "ccc") out.time_system = std::string(code);
       }
       continue;
@@ -72,6 +72,9 @@ Sp3File read_sp3(const std::string& path) {
       } catch (const std::exception& e) {
         in.fail(std::string("bad epoch: ") + e.what());
       }
+      if (have_epoch && !(epoch > out.epochs.back()))
+        in.fail("epoch not after the previous one (" +
+                geo::format_iso8601(out.epochs.back(), geo::TimeScale::GPST) + ")");
       out.epochs.push_back(epoch);
       have_epoch = true;
       continue;
@@ -108,11 +111,8 @@ Sp3File read_sp3(const std::string& path) {
   }
   if (out.epochs.empty()) throw InputError(path, in.line_number(), "SP3 file has no epochs");
   std::vector<double> gaps;
-  for (std::size_t k = 1; k < out.epochs.size(); ++k) {
-    const double gap = out.epochs[k] - out.epochs[k - 1];
-    if (!(gap > 0)) throw InputError(path, 0, "SP3 epochs not in increasing time order");
-    gaps.push_back(gap);
-  }
+  for (std::size_t k = 1; k < out.epochs.size(); ++k)
+    gaps.push_back(out.epochs[k] - out.epochs[k - 1]);
   if (!gaps.empty()) {
     std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
     out.interval_s = gaps[gaps.size() / 2];

@@ -28,14 +28,16 @@ struct Sp3File {
   std::string time_system = "GPS";  // the header's (%c line), converted to GPST when read
   double interval_s = 0;            // the nominal epoch interval (median spacing)
   std::vector<geo::GpsTime> epochs;
-  std::map<SatelliteId, std::vector<Sp3Sample>> samples;  // positions flagged bad are omitted
+  // Per satellite, in time order (the reader refuses epochs out of order and a satellite twice
+  // in one epoch); positions flagged missing are left out (see `missing`).
+  std::map<SatelliteId, std::vector<Sp3Sample>> samples;
   // The positions flagged missing (0.000000 for X, Y and Z), skipped: satellite and epoch.
   std::vector<std::pair<SatelliteId, geo::GpsTime>> missing;
 };
 
 Sp3File read_sp3(const std::string& path);
 
-// One satellite's samples of one SP3 file, sorted by time.
+// One satellite's samples of one SP3 file, in time order (Sp3File::samples).
 struct Sp3Track {
   SatelliteId sat;
   std::string file;
@@ -55,6 +57,10 @@ std::optional<std::string> sp3_gap(const Sp3Track& track, geo::GpsTime t);
 // Whether the window used at t holds a predicted sample (an ultra-rapid file's second half);
 // false for a track too short to interpolate.
 bool sp3_predicted(const Sp3Track& track, geo::GpsTime t);
+// The age NavigationSet::Selection reports for the track at t: t minus the sample at or before
+// it; for a predicted window, t minus the track's last observed sample (its first sample if
+// none is). t within the track.
+double sp3_age_s(const Sp3Track& track, geo::GpsTime t, bool predicted);
 // The interpolated position (and velocity, by a 1 s central difference) at t; clock_s is NaN
 // unless both samples bracketing t have one. Call only where sp3_gap is empty.
 SatelliteState interpolate(const Sp3Track& track, geo::GpsTime t);

@@ -36,7 +36,8 @@ struct SlotDef {
   int epochs = 0;
 };
 // Where a slot's orbit of one satellite came from: over the epochs it was above the mask, its
-// source ("ephemeris", "extrapolated", "almanac"; the least precise if they differ) and the
+// source ("sp3", "sp3-predicted", "ephemeris", "extrapolated", "almanac"; the least precise if
+// they differ) and the
 // range of its record's age (epoch minus the record's reference epoch, hours).
 struct SlotOrbit {
   std::string slot, sat, source;
