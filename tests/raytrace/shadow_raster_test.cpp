@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/geo/ellipsoid.hpp"
@@ -119,5 +120,47 @@ TEST(ShadowRaster, AgreesWithTheExactTestOnSyntheticBuildings) {
   EXPECT_GT(tally.blocked, tally.cells / 20);
   EXPECT_LT(tally.uncertain, tally.cells / 10);
   std::printf("synthetic: %zu cells x satellites, %.2f %% uncertain\n", tally.cells,
+              100.0 * tally.uncertain / tally.cells);
+}
+
+// A small layer (a band block of a sloping layer is one) among towers up to 750 m away in every
+// direction: the raster visits only the prisms whose shadow can reach the layer (the strip from
+// it towards the satellite), so a tower whose shadow does reach it must still be found. The
+// satellites' azimuths include the towers' bearings, at elevations low enough for 90-150 m
+// towers to shadow the layer from there (150 m casts 1.07 km at 8 deg): the test fails if any
+// of those shadows is lost, and checks that some are there.
+TEST(ShadowRaster, AgreesWithTheExactTestOnASmallLayerAmongFarTowers) {
+  city::CityModel model;
+  model.crs = geo::Crs::from_epsg(32618);
+  for (int k = 0; k < 8; ++k) {
+    const double bearing = 45.0 * k * geo::kDegToRad;
+    const double d = 150.0 + 100.0 * k;  // 150 .. 850 m
+    const double x = d * std::sin(bearing), y = d * std::cos(bearing);
+    model.buildings.push_back(box("tower" + std::to_string(k), x - 10, y - 10, x + 10, y + 10,
+                                  k % 2 ? 90.0 : 150.0));
+  }
+  model.buildings.push_back(box("deck", -15, 180, 15, 220, 40, 30));  // raised, 200 m north
+  const Scene scene(model);
+  GridLayer g;
+  g.spacing = 0.5;
+  g.nx = g.ny = 40;
+  g.x0 = g.y0 = -10;
+  Tally tally;
+  for (double z : {0.0, 20.0}) {
+    g.z = z;
+    for (int k = 0; k < 16; ++k) {
+      for (double el : {8.0, 12.0, 20.0, 45.0}) {
+        const double a = 22.5 * k * geo::kDegToRad, e = el * geo::kDegToRad;
+        const Vec3 sat =
+            2.0e7 * Vec3(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
+        compare(scene, g, sat, tally);
+      }
+    }
+  }
+  EXPECT_EQ(tally.wrong, 0u);
+  EXPECT_GT(tally.blocked, tally.cells / 50);  // far shadows do cover the layer
+  EXPECT_LT(tally.uncertain, tally.cells / 10);
+  std::printf("far towers: %zu cells x satellites, %.2f %% blocked, %.2f %% uncertain\n",
+              tally.cells, 100.0 * tally.blocked / tally.cells,
               100.0 * tally.uncertain / tally.cells);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "central_projection.hpp"
 #include "hot_path.hpp"
@@ -12,6 +13,49 @@ namespace canyon::raytrace::detail {
 namespace {
 
 constexpr double kMarginM = 1e-5;
+// A prism whose shadow stays farther than this (metres) from the layer's rectangle blocks none
+// of its receivers; its fill could only have left some cells Uncertain (the rows of its
+// vertices), which the exact test then decides, so leaving it out changes no answer.
+constexpr double kSweepCushionM = 1.0;
+
+// The prisms (ascending) that can cast a shadow within kSweepCushionM of
+// the layer's rectangle G. The segment from a receiver Y at z to the satellite S is at height h
+// above Y + (h - z) / (S.z - z) (S - Y) (horizontally), so every point of it up to the tallest
+// roof lies over the hull of G and of G scaled towards S by f = (max_top - z) / (S.z - z): a
+// prism whose footprint misses that hull (a strip from the layer towards the satellite) blocks
+// no receiver's direct path. On a small layer (a band block of a sloping one) within a halo of
+// kilometres, that leaves out most of the scene: a tower 500 m away shadows the block only from
+// a narrow range of azimuths. Scene::prisms_touching widens boxes, so rounding only adds.
+const std::vector<int>& prisms_in_sweep(const Scene& scene, const GridLayer& grid,
+                                        const Vec3& sat) {
+  thread_local std::vector<int> list;
+  thread_local std::vector<Vec2> points;
+  const double z = grid.z;
+  const double c = kSweepCushionM;
+  const Vec2 lo(grid.x0 - c, grid.y0 - c);
+  const Vec2 hi(grid.x0 + (grid.nx - 1) * grid.spacing + c,
+                grid.y0 + (grid.ny - 1) * grid.spacing + c);
+  const double f = std::max(0.0, (scene.max_top() - z) / (sat.z() - z)) * (1 + 1e-9) + 1e-12;
+  const Vec2 s = sat.head<2>();
+  points.clear();
+  for (const Vec2& corner : {lo, hi, Vec2(lo.x(), hi.y()), Vec2(hi.x(), lo.y())}) {
+    points.push_back(corner);
+    points.push_back(corner + (s - corner) * f);
+  }
+  list.clear();
+  scene.prisms_touching(points, z - 1e-6, scene.max_top() + 1e-6, list);
+  std::sort(list.begin(), list.end());
+  return list;
+}
+
+// The walls of prism p: a contiguous run of `walls`, which are in prism order.
+std::span<const Wall> walls_of(const std::vector<Wall>& walls, int p) {
+  const auto by_prism = [](const Wall& w, int q) { return w.prism < q; };
+  const auto first = std::lower_bound(walls.begin(), walls.end(), p, by_prism);
+  auto last = first;
+  while (last != walls.end() && last->prism == p) ++last;
+  return {first, last};
+}
 
 }  // namespace
 
@@ -39,8 +83,11 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
     return Vec2((r.x() - grid.x0) / grid.spacing, (r.y() - grid.y0) / grid.spacing);
   };
   const ShadowReach reach(grid, sat, scene.max_top());
+  const std::vector<int>& near = prisms_in_sweep(scene, grid, sat);
   std::vector<std::vector<Vec2>> shape;
-  for (const Prism& p : scene.prisms()) {
+  // (States only rise, so the order of the fills does not matter.)
+  for (int k : near) {
+    const Prism& p = scene.prisms()[static_cast<std::size_t>(k)];
     // Entirely below the layer. (A roof at z still touches receivers on its outline.)
     if (p.top < z) continue;
     if (!reach.may_reach(p.min, p.max, p.top)) continue;
@@ -51,8 +98,9 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
     raster.fill(shape);  // the roof (with its courtyards)
   }
   shape.assign(1, std::vector<Vec2>(4));
-  for (const auto* walls : {&scene.walls(), &scene.terrain_walls()})
-    for (const Wall& w : *walls) {
+  for (int k : near) {
+    const bool building = k < scene.building_prisms();
+    for (const Wall& w : walls_of(building ? scene.walls() : scene.terrain_walls(), k)) {
       if (w.top < z) continue;
       if (!reach.may_reach(w.a, w.b, w.top, 0)) continue;
       if (!((sat.head<2>() - w.a).dot(w.normal) > 0)) continue;  // faces away (or edge-on)
@@ -63,6 +111,7 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
       shape[0][3] = project(w.a, w.top);
       raster.fill(shape);
     }
+  }
 }
 
 }  // namespace canyon::raytrace::detail
