@@ -152,7 +152,6 @@ int main(int argc, char** argv) {
           ++pairs;
           const bool dc = prev.result.cls[a] != cur.result.cls[b];
           const bool dw = prev.result.wall[a] != cur.result.wall[b];
-          all_pairs += 1;
           all_changed += (dc || dw);
           if ((dc || dw) && count[c] < 255) ++count[c];
           for (std::size_t q = 0; q < std::size(kBands); ++q) {
@@ -172,6 +171,7 @@ int main(int argc, char** argv) {
       std::size_t street = 0, any = 0;
       for (std::size_t c = 0; c < cur.result.cells; ++c)
         if (!cur.result.inside[c]) ++street, any += changed[c];
+      all_pairs += static_cast<double>(pairs);
       cls_f.push_back(100.0 * static_cast<double>(cls) / static_cast<double>(pairs));
       wall_f.push_back(100.0 * static_cast<double>(wall) / static_cast<double>(pairs));
       cell_f.push_back(100.0 * static_cast<double>(any) / static_cast<double>(street));

@@ -18,8 +18,8 @@ constexpr double kMarginM = 1e-5;
 // vertices), which the exact test then decides, so leaving it out changes no answer.
 constexpr double kSweepCushionM = 1.0;
 
-// The prisms (ascending) that can cast a shadow within kSweepCushionM of
-// the layer's rectangle G. The segment from a receiver Y at z to the satellite S is at height h
+// The prisms (ascending) that can cast a shadow within kSweepCushionM of the layer's rectangle
+// G. The segment from a receiver Y at z to the satellite S is at height h
 // above Y + (h - z) / (S.z - z) (S - Y) (horizontally), so every point of it up to the tallest
 // roof lies over the hull of G and of G scaled towards S by f = (max_top - z) / (S.z - z): a
 // prism whose footprint misses that hull (a strip from the layer towards the satellite) blocks
