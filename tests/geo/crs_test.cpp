@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "canyon/geo/ellipsoid.hpp"
+#include "test_data.hpp"
 
 using namespace canyon::geo;
 
@@ -68,4 +70,18 @@ TEST(Crs, RejectsUnknownDefinitions) {
   EXPECT_THROW(Crs::from_user_input("EPSG:999999"), std::invalid_argument);
   EXPECT_THROW(Crs::from_user_input("not a crs"), std::invalid_argument);
   EXPECT_THROW(Crs::from_user_input(""), std::invalid_argument);
+}
+
+// Reading a CityGML file's CRS writes nothing beside it. GDAL's GML driver saves a `.gfs` schema
+// next to a file it had to scan unless told not to; as root that lands in the read-only shared
+// data (the QGIS project writer reads each building file's CRS this way). A scratch copy of the
+// file, in a writable directory, so that a sidecar would appear if the option were lost.
+TEST(Crs, OfDatasetWritesNoSidecarBesideAGmlInput) {
+  const canyon::test::ScratchDir dir;
+  const std::string gml = dir.file("kwuntong.gml");
+  std::filesystem::copy_file(canyon::test::shared("city/hk_kwuntong_lod1.gml"), gml);
+  const auto crs = Crs::of_dataset(gml);
+  ASSERT_TRUE(crs.has_value());
+  EXPECT_EQ(crs->epsg(), 32650);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("kwuntong.gfs")));
 }

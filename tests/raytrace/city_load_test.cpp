@@ -1,6 +1,7 @@
 // City model loading: the shared files, height sources, repairs and bad input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -59,6 +60,19 @@ TEST(CityLoad, ManhattanBroadway) {
     EXPECT_GE(b.top_m, 5.0);
     EXPECT_LE(b.top_m, 84.0);
   }
+}
+
+// Loading a CityGML file writes nothing beside it (GDAL's GML driver would save a `.gfs` schema
+// there; as root, into the read-only shared data). A scratch copy in a writable directory, so
+// that a sidecar would appear if the loader lost the option.
+TEST(CityLoad, CityGmlLoadWritesNoSidecarBesideTheInput) {
+  const test::ScratchDir dir;
+  const std::string gml = dir.file("kwuntong.gml");
+  std::filesystem::copy_file(test::shared("city/hk_kwuntong_lod1.gml"), gml);
+  const CityModel city = load_city({gml}, LoadOptions{});
+  EXPECT_FALSE(city.buildings.empty());
+  EXPECT_EQ(city.crs.epsg(), 32650);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("kwuntong.gfs")));
 }
 
 // Kwun Tong CityGML: heights from the solids' Z range equal the Height attribute (to 5 cm, the

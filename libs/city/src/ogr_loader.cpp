@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <sstream>
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/city/height_text.hpp"
 #include "canyon/core/error.hpp"
+#include "canyon/geo/gis_open.hpp"
 #include "footprint.hpp"
 #include "solid_columns.hpp"
 
@@ -26,18 +26,9 @@ struct DatasetCloser {
 using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 
 DatasetPtr open_vector(const std::string& path) {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
   if (!std::filesystem::exists(path)) throw InputError(path, 0, "cannot open: no such file");
-  // The GML driver would write a .gfs schema file next to the input (read-only in CI): tell it
-  // not to. Other drivers get no options, so they do not warn about unknown ones.
-  const char* gml_options[] = {"WRITE_GFS=NO", nullptr};
-  GDALDriverH driver = GDALIdentifyDriverEx(path.c_str(), GDAL_OF_VECTOR, nullptr, nullptr);
-  const bool is_gml = driver && std::string(GDALGetDriverShortName(driver)) == "GML";
   CPLErrorReset();
-  auto* ds =
-      static_cast<GDALDataset*>(GDALOpenEx(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr,
-                                           is_gml ? gml_options : nullptr, nullptr));
+  auto* ds = geo::open_gis_readonly(path, GDAL_OF_VECTOR);
   if (!ds) {
     const char* msg = CPLGetLastErrorMsg();
     throw InputError(path, 0,

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "canyon/geo/gis_open.hpp"
+
 namespace canyon::geo {
 namespace {
 std::shared_ptr<OGRSpatialReference> make_srs() {
@@ -42,9 +44,7 @@ Crs Crs::wgs84() {
 }
 
 std::optional<Crs> Crs::of_dataset(const std::string& path, const std::string& layer) {
-  GDALAllRegister();
-  std::unique_ptr<GDALDataset> ds(
-      GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  std::unique_ptr<GDALDataset> ds(open_gis_readonly(path, GDAL_OF_RASTER | GDAL_OF_VECTOR));
   if (!ds) throw std::runtime_error(path + ": cannot open as a GIS dataset");
   const OGRSpatialReference* srs = nullptr;
   if (ds->GetRasterCount() > 0) {
