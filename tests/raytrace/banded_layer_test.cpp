@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
+#include <utility>
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/geo/ellipsoid.hpp"
@@ -106,4 +108,55 @@ TEST(BandedLayer, BlocksGiveWhatEachBandsWholeLayerGives) {
   }
   EXPECT_EQ(compared, static_cast<long>(grid.size() * sats.size()));
   EXPECT_GT(reflected, 1000);  // the comparison covers reflections, not only shadows
+}
+
+// The memo trace_banded passes from band to band (engine.hpp, TraceMemo): each wall's leg-2
+// work for a satellite, made at the lowest layer that needed it, serves the higher layers.
+// Reference: every layer traced without a memo. Layers in ascending order (the reuse), then one
+// below them with the same memo (work made higher up must not serve it), each on a few blocks
+// of cells; class, wall and extra path bit for bit.
+TEST(BandedLayer, MemoFromLowerLayersGivesTheSameAnswers) {
+  const city::CityModel model = city_of_boxes();
+  const Scene scene(model);
+  const auto engine = make_fast_engine(scene);
+  std::vector<Vec3> sats;
+  const Vec3 c(0, 0, 0);
+  for (double el : {8.0, 15.0, 30.0, 55.0})
+    for (double az : {10.0, 100.0, 200.0, 290.0}) sats.push_back(satellite(c, az + el, el));
+
+  std::unique_ptr<TraceMemo> memo;
+  GridResult with, without;
+  long compared = 0, reflected = 0;
+  for (double z : {1.5, 4.0, 9.0, 22.0, 0.5}) {
+    for (const auto& [x0, y0] :
+         {std::pair{-60.0, -50.0}, std::pair{0.0, -50.0}, std::pair{-60.0, 10.0}}) {
+      GridLayer grid;
+      grid.x0 = x0, grid.y0 = y0, grid.spacing = 1.0, grid.nx = 60, grid.ny = 60, grid.z = z;
+      engine->trace_grid(grid, sats, with, memo);
+      engine->trace_grid(grid, sats, without);
+      ASSERT_TRUE(with.inside == without.inside);
+      for (std::size_t k = 0; k < without.cls.size(); ++k) {
+        ASSERT_EQ(with.cls[k], without.cls[k]) << "z " << z << " pair " << k;
+        ASSERT_EQ(with.wall[k], without.wall[k]) << "z " << z << " pair " << k;
+        if (without.wall[k] >= 0) {
+          ++reflected;
+          ASSERT_EQ(with.extra_path_m[k], without.extra_path_m[k]);
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(reflected, 10000);
+  EXPECT_EQ(compared, 15L * 3600 * static_cast<long>(sats.size()));
+  // A memo made for other satellites is not used: the same memo with the satellites moved far
+  // across the sky (their old lists would miss the prisms towards the new directions).
+  std::vector<Vec3> moved;
+  for (double el : {12.0, 20.0, 40.0, 70.0})
+    for (double az : {60.0, 150.0, 250.0, 340.0}) moved.push_back(satellite(c, az + el, el));
+  GridLayer grid;
+  grid.x0 = -60, grid.y0 = -50, grid.spacing = 1.0, grid.nx = 60, grid.ny = 60, grid.z = 1.5;
+  engine->trace_grid(grid, moved, with, memo);
+  engine->trace_grid(grid, moved, without);
+  EXPECT_TRUE(with.cls == without.cls);
+  EXPECT_TRUE(with.wall == without.wall);
 }

@@ -8,10 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "canyon/city/city_model.hpp"
+#include "canyon/city/terrain.hpp"
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
@@ -136,8 +141,8 @@ TEST(ShadowRaster, AgreesWithTheExactTestOnASmallLayerAmongFarTowers) {
     const double bearing = 45.0 * k * geo::kDegToRad;
     const double d = 150.0 + 100.0 * k;  // 150 .. 850 m
     const double x = d * std::sin(bearing), y = d * std::cos(bearing);
-    model.buildings.push_back(box("tower" + std::to_string(k), x - 10, y - 10, x + 10, y + 10,
-                                  k % 2 ? 90.0 : 150.0));
+    model.buildings.push_back(
+        box("tower" + std::to_string(k), x - 10, y - 10, x + 10, y + 10, k % 2 ? 90.0 : 150.0));
   }
   model.buildings.push_back(box("deck", -15, 180, 15, 220, 40, 30));  // raised, 200 m north
   const Scene scene(model);
@@ -163,4 +168,52 @@ TEST(ShadowRaster, AgreesWithTheExactTestOnASmallLayerAmongFarTowers) {
   std::printf("far towers: %zu cells x satellites, %.2f %% blocked, %.2f %% uncertain\n",
               tally.cells, 100.0 * tally.blocked / tally.cells,
               100.0 * tally.uncertain / tally.cells);
+}
+
+// Terrain blocks (2 m boxes of the ground that rises above the receivers' cone) are filled as
+// one convex shadow each, not roof and walls: a ridge east of the layer, 30 m high, and a
+// building between, at satellites low in the east (the ridge's shadow covers the layer) and
+// elsewhere. Layers on the flat ground at 1.5 m and 6 m.
+TEST(ShadowRaster, AgreesWithTheExactTestOverTerrainBlocks) {
+  const auto ridge_z = [](double x, double y) {
+    const double crest = 30.0 - 0.002 * y * y;  // a crest bending down to the north and south
+    if (x <= 40 || x >= 160) return 0.0;
+    return std::max(0.0, x <= 100 ? crest * (x - 40) / 60 : crest * (160 - x) / 60);
+  };
+  std::vector<city::GroundPoint> pts;
+  for (double x = -300; x <= 300; x += 10)
+    for (double y = -300; y <= 300; y += 10) pts.push_back({x, y, ridge_z(x, y)});
+  city::CityModel model;
+  model.crs = geo::Crs::from_epsg(32654);
+  model.buildings = {box("hall", 10, -10, 25, 5, 18)};
+  model.terrain = std::make_shared<const city::Terrain>(
+      city::Terrain::from_points(pts, -280, -280, 280, 280, 1.0));
+  GridLayer g;
+  g.spacing = 0.5;
+  g.nx = 80, g.ny = 120;
+  g.x0 = -20, g.y0 = -30;
+  SceneOptions o;
+  o.terrain.receivers = std::array<double, 4>{g.x0, g.y0, g.x0 + 40, g.y0 + 60};
+  o.terrain.receiver_agl_m = 1.5;
+  o.terrain.mask_deg = 5;
+  o.terrain.block_m = 2;
+  const Scene scene(model, o);
+  ASSERT_GT(scene.prisms().size(), 100u + static_cast<std::size_t>(scene.building_prisms()));
+  Tally tally;
+  for (double z : {1.5, 6.0}) {
+    g.z = z;
+    for (double az : {60.0, 80.0, 95.0, 110.0, 130.0, 270.0}) {
+      for (double el : {6.0, 9.0, 14.0, 25.0}) {
+        const double a = az * geo::kDegToRad, e = el * geo::kDegToRad;
+        const Vec3 sat =
+            2.0e7 * Vec3(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
+        compare(scene, g, sat, tally);
+      }
+    }
+  }
+  EXPECT_EQ(tally.wrong, 0u);
+  EXPECT_GT(tally.blocked, tally.cells / 5);  // the ridge does shadow the layer
+  EXPECT_LT(tally.uncertain, tally.cells / 10);
+  std::printf("terrain: %zu cells x satellites, %.2f %% blocked, %.2f %% uncertain\n", tally.cells,
+              100.0 * tally.blocked / tally.cells, 100.0 * tally.uncertain / tally.cells);
 }

@@ -231,6 +231,19 @@ TEST(TerrainCity, BuildingOnASlopeStandsOnItsLowestGround) {
     EXPECT_EQ(engine->trace(r, satellite(r, 90, e_star - 0.05)).cls, SignalClass::BLOCKED);
     EXPECT_EQ(engine->trace(r, satellite(r, 90, e_star + 0.05)).cls, SignalClass::LOS);
   }
+  // Scene::walls_of (the shadow raster's per-prism walls) against a scan of both wall lists,
+  // on a scene with buildings and terrain blocks.
+  ASSERT_GT(scene.prisms().size(), static_cast<std::size_t>(scene.building_prisms()));
+  ASSERT_GT(scene.building_prisms(), 0);
+  for (int p = 0; p < static_cast<int>(scene.prisms().size()); ++p) {
+    const auto& list = p < scene.building_prisms() ? scene.walls() : scene.terrain_walls();
+    std::vector<const Wall*> scan;
+    for (const Wall& w : list)
+      if (w.prism == p) scan.push_back(&w);
+    const std::span<const Wall> run = scene.walls_of(p);
+    ASSERT_EQ(run.size(), scan.size()) << "prism " << p;
+    for (std::size_t i = 0; i < run.size(); ++i) EXPECT_EQ(&run[i], scan[i]) << "prism " << p;
+  }
 }
 
 // A deck (PLATEAU-style bridge class, base 8 m, 2 m thick) spans a 20 m street between two

@@ -91,6 +91,9 @@ void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& ba
   out.resize(cells, sats.size());
   out.inside.assign(cells, 0);
   out.inside_of = {};
+  // Bands in ascending elevation (band_cells numbers them so) sharing one memo: the work of a
+  // wall's reflections towards a satellite done for a lower band serves the higher ones.
+  std::unique_ptr<TraceMemo> memo;
   for (std::size_t b = 0; b < banding.band_z.size(); ++b) {
     for (const CellRect& q : rects[b]) {
       GridLayer sub;
@@ -100,7 +103,7 @@ void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& ba
       sub.nx = q.i1 - q.i0 + 1;
       sub.ny = q.j1 - q.j0 + 1;
       sub.z = banding.band_z[b];
-      engine.trace_grid(sub, sats, scratch);
+      engine.trace_grid(sub, sats, scratch, memo);
       for (int j = q.j0; j <= q.j1; ++j) {
         for (int i = q.i0; i <= q.i1; ++i) {
           const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +
@@ -123,9 +126,10 @@ void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& ba
 
 std::vector<std::vector<CellRect>> banding_rectangles(const GridLayer& grid,
                                                       const Banding& banding) {
-  // Measured on the Shibuya job (docs/benchmarks.md): 2,000 cells per call was the fastest of
-  // 500, 1,000, 2,000, 4,000, 16,000.
-  constexpr double kCallCostCells = 2000.0;
+  // Measured (docs/benchmarks.md, "Bands of a sloping layer"): since the bands share their
+  // leg-2 work through the engine's memo a call costs less, and 500 cells per call is among the
+  // fastest of 0-4,000 on both Kwun Tong (1 m) and Shibuya (2 m); 2,000 was before the memo.
+  constexpr double kCallCostCells = 500.0;
   std::vector<std::vector<CellRect>> rects;
   for (std::size_t b = 0; b < banding.band_z.size(); ++b)
     rects.push_back(band_rectangles(grid, banding, static_cast<int>(b), kCallCostCells));

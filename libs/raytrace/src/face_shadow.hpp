@@ -17,6 +17,7 @@
 // far along the wall a leg drifts before it is 2 mm out. So the raster's answer is the exact
 // test's.
 
+#include <cstddef>
 #include <span>
 #include <vector>
 
@@ -46,6 +47,9 @@ class FaceShadow {
              std::span<const int> prisms, double reach);
 
   // State of the point at fraction u along the wall (0 at a, 1 at b) and height h on the face.
+  // Storage held (bytes), for callers that keep rasters under a memory budget.
+  std::size_t bytes() const { return state_.capacity() * sizeof(DirectState); }
+
   DirectState at(double u, double h) const {
     int i = static_cast<int>(u * nu_), j = static_cast<int>((h - low_) * per_m_);
     i = i < 0 ? 0 : (i >= nu_ ? nu_ - 1 : i);

@@ -5,6 +5,7 @@
 // exact 2.5D tests (Scene::segment_blocked, the image method of wall_image.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -17,6 +18,19 @@ namespace {
 
 using detail::Candidate;
 using detail::WallImage;
+
+// The memo's lists and rasters, all satellites together, at most (a unit's other buffers are
+// tens of MB: docs/scaling.md). Measured peaks: 84 MB for a 2 m tile of Shibuya (5,169
+// structures), 5 MB for a 1 m tile of Kwun Tong.
+constexpr std::size_t kMemoBudgetBytes = std::size_t{256} << 20;
+
+// The fast engine's memo: each satellite's leg-2 work (grid_tracer.hpp), for one scene and one
+// set of satellite positions.
+struct FastMemo final : TraceMemo {
+  std::uint64_t scene = 0;
+  std::vector<Vec3> sats;
+  std::vector<detail::SatelliteMemo> per_sat;
+};
 
 class FastEngine final : public Engine {
  public:
@@ -57,6 +71,28 @@ class FastEngine final : public Engine {
   using Engine::trace_grid;
   void trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats,
                   GridResult& out) const override {
+    run(grid, sats, out, nullptr);
+  }
+
+  void trace_grid(const GridLayer& grid, const std::vector<Vec3>& sats, GridResult& out,
+                  std::unique_ptr<TraceMemo>& memo) const override {
+    auto* m = dynamic_cast<FastMemo*>(memo.get());
+    // Positions compared exactly: the work is that of these satellites only.
+    if (!m || m->scene != scene_.id() || m->sats != sats) {
+      auto fresh = std::make_unique<FastMemo>();
+      fresh->scene = scene_.id();
+      fresh->sats = sats;
+      fresh->per_sat.resize(sats.size());
+      for (auto& m_s : fresh->per_sat) m_s.budget_bytes = kMemoBudgetBytes / sats.size();
+      m = fresh.get();
+      memo = std::move(fresh);
+    }
+    run(grid, sats, out, m);
+  }
+
+ private:
+  void run(const GridLayer& grid, const std::vector<Vec3>& sats, GridResult& out,
+           FastMemo* memo) const {
     // Every pair is written by its satellite's thread (which also spreads the first touch of
     // fresh pages over the threads).
     const GridResult::InsideOf layer{scene_.id(), grid};
@@ -86,11 +122,10 @@ class FastEngine final : public Engine {
 #pragma omp parallel for schedule(dynamic, 1)
     for (long k = 0; k < static_cast<long>(order.size()); ++k) {
       const std::size_t s = order[static_cast<std::size_t>(k)];
-      detail::trace_satellite(scene_, grid, sats[s], s, out);
+      detail::trace_satellite(scene_, grid, sats[s], s, out, memo ? &memo->per_sat[s] : nullptr);
     }
   }
 
- private:
   const Scene& scene_;
 };
 

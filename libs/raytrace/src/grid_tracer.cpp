@@ -23,13 +23,6 @@ constexpr double kSpanMargin = 1e-3;  // cells: region spans are widened so roun
 // (the wall's own building, for a convex one) are left out of the wall's leg lists.
 constexpr double kBehindM = 1e-7, kMinClearanceM = 1e-6;
 
-// A prism that may block leg 2 of a wall's reflections, and the box of the wall's face (u
-// along the wall, h height) outside which it cannot.
-struct ShadowBox {
-  int prism;
-  double u0, u1, h0, h1;
-};
-
 // A prism that may block leg 1 of a wall's reflections, and the box of the layer (metres)
 // outside which no receiver's leg can meet it.
 struct LayerBox {
@@ -53,8 +46,9 @@ class SatelliteTracer {
  public:
   // `direct`: storage for the direct-path raster (kept by the caller from one satellite to the
   // next: a layer's worth of fresh pages per satellite is measurable).
+  // `memo` (may be null): leg-2 work of earlier calls for this satellite, at layers no higher.
   SatelliteTracer(const Scene& scene, const GridLayer& grid, const Vec3& sat,
-                  std::vector<DirectState>& direct)
+                  std::vector<DirectState>& direct, SatelliteMemo* memo)
       : scene_(scene),
         grid_(grid),
         sat_(sat),
@@ -62,7 +56,8 @@ class SatelliteTracer {
         tiles_y_((grid.ny + kTile - 1) / kTile),
         // The leg lists assume legs that rise towards a satellite far above every roof.
         use_lists_(sat.z() - std::max(scene.max_top(), grid.z) > 1e3),
-        direct_(direct) {}
+        direct_(direct),
+        memo_(memo) {}
 
   void run(std::size_t s, GridResult& out) {
     direct_shadow_raster(scene_, grid_, sat_, direct_);
@@ -70,6 +65,7 @@ class SatelliteTracer {
     for (int ty = 0; ty < tiles_y_; ++ty) {
       for (int tx = 0; tx < tiles_x_; ++tx) trace_tile(tx, ty, s, out);
     }
+    publish_leg2();
   }
 
  private:
@@ -85,12 +81,14 @@ class SatelliteTracer {
     WallImage w;
     Region region;
     bool drop_behind = false;  // prisms behind the wall's plane can be left out of its lists
-    LegList<ShadowBox> leg2;   // prisms leg 2 can hit
-    LegList<LayerBox> leg1;    // prisms leg 1 can hit from anywhere in the region
-    struct Leg {               // a leg's face raster, made after kFaceShadowAfter lookups
+    // Leg 2: this call's own, or the memo's (shared with the calls of lower layers).
+    Leg2Work own_leg2;
+    Leg2Work* leg2 = nullptr;
+    LegList<LayerBox> leg1;  // prisms leg 1 can hit from anywhere in the region
+    struct Leg {             // leg 1's face raster, made after kFaceShadowAfter lookups
       int tests = 0;
       std::optional<FaceShadow> face;
-    } leg2_face, leg1_face;
+    } leg1_face;
   };
 
   // The walls facing the satellite whose reflection region meets the grid, listed per tile.
@@ -136,6 +134,7 @@ class SatelliteTracer {
       im.drop_behind = kLegShrink * 0.5 * im.w.ds / (sat_ - foot).norm() >= kMinClearanceM;
       images_.push_back(std::move(im));
     }
+    attach_leg2();
     const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
     tile_begin_.assign(tiles + 1, 0);
     for (const Range& r : ranges) {
@@ -152,6 +151,54 @@ class SatelliteTracer {
             fill[static_cast<std::size_t>(r.ty) * tiles_x_ + tx]++)] = r.image;
       }
     }
+  }
+
+  // Each image's leg-2 work: the memo's where it was made at this layer's height or lower (its
+  // lists and raster then hold for every reflection point here), else the image's own, which
+  // goes into the memo at the end of the call if it was used (publish_leg2): most walls facing
+  // a satellite never get a leg tested, and a dense city has tens of thousands of them.
+  void attach_leg2() {
+    for (Image& im : images_) {
+      const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
+      const double low = std::max(w.base, grid_.z);
+      im.own_leg2.low = low;
+      im.leg2 = &im.own_leg2;
+      if (!memo_) continue;
+      const auto kept = memo_->leg2.find(im.w.wall);
+      if (kept != memo_->leg2.end() && kept->second->low <= low) im.leg2 = kept->second.get();
+    }
+  }
+
+  // The leg-2 work this call made, kept for the calls of higher layers (replacing work made
+  // higher up, which cannot serve them) while the memo is within its budget; the memo's work
+  // this call used is counted again (it may have got its face raster here).
+  void publish_leg2() {
+    if (!memo_) return;
+    for (Image& im : images_) {
+      if (im.leg2 != &im.own_leg2) {
+        const std::size_t now = held_bytes(*im.leg2);
+        memo_->bytes += now - im.leg2->counted_bytes;
+        im.leg2->counted_bytes = now;
+        continue;
+      }
+      if (!im.own_leg2.ready) continue;
+      const std::size_t bytes = held_bytes(im.own_leg2);
+      std::unique_ptr<Leg2Work>& kept = memo_->leg2[im.w.wall];
+      const std::size_t replaced = kept ? kept->counted_bytes : 0;
+      if (memo_->bytes - replaced + bytes > memo_->budget_bytes) {
+        if (!kept) memo_->leg2.erase(im.w.wall);
+        continue;
+      }
+      memo_->bytes = memo_->bytes - replaced + bytes;
+      kept = std::make_unique<Leg2Work>(std::move(im.own_leg2));
+      kept->counted_bytes = bytes;
+      im.leg2 = nullptr;
+    }
+  }
+
+  static std::size_t held_bytes(const Leg2Work& work) {
+    return sizeof(Leg2Work) + work.prisms.capacity() * sizeof(int) +
+           work.boxes.capacity() * sizeof(ShadowBox) + (work.face ? work.face->bytes() : 0);
   }
 
   // True when prism `p` lies entirely behind (or in) the plane of image `im`'s wall (its outer
@@ -174,21 +221,23 @@ class SatelliteTracer {
   // F = (max_top - low) / (S.z - low). At distance d in front of the wall's plane it is at
   // least low + (S.z - low) d / ds high, so prisms lower than that are left out too. Each prism
   // found gets its shadow box on the face.
-  CANYON_HOT const LegList<ShadowBox>& leg2_list(Image& im) {
-    if (im.leg2.ready) return im.leg2;
-    im.leg2.ready = true;
+  // (`low` is that of the work, which may come from a lower layer: see Leg2Work.)
+  CANYON_HOT const Leg2Work& leg2_list(Image& im) {
+    Leg2Work& work = *im.leg2;
+    if (work.ready) return work;
+    work.ready = true;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-    const double low = std::max(w.base, grid_.z), top = scene_.max_top();
-    if (!(top > low - 1e-6)) return im.leg2;
+    const double low = work.low, top = scene_.max_top();
+    if (!(top > low - 1e-6)) return work;
     const double f = (top - low) / (sat_.z() - low);
     const Vec2 s = sat_.head<2>();
-    std::vector<int>& prisms = im.leg2.prisms;
+    std::vector<int>& prisms = work.prisms;
     const Scene::Floor rising{w.a, w.normal * ((sat_.z() - low) / im.w.ds), low};
     scene_.prisms_touching({w.a, w.b, w.a + (s - w.a) * f, w.b + (s - w.b) * f}, low - 1e-6,
                            top + 1e-6, prisms, rising);
     drop_behind(im, prisms);
-    for (int p : prisms) im.leg2.boxes.push_back(shadow_box(p, im));
-    return im.leg2;
+    for (int p : prisms) work.boxes.push_back(shadow_box(p, im));
+    return work;
   }
 
   // Where prism p's shadow from the satellite can fall on the wall's plane, as a box in (u, h)
@@ -424,27 +473,30 @@ class SatelliteTracer {
   }
 
   // What image im's face raster for a leg says at (u, h): Visible when no prism is listed for
-  // the leg; built once the leg has had kFaceShadowAfter lookups, Uncertain until then.
-  DirectState face_state(Image& im, Image::Leg& leg, const std::vector<int>& prisms,
-                         const FaceLeg& light, double u, double h) {
+  // the leg; built (over the face from `low` up) once the leg has had kFaceShadowAfter lookups
+  // (`tests`), Uncertain until then.
+  DirectState face_state(const Image& im, int& tests, std::optional<FaceShadow>& face, double low,
+                         const std::vector<int>& prisms, const FaceLeg& light, double u, double h) {
     if (prisms.empty()) return DirectState::Visible;
-    if (!leg.face) {
-      if (++leg.tests < kFaceShadowAfter) return DirectState::Uncertain;
+    if (!face) {
+      if (++tests < kFaceShadowAfter) return DirectState::Uncertain;
       const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-      leg.face.emplace(scene_, w, light, std::max(w.base, grid_.z), prisms,
-                       im.drop_behind ? kBehindM : 0.0);
+      face.emplace(scene_, w, light, low, prisms, im.drop_behind ? kBehindM : 0.0);
     }
-    return leg.face->at(u, h);
+    return face->at(u, h);
   }
 
   DirectState leg2_state(Image& im, double u, double h) {
     const std::vector<int>& prisms = leg2_list(im).prisms;
-    return face_state(im, im.leg2_face, prisms, FaceLeg{sat_}, u, h);
+    Leg2Work& work = *im.leg2;
+    return face_state(im, work.tests, work.face, work.low, prisms, FaceLeg{sat_}, u, h);
   }
 
   DirectState leg1_state(Image& im, double u, double h) {
     const std::vector<int>& prisms = image_leg1_list(im).prisms;
-    return face_state(im, im.leg1_face, prisms, FaceLeg{im.w.mirrored, true, grid_.z}, u, h);
+    const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
+    return face_state(im, im.leg1_face.tests, im.leg1_face.face, std::max(w.base, grid_.z), prisms,
+                      FaceLeg{im.w.mirrored, true, grid_.z}, u, h);
   }
 
   // Leg 2 of the reflection at p (at u along image im's face), exactly: the prisms whose
@@ -467,6 +519,7 @@ class SatelliteTracer {
   const int tiles_x_, tiles_y_;
   const bool use_lists_;
   std::vector<DirectState>& direct_;
+  SatelliteMemo* memo_;
   std::vector<Image> images_;
   std::vector<int> tile_begin_, tile_images_;  // per tile: indices into images_
   // Per tile (reused): candidates, grouped by cell; leg-1 lists and hints per slot.
@@ -482,9 +535,9 @@ class SatelliteTracer {
 }  // namespace
 
 CANYON_HOT void trace_satellite(const Scene& scene, const GridLayer& grid, const Vec3& sat,
-                                std::size_t s, GridResult& out) {
+                                std::size_t s, GridResult& out, SatelliteMemo* memo) {
   thread_local std::vector<DirectState> direct;
-  SatelliteTracer(scene, grid, sat, direct).run(s, out);
+  SatelliteTracer(scene, grid, sat, direct, memo).run(s, out);
 }
 
 }  // namespace canyon::raytrace::detail

@@ -97,6 +97,12 @@ Scene::Scene(const city::CityModel& model, const SceneOptions& options)
     max_top_ = std::max(max_top_, p.top);
     prisms_.push_back(std::move(p));
   }
+  // Each prism's run of walls, as positions in walls_ followed by terrain_walls_ (both lists
+  // are in prism order).
+  wall_begin_.assign(prisms_.size() + 1, 0);
+  for (const Wall& w : walls_) ++wall_begin_[static_cast<std::size_t>(w.prism) + 1];
+  for (const Wall& w : terrain_walls_) ++wall_begin_[static_cast<std::size_t>(w.prism) + 1];
+  for (std::size_t k = 0; k < prisms_.size(); ++k) wall_begin_[k + 1] += wall_begin_[k];
   if (prisms_.empty()) return;
   Vec2 lo = prisms_[0].min, hi = prisms_[0].max;
   for (const auto& p : prisms_) {
@@ -248,33 +254,53 @@ CANYON_HOT bool clip_below(const Vec3& p, const Vec3& q, double max_top, Vec3& a
   return true;
 }
 
-// Separating-axis test of the box [lo, hi] against a convex polygon (its box axes are checked
-// by the caller's cell walk and again here, then each polygon edge's normal).
-CANYON_HOT bool box_meets_convex(const Vec2& lo, const Vec2& hi, const std::vector<Vec2>& hull,
-                                 const Vec2& hull_lo, const Vec2& hull_hi) {
-  if (hi.x() < hull_lo.x() || lo.x() > hull_hi.x() || hi.y() < hull_lo.y() ||
-      lo.y() > hull_hi.y()) {
-    return false;
-  }
-  const std::size_t n = hull.size();
-  if (n < 2) return true;  // a point inside the box (the box test above)
-  const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
-  for (std::size_t e = 0; e < (n == 2 ? 1 : n); ++e) {
-    const Vec2 d = hull[(e + 1) % n] - hull[e];
-    const Vec2 axis(-d.y(), d.x());
-    double h0 = 1e300, h1 = -1e300, b0 = 1e300, b1 = -1e300;
-    for (const Vec2& v : hull) {
-      const double t = axis.dot(v);
-      h0 = std::min(h0, t), h1 = std::max(h1, t);
+// Separating-axis test of boxes against one convex polygon (its box axes are checked by the
+// caller's cell walk and again here, then each polygon edge's normal). The polygon's extent on
+// each edge normal is found once per query, not once per box: a query over a long sweep tests
+// thousands of prisms (the scene index's box test was 15 % of a hilly city's run), and the
+// extents are the same numbers either way.
+class ConvexAxes {
+ public:
+  ConvexAxes(const std::vector<Vec2>& hull, const Vec2& hull_lo, const Vec2& hull_hi)
+      : lo_(hull_lo), hi_(hull_hi), point_(hull.size() < 2) {
+    const std::size_t n = hull.size();
+    for (std::size_t e = 0; e < (n == 2 ? 1 : n) && !point_; ++e) {
+      const Vec2 d = hull[(e + 1) % n] - hull[e];
+      Axis a{Vec2(-d.y(), d.x()), 1e300, -1e300};
+      for (const Vec2& v : hull) {
+        const double t = a.axis.dot(v);
+        a.h0 = std::min(a.h0, t), a.h1 = std::max(a.h1, t);
+      }
+      axes_.push_back(a);
     }
-    for (const Vec2& v : corners) {
-      const double t = axis.dot(v);
-      b0 = std::min(b0, t), b1 = std::max(b1, t);
-    }
-    if (b1 < h0 || b0 > h1) return false;
   }
-  return true;
-}
+
+  CANYON_HOT bool meets(const Vec2& lo, const Vec2& hi) const {
+    if (hi.x() < lo_.x() || lo.x() > hi_.x() || hi.y() < lo_.y() || lo.y() > hi_.y()) {
+      return false;
+    }
+    if (point_) return true;  // a point inside the box (the box test above)
+    const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+    for (const Axis& a : axes_) {
+      double b0 = 1e300, b1 = -1e300;
+      for (const Vec2& v : corners) {
+        const double t = a.axis.dot(v);
+        b0 = std::min(b0, t), b1 = std::max(b1, t);
+      }
+      if (b1 < a.h0 || b0 > a.h1) return false;
+    }
+    return true;
+  }
+
+ private:
+  struct Axis {
+    Vec2 axis;
+    double h0, h1;  // the polygon's extent along the axis
+  };
+  Vec2 lo_, hi_;
+  bool point_;
+  std::vector<Axis> axes_;
+};
 
 }  // namespace
 
@@ -313,6 +339,7 @@ CANYON_HOT void Scene::prisms_touching(const std::vector<Vec2>& points, double z
                  floor->gradient.y() > 0 ? b_lo.y() : b_hi.y());
     return floor->z0 + floor->gradient.dot(c - floor->origin) - 1e-6;
   };
+  const ConvexAxes axes(hull, lo, hi);
   Visited& visited = Visited::fresh(this, prisms_.size());
   for (int cy = y0; cy <= y1; ++cy) {
     // The hull's x range within this row of index cells: its vertices in the strip and its
@@ -349,7 +376,7 @@ CANYON_HOT void Scene::prisms_touching(const std::vector<Vec2>& points, double z
         if (pr.top < z_lo || pr.base > z_hi) continue;
         if (pr.top < floor_over(pr.min, pr.max)) continue;
         const Vec2 w(kWiden, kWiden);
-        if (!box_meets_convex(pr.min - w, pr.max + w, hull, lo, hi)) continue;
+        if (!axes.meets(pr.min - w, pr.max + w)) continue;
         out.push_back(i);
       }
     }

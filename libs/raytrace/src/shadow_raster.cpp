@@ -5,6 +5,7 @@
 #include <span>
 
 #include "central_projection.hpp"
+#include "geometry2d.hpp"
 #include "hot_path.hpp"
 #include "scanline_raster.hpp"
 #include "shadow_reach.hpp"
@@ -48,15 +49,6 @@ const std::vector<int>& prisms_in_sweep(const Scene& scene, const GridLayer& gri
   return list;
 }
 
-// The walls of prism p: a contiguous run of `walls`, which are in prism order.
-std::span<const Wall> walls_of(const std::vector<Wall>& walls, int p) {
-  const auto by_prism = [](const Wall& w, int q) { return w.prism < q; };
-  const auto first = std::lower_bound(walls.begin(), walls.end(), p, by_prism);
-  auto last = first;
-  while (last != walls.end() && last->prism == p) ++last;
-  return {first, last};
-}
-
 }  // namespace
 
 std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLayer& grid,
@@ -85,12 +77,29 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
   const ShadowReach reach(grid, sat, scene.max_top());
   const std::vector<int>& near = prisms_in_sweep(scene, grid, sat);
   std::vector<std::vector<Vec2>> shape;
+  std::vector<Vec2> corners;
+  const int buildings = scene.building_prisms();
   // (States only rise, so the order of the fills does not matter.)
   for (int k : near) {
     const Prism& p = scene.prisms()[static_cast<std::size_t>(k)];
     // Entirely below the layer. (A roof at z still touches receivers on its outline.)
     if (p.top < z) continue;
     if (!reach.may_reach(p.min, p.max, p.top)) continue;
+    if (k >= buildings) {
+      // A terrain block is a box, convex: the projection of its part above z is the convex
+      // hull of its eight corners' projections (the footprint's at max(base, z) and the roof's),
+      // filled once instead of the roof and each wall facing S (a hilly city's direct rasters
+      // are mostly these blocks' long shadows).
+      corners.clear();
+      const double low = std::max(p.base, z);
+      for (const Vec2& v : p.rings[0]) {
+        corners.push_back(project(v, low));
+        corners.push_back(project(v, p.top));
+      }
+      shape.assign(1, convex_hull(corners));
+      raster.fill(shape);
+      continue;
+    }
     shape.assign(p.rings.size(), {});
     for (std::size_t r = 0; r < p.rings.size(); ++r) {
       for (const Vec2& v : p.rings[r]) shape[r].push_back(project(v, p.top));
@@ -99,8 +108,8 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
   }
   shape.assign(1, std::vector<Vec2>(4));
   for (int k : near) {
-    const bool building = k < scene.building_prisms();
-    for (const Wall& w : walls_of(building ? scene.walls() : scene.terrain_walls(), k)) {
+    if (k >= buildings) break;  // `near` ascends: the terrain blocks (filled whole above) follow
+    for (const Wall& w : scene.walls_of(k)) {
       if (w.top < z) continue;
       if (!reach.may_reach(w.a, w.b, w.top, 0)) continue;
       if (!((sat.head<2>() - w.a).dot(w.normal) > 0)) continue;  // faces away (or edge-on)

@@ -89,6 +89,15 @@ struct GridResult {
   void resize(std::size_t cells, std::size_t satellites, bool keep_inside = false);
 };
 
+// Work an engine keeps from one trace_grid call to the next while the scene and the satellites
+// stay the same: the bands of one sloping layer at one epoch are many calls at different heights
+// that share most of their per-satellite work. Opaque; the engine that made it checks that it
+// fits (a memo of other satellites is discarded) and the answers never depend on it.
+class TraceMemo {
+ public:
+  virtual ~TraceMemo() = default;
+};
+
 class Engine {
  public:
   virtual ~Engine() = default;
@@ -98,6 +107,14 @@ class Engine {
   // (its storage reused: callers tracing many layers or epochs keep one result).
   virtual void trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites,
                           GridResult& out) const;
+  // The same, keeping reusable work in `memo` for the next call (made on first use; the
+  // base engine keeps none). Calls sharing a memo must be in ascending order of layer height
+  // for the reuse to pay (a lower layer than the memo's work starts that work afresh).
+  virtual void trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites,
+                          GridResult& out, std::unique_ptr<TraceMemo>& memo) const {
+    (void)memo;
+    trace_grid(grid, satellites, out);
+  }
   GridResult trace_grid(const GridLayer& grid, const std::vector<Vec3>& satellites) const {
     GridResult out;
     trace_grid(grid, satellites, out);

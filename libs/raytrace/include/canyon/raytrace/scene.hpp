@@ -80,6 +80,15 @@ class Scene {
   const TerrainOccluders& terrain() const { return terrain_; }
   // Prisms [0, building_prisms()) are buildings; the rest terrain blocks.
   int building_prisms() const { return building_prisms_; }
+  // The walls of prism `p`: a run of walls() for a building, of terrain_walls() for a block.
+  std::span<const Wall> walls_of(int p) const {
+    const auto k = static_cast<std::size_t>(p);
+    if (p < building_prisms_)
+      return {walls_.data() + wall_begin_[k], walls_.data() + wall_begin_[k + 1]};
+    const std::size_t skip = walls_.size();  // terrain positions follow the buildings' walls
+    return {terrain_walls_.data() + (wall_begin_[k] - skip),
+            terrain_walls_.data() + (wall_begin_[k + 1] - skip)};
+  }
 
   // Prism containing the point (closed: on a wall or roof counts), or -1.
   int prism_containing(const Vec3& p) const;
@@ -116,6 +125,7 @@ class Scene {
   std::uint64_t id_;
   std::vector<Prism> prisms_;
   std::vector<Wall> walls_, terrain_walls_;
+  std::vector<std::size_t> wall_begin_;  // per prism: its first wall (walls_of), then the end
   double max_top_ = 0;
   TerrainOccluders terrain_;
   int building_prisms_ = 0;
