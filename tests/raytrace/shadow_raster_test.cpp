@@ -203,12 +203,8 @@ TEST(ShadowRaster, AgreesWithTheExactTestOverTerrainBlocks) {
   for (double z : {1.5, 6.0}) {
     g.z = z;
     for (double az : {60.0, 80.0, 95.0, 110.0, 130.0, 270.0}) {
-      for (double el : {6.0, 9.0, 14.0, 25.0}) {
-        const double a = az * geo::kDegToRad, e = el * geo::kDegToRad;
-        const Vec3 sat =
-            2.0e7 * Vec3(std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), std::sin(e));
-        compare(scene, g, sat, tally);
-      }
+      for (double el : {6.0, 9.0, 14.0, 25.0})
+        compare(scene, g, canyon::test::satellite(Vec3(0, 0, 0), az, el), tally);
     }
   }
   EXPECT_EQ(tally.wrong, 0u);
