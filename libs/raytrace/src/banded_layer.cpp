@@ -126,7 +126,7 @@ void trace_banded(const Engine& engine, const GridLayer& grid, const Banding& ba
 
 std::vector<std::vector<CellRect>> banding_rectangles(const GridLayer& grid,
                                                       const Banding& banding) {
-  // Measured (docs/benchmarks.md, "Bands of a sloping layer"): since the bands share their
+  // Measured (docs/benchmarks.md, "Bands that share their work"): since the bands share their
   // leg-2 work through the engine's memo a call costs less, and 500 cells per call is among the
   // fastest of 0-4,000 on both Kwun Tong (1 m) and Shibuya (2 m); 2,000 was before the memo.
   constexpr double kCallCostCells = 500.0;
