@@ -44,7 +44,9 @@ Crs Crs::wgs84() {
 }
 
 std::optional<Crs> Crs::of_dataset(const std::string& path, const std::string& layer) {
-  std::unique_ptr<GDALDataset> ds(open_gis_readonly(path, GDAL_OF_RASTER | GDAL_OF_VECTOR));
+  const auto close = [](GDALDataset* d) { GDALClose(d); };  // as open_gis_readonly asks
+  std::unique_ptr<GDALDataset, decltype(close)> ds(
+      open_gis_readonly(path, GDAL_OF_RASTER | GDAL_OF_VECTOR), close);
   if (!ds) throw std::runtime_error(path + ": cannot open as a GIS dataset");
   const OGRSpatialReference* srs = nullptr;
   if (ds->GetRasterCount() > 0) {

@@ -46,10 +46,10 @@ class FaceShadow {
   FaceShadow(const Scene& scene, const Wall& wall, const FaceLeg& leg, double low,
              std::span<const int> prisms, double reach);
 
-  // State of the point at fraction u along the wall (0 at a, 1 at b) and height h on the face.
   // Storage held (bytes), for callers that keep rasters under a memory budget.
   std::size_t bytes() const { return state_.capacity() * sizeof(DirectState); }
 
+  // State of the point at fraction u along the wall (0 at a, 1 at b) and height h on the face.
   DirectState at(double u, double h) const {
     int i = static_cast<int>(u * nu_), j = static_cast<int>((h - low_) * per_m_);
     i = i < 0 ? 0 : (i >= nu_ ? nu_ - 1 : i);

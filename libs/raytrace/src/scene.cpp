@@ -261,10 +261,11 @@ CANYON_HOT bool clip_below(const Vec3& p, const Vec3& q, double max_top, Vec3& a
 // extents are the same numbers either way.
 class ConvexAxes {
  public:
+  // A single point has no edge, hence no axes: the box test alone decides.
   ConvexAxes(const std::vector<Vec2>& hull, const Vec2& hull_lo, const Vec2& hull_hi)
-      : lo_(hull_lo), hi_(hull_hi), point_(hull.size() < 2) {
+      : lo_(hull_lo), hi_(hull_hi) {
     const std::size_t n = hull.size();
-    for (std::size_t e = 0; e < (n == 2 ? 1 : n) && !point_; ++e) {
+    for (std::size_t e = 0; n >= 2 && e < (n == 2 ? 1 : n); ++e) {
       const Vec2 d = hull[(e + 1) % n] - hull[e];
       Axis a{Vec2(-d.y(), d.x()), 1e300, -1e300};
       for (const Vec2& v : hull) {
@@ -279,7 +280,6 @@ class ConvexAxes {
     if (hi.x() < lo_.x() || lo.x() > hi_.x() || hi.y() < lo_.y() || lo.y() > hi_.y()) {
       return false;
     }
-    if (point_) return true;  // a point inside the box (the box test above)
     const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
     for (const Axis& a : axes_) {
       double b0 = 1e300, b1 = -1e300;
@@ -298,7 +298,6 @@ class ConvexAxes {
     double h0, h1;  // the polygon's extent along the axis
   };
   Vec2 lo_, hi_;
-  bool point_;
   std::vector<Axis> axes_;
 };
 
