@@ -1,4 +1,5 @@
 find_package(tomlplusplus CONFIG REQUIRED)
+find_package(OpenMP REQUIRED)
 
 # The built-in receiver profiles (datasets/receiver_profiles.toml) and antenna patterns
 # (datasets/antenna_patterns.toml) are compiled in.
@@ -27,4 +28,4 @@ canyon_library(receiver
           src/linear_fixer.cpp src/receiver_settings.cpp src/receiver_profile.cpp src/raim.cpp
           "${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_profiles.cpp"
   PUBLIC_DEPS canyon::geo canyon::core Eigen3::Eigen
-  PRIVATE_DEPS tomlplusplus::tomlplusplus)
+  PRIVATE_DEPS tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)

@@ -1,11 +1,15 @@
 // Multipath error envelopes: the zero-crossing solver against closed forms (infinite bandwidth,
-// coherent discriminators), and the band-limited correlation's behaviour.
+// coherent discriminators), the band-limited correlation's behaviour, and the multipath error
+// at a reflection's carrier phase.
 #include "canyon/receiver/envelope.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+
+#include "canyon/receiver/receiver_model.hpp"
+#include "canyon/receiver/receiver_settings.hpp"
 
 using namespace canyon::receiver;
 
@@ -151,4 +155,59 @@ TEST(Envelope, BandLimitedBehaviour) {
   std::printf("E-L d=0.1 plateau at 0.5 chip: ideal %.2f m, 2 MHz %.2f m\n", plateau_ideal,
               plateau_2mhz);
   EXPECT_GT(plateau_2mhz, 1.5 * plateau_ideal);
+}
+
+// multipath_phase = carrier: at each extra path the error is the envelope of amplitude
+// alpha |cos theta| on the side of cos theta's sign, theta = pi - 2 pi extra / lambda. Checked
+// against the closed form of a coherent early-minus-late DLL on BPSK (infinite bandwidth, the
+// first two pieces above): tau = a delta / (1 + a) up to delta = (1 + a) d / 2, then a d / 2,
+// with a = alpha cos theta. The model
+// interpolates envelopes tabulated at whole dB linearly in dB; the closed form is curved in dB,
+// most for strong out-of-phase reflections (a / (1 + a) at 6-7 dB, a < 0: 0.7 % of the error
+// midway between two levels), so the tolerance is 1 % of the error plus 1 mm (the tables'
+// 0.001-chip steps are exact here: the error is linear in the delay, then constant).
+TEST(MultipathEnvelope, CarrierPhaseFollowsTheClosedForm) {
+  ReceiverSettings s;
+  s.correlator = Correlator::EarlyMinusLate;
+  s.spacing_chips = 0.1;  // d / 2 = 0.05 chip = 14.65 m
+  s.bandwidth_mhz = 0;
+  s.attenuation_db = 6.0;
+  s.multipath_phase = MultipathPhase::Carrier;
+  const ReceiverModel rx(s);
+  const double lambda = carrier_wavelength_m(Signal::L1CA);
+  const double alpha = std::pow(10.0, -6.0 / 20.0);
+  int in_phase = 0, out_of_phase = 0, compared = 0;
+  const double d = s.spacing_chips;
+  for (double extra = 0.013; extra < 30.0; extra += 0.0377) {
+    const double a = -alpha * std::cos(2 * M_PI * extra / lambda);
+    if (std::abs(a) < 0.05 * alpha) continue;  // past the 40-dB table: scaled (1 %)
+    const double delta = extra / kChipLengthM;
+    // Near the corner between the two pieces the neighbouring levels' corners are up to ~1 m
+    // apart, and interpolating between them is off by more: not what this test is about.
+    if (std::abs(delta - (1 + a) * d / 2) * kChipLengthM < 1.0) continue;
+    const double expected =
+        kChipLengthM * (delta <= (1 + a) * d / 2 ? a * delta / (1 + a) : a * d / 2);
+    const double got = rx.multipath_error_m(Signal::L1CA, extra, 6.0);
+    EXPECT_NEAR(got, expected, 0.01 * std::abs(expected) + 1e-3) << "extra " << extra;
+    ++compared;
+    (a > 0 ? in_phase : out_of_phase) += 1;
+  }
+  EXPECT_GT(compared, 600);
+  EXPECT_GT(in_phase, 250);
+  EXPECT_GT(out_of_phase, 250);
+  // Whole wavelengths: theta = pi, out of phase at the full amplitude (a whole-dB table: exact
+  // to the table's interpolation in delay); half wavelengths: in phase, the paper's bound.
+  const double k = std::round(5.0 / lambda);
+  const MultipathEnvelope& bound = rx.envelope(Signal::L1CA);
+  EXPECT_NEAR(rx.multipath_error_m(Signal::L1CA, k * lambda, 6.0),
+              bound.error_m(k * lambda, EnvelopeBound::OutOfPhase), 1e-9);
+  EXPECT_NEAR(rx.multipath_error_m(Signal::L1CA, (k + 0.5) * lambda, 6.0),
+              bound.error_m((k + 0.5) * lambda, EnvelopeBound::InPhase), 1e-9);
+  // In quadrature (a quarter wavelength off): no code error.
+  EXPECT_NEAR(rx.multipath_error_m(Signal::L1CA, (k + 0.25) * lambda, 6.0), 0.0, 1e-6);
+  // The bound mode (the paper) is the in-phase envelope at every extra path.
+  s.multipath_phase = MultipathPhase::Bound;
+  const ReceiverModel paper(s);
+  EXPECT_EQ(paper.multipath_error_m(Signal::L1CA, (k + 0.1) * lambda, 6.0),
+            paper.envelope(Signal::L1CA).error_m((k + 0.1) * lambda));
 }

@@ -64,6 +64,8 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
   double* error = scratch.error.data();
   double* weight = scratch.weight.data();
   const bool per_wall = rx_.fresnel() && rays.wall && rays.walls;
+  // The reflection's own loss (per wall) or phase (per extra path) sets its multipath error.
+  const bool per_reflection = per_wall || rx_.carrier_phase();
   const bool diffract = settings_.diffraction && rays.diffraction;
   const std::size_t stride = rays.stride;
   for (std::size_t s = 0; s < n; ++s) {
@@ -102,8 +104,9 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
     const bool reflected = nlos || c == SignalClass::MULTIPATH;
     switch (c) {
       case SignalClass::MULTIPATH:
-        error[s] = per_wall ? rx_.multipath_error_m(signal_[s], rays.extra_m[s * stride], loss)
-                            : rx_.envelope(signal_[s]).error_m(rays.extra_m[s * stride]);
+        error[s] = per_reflection
+                       ? rx_.multipath_error_m(signal_[s], rays.extra_m[s * stride], loss)
+                       : rx_.envelope(signal_[s]).error_m(rays.extra_m[s * stride]);
         break;
       case SignalClass::NLOS:
         error[s] = rays.extra_m[s * stride];
@@ -121,7 +124,7 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
         // The reflection beside it, `loss - diffraction_loss` dB weaker, delayed by
         // the difference of the two excess paths.
         error[s] +=
-            per_wall
+            per_reflection
                 ? rx_.multipath_error_m(signal_[s], rays.extra_m[s * stride] - diffraction_excess,
                                         loss - diffraction_loss)
                 : rx_.envelope(signal_[s]).error_m(rays.extra_m[s * stride] - diffraction_excess);

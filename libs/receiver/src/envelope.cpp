@@ -1,6 +1,7 @@
 #include "canyon/receiver/envelope.hpp"
 
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 
 namespace canyon::receiver {
@@ -70,22 +71,42 @@ double tracking_error_chips(const CorrelationFunction& r, Correlator c, double d
 }
 
 MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, double max_delay, double step)
+    : MultipathEnvelope(config, CorrelationFunction(config.signal, config.bandwidth_mhz), max_delay,
+                        step) {}
+
+MultipathEnvelope::MultipathEnvelope(const ReceiverConfig& config, const CorrelationFunction& r,
+                                     double max_delay, double step)
     : config_(config), step_(step) {
   if (!(config.spacing_chips > 0 && config.spacing_chips <= 1.0)) {
     throw std::invalid_argument("correlator spacing must be in (0, 1] chip");
   }
-  const CorrelationFunction r(config.signal, config.bandwidth_mhz);
+  if (&r.spec() != &signal_spec(config.signal) || r.bandwidth_mhz() != config.bandwidth_mhz) {
+    throw std::invalid_argument(
+        "multipath envelope: the correlation function is not that of the configured signal "
+        "and bandwidth");
+  }
   const double alpha = config.alpha();
   const int n = static_cast<int>(std::round(max_delay / step)) + 1;
   in_phase_.resize(static_cast<std::size_t>(n));
   out_phase_.resize(static_cast<std::size_t>(n));
+  // Each delay's zero crossings are independent solves (thousands per envelope, hundreds of
+  // envelopes for a Fresnel receiver): in parallel, each written to its own slot, so the
+  // tables are the same whatever the threads. (Inside an outer parallel region, one thread.)
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 64)
   for (int i = 0; i < n; ++i) {
-    const double delta = i * step;
-    in_phase_[static_cast<std::size_t>(i)] =
-        tracking_error_chips(r, config.correlator, config.spacing_chips, alpha, delta);
-    out_phase_[static_cast<std::size_t>(i)] =
-        tracking_error_chips(r, config.correlator, config.spacing_chips, -alpha, delta);
+    try {
+      const double delta = i * step;
+      in_phase_[static_cast<std::size_t>(i)] =
+          tracking_error_chips(r, config.correlator, config.spacing_chips, alpha, delta);
+      out_phase_[static_cast<std::size_t>(i)] =
+          tracking_error_chips(r, config.correlator, config.spacing_chips, -alpha, delta);
+    } catch (...) {
+#pragma omp critical(canyon_envelope_failure)
+      if (!failure) failure = std::current_exception();
+    }
   }
+  if (failure) std::rethrow_exception(failure);
   // error_m() reads metres: the tables once more, scaled. The C/A chip as canyon has always
   // rounded it (to the millimetre: 1e-6 relative), so the paper's maps stay bit for bit.
   const double chip_m =

@@ -6,6 +6,7 @@
 namespace canyon::receiver {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 constexpr int kLevels = 40;          // Fresnel envelopes at 1, 2, ..., 40 dB
 constexpr int kFresnelSteps = 2000;  // sin(grazing) in [0, 1]
 
@@ -34,10 +35,17 @@ ReceiverModel::ReceiverModel(const ReceiverSettings& s)
   const Material& material = materials().at(static_cast<std::size_t>(s.wall_material));
   for (Signal sig : signals_used(s)) {
     const int k = static_cast<int>(sig);
-    fixed_[k] = std::make_unique<MultipathEnvelope>(config_for(s, sig, s.attenuation_db));
-    if (!fresnel()) continue;
+    // One correlation function for all of the signal's envelopes (only the attenuation differs).
+    const ReceiverConfig fixed = config_for(s, sig, s.attenuation_db);
+    const CorrelationFunction correlation(fixed.signal, fixed.bandwidth_mhz);
+    fixed_[k] = std::make_unique<MultipathEnvelope>(fixed, correlation);
+    // (GLONASS L1OF at its nominal carrier: each satellite's FDMA channel moves it by < 0.5 %,
+    // which changes the phase's rate, not its distribution over epochs.)
+    wavelength_m_[static_cast<std::size_t>(k)] = carrier_wavelength_m(sig);
+    if (!per_reflection()) continue;
     for (int level = 1; level <= kLevels; ++level)
-      levels_[k].emplace_back(config_for(s, sig, level));
+      levels_[k].emplace_back(config_for(s, sig, level), correlation);
+    if (!fresnel()) continue;
     const double carrier_mhz = signal_spec(sig).carrier_mhz;
     const auto eps = relative_permittivity(material, carrier_mhz);
     for (int i = 0; i <= kFresnelSteps; ++i) {
@@ -95,16 +103,25 @@ double ReceiverModel::reflection_loss_db_at(Signal s, double lhcp_rel, double si
 
 double ReceiverModel::multipath_error_m(Signal s, double extra_m, double loss_db) const {
   const int k = static_cast<int>(s);
-  if (!fresnel() || levels_[k].empty()) return envelope(s).error_m(extra_m);
+  if (levels_[k].empty()) return envelope(s).error_m(extra_m);
+  EnvelopeBound bound = settings_.envelope_bound;
+  if (carrier_phase()) {
+    // a = alpha cos(theta), theta = pi - 2 pi extra / lambda: |a| is alpha |c| (|c| dB more
+    // loss), its sign the side of the envelope.
+    const double c = -std::cos(2.0 * kPi * extra_m / wavelength_m_[static_cast<std::size_t>(k)]);
+    if (!(std::abs(c) > 1e-12)) return 0.0;  // in quadrature: no code error
+    loss_db -= 20.0 * std::log10(std::abs(c));
+    bound = c > 0 ? EnvelopeBound::InPhase : EnvelopeBound::OutOfPhase;
+  }
   const auto& lv = levels_[k];
   if (loss_db >= kLevels) {
     // Proportional to the amplitude ratio below the last level.
-    return lv.back().error_m(extra_m) * std::pow(10.0, -(loss_db - kLevels) / 20.0);
+    return lv.back().error_m(extra_m, bound) * std::pow(10.0, -(loss_db - kLevels) / 20.0);
   }
   const double x = std::max(loss_db, 1.0) - 1.0;  // level index, fractional
   const auto i = std::min(static_cast<std::size_t>(x), lv.size() - 2);
   const double f = x - static_cast<double>(i);
-  const double a = lv[i].error_m(extra_m), b = lv[i + 1].error_m(extra_m);
+  const double a = lv[i].error_m(extra_m, bound), b = lv[i + 1].error_m(extra_m, bound);
   return a + f * (b - a);
 }
 

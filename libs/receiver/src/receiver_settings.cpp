@@ -164,6 +164,9 @@ const std::vector<SettingField>& receiver_fields() {
              "Two-sided front-end bandwidth [MHz]; 0 = infinite", true),
       choice("envelope_bound", "--envelope-bound", &S::envelope_bound, {"inphase", "outphase"},
              "Envelope used for errors: inphase (upper bound) or outphase", true),
+      choice("multipath_phase", "--multipath-phase", &S::multipath_phase, {"bound", "carrier"},
+             "Multipath error at each epoch: bound (envelope_bound's envelope) or carrier (at the "
+             "reflection's carrier phase, pi - 2 pi extra / lambda: between the two envelopes)"),
       number("mask_deg", "--mask", &S::mask_deg, 0.0, 89.0,
              "Receiver elevation mask [deg]: lower satellites are not used"),
       choice("signals", "--signals", &S::signals, {"use_all", "cn0", "raim"},

@@ -47,6 +47,8 @@ class CorrelationFunction {
   explicit CorrelationFunction(double bandwidth_mhz);  // GPS L1 C/A
   CorrelationFunction(Signal signal, double bandwidth_mhz);
   double operator()(double tau_chips) const;
+  const SignalSpec& spec() const { return *spec_; }
+  double bandwidth_mhz() const { return bandwidth_mhz_; }
 
  private:
   double ideal(double tau) const;
@@ -76,6 +78,11 @@ class MultipathEnvelope {
  public:
   explicit MultipathEnvelope(const ReceiverConfig& config, double max_delay_chips = 1.5,
                              double step_chips = 0.001);
+  // The same with the correlation function of config.signal at config.bandwidth_mhz made by
+  // the caller (a band-limited one is a numerical integration: callers tabulating many
+  // attenuations of one signal make it once). Throws if it is another signal's or bandwidth's.
+  MultipathEnvelope(const ReceiverConfig& config, const CorrelationFunction& correlation,
+                    double max_delay_chips = 1.5, double step_chips = 0.001);
   const ReceiverConfig& config() const { return config_; }
 
   // Code error in metres for an extra path length in metres (linear interpolation); zero beyond

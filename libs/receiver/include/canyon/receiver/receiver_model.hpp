@@ -7,7 +7,8 @@
 //
 // With the fixed reflection model an envelope is tabulated per signal at attenuation_db (the
 // paper's receiver: one envelope, GPS C/A). With the Fresnel model the attenuation differs per
-// wall and angle: envelopes are tabulated at 1, 2, ..., 40 dB and interpolated linearly in dB;
+// wall and angle, and with the carrier phase the amplitude the DLL sees differs per epoch:
+// envelopes are tabulated at 1, 2, ..., 40 dB and interpolated linearly in dB;
 // a reflection keeping more than -1 dB is taken at 1 dB (no real wall reflects all of a signal:
 // roughness, finite size), one weaker than 40 dB scales the 40 dB envelope by its amplitude
 // (the envelope is proportional to the amplitude ratio for small ratios).
@@ -47,8 +48,18 @@ class ReceiverModel {
   double reflection_loss_db_at(Signal s, double lhcp_to_rhcp, double sin_grazing) const;
   double cross_polar_ratio(double elevation_rad) const;
   bool fresnel() const { return settings_.reflection_model == ReflectionModel::Fresnel; }
+  bool carrier_phase() const { return settings_.multipath_phase == MultipathPhase::Carrier; }
+  // Whether a reflection's multipath error needs multipath_error_m (its power or its phase
+  // matter) rather than the one fixed envelope.
+  bool per_reflection() const { return fresnel() || carrier_phase(); }
 
-  // Code error [m] of a direct signal plus a reflection `loss_db` weaker and `extra_m` longer.
+  // Code error [m] of a direct signal plus a reflection `loss_db` weaker and `extra_m` longer:
+  // on envelope_bound's side of the envelope, or (multipath_phase = carrier) at the
+  // reflection's relative carrier phase theta = pi - 2 pi extra / lambda (the reflection's sign
+  // change and its delay), i.e. the envelope of amplitude alpha |cos theta| on the side of the
+  // sign of cos theta (coherent DLL: a = alpha cos theta). The phase of a real wall's
+  // reflection coefficient differs from pi by tens of degrees, but the error's distribution over
+  // epochs does not depend on it: the extra path changes by many wavelengths in minutes.
   double multipath_error_m(Signal s, double extra_m, double loss_db) const;
 
   // Pseudorange variance [m^2] of a signal tracked at `cn0_dbhz` from `elevation_rad`: the
@@ -66,8 +77,9 @@ class ReceiverModel {
   const AntennaPattern* antenna_;
   double noise_dbw_hz_ = 0;
   std::array<std::unique_ptr<MultipathEnvelope>, kSignals> fixed_;
-  std::array<std::vector<MultipathEnvelope>, kSignals> levels_;  // Fresnel: 1..40 dB
-  std::array<std::vector<double>, kSignals> co_, cross_;         // Fresnel: vs sin grazing
+  std::array<std::vector<MultipathEnvelope>, kSignals> levels_;  // per reflection: 1..40 dB
+  std::array<double, kSignals> wavelength_m_{};
+  std::array<std::vector<double>, kSignals> co_, cross_;  // Fresnel: vs sin grazing
 };
 
 }  // namespace canyon::receiver

@@ -36,6 +36,14 @@ enum class Cn0Source {
   Simple,      // zenith value, linear antenna loss to the horizon (Cn0Model below)
   LinkBudget,  // ICD power, free-space loss, antenna pattern, noise (link_budget.hpp)
 };
+// Which multipath error a reflection beside its direct signal gives.
+enum class MultipathPhase {
+  Bound,    // envelope_bound's side of the envelope at every epoch (the paper: the upper bound)
+  Carrier,  // at the reflection's relative carrier phase: theta = pi - 2 pi extra / lambda, so
+            // the coherent DLL sees a = alpha cos theta, which turns over every half wavelength
+            // of extra path (tens of times a minute as a satellite moves): the error of each
+            // epoch lies between the out-of-phase and the in-phase envelope, as measured
+};
 // How much of a signal a wall's reflection keeps.
 enum class ReflectionModel {
   Fixed,    // attenuation_db below the direct signal, for every wall and angle (the paper)
@@ -71,6 +79,7 @@ struct ReceiverSettings {
   double attenuation_db = 6.0;  // reflection power below the direct signal
   double bandwidth_mhz = 0.0;   // two-sided; 0 = infinite
   EnvelopeBound envelope_bound = EnvelopeBound::InPhase;
+  MultipathPhase multipath_phase = MultipathPhase::Bound;
   // Which signals are used, and how they are weighted.
   double mask_deg = 10.0;
   SignalTreatment signals = SignalTreatment::UseAll;
