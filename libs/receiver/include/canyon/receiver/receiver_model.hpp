@@ -59,7 +59,7 @@ class ReceiverModel {
   // change and its delay), i.e. the envelope of amplitude alpha |cos theta| on the side of the
   // sign of cos theta (coherent DLL: a = alpha cos theta). The phase of a real wall's
   // reflection coefficient differs from pi by tens of degrees, but the error's distribution over
-  // epochs does not depend on it: the extra path changes by many wavelengths in minutes.
+  // epochs does not depend on it: the extra path changes by wavelengths within minutes.
   double multipath_error_m(Signal s, double extra_m, double loss_db) const;
 
   // Pseudorange variance [m^2] of a signal tracked at `cn0_dbhz` from `elevation_rad`: the

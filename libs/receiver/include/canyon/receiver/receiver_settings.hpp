@@ -41,8 +41,9 @@ enum class MultipathPhase {
   Bound,    // envelope_bound's side of the envelope at every epoch (the paper: the upper bound)
   Carrier,  // at the reflection's relative carrier phase: theta = pi - 2 pi extra / lambda, so
             // the coherent DLL sees a = alpha cos theta, which turns over every half wavelength
-            // of extra path (tens of times a minute as a satellite moves): the error of each
-            // epoch lies between the out-of-phase and the in-phase envelope, as measured
+            // of extra path (a wall 20 m away: ~0.35 m of extra path a minute as a satellite
+            // rises 0.5 deg): each epoch's error lies between the out-of-phase and the in-phase
+            // envelope, as a receiver's does
 };
 // How much of a signal a wall's reflection keeps.
 enum class ReflectionModel {
