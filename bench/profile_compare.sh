@@ -8,7 +8,8 @@ canyon="$(realpath "$1")"
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for p in paper ublox-m8t smartphone; do
+profiles=(paper ublox-m8t smartphone smartphone-l1l5 survey-grade)
+for p in "${profiles[@]}"; do
   # The demo job, one height, the [receiver] table replaced by the profile.
   sed -e 's/^heights_m = .*/heights_m = [2]/' -e '/^\[receiver\]/,/^\[output\]/{/^\[output\]/!d}' \
     -e "s|^\[output\]|[receiver]\nprofile = \"$p\"\n\n[output]|" \
@@ -17,10 +18,10 @@ for p in paper ublox-m8t smartphone; do
   /usr/bin/time -f "$p: %e s" "$canyon" map "$tmp/$p.toml" --no-progress >/dev/null
   gdal_translate -q -of ENVI -ot Float32 "$tmp/$p/mosaics/"*/h002m/error_max_m.vrt "$tmp/$p.bin"
 done
-python3 - "$tmp" <<'PY'
+python3 - "$tmp" "${profiles[@]}" <<'PY'
 import array, sys
 d = sys.argv[1]
-names = ("paper", "ublox-m8t", "smartphone")
+names = tuple(sys.argv[2:])
 maps = {}
 for p in names:
     a = array.array("f")
@@ -38,10 +39,10 @@ def corr(a, b):
     va = sum((x - ma) ** 2 for x in a); vb = sum((y - mb) ** 2 for y in b)
     return cov / (va * vb) ** 0.5
 base = ranks([maps["paper"][i] for i in valid])
-print("profile        cells   mean_m   p95_m   >20 m   Spearman vs paper")
+print("profile            cells   mean_m   p95_m   >20 m   Spearman vs paper")
 for p in names:
     v = sorted(maps[p][i] for i in valid)
     rho = corr(base, ranks([maps[p][i] for i in valid]))
-    print("%-12s %7d %8.2f %7.2f %6.1f%% %8.3f" % (p, len(v), sum(v) / len(v), v[int(0.95 * (len(v) - 1))],
+    print("%-16s %7d %8.2f %7.2f %6.1f%% %8.3f" % (p, len(v), sum(v) / len(v), v[int(0.95 * (len(v) - 1))],
                                                  100.0 * sum(1 for x in v if x > 20) / len(v), rho))
 PY
