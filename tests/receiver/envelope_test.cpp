@@ -161,11 +161,11 @@ TEST(Envelope, BandLimitedBehaviour) {
 // alpha |cos theta| on the side of cos theta's sign, theta = pi - 2 pi extra / lambda. Checked
 // against the closed form of a coherent early-minus-late DLL on BPSK (infinite bandwidth, the
 // first two pieces above): tau = a delta / (1 + a) up to delta = (1 + a) d / 2, then a d / 2,
-// with a = alpha cos theta. The model
-// interpolates envelopes tabulated at whole dB linearly in dB; the closed form is curved in dB,
-// most for strong out-of-phase reflections (a / (1 + a) at 6-7 dB, a < 0: 0.7 % of the error
-// midway between two levels), so the tolerance is 1 % of the error plus 1 mm (the tables'
-// 0.001-chip steps are exact here: the error is linear in the delay, then constant).
+// with a = alpha cos theta. The model interpolates envelopes tabulated at whole dB linearly in
+// dB; the closed form is curved in dB, most for strong out-of-phase reflections (a / (1 + a) at
+// 6-7 dB, a < 0: 0.7 % of the error midway between two levels), so the tolerance is 1 % of the
+// error plus 1 mm (the tables' 0.001-chip steps are exact here: the error is linear in the
+// delay, then constant).
 TEST(MultipathEnvelope, CarrierPhaseFollowsTheClosedForm) {
   ReceiverSettings s;
   s.correlator = Correlator::EarlyMinusLate;

@@ -2,18 +2,18 @@
 #include <complex>
 #include <stdexcept>
 
+#include "canyon/geo/ellipsoid.hpp"
 #include "canyon/receiver/envelope.hpp"
 
 namespace canyon::receiver {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTableSpan = 4.0;    // chips; R is ~0 beyond
 constexpr double kTableStep = 0.001;  // chips
 
 double sinc2(double x) {
   if (std::abs(x) < 1e-12) return 1.0;
-  const double s = std::sin(kPi * x) / (kPi * x);
+  const double s = std::sin(geo::kPi * x) / (geo::kPi * x);
   return s * s;
 }
 
@@ -22,7 +22,8 @@ double sinc2(double x) {
 double boc_spectrum(int k, double x) {
   if (k == 1) return sinc2(x);
   std::complex<double> sum = 0;
-  for (int i = 0; i < k; ++i) sum += (i % 2 ? -1.0 : 1.0) * std::polar(1.0, -2 * kPi * x * i / k);
+  for (int i = 0; i < k; ++i)
+    sum += (i % 2 ? -1.0 : 1.0) * std::polar(1.0, -2 * geo::kPi * x * i / k);
   return std::norm(sum) * sinc2(x / k) / (static_cast<double>(k) * k);
 }
 
@@ -70,7 +71,7 @@ CorrelationFunction::CorrelationFunction(Signal signal, double bandwidth_mhz)
   const int n = static_cast<int>(kTableSpan / step_) + 1;
   table_.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const double theta = 2 * kPi * h * (i * step_);
+    const double theta = 2 * geo::kPi * h * (i * step_);
     const double ct = std::cos(theta), st = std::sin(theta);
     double c = 1, s = 0, sum = 0;
     for (int k = 0; k <= panels; ++k) {

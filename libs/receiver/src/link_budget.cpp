@@ -7,12 +7,12 @@
 
 #include "builtin_profiles.hpp"
 #include "canyon/core/error.hpp"
+#include "canyon/geo/ellipsoid.hpp"
 #include "canyon/receiver/settings_toml.hpp"
 
 namespace canyon::receiver {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEarthRadiusM = 6371000.0;  // mean: the receiver's distance from the centre
 constexpr double kBoltzmann = 1.380649e-23;
 
@@ -46,10 +46,10 @@ std::vector<double> number_array(const toml::table& t, const char* key, const st
 }  // namespace
 
 double AntennaPattern::rhcp(double el) const {
-  return interpolate(elevation_deg, rhcp_dbic, el * 180.0 / kPi);
+  return interpolate(elevation_deg, rhcp_dbic, el * 180.0 / geo::kPi);
 }
 double AntennaPattern::lhcp(double el) const {
-  return interpolate(elevation_deg, lhcp_dbic, el * 180.0 / kPi);
+  return interpolate(elevation_deg, lhcp_dbic, el * 180.0 / geo::kPi);
 }
 
 std::vector<AntennaPattern> read_antenna_patterns(const std::string& text,
@@ -128,7 +128,7 @@ CircularReflection circular_reflection(std::complex<double> eps, double sin_g) {
 
 double roughness_power_factor(double rms_m, double sin_g, double frequency_mhz) {
   const double lambda = 299792458.0 / (frequency_mhz * 1e6);
-  const double x = kPi * rms_m * sin_g / lambda;
+  const double x = geo::kPi * rms_m * sin_g / lambda;
   const double amplitude = std::exp(-8.0 * x * x);
   return amplitude * amplitude;
 }

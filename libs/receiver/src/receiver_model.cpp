@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "canyon/geo/ellipsoid.hpp"
+
 namespace canyon::receiver {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kLevels = 40;          // Fresnel envelopes at 1, 2, ..., 40 dB
 constexpr int kFresnelSteps = 2000;  // sin(grazing) in [0, 1]
 
@@ -108,7 +109,8 @@ double ReceiverModel::multipath_error_m(Signal s, double extra_m, double loss_db
   if (carrier_phase()) {
     // a = alpha cos(theta), theta = pi - 2 pi extra / lambda: |a| is alpha |c| (|c| dB more
     // loss), its sign the side of the envelope.
-    const double c = -std::cos(2.0 * kPi * extra_m / wavelength_m_[static_cast<std::size_t>(k)]);
+    const double c =
+        -std::cos(2.0 * geo::kPi * extra_m / wavelength_m_[static_cast<std::size_t>(k)]);
     if (!(std::abs(c) > 1e-12)) return 0.0;  // in quadrature: no code error
     loss_db -= 20.0 * std::log10(std::abs(c));
     bound = c > 0 ? EnvelopeBound::InPhase : EnvelopeBound::OutOfPhase;
