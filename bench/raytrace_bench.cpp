@@ -1,7 +1,9 @@
 // Ray-tracing throughput on the shared Manhattan model (1 m grid, one height layer, every
 // satellite above 5 deg at 2026-04-27T14:00Z): (cell, satellite) pairs per second, reflections
 // included, for the fast and the reference engine on the same 100 x 100 m patch in one run,
-// and for the fast engine on the whole model. Run: build/release/canyon_raytrace_bench
+// and for the fast engine on the whole model; the whole model at the demo's ten heights, each
+// traced afresh or all sharing one memo (docs/benchmarks.md, "Epochs per slot", across
+// heights). Run: build/release/canyon_raytrace_bench
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -93,8 +95,38 @@ void BM_FastWholeModelReused(benchmark::State& s) {
   run(s, true, world().whole, true);
 }
 
+// The demo's ten heights of the whole model, in ascending order, each traced afresh or all
+// sharing one memo (the leg-2 work of a lower layer serves the higher ones).
+void heights(benchmark::State& state, bool shared) {
+  const World& w = world();
+  const auto engine = make_fast_engine(*w.scene);
+  GridResult kept;
+  GridLayer g = w.whole;
+  engine->trace_grid(g, w.satellites, kept);
+  for (auto _ : state) {
+    std::unique_ptr<TraceMemo> memo;
+    for (double z : {2.0, 10.0, 20.0, 30.0, 45.0, 60.0, 80.0, 100.0, 125.0, 150.0}) {
+      g.z = z;
+      if (shared) {
+        engine->trace_grid(g, w.satellites, kept, memo);
+      } else {
+        engine->trace_grid(g, w.satellites, kept);
+      }
+      benchmark::DoNotOptimize(kept.cls.data());
+    }
+  }
+}
+void BM_FastHeightsFresh(benchmark::State& s) {
+  heights(s, false);
+}
+void BM_FastHeightsSharedMemo(benchmark::State& s) {
+  heights(s, true);
+}
+
 }  // namespace
 
+BENCHMARK(BM_FastHeightsFresh)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_FastHeightsSharedMemo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_ReferencePatch)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_FastPatch)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_FastWholeModel)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
