@@ -48,7 +48,7 @@ canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
           raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp
           raytrace/terrain_test.cpp raytrace/lod2_columns_test.cpp
-          raytrace/banded_layer_test.cpp raytrace/diffraction_test.cpp
+          raytrace/banded_layer_test.cpp raytrace/diffraction_test.cpp raytrace/sky_view_test.cpp
   DEPS canyon::raytrace canyon::city canyon::gnss
   # The CGAL reference engine over 9.2 M pairs of the Manhattan layer takes ~6 min alone on 2
   # cores, and runs beside other tests.
@@ -151,7 +151,8 @@ add_test(NAME cli.validate_store
 set_tests_properties(cli.validate_store PROPERTIES FIXTURES_REQUIRED demo)
 # The HTML report of the demo, opened in headless Chromium (skipped only without Chromium).
 add_test(NAME cli.report COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_cli_test.sh"
-                                 "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}")
+                                 "$<TARGET_FILE:canyon>" "${PROJECT_SOURCE_DIR}" "${CANYON_DEMO_FIXTURE}"
+                                 "${CANYON_SHARED_DATASETS}")
 set_tests_properties(cli.report PROPERTIES FIXTURES_REQUIRED demo SKIP_RETURN_CODE 77)
 
 # The demo store's QGIS project and the plan's routes opened, checked and rendered in real QGIS

@@ -113,9 +113,11 @@ Json fix_json(const probe::ProbeResult& r, const receiver::ReceiverSettings& rx,
 
 void print_table(const probe::ProbeResult& r, const Json& sats,
                  const receiver::ReceiverSettings& rx) {
-  std::printf("receiver %.7f, %.7f, h %.2f m (%.2f m above ground), %s, engine %s\n",
-              r.receiver.lat_deg(), r.receiver.lon_deg(), r.receiver.height_m, r.h_agl,
-              r.time_utc.c_str(), r.engine.c_str());
+  std::printf(
+      "receiver %.7f, %.7f, h %.2f m (%.2f m above ground), %s, engine %s, "
+      "sky view factor %.3f\n",
+      r.receiver.lat_deg(), r.receiver.lon_deg(), r.receiver.height_m, r.h_agl, r.time_utc.c_str(),
+      r.engine.c_str(), r.sky_view_factor);
   std::printf("%-4s %7s %6s %-9s %-22s %-22s %5s %12s %10s %4s\n", "sat", "az_deg", "el_deg",
               "class", "blocked_by", "reflector", "edge", "extra_m", "pr_err_m", "used");
   const auto text = [](const Json& v) {
@@ -202,6 +204,8 @@ int run_probe(const ProbeFlags& f) {
                        {"x", r.x},
                        {"y", r.y},
                        {"crs", r.crs},
+                       // The share of the sky (cosine-weighted) the model leaves open.
+                       {"sky_view_factor", r.sky_view_factor},
                        {"time_utc", r.time_utc},
                        {"engine", r.engine}};
     out["satellites"] = sats;

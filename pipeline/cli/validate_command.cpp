@@ -20,7 +20,7 @@ struct ValidateFlags {
   std::vector<std::string> buildings, nav;
   CityLoadFlags load;
   ReceiverFlags receiver;
-  double step_s = 60, snap_m = 3, extrapolate_h = 0;
+  double step_s = 60, snap_m = 3, extrapolate_h = 0, position_uncertainty_m = 0;
   bool no_progress = false;
 };
 
@@ -75,6 +75,7 @@ int run_validate(const ValidateFlags& f) {
   o.probe.navigation = f.nav;
   o.probe.extrapolate_h = f.extrapolate_h;
   o.probe.snap_m = f.snap_m;
+  o.position_uncertainty_m = f.position_uncertainty_m;
   o.probe.reference_engine = f.engine == "reference";
   StderrReporter reporter("canyon validate", !f.no_progress);
   try {
@@ -123,6 +124,11 @@ void register_validate(CLI::App& app, int& result) {
   c->add_option("--snap-m", f->snap_m,
                 "A site at most this far inside a footprint is moved out (0.25 m beyond the wall)")
       ->check(CLI::Range(0.0, 100.0));
+  c->add_option("--position-uncertainty-m", f->position_uncertainty_m,
+                "How far a site's true position may be from its coordinates against the city "
+                "model: also predict at 12 free points within it and pool them (0: the point)")
+      ->check(CLI::Range(0.0, 50.0))
+      ->excludes(store);
   add_receiver_flags(*c, f->receiver, false, true);
   c->add_option("--engine", f->engine, "Ray-tracing engine")
       ->check(CLI::IsMember({"fast", "reference"}));

@@ -12,6 +12,7 @@
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "canyon/raytrace/sky_view.hpp"
 
 namespace canyon::probe {
 namespace {
@@ -108,6 +109,7 @@ ProbeSite prepare_site(const ProbeWorld& w, const ProbeRequest& q) {
   out.y = xy.y;
   out.crs = crs_name(model.crs);
   out.engine = parts.engine->name();
+  out.sky_view_factor = raytrace::sky_view_factor(*parts.scene, site.receiver_xyz);
   site.receiver = w.receiver;
   return site;
 }

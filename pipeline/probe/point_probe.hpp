@@ -66,6 +66,9 @@ struct ProbeResult {
   double snapped_m = 0;      // how far it was moved out of a footprint (0: not)
   std::string snapped_from;  // the building it was moved out of
   std::string crs, time_utc, engine;
+  // The point's sky-view factor (raytrace/sky_view.hpp): the share of the sky, cosine-weighted,
+  // that the buildings and the terrain leave open. Geometry only: the same at every instant.
+  double sky_view_factor = 0;
   std::vector<ProbeSatellite> satellites;
   predict::CellPrediction prediction;
   std::optional<geo::Geodetic> fix_position;  // truth + the fix error, when there is a fix

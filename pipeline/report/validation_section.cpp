@@ -71,6 +71,13 @@ ValidationSection read_validation(const std::string& dir) {
           sites_path, 1,
           "no " + c.measured + " or " + c.prediction + " column (summary.json has it)");
     c.all = entry.value("all", Json::object());
+    if (summary.contains("baselines") && summary["baselines"].contains("sky_view")) {
+      const Json& b = summary["baselines"]["sky_view"].value("measured", Json::object());
+      if (b.contains(name) && column("sky_view_factor") >= 0) {
+        c.proxy_all = b[name].value("all", Json::object());
+        c.proxy_same = b[name].value("on_predicted_sites", Json::object());
+      }
+    }
     if (entry.contains("by_class"))
       for (const auto& [cls, a] : entry["by_class"].items()) c.by_class.emplace_back(cls, a);
     v.columns.push_back(std::move(c));
@@ -92,6 +99,7 @@ ValidationSection read_validation(const std::string& dir) {
       c.cls.push_back(class_col >= 0 ? rec.fields[static_cast<std::size_t>(class_col)] : "");
       c.predicted_m.push_back(number(c.prediction));
       c.measured_m.push_back(number(c.measured));
+      if (!c.proxy_all.is_null()) c.proxy.push_back(1.0 - number("sky_view_factor"));
     }
   }
   return v;
@@ -166,7 +174,25 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
       curve.x.push_back(p.false_positive_rate);
       curve.y.push_back(p.true_positive_rate);
     }
-    rc.series = {curve, {"chance", "#888888", {0, 1}, {0, 1}, true, false}};
+    rc.series = {curve};
+    if (!c.proxy.empty()) {
+      // The proxy on the prediction's sites (the comparison that isolates the model).
+      std::vector<double> same(c.proxy.size(), NAN);
+      for (std::size_t i = 0; i < same.size(); ++i)
+        if (std::isfinite(c.predicted_m[i])) same[i] = c.proxy[i];
+      Series proxy{"sky-view proxy 1 - SVF (AUC " + cell(c.proxy_same, "auc_worst30", 2) + ")",
+                   "#4575b4",
+                   {},
+                   {},
+                   false,
+                   false};
+      for (const auto& p : validate::roc_worst(same, c.measured_m)) {
+        proxy.x.push_back(p.false_positive_rate);
+        proxy.y.push_back(p.true_positive_rate);
+      }
+      rc.series.push_back(std::move(proxy));
+    }
+    rc.series.push_back({"chance", "#888888", {0, 1}, {0, 1}, true, false});
     write_line_chart_svg((fs::path(out_dir) / (base + "_roc.svg")).string(), rc, 460, 460);
     plots += 2;
     body << "<figure><img src=\"" << base << "_scatter.svg\" alt=\"predicted against measured "
@@ -174,7 +200,9 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
          << "\"><figcaption>Each site: measured (x) and predicted (y), log axes; "
             "dashed: equal.</figcaption></figure>\n"
          << "<figure><img src=\"" << base << "_roc.svg\" alt=\"ROC curve for " << h(c.measured)
-         << "\"><figcaption>" << roc.size() << " points; dashed: chance.</figcaption></figure>\n"
+         << "\"><figcaption>" << roc.size() << " points"
+         << (c.proxy.empty() ? "" : "; blue: the sky-view proxy on the same sites")
+         << "; dashed: chance.</figcaption></figure>\n"
          << "</div>\n";
     body << "<table class=\"metrics validation\" data-validation=\"" << h(c.measured)
          << "\"><tr><th class=\"text\">sites</th><th>n</th><th>Spearman</th><th>Kendall</th>"
@@ -188,6 +216,18 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
     row("all", c.all);
     for (const auto& [cls, a] : c.by_class) row(cls, a);
     body << "</table>\n";
+    if (!c.proxy.empty()) {
+      // Same columns; the proxy has no metres, so no bias or RMSE.
+      body << "<p>The plain geometric proxy, 1 &minus; sky-view factor of the city model at each "
+              "site, ranked against the same measurements: if the prediction does not beat it "
+              "on the same sites, the physics adds nothing to the geometry.</p>\n"
+           << "<table class=\"metrics validation-proxy\" data-validation=\"" << h(c.measured)
+           << "\"><tr><th class=\"text\">sky-view proxy</th><th>n</th><th>Spearman</th>"
+              "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th></tr>\n";
+      row("on the prediction's sites", c.proxy_same);
+      row("every site with a sky-view factor", c.proxy_all);
+      body << "</table>\n";
+    }
   }
   return plots;
 }

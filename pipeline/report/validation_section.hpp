@@ -3,7 +3,8 @@
 // `canyon validate`): for each measured column, predicted against measured per site (SVG
 // scatter, log axes, coloured by class, the 1:1 line), the ROC curve of the prediction as a
 // detector of the worst 30 % of sites, and the agreement table overall and per class as
-// summary.json has it.
+// summary.json has it; beside them, where the validation has it, the same for the plain
+// sky-view proxy (1 - SVF) on the same sites.
 
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,10 @@ struct ValidationColumn {
   std::vector<double> predicted_m, measured_m;  // NaN where not predicted / not measured
   nlohmann::ordered_json all;                   // summary.json's agreement objects
   std::vector<std::pair<std::string, nlohmann::ordered_json>> by_class;
+  // The sky-view proxy (1 - sky_view_factor) where summary.json has it: its agreement on every
+  // site with one and on the prediction's sites, and its values (NaN where none).
+  nlohmann::ordered_json proxy_all, proxy_same;
+  std::vector<double> proxy;
 };
 
 struct ValidationSection {

@@ -105,6 +105,7 @@ ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter
     r.p95_m = read("error_p95_m");
     r.mean_m = read("error_mean_m");
     r.nofix_frac = read("nofix_frac");
+    r.points = 1;  // one cell
     rows.push_back(r);
   }
   for (std::size_t i = 0; i < rows.size(); ++i)

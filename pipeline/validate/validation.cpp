@@ -28,7 +28,9 @@ struct SitePrediction {
   std::string detail;
   double snapped_m = 0;
   std::vector<double> errors_m;  // horizontal error (with the floor) of every epoch with a fix
-  long epochs = 0, nofix = 0;
+  long points = 0;               // receiver points predicted (more than one: the uncertainty)
+  double svf_sum = 0;            // their sky-view factors
+  long epochs = 0, nofix = 0;    // over every point
   double used_sum = 0, nlos_used_sum = 0, cn0_sum = 0;
   long cn0_n = 0;
 };
@@ -40,6 +42,31 @@ double mean(const std::vector<double>& v) {
   return s / static_cast<double>(v.size());
 }
 
+// One receiver point of a site over the window, added to `p`; returns how far it was snapped
+// out of a footprint. Throws InsideBuilding.
+double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& q,
+                     const std::vector<geo::GpsTime>& epochs, SitePrediction& p) {
+  const probe::ProbeSite ps = probe::prepare_site(world, q);
+  ++p.points;
+  p.svf_sum += ps.base.sky_view_factor;
+  for (const geo::GpsTime& t : epochs) {
+    const probe::ProbeResult r = probe::probe_epoch(world, ps, q, t);
+    ++p.epochs;
+    if (!r.prediction.fix) {
+      ++p.nofix;
+      continue;
+    }
+    p.errors_m.push_back(r.prediction.error_h_m);
+    p.used_sum += r.prediction.n_used;
+    for (const auto& s : r.satellites) {
+      if (!s.outcome.used) continue;
+      if (s.cls == raytrace::SignalClass::NLOS) p.nlos_used_sum += 1;
+      if (std::isfinite(s.outcome.cn0_dbhz)) p.cn0_sum += s.outcome.cn0_dbhz, ++p.cn0_n;
+    }
+  }
+  return ps.base.snapped_m;
+}
+
 SitePrediction predict_site(const probe::ProbeWorld& world, const ValidationOptions& o,
                             const Site& site, const std::vector<geo::GpsTime>& epochs) {
   SitePrediction p;
@@ -49,32 +76,45 @@ SitePrediction predict_site(const probe::ProbeWorld& world, const ValidationOpti
   q.agl = true;
   const geo::CoordinateTransform to_crs(geo::Crs::wgs84(), world.model.crs);
   const geo::XY xy = to_crs.apply({site.lon, site.lat});
-  if (xy.x < e.min_x || xy.x > e.max_x || xy.y < e.min_y || xy.y > e.max_y) {
+  const auto outside = [&](const geo::XY& v) {
+    return v.x < e.min_x || v.x > e.max_x || v.y < e.min_y || v.y > e.max_y;
+  };
+  if (outside(xy)) {
     p.status = "outside";
     p.detail = "outside the buildings' extent";
     return p;
   }
   try {
-    const probe::ProbeSite ps = probe::prepare_site(world, q);
-    p.snapped_m = ps.base.snapped_m;
-    for (const geo::GpsTime& t : epochs) {
-      const probe::ProbeResult r = probe::probe_epoch(world, ps, q, t);
-      ++p.epochs;
-      if (!r.prediction.fix) {
-        ++p.nofix;
-        continue;
-      }
-      p.errors_m.push_back(r.prediction.error_h_m);
-      p.used_sum += r.prediction.n_used;
-      for (const auto& s : r.satellites) {
-        if (!s.outcome.used) continue;
-        if (s.cls == raytrace::SignalClass::NLOS) p.nlos_used_sum += 1;
-        if (std::isfinite(s.outcome.cn0_dbhz)) p.cn0_sum += s.outcome.cn0_dbhz, ++p.cn0_n;
-      }
-    }
+    p.snapped_m = predict_point(world, q, epochs, p);
   } catch (const probe::InsideBuilding& ex) {
     p.status = "inside-building";
     p.detail = ex.what();
+  }
+  const double r = o.position_uncertainty_m;
+  if (!(r > 0)) return p;
+  // The points around it: a fixed pattern (hexagons at r/2 and r, the outer one turned by 30
+  // degrees), each used only where it is free at the receiver's height (no snapping: a point in
+  // a building is not where the receiver can have been).
+  const geo::CoordinateTransform to_wgs84(world.model.crs, geo::Crs::wgs84());
+  probe::ProbeRequest around = q;
+  around.snap_m = 0;
+  for (int ring = 1; ring <= 2; ++ring) {
+    for (int k = 0; k < 6; ++k) {
+      const double a = (60.0 * k + (ring == 2 ? 30.0 : 0.0)) * geo::kDegToRad;
+      const geo::XY v{xy.x + 0.5 * ring * r * std::cos(a), xy.y + 0.5 * ring * r * std::sin(a)};
+      if (outside(v)) continue;
+      const geo::XY ll = to_wgs84.apply(v);
+      around.at = geo::Geodetic::from_degrees(ll.y, ll.x, site.height_agl_m);
+      try {
+        predict_point(world, around, epochs, p);
+      } catch (const probe::InsideBuilding&) {
+      }
+    }
+  }
+  if (p.status == "inside-building" && p.points > 0) {
+    // The coordinates are in a building, but the site's uncertainty reaches free points.
+    p.status = "ok";
+    p.detail.clear();
   }
   return p;
 }
@@ -119,6 +159,8 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
     r.status = p.status;
     r.detail = p.detail;
     r.snapped_m = p.snapped_m;
+    r.sky_view_factor = p.points ? p.svf_sum / static_cast<double>(p.points) : NAN;
+    r.points = p.points;
     const double nfix = static_cast<double>(p.errors_m.size());
     r.p50_m = percentile(p.errors_m, 0.50);
     r.p95_m = percentile(p.errors_m, 0.95);
@@ -148,7 +190,8 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
                       {"navigation", o.probe.navigation},
                       {"extrapolate_h", o.probe.extrapolate_h},
                       {"engine", o.probe.reference_engine ? "reference" : "fast"},
-                      {"snap_m", o.probe.snap_m}}},
+                      {"snap_m", o.probe.snap_m},
+                      {"position_uncertainty_m", o.position_uncertainty_m}}},
                     {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
   out.predicted = write_validation_outputs(o.out, sites, rows, run);
   return out;

@@ -21,6 +21,12 @@ struct ValidationOptions {
   std::string receiver_profile;  // as named, for the summary
   geo::GpsTime from, to;
   double step_s = 60;
+  // How far the site's true position may be from its coordinates against the city model
+  // (surveyed point vs footprints), metres. Above 0 a site is predicted at the point and at 12
+  // more around it (6 at half this radius, 6 at it) that are outside every building at the
+  // receiver's height, and its statistics are over all of them and every epoch: what the
+  // measurement's error distribution is when its position is known only to this radius.
+  double position_uncertainty_m = 0;
   std::string out;
 };
 

@@ -63,7 +63,8 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,"
       "n_nlos_used_mean,pred_cn0_mean_dbhz";
   for (const auto& c : sites.carried_columns) csv_text += ',' + csv::field(c);
-  csv_text += ",status\n";
+  // (After the carried columns: the columns keep their places.)
+  csv_text += ",sky_view_factor,positions,status\n";
   for (std::size_t i = 0; i < sites.sites.size(); ++i) {
     const Site& s = sites.sites[i];
     const SiteSummary& p = rows[i];
@@ -76,10 +77,19 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
                 num(p.nofix_frac, 4) + ',' + num(p.n_used_mean, 2) + ',' +
                 num(p.n_nlos_used_mean, 2) + ',' + num(p.cn0_mean_dbhz, 2);
     for (const auto& v : s.carried) csv_text += ',' + csv::field(v);
-    csv_text += ',' + p.status + '\n';
+    csv_text += ',' + num(p.sky_view_factor, 4) + ',' + (p.points ? std::to_string(p.points) : "") +
+                ',' + p.status + '\n';
   }
   write_file(out_dir + "/sites.csv", csv_text);
 
+  // The proxy: 1 - SVF, larger where less sky is open (NaN without an SVF).
+  std::vector<double> proxy;
+  bool any_svf = false;
+  for (const SiteSummary& p : rows) {
+    proxy.push_back(1.0 - p.sky_view_factor);
+    any_svf = any_svf || std::isfinite(p.sky_view_factor);
+  }
+  Json baselines = Json::object();
   // Every measured column with a matching prediction, overall and per class.
   Json measured = Json::object();
   for (std::size_t c = 0; c < sites.carried_columns.size(); ++c) {
@@ -104,6 +114,20 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       classes[cls.empty() ? "(none)" : cls] = agreement_json(agreement(v.first, v.second));
     entry["by_class"] = classes;
     measured[name] = entry;
+    if (any_svf) {
+      // The proxy has no metres: its bias and RMSE mean nothing.
+      const auto unitless = [](const Agreement& a) {
+        Json j = agreement_json(a);
+        j["bias_m"] = nullptr;
+        j["rmse_m"] = nullptr;
+        return j;
+      };
+      std::vector<double> same_sites(proxy.size(), NAN);
+      for (std::size_t i = 0; i < proxy.size(); ++i)
+        if (std::isfinite(predicted[pname][i])) same_sites[i] = proxy[i];
+      baselines[name] = {{"all", unitless(agreement(proxy, meas))},
+                         {"on_predicted_sites", unitless(agreement(same_sites, meas))}};
+    }
   }
   run["sites"]["predicted"] = predicted_sites;
   run["statistics"] =
@@ -112,6 +136,16 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "averaged; Kendall: tau-b; auc_worst30: Mann-Whitney AUC of the prediction for the 30 % "
       "of sites with the largest measured value; bias and RMSE of prediction - measurement.";
   run["measured"] = measured;
+  if (any_svf) {
+    run["baselines"] = {
+        {"sky_view",
+         {{"proxy", "1 - sky_view_factor"},
+          {"definition",
+           "cosine-weighted share of the sky hemisphere the city model (buildings, raised "
+           "structures, terrain) leaves open at the site's receiver point (Johnson & Watson "
+           "1984; 1440 azimuths)"},
+          {"measured", baselines}}}};
+  }
   write_file(out_dir + "/summary.json", run.dump(2) + "\n");
   return predicted_sites;
 }

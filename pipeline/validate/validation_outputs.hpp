@@ -21,11 +21,16 @@ struct SiteSummary {
   double snapped_m = 0;
   double p50_m = NAN, p95_m = NAN, mean_m = NAN, nofix_frac = NAN;
   double n_used_mean = NAN, n_nlos_used_mean = NAN, cn0_mean_dbhz = NAN;
+  // The site's sky-view factor in the city model (NaN where the source has no model: a store).
+  double sky_view_factor = NAN;  // with several points (position uncertainty): their mean
+  long points = 0;               // receiver points the statistics are over (0: not predicted)
 };
 
 // `run` holds the summary's sites/window/inputs/receiver objects (written first, in that
-// order); the comparison is added as "measured". Throws InputError naming a file it cannot
-// write. Returns how many sites were predicted (status ok).
+// order); the comparison is added as "measured", and, where the sites have a sky-view factor,
+// the same comparison of the plain geometric proxy 1 - SVF as "baselines" (on every site with
+// one, and on the sites the prediction it is set beside has). Throws InputError naming a file it
+// cannot write. Returns how many sites were predicted (status ok).
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
                                      const std::vector<SiteSummary>& rows,
                                      nlohmann::ordered_json run);

@@ -6,6 +6,7 @@ set -u
 canyon="$(realpath "$1")"
 repo="$(realpath "$2")"
 fixture="$(realpath "$3")"
+data="$4"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/check.sh"
@@ -182,6 +183,43 @@ echo '{"type":"FeatureCollection","features":[]}' >"$tmp/badplan/routes.geojson"
 "$canyon" report --store "$fixture/store" --plan "$tmp/badplan" --out "$tmp/bad" >/dev/null 2>"$tmp/bad.err"
 check "bad metrics.csv: exit 1" test $? -eq 1
 check "bad metrics.csv: names file and line" grep -q "badplan/metrics.csv:2: 3 fields, the header has 2" "$tmp/bad.err"
+
+# A validation from the city model (probe mode) has the sky-view proxy: the report sets it beside
+# the prediction, its figures those of summary.json's baselines, its ROC curve in the plot.
+"$canyon" validate --sites "$tmp/sites.csv" --buildings "$data/city/manhattan_ues_osm.geojson" \
+  --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --from 2026-04-27T14:00:00Z \
+  --to 2026-04-27T14:10:00Z --step-s 300 --out "$tmp/validation-probe" --no-progress >/dev/null \
+  2>"$tmp/validate-probe.err"
+check "validate from the city model: exit 0" test $? -eq 0
+"$canyon" report --store "$fixture/store" --validation "$tmp/validation-probe" \
+  --out "$tmp/report-proxy" >/dev/null 2>"$tmp/report-proxy.err"
+check "report with the sky-view proxy: exit 0" test $? -eq 0
+check "proxy tables hold summary.json's baselines; the ROC plot has the proxy's curve" python3 - \
+  "$tmp/report-proxy" "$tmp/validation-probe" <<'PY'
+import json, re, sys, xml.etree.ElementTree as ET
+page = open(sys.argv[1] + "/index.html", encoding="utf-8").read()
+base = json.load(open(sys.argv[2] + "/summary.json"))["baselines"]["sky_view"]["measured"]
+assert set(base) == {"err_p50_m", "err_p95_m"}, base.keys()
+for col, entry in base.items():
+    m = re.search(r'<table class="metrics validation-proxy" data-validation="%s">(.*?)</table>' % col,
+                  page, re.S)
+    assert m, col
+    rows = re.findall(r"<tr><td class=\"text\">[^<]*</td>((?:<td>[^<]*</td>)+)</tr>", m.group(1))
+    assert len(rows) == 2, rows
+    for cells, a in zip(rows, (entry["on_predicted_sites"], entry["all"])):
+        got = re.findall(r"<td>([^<]*)</td>", cells)
+        assert int(got[0]) == a["n"] and got[4] == got[5] == "&ndash;", (got, a)
+        for i, key in ((1, "spearman"), (3, "auc_worst30")):
+            if a[key] is None:
+                assert got[i] == "&ndash;", (key, got)
+            else:
+                assert abs(float(got[i]) - a[key]) <= 0.005 + 1e-12, (key, got, a)
+    # Cairo draws text as glyphs: the proxy's curve is found by its colour (#4575b4), drawn as
+    # the curve and its legend line.
+    svg = open(sys.argv[1] + "/plots/validation_%s_roc.svg" % col, encoding="utf-8").read()
+    ET.fromstring(svg)
+    assert svg.count("stroke:rgb(27.058824%,45.882353%,70.588235%)") == 2, col
+PY
 
 # --- the page in a real browser
 chrome=$(command -v chromium || command -v chromium-browser || command -v google-chrome || true)

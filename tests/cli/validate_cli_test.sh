@@ -25,9 +25,9 @@ tower,open,35.658581,139.745433,1.0,3.0,far away
 CSV
 "$canyon" validate --sites "$tmp/sites.csv" "${args[@]}" --out "$tmp/out" >"$tmp/out.txt" 2>"$tmp/out.err"
 check "validate exit 0" test $? -eq 0
-check "sites.csv columns: predictions, carried columns, status" test \
+check "sites.csv columns: predictions, carried columns, sky-view factor, positions, status" test \
   "$(head -1 "$tmp/out/sites.csv")" = \
-  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,status"
+  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,sky_view_factor,positions,status"
 check "one row per site" test "$(($(wc -l <"$tmp/out/sites.csv") - 1))" -eq 6
 check "a site outside the model has that status, with a warning" grep -q "^tower,.*,outside$" "$tmp/out/sites.csv"
 check "the warning names the file and line" grep -q "sites.csv:7: site tower: outside the buildings' extent" "$tmp/out.err"
@@ -64,6 +64,78 @@ assert abs(e["all"]["bias_m"] - bias) < 5e-3, (e["all"]["bias_m"], bias)
 assert set(e["by_class"]) == {"open", "street", "alley"}, e["by_class"]
 assert "note" not in s["measured"] and s["window"]["epochs"] == 3 and s["sites"]["predicted"] == 5
 assert s["receiver"]["profile"] == "paper" and s["receiver"]["settings"]["spacing_chips"]
+assert all(r["positions"] == "1" for r in rows), [r["positions"] for r in rows]
+# The sky-view proxy: a factor in (0, 1) at every predicted site (streets around Shibuya
+# Station: neither open sky nor none), ranked against the same measurements as 1 - SVF.
+svf = [float(r["sky_view_factor"]) for r in rows]
+assert all(0.01 < v < 0.99 for v in svf), svf
+b = s["baselines"]["sky_view"]
+assert b["proxy"] == "1 - sky_view_factor", b
+for col in ("err_p50_m", "err_p95_m"):
+    meas = [float(r[col]) for r in rows]
+    for key in ("all", "on_predicted_sites"):
+        a = b["measured"][col][key]
+        assert a["n"] == 5 and a["bias_m"] is None and a["rmse_m"] is None, a
+        # sites.csv rounds the factor to 1e-4: ranks are the summary's unless two sites tie.
+        assert abs(a["spearman"] - pearson(ranks([1 - v for v in svf]), ranks(meas))) < 1e-9, a
+PY
+check "a site outside the model has no sky-view factor" python3 - "$tmp/out/sites.csv" <<'PY'
+import csv, sys
+(t,) = [r for r in csv.DictReader(open(sys.argv[1])) if r["site_id"] == "tower"]
+assert t["sky_view_factor"] == "" and t["status"] == "outside", t
+PY
+
+# Position uncertainty: the site's statistics pool its point and the free points of the pattern
+# around it. Recomputed independently: the pattern's points placed here (GDAL/PROJ, the model's
+# UTM zone), each probed by `canyon probe` without snapping (a point in a building is dropped),
+# their errors pooled into the p50 and their sky-view factors averaged. One epoch.
+one=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" "$data/city/shibuya_plateau_bridges.gpkg"
+     --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz")
+"$canyon" validate --sites "$tmp/sites.csv" "${one[@]}" --from 2026-04-27T19:00:00Z \
+  --to 2026-04-27T19:00:00Z --position-uncertainty-m 6 --no-progress --out "$tmp/unc" \
+  >/dev/null 2>&1
+check "position uncertainty: exit 0" test $? -eq 0
+check "position uncertainty: the pooled points are those canyon probe finds free" /usr/bin/python3 - \
+  "$canyon" "$tmp/unc" "${one[@]}" <<'PY'
+import csv, json, math, subprocess, sys
+from osgeo import osr
+canyon, out, rest = sys.argv[1], sys.argv[2], sys.argv[3:]
+rows = {r["site_id"]: r for r in csv.DictReader(open(out + "/sites.csv"))}
+s = json.load(open(out + "/summary.json"))
+assert s["inputs"]["position_uncertainty_m"] == 6, s["inputs"]
+wgs, utm = osr.SpatialReference(), osr.SpatialReference()
+wgs.ImportFromEPSG(4326); utm.ImportFromEPSG(32654)
+for r in (wgs, utm): r.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
+fwd, inv = osr.CoordinateTransformation(wgs, utm), osr.CoordinateTransformation(utm, wgs)
+site = rows["s2"]
+lat, lon = 35.657765, 139.698302
+x, y, _ = fwd.TransformPoint(lon, lat)
+points = [(lat, lon, 3)]
+for ring in (1, 2):
+    for k in range(6):
+        a = math.radians(60 * k + (30 if ring == 2 else 0))
+        plon, plat, _ = inv.TransformPoint(x + 3 * ring * math.cos(a), y + 3 * ring * math.sin(a))
+        points.append((plat, plon, 0))
+errors, svf = [], []
+for plat, plon, snap in points:
+    p = subprocess.run([canyon, "probe", *rest, "--time", "2026-04-27T19:00:00Z", "--at",
+                        "%.9f,%.9f,1.5" % (plat, plon), "--agl", "--snap-m", str(snap),
+                        "--format", "json"], capture_output=True, text=True)
+    if p.returncode != 0:
+        assert "inside a building" in p.stderr, p.stderr
+        continue
+    j = json.loads(p.stdout)
+    svf.append(j["receiver"]["sky_view_factor"])
+    if j["fix"]["status"] == "ok":
+        errors.append(j["fix"]["error_h_with_floor_m"])
+assert int(site["positions"]) == len(svf) and 1 < len(svf) <= 13, (site["positions"], len(svf))
+assert abs(float(site["sky_view_factor"]) - sum(svf) / len(svf)) < 6e-5, (site, svf)
+errors.sort()
+n = len(errors)
+h = 0.5 * (n - 1)
+p50 = errors[int(h)] + (h - int(h)) * (errors[min(int(h) + 1, n - 1)] - errors[int(h)])
+assert abs(float(site["pred_p50_m"]) - p50) < 6e-4, (site["pred_p50_m"], p50, errors)
+assert abs(float(site["nofix_frac"]) - (1 - n / len(svf))) < 6e-5, site
 PY
 
 # Bad sites files: exit 1, file, line and column named, nothing written.
