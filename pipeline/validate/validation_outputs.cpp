@@ -142,8 +142,9 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
          {{"proxy", "1 - sky_view_factor"},
           {"definition",
            "cosine-weighted share of the sky hemisphere the city model (buildings, raised "
-           "structures, terrain) leaves open at the site's receiver point (Johnson & Watson "
-           "1984; 1440 azimuths)"},
+           "structures, terrain) leaves open at the site's receiver point, averaged over its "
+           "points when a position uncertainty is given (Johnson & Watson 1984; 1440 "
+           "azimuths)"},
           {"measured", baselines}}}};
   }
   write_file(out_dir + "/summary.json", run.dump(2) + "\n");
