@@ -168,29 +168,22 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
     rc.y_label = "true positive rate";
     rc.x_min = rc.y_min = 0.0;
     rc.x_max = rc.y_max = 1.0;
-    Series curve{
-        "prediction (AUC " + cell(c.all, "auc_worst30", 2) + ")", "#d73027", {}, {}, false, false};
-    for (const auto& p : roc) {
-      curve.x.push_back(p.false_positive_rate);
-      curve.y.push_back(p.true_positive_rate);
-    }
-    rc.series = {curve};
+    const auto roc_curve = [](std::string name, const char* colour,
+                              const std::vector<validate::RocPoint>& points) {
+      Series s{std::move(name), colour, {}, {}, false, false};
+      for (const auto& p : points) {
+        s.x.push_back(p.false_positive_rate);
+        s.y.push_back(p.true_positive_rate);
+      }
+      return s;
+    };
+    rc.series = {
+        roc_curve("prediction (AUC " + cell(c.all, "auc_worst30", 2) + ")", "#d73027", roc)};
     if (!c.proxy.empty()) {
       // The proxy on the prediction's sites (the comparison that isolates the model).
-      std::vector<double> same(c.proxy.size(), NAN);
-      for (std::size_t i = 0; i < same.size(); ++i)
-        if (std::isfinite(c.predicted_m[i])) same[i] = c.proxy[i];
-      Series proxy{"sky-view proxy 1 - SVF (AUC " + cell(c.proxy_same, "auc_worst30", 2) + ")",
-                   "#4575b4",
-                   {},
-                   {},
-                   false,
-                   false};
-      for (const auto& p : validate::roc_worst(same, c.measured_m)) {
-        proxy.x.push_back(p.false_positive_rate);
-        proxy.y.push_back(p.true_positive_rate);
-      }
-      rc.series.push_back(std::move(proxy));
+      rc.series.push_back(roc_curve(
+          "sky-view proxy 1 - SVF (AUC " + cell(c.proxy_same, "auc_worst30", 2) + ")", "#4575b4",
+          validate::roc_worst(validate::on_sites_of(c.proxy, c.predicted_m), c.measured_m)));
     }
     rc.series.push_back({"chance", "#888888", {0, 1}, {0, 1}, true, false});
     write_line_chart_svg((fs::path(out_dir) / (base + "_roc.svg")).string(), rc, 460, 460);

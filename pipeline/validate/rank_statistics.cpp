@@ -22,6 +22,14 @@ std::vector<double> average_ranks(const std::vector<double>& v) {
   return rank;
 }
 
+std::vector<double> on_sites_of(const std::vector<double>& values,
+                                const std::vector<double>& where) {
+  std::vector<double> out(values.size(), NAN);
+  for (std::size_t i = 0; i < values.size() && i < where.size(); ++i)
+    if (std::isfinite(where[i])) out[i] = values[i];
+  return out;
+}
+
 namespace {
 
 double pearson(const std::vector<double>& a, const std::vector<double>& b) {

@@ -20,6 +20,11 @@ struct Agreement {
 // Average ranks, 1-based (ties get the mean of the ranks they span).
 std::vector<double> average_ranks(const std::vector<double>& v);
 
+// `values` where `where` has a value, NaN elsewhere: a baseline restricted to the sites a
+// prediction has, so that both are compared on the same sites.
+std::vector<double> on_sites_of(const std::vector<double>& values,
+                                const std::vector<double>& where);
+
 // NaN when fewer than 3 pairs (or a side is constant): no correlation to speak of.
 Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
                     double worst_fraction = 0.3);

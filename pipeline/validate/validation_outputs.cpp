@@ -122,11 +122,9 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
         j["rmse_m"] = nullptr;
         return j;
       };
-      std::vector<double> same_sites(proxy.size(), NAN);
-      for (std::size_t i = 0; i < proxy.size(); ++i)
-        if (std::isfinite(predicted[pname][i])) same_sites[i] = proxy[i];
-      baselines[name] = {{"all", unitless(agreement(proxy, meas))},
-                         {"on_predicted_sites", unitless(agreement(same_sites, meas))}};
+      baselines[name] = {
+          {"all", unitless(agreement(proxy, meas))},
+          {"on_predicted_sites", unitless(agreement(on_sites_of(proxy, predicted[pname]), meas))}};
     }
   }
   run["sites"]["predicted"] = predicted_sites;
