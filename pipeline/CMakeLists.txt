@@ -42,7 +42,8 @@ canyon_warnings(canyon_probe)
 # The validation stage: sites x epochs of the probe's prediction, compared with measurements.
 add_library(canyon_validate STATIC validate/sites_csv.cpp validate/rank_statistics.cpp
                                     validate/validation.cpp validate/validation_outputs.cpp
-                                    validate/store_validation.cpp)
+                                    validate/store_validation.cpp validate/session_statistics.cpp
+                                    validate/session_ceiling.cpp)
 target_include_directories(canyon_validate PUBLIC validate)
 target_link_libraries(canyon_validate PUBLIC canyon_probe canyon::store canyon::core
                                       PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

@@ -23,7 +23,7 @@ function(canyon_test name)
 endfunction()
 
 canyon_test(core_tests
-  SOURCES core/csv_test.cpp
+  SOURCES core/csv_test.cpp core/top_values_test.cpp
   DEPS canyon::core)
 
 canyon_test(geo_tests
@@ -102,7 +102,8 @@ add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelop
                                    "$<TARGET_FILE:canyon>")
 
 canyon_test(validate_tests
-  SOURCES validate/rank_statistics_test.cpp
+  SOURCES validate/rank_statistics_test.cpp validate/session_statistics_test.cpp
+          validate/session_ceiling_test.cpp
   DEPS canyon_validate)
 # The validation stage end to end: outputs, bad sites files.
 add_test(NAME cli.validate COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_cli_test.sh"

@@ -20,7 +20,7 @@ struct ValidateFlags {
   std::vector<std::string> buildings, nav;
   CityLoadFlags load;
   ReceiverFlags receiver;
-  double step_s = 60, snap_m = 3, extrapolate_h = 0, position_uncertainty_m = 0;
+  double step_s = 60, snap_m = 3, extrapolate_h = 0, position_uncertainty_m = 0, session_s = 0;
   bool no_progress = false;
 };
 
@@ -76,6 +76,7 @@ int run_validate(const ValidateFlags& f) {
   o.probe.extrapolate_h = f.extrapolate_h;
   o.probe.snap_m = f.snap_m;
   o.position_uncertainty_m = f.position_uncertainty_m;
+  o.session_s = f.session_s;
   o.probe.reference_engine = f.engine == "reference";
   StderrReporter reporter("canyon validate", !f.no_progress);
   try {
@@ -128,6 +129,12 @@ void register_validate(CLI::App& app, int& result) {
                 "How far a site's true position may be from its coordinates against the city "
                 "model: also predict at 12 free points within it and pool them (0: the point)")
       ->check(CLI::Range(0.0, 50.0))
+      ->excludes(store);
+  c->add_option("--session-s", f->session_s,
+                "Length of one measurement session, s: predict p50/p95 as the mean over every "
+                "session of this length in the window of its own percentiles (0: over the "
+                "whole window)")
+      ->check(CLI::Range(0.0, 86400.0))
       ->excludes(store);
   add_receiver_flags(*c, f->receiver, false, true);
   c->add_option("--engine", f->engine, "Ray-tracing engine")

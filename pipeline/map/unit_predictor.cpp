@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "canyon/core/percentile.hpp"
+#include "canyon/core/top_values.hpp"
 #include "canyon/predict/cell_statistics.hpp"
 #include "canyon/raytrace/banded_layer.hpp"
 
@@ -15,11 +15,11 @@ namespace {
 
 // Every epoch of the slot: trace the layer (band by band where the receivers' elevations
 // differ), then the per-cell prediction (libs/predict) of every cell, accumulated into the
-// cell's statistics and its error of that epoch (`errors`, [cell * epochs + epoch], NaN
-// without a fix). `inside` marks cells in a building (or below the ground).
+// cell's statistics and, for its percentiles, into its largest errors so far (`largest`: the
+// epochs with a fix). `inside` marks cells in a building (or below the ground).
 void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace::GridLayer& grid,
                        const raytrace::Banding& banding, const UnitRef& u,
-                       std::vector<predict::CellStatistics>& stats, std::vector<float>& errors,
+                       std::vector<predict::CellStatistics>& stats, TopValues& largest,
                        std::vector<std::uint8_t>& inside, UnitResult& out) {
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
@@ -47,7 +47,7 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
                                      &ts.scene().walls()};
         const predict::CellPrediction p = model.predict(rays, scratch);
         stats[cell].add(p);
-        if (p.fix) errors[cell * nepochs + k] = static_cast<float>(p.error_h_m);
+        if (p.fix) largest.add(cell, static_cast<float>(p.error_h_m));
       }
     }
   }
@@ -68,9 +68,10 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   std::vector<predict::CellStatistics> stats(cells);
   std::vector<std::uint8_t> inside = elevations.below_ground;
   UnitResult out;
-  const std::size_t nepochs_all = in.epochs(u.slot).size();
-  std::vector<float> errors(cells * nepochs_all, NAN);
-  accumulate_epochs(in, ts, grid, banding, u, stats, errors, inside, out);
+  // p50 and p95 exact without every epoch's error: each cell's largest ~half (31 floats of 60
+  // epochs; core/top_values.hpp says why an exact median needs that many).
+  TopValues largest(cells, in.epochs(u.slot).size(), 0.50);
+  accumulate_epochs(in, ts, grid, banding, u, stats, largest, inside, out);
 
   // Contact points at the worst error radius, among the buildings standing at the cell's
   // elevation (one index per band). The radius is capped at the halo: walls farther than that
@@ -120,15 +121,9 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
       ++nofix;
       continue;
     }
-    sorted.clear();
-    for (std::size_t k = 0; k < nepochs_all; ++k) {
-      const float v = errors[cell * nepochs_all + k];
-      if (!std::isnan(v)) sorted.push_back(v);
-    }
-    std::sort(sorted.begin(), sorted.end());
-    const std::span<const float> fixes(sorted);
-    out.error_p50_m[o] = static_cast<float>(percentile_of_sorted(fixes, 0.50));
-    out.error_p95_m[o] = static_cast<float>(percentile_of_sorted(fixes, 0.95));
+    const std::span<const float> held = largest.held_sorted(cell, sorted);
+    out.error_p50_m[o] = static_cast<float>(largest.percentile(cell, held, 0.50));
+    out.error_p95_m[o] = static_cast<float>(largest.percentile(cell, held, 0.95));
     if (st.fixes < nepochs) out.mask[o] = kNoFixSome;
     out.error_max_m[o] = st.worst;
     out.error_mean_m[o] = st.mean();

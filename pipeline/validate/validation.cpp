@@ -14,6 +14,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
 #include "canyon/core/percentile.hpp"
+#include "session_statistics.hpp"
 #include "sites_csv.hpp"
 #include "validation_outputs.hpp"
 
@@ -27,10 +28,11 @@ struct SitePrediction {
   std::string status = "ok";  // ok | outside | inside-building
   std::string detail;
   double snapped_m = 0;
-  std::vector<double> errors_m;  // horizontal error (with the floor) of every epoch with a fix
-  long points = 0;               // receiver points predicted (more than one: the uncertainty)
-  double svf_sum = 0;            // their sky-view factors
-  long epochs = 0, nofix = 0;    // over every point
+  std::vector<double> errors_m;     // horizontal error (with the floor) of every epoch with a fix
+  std::vector<ErrorSeries> series;  // per point: every epoch's error in time order (NaN: none)
+  long points = 0;                  // receiver points predicted (more than one: the uncertainty)
+  double svf_sum = 0;               // their sky-view factors
+  long epochs = 0, nofix = 0;       // over every point
   double used_sum = 0, nlos_used_sum = 0, cn0_sum = 0;
   long cn0_n = 0;
 };
@@ -49,13 +51,16 @@ double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& 
   const probe::ProbeSite ps = probe::prepare_site(world, q);
   ++p.points;
   p.svf_sum += ps.base.sky_view_factor;
+  ErrorSeries& series = p.series.emplace_back();
   for (const geo::GpsTime& t : epochs) {
     const probe::ProbeResult r = probe::probe_epoch(world, ps, q, t);
     ++p.epochs;
     if (!r.prediction.fix) {
       ++p.nofix;
+      series.push_back(NAN);
       continue;
     }
+    series.push_back(r.prediction.error_h_m);
     p.errors_m.push_back(r.prediction.error_h_m);
     p.used_sum += r.prediction.n_used;
     for (const auto& s : r.satellites) {
@@ -153,6 +158,7 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
   out.sites = sites.sites.size();
   out.epochs = epochs.size();
   std::vector<SiteSummary> rows;
+  const std::size_t per_session = epochs_per_session(o.session_s, o.step_s);
   for (std::size_t i = 0; i < sites.sites.size(); ++i) {
     const SitePrediction& p = pred[i];
     SiteSummary r;
@@ -162,8 +168,16 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
     r.sky_view_factor = p.points ? p.svf_sum / static_cast<double>(p.points) : NAN;
     r.points = p.points;
     const double nfix = static_cast<double>(p.errors_m.size());
-    r.p50_m = percentile(p.errors_m, 0.50);
-    r.p95_m = percentile(p.errors_m, 0.95);
+    if (o.session_s > 0) {
+      const SessionPercentiles sp = session_percentiles(p.series, per_session);
+      r.p50_m = sp.p50_m;
+      r.p95_m = sp.p95_m;
+      r.session_p50_m = sp.p50_each;
+      r.session_p95_m = sp.p95_each;
+    } else {
+      r.p50_m = percentile(p.errors_m, 0.50);
+      r.p95_m = percentile(p.errors_m, 0.95);
+    }
     r.mean_m = mean(p.errors_m);
     r.nofix_frac = p.epochs ? static_cast<double>(p.nofix) / static_cast<double>(p.epochs) : NAN;
     r.n_used_mean = nfix > 0 ? p.used_sum / nfix : NAN;
@@ -182,7 +196,10 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
                      {{"from", geo::format_iso8601(o.from)},
                       {"to", geo::format_iso8601(o.to)},
                       {"step_s", o.step_s},
-                      {"epochs", out.epochs}}},
+                      {"epochs", out.epochs},
+                      {"session_s", o.session_s},
+                      {"epochs_per_session",
+                       o.session_s > 0 ? Json(std::min(per_session, out.epochs)) : Json()}}},
                     {"inputs",
                      {{"source", "probe"},
                       {"buildings", o.probe.buildings},

@@ -27,6 +27,11 @@ struct ValidationOptions {
   // receiver's height, and its statistics are over all of them and every epoch: what the
   // measurement's error distribution is when its position is known only to this radius.
   double position_uncertainty_m = 0;
+  // The length of one measurement session, seconds (0: the whole window). Above 0, pred_p50_m
+  // and pred_p95_m are the means over every session of this length in the window of the
+  // session's percentiles (session_statistics.hpp): what a site measured once, at an unknown
+  // time of the window, for this long reports.
+  double session_s = 0;
   std::string out;
 };
 

@@ -10,6 +10,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
 #include "rank_statistics.hpp"
+#include "session_ceiling.hpp"
 
 namespace canyon::validate {
 namespace {
@@ -24,8 +25,12 @@ std::string num(double v, int decimals = 3) {
   return b;
 }
 
+Json finite_or_null(double v) {
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
 Json agreement_json(const Agreement& a) {
-  const auto j = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  const auto j = finite_or_null;
   return {{"n", a.n},
           {"spearman", j(a.spearman)},
           {"kendall", j(a.kendall)},
@@ -113,6 +118,29 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
     for (const auto& [cls, v] : by_class)
       classes[cls.empty() ? "(none)" : cls] = agreement_json(agreement(v.first, v.second));
     entry["by_class"] = classes;
+    // With sessions: what one session per site leaves to chance (session_ceiling.hpp).
+    std::vector<std::vector<double>> sessions;
+    bool any_sessions = false;
+    for (const SiteSummary& p : rows) {
+      sessions.push_back(pname == "pred_p50_m"   ? p.session_p50_m
+                         : pname == "pred_p95_m" ? p.session_p95_m
+                                                 : std::vector<double>{});
+      any_sessions = any_sessions || !sessions.back().empty();
+    }
+    if (any_sessions) {
+      constexpr std::size_t kDraws = 2000;
+      const SessionCeiling ceiling =
+          session_ceiling(on_sites_of(predicted[pname], meas), sessions, kDraws, 20261223);
+      const auto figures = [](const DrawSummary& d) {
+        return Json{{"mean", finite_or_null(d.mean)},
+                    {"p05", finite_or_null(d.p05)},
+                    {"p95", finite_or_null(d.p95)}};
+      };
+      entry["session_ceiling"] = {{"draws", ceiling.draws},
+                                  {"n", ceiling.sites},
+                                  {"spearman", figures(ceiling.spearman)},
+                                  {"auc_worst30", figures(ceiling.auc_worst)}};
+    }
     measured[name] = entry;
     if (any_svf) {
       // The proxy has no metres: its bias and RMSE mean nothing.
@@ -132,7 +160,12 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "pred_p50_m/pred_p95_m: percentiles (linear interpolation) of the horizontal error over "
       "the epochs with a fix; nofix_frac: epochs without one. Spearman: ranks with ties "
       "averaged; Kendall: tau-b; auc_worst30: Mann-Whitney AUC of the prediction for the 30 % "
-      "of sites with the largest measured value; bias and RMSE of prediction - measurement.";
+      "of sites with the largest measured value; bias and RMSE of prediction - measurement. "
+      "With window.session_s: pred_p50_m/pred_p95_m are means over every session of that "
+      "length in the window of the session's percentile, and session_ceiling gives the "
+      "figures of the prediction against one of the model's own sessions per site drawn at "
+      "random (mean and 5-95 % range over the draws): what a right model would score against "
+      "one session per site.";
   run["measured"] = measured;
   if (any_svf) {
     run["baselines"] = {

@@ -24,6 +24,9 @@ struct SiteSummary {
   // The site's sky-view factor in the city model (NaN where the source has no model: a store).
   double sky_view_factor = NAN;  // with several points (position uncertainty): their mean
   long points = 0;               // receiver points the statistics are over (0: not predicted)
+  // With sessions (validation.hpp's session_s): each session's p50 and p95, whose means are
+  // p50_m and p95_m; empty otherwise.
+  std::vector<double> session_p50_m, session_p95_m;
 };
 
 // `run` holds the summary's sites/window/inputs/receiver objects (written first, in that

@@ -138,6 +138,48 @@ assert abs(float(site["pred_p50_m"]) - p50) < 6e-4, (site["pred_p50_m"], p50, er
 assert abs(float(site["nofix_frac"]) - (1 - n / len(svf))) < 6e-5, site
 PY
 
+# Sessions: a site measured for 240 s at an unknown time of a 10-minute window reports the
+# percentiles of that session; the prediction is their mean over every 240-s session (3 epochs
+# at 120 s: 4 sessions of the 6 epochs). Recomputed here from `canyon probe` at each epoch.
+"$canyon" validate --sites "$tmp/sites.csv" "${one[@]}" --from 2026-04-27T19:00:00Z \
+  --to 2026-04-27T19:10:00Z --step-s 120 --session-s 240 --no-progress --out "$tmp/ses" \
+  >/dev/null 2>&1
+check "sessions: exit 0" test $? -eq 0
+check "sessions: the means of the sessions' percentiles (from canyon probe), their ceiling" /usr/bin/python3 - \
+  "$canyon" "$tmp/ses" "${one[@]}" <<'PY'
+import csv, json, subprocess, sys
+canyon, out, rest = sys.argv[1], sys.argv[2], sys.argv[3:]
+rows = {r["site_id"]: r for r in csv.DictReader(open(out + "/sites.csv"))}
+w = json.load(open(out + "/summary.json"))["window"]
+assert w["session_s"] == 240 and w["epochs_per_session"] == 3 and w["epochs"] == 6, w
+def pct(v, q):
+    v = sorted(v); h = q * (len(v) - 1); lo = int(h)
+    return v[lo] + (h - lo) * (v[min(lo + 1, len(v) - 1)] - v[lo])
+for sid, (lat, lon) in {"s2": (35.657765, 139.698302), "s4": (35.657286, 139.700652)}.items():
+    series = []
+    for m in range(0, 11, 2):
+        p = subprocess.run([canyon, "probe", *rest, "--time", "2026-04-27T19:%02d:00Z" % m, "--at",
+                            "%.6f,%.6f,1.5" % (lat, lon), "--agl", "--format", "json"],
+                           capture_output=True, text=True, check=True)
+        f = json.loads(p.stdout)["fix"]
+        series.append(f["error_h_with_floor_m"] if f["status"] == "ok" else None)
+    sessions = [[e for e in series[k:k + 3] if e is not None] for k in range(4)]
+    sessions = [s for s in sessions if s]
+    for q, col in ((0.5, "pred_p50_m"), (0.95, "pred_p95_m")):
+        want = sum(pct(s, q) for s in sessions) / len(sessions)
+        assert abs(float(rows[sid][col]) - want) < 6e-4, (sid, col, rows[sid][col], want, series)
+    pooled = [e for e in series if e is not None]
+    print(sid, "session p95 %.3f, pooled p95 %.3f" % (float(rows[sid]["pred_p95_m"]), pct(pooled, 0.95)))
+for col in ("err_p50_m", "err_p95_m"):
+    c = json.load(open(out + "/summary.json"))["measured"][col]["session_ceiling"]
+    assert c["draws"] == 2000 and c["n"] == 5, c
+    for f in ("spearman", "auc_worst30"):
+        assert -1 <= c[f]["p05"] <= c[f]["mean"] <= c[f]["p95"] <= 1, c
+assert "session_ceiling" not in json.load(open(out + "/../out/summary.json"))["measured"]["err_p95_m"]
+PY
+"$canyon" validate --sites "$tmp/sites.csv" --store "$tmp" --session-s 300 --out "$tmp/x" >/dev/null 2>&1
+check "--session-s with --store: exit 2" test $? -eq 2
+
 # Bad sites files: exit 1, file, line and column named, nothing written.
 bad() {  # bad NAME EXPECTED  (the file is $tmp/NAME.csv)
   "$canyon" validate --sites "$tmp/$1.csv" "${args[@]}" --out "$tmp/$1-out" >/dev/null 2>"$tmp/$1.err"

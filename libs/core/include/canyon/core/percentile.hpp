@@ -5,20 +5,37 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <span>
 #include <vector>
 
 namespace canyon {
 
+// Where the q-percentile of n sorted values falls: between the order statistics `lo` and `hi`
+// (0-based, ascending), at h - lo of the way. One function for every caller, so that a
+// percentile found from part of the values (core/top_values.hpp) is the same double.
+struct PercentileRank {
+  std::size_t lo = 0, hi = 0;
+  double h = 0;
+};
+
+inline PercentileRank percentile_rank(std::size_t n, double q) {
+  const double h = q * static_cast<double>(n - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  return {lo, std::min(lo + 1, n - 1), h};
+}
+
+// The interpolation between the order statistics a (at rank.lo) and b (at rank.hi).
+inline double interpolate_at(const PercentileRank& rank, double a, double b) {
+  return a + (rank.h - static_cast<double>(rank.lo)) * (b - a);
+}
+
 // q in [0, 1] of values already sorted ascending; NaN when empty.
 template <class T>
 double percentile_of_sorted(std::span<const T> sorted, double q) {
   if (sorted.empty()) return NAN;
-  const double h = q * static_cast<double>(sorted.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  const double a = sorted[lo], b = sorted[hi];
-  return a + (h - static_cast<double>(lo)) * (b - a);
+  const PercentileRank r = percentile_rank(sorted.size(), q);
+  return interpolate_at(r, sorted[r.lo], sorted[r.hi]);
 }
 
 template <class T>
