@@ -78,6 +78,7 @@ ValidationSection read_validation(const std::string& dir) {
         c.proxy_same = b[name].value("on_predicted_sites", Json::object());
       }
     }
+    if (entry.contains("session_ceiling")) c.ceiling = entry["session_ceiling"];
     if (entry.contains("by_class"))
       for (const auto& [cls, a] : entry["by_class"].items()) c.by_class.emplace_back(cls, a);
     v.columns.push_back(std::move(c));
@@ -122,6 +123,9 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
          << h(run["window"].value("to", std::string()));
   if (run.contains("receiver"))
     body << ", receiver <b>" << h(run["receiver"].value("profile", std::string())) << "</b>";
+  if (run.contains("window") && run["window"].value("session_s", 0.0) > 0)
+    body << "; predicted percentiles are means over every session of "
+         << cell(run["window"], "session_s", 0) << " s in the window of the session's own";
   body << ". Spearman and Kendall: rank agreement of the prediction with the measurement; AUC: "
           "the chance that one of the 30 % of sites with the largest measured error is "
           "predicted worse than another site (0.5: chance).</p>\n";
@@ -219,6 +223,25 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
               "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th></tr>\n";
       row("on the prediction's sites", c.proxy_same);
       row("every site with a sky-view factor", c.proxy_all);
+      body << "</table>\n";
+    }
+    if (c.ceiling.is_object()) {
+      body << "<p>One session per site: each of " << cell(c.ceiling, "draws", 0)
+           << " draws replaces every site's measurement by one of the model's own sessions "
+              "there, at random, and scores the prediction against them: what a model that was "
+              "right would score against one session per site (under the model's own variation "
+              "in time). A real figure below the 5 % point is not bad luck.</p>\n"
+           << "<table class=\"metrics validation-ceiling\" data-validation=\"" << h(c.measured)
+           << "\"><tr><th class=\"text\">figure</th><th>n</th><th>this run</th><th>ceiling "
+              "mean</th><th>5 %</th><th>95 %</th></tr>\n";
+      for (const auto& [label, key] :
+           {std::pair{"Spearman", "spearman"}, std::pair{"AUC worst 30 %", "auc_worst30"}}) {
+        const Json d = c.ceiling.value(key, Json::object());
+        body << "<tr><td class=\"text\">" << label << "</td><td>" << cell(c.ceiling, "n", 0)
+             << "</td><td>" << cell(c.all, key, 2) << "</td><td>" << cell(d, "mean", 2)
+             << "</td><td>" << cell(d, "p05", 2) << "</td><td>" << cell(d, "p95", 2)
+             << "</td></tr>\n";
+      }
       body << "</table>\n";
     }
   }

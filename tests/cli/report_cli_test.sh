@@ -185,16 +185,17 @@ check "bad metrics.csv: exit 1" test $? -eq 1
 check "bad metrics.csv: names file and line" grep -q "badplan/metrics.csv:2: 3 fields, the header has 2" "$tmp/bad.err"
 
 # A validation from the city model (probe mode) has the sky-view proxy: the report sets it beside
-# the prediction, its figures those of summary.json's baselines, its ROC curve in the plot.
+# the prediction, its figures those of summary.json's baselines, its ROC curve in the plot. With
+# sessions (--session-s), the one-session ceiling's table holds summary.json's figures too.
 "$canyon" validate --sites "$tmp/sites.csv" --buildings "$data/city/manhattan_ues_osm.geojson" \
   --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --from 2026-04-27T14:00:00Z \
-  --to 2026-04-27T14:10:00Z --step-s 300 --out "$tmp/validation-probe" --no-progress >/dev/null \
-  2>"$tmp/validate-probe.err"
+  --to 2026-04-27T14:10:00Z --step-s 300 --session-s 300 --out "$tmp/validation-probe" \
+  --no-progress >/dev/null 2>"$tmp/validate-probe.err"
 check "validate from the city model: exit 0" test $? -eq 0
 "$canyon" report --store "$fixture/store" --validation "$tmp/validation-probe" \
   --out "$tmp/report-proxy" >/dev/null 2>"$tmp/report-proxy.err"
 check "report with the sky-view proxy: exit 0" test $? -eq 0
-check "proxy tables hold summary.json's baselines; the ROC plot has the proxy's curve" python3 - \
+check "proxy and ceiling tables hold summary.json's figures; the ROC plot has the proxy's curve" python3 - \
   "$tmp/report-proxy" "$tmp/validation-probe" <<'PY'
 import json, re, sys, xml.etree.ElementTree as ET
 page = open(sys.argv[1] + "/index.html", encoding="utf-8").read()
@@ -219,6 +220,24 @@ for col, entry in base.items():
     svg = open(sys.argv[1] + "/plots/validation_%s_roc.svg" % col, encoding="utf-8").read()
     ET.fromstring(svg)
     assert svg.count("stroke:rgb(27.058824%,45.882353%,70.588235%)") == 2, col
+measured = json.load(open(sys.argv[2] + "/summary.json"))["measured"]
+assert "means over every session of 300 s" in page
+for col, entry in measured.items():
+    c = entry["session_ceiling"]
+    m = re.search(r'<table class="metrics validation-ceiling" data-validation="%s">(.*?)</table>' % col,
+                  page, re.S)
+    assert m, col
+    rows = re.findall(r"<tr><td class=\"text\">([^<]*)</td>((?:<td>[^<]*</td>)+)</tr>", m.group(1))
+    assert [r[0] for r in rows] == ["Spearman", "AUC worst 30 %"], rows
+    for (label, cells), key in zip(rows, ("spearman", "auc_worst30")):
+        got = re.findall(r"<td>([^<]*)</td>", cells)
+        assert int(got[0]) == c["n"], (got, c)
+        for i, value in ((1, entry["all"][key]), (2, c[key]["mean"]), (3, c[key]["p05"]),
+                         (4, c[key]["p95"])):
+            if value is None:
+                assert got[i] == "&ndash;", (key, got)
+            else:
+                assert abs(float(got[i]) - value) <= 0.005 + 1e-12, (key, i, got, c)
 PY
 
 # --- the page in a real browser
