@@ -159,6 +159,14 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
   out.epochs = epochs.size();
   std::vector<SiteSummary> rows;
   const std::size_t per_session = epochs_per_session(o.session_s, o.step_s);
+  if (o.session_s > 0 && std::min(per_session, epochs.size()) < 5) {
+    // A percentile over so few epochs is about their worst (p95) or their middle one (p50).
+    reporter.warn("a session of " + format_g(o.session_s, 6) + " s spans only " +
+                  std::to_string(std::min(per_session, epochs.size())) + " epoch(s) at --step-s " +
+                  format_g(o.step_s, 6) +
+                  ": its percentiles are those of so few values; a --step-s of at most " +
+                  format_g(o.session_s / 10, 6) + " s gives each session 11 or more");
+  }
   for (std::size_t i = 0; i < sites.sites.size(); ++i) {
     const SitePrediction& p = pred[i];
     SiteSummary r;

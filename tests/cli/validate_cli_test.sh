@@ -143,8 +143,10 @@ PY
 # at 120 s: 4 sessions of the 6 epochs). Recomputed here from `canyon probe` at each epoch.
 "$canyon" validate --sites "$tmp/sites.csv" "${one[@]}" --from 2026-04-27T19:00:00Z \
   --to 2026-04-27T19:10:00Z --step-s 120 --session-s 240 --no-progress --out "$tmp/ses" \
-  >/dev/null 2>&1
+  >/dev/null 2>"$tmp/ses.err"
 check "sessions: exit 0" test $? -eq 0
+check "sessions of 3 epochs: a warning says so and what step would give 11" grep -qF \
+  "a session of 240 s spans only 3 epoch(s) at --step-s 120: its percentiles are those of so few values; a --step-s of at most 24 s gives each session 11 or more" "$tmp/ses.err"
 check "sessions: the means of the sessions' percentiles (from canyon probe), their ceiling" /usr/bin/python3 - \
   "$canyon" "$tmp/ses" "${one[@]}" <<'PY'
 import csv, json, subprocess, sys
