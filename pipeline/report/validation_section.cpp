@@ -32,6 +32,14 @@ std::string cell(const Json& j, const char* key, int decimals) {
   return b;
 }
 
+// An interval [lo, hi] of summary.json as "lo to hi" (2 decimals), or a dash.
+std::string range_cell(const Json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 2) return "&ndash;";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.2f to %.2f", j[key][0].get<double>(), j[key][1].get<double>());
+  return b;
+}
+
 }  // namespace
 
 ValidationSection read_validation(const std::string& dir) {
@@ -128,7 +136,9 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
          << cell(run["window"], "session_s", 0) << " s in the window of the session's own";
   body << ". Spearman and Kendall: rank agreement of the prediction with the measurement; AUC: "
           "the chance that one of the 30 % of sites with the largest measured error is "
-          "predicted worse than another site (0.5: chance).</p>\n";
+          "predicted worse than another site (0.5: chance); 95 %: approximate intervals (Fisher "
+          "z for Spearman, Hanley-McNeil on the logit scale for the AUC): with a few dozen sites "
+          "they are wide.</p>\n";
   for (const ValidationColumn& c : v.columns) {
     body << "<h3>" << h(c.prediction) << " against " << h(c.measured)
          << "</h3>\n<div class=\"maps\">\n";
@@ -203,12 +213,14 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
          << "</div>\n";
     body << "<table class=\"metrics validation\" data-validation=\"" << h(c.measured)
          << "\"><tr><th class=\"text\">sites</th><th>n</th><th>Spearman</th><th>Kendall</th>"
-            "<th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th></tr>\n";
+            "<th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th><th>Spearman 95 %</th>"
+            "<th>AUC 95 %</th></tr>\n";
     const auto row = [&](const std::string& name, const Json& a) {
       body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << cell(a, "n", 0) << "</td><td>"
            << cell(a, "spearman", 2) << "</td><td>" << cell(a, "kendall", 2) << "</td><td>"
            << cell(a, "auc_worst30", 2) << "</td><td>" << cell(a, "bias_m", 1) << "</td><td>"
-           << cell(a, "rmse_m", 1) << "</td></tr>\n";
+           << cell(a, "rmse_m", 1) << "</td><td>" << range_cell(a, "spearman_ci95") << "</td><td>"
+           << range_cell(a, "auc_worst30_ci95") << "</td></tr>\n";
     };
     row("all", c.all);
     for (const auto& [cls, a] : c.by_class) row(cls, a);
@@ -220,7 +232,8 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
               "on the same sites, the physics adds nothing to the geometry.</p>\n"
            << "<table class=\"metrics validation-proxy\" data-validation=\"" << h(c.measured)
            << "\"><tr><th class=\"text\">sky-view proxy</th><th>n</th><th>Spearman</th>"
-              "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th></tr>\n";
+              "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th>"
+              "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
       row("on the prediction's sites", c.proxy_same);
       row("every site with a sky-view factor", c.proxy_all);
       body << "</table>\n";

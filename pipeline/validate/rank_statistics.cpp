@@ -113,6 +113,36 @@ std::vector<RocPoint> roc_worst(const std::vector<double>& predicted,
   return roc;
 }
 
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;  // the standard normal's 97.5 % point
+
+void spearman_interval(Agreement& a) {
+  a.spearman_lo = a.spearman_hi = NAN;
+  if (a.n <= 3 || !std::isfinite(a.spearman)) return;
+  const double r = a.spearman;
+  const double se = std::sqrt((1 + r * r / 2) / static_cast<double>(a.n - 3));
+  const double z = std::atanh(r);  // +-inf at r = +-1: the interval is that point
+  a.spearman_lo = std::tanh(z - kZ95 * se);
+  a.spearman_hi = std::tanh(z + kZ95 * se);
+}
+
+void auc_interval(Agreement& a, std::size_t npos, std::size_t nneg) {
+  const double A = a.auc_worst, n1 = static_cast<double>(npos), n0 = static_cast<double>(nneg);
+  const double q1 = A / (2 - A), q2 = 2 * A * A / (1 + A);
+  const double var = (A * (1 - A) + (n1 - 1) * (q1 - A * A) + (n0 - 1) * (q2 - A * A)) / (n1 * n0);
+  const double se = std::sqrt(std::max(var, 0.0));
+  // On the logit scale (the Wald interval on A itself covers only ~90 % with 6 worst sites
+  // among 20: RankStatistics.IntervalsCoverTheTrueValue); a point at A = 0 or 1.
+  a.auc_lo = a.auc_hi = A;
+  if (!(A > 0 && A < 1)) return;
+  const double logit = std::log(A / (1 - A)), s = se / (A * (1 - A));
+  a.auc_lo = 1 / (1 + std::exp(-(logit - kZ95 * s)));
+  a.auc_hi = 1 / (1 + std::exp(-(logit + kZ95 * s)));
+}
+
+}  // namespace
+
 Agreement agreement(const std::vector<double>& predicted, const std::vector<double>& measured,
                     double worst_fraction) {
   std::vector<double> p, m;
@@ -121,9 +151,11 @@ Agreement agreement(const std::vector<double>& predicted, const std::vector<doub
   a.n = p.size();
   if (a.n < 3) {
     a.spearman = a.kendall = a.auc_worst = a.bias_m = a.rmse_m = NAN;
+    a.spearman_lo = a.spearman_hi = a.auc_lo = a.auc_hi = NAN;
     return a;
   }
   a.spearman = pearson(average_ranks(p), average_ranks(m));
+  spearman_interval(a);
   a.kendall = kendall_tau_b(p, m);
   double sum = 0, sq = 0;
   for (std::size_t i = 0; i < a.n; ++i) sum += p[i] - m[i], sq += (p[i] - m[i]) * (p[i] - m[i]);
@@ -134,7 +166,7 @@ Agreement agreement(const std::vector<double>& predicted, const std::vector<doub
   for (std::size_t i = 0; i < a.n; ++i) (worst[i] ? pos : neg).push_back(p[i]);
   a.worst = pos.size();
   if (neg.empty()) {
-    a.auc_worst = NAN;
+    a.auc_worst = a.auc_lo = a.auc_hi = NAN;
     return a;
   }
   // Mann-Whitney: the chance a worst site is predicted worse than another (ties count half).
@@ -142,6 +174,7 @@ Agreement agreement(const std::vector<double>& predicted, const std::vector<doub
   for (double x : pos)
     for (double y : neg) wins += x > y ? 1.0 : (x == y ? 0.5 : 0.0);
   a.auc_worst = wins / (static_cast<double>(pos.size()) * static_cast<double>(neg.size()));
+  auc_interval(a, pos.size(), neg.size());
   return a;
 }
 

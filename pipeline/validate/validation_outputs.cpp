@@ -29,6 +29,11 @@ Json finite_or_null(double v) {
   return std::isfinite(v) ? Json(v) : Json(nullptr);
 }
 
+// [lo, hi], or null when undefined.
+Json interval(double lo, double hi) {
+  return std::isfinite(lo) && std::isfinite(hi) ? Json::array({lo, hi}) : Json(nullptr);
+}
+
 Json agreement_json(const Agreement& a) {
   const auto j = finite_or_null;
   return {{"n", a.n},
@@ -37,7 +42,9 @@ Json agreement_json(const Agreement& a) {
           {"auc_worst30", j(a.auc_worst)},
           {"worst_sites", a.worst},
           {"bias_m", j(a.bias_m)},
-          {"rmse_m", j(a.rmse_m)}};
+          {"rmse_m", j(a.rmse_m)},
+          {"spearman_ci95", interval(a.spearman_lo, a.spearman_hi)},
+          {"auc_worst30_ci95", interval(a.auc_lo, a.auc_hi)}};
 }
 
 // The prediction column a measured column is compared with: err_<stat>_m -> pred_<stat>_m.
@@ -160,7 +167,9 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "pred_p50_m/pred_p95_m: percentiles (linear interpolation) of the horizontal error over "
       "the epochs with a fix; nofix_frac: epochs without one. Spearman: ranks with ties "
       "averaged; Kendall: tau-b; auc_worst30: Mann-Whitney AUC of the prediction for the 30 % "
-      "of sites with the largest measured value; bias and RMSE of prediction - measurement. "
+      "of sites with the largest measured value; bias and RMSE of prediction - measurement; "
+      "*_ci95: approximate 95 % intervals (Spearman: Fisher z with Bonett-Wright's standard "
+      "error; AUC: Hanley-McNeil's, on the logit scale). "
       "With window.session_s: pred_p50_m/pred_p95_m are means over every session of that "
       "length in the window of the session's percentile, and session_ceiling gives the "
       "figures of the prediction against one of the model's own sessions per site drawn at "

@@ -82,6 +82,12 @@ for col, entry in summary["measured"].items():
                 assert got[i] == "&ndash;", (name, key, got)
             else:
                 assert abs(float(got[i]) - a[key]) <= 0.5 * 10 ** -dec + 1e-12, (name, key, got, a)
+        for i, key in ((6, "spearman_ci95"), (7, "auc_worst30_ci95")):
+            if a[key] is None:
+                assert got[i] == "&ndash;", (name, key, got)
+            else:
+                lo, hi = (float(t) for t in got[i].split(" to "))
+                assert abs(lo - a[key][0]) <= 0.005 + 1e-12 and abs(hi - a[key][1]) <= 0.005 + 1e-12, (name, key, got, a)
     # AUC recomputed here: Mann-Whitney over the worst ceil(0.3 n) measured sites.
     pred = entry["prediction"]
     pairs = [(float(r[pred]), float(r[col])) for r in rows if r[pred] and r[col]]

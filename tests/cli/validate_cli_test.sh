@@ -59,6 +59,14 @@ assert e["prediction"] == "pred_p95_m" and e["all"]["n"] == 5, e
 # sites.csv rounds to 1 mm: the ranks (hence Spearman) are those of the summary unless two
 # predictions tie within a millimetre.
 assert abs(e["all"]["spearman"] - pearson(ranks(p), ranks(m))) < 1e-9, (e, p, m)
+# Its 95 % interval: Fisher z with Bonett-Wright's standard error, recomputed.
+r = e["all"]["spearman"]
+se = math.sqrt((1 + r * r / 2) / (5 - 3))
+want = [math.tanh(math.atanh(r) - 1.959964 * se), math.tanh(math.atanh(r) + 1.959964 * se)]
+got = e["all"]["spearman_ci95"]
+assert all(abs(g - w) < 1e-6 for g, w in zip(got, want)), (got, want)
+lo, hi = e["all"]["auc_worst30_ci95"]
+assert 0 <= lo <= e["all"]["auc_worst30"] <= hi <= 1, e["all"]
 bias = sum(x - y for x, y in zip(p, m)) / len(p)
 assert abs(e["all"]["bias_m"] - bias) < 5e-3, (e["all"]["bias_m"], bias)
 assert set(e["by_class"]) == {"open", "street", "alley"}, e["by_class"]

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
+#include <tuple>
 
 using canyon::validate::agreement;
 using canyon::validate::average_ranks;
@@ -86,5 +89,77 @@ TEST(RankStatistics, RocAreaIsTheAuc) {
               (roc[i].true_positive_rate + roc[i - 1].true_positive_rate);
     }
     EXPECT_NEAR(area, a.auc_worst, 1e-12) << "trial " << trial;
+  }
+}
+
+// The 95 % intervals, by hand for the TiesByHand case (r = 4.5 / sqrt(22.5) = 0.948683,
+// n = 4: z = atanh r = 1.818446, se = sqrt((1 + r^2/2) / 1) = 1.204159, tanh(z -+ 1.959964 se)
+// = -0.494246 and 0.999531; AUC 0.875 of 2 x 2: Hanley-McNeil q1 = A / (2 - A) = 0.777778,
+// q2 = 2 A^2 / (1 + A) = 0.816667, var = (A (1 - A) + (q1 - A^2) + (q2 - A^2)) / 4 = 0.0431424;
+// on the logit scale: logit 0.875 = ln 7 = 1.945910, s = sqrt(var) / (A (1 - A)) = 1.899039,
+// expit(ln 7 -+ 1.959964 s) = 0.144781 and 0.996557).
+TEST(RankStatistics, IntervalsByHand) {
+  const auto a = agreement({1, 2, 2, 3}, {1, 3, 2, 4});
+  EXPECT_NEAR(a.spearman_lo, -0.494246, 1e-6);
+  EXPECT_NEAR(a.spearman_hi, 0.999531, 1e-6);
+  EXPECT_NEAR(a.auc_lo, 0.144781, 1e-6);
+  EXPECT_NEAR(a.auc_hi, 0.996557, 1e-6);
+  // Three pairs: no Spearman interval (n - 3 = 0). A perfect AUC: the point 1.
+  const auto b = agreement({1, 2, 3}, {1, 3, 2});
+  EXPECT_TRUE(std::isnan(b.spearman_lo) && std::isnan(b.spearman_hi));
+  const auto c = agreement({1, 2, 3, 4, 5}, {1, 2, 3, 4, 5});
+  EXPECT_EQ(c.auc_lo, 1.0);
+  EXPECT_EQ(c.auc_hi, 1.0);
+}
+
+// Coverage, against samples of known population values (independent of the formulas), 4000
+// samples each: 19 bivariate normal pairs with Pearson 0.5, whose population Spearman is
+// (6 / pi) asin(0.25) = 0.482584; and 6 worst sites among 20 with scores N(d, 1) against N(0, 1)
+// for the others, whose population AUC is Phi(d / sqrt 2). A 95 % interval should hold the true
+// value in 95 % of samples; the binomial standard error of 4000 samples is 0.35 %. Measured
+// here: Spearman 0.960; AUC 0.964 at d = 0 (AUC 0.5), 0.971 at d = 1 (0.760), 0.903 at d = 1.8
+// (0.898): with 6 worst sites the interval is slightly wide at middling AUCs and short near
+// 0.9. The bounds hold those with room for the seed and fail a wrong standard error (30 % too
+// large or small moves a normal interval's coverage to 0.99 or 0.83); the Wald interval on A itself
+// covered 0.907 / 0.905 / 0.878 (a separate run of the same design in Python, which is why the
+// logit scale is used).
+TEST(RankStatistics, IntervalsCoverTheTrueValue) {
+  std::mt19937_64 rng(20261223);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  constexpr int kSamples = 4000;
+  const double rho_s = 6 / M_PI * std::asin(0.25);
+  int spearman_in = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    std::vector<double> x, y;
+    for (int i = 0; i < 19; ++i) {
+      const double u = normal(rng), v = normal(rng);
+      x.push_back(u);
+      y.push_back(0.5 * u + std::sqrt(0.75) * v);
+    }
+    const auto a = agreement(x, y);
+    spearman_in += a.spearman_lo <= rho_s && rho_s <= a.spearman_hi;
+  }
+  const double sc = spearman_in / static_cast<double>(kSamples);
+  std::printf("coverage: Spearman %.4f\n", sc);
+  EXPECT_NEAR(sc, 0.95, 0.025);
+  for (const auto& [d, low, high] :
+       {std::tuple{0.0, 0.93, 0.98}, std::tuple{1.0, 0.93, 0.98}, std::tuple{1.8, 0.87, 0.94}}) {
+    const double auc = 0.5 * (1 + std::erf(d / 2));  // Phi(d / sqrt 2)
+    int auc_in = 0;
+    for (int k = 0; k < kSamples; ++k) {
+      std::vector<double> p, m;
+      for (int i = 0; i < 20; ++i) {
+        const bool worst = i < 6;  // ceil(0.3 x 20) = 6 sites measured worst
+        p.push_back(normal(rng) + (worst ? d : 0.0));
+        m.push_back(worst ? 1.0 : 0.0);
+      }
+      const auto b = agreement(p, m);
+      ASSERT_EQ(b.worst, 6u);
+      auc_in += b.auc_lo <= auc && auc <= b.auc_hi;
+    }
+    const double ac = auc_in / static_cast<double>(kSamples);
+    std::printf("coverage: AUC %.3f, %.4f\n", auc, ac);
+    EXPECT_GE(ac, low) << "AUC " << auc;
+    EXPECT_LE(ac, high) << "AUC " << auc;
   }
 }
