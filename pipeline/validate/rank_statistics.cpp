@@ -119,10 +119,12 @@ constexpr double kZ95 = 1.959963984540054;  // the standard normal's 97.5 % poin
 
 void spearman_interval(Agreement& a) {
   a.spearman_lo = a.spearman_hi = NAN;
-  if (a.n <= 3 || !std::isfinite(a.spearman)) return;
+  // None at +-1: Fisher's z is infinite there and the interval would be that point, which a
+  // handful of sites reaches by chance (+1 is 1 in 24 for 4 independent sites).
+  if (a.n <= 3 || !(std::abs(a.spearman) < 1)) return;
   const double r = a.spearman;
   const double se = std::sqrt((1 + r * r / 2) / static_cast<double>(a.n - 3));
-  const double z = std::atanh(r);  // +-inf at r = +-1: the interval is that point
+  const double z = std::atanh(r);
   a.spearman_lo = std::tanh(z - kZ95 * se);
   a.spearman_hi = std::tanh(z + kZ95 * se);
 }
@@ -133,8 +135,9 @@ void auc_interval(Agreement& a, std::size_t npos, std::size_t nneg) {
   const double var = (A * (1 - A) + (n1 - 1) * (q1 - A * A) + (n0 - 1) * (q2 - A * A)) / (n1 * n0);
   const double se = std::sqrt(std::max(var, 0.0));
   // On the logit scale (the Wald interval on A itself covers only ~90 % with 6 worst sites
-  // among 20: RankStatistics.IntervalsCoverTheTrueValue); a point at A = 0 or 1.
-  a.auc_lo = a.auc_hi = A;
+  // among 20: RankStatistics.IntervalsCoverTheTrueValue). None at A = 0 or 1, where the
+  // standard error is 0 and the interval would be that point.
+  a.auc_lo = a.auc_hi = NAN;
   if (!(A > 0 && A < 1)) return;
   const double logit = std::log(A / (1 - A)), s = se / (A * (1 - A));
   a.auc_lo = 1 / (1 + std::exp(-(logit - kZ95 * s)));

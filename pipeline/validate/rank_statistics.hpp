@@ -18,7 +18,8 @@ struct Agreement {
   // Approximate 95 % intervals (NaN where undefined), for samples as small as a few dozen
   // sites: Spearman by Fisher's z with Bonett and Wright's standard error sqrt((1 + r^2/2) /
   // (n - 3)) (Psychometrika 65, 2000; n > 3); the AUC by Hanley and McNeil's standard error
-  // (Radiology 143, 1982) on the logit scale (a point at an AUC of 0 or 1, where it is 0).
+  // (Radiology 143, 1982) on the logit scale. None (NaN) where they degenerate to a point: a
+  // Spearman of +-1, an AUC of 0 or 1.
   // Measured coverage with 19-20 sites: rank_statistics_test.cpp.
   double spearman_lo = 0, spearman_hi = 0, auc_lo = 0, auc_hi = 0;
 };

@@ -104,12 +104,14 @@ TEST(RankStatistics, IntervalsByHand) {
   EXPECT_NEAR(a.spearman_hi, 0.999531, 1e-6);
   EXPECT_NEAR(a.auc_lo, 0.144781, 1e-6);
   EXPECT_NEAR(a.auc_hi, 0.996557, 1e-6);
-  // Three pairs: no Spearman interval (n - 3 = 0). A perfect AUC: the point 1.
+  // Three pairs: no Spearman interval (n - 3 = 0). A perfect ranking: none either (not the
+  // point 1 that the formulas degenerate to).
   const auto b = agreement({1, 2, 3}, {1, 3, 2});
   EXPECT_TRUE(std::isnan(b.spearman_lo) && std::isnan(b.spearman_hi));
   const auto c = agreement({1, 2, 3, 4, 5}, {1, 2, 3, 4, 5});
-  EXPECT_EQ(c.auc_lo, 1.0);
-  EXPECT_EQ(c.auc_hi, 1.0);
+  EXPECT_EQ(c.spearman, 1.0);
+  EXPECT_EQ(c.auc_worst, 1.0);
+  EXPECT_TRUE(std::isnan(c.spearman_lo) && std::isnan(c.auc_lo) && std::isnan(c.auc_hi));
 }
 
 // Coverage, against samples of known population values (independent of the formulas), 4000
