@@ -132,8 +132,8 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
   if (run.contains("receiver"))
     body << ", receiver <b>" << h(run["receiver"].value("profile", std::string())) << "</b>";
   if (run.contains("window") && run["window"].value("session_s", 0.0) > 0)
-    body << "; predicted percentiles are means over every session of "
-         << cell(run["window"], "session_s", 0) << " s in the window of the session's own";
+    body << "; each predicted percentile is the mean of the " << cell(run["window"], "session_s", 0)
+         << "-s sessions' own, over every such session in the window";
   body << ". Spearman and Kendall: rank agreement of the prediction with the measurement; AUC: "
           "the chance that one of the 30 % of sites with the largest measured error is "
           "predicted worse than another site (0.5: chance); 95 %: approximate intervals (Fisher "

@@ -227,7 +227,7 @@ for col, entry in base.items():
     ET.fromstring(svg)
     assert svg.count("stroke:rgb(27.058824%,45.882353%,70.588235%)") == 2, col
 measured = json.load(open(sys.argv[2] + "/summary.json"))["measured"]
-assert "means over every session of 300 s" in page
+assert "each predicted percentile is the mean of the 300-s sessions' own" in page
 for col, entry in measured.items():
     c = entry["session_ceiling"]
     m = re.search(r'<table class="metrics validation-ceiling" data-validation="%s">(.*?)</table>' % col,
