@@ -14,13 +14,6 @@
 namespace canyon::planner {
 namespace {
 
-double mean(const std::vector<double>& x) {
-  if (x.empty()) return NAN;
-  double s = 0;
-  for (double v : x) s += v;
-  return s / static_cast<double>(x.size());
-}
-
 // The 2.5 % and 97.5 % points of `v` (type 7, core/percentile.hpp).
 Estimate interval(double value, std::vector<double> v) {
   Estimate e{value, NAN, NAN};
@@ -55,7 +48,7 @@ RequestFigures figures_of(const RequestResult& result) {
 }
 
 Estimate bootstrap_mean(const std::vector<double>& x, int resamples, unsigned long long seed) {
-  if (x.size() < 2) return {mean(x), NAN, NAN};
+  if (x.size() < 2) return {mean_of(x), NAN, NAN};
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
   std::vector<double> means(static_cast<std::size_t>(resamples));
@@ -64,13 +57,13 @@ Estimate bootstrap_mean(const std::vector<double>& x, int resamples, unsigned lo
     for (std::size_t k = 0; k < x.size(); ++k) s += x[pick(rng)];
     m = s / static_cast<double>(x.size());
   }
-  return interval(mean(x), std::move(means));
+  return interval(mean_of(x), std::move(means));
 }
 
 Estimate bootstrap_relative(const std::vector<double>& a, const std::vector<double>& b,
                             int resamples, unsigned long long seed) {
   const auto rel = [](double ma, double mb) { return mb != 0 ? 100.0 * (ma / mb - 1.0) : NAN; };
-  const double value = rel(mean(a), mean(b));
+  const double value = rel(mean_of(a), mean_of(b));
   if (a.size() < 2 || a.size() != b.size()) return {value, NAN, NAN};
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, a.size() - 1);
@@ -143,11 +136,11 @@ Comparison compare(const std::vector<RequestFigures>& requests,
         h.push_back(t[p]->height_m);
         pp.push_back(t[p]->p);
       }
-      row.mean_distance_m = mean(d);
-      row.mean_error_m = mean(e);
-      row.mean_cp = mean(c);
-      row.mean_height_m = mean(h);
-      row.mean_p = mean(pp);
+      row.mean_distance_m = mean_of(d);
+      row.mean_error_m = mean_of(e);
+      row.mean_cp = mean_of(c);
+      row.mean_height_m = mean_of(h);
+      row.mean_p = mean_of(pp);
       out.rows.push_back(row);
     }
     // Paired differences against the conventional planner, if it ran.

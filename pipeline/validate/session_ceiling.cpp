@@ -12,9 +12,7 @@ namespace {
 DrawSummary summarise(std::vector<double> v) {
   std::erase_if(v, [](double x) { return !std::isfinite(x); });
   if (v.empty()) return {NAN, NAN, NAN};
-  double sum = 0;
-  for (double x : v) sum += x;
-  return {sum / static_cast<double>(v.size()), percentile(v, 0.05), percentile(v, 0.95)};
+  return {mean_of(v), percentile(v, 0.05), percentile(v, 0.95)};
 }
 
 }  // namespace

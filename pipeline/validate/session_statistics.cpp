@@ -10,7 +10,6 @@ namespace canyon::validate {
 SessionPercentiles session_percentiles(const std::vector<ErrorSeries>& series,
                                        std::size_t epochs_per_session) {
   SessionPercentiles out;
-  double sum50 = 0, sum95 = 0;
   std::vector<double> fixes;
   const std::size_t m = std::max<std::size_t>(epochs_per_session, 1);
   for (const ErrorSeries& s : series) {
@@ -25,14 +24,8 @@ SessionPercentiles session_percentiles(const std::vector<ErrorSeries>& series,
       std::sort(fixes.begin(), fixes.end());
       out.p50_each.push_back(percentile_of_sorted(std::span<const double>(fixes), 0.50));
       out.p95_each.push_back(percentile_of_sorted(std::span<const double>(fixes), 0.95));
-      sum50 += out.p50_each.back();
-      sum95 += out.p95_each.back();
-      ++out.sessions;
     }
   }
-  const double n = static_cast<double>(out.sessions);
-  out.p50_m = out.sessions ? sum50 / n : NAN;
-  out.p95_m = out.sessions ? sum95 / n : NAN;
   return out;
 }
 

@@ -8,16 +8,21 @@
 #include <cstddef>
 #include <vector>
 
+#include "canyon/core/percentile.hpp"
+
 namespace canyon::validate {
 
 // Per receiver point: the horizontal error of each epoch of the window in time order, NaN
 // where the epoch had no fix.
 using ErrorSeries = std::vector<double>;
 
+// The percentiles of each session with at least one fix, over every point; their means are
+// the predictions (NaN without any such session).
 struct SessionPercentiles {
-  double p50_m = 0, p95_m = 0;             // means over the sessions with a fix (NaN: none)
-  std::size_t sessions = 0;                // sessions with at least one fix, over every point
-  std::vector<double> p50_each, p95_each;  // each of those sessions' percentiles
+  std::vector<double> p50_each, p95_each;
+  std::size_t sessions() const { return p50_each.size(); }
+  double p50_m() const { return mean_of(p50_each); }
+  double p95_m() const { return mean_of(p95_each); }
 };
 
 // Sessions of `epochs_per_session` consecutive epochs (every start in each series; a series

@@ -28,21 +28,15 @@ struct SitePrediction {
   std::string status = "ok";  // ok | outside | inside-building
   std::string detail;
   double snapped_m = 0;
-  std::vector<double> errors_m;     // horizontal error (with the floor) of every epoch with a fix
-  std::vector<ErrorSeries> series;  // per point: every epoch's error in time order (NaN: none)
-  long points = 0;                  // receiver points predicted (more than one: the uncertainty)
-  double svf_sum = 0;               // their sky-view factors
-  long epochs = 0, nofix = 0;       // over every point
+  // Per point: the horizontal error (with the floor) of every epoch in time order, NaN where
+  // it had no fix.
+  std::vector<ErrorSeries> series;
+  long points = 0;             // receiver points predicted (more than one: the uncertainty)
+  double svf_sum = 0;          // their sky-view factors
+  long epochs = 0, nofix = 0;  // over every point
   double used_sum = 0, nlos_used_sum = 0, cn0_sum = 0;
   long cn0_n = 0;
 };
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return NAN;
-  double s = 0;
-  for (double x : v) s += x;
-  return s / static_cast<double>(v.size());
-}
 
 // One receiver point of a site over the window, added to `p`; returns how far it was snapped
 // out of a footprint. Throws InsideBuilding.
@@ -61,7 +55,6 @@ double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& 
       continue;
     }
     series.push_back(r.prediction.error_h_m);
-    p.errors_m.push_back(r.prediction.error_h_m);
     p.used_sum += r.prediction.n_used;
     for (const auto& s : r.satellites) {
       if (!s.outcome.used) continue;
@@ -175,18 +168,23 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
     r.snapped_m = p.snapped_m;
     r.sky_view_factor = p.points ? p.svf_sum / static_cast<double>(p.points) : NAN;
     r.points = p.points;
-    const double nfix = static_cast<double>(p.errors_m.size());
+    // Every epoch with a fix, point after point.
+    std::vector<double> fixes;
+    for (const ErrorSeries& s : p.series)
+      for (double e : s)
+        if (!std::isnan(e)) fixes.push_back(e);
+    const double nfix = static_cast<double>(fixes.size());
     if (o.session_s > 0) {
-      const SessionPercentiles sp = session_percentiles(p.series, per_session);
-      r.p50_m = sp.p50_m;
-      r.p95_m = sp.p95_m;
-      r.session_p50_m = sp.p50_each;
-      r.session_p95_m = sp.p95_each;
+      SessionPercentiles sp = session_percentiles(p.series, per_session);
+      r.p50_m = sp.p50_m();
+      r.p95_m = sp.p95_m();
+      r.session_p50_m = std::move(sp.p50_each);
+      r.session_p95_m = std::move(sp.p95_each);
     } else {
-      r.p50_m = percentile(p.errors_m, 0.50);
-      r.p95_m = percentile(p.errors_m, 0.95);
+      r.p50_m = percentile(fixes, 0.50);
+      r.p95_m = percentile(fixes, 0.95);
     }
-    r.mean_m = mean(p.errors_m);
+    r.mean_m = mean_of(fixes);
     r.nofix_frac = p.epochs ? static_cast<double>(p.nofix) / static_cast<double>(p.epochs) : NAN;
     r.n_used_mean = nfix > 0 ? p.used_sum / nfix : NAN;
     r.n_nlos_used_mean = nfix > 0 ? p.nlos_used_sum / nfix : NAN;

@@ -16,16 +16,16 @@ TEST(SessionStatistics, SlidingSessionsByHand) {
   // here: mean 6.4.
   const std::vector<ErrorSeries> one{{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}};
   const auto s = session_percentiles(one, 3);
-  EXPECT_EQ(s.sessions, 8u);
-  EXPECT_NEAR(s.p50_m, 5.5, 1e-12);
-  EXPECT_NEAR(s.p95_m, 6.4, 1e-12);
+  EXPECT_EQ(s.sessions(), 8u);
+  EXPECT_NEAR(s.p50_m(), 5.5, 1e-12);
+  EXPECT_NEAR(s.p95_m(), 6.4, 1e-12);
   // One session as long as the series: the percentiles over the whole series (5.5 and 9.55).
   const auto whole = session_percentiles(one, 10);
-  EXPECT_EQ(whole.sessions, 1u);
-  EXPECT_NEAR(whole.p50_m, 5.5, 1e-12);
-  EXPECT_NEAR(whole.p95_m, 9.55, 1e-12);
+  EXPECT_EQ(whole.sessions(), 1u);
+  EXPECT_NEAR(whole.p50_m(), 5.5, 1e-12);
+  EXPECT_NEAR(whole.p95_m(), 9.55, 1e-12);
   // Longer than the series: the same single session.
-  EXPECT_NEAR(session_percentiles(one, 50).p95_m, 9.55, 1e-12);
+  EXPECT_NEAR(session_percentiles(one, 50).p95_m(), 9.55, 1e-12);
 }
 
 TEST(SessionStatistics, EpochsWithoutAFix) {
@@ -34,20 +34,20 @@ TEST(SessionStatistics, EpochsWithoutAFix) {
   // (4 + 8 + 7.7) / 3.
   const std::vector<ErrorSeries> s{{4, NAN, NAN, 8, 2}};
   const auto r = session_percentiles(s, 2);
-  EXPECT_EQ(r.sessions, 3u);
-  EXPECT_NEAR(r.p50_m, 17.0 / 3, 1e-12);
-  EXPECT_NEAR(r.p95_m, 19.7 / 3, 1e-12);
+  EXPECT_EQ(r.sessions(), 3u);
+  EXPECT_NEAR(r.p50_m(), 17.0 / 3, 1e-12);
+  EXPECT_NEAR(r.p95_m(), 19.7 / 3, 1e-12);
   const auto none = session_percentiles({{NAN, NAN}}, 2);
-  EXPECT_EQ(none.sessions, 0u);
-  EXPECT_TRUE(std::isnan(none.p95_m));
+  EXPECT_EQ(none.sessions(), 0u);
+  EXPECT_TRUE(std::isnan(none.p95_m()));
 }
 
 TEST(SessionStatistics, PointsPoolTheirSessions) {
   // Two points, sessions of 1: every epoch is a session; the mean of all five values.
   const auto r = session_percentiles({{1, 2}, {3, 4, 10}}, 1);
-  EXPECT_EQ(r.sessions, 5u);
-  EXPECT_NEAR(r.p50_m, 4.0, 1e-12);
-  EXPECT_NEAR(r.p95_m, 4.0, 1e-12);
+  EXPECT_EQ(r.sessions(), 5u);
+  EXPECT_NEAR(r.p50_m(), 4.0, 1e-12);
+  EXPECT_NEAR(r.p95_m(), 4.0, 1e-12);
 }
 
 TEST(SessionStatistics, EpochsASessionSpans) {

@@ -38,28 +38,6 @@ std::size_t TopValues::bytes() const {
   return values_.size() * sizeof(float) + seen_.size() * sizeof(std::uint32_t);
 }
 
-void TopValues::sift_up(float* heap, std::size_t i) {
-  while (i > 0) {
-    const std::size_t parent = (i - 1) / 2;
-    if (!(heap[i] < heap[parent])) return;
-    std::swap(heap[i], heap[parent]);
-    i = parent;
-  }
-}
-
-void TopValues::sift_down(float* heap, std::size_t n) {
-  std::size_t i = 0;
-  for (;;) {
-    const std::size_t l = 2 * i + 1, r = l + 1;
-    std::size_t m = i;
-    if (l < n && heap[l] < heap[m]) m = l;
-    if (r < n && heap[r] < heap[m]) m = r;
-    if (m == i) return;
-    std::swap(heap[i], heap[m]);
-    i = m;
-  }
-}
-
 void TopValues::overflow() const {
   throw std::logic_error("TopValues: more than " + std::to_string(max_values_) +
                          " values added to one slot");

@@ -1,7 +1,7 @@
 #pragma once
 // Percentiles by linear interpolation between order statistics (Hyndman and Fan's type 7, as
 // numpy's and R's default): what `canyon validate` reports for a site and the map stores per
-// cell, so the two compare like with like.
+// cell, so the two compare like with like. And the plain mean those callers report beside them.
 
 #include <algorithm>
 #include <cmath>
@@ -36,6 +36,14 @@ double percentile_of_sorted(std::span<const T> sorted, double q) {
   if (sorted.empty()) return NAN;
   const PercentileRank r = percentile_rank(sorted.size(), q);
   return interpolate_at(r, sorted[r.lo], sorted[r.hi]);
+}
+
+// The arithmetic mean, summed in order; NaN when empty.
+inline double mean_of(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
 }
 
 template <class T>

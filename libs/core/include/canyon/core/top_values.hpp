@@ -11,8 +11,10 @@
 // pass needs storage for about N/2 of them (Munro and Paterson, "Selection and sorting with
 // limited storage", Theoretical Computer Science 12, 1980).
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -32,13 +34,14 @@ class TopValues {
     if (n < k_) {
       heap[n] = v;
       ++n;
-      sift_up(heap, n - 1);
+      std::push_heap(heap, heap + n, std::greater<>());
       return;
     }
     ++n;
     if (v > heap[0]) {  // the smallest held value leaves
-      heap[0] = v;
-      sift_down(heap, k_);
+      std::pop_heap(heap, heap + k_, std::greater<>());
+      heap[k_ - 1] = v;
+      std::push_heap(heap, heap + k_, std::greater<>());
     }
   }
 
@@ -54,13 +57,11 @@ class TopValues {
   double percentile(std::size_t slot, std::span<const float> held_ascending, double q) const;
 
  private:
-  static void sift_up(float* heap, std::size_t i);
-  static void sift_down(float* heap, std::size_t n);
   [[noreturn]] void overflow() const;
 
   std::size_t k_ = 0, max_values_ = 0;
   double q_min_ = 0;
-  std::vector<float> values_;        // slot * k_: a min-heap of the slot's largest values
+  std::vector<float> values_;  // slot * k_: a min-heap (std::greater) of the slot's largest values
   std::vector<std::uint32_t> seen_;  // values added per slot
 };
 
