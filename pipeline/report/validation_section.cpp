@@ -86,6 +86,12 @@ ValidationSection read_validation(const std::string& dir) {
         c.proxy_same = b[name].value("on_predicted_sites", Json::object());
       }
     }
+    if (summary.contains("baselines") && summary["baselines"].contains("measured_columns")) {
+      const Json& b = summary["baselines"]["measured_columns"].value("measured", Json::object());
+      if (b.contains(name))
+        for (const auto& [other, a] : b[name].items())
+          c.own.emplace_back(other, a.value("on_predicted_sites", Json::object()));
+    }
     if (entry.contains("session_ceiling")) c.ceiling = entry["session_ceiling"];
     if (entry.contains("by_class"))
       for (const auto& [cls, a] : entry["by_class"].items()) c.by_class.emplace_back(cls, a);
@@ -236,6 +242,18 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
               "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
       row("on the prediction's sites", c.proxy_same);
       row("every site with a sky-view factor", c.proxy_all);
+      body << "</table>\n";
+    }
+    if (!c.own.empty()) {
+      body << "<p>The measurement's own other columns, as they are, ranked against the same "
+              "measured column on the prediction's sites: how well what was measured there "
+              "orders the sites (a column where more is better, such as satellites used, ranks "
+              "an error negatively, with an AUC below 0.5).</p>\n"
+           << "<table class=\"metrics validation-own\" data-validation=\"" << h(c.measured)
+           << "\"><tr><th class=\"text\">measured column</th><th>n</th><th>Spearman</th>"
+              "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th>"
+              "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
+      for (const auto& [other, a] : c.own) row(other, a);
       body << "</table>\n";
     }
     if (c.ceiling.is_object()) {

@@ -4,7 +4,8 @@
 // scatter, log axes, coloured by class, the 1:1 line), the ROC curve of the prediction as a
 // detector of the worst 30 % of sites, and the agreement table overall and per class as
 // summary.json has it; beside them, where the validation has it, the same for the plain
-// sky-view proxy (1 - SVF) on the same sites, and, for sessions, what one session per site
+// sky-view proxy (1 - SVF) on the same sites, the measurement's own other columns, and, for
+// sessions, what one session per site
 // leaves to chance.
 
 #include <map>
@@ -25,6 +26,9 @@ struct ValidationColumn {
   // site with one and on the prediction's sites, and its values (NaN where none).
   nlohmann::ordered_json proxy_all, proxy_same;
   std::vector<double> proxy;
+  // The sites file's own other numeric columns as predictors (summary.json's
+  // baselines.measured_columns): column name and its agreement on the prediction's sites.
+  std::vector<std::pair<std::string, nlohmann::ordered_json>> own;
   // With sessions (canyon validate --session-s): summary.json's session_ceiling, what a right
   // model would score against one session per site (null otherwise).
   nlohmann::ordered_json ceiling;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "canyon/core/csv.hpp"
 #include "canyon/core/error.hpp"
@@ -47,6 +48,15 @@ Json agreement_json(const Agreement& a) {
           {"auc_worst30_ci95", interval(a.auc_lo, a.auc_hi)}};
 }
 
+// A predictor without metres (a proxy, another measured column): its bias and RMSE against
+// metres mean nothing.
+Json unitless_agreement(const Agreement& a) {
+  Json j = agreement_json(a);
+  j["bias_m"] = nullptr;
+  j["rmse_m"] = nullptr;
+  return j;
+}
+
 // The prediction column a measured column is compared with: err_<stat>_m -> pred_<stat>_m.
 std::string prediction_for(const std::string& measured) {
   for (const char* stat : {"p50", "p95", "mean"})
@@ -62,6 +72,53 @@ void write_file(const std::string& path, const std::string& text) {
     if (!f) throw InputError(path, 0, "cannot write");
   }
   fs::rename(path + ".part", path);
+}
+
+// A carried column's values as numbers (NaN where empty); none when any value is not a number
+// (a text column such as a note).
+std::optional<std::vector<double>> numeric_column(const Sites& sites, std::size_t c) {
+  std::vector<double> v;
+  for (const Site& s : sites.sites) {
+    if (s.carried[c].empty()) {
+      v.push_back(NAN);
+      continue;
+    }
+    const auto d = parse_double(s.carried[c]);
+    if (!d) return std::nullopt;
+    v.push_back(*d);
+  }
+  return v;
+}
+
+// The measurement's own other numeric columns (the receiver's satellites used, C/N0, HDOP, the
+// other percentile, ...) as predictors of each measured error column: how far the measured
+// sites themselves say their error can be ranked from what was seen there. A prediction that
+// ranks a column no better than these adds little to the measurement's own observables; if
+// even the same session's p50 hardly ranks its p95, no site-level predictor can rank that p95
+// well. Raw columns, not oriented: a "more is better" column (satellites used) ranks an error
+// with a negative Spearman and an AUC below 0.5.
+Json measured_columns_baseline(const Sites& sites,
+                               const std::map<std::string, std::vector<double>>& predicted) {
+  Json out = Json::object();
+  for (std::size_t c = 0; c < sites.carried_columns.size(); ++c) {
+    const std::string& name = sites.carried_columns[c];
+    const std::string pname = prediction_for(name);
+    if (pname.empty()) continue;
+    const auto meas = numeric_column(sites, c);
+    if (!meas) continue;
+    Json by_column = Json::object();
+    for (std::size_t o = 0; o < sites.carried_columns.size(); ++o) {
+      if (o == c) continue;
+      const auto other = numeric_column(sites, o);
+      if (!other) continue;
+      by_column[sites.carried_columns[o]] = {
+          {"all", unitless_agreement(agreement(*other, *meas))},
+          {"on_predicted_sites",
+           unitless_agreement(agreement(on_sites_of(*other, predicted.at(pname)), *meas))}};
+    }
+    if (!by_column.empty()) out[name] = by_column;
+  }
+  return out;
 }
 
 }  // namespace
@@ -150,16 +207,9 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
     }
     measured[name] = entry;
     if (any_svf) {
-      // The proxy has no metres: its bias and RMSE mean nothing.
-      const auto unitless = [](const Agreement& a) {
-        Json j = agreement_json(a);
-        j["bias_m"] = nullptr;
-        j["rmse_m"] = nullptr;
-        return j;
-      };
-      baselines[name] = {
-          {"all", unitless(agreement(proxy, meas))},
-          {"on_predicted_sites", unitless(agreement(on_sites_of(proxy, predicted[pname]), meas))}};
+      baselines[name] = {{"all", unitless_agreement(agreement(proxy, meas))},
+                         {"on_predicted_sites", unitless_agreement(agreement(
+                                                    on_sites_of(proxy, predicted[pname]), meas))}};
     }
   }
   run["sites"]["predicted"] = predicted_sites;
@@ -177,17 +227,27 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "random (mean and 5-95 % range over the draws): what a right model would score against "
       "one session per site.";
   run["measured"] = measured;
+  Json all_baselines = Json::object();
   if (any_svf) {
-    run["baselines"] = {
-        {"sky_view",
-         {{"proxy", "1 - sky_view_factor"},
-          {"definition",
-           "cosine-weighted share of the sky hemisphere the city model (buildings, raised "
-           "structures, terrain) leaves open at the site's receiver point, averaged over its "
-           "points when a position uncertainty is given (Johnson & Watson 1984; 1440 "
-           "azimuths)"},
-          {"measured", baselines}}}};
+    all_baselines["sky_view"] = {
+        {"proxy", "1 - sky_view_factor"},
+        {"definition",
+         "cosine-weighted share of the sky hemisphere the city model (buildings, raised "
+         "structures, terrain) leaves open at the site's receiver point, averaged over its "
+         "points when a position uncertainty is given (Johnson & Watson 1984; 1440 "
+         "azimuths)"},
+        {"measured", baselines}};
   }
+  const Json own = measured_columns_baseline(sites, predicted);
+  if (!own.empty()) {
+    all_baselines["measured_columns"] = {
+        {"definition",
+         "each other numeric column of the sites file, as it is (not oriented: a column where "
+         "more is better ranks an error negatively), ranked against each measured error "
+         "column: how well the measurement's own observables order the sites"},
+        {"measured", own}};
+  }
+  if (!all_baselines.empty()) run["baselines"] = all_baselines;
   write_file(out_dir + "/summary.json", run.dump(2) + "\n");
   return predicted_sites;
 }

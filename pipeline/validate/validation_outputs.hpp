@@ -30,10 +30,12 @@ struct SiteSummary {
 };
 
 // `run` holds the summary's sites/window/inputs/receiver objects (written first, in that
-// order); the comparison is added as "measured", and, where the sites have a sky-view factor,
-// the same comparison of the plain geometric proxy 1 - SVF as "baselines" (on every site with
-// one, and on the sites the prediction it is set beside has). Throws InputError naming a file it
-// cannot write. Returns how many sites were predicted (status ok).
+// order); the comparison is added as "measured", and as "baselines" the same comparison of
+// other predictors, each on every site with a value and on the sites the prediction has: the
+// plain geometric proxy 1 - SVF where the sites have a sky-view factor ("sky_view"), and the
+// sites file's own other numeric columns ("measured_columns": what the measurement itself saw).
+// Throws InputError naming a file it cannot write. Returns how many sites were predicted (status
+// ok).
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
                                      const std::vector<SiteSummary>& rows,
                                      nlohmann::ordered_json run);

@@ -98,6 +98,20 @@ for col, entry in summary["measured"].items():
         neg = [p for p, m in pairs if m < cut]
         auc = sum(1.0 if x > y else 0.5 if x == y else 0.0 for x in pos for y in neg) / (len(pos) * len(neg))
         assert abs(auc - entry["all"]["auc_worst30"]) < 1e-9, (auc, entry["all"])
+# The measurement's own other columns: each measured percentile ranks the other, in a table of
+# summary.json's figures on the prediction's sites.
+own = summary["baselines"]["measured_columns"]["measured"]
+assert set(own) == set(summary["measured"]) == {"err_p50_m", "err_p95_m"}, own
+for col, by_column in own.items():
+    m = re.search(r'<table class="metrics validation-own" data-validation="%s">(.*?)</table>' % col, page, re.S)
+    assert m, col
+    cells = re.findall(r"<tr><td class=\"text\">([^<]*)</td>((?:<td>[^<]*</td>)+)</tr>", m.group(1))
+    assert [n for n, _ in cells] == list(by_column) == [c for c in ("err_p50_m", "err_p95_m") if c != col], cells
+    for name, rest in cells:
+        got, a = re.findall(r"<td>([^<]*)</td>", rest), by_column[name]["on_predicted_sites"]
+        assert int(got[0]) == a["n"] and got[4] == got[5] == "&ndash;", (got, a)
+        for i, key in ((1, "spearman"), (2, "kendall"), (3, "auc_worst30")):
+            assert abs(float(got[i]) - a[key]) <= 0.005 + 1e-12, (col, name, key, got, a)
 PY
 
 check "tables hold the numbers of metrics.csv; Table 3 means recomputed" python3 - "$report/index.html" "$fixture/plan/metrics.csv" <<'PY'
@@ -314,5 +328,5 @@ sed 's/^/  /' "$tmp/probe.txt" | head -8
 check "browser: the probe ran" grep -q "^IMAGES " "$tmp/probe.txt"
 check "browser: all 50 images loaded and not blank" grep -q "^IMAGES 50 OK 50 " "$tmp/probe.txt"
 check "browser: no load or console errors" test "$(grep -c . "$tmp/probe.txt")" -eq 1
-check "browser: the tables are in the DOM (summary, Tables 3-5, 23 requests, 2 validation, run facts)" grep -q "TABLES 30$" "$tmp/probe.txt"
+check "browser: the tables are in the DOM (summary, Tables 3-5, 23 requests, 2 validation, 2 of the measurement's own columns, run facts)" grep -q "TABLES 32$" "$tmp/probe.txt"
 finish report

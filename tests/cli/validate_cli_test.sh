@@ -15,23 +15,23 @@ args=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" "$data/city/shibuya_pla
       --from 2026-04-27T19:00:00Z --to 2026-04-27T19:10:00Z --step-s 300 --no-progress)
 # Five street points of jobs/shibuya-manifest.csv, and Tokyo Tower (outside the model).
 cat >"$tmp/sites.csv" <<'CSV'
-site_id,class,lat,lon,err_p50_m,err_p95_m,note
-s1,open,35.659052,139.700623,2.0,9.0,depot
-s2,street,35.657765,139.698302,4.0,20.0,"a, quoted note"
-s3,street,35.660419,139.698613,3.0,15.0,
-s4,alley,35.657286,139.700652,6.0,30.0,
-s5,alley,35.659237,139.702675,5.0,25.0,
-tower,open,35.658581,139.745433,1.0,3.0,far away
+site_id,class,lat,lon,err_p50_m,err_p95_m,note,used_sat_mean
+s1,open,35.659052,139.700623,2.0,9.0,depot,20
+s2,street,35.657765,139.698302,4.0,20.0,"a, quoted note",12
+s3,street,35.660419,139.698613,3.0,15.0,,9
+s4,alley,35.657286,139.700652,6.0,30.0,,15
+s5,alley,35.659237,139.702675,5.0,25.0,,
+tower,open,35.658581,139.745433,1.0,3.0,far away,25
 CSV
 "$canyon" validate --sites "$tmp/sites.csv" "${args[@]}" --out "$tmp/out" >"$tmp/out.txt" 2>"$tmp/out.err"
 check "validate exit 0" test $? -eq 0
 check "sites.csv columns: predictions, carried columns, sky-view factor, positions, status" test \
   "$(head -1 "$tmp/out/sites.csv")" = \
-  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,sky_view_factor,positions,status"
+  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,used_sat_mean,sky_view_factor,positions,status"
 check "one row per site" test "$(($(wc -l <"$tmp/out/sites.csv") - 1))" -eq 6
 check "a site outside the model has that status, with a warning" grep -q "^tower,.*,outside$" "$tmp/out/sites.csv"
 check "the warning names the file and line" grep -q "sites.csv:7: site tower: outside the buildings' extent" "$tmp/out.err"
-check "summary: statistics recomputed from sites.csv" python3 - "$tmp/out" <<'PY'
+check "summary: statistics recomputed from sites.csv" python3 - "$tmp/out" "$tmp/sites.csv" <<'PY'
 import csv, json, math, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1] + "/sites.csv")) if r["status"] == "ok"]
 assert len(rows) == 5, len(rows)
@@ -86,6 +86,25 @@ for col in ("err_p50_m", "err_p95_m"):
         assert a["n"] == 5 and a["bias_m"] is None and a["rmse_m"] is None, a
         # sites.csv rounds the factor to 1e-4: ranks are the summary's unless two sites tie.
         assert abs(a["spearman"] - pearson(ranks([1 - v for v in svf]), ranks(meas))) < 1e-9, a
+# The measurement's own other numeric columns as predictors (not the text column, not the
+# column itself), on every site with both values and on the predicted sites; recomputed here
+# from the sites file as given.
+own = s["baselines"]["measured_columns"]["measured"]
+assert set(own) == {"err_p50_m", "err_p95_m"} and set(own["err_p95_m"]) == {"err_p50_m", "used_sat_mean"}, own
+given = list(csv.DictReader(open(sys.argv[2])))
+for col in ("err_p50_m", "err_p95_m"):
+    a = own[col]["used_sat_mean"]
+    both = [r for r in given if r["used_sat_mean"]]
+    sats = [float(r["used_sat_mean"]) for r in both]; meas = [float(r[col]) for r in both]
+    assert a["all"]["n"] == 5 and a["all"]["bias_m"] is None, a
+    assert abs(a["all"]["spearman"] - pearson(ranks(sats), ranks(meas))) < 1e-12, (a, sats, meas)
+    predicted = [r for r in both if r["site_id"] != "tower"]
+    assert a["on_predicted_sites"]["n"] == 4, a
+    assert abs(a["on_predicted_sites"]["spearman"] - pearson(
+        ranks([float(r["used_sat_mean"]) for r in predicted]), ranks([float(r[col]) for r in predicted]))) < 1e-12, a
+# p50 and p95 order the six sites the same way: a Spearman of 1, with no interval.
+p = own["err_p95_m"]["err_p50_m"]["all"]
+assert p["n"] == 6 and abs(p["spearman"] - 1) < 1e-12 and p["spearman_ci95"] is None, p
 PY
 check "a site outside the model has no sky-view factor" python3 - "$tmp/out/sites.csv" <<'PY'
 import csv, sys
