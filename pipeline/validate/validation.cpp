@@ -34,8 +34,8 @@ struct SitePrediction {
   long points = 0;             // receiver points predicted (more than one: the uncertainty)
   double svf_sum = 0;          // their sky-view factors
   long epochs = 0, nofix = 0;  // over every point
-  double used_sum = 0, nlos_used_sum = 0, cn0_sum = 0;
-  long cn0_n = 0;
+  double used_sum = 0, nlos_used_sum = 0, cn0_sum = 0, elevation_sum = 0;
+  long cn0_n = 0, used_n = 0;  // signals with a C/N0; satellites used (over the epochs)
 };
 
 // One receiver point of a site over the window, added to `p`; returns how far it was snapped
@@ -58,6 +58,7 @@ double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& 
     p.used_sum += r.prediction.n_used;
     for (const auto& s : r.satellites) {
       if (!s.outcome.used) continue;
+      p.elevation_sum += s.el_deg, ++p.used_n;
       if (s.cls == raytrace::SignalClass::NLOS) p.nlos_used_sum += 1;
       if (std::isfinite(s.outcome.cn0_dbhz)) p.cn0_sum += s.outcome.cn0_dbhz, ++p.cn0_n;
     }
@@ -189,6 +190,7 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
     r.n_used_mean = nfix > 0 ? p.used_sum / nfix : NAN;
     r.n_nlos_used_mean = nfix > 0 ? p.nlos_used_sum / nfix : NAN;
     r.cn0_mean_dbhz = p.cn0_n ? p.cn0_sum / static_cast<double>(p.cn0_n) : NAN;
+    r.elevation_mean_deg = p.used_n ? p.elevation_sum / static_cast<double>(p.used_n) : NAN;
     if (p.status != "ok")
       reporter.warn(o.sites + ":" + std::to_string(sites.sites[i].line) + ": site " +
                     sites.sites[i].id + ": " + p.detail);

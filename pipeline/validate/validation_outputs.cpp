@@ -1,5 +1,6 @@
 #include "validation_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -121,6 +122,42 @@ Json measured_columns_baseline(const Sites& sites,
   return out;
 }
 
+// The model's intermediate observables against the receiver's, where the sites file has them
+// (the column names of a GnssLogger-derived summary, as in the shared Shibuya file): rank
+// agreement, and the bias and RMSE in the quantity's own unit.
+Json observables_comparison(const Sites& sites, const std::vector<SiteSummary>& rows) {
+  struct Pair {
+    const char* predicted;
+    const char* measured;
+    const char* unit;
+    double SiteSummary::*value;
+  };
+  static const Pair kPairs[] = {
+      {"n_used_mean", "used_sat_mean", "satellites", &SiteSummary::n_used_mean},
+      {"pred_cn0_mean_dbhz", "cn0_mean_dbhz", "dB-Hz", &SiteSummary::cn0_mean_dbhz},
+      {"pred_elev_mean_deg", "elev_mean_deg", "degrees", &SiteSummary::elevation_mean_deg}};
+  Json out = Json::object();
+  for (const Pair& pair : kPairs) {
+    const auto it = std::find(sites.carried_columns.begin(), sites.carried_columns.end(),
+                              std::string(pair.measured));
+    if (it == sites.carried_columns.end()) continue;
+    const auto meas =
+        numeric_column(sites, static_cast<std::size_t>(it - sites.carried_columns.begin()));
+    if (!meas) continue;
+    std::vector<double> pred;
+    for (const SiteSummary& r : rows) pred.push_back(r.*pair.value);
+    const Agreement a = agreement(pred, *meas);
+    Json j = agreement_json(a);
+    // No "worst sites" of an observable: ranks, bias and RMSE only.
+    for (const char* key : {"auc_worst30", "worst_sites", "auc_worst30_ci95", "bias_m", "rmse_m"})
+      j.erase(key);
+    j["bias"] = finite_or_null(a.bias_m);
+    j["rmse"] = finite_or_null(a.rmse_m);
+    out[pair.measured] = {{"prediction", pair.predicted}, {"unit", pair.unit}, {"all", j}};
+  }
+  return out;
+}
+
 }  // namespace
 
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
@@ -133,7 +170,7 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "n_nlos_used_mean,pred_cn0_mean_dbhz";
   for (const auto& c : sites.carried_columns) csv_text += ',' + csv::field(c);
   // (After the carried columns: the columns keep their places.)
-  csv_text += ",sky_view_factor,positions,status\n";
+  csv_text += ",pred_elev_mean_deg,sky_view_factor,positions,status\n";
   for (std::size_t i = 0; i < sites.sites.size(); ++i) {
     const Site& s = sites.sites[i];
     const SiteSummary& p = rows[i];
@@ -146,8 +183,8 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
                 num(p.nofix_frac, 4) + ',' + num(p.n_used_mean, 2) + ',' +
                 num(p.n_nlos_used_mean, 2) + ',' + num(p.cn0_mean_dbhz, 2);
     for (const auto& v : s.carried) csv_text += ',' + csv::field(v);
-    csv_text += ',' + num(p.sky_view_factor, 4) + ',' + (p.points ? std::to_string(p.points) : "") +
-                ',' + p.status + '\n';
+    csv_text += ',' + num(p.elevation_mean_deg, 2) + ',' + num(p.sky_view_factor, 4) + ',' +
+                (p.points ? std::to_string(p.points) : "") + ',' + p.status + '\n';
   }
   write_file(out_dir + "/sites.csv", csv_text);
 
@@ -248,6 +285,8 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
         {"measured", own}};
   }
   if (!all_baselines.empty()) run["baselines"] = all_baselines;
+  const Json observables = observables_comparison(sites, rows);
+  if (!observables.empty()) run["observables"] = observables;
   write_file(out_dir + "/summary.json", run.dump(2) + "\n");
   return predicted_sites;
 }

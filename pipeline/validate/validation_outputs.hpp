@@ -21,6 +21,7 @@ struct SiteSummary {
   double snapped_m = 0;
   double p50_m = NAN, p95_m = NAN, mean_m = NAN, nofix_frac = NAN;
   double n_used_mean = NAN, n_nlos_used_mean = NAN, cn0_mean_dbhz = NAN;
+  double elevation_mean_deg = NAN;  // of the satellites used, over the epochs with a fix
   // The site's sky-view factor in the city model (NaN where the source has no model: a store).
   double sky_view_factor = NAN;  // with several points (position uncertainty): their mean
   long points = 0;               // receiver points the statistics are over (0: not predicted)
@@ -33,7 +34,10 @@ struct SiteSummary {
 // order); the comparison is added as "measured", and as "baselines" the same comparison of
 // other predictors, each on every site with a value and on the sites the prediction has: the
 // plain geometric proxy 1 - SVF where the sites have a sky-view factor ("sky_view"), and the
-// sites file's own other numeric columns ("measured_columns": what the measurement itself saw).
+// sites file's own other numeric columns ("measured_columns": what the measurement itself saw);
+// and as "observables" the predicted satellites used, C/N0 and elevation against the sites
+// file's used_sat_mean, cn0_mean_dbhz and elev_mean_deg where it has them (does the model see
+// the sky the receiver saw?).
 // Throws InputError naming a file it cannot write. Returns how many sites were predicted (status
 // ok).
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,

@@ -27,7 +27,7 @@ CSV
 check "validate exit 0" test $? -eq 0
 check "sites.csv columns: predictions, carried columns, sky-view factor, positions, status" test \
   "$(head -1 "$tmp/out/sites.csv")" = \
-  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,used_sat_mean,sky_view_factor,positions,status"
+  "site_id,class,snapped_m,pred_p50_m,pred_p95_m,pred_mean_m,nofix_frac,n_used_mean,n_nlos_used_mean,pred_cn0_mean_dbhz,err_p50_m,err_p95_m,note,used_sat_mean,pred_elev_mean_deg,sky_view_factor,positions,status"
 check "one row per site" test "$(($(wc -l <"$tmp/out/sites.csv") - 1))" -eq 6
 check "a site outside the model has that status, with a warning" grep -q "^tower,.*,outside$" "$tmp/out/sites.csv"
 check "the warning names the file and line" grep -q "sites.csv:7: site tower: outside the buildings' extent" "$tmp/out.err"
@@ -143,7 +143,7 @@ for ring in (1, 2):
         a = math.radians(60 * k + (30 if ring == 2 else 0))
         plon, plat, _ = inv.TransformPoint(x + 3 * ring * math.cos(a), y + 3 * ring * math.sin(a))
         points.append((plat, plon, 0))
-errors, svf = [], []
+errors, svf, elevations = [], [], []
 for plat, plon, snap in points:
     p = subprocess.run([canyon, "probe", *rest, "--time", "2026-04-27T19:00:00Z", "--at",
                         "%.9f,%.9f,1.5" % (plat, plon), "--agl", "--snap-m", str(snap),
@@ -155,6 +155,7 @@ for plat, plon, snap in points:
     svf.append(j["receiver"]["sky_view_factor"])
     if j["fix"]["status"] == "ok":
         errors.append(j["fix"]["error_h_with_floor_m"])
+        elevations += [v["el_deg"] for v in j["satellites"] if v["used"]]
 assert int(site["positions"]) == len(svf) and 1 < len(svf) <= 13, (site["positions"], len(svf))
 assert abs(float(site["sky_view_factor"]) - sum(svf) / len(svf)) < 6e-5, (site, svf)
 errors.sort()
@@ -163,6 +164,17 @@ h = 0.5 * (n - 1)
 p50 = errors[int(h)] + (h - int(h)) * (errors[min(int(h) + 1, n - 1)] - errors[int(h)])
 assert abs(float(site["pred_p50_m"]) - p50) < 6e-4, (site["pred_p50_m"], p50, errors)
 assert abs(float(site["nofix_frac"]) - (1 - n / len(svf))) < 6e-5, site
+# The mean elevation of the satellites used, over every point's fix (sites.csv: 0.01 degree).
+assert abs(float(site["pred_elev_mean_deg"]) - sum(elevations) / len(elevations)) < 6e-3, (site, elevations)
+# The model's observables against the file's used_sat_mean (the only one of the three it has).
+obs = s["observables"]
+assert set(obs) == {"used_sat_mean"} and obs["used_sat_mean"]["prediction"] == "n_used_mean", obs
+given = {r["site_id"]: r for r in csv.DictReader(open(out + "/../sites.csv"))}
+pairs = [(float(r["n_used_mean"]), float(given[k]["used_sat_mean"])) for k, r in rows.items()
+         if r["n_used_mean"] and given[k]["used_sat_mean"]]
+a = obs["used_sat_mean"]["all"]
+assert a["n"] == len(pairs) >= 3 and "auc_worst30" not in a, a
+assert abs(a["bias"] - sum(p - m for p, m in pairs) / len(pairs)) < 5e-3, (a, pairs)
 PY
 
 # Sessions: a site measured for 240 s at an unknown time of a 10-minute window reports the
