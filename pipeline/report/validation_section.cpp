@@ -58,6 +58,8 @@ ValidationSection read_validation(const std::string& dir) {
     throw InputError(summary_path, 0, "no \"measured\" object: not a canyon validate summary");
   for (const char* k : {"sites", "window", "inputs", "receiver"})
     if (summary.contains(k)) v.run[k] = summary[k];
+  if (summary.contains("observables") && summary["observables"].is_object())
+    v.observables = summary["observables"];
 
   const std::string sites_path = dir + "/sites.csv";
   csv::Reader reader(sites_path);
@@ -275,6 +277,27 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
       }
       body << "</table>\n";
     }
+  }
+  if (v.observables.is_object() && !v.observables.empty()) {
+    body << "<h3>What the model sees against what the receiver saw</h3>\n<p>The prediction's "
+            "own intermediate quantities per site (mean satellites used, mean C/N0 of the "
+            "signals used, mean elevation of the satellites used) against the sites file's: if "
+            "they do not agree, the model does not see the sky the receiver saw. Bias: model "
+            "&minus; receiver, in the quantity's unit.</p>\n"
+         << "<table class=\"metrics validation-observables\"><tr><th class=\"text\">measured "
+            "column</th><th class=\"text\">prediction</th><th>n</th><th>Spearman</th>"
+            "<th>Kendall</th><th>Spearman 95 %</th><th>bias</th><th>RMSE</th><th "
+            "class=\"text\">unit</th></tr>\n";
+    for (const auto& [name, o] : v.observables.items()) {
+      const Json a = o.value("all", Json::object());
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td class=\"text\">"
+           << h(o.value("prediction", std::string())) << "</td><td>" << cell(a, "n", 0)
+           << "</td><td>" << cell(a, "spearman", 2) << "</td><td>" << cell(a, "kendall", 2)
+           << "</td><td>" << range_cell(a, "spearman_ci95") << "</td><td>" << cell(a, "bias", 1)
+           << "</td><td>" << cell(a, "rmse", 1) << "</td><td class=\"text\">"
+           << h(o.value("unit", std::string())) << "</td></tr>\n";
+    }
+    body << "</table>\n";
   }
   return plots;
 }

@@ -38,6 +38,9 @@ struct ValidationSection {
   std::string dir;
   nlohmann::ordered_json run;  // summary.json's sites, window, inputs, receiver
   std::vector<ValidationColumn> columns;
+  // summary.json's observables: the model's satellites used, C/N0 and elevation against the
+  // receiver's, where the sites file has them (null otherwise).
+  nlohmann::ordered_json observables;
 };
 
 // Reads DIR/sites.csv and DIR/summary.json; throws InputError naming the file (and line).

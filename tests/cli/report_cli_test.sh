@@ -19,10 +19,11 @@ rm -rf "$report"
 # "measured" errors (never the shared measured sites), for the report's validation section.
 python3 - "$repo/jobs/demo-manifest.csv" >"$tmp/sites.csv" <<'PY'
 import csv, sys
-print("site_id,class,lat,lon,err_p50_m,err_p95_m")
+print("site_id,class,lat,lon,err_p50_m,err_p95_m,used_sat_mean,cn0_mean_dbhz,elev_mean_deg")
 for k, r in enumerate(csv.DictReader(open(sys.argv[1]))):
-    print("%s,%s,%s,%s,%.1f,%.1f" % (r["id"], ("open", "street", "alley")[k % 3], r["start_lat"],
-                                     r["start_lon"], 1 + k % 4, 5 + (k * 7) % 30))
+    print("%s,%s,%s,%s,%.1f,%.1f,%d,%.1f,%.1f" % (r["id"], ("open", "street", "alley")[k % 3], r["start_lat"],
+                                     r["start_lon"], 1 + k % 4, 5 + (k * 7) % 30, 10 + (k * 5) % 17,
+                                     30 + (k * 3) % 11, 35 + (k * 11) % 25))
 PY
 "$canyon" validate --sites "$tmp/sites.csv" --store "$fixture/store" --out "$tmp/validation" \
   --no-progress >/dev/null 2>"$tmp/validate.err"
@@ -106,7 +107,8 @@ for col, by_column in own.items():
     m = re.search(r'<table class="metrics validation-own" data-validation="%s">(.*?)</table>' % col, page, re.S)
     assert m, col
     cells = re.findall(r"<tr><td class=\"text\">([^<]*)</td>((?:<td>[^<]*</td>)+)</tr>", m.group(1))
-    assert [n for n, _ in cells] == list(by_column) == [c for c in ("err_p50_m", "err_p95_m") if c != col], cells
+    others = [c for c in ("err_p50_m", "err_p95_m") if c != col] + ["used_sat_mean", "cn0_mean_dbhz", "elev_mean_deg"]
+    assert [n for n, _ in cells] == list(by_column) == others, cells
     for name, rest in cells:
         got, a = re.findall(r"<td>([^<]*)</td>", rest), by_column[name]["on_predicted_sites"]
         assert int(got[0]) == a["n"] and got[4] == got[5] == "&ndash;", (got, a)
@@ -240,6 +242,21 @@ for col, entry in base.items():
     svg = open(sys.argv[1] + "/plots/validation_%s_roc.svg" % col, encoding="utf-8").read()
     ET.fromstring(svg)
     assert svg.count("stroke:rgb(27.058824%,45.882353%,70.588235%)") == 2, col
+# The model's observables against the file's: one row each, summary.json's figures.
+obs = json.load(open(sys.argv[2] + "/summary.json"))["observables"]
+assert list(obs) == ["used_sat_mean", "cn0_mean_dbhz", "elev_mean_deg"], obs
+m = re.search(r'<table class="metrics validation-observables">(.*?)</table>', page, re.S)
+assert m
+rows = re.findall(r"<tr><td class=\"text\">([^<]*)</td><td class=\"text\">([^<]*)</td>((?:<td>[^<]*</td>)+)", m.group(1))
+assert [(r[0], r[1]) for r in rows] == [(k, o["prediction"]) for k, o in obs.items()], rows
+for (name, _, cells), o in zip(rows, obs.values()):
+    got, a = re.findall(r"<td>([^<]*)</td>", cells), o["all"]
+    assert int(got[0]) == a["n"] > 0, (got, a)
+    for i, key, dec in ((1, "spearman", 2), (2, "kendall", 2), (4, "bias", 1), (5, "rmse", 1)):
+        if a[key] is None:
+            assert got[i] == "&ndash;", (name, key, got)
+        else:
+            assert abs(float(got[i]) - a[key]) <= 0.5 * 10 ** -dec + 1e-12, (name, key, got, a)
 measured = json.load(open(sys.argv[2] + "/summary.json"))["measured"]
 assert "each predicted percentile is the mean of the 300-s sessions' own" in page
 for col, entry in measured.items():
@@ -328,5 +345,5 @@ sed 's/^/  /' "$tmp/probe.txt" | head -8
 check "browser: the probe ran" grep -q "^IMAGES " "$tmp/probe.txt"
 check "browser: all 50 images loaded and not blank" grep -q "^IMAGES 50 OK 50 " "$tmp/probe.txt"
 check "browser: no load or console errors" test "$(grep -c . "$tmp/probe.txt")" -eq 1
-check "browser: the tables are in the DOM (summary, Tables 3-5, 23 requests, 2 validation, 2 of the measurement's own columns, run facts)" grep -q "TABLES 32$" "$tmp/probe.txt"
+check "browser: the tables are in the DOM (summary, Tables 3-5, 23 requests, 2 validation, 2 of the measurement's own columns, run facts; no observables: a store has none)" grep -q "TABLES 32$" "$tmp/probe.txt"
 finish report

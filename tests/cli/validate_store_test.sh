@@ -17,7 +17,7 @@ trap '[ -n "${KEEP:-}" ] || rm -rf "$tmp"' EXIT
 
 vrt="$store/mosaics/20260427T140000Z/h002m/mask.vrt"
 read -r left res top cols rows <<<"$(gdalinfo -json "$vrt" | python3 -c "import json,sys; j=json.load(sys.stdin); g=j['geoTransform']; print(g[0], g[1], g[3], *j['size'])")"
-echo "site_id,class,lat,lon,height_agl_m,err_p50_m,err_p95_m" >"$tmp/sites.csv"
+echo "site_id,class,lat,lon,height_agl_m,err_p50_m,err_p95_m,used_sat_mean" >"$tmp/sites.csv"
 k=0
 for i in $(seq 0 1777 $((cols * rows - 1))); do
   c=$((i % cols)) r=$((i / cols))
@@ -25,7 +25,7 @@ for i in $(seq 0 1777 $((cols * rows - 1))); do
   read -r lon lat _ <<<"$(python3 -c "print($left + ($c + 0.5) * $res, $top - ($r + 0.5) * $res)" | gdaltransform -s_srs EPSG:32618 -t_srs EPSG:4326 -output_xy)"
   k=$((k + 1))
   cls=$([ $((k % 2)) -eq 0 ] && echo street || echo open)
-  echo "c$k,$cls,$lat,$lon,2,$((k % 5 + 1)).0,$((k * 7 % 23 + 3)).0" >>"$tmp/sites.csv"
+  echo "c$k,$cls,$lat,$lon,2,$((k % 5 + 1)).0,$((k * 7 % 23 + 3)).0,$((k * 5 % 13 + 9))" >>"$tmp/sites.csv"
 done
 check "sites to compare: $k" test "$k" -ge 12
 
@@ -54,6 +54,7 @@ for k in s:
                 differ.append((k, col, a, b))
             compared += 1
     assert s[k]["n_used_mean"] == "" and p[k]["n_used_mean"] != ""  # a store holds no means of counts
+    assert s[k]["pred_elev_mean_deg"] == "" and 0 < float(p[k]["pred_elev_mean_deg"]) <= 90
 for d in differ:
     print("  differs (a ray at a region edge):", d)
 assert len(differ) <= 0.02 * compared, differ
@@ -61,6 +62,8 @@ assert compared >= 30, compared
 js, jp = json.load(open(tmp + "/store/summary.json")), json.load(open(tmp + "/probe/summary.json"))
 assert js["inputs"]["source"] == "store" and js["window"]["slot"] == "20260427T140000Z"
 assert js["inputs"]["layers"][0]["height_m"] == 2
+# The satellites used: compared in probe mode; a store has none to compare.
+assert "observables" not in js and jp["observables"]["used_sat_mean"]["all"]["n"] == len(p), jp.get("observables")
 for col in ("err_p50_m", "err_p95_m"):
     a, b = js["measured"][col]["all"], jp["measured"][col]["all"]
     assert a["n"] == b["n"], (a, b)
