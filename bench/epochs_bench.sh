@@ -2,7 +2,8 @@
 # Epochs-per-slot benchmark (Issue 23): jobs/demo.toml at 1 m (10 heights, one 1-h slot) with
 # 4, 15, 60 and 120 epochs per slot, each from an empty store, in one run of this script (so the
 # 4-epoch run is the baseline of the same build and machine state). Prints wall, CPU and peak RSS
-# per run and the ratio to the 4-epoch run. PROFILE=<name> maps with that receiver profile
+# per run and the ratio to the 4-epoch run, and the map's split of its time (ray tracing, per-cell
+# prediction and fix, the rest). PROFILE=<name> maps with that receiver profile
 # instead of the demo's receiver (e.g. PROFILE=smartphone-l1l5); EPOCHS="4 60" picks the runs.
 # Usage: bench/epochs_bench.sh [build/release/canyon]   (from the repository root)
 set -euo pipefail
@@ -29,5 +30,7 @@ for n in $epochs; do
   [[ -z "$base" ]] && base=$wall
   printf '%4d epochs  wall %7.1f s  cpu %7.1f s  peak RSS %4d MB  ratio to the first %5.2f\n' \
     "$n" "$wall" "$user" $((rss / 1024)) "$(awk -v a="$wall" -v b="$base" 'BEGIN { print a / b }')"
+  # canyon map's own split of its computing time (tracing, per-cell prediction and fix, rest).
+  sed -n 's/^time  */            /p' "$tmp/out"
   rm -rf "$tmp/s$n"
 done

@@ -1,5 +1,6 @@
 // canyon map JOB: run the map stage (tiles x slots x heights -> rasters + index).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -153,6 +154,10 @@ int run_map_command(const MapFlags& f) {
     std::printf(
         "computed       %.0f cells in %.1f s: %.0f cells/s, %.3g (cell, satellite) pairs/s\n",
         r.cells_computed, r.seconds, r.cells_computed / r.seconds, r.pairs / r.seconds);
+    // Where the time went: the epochs' tracing, their per-cell prediction and fix, and the
+    // rest (loading, contact points, rasters, index).
+    std::printf("time           %.1f s ray tracing, %.1f s prediction and fix, %.1f s the rest\n",
+                r.trace_s, r.predict_s, std::max(0.0, r.seconds - r.trace_s - r.predict_s));
   }
   if (!shard) {
     std::printf("published      %ld slot(s) in this run\n", r.slots_published);

@@ -204,6 +204,8 @@ void compute_units(store::TileStore& store, const MapInputs& inputs, const MapLa
       write_unit(store, layout, u, fingerprint[k], r, run, secs);
       ++out.computed;
       out.pairs += r.pairs;
+      out.trace_s += r.trace_s;
+      out.predict_s += r.predict_s;
       out.cells_computed += static_cast<double>(r.cols) * r.rows;
     } catch (const std::exception& e) {
       ++out.failed;

@@ -24,6 +24,7 @@ struct MapOutcome {
   long slots_published = 0;
   bool interrupted = false;
   double seconds = 0, cells_computed = 0, pairs = 0;
+  double trace_s = 0, predict_s = 0;  // of the computed units (unit_predictor.hpp)
   std::string store, index;
 };
 

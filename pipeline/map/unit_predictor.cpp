@@ -31,7 +31,10 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
   for (std::size_t k = 0; k < nepochs; ++k) {
     const EpochSky& e = epochs[k];
     out.pairs += static_cast<double>(e.scene.size()) * static_cast<double>(cells);
+    const double traced_from = omp_get_wtime();
     raytrace::trace_banded(ts.engine(), grid, banding, e.scene, r, band_result, rects);
+    const double predicted_from = omp_get_wtime();
+    out.trace_s += predicted_from - traced_from;
     const predict::EpochModel& model = *e.model;
 #pragma omp parallel
     {
@@ -50,6 +53,7 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
         if (p.fix) largest.add(cell, static_cast<float>(p.error_h_m));
       }
     }
+    out.predict_s += omp_get_wtime() - predicted_from;
   }
 }
 

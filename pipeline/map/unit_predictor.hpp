@@ -32,6 +32,9 @@ struct UnitResult {
   std::vector<std::uint8_t> mask;
   long obstacle_cells = 0, nofix_cells = 0;
   double pairs = 0;  // (cell, satellite) evaluations
+  // Wall-clock seconds of the epochs' ray tracing and of their per-cell prediction and fix
+  // (both parallel inside): what a run's time goes to (docs/benchmarks.md, Issue 23).
+  double trace_s = 0, predict_s = 0;
 };
 
 UnitResult predict_unit(const MapInputs& inputs, const MapLayout& layout, const TileScene& scene,

@@ -66,6 +66,15 @@ clean=$(job clean "$tmp/clean-store")
 check "clean run exit 0" test $? -eq 0
 check "clean run: 54 units computed" grep -q "54 computed, 0 up to date, 0 failed" "$tmp/clean.out"
 check "clean run: says where the store is and how to open it" grep -q "open in QGIS" "$tmp/clean.out"
+check "clean run: where the time went (tracing + prediction + rest = the run's seconds)" python3 - "$tmp/clean.out" <<'PY'
+import re, sys
+out = open(sys.argv[1]).read()
+total = float(re.search(r"^computed +\d+ cells in ([0-9.]+) s", out, re.M).group(1))
+t, p, rest = map(float, re.search(
+    r"^time +([0-9.]+) s ray tracing, ([0-9.]+) s prediction and fix, ([0-9.]+) s the rest$", out, re.M).groups())
+assert t > 0 and p >= 0 and rest >= 0, out  # this small job predicts in under 0.05 s
+assert abs(t + p + rest - total) <= 0.15 + 1e-9, (t, p, rest, total)  # each printed to 0.05 s
+PY
 "$canyon" map "$clean" --no-progress >"$tmp/rerun.out" 2>"$tmp/rerun.err"
 check "re-run computes nothing and says so" grep -q "nothing to compute" "$tmp/rerun.err"
 check "re-run: 0 computed" grep -q "0 computed, 54 up to date" "$tmp/rerun.out"
