@@ -47,6 +47,14 @@ TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   EXPECT_TRUE(l1l5.dual_frequency);
   EXPECT_EQ(builtin_antennas()[static_cast<std::size_t>(l1l5.antenna)].name, "phone");
   EXPECT_FALSE(find_profile(all, "ublox-m8t").settings.dual_frequency);
+  // Constellations as the receivers' specifications list them: the Pixel class and the M8 have
+  // no NavIC, the phone no SBAS ranging; the paper's receiver uses every satellite in view.
+  EXPECT_FALSE(l1l5.uses_system('I'));
+  EXPECT_FALSE(l1l5.uses_system('S'));
+  EXPECT_TRUE(l1l5.uses_system('J') && l1l5.uses_system('C') && l1l5.uses_system('R'));
+  EXPECT_FALSE(find_profile(all, "ublox-m8t").settings.uses_system('I'));
+  EXPECT_TRUE(find_profile(all, "ublox-m8t").settings.uses_system('S'));
+  EXPECT_TRUE(paper.uses_system('I') && paper.uses_system('S'));
   // The paper profile is the defaults (what a job without a profile gets).
   Sha256 a, b;
   add_to_digest(a, paper);

@@ -208,6 +208,7 @@ TEST(Signals, TrackedSignalPerSystem) {
   EXPECT_EQ(tracked_signal('R', 3, true, true), Signal::G1);
   EXPECT_EQ(tracked_signal('G', 3, true, true), Signal::L1CA);  // block unknown: stays on L1
   EXPECT_EQ(tracked_signal('J', 2, true, true), Signal::L5);
+  EXPECT_EQ(tracked_signal('I', 10, true, true), Signal::L5);  // NavIC: its service is on L5
   EXPECT_EQ(signal_from_string("B1C"), Signal::B1C);
   EXPECT_THROW(signal_from_string("L2C"), std::invalid_argument);
 }

@@ -54,6 +54,10 @@ bool ReceiverSettings::uses_system(char letter) const {
       return use_beidou;
     case 'J':
       return use_qzss;
+    case 'I':
+      return use_navic;
+    case 'S':
+      return use_sbas;
     default:
       return true;
   }
@@ -237,6 +241,9 @@ const std::vector<SettingField>& receiver_fields() {
       toggle("use_galileo", "--use-galileo", &S::use_galileo, "Use Galileo satellites"),
       toggle("use_beidou", "--use-beidou", &S::use_beidou, "Use BeiDou satellites"),
       toggle("use_qzss", "--use-qzss", &S::use_qzss, "Use QZSS satellites"),
+      toggle("use_navic", "--use-navic", &S::use_navic, "Use NavIC (IRNSS) satellites"),
+      toggle("use_sbas", "--use-sbas", &S::use_sbas,
+             "Range on SBAS satellites (their broadcast positions)"),
       number("sigma_ure_m", "--sigma-ure-m", &S::sigma_ure_m, 0.0, 100.0,
              "Zenith range error besides the DLL noise [m], scaled by 1 / sin el (cn0_weights)"),
   };

@@ -50,6 +50,10 @@ bool has_l5_signal(char system, int prn) {
       return true;
     case 'C':
       return prn >= 19;  // BDS-3 MEO/IGSO/GEO: B2a
+    case 'I':
+      // NavIC's open service is on L5 (IRNSS SPS ICD 1.1; L1 only from the NVS series on): an
+      // L1-only receiver has no NavIC, which its profile says with use_navic = false.
+      return true;
     default:
       return false;
   }

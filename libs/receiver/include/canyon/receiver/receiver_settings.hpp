@@ -125,8 +125,10 @@ struct ReceiverSettings {
   double sigma_ure_m = 0.0;
   // Constellations the receiver uses (u-blox M8: at most three at once, chosen by configuration).
   bool use_gps = true, use_glonass = true, use_galileo = true, use_beidou = true, use_qzss = true;
+  // NavIC and SBAS ranging: chipsets without them (most phones, u-blox M8) do not use them.
+  bool use_navic = true, use_sbas = true;
 
-  bool uses_system(char rinex_letter) const;  // SBAS, NavIC: always (when in the sky)
+  bool uses_system(char rinex_letter) const;  // by RINEX letter; any other letter: used
 
   ReceiverConfig correlator_config() const;
   Cn0Model cn0() const { return {cn0_zenith_dbhz, cn0_horizon_loss_db, cn0_mask_dbhz}; }
