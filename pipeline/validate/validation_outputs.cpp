@@ -147,8 +147,7 @@ Json observables_comparison(const Sites& sites, const std::vector<SiteSummary>& 
     std::vector<double> pred;
     for (const SiteSummary& r : rows) pred.push_back(r.*pair.value);
     // A store has no per-epoch counts: nothing to compare.
-    if (std::none_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); }))
-      continue;
+    if (std::none_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); })) continue;
     const Agreement a = agreement(pred, *meas);
     Json j = agreement_json(a);
     // No "worst sites" of an observable: ranks, bias and RMSE only.
