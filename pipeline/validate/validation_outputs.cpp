@@ -75,20 +75,24 @@ void write_file(const std::string& path, const std::string& text) {
   fs::rename(path + ".part", path);
 }
 
-// A carried column's values as numbers (NaN where empty); none when any value is not a number
-// (a text column such as a note).
-std::optional<std::vector<double>> numeric_column(const Sites& sites, std::size_t c) {
-  std::vector<double> v;
-  for (const Site& s : sites.sites) {
-    if (s.carried[c].empty()) {
-      v.push_back(NAN);
-      continue;
+// A carried column read as numbers, once for every comparison that uses it: NaN where empty
+// or not a number; `numeric` when every non-empty value is one (not a text column such as a
+// note).
+struct CarriedNumbers {
+  std::vector<double> values;
+  bool numeric = true;
+};
+
+std::vector<CarriedNumbers> carried_numbers(const Sites& sites) {
+  std::vector<CarriedNumbers> out(sites.carried_columns.size());
+  for (std::size_t c = 0; c < out.size(); ++c) {
+    for (const Site& s : sites.sites) {
+      const auto d = s.carried[c].empty() ? std::nullopt : parse_double(s.carried[c]);
+      out[c].values.push_back(d ? *d : NAN);
+      out[c].numeric = out[c].numeric && (d || s.carried[c].empty());
     }
-    const auto d = parse_double(s.carried[c]);
-    if (!d) return std::nullopt;
-    v.push_back(*d);
   }
-  return v;
+  return out;
 }
 
 // The measurement's own other numeric columns (the receiver's satellites used, C/N0, HDOP, the
@@ -98,24 +102,22 @@ std::optional<std::vector<double>> numeric_column(const Sites& sites, std::size_
 // even the same session's p50 hardly ranks its p95, no site-level predictor can rank that p95
 // well. Raw columns, not oriented: a "more is better" column (satellites used) ranks an error
 // with a negative Spearman and an AUC below 0.5.
-Json measured_columns_baseline(const Sites& sites,
+Json measured_columns_baseline(const Sites& sites, const std::vector<CarriedNumbers>& numbers,
                                const std::map<std::string, std::vector<double>>& predicted) {
   Json out = Json::object();
   for (std::size_t c = 0; c < sites.carried_columns.size(); ++c) {
     const std::string& name = sites.carried_columns[c];
     const std::string pname = prediction_for(name);
-    if (pname.empty()) continue;
-    const auto meas = numeric_column(sites, c);
-    if (!meas) continue;
+    if (pname.empty() || !numbers[c].numeric) continue;
+    const std::vector<double>& meas = numbers[c].values;
     Json by_column = Json::object();
     for (std::size_t o = 0; o < sites.carried_columns.size(); ++o) {
-      if (o == c) continue;
-      const auto other = numeric_column(sites, o);
-      if (!other) continue;
+      if (o == c || !numbers[o].numeric) continue;
+      const std::vector<double>& other = numbers[o].values;
       by_column[sites.carried_columns[o]] = {
-          {"all", unitless_agreement(agreement(*other, *meas))},
+          {"all", unitless_agreement(agreement(other, meas))},
           {"on_predicted_sites",
-           unitless_agreement(agreement(on_sites_of(*other, predicted.at(pname)), *meas))}};
+           unitless_agreement(agreement(on_sites_of(other, predicted.at(pname)), meas))}};
     }
     if (!by_column.empty()) out[name] = by_column;
   }
@@ -125,7 +127,8 @@ Json measured_columns_baseline(const Sites& sites,
 // The model's intermediate observables against the receiver's, where the sites file has them
 // (the column names of a GnssLogger-derived summary, as in the shared Shibuya file): rank
 // agreement, and the bias and RMSE in the quantity's own unit.
-Json observables_comparison(const Sites& sites, const std::vector<SiteSummary>& rows) {
+Json observables_comparison(const Sites& sites, const std::vector<CarriedNumbers>& numbers,
+                            const std::vector<SiteSummary>& rows) {
   struct Pair {
     const char* predicted;
     const char* measured;
@@ -141,20 +144,21 @@ Json observables_comparison(const Sites& sites, const std::vector<SiteSummary>& 
     const auto it = std::find(sites.carried_columns.begin(), sites.carried_columns.end(),
                               std::string(pair.measured));
     if (it == sites.carried_columns.end()) continue;
-    const auto meas =
-        numeric_column(sites, static_cast<std::size_t>(it - sites.carried_columns.begin()));
-    if (!meas) continue;
+    const CarriedNumbers& meas =
+        numbers[static_cast<std::size_t>(it - sites.carried_columns.begin())];
+    if (!meas.numeric) continue;
     std::vector<double> pred;
     for (const SiteSummary& r : rows) pred.push_back(r.*pair.value);
     // A store has no per-epoch counts: nothing to compare.
     if (std::none_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); })) continue;
-    const Agreement a = agreement(pred, *meas);
-    Json j = agreement_json(a);
-    // No "worst sites" of an observable: ranks, bias and RMSE only.
-    for (const char* key : {"auc_worst30", "worst_sites", "auc_worst30_ci95", "bias_m", "rmse_m"})
-      j.erase(key);
-    j["bias"] = finite_or_null(a.bias_m);
-    j["rmse"] = finite_or_null(a.rmse_m);
+    const Agreement a = agreement(pred, meas.values);
+    // No "worst sites" of an observable: ranks, and bias and RMSE in its own unit.
+    const Json j = {{"n", a.n},
+                    {"spearman", finite_or_null(a.spearman)},
+                    {"kendall", finite_or_null(a.kendall)},
+                    {"spearman_ci95", interval(a.spearman_lo, a.spearman_hi)},
+                    {"bias", finite_or_null(a.bias_m)},
+                    {"rmse", finite_or_null(a.rmse_m)}};
     out[pair.measured] = {{"prediction", pair.predicted}, {"unit", pair.unit}, {"all", j}};
   }
   return out;
@@ -198,17 +202,14 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
     any_svf = any_svf || std::isfinite(p.sky_view_factor);
   }
   Json baselines = Json::object();
+  const std::vector<CarriedNumbers> numbers = carried_numbers(sites);
   // Every measured column with a matching prediction, overall and per class.
   Json measured = Json::object();
   for (std::size_t c = 0; c < sites.carried_columns.size(); ++c) {
     const std::string& name = sites.carried_columns[c];
     const std::string pname = prediction_for(name);
     if (pname.empty()) continue;
-    std::vector<double> meas;
-    for (const Site& s : sites.sites) {
-      const auto v = parse_double(s.carried[c]);
-      meas.push_back(v ? *v : NAN);
-    }
+    const std::vector<double>& meas = numbers[c].values;
     Json entry = {{"prediction", pname},
                   {"all", agreement_json(agreement(predicted[pname], meas))}};
     std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_class;
@@ -277,7 +278,7 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
          "azimuths)"},
         {"measured", baselines}};
   }
-  const Json own = measured_columns_baseline(sites, predicted);
+  const Json own = measured_columns_baseline(sites, numbers, predicted);
   if (!own.empty()) {
     all_baselines["measured_columns"] = {
         {"definition",
@@ -287,7 +288,7 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
         {"measured", own}};
   }
   if (!all_baselines.empty()) run["baselines"] = all_baselines;
-  const Json observables = observables_comparison(sites, rows);
+  const Json observables = observables_comparison(sites, numbers, rows);
   if (!observables.empty()) run["observables"] = observables;
   write_file(out_dir + "/summary.json", run.dump(2) + "\n");
   return predicted_sites;
