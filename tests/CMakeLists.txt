@@ -41,6 +41,8 @@ canyon_test(gnss_tests
     gnss/sp3_orbit_test.cpp
     gnss/bad_input_test.cpp
     gnss/signal_geometry_test.cpp
+    gnss/rinex_obs_test.cpp
+    gnss/atmosphere_test.cpp
   DEPS canyon::gnss)
 target_compile_definitions(gnss_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -77,7 +79,7 @@ add_test(NAME cli.shibuya COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/shibuya_
 
 canyon_test(city_tests
   SOURCES city/contact_points_test.cpp city/load_bounds_test.cpp city/terrain_test.cpp
-          city/snap_test.cpp city/plateau_test.cpp
+          city/snap_test.cpp city/plateau_test.cpp city/kml_test.cpp
   DEPS canyon::city canyon::geo GDAL::GDAL)
 
 find_package(SQLite3 REQUIRED)
@@ -103,11 +105,14 @@ add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelop
 
 canyon_test(validate_tests
   SOURCES validate/rank_statistics_test.cpp validate/session_statistics_test.cpp
-          validate/session_ceiling_test.cpp
+          validate/session_ceiling_test.cpp validate/obs_residuals_test.cpp
   DEPS canyon_validate)
 # The validation stage end to end: outputs, bad sites files.
 add_test(NAME cli.validate COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_cli_test.sh"
                                    "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+# validate --obs on the shared receiver recording and the KML model.
+add_test(NAME cli.validate_obs COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_obs_cli_test.sh"
+                                       "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
 canyon_test(pipeline_tests
   SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp pipeline/plan_test.cpp

@@ -9,6 +9,8 @@ canyon_library(gnss
     src/yuma_reader.cpp
     src/sem_reader.cpp
     src/sp3_reader.cpp
+    src/rinex_obs_reader.cpp
+    src/atmosphere.cpp
     src/sp3_orbit.cpp
     src/nav_file.cpp
     src/navigation_set.cpp

@@ -18,6 +18,7 @@ city::LoadOptions CityLoadFlags::to_options() const {
   o.terrain.dem_vertical = city::vertical_reference_from_string(terrain_vertical);
   o.terrain.model_vertical = city::vertical_reference_from_string(model_vertical);
   o.terrain.geoid = geoid;
+  o.terrain.ground_m = ground_m;
   o.raised_threshold_m = raised_threshold_m;
   o.solid_step_m = solid_step_m;
   return o;
@@ -35,9 +36,14 @@ void add_city_load_flags(CLI::App& c, CityLoadFlags& f) {
       ->check(CLI::PositiveNumber);
   c.add_option("--crs", f.target_crs, "Metric CRS to work in (default: UTM zone of the data)");
   c.add_option("--assume-crs", f.assume_crs, "CRS of layers that declare none");
-  c.add_option("--terrain", f.terrain,
-               "DEM/DTM (any GDAL raster) of the ground; default: a TIN through the buildings' "
-               "base elevations when the sources have them, else flat");
+  auto* dem = c.add_option("--terrain", f.terrain,
+                           "DEM/DTM (any GDAL raster) of the ground; default: a TIN through the "
+                           "buildings' base elevations when the sources have them, else flat");
+  c.add_option("--ground-m", f.ground_m,
+               "A constant ground elevation [m, the building sources' vertical reference] "
+               "instead of a DEM or the TIN (what KML roofs above mean sea level stand on)")
+      ->check(CLI::Range(-500.0, 9000.0))
+      ->excludes(dem);
   c.add_option("--terrain-vertical", f.terrain_vertical,
                "Heights of the DEM: orthometric (above the geoid) or ellipsoidal")
       ->check(CLI::IsMember({"orthometric", "ellipsoidal"}));

@@ -1,6 +1,7 @@
 #pragma once
 // Building-loading flags shared by every subcommand that reads a city model.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct CityLoadFlags {
   std::string terrain, terrain_vertical = "orthometric", model_vertical = "orthometric";
   std::string geoid = "egm96_15.gtx";
   double raised_threshold_m = 2.5, solid_step_m = 1.0;
+  std::optional<double> ground_m;
 
   city::LoadOptions to_options() const;
 };

@@ -2,12 +2,15 @@
 // summarised like a measurement and compared with the measured columns (the validation stage,
 // pipeline/validate).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "canyon/core/error.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
+#include "obs_validation.hpp"
 #include "receiver_options.hpp"
 #include "stderr_reporter.hpp"
 #include "validation.hpp"
@@ -17,11 +20,13 @@ namespace {
 
 struct ValidateFlags {
   std::string sites, from, to, out, engine = "fast", store, slot;
+  std::string obs, truth, at, truth_vertical = "ellipsoidal", iono = "auto";
+  double window_s = 10;
   std::vector<std::string> buildings, nav;
   CityLoadFlags load;
   ReceiverFlags receiver;
   double step_s = 60, snap_m = 3, extrapolate_h = 0, position_uncertainty_m = 0, session_s = 0;
-  bool no_progress = false;
+  bool no_progress = false, step_s_given = false;
 };
 
 int run_store_validate(const ValidateFlags& f) {
@@ -47,7 +52,71 @@ int run_store_validate(const ValidateFlags& f) {
   return kExitOk;
 }
 
+int run_obs_validate(const ValidateFlags& f) {
+  if (f.buildings.empty() || f.nav.empty() || (f.truth.empty() == f.at.empty())) {
+    std::cerr << "canyon validate: error: --obs needs --buildings, --nav and one of --truth or "
+                 "--at\n";
+    return kExitUsage;
+  }
+  validate::ObsValidationOptions o;
+  try {
+    if (!f.from.empty()) o.from = geo::parse_iso8601(f.from);
+    if (!f.to.empty()) o.to = geo::parse_iso8601(f.to);
+    o.probe.receiver = f.receiver.resolve();
+    o.residuals.iono = validate::iono_mode_from_string(f.iono);
+    if (!f.at.empty()) {
+      double lat = 0, lon = 0, h = 0;
+      char c1 = 0, c2 = 0;
+      std::istringstream in(f.at);
+      if (!(in >> lat >> c1 >> lon >> c2 >> h) || c1 != ',' || c2 != ',' || std::abs(lat) > 90 ||
+          std::abs(lon) > 180)
+        throw std::invalid_argument("--at expects LAT,LON,H (degrees, metres), got '" + f.at + "'");
+      o.at = geo::Geodetic::from_degrees(lat, lon, h);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "canyon validate: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  o.obs = f.obs;
+  o.truth_csv = f.truth;
+  o.truth_vertical = f.truth_vertical == "orthometric" ? validate::TruthVertical::Orthometric
+                                                       : validate::TruthVertical::Ellipsoidal;
+  o.out = f.out;
+  o.step_s = f.step_s_given ? f.step_s : 0;
+  o.window_s = f.window_s;
+  o.receiver_profile = f.receiver.profile.empty() ? "paper" : f.receiver.profile;
+  o.residuals.mask_deg = o.probe.receiver.mask_deg;
+  o.probe.buildings = f.buildings;
+  o.probe.load = f.load.to_options();
+  o.probe.navigation = f.nav;
+  o.probe.extrapolate_h = f.extrapolate_h;
+  o.probe.snap_m = f.snap_m;
+  o.probe.reference_engine = f.engine == "reference";
+  StderrReporter reporter("canyon validate", !f.no_progress);
+  try {
+    const auto r = validate::run_obs_validation(o, reporter);
+    std::printf(
+        "epochs         %ld read, %ld compared (%ld outside the window, %ld without truth)\n",
+        r.epochs_read, r.epochs_used, r.epochs_outside_window, r.epochs_no_truth);
+    std::printf(
+        "satellites     %ld rows above the mask, %ld tracked; %ld observed satellite-epochs "
+        "without an orbit skipped\n",
+        r.rows, r.tracked, r.no_orbit);
+    std::printf("written        %s/satellites.csv, %s/epochs.csv, %s/summary.json\n", o.out.c_str(),
+                o.out.c_str(), o.out.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "canyon validate: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 int run_validate(const ValidateFlags& f) {
+  if (!f.obs.empty()) return run_obs_validate(f);
+  if (f.sites.empty()) {
+    std::cerr << "canyon validate: error: give --sites (or --obs)\n";
+    return kExitUsage;
+  }
   if (!f.store.empty()) return run_store_validate(f);
   if (f.buildings.empty() || f.nav.empty() || f.from.empty() || f.to.empty()) {
     std::cerr << "canyon validate: error: give --buildings, --nav, --from and --to (or --store)\n";
@@ -100,10 +169,33 @@ void register_validate(CLI::App& app, int& result) {
       "validate",
       "Predicted error percentiles at measured sites over a time window, compared with the "
       "measurements (rank correlation, AUC of the worst sites, bias, RMSE)");
-  c->add_option("--sites", f->sites,
-                "Sites CSV: site_id,lat,lon; optional height_agl_m, class and measured columns "
-                "(err_p50_m, err_p95_m, ...)")
-      ->required();
+  auto* sites = c->add_option("--sites", f->sites,
+                              "Sites CSV: site_id,lat,lon; optional height_agl_m, class and "
+                              "measured columns (err_p50_m, err_p95_m, ...)");
+  auto* obs = c->add_option("--obs", f->obs,
+                            "A receiver's RINEX 2.11/3.0x observation file (plain or gzip): "
+                            "compare satellite by satellite (satellites.csv, epochs.csv)")
+                  ->excludes(sites);
+  c->add_option("--truth", f->truth,
+                "With --obs: the true position per epoch, CSV time,lat,lon,height or "
+                "week,tow,lat,lon,height (or headerless tow,tow,lat,lon,height)")
+      ->needs(obs);
+  c->add_option("--at", f->at, "With --obs: a static antenna's true position LAT,LON,H")
+      ->needs(obs);
+  c->add_option("--truth-vertical", f->truth_vertical,
+                "With --obs: the truth's heights are ellipsoidal (GNSS truth, the default) or "
+                "orthometric (converted with --geoid)")
+      ->check(CLI::IsMember({"ellipsoidal", "orthometric"}))
+      ->needs(obs);
+  c->add_option("--iono", f->iono,
+                "With --obs: the ionosphere in the residuals: auto (the two frequencies where "
+                "recorded, else the GPS broadcast model), broadcast, none")
+      ->check(CLI::IsMember({"auto", "broadcast", "none"}))
+      ->needs(obs);
+  c->add_option("--window-s", f->window_s,
+                "With --obs: window of the per-window fix-error comparison, s")
+      ->check(CLI::Range(1.0, 86400.0))
+      ->needs(obs);
   auto* store = c->add_option("--store", f->store,
                               "Read the predictions from a map store's bands instead of probing "
                               "(no --buildings, --nav, --from, --to)");
@@ -121,7 +213,9 @@ void register_validate(CLI::App& app, int& result) {
   auto* from = c->add_option("--from", f->from, "Window start, ISO 8601 with a scale");
   auto* to = c->add_option("--to", f->to, "Window end (inclusive), ISO 8601 with a scale");
   for (auto* opt : {buildings, nav, from, to}) opt->excludes(store);
-  c->add_option("--step-s", f->step_s, "Seconds between epochs")->check(CLI::Range(1.0, 86400.0));
+  c->add_option("--step-s", f->step_s, "Seconds between epochs (--obs: default every epoch)")
+      ->check(CLI::Range(1.0, 86400.0))
+      ->each([f](const std::string&) { f->step_s_given = true; });
   c->add_option("--snap-m", f->snap_m,
                 "A site at most this far inside a footprint is moved out (0.25 m beyond the wall)")
       ->check(CLI::Range(0.0, 100.0));

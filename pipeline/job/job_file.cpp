@@ -345,8 +345,14 @@ void read_inputs(const toml::table& root, const std::string& path, Job& j) {
   };
   j.terrain.model_vertical = vertical(buildings, "vertical_reference");
   const Table terrain = section(path, root, "terrain", false);
-  terrain.allow({"file", "vertical", "geoid", "step_m"});
+  terrain.allow({"file", "vertical", "geoid", "step_m", "ground_m"});
   if (terrain.get("file")) j.terrain.dem = resolve(path, terrain.text("file"));
+  if (terrain.get("ground_m")) {
+    if (terrain.get("file"))
+      terrain.fail(terrain.get("ground_m"), "ground_m",
+                   "give either a DEM (file) or a constant ground (ground_m), not both");
+    j.terrain.ground_m = terrain.number_in("ground_m", -500, 9000, 0);
+  }
   j.terrain.dem_vertical = vertical(terrain, "vertical");
   j.terrain.geoid = terrain.text("geoid", "egm96_15.gtx");
   if (j.terrain.geoid.find('/') != std::string::npos)

@@ -59,7 +59,9 @@ ProbeSite prepare_site(const ProbeWorld& w, const ProbeRequest& q) {
   // with heights relative to the ground, the ground datum at --ground-height (default 0).
   const geo::CoordinateTransform to_crs(geo::Crs::wgs84(), model.crs);
   geo::XY xy = to_crs.apply({q.at.lon_deg(), q.at.lat_deg()});
-  const bool absolute = model.terrain->source() != city::GroundSource::Flat;
+  // A given constant ground (--ground-m) is an elevation as a DEM is.
+  const bool absolute =
+      model.terrain->source() != city::GroundSource::Flat || q.load.terrain.ground_m.has_value();
   double z0 = q.ground_height_m.value_or(0.0) - model.ground_elevation_m;
   if (absolute && !q.ground_height_m) {
     z0 = q.load.terrain.model_vertical == city::VerticalReference::Orthometric

@@ -13,8 +13,10 @@
 #include "canyon/city/city_model.hpp"
 #include "canyon/city/height_text.hpp"
 #include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
 #include "canyon/geo/gis_open.hpp"
 #include "footprint.hpp"
+#include "kml_outline.hpp"
 #include "solid_columns.hpp"
 
 namespace canyon::city {
@@ -93,6 +95,9 @@ struct LayerContext {
   // Raised-structure hints (CityGML/PLATEAU class, OSM tags).
   int type_field = -1, bridge_field = -1, man_made_field = -1, min_height_field = -1,
       min_level_field = -1, layer_field = -1;
+  // A KML source (kml_outline.hpp): rings whose altitude is the roof.
+  bool kml = false;
+  int altitude_mode_field = -1, extrude_field = -1;
 };
 
 // Chooses the model CRS from the first layer's extent when none is given.
@@ -145,10 +150,16 @@ std::vector<OGRLayer*> selected_layers(GDALDataset& ds, const LoadOptions& optio
 }
 
 // The layer's attributes for heights and ids; throws when it offers no height at all.
-LayerContext layer_context(OGRLayer& layer, const std::string& file, const LoadOptions& options) {
+LayerContext layer_context(OGRLayer& layer, const std::string& file, const LoadOptions& options,
+                           bool kml) {
   const std::string lname = layer.GetName();
   OGRFeatureDefn* defn = layer.GetLayerDefn();
   LayerContext ctx{file, lname, options};
+  ctx.kml = kml;
+  if (kml) {
+    ctx.altitude_mode_field = defn->GetFieldIndex("altitudeMode");
+    ctx.extrude_field = defn->GetFieldIndex("extrude");
+  }
   ctx.height_field =
       options.height_attribute.empty()
           ? find_field(defn, {"height", "measuredHeight", "Height", "building:height", "HEIGHT"})
@@ -166,9 +177,10 @@ LayerContext layer_context(OGRLayer& layer, const std::string& file, const LoadO
   ctx.min_height_field = find_field(defn, {"min_height", "building:min_height"});
   ctx.min_level_field = defn->GetFieldIndex("building:min_level");
   ctx.layer_field = defn->GetFieldIndex("layer");
-  ctx.id_field = options.id_attribute.empty() ? find_field(defn, {"id", "@id", "gml_id", "osm_id"})
-                                              : defn->GetFieldIndex(options.id_attribute.c_str());
-  const bool layer_3d = OGR_GT_HasZ(layer.GetGeomType()) != 0;
+  ctx.id_field = options.id_attribute.empty()
+                     ? find_field(defn, {"id", "@id", "gml_id", "osm_id", "Name", "name"})
+                     : defn->GetFieldIndex(options.id_attribute.c_str());
+  const bool layer_3d = OGR_GT_HasZ(layer.GetGeomType()) != 0 || kml;
   const bool any_source = ctx.height_field >= 0 ||
                           (options.levels_fallback && ctx.levels_field >= 0) || layer_3d ||
                           layer.GetGeomType() == wkbUnknown;
@@ -221,9 +233,20 @@ class Loader {
   void load_file(const std::string& file) {
     DatasetPtr ds = open_vector(file);
     const std::size_t before = model_.buildings.size();
-    for (OGRLayer* layer : selected_layers(*ds, options_, file)) load_layer(*layer, file);
-    if (model_.buildings.size() == before)
-      throw InputError(file, 0, "no buildings loaded (all features skipped: see the report)");
+    const bool kml = detail::is_kml_driver(ds->GetDriverName());
+    for (OGRLayer* layer : selected_layers(*ds, options_, file)) load_layer(*layer, file, kml);
+    if (model_.buildings.size() == before) {
+      std::string why = "no buildings loaded (all features skipped: see the report)";
+      if (kml && !model_.report.dropped.empty())
+        why = "no buildings loaded: " + model_.report.dropped.back().what + " (placemark '" +
+              model_.report.dropped.back().id + "', and every other one skipped)";
+      throw InputError(file, 0, why);
+    }
+    if (kml && kml_absolute_ && options_.terrain.dem.empty() && !options_.terrain.ground_m) {
+      throw InputError(file, 0,
+                       "KML altitudeMode absolute gives the roofs above mean sea level but not the "
+                       "ground: give it (--ground-m G, orthometric, or --terrain DEM)");
+    }
   }
 
   CityModel finish() {
@@ -263,11 +286,11 @@ class Loader {
     return ct;
   }
 
-  void load_layer(OGRLayer& layer, const std::string& file) {
+  void load_layer(OGRLayer& layer, const std::string& file, bool kml) {
     if (layer.GetFeatureCount(TRUE) == 0)
       throw InputError(file, 0, "layer '" + std::string(layer.GetName()) + "' is empty");
     const auto ct = to_model(layer, file);
-    const LayerContext ctx = layer_context(layer, file, options_);
+    const LayerContext ctx = layer_context(layer, file, options_, kml);
     layer.ResetReading();
     for (auto& feature : layer) add_feature(*feature, ctx, *ct);
   }
@@ -286,6 +309,12 @@ class Loader {
                          ? feature.GetFieldAsString(ctx.id_field)
                          : ctx.layer + ":" + std::to_string(fid);
     OGRGeometry* geom = feature.GetGeometryRef();
+    detail::KmlOutline kml;
+    if (ctx.kml && geom && !geom->IsEmpty() && wkbFlatten(geom->getGeometryType()) != wkbPoint) {
+      kml = detail::kml_outline(feature, ctx.altitude_mode_field, ctx.extrude_field);
+      if (!kml.polygons) return drop(report.invalid_skipped, ctx, fid, id, kml.rejection);
+      geom = kml.polygons.get();
+    }
     if (!geom || geom->IsEmpty() || !detail::is_polygonal(geom->getGeometryType())) {
       ++report.non_polygon_ignored;
       return;
@@ -303,12 +332,23 @@ class Loader {
     if (!ex.rejection.empty()) return drop(report.invalid_skipped, ctx, fid, id, ex.rejection);
     const std::string structure = structure_of(feature, ctx);
     if (!ex.columns.empty()) return add_solid(std::move(ex), ctx, fid, id, structure);
+    // KML: the rings' altitude is the roof (absolute: above mean sea level; relativeToGround:
+    // the height), never the ground.
+    const bool kml_absolute = ctx.kml && kml.altitude == detail::KmlAltitude::Absolute;
+    const double kml_roof = ex.max_z;
+    if (ctx.kml) {
+      ex.ground_vertices.clear();
+      ex.has_z = false;
+    }
     const double base = ex.has_z ? ex.min_z : 0.0;
-    const std::optional<double> top = feature_top(feature, ctx, ex, base);
-    if (!top || *top <= base)
+    const std::optional<double> top =
+        ctx.kml ? std::optional<double>(kml_roof) : feature_top(feature, ctx, ex, base);
+    if (!top || (!kml_absolute && *top <= base))
       return drop(report.no_height_skipped, ctx, fid, id, "no usable height");
+    kml_absolute_ = kml_absolute_ || kml_absolute;
     if (!seen_keys_.insert(footprint_key(id, ex.parts)).second)
       return drop(report.duplicates_dropped, ctx, fid, id, "duplicate (same id and geometry)");
+    if (!kml.repairs.empty()) ex.repairs.insert(ex.repairs.begin(), kml.repairs);
     if (!ex.repairs.empty()) {
       std::string what;
       for (const auto& r : ex.repairs) what += (what.empty() ? "" : "; ") + r;
@@ -333,6 +373,7 @@ class Loader {
       b.structure = structure;
       model_.buildings.push_back(std::move(b));
       Origin o{ex.has_z, false, min_height};
+      o.absolute_top = kml_absolute;
       if (!ex.ground_vertices.empty()) {  // the feature's own outline Z, with its first part
         o.ground_from_outline = true;
         o.ground_first = ground_vertices_.size();
@@ -413,6 +454,7 @@ class Loader {
     // Its outline's vertices with their own Z in ground_vertices_ (a 3D footprint on a slope).
     bool ground_from_outline = false;
     std::size_t ground_first = 0, ground_count = 0;
+    bool absolute_top = false;  // a KML roof above mean sea level, on whatever ground is there
   };
 
   Terrain make_terrain() const {
@@ -422,6 +464,10 @@ class Loader {
       return Terrain::from_dem(options_.terrain, *target_, e.min_x - margin, e.min_y - margin,
                                e.max_x + margin, e.max_y + margin);
     }
+    if (options_.terrain.ground_m)
+      return Terrain::flat(
+          *options_.terrain.ground_m,
+          "a constant ground at " + format_g(*options_.terrain.ground_m, 6) + " m (given)");
     // The bases of what stands on the ground (not bridges, not solid parts) are ground points.
     std::vector<GroundPoint> points;
     for (std::size_t k = 0; k < model_.buildings.size(); ++k) {
@@ -452,7 +498,17 @@ class Loader {
       const Origin& o = origin_[k];
       const auto [g_lo, g_hi] = t.range_over(b.footprint);
       b.ground_m = g_lo;
-      if (!o.base_from_z) {
+      if (o.absolute_top) {
+        if (b.top_m <= g_lo) {
+          throw InputError(b.file, 0,
+                           "placemark '" + b.id + "' (feature " + std::to_string(b.feature) +
+                               "): its roof at " + format_g(b.top_m, 6) +
+                               " m above mean sea level is not above its ground at " +
+                               format_g(g_lo, 6) + " m");
+        }
+        b.raised = false;
+        b.base_m = g_lo;
+      } else if (!o.base_from_z) {
         const double height = b.top_m - b.base_m;  // the source's height above the ground
         // A min_height below the threshold (a low passage) or above the top (a tagging error)
         // leaves the part standing.
@@ -478,6 +534,7 @@ class Loader {
   std::map<std::string, int> id_uses_;
   bool any_base_from_z_ = false;
   double lowest_z_base_ = 1e300;
+  bool kml_absolute_ = false;
 };
 
 }  // namespace

@@ -28,10 +28,11 @@ const char* to_string(GroundSource s) {
   return "?";
 }
 
-Terrain Terrain::flat(double z) {
+Terrain Terrain::flat(double z, std::string description) {
   Terrain t;
   t.source_ = GroundSource::Flat;
-  t.description_ = "no DEM and no ground elevations in the sources";
+  t.description_ =
+      description.empty() ? "no DEM and no ground elevations in the sources" : description;
   t.flat_ = t.min_ = t.max_ = z;
   return t;
 }

@@ -93,7 +93,36 @@ struct Header {
   char type = ' ';
   char system = 'G';
   int leap_seconds = -1;
+  std::optional<KlobucharCoefficients> gps_klobuchar, beidou_klobuchar;
 };
+
+// Four D12.4 coefficients from column `at`; nullopt when any is not a number.
+std::optional<std::array<double, 4>> four_coefficients(std::string_view line, std::size_t at) {
+  std::array<double, 4> c{};
+  for (int k = 0; k < 4; ++k) {
+    const auto v = parse_double(column(line, at + 12 * static_cast<std::size_t>(k), 12));
+    if (!v || !std::isfinite(*v)) return std::nullopt;
+    c[k] = *v;
+  }
+  return c;
+}
+
+void read_ionosphere(Header& h, std::string_view label, std::string_view line) {
+  const auto set = [](std::optional<KlobucharCoefficients>& k, bool alpha,
+                      const std::optional<std::array<double, 4>>& c) {
+    if (!c) return;
+    if (!k) k = KlobucharCoefficients{};
+    (alpha ? k->alpha : k->beta) = *c;
+  };
+  if (label == "ION ALPHA" || label == "ION BETA") {
+    set(h.gps_klobuchar, label == "ION ALPHA", four_coefficients(line, 2));
+  } else if (label == "IONOSPHERIC CORR") {
+    const std::string_view kind = column(line, 0, 4);
+    const auto c = four_coefficients(line, 5);
+    if (kind == "GPSA" || kind == "GPSB") set(h.gps_klobuchar, kind == "GPSA", c);
+    if (kind == "BDSA" || kind == "BDSB") set(h.beidou_klobuchar, kind == "BDSA", c);
+  }
+}
 
 Header read_header(LineReader& in) {
   std::string line;
@@ -136,6 +165,7 @@ Header read_header(LineReader& in) {
     if (!in.next(line)) in.fail("truncated header: no 'END OF HEADER' line");
     const std::string_view label = trim(column(line, 60, 20));
     if (label == "END OF HEADER") break;
+    read_ionosphere(h, label, line);
     if (label == "LEAP SECONDS") {
       if (const auto leap = parse_long(column(line, 0, 6)))
         h.leap_seconds = to_int(*leap).value_or(-1);
@@ -284,6 +314,7 @@ KeplerEphemeris make_kepler(const RawRecord& r, const std::string& path) {
   if (r.sat.system == System::Galileo) e.data_source = f.optional_integer(20, "data source");
   e.healthy = usable_signal_health(r.sat.system, e.health, e.data_source);
   e.tgd = f.optional(25);
+  if (r.sat.system == System::Galileo || r.sat.system == System::BeiDou) e.tgd2 = f.optional(26);
   const double fit = f.optional(28);
 
   if (!(e.toe_sow >= 0.0 && e.toe_sow <= geo::kSecondsPerWeek)) {
@@ -613,6 +644,8 @@ RinexNavFile read_rinex_nav(const std::string& path) {
   out.version = h.version;
   out.system = h.system;
   out.leap_seconds = h.leap_seconds;
+  out.gps_klobuchar = h.gps_klobuchar;
+  out.beidou_klobuchar = h.beidou_klobuchar;
   if (h.version >= 4.0) return read_rinex4_nav(in, h, std::move(out));
 
   const std::size_t continuation_indent = h.version < 3.0 ? 3 : 4;

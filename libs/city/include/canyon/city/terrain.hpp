@@ -5,6 +5,7 @@
 // flat. Held as a regular grid of ground elevations in the model CRS, sampled bilinearly.
 // Immutable after construction: thread-safe.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,6 +27,9 @@ struct TerrainOptions {
   VerticalReference model_vertical = VerticalReference::Orthometric;
   std::string geoid = "egm96_15.gtx";  // for converting between the two (PROJ name or path)
   double step_m = 0;                   // resampling step; 0: the DEM's own, at least 0.5 m
+  // Flat ground at this elevation (the model's vertical reference) instead of a DEM or the TIN:
+  // what KML roofs above mean sea level stand on. Unset: the DEM, else the TIN, else 0.
+  std::optional<double> ground_m;
 };
 
 enum class GroundSource { Dem, BuildingBases, Flat };
@@ -38,7 +42,7 @@ struct GroundPoint {
 class Terrain {
  public:
   // Flat ground at elevation `z` (no DEM, no base elevations).
-  static Terrain flat(double z);
+  static Terrain flat(double z, std::string description = "");
   // The DEM of `options` over [x0, x1] x [y0, y1] of `crs`. Throws InputError naming the DEM
   // for a file GDAL cannot read, an area it does not cover (with the uncovered extent), nodata
   // holes too large to fill, or a geoid grid PROJ cannot use (naming where it looked). Holes

@@ -28,7 +28,8 @@ struct KeplerEphemeris {
   // B1C section 7.8); the legacy messages have neither, and these stay 0.
   double a_dot = 0;        // [m/s]
   double delta_n_dot = 0;  // [rad/s^2]
-  double tgd = 0;  // GPS TGD / Galileo BGD E5a-E1 / BeiDou TGD1 (B-CNAV: TGD of its pilot) [s]
+  double tgd = 0;   // GPS TGD / Galileo BGD E5a-E1 / BeiDou TGD1 (B-CNAV: TGD of its pilot) [s]
+  double tgd2 = 0;  // Galileo BGD E5b-E1 / BeiDou TGD2 (legacy records) [s]
   int iode = 0;
   int health = 0;            // raw health word as broadcast
   bool healthy = true;       // usable for the open L1/E1/B1 signal (see usable_signal_health)

@@ -1,0 +1,298 @@
+#include "obs_validation.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "canyon/core/csv.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/core/numbers.hpp"
+#include "canyon/geo/geoid.hpp"
+#include "canyon/geo/local_frame.hpp"
+#include "canyon/gnss/rinex_obs.hpp"
+#include "canyon/receiver/position_fix.hpp"
+#include "obs_summary.hpp"
+#include "truth_track.hpp"
+
+namespace canyon::validate {
+namespace {
+
+using Json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+const char* class_name(raytrace::SignalClass c) {
+  switch (c) {
+    case raytrace::SignalClass::LOS:
+      return "los";
+    case raytrace::SignalClass::MULTIPATH:
+      return "multipath";
+    case raytrace::SignalClass::NLOS:
+      return "nlos";
+    case raytrace::SignalClass::BLOCKED:
+      return "blocked";
+  }
+  return "blocked";
+}
+
+// A CSV written beside its final name and renamed into place when complete.
+class PartFile {
+ public:
+  explicit PartFile(std::string path) : path_(std::move(path)), out_(path_ + ".part") {
+    if (!out_) throw InputError(path_, 0, "cannot write");
+  }
+  std::ofstream& out() { return out_; }
+  void commit() {
+    out_.close();
+    if (!out_) throw InputError(path_, 0, "write failed");
+    fs::rename(path_ + ".part", path_);
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+// The measured fix: canyon's least-squares fix from the recorded pseudoranges, with the
+// profile's mask (the residuals are above it), systems, tracking threshold and weights.
+receiver::Fix measured_fix(const EpochResiduals& r, const geo::Ecef& truth,
+                           const receiver::ReceiverModel& model,
+                           const receiver::ReceiverSettings& s) {
+  std::vector<receiver::FixMeasurement> m;
+  std::map<char, int> system_index;
+  for (const SignalResidual& x : r.signals) {
+    if (!std::isfinite(x.corrected_m)) continue;
+    if (std::isfinite(x.cn0_dbhz) && !model.usable(x.cn0_dbhz)) continue;
+    const double el = x.el_deg * geo::kDegToRad;
+    double w = 1;
+    if (s.cn0_weights && std::isfinite(x.cn0_dbhz))
+      w = 1.0 / model.pseudorange_variance_m2(x.signal, x.cn0_dbhz, el);
+    else if (s.elevation_weights)
+      w = std::sin(el) * std::sin(el);
+    const char letter = static_cast<char>(x.sat.system);
+    const int idx =
+        system_index.emplace(letter, static_cast<int>(system_index.size())).first->second;
+    m.push_back({x.satellite, idx, x.corrected_m, w});
+  }
+  receiver::FixOptions o;
+  o.clock = receiver::ClockMode::Estimated;
+  receiver::Fix fix = receiver::solve_fix(truth, m, o);
+  if (fix.ok && s.max_pdop > 0 && fix.pdop > s.max_pdop) {
+    fix.ok = false;
+    fix.reason = "PDOP above the mask";
+  }
+  return fix;
+}
+
+}  // namespace
+
+ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter& reporter) {
+  ObsValidationOutcome out;
+  gnss::RinexObsReader reader(o.obs);
+  const gnss::ObsHeader& header = reader.header();
+  const geo::GpsTime start = header.first_obs.value_or(o.from.value_or(geo::GpsTime()));
+  std::unique_ptr<TruthTrack> truth;
+  if (!o.truth_csv.empty()) {
+    truth = std::make_unique<TruthTrack>(TruthTrack::read(o.truth_csv, start));
+  } else if (o.at) {
+    truth = std::make_unique<TruthTrack>(TruthTrack::fixed(*o.at));
+  } else {
+    throw InputError(o.obs, 0, "no truth: give --truth CSV or --at LAT,LON,H");
+  }
+  std::optional<geo::Geoid> geoid;
+  if (o.truth_vertical == TruthVertical::Orthometric) geoid.emplace(o.probe.load.terrain.geoid);
+  const auto ellipsoidal = [&](geo::Geodetic g) {
+    if (geoid) g.height_m += geoid->undulation(g.lon_deg(), g.lat_deg());
+    return g;
+  };
+
+  reporter.info("loading buildings and navigation");
+  probe::ProbeRequest q = o.probe;
+  q.time = start;
+  q.agl = false;
+  const probe::ProbeWorld world = probe::load_probe_world(q);
+  const receiver::ReceiverSettings& rs = o.probe.receiver;
+
+  fs::create_directories(o.out);
+  PartFile sat_file(o.out + "/satellites.csv"), epoch_file(o.out + "/epochs.csv");
+  sat_file.out() << "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,"
+                    "pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono\n";
+  epoch_file.out() << "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,"
+                      "meas_v_error_m,pred_h_error_m,pred_v_error_m\n";
+  std::vector<SatelliteRow> rows;
+  std::vector<EpochRow> epochs;
+  std::map<std::string, long> no_orbit;
+  long observed_unpredicted = 0, inside_building = 0, no_clock_rows = 0;
+  std::map<std::string, long> iono_sources;
+  std::optional<probe::ProbeSite> site;
+  std::optional<geo::GpsTime> last_used;
+  gnss::ObsEpoch e;
+  const long expected =
+      header.first_obs && header.last_obs && header.interval_s > 0
+          ? static_cast<long>((*header.last_obs - *header.first_obs) / header.interval_s) + 1
+          : 0;
+  while (reader.next(e)) {
+    ++out.epochs_read;
+    if ((o.from && e.time < *o.from) || (o.to && e.time > *o.to)) {
+      ++out.epochs_outside_window;
+      continue;
+    }
+    if (o.step_s > 0 && last_used && e.time - *last_used < o.step_s - 1e-3) continue;
+    const auto position = truth->at(e.time, o.max_truth_gap_s);
+    if (!position) {
+      ++out.epochs_no_truth;
+      continue;
+    }
+    const geo::Geodetic g = ellipsoidal(*position);
+    const geo::Ecef truth_ecef = geo::to_ecef(g);
+    q.at = g;
+    if (!site || !truth->is_static()) {
+      site.reset();
+      try {
+        site.emplace(probe::prepare_site(world, q));
+      } catch (const probe::InsideBuilding& ex) {
+        if (truth->is_static())
+          throw InputError(o.obs, 0, std::string("the antenna position (--at) is ") + ex.what());
+        ++inside_building;
+        continue;
+      }
+    }
+    last_used = e.time;
+    ++out.epochs_used;
+    const EpochResiduals res = epoch_residuals(e, header, truth_ecef, world.nav, rs, o.residuals);
+    for (const auto& s : res.no_orbit) ++no_orbit[s.to_string()];
+    out.no_orbit += static_cast<long>(res.no_orbit.size());
+    const probe::ProbeResult p = probe::probe_epoch(world, *site, q, e.time);
+    std::map<std::string, const SignalResidual*> measured;
+    for (const auto& r : res.signals) measured[r.sat.to_string()] = &r;
+    const std::string time_text = geo::format_iso8601(e.time, geo::TimeScale::GPST);
+    int n_tracked = 0, n_path = 0;
+    std::map<std::string, bool> matched;
+    for (const auto& s : p.satellites) {
+      const auto sid = gnss::SatelliteId::parse(s.sat);
+      if (!sid || s.el_deg < rs.mask_deg || sid->system == gnss::System::SBAS ||
+          !rs.uses_system(static_cast<char>(sid->system)))
+        continue;
+      const auto it = measured.find(s.sat);
+      const SignalResidual* m = it == measured.end() ? nullptr : it->second;
+      if (m) matched[s.sat] = true;
+      SatelliteRow row;
+      row.time_s = e.time.seconds();
+      row.system = static_cast<char>(sid->system);
+      row.pred_class = class_name(s.cls);
+      const bool blocked = s.cls == raytrace::SignalClass::BLOCKED;
+      row.pred_extra_path_m = s.cls == raytrace::SignalClass::LOS ? 0.0
+                              : s.reflection                      ? s.reflection->extra_path_m
+                                                                  : NAN;
+      // A blocked signal has a modelled error only when a diffracted path is tracked.
+      const bool modelled = !blocked || std::isfinite(s.outcome.diffraction_loss_db);
+      row.pred_error_m = modelled ? s.outcome.error_m : NAN;
+      row.pred_cn0_dbhz = modelled && s.outcome.cn0_dbhz > 0 ? s.outcome.cn0_dbhz : NAN;
+      row.tracked = m && m->tracked;
+      row.cn0_dbhz = m ? m->cn0_dbhz : NAN;
+      row.residual_m = m ? m->residual_m : NAN;
+      if (row.tracked && !std::isfinite(row.residual_m)) ++no_clock_rows;
+      if (row.tracked) ++iono_sources[to_string(m->iono)];
+      n_tracked += row.tracked;
+      n_path += !blocked;
+      sat_file.out() << csv::join({time_text, s.sat,
+                                   receiver::to_string(m ? m->signal : s.outcome.signal),
+                                   csv::number(s.az_deg, 2), csv::number(s.el_deg, 2),
+                                   row.pred_class, csv::number(row.pred_extra_path_m, 3),
+                                   csv::number(row.pred_error_m, 3),
+                                   csv::number(row.pred_cn0_dbhz, 1), row.tracked ? "1" : "0",
+                                   csv::number(row.cn0_dbhz, 1), csv::number(row.residual_m, 3),
+                                   m ? m->code : "", m && m->tracked ? to_string(m->iono) : ""})
+                     << '\n';
+      rows.push_back(row);
+    }
+    for (const auto& r : res.signals)
+      if (r.tracked && !matched.count(r.sat.to_string())) ++observed_unpredicted;
+    const receiver::Fix fix = measured_fix(res, truth_ecef, *world.receiver, rs);
+    EpochRow er;
+    er.time_s = e.time.seconds();
+    if (fix.ok) {
+      er.meas_h_m = std::hypot(fix.error_enu.x(), fix.error_enu.y());
+      er.meas_v_m = fix.error_enu.z();
+    }
+    if (p.prediction.fix) {
+      er.pred_h_m = p.prediction.fix_error_h_m;
+      er.pred_v_m = p.prediction.error_enu.z();
+    }
+    epoch_file.out() << csv::join({time_text, csv::number(g.lat_deg(), 9),
+                                   csv::number(g.lon_deg(), 9), csv::number(g.height_m, 3),
+                                   std::to_string(n_tracked), std::to_string(n_path),
+                                   csv::number(er.meas_h_m, 3), csv::number(er.meas_v_m, 3),
+                                   csv::number(er.pred_h_m, 3), csv::number(er.pred_v_m, 3)})
+                     << '\n';
+    epochs.push_back(er);
+    const bool go_on = reporter.progress({"canyon validate", static_cast<double>(out.epochs_read),
+                                          static_cast<double>(expected),
+                                          std::to_string(out.epochs_used) + " epochs", false});
+    if (!go_on) throw InputError(o.obs, e.line, "interrupted");
+  }
+  reporter.progress({"canyon validate", static_cast<double>(out.epochs_read),
+                     static_cast<double>(expected), std::to_string(out.epochs_used) + " epochs",
+                     true});
+  if (out.epochs_used == 0)
+    throw InputError(o.obs, 0,
+                     "no epoch to compare: " + std::to_string(out.epochs_read) + " read, " +
+                         std::to_string(out.epochs_outside_window) + " outside --from/--to, " +
+                         std::to_string(out.epochs_no_truth) + " without a truth position");
+  sat_file.commit();
+  epoch_file.commit();
+  out.rows = static_cast<long>(rows.size());
+  for (const auto& r : rows) out.tracked += r.tracked;
+
+  Json settings = Json::object();
+  for (const auto& field : receiver::receiver_fields()) settings[field.key] = field.value_text(rs);
+  Json skipped = Json::object();
+  for (const auto& [sat, n] : no_orbit) skipped[sat] = n;
+  Json summary = {
+      {"observations",
+       {{"file", o.obs},
+        {"rinex_version", header.version},
+        {"receiver", header.receiver_type},
+        {"epochs_read", out.epochs_read},
+        {"epochs_used", out.epochs_used},
+        {"epochs_outside_window", out.epochs_outside_window},
+        {"epochs_without_truth", out.epochs_no_truth},
+        {"epochs_inside_a_building", inside_building},
+        {"event_records", reader.counts().event_records},
+        {"satellite_epochs_without_orbit", out.no_orbit},
+        {"without_orbit_by_satellite", skipped},
+        {"tracked_above_mask_not_predicted", observed_unpredicted},
+        {"tracked_rows_without_clock", no_clock_rows}}},
+      {"truth",
+       {{"source", o.truth_csv.empty() ? "--at" : o.truth_csv},
+        {"vertical",
+         o.truth_vertical == TruthVertical::Ellipsoidal ? "ellipsoidal" : "orthometric"},
+        {"rows", truth->rows()}}},
+      {"inputs",
+       {{"buildings", o.probe.buildings},
+        {"terrain", o.probe.load.terrain.dem},
+        {"ground_m", o.probe.load.terrain.ground_m ? Json(*o.probe.load.terrain.ground_m) : Json()},
+        {"navigation", o.probe.navigation},
+        {"engine", o.probe.reference_engine ? "reference" : "fast"}}},
+      {"residual_chain",
+       {{"ionosphere", o.residuals.iono == IonoMode::Auto        ? "auto"
+                       : o.residuals.iono == IonoMode::Broadcast ? "broadcast"
+                                                                 : "none"},
+        {"tracked_rows_by_iono_source", iono_sources},
+        {"troposphere", "Saastamoinen, standard atmosphere, DO-229 mapping"},
+        {"receiver_clock",
+         "per system and epoch: median of the corrected pseudoranges above "
+         "the mask (no 3D-model input)"},
+        {"min_clock_signals", o.residuals.min_clock_signals}}},
+      {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
+  const Json comparison = obs_summary(rows, epochs, o.window_s);
+  for (auto it = comparison.begin(); it != comparison.end(); ++it) summary[it.key()] = *it;
+  PartFile json_file(o.out + "/summary.json");
+  json_file.out() << summary.dump(2) << '\n';
+  json_file.commit();
+  return out;
+}
+
+}  // namespace canyon::validate

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# End-to-end checks of `canyon validate --obs` on the shared Tsim Sha Tsui recording (u-blox
+# ZED-F9P, RINEX 3.02) and the GNSS-RUMS KML model: the KML loads as 39 buildings, the outputs'
+# columns, the summary's visibility table recomputed independently from satellites.csv, the
+# LOS residuals at the metre level (a broken residual chain is tens of metres off), and bad
+# inputs refused with their exit status.
+set -u
+canyon="$(realpath "$1")"
+data="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/check.sh"
+v="$data/validation/hongkong_tst_2020"
+kml="$data/city/hk_tst_gnssrums.kml"
+
+"$canyon" city info "$kml" --ground-m 4 >"$tmp/info.txt" 2>&1
+check "city info on the KML: 39 buildings" grep -q "^buildings        39 " "$tmp/info.txt"
+"$canyon" city info "$kml" >"$tmp/info2.txt" 2>&1
+check "absolute KML without a ground: exit 1 naming --ground-m" \
+  bash -c "test $? -eq 1 && grep -q -- '--ground-m' '$tmp/info2.txt'"
+
+args=(--buildings "$kml" --ground-m 4 --nav "$v"/hksc155c.20? "$v"/hksc155d.20?
+      --receiver-profile ublox-f9p --no-progress)
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${args[@]}" --step-s 5 --out "$tmp/out" >"$tmp/out.txt" 2>"$tmp/out.err"
+check "validate --obs exit 0" test $? -eq 0
+check "satellites.csv columns" test "$(head -1 "$tmp/out/satellites.csv")" = \
+  "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono"
+check "epochs.csv columns" test "$(head -1 "$tmp/out/epochs.csv")" = \
+  "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,meas_v_error_m,pred_h_error_m,pred_v_error_m"
+check "every 5th epoch of 986: 198 rows" test "$(tail -n +2 "$tmp/out/epochs.csv" | wc -l)" -eq 198
+check "satellites without an orbit are counted, not an error" grep -q "without an orbit skipped" "$tmp/out.txt"
+python3 - "$tmp/out" <<'PY'
+import csv, json, statistics, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/satellites.csv")))
+s = json.load(open(d + "/summary.json"))
+a = s["satellites"]["all"]
+path = lambda r: r["pred_class"] != "blocked"
+tp = sum(1 for r in rows if path(r) and r["tracked"] == "1")
+tn = sum(1 for r in rows if not path(r) and r["tracked"] == "0")
+P = sum(1 for r in rows if path(r)); N = len(rows) - P
+ba = 0.5 * (tp / P + tn / N)
+assert abs(a["visibility"]["balanced_accuracy"] - ba) < 1e-12, (a["visibility"], ba)
+assert a["rows"] == len(rows)
+los = [float(r["residual_m"]) for r in rows if r["pred_class"] == "los" and r["residual_m"]]
+med = statistics.median(abs(x) for x in los)
+# The LOS residuals of a working chain: a metre or two (code noise and multipath); a wrong sign
+# of a clock, a group delay or the Earth rotation puts them at tens of metres.
+assert len(los) > 1000 and med < 3.0, (len(los), med)
+assert abs(a["classes"]["los"]["residual_m"]["abs_median"] - med) < 0.01
+# Tracked NLOS signals are weak: the C/N0 separates predicted LOS from NLOS.
+assert a["cn0_auc_los_vs_nlos"] > 0.9, a["cn0_auc_los_vs_nlos"]
+for k in ("G", "R", "E", "C"):
+    assert k in s["satellites"]["by_system"], k
+assert s["fix_errors"]["epochs"] == 198
+assert s["observations"]["satellite_epochs_without_orbit"] > 0
+PY
+check "summary.json recomputed from satellites.csv" test $? -eq 0
+
+# A moving receiver's truth (here the static point, one row a second, headerless UrbanNav
+# layout, TOW 270149-270305): only the epochs inside its rows are compared; the receiver's time
+# tags are 4 ms past the second, so the last one falls after the last row: 156 epochs.
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --truth "$v/groundTruth_TST.csv" "${args[@]}" \
+  --out "$tmp/truth" >"$tmp/truth.txt" 2>&1
+check "--truth: the 156 epochs inside its rows" grep -q "986 read, 156 compared" "$tmp/truth.txt"
+
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" "${args[@]}" --out "$tmp/x" >/dev/null 2>&1
+check "--obs without --truth or --at: exit 2" test $? -eq 2
+printf '     3.02           OBSERVATION DATA    M                   RINEX VERSION / TYPE\nG    2 C1C S1C                                              SYS / # / OBS TYPES\n                                                            END OF HEADER\n> 2020  6  3  3  2 27.0040000  0  1\nG01  2153996x.233\n' >"$tmp/bad.obs"
+"$canyon" validate --obs "$tmp/bad.obs" --at 22.299915404,114.177707462,4.89 "${args[@]}" \
+  --out "$tmp/bad" >"$tmp/bad.txt" 2>&1
+check "a bad observation: exit 1 naming file and line" \
+  bash -c "test $? -eq 1 && grep -q 'bad.obs:5: observation at column 4' '$tmp/bad.txt'"
+check "nothing written for a bad file" test ! -e "$tmp/bad/summary.json"
+
+finish validate_obs
