@@ -231,7 +231,7 @@ printf '[receiver]\nprofile = "nope"\n' >>"$bad_profile"
 "$canyon" map "$bad_profile" >/dev/null 2>"$tmp/badprofile.err"
 check "unknown profile: exit 1" test $? -eq 1
 check "unknown profile: names file, line and the known profiles" \
-  grep -q "badprofile.toml:2[0-9]: 'receiver.profile': unknown receiver profile 'nope' (known: paper, smartphone, smartphone-l1l5, survey-grade, ublox-m8t)" "$tmp/badprofile.err"
+  grep -q "badprofile.toml:2[0-9]: 'receiver.profile': unknown receiver profile 'nope' (known: paper, smartphone, smartphone-l1l5, survey-grade, ublox-f9p, ublox-m8t)" "$tmp/badprofile.err"
 
 "$canyon" store info "$tmp/clean-store" >"$tmp/info.out"
 check "store info lists the published slot" grep -q "20260427T140000Z .* 54/54" "$tmp/info.out"

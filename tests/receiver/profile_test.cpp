@@ -20,7 +20,16 @@ using namespace canyon::receiver;
 
 TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   const auto& all = builtin_profiles();
-  ASSERT_EQ(all.size(), 5u);
+  ASSERT_EQ(all.size(), 6u);
+  // The F9P: L1-band signals of each system, no NavIC or SBAS ranging, every signal used, its
+  // data sheet's -167 dBm tracking sensitivity against the M8T's -160 dBm.
+  const auto& f9p = find_profile(all, "ublox-f9p").settings;
+  EXPECT_TRUE(f9p.per_signal);
+  EXPECT_FALSE(f9p.uses_system('I'));
+  EXPECT_FALSE(f9p.uses_system('S'));
+  EXPECT_EQ(f9p.signals, SignalTreatment::UseAll);
+  EXPECT_DOUBLE_EQ(f9p.mask_deg, 10);
+  EXPECT_DOUBLE_EQ(f9p.tracking_threshold_dbhz, 6.8);
   const auto& paper = find_profile(all, "paper").settings;
   EXPECT_EQ(paper.correlator, Correlator::Strobe);
   EXPECT_DOUBLE_EQ(paper.spacing_chips, 0.2);
@@ -65,7 +74,7 @@ TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(
-                  "known: paper, smartphone, smartphone-l1l5, survey-grade, ublox-m8t"),
+                  "known: paper, smartphone, smartphone-l1l5, survey-grade, ublox-f9p, ublox-m8t"),
               std::string::npos)
         << e.what();
   }
