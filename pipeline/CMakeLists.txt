@@ -45,7 +45,7 @@ add_library(canyon_validate STATIC validate/sites_csv.cpp validate/rank_statisti
                                     validate/store_validation.cpp validate/session_statistics.cpp
                                     validate/session_ceiling.cpp validate/obs_residuals.cpp
                                     validate/obs_validation.cpp validate/obs_summary.cpp
-                                    validate/truth_track.cpp)
+                                    validate/truth_track.cpp validate/summary_json.cpp)
 target_include_directories(canyon_validate PUBLIC validate)
 target_link_libraries(canyon_validate PUBLIC canyon_probe canyon::store canyon::core
                                       PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

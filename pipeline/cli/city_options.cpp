@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_support.hpp"
+
 namespace canyon::cli {
 
 city::LoadOptions CityLoadFlags::to_options() const {
@@ -42,7 +44,7 @@ void add_city_load_flags(CLI::App& c, CityLoadFlags& f) {
   c.add_option("--ground-m", f.ground_m,
                "A constant ground elevation [m, the building sources' vertical reference] "
                "instead of a DEM or the TIN (what KML roofs above mean sea level stand on)")
-      ->check(CLI::Range(-500.0, 9000.0))
+      ->check(finite_number() & CLI::Range(-500.0, 9000.0))
       ->excludes(dem);
   c.add_option("--terrain-vertical", f.terrain_vertical,
                "Heights of the DEM: orthometric (above the geoid) or ellipsoidal")

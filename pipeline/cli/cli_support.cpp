@@ -1,5 +1,6 @@
 #include "cli_support.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -14,7 +15,8 @@ geo::Geodetic parse_lat_lon_height(const std::string& text) {
   std::string part;
   while (std::getline(parts, part, ',')) {
     const auto v = parse_double(part);
-    if (!v) throw std::invalid_argument("'" + part + "' is not a number in '" + text + "'");
+    if (!v || !std::isfinite(*v))
+      throw std::invalid_argument("'" + part + "' is not a finite number in '" + text + "'");
     values.push_back(*v);
   }
   if (values.size() != 2 && values.size() != 3) {
@@ -24,6 +26,16 @@ geo::Geodetic parse_lat_lon_height(const std::string& text) {
   if (values[1] < -180 || values[1] > 360)
     throw std::invalid_argument("longitude out of -180..360");
   return geo::Geodetic::from_degrees(values[0], values[1], values.size() == 3 ? values[2] : 0.0);
+}
+
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](const std::string& text) {
+        const auto v = parse_double(text);
+        // CLI11 itself would read "nan" and "inf" (strtod); canyon's parser reads neither.
+        return v && std::isfinite(*v) ? std::string() : "'" + text + "' is not a finite number";
+      },
+      "FINITE");
 }
 
 }  // namespace canyon::cli

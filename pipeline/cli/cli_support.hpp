@@ -4,6 +4,7 @@
 // exit status (README, "Exit status"): 0 done, 1 bad input or data, 2 bad usage, 130
 // interrupted.
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 
@@ -16,7 +17,12 @@ inline constexpr int kExitBadInput = 1;
 inline constexpr int kExitUsage = 2;
 inline constexpr int kExitInterrupted = 130;
 
-// "LAT,LON[,H]" in degrees and metres above the WGS 84 ellipsoid. Throws std::invalid_argument.
+// "LAT,LON[,H]" in degrees and metres above the WGS 84 ellipsoid. Throws std::invalid_argument
+// (also for nan or inf).
 geo::Geodetic parse_lat_lon_height(const std::string& text);
+
+// A check for a number option: not nan or inf (CLI::Range lets nan through: every comparison
+// with it is false). Use before the range: finite_number() & CLI::Range(lo, hi).
+CLI::Validator finite_number();
 
 }  // namespace canyon::cli

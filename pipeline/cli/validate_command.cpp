@@ -2,9 +2,8 @@
 // summarised like a measurement and compared with the measured columns (the validation stage,
 // pipeline/validate).
 #include <CLI/CLI.hpp>
-#include <cmath>
+#include <algorithm>
 #include <iostream>
-#include <sstream>
 
 #include "canyon/core/error.hpp"
 #include "city_options.hpp"
@@ -65,13 +64,10 @@ int run_obs_validate(const ValidateFlags& f) {
     o.probe.receiver = f.receiver.resolve();
     o.residuals.iono = validate::iono_mode_from_string(f.iono);
     if (!f.at.empty()) {
-      double lat = 0, lon = 0, h = 0;
-      char c1 = 0, c2 = 0;
-      std::istringstream in(f.at);
-      if (!(in >> lat >> c1 >> lon >> c2 >> h) || c1 != ',' || c2 != ',' || std::abs(lat) > 90 ||
-          std::abs(lon) > 180)
+      // The antenna's height is part of the truth: no default.
+      if (std::count(f.at.begin(), f.at.end(), ',') != 2)
         throw std::invalid_argument("--at expects LAT,LON,H (degrees, metres), got '" + f.at + "'");
-      o.at = geo::Geodetic::from_degrees(lat, lon, h);
+      o.at = parse_lat_lon_height(f.at);
     }
   } catch (const std::exception& e) {
     std::cerr << "canyon validate: error: " << e.what() << '\n';
@@ -85,7 +81,6 @@ int run_obs_validate(const ValidateFlags& f) {
   o.step_s = f.step_s_given ? f.step_s : 0;
   o.window_s = f.window_s;
   o.receiver_profile = f.receiver.profile.empty() ? "paper" : f.receiver.profile;
-  o.residuals.mask_deg = o.probe.receiver.mask_deg;
   o.probe.buildings = f.buildings;
   o.probe.load = f.load.to_options();
   o.probe.navigation = f.nav;
@@ -93,8 +88,13 @@ int run_obs_validate(const ValidateFlags& f) {
   o.probe.snap_m = f.snap_m;
   o.probe.reference_engine = f.engine == "reference";
   StderrReporter reporter("canyon validate", !f.no_progress);
+  watch_interrupts();
   try {
     const auto r = validate::run_obs_validation(o, reporter);
+    if (r.interrupted) {
+      std::cerr << "canyon validate: interrupted; nothing written\n";
+      return kExitInterrupted;
+    }
     std::printf(
         "epochs         %ld read, %ld compared (%ld outside the window, %ld without truth)\n",
         r.epochs_read, r.epochs_used, r.epochs_outside_window, r.epochs_no_truth);
@@ -194,7 +194,7 @@ void register_validate(CLI::App& app, int& result) {
       ->needs(obs);
   c->add_option("--window-s", f->window_s,
                 "With --obs: window of the per-window fix-error comparison, s")
-      ->check(CLI::Range(1.0, 86400.0))
+      ->check(finite_number() & CLI::Range(1.0, 86400.0))
       ->needs(obs);
   auto* store = c->add_option("--store", f->store,
                               "Read the predictions from a map store's bands instead of probing "

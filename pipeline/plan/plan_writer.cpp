@@ -32,31 +32,12 @@ namespace fs = std::filesystem;
 
 // One output file, written as the batch goes to its temporary name beside the final one and
 // renamed into place (fsync first) when the batch is done; removed if it never finishes.
-class OutputFile {
+class OutputFile : public store::DurableStream {
  public:
   OutputFile(const std::string& dir, const char* name, const char* header)
-      : path_((fs::path(dir) / name).string()), out_(store::part_path(path_), std::ios::binary) {
-    if (!out_) throw std::runtime_error(store::part_path(path_) + ": cannot create");
-    out_ << header;
+      : DurableStream((fs::path(dir) / name).string()) {
+    stream() << header;
   }
-  ~OutputFile() {
-    if (committed_) return;
-    out_.close();
-    std::error_code ec;
-    fs::remove(store::part_path(path_), ec);
-  }
-  std::ofstream& stream() { return out_; }
-  void commit() {
-    out_.close();
-    if (!out_) throw std::runtime_error(store::part_path(path_) + ": write failed");
-    store::commit_part(path_);
-    committed_ = true;
-  }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-  bool committed_ = false;
 };
 
 struct PlanWriter::Impl {

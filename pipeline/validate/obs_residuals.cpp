@@ -107,6 +107,18 @@ const char* to_string(IonoSource s) {
   return "none";
 }
 
+const char* to_string(IonoMode m) {
+  switch (m) {
+    case IonoMode::Auto:
+      return "auto";
+    case IonoMode::Broadcast:
+      return "broadcast";
+    case IonoMode::None:
+      return "none";
+  }
+  return "none";
+}
+
 IonoMode iono_mode_from_string(const std::string& s) {
   if (s == "auto") return IonoMode::Auto;
   if (s == "broadcast") return IonoMode::Broadcast;
@@ -169,11 +181,10 @@ EpochResiduals epoch_residuals(const gnss::ObsEpoch& epoch, const gnss::ObsHeade
   out.time = epoch.time;
   const geo::Geodetic truth_geo = geo::to_geodetic(truth);
   const geo::EnuFrame frame(truth_geo);
-  const auto gps_klobuchar = nav.klobuchar(System::GPS);
-  const double mask = options.mask_deg * geo::kDegToRad;
+  const auto& gps_klobuchar = nav.gps_klobuchar();
+  const double mask = receiver.mask_deg * geo::kDegToRad;
 
   struct Work {
-    const gnss::ObsSatellite* obs;
     gnss::NavigationSet::Selection selection;
     SignalResidual r;
     const gnss::ObsValue* p1 = nullptr;
@@ -193,7 +204,7 @@ EpochResiduals epoch_residuals(const gnss::ObsEpoch& epoch, const gnss::ObsHeade
       out.no_orbit.push_back(s.sat);
       continue;
     }
-    Work w{&s, *selection, {}, nullptr, nullptr, {}, 0, 0};
+    Work w{*selection, {}, nullptr, nullptr, {}, 0, 0};
     w.r.sat = s.sat;
     // The system's own signal whatever the profile's envelope (the paper models every
     // system with the C/A envelope, but a recording holds each system's signal).
@@ -217,15 +228,17 @@ EpochResiduals epoch_residuals(const gnss::ObsEpoch& epoch, const gnss::ObsHeade
     work.push_back(std::move(w));
   }
 
-  std::map<char, double> clock_guess;
+  // Pass 0 receives at the time tag (less the recorded clock offset, if any); pass 1 at the tag
+  // less pass 0's clock of the signal's system.
   for (int pass = 0; pass < 2; ++pass) {
     std::map<char, std::vector<double>> per_system;
     for (auto& w : work) {
       SignalResidual& r = w.r;
       const char letter = static_cast<char>(r.sat.system);
-      const double clock = pass == 0                   ? epoch.receiver_clock_s.value_or(0) * kC
-                           : clock_guess.count(letter) ? clock_guess[letter]
-                                                       : 0.0;
+      const auto guess = out.clock_m.find(letter);
+      const double clock = pass == 0                    ? epoch.receiver_clock_s.value_or(0) * kC
+                           : guess != out.clock_m.end() ? guess->second
+                                                        : 0.0;
       const geo::GpsTime receive = epoch.time - clock / kC;
       const auto& sel = w.selection;
       const gnss::SignalPath path =
@@ -264,13 +277,11 @@ EpochResiduals epoch_residuals(const gnss::ObsEpoch& epoch, const gnss::ObsHeade
       r.corrected_m = pc - r.range_m - r.tropo_m;
       per_system[letter].push_back(r.corrected_m);
     }
-    clock_guess.clear();
     out.clock_m.clear();
     out.clock_signals.clear();
     for (auto& [letter, values] : per_system) {
       if (static_cast<int>(values.size()) < options.min_clock_signals) continue;
-      clock_guess[letter] = percentile(values, 0.5);
-      out.clock_m[letter] = clock_guess[letter];
+      out.clock_m[letter] = percentile(values, 0.5);
       out.clock_signals[letter] = static_cast<int>(values.size());
     }
   }

@@ -40,9 +40,10 @@ enum class IonoMode { Auto, Broadcast, None };  // Auto: two frequencies where r
 enum class IonoSource { DualFrequency, Klobuchar, None };
 const char* to_string(IonoSource s);                   // dual | klobuchar | none
 IonoMode iono_mode_from_string(const std::string& s);  // auto | broadcast | none
+const char* to_string(IonoMode m);
 
+// The elevation mask is the receiver's (ReceiverSettings::mask_deg).
 struct ResidualOptions {
-  double mask_deg = 10;
   IonoMode iono = IonoMode::Auto;
   int min_clock_signals = 3;
 };

@@ -1,31 +1,31 @@
 #include "obs_summary.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <iterator>
 #include <map>
 
 #include "canyon/core/percentile.hpp"
 #include "rank_statistics.hpp"
+#include "summary_json.hpp"
 
 namespace canyon::validate {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-Json num(double v) {
-  return std::isfinite(v) ? Json(v) : Json();
-}
+// The summary's per-class figures, in class order.
+constexpr raytrace::SignalClass kClasses[] = {
+    raytrace::SignalClass::LOS, raytrace::SignalClass::MULTIPATH, raytrace::SignalClass::NLOS,
+    raytrace::SignalClass::BLOCKED};
 
-bool has_path(const std::string& c) {
-  return c == "los" || c == "multipath" || c == "nlos";
+Json num(double v) {
+  return finite_or_null(v);
 }
 
 Json spearman_block(const std::vector<double>& pred, const std::vector<double>& meas) {
-  const Agreement a = agreement(pred, meas);
-  return {{"n", a.n},
-          {"spearman", num(a.spearman)},
-          {"spearman_ci95",
-           std::isfinite(a.spearman_lo) ? Json::array({a.spearman_lo, a.spearman_hi}) : Json()}};
+  return rank_agreement_json(agreement(pred, meas));
 }
 
 Json distribution(std::vector<double> v) {
@@ -42,20 +42,24 @@ Json distribution(std::vector<double> v) {
 Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
   // Visibility: a predicted path (los, multipath, nlos) against tracked.
   long tp = 0, fn = 0, fp = 0, tn = 0;
-  std::map<std::string, std::vector<double>> cn0_by_class, residual_by_class;
-  std::map<std::string, long> rows_by_class, tracked_by_class;
+  struct ClassFigures {
+    long rows = 0, tracked = 0;
+    std::vector<double> cn0, residual;  // of the tracked signals
+  };
+  std::array<ClassFigures, std::size(kClasses)> by_class;
   std::vector<double> pred_err, meas_res, pred_cn0, meas_cn0, cn0_diff;
   for (const SatelliteRow* r : rows) {
-    const bool path = has_path(r->pred_class);
+    const bool path = r->cls != raytrace::SignalClass::BLOCKED;
     if (path && r->tracked) ++tp;
     if (path && !r->tracked) ++fn;
     if (!path && r->tracked) ++fp;
     if (!path && !r->tracked) ++tn;
-    ++rows_by_class[r->pred_class];
+    ClassFigures& c = by_class[static_cast<std::size_t>(r->cls)];
+    ++c.rows;
     if (!r->tracked) continue;
-    ++tracked_by_class[r->pred_class];
-    if (std::isfinite(r->cn0_dbhz)) cn0_by_class[r->pred_class].push_back(r->cn0_dbhz);
-    if (std::isfinite(r->residual_m)) residual_by_class[r->pred_class].push_back(r->residual_m);
+    ++c.tracked;
+    if (std::isfinite(r->cn0_dbhz)) c.cn0.push_back(r->cn0_dbhz);
+    if (std::isfinite(r->residual_m)) c.residual.push_back(r->residual_m);
     if (path && std::isfinite(r->residual_m) && std::isfinite(r->pred_error_m)) {
       pred_err.push_back(r->pred_error_m);
       meas_res.push_back(r->residual_m);
@@ -69,18 +73,18 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
   const double tpr = tp + fn ? static_cast<double>(tp) / static_cast<double>(tp + fn) : NAN;
   const double tnr = fp + tn ? static_cast<double>(tn) / static_cast<double>(fp + tn) : NAN;
   Json classes = Json::object();
-  for (const char* c : {"los", "multipath", "nlos", "blocked"}) {
-    const auto& cn0 = cn0_by_class[c];
-    classes[c] = {
-        {"rows", rows_by_class[c]},
-        {"tracked", tracked_by_class[c]},
-        {"tracked_fraction", num(rows_by_class[c] ? static_cast<double>(tracked_by_class[c]) /
-                                                        static_cast<double>(rows_by_class[c])
-                                                  : NAN)},
-        {"cn0_mean_dbhz", num(cn0.empty() ? NAN : mean_of(cn0))},
-        {"cn0_median_dbhz", num(cn0.empty() ? NAN : percentile(cn0, 0.5))},
-        {"residual_m", distribution(residual_by_class[c])}};
+  for (const raytrace::SignalClass cls : kClasses) {
+    const ClassFigures& c = by_class[static_cast<std::size_t>(cls)];
+    classes[class_name(cls)] = {
+        {"rows", c.rows},
+        {"tracked", c.tracked},
+        {"tracked_fraction",
+         num(c.rows ? static_cast<double>(c.tracked) / static_cast<double>(c.rows) : NAN)},
+        {"cn0_mean_dbhz", num(c.cn0.empty() ? NAN : mean_of(c.cn0))},
+        {"cn0_median_dbhz", num(c.cn0.empty() ? NAN : percentile(c.cn0, 0.5))},
+        {"residual_m", distribution(c.residual)}};
   }
+  const auto& los = by_class[static_cast<std::size_t>(raytrace::SignalClass::LOS)].cn0;
   std::vector<double> abs_diff;
   for (double d : cn0_diff) abs_diff.push_back(std::abs(d));
   return {
@@ -97,8 +101,10 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
         {"true_negative_rate", num(tnr)},
         {"balanced_accuracy", num(0.5 * (tpr + tnr))}}},
       {"classes", classes},
-      {"cn0_auc_los_vs_nlos", num(auc(cn0_by_class["los"], cn0_by_class["nlos"]))},
-      {"cn0_auc_los_vs_blocked", num(auc(cn0_by_class["los"], cn0_by_class["blocked"]))},
+      {"cn0_auc_los_vs_nlos",
+       num(auc(los, by_class[static_cast<std::size_t>(raytrace::SignalClass::NLOS)].cn0))},
+      {"cn0_auc_los_vs_blocked",
+       num(auc(los, by_class[static_cast<std::size_t>(raytrace::SignalClass::BLOCKED)].cn0))},
       {"extra_delay",
        {{"definition", "pred_error_m against residual_m, tracked signals with a predicted path"},
         {"agreement", spearman_block(pred_err, meas_res)}}},
@@ -150,6 +156,20 @@ Json epoch_block(const std::vector<EpochRow>& epochs, double window_s) {
 }
 
 }  // namespace
+
+const char* class_name(raytrace::SignalClass c) {
+  switch (c) {
+    case raytrace::SignalClass::LOS:
+      return "los";
+    case raytrace::SignalClass::MULTIPATH:
+      return "multipath";
+    case raytrace::SignalClass::NLOS:
+      return "nlos";
+    case raytrace::SignalClass::BLOCKED:
+      return "blocked";
+  }
+  return "blocked";
+}
 
 double auc(const std::vector<double>& high, const std::vector<double>& low) {
   if (high.empty() || low.empty()) return NAN;

@@ -6,12 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "canyon/raytrace/scene.hpp"
+
 namespace canyon::validate {
 
 struct SatelliteRow {
   double time_s = 0;  // GPST seconds (for windows)
   char system = 'G';
-  std::string pred_class;  // los | multipath | nlos | blocked
+  raytrace::SignalClass cls = raytrace::SignalClass::BLOCKED;  // predicted
   double pred_extra_path_m = NAN, pred_error_m = NAN, pred_cn0_dbhz = NAN;
   bool tracked = false;
   double cn0_dbhz = NAN, residual_m = NAN;
@@ -21,6 +23,9 @@ struct EpochRow {
   double time_s = 0;
   double meas_h_m = NAN, meas_v_m = NAN, pred_h_m = NAN, pred_v_m = NAN;
 };
+
+// The class as satellites.csv and summary.json name it: los | multipath | nlos | blocked.
+const char* class_name(raytrace::SignalClass c);
 
 // Mann-Whitney AUC: the probability that a value of `high` exceeds one of `low` (ties half);
 // NaN when either is empty.

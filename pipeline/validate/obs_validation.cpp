@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,6 +13,7 @@
 #include "canyon/geo/local_frame.hpp"
 #include "canyon/gnss/rinex_obs.hpp"
 #include "canyon/receiver/position_fix.hpp"
+#include "canyon/store/durable_file.hpp"
 #include "obs_summary.hpp"
 #include "truth_track.hpp"
 
@@ -22,38 +22,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
-
-const char* class_name(raytrace::SignalClass c) {
-  switch (c) {
-    case raytrace::SignalClass::LOS:
-      return "los";
-    case raytrace::SignalClass::MULTIPATH:
-      return "multipath";
-    case raytrace::SignalClass::NLOS:
-      return "nlos";
-    case raytrace::SignalClass::BLOCKED:
-      return "blocked";
-  }
-  return "blocked";
-}
-
-// A CSV written beside its final name and renamed into place when complete.
-class PartFile {
- public:
-  explicit PartFile(std::string path) : path_(std::move(path)), out_(path_ + ".part") {
-    if (!out_) throw InputError(path_, 0, "cannot write");
-  }
-  std::ofstream& out() { return out_; }
-  void commit() {
-    out_.close();
-    if (!out_) throw InputError(path_, 0, "write failed");
-    fs::rename(path_ + ".part", path_);
-  }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-};
 
 // The measured fix: canyon's least-squares fix from the recorded pseudoranges, with the
 // profile's mask (the residuals are above it), systems, tracking threshold and weights.
@@ -116,11 +84,11 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
   const receiver::ReceiverSettings& rs = o.probe.receiver;
 
   fs::create_directories(o.out);
-  PartFile sat_file(o.out + "/satellites.csv"), epoch_file(o.out + "/epochs.csv");
-  sat_file.out() << "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,"
-                    "pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono\n";
-  epoch_file.out() << "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,"
-                      "meas_v_error_m,pred_h_error_m,pred_v_error_m\n";
+  store::DurableStream sat_file(o.out + "/satellites.csv"), epoch_file(o.out + "/epochs.csv");
+  sat_file.stream() << "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,"
+                       "pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono\n";
+  epoch_file.stream() << "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,"
+                         "meas_v_error_m,pred_h_error_m,pred_v_error_m\n";
   std::vector<SatelliteRow> rows;
   std::vector<EpochRow> epochs;
   std::map<std::string, long> no_orbit;
@@ -169,19 +137,18 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
     for (const auto& r : res.signals) measured[r.sat.to_string()] = &r;
     const std::string time_text = geo::format_iso8601(e.time, geo::TimeScale::GPST);
     int n_tracked = 0, n_path = 0;
-    std::map<std::string, bool> matched;
     for (const auto& s : p.satellites) {
       const auto sid = gnss::SatelliteId::parse(s.sat);
       if (!sid || s.el_deg < rs.mask_deg || sid->system == gnss::System::SBAS ||
           !rs.uses_system(static_cast<char>(sid->system)))
         continue;
-      const auto it = measured.find(s.sat);
-      const SignalResidual* m = it == measured.end() ? nullptr : it->second;
-      if (m) matched[s.sat] = true;
+      // Taken out of `measured`: what is left there was observed but not predicted.
+      const auto node = measured.extract(s.sat);
+      const SignalResidual* m = node ? node.mapped() : nullptr;
       SatelliteRow row;
       row.time_s = e.time.seconds();
       row.system = static_cast<char>(sid->system);
-      row.pred_class = class_name(s.cls);
+      row.cls = s.cls;
       const bool blocked = s.cls == raytrace::SignalClass::BLOCKED;
       row.pred_extra_path_m = s.cls == raytrace::SignalClass::LOS ? 0.0
                               : s.reflection                      ? s.reflection->extra_path_m
@@ -197,19 +164,18 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
       if (row.tracked) ++iono_sources[to_string(m->iono)];
       n_tracked += row.tracked;
       n_path += !blocked;
-      sat_file.out() << csv::join({time_text, s.sat,
-                                   receiver::to_string(m ? m->signal : s.outcome.signal),
-                                   csv::number(s.az_deg, 2), csv::number(s.el_deg, 2),
-                                   row.pred_class, csv::number(row.pred_extra_path_m, 3),
-                                   csv::number(row.pred_error_m, 3),
-                                   csv::number(row.pred_cn0_dbhz, 1), row.tracked ? "1" : "0",
-                                   csv::number(row.cn0_dbhz, 1), csv::number(row.residual_m, 3),
-                                   m ? m->code : "", m && m->tracked ? to_string(m->iono) : ""})
-                     << '\n';
+      sat_file.stream() << csv::join({time_text, s.sat,
+                                      receiver::to_string(m ? m->signal : s.outcome.signal),
+                                      csv::number(s.az_deg, 2), csv::number(s.el_deg, 2),
+                                      class_name(row.cls), csv::number(row.pred_extra_path_m, 3),
+                                      csv::number(row.pred_error_m, 3),
+                                      csv::number(row.pred_cn0_dbhz, 1), row.tracked ? "1" : "0",
+                                      csv::number(row.cn0_dbhz, 1), csv::number(row.residual_m, 3),
+                                      m ? m->code : "", m && m->tracked ? to_string(m->iono) : ""})
+                        << '\n';
       rows.push_back(row);
     }
-    for (const auto& r : res.signals)
-      if (r.tracked && !matched.count(r.sat.to_string())) ++observed_unpredicted;
+    for (const auto& [sat, r] : measured) observed_unpredicted += r->tracked;
     const receiver::Fix fix = measured_fix(res, truth_ecef, *world.receiver, rs);
     EpochRow er;
     er.time_s = e.time.seconds();
@@ -221,17 +187,20 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
       er.pred_h_m = p.prediction.fix_error_h_m;
       er.pred_v_m = p.prediction.error_enu.z();
     }
-    epoch_file.out() << csv::join({time_text, csv::number(g.lat_deg(), 9),
-                                   csv::number(g.lon_deg(), 9), csv::number(g.height_m, 3),
-                                   std::to_string(n_tracked), std::to_string(n_path),
-                                   csv::number(er.meas_h_m, 3), csv::number(er.meas_v_m, 3),
-                                   csv::number(er.pred_h_m, 3), csv::number(er.pred_v_m, 3)})
-                     << '\n';
+    epoch_file.stream() << csv::join({time_text, csv::number(g.lat_deg(), 9),
+                                      csv::number(g.lon_deg(), 9), csv::number(g.height_m, 3),
+                                      std::to_string(n_tracked), std::to_string(n_path),
+                                      csv::number(er.meas_h_m, 3), csv::number(er.meas_v_m, 3),
+                                      csv::number(er.pred_h_m, 3), csv::number(er.pred_v_m, 3)})
+                        << '\n';
     epochs.push_back(er);
     const bool go_on = reporter.progress({"canyon validate", static_cast<double>(out.epochs_read),
                                           static_cast<double>(expected),
                                           std::to_string(out.epochs_used) + " epochs", false});
-    if (!go_on) throw InputError(o.obs, e.line, "interrupted");
+    if (!go_on) {  // nothing is committed: the temporary files are removed
+      out.interrupted = true;
+      return out;
+    }
   }
   reporter.progress({"canyon validate", static_cast<double>(out.epochs_read),
                      static_cast<double>(expected), std::to_string(out.epochs_used) + " epochs",
@@ -261,6 +230,7 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
         {"epochs_without_truth", out.epochs_no_truth},
         {"epochs_inside_a_building", inside_building},
         {"event_records", reader.counts().event_records},
+        {"cycle_slip_records", reader.counts().cycle_slip_records},
         {"satellite_epochs_without_orbit", out.no_orbit},
         {"without_orbit_by_satellite", skipped},
         {"tracked_above_mask_not_predicted", observed_unpredicted},
@@ -277,9 +247,7 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
         {"navigation", o.probe.navigation},
         {"engine", o.probe.reference_engine ? "reference" : "fast"}}},
       {"residual_chain",
-       {{"ionosphere", o.residuals.iono == IonoMode::Auto        ? "auto"
-                       : o.residuals.iono == IonoMode::Broadcast ? "broadcast"
-                                                                 : "none"},
+       {{"ionosphere", to_string(o.residuals.iono)},
         {"tracked_rows_by_iono_source", iono_sources},
         {"troposphere", "Saastamoinen, standard atmosphere, DO-229 mapping"},
         {"receiver_clock",
@@ -289,9 +257,7 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
       {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
   const Json comparison = obs_summary(rows, epochs, o.window_s);
   for (auto it = comparison.begin(); it != comparison.end(); ++it) summary[it.key()] = *it;
-  PartFile json_file(o.out + "/summary.json");
-  json_file.out() << summary.dump(2) << '\n';
-  json_file.commit();
+  store::write_file_durably(o.out + "/summary.json", summary.dump(2) + "\n");
   return out;
 }
 

@@ -43,10 +43,11 @@ struct ObsValidationOptions {
 struct ObsValidationOutcome {
   long epochs_read = 0, epochs_used = 0, epochs_no_truth = 0, epochs_outside_window = 0;
   long rows = 0, tracked = 0;
-  long no_orbit = 0;  // observed satellite-epochs without an orbit (skipped)
+  long no_orbit = 0;         // observed satellite-epochs without an orbit (skipped)
+  bool interrupted = false;  // the reporter asked to stop: nothing was written
 };
 
-// Throws InputError for bad inputs.
+// Throws InputError for bad inputs, std::runtime_error for outputs it cannot write.
 ObsValidationOutcome run_obs_validation(const ObsValidationOptions& options, Reporter& reporter);
 
 }  // namespace canyon::validate

@@ -4,15 +4,16 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 
 #include "canyon/core/csv.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
+#include "canyon/store/durable_file.hpp"
 #include "rank_statistics.hpp"
 #include "session_ceiling.hpp"
+#include "summary_json.hpp"
 
 namespace canyon::validate {
 namespace {
@@ -25,15 +26,6 @@ std::string num(double v, int decimals = 3) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", decimals, v);
   return b;
-}
-
-Json finite_or_null(double v) {
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
-
-// [lo, hi], or null when undefined.
-Json interval(double lo, double hi) {
-  return std::isfinite(lo) && std::isfinite(hi) ? Json::array({lo, hi}) : Json(nullptr);
 }
 
 Json agreement_json(const Agreement& a) {
@@ -63,16 +55,6 @@ std::string prediction_for(const std::string& measured) {
   for (const char* stat : {"p50", "p95", "mean"})
     if (measured == std::string("err_") + stat + "_m") return std::string("pred_") + stat + "_m";
   return "";
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  {
-    std::ofstream f(path + ".part");
-    f << text;
-    f.close();
-    if (!f) throw InputError(path, 0, "cannot write");
-  }
-  fs::rename(path + ".part", path);
 }
 
 // A carried column read as numbers, once for every comparison that uses it: NaN where empty
@@ -153,12 +135,9 @@ Json observables_comparison(const Sites& sites, const std::vector<CarriedNumbers
     if (std::none_of(pred.begin(), pred.end(), [](double v) { return std::isfinite(v); })) continue;
     const Agreement a = agreement(pred, meas.values);
     // No "worst sites" of an observable: ranks, and bias and RMSE in its own unit.
-    const Json j = {{"n", a.n},
-                    {"spearman", finite_or_null(a.spearman)},
-                    {"kendall", finite_or_null(a.kendall)},
-                    {"spearman_ci95", interval(a.spearman_lo, a.spearman_hi)},
-                    {"bias", finite_or_null(a.bias_m)},
-                    {"rmse", finite_or_null(a.rmse_m)}};
+    Json j = rank_agreement_json(a);
+    j["bias"] = finite_or_null(a.bias_m);
+    j["rmse"] = finite_or_null(a.rmse_m);
     out[pair.measured] = {{"prediction", pair.predicted}, {"unit", pair.unit}, {"all", j}};
   }
   return out;
@@ -192,7 +171,7 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
     csv_text += ',' + num(p.elevation_mean_deg, 2) + ',' + num(p.sky_view_factor, 4) + ',' +
                 (p.points ? std::to_string(p.points) : "") + ',' + p.status + '\n';
   }
-  write_file(out_dir + "/sites.csv", csv_text);
+  store::write_file_durably(out_dir + "/sites.csv", csv_text);
 
   // The proxy: 1 - SVF, larger where less sky is open (NaN without an SVF).
   std::vector<double> proxy;
@@ -290,7 +269,7 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
   if (!all_baselines.empty()) run["baselines"] = all_baselines;
   const Json observables = observables_comparison(sites, numbers, rows);
   if (!observables.empty()) run["observables"] = observables;
-  write_file(out_dir + "/summary.json", run.dump(2) + "\n");
+  store::write_file_durably(out_dir + "/summary.json", run.dump(2) + "\n");
   return predicted_sites;
 }
 

@@ -38,8 +38,8 @@ struct SiteSummary {
 // and as "observables" the predicted satellites used, C/N0 and elevation against the sites
 // file's used_sat_mean, cn0_mean_dbhz and elev_mean_deg where it has them (does the model see
 // the sky the receiver saw?).
-// Throws InputError naming a file it cannot write. Returns how many sites were predicted (status
-// ok).
+// Throws std::runtime_error naming a file it cannot write. Returns how many sites were predicted
+// (status ok).
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
                                      const std::vector<SiteSummary>& rows,
                                      nlohmann::ordered_json run);

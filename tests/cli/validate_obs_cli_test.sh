@@ -74,4 +74,21 @@ check "a bad observation: exit 1 naming file and line" \
   bash -c "test $? -eq 1 && grep -q 'bad.obs:5: observation at column 4' '$tmp/bad.txt'"
 check "nothing written for a bad file" test ! -e "$tmp/bad/summary.json"
 
+# Interrupted (SIGINT half a second in): exit 130, nothing written, no temporary files left.
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${args[@]}" --out "$tmp/int" >/dev/null 2>&1 &
+pid=$!
+sleep 0.5
+kill -INT "$pid"
+wait "$pid"
+check "interrupted: exit 130" test $? -eq 130
+check "interrupted: nothing written, no temporary file" \
+  test -z "$(ls -A "$tmp/int" 2>/dev/null)"
+
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,nan \
+  "${args[@]}" --out "$tmp/nan" >/dev/null 2>&1
+check "--at with a nan height: exit 2" test $? -eq 2
+"$canyon" city info "$kml" --ground-m nan >/dev/null 2>&1
+check "--ground-m nan: exit 2" test $? -eq 2
+
 finish validate_obs

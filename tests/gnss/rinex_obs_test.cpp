@@ -8,25 +8,13 @@
 #include <string>
 
 #include "canyon/core/error.hpp"
+#include "rinex_text.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;
 using namespace canyon::gnss;
 
 namespace {
-
-// "%-60s%-20s": a header line with its label in columns 61-80.
-std::string hline(const std::string& content, const std::string& label) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%-60.60s%-20.20s\n", content.c_str(), label.c_str());
-  return buf;
-}
-
-std::string obs_field(double v, int lli, int ssi) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%14.3f%c%c", v, lli ? '0' + lli : ' ', ssi ? '0' + ssi : ' ');
-  return buf;
-}
 
 const std::string kRecording = "validation/hongkong_tst_2020/2020_06_03_TST_03.obs";
 
@@ -73,13 +61,16 @@ TEST(RinexObs, SharedRecordingVersion302) {
 }
 
 // RINEX 2.11: 7 types (two lines per satellite), 13 satellites (a continuation of the list),
-// an event record (flag 4 with two header lines) between the epochs, blank system = GPS.
+// an event record (flag 4 with two header lines) and a cycle-slip record (flag 6: observation
+// layout, not observations) between the epochs, blank system = GPS.
 TEST(RinexObs, Version211WithContinuationsAndEvents) {
-  std::string t =
-      hline("     2.11           OBSERVATION DATA    M (MIXED)", "RINEX VERSION / TYPE");
-  t += hline("     7    C1    P2    L1    L2    S1    S2    D1", "# / TYPES OF OBSERV");
-  t += hline("  2020     6     3     3     2   27.0000000     GPS", "TIME OF FIRST OBS");
-  t += hline("", "END OF HEADER");
+  std::string t = test::rinex_header_line("     2.11           OBSERVATION DATA    M (MIXED)",
+                                          "RINEX VERSION / TYPE");
+  t += test::rinex_header_line("     7    C1    P2    L1    L2    S1    S2    D1",
+                               "# / TYPES OF OBSERV");
+  t += test::rinex_header_line("  2020     6     3     3     2   27.0000000     GPS",
+                               "TIME OF FIRST OBS");
+  t += test::rinex_header_line("", "END OF HEADER");
   const auto epoch_line = [](int second, int flag, int n, const std::string& ids) {
     char buf[128];
     std::snprintf(buf, sizeof buf, " 20  6  3  3  2%11.7f  %d%3d%-36s\n",
@@ -92,15 +83,19 @@ TEST(RinexObs, Version211WithContinuationsAndEvents) {
   t += epoch_line(27, 0, 13, ids);
   t += std::string(32, ' ') + "E11\n";
   for (int k = 1; k <= 13; ++k) {
-    t += obs_field(2.0e7 + k, 0, 7) + obs_field(2.0e7 + k + 0.5, 0, 0) +
-         obs_field(1.0e8 + k, 1, 7) + obs_field(7.0e7 + k, 0, 0) + obs_field(40 + k, 0, 0) + "\n";
-    t += obs_field(30, 0, 0) + obs_field(-100.25, 0, 0) + "\n";
+    t += test::rinex_obs_field(2.0e7 + k, 0, 7) + test::rinex_obs_field(2.0e7 + k + 0.5, 0, 0) +
+         test::rinex_obs_field(1.0e8 + k, 1, 7) + test::rinex_obs_field(7.0e7 + k, 0, 0) +
+         test::rinex_obs_field(40 + k, 0, 0) + "\n";
+    t += test::rinex_obs_field(30, 0, 0) + test::rinex_obs_field(-100.25, 0, 0) + "\n";
   }
   t += epoch_line(28, 4, 2, "");
-  t += hline("an event", "COMMENT");
-  t += hline("another line", "COMMENT");
+  t += test::rinex_header_line("an event", "COMMENT");
+  t += test::rinex_header_line("another line", "COMMENT");
+  t += epoch_line(28, 6, 1, "G04");
+  t += test::rinex_obs_field(9.9e6, 1, 0) + "\n" + std::string(32, ' ') + "\n";
   t += epoch_line(28, 0, 1, "G03");
-  t += obs_field(2.1e7, 0, 0) + std::string(16 * 4, ' ') + "\n" + std::string(32, ' ') + "\n";
+  t += test::rinex_obs_field(2.1e7, 0, 0) + std::string(16 * 4, ' ') + "\n" + std::string(32, ' ') +
+       "\n";
   test::ScratchDir dir;
   const std::string path = dir.write("v211.obs", t);
   ASSERT_TRUE(is_rinex_obs(path));
@@ -122,18 +117,22 @@ TEST(RinexObs, Version211WithContinuationsAndEvents) {
   EXPECT_DOUBLE_EQ(e.satellites[2].get("D1C")->value, -100.25);
   ASSERT_TRUE(r.next(e));
   EXPECT_EQ(r.counts().event_records, 1);
+  EXPECT_EQ(r.counts().cycle_slip_records, 1);
   ASSERT_EQ(e.satellites.size(), 1u);
+  EXPECT_EQ(e.satellites[0].sat.to_string(), "G03");
+  EXPECT_DOUBLE_EQ(e.satellites[0].get("C1C")->value, 2.1e7);
   EXPECT_EQ(e.satellites[0].get("C2W"), nullptr);
   EXPECT_FALSE(r.next(e));
 }
 
 TEST(RinexObs, BadFilesNameTheLine) {
   test::ScratchDir dir;
-  std::string head = hline("     3.04           OBSERVATION DATA    M", "RINEX VERSION / TYPE");
-  head += hline("G    4 C1C L1C D1C S1C", "SYS / # / OBS TYPES");
-  head += hline("", "END OF HEADER");
+  std::string head =
+      test::rinex_header_line("     3.04           OBSERVATION DATA    M", "RINEX VERSION / TYPE");
+  head += test::rinex_header_line("G    4 C1C L1C D1C S1C", "SYS / # / OBS TYPES");
+  head += test::rinex_header_line("", "END OF HEADER");
   const std::string epoch = "> 2020 06 03 03 02 27.0000000  0  2\n";
-  const std::string sat = "G01" + obs_field(2.0e7, 0, 0) + "\n";
+  const std::string sat = "G01" + test::rinex_obs_field(2.0e7, 0, 0) + "\n";
   const auto error_of = [&](const std::string& name, const std::string& text) {
     try {
       RinexObsReader r(dir.write(name, text));
@@ -152,14 +151,14 @@ TEST(RinexObs, BadFilesNameTheLine) {
             "6: observation at column 4 ('2000000x.000') is not a number");
   EXPECT_EQ(error_of("month", head + "> 2020 13 03 03 02 27.0000000  0  1\n" + sat).substr(0, 18),
             "4: bad epoch time:");
-  EXPECT_EQ(error_of("system", head + epoch + sat + "E01" + obs_field(1, 0, 0) + "\n"),
+  EXPECT_EQ(error_of("system", head + epoch + sat + "E01" + test::rinex_obs_field(1, 0, 0) + "\n"),
             "6: satellite E01 of a system without observation types in the header");
-  EXPECT_EQ(
-      error_of("nav", hline("     3.04           N: GNSS NAV DATA    M", "RINEX VERSION / TYPE")),
-      "1: not an observation file: RINEX file type 'N'");
+  EXPECT_EQ(error_of("nav", test::rinex_header_line("     3.04           N: GNSS NAV DATA    M",
+                                                    "RINEX VERSION / TYPE")),
+            "1: not an observation file: RINEX file type 'N'");
   EXPECT_EQ(error_of("header", head.substr(0, head.size() - 81)),
             "2: truncated header: no 'END OF HEADER' line");
-  EXPECT_EQ(
-      error_of("v4", hline("     4.00           OBSERVATION DATA    M", "RINEX VERSION / TYPE")),
-      "1: RINEX observation version 4.00 is not supported (2.10-2.11, 3.00-3.05)");
+  EXPECT_EQ(error_of("v4", test::rinex_header_line("     4.00           OBSERVATION DATA    M",
+                                                   "RINEX VERSION / TYPE")),
+            "1: RINEX observation version 4.00 is not supported (2.10-2.11, 3.00-3.05)");
 }

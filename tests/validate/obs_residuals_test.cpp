@@ -21,24 +21,13 @@
 #include "canyon/gnss/rinex_obs.hpp"
 #include "canyon/gnss/signal_geometry.hpp"
 #include "obs_summary.hpp"
+#include "rinex_text.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;
 using namespace canyon::gnss;
 
 namespace {
-
-std::string hline(const std::string& content, const std::string& label) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%-60.60s%-20.20s\n", content.c_str(), label.c_str());
-  return buf;
-}
-
-std::string field(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%14.3f  ", v);
-  return buf;
-}
 
 struct Injected {
   std::map<std::string, double> error_m;  // per satellite, at every epoch
@@ -53,19 +42,21 @@ TEST(ObsResiduals, SyntheticRecordingGivesBackTheInjectedErrors) {
   for (const char* f : {"hksc155c.20n", "hksc155d.20n", "hksc155c.20b", "hksc155d.20b"})
     load_nav_file(nav, test::shared(dir + f), t0);
   nav.finalize();
-  ASSERT_TRUE(nav.klobuchar(System::GPS));
-  const KlobucharCoefficients klob = *nav.klobuchar(System::GPS);
+  ASSERT_TRUE(nav.gps_klobuchar());
+  const KlobucharCoefficients klob = *nav.gps_klobuchar();
   const geo::Geodetic truth_geo = geo::Geodetic::from_degrees(22.2999154, 114.1777075, 4.9);
   const geo::Ecef truth = geo::to_ecef(truth_geo);
   const geo::EnuFrame frame(truth_geo);
   const double clock_s = 2.5e-4;  // 75 km: the reception instant is 0.25 ms before the tag
   const double c = kSpeedOfLight;
 
-  std::string text = hline("     3.04           OBSERVATION DATA    M", "RINEX VERSION / TYPE");
-  text += hline("G    4 C1C S1C C2L S2L", "SYS / # / OBS TYPES");
-  text += hline("C    2 C2I S2I", "SYS / # / OBS TYPES");
-  text += hline("  2020     6     3     3    10    0.0000000     GPS", "TIME OF FIRST OBS");
-  text += hline("", "END OF HEADER");
+  std::string text =
+      test::rinex_header_line("     3.04           OBSERVATION DATA    M", "RINEX VERSION / TYPE");
+  text += test::rinex_header_line("G    4 C1C S1C C2L S2L", "SYS / # / OBS TYPES");
+  text += test::rinex_header_line("C    2 C2I S2I", "SYS / # / OBS TYPES");
+  text += test::rinex_header_line("  2020     6     3     3    10    0.0000000     GPS",
+                                  "TIME OF FIRST OBS");
+  text += test::rinex_header_line("", "END OF HEADER");
   Injected inj;
   int count = 0;
   for (int k = 0; k < 3; ++k) {
@@ -94,11 +85,12 @@ TEST(ObsResiduals, SyntheticRecordingGivesBackTheInjectedErrors) {
       std::string line = id;
       if (sat.system == System::GPS) {
         const double g2 = (kFreqL1 / kFreqL2) * (kFreqL1 / kFreqL2);
-        line += field(base + c * eph.tgd + iono_l1) + field(45);
-        line += field(base + c * g2 * eph.tgd + g2 * iono_l1) + field(40);
+        line += test::rinex_obs_field(base + c * eph.tgd + iono_l1) + test::rinex_obs_field(45);
+        line += test::rinex_obs_field(base + c * g2 * eph.tgd + g2 * iono_l1) +
+                test::rinex_obs_field(40);
       } else {
         const double s = (kFreqL1 / kFreqB1I) * (kFreqL1 / kFreqB1I);
-        line += field(base + c * eph.tgd + s * iono_l1) + field(44);
+        line += test::rinex_obs_field(base + c * eph.tgd + s * iono_l1) + test::rinex_obs_field(44);
       }
       lines.push_back(line);
     }
@@ -115,8 +107,7 @@ TEST(ObsResiduals, SyntheticRecordingGivesBackTheInjectedErrors) {
   RinexObsReader reader(path);
   receiver::ReceiverSettings rs;
   rs.mask_deg = 15;
-  validate::ResidualOptions options;
-  options.mask_deg = 15;
+  const validate::ResidualOptions options;
   ObsEpoch e;
   int checked = 0, dual = 0, broadcast = 0;
   while (reader.next(e)) {
@@ -153,17 +144,19 @@ TEST(ObsSummary, AucCountsPairsAndHalfTies) {
 // Visibility: a confusion table and its balanced accuracy from hand-counted rows.
 TEST(ObsSummary, VisibilityBalancedAccuracy) {
   std::vector<validate::SatelliteRow> rows;
-  const auto add = [&](const char* cls, bool tracked, int n) {
+  using raytrace::SignalClass;
+  const auto add = [&](SignalClass cls, bool tracked, int n) {
     for (int k = 0; k < n; ++k) {
       validate::SatelliteRow r;
-      r.pred_class = cls;
+      r.cls = cls;
       r.tracked = tracked;
-      r.cn0_dbhz = tracked ? (std::string(cls) == "los" ? 45 : 25) : NAN;
+      r.cn0_dbhz = tracked ? (cls == SignalClass::LOS ? 45 : 25) : NAN;
       rows.push_back(r);
     }
   };
-  add("los", true, 6), add("nlos", false, 2), add("blocked", false, 3), add("blocked", true, 1);
-  add("nlos", true, 2);
+  add(SignalClass::LOS, true, 6), add(SignalClass::NLOS, false, 2);
+  add(SignalClass::BLOCKED, false, 3), add(SignalClass::BLOCKED, true, 1);
+  add(SignalClass::NLOS, true, 2);
   const auto s = validate::obs_summary(rows, {}, 10)["satellites"]["all"];
   EXPECT_EQ(s["visibility"]["pred_path_tracked"], 8);
   EXPECT_EQ(s["visibility"]["pred_path_not_tracked"], 2);

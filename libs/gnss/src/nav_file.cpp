@@ -64,8 +64,7 @@ void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime ref
         nav.add_note(note);
       };
       add_counts(f.used, "records used");
-      if (f.gps_klobuchar) nav.set_klobuchar(System::GPS, *f.gps_klobuchar);
-      if (f.beidou_klobuchar) nav.set_klobuchar(System::BeiDou, *f.beidou_klobuchar);
+      if (f.gps_klobuchar) nav.set_gps_klobuchar(*f.gps_klobuchar);
       add_counts(f.skipped, "records read and not used");
       nav.add(std::move(f.records), path);
       return;

@@ -93,7 +93,7 @@ struct Header {
   char type = ' ';
   char system = 'G';
   int leap_seconds = -1;
-  std::optional<KlobucharCoefficients> gps_klobuchar, beidou_klobuchar;
+  std::optional<KlobucharCoefficients> gps_klobuchar;
 };
 
 // Four D12.4 coefficients from column `at`; nullopt when any is not a number.
@@ -107,21 +107,22 @@ std::optional<std::array<double, 4>> four_coefficients(std::string_view line, st
   return c;
 }
 
+// The GPS Klobuchar coefficients: RINEX 2 ION ALPHA / ION BETA, RINEX 3 IONOSPHERIC CORR GPSA /
+// GPSB (other systems' lines are not used).
 void read_ionosphere(Header& h, std::string_view label, std::string_view line) {
-  const auto set = [](std::optional<KlobucharCoefficients>& k, bool alpha,
-                      const std::optional<std::array<double, 4>>& c) {
-    if (!c) return;
-    if (!k) k = KlobucharCoefficients{};
-    (alpha ? k->alpha : k->beta) = *c;
-  };
+  std::optional<std::array<double, 4>> c;
+  bool alpha = false;
   if (label == "ION ALPHA" || label == "ION BETA") {
-    set(h.gps_klobuchar, label == "ION ALPHA", four_coefficients(line, 2));
-  } else if (label == "IONOSPHERIC CORR") {
-    const std::string_view kind = column(line, 0, 4);
-    const auto c = four_coefficients(line, 5);
-    if (kind == "GPSA" || kind == "GPSB") set(h.gps_klobuchar, kind == "GPSA", c);
-    if (kind == "BDSA" || kind == "BDSB") set(h.beidou_klobuchar, kind == "BDSA", c);
+    c = four_coefficients(line, 2);
+    alpha = label == "ION ALPHA";
+  } else if (label == "IONOSPHERIC CORR" &&
+             (column(line, 0, 4) == "GPSA" || column(line, 0, 4) == "GPSB")) {
+    c = four_coefficients(line, 5);
+    alpha = column(line, 0, 4) == "GPSA";
   }
+  if (!c) return;
+  if (!h.gps_klobuchar) h.gps_klobuchar = KlobucharCoefficients{};
+  (alpha ? h.gps_klobuchar->alpha : h.gps_klobuchar->beta) = *c;
 }
 
 Header read_header(LineReader& in) {
@@ -645,7 +646,6 @@ RinexNavFile read_rinex_nav(const std::string& path) {
   out.system = h.system;
   out.leap_seconds = h.leap_seconds;
   out.gps_klobuchar = h.gps_klobuchar;
-  out.beidou_klobuchar = h.beidou_klobuchar;
   if (h.version >= 4.0) return read_rinex4_nav(in, h, std::move(out));
 
   const std::size_t continuation_indent = h.version < 3.0 ? 3 : 4;

@@ -86,68 +86,62 @@ geo::GpsTime header_time(const LineReader& in, std::string_view line, geo::TimeS
       double_field(in, column(line, 30, 13), "seconds"), scale);
 }
 
-// The observation codes of one system, continuation lines included. `first` is the line with
-// the count; more are read from `in` while codes remain (13 per line at columns 8-59).
+// A header list of `count` items, `per_line` to a line, continued on lines of the same label
+// (observation types, GLONASS slots): `item(line, k)` reads the k-th item of a line.
+template <class Item>
+void read_continued(LineReader& in, std::string line, std::string_view label, int count,
+                    int per_line, Item&& item) {
+  for (int read = 0;;) {
+    for (int k = 0; k < per_line && read < count; ++k, ++read) item(line, k);
+    if (read >= count) return;
+    if (!in.next(line))
+      in.fail("truncated header: " + std::string(label) + " continues past the end");
+    if (label_of(line) != label) in.fail("expected the continuation of " + std::string(label));
+  }
+}
+
+// The observation codes of one system: 13 per line at columns 8-59, continuation lines blank
+// in columns 1-6.
 std::vector<std::string> read_v3_types(LineReader& in, const std::string& first) {
   const int count = int_field(in, column(first, 3, 3), "number of observation types");
   if (count < 0 || count > 999) in.fail("number of observation types out of range");
   std::vector<std::string> codes;
-  std::string line = first;
-  for (;;) {
-    for (int k = 0; k < 13 && static_cast<int>(codes.size()) < count; ++k) {
-      const std::string code(trim(column(line, 7 + 4 * static_cast<std::size_t>(k), 3)));
-      if (code.size() != 3) in.fail("bad observation code '" + code + "'");
-      codes.push_back(code);
-    }
-    if (static_cast<int>(codes.size()) >= count) break;
-    if (!in.next(line)) in.fail("truncated header: observation types continue past the end");
-    if (label_of(line) != "SYS / # / OBS TYPES")
-      in.fail("expected the continuation of SYS / # / OBS TYPES");
-    if (line[0] != ' ') in.fail("continuation of SYS / # / OBS TYPES must start blank");
-  }
+  read_continued(in, first, "SYS / # / OBS TYPES", count, 13, [&](const std::string& line, int k) {
+    if (k == 0 && !codes.empty() && line[0] != ' ')
+      in.fail("continuation of SYS / # / OBS TYPES must start blank");
+    const std::string code(trim(column(line, 7 + 4 * static_cast<std::size_t>(k), 3)));
+    if (code.size() != 3) in.fail("bad observation code '" + code + "'");
+    codes.push_back(code);
+  });
   return codes;
 }
 
+// RINEX 2: 9 types per line at columns 11-60.
 std::vector<std::string> read_v2_types(LineReader& in, const std::string& first) {
   const int count = int_field(in, column(first, 0, 6), "number of observation types");
   if (count < 0 || count > 99) in.fail("number of observation types out of range");
   std::vector<std::string> codes;
-  std::string line = first;
-  for (;;) {
-    for (int k = 0; k < 9 && static_cast<int>(codes.size()) < count; ++k) {
-      const std::string code(trim(column(line, 10 + 6 * static_cast<std::size_t>(k), 2)));
-      if (code.size() != 2) in.fail("bad observation type '" + code + "'");
-      codes.push_back(code);
-    }
-    if (static_cast<int>(codes.size()) >= count) break;
-    if (!in.next(line)) in.fail("truncated header: observation types continue past the end");
-    if (label_of(line) != "# / TYPES OF OBSERV")
-      in.fail("expected the continuation of # / TYPES OF OBSERV");
-  }
+  read_continued(in, first, "# / TYPES OF OBSERV", count, 9, [&](const std::string& line, int k) {
+    const std::string code(trim(column(line, 10 + 6 * static_cast<std::size_t>(k), 2)));
+    if (code.size() != 2) in.fail("bad observation type '" + code + "'");
+    codes.push_back(code);
+  });
   return codes;
 }
 
-// GLONASS SLOT / FRQ #: "nnn Rxx fff Rxx fff ..." (8 per line) with continuation lines.
+// GLONASS SLOT / FRQ #: "nnn Rxx fff Rxx fff ..." (8 per line).
 void read_glonass_slots(LineReader& in, const std::string& first, ObsHeader& h) {
   const int count = int_field(in, column(first, 0, 3), "number of GLONASS slots");
   if (count < 0 || count > 99) in.fail("number of GLONASS slots out of range");
-  std::string line = first;
-  int read = 0;
-  for (;;) {
-    for (int k = 0; k < 8 && read < count; ++k, ++read) {
-      const std::size_t at = 4 + 7 * static_cast<std::size_t>(k);
-      const auto sat = SatelliteId::parse(trim(column(line, at, 3)));
-      if (!sat || sat->system != System::GLONASS)
-        in.fail("bad GLONASS slot '" + std::string(trim(column(line, at, 3))) + "'");
-      const int f = int_field(in, column(line, at + 4, 2), "GLONASS frequency number");
-      if (f < -7 || f > 6) in.fail("GLONASS frequency number out of range -7..6");
-      h.glonass_frequency[sat->prn] = f;
-    }
-    if (read >= count) return;
-    if (!in.next(line)) in.fail("truncated header: GLONASS slots continue past the end");
-    if (label_of(line) != "GLONASS SLOT / FRQ #")
-      in.fail("expected the continuation of GLONASS SLOT / FRQ #");
-  }
+  read_continued(in, first, "GLONASS SLOT / FRQ #", count, 8, [&](const std::string& line, int k) {
+    const std::size_t at = 4 + 7 * static_cast<std::size_t>(k);
+    const auto sat = SatelliteId::parse(trim(column(line, at, 3)));
+    if (!sat || sat->system != System::GLONASS)
+      in.fail("bad GLONASS slot '" + std::string(trim(column(line, at, 3))) + "'");
+    const int f = int_field(in, column(line, at + 4, 2), "GLONASS frequency number");
+    if (f < -7 || f > 6) in.fail("GLONASS frequency number out of range -7..6");
+    h.glonass_frequency[sat->prn] = f;
+  });
 }
 
 ObsHeader read_header(LineReader& in) {
@@ -167,8 +161,6 @@ ObsHeader read_header(LineReader& in) {
   h.system = line.size() > 40 && line[40] != ' ' ? line[40] : 'G';
   if (h.system != 'M' && !system_from_letter(h.system))
     in.fail(std::string("unknown satellite system '") + h.system + "' in the header");
-  std::string time_code;
-  bool time_code_seen = false;
   std::string first_line, last_line;
   for (;;) {
     if (!in.next(line)) in.fail("truncated header: no 'END OF HEADER' line");
@@ -205,17 +197,15 @@ ObsHeader read_header(LineReader& in) {
     } else if (label == "GLONASS SLOT / FRQ #") {
       read_glonass_slots(in, line, h);
     } else if (label == "TIME OF FIRST OBS") {
-      time_code = std::string(column(line, 48, 3));
-      time_code_seen = true;
       first_line = line;
     } else if (label == "TIME OF LAST OBS") {
       last_line = line;
     }
   }
-  h.header_lines = static_cast<int>(in.line_number());
-  // RINEX 2: blank time system is GPS except in pure GLONASS files (UTC then, RINEX 2.11 5.6);
-  // canyon reads pure GLONASS RINEX 2 epochs as GLONASS time only when the header says GLO.
-  if (h.version < 3.0 && (!time_code_seen || trim(time_code).empty()))
+  // The time system: TIME OF FIRST OBS columns 49-51. RINEX 2: blank is GPS except in pure
+  // GLONASS files (UTC then, RINEX 2.11 5.6); GLONASS time only when the header says GLO.
+  const std::string_view time_code = trim(column(first_line, 48, 3));
+  if (h.version < 3.0 && time_code.empty())
     h.time_scale = h.system == 'R' ? geo::TimeScale::UTC : geo::TimeScale::GPST;
   else
     h.time_scale = scale_of_code(in, time_code, h.system);
@@ -257,10 +247,17 @@ bool read_value(const LineReader& in, std::string_view line, std::size_t at, Obs
   return true;
 }
 
-void skip_lines(LineReader& in, int count, const char* what) {
+// An epoch record's flag and count checked; an event (flags 2-5: `count` special records
+// follow, header lines or comments) skipped and counted. True when it was one.
+bool skip_event(LineReader& in, int flag, int count, ObsReadCounts& counts) {
+  if (count < 0) in.fail("negative number of satellites");
+  if (flag > 6) in.fail("epoch flag " + std::to_string(flag) + " is not 0-6");
+  if (flag < 2 || flag > 5) return false;
+  ++counts.event_records;
   std::string line;
   for (int k = 0; k < count; ++k)
-    if (!in.next(line)) in.fail(std::string("file ends inside ") + what);
+    if (!in.next(line)) in.fail("file ends inside an event record");
+  return true;
 }
 
 }  // namespace
@@ -303,7 +300,15 @@ RinexObsReader::RinexObsReader(const std::string& path) : in_(std::make_unique<L
 RinexObsReader::~RinexObsReader() = default;
 
 bool RinexObsReader::next(ObsEpoch& epoch) {
-  return header_.version < 3.0 ? next_v2(epoch) : next_v3(epoch);
+  for (;;) {
+    if (!(header_.version < 3.0 ? next_v2(epoch) : next_v3(epoch))) return false;
+    // Flag 6: the satellites' lines are cycle slips found after the fact, in the observation
+    // layout, not observations of that instant.
+    if (epoch.flag != 6) break;
+    ++counts_.cycle_slip_records;
+  }
+  ++counts_.epochs;
+  return true;
 }
 
 bool RinexObsReader::next_v3(ObsEpoch& epoch) {
@@ -317,13 +322,7 @@ bool RinexObsReader::next_v3(ObsEpoch& epoch) {
               std::string(trim(line).substr(0, 20)) + "'");
     const int flag = digit_field(in, column(line, 31, 1), "epoch flag");
     const int count = int_field(in, column(line, 32, 3), "number of satellites");
-    if (count < 0) in.fail("negative number of satellites");
-    if (flag >= 2 && flag <= 5) {  // event: `count` special records follow
-      ++counts_.event_records;
-      skip_lines(in, count, "an event record");
-      continue;
-    }
-    if (flag > 6) in.fail("epoch flag " + std::to_string(flag) + " is not 0-6");
+    if (skip_event(in, flag, count, counts_)) continue;
     epoch = ObsEpoch{};
     epoch.line = static_cast<int>(in.line_number());
     epoch.flag = flag;
@@ -347,12 +346,10 @@ bool RinexObsReader::next_v3(ObsEpoch& epoch) {
       const auto types = header_.types.find(letter);
       const auto sat = SatelliteId::parse(id);
       if (!sat || types == header_.types.end()) {
-        if (sat || system_from_letter(letter)) {
-          // A known system the header declares no observation types for: malformed.
+        // A known system the header declares no observation types for: malformed.
+        if (sat || system_from_letter(letter))
           in.fail("satellite " + std::string(trim(id)) +
-                  " of a system without observation "
-                  "types in the header");
-        }
+                  " of a system without observation types in the header");
         ++counts_.unknown_systems;
         continue;
       }
@@ -364,7 +361,6 @@ bool RinexObsReader::next_v3(ObsEpoch& epoch) {
       }
       epoch.satellites.push_back(std::move(s));
     }
-    ++counts_.epochs;
     return true;
   }
 }
@@ -377,13 +373,7 @@ bool RinexObsReader::next_v2(ObsEpoch& epoch) {
     if (trim(line).empty()) continue;
     const int flag = digit_field(in, column(line, 28, 1), "epoch flag");
     const int count = int_field(in, column(line, 29, 3), "number of satellites");
-    if (count < 0) in.fail("negative number of satellites");
-    if (flag >= 2 && flag <= 5) {
-      ++counts_.event_records;
-      skip_lines(in, count, "an event record");
-      continue;
-    }
-    if (flag > 6) in.fail("epoch flag " + std::to_string(flag) + " is not 0-6");
+    if (skip_event(in, flag, count, counts_)) continue;
     epoch = ObsEpoch{};
     epoch.line = static_cast<int>(in.line_number());
     epoch.flag = flag;
@@ -432,7 +422,6 @@ bool RinexObsReader::next_v2(ObsEpoch& epoch) {
       }
       epoch.satellites.push_back(std::move(s));
     }
-    ++counts_.epochs;
     return true;
   }
 }

@@ -71,4 +71,22 @@ bool remove_part_of(const std::string& path) {
   return fs::remove(part_path(path), ec);
 }
 
+DurableStream::DurableStream(std::string path)
+    : path_(std::move(path)), out_(part_path(path_), std::ios::binary) {
+  if (!out_) throw std::runtime_error(part_path(path_) + ": cannot create");
+}
+
+DurableStream::~DurableStream() {
+  if (committed_) return;
+  out_.close();
+  remove_part_of(path_);
+}
+
+void DurableStream::commit() {
+  out_.close();
+  if (!out_) throw std::runtime_error(part_path(path_) + ": write failed");
+  commit_part(path_);
+  committed_ = true;
+}
+
 }  // namespace canyon::store

@@ -88,13 +88,9 @@ class NavigationSet {
   // almanac), with the radius of their orbit at that record's epoch [m].
   std::map<SatelliteId, double> orbit_radii() const;
   const std::vector<ScreenedRecord>& screened() const { return screened_; }
-  // Broadcast ionosphere coefficients from the files' headers (the last file's win): GPS's,
-  // and BeiDou's (the same Klobuchar form, BDS-SIS-ICD 5.2.4.7).
-  void set_klobuchar(System system, const KlobucharCoefficients& k) { klobuchar_[system] = k; }
-  std::optional<KlobucharCoefficients> klobuchar(System system) const {
-    const auto it = klobuchar_.find(system);
-    return it == klobuchar_.end() ? std::nullopt : std::optional(it->second);
-  }
+  // The GPS broadcast ionosphere coefficients of the files' headers (the last file's win).
+  void set_gps_klobuchar(const KlobucharCoefficients& k) { gps_klobuchar_ = k; }
+  const std::optional<KlobucharCoefficients>& gps_klobuchar() const { return gps_klobuchar_; }
   // What the readers read and did not use (e.g. a RINEX 4 file's CNAV and STO records), one
   // line per file, for the commands to report.
   void add_note(std::string note) { notes_.push_back(std::move(note)); }
@@ -120,7 +116,7 @@ class NavigationSet {
   std::map<SatelliteId, std::vector<Sp3Track>> sp3_;
   std::map<SatelliteId, double> max_validity_ephemeris_, max_validity_almanac_;
   std::vector<ScreenedRecord> screened_;
-  std::map<System, KlobucharCoefficients> klobuchar_;
+  std::optional<KlobucharCoefficients> gps_klobuchar_;
   std::vector<std::string> notes_;
   std::map<SatelliteId, int> screened_count_;
   double extrapolate_s_ = 0;

@@ -24,9 +24,9 @@ struct RinexNavFile {
   char system = 'G';      // 'G', 'R', 'E', 'C', 'J', 'I', 'S' or 'M' (mixed)
   int leap_seconds = -1;  // from the header, -1 when absent
   std::vector<Ephemeris> records;
-  // Klobuchar coefficients of the header (RINEX 2 ION ALPHA/BETA; RINEX 3 IONOSPHERIC CORR
-  // GPSA/GPSB and BDSA/BDSB), when given.
-  std::optional<KlobucharCoefficients> gps_klobuchar, beidou_klobuchar;
+  // The GPS Klobuchar coefficients of the header (RINEX 2 ION ALPHA/BETA; RINEX 3 IONOSPHERIC
+  // CORR GPSA/GPSB), when given.
+  std::optional<KlobucharCoefficients> gps_klobuchar;
   // RINEX 4 EPH records turned into ephemerides, by system and message ("EPH G LNAV", ...).
   std::map<std::string, int> used;
   // RINEX 4 records read but not used, by kind ("EPH I L1NV", "STO LNAV", "ION LNAV", ...).

@@ -10,9 +10,9 @@
 // BeiDou band "1" (C1I, C1Q) is B1I, which RINEX 3.03 renumbered band "2": both are read as
 // the header declares and `beidou_b1i_band` says which.
 //
-// Event records (flags 2-5) are read and counted, never returned as observations; flag 1
-// (power failure before the epoch) and 6 (cycle-slip records) epochs are returned with their
-// flag. Every malformed line is an InputError naming the file, the line and the problem.
+// Event records (flags 2-5) and cycle-slip records (flag 6) are read and counted, never
+// returned as observations; flag 1 epochs (power failure before the epoch) are returned with
+// their flag. Every malformed line is an InputError naming the file, the line and the problem.
 
 #include <array>
 #include <map>
@@ -53,7 +53,6 @@ struct ObsHeader {
   std::vector<std::string> rinex2_types;  // RINEX 2: the header's own codes
   std::map<int, int> glonass_frequency;   // GLONASS slot -> frequency number
   char beidou_b1i_band = '2';             // '1' in files before RINEX 3.03 that use it
-  int header_lines = 0;
 };
 
 struct ObsSatellite {
@@ -67,7 +66,7 @@ struct ObsSatellite {
 
 struct ObsEpoch {
   geo::GpsTime time;  // the receiver's time tag, converted to GPST
-  int flag = 0;       // 0 OK, 1 power failure before this epoch, 6 cycle-slip records
+  int flag = 0;       // 0 OK, 1 power failure before this epoch
   std::optional<double> receiver_clock_s;
   std::vector<ObsSatellite> satellites;
   int line = 0;  // line of the epoch record (diagnostics)
@@ -76,8 +75,9 @@ struct ObsEpoch {
 // Counts of what the reader read and did not return as observations.
 struct ObsReadCounts {
   long epochs = 0;
-  long event_records = 0;    // epochs with flags 2-5 (their special records are skipped)
-  long unknown_systems = 0;  // satellite lines of a system canyon does not know
+  long event_records = 0;       // epochs with flags 2-5 (their special records are skipped)
+  long cycle_slip_records = 0;  // epochs with flag 6 (skipped)
+  long unknown_systems = 0;     // satellite lines of a system canyon does not know
 };
 
 class RinexObsReader {
