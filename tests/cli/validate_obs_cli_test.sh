@@ -91,4 +91,15 @@ check "--at with a nan height: exit 2" test $? -eq 2
 "$canyon" city info "$kml" --ground-m nan >/dev/null 2>&1
 check "--ground-m nan: exit 2" test $? -eq 2
 
+# The job key: [terrain] ground_m places the ground; with a DEM as well it is an error.
+sed "s#../../shared/datasets#$data#" "$(dirname "$0")/../../jobs/demo.toml" >"$tmp/ground.toml"
+printf '\n[terrain]\nground_m = 12.5\n' >>"$tmp/ground.toml"
+"$canyon" job check "$tmp/ground.toml" >"$tmp/ground.txt" 2>&1
+check "[terrain] ground_m: the ground is that constant" \
+  grep -q "a constant ground at 12.5 m (given)" "$tmp/ground.txt"
+printf 'file = "dem.tif"\n' >>"$tmp/ground.toml"
+"$canyon" job check "$tmp/ground.toml" >"$tmp/ground2.txt" 2>&1
+check "[terrain] ground_m with a file: exit 1 naming the key" \
+  bash -c "test $? -eq 1 && grep -q \"'terrain.ground_m': give either a DEM\" '$tmp/ground2.txt'"
+
 finish validate_obs
