@@ -66,6 +66,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 add_library(canyon_report STATIC
   report/svg_plot.cpp report/map_image.cpp report/plan_outputs.cpp report/report_data.cpp
   report/report_html.cpp report/report_builder.cpp report/validation_section.cpp
+  report/obs_validation_section.cpp
   report/comparison_section.cpp)
 target_include_directories(canyon_report PUBLIC report)
 target_link_libraries(canyon_report PUBLIC canyon_planner canyon_validate canyon_gis canyon::store

@@ -113,6 +113,9 @@ add_test(NAME cli.validate COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validat
 # validate --obs on the shared receiver recording and the KML model.
 add_test(NAME cli.validate_obs COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_obs_cli_test.sh"
                                        "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+# canyon report --validation on a validate --obs directory (plots, tables, the page in Chromium).
+add_test(NAME cli.report_obs COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/report_obs_cli_test.sh"
+                                     "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 
 canyon_test(pipeline_tests
   SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp pipeline/plan_test.cpp

@@ -1,5 +1,6 @@
-// canyon report --store DIR [--plan DIR] [--out DIR]: a static HTML report of a store's slot and
-// the routes planned on it (maps with routes, P(h) tables, error along routes, receiver, sky).
+// canyon report --store DIR [--plan DIR] [--validation DIR] [--out DIR]: a static HTML report of a
+// store's slot and the routes planned on it (maps with routes, P(h) tables, error along routes,
+// receiver, sky); or, with --validation alone, of a canyon validate output directory.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -18,13 +19,19 @@ void register_report(CLI::App& app, int& result) {
   auto quiet = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand(
       "report", "Static HTML report of a store's slot and of a plan run on it (opens from disk)");
-  c->add_option("--store", o->store_dir, "Store directory")->required();
+  auto* store = c->add_option("--store", o->store_dir,
+                              "Store directory (needed unless --validation is given alone)");
   c->add_option("--plan", o->plan_dir,
-                "Output directory of canyon plan (metrics.csv, routes.geojson)");
-  c->add_option("--out", o->out_dir, "Report directory (default: STORE/report)");
-  c->add_option("--validation", o->validation_dir,
-                "A canyon validate output directory (sites.csv, summary.json): adds predicted vs "
-                "measured scatter plots, ROC curves and the per-class agreement table");
+                "Output directory of canyon plan (metrics.csv, routes.geojson)")
+      ->needs(store);
+  c->add_option("--out", o->out_dir,
+                "Report directory (default: STORE/report, or VALIDATION/report without --store)");
+  auto* validation = c->add_option(
+      "--validation", o->validation_dir,
+      "A canyon validate output directory: for --sites/--store runs (sites.csv, summary.json) "
+      "predicted vs measured scatter plots, ROC curves and the per-class agreement table; for "
+      "--obs runs (satellites.csv, epochs.csv, summary.json) sky plots by predicted class and by "
+      "measured C/N0, residual against predicted error, C/N0, and fix errors over time");
   c->add_option("--slot", o->slot,
                 "Slot id or an instant inside it (ISO 8601); default: the routes' slot, else the "
                 "first published");
@@ -35,16 +42,28 @@ void register_report(CLI::App& app, int& result) {
   c->add_flag("--no-progress", *quiet, "No progress lines on stderr");
   c->footer(
       "Writes OUT/index.html, OUT/maps/*.png and OUT/plots/*.svg; no JavaScript, no network.");
-  c->callback([o, quiet, &result] {
-    if (o->out_dir.empty()) o->out_dir = (std::filesystem::path(o->store_dir) / "report").string();
+  c->callback([o, quiet, store, validation, &result] {
+    if (store->count() == 0 && validation->count() == 0) {
+      std::cerr << "canyon report: error: give --store DIR (a store's report), --validation DIR "
+                   "(a validation's), or both\n";
+      result = kExitUsage;
+      return;
+    }
+    if (o->out_dir.empty())
+      o->out_dir = (std::filesystem::path(o->store_dir.empty() ? o->validation_dir : o->store_dir) /
+                    "report")
+                       .string();
     StderrReporter reporter("canyon report", false, !*quiet);
     try {
       const report::ReportOutcome r = report::write_report(*o, reporter);
       for (const auto& n : r.notes) std::cerr << "canyon report: note: " << n << '\n';
-      std::printf(
-          "report         %s\nslot           %s\nmaps           %d\nplots          %d\n"
-          "requests       %d\n",
-          r.index_html.c_str(), r.slot_id.c_str(), r.maps, r.plots, r.requests);
+      if (o->store_dir.empty())
+        std::printf("report         %s\nplots          %d\n", r.index_html.c_str(), r.plots);
+      else
+        std::printf(
+            "report         %s\nslot           %s\nmaps           %d\nplots          %d\n"
+            "requests       %d\n",
+            r.index_html.c_str(), r.slot_id.c_str(), r.maps, r.plots, r.requests);
       result = kExitOk;
     } catch (const std::exception& e) {
       std::cerr << "canyon report: error: " << e.what() << '\n';

@@ -179,6 +179,15 @@ void add_job_parts(ReportData& d, const ReportOptions& o, Reporter& reporter) {
 
 }  // namespace
 
+void read_validation_dir(const std::string& dir, std::optional<ValidationSection>& sites,
+                         std::optional<ObsValidationSection>& obs) {
+  if (dir.empty()) return;
+  if (is_obs_validation_dir(dir))
+    obs = read_obs_validation(dir);
+  else
+    sites = read_validation(dir);
+}
+
 ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
   const store::TileStore store = store::TileStore::open(o.store_dir);
   const store::StoreIndex& index = store.index();
@@ -189,7 +198,7 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
   d.heights = index.heights();
   // Plan outputs first: they name the slot their routes were planned on.
   if (!o.plan_dir.empty()) d.plan = read_plan(o.plan_dir);
-  if (!o.validation_dir.empty()) d.validation = read_validation(o.validation_dir);
+  read_validation_dir(o.validation_dir, d.validation, d.obs_validation);
   d.slot = choose_slot(index, o, d.plan);
   try {
     d.orbits = index.slot_orbits(d.slot.slot.id);

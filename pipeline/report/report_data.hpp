@@ -12,6 +12,7 @@
 #include "canyon/core/reporter.hpp"
 #include "canyon/store/store_index.hpp"
 #include "map_image.hpp"
+#include "obs_validation_section.hpp"
 #include "plan_outputs.hpp"
 #include "report_builder.hpp"
 #include "slot_layers.hpp"
@@ -68,13 +69,19 @@ struct ReportData {
   std::vector<RouteXY> routes;  // the plan's routes on this slot
   std::set<std::string> planners_seen;
   std::optional<ReceiverSection> receiver;      // needs the job
-  std::optional<ValidationSection> validation;  // --validation DIR
+  std::optional<ValidationSection> validation;  // --validation DIR of validate --sites/--store
+  std::optional<ObsValidationSection> obs_validation;  // --validation DIR of validate --obs
   std::vector<store::RunRecord> runs;
   std::vector<store::SlotOrbit> orbits;  // the slot's orbit sources (empty: not recorded)
   double unit_compute_s = 0;
   long unit_cells = 0, units = 0;
   std::vector<std::string> notes;  // parts left out and why
 };
+
+// Reads a `canyon validate` output directory into the section its kind needs (--obs: `obs`,
+// --sites or --store: `sites`); nothing for an empty `dir`.
+void read_validation_dir(const std::string& dir, std::optional<ValidationSection>& sites,
+                         std::optional<ObsValidationSection>& obs);
 
 // Throws std::runtime_error / InputError naming the file at fault.
 ReportData gather_report(const ReportOptions& options, Reporter& reporter);

@@ -104,6 +104,7 @@ th { background: #f0f0f0; } td.text, th.text { text-align: left; }
 tr.chosen td { background: #e6f2ff; font-weight: bold; }
 tr.failed td { color: #a00000; }
 .maps { display: flex; flex-wrap: wrap; gap: 16px; }
+.maps figure.plot { max-width: 580px; }
 figure { margin: 0; } figcaption { font-size: 13px; margin: 4px 0; }
 figure img { border: 1px solid #bbb; max-width: 100%; }
 .legend { list-style: none; padding: 0; margin: 4px 0; font-size: 12px; display: flex; flex-wrap: wrap; gap: 10px; }
@@ -403,6 +404,11 @@ ReportOutcome render_report(const ReportData& d, const ReportOptions& o, Reporte
                   " measured column(s)");
     out.plots += write_validation_section(body, *d.validation, o.out_dir);
   }
+  if (d.obs_validation) {
+    reporter.info("validation: " + std::to_string(d.obs_validation->satellites.size()) +
+                  " satellite rows");
+    out.plots += write_obs_validation_section(body, *d.obs_validation, o.out_dir);
+  }
   const double seconds =
       gather_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream page;
@@ -412,10 +418,34 @@ ReportOutcome render_report(const ReportData& d, const ReportOptions& o, Reporte
        << "</h1>\n<nav><a href=\"#maps\">Maps</a>"
        << (d.plan ? "<a href=\"#routes\">Routes</a>" : "")
        << (d.receiver ? "<a href=\"#receiver\">Receiver and sky</a>" : "")
-       << (d.validation ? "<a href=\"#validation\">Validation</a>" : "")
+       << (d.validation || d.obs_validation ? "<a href=\"#validation\">Validation</a>" : "")
        << "<a href=\"#run\">Run facts</a></nav>\n";
   for (const auto& n : out.notes) page << "<p class=\"note\">" << h(n) << "</p>\n";
   page << body.str() << r.facts(seconds) << "</body>\n</html>\n";
+  out.index_html = (fs::path(o.out_dir) / "index.html").string();
+  store::write_file_durably(out.index_html, page.str());
+  return out;
+}
+
+ReportOutcome render_validation_report(const std::optional<ValidationSection>& sites,
+                                       const std::optional<ObsValidationSection>& obs,
+                                       const ReportOptions& o, Reporter& reporter) {
+  ReportOutcome out;
+  fs::create_directories(fs::path(o.out_dir) / "plots");
+  std::ostringstream body;
+  reporter.info("validation section");
+  if (sites) out.plots += write_validation_section(body, *sites, o.out_dir);
+  if (obs) out.plots += write_obs_validation_section(body, *obs, o.out_dir);
+  const std::string dir = fs::absolute(o.validation_dir).lexically_normal().string();
+  std::ostringstream page;
+  page << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+       << "<title>canyon report: validation " << h(dir) << "</title>\n<style>" << kStyle
+       << "</style>\n</head>\n<body>\n<h1>canyon report &mdash; validation</h1>\n"
+       << "<nav><a href=\"#validation\">Validation</a><a href=\"#run\">Run facts</a></nav>\n"
+       << body.str() << "<h2 id=\"run\">Run facts</h2>\n<table class=\"facts\">\n"
+       << "<tr><th class=\"text\">validation</th><td class=\"text\"><code>" << h(dir)
+       << "</code></td></tr>\n<tr><th class=\"text\">report</th><td class=\"text\">"
+       << h(store::utc_now_iso8601()) << "</td></tr>\n</table>\n</body>\n</html>\n";
   out.index_html = (fs::path(o.out_dir) / "index.html").string();
   store::write_file_durably(out.index_html, page.str());
   return out;

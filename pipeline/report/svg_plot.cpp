@@ -244,7 +244,7 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
         const double x = px(s.x[i]), y = py(s.y[i]);
         if (!std::isfinite(x) || !std::isfinite(y)) continue;
         cairo_new_sub_path(cr);
-        cairo_arc(cr, x, y, 4.0, 0, 2 * M_PI);
+        cairo_arc(cr, x, y, s.marker_radius, 0, 2 * M_PI);
       }
       cairo_fill(cr);
       continue;
@@ -273,8 +273,12 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
 }
 
 void write_sky_plot_svg(const std::string& path, const std::string& title,
-                        const std::vector<SkyPoint>& points, double mask_deg, int size) {
-  SvgCanvas canvas(path, size, size + 24);
+                        const std::vector<SkyPoint>& points, double mask_deg, int size,
+                        const std::vector<SkyLegend>& legend) {
+  // Legend rows under the plot: as many entries per row as fit.
+  const int per_row = std::max(1, (size - 20) / 110);
+  const int legend_rows = static_cast<int>((legend.size() + per_row - 1) / per_row);
+  SvgCanvas canvas(path, size, size + 24 + (legend_rows ? 8 + 18 * legend_rows : 0));
   cairo_t* cr = canvas.cr();
   const double cx = size / 2.0, cy = size / 2.0 + 24, radius = size / 2.0 - 30;
   auto at = [&](double az_deg, double el_deg, double& x, double& y) {
@@ -325,10 +329,21 @@ void write_sky_plot_svg(const std::string& path, const std::string& title,
     at(p.az_deg, std::max(0.0, p.el_deg), x, y);
     set_source_colour(cr, p.colour);
     cairo_new_path(cr);
-    cairo_arc(cr, x, y, 5.5, 0, 2 * M_PI);
+    cairo_arc(cr, x, y, p.radius, 0, 2 * M_PI);
+    cairo_fill(cr);
+    if (p.id.empty()) continue;
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, x + p.radius + 1.5, y + 4, p.id, 10, Align::Left);
+  }
+  for (std::size_t k = 0; k < legend.size(); ++k) {
+    const double lx = 10 + 110.0 * static_cast<double>(k % per_row);
+    const double ly = size + 24 + 18.0 * static_cast<double>(k / per_row + 1);
+    set_source_colour(cr, legend[k].colour);
+    cairo_new_path(cr);
+    cairo_arc(cr, lx + 5, ly - 4, 5, 0, 2 * M_PI);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, x + 7, y + 4, p.id, 10, Align::Left);
+    text(cr, lx + 14, ly, legend[k].label, 11, Align::Left);
   }
   canvas.finish();
 }

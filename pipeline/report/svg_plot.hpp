@@ -15,6 +15,7 @@ struct Series {
   std::vector<double> x, y;  // NaN in y breaks the line
   bool dashed = false;
   bool markers = false;  // points (circles), no line: a scatter
+  double marker_radius = 4.0;
 };
 
 struct LineChart {
@@ -30,16 +31,24 @@ void write_line_chart_svg(const std::string& path, const LineChart& chart, int w
                           int height = 360);
 
 struct SkyPoint {
-  std::string id;     // e.g. G05
+  std::string id;     // e.g. G05; empty: no label (a point of a track)
   double az_deg = 0;  // from true north, clockwise
   double el_deg = 0;
+  std::string colour;  // #rrggbb
+  double radius = 5.5;
+};
+
+// A legend entry of a sky plot (drawn under the plot, left to right).
+struct SkyLegend {
+  std::string label;
   std::string colour;  // #rrggbb
 };
 
 // North up, east to the right (as seen looking up from below, the usual GNSS sky plot),
-// elevation rings every 30 degrees and the mask as a dashed ring.
+// elevation rings every 30 degrees and the mask as a dashed ring; points drawn in order.
 void write_sky_plot_svg(const std::string& path, const std::string& title,
-                        const std::vector<SkyPoint>& points, double mask_deg, int size = 440);
+                        const std::vector<SkyPoint>& points, double mask_deg, int size = 440,
+                        const std::vector<SkyLegend>& legend = {});
 
 // "Nice" tick positions (1, 2, 5 x 10^k steps) covering [lo, hi] with about `target` ticks.
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);

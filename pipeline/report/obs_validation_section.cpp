@@ -1,0 +1,448 @@
+#include "obs_validation_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "canyon/core/csv.hpp"
+#include "canyon/core/error.hpp"
+#include "canyon/core/markup.hpp"
+#include "canyon/core/numbers.hpp"
+#include "canyon/core/percentile.hpp"
+#include "canyon/geo/time.hpp"
+#include "svg_plot.hpp"
+
+namespace canyon::report {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// The predicted classes in the order canyon writes them, and their colours: green for a direct
+// path, through orange and red to grey for no path at all. The C/N0 plot uses the same hues
+// from strong to weak, so the two sky plots can be read against each other.
+const std::vector<std::pair<std::string, std::string>>& class_colours() {
+  static const std::vector<std::pair<std::string, std::string>> k = {
+      {"los", "#1a9850"}, {"multipath", "#fdae61"}, {"nlos", "#d73027"}, {"blocked", "#525252"}};
+  return k;
+}
+
+std::string colour_of_class(const std::string& cls) {
+  for (const auto& [name, colour] : class_colours())
+    if (name == cls) return colour;
+  return "#9e9e9e";
+}
+
+struct Cn0Bin {
+  double from;  // dB-Hz, inclusive
+  const char* label;
+  const char* colour;
+};
+const Cn0Bin kCn0Bins[] = {{45, "\u2265 45 dB-Hz", "#1a9850"}, {40, "40\u201345", "#91cf60"},
+                           {35, "35\u201340", "#d9ef8b"},      {30, "30\u201335", "#fee08b"},
+                           {25, "25\u201330", "#fc8d59"},      {-1e9, "< 25", "#d73027"}};
+const char* kNotTracked = "#d0d0d0";
+
+std::string colour_of_cn0(const ObsSatelliteRow& r) {
+  if (!r.tracked || !std::isfinite(r.cn0_dbhz)) return kNotTracked;
+  for (const Cn0Bin& b : kCn0Bins)
+    if (r.cn0_dbhz >= b.from) return b.colour;
+  return kNotTracked;
+}
+
+std::string num(const Json& j, const char* key, int decimals) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "&ndash;";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", decimals, j[key].get<double>());
+  return b;
+}
+
+const Json& member(const Json& j, const char* key) {
+  static const Json kNull;
+  return j.is_object() && j.contains(key) ? j[key] : kNull;
+}
+
+// Header column positions of a CSV, checked for the names the section needs.
+std::vector<std::size_t> columns_of(const csv::Record& header, const std::string& path,
+                                    const std::vector<std::string>& names) {
+  std::vector<std::size_t> at;
+  for (const auto& name : names) {
+    const auto it = std::find(header.fields.begin(), header.fields.end(), name);
+    if (it == header.fields.end())
+      throw InputError(path, 1, "no '" + name + "' column (write it with canyon validate --obs)");
+    at.push_back(static_cast<std::size_t>(it - header.fields.begin()));
+  }
+  return at;
+}
+
+// Reads a CSV row by row; `row` gets a field accessor and the record.
+template <class RowFn>
+void read_csv(const std::string& path, const std::vector<std::string>& names, RowFn row) {
+  csv::Reader reader(path);
+  csv::Record header, rec;
+  if (!reader.next(header)) throw InputError(path, 1, "empty file");
+  const auto at = columns_of(header, path, names);
+  while (reader.next(rec)) {
+    if (rec.fields.size() != header.fields.size())
+      throw InputError(path, rec.line,
+                       std::to_string(rec.fields.size()) + " fields, the header has " +
+                           std::to_string(header.fields.size()));
+    const auto text = [&](std::size_t k) -> const std::string& { return rec.fields[at[k]]; };
+    const auto number = [&](std::size_t k) {
+      const std::string& t = text(k);
+      if (t.empty()) return static_cast<double>(NAN);
+      const auto d = parse_double(t);
+      if (!d) throw InputError(path, rec.line, names[k] + ": not a number: '" + t + "'");
+      return *d;
+    };
+    const auto time = [&](std::size_t k) {
+      try {
+        return geo::parse_iso8601(text(k));
+      } catch (const std::invalid_argument& e) {
+        throw InputError(path, rec.line, names[k] + ": " + e.what());
+      }
+    };
+    row(text, number, time);
+  }
+}
+
+// Every `stride`-th element, so that a plot of n points draws at most about `limit`: SVG files
+// of a few hundred kilobytes that a browser opens at once. Deterministic, so reports reproduce.
+std::size_t stride_for(std::size_t n, std::size_t limit) {
+  return std::max<std::size_t>(1, (n + limit - 1) / limit);
+}
+
+}  // namespace
+
+bool is_obs_validation_dir(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  if (!in) return false;
+  const Json j = Json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("observations") && j["observations"].is_object();
+}
+
+ObsValidationSection read_obs_validation(const std::string& dir) {
+  ObsValidationSection v;
+  v.dir = dir;
+  const std::string summary_path = dir + "/summary.json";
+  std::ifstream in(summary_path);
+  if (!in) throw InputError(summary_path, 0, "cannot open (write it with canyon validate --obs)");
+  try {
+    v.summary = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError(summary_path, 0, std::string("not JSON: ") + e.what());
+  }
+  if (!v.summary.is_object() || !v.summary.contains("satellites"))
+    throw InputError(summary_path, 0,
+                     "no \"satellites\" object: not a canyon validate --obs summary");
+  const Json& settings = member(member(v.summary, "receiver"), "settings");
+  if (settings.is_object() && settings.contains("mask_deg")) {
+    const Json& m = settings["mask_deg"];
+    if (m.is_number()) v.mask_deg = m.get<double>();
+    if (m.is_string()) v.mask_deg = parse_double(m.get<std::string>()).value_or(0.0);
+  }
+
+  std::optional<geo::GpsTime> t0;
+  const auto seconds = [&](geo::GpsTime t) {
+    if (!t0) t0 = t;
+    return t - *t0;
+  };
+  read_csv(dir + "/satellites.csv",
+           {"time_gpst", "sat", "signal", "az_deg", "el_deg", "pred_class", "pred_error_m",
+            "pred_cn0_dbhz", "tracked", "cn0_dbhz", "residual_m"},
+           [&](auto text, auto number, auto time) {
+             ObsSatelliteRow r;
+             if (!t0) v.first_epoch = text(0);
+             r.t_s = seconds(time(0));
+             r.sat = text(1);
+             r.signal = text(2);
+             r.az_deg = number(3);
+             r.el_deg = number(4);
+             r.cls = text(5);
+             r.pred_error_m = number(6);
+             r.pred_cn0_dbhz = number(7);
+             r.tracked = text(8) == "1";
+             r.cn0_dbhz = number(9);
+             r.residual_m = number(10);
+             v.satellites.push_back(std::move(r));
+           });
+  read_csv(dir + "/epochs.csv",
+           {"time_gpst", "meas_h_error_m", "meas_v_error_m", "pred_h_error_m", "pred_v_error_m"},
+           [&](auto, auto number, auto time) {
+             ObsEpochRow e;
+             e.t_s = seconds(time(0));
+             e.meas_h_m = number(1);
+             e.meas_v_m = number(2);
+             e.pred_h_m = number(3);
+             e.pred_v_m = number(4);
+             v.epochs.push_back(e);
+           });
+  return v;
+}
+
+namespace {
+
+// Each satellite's first signal in the file (the profile's primary one: the L1-band signal the
+// model predicts C/N0 for), thinned to about 120 points per track.
+std::vector<const ObsSatelliteRow*> track_rows(const ObsValidationSection& v) {
+  std::map<std::string, std::string> primary;
+  std::map<std::string, std::size_t> count;
+  for (const auto& r : v.satellites) primary.emplace(r.sat, r.signal);
+  for (const auto& r : v.satellites)
+    if (primary[r.sat] == r.signal) ++count[r.sat];
+  std::map<std::string, std::size_t> seen;
+  std::vector<const ObsSatelliteRow*> out;
+  for (const auto& r : v.satellites) {
+    if (primary[r.sat] != r.signal) continue;
+    const std::size_t k = seen[r.sat]++, n = count[r.sat];
+    if (k % stride_for(n, 60) == 0 || k + 1 == n) out.push_back(&r);
+  }
+  return out;
+}
+
+void sky_plots(const ObsValidationSection& v, const std::string& out_dir) {
+  const auto rows = track_rows(v);
+  std::map<std::string, const ObsSatelliteRow*> last;
+  for (const auto* r : rows) last[r->sat] = r;
+  std::vector<SkyPoint> by_class, by_cn0;
+  for (const auto* r : rows) {
+    const bool label = last[r->sat] == r;  // the track's end carries its name
+    by_class.push_back({label ? r->sat : "", r->az_deg, r->el_deg, colour_of_class(r->cls), 3.0});
+    by_cn0.push_back({label ? r->sat : "", r->az_deg, r->el_deg, colour_of_cn0(*r), 3.0});
+  }
+  std::vector<SkyLegend> class_legend, cn0_legend;
+  for (const auto& [name, colour] : class_colours()) class_legend.push_back({name, colour});
+  for (const Cn0Bin& b : kCn0Bins) cn0_legend.push_back({b.label, b.colour});
+  cn0_legend.push_back({"not tracked", kNotTracked});
+  write_sky_plot_svg((fs::path(out_dir) / "plots/obs_sky_class.svg").string(),
+                     "Predicted class (primary signal)", by_class, v.mask_deg, 440, class_legend);
+  write_sky_plot_svg((fs::path(out_dir) / "plots/obs_sky_cn0.svg").string(),
+                     "Measured C/N0 (same signal)", by_cn0, v.mask_deg, 440, cn0_legend);
+}
+
+// Predicted against measured per class, with the 1:1 line; rows where `use` holds. The y axis is
+// cut at the 1st and 99th percentile of the measured values (a few hundred-metre residuals
+// would otherwise flatten the rest), and says so.
+struct ScatterSpec {
+  std::string file, title, x_label, y_label;
+  double (*x)(const ObsSatelliteRow&);
+  double (*y)(const ObsSatelliteRow&);
+  bool trim_y = false;
+};
+
+long scatter_plot(const ObsValidationSection& v, const ScatterSpec& s, const std::string& out_dir) {
+  std::vector<const ObsSatelliteRow*> use;
+  std::vector<double> ys;
+  for (const auto& r : v.satellites)
+    if (r.tracked && std::isfinite(s.x(r)) && std::isfinite(s.y(r))) {
+      use.push_back(&r);
+      ys.push_back(s.y(r));
+    }
+  LineChart c;
+  c.title = s.title;
+  c.x_label = s.x_label;
+  c.y_label = s.y_label;
+  const std::size_t stride = stride_for(use.size(), 4000);
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& [name, colour] : class_colours()) {
+    Series series{name, colour, {}, {}, false, true, 2.0};
+    for (std::size_t i = 0; i < use.size(); i += stride) {
+      if (use[i]->cls != name) continue;
+      series.x.push_back(s.x(*use[i]));
+      series.y.push_back(s.y(*use[i]));
+      lo = std::min({lo, series.x.back()});
+      hi = std::max({hi, series.x.back()});
+    }
+    if (!series.x.empty()) c.series.push_back(std::move(series));
+  }
+  if (hi > lo) c.x_max = hi + 0.04 * (hi - lo);
+  if (hi > lo) c.x_min = lo - 0.04 * (hi - lo);
+  if (s.trim_y && ys.size() > 10) {
+    c.y_min = percentile(ys, 0.01);
+    c.y_max = percentile(ys, 0.99);
+    lo = std::max(lo, *c.y_min);
+    hi = std::min(hi, *c.y_max);
+  }
+  if (hi > lo) c.series.push_back({"1:1", "#888888", {lo, hi}, {lo, hi}, true, false});
+  write_line_chart_svg((fs::path(out_dir) / s.file).string(), c, 560, 440);
+  return static_cast<long>(use.size());
+}
+
+void error_plot(const ObsValidationSection& v, bool horizontal, const std::string& out_dir) {
+  LineChart c;
+  c.title = horizontal ? "Horizontal fix error over time" : "Vertical fix error over time";
+  c.x_label = "seconds since " + v.first_epoch;
+  c.y_label = horizontal ? "horizontal error (m)" : "vertical error, up positive (m)";
+  Series meas{"measured (the recording's pseudoranges)", "#d73027", {}, {}, false, false};
+  Series pred{"predicted (the model at the truth)", "#4575b4", {}, {}, false, false};
+  for (const auto& e : v.epochs) {
+    meas.x.push_back(e.t_s);
+    pred.x.push_back(e.t_s);
+    meas.y.push_back(horizontal ? e.meas_h_m : e.meas_v_m);
+    pred.y.push_back(horizontal ? e.pred_h_m : e.pred_v_m);
+  }
+  c.series = {std::move(meas), std::move(pred)};
+  if (!horizontal) {
+    double lo = 0;
+    for (const auto& s : c.series)
+      for (double y : s.y)
+        if (std::isfinite(y)) lo = std::min(lo, y);
+    c.y_min = lo * 1.05;
+  }
+  write_line_chart_svg(
+      (fs::path(out_dir) / (horizontal ? "plots/obs_error_h.svg" : "plots/obs_error_v.svg"))
+          .string(),
+      c, 720, 340);
+}
+
+void visibility_row(std::ostringstream& body, const std::string& name, const Json& s) {
+  const Json& vis = member(s, "visibility");
+  body << "<tr><td class=\"text\">" << escape_markup(name) << "</td><td>" << num(s, "rows", 0)
+       << "</td><td>" << num(vis, "pred_path_tracked", 0) << "</td><td>"
+       << num(vis, "pred_path_not_tracked", 0) << "</td><td>" << num(vis, "pred_blocked_tracked", 0)
+       << "</td><td>" << num(vis, "pred_blocked_not_tracked", 0) << "</td><td>"
+       << num(vis, "true_positive_rate", 3) << "</td><td>" << num(vis, "true_negative_rate", 3)
+       << "</td><td>" << num(vis, "balanced_accuracy", 3) << "</td><td>"
+       << num(s, "cn0_auc_los_vs_nlos", 3) << "</td><td>"
+       << num(member(member(s, "cn0_model"), "agreement"), "spearman", 2) << "</td><td>"
+       << num(member(s, "cn0_model"), "abs_difference_median_db", 1) << "</td><td>"
+       << num(member(member(s, "extra_delay"), "agreement"), "spearman", 2) << "</td></tr>\n";
+}
+
+}  // namespace
+
+int write_obs_validation_section(std::ostringstream& body, const ObsValidationSection& v,
+                                 const std::string& out_dir) {
+  const auto h = [](const std::string& s) { return escape_markup(s); };
+  const Json& sum = v.summary;
+  const Json& obs = member(sum, "observations");
+  const Json& all = member(member(sum, "satellites"), "all");
+  body << "<h2 id=\"validation\">Validation against a receiver recording</h2>\n<p>From <code>"
+       << h(v.dir) << "</code>: <code>" << h(obs.value("file", std::string())) << "</code>, "
+       << num(obs, "epochs_used", 0) << " of " << num(obs, "epochs_read", 0)
+       << " epochs, receiver profile <b>"
+       << h(member(sum, "receiver").value("profile", std::string())) << "</b>, truth from "
+       << h(member(sum, "truth").value("source", std::string())) << " ("
+       << h(member(sum, "truth").value("vertical", std::string())) << " heights); "
+       << v.satellites.size() << " satellite-signal-epochs above the mask, "
+       << num(obs, "satellite_epochs_without_orbit", 0)
+       << " observed satellite-epochs without an orbit left out. Classes are the model's at "
+          "the truth position: <i>los</i> direct only, <i>multipath</i> direct and a "
+          "reflection, <i>nlos</i> a reflection only, <i>blocked</i> no path.</p>\n";
+
+  sky_plots(v, out_dir);
+  body << "<div class=\"maps\">\n<figure class=\"plot\"><img src=\"plots/obs_sky_class.svg\" "
+          "alt=\"sky plot "
+          "coloured by predicted class\"><figcaption>Each satellite's track (its primary "
+          "signal), coloured by the class the model predicts; the name sits at the track's "
+          "end.</figcaption></figure>\n<figure class=\"plot\"><img src=\"plots/obs_sky_cn0.svg\" "
+          "alt=\"sky plot "
+          "coloured by measured C/N0\"><figcaption>The same tracks coloured by the C/N0 the "
+          "receiver measured on that signal; grey: not tracked.</figcaption></figure>\n</div>\n";
+
+  const long residual_points = scatter_plot(
+      v,
+      {"plots/obs_residual.svg", "Measured residual against predicted error",
+       "predicted pseudorange error pred_error_m (m)", "measured residual residual_m (m)",
+       [](const ObsSatelliteRow& r) { return r.pred_error_m; },
+       [](const ObsSatelliteRow& r) { return r.residual_m; }, true},
+      out_dir);
+  const long cn0_points = scatter_plot(
+      v,
+      {"plots/obs_cn0.svg", "Measured against predicted C/N0", "predicted C/N0 (dB-Hz)",
+       "measured C/N0 (dB-Hz)", [](const ObsSatelliteRow& r) { return r.pred_cn0_dbhz; },
+       [](const ObsSatelliteRow& r) { return r.cn0_dbhz; }, false},
+      out_dir);
+  body << "<div class=\"maps\">\n<figure class=\"plot\"><img src=\"plots/obs_residual.svg\" "
+          "alt=\"residual "
+          "against predicted error\"><figcaption>"
+       << residual_points
+       << " tracked signals with a residual (at most 4,000 drawn, evenly); y cut at the 1st "
+          "and 99th percentile; dashed: equal. Blocked signals have no predicted error: "
+          "they are not drawn (their residuals are in the class table "
+          "below).</figcaption></figure>\n"
+       << "<figure class=\"plot\"><img src=\"plots/obs_cn0.svg\" alt=\"measured against predicted "
+          "C/N0\"><figcaption>"
+       << cn0_points
+       << " tracked signals (at most 4,000 drawn); dashed: equal. Blocked signals have no "
+          "predicted C/N0 and are not drawn.</figcaption></figure>\n"
+       << "</div>\n";
+
+  error_plot(v, true, out_dir);
+  error_plot(v, false, out_dir);
+  const Json& fix = member(sum, "fix_errors");
+  body << "<figure><img src=\"plots/obs_error_h.svg\" alt=\"horizontal error over time\">"
+          "<figcaption>Red: canyon's least-squares fix from the recorded pseudoranges against "
+          "the truth; blue: the model's fix at the truth position and time. Gaps: no "
+          "fix.</figcaption></figure>\n"
+       << "<figure><img src=\"plots/obs_error_v.svg\" alt=\"vertical error over "
+          "time\"><figcaption>The same, vertical (up positive).</figcaption></figure>\n";
+
+  body << "<h3>Visibility, C/N0 and delays</h3>\n<p>Visibility: a predicted path (los, "
+          "multipath or nlos) against the signal's pseudorange being recorded. AUC: how well "
+          "the measured C/N0 separates predicted LOS from predicted NLOS signals (0.5: "
+          "chance). C/N0 Spearman and median |difference|: predicted against measured C/N0 of "
+          "the tracked signals with a predicted path; delay Spearman: predicted error against "
+          "the measured residual.</p>\n"
+       << "<table class=\"metrics obs-visibility\"><tr><th class=\"text\">system</th>"
+          "<th>rows</th><th>path, tracked</th><th>path, not tracked</th><th>blocked, "
+          "tracked</th><th>blocked, not tracked</th><th>TPR</th><th>TNR</th><th>balanced "
+          "accuracy</th><th>C/N0 AUC LOS vs NLOS</th><th>C/N0 Spearman</th><th>C/N0 median "
+          "|diff| dB</th><th>delay Spearman</th></tr>\n";
+  visibility_row(body, "all", all);
+  const Json& by_system = member(member(sum, "satellites"), "by_system");
+  if (by_system.is_object())
+    for (const auto& [letter, s] : by_system.items()) visibility_row(body, letter, s);
+  body << "</table>\n";
+
+  body << "<table class=\"metrics obs-classes\"><tr><th class=\"text\">predicted class</th>"
+          "<th>rows</th><th>tracked</th><th>tracked share</th><th>C/N0 mean</th><th>C/N0 "
+          "median</th><th>residuals</th><th>residual median m</th><th>p05 m</th><th>p95 "
+          "m</th><th>|residual| p95 m</th></tr>\n";
+  const Json& classes = member(all, "classes");
+  if (classes.is_object())
+    for (const auto& [name, c] : classes.items()) {
+      const Json& r = member(c, "residual_m");
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << num(c, "rows", 0)
+           << "</td><td>" << num(c, "tracked", 0) << "</td><td>" << num(c, "tracked_fraction", 3)
+           << "</td><td>" << num(c, "cn0_mean_dbhz", 1) << "</td><td>"
+           << num(c, "cn0_median_dbhz", 1) << "</td><td>" << num(r, "n", 0) << "</td><td>"
+           << num(r, "median", 2) << "</td><td>" << num(r, "p05", 2) << "</td><td>"
+           << num(r, "p95", 2) << "</td><td>" << num(r, "abs_p95", 2) << "</td></tr>\n";
+    }
+  body << "</table>\n";
+
+  body << "<table class=\"metrics obs-fix\"><tr><th class=\"text\">fix error</th>"
+          "<th>epochs</th><th>measured median m</th><th>predicted median m</th><th>bias "
+          "m</th><th>RMSE m</th><th>windows</th><th>window Spearman</th><th>Spearman 95 "
+          "%</th></tr>\n";
+  for (const char* axis : {"horizontal", "vertical"}) {
+    const Json& a = member(fix, axis);
+    const Json& w = member(member(a, "windows"), "agreement");
+    std::string ci = "&ndash;";
+    if (w.is_object() && w.contains("spearman_ci95") && w["spearman_ci95"].size() == 2) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.2f to %.2f", w["spearman_ci95"][0].get<double>(),
+                    w["spearman_ci95"][1].get<double>());
+      ci = b;
+    }
+    body << "<tr><td class=\"text\">" << axis << "</td><td>" << num(a, "epochs_with_both_fixes", 0)
+         << "</td><td>" << num(a, "meas_median_m", 2) << "</td><td>" << num(a, "pred_median_m", 2)
+         << "</td><td>" << num(a, "bias_m", 2) << "</td><td>" << num(a, "rmse_m", 2) << "</td><td>"
+         << num(w, "n", 0) << " of " << num(member(a, "windows"), "window_s", 0) << " s</td><td>"
+         << num(w, "spearman", 2) << "</td><td>" << ci << "</td></tr>\n";
+  }
+  body << "</table>\n";
+  const Json& chain = member(sum, "residual_chain");
+  if (chain.is_object())
+    body << "<p>Residual chain: troposphere " << h(chain.value("troposphere", std::string()))
+         << "; ionosphere " << h(chain.value("ionosphere", std::string())) << "; receiver clock "
+         << h(chain.value("receiver_clock", std::string())) << ".</p>\n";
+  return 6;
+}
+
+}  // namespace canyon::report
