@@ -26,8 +26,11 @@ using Json = nlohmann::ordered_json;
 // path, through orange and red to grey for no path at all. The C/N0 plot uses the same hues
 // from strong to weak, so the two sky plots can be read against each other.
 const std::vector<std::pair<std::string, std::string>>& class_colours() {
-  static const std::vector<std::pair<std::string, std::string>> k = {
-      {"los", "#1a9850"}, {"multipath", "#fdae61"}, {"nlos", "#d73027"}, {"blocked", "#525252"}};
+  static const std::vector<std::pair<std::string, std::string>> k = {{"los", "#1a9850"},
+                                                                     {"multipath", "#fdae61"},
+                                                                     {"nlos", "#d73027"},
+                                                                     {"diffracted", "#8073ac"},
+                                                                     {"blocked", "#525252"}};
   return k;
 }
 
@@ -307,6 +310,7 @@ void visibility_row(std::ostringstream& body, const std::string& name, const Jso
        << "</td><td>" << num(vis, "pred_blocked_not_tracked", 0) << "</td><td>"
        << num(vis, "true_positive_rate", 3) << "</td><td>" << num(vis, "true_negative_rate", 3)
        << "</td><td>" << num(vis, "balanced_accuracy", 3) << "</td><td>"
+       << num(member(s, "reception"), "balanced_accuracy", 3) << "</td><td>"
        << num(s, "cn0_auc_los_vs_nlos", 3) << "</td><td>"
        << num(member(member(s, "cn0_model"), "agreement"), "spearman", 2) << "</td><td>"
        << num(member(s, "cn0_model"), "abs_difference_median_db", 1) << "</td><td>"
@@ -332,7 +336,8 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
        << num(obs, "satellite_epochs_without_orbit", 0)
        << " observed satellite-epochs without an orbit left out. Classes are the model's at "
           "the truth position: <i>los</i> direct only, <i>multipath</i> direct and a "
-          "reflection, <i>nlos</i> a reflection only, <i>blocked</i> no path.</p>\n";
+          "reflection, <i>nlos</i> a reflection only, <i>diffracted</i> a path over the roof edges "
+          "(with --diffraction), <i>blocked</i> no path.</p>\n";
 
   sky_plots(v, out_dir);
   body << "<div class=\"maps\">\n<figure class=\"plot\"><img src=\"plots/obs_sky_class.svg\" "
@@ -383,7 +388,9 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
           "time\"><figcaption>The same, vertical (up positive).</figcaption></figure>\n";
 
   body << "<h3>Visibility, C/N0 and delays</h3>\n<p>Visibility: a predicted path (los, "
-          "multipath or nlos) against the signal's pseudorange being recorded. AUC: how well "
+          "multipath, nlos or diffracted) against the signal's pseudorange being recorded; "
+          "reception: the same with the model's own tracking prediction (a path at a C/N0 at or "
+          "above the receiver's tracking threshold). AUC: how well "
           "the measured C/N0 separates predicted LOS from predicted NLOS signals (0.5: "
           "chance). C/N0 Spearman and median |difference|: predicted against measured C/N0 of "
           "the tracked signals with a predicted path; delay Spearman: predicted error against "
@@ -391,7 +398,8 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
        << "<table class=\"metrics obs-visibility\"><tr><th class=\"text\">system</th>"
           "<th>rows</th><th>path, tracked</th><th>path, not tracked</th><th>blocked, "
           "tracked</th><th>blocked, not tracked</th><th>TPR</th><th>TNR</th><th>balanced "
-          "accuracy</th><th>C/N0 AUC LOS vs NLOS</th><th>C/N0 Spearman</th><th>C/N0 median "
+          "accuracy</th><th>reception balanced accuracy</th><th>C/N0 AUC LOS vs NLOS</th><th>C/N0 "
+          "Spearman</th><th>C/N0 median "
           "|diff| dB</th><th>delay Spearman</th></tr>\n";
   visibility_row(body, "all", all);
   const Json& by_system = member(member(sum, "satellites"), "by_system");

@@ -195,7 +195,7 @@ EpochResiduals epoch_residuals(const gnss::ObsEpoch& epoch, const gnss::ObsHeade
   std::vector<Work> work;
   for (const auto& s : epoch.satellites) {
     const char letter = static_cast<char>(s.sat.system);
-    if (!receiver.uses_system(letter) || s.sat.system == System::SBAS) {
+    if (!receiver.uses_satellite(letter, s.sat.prn) || s.sat.system == System::SBAS) {
       ++out.unused_system;
       continue;
     }

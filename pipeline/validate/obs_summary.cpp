@@ -15,11 +15,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// The summary's per-class figures, in class order.
-constexpr raytrace::SignalClass kClasses[] = {
-    raytrace::SignalClass::LOS, raytrace::SignalClass::MULTIPATH, raytrace::SignalClass::NLOS,
-    raytrace::SignalClass::BLOCKED};
-
 Json num(double v) {
   return finite_or_null(v);
 }
@@ -40,21 +35,28 @@ Json distribution(std::vector<double> v) {
 }
 
 Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
-  // Visibility: a predicted path (los, multipath, nlos) against tracked.
+  // Visibility: a predicted path (los, multipath, nlos, diffracted) against tracked.
   long tp = 0, fn = 0, fp = 0, tn = 0;
+  // Reception: the model's own tracking prediction (the path and its C/N0) against tracked.
+  long rtp = 0, rfn = 0, rfp = 0, rtn = 0;
   struct ClassFigures {
     long rows = 0, tracked = 0;
     std::vector<double> cn0, residual;  // of the tracked signals
   };
-  std::array<ClassFigures, std::size(kClasses)> by_class;
+  std::array<ClassFigures, std::size(kPredictedClasses)> by_class;
   std::vector<double> pred_err, meas_res, pred_cn0, meas_cn0, cn0_diff;
   for (const SatelliteRow* r : rows) {
-    const bool path = r->cls != raytrace::SignalClass::BLOCKED;
+    const PredictedClass cls = predicted_class(*r);
+    const bool path = cls != PredictedClass::BLOCKED;
     if (path && r->tracked) ++tp;
     if (path && !r->tracked) ++fn;
     if (!path && r->tracked) ++fp;
     if (!path && !r->tracked) ++tn;
-    ClassFigures& c = by_class[static_cast<std::size_t>(r->cls)];
+    rtp += r->pred_tracked && r->tracked;
+    rfn += r->pred_tracked && !r->tracked;
+    rfp += !r->pred_tracked && r->tracked;
+    rtn += !r->pred_tracked && !r->tracked;
+    ClassFigures& c = by_class[static_cast<std::size_t>(cls)];
     ++c.rows;
     if (!r->tracked) continue;
     ++c.tracked;
@@ -70,10 +72,16 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
       cn0_diff.push_back(r->pred_cn0_dbhz - r->cn0_dbhz);
     }
   }
-  const double tpr = tp + fn ? static_cast<double>(tp) / static_cast<double>(tp + fn) : NAN;
-  const double tnr = fp + tn ? static_cast<double>(tn) / static_cast<double>(fp + tn) : NAN;
+  const auto rate = [](long hit, long miss) {
+    return hit + miss ? static_cast<double>(hit) / static_cast<double>(hit + miss) : NAN;
+  };
+  // The condition is what the receiver did, the test what the model predicts: the true positive
+  // rate is the share of the tracked signals the model gives a path (sensitivity), the true
+  // negative rate the share of the untracked ones it calls blocked (specificity).
+  const double tpr = rate(tp, fp), tnr = rate(tn, fn);
+  const double rtpr = rate(rtp, rfp), rtnr = rate(rtn, rfn);
   Json classes = Json::object();
-  for (const raytrace::SignalClass cls : kClasses) {
+  for (const PredictedClass cls : kPredictedClasses) {
     const ClassFigures& c = by_class[static_cast<std::size_t>(cls)];
     classes[class_name(cls)] = {
         {"rows", c.rows},
@@ -84,14 +92,14 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
         {"cn0_median_dbhz", num(c.cn0.empty() ? NAN : percentile(c.cn0, 0.5))},
         {"residual_m", distribution(c.residual)}};
   }
-  const auto& los = by_class[static_cast<std::size_t>(raytrace::SignalClass::LOS)].cn0;
+  const auto& los = by_class[static_cast<std::size_t>(PredictedClass::LOS)].cn0;
   std::vector<double> abs_diff;
   for (double d : cn0_diff) abs_diff.push_back(std::abs(d));
   return {
       {"rows", rows.size()},
       {"visibility",
        {{"definition",
-         "predicted path = los, multipath or nlos; observed = the signal's "
+         "predicted path = los, multipath, nlos or diffracted; observed = the signal's "
          "pseudorange recorded"},
         {"pred_path_tracked", tp},
         {"pred_path_not_tracked", fn},
@@ -100,11 +108,22 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
         {"true_positive_rate", num(tpr)},
         {"true_negative_rate", num(tnr)},
         {"balanced_accuracy", num(0.5 * (tpr + tnr))}}},
+      {"reception",
+       {{"definition",
+         "predicted tracked = a predicted path at a C/N0 at or above the receiver's tracking "
+         "threshold; observed = the signal's pseudorange recorded"},
+        {"pred_tracked_tracked", rtp},
+        {"pred_tracked_not_tracked", rfn},
+        {"pred_untracked_tracked", rfp},
+        {"pred_untracked_not_tracked", rtn},
+        {"true_positive_rate", num(rtpr)},
+        {"true_negative_rate", num(rtnr)},
+        {"balanced_accuracy", num(0.5 * (rtpr + rtnr))}}},
       {"classes", classes},
       {"cn0_auc_los_vs_nlos",
-       num(auc(los, by_class[static_cast<std::size_t>(raytrace::SignalClass::NLOS)].cn0))},
+       num(auc(los, by_class[static_cast<std::size_t>(PredictedClass::NLOS)].cn0))},
       {"cn0_auc_los_vs_blocked",
-       num(auc(los, by_class[static_cast<std::size_t>(raytrace::SignalClass::BLOCKED)].cn0))},
+       num(auc(los, by_class[static_cast<std::size_t>(PredictedClass::BLOCKED)].cn0))},
       {"extra_delay",
        {{"definition", "pred_error_m against residual_m, tracked signals with a predicted path"},
         {"agreement", spearman_block(pred_err, meas_res)}}},
@@ -157,15 +176,31 @@ Json epoch_block(const std::vector<EpochRow>& epochs, double window_s) {
 
 }  // namespace
 
-const char* class_name(raytrace::SignalClass c) {
-  switch (c) {
+PredictedClass predicted_class(const SatelliteRow& row) {
+  switch (row.cls) {
     case raytrace::SignalClass::LOS:
-      return "los";
+      return PredictedClass::LOS;
     case raytrace::SignalClass::MULTIPATH:
-      return "multipath";
+      return PredictedClass::MULTIPATH;
     case raytrace::SignalClass::NLOS:
-      return "nlos";
     case raytrace::SignalClass::BLOCKED:
+      break;
+  }
+  if (row.cls == raytrace::SignalClass::NLOS && !row.diffracted) return PredictedClass::NLOS;
+  return row.diffracted ? PredictedClass::DIFFRACTED : PredictedClass::BLOCKED;
+}
+
+const char* class_name(PredictedClass c) {
+  switch (c) {
+    case PredictedClass::LOS:
+      return "los";
+    case PredictedClass::MULTIPATH:
+      return "multipath";
+    case PredictedClass::NLOS:
+      return "nlos";
+    case PredictedClass::DIFFRACTED:
+      return "diffracted";
+    case PredictedClass::BLOCKED:
       return "blocked";
   }
   return "blocked";

@@ -85,8 +85,9 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
 
   fs::create_directories(o.out);
   store::DurableStream sat_file(o.out + "/satellites.csv"), epoch_file(o.out + "/epochs.csv");
-  sat_file.stream() << "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,"
-                       "pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono\n";
+  sat_file.stream()
+      << "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,"
+         "pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono,pred_tracked\n";
   epoch_file.stream() << "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,"
                          "meas_v_error_m,pred_h_error_m,pred_v_error_m\n";
   std::vector<SatelliteRow> rows;
@@ -140,7 +141,7 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
     for (const auto& s : p.satellites) {
       const auto sid = gnss::SatelliteId::parse(s.sat);
       if (!sid || s.el_deg < rs.mask_deg || sid->system == gnss::System::SBAS ||
-          !rs.uses_system(static_cast<char>(sid->system)))
+          !rs.uses_satellite(static_cast<char>(sid->system), sid->prn))
         continue;
       // Taken out of `measured`: what is left there was observed but not predicted.
       const auto node = measured.extract(s.sat);
@@ -149,12 +150,18 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
       row.time_s = e.time.seconds();
       row.system = static_cast<char>(sid->system);
       row.cls = s.cls;
-      const bool blocked = s.cls == raytrace::SignalClass::BLOCKED;
+      // The model tracks a path over the roof edges (receiver.diffraction) for a blocked ray, or
+      // for an NLOS ray when it is stronger than the reflection: such a row is `diffracted`.
+      // A blocked signal has a modelled path only then.
+      row.diffracted =
+          (s.cls == raytrace::SignalClass::BLOCKED || s.cls == raytrace::SignalClass::NLOS) &&
+          std::isfinite(s.outcome.diffraction_loss_db);
+      const bool modelled = predicted_class(row) != PredictedClass::BLOCKED;
+      row.pred_tracked = s.outcome.tracked;
       row.pred_extra_path_m = s.cls == raytrace::SignalClass::LOS ? 0.0
+                              : row.diffracted && s.diffraction   ? s.diffraction->excess_m
                               : s.reflection                      ? s.reflection->extra_path_m
                                                                   : NAN;
-      // A blocked signal has a modelled error only when a diffracted path is tracked.
-      const bool modelled = !blocked || std::isfinite(s.outcome.diffraction_loss_db);
       row.pred_error_m = modelled ? s.outcome.error_m : NAN;
       row.pred_cn0_dbhz = modelled && s.outcome.cn0_dbhz > 0 ? s.outcome.cn0_dbhz : NAN;
       row.tracked = m && m->tracked;
@@ -163,16 +170,16 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
       if (row.tracked && !std::isfinite(row.residual_m)) ++no_clock_rows;
       if (row.tracked) ++iono_sources[to_string(m->iono)];
       n_tracked += row.tracked;
-      n_path += !blocked;
-      sat_file.stream() << csv::join({time_text, s.sat,
-                                      receiver::to_string(m ? m->signal : s.outcome.signal),
-                                      csv::number(s.az_deg, 2), csv::number(s.el_deg, 2),
-                                      class_name(row.cls), csv::number(row.pred_extra_path_m, 3),
-                                      csv::number(row.pred_error_m, 3),
-                                      csv::number(row.pred_cn0_dbhz, 1), row.tracked ? "1" : "0",
-                                      csv::number(row.cn0_dbhz, 1), csv::number(row.residual_m, 3),
-                                      m ? m->code : "", m && m->tracked ? to_string(m->iono) : ""})
-                        << '\n';
+      n_path += modelled;
+      sat_file.stream()
+          << csv::join({time_text, s.sat, receiver::to_string(m ? m->signal : s.outcome.signal),
+                        csv::number(s.az_deg, 2), csv::number(s.el_deg, 2),
+                        class_name(predicted_class(row)), csv::number(row.pred_extra_path_m, 3),
+                        csv::number(row.pred_error_m, 3), csv::number(row.pred_cn0_dbhz, 1),
+                        row.tracked ? "1" : "0", csv::number(row.cn0_dbhz, 1),
+                        csv::number(row.residual_m, 3), m ? m->code : "",
+                        m && m->tracked ? to_string(m->iono) : "", row.pred_tracked ? "1" : "0"})
+          << '\n';
       rows.push_back(row);
     }
     for (const auto& [sat, r] : measured) observed_unpredicted += r->tracked;

@@ -50,10 +50,12 @@ for r in rows:
         expected[r["pred_class"]] = expected.get(r["pred_class"], 0) + 1
 svg = open(f"{rep}/plots/obs_sky_class.svg").read()
 def fills(hexcol):
-    # cairo writes colours as percentages with six decimals
+    # cairo writes colours as percentages with up to six decimals, trailing zeros dropped
     rgb = [int(hexcol[i:i + 2], 16) / 255 * 100 for i in (1, 3, 5)]
-    return svg.count("fill:rgb(%s)" % ",".join("%f%%" % c for c in rgb))
-colours = {"los": "#1a9850", "multipath": "#fdae61", "nlos": "#d73027", "blocked": "#525252"}
+    text = ",".join(("%f" % c).rstrip("0").rstrip(".") + "%" for c in rgb)
+    return svg.count("fill:rgb(%s)" % text)
+colours = {"los": "#1a9850", "multipath": "#fdae61", "nlos": "#d73027", "diffracted": "#8073ac",
+           "blocked": "#525252"}
 for cls, col in colours.items():
     got = fills(col) - 1  # the legend's
     assert got == expected.get(cls, 0), (cls, got, expected)
@@ -72,7 +74,8 @@ def row(table_class, first_cell):
 vis = row("obs-visibility", "all")
 assert int(vis[2]) == a["visibility"]["pred_path_tracked"], vis
 assert abs(float(vis[8]) - a["visibility"]["balanced_accuracy"]) < 0.0005 + 1e-12, vis
-assert abs(float(vis[9]) - a["cn0_auc_los_vs_nlos"]) < 0.0005 + 1e-12, vis
+assert abs(float(vis[9]) - a["reception"]["balanced_accuracy"]) < 0.0005 + 1e-12, vis
+assert abs(float(vis[10]) - a["cn0_auc_los_vs_nlos"]) < 0.0005 + 1e-12, vis
 for letter in s["satellites"]["by_system"]:
     row("obs-visibility", letter)
 for cls, c in a["classes"].items():

@@ -25,7 +25,7 @@ args=(--buildings "$kml" --ground-m 4 --nav "$v"/hksc155c.20? "$v"/hksc155d.20?
   "${args[@]}" --step-s 5 --out "$tmp/out" >"$tmp/out.txt" 2>"$tmp/out.err"
 check "validate --obs exit 0" test $? -eq 0
 check "satellites.csv columns" test "$(head -1 "$tmp/out/satellites.csv")" = \
-  "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono"
+  "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono,pred_tracked"
 check "epochs.csv columns" test "$(head -1 "$tmp/out/epochs.csv")" = \
   "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,meas_v_error_m,pred_h_error_m,pred_v_error_m"
 check "every 5th epoch of 986: 198 rows" test "$(tail -n +2 "$tmp/out/epochs.csv" | wc -l)" -eq 198
@@ -37,12 +37,20 @@ rows = list(csv.DictReader(open(d + "/satellites.csv")))
 s = json.load(open(d + "/summary.json"))
 a = s["satellites"]["all"]
 path = lambda r: r["pred_class"] != "blocked"
+# Balanced accuracy with the receiver's tracking as the condition: the mean of the share of
+# tracked signals given a path and the share of untracked ones called blocked.
 tp = sum(1 for r in rows if path(r) and r["tracked"] == "1")
 tn = sum(1 for r in rows if not path(r) and r["tracked"] == "0")
-P = sum(1 for r in rows if path(r)); N = len(rows) - P
-ba = 0.5 * (tp / P + tn / N)
+T = sum(1 for r in rows if r["tracked"] == "1"); U = len(rows) - T
+ba = 0.5 * (tp / T + tn / U)
 assert abs(a["visibility"]["balanced_accuracy"] - ba) < 1e-12, (a["visibility"], ba)
 assert a["rows"] == len(rows)
+# Reception: the model's own tracking prediction; a predicted path it cannot track, or none.
+rec = a["reception"]
+for key, pt, t in (("pred_tracked_tracked", "1", "1"), ("pred_tracked_not_tracked", "1", "0"),
+                   ("pred_untracked_tracked", "0", "1"), ("pred_untracked_not_tracked", "0", "0")):
+    assert rec[key] == sum(1 for r in rows if r["pred_tracked"] == pt and r["tracked"] == t), key
+assert all(path(r) for r in rows if r["pred_tracked"] == "1")
 los = [float(r["residual_m"]) for r in rows if r["pred_class"] == "los" and r["residual_m"]]
 med = statistics.median(abs(x) for x in los)
 # The LOS residuals of a working chain: a metre or two (code noise and multipath); a wrong sign

@@ -27,6 +27,13 @@ TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   EXPECT_TRUE(f9p.per_signal);
   EXPECT_FALSE(f9p.uses_system('I'));
   EXPECT_FALSE(f9p.uses_system('S'));
+  // BeiDou: the MEO/IGSO satellites, not the GEOs (C01-C05, C59-C63).
+  EXPECT_TRUE(f9p.uses_system('C'));
+  EXPECT_FALSE(f9p.uses_satellite('C', 1) || f9p.uses_satellite('C', 5) ||
+               f9p.uses_satellite('C', 59) || f9p.uses_satellite('C', 63));
+  EXPECT_TRUE(f9p.uses_satellite('C', 6) && f9p.uses_satellite('C', 58));
+  EXPECT_TRUE(f9p.uses_satellite('G', 1));
+  EXPECT_TRUE(find_profile(all, "ublox-m8t").settings.uses_satellite('C', 1));
   EXPECT_EQ(f9p.signals, SignalTreatment::UseAll);
   EXPECT_DOUBLE_EQ(f9p.mask_deg, 10);
   EXPECT_DOUBLE_EQ(f9p.tracking_threshold_dbhz, 6.8);

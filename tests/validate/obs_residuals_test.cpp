@@ -162,7 +162,33 @@ TEST(ObsSummary, VisibilityBalancedAccuracy) {
   EXPECT_EQ(s["visibility"]["pred_path_not_tracked"], 2);
   EXPECT_EQ(s["visibility"]["pred_blocked_tracked"], 1);
   EXPECT_EQ(s["visibility"]["pred_blocked_not_tracked"], 3);
-  EXPECT_DOUBLE_EQ(s["visibility"]["balanced_accuracy"].get<double>(), 0.5 * (0.8 + 0.75));
+  // Of the 9 tracked signals 8 have a predicted path; of the 5 untracked 3 are predicted blocked.
+  EXPECT_DOUBLE_EQ(s["visibility"]["true_positive_rate"].get<double>(), 8.0 / 9.0);
+  EXPECT_DOUBLE_EQ(s["visibility"]["true_negative_rate"].get<double>(), 3.0 / 5.0);
+  EXPECT_DOUBLE_EQ(s["visibility"]["balanced_accuracy"].get<double>(), 0.5 * (8.0 / 9 + 3.0 / 5));
   EXPECT_DOUBLE_EQ(s["cn0_auc_los_vs_nlos"].get<double>(), 1.0);
   EXPECT_EQ(s["classes"]["nlos"]["tracked"], 2);
+}
+
+// A blocked or NLOS ray whose diffracted path the model tracks is its own class and counts as a
+// predicted path; without it a blocked ray is blocked and an NLOS ray NLOS.
+TEST(ObsSummary, DiffractedRowsArePredictedPaths) {
+  using raytrace::SignalClass;
+  validate::SatelliteRow blocked, over_roof, nlos, nlos_over_roof;
+  blocked.cls = over_roof.cls = SignalClass::BLOCKED;
+  nlos.cls = nlos_over_roof.cls = SignalClass::NLOS;
+  over_roof.diffracted = nlos_over_roof.diffracted = true;
+  EXPECT_EQ(validate::predicted_class(blocked), validate::PredictedClass::BLOCKED);
+  EXPECT_EQ(validate::predicted_class(over_roof), validate::PredictedClass::DIFFRACTED);
+  EXPECT_EQ(validate::predicted_class(nlos), validate::PredictedClass::NLOS);
+  EXPECT_EQ(validate::predicted_class(nlos_over_roof), validate::PredictedClass::DIFFRACTED);
+  EXPECT_STREQ(validate::class_name(validate::PredictedClass::DIFFRACTED), "diffracted");
+  over_roof.tracked = true;
+  blocked.tracked = false;
+  const auto s = validate::obs_summary({blocked, over_roof}, {}, 10)["satellites"]["all"];
+  EXPECT_EQ(s["visibility"]["pred_path_tracked"], 1);
+  EXPECT_EQ(s["visibility"]["pred_blocked_not_tracked"], 1);
+  EXPECT_DOUBLE_EQ(s["visibility"]["balanced_accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(s["classes"]["diffracted"]["rows"], 1);
+  EXPECT_EQ(s["classes"]["blocked"]["rows"], 1);
 }

@@ -5,6 +5,7 @@
 // a_dot and delta_n_dot are 0.
 #include <cmath>
 
+#include "canyon/geo/constellation.hpp"
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/gnss/orbit.hpp"
 
@@ -82,7 +83,7 @@ OrbitConstants orbit_constants(System system) {
 }
 
 bool is_beidou_geo(const SatelliteId& sat) {
-  return sat.system == System::BeiDou && (sat.prn <= 5 || sat.prn >= 59);
+  return sat.system == System::BeiDou && geo::is_beidou_geo_prn(sat.prn);
 }
 
 SatelliteState evaluate(const KeplerEphemeris& eph, geo::GpsTime t) {

@@ -36,7 +36,7 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
     inv_sqrt_lambda_.push_back(1.0 / std::sqrt(receiver::carrier_wavelength_m(signal_[i])));
     los_h_[i] = sats.los_enu[i].head<2>();
     above_mask_[i] = el >= mask;
-    system_used_[i] = s.uses_system(system);
+    system_used_[i] = s.uses_satellite(system, prn);
     const double sin_el = std::sin(el);
     // A MULTIPATH signal is tracked on its direct component; an NLOS one on the reflection
     // (here at the fixed attenuation; the Fresnel model replaces it per wall in predict()).
@@ -141,6 +141,7 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
                     : 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s]);
     if (!outcomes) continue;
     SatelliteOutcome& o = outcomes[s];
+    o.tracked = (c != SignalClass::BLOCKED || diffracted) && tracked;
     o.error_m = error[s];
     o.cn0_dbhz = cn0;
     o.signal = signal_[s];

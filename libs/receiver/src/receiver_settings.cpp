@@ -7,6 +7,7 @@
 #include "canyon/core/digest.hpp"
 #include "canyon/core/error.hpp"
 #include "canyon/core/numbers.hpp"
+#include "canyon/geo/constellation.hpp"
 #include "canyon/receiver/link_budget.hpp"
 
 namespace canyon::receiver {
@@ -61,6 +62,11 @@ bool ReceiverSettings::uses_system(char letter) const {
     default:
       return true;
   }
+}
+
+bool ReceiverSettings::uses_satellite(char letter, int prn) const {
+  if (!uses_system(letter)) return false;
+  return letter != 'C' || use_beidou_geo || !geo::is_beidou_geo_prn(prn);
 }
 
 ReceiverConfig ReceiverSettings::correlator_config() const {
@@ -240,6 +246,8 @@ const std::vector<SettingField>& receiver_fields() {
       toggle("use_glonass", "--use-glonass", &S::use_glonass, "Use GLONASS satellites"),
       toggle("use_galileo", "--use-galileo", &S::use_galileo, "Use Galileo satellites"),
       toggle("use_beidou", "--use-beidou", &S::use_beidou, "Use BeiDou satellites"),
+      toggle("use_beidou_geo", "--use-beidou-geo", &S::use_beidou_geo,
+             "Track BeiDou GEO satellites (C01-C05, C59-C63; D2 navigation message)"),
       toggle("use_qzss", "--use-qzss", &S::use_qzss, "Use QZSS satellites"),
       toggle("use_navic", "--use-navic", &S::use_navic, "Use NavIC (IRNSS) satellites"),
       toggle("use_sbas", "--use-sbas", &S::use_sbas,

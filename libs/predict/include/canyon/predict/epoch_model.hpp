@@ -35,6 +35,9 @@ struct EpochSatellites {
 // What happened to one satellite's signal at a cell (filled on request: the probe lists it).
 struct SatelliteOutcome {
   bool used = false;
+  // The receiver would track the signal: a path (direct, reflected or diffracted) at a C/N0 the
+  // receiver can track (whether or not the fix then uses it).
+  bool tracked = false;
   double weight = 0;
   double error_m = 0;   // pseudorange error (0 for LOS; meaningless when blocked)
   double cn0_dbhz = 0;  // modelled C/N0 of the tracked signal (the reflection's when NLOS)

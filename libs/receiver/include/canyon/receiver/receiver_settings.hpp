@@ -127,8 +127,13 @@ struct ReceiverSettings {
   bool use_gps = true, use_glonass = true, use_galileo = true, use_beidou = true, use_qzss = true;
   // NavIC and SBAS ranging: chipsets without them (most phones, u-blox M8) do not use them.
   bool use_navic = true, use_sbas = true;
+  // BeiDou's GEO satellites (C01-C05, C59-C63: the D2 navigation message): receivers that do
+  // not decode D2 never track them (u-blox F9 firmware of 2020, for one).
+  bool use_beidou_geo = true;
 
   bool uses_system(char rinex_letter) const;  // by RINEX letter; any other letter: used
+  // The system and, for BeiDou, whether a GEO satellite is used (use_beidou_geo).
+  bool uses_satellite(char rinex_letter, int prn) const;
 
   ReceiverConfig correlator_config() const;
   Cn0Model cn0() const { return {cn0_zenith_dbhz, cn0_horizon_loss_db, cn0_mask_dbhz}; }
