@@ -23,7 +23,7 @@ function(canyon_test name)
 endfunction()
 
 canyon_test(core_tests
-  SOURCES core/csv_test.cpp core/top_values_test.cpp
+  SOURCES core/csv_test.cpp core/top_values_test.cpp core/seeded_normal_test.cpp
   DEPS canyon::core)
 
 canyon_test(geo_tests

@@ -20,6 +20,8 @@ namespace {
 struct ValidateFlags {
   std::string sites, from, to, out, engine = "fast", store, slot;
   std::string obs, truth, at, truth_vertical = "ellipsoidal", iono = "auto";
+  std::string statistic = "error", code_noise = "auto";
+  std::uint64_t seed = 1;
   double window_s = 10;
   std::vector<std::string> buildings, nav;
   CityLoadFlags load;
@@ -118,20 +120,33 @@ int run_validate(const ValidateFlags& f) {
     return kExitUsage;
   }
   if (!f.store.empty()) return run_store_validate(f);
-  if (f.buildings.empty() || f.nav.empty() || f.from.empty() || f.to.empty()) {
-    std::cerr << "canyon validate: error: give --buildings, --nav, --from and --to (or --store)\n";
+  if (f.buildings.empty() || f.nav.empty() || f.from.empty() != f.to.empty()) {
+    std::cerr << "canyon validate: error: give --buildings, --nav and --from with --to (or "
+                 "--store); --from/--to may be left out when every site has its own from, to\n";
     return kExitUsage;
   }
   validate::ValidationOptions o;
+  o.statistic =
+      f.statistic == "scatter" ? validate::SiteStatistic::Scatter : validate::SiteStatistic::Error;
+  if (o.statistic == validate::SiteStatistic::Scatter && f.session_s > 0) {
+    std::cerr << "canyon validate: error: --statistic scatter is over each site's window (its "
+                 "own from, to, or --from/--to): it does not take --session-s\n";
+    return kExitUsage;
+  }
+  // Code tracking noise: on for the scatter (what makes a static fix wander), off for the
+  // error unless asked for.
+  if (f.code_noise == "on" ||
+      (f.code_noise == "auto" && o.statistic == validate::SiteStatistic::Scatter))
+    o.probe.code_noise_seed = f.seed;
   try {
-    o.from = geo::parse_iso8601(f.from);
-    o.to = geo::parse_iso8601(f.to);
+    if (!f.from.empty()) o.from = geo::parse_iso8601(f.from);
+    if (!f.to.empty()) o.to = geo::parse_iso8601(f.to);
     o.probe.receiver = f.receiver.resolve();
   } catch (const std::exception& e) {
     std::cerr << "canyon validate: error: " << e.what() << '\n';
     return kExitUsage;
   }
-  if (o.to - o.from < 0) {
+  if (o.from && *o.to - *o.from < 0) {
     std::cerr << "canyon validate: error: --to " << f.to << " is before --from " << f.from << '\n';
     return kExitUsage;
   }
@@ -152,7 +167,8 @@ int run_validate(const ValidateFlags& f) {
     const auto r = validate::run_validation(o, reporter);
     std::printf("sites          %zu (%zu predicted, %zu outside the model or inside a building)\n",
                 r.sites, r.predicted, r.sites - r.predicted);
-    std::printf("epochs         %zu per site, every %g s\n", r.epochs, o.step_s);
+    std::printf("epochs         %zu per site%s, every %g s\n", r.epochs, o.from ? "" : " at least",
+                o.step_s);
     std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
   } catch (const std::exception& e) {
     std::cerr << "canyon validate: error: " << e.what() << '\n';
@@ -170,8 +186,9 @@ void register_validate(CLI::App& app, int& result) {
       "Predicted error percentiles at measured sites over a time window, compared with the "
       "measurements (rank correlation, AUC of the worst sites, bias, RMSE)");
   auto* sites = c->add_option("--sites", f->sites,
-                              "Sites CSV: site_id,lat,lon; optional height_agl_m, class and "
-                              "measured columns (err_p50_m, err_p95_m, ...)");
+                              "Sites CSV: site_id,lat,lon; optional height_agl_m, class, from, "
+                              "to (the site's own window) and measured columns (err_p50_m, "
+                              "err_p95_m, ...)");
   auto* obs = c->add_option("--obs", f->obs,
                             "A receiver's RINEX 2.11/3.0x observation file (plain or gzip): "
                             "compare satellite by satellite (satellites.csv, epochs.csv)")
@@ -224,6 +241,22 @@ void register_validate(CLI::App& app, int& result) {
                 "model: also predict at 12 free points within it and pool them (0: the point)")
       ->check(CLI::Range(0.0, 50.0))
       ->excludes(store);
+  c->add_option("--statistic", f->statistic,
+                "What the predicted percentiles are of: error (the fix against the site point, "
+                "the default) or scatter (the fix's distance from the window's median fix, as "
+                "a measurement around its own median reports)")
+      ->check(CLI::IsMember({"error", "scatter"}))
+      ->excludes(store)
+      ->excludes(obs);
+  c->add_option("--code-noise", f->code_noise,
+                "Code tracking (DLL thermal) noise on each pseudorange at its C/N0: auto (on "
+                "with --statistic scatter), on, off")
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->excludes(store)
+      ->excludes(obs);
+  c->add_option("--seed", f->seed, "Seed of the code noise (runs with one seed reproduce)")
+      ->excludes(store)
+      ->excludes(obs);
   c->add_option("--session-s", f->session_s,
                 "Length of one measurement session, s: predict p50/p95 as the mean over every "
                 "session of this length in the window of its own percentiles (0: over the "
@@ -236,8 +269,9 @@ void register_validate(CLI::App& app, int& result) {
   c->add_option("--out", f->out, "Output directory (sites.csv, summary.json)")->required();
   c->add_flag("--no-progress", f->no_progress, "No progress bar on stderr");
   c->footer(
-      "Either --buildings, --nav, --from and --to (probe every site over the window) or --store "
-      "[--slot] (read a map store).\nExit status: 0 done, 1 bad input (a file), 2 bad usage.");
+      "Either --buildings, --nav, --from and --to (probe every site over the window; a site "
+      "with from, to columns over its own) or --store [--slot] (read a map store).\nExit status: 0 "
+      "done, 1 bad input (a file), 2 bad usage.");
   c->callback([f, &result] { result = run_validate(*f); });
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "canyon/city/snap.hpp"
+#include "canyon/core/seeded_normal.hpp"
 #include "canyon/geo/geoid.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
@@ -175,8 +176,20 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
   const predict::EpochModel model_here(*site.receiver, sats);
   predict::EpochModel::Scratch scratch;
   std::vector<predict::SatelliteOutcome> outcomes(sats.los_enu.size());
-  const predict::CellRays rays{cls.data(), extra.data(),   walls.data(),
-                               1,          &scene.walls(), diffraction.data()};
+  std::vector<double> noise;
+  if (q.code_noise_seed) {
+    std::uint64_t key = combine_key(*q.code_noise_seed, static_cast<std::uint64_t>(time.ns()));
+    key = combine_key(key, static_cast<std::uint64_t>(std::llround(out.x * 1000.0)));
+    key = combine_key(key, static_cast<std::uint64_t>(std::llround(out.y * 1000.0)));
+    for (const auto& s : out.satellites) noise.push_back(standard_normal(combine_key(key, s.sat)));
+  }
+  const predict::CellRays rays{cls.data(),
+                               extra.data(),
+                               walls.data(),
+                               1,
+                               &scene.walls(),
+                               diffraction.data(),
+                               noise.empty() ? nullptr : noise.data()};
   out.prediction = model_here.predict(rays, scratch, outcomes.data());
   for (std::size_t k = 0; k < outcomes.size(); ++k) out.satellites[k].outcome = outcomes[k];
   const predict::CellPrediction& p = out.prediction;

@@ -38,6 +38,10 @@ struct ProbeRequest {
   bool reference_engine = false;
   receiver::ReceiverSettings receiver;
   city::ContactMethod contact_method = city::ContactMethod::ExactWalls;
+  // Code tracking noise (predict::CellRays::code_noise), or none: each satellite's draw is
+  // keyed by this seed, the epoch, the satellite and the receiver's position (to the mm), so a
+  // run reproduces whatever the thread order.
+  std::optional<std::uint64_t> code_noise_seed;
 };
 
 struct ProbeReflection {

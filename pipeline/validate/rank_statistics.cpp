@@ -26,7 +26,7 @@ std::vector<double> on_sites_of(const std::vector<double>& values,
                                 const std::vector<double>& where) {
   std::vector<double> out(values.size(), NAN);
   for (std::size_t i = 0; i < values.size() && i < where.size(); ++i)
-    if (std::isfinite(where[i])) out[i] = values[i];
+    if (!std::isnan(where[i])) out[i] = values[i];
   return out;
 }
 
@@ -66,12 +66,12 @@ double kendall_tau_b(const std::vector<double>& a, const std::vector<double>& b)
 
 namespace {
 
-// The finite pairs.
+// The pairs with a measurement and a prediction: a finite one, or +infinity (worse than any).
 void finite_pairs(const std::vector<double>& predicted, const std::vector<double>& measured,
                   std::vector<double>& p, std::vector<double>& m) {
   for (std::size_t i = 0; i < predicted.size() && i < measured.size(); ++i) {
-    if (std::isfinite(predicted[i]) && std::isfinite(measured[i]))
-      p.push_back(predicted[i]), m.push_back(measured[i]);
+    const bool ranked = std::isfinite(predicted[i]) || predicted[i] == INFINITY;
+    if (ranked && std::isfinite(measured[i])) p.push_back(predicted[i]), m.push_back(measured[i]);
   }
 }
 
@@ -160,10 +160,15 @@ Agreement agreement(const std::vector<double>& predicted, const std::vector<doub
   a.spearman = pearson(average_ranks(p), average_ranks(m));
   spearman_interval(a);
   a.kendall = kendall_tau_b(p, m);
+  // Values only where the prediction has one (+infinity ranks, it has no metres).
   double sum = 0, sq = 0;
-  for (std::size_t i = 0; i < a.n; ++i) sum += p[i] - m[i], sq += (p[i] - m[i]) * (p[i] - m[i]);
-  a.bias_m = sum / static_cast<double>(a.n);
-  a.rmse_m = std::sqrt(sq / static_cast<double>(a.n));
+  std::size_t valued = 0;
+  for (std::size_t i = 0; i < a.n; ++i) {
+    if (!std::isfinite(p[i])) continue;
+    sum += p[i] - m[i], sq += (p[i] - m[i]) * (p[i] - m[i]), ++valued;
+  }
+  a.bias_m = valued ? sum / static_cast<double>(valued) : NAN;
+  a.rmse_m = valued ? std::sqrt(sq / static_cast<double>(valued)) : NAN;
   const std::vector<bool> worst = worst_sites(m, worst_fraction);
   std::vector<double> pos, neg;
   for (std::size_t i = 0; i < a.n; ++i) (worst[i] ? pos : neg).push_back(p[i]);

@@ -2,6 +2,8 @@
 // Agreement between a prediction and a measurement over sites: rank correlations (how well the
 // prediction orders places by their real error), the AUC of finding the worst sites, and the
 // error of the values themselves. Pairs with a missing (NaN) value on either side are left out.
+// A prediction of +infinity (a site the model never gives a fix) ranks worse than every other
+// (ties among themselves) and is left out of the bias and RMSE only.
 
 #include <cstddef>
 #include <vector>
@@ -14,7 +16,7 @@ struct Agreement {
   double kendall = 0;             // Kendall's tau-b (ties on either side accounted)
   double auc_worst = 0;           // AUC of the prediction for the worst `worst_fraction` sites
   std::size_t worst = 0;          // how many sites count as worst (at least 1)
-  double bias_m = 0, rmse_m = 0;  // of prediction - measurement
+  double bias_m = 0, rmse_m = 0;  // of prediction - measurement (finite predictions)
   // Approximate 95 % intervals (NaN where undefined), for samples as small as a few dozen
   // sites: Spearman by Fisher's z with Bonett and Wright's standard error sqrt((1 + r^2/2) /
   // (n - 3)) (Psychometrika 65, 2000; n > 3); the AUC by Hanley and McNeil's standard error

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,12 +26,13 @@ using Json = nlohmann::ordered_json;
 
 // A site's prediction over the window.
 struct SitePrediction {
-  std::string status = "ok";  // ok | outside | inside-building
+  std::string status = "ok";  // ok | nofix | outside | inside-building
   std::string detail;
   double snapped_m = 0;
   // Per point: the horizontal error (with the floor) of every epoch in time order, NaN where
-  // it had no fix.
+  // it had no fix; and the fix's east and north offsets from the point (NaN without a fix).
   std::vector<ErrorSeries> series;
+  std::vector<std::vector<std::array<double, 2>>> offsets;
   long points = 0;             // receiver points predicted (more than one: the uncertainty)
   double svf_sum = 0;          // their sky-view factors
   long epochs = 0, nofix = 0;  // over every point
@@ -46,15 +48,18 @@ double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& 
   ++p.points;
   p.svf_sum += ps.base.sky_view_factor;
   ErrorSeries& series = p.series.emplace_back();
+  auto& offsets = p.offsets.emplace_back();
   for (const geo::GpsTime& t : epochs) {
     const probe::ProbeResult r = probe::probe_epoch(world, ps, q, t);
     ++p.epochs;
     if (!r.prediction.fix) {
       ++p.nofix;
       series.push_back(NAN);
+      offsets.push_back({NAN, NAN});
       continue;
     }
     series.push_back(r.prediction.error_h_m);
+    offsets.push_back({r.prediction.error_enu.x(), r.prediction.error_enu.y()});
     p.used_sum += r.prediction.n_used;
     for (const auto& s : r.satellites) {
       if (!s.outcome.used) continue;
@@ -118,27 +123,66 @@ SitePrediction predict_site(const probe::ProbeWorld& world, const ValidationOpti
   return p;
 }
 
+// Each point's fixes as distances from that point's median fix (SiteStatistic::Scatter), NaN
+// where it had none.
+std::vector<ErrorSeries> scatter_series(const SitePrediction& p) {
+  std::vector<ErrorSeries> out;
+  for (const auto& offsets : p.offsets) {
+    std::vector<double> east, north;
+    for (const auto& en : offsets)
+      if (std::isfinite(en[0])) east.push_back(en[0]), north.push_back(en[1]);
+    ErrorSeries& d = out.emplace_back();
+    const double me = percentile(east, 0.5), mn = percentile(north, 0.5);
+    for (const auto& en : offsets) d.push_back(std::hypot(en[0] - me, en[1] - mn));
+  }
+  return out;
+}
+
+std::vector<geo::GpsTime> epochs_between(geo::GpsTime from, geo::GpsTime to, double step_s) {
+  std::vector<geo::GpsTime> epochs;
+  const double span = to - from;
+  for (double s = 0; s <= span + 1e-6; s += step_s) epochs.push_back(from + s);
+  return epochs;
+}
+
 }  // namespace
 
 ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter) {
   const Sites sites = read_sites(o.sites);
-  std::vector<geo::GpsTime> epochs;
-  const double span = o.to - o.from;
-  for (double s = 0; s <= span + 1e-6; s += o.step_s) epochs.push_back(o.from + s);
-  if (epochs.empty()) throw InputError(o.sites, 0, "--to is before --from: no epochs");
+  // Each site's epochs: its own window (from, to columns), else the common one.
+  std::vector<std::vector<geo::GpsTime>> site_epochs;
+  std::optional<geo::GpsTime> earliest;
+  std::size_t own_windows = 0, total_epochs = 0;
+  for (const Site& site : sites.sites) {
+    if (!site.from && !o.from)
+      throw InputError(o.sites, site.line,
+                       "site " + site.id +
+                           " has no window of its own (from, to columns) and no --from/--to "
+                           "was given");
+    const geo::GpsTime from = site.from ? *site.from : *o.from;
+    const geo::GpsTime to = site.from ? *site.to : *o.to;
+    own_windows += site.from.has_value();
+    site_epochs.push_back(epochs_between(from, to, o.step_s));
+    if (site_epochs.back().empty())
+      throw InputError(o.sites, site.line, "site " + site.id + ": its window has no epochs");
+    total_epochs += site_epochs.back().size();
+    if (!earliest || from - *earliest < 0) earliest = from;
+  }
   reporter.info("loading buildings and navigation");
   probe::ProbeRequest load = o.probe;
-  load.time = o.from;
+  load.time = *earliest;
   const probe::ProbeWorld world = probe::load_probe_world(load);
 
   std::vector<SitePrediction> pred(sites.sites.size());
   const long n = static_cast<long>(sites.sites.size());
   long done = 0;
-  reporter.info(std::to_string(n) + " sites x " + std::to_string(epochs.size()) + " epochs");
+  reporter.info(std::to_string(n) + " sites, " + std::to_string(total_epochs) + " site-epochs" +
+                (own_windows ? " (" + std::to_string(own_windows) + " sites on their own window)"
+                             : std::string()));
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
-    pred[static_cast<std::size_t>(i)] =
-        predict_site(world, o, sites.sites[static_cast<std::size_t>(i)], epochs);
+    const auto k = static_cast<std::size_t>(i);
+    pred[k] = predict_site(world, o, sites.sites[k], site_epochs[k]);
 #pragma omp critical
     {
       ++done;
@@ -150,19 +194,27 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
 
   ValidationOutcome out;
   out.sites = sites.sites.size();
-  out.epochs = epochs.size();
+  std::size_t fewest = total_epochs;
+  for (const auto& e : site_epochs) fewest = std::min(fewest, e.size());
+  out.epochs = fewest;
   std::vector<SiteSummary> rows;
   const std::size_t per_session = epochs_per_session(o.session_s, o.step_s);
-  if (o.session_s > 0 && std::min(per_session, epochs.size()) < 5) {
+  if (o.session_s > 0 && std::min(per_session, fewest) < 5) {
     // A percentile over so few epochs is about their worst (p95) or their middle one (p50).
     reporter.warn("a session of " + format_g(o.session_s, 6) + " s spans only " +
-                  std::to_string(std::min(per_session, epochs.size())) + " epoch(s) at --step-s " +
+                  std::to_string(std::min(per_session, fewest)) + " epoch(s) at --step-s " +
                   format_g(o.step_s, 6) +
                   ": its percentiles are those of so few values; a --step-s of at most " +
                   format_g(o.session_s / 10, 6) + " s gives each session 11 or more");
   }
   for (std::size_t i = 0; i < sites.sites.size(); ++i) {
-    const SitePrediction& p = pred[i];
+    SitePrediction& p = pred[i];
+    if (p.status == "ok" && p.epochs > 0 && p.nofix == p.epochs) {
+      // Predicted, but never a fix: the worst a site can be (ranked so, not dropped).
+      p.status = "nofix";
+      p.detail = "no fix at any of its " + std::to_string(p.epochs) + " epochs";
+    }
+    if (o.statistic == SiteStatistic::Scatter) p.series = scatter_series(p);
     SiteSummary r;
     r.status = p.status;
     r.detail = p.detail;
@@ -199,25 +251,38 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
   Json settings = Json::object();
   for (const auto& field : receiver::receiver_fields())
     settings[field.key] = field.value_text(o.probe.receiver);
-  const Json run = {{"sites", {{"file", o.sites}, {"count", out.sites}}},
-                    {"window",
-                     {{"from", geo::format_iso8601(o.from)},
-                      {"to", geo::format_iso8601(o.to)},
-                      {"step_s", o.step_s},
-                      {"epochs", out.epochs},
-                      {"session_s", o.session_s},
-                      {"epochs_per_session",
-                       o.session_s > 0 ? Json(std::min(per_session, out.epochs)) : Json()}}},
-                    {"inputs",
-                     {{"source", "probe"},
-                      {"buildings", o.probe.buildings},
-                      {"terrain", o.probe.load.terrain.dem},
-                      {"navigation", o.probe.navigation},
-                      {"extrapolate_h", o.probe.extrapolate_h},
-                      {"engine", o.probe.reference_engine ? "reference" : "fast"},
-                      {"snap_m", o.probe.snap_m},
-                      {"position_uncertainty_m", o.position_uncertainty_m}}},
-                    {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
+  const std::string per_site = "per site (the sites file's from, to)";
+  const Json run = {
+      {"sites", {{"file", o.sites}, {"count", out.sites}}},
+      {"window",
+       {{"from", o.from ? geo::format_iso8601(*o.from) : per_site},
+        {"to", o.to ? geo::format_iso8601(*o.to) : per_site},
+        {"sites_on_own_window", own_windows},
+        {"step_s", o.step_s},
+        {"epochs", out.epochs},
+        {"epochs_total", total_epochs},
+        {"session_s", o.session_s},
+        {"epochs_per_session",
+         o.session_s > 0 ? Json(std::min(per_session, out.epochs)) : Json()}}},
+      {"inputs",
+       {{"source", "probe"},
+        {"buildings", o.probe.buildings},
+        {"terrain", o.probe.load.terrain.dem},
+        {"navigation", o.probe.navigation},
+        {"extrapolate_h", o.probe.extrapolate_h},
+        {"engine", o.probe.reference_engine ? "reference" : "fast"},
+        {"snap_m", o.probe.snap_m},
+        {"position_uncertainty_m", o.position_uncertainty_m}}},
+      {"statistic",
+       {{"name", o.statistic == SiteStatistic::Scatter ? "scatter" : "error"},
+        {"definition", o.statistic == SiteStatistic::Scatter
+                           ? "horizontal distance of each epoch's fix from the median fix of "
+                             "the site's window (component-wise median of east and north), no "
+                             "open-sky floor"
+                           : "horizontal error of each epoch's fix against the site point, "
+                             "with the receiver's open-sky floor"},
+        {"code_noise_seed", o.probe.code_noise_seed ? Json(*o.probe.code_noise_seed) : Json()}}},
+      {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
   out.predicted = write_validation_outputs(o.out, sites, rows, run);
   return out;
 }

@@ -6,6 +6,7 @@
 //   DIR/sites.csv     one row per site: predictions, then the carried (measured) columns
 //   DIR/summary.json  per measured column: agreement overall and per class; inputs, settings
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,12 +16,26 @@
 
 namespace canyon::validate {
 
+// What pred_p50_m / pred_p95_m / pred_mean_m are statistics of, per epoch with a fix.
+enum class SiteStatistic {
+  // The horizontal error against the site point, with the receiver's open-sky floor.
+  Error,
+  // The horizontal distance of the fix from the median fix of the window (the component-wise
+  // median of east and north, per receiver point): the scatter a measurement around its own
+  // median reports, in which a constant bias does not show. No floor: the fix's wander comes
+  // from the model (code noise, multipath phase, paths that come and go).
+  Scatter,
+};
+
 struct ValidationOptions {
   std::string sites;
   probe::ProbeRequest probe;     // buildings, load, navigation, receiver, snap_m, engine
   std::string receiver_profile;  // as named, for the summary
-  geo::GpsTime from, to;
+  // The window of every site without its own (the sites file's from, to); none: every site
+  // must have its own.
+  std::optional<geo::GpsTime> from, to;
   double step_s = 60;
+  SiteStatistic statistic = SiteStatistic::Error;
   // How far the site's true position may be from its coordinates against the city model
   // (surveyed point vs footprints), metres. Above 0 a site is predicted at the point and at 12
   // more around it (6 at half this radius, 6 at it) that are outside every building at the
@@ -39,7 +54,8 @@ struct ValidationOutcome {
   std::size_t sites = 0, predicted = 0, epochs = 0;
 };
 
-// Throws InputError for bad inputs (the sites file, buildings, navigation).
+// Throws InputError for bad inputs (the sites file, buildings, navigation; a site with no window
+// of its own when no common one is given).
 ValidationOutcome run_validation(const ValidationOptions& options, Reporter& reporter);
 
 // The same comparison from a map store (`canyon validate --store`): each site read from one

@@ -159,10 +159,12 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
   for (std::size_t i = 0; i < sites.sites.size(); ++i) {
     const Site& s = sites.sites[i];
     const SiteSummary& p = rows[i];
-    predicted["pred_p50_m"].push_back(p.p50_m);
-    predicted["pred_p95_m"].push_back(p.p95_m);
-    predicted["pred_mean_m"].push_back(p.mean_m);
-    if (p.status == "ok") ++predicted_sites;
+    // A site without a fix at any epoch ranks as the worst (rank_statistics.hpp: +infinity).
+    const bool nofix = p.status == "nofix";
+    predicted["pred_p50_m"].push_back(nofix ? INFINITY : p.p50_m);
+    predicted["pred_p95_m"].push_back(nofix ? INFINITY : p.p95_m);
+    predicted["pred_mean_m"].push_back(nofix ? INFINITY : p.mean_m);
+    if (p.status == "ok" || nofix) ++predicted_sites;
     csv_text += csv::field(s.id) + ',' + csv::field(s.cls) + ',' + num(p.snapped_m) + ',' +
                 num(p.p50_m) + ',' + num(p.p95_m) + ',' + num(p.mean_m) + ',' +
                 num(p.nofix_frac, 4) + ',' + num(p.n_used_mean, 2) + ',' +
@@ -233,8 +235,10 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
   }
   run["sites"]["predicted"] = predicted_sites;
   run["statistics"] =
-      "pred_p50_m/pred_p95_m: percentiles (linear interpolation) of the horizontal error over "
-      "the epochs with a fix; nofix_frac: epochs without one. Spearman: ranks with ties "
+      "pred_p50_m/pred_p95_m: percentiles (linear interpolation) of the statistic (see "
+      "\"statistic\") over the epochs with a fix; nofix_frac: epochs without one; a site with "
+      "status nofix (no fix at any epoch) ranks as the worst site in every agreement and is "
+      "left out of bias and RMSE. Spearman: ranks with ties "
       "averaged; Kendall: tau-b; auc_worst30: Mann-Whitney AUC of the prediction for the 30 % "
       "of sites with the largest measured value; bias and RMSE of prediction - measurement; "
       "*_ci95: approximate 95 % intervals (Spearman: Fisher z with Bonett-Wright's standard "

@@ -16,7 +16,7 @@ namespace canyon::validate {
 // What is predicted at one site. NaN: not predicted (no fix ever, outside the model, or a
 // quantity the source does not hold, e.g. a store has no per-epoch satellite counts).
 struct SiteSummary {
-  std::string status = "ok";  // ok | outside | inside-building
+  std::string status = "ok";  // ok | nofix (no fix at any epoch) | outside | inside-building
   std::string detail;         // why, when not ok
   double snapped_m = 0;
   double p50_m = NAN, p95_m = NAN, mean_m = NAN, nofix_frac = NAN;
@@ -39,7 +39,7 @@ struct SiteSummary {
 // file's used_sat_mean, cn0_mean_dbhz and elev_mean_deg where it has them (does the model see
 // the sky the receiver saw?).
 // Throws std::runtime_error naming a file it cannot write. Returns how many sites were predicted
-// (status ok).
+// (status ok or nofix).
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
                                      const std::vector<SiteSummary>& rows,
                                      nlohmann::ordered_json run);

@@ -251,11 +251,96 @@ assert len(rows) == 5 and all(float(r["n_used_mean"]) >= 4 for r in rows), rows
 s = json.load(open(sys.argv[1] + "/summary.json"))
 assert json.dumps(s).count('"extrapolate_h": 30') == 1, s
 PY
-"$canyon" validate --sites "$tmp/sites.csv" "${next[@]}" --out "$tmp/next0" >/dev/null 2>&1
-check "next day without extrapolation: no site has a fix" python3 - "$tmp/next0" <<'PY'
-import csv, sys
-rows = [r for r in csv.DictReader(open(sys.argv[1] + "/sites.csv")) if r["status"] == "ok"]
-assert all(float(r["nofix_frac"]) == 1 for r in rows), rows
+"$canyon" validate --sites "$tmp/sites.csv" "${next[@]}" --out "$tmp/next0" >/dev/null 2>"$tmp/next0.err"
+check "next day without extrapolation: every site in the model is 'nofix', counted as predicted" python3 - "$tmp/next0" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/sites.csv")))
+assert [r["status"] for r in rows] == ["nofix"] * 5 + ["outside"], rows
+assert all(float(r["nofix_frac"]) == 1 and r["pred_p95_m"] == "" for r in rows[:5]), rows
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["sites"]["predicted"] == 5, s["sites"]
+# Ranked (all tied as the worst), with no metres for a bias.
+assert s["measured"]["err_p95_m"]["all"]["n"] == 5 and s["measured"]["err_p95_m"]["all"]["bias_m"] is None
 PY
+check "a nofix site is warned about with its file and line" grep -q "sites.csv:2: site s1: no fix at any of its 1 epochs" "$tmp/next0.err"
+
+# --- Each site on its own window (from, to columns; no --from/--to), the scatter statistic.
+own=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" "$data/city/shibuya_plateau_bridges.gpkg"
+     --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --receiver-profile smartphone-l1l5
+     --step-s 5 --no-progress)
+cat >"$tmp/own.csv" <<'CSV'
+site_id,class,lat,lon,err_p50_m,err_p95_m,from,to
+s1,open,35.659052,139.700623,2.0,9.0,2026-04-27T19:00:00Z,2026-04-27T19:01:00Z
+s2,street,35.657765,139.698302,4.0,20.0,2026-04-27T20:10:00Z,2026-04-27T20:11:00Z
+s3,street,35.660419,139.698613,3.0,15.0,2026-04-27T21:00:00 GPST,2026-04-27T21:01:00 GPST
+s4,alley,35.657286,139.700652,6.0,30.0,2026-04-27T19:30:00Z,2026-04-27T19:31:00Z
+s5,alley,35.659237,139.702675,5.0,25.0,2026-04-27T22:00:00Z,2026-04-27T22:01:00Z
+CSV
+"$canyon" validate --sites "$tmp/own.csv" "${own[@]}" --statistic scatter --code-noise off \
+  --out "$tmp/own" >"$tmp/own.txt" 2>&1
+check "own windows, scatter: exit 0" test $? -eq 0
+check "own windows: 5 sites x 13 epochs, the statistic and no seed in the summary" python3 - "$tmp/own" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+w = s["window"]
+assert w["sites_on_own_window"] == 5 and w["epochs_total"] == 65 and w["epochs"] == 13, w
+assert w["from"].startswith("per site"), w
+assert s["statistic"]["name"] == "scatter" and s["statistic"]["code_noise_seed"] is None, s["statistic"]
+PY
+# The scatter recomputed independently: canyon probe at s1 for each of its 13 epochs, each fix's
+# east/north offset from the site (lat/lon scaled to metres: < 1 mm off over tens of metres),
+# the distance from the component-wise median fix, its p50 and p95 (linear interpolation).
+for k in $(seq 0 12); do
+  t=$(python3 -c "import datetime as d; print((d.datetime(2026,4,27,19,0,0)+d.timedelta(seconds=5*$k)).strftime('%Y-%m-%dT%H:%M:%SZ'))")
+  "$canyon" probe "${own[@]:0:5}" --receiver-profile smartphone-l1l5 --at 35.659052,139.700623,1.5 \
+    --agl --time "$t" --format json >"$tmp/probe$k.json" 2>/dev/null
+done
+check "scatter p50/p95 of s1 equal the probe's fixes' distances from their median" python3 - "$tmp" <<'PY'
+import csv, json, math, sys
+d = sys.argv[1]
+east, north = [], []
+for k in range(13):
+    j = json.load(open(f"{d}/probe{k}.json"))
+    f, r = j["fix"], j["receiver"]
+    assert f["status"] == "ok", f
+    R = 6378137.0 / math.sqrt(1 - 0.00669438 * math.sin(math.radians(r["lat"])) ** 2)
+    east.append(math.radians(f["lon"] - r["lon"]) * R * math.cos(math.radians(r["lat"])))
+    north.append(math.radians(f["lat"] - r["lat"]) * R * (1 - 0.00669438) / (1 - 0.00669438 * math.sin(math.radians(r["lat"])) ** 2))
+def pct(v, q):
+    v = sorted(v); h = q * (len(v) - 1); lo = math.floor(h)
+    return v[lo] + (h - lo) * (v[min(lo + 1, len(v) - 1)] - v[lo])
+me, mn = pct(east, 0.5), pct(north, 0.5)
+dist = [math.hypot(e - me, n - mn) for e, n in zip(east, north)]
+row = next(r for r in csv.DictReader(open(f"{d}/own/sites.csv")) if r["site_id"] == "s1")
+assert abs(float(row["pred_p95_m"]) - pct(dist, 0.95)) < 0.005, (row["pred_p95_m"], pct(dist, 0.95))
+assert abs(float(row["pred_p50_m"]) - pct(dist, 0.5)) < 0.005, (row["pred_p50_m"], pct(dist, 0.5))
+assert max(dist) > 0.01, dist  # the fix does move within the minute
+PY
+# Code noise: one seed reproduces, another differs; the summary records the seed.
+for run in a b; do
+  "$canyon" validate --sites "$tmp/own.csv" "${own[@]}" --statistic scatter --out "$tmp/noise-$run" >/dev/null 2>&1
+done
+"$canyon" validate --sites "$tmp/own.csv" "${own[@]}" --statistic scatter --seed 2 --out "$tmp/noise-c" >/dev/null 2>&1
+check "code noise: the same seed gives the same sites.csv" cmp -s "$tmp/noise-a/sites.csv" "$tmp/noise-b/sites.csv"
+check "code noise: another seed changes the scatter" bash -c "! cmp -s '$tmp/noise-a/sites.csv' '$tmp/noise-c/sites.csv'"
+check "code noise: on by default with scatter (seed 1 recorded), and it moves the fixes" python3 - "$tmp" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+assert json.load(open(d + "/noise-a/summary.json"))["statistic"]["code_noise_seed"] == 1
+p95 = lambda run: [r["pred_p95_m"] for r in csv.DictReader(open(f"{d}/{run}/sites.csv"))]
+assert all(a != b for a, b in zip(p95("noise-a"), p95("own"))), (p95("noise-a"), p95("own"))
+PY
+"$canyon" validate --sites "$tmp/own.csv" "${own[@]}" --statistic scatter --session-s 30 --out "$tmp/x2" >/dev/null 2>&1
+check "--statistic scatter with --session-s: exit 2" test $? -eq 2
+printf 'site_id,lat,lon,from,to\ns1,35.659,139.70,2026-04-27T19:00:00Z,\n' >"$tmp/oneend.csv"
+bad oneend "oneend.csv:2: give both 'from' and 'to' for the site's own window, or neither"
+printf 'site_id,lat,lon,from,to\ns1,35.659,139.70,2026-04-27T19:00:00,2026-04-27T19:01:00Z\n' >"$tmp/noscale.csv"
+bad noscale "noscale.csv:2: column 'from': "
+printf 'site_id,lat,lon,from,to\ns1,35.659,139.70,2026-04-27T19:01:00Z,2026-04-27T19:00:00Z\n' >"$tmp/backwards.csv"
+bad backwards "backwards.csv:2: 'to' is before 'from'"
+printf 'site_id,lat,lon,from,to\ns1,35.659052,139.700623,2026-04-27T19:00:00Z,2026-04-27T19:01:00Z\ns2,35.657765,139.698302,,\n' >"$tmp/mixed.csv"
+"$canyon" validate --sites "$tmp/mixed.csv" "${own[@]}" --out "$tmp/mixed-out" >/dev/null 2>"$tmp/mixed.err"
+check "a site without a window and no --from/--to: exit 1 naming it" \
+  bash -c "test $? -eq 1 && grep -q 'mixed.csv:3: site s2 has no window of its own' '$tmp/mixed.err'"
 
 finish validate

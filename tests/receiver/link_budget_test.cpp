@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <cmath>
 
 #include "canyon/predict/epoch_model.hpp"
@@ -327,4 +328,70 @@ TEST(LinkBudget, DiffractedSignalsInTheFix) {
   p = m.predict(rays, scratch, out.data());
   EXPECT_FALSE(out[0].used);
   EXPECT_STREQ(out[0].reason, "blocked");
+}
+
+// The DLL thermal noise (Kaplan & Hegarty 2nd ed. eq. 5.87, BPSK): its variance is
+// proportional to the loop bandwidth and to the spacing, and above ~35 dB-Hz (where the
+// squaring term is below 1 %) falls as 1 / (C/N0): 10 dB more C/N0, sqrt(10) less noise.
+// pseudorange_variance_m2 is that noise squared plus (sigma_ure / sin el)^2.
+TEST(LinkBudget, DllNoiseScalesAsTheLoopTheory) {
+  ReceiverSettings s;
+  s.spacing_chips = 0.1;
+  s.dll_bandwidth_hz = 1.0;
+  s.coherent_ms = 20;
+  s.sigma_ure_m = 0.5;
+  const ReceiverModel rx(s);
+  const double at45 = rx.dll_noise_m(Signal::L1CA, 45), at55 = rx.dll_noise_m(Signal::L1CA, 55);
+  EXPECT_NEAR(at45 / at55, std::sqrt(10.0), 0.002 * std::sqrt(10.0));
+  // At 45 dB-Hz: 293.05 m chips x sqrt(1 x 0.1 / (2 x 10^4.5)) = 0.368 m (squaring term 0.2 %).
+  EXPECT_NEAR(at45, 293.052 * std::sqrt(0.1 / (2 * std::pow(10, 4.5))), 0.002 * at45);
+  ReceiverSettings wide = s;
+  wide.dll_bandwidth_hz = 2.0;
+  EXPECT_NEAR(ReceiverModel(wide).dll_noise_m(Signal::L1CA, 30) / rx.dll_noise_m(Signal::L1CA, 30),
+              std::sqrt(2.0), 1e-12);
+  const double el = 30 * M_PI / 180;
+  EXPECT_NEAR(rx.pseudorange_variance_m2(Signal::L1CA, 40, el),
+              std::pow(rx.dll_noise_m(Signal::L1CA, 40), 2) + std::pow(0.5 / std::sin(el), 2),
+              1e-12);
+}
+
+// Code noise in the per-cell prediction (CellRays::code_noise): each tracked signal's error is
+// its draw times the DLL noise at its C/N0, and the fix error is the least-squares solution of
+// those errors (checked against a dense QR solve, H = [-u, 1]).
+TEST(LinkBudget, CodeNoiseEntersTheFixAsTheDrawTimesTheDllNoise) {
+  ReceiverSettings s;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.antenna = 1;  // patch
+  s.mask_deg = 5;
+  s.max_pdop = 0;
+  s.error_floor_m = 0;
+  predict::EpochSatellites sats;
+  const double az[] = {10, 75, 140, 200, 260, 320, 30};
+  const double el[] = {20, 35, 60, 25, 45, 15, 80};
+  for (int i = 0; i < 7; ++i) add_gps_satellite(sats, az[i], el[i]);
+  std::vector<raytrace::SignalClass> cls(7, raytrace::SignalClass::LOS);
+  std::vector<float> extra(7, NAN);
+  const std::vector<double> noise = {0.3, -1.2, 0.7, 2.1, -0.4, -1.6, 0.9};
+  const ReceiverModel rx(s);
+  const predict::EpochModel m(rx, sats);
+  predict::EpochModel::Scratch scratch;
+  std::vector<predict::SatelliteOutcome> out(7);
+  predict::CellRays rays{cls.data(), extra.data(), nullptr, 1, nullptr};
+  EXPECT_LT(m.predict(rays, scratch).error_enu.norm(), 1e-12);  // all LOS, no noise: exact
+  rays.code_noise = noise.data();
+  const predict::CellPrediction p = m.predict(rays, scratch, out.data());
+  ASSERT_TRUE(p.fix);
+  Eigen::MatrixXd h(7, 4);
+  Eigen::VectorXd e(7);
+  for (int i = 0; i < 7; ++i) {
+    ASSERT_TRUE(out[static_cast<std::size_t>(i)].used);
+    e(i) = noise[static_cast<std::size_t>(i)] *
+           rx.dll_noise_m(Signal::L1CA, out[static_cast<std::size_t>(i)].cn0_dbhz);
+    EXPECT_NEAR(out[static_cast<std::size_t>(i)].error_m, e(i), 1e-12);
+    h.block<1, 3>(i, 0) = -sats.los_enu[static_cast<std::size_t>(i)].transpose();
+    h(i, 3) = 1;
+  }
+  const Eigen::VectorXd x = h.colPivHouseholderQr().solve(e);
+  EXPECT_LT((p.error_enu - x.head<3>()).norm(), 1e-9);
+  EXPECT_GT(p.error_enu.norm(), 0.05);  // the noise moved the fix
 }

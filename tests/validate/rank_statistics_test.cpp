@@ -165,3 +165,25 @@ TEST(RankStatistics, IntervalsCoverTheTrueValue) {
     EXPECT_LE(ac, high) << "AUC " << auc;
   }
 }
+
+// A site the model never gives a fix (+infinity) ranks as the worst prediction, ties with
+// another such site, and stays out of the bias and RMSE: here the two worst measured sites.
+TEST(RankStatistics, NoFixRanksWorstAndHasNoMetres) {
+  const std::vector<double> m = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  const std::vector<double> p = {1, 2, 3, 4, 5, 6, 7, 8, INFINITY, INFINITY};
+  const auto a = agreement(p, m);
+  EXPECT_EQ(a.n, 10u);
+  // Ranks of p: 1..8, 9.5, 9.5 against 1..10; their Pearson correlation by hand.
+  std::vector<double> rp = {1, 2, 3, 4, 5, 6, 7, 8, 9.5, 9.5}, rm = m;
+  double mp = 5.5, sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < 10; ++i)
+    sxy += (rp[i] - mp) * (rm[i] - mp), sxx += (rp[i] - mp) * (rp[i] - mp),
+        syy += (rm[i] - mp) * (rm[i] - mp);
+  EXPECT_NEAR(a.spearman, sxy / std::sqrt(sxx * syy), 1e-12);
+  EXPECT_DOUBLE_EQ(a.auc_worst, 1.0);  // the 3 worst (8, inf, inf) above every other
+  EXPECT_DOUBLE_EQ(a.bias_m, 0.0);     // the 8 finite pairs agree exactly
+  EXPECT_DOUBLE_EQ(a.rmse_m, 0.0);
+  // NaN (not predicted) is still left out.
+  const auto b = agreement({1, 2, NAN, 4}, {1, 2, 3, 4});
+  EXPECT_EQ(b.n, 3u);
+}

@@ -130,6 +130,8 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
                 : rx_.envelope(signal_[s]).error_m(rays.extra_m[s * stride] - diffraction_excess);
       }
     }
+    if (rays.code_noise && tracked)
+      error[s] += rays.code_noise[s] * rx_.dll_noise_m(signal_[s], cn0);
     used[s] = (c != SignalClass::BLOCKED || diffracted) && above_mask_[s] && system_used_[s] &&
               tracked && !(nlos && settings_.exclude_nlos);
     // An NLOS signal is weighted at its reflection's C/N0: per wall with the Fresnel model.

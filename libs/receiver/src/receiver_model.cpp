@@ -127,17 +127,21 @@ double ReceiverModel::multipath_error_m(Signal s, double extra_m, double loss_db
   return a + f * (b - a);
 }
 
-double ReceiverModel::pseudorange_variance_m2(Signal s, double cn0_dbhz, double el) const {
+double ReceiverModel::dll_noise_m(Signal s, double cn0_dbhz) const {
   const double c = std::pow(10.0, cn0_dbhz / 10.0);  // C/N0 in Hz
   const SignalSpec& spec = signal_spec(s);
   const double d = spec.segments_a > 1 ? settings_.spacing_boc_chips : settings_.spacing_chips;
   const double t = settings_.coherent_ms * 1e-3;
   const double chips2 =
       settings_.dll_bandwidth_hz * d / (2.0 * c) * (1.0 + 2.0 / (t * (2.0 - d) * c));
-  const double chip_m = chip_length_m(s);
+  return std::sqrt(chips2) * chip_length_m(s);
+}
+
+double ReceiverModel::pseudorange_variance_m2(Signal s, double cn0_dbhz, double el) const {
+  const double dll = dll_noise_m(s, cn0_dbhz);
   const double sin_el = std::max(std::sin(el), 0.05);  // 3 deg: keeps the variance finite
   const double ure = settings_.sigma_ure_m / sin_el;
-  return chips2 * chip_m * chip_m + ure * ure;
+  return dll * dll + ure * ure;
 }
 
 bool ReceiverModel::usable(double cn0) const {

@@ -58,6 +58,10 @@ struct CellRays {
   const std::vector<raytrace::Wall>* walls = nullptr;
   // Roof-edge diffraction paths of BLOCKED and NLOS rays (receiver.diffraction), or none.
   const raytrace::DiffractionPath* diffraction = nullptr;
+  // Code tracking noise, or none: one standard normal draw per satellite (in satellite order,
+  // not strided), scaled by the DLL thermal noise at the tracked signal's C/N0 and added to its
+  // pseudorange error (what makes a static receiver's fix wander from second to second).
+  const double* code_noise = nullptr;
 };
 
 struct CellPrediction {

@@ -67,6 +67,8 @@ class ReceiverModel {
   // BOC signals an upper bound) at the settings' spacing, loop bandwidth and integration time,
   // in the signal's chips, plus (sigma_ure / sin el)^2.
   double pseudorange_variance_m2(Signal s, double cn0_dbhz, double elevation_rad) const;
+  // The DLL thermal noise alone [m, one sigma] (the first term of pseudorange_variance_m2).
+  double dll_noise_m(Signal s, double cn0_dbhz) const;
 
   // Whether a signal tracked at `cn0_dbhz` is used: above the tracking threshold, and above the
   // C/N0 mask when the signals are screened by it.
