@@ -35,7 +35,7 @@ void add_city_load_flags(CLI::App& c, CityLoadFlags& f) {
        "auto (geometry Z range, else attribute, else building:levels), attribute, levels, z")
       ->check(CLI::IsMember({"auto", "attribute", "levels", "z"}));
   c.add_option("--storey-height", f.storey_height_m, "Metres per building:levels storey")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_number() & CLI::PositiveNumber);
   c.add_option("--crs", f.target_crs, "Metric CRS to work in (default: UTM zone of the data)");
   c.add_option("--assume-crs", f.assume_crs, "CRS of layers that declare none");
   auto* dem = c.add_option("--terrain", f.terrain,
@@ -56,10 +56,10 @@ void add_city_load_flags(CLI::App& c, CityLoadFlags& f) {
                "Geoid grid converting between the two (a PROJ grid name or a file path)");
   c.add_option("--raised-threshold", f.raised_threshold_m,
                "A base this far [m] above the ground under it makes a raised structure")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(finite_number() & CLI::Range(0.0, 1000.0));
   c.add_option("--solid-step", f.solid_step_m,
                "Column step [m] of LoD2 solids decomposed into prisms")
-      ->check(CLI::Range(0.1, 100.0));
+      ->check(finite_number() & CLI::Range(0.1, 100.0));
 }
 
 }  // namespace canyon::cli

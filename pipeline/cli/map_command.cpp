@@ -187,7 +187,8 @@ void register_map(CLI::App& app, int& result) {
                 "or JOB_COMPLETION_INDEX + CANYON_SHARD_COUNT");
   c->add_flag("--no-progress", f->no_progress, "No progress output on stderr");
   c->add_option("--max-pairs", f->max_pairs,
-                "Refuse jobs needing more (cell, satellite) evaluations than this without --yes");
+                "Refuse jobs needing more (cell, satellite) evaluations than this without --yes")
+      ->check(finite_number() & CLI::NonNegativeNumber);
   c->add_flag("--yes", f->yes,
               "Go ahead even when the job exceeds --max-pairs or its store may not fit on disk");
   c->add_flag("--no-verify", f->no_verify,

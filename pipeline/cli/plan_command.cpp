@@ -106,8 +106,8 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--planner", f->planner, "Planner(s)")
       ->check(CLI::IsMember({"proposed", "conventional", "potential", "all"}));
   c->add_option("--ka", b.planner.ka, "Weight of the CP term (paper: 0.7)")
-      ->check(CLI::Range(0.0, 1.0));
-  c->add_option("--mu", b.planner.mu, "CP scale (paper: 3.7)")->check(CLI::Range(0.0, 1e6));
+      ->check(finite_number() & CLI::Range(0.0, 1.0));
+  c->add_option("--mu", b.planner.mu, "CP scale (paper: 3.7)")->check(finite_number() & CLI::Range(0.0, 1e6));
   c->add_option("--cp-cost", f->cp_cost,
                 "per-metre: CP integrated along each step, ((1-ka) + ka mu CP) |step| (the same "
                 "trade-off at any grid resolution); per-cell: (1-ka) |step| + ka mu CP per cell "
@@ -117,7 +117,7 @@ void register_plan(CLI::App& app, int& result) {
   c->add_option("--max-memory-mb", f->max_memory_mb,
                 "Refuse (fail the requests of) a slot whose layers would need more memory; "
                 "default half the physical memory")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(finite_number() & CLI::Range(0.0, 1e9));
   c->add_flag("--3d", b.planner.plan_3d,
               "Also plan the proposed cost in 3D over the layer stack (planner proposed-3d: "
               "moves between adjacent layers cost their height); compare3d.csv compares it with "
@@ -158,21 +158,21 @@ void register_plan(CLI::App& app, int& result) {
                 "amsl (above mean sea level, through the store's geoid)")
       ->check(CLI::IsMember({"relative", "amsl"}));
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(finite_number() & CLI::Range(0.0, 1000.0));
   c->add_option("--snap-m", b.planner.snap_m,
                 "An endpoint in a building cell of the ground layer at most this far [m] from "
                 "a free cell moves there (with a warning); 0 = the request fails")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finite_number() & CLI::Range(0.0, 100.0));
   c->add_option("--out", b.out,
                 "Output directory (routes.geojson, metrics.csv, comparison.csv, paired.csv)");
   c->add_option("--shared-tree-min", b.shared_tree_min,
                 "Endpoints shared by at least this many requests (a depot) get one shortest-path "
                 "tree per layer instead of a search per request; 0 = never")
-      ->check(CLI::Range(0, 1000000));
+      ->check(finite_number() & CLI::Range(0, 1000000));
   c->add_option("--landmarks", b.landmarks,
                 "ALT landmarks per layer for the proposed planner (batches of >= 32 requests); "
                 "0 = octile heuristic only")
-      ->check(CLI::Range(0, 8));
+      ->check(finite_number() & CLI::Range(0, 8));
   c->footer(
       "Exit status: 0 every request planned, 1 some failed (their rows say why) or the manifest "
       "or store cannot be read, 2 bad usage.");

@@ -229,7 +229,7 @@ void register_probe(CLI::App& app, int& result) {
   c->add_option("--extrapolate-h", f->extrapolate_h,
                 "Propagate broadcast records up to this many hours past their validity "
                 "(GLONASS at most 4 h, SBAS never); 0 = off")
-      ->check(CLI::Range(0.0, 168.0));
+      ->check(finite_number() & CLI::Range(0.0, 168.0));
   c->add_option("--time", f->time, "Instant, ISO 8601 with a scale (…Z, +hh:mm, ' GPST')")
       ->required();
   c->add_option("--at", f->at,
@@ -238,11 +238,12 @@ void register_probe(CLI::App& app, int& result) {
   c->add_flag("--agl", f->agl, "H in --at is metres above the local ground");
   c->add_option("--ground-height", f->ground_height_m,
                 "Ellipsoidal height of the model's ground datum [m] for sources whose heights "
-                "are above the ground (default 0); sources with elevations use the geoid");
+                "are above the ground (default 0); sources with elevations use the geoid")
+      ->check(finite_number());
   c->add_option("--snap-m", f->snap_m,
                 "A point at most this far inside a footprint is moved out (0.25 m beyond the "
                 "wall, with a warning); 0 = refuse it")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finite_number() & CLI::Range(0.0, 100.0));
   add_receiver_flags(*c, f->receiver, false, true);
   c->add_option("--contact-method", f->contact_method,
                 "Contact points at the fix's error radius: exact (walls) or corners (the paper's)")

@@ -38,7 +38,7 @@ void register_report(CLI::App& app, int& result) {
   c->add_option("--job", o->job_path,
                 "Job file for buildings, receiver and navigation (default: the latest run's)");
   c->add_option("--max-px", o->max_px, "Longer side of the map images in pixels")
-      ->check(CLI::Range(64, 8000));
+      ->check(finite_number() & CLI::Range(64, 8000));
   c->add_flag("--no-progress", *quiet, "No progress lines on stderr");
   c->footer(
       "Writes OUT/index.html, OUT/maps/*.png and OUT/plots/*.svg; no JavaScript, no network.");

@@ -253,7 +253,7 @@ void register_sample(CLI::App& app, int& result) {
   c->add_option("--snap-m", f->snap_m,
                 "A point in a building cell of a layer at most this far [m] from a free cell of "
                 "that layer is read there (with a warning; snapped_m in JSON); 0 = where it is")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finite_number() & CLI::Range(0.0, 100.0));
   c->footer(
       "One row per point x slot x height x variable; status ok, nodata (no value: an "
       "obstacle or no fix, see the mask row) or outside (not in the store's area).");

@@ -195,11 +195,11 @@ void register_sky(CLI::App& app, int& result) {
                   "Observer LAT,LON[,H]: degrees, metres above the WGS 84 ellipsoid");
   sky->add_option("--mask", options->mask_deg,
                   "Elevation mask in degrees (with --at): only satellites at or above it")
-      ->check(CLI::Range(-90.0, 90.0));
+      ->check(finite_number() & CLI::Range(-90.0, 90.0));
   sky->add_option("--extrapolate-h", options->extrapolate_h,
                   "Propagate broadcast records up to this many hours past their validity "
                   "(source 'extrapolated'; GLONASS at most 4 h, SBAS never); 0 = off")
-      ->check(CLI::Range(0.0, 168.0));
+      ->check(finite_number() & CLI::Range(0.0, 168.0));
   sky->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"table", "csv", "json"}));
   sky->callback([options, &result] { result = run_sky(*options); });

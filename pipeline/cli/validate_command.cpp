@@ -226,20 +226,20 @@ void register_validate(CLI::App& app, int& result) {
   c->add_option("--extrapolate-h", f->extrapolate_h,
                 "Propagate broadcast records up to this many hours past their validity "
                 "(GLONASS at most 4 h, SBAS never); 0 = off")
-      ->check(CLI::Range(0.0, 168.0));
+      ->check(finite_number() & CLI::Range(0.0, 168.0));
   auto* from = c->add_option("--from", f->from, "Window start, ISO 8601 with a scale");
   auto* to = c->add_option("--to", f->to, "Window end (inclusive), ISO 8601 with a scale");
   for (auto* opt : {buildings, nav, from, to}) opt->excludes(store);
   c->add_option("--step-s", f->step_s, "Seconds between epochs (--obs: default every epoch)")
-      ->check(CLI::Range(1.0, 86400.0))
+      ->check(finite_number() & CLI::Range(1.0, 86400.0))
       ->each([f](const std::string&) { f->step_s_given = true; });
   c->add_option("--snap-m", f->snap_m,
                 "A site at most this far inside a footprint is moved out (0.25 m beyond the wall)")
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(finite_number() & CLI::Range(0.0, 100.0));
   c->add_option("--position-uncertainty-m", f->position_uncertainty_m,
                 "How far a site's true position may be from its coordinates against the city "
                 "model: also predict at 12 free points within it and pool them (0: the point)")
-      ->check(CLI::Range(0.0, 50.0))
+      ->check(finite_number() & CLI::Range(0.0, 50.0))
       ->excludes(store);
   c->add_option("--statistic", f->statistic,
                 "What the predicted percentiles are of: error (the fix against the site point, "
@@ -261,7 +261,7 @@ void register_validate(CLI::App& app, int& result) {
                 "Length of one measurement session, s: predict p50/p95 as the mean over every "
                 "session of this length in the window of its own percentiles (0: over the "
                 "whole window)")
-      ->check(CLI::Range(0.0, 86400.0))
+      ->check(finite_number() & CLI::Range(0.0, 86400.0))
       ->excludes(store);
   add_receiver_flags(*c, f->receiver, false, true);
   c->add_option("--engine", f->engine, "Ray-tracing engine")

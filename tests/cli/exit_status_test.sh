@@ -31,6 +31,29 @@ status 2 "probe: --spacing out of range" "$canyon" probe --buildings "$city" --n
 status 2 "envelope: unknown correlator" "$canyon" envelope --correlator rake
 status 2 "plan: --ka out of range" "$canyon" plan --store "$tmp" --manifest "$tmp/m.csv" --ka 2
 
+# Every number flag of every subcommand (as its --help lists them, FLOAT) refuses nan, inf and
+# -inf with exit 2 and a message naming the flag (CLI11's own range and sign checks let NaN
+# through: every comparison with it is false).
+leaks=0
+for cmd in "sky" "city info" "city export" "probe" "envelope" "job check" "map" "store export" \
+  "store verify" "gridbench" "plan" "sample" "report" "validate"; do
+  opts=$("$canyon" $cmd --help 2>/dev/null | grep -oE '^\s+(-[a-z], )?--[a-z0-9-]+ FLOAT' |
+    grep -oE -- '--[a-z0-9-]+')
+  for o in $opts; do
+    for v in nan inf -inf; do
+      "$canyon" $cmd "$o=$v" >/dev/null 2>"$tmp/nan.err"
+      rc=$?
+      if [ $rc -ne 2 ] || ! grep -q -- "$o" "$tmp/nan.err"; then
+        echo "  $cmd $o=$v: exit $rc: $(head -c 100 "$tmp/nan.err")"
+        leaks=$((leaks + 1))
+      fi
+    done
+  done
+done
+check "every FLOAT flag refuses non-finite values naming the flag (exit 2)" test "$leaks" -eq 0
+status 2 "receiver flags (text) refuse nan too" "$canyon" probe --buildings "$city" --nav "$nav" \
+  --time "$t" --at 40.7359,-73.9911,2 --agl --spacing nan
+
 # Bad input: a file that is missing or is not what it should be.
 status 1 "sky: missing nav file" "$canyon" sky --nav "$tmp/none.rnx" --time "$t"
 status 1 "city info: missing file" "$canyon" city info "$tmp/none.geojson"
