@@ -14,6 +14,7 @@
 #include "canyon/core/numbers.hpp"
 #include "canyon/core/percentile.hpp"
 #include "canyon/geo/time.hpp"
+#include "json_document.hpp"
 #include "svg_plot.hpp"
 
 namespace canyon::report {
@@ -124,8 +125,12 @@ std::size_t stride_for(std::size_t n, std::size_t limit) {
 bool is_obs_validation_dir(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
   if (!in) return false;
-  const Json j = Json::parse(in, nullptr, false);
-  return j.is_object() && j.contains("observations") && j["observations"].is_object();
+  try {
+    const Json j = planner::parse_json_bounded<Json>(in, dir + "/summary.json");
+    return j.is_object() && j.contains("observations") && j["observations"].is_object();
+  } catch (const InputError&) {
+    return false;  // read_validation() says what is wrong with it
+  }
 }
 
 ObsValidationSection read_obs_validation(const std::string& dir) {
@@ -134,11 +139,7 @@ ObsValidationSection read_obs_validation(const std::string& dir) {
   const std::string summary_path = dir + "/summary.json";
   std::ifstream in(summary_path);
   if (!in) throw InputError(summary_path, 0, "cannot open (write it with canyon validate --obs)");
-  try {
-    v.summary = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(summary_path, 0, std::string("not JSON: ") + e.what());
-  }
+  v.summary = planner::parse_json_bounded<Json>(in, summary_path);
   if (!v.summary.is_object() || !v.summary.contains("satellites"))
     throw InputError(summary_path, 0,
                      "no \"satellites\" object: not a canyon validate --obs summary");

@@ -9,6 +9,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/core/markup.hpp"
 #include "canyon/core/numbers.hpp"
+#include "json_document.hpp"
 #include "rank_statistics.hpp"
 #include "svg_plot.hpp"
 
@@ -49,11 +50,7 @@ ValidationSection read_validation(const std::string& dir) {
   std::ifstream in(summary_path);
   if (!in) throw InputError(summary_path, 0, "cannot open (write it with canyon validate)");
   Json summary;
-  try {
-    summary = Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(summary_path, 0, std::string("not JSON: ") + e.what());
-  }
+  summary = planner::parse_json_bounded<Json>(in, summary_path);
   if (!summary.is_object() || !summary.contains("measured") || !summary["measured"].is_object())
     throw InputError(summary_path, 0, "no \"measured\" object: not a canyon validate summary");
   for (const char* k : {"sites", "window", "inputs", "receiver"})

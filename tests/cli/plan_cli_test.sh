@@ -430,4 +430,16 @@ check "gridbench exit 0" test $? -eq 0
 check "gridbench csv columns" test "$(head -1 "$tmp/gb.csv")" = "problem,length,optimal,expanded"
 check "gridbench: every length optimal" grep -q "0 differ from the optimal length" "$tmp/gb.err"
 check "gridbench: problem 0 is the first row" test "$(sed -n 2p "$tmp/gb.csv" | cut -d, -f1)" = "0"
+# A GeoJSON nested 200,000 levels deep (400 KB): a located error, not a crash (the nesting is
+# bounded at parse time), for the manifest and for sample's points alike.
+python3 -c "
+n = 200000
+open('$tmp/deep.geojson', 'w').write('{\"type\":\"FeatureCollection\",\"features\":' + '[' * n + ']' * n + '}')"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/deep.geojson" --out "$tmp/deep-out" >/dev/null 2>"$tmp/deep.err"
+check "deeply nested manifest: exit 1 naming the file and the depth" \
+  bash -c "test $? -eq 1 && grep -q 'deep.geojson: not JSON canyon reads: nested deeper than 128 levels' '$tmp/deep.err'"
+"$canyon" sample --store "$tmp/store" --points "$tmp/deep.geojson" >/dev/null 2>"$tmp/deep2.err"
+check "deeply nested points: exit 1 naming the file" \
+  bash -c "test $? -eq 1 && grep -q 'deep.geojson: not JSON canyon reads' '$tmp/deep2.err'"
+
 finish plan
