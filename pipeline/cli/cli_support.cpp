@@ -1,11 +1,14 @@
 #include "cli_support.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "canyon/core/numbers.hpp"
+#include "canyon/store/output_folder.hpp"
 
 namespace canyon::cli {
 
@@ -36,6 +39,21 @@ CLI::Validator finite_number() {
         return v && std::isfinite(*v) ? std::string() : "'" + text + "' is not a finite number";
       },
       "FINITE");
+}
+
+bool claim_output_folder(const std::string& program, const std::string& dir,
+                         const std::string& command, const std::vector<std::string>& outputs,
+                         const std::vector<std::string>& inputs) {
+  try {
+    store::check_output_folder(dir, command, {outputs.empty() ? std::string() : outputs.front()});
+    std::vector<std::string> paths;
+    for (const auto& name : outputs) paths.push_back((std::filesystem::path(dir) / name).string());
+    store::check_outputs_spare_inputs(paths, inputs);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << '\n';
+    return false;
+  }
+  return true;
 }
 
 }  // namespace canyon::cli

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "canyon/geo/ellipsoid.hpp"
 
@@ -24,5 +25,13 @@ geo::Geodetic parse_lat_lon_height(const std::string& text);
 // A check for a number option: not nan or inf (CLI::Range lets nan through: every comparison
 // with it is false). Use before the range: finite_number() & CLI::Range(lo, hi).
 CLI::Validator finite_number();
+
+// Checks an output folder before any work is done (store/output_folder.hpp): new, empty or
+// written by the same `command`, and none of its `outputs` (file names in it; the first one
+// also tells an older canyon's output folder) the same file as one of `inputs`. Prints
+// "PROGRAM: error: ..." and returns false when it may not be written.
+bool claim_output_folder(const std::string& program, const std::string& dir,
+                         const std::string& command, const std::vector<std::string>& outputs,
+                         const std::vector<std::string>& inputs = {});
 
 }  // namespace canyon::cli

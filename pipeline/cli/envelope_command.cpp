@@ -62,7 +62,8 @@ void register_envelope(CLI::App& app, int& result) {
       "envelope",
       "Code multipath error envelope of a DLL (in phase and out of phase), 0-1.5 chips");
   add_receiver_flags(*c, o->receiver, true, false);
-  c->add_option("--step", o->step_chips, "Delay step [chips]")->check(finite_number() & CLI::Range(0.0001, 0.1));
+  c->add_option("--step", o->step_chips, "Delay step [chips]")
+      ->check(finite_number() & CLI::Range(0.0001, 0.1));
   c->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
   c->callback([o, &result] { result = run_envelope(*o); });
 }

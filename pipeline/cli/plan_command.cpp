@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "canyon/core/error.hpp"
+#include "canyon/store/output_folder.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "ka_sweep.hpp"
@@ -61,6 +62,12 @@ int run_plan(PlanFlags& f) {
   o.layers.clearance_m = f.clearance_m;
   o.layers.error_variable = planner::error_variable(f.error_stat);
   o.layers.max_bytes = f.max_memory_mb * 1e6;
+  // The output folder: new, empty or plan's own; the manifest is not one of its files.
+  if (!claim_output_folder(
+          "canyon plan", o.out, "plan",
+          {"metrics.csv", "routes.geojson", "comparison.csv", "paired.csv", "ka_sweep.csv"},
+          {o.manifest}))
+    return kExitBadInput;
   StderrReporter reporter("canyon plan", false);
   planner::PlanBatchOutcome out;
   try {
@@ -69,6 +76,7 @@ int run_plan(PlanFlags& f) {
     std::cerr << "canyon plan: error: " << e.what() << '\n';
     return kExitBadInput;
   }
+  store::mark_output_folder(o.out, "plan");
   std::fprintf(stderr,
                "canyon plan: %zu requests, %ld failed; routes.geojson, metrics.csv, "
                "comparison.csv and paired.csv in %s\n",
@@ -107,7 +115,8 @@ void register_plan(CLI::App& app, int& result) {
       ->check(CLI::IsMember({"proposed", "conventional", "potential", "all"}));
   c->add_option("--ka", b.planner.ka, "Weight of the CP term (paper: 0.7)")
       ->check(finite_number() & CLI::Range(0.0, 1.0));
-  c->add_option("--mu", b.planner.mu, "CP scale (paper: 3.7)")->check(finite_number() & CLI::Range(0.0, 1e6));
+  c->add_option("--mu", b.planner.mu, "CP scale (paper: 3.7)")
+      ->check(finite_number() & CLI::Range(0.0, 1e6));
   c->add_option("--cp-cost", f->cp_cost,
                 "per-metre: CP integrated along each step, ((1-ka) + ka mu CP) |step| (the same "
                 "trade-off at any grid resolution); per-cell: (1-ka) |step| + ka mu CP per cell "

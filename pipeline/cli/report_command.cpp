@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "canyon/core/error.hpp"
+#include "canyon/store/output_folder.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "report_builder.hpp"
@@ -53,9 +54,14 @@ void register_report(CLI::App& app, int& result) {
       o->out_dir = (std::filesystem::path(o->store_dir.empty() ? o->validation_dir : o->store_dir) /
                     "report")
                        .string();
+    if (!claim_output_folder("canyon report", o->out_dir, "report", {"index.html"})) {
+      result = kExitBadInput;
+      return;
+    }
     StderrReporter reporter("canyon report", false, !*quiet);
     try {
       const report::ReportOutcome r = report::write_report(*o, reporter);
+      store::mark_output_folder(o->out_dir, "report");
       for (const auto& n : r.notes) std::cerr << "canyon report: note: " << n << '\n';
       if (o->store_dir.empty())
         std::printf("report         %s\nplots          %d\n", r.index_html.c_str(), r.plots);

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <iostream>
 
+#include "canyon/store/output_folder.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -131,11 +132,14 @@ int run_merge(const std::string& dir) {
 }
 
 int run_export(const std::string& dir, const std::string& out, const std::string& slot) {
+  if (!claim_output_folder("canyon store export", out, "store export", {"catalog.json"}))
+    return kExitBadInput;
   const gis::ExportResult r =
       gis::export_store(dir, out, slot.empty() ? std::nullopt : std::optional<std::string>(slot),
                         [](const std::string& what) {
                           std::fprintf(stderr, "canyon store export: %s\n", what.c_str());
                         });
+  store::mark_output_folder(out, "store export");
   std::printf("exported %d item(s): %d COG(s) written, %d up to date; catalogue %s/catalog.json\n",
               r.items, r.cogs_written, r.cogs_kept, out.c_str());
   return kExitOk;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "canyon/core/error.hpp"
+#include "canyon/store/output_folder.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -113,7 +114,7 @@ int run_obs_validate(const ValidateFlags& f) {
   return kExitOk;
 }
 
-int run_validate(const ValidateFlags& f) {
+int run_validate_mode(const ValidateFlags& f) {
   if (!f.obs.empty()) return run_obs_validate(f);
   if (f.sites.empty()) {
     std::cerr << "canyon validate: error: give --sites (or --obs)\n";
@@ -175,6 +176,24 @@ int run_validate(const ValidateFlags& f) {
     return kExitBadInput;
   }
   return kExitOk;
+}
+
+// The output folder: new, empty or validate's own, and not holding an input that an output
+// would replace (a sites file named sites.csv in --out).
+bool claim_validate_out(const ValidateFlags& f) {
+  std::vector<std::string> inputs = {f.sites, f.obs, f.truth, f.load.terrain};
+  inputs.insert(inputs.end(), f.buildings.begin(), f.buildings.end());
+  inputs.insert(inputs.end(), f.nav.begin(), f.nav.end());
+  return claim_output_folder("canyon validate", f.out, "validate",
+                             {"summary.json", "sites.csv", "satellites.csv", "epochs.csv"}, inputs);
+}
+
+int run_validate(const ValidateFlags& f) {
+  if (!claim_validate_out(f)) return kExitBadInput;
+  const int rc = run_validate_mode(f);
+  // Marked once outputs exist (a refused or failed run leaves no folder behind).
+  if (rc == kExitOk) store::mark_output_folder(f.out, "validate");
+  return rc;
 }
 
 }  // namespace

@@ -54,6 +54,32 @@ check "every FLOAT flag refuses non-finite values naming the flag (exit 2)" test
 status 2 "receiver flags (text) refuse nan too" "$canyon" probe --buildings "$city" --nav "$nav" \
   --time "$t" --at 40.7359,-73.9911,2 --agl --spacing nan
 
+# Output folders (the map store's rule for every --out): new, empty or the command's own. `/`,
+# a folder of other files and another command's output are refused before any work, exit 1,
+# and nothing is written there.
+mkdir -p "$tmp/data"
+printf 'site_id,lat,lon\ns1,35.659052,139.700623\n' >"$tmp/data/sites.csv"
+shib=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" --nav "$nav"
+      --from 2026-04-27T19:00:00Z --to 2026-04-27T19:00:00Z --no-progress)
+status 1 "validate --out / refused" "$canyon" validate --sites "$tmp/data/sites.csv" "${shib[@]}" --out /
+check "validate --out /: says why" grep -q "^canyon validate: error: /: not empty and not an output folder of 'canyon validate'" "$tmp/err"
+status 1 "validate --out the folder holding the sites file refused" \
+  "$canyon" validate --sites "$tmp/data/sites.csv" "${shib[@]}" --out "$tmp/data"
+check "the sites file is intact" test "$(head -1 "$tmp/data/sites.csv")" = "site_id,lat,lon"
+status 0 "validate into a new folder" "$canyon" validate --sites "$tmp/data/sites.csv" "${shib[@]}" --out "$tmp/v"
+status 0 "validate again into its own folder" "$canyon" validate --sites "$tmp/data/sites.csv" "${shib[@]}" --out "$tmp/v"
+cp "$tmp/v/sites.csv" "$tmp/v-sites.csv"
+status 1 "validate reading its own output as the sites file refused" \
+  "$canyon" validate --sites "$tmp/v/sites.csv" "${shib[@]}" --out "$tmp/v"
+check "... naming the input" grep -q "sites.csv: is an input of this run" "$tmp/err"
+check "... which is intact" cmp -s "$tmp/v/sites.csv" "$tmp/v-sites.csv"
+status 1 "plan --out / refused" "$canyon" plan --store "$tmp" --manifest "$tmp/m.csv" --out /
+status 1 "plan --out validate's folder refused" "$canyon" plan --store "$tmp" --manifest "$tmp/m.csv" --out "$tmp/v"
+check "... naming the owner" grep -q "written by 'canyon validate', not by 'canyon plan'" "$tmp/err"
+status 1 "store export --out / refused" "$canyon" store export "$tmp" --out /
+status 1 "report --out / refused" "$canyon" report --validation "$tmp/v" --out /
+check "nothing written into /" bash -c "! test -e /sites.csv && ! test -e /catalog.json && ! test -e /routes.geojson && ! test -e /index.html"
+
 # Bad input: a file that is missing or is not what it should be.
 status 1 "sky: missing nav file" "$canyon" sky --nav "$tmp/none.rnx" --time "$t"
 status 1 "city info: missing file" "$canyon" city info "$tmp/none.geojson"
