@@ -62,7 +62,7 @@ std::vector<Point> read_points(const std::string& path, bool geographic) {
   }
   csv::Reader in(path);
   csv::Record rec;
-  if (!in.next(rec)) throw InputError(path, 1, "empty (no header)");
+  if (!in.next_header(rec)) throw InputError(path, 1, "empty (no header)");
   const std::vector<std::string> head = rec.fields;
   const std::string ka = geographic ? "lat" : "x", kb = geographic ? "lon" : "y";
   int ia = -1, ib = -1, iid = -1;

@@ -138,7 +138,7 @@ ManifestReader::ManifestReader(const std::string& path) : impl_(std::make_unique
   }
   impl_->csv = std::make_unique<csv::Reader>(path);
   csv::Record header;
-  if (!impl_->csv->next(header)) throw InputError(path, 1, "empty manifest");
+  if (!impl_->csv->next_header(header)) throw InputError(path, 1, "empty manifest");
   impl_->columns = manifest_columns(path, header);
   impl_->header_size = header.fields.size();
 }

@@ -15,7 +15,7 @@ Sites read_sites(const std::string& path) {
   out.path = path;
   csv::Reader in(path);
   csv::Record rec;
-  if (!in.next(rec)) throw InputError(path, 1, "empty (no header)");
+  if (!in.next_header(rec)) throw InputError(path, 1, "empty (no header)");
   int id = -1, lat = -1, lon = -1, agl = -1, cls = -1, from = -1, to = -1;
   std::vector<int> carried;
   for (int i = 0; i < static_cast<int>(rec.fields.size()); ++i) {

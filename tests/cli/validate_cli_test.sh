@@ -235,6 +235,15 @@ printf 'site_id,lat,lon\ns1,35.659,139.70\ns2,35.659,east\n' >"$tmp/badnum.csv"
 bad badnum "badnum.csv:3: column 'lon': 'east' is not a number in [-180, 180]"
 printf 'site_id,lat,lon\ns1,35.659,139.70\ns1,35.658,139.70\n' >"$tmp/dup.csv"
 bad dup "dup.csv:3: duplicate site_id 's1'"
+printf 'site_id,lat,lon,lat\ns1,35.659,139.70,35.1\n' >"$tmp/dupcol.csv"
+bad dupcol "dupcol.csv:1: column 'lat' is given twice (columns 2 and 4)"
+printf 'site_id,lat,lon,note\ns1,35.659052,139.700623,Caf\xe9\n' >"$tmp/latin1.csv"
+bad latin1 "latin1.csv:2: column 4 is not UTF-8 text (byte 0xE9 at character 4)"
+# A byte order mark (Excel's "CSV UTF-8") is read as the start of the file, not of site_id.
+printf '\xef\xbb\xbfsite_id,lat,lon\ns1,35.659052,139.700623\n' >"$tmp/bom.csv"
+"$canyon" validate --sites "$tmp/bom.csv" "${args[@]}" --out "$tmp/bom-out" >/dev/null 2>&1
+check "a sites file with a UTF-8 BOM: exit 0, site s1" \
+  bash -c "test $? -eq 0 && grep -q '^s1,' '$tmp/bom-out/sites.csv'"
 "$canyon" validate --sites "$tmp/sites.csv" "${args[@]}" --from 2026-04-27T20:00:00Z --out "$tmp/x" >/dev/null 2>&1
 check "--to before --from: exit 2" test $? -eq 2
 

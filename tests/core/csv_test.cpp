@@ -68,3 +68,68 @@ TEST(Csv, WritesWhatReadsBackAndGuardsFormulas) {
     EXPECT_EQ(recs[0].fields, (std::vector<std::string>{s, s, "1"})) << row;
   }
 }
+
+// A UTF-8 byte order mark (as Windows editors write it) is not part of the first column's name.
+TEST(CsvReader, ByteOrderMarkIsSkipped) {
+  std::istringstream in("\xEF\xBB\xBFsite_id,lat\ns1,35\n");
+  csv::Reader r(in, "bom.csv");
+  csv::Record rec;
+  ASSERT_TRUE(r.next_header(rec));
+  EXPECT_EQ(rec.fields[0], "site_id");
+  ASSERT_TRUE(r.next(rec));
+  EXPECT_EQ(rec.fields[0], "s1");
+}
+
+// Fields must be UTF-8 (they end up in JSON): RFC 3629's rules, located to line and column.
+TEST(CsvReader, NonUtf8FieldsAreLocatedErrors) {
+  const auto error_of = [](const std::string& text) -> std::string {
+    std::istringstream in(text);
+    csv::Reader r(in, "enc.csv");
+    csv::Record rec;
+    try {
+      while (r.next(rec)) {
+      }
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  // Accepted: 2-, 3- and 4-byte characters.
+  EXPECT_EQ(error_of("id,name\na,Caf\xC3\xA9\nb,\xE6\xB8\x8B\xE8\xB0\xB7\nc,\xF0\x9F\x9B\xB0\n"),
+            "");
+  // Latin-1 e-acute, on line 3, column 2, the 4th character.
+  EXPECT_EQ(error_of("id,name\na,ok\nb,Caf\xE9\n"),
+            "enc.csv:3: column 2 is not UTF-8 text (byte 0xE9 at character 4): save the file "
+            "as UTF-8");
+  EXPECT_NE(error_of("x\n\xC0\xAF\n"), "");          // overlong '/'
+  EXPECT_NE(error_of("x\n\xED\xA0\x80\n"), "");      // a UTF-16 surrogate
+  EXPECT_NE(error_of("x\n\xF4\x90\x80\x80\n"), "");  // above U+10FFFF
+  EXPECT_NE(error_of("x\nab\xE6\xB8\n"), "");        // cut short
+  EXPECT_NE(error_of("x\n\x80\n"), "");              // a lone continuation byte
+}
+
+// A header's names are trimmed; a name given twice or an empty one is refused.
+TEST(CsvReader, HeaderNamesAreUniqueAndNonEmpty) {
+  const auto header_error = [](const std::string& text) -> std::string {
+    std::istringstream in(text);
+    csv::Reader r(in, "h.csv");
+    csv::Record rec;
+    try {
+      r.next_header(rec);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(header_error("site_id, lat ,lon\n"), "");
+  EXPECT_EQ(header_error("site_id,lat,lat\n"),
+            "h.csv:1: column 'lat' is given twice (columns 2 and 3)");
+  EXPECT_EQ(header_error("site_id, lat,lat \n"),
+            "h.csv:1: column 'lat' is given twice (columns 2 and 3)");
+  EXPECT_EQ(header_error("site_id,,lon\n"), "h.csv:1: column 2 has no name");
+  std::istringstream in(" a ,b\n");
+  csv::Reader r(in, "t.csv");
+  csv::Record rec;
+  ASSERT_TRUE(r.next_header(rec));
+  EXPECT_EQ(rec.fields[0], "a");
+}

@@ -69,6 +69,41 @@ std::string quote(std::string_view text) {
   return out + '"';
 }
 
+// Where `s` stops being UTF-8 (RFC 3629: no overlong forms, no surrogates, at most U+10FFFF),
+// or npos.
+std::size_t invalid_utf8_at(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    for (std::size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size()) return i;
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      const unsigned first_lo = k == 1 ? lo : 0x80, first_hi = k == 1 ? hi : 0xBF;
+      if (d < first_lo || d > first_hi) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
 }  // namespace
 
 Reader::Reader(const std::string& path)
@@ -90,6 +125,8 @@ bool Reader::next(Record& out) {
       throw InputError(source_, out.line, "unterminated quoted field");
     }
     ++line_;
+    // A byte order mark (Windows editors write one) is not part of the first field.
+    if (line_ == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (text.empty()) {
       if (is_blank(line)) continue;
       out.line = line_;
@@ -101,6 +138,34 @@ bool Reader::next(Record& out) {
     if (split(text, out.fields, problem)) break;
   }
   if (!problem.empty()) throw InputError(source_, out.line, problem);
+  for (std::size_t k = 0; k < out.fields.size(); ++k) {
+    const std::size_t at = invalid_utf8_at(out.fields[k]);
+    if (at == std::string_view::npos) continue;
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(out.fields[k][at]));
+    throw InputError(source_, out.line,
+                     "column " + std::to_string(k + 1) + " is not UTF-8 text (byte " + byte +
+                         " at character " + std::to_string(at + 1) + "): save the file as UTF-8");
+  }
+  return true;
+}
+
+bool Reader::next_header(Record& out) {
+  if (!next(out)) return false;
+  for (std::size_t k = 0; k < out.fields.size(); ++k) {
+    std::string& name = out.fields[k];
+    const auto first = name.find_first_not_of(" \t");
+    name = first == std::string::npos
+               ? std::string()
+               : name.substr(first, name.find_last_not_of(" \t") - first + 1);
+    if (name.empty())
+      throw InputError(source_, out.line, "column " + std::to_string(k + 1) + " has no name");
+    for (std::size_t j = 0; j < k; ++j)
+      if (out.fields[j] == name)
+        throw InputError(source_, out.line,
+                         "column '" + name + "' is given twice (columns " + std::to_string(j + 1) +
+                             " and " + std::to_string(k + 1) + ")");
+  }
   return true;
 }
 

@@ -37,7 +37,14 @@ class Reader {
   // The next record; false at the end. Blank lines are skipped. Throws InputError naming the
   // source and the record's first line for an unterminated quoted field or a quote inside an
   // unquoted field.
+  //
+  // A UTF-8 byte order mark at the start of the source is skipped. Fields must be UTF-8 text
+  // (canyon writes them into JSON and GeoJSON): a byte sequence that is not (a Latin-1 accent,
+  // say) is an InputError naming the line and column.
   bool next(Record& out);
+  // The first record as a header: `next`, with its names trimmed of blanks (false for an empty
+  // source); throws InputError for an empty name or a name given twice.
+  bool next_header(Record& out);
   const std::string& source() const { return source_; }
 
  private:
