@@ -1,9 +1,11 @@
 #include "manifest.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "canyon/core/csv.hpp"
 #include "canyon/core/error.hpp"
@@ -103,6 +105,27 @@ struct ManifestReader::Impl {
   // GeoJSON
   std::vector<Request> parsed;
   std::size_t next = 0;
+  // Every id so far and where it was first given: a second request with the same id fails
+  // (its outputs, mission files among them, would replace the first's).
+  std::unordered_map<std::string, std::string> seen;
+
+  // The checks of an id that span requests or that every source shares.
+  void check_id(Request& r) {
+    if (!r.error.empty()) return;
+    for (std::size_t i = 0; i < r.id.size(); ++i) {
+      const auto c = static_cast<unsigned char>(r.id[i]);
+      if (c < 0x20 || c == 0x7F) {
+        char b[8];
+        std::snprintf(b, sizeof b, "0x%02X", c);
+        // XML (the KML mission files) cannot hold them, escaped or not.
+        r.error = r.where + ": the id has a control character (byte " + b + " at character " +
+                  std::to_string(i + 1) + ")";
+        return;
+      }
+    }
+    const auto [it, fresh] = seen.emplace(r.id, r.where);
+    if (!fresh) r.error = r.where + ": duplicate id '" + r.id + "' (first at " + it->second + ")";
+  }
 
   bool next_csv(std::vector<Request>& out, std::size_t max) {
     csv::Record rec;
@@ -147,9 +170,13 @@ ManifestReader::~ManifestReader() = default;
 
 bool ManifestReader::next(std::vector<Request>& out, std::size_t max) {
   out.clear();
-  if (impl_->csv) return impl_->next_csv(out, max);
-  while (out.size() < max && impl_->next < impl_->parsed.size())
-    out.push_back(std::move(impl_->parsed[impl_->next++]));
+  if (impl_->csv) {
+    impl_->next_csv(out, max);
+  } else {
+    while (out.size() < max && impl_->next < impl_->parsed.size())
+      out.push_back(std::move(impl_->parsed[impl_->next++]));
+  }
+  for (Request& r : out) impl_->check_id(r);
   return !out.empty();
 }
 

@@ -70,7 +70,8 @@ std::string mission_file_stem(const std::string& id, const std::string& planner)
     safe.resize(80);
     changed = true;
   }
-  if (changed) safe += "-" + sha256_hex(id).substr(0, 8);
+  // '~' never survives the filter above: a changed name cannot equal an unchanged one.
+  if (changed) safe += "~" + sha256_hex(id).substr(0, 8);
   return safe + "_" + planner;
 }
 

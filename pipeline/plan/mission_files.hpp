@@ -31,8 +31,9 @@ struct MissionOptions {
 void parse_mission_formats(const std::string& list, MissionOptions& options);
 
 // A file name from a request id and a planner: the id's letters, digits, '-', '_' and '.'
-// kept, anything else '_' and then a short hash of the id appended, so that two ids never
-// share a file.
+// kept, anything else '_' and then '~' and a short hash of the id appended, so that two ids
+// never share a file (an id cannot contain the '~' of another's changed name; duplicate ids
+// are refused by the manifest reader).
 std::string mission_file_stem(const std::string& id, const std::string& planner);
 
 // Writes the files `options` asks for into `dir`. `undulation_m`: the geoid's N at the start,

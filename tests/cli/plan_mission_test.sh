@@ -131,5 +131,31 @@ check "--mission gpx: message" grep -q "unknown format 'gpx'" "$tmp/e.txt"
 printf 'id,start_lat,start_lon,dest_lat,dest_lon,departure\n"a/b c",40.780642,-73.958383,40.777774,-73.95892,2026-04-27T14:00:00Z\n' >"$tmp/odd.csv"
 "$canyon" plan --store "$tmp/store" --manifest "$tmp/odd.csv" --out "$tmp/odd" --planner proposed \
   --mission wpl >/dev/null 2>&1
-check "odd id: a safe file name" bash -c "ls '$tmp/odd/missions' | grep -Eq '^a_b_c-[0-9a-f]{8}_proposed\.waypoints$'"
+check "odd id: a safe file name" bash -c "ls '$tmp/odd/missions' | grep -Eq '^a_b_c~[0-9a-f]{8}_proposed\.waypoints$'"
+# Ids that would share or break mission files: a duplicate id fails (the first stands), an id
+# with a control character fails (XML cannot hold it), an id equal to another's changed file
+# name keeps its own files.
+row=$(sed -n 2p "$repo/jobs/demo-manifest.csv" | cut -d, -f2-)
+{
+  echo "id,start_lat,start_lon,dest_lat,dest_lon,departure"
+  echo "A/B,$row"
+  echo "A/B,$row"
+  printf 'esc\x1b[31m,%s\n' "$row"
+  python3 -c "import hashlib; print('A_B~' + hashlib.sha256(b'A/B').hexdigest()[:8] + ',$row')"
+} >"$tmp/ids.csv"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/ids.csv" --out "$tmp/ids" --mission qgc,kml \
+  --planner proposed >"$tmp/ids.txt" 2>&1
+check "bad ids fail alone: exit 1" test $? -eq 1
+check "the duplicate id fails naming the first" grep -q "ids.csv:3: duplicate id 'A/B' (first at .*ids.csv:2)" "$tmp/ids.txt"
+check "the control character fails" grep -q "ids.csv:4: the id has a control character (byte 0x1B at character 4)" "$tmp/ids.txt"
+check "two ids, two file sets, each KML well-formed" python3 - "$tmp/ids/missions" <<'PY'
+import os, sys, xml.etree.ElementTree as ET
+files = sorted(os.listdir(sys.argv[1]))
+plans = [f for f in files if f.endswith(".plan")]
+assert len(plans) == 2, files
+for f in files:
+    if f.endswith(".kml"):
+        ET.parse(os.path.join(sys.argv[1], f))
+PY
+
 finish plan_mission
