@@ -21,16 +21,24 @@ std::string get(const std::map<std::string, std::string>& row, const char* key) 
   return it == row.end() ? std::string() : it->second;
 }
 
-// "+75.5 % [+47.8, +107.1]" from paired.csv's relative columns.
-std::string relative(const std::map<std::string, std::string>& row) {
-  const std::string v = get(row, "relative_pct");
-  if (v.empty()) return "&ndash;";
+// A paired difference as the report shows it: the absolute change of the mean with its interval
+// (paired.csv's mean_difference, difference_low, difference_high) and, where the reference mean
+// is at least as large as the change (|relative| <= 100 %), the relative change too. Beyond that
+// the reference is near zero and a relative figure ("+429 % [+173, +1362]") says nothing.
+std::string difference(const std::map<std::string, std::string>& row, const char* unit) {
+  const std::string d = get(row, "mean_difference");
+  if (d.empty()) return "&ndash;";
   const auto sign = [](const std::string& s) { return s.empty() || s[0] == '-' ? s : "+" + s; };
   const auto bound = [&](const char* key) {
     const std::string b = get(row, key);
     return b.empty() ? std::string("&ndash;") : sign(b);
   };
-  return sign(v) + " % [" + bound("relative_low_pct") + ", " + bound("relative_high_pct") + "]";
+  std::string out =
+      sign(d) + unit + " [" + bound("difference_low") + ", " + bound("difference_high") + "]";
+  const std::string rel = get(row, "relative_pct");
+  const auto r = parse_double(rel);
+  if (r && std::abs(*r) <= 100.0) out += " (" + sign(rel) + " %)";
+  return out;
 }
 
 void comparison_table(std::ostringstream& body, const CsvRows& comparison, const CsvRows& paired,
@@ -49,7 +57,7 @@ void comparison_table(std::ostringstream& body, const CsvRows& comparison, const
       for (const auto& p : paired) {
         if (get(p, "basis") == basis && get(p, "height_m") == get(r, "height_m") &&
             get(p, "planner") == planner && get(p, "metric") == metric)
-          return relative(p);
+          return difference(p, std::string(metric) == "mean_cp" ? "" : " m");
       }
       return std::string(planner == "conventional" ? "(reference)" : "&ndash;");
     };
@@ -76,9 +84,10 @@ int write_comparison_section(std::ostringstream& body, const CsvRows& comparison
   body << "<h3>Same height (the paper's Table 3): every planner on the requests all of them "
           "solved at that height</h3>\n"
           "<p class=\"note\">Means over the requests every planner solved at the height; the "
-          "others are counted as excluded. Differences against conventional A* are relative "
-          "changes of the means with percentile-bootstrap 95 % intervals over the requests "
-          "(paired.csv).</p>\n";
+          "others are counted as excluded. Differences against conventional A* are changes of "
+          "the means with percentile-bootstrap 95 % intervals over the requests (paired.csv), "
+          "and the relative change in parentheses where the reference mean is at least as "
+          "large as the change.</p>\n";
   comparison_table(body, comparison, paired, "height");
   body << "<h3>Each planner at its chosen height (Table 4's rule)</h3>\n";
   comparison_table(body, comparison, paired, "chosen");

@@ -165,7 +165,8 @@ struct Renderer {
         ++out.maps;
         body << "<figure><img src=\"" << file << "\" alt=\"" << variable << " at "
              << fixed(layer.height_m, 1) << " m\"><figcaption>"
-             << (variable == "cp" ? "contact points" : "worst horizontal error (m)")
+             << (variable == "cp" ? "contact points"
+                                  : "horizontal error, p95 over the slot's epochs (m)")
              << "</figcaption>" << legend_html(variable) << "</figure>\n";
       }
       body << "</div>\n";
@@ -238,7 +239,7 @@ struct Renderer {
     LineChart chart;
     chart.title = "Error along the route, request " + id;
     chart.x_label = "fraction of the route flown (3D length)";
-    chart.y_label = "worst horizontal error (m)";
+    chart.y_label = "horizontal error, p95 over the slot's epochs (m)";
     chart.x_min = 0;
     chart.x_max = 1;
     for (const auto& rx : d.routes) {

@@ -34,6 +34,7 @@ check "report: exit 0" test $? -eq 0
 check "report: says where it is" grep -q "^report *$report/index.html" "$tmp/report.out"
 check "report: 10 heights x 2 maps" grep -q "^maps *20$" "$tmp/report.out"
 check "report: progress on stderr" grep -q "canyon report: maps: 10 height layer(s)" "$tmp/report.err"
+check "report: the error maps say what they show (the p95 band, not the worst error)" bash -c "grep -c \"horizontal error, p95 over the slot.s epochs (m)</figcaption>\" \"$report/index.html\" | grep -qx 10 && ! grep -q \"worst horizontal\" \"$report/index.html\""
 
 check "every map is a paletted PNG of the right size, not blank; every plot is SVG" python3 - "$report" <<'PY'
 import glob, json, subprocess, sys, xml.etree.ElementTree as ET
@@ -190,6 +191,32 @@ assert 'src="plots/ka_sweep.svg"' in page
 print("  %d comparison rows and %d ka-sweep rows as in the CSV files" % (rows, len(got)))
 PY
 
+check "differences against conventional: absolute with interval, relative only within +-100 %" python3 - "$report/index.html" "$fixture/plan/paired.csv" <<'PY'
+import csv, re, sys
+page = open(sys.argv[1], encoding="utf-8").read()
+paired = list(csv.DictReader(open(sys.argv[2])))
+sign = lambda s: s if s.startswith("-") else "+" + s
+checked = with_rel = 0
+for basis in ("height", "chosen"):
+    t = re.search(r'<table class="comparison" data-basis="%s">(.*?)</table>' % basis, page, re.S).group(1)
+    for tr in re.findall(r'<tr data-planner="([^"]+)" data-height="([^"]+)">(.*?)</tr>', t, re.S):
+        planner, height, cells = tr
+        if planner == "conventional":
+            continue
+        diffs = re.findall(r"<td>([^<]*)</td>", cells)[-3:]
+        for metric, cell in zip(("distance_m", "mean_error_m", "mean_cp"), diffs):
+            p = next(r for r in paired if r["basis"] == basis and r["height_m"] == height
+                     and r["planner"] == planner and r["metric"] == metric)
+            unit = "" if metric == "mean_cp" else " m"
+            want = "%s%s [%s, %s]" % (sign(p["mean_difference"]), unit, sign(p["difference_low"]), sign(p["difference_high"]))
+            if p["relative_pct"] and abs(float(p["relative_pct"])) <= 100:
+                want += " (%s %%)" % sign(p["relative_pct"])
+                with_rel += 1
+            assert cell == want, (basis, planner, metric, cell, want)
+            checked += 1
+assert checked > 0
+print("  %d difference cells, %d with a relative figure" % (checked, with_rel))
+PY
 check "the report is self-contained: relative links only, no script, no network" python3 - "$report/index.html" <<'PY'
 import re, sys
 html = open(sys.argv[1], encoding="utf-8").read()
