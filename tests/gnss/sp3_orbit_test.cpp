@@ -226,3 +226,39 @@ TEST(Sp3Orbit, BadInputIsSkippedSaidOrConverted) {
         << e.what();
   }
 }
+
+// One corrupted SP3 sample (G05 at 12:00 moved to 8.4e8 m, as a flipped digit would) is
+// screened against the broadcast orbit and reported with its file; the interpolation then
+// spans its neighbours and agrees with broadcast to metres again. Before the screen the
+// corrupted sample was preferred (SP3 ranks above broadcast) and put G05 ~840,000 km off.
+TEST(Sp3Orbit, CorruptedSampleIsScreenedAgainstBroadcast) {
+  const test::ScratchDir dir;
+  auto lines = lines_of(igs_path());
+  std::string epoch;
+  for (auto& l : lines) {
+    if (l.starts_with("*")) epoch = l.substr(14, 5);
+    if (l.starts_with("PG05") && epoch == "12  0") l.replace(4, 14, "  840000.00000");
+  }
+  const std::string bad = dir.write("corrupt.sp3", joined(lines));
+  const geo::GpsTime t = geo::parse_iso8601("2010-07-01T12:00:00 GPST");
+  NavigationSet nav;
+  load_nav_file(nav, bad, t);
+  load_nav_file(nav, test::shared("gnss/brdc1820.10n"), t);
+  nav.finalize();
+  const SatelliteId g05{System::GPS, 5};
+  std::size_t screened = 0;
+  for (const auto& s : nav.screened()) {
+    if (!(s.sat == g05)) continue;
+    ++screened;
+    EXPECT_EQ(s.file, bad);
+    EXPECT_EQ(s.epoch, t);
+    EXPECT_NE(s.reason.find("SP3 sample disagrees with the broadcast orbit"), std::string::npos);
+  }
+  EXPECT_EQ(screened, 1u);
+  const auto chosen = nav.select(g05, t);
+  ASSERT_TRUE(chosen);
+  EXPECT_EQ(chosen->source, OrbitSource::Sp3);
+  ASSERT_TRUE(chosen->record);
+  // Broadcast against precise: metres (the broadcast's own error), not the corruption.
+  EXPECT_LT((chosen->evaluate(t).position - evaluate(*chosen->record, t).position).norm(), 10.0);
+}

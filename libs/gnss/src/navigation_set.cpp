@@ -102,7 +102,35 @@ void NavigationSet::finalize() {
   };
   max_validity(ephemerides_, max_validity_ephemeris_);
   max_validity(almanacs_, max_validity_almanac_);
+  screen_sp3();
   finalized_ = true;
+}
+
+void NavigationSet::screen_sp3() {
+  for (auto& [sat, tracks] : sp3_) {
+    const auto e = ephemerides_.find(sat);
+    if (e == ephemerides_.end()) continue;  // nothing to check it against
+    const double validity = max_validity_ephemeris_.at(sat);
+    for (Sp3Track& track : tracks) {
+      std::vector<Sp3Sample> kept;
+      for (Sp3Sample& sample : track.samples) {
+        const Entry* b = nearest_healthy(e->second, validity, sample.time, true);
+        const double off =
+            b ? (evaluate(b->record, sample.time).position - sample.position).norm() : 0.0;
+        if (!(off <= kConsistencyThreshold)) {
+          char why[160];
+          std::snprintf(why, sizeof why,
+                        "SP3 sample disagrees with the broadcast orbit by %.0f km (> %.0f km)",
+                        off / 1e3, kConsistencyThreshold / 1e3);
+          screened_.push_back(ScreenedRecord{sat, sample.time, track.file, 0, why});
+          ++screened_count_[sat];
+          continue;
+        }
+        kept.push_back(sample);
+      }
+      track.samples = std::move(kept);
+    }
+  }
 }
 
 void NavigationSet::screen(std::vector<Entry>& entries) {

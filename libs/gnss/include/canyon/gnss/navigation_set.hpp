@@ -110,6 +110,11 @@ class NavigationSet {
                                       geo::GpsTime t, bool within_validity);
   double extrapolation_limit(const SatelliteId& sat) const;
   void screen(std::vector<Entry>& entries);
+  // SP3 samples against the broadcast orbit at the sample's time (where a healthy record is
+  // valid): a sample more than kConsistencyThreshold away is dropped and reported, so one
+  // corrupted sample cannot be preferred over a consistent broadcast record (its gap then falls
+  // back to broadcast through the interpolation's gap rule).
+  void screen_sp3();
 
   std::map<SatelliteId, std::vector<Entry>> ephemerides_;
   std::map<SatelliteId, std::vector<Entry>> almanacs_;
