@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Nightly map regeneration: writes tomorrow's (UTC) window into a copy of a job file and runs it,
-# then prunes slots older than a week. Exit status is canyon map's: 0 done, 1 bad job or inputs
+# Nightly map regeneration: maps tomorrow's (UTC) window with a copy of a job file (canyon map
+# --window: whatever the job's [time] start and end say), then prunes slots that ended more than
+# KEEP before the end of the day mapped (not of the day it runs: a re-run of an old day keeps it). Exit status is canyon map's: 0 done, 1 bad job or inputs
 # or failed units (the message says which; a re-run retries only failed units), 2 bad usage,
 # 130 interrupted.
 # Usage: jobs/cron/nightly.sh CANYON JOB [KEEP=7d]
@@ -26,8 +27,7 @@ day="${NIGHTLY_DAY:-$(date -u -d tomorrow +%Y-%m-%d)}"
 next=$(date -u -d "$day + 1 day" +%Y-%m-%d)
 tonight="$(dirname "$job")/.nightly-$(basename "$job" .toml)-$day.toml"
 # Same directory as the job, so its relative data paths still resolve.
-sed -e "s/^start = .*/start = \"${day}T00:00:00Z\"/" -e "s/^end = .*/end = \"${next}T00:00:00Z\"/" \
-  "$job" >"$tonight"
+cp "$job" "$tonight"
 trap 'rm -f "$tonight"' EXIT
 if ! grep -q '^extrapolate_hours *=' "$tonight" && [ "$extrapolate" != 0 ]; then
   sed -i "s/^\[navigation\]/[navigation]\nextrapolate_hours = $extrapolate/" "$tonight"
@@ -42,8 +42,12 @@ if [ -n "${NIGHTLY_SP3:-}" ]; then
   ' "$tonight" >"$tonight.tmp" && mv "$tonight.tmp" "$tonight"
 fi
 status=0
-"$canyon" map "$tonight" --no-progress || status=$?
-store=$(sed -n 's/^store = "\(.*\)"/\1/p' "$job")
+"$canyon" map "$tonight" --window "${day}T00:00:00Z/${next}T00:00:00Z" --no-progress || status=$?
+store=$(sed -n 's/^store *= *"\(.*\)" *$/\1/p' "$job")
+if [ -z "$store" ]; then
+  echo "nightly.sh: $job: no output.store = \"...\" line: not pruning" >&2
+  exit 1
+fi
 case "$store" in /*) ;; *) store="$(dirname "$job")/$store" ;; esac
-[ "$status" -eq 0 ] && "$canyon" store prune "$store" --older-than "$keep"
+[ "$status" -eq 0 ] && "$canyon" store prune "$store" --older-than "$keep" --now "${next}T00:00:00Z"
 exit "$status"

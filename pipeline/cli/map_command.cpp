@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "canyon/core/error.hpp"
+#include "canyon/geo/time.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "job_file.hpp"
@@ -19,7 +20,7 @@ namespace canyon::cli {
 namespace {
 
 struct MapFlags {
-  std::string job, store, shard;
+  std::string job, store, shard, window;
   bool force = false, no_progress = false, no_verify = false, yes = false;
   double max_pairs = 1e11;  // about 3 h at this machine's ~10 M pairs/s
 };
@@ -124,6 +125,23 @@ int run_map_command(const MapFlags& f) {
   job::Job job;
   try {
     job = job::read_job(f.job);
+    if (!f.window.empty()) {
+      // --window START/END replaces the job's [time] start and end (the nightly recipe maps
+      // tomorrow with it, without rewriting the job file).
+      const auto slash = f.window.find('/');
+      try {
+        if (slash == std::string::npos) throw std::invalid_argument("expected START/END");
+        job.time.start = geo::parse_iso8601(f.window.substr(0, slash));
+        job.time.end = geo::parse_iso8601(f.window.substr(slash + 1));
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "canyon map: error: --window '" << f.window << "': " << e.what() << '\n';
+        return kExitUsage;
+      }
+      if (!(job.time.end - job.time.start > 0)) {
+        std::cerr << "canyon map: error: --window '" << f.window << "': END is not after START\n";
+        return kExitUsage;
+      }
+    }
     // Before any work: a bad or oversized job changes nothing in the store.
     const job::JobSummary summary = job::validate_job(job);
     if (!within_limits(f, job, summary)) return kExitUsage;
@@ -181,6 +199,9 @@ void register_map(CLI::App& app, int& result) {
       "map", "Run a map job: error and contact-point rasters per tile x slot x height + index");
   c->add_option("JOB", f->job, "Job file (TOML, see schemas/job.md)")->required();
   c->add_option("--store", f->store, "Store directory (overrides the job's output.store)");
+  c->add_option("--window", f->window,
+                "Time window START/END (ISO 8601 with a scale each), instead of the job's [time] "
+                "start and end");
   c->add_flag("--force", f->force, "Recompute every unit, even those up to date");
   c->add_option("--shard", f->shard,
                 "Compute only share K of N (K from 0); default from SLURM_ARRAY_TASK_ID/COUNT "

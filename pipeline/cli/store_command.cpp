@@ -6,6 +6,7 @@
 #include <ctime>
 #include <iostream>
 
+#include "canyon/geo/time.hpp"
 #include "canyon/store/output_folder.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
@@ -77,9 +78,19 @@ long parse_age(const std::string& text) {
   return n * scale;
 }
 
-std::string utc_before_now(long seconds) {
-  const std::time_t t =
-      std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()) - seconds;
+// `seconds` before `now` (ISO 8601 with a scale; empty: the wall clock) as UTC text.
+std::string utc_before(long seconds, const std::string& now) {
+  std::time_t reference = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  if (!now.empty()) {
+    // GPST seconds since 1980-01-06 to POSIX seconds, through the UTC of that instant.
+    const geo::GpsTime t = geo::parse_iso8601(now);
+    const std::string utc = geo::format_iso8601(t, geo::TimeScale::UTC);
+    std::tm tm{};
+    if (!strptime(utc.c_str(), "%Y-%m-%dT%H:%M:%S", &tm))
+      throw std::invalid_argument("--now '" + now + "': not an instant");
+    reference = timegm(&tm);
+  }
+  const std::time_t t = reference - seconds;
   std::tm tm{};
   gmtime_r(&t, &tm);
   char out[32];
@@ -87,8 +98,15 @@ std::string utc_before_now(long seconds) {
   return out;
 }
 
-int run_prune(const std::string& dir, const std::string& older_than, bool dry_run) {
-  const std::string cutoff = utc_before_now(parse_age(older_than));
+int run_prune(const std::string& dir, const std::string& older_than, const std::string& now,
+              bool dry_run) {
+  std::string cutoff;
+  try {
+    cutoff = utc_before(parse_age(older_than), now);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "canyon store: error: " << e.what() << '\n';
+    return kExitUsage;
+  }
   if (dry_run) {
     for (const auto& s : store::TileStore::open(dir).slots_ending_before(cutoff))
       std::printf("would prune slot %s\n", s.c_str());
@@ -153,7 +171,7 @@ void register_store(CLI::App& app, int& result) {
   st->footer(
       "Exit status: 0 done, 1 bad input (not a store, a bad age, problems found), 2 bad usage.");
   struct Flags {
-    std::string dir, older, out, slot;
+    std::string dir, older, out, slot, now;
     bool dry = false;
   };
   auto f = std::make_shared<Flags>();
@@ -176,8 +194,11 @@ void register_store(CLI::App& app, int& result) {
   command("verify", "Index integrity and every published raster's checksum",
           [](const Flags& x) { return run_verify(x.dir); });
   CLI::App* prune = command("prune", "Remove slots that ended long ago",
-                            [](const Flags& x) { return run_prune(x.dir, x.older, x.dry); });
+                            [](const Flags& x) { return run_prune(x.dir, x.older, x.now, x.dry); });
   prune->add_option("--older-than", f->older, "Age of the slot's end, e.g. 7d, 12h")->required();
+  prune->add_option("--now", f->now,
+                    "Count the age from this instant (ISO 8601 with a scale) instead of the wall "
+                    "clock: from the day a job mapped, not the day it runs");
   prune->add_flag("--dry-run", f->dry, "Only list the slots that would go");
   command("merge", "Merge shard fragments into the index and publish slots",
           [](const Flags& x) { return run_merge(x.dir); });

@@ -35,8 +35,20 @@ sed -e 's/^start = .*/start = "2026-04-28T02:00:00Z"/' -e 's/^end = .*/end = "20
 check "thin sky: exit 1" test $? -eq 1
 check "thin sky: says why" grep -q "thin sky for the slot starting 2026-04-28T02:00:00Z: at 2026-04-28T02:00:00Z [0-9] MEO satellites are above the 10 deg mask where the navigation files' [0-9]* healthy MEO satellites put ~3[0-9]; e.g. G01: nearest healthy record 4.00 h away, beyond its validity (extrapolation is off)" "$tmp/thin.err"
 
-bash "$src/jobs/cron/nightly.sh" "$canyon" "$tmp/job.toml" "$keep" >"$tmp/on.out" 2>"$tmp/on.err"
+# The job written start="..." (no blanks, valid TOML) and the default KEEP (7 days): the window
+# is still the day asked for (--window, not a rewrite of the file), and the prune counts the
+# week from the day mapped, not from today's clock, so the slots just mapped stay.
+sed -e 's/^start = \(.*\)/start=\1/' -e 's/^end = \(.*\)/end=\1/' "$tmp/job.toml" >"$tmp/job2.toml"
+mv "$tmp/job2.toml" "$tmp/job.toml"
+check "the job copy has start= without blanks" grep -q '^start="2026-04-27T14:00:00Z"' "$tmp/job.toml"
+bash "$src/jobs/cron/nightly.sh" "$canyon" "$tmp/job.toml" >"$tmp/on.out" 2>"$tmp/on.err"
 check "with extrapolation: exit 0" test $? -eq 0
+check "the day asked for was mapped (not the job's own window)" test \
+  "$(sqlite3 "$tmp/store/index.gpkg" "SELECT min(start_utc) || ' ' || max(end_utc) FROM slots WHERE published_at IS NOT NULL")" = \
+  "2026-04-28T00:00:00Z 2026-04-29T00:00:00Z"
+check "pruned from the day mapped: none of its slots" grep -q "^pruned 0 slot(s) ending before 2026-04-22T00:00:00Z" "$tmp/on.out"
+"$canyon" store prune "$tmp/store" --older-than 1d --now 2026-04-29T13:00:00Z --dry-run >"$tmp/dry.txt"
+check "store prune --now: the two slots ending before 2026-04-28T13:00Z" test "$(grep -c '^would prune slot' "$tmp/dry.txt")" -eq 2
 check "with extrapolation: no warning on stderr (GDAL reads the index's header)" test -z "$(grep -i warning "$tmp/on.err")"
 check "four slots published" test "$(sqlite3 "$tmp/store/index.gpkg" 'SELECT count(*) FROM slots WHERE published_at IS NOT NULL')" -eq 4
 "$canyon" store info "$tmp/store" >"$tmp/info.txt"
