@@ -152,12 +152,14 @@ int run_merge(const std::string& dir) {
 int run_export(const std::string& dir, const std::string& out, const std::string& slot) {
   if (!claim_output_folder("canyon store export", out, "store export", {"catalog.json"}))
     return kExitBadInput;
+  // Marked at once: a second export started beside this one finds the folder an export's and
+  // waits for its lock (store_export.cpp) instead of being refused.
+  store::mark_output_folder(out, "store export");
   const gis::ExportResult r =
       gis::export_store(dir, out, slot.empty() ? std::nullopt : std::optional<std::string>(slot),
                         [](const std::string& what) {
                           std::fprintf(stderr, "canyon store export: %s\n", what.c_str());
                         });
-  store::mark_output_folder(out, "store export");
   std::printf("exported %d item(s): %d COG(s) written, %d up to date; catalogue %s/catalog.json\n",
               r.items, r.cogs_written, r.cogs_kept, out.c_str());
   return kExitOk;

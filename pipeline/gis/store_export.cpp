@@ -1,17 +1,22 @@
 #include "store_export.hpp"
 
+#include <fcntl.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
 
+#include "canyon/core/digest.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/store/durable_file.hpp"
 #include "canyon/store/tile_store.hpp"
@@ -28,6 +33,9 @@ constexpr const char* kRasterExt = "https://stac-extensions.github.io/raster/v1.
 constexpr const char* kCogType = "image/tiff; application=geotiff; profile=cloud-optimized";
 // Metadata item naming the store mosaic a COG was made from (a versioned, immutable VRT).
 constexpr const char* kSourceKey = "CANYON_SOURCE_MOSAIC";
+// Metadata item with the digest of the index's checksums of the mosaic's unit rasters: the
+// content the COG was made from, not only its name.
+constexpr const char* kDigestKey = "CANYON_SOURCE_DIGEST";
 
 struct GdalDeleter {
   void operator()(GDALDatasetH d) const { GDALClose(d); }
@@ -56,26 +64,69 @@ std::string stac_data_type(GDALDataType t) {
   }
 }
 
-// True when `cog` exists and was made from `source`.
-bool up_to_date(const std::string& cog, const std::string& source) {
-  if (!fs::exists(cog)) return false;
-  Dataset d(GDALOpen(cog.c_str(), GA_ReadOnly));
-  if (!d) return false;
-  const char* v = GDALGetMetadataItem(d.get(), kSourceKey, nullptr);
-  return v && source == v;
+// The unit rasters of one mosaic (height, variable) of a slot, in tile order.
+std::vector<store::RasterRow> mosaic_rasters(const std::vector<store::UnitRow>& units, int height,
+                                             const std::string& variable) {
+  std::vector<std::pair<std::pair<int, int>, store::RasterRow>> found;
+  for (const auto& u : units) {
+    if (u.key.height != height) continue;
+    for (const auto& r : u.rasters)
+      if (r.variable == variable) found.push_back({{u.key.tx, u.key.ty}, r});
+  }
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<store::RasterRow> out;
+  for (auto& [_, r] : found) out.push_back(std::move(r));
+  return out;
+}
+
+std::string source_digest(const std::vector<store::RasterRow>& rasters) {
+  std::string text;
+  for (const auto& r : rasters) text += r.path + " " + r.sha256 + "\n";
+  return sha256_hex(text);
+}
+
+// True when `cog` exists, was made from `source` with the content `digest`, and is the file the
+// previous export recorded (its SHA-256 in the item, `recorded_sha256`): a COG damaged after
+// it was written, or made from a store raster that has since been repaired, is written again.
+bool up_to_date(const std::string& cog, const std::string& source, const std::string& digest,
+                const std::string& recorded_sha256) {
+  if (recorded_sha256.empty() || !fs::exists(cog)) return false;
+  {
+    Dataset d(GDALOpen(cog.c_str(), GA_ReadOnly));
+    if (!d) return false;
+    const char* v = GDALGetMetadataItem(d.get(), kSourceKey, nullptr);
+    const char* g = GDALGetMetadataItem(d.get(), kDigestKey, nullptr);
+    if (!v || source != v || !g || digest != g) return false;
+  }
+  return sha256_file(cog) == recorded_sha256;
+}
+
+// Before a COG is made from them: the store rasters are what the index says (a tampered or
+// damaged tile is refused, not exported).
+void verify_sources(const store::TileStore& store, const std::vector<store::RasterRow>& rasters) {
+  for (const auto& r : rasters) {
+    const std::string path = store.absolute(r.path);
+    if (sha256_file(path) != r.sha256)
+      throw std::runtime_error(path +
+                               ": does not match its checksum in the store's index (damaged or "
+                               "changed since it was written): run 'canyon store verify', then "
+                               "'canyon map' to recompute it; nothing exported from it");
+  }
 }
 
 void write_cog(const std::string& source_vrt, const std::string& source_key,
-               const std::string& cog) {
+               const std::string& digest, const std::string& cog) {
   Dataset src(GDALOpen(source_vrt.c_str(), GA_ReadOnly));
   if (!src) throw std::runtime_error(source_vrt + ": cannot open (" + CPLGetLastErrorMsg() + ")");
   const std::string mo = std::string(kSourceKey) + "=" + source_key;
+  const std::string mo_digest = std::string(kDigestKey) + "=" + digest;
   // Nearest-neighbour overviews: every overview value is a value of the map (an averaged error
   // or CP would be one no cell has).
   const char* argv[] = {
-      "-of", "COG",           "-co",  "COMPRESS=DEFLATE",   "-co", "PREDICTOR=YES",
-      "-co", "BLOCKSIZE=256", "-co",  "RESAMPLING=NEAREST", "-co", "OVERVIEWS=AUTO",
-      "-mo", mo.c_str(),      nullptr};
+      "-of", "COG",           "-co", "COMPRESS=DEFLATE",   "-co",  "PREDICTOR=YES",
+      "-co", "BLOCKSIZE=256", "-co", "RESAMPLING=NEAREST", "-co",  "OVERVIEWS=AUTO",
+      "-mo", mo.c_str(),      "-mo", mo_digest.c_str(),    nullptr};
   std::unique_ptr<GDALTranslateOptions, decltype(&GDALTranslateOptionsFree)> options(
       GDALTranslateOptionsNew(const_cast<char**>(argv), nullptr), GDALTranslateOptionsFree);
   const std::string part = store::part_path(cog);
@@ -89,6 +140,30 @@ void write_cog(const std::string& source_vrt, const std::string& source_key,
   out.reset();  // closed: the file is complete
   store::commit_part(cog);
 }
+
+// One export at a time into a folder: an exclusive lock (flock) on OUT/.canyon-export.lock,
+// waited for, held while the object lives and released by the kernel however the process ends.
+// A second export started beside a first one waits, then finds its COGs up to date.
+class ExportLock {
+ public:
+  explicit ExportLock(const std::string& out_dir) {
+    const std::string path = (fs::path(out_dir) / ".canyon-export.lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path + ": cannot open the export lock");
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno != EINTR) {
+        ::close(fd_);
+        throw std::runtime_error(path + ": cannot lock");
+      }
+    }
+  }
+  ~ExportLock() { ::close(fd_); }
+  ExportLock(const ExportLock&) = delete;
+  ExportLock& operator=(const ExportLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 Json asset_of(const std::string& cog_abs, const std::string& href, const std::string& title,
               const store::VariableDef* var, double resolution_m) {
@@ -139,6 +214,7 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
   coords.push_back(coords.front());
 
   fs::create_directories(out_dir);
+  const ExportLock lock(out_dir);
   ExportResult result;
   Json catalog_links =
       Json::array({{{"rel", "root"}, {"href", "./catalog.json"}, {"type", "application/json"}}});
@@ -157,23 +233,40 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
       continue;
     }
     found = true;
+    // The previous export's item: each asset's recorded SHA-256.
+    Json previous = Json::object();
+    if (fs::exists(slot_dir / item_name)) {
+      std::ifstream in(slot_dir / item_name);
+      previous = Json::parse(in, nullptr, false);
+      if (!previous.is_object()) previous = Json::object();
+    }
+    const std::vector<store::UnitRow> units = index.expected_unit_rows(st.slot.id);
     Json assets = Json::object();
     for (const auto& m : index.mosaics(st.slot.id)) {
       const std::string label = labels[m.height];
       const std::string rel = label + "/" + m.variable + ".tif";
       const std::string cog = (slot_dir / rel).string();
+      const std::string key = label + "_" + m.variable;
       fs::create_directories(fs::path(cog).parent_path());
-      if (up_to_date(cog, m.path)) {
+      const std::vector<store::RasterRow> sources = mosaic_rasters(units, m.height, m.variable);
+      const std::string digest = source_digest(sources);
+      std::string recorded;
+      if (previous.contains("assets") && previous["assets"].is_object() &&
+          previous["assets"].contains(key) && previous["assets"][key].is_object())
+        recorded = previous["assets"][key].value("canyon:sha256", std::string());
+      if (up_to_date(cog, m.path, digest, recorded)) {
         ++result.cogs_kept;
       } else {
         if (progress) progress(st.slot.id + "/" + rel);
-        write_cog(store.absolute(m.path), m.path, cog);
+        verify_sources(store, sources);
+        write_cog(store.absolute(m.path), m.path, digest, cog);
         ++result.cogs_written;
       }
       const auto v = vars.find(m.variable);
-      assets[label + "_" + m.variable] =
-          asset_of(cog, "./" + rel, m.variable + " " + label,
-                   v == vars.end() ? nullptr : &v->second, g.resolution_m);
+      Json asset = asset_of(cog, "./" + rel, m.variable + " " + label,
+                            v == vars.end() ? nullptr : &v->second, g.resolution_m);
+      asset["canyon:sha256"] = sha256_file(cog);
+      assets[key] = std::move(asset);
     }
     Json props = {{"datetime", nullptr},
                   {"start_datetime", st.slot.start_utc},

@@ -17,6 +17,7 @@ import json
 import os
 import sqlite3
 import subprocess
+import shutil
 import sys
 
 import jsonschema
@@ -121,5 +122,55 @@ bad = subprocess.run([canyon, "store", "export", store, "--out", out, "--slot", 
                      capture_output=True, text=True)
 check("unknown slot: exit 1 and says so", bad.returncode == 1 and "not published" in bad.stderr,
       (bad.returncode, bad.stderr))
+
+# A COG damaged after the export is written again (its SHA-256 is in the item), to the same
+# values as before.
+def read(path):
+    d = gdal.Open(path)  # kept alive while its band is read (GDAL's Python bindings need it)
+    return d.GetRasterBand(1).ReadAsArray()
+
+
+first_item = os.path.normpath(os.path.join(out, items[0]["href"]))
+asset = next(iter(json.load(open(first_item))["assets"].values()))
+cog = os.path.normpath(os.path.join(os.path.dirname(first_item), asset["href"]))
+before = read(cog)
+with open(cog, "r+b") as f:
+    f.seek(os.path.getsize(cog) - 64)
+    f.write(b"\xff" * 64)
+again = subprocess.run([canyon, "store", "export", store, "--out", out], capture_output=True, text=True)
+check("a damaged COG is written again", again.returncode == 0 and " 1 COG(s) written" in again.stdout,
+      again.stdout + again.stderr)
+check("... with the values it had", np.array_equal(read(cog), before,
+                                                   equal_nan=True))
+
+# Two exports into one folder at once: the second waits for the first (the folder's lock), both
+# finish, and the COGs are the ones a single export makes.
+both = os.path.join(scratch, "export-both")
+procs = [subprocess.Popen([canyon, "store", "export", store, "--out", both], stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True) for _ in range(2)]
+codes = [p.wait() for p in procs]
+check("two exports into one folder: both exit 0", codes == [0, 0], codes)
+same = True
+for path in glob.glob(os.path.join(out, "*", "*", "*.tif")):
+    twin = os.path.join(both, os.path.relpath(path, out))
+    a, b = read(path), read(twin)
+    same = same and np.array_equal(a, b, equal_nan=True) and os.path.getsize(path) == os.path.getsize(twin)
+check("... and their COGs equal a single export's", same)
+check("... no temporary file left", not glob.glob(os.path.join(both, "**", ".canyon-part*"), recursive=True))
+
+# A store raster changed behind the index's back is refused, not exported (a copy of the store:
+# the fixture stays intact).
+copy = os.path.join(scratch, "store-copy")
+shutil.rmtree(copy, ignore_errors=True)
+shutil.copytree(store, copy, symlinks=True)
+tile = sorted(glob.glob(os.path.join(copy, "rasters", "**", "*.tif"), recursive=True))[0]
+with open(tile, "r+b") as f:
+    f.seek(os.path.getsize(tile) // 2)
+    f.write(b"\x00\x11\x22\x33")
+tampered = subprocess.run([canyon, "store", "export", copy, "--out", os.path.join(scratch, "export-tampered")],
+                          capture_output=True, text=True)
+check("a tampered store raster: exit 1 naming it", tampered.returncode == 1 and
+      "does not match its checksum in the store's index" in tampered.stderr, tampered.stderr[-400:])
+
 print(f"{len(failures)} check(s) failed")
 sys.exit(1 if failures else 0)
