@@ -29,7 +29,7 @@ std::string hostname() {
   return buf;
 }
 
-std::string inputs_json(const job::Job& job) {
+std::string inputs_json(const job::Job& job, const city::Terrain& ground) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   auto add = [&](const std::string& role, const std::vector<std::string>& files) {
     for (const auto& f : files) {
@@ -44,9 +44,13 @@ std::string inputs_json(const job::Job& job) {
   if (!job.terrain.dem.empty()) add("terrain", {job.terrain.dem});
   // The ground_m band (and fixed altitudes) are in the city model's vertical reference; the
   // planner needs it (and the geoid) to write routes as ellipsoidal heights.
+  // Where the ground came from: a flat ground nobody gave (no DEM, no elevations in the
+  // sources, no ground_m) is an assumption, and mission files say altitudes relative to it.
   a.push_back({{"role", "ground"},
                {"vertical_reference", city::to_string(job.terrain.model_vertical)},
-               {"geoid", job.terrain.geoid}});
+               {"geoid", job.terrain.geoid},
+               {"source", city::to_string(ground.source())},
+               {"given", job.terrain.ground_m.has_value()}});
   return a.dump();
 }
 
@@ -108,7 +112,7 @@ long define_run(store::TileStore& store, const job::Job& job, const MapLayout& l
   info.job_name = job.name;
   info.job_path = fs::absolute(job.path).string();
   info.job_hash = sha256_file(job.path);
-  info.inputs_json = inputs_json(job);
+  info.inputs_json = inputs_json(job, *inputs.model().terrain);
   info.shard = store.shard() ? store.shard()->text() : "";
   info.host = hostname();
   info.units_total = static_cast<long>(layout.units().size());

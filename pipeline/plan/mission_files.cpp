@@ -79,11 +79,15 @@ void write_mission_files(const std::string& dir, const MissionOptions& o, const 
                          const std::string& planner, const SlotLayers& L, const MissionPath& path,
                          const geo::CoordinateTransform& to_wgs, const Endpoints& ends,
                          plan::Cell start, plan::Cell dest, std::optional<double> undulation_m) {
-  const bool amsl_known = undulation_m.has_value() && !L.ground_vertical.empty();
+  const bool amsl_known = undulation_m.has_value() && !L.ground_vertical.empty() && L.ground_known;
   if (o.amsl && !amsl_known)
     throw std::invalid_argument(
-        "--mission-altitude amsl: the store does not record its ground's vertical reference "
-        "(map it again with this canyon)");
+        L.ground_vertical.empty() || !undulation_m
+            ? "--mission-altitude amsl: the store does not record its ground's vertical "
+              "reference (map it again with this canyon)"
+            : "--mission-altitude amsl: the store's ground is a flat assumption (no DEM, no "
+              "ground elevations in the buildings, no ground_m): heights above sea level would "
+              "be guesses; use --mission-altitude relative, or map with the ground");
   // Orthometric = value in the ground's reference less N where that reference is the ellipsoid.
   const double to_msl = amsl_known && L.ground_vertical == "ellipsoidal" ? -*undulation_m : 0.0;
   const double home_ground = ground_or_zero(L, start);
@@ -151,14 +155,16 @@ void write_mission_files(const std::string& dir, const MissionOptions& o, const 
     store::write_file_durably(stem + ".plan", plan.dump(2) + "\n");
   }
   if (o.wpl) {
-    // Line 0 is the home position (MAV_FRAME_GLOBAL, AMSL); tab-separated, 12 columns.
+    // Line 0 is the home position (MAV_FRAME_GLOBAL, AMSL); tab-separated, 12 columns. Param 4
+    // (yaw) is NaN, "keep the current heading mode", as the .plan's null: 0 would make PX4 face
+    // north at every waypoint.
     std::ostringstream w;
     w << "QGC WPL 110\n";
     w << "0\t1\t" << kFrameGlobal << '\t' << kCmdWaypoint << "\t0\t0\t0\t0\t" << fixed(home.y, 8)
       << '\t' << fixed(home.x, 8) << '\t' << fixed(home_amsl, 3) << "\t1\n";
     for (std::size_t k = 0; k < items.size(); ++k) {
       const Item& it = items[k];
-      w << k + 1 << "\t0\t" << frame << '\t' << it.command << "\t0\t0\t0\t0\t" << fixed(it.lat, 8)
+      w << k + 1 << "\t0\t" << frame << '\t' << it.command << "\t0\t0\t0\tnan\t" << fixed(it.lat, 8)
         << '\t' << fixed(it.lon, 8) << '\t' << fixed(it.alt, 3) << "\t1\n";
     }
     store::write_file_durably(stem + ".waypoints", w.str());

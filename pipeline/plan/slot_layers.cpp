@@ -40,6 +40,8 @@ SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot
       if (in.value("role", "") != "ground") continue;
       out.ground_vertical = in.value("vertical_reference", "");
       out.geoid = in.value("geoid", "");
+      out.ground_known =
+          in.value("source", std::string("flat")) != "flat" || in.value("given", false);
     }
   }
   for (const auto& h : index.heights()) {

@@ -34,6 +34,10 @@ struct SlotLayers {
   // the map run's city model's) and the geoid grid between them; empty for stores from before
   // it was recorded.
   std::string ground_vertical, geoid;
+  // The ground is known: a DEM, the sources' own ground elevations, or a given constant; false
+  // for a flat ground nobody gave (and for stores that do not record it): altitudes above sea
+  // level would be guesses there.
+  bool ground_known = false;
 };
 
 // The store variable of an error statistic: p50, p95, mean, max -> error_p50_m, ...

@@ -107,8 +107,26 @@ print(f"  {len(feats)} routes: {total_wp} waypoints for {total_vertices} route v
 assert total_wp < 0.3 * total_vertices, (total_wp, total_vertices)
 PY
 
-# AMSL altitudes: MAV_FRAME_GLOBAL, the ground's orthometric height (0 m in the demo) + height.
-"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/amsl" \
+# The demo's ground is a flat assumption (no DEM, no ground elevations in OpenStreetMap): AMSL
+# altitudes would be guesses, so every request fails saying so, and the KML files are relative
+# to the ground (checked above: altitudes = flight heights, ends at 0).
+"$canyon" plan --store "$tmp/store" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/amsl0" \
+  --planner proposed --mission qgc --mission-altitude amsl >/dev/null 2>"$tmp/amsl0.err"
+check "--mission-altitude amsl on a flat assumed ground: no mission files, saying why" \
+  bash -c "grep -q 'the store.s ground is a flat assumption' '$tmp/amsl0.err' && test -z \"\$(ls '$tmp/amsl0/missions' 2>/dev/null)\""
+check "the KML of a flat assumed ground is relativeToGround" \
+  bash -c "grep -l '<altitudeMode>relativeToGround</altitudeMode>' '$tmp/out/missions/'*.kml | wc -l | grep -qvx 0"
+check "the .waypoints' yaw (param 4) is NaN, not north" \
+  bash -c "awk -F'\t' 'FNR > 2 && \$8 != \"nan\" { bad = 1 } END { exit bad }' '$tmp/out/missions/'*.waypoints"
+# AMSL altitudes on a ground that was given (the demo job with [terrain] ground_m = 0, coarse):
+# MAV_FRAME_GLOBAL, the ground's orthometric height (0 m) + height.
+sed -e 's/^resolution_m = .*/resolution_m = 4.0/' -e 's/^heights_m = .*/heights_m = [30, 60]/' \
+  -e "s|\.\./\.\./shared/datasets|$repo/../shared/datasets|g" -e "s|^store = .*|store = \"$tmp/given\"|" \
+  "$repo/jobs/demo.toml" >"$tmp/given.toml"
+printf '\n[terrain]\nground_m = 0\n' >>"$tmp/given.toml"
+"$canyon" map "$tmp/given.toml" --no-progress >/dev/null 2>&1
+check "a store on a given ground: exit 0" test $? -eq 0
+"$canyon" plan --store "$tmp/given" --manifest "$repo/jobs/demo-manifest.csv" --out "$tmp/amsl" \
   --planner proposed --mission qgc --mission-altitude amsl >/dev/null 2>&1
 check "--mission-altitude amsl: exit 0" test $? -eq 0
 check "amsl: frame 0, altitudes above mean sea level" python3 - "$tmp/amsl" <<'PY'
