@@ -103,9 +103,9 @@ int run_prune(const std::string& dir, const std::string& older_than, const std::
   std::string cutoff;
   try {
     cutoff = utc_before(parse_age(older_than), now);
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {  // a bad age or instant: exit 1, as documented
     std::cerr << "canyon store: error: " << e.what() << '\n';
-    return kExitUsage;
+    return kExitBadInput;
   }
   if (dry_run) {
     for (const auto& s : store::TileStore::open(dir).slots_ending_before(cutoff))
@@ -162,6 +162,8 @@ int run_export(const std::string& dir, const std::string& out, const std::string
                         });
   std::printf("exported %d item(s): %d COG(s) written, %d up to date; catalogue %s/catalog.json\n",
               r.items, r.cogs_written, r.cogs_kept, out.c_str());
+  if (r.slots_removed)
+    std::printf("removed %d slot folder(s) the store no longer publishes\n", r.slots_removed);
   return kExitOk;
 }
 

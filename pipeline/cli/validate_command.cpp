@@ -28,7 +28,7 @@ struct ValidateFlags {
   CityLoadFlags load;
   ReceiverFlags receiver;
   double step_s = 60, snap_m = 3, extrapolate_h = 0, position_uncertainty_m = 0, session_s = 0;
-  bool no_progress = false, step_s_given = false;
+  bool no_progress = false, step_s_given = false, yes = false;
 };
 
 int run_store_validate(const ValidateFlags& f) {
@@ -162,6 +162,7 @@ int run_validate_mode(const ValidateFlags& f) {
   o.probe.snap_m = f.snap_m;
   o.position_uncertainty_m = f.position_uncertainty_m;
   o.session_s = f.session_s;
+  o.yes = f.yes;
   o.probe.reference_engine = f.engine == "reference";
   StderrReporter reporter("canyon validate", !f.no_progress);
   try {
@@ -287,6 +288,8 @@ void register_validate(CLI::App& app, int& result) {
       ->check(CLI::IsMember({"fast", "reference"}));
   c->add_option("--out", f->out, "Output directory (sites.csv, summary.json)")->required();
   c->add_flag("--no-progress", f->no_progress, "No progress bar on stderr");
+  c->add_flag("--yes", f->yes,
+              "Go ahead with more than 5 million site-epochs (sites x epochs x points)");
   c->footer(
       "Either --buildings, --nav, --from and --to (probe every site over the window; a site "
       "with from, to columns over its own) or --store [--slot] (read a map store).\nExit status: 0 "

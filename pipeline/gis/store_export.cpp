@@ -10,9 +10,11 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "canyon/geo/crs.hpp"
 #include "canyon/store/durable_file.hpp"
 #include "canyon/store/tile_store.hpp"
+#include "qgis_style.hpp"
 
 namespace canyon::gis {
 namespace {
@@ -81,7 +84,8 @@ std::vector<store::RasterRow> mosaic_rasters(const std::vector<store::UnitRow>& 
 }
 
 std::string source_digest(const std::vector<store::RasterRow>& rasters) {
-  std::string text;
+  // "cog-2": COGs with a band unit (older exports are written again once).
+  std::string text = "cog-2\n";
   for (const auto& r : rasters) text += r.path + " " + r.sha256 + "\n";
   return sha256_hex(text);
 }
@@ -116,9 +120,21 @@ void verify_sources(const store::TileStore& store, const std::vector<store::Rast
 }
 
 void write_cog(const std::string& source_vrt, const std::string& source_key,
-               const std::string& digest, const std::string& cog) {
-  Dataset src(GDALOpen(source_vrt.c_str(), GA_ReadOnly));
-  if (!src) throw std::runtime_error(source_vrt + ": cannot open (" + CPLGetLastErrorMsg() + ")");
+               const std::string& digest, const std::string& unit, const std::string& cog) {
+  Dataset mosaic(GDALOpen(source_vrt.c_str(), GA_ReadOnly));
+  if (!mosaic)
+    throw std::runtime_error(source_vrt + ": cannot open (" + CPLGetLastErrorMsg() + ")");
+  // Through an in-memory VRT of the mosaic carrying the band's unit (GDAL's translate has no
+  // option for it, and a COG must not be updated after it is written): QGIS and gdalinfo show
+  // "m" for the errors.
+  const char* vrt_argv[] = {"-of", "VRT", nullptr};
+  std::unique_ptr<GDALTranslateOptions, decltype(&GDALTranslateOptionsFree)> vrt_options(
+      GDALTranslateOptionsNew(const_cast<char**>(vrt_argv), nullptr), GDALTranslateOptionsFree);
+  int vrt_error = 0;
+  Dataset src(GDALTranslate("", mosaic.get(), vrt_options.get(), &vrt_error));
+  if (!src || vrt_error)
+    throw std::runtime_error(source_vrt + ": cannot read (" + CPLGetLastErrorMsg() + ")");
+  if (!unit.empty()) GDALSetRasterUnitType(GDALGetRasterBand(src.get(), 1), unit.c_str());
   const std::string mo = std::string(kSourceKey) + "=" + source_key;
   const std::string mo_digest = std::string(kDigestKey) + "=" + digest;
   // Nearest-neighbour overviews: every overview value is a value of the map (an averaged error
@@ -192,7 +208,8 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
   const store::StoreIndex& index = store.index();
   const store::GridDefinition g = index.grid();
   std::map<int, std::string> labels;
-  for (const auto& h : index.heights()) labels[h.idx] = h.label;
+  std::map<int, store::HeightDef> height_of;
+  for (const auto& h : index.heights()) labels[h.idx] = h.label, height_of[h.idx] = h;
   std::map<std::string, store::VariableDef> vars;
   for (const auto& v : index.variables()) vars[v.name] = v;
 
@@ -259,13 +276,22 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
       } else {
         if (progress) progress(st.slot.id + "/" + rel);
         verify_sources(store, sources);
-        write_cog(store.absolute(m.path), m.path, digest, cog);
+        const auto var = vars.find(m.variable);
+        write_cog(store.absolute(m.path), m.path, digest,
+                  var == vars.end() ? std::string() : var->second.unit, cog);
         ++result.cogs_written;
       }
+      // The store's QGIS style beside the COG (QGIS opens NAME.tif with NAME.qml).
+      const std::string qml = qgis_style(m.variable);
+      if (!qml.empty())
+        store::write_file_durably(fs::path(cog).replace_extension(".qml").string(), qml);
       const auto v = vars.find(m.variable);
       Json asset = asset_of(cog, "./" + rel, m.variable + " " + label,
                             v == vars.end() ? nullptr : &v->second, g.resolution_m);
       asset["canyon:sha256"] = sha256_file(cog);
+      // Which layer: its height and what the height is above (ground, geoid or ellipsoid).
+      asset["canyon:height_m"] = height_of[m.height].height_m;
+      asset["canyon:height_reference"] = height_of[m.height].reference.value_or("ground");
       assets[key] = std::move(asset);
     }
     Json props = {{"datetime", nullptr},
@@ -281,6 +307,12 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
       props["proj:wkt2"] = g.crs_wkt;
     }
     props["canyon:published_version"] = *st.published_version;
+    // The orbits the slot was mapped from (broadcast, extrapolated, SP3; their ages).
+    try {
+      const auto orbits = index.slot_orbits(st.slot.id);
+      if (!orbits.empty()) props["canyon:orbits"] = store::summarize_orbits(orbits);
+    } catch (const std::exception&) {  // a store from before the orbit table
+    }
     Json item = {{"type", "Feature"},
                  {"stac_version", kStacVersion},
                  {"stac_extensions", {kProjectionExt, kRasterExt}},
@@ -298,6 +330,28 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
   }
   if (!found)
     throw std::invalid_argument("slot " + *only_slot + " is not published in " + store_dir);
+  // Slots this folder has from an earlier export but the store no longer publishes (pruned):
+  // their folders go, as they went from the store. Only folders whose item is canyon's (it has
+  // canyon:published_version) are touched.
+  std::set<std::string> published;
+  for (const auto& st : index.slot_states())
+    if (st.published_version) published.insert(st.slot.id);
+  for (const auto& entry : fs::directory_iterator(out_dir)) {
+    if (!entry.is_directory() || entry.is_symlink()) continue;
+    const std::string id = entry.path().filename().string();
+    if (published.count(id)) continue;
+    const fs::path item = entry.path() / (id + ".json");
+    if (!fs::is_regular_file(item)) continue;
+    std::ifstream in(item);
+    const Json j = Json::parse(in, nullptr, false);
+    if (!j.is_object() || !j.contains("properties") || !j["properties"].is_object() ||
+        !j["properties"].contains("canyon:published_version"))
+      continue;
+    in.close();
+    fs::remove_all(entry.path());
+    ++result.slots_removed;
+    if (progress) progress(id + ": removed (no longer published in the store)");
+  }
   const Json catalog = {
       {"type", "Catalog"},
       {"stac_version", kStacVersion},

@@ -18,6 +18,7 @@ namespace canyon::gis {
 
 struct ExportResult {
   int items = 0, cogs_written = 0, cogs_kept = 0;
+  int slots_removed = 0;  // folders of slots the store no longer publishes
 };
 
 // Throws std::runtime_error naming the file on a GDAL or write failure, std::invalid_argument

@@ -114,7 +114,9 @@ struct ManifestReader::Impl {
     if (!r.error.empty()) return;
     for (std::size_t i = 0; i < r.id.size(); ++i) {
       const auto c = static_cast<unsigned char>(r.id[i]);
-      if (c < 0x20 || c == 0x7F) {
+      // XML 1.0 has no character for C0 controls but tab, line feed and carriage return
+      // (a quoted CSV id may hold a line break: RFC 4180).
+      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
         char b[8];
         std::snprintf(b, sizeof b, "0x%02X", c);
         // XML (the KML mission files) cannot hold them, escaped or not.

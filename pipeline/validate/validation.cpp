@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -42,14 +43,36 @@ struct SitePrediction {
 
 // One receiver point of a site over the window, added to `p`; returns how far it was snapped
 // out of a footprint. Throws InsideBuilding.
+// Counts the epochs predicted, over every thread, and reports progress every 1 %: a site of a
+// month at 1 s is minutes of work, and a bar per site would stand still that long.
+struct EpochProgress {
+  Reporter& reporter;
+  double total = 0;
+  std::atomic<long> done{0};
+  std::atomic<long> next_report{0};
+  void add(long n) {
+    const long now = done += n;
+    long due = next_report.load();
+    if (now < due ||
+        !next_report.compare_exchange_strong(due, now + static_cast<long>(total / 100) + 1))
+      return;
+#pragma omp critical(validate_progress)
+    reporter.progress({"canyon validate", static_cast<double>(now), total,
+                       std::to_string(now) + "/" + format_g(total, 12) + " site-epochs", false});
+  }
+};
+
 double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& q,
-                     const std::vector<geo::GpsTime>& epochs, SitePrediction& p) {
+                     const std::vector<geo::GpsTime>& epochs, SitePrediction& p,
+                     EpochProgress& progress) {
   const probe::ProbeSite ps = probe::prepare_site(world, q);
   ++p.points;
   p.svf_sum += ps.base.sky_view_factor;
   ErrorSeries& series = p.series.emplace_back();
   auto& offsets = p.offsets.emplace_back();
+  long since = 0;
   for (const geo::GpsTime& t : epochs) {
+    if (++since == 256) progress.add(since), since = 0;
     const probe::ProbeResult r = probe::probe_epoch(world, ps, q, t);
     ++p.epochs;
     if (!r.prediction.fix) {
@@ -68,11 +91,13 @@ double predict_point(const probe::ProbeWorld& world, const probe::ProbeRequest& 
       if (std::isfinite(s.outcome.cn0_dbhz)) p.cn0_sum += s.outcome.cn0_dbhz, ++p.cn0_n;
     }
   }
+  progress.add(since);
   return ps.base.snapped_m;
 }
 
 SitePrediction predict_site(const probe::ProbeWorld& world, const ValidationOptions& o,
-                            const Site& site, const std::vector<geo::GpsTime>& epochs) {
+                            const Site& site, const std::vector<geo::GpsTime>& epochs,
+                            EpochProgress& progress) {
   SitePrediction p;
   const auto e = world.model.extent();
   probe::ProbeRequest q = o.probe;
@@ -89,7 +114,7 @@ SitePrediction predict_site(const probe::ProbeWorld& world, const ValidationOpti
     return p;
   }
   try {
-    p.snapped_m = predict_point(world, q, epochs, p);
+    p.snapped_m = predict_point(world, q, epochs, p, progress);
   } catch (const probe::InsideBuilding& ex) {
     p.status = "inside-building";
     p.detail = ex.what();
@@ -110,7 +135,7 @@ SitePrediction predict_site(const probe::ProbeWorld& world, const ValidationOpti
       const geo::XY ll = to_wgs84.apply(v);
       around.at = geo::Geodetic::from_degrees(ll.y, ll.x, site.height_agl_m);
       try {
-        predict_point(world, around, epochs, p);
+        predict_point(world, around, epochs, p, progress);
       } catch (const probe::InsideBuilding&) {
       }
     }
@@ -168,6 +193,15 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
     total_epochs += site_epochs.back().size();
     if (!earliest || from - *earliest < 0) earliest = from;
   }
+  // Each site is predicted at 13 points with a position uncertainty.
+  const double points = o.position_uncertainty_m > 0 ? 13.0 : 1.0;
+  const double work = static_cast<double>(total_epochs) * points;
+  if (work > o.max_site_epochs && !o.yes)
+    throw InputError(o.sites, 0,
+                     "the run needs " + format_g(work, 12) + " site-epochs (sites x epochs" +
+                         (points > 1 ? " x 13 points" : "") + "), more than " +
+                         format_g(o.max_site_epochs, 12) +
+                         ": a larger --step-s or shorter windows, or --yes to go ahead");
   reporter.info("loading buildings and navigation");
   probe::ProbeRequest load = o.probe;
   load.time = *earliest;
@@ -176,19 +210,20 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
   std::vector<SitePrediction> pred(sites.sites.size());
   const long n = static_cast<long>(sites.sites.size());
   long done = 0;
+  EpochProgress progress{reporter, work};
   reporter.info(std::to_string(n) + " sites, " + std::to_string(total_epochs) + " site-epochs" +
                 (own_windows ? " (" + std::to_string(own_windows) + " sites on their own window)"
                              : std::string()));
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    pred[k] = predict_site(world, o, sites.sites[k], site_epochs[k]);
-#pragma omp critical
+    pred[k] = predict_site(world, o, sites.sites[k], site_epochs[k], progress);
+#pragma omp critical(validate_progress)
     {
       ++done;
-      const std::string detail = std::to_string(done) + "/" + std::to_string(n) + " sites";
-      reporter.progress({"canyon validate", static_cast<double>(done), static_cast<double>(n),
-                         detail, done == n});
+      if (done == n)
+        reporter.progress({"canyon validate", work, work,
+                           std::to_string(n) + "/" + std::to_string(n) + " sites", true});
     }
   }
 

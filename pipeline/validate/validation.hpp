@@ -47,6 +47,10 @@ struct ValidationOptions {
   // session's percentiles (session_statistics.hpp): what a site measured once, at an unknown
   // time of the window, for this long reports.
   double session_s = 0;
+  // A guard like map's --max-pairs: runs of more site-epochs than this (a month at 1 s is 2.6
+  // million per site) are refused unless `yes`.
+  double max_site_epochs = 5e6;
+  bool yes = false;
   std::string out;
 };
 

@@ -106,7 +106,13 @@ for link in items:
         ok = ok and band.GetNoDataValue() == a["raster:bands"][0].get("nodata")
         x, y = band.ReadAsArray(), s.GetRasterBand(1).ReadAsArray()
         same = x.shape == y.shape and np.array_equal(x, y, equal_nan=True)
-        check(f"{sid} {key}: COG, CRS, transform, shape, nodata, values", ok and same,
+        unit = d.GetRasterBand(1).GetUnitType()
+        ok = ok and (unit == "m" if variable.startswith(("error_", "ground_")) else True)
+        # The store's style beside it, as beside the store's own mosaic.
+        styled = os.path.join(store, "mosaics", sid, label, variable.replace(".tif", ".qml"))
+        ok = ok and os.path.exists(styled) and open(cog.replace(".tif", ".qml")).read() == open(styled).read()
+        ok = ok and a.get("canyon:height_m") is not None and a.get("canyon:height_reference") in ("ground", "geoid", "ellipsoid")
+        check(f"{sid} {key}: COG, CRS, transform, shape, nodata, values, unit, style, height", ok and same,
               (d.GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE"), gt, p["proj:transform"], same))
         assets_checked += 1
 
@@ -157,6 +163,19 @@ for path in glob.glob(os.path.join(out, "*", "*", "*.tif")):
     same = same and np.array_equal(a, b, equal_nan=True) and os.path.getsize(path) == os.path.getsize(twin)
 check("... and their COGs equal a single export's", same)
 check("... no temporary file left", not glob.glob(os.path.join(both, "**", ".canyon-part*"), recursive=True))
+
+# A slot the store no longer publishes (pruned since the last export): its folder goes; a folder
+# that is not an export's stays.
+sid0 = items[0]["href"].split("/")[1]
+gone = os.path.join(out, "19990101T000000Z")
+shutil.copytree(os.path.join(out, sid0), gone)
+os.rename(os.path.join(gone, sid0 + ".json"), os.path.join(gone, "19990101T000000Z.json"))
+os.makedirs(os.path.join(out, "notes"), exist_ok=True)
+open(os.path.join(out, "notes", "notes.json"), "w").write("{}")
+again = subprocess.run([canyon, "store", "export", store, "--out", out], capture_output=True, text=True)
+check("a pruned slot's folder is removed, others kept", again.returncode == 0 and not os.path.exists(gone)
+      and os.path.exists(os.path.join(out, "notes", "notes.json")) and "removed 1 slot folder" in again.stdout,
+      again.stdout + again.stderr)
 
 # A store raster changed behind the index's back is refused, not exported (a copy of the store:
 # the fixture stays intact).

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 
@@ -47,6 +49,17 @@ Terrain Terrain::from_dem(const TerrainOptions& o, const geo::Crs& crs, double x
   if (!src) {
     const std::string msg = CPLGetLastErrorMsg();
     throw InputError(o.dem, 0, "not a raster GDAL can read" + (msg.empty() ? "" : ": " + msg));
+  }
+  // A VRT's raw bands (VRTRawRasterBand) read any local file as pixels: not for a DEM given on
+  // a command line or in a job (GDAL 3.6 has no switch to disable them; later GDALs have
+  // GDAL_VRT_ENABLE_RAWRASTERBAND).
+  if (src->GetDriver() && std::string(src->GetDriver()->GetDescription()) == "VRT") {
+    std::ifstream in(o.dem);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("VRTRawRasterBand") != std::string::npos)
+      throw InputError(o.dem, 0,
+                       "a VRT with raw raster bands (VRTRawRasterBand: any file read as "
+                       "pixels): refused as a DEM");
   }
   if (!src->GetSpatialRef())
     throw InputError(o.dem, 0, "the DEM has no CRS (give it a .prj or an EPSG code)");
@@ -126,6 +139,21 @@ Terrain Terrain::from_dem(const TerrainOptions& o, const geo::Crs& crs, double x
         my1 = std::max(my1, y);
       }
       z[static_cast<std::size_t>(j) * nx + i] = v;
+    }
+  }
+  // Ground elevations lie between the Dead Sea shore (-430 m) and Everest (8,849 m); a value
+  // beyond [-500, 9000] m is a wrong unit, a wrong nodata or a damaged file, not ground.
+  constexpr float kLowest = -500.0f, kHighest = 9000.0f;
+  for (int j = 0; j < ny && !still; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const float v = z[static_cast<std::size_t>(j) * nx + i];
+      if (v >= kLowest && v <= kHighest) continue;
+      char what[240];
+      std::snprintf(what, sizeof what,
+                    "an elevation of %g m at x %.1f, y %.1f (%s) is no ground (outside -500 .. "
+                    "9000 m): a wrong unit or nodata value, or a damaged file: refused",
+                    static_cast<double>(v), gx0 + i * step, gy0 + j * step, crs.name().c_str());
+      throw InputError(o.dem, 0, what);
     }
   }
   if (still) {
