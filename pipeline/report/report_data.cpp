@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <set>
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/geo/crs.hpp"
@@ -213,8 +214,14 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
   if (d.plan && !d.plan->routes.empty()) {
     const geo::CoordinateTransform to_store(geo::Crs::wgs84(),
                                             geo::Crs::from_user_input(d.layers.crs_wkt));
+    std::set<std::string> other_slots;
+    long elsewhere = 0;
     for (const auto& r : d.plan->routes) {
-      if (r.slot != d.slot.slot.id) continue;
+      if (r.slot != d.slot.slot.id) {
+        other_slots.insert(r.slot);
+        ++elsewhere;
+        continue;
+      }
       RouteXY rx{&r, {}};
       for (std::size_t k = 0; k < r.lon.size(); ++k) {
         const geo::XY p = to_store.apply({r.lon[k], r.lat[k]});
@@ -222,6 +229,15 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
       }
       d.planners_seen.insert(r.planner);
       d.routes.push_back(std::move(rx));
+    }
+    if (elsewhere) {
+      std::string slots;
+      for (const auto& id : other_slots) slots += (slots.empty() ? "" : ", ") + id;
+      // The tables are over every route of the plan; the maps show one slot's.
+      d.notes.push_back(std::to_string(elsewhere) + " of " + std::to_string(d.plan->routes.size()) +
+                        " routes of the plan were planned on other slots (" + slots +
+                        "): the maps and along-route plots show slot " + d.slot.slot.id +
+                        "'s only, the tables all of them (canyon report --slot for another)");
     }
   }
   for (const auto& u : index.expected_unit_rows(d.slot.slot.id)) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -94,9 +95,11 @@ void data_range(const LineChart& c, bool x, double& lo, double& hi) {
   if (log) lo -= 0.05 * (hi - lo), hi += 0.05 * (hi - lo);  // keep points off the frame
 }
 
-// The legend, top right inside the plot (right edge `right`, top `top`), on a white box sized
-// to the longest name.
-void draw_legend(cairo_t* cr, const LineChart& c, double right, double top) {
+// The legend inside the plot (box left, top, width pw, height ph), on a white box sized to the
+// longest name, in the corner that hides the fewest data points (`at` maps a data point to the
+// page; top right on a tie).
+void draw_legend(cairo_t* cr, const LineChart& c, double left, double top, double pw, double ph,
+                 const std::function<std::pair<double, double>(double, double)>& at) {
   cairo_set_font_size(cr, 11);
   double longest = 0;
   int named = 0;
@@ -108,15 +111,30 @@ void draw_legend(cairo_t* cr, const LineChart& c, double right, double top) {
     ++named;
   }
   if (named) {
-    const double box_w = longest + 40, box_x = right - box_w - 6;
+    const double box_w = longest + 40, box_h = 16.0 * named + 6;
+    const double xs[2] = {left + pw - box_w - 6, left + 6}, ys[2] = {top + 4, top + ph - box_h - 4};
+    double box_x = xs[0], box_top = ys[0];
+    long fewest = -1;
+    for (const double y : ys) {
+      for (const double x : xs) {
+        long hidden = 0;
+        for (const Series& s : c.series)
+          for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+            const auto [u, v] = at(s.x[i], s.y[i]);
+            hidden += u >= x && u <= x + box_w && v >= y && v <= y + box_h;
+          }
+        if (fewest < 0 || hidden < fewest) fewest = hidden, box_x = x, box_top = y;
+      }
+    }
     cairo_new_path(cr);
-    cairo_rectangle(cr, box_x, top + 4, box_w, 16.0 * named + 6);
+    cairo_rectangle(cr, box_x, box_top, box_w, box_h);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
     cairo_fill_preserve(cr);
     cairo_set_source_rgb(cr, 0.7, 0.7, 0.7);
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
-    double ly = top + 18;
+    const double top_of_box = box_top - 4;
+    double ly = top_of_box + 18;
     for (const Series& s : c.series) {
       if (s.name.empty()) continue;
       set_source_colour(cr, s.colour);
@@ -268,7 +286,9 @@ void write_line_chart_svg(const std::string& path, const LineChart& c, int width
   cairo_restore(cr);
   cairo_set_dash(cr, nullptr, 0, 0);
 
-  draw_legend(cr, c, left + pw, top);
+  draw_legend(cr, c, left, top, pw, ph, [&](double x, double y) {
+    return std::pair<double, double>{px(x), py(y)};
+  });
   canvas.finish();
 }
 
@@ -324,6 +344,13 @@ void write_sky_plot_svg(const std::string& path, const std::string& title,
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
   }
+  // Labels that would overlap one drawn before move down a line, then up, then to the left.
+  std::vector<std::pair<double, double>> placed;  // baseline-left corners of the labels drawn
+  const auto free_at = [&](double x, double y) {
+    for (const auto& [u, v] : placed)
+      if (std::abs(u - x) < 24 && std::abs(v - y) < 10) return false;
+    return true;
+  };
   for (const SkyPoint& p : points) {
     double x, y;
     at(p.az_deg, std::max(0.0, p.el_deg), x, y);
@@ -332,8 +359,18 @@ void write_sky_plot_svg(const std::string& path, const std::string& title,
     cairo_arc(cr, x, y, p.radius, 0, 2 * M_PI);
     cairo_fill(cr);
     if (p.id.empty()) continue;
+    const double lx = x + p.radius + 1.5, ly = y + 4;
+    const std::pair<double, double> tries[] = {
+        {lx, ly}, {lx, ly + 10}, {lx, ly - 10}, {x - p.radius - 25, ly}, {lx, ly + 20}};
+    std::pair<double, double> spot = tries[0];
+    for (const auto& t : tries)
+      if (free_at(t.first, t.second)) {
+        spot = t;
+        break;
+      }
+    placed.push_back(spot);
     cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    text(cr, x + p.radius + 1.5, y + 4, p.id, 10, Align::Left);
+    text(cr, spot.first, spot.second, p.id, 10, Align::Left);
   }
   for (std::size_t k = 0; k < legend.size(); ++k) {
     const double lx = 10 + 110.0 * static_cast<double>(k % per_row);

@@ -55,6 +55,15 @@ check "four slots published" test "$(sqlite3 "$tmp/store/index.gpkg" 'SELECT cou
 check "store info shows the orbits" grep -q "^orbits .*satellites: .*extrapolated (records" "$tmp/info.txt"
 "$canyon" report --store "$tmp/store" --out "$tmp/report" --slot 2026-04-28T12:00:00Z >/dev/null 2>&1
 check "the report shows them" grep -q "orbits</th><td class=\"text\">[0-9]* satellites: [0-9]* extrapolated (records 1[0-9].[0-9] to" "$tmp/report/index.html"
+# A plan over two slots: the report of one of them says the others' routes are not drawn.
+row=$(sed -n 2p "$src/jobs/demo-manifest.csv" | cut -d, -f2-5)
+printf 'id,start_lat,start_lon,dest_lat,dest_lon,departure\nnight,%s,2026-04-28T01:00:00Z\nnoon,%s,2026-04-28T13:00:00Z\n' \
+  "$row" "$row" >"$tmp/two.csv"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/two.csv" --out "$tmp/two" >/dev/null 2>&1
+"$canyon" report --store "$tmp/store" --plan "$tmp/two" --slot 2026-04-28T12:00:00Z --out "$tmp/report2" \
+  >"$tmp/report2.out" 2>&1
+check "a plan over two slots: the report says which routes it does not draw" \
+  grep -q "routes of the plan were planned on other slots (20260428T000000Z): the maps" "$tmp/report2/index.html"
 for hour in 00 06 12 18; do
   t="2026-04-28T$hour:00:00Z"
   slot=$(sqlite3 "$tmp/store/index.gpkg" "SELECT id FROM slots WHERE start_utc = '$t'")

@@ -4,6 +4,7 @@
 #include <gdal.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -101,3 +102,76 @@ TEST(Report, MapPixelsTakeTheStyleClassColours) {
 
 }  // namespace
 }  // namespace canyon
+
+using namespace canyon;
+using namespace canyon::report;
+
+namespace {
+
+// The page position of cairo's SVG path whose style has `style_part`, its first "M x y".
+std::vector<std::pair<double, double>> path_starts(const std::string& svg,
+                                                   const std::string& style_part) {
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t at = svg.find(style_part); at != std::string::npos;
+       at = svg.find(style_part, at + 1)) {
+    const std::size_t tag = svg.rfind("<path", at);
+    const std::size_t d = svg.find("d=\"M ", tag);
+    if (tag == std::string::npos || d == std::string::npos) continue;
+    double x = 0, y = 0;
+    if (std::sscanf(svg.c_str() + d + 5, "%lf %lf", &x, &y) == 2) out.push_back({x, y});
+  }
+  return out;
+}
+
+}  // namespace
+
+// The legend goes to the corner with the fewest data points under it: with every point in the
+// top right (where it used to be drawn always), it moves to another corner.
+TEST(Report, LegendAvoidsTheData) {
+  const test::ScratchDir dir;
+  LineChart c;
+  c.x_min = c.y_min = 0;
+  c.x_max = c.y_max = 10;
+  Series s{"points in the top right", "#d73027", {}, {}, false, true};
+  for (int i = 0; i < 50; ++i) {
+    s.x.push_back(8.5 + 0.03 * i);
+    s.y.push_back(8.5 + 0.02 * i);
+  }
+  c.series = {s};
+  const std::string path = dir.file("legend.svg");
+  write_line_chart_svg(path, c, 640, 360);
+  const std::string svg = test::read_text(path);
+  const auto boxes = path_starts(svg, "fill:rgb(100%,100%,100%);fill-opacity:0.85");
+  ASSERT_EQ(boxes.size(), 1u) << svg.substr(0, 400);
+  // Plot area: x 64 .. 624, y 34 .. 310; the top-right corner starts right of x 400 and above
+  // y 100.
+  EXPECT_FALSE(boxes[0].first > 400 && boxes[0].second < 100)
+      << boxes[0].first << " " << boxes[0].second;
+}
+
+// Sky plot labels that would overlap move: two satellites at the same place get labels at
+// different heights.
+TEST(Report, SkyLabelsDoNotOverlap) {
+  const test::ScratchDir dir;
+  const std::string path = dir.file("sky.svg");
+  write_sky_plot_svg(path, "sky", {{"G01", 45, 45, "#1a9850"}, {"G02", 45.5, 45.2, "#1a9850"}}, 10);
+  const std::string svg = test::read_text(path);
+  // Labels are glyph runs: <use xlink:href="#glyph..." x=".." y=".."/>; the first glyph of each
+  // label sits at its own y.
+  std::vector<double> ys;
+  for (std::size_t at = svg.find("<use xlink:href=\"#glyph"); at != std::string::npos;
+       at = svg.find("<use xlink:href=\"#glyph", at + 1)) {
+    const std::size_t y = svg.find(" y=\"", at);
+    ys.push_back(std::stod(svg.substr(y + 4)));
+  }
+  ASSERT_FALSE(ys.empty());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(
+      std::unique(ys.begin(), ys.end(), [](double a, double b) { return std::abs(a - b) < 1; }),
+      ys.end());
+  // Both points sit at y ~177 (north-east, 45 deg up); no ring or compass label is drawn
+  // between y 170 and 192: the two labels must be on two lines there.
+  int lines = 0;
+  for (double y : ys) lines += y > 170 && y < 192;
+  EXPECT_EQ(lines, 2);
+}
