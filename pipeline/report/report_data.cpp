@@ -1,7 +1,10 @@
 #include "report_data.hpp"
 
+#include <ogr_geometry.h>
+
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <set>
 
@@ -90,6 +93,8 @@ store::SlotState choose_slot(const store::StoreIndex& index, const ReportOptions
       (routes_slot.empty() ? "" : " (the routes were planned on slot " + routes_slot + ")"));
 }
 
+}  // namespace
+
 std::vector<MapFootprint> footprints_in(const city::CityModel& model,
                                         const planner::SlotLayers& layers) {
   const int cols = layers.layers.empty() ? 0 : layers.layers.front().grid.width;
@@ -97,6 +102,25 @@ std::vector<MapFootprint> footprints_in(const city::CityModel& model,
   const double x0 = layers.left, x1 = layers.left + cols * layers.pixel;
   const double y1 = layers.top, y0 = layers.top - rows * layers.pixel;
   std::vector<MapFootprint> out;
+  // The columns of one decomposed LoD2 solid (thousands of slivers for a viaduct) are drawn as
+  // their union, the source feature's outline, not one outline per column.
+  std::map<int, std::unique_ptr<OGRMultiPolygon>> solids;
+  const auto ring_of = [](const city::Ring& ring) {
+    auto r = std::make_unique<OGRLinearRing>();
+    for (const auto& p : ring) r->addPoint(p.x, p.y);
+    r->closeRings();
+    return r;
+  };
+  const auto add_polygon = [](MapFootprint& f, const OGRPolygon& poly) {
+    const auto add_ring = [&](const OGRLinearRing* ring) {
+      if (!ring) return;
+      std::vector<XY> r;
+      for (int k = 0; k < ring->getNumPoints(); ++k) r.push_back({ring->getX(k), ring->getY(k)});
+      f.rings.push_back(std::move(r));
+    };
+    add_ring(poly.getExteriorRing());
+    for (int k = 0; k < poly.getNumInteriorRings(); ++k) add_ring(poly.getInteriorRing(k));
+  };
   for (const auto& b : model.buildings) {
     double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
     for (const auto& p : b.footprint.outer) {
@@ -104,6 +128,15 @@ std::vector<MapFootprint> footprints_in(const city::CityModel& model,
       by0 = std::min(by0, p.y), by1 = std::max(by1, p.y);
     }
     if (bx1 < x0 || bx0 > x1 || by1 < y0 || by0 > y1) continue;
+    if (b.solid >= 0) {
+      auto& mp = solids[b.solid];
+      if (!mp) mp = std::make_unique<OGRMultiPolygon>();
+      OGRPolygon poly;
+      poly.addRingDirectly(ring_of(b.footprint.outer).release());
+      for (const auto& hole : b.footprint.holes) poly.addRingDirectly(ring_of(hole).release());
+      mp->addGeometry(&poly);
+      continue;
+    }
     MapFootprint f;
     auto add = [&](const city::Ring& ring) {
       std::vector<XY> r;
@@ -114,8 +147,24 @@ std::vector<MapFootprint> footprints_in(const city::CityModel& model,
     for (const auto& hole : b.footprint.holes) add(hole);
     out.push_back(std::move(f));
   }
+  for (auto& [_, mp] : solids) {
+    // Columns share edges: their union is the outline. Without GEOS, or if the union fails,
+    // each column is drawn (what the map showed before).
+    std::unique_ptr<OGRGeometry> u(mp->UnionCascaded());
+    const OGRGeometry* g = u ? u.get() : mp.get();
+    const auto type = wkbFlatten(g->getGeometryType());
+    MapFootprint f;
+    if (type == wkbPolygon) {
+      add_polygon(f, *g->toPolygon());
+    } else if (type == wkbMultiPolygon) {
+      for (const auto* part : *g->toMultiPolygon()) add_polygon(f, *part);
+    }
+    if (!f.rings.empty()) out.push_back(std::move(f));
+  }
   return out;
 }
+
+namespace {
 
 ReceiverSection receiver_section(const job::Job& job, const store::SlotState& slot) {
   ReceiverSection r;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "canyon/city/city_model.hpp"
 #include "canyon/core/reporter.hpp"
 #include "canyon/store/store_index.hpp"
 #include "map_image.hpp"
@@ -82,6 +83,11 @@ struct ReportData {
 // --sites or --store: `sites`); nothing for an empty `dir`.
 void read_validation_dir(const std::string& dir, std::optional<ValidationSection>& sites,
                          std::optional<ObsValidationSection>& obs);
+
+// The building outlines the report's maps draw, inside the layers' extent: each building's
+// footprint, and one outline per decomposed LoD2 solid (the union of its columns).
+std::vector<MapFootprint> footprints_in(const city::CityModel& model,
+                                        const planner::SlotLayers& layers);
 
 // Throws std::runtime_error / InputError naming the file at fault.
 ReportData gather_report(const ReportOptions& options, Reporter& reporter);

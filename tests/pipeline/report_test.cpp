@@ -12,6 +12,7 @@
 
 #include "map_image.hpp"
 #include "plan_outputs.hpp"
+#include "report_data.hpp"
 #include "style_classes.hpp"
 #include "svg_plot.hpp"
 #include "test_data.hpp"
@@ -174,4 +175,44 @@ TEST(Report, SkyLabelsDoNotOverlap) {
   int lines = 0;
   for (double y : ys) lines += y > 170 && y < 192;
   EXPECT_EQ(lines, 2);
+}
+
+// The report's maps draw a decomposed LoD2 solid as one outline (the union of its columns),
+// not one per column (Shibuya's 4,746 viaduct columns hid the map); other buildings keep their
+// own footprint.
+TEST(Report, LodSolidColumnsAreDrawnAsTheirOutline) {
+  city::CityModel model;
+  const auto square = [](double x0, double y0, double x1, double y1) {
+    city::Ring r = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    return r;
+  };
+  for (int k = 0; k < 3; ++k) {  // three columns side by side: one 30 x 10 m deck
+    city::Building b;
+    b.footprint.outer = square(10.0 * k, 0, 10.0 * (k + 1), 10);
+    b.solid = 0;
+    model.buildings.push_back(b);
+  }
+  city::Building house;
+  house.footprint.outer = square(50, 50, 60, 60);
+  model.buildings.push_back(house);
+  planner::SlotLayers layers;
+  layers.left = -100;
+  layers.top = 100;
+  layers.pixel = 1;
+  layers.layers.resize(1);
+  layers.layers[0].grid.width = 200;
+  layers.layers[0].grid.height = 200;
+  const auto outlines = report::footprints_in(model, layers);
+  ASSERT_EQ(outlines.size(), 2u);  // the house, and the deck as one outline
+  const auto& deck = outlines.back();
+  ASSERT_EQ(deck.rings.size(), 1u);
+  double x0 = 1e9, x1 = -1e9, area = 0;
+  const auto& r = deck.rings[0];
+  for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+    x0 = std::min(x0, r[i].x), x1 = std::max(x1, r[i].x);
+    area += r[i].x * r[i + 1].y - r[i + 1].x * r[i].y;
+  }
+  EXPECT_DOUBLE_EQ(x0, 0.0);
+  EXPECT_DOUBLE_EQ(x1, 30.0);
+  EXPECT_NEAR(std::abs(area) / 2, 300.0, 1e-9);
 }
