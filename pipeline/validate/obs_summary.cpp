@@ -34,11 +34,32 @@ Json distribution(std::vector<double> v) {
           {"abs_p95", num(a.empty() ? NAN : percentile(a, 0.95))}};
 }
 
+// A prediction of whether the receiver tracks a signal against whether it did. The condition is
+// what the receiver did, the test what the model predicts: the true positive rate is the share
+// of the tracked signals predicted (sensitivity), the true negative rate the share of the
+// untracked ones predicted not to be (specificity).
+struct Confusion {
+  long tp = 0, fn = 0, fp = 0, tn = 0;  // predicted x observed
+  void add(bool predicted, bool tracked) {
+    ++(predicted ? (tracked ? tp : fn) : (tracked ? fp : tn));
+  }
+  // `yes` / `no` name the prediction in the keys: "<yes>_tracked", "<no>_not_tracked", ...
+  Json json(const char* definition, const std::string& yes, const std::string& no) const {
+    const auto rate = [](long hit, long miss) {
+      return hit + miss ? static_cast<double>(hit) / static_cast<double>(hit + miss) : NAN;
+    };
+    const double tpr = rate(tp, fp), tnr = rate(tn, fn);
+    return {{"definition", definition},       {yes + "_tracked", tp},
+            {yes + "_not_tracked", fn},       {no + "_tracked", fp},
+            {no + "_not_tracked", tn},        {"true_positive_rate", num(tpr)},
+            {"true_negative_rate", num(tnr)}, {"balanced_accuracy", num(0.5 * (tpr + tnr))}};
+  }
+};
+
 Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
   // Visibility: a predicted path (los, multipath, nlos, diffracted) against tracked.
-  long tp = 0, fn = 0, fp = 0, tn = 0;
   // Reception: the model's own tracking prediction (the path and its C/N0) against tracked.
-  long rtp = 0, rfn = 0, rfp = 0, rtn = 0;
+  Confusion visibility, reception;
   struct ClassFigures {
     long rows = 0, tracked = 0;
     std::vector<double> cn0, residual;  // of the tracked signals
@@ -48,14 +69,8 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
   for (const SatelliteRow* r : rows) {
     const PredictedClass cls = predicted_class(*r);
     const bool path = cls != PredictedClass::BLOCKED;
-    if (path && r->tracked) ++tp;
-    if (path && !r->tracked) ++fn;
-    if (!path && r->tracked) ++fp;
-    if (!path && !r->tracked) ++tn;
-    rtp += r->pred_tracked && r->tracked;
-    rfn += r->pred_tracked && !r->tracked;
-    rfp += !r->pred_tracked && r->tracked;
-    rtn += !r->pred_tracked && !r->tracked;
+    visibility.add(path, r->tracked);
+    reception.add(r->pred_tracked, r->tracked);
     ClassFigures& c = by_class[static_cast<std::size_t>(cls)];
     ++c.rows;
     if (!r->tracked) continue;
@@ -72,14 +87,6 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
       cn0_diff.push_back(r->pred_cn0_dbhz - r->cn0_dbhz);
     }
   }
-  const auto rate = [](long hit, long miss) {
-    return hit + miss ? static_cast<double>(hit) / static_cast<double>(hit + miss) : NAN;
-  };
-  // The condition is what the receiver did, the test what the model predicts: the true positive
-  // rate is the share of the tracked signals the model gives a path (sensitivity), the true
-  // negative rate the share of the untracked ones it calls blocked (specificity).
-  const double tpr = rate(tp, fp), tnr = rate(tn, fn);
-  const double rtpr = rate(rtp, rfp), rtnr = rate(rtn, rfn);
   Json classes = Json::object();
   for (const PredictedClass cls : kPredictedClasses) {
     const ClassFigures& c = by_class[static_cast<std::size_t>(cls)];
@@ -97,28 +104,13 @@ Json satellite_block(const std::vector<const SatelliteRow*>& rows) {
   for (double d : cn0_diff) abs_diff.push_back(std::abs(d));
   return {
       {"rows", rows.size()},
-      {"visibility",
-       {{"definition",
-         "predicted path = los, multipath, nlos or diffracted; observed = the signal's "
-         "pseudorange recorded"},
-        {"pred_path_tracked", tp},
-        {"pred_path_not_tracked", fn},
-        {"pred_blocked_tracked", fp},
-        {"pred_blocked_not_tracked", tn},
-        {"true_positive_rate", num(tpr)},
-        {"true_negative_rate", num(tnr)},
-        {"balanced_accuracy", num(0.5 * (tpr + tnr))}}},
+      {"visibility", visibility.json("predicted path = los, multipath, nlos or diffracted; "
+                                     "observed = the signal's pseudorange recorded",
+                                     "pred_path", "pred_blocked")},
       {"reception",
-       {{"definition",
-         "predicted tracked = a predicted path at a C/N0 at or above the receiver's tracking "
-         "threshold; observed = the signal's pseudorange recorded"},
-        {"pred_tracked_tracked", rtp},
-        {"pred_tracked_not_tracked", rfn},
-        {"pred_untracked_tracked", rfp},
-        {"pred_untracked_not_tracked", rtn},
-        {"true_positive_rate", num(rtpr)},
-        {"true_negative_rate", num(rtnr)},
-        {"balanced_accuracy", num(0.5 * (rtpr + rtnr))}}},
+       reception.json("predicted tracked = a predicted path at a C/N0 at or above the receiver's "
+                      "tracking threshold; observed = the signal's pseudorange recorded",
+                      "pred_tracked", "pred_untracked")},
       {"classes", classes},
       {"cn0_auc_los_vs_nlos",
        num(auc(los, by_class[static_cast<std::size_t>(PredictedClass::NLOS)].cn0))},
