@@ -15,6 +15,7 @@
 #include "canyon/core/percentile.hpp"
 #include "canyon/geo/time.hpp"
 #include "json_document.hpp"
+#include "summary_cells.hpp"
 #include "svg_plot.hpp"
 
 namespace canyon::report {
@@ -56,13 +57,6 @@ std::string colour_of_cn0(const ObsSatelliteRow& r) {
   for (const Cn0Bin& b : kCn0Bins)
     if (r.cn0_dbhz >= b.from) return b.colour;
   return kNotTracked;
-}
-
-std::string num(const Json& j, const char* key, int decimals) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "&ndash;";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", decimals, j[key].get<double>());
-  return b;
 }
 
 const Json& member(const Json& j, const char* key) {
@@ -305,17 +299,19 @@ void error_plot(const ObsValidationSection& v, bool horizontal, const std::strin
 
 void visibility_row(std::ostringstream& body, const std::string& name, const Json& s) {
   const Json& vis = member(s, "visibility");
-  body << "<tr><td class=\"text\">" << escape_markup(name) << "</td><td>" << num(s, "rows", 0)
-       << "</td><td>" << num(vis, "pred_path_tracked", 0) << "</td><td>"
-       << num(vis, "pred_path_not_tracked", 0) << "</td><td>" << num(vis, "pred_blocked_tracked", 0)
-       << "</td><td>" << num(vis, "pred_blocked_not_tracked", 0) << "</td><td>"
-       << num(vis, "true_positive_rate", 3) << "</td><td>" << num(vis, "true_negative_rate", 3)
-       << "</td><td>" << num(vis, "balanced_accuracy", 3) << "</td><td>"
-       << num(member(s, "reception"), "balanced_accuracy", 3) << "</td><td>"
-       << num(s, "cn0_auc_los_vs_nlos", 3) << "</td><td>"
-       << num(member(member(s, "cn0_model"), "agreement"), "spearman", 2) << "</td><td>"
-       << num(member(s, "cn0_model"), "abs_difference_median_db", 1) << "</td><td>"
-       << num(member(member(s, "extra_delay"), "agreement"), "spearman", 2) << "</td></tr>\n";
+  body << "<tr><td class=\"text\">" << escape_markup(name) << "</td><td>" << json_cell(s, "rows", 0)
+       << "</td><td>" << json_cell(vis, "pred_path_tracked", 0) << "</td><td>"
+       << json_cell(vis, "pred_path_not_tracked", 0) << "</td><td>"
+       << json_cell(vis, "pred_blocked_tracked", 0) << "</td><td>"
+       << json_cell(vis, "pred_blocked_not_tracked", 0) << "</td><td>"
+       << json_cell(vis, "true_positive_rate", 3) << "</td><td>"
+       << json_cell(vis, "true_negative_rate", 3) << "</td><td>"
+       << json_cell(vis, "balanced_accuracy", 3) << "</td><td>"
+       << json_cell(member(s, "reception"), "balanced_accuracy", 3) << "</td><td>"
+       << json_cell(s, "cn0_auc_los_vs_nlos", 3) << "</td><td>"
+       << json_cell(member(member(s, "cn0_model"), "agreement"), "spearman", 2) << "</td><td>"
+       << json_cell(member(s, "cn0_model"), "abs_difference_median_db", 1) << "</td><td>"
+       << json_cell(member(member(s, "extra_delay"), "agreement"), "spearman", 2) << "</td></tr>\n";
 }
 
 }  // namespace
@@ -328,13 +324,13 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
   const Json& all = member(member(sum, "satellites"), "all");
   body << "<h2 id=\"validation\">Validation against a receiver recording</h2>\n<p>From <code>"
        << h(v.dir) << "</code>: <code>" << h(obs.value("file", std::string())) << "</code>, "
-       << num(obs, "epochs_used", 0) << " of " << num(obs, "epochs_read", 0)
+       << json_cell(obs, "epochs_used", 0) << " of " << json_cell(obs, "epochs_read", 0)
        << " epochs, receiver profile <b>"
        << h(member(sum, "receiver").value("profile", std::string())) << "</b>, truth from "
        << h(member(sum, "truth").value("source", std::string())) << " ("
        << h(member(sum, "truth").value("vertical", std::string())) << " heights); "
        << v.satellites.size() << " satellite-signal-epochs above the mask, "
-       << num(obs, "satellite_epochs_without_orbit", 0)
+       << json_cell(obs, "satellite_epochs_without_orbit", 0)
        << " observed satellite-epochs without an orbit left out. Classes are the model's at "
           "the truth position: <i>los</i> direct only, <i>multipath</i> direct and a "
           "reflection, <i>nlos</i> a reflection only, <i>diffracted</i> a path over the roof edges "
@@ -416,12 +412,13 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
   if (classes.is_object())
     for (const auto& [name, c] : classes.items()) {
       const Json& r = member(c, "residual_m");
-      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << num(c, "rows", 0)
-           << "</td><td>" << num(c, "tracked", 0) << "</td><td>" << num(c, "tracked_fraction", 3)
-           << "</td><td>" << num(c, "cn0_mean_dbhz", 1) << "</td><td>"
-           << num(c, "cn0_median_dbhz", 1) << "</td><td>" << num(r, "n", 0) << "</td><td>"
-           << num(r, "median", 2) << "</td><td>" << num(r, "p05", 2) << "</td><td>"
-           << num(r, "p95", 2) << "</td><td>" << num(r, "abs_p95", 2) << "</td></tr>\n";
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << json_cell(c, "rows", 0)
+           << "</td><td>" << json_cell(c, "tracked", 0) << "</td><td>"
+           << json_cell(c, "tracked_fraction", 3) << "</td><td>" << json_cell(c, "cn0_mean_dbhz", 1)
+           << "</td><td>" << json_cell(c, "cn0_median_dbhz", 1) << "</td><td>"
+           << json_cell(r, "n", 0) << "</td><td>" << json_cell(r, "median", 2) << "</td><td>"
+           << json_cell(r, "p05", 2) << "</td><td>" << json_cell(r, "p95", 2) << "</td><td>"
+           << json_cell(r, "abs_p95", 2) << "</td></tr>\n";
     }
   body << "</table>\n";
 
@@ -432,18 +429,14 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
   for (const char* axis : {"horizontal", "vertical"}) {
     const Json& a = member(fix, axis);
     const Json& w = member(member(a, "windows"), "agreement");
-    std::string ci = "&ndash;";
-    if (w.is_object() && w.contains("spearman_ci95") && w["spearman_ci95"].size() == 2) {
-      char b[64];
-      std::snprintf(b, sizeof b, "%.2f to %.2f", w["spearman_ci95"][0].get<double>(),
-                    w["spearman_ci95"][1].get<double>());
-      ci = b;
-    }
-    body << "<tr><td class=\"text\">" << axis << "</td><td>" << num(a, "epochs_with_both_fixes", 0)
-         << "</td><td>" << num(a, "meas_median_m", 2) << "</td><td>" << num(a, "pred_median_m", 2)
-         << "</td><td>" << num(a, "bias_m", 2) << "</td><td>" << num(a, "rmse_m", 2) << "</td><td>"
-         << num(w, "n", 0) << " of " << num(member(a, "windows"), "window_s", 0) << " s</td><td>"
-         << num(w, "spearman", 2) << "</td><td>" << ci << "</td></tr>\n";
+    const std::string ci = json_range_cell(w, "spearman_ci95");
+    body << "<tr><td class=\"text\">" << axis << "</td><td>"
+         << json_cell(a, "epochs_with_both_fixes", 0) << "</td><td>"
+         << json_cell(a, "meas_median_m", 2) << "</td><td>" << json_cell(a, "pred_median_m", 2)
+         << "</td><td>" << json_cell(a, "bias_m", 2) << "</td><td>" << json_cell(a, "rmse_m", 2)
+         << "</td><td>" << json_cell(w, "n", 0) << " of "
+         << json_cell(member(a, "windows"), "window_s", 0) << " s</td><td>"
+         << json_cell(w, "spearman", 2) << "</td><td>" << ci << "</td></tr>\n";
   }
   body << "</table>\n";
   const Json& chain = member(sum, "residual_chain");

@@ -11,6 +11,7 @@
 #include "canyon/core/numbers.hpp"
 #include "json_document.hpp"
 #include "rank_statistics.hpp"
+#include "summary_cells.hpp"
 #include "svg_plot.hpp"
 
 namespace canyon::report {
@@ -24,21 +25,6 @@ const char* class_colour(std::size_t k) {
   static const char* kColours[] = {"#1b9e77", "#d95f02", "#7570b3",
                                    "#e7298a", "#66a61e", "#e6ab02"};
   return kColours[k % 6];
-}
-
-std::string cell(const Json& j, const char* key, int decimals) {
-  if (!j.contains(key) || !j[key].is_number()) return "&ndash;";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", decimals, j[key].get<double>());
-  return b;
-}
-
-// An interval [lo, hi] of summary.json as "lo to hi" (2 decimals), or a dash.
-std::string range_cell(const Json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 2) return "&ndash;";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.2f to %.2f", j[key][0].get<double>(), j[key][1].get<double>());
-  return b;
 }
 
 }  // namespace
@@ -137,7 +123,8 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
   if (run.contains("receiver"))
     body << ", receiver <b>" << h(run["receiver"].value("profile", std::string())) << "</b>";
   if (run.contains("window") && run["window"].value("session_s", 0.0) > 0)
-    body << "; each predicted percentile is the mean of the " << cell(run["window"], "session_s", 0)
+    body << "; each predicted percentile is the mean of the "
+         << json_cell(run["window"], "session_s", 0)
          << "-s sessions' own, over every such session in the window";
   body << ". Spearman and Kendall: rank agreement of the prediction with the measurement; AUC: "
           "the chance that one of the 30 % of sites with the largest measured error is "
@@ -197,11 +184,12 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
       return s;
     };
     rc.series = {
-        roc_curve("prediction (AUC " + cell(c.all, "auc_worst30", 2) + ")", "#d73027", roc)};
+        roc_curve("prediction (AUC " + json_cell(c.all, "auc_worst30", 2) + ")", "#d73027", roc)};
     if (!c.proxy.empty()) {
       // The proxy on the prediction's sites (the comparison that isolates the model).
       rc.series.push_back(roc_curve(
-          "sky-view proxy 1 - SVF (AUC " + cell(c.proxy_same, "auc_worst30", 2) + ")", "#4575b4",
+          "sky-view proxy 1 - SVF (AUC " + json_cell(c.proxy_same, "auc_worst30", 2) + ")",
+          "#4575b4",
           validate::roc_worst(validate::on_sites_of(c.proxy, c.predicted_m), c.measured_m)));
     }
     rc.series.push_back({"chance", "#888888", {0, 1}, {0, 1}, true, false});
@@ -221,11 +209,12 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
             "<th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th><th>Spearman 95 %</th>"
             "<th>AUC 95 %</th></tr>\n";
     const auto row = [&](const std::string& name, const Json& a) {
-      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << cell(a, "n", 0) << "</td><td>"
-           << cell(a, "spearman", 2) << "</td><td>" << cell(a, "kendall", 2) << "</td><td>"
-           << cell(a, "auc_worst30", 2) << "</td><td>" << cell(a, "bias_m", 1) << "</td><td>"
-           << cell(a, "rmse_m", 1) << "</td><td>" << range_cell(a, "spearman_ci95") << "</td><td>"
-           << range_cell(a, "auc_worst30_ci95") << "</td></tr>\n";
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << json_cell(a, "n", 0)
+           << "</td><td>" << json_cell(a, "spearman", 2) << "</td><td>"
+           << json_cell(a, "kendall", 2) << "</td><td>" << json_cell(a, "auc_worst30", 2)
+           << "</td><td>" << json_cell(a, "bias_m", 1) << "</td><td>" << json_cell(a, "rmse_m", 1)
+           << "</td><td>" << json_range_cell(a, "spearman_ci95") << "</td><td>"
+           << json_range_cell(a, "auc_worst30_ci95") << "</td></tr>\n";
     };
     row("all", c.all);
     for (const auto& [cls, a] : c.by_class) row(cls, a);
@@ -256,7 +245,7 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
       body << "</table>\n";
     }
     if (c.ceiling.is_object()) {
-      body << "<p>One session per site: each of " << cell(c.ceiling, "draws", 0)
+      body << "<p>One session per site: each of " << json_cell(c.ceiling, "draws", 0)
            << " draws replaces every site's measurement by one of the model's own sessions "
               "there, at random, and scores the prediction against them: what a model that was "
               "right would score against one session per site (under the model's own variation "
@@ -267,9 +256,9 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
       for (const auto& [label, key] :
            {std::pair{"Spearman", "spearman"}, std::pair{"AUC worst 30 %", "auc_worst30"}}) {
         const Json d = c.ceiling.value(key, Json::object());
-        body << "<tr><td class=\"text\">" << label << "</td><td>" << cell(c.ceiling, "n", 0)
-             << "</td><td>" << cell(c.all, key, 2) << "</td><td>" << cell(d, "mean", 2)
-             << "</td><td>" << cell(d, "p05", 2) << "</td><td>" << cell(d, "p95", 2)
+        body << "<tr><td class=\"text\">" << label << "</td><td>" << json_cell(c.ceiling, "n", 0)
+             << "</td><td>" << json_cell(c.all, key, 2) << "</td><td>" << json_cell(d, "mean", 2)
+             << "</td><td>" << json_cell(d, "p05", 2) << "</td><td>" << json_cell(d, "p95", 2)
              << "</td></tr>\n";
       }
       body << "</table>\n";
@@ -288,11 +277,11 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
     for (const auto& [name, o] : v.observables.items()) {
       const Json a = o.value("all", Json::object());
       body << "<tr><td class=\"text\">" << h(name) << "</td><td class=\"text\">"
-           << h(o.value("prediction", std::string())) << "</td><td>" << cell(a, "n", 0)
-           << "</td><td>" << cell(a, "spearman", 2) << "</td><td>" << cell(a, "kendall", 2)
-           << "</td><td>" << range_cell(a, "spearman_ci95") << "</td><td>" << cell(a, "bias", 1)
-           << "</td><td>" << cell(a, "rmse", 1) << "</td><td class=\"text\">"
-           << h(o.value("unit", std::string())) << "</td></tr>\n";
+           << h(o.value("prediction", std::string())) << "</td><td>" << json_cell(a, "n", 0)
+           << "</td><td>" << json_cell(a, "spearman", 2) << "</td><td>"
+           << json_cell(a, "kendall", 2) << "</td><td>" << json_range_cell(a, "spearman_ci95")
+           << "</td><td>" << json_cell(a, "bias", 1) << "</td><td>" << json_cell(a, "rmse", 1)
+           << "</td><td class=\"text\">" << h(o.value("unit", std::string())) << "</td></tr>\n";
     }
     body << "</table>\n";
   }
