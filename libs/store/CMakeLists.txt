@@ -24,7 +24,7 @@ ${migration_list}  };
 " @ONLY)
 
 canyon_library(store
-  SOURCES src/durable_file.cpp src/output_folder.cpp src/free_cell.cpp src/raster_io.cpp src/sqlite_db.cpp src/store_index.cpp
+  SOURCES src/durable_file.cpp src/file_lock.cpp src/output_folder.cpp src/free_cell.cpp src/raster_io.cpp src/sqlite_db.cpp src/store_index.cpp
           src/table_schema.cpp src/index_tables.cpp src/store_paths.cpp src/tile_store.cpp
           src/gpkg_geometry.cpp "${CMAKE_CURRENT_BINARY_DIR}/generated/store_migrations.cpp"
   PUBLIC_DEPS canyon::core

@@ -1,10 +1,7 @@
 #include "store_export.hpp"
 
-#include <fcntl.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -21,6 +18,7 @@
 #include "canyon/core/digest.hpp"
 #include "canyon/geo/crs.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "canyon/store/file_lock.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "qgis_style.hpp"
 
@@ -157,30 +155,6 @@ void write_cog(const std::string& source_vrt, const std::string& source_key,
   store::commit_part(cog);
 }
 
-// One export at a time into a folder: an exclusive lock (flock) on OUT/.canyon-export.lock,
-// waited for, held while the object lives and released by the kernel however the process ends.
-// A second export started beside a first one waits, then finds its COGs up to date.
-class ExportLock {
- public:
-  explicit ExportLock(const std::string& out_dir) {
-    const std::string path = (fs::path(out_dir) / ".canyon-export.lock").string();
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path + ": cannot open the export lock");
-    while (::flock(fd_, LOCK_EX) != 0) {
-      if (errno != EINTR) {
-        ::close(fd_);
-        throw std::runtime_error(path + ": cannot lock");
-      }
-    }
-  }
-  ~ExportLock() { ::close(fd_); }
-  ExportLock(const ExportLock&) = delete;
-  ExportLock& operator=(const ExportLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 Json asset_of(const std::string& cog_abs, const std::string& href, const std::string& title,
               const store::VariableDef* var, double resolution_m) {
   Dataset d(GDALOpen(cog_abs.c_str(), GA_ReadOnly));
@@ -231,7 +205,10 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
   coords.push_back(coords.front());
 
   fs::create_directories(out_dir);
-  const ExportLock lock(out_dir);
+  // One export at a time into a folder: a second one started beside it waits, then finds its
+  // COGs up to date.
+  const store::FileLock lock((fs::path(out_dir) / ".canyon-export.lock").string(), out_dir,
+                             store::FileLock::Wait::Yes);
   ExportResult result;
   Json catalog_links =
       Json::array({{{"rel", "root"}, {"href", "./catalog.json"}, {"type", "application/json"}}});
@@ -271,24 +248,30 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
       if (previous.contains("assets") && previous["assets"].is_object() &&
           previous["assets"].contains(key) && previous["assets"][key].is_object())
         recorded = previous["assets"][key].value("canyon:sha256", std::string());
-      if (up_to_date(cog, m.path, digest, recorded)) {
+      const auto v = vars.find(m.variable);
+      const store::VariableDef* var = v == vars.end() ? nullptr : &v->second;
+      // Current: its SHA-256 is the recorded one (up_to_date hashed the file).
+      const bool current = up_to_date(cog, m.path, digest, recorded);
+      if (current) {
         ++result.cogs_kept;
       } else {
         if (progress) progress(st.slot.id + "/" + rel);
         verify_sources(store, sources);
-        const auto var = vars.find(m.variable);
-        write_cog(store.absolute(m.path), m.path, digest,
-                  var == vars.end() ? std::string() : var->second.unit, cog);
+        write_cog(store.absolute(m.path), m.path, digest, var ? var->unit : std::string(), cog);
         ++result.cogs_written;
       }
-      // The store's QGIS style beside the COG (QGIS opens NAME.tif with NAME.qml).
+      // The store's QGIS style beside the COG (QGIS opens NAME.tif with NAME.qml), written when
+      // it is not there as it should be.
       const std::string qml = qgis_style(m.variable);
-      if (!qml.empty())
-        store::write_file_durably(fs::path(cog).replace_extension(".qml").string(), qml);
-      const auto v = vars.find(m.variable);
-      Json asset = asset_of(cog, "./" + rel, m.variable + " " + label,
-                            v == vars.end() ? nullptr : &v->second, g.resolution_m);
-      asset["canyon:sha256"] = sha256_file(cog);
+      const std::string qml_path = fs::path(cog).replace_extension(".qml").string();
+      if (!qml.empty()) {
+        std::ifstream in(qml_path, std::ios::binary);
+        const std::string there((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+        if (there != qml) store::write_file_durably(qml_path, qml);
+      }
+      Json asset = asset_of(cog, "./" + rel, m.variable + " " + label, var, g.resolution_m);
+      asset["canyon:sha256"] = current ? recorded : sha256_file(cog);
       // Which layer: its height and what the height is above (ground, geoid or ellipsoid).
       asset["canyon:height_m"] = height_of[m.height].height_m;
       asset["canyon:height_reference"] = height_of[m.height].reference.value_or("ground");

@@ -18,6 +18,7 @@
 
 #include "canyon/core/digest.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "canyon/store/file_lock.hpp"
 #include "store_paths.hpp"
 
 namespace canyon::store {
@@ -34,47 +35,6 @@ std::string height_label(double h) {
 }
 
 namespace {
-
-std::string host_name() {
-  char buf[256] = {0};
-  return ::gethostname(buf, sizeof buf - 1) == 0 ? buf : "?";
-}
-
-// An exclusive advisory lock (flock) on a file of the store, held while the object lives; the
-// kernel releases it when the process ends, however it ends. The file says who holds it.
-class FileLock {
- public:
-  FileLock(const std::string& path, const std::string& what) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0)
-      throw std::runtime_error(path + ": cannot open the writer lock: " + std::strerror(errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int e = errno;
-      char holder[512] = {0};
-      const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
-      ::close(fd_);
-      if (e == EWOULDBLOCK) {
-        std::string who = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "";
-        while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-        throw std::runtime_error(what + " is being written by another canyon" +
-                                 (who.empty() ? "" : " (" + who + ")") +
-                                 ": one writer at a time; wait for it to finish, or stop it");
-      }
-      throw std::runtime_error(path + ": cannot lock: " + std::strerror(e));
-    }
-    const std::string me = "pid " + std::to_string(::getpid()) + " on " + host_name() + " since " +
-                           utc_now_iso8601() + "\n";
-    if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, me.data(), me.size(), 0) < 0) {
-      // the holder's description is a courtesy: the lock itself is held
-    }
-  }
-  ~FileLock() { ::close(fd_); }
-  FileLock(const FileLock&) = delete;
-  FileLock& operator=(const FileLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 std::string normalised(const std::string& dir) {
   return fs::absolute(dir).lexically_normal().string();
