@@ -82,12 +82,11 @@ long parse_age(const std::string& text) {
 std::string utc_before(long seconds, const std::string& now) {
   std::time_t reference = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   if (!now.empty()) {
-    // GPST seconds since 1980-01-06 to POSIX seconds, through the UTC of that instant.
-    const geo::GpsTime t = geo::parse_iso8601(now);
-    const std::string utc = geo::format_iso8601(t, geo::TimeScale::UTC);
+    // The instant's UTC calendar time (to the second) as POSIX seconds.
+    const geo::CivilTime c = geo::to_civil(geo::parse_iso8601(now), geo::TimeScale::UTC);
     std::tm tm{};
-    if (!strptime(utc.c_str(), "%Y-%m-%dT%H:%M:%S", &tm))
-      throw std::invalid_argument("--now '" + now + "': not an instant");
+    tm.tm_year = c.year - 1900, tm.tm_mon = c.month - 1, tm.tm_mday = c.day;
+    tm.tm_hour = c.hour, tm.tm_min = c.minute, tm.tm_sec = static_cast<int>(c.second);
     reference = timegm(&tm);
   }
   const std::time_t t = reference - seconds;
