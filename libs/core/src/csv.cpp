@@ -154,10 +154,7 @@ bool Reader::next_header(Record& out) {
   if (!next(out)) return false;
   for (std::size_t k = 0; k < out.fields.size(); ++k) {
     std::string& name = out.fields[k];
-    const auto first = name.find_first_not_of(" \t");
-    name = first == std::string::npos
-               ? std::string()
-               : name.substr(first, name.find_last_not_of(" \t") - first + 1);
+    name = std::string(trim(name));
     if (name.empty())
       throw InputError(source_, out.line, "column " + std::to_string(k + 1) + " has no name");
     for (std::size_t j = 0; j < k; ++j)
