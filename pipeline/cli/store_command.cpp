@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include "canyon/geo/time.hpp"
-#include "canyon/store/output_folder.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -151,9 +150,6 @@ int run_merge(const std::string& dir) {
 int run_export(const std::string& dir, const std::string& out, const std::string& slot) {
   if (!claim_output_folder("canyon store export", out, "store export", {"catalog.json"}))
     return kExitBadInput;
-  // Marked at once: a second export started beside this one finds the folder an export's and
-  // waits for its lock (store_export.cpp) instead of being refused.
-  store::mark_output_folder(out, "store export");
   const gis::ExportResult r =
       gis::export_store(dir, out, slot.empty() ? std::nullopt : std::optional<std::string>(slot),
                         [](const std::string& what) {

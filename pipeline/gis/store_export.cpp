@@ -19,6 +19,7 @@
 #include "canyon/geo/crs.hpp"
 #include "canyon/store/durable_file.hpp"
 #include "canyon/store/file_lock.hpp"
+#include "canyon/store/output_folder.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "qgis_style.hpp"
 
@@ -209,6 +210,9 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
   // COGs up to date.
   const store::FileLock lock((fs::path(out_dir) / ".canyon-export.lock").string(), out_dir,
                              store::FileLock::Wait::Yes);
+  // Marked under the lock, before any output: a second export started beside this one finds
+  // the folder an export's (or, before the marker, only the lock: as good as empty) and waits.
+  store::mark_output_folder(out_dir, "store export");
   ExportResult result;
   Json catalog_links =
       Json::array({{{"rel", "root"}, {"href", "./catalog.json"}, {"type", "application/json"}}});

@@ -162,6 +162,16 @@ for path in glob.glob(os.path.join(out, "*", "*", "*.tif")):
     a, b = read(path), read(twin)
     same = same and np.array_equal(a, b, equal_nan=True) and os.path.getsize(path) == os.path.getsize(twin)
 check("... and their COGs equal a single export's", same)
+# What the second export sees when it starts just after the first: a folder holding only the
+# first's lock and its marker being written. That is a run just begun, not a foreign folder.
+begun = os.path.join(scratch, "export-begun")
+shutil.rmtree(begun, ignore_errors=True)
+os.makedirs(begun)
+open(os.path.join(begun, ".canyon-export.lock"), "w").write("pid 1 on host since then\n")
+open(os.path.join(begun, ".canyon-part..canyon-output"), "w").write("store exp")
+run = subprocess.run([canyon, "store", "export", store, "--out", begun], capture_output=True, text=True)
+check("a folder with only another export's lock and half-written marker: exported into", run.returncode == 0,
+      run.stderr[-300:])
 check("... no temporary file left", not glob.glob(os.path.join(both, "**", ".canyon-part*"), recursive=True))
 
 # A slot the store no longer publishes (pruned since the last export): its folder goes; a folder

@@ -20,6 +20,15 @@ std::string marker_of(const fs::path& dir) {
   return s;
 }
 
+// Canyon's own housekeeping in a folder: a file being written (".canyon-part.NAME", the marker's
+// among them) or a lock (".canyon-NAME.lock"). A folder holding only these is one another
+// canyon has just begun: as good as empty.
+bool housekeeping(const fs::path& entry) {
+  const std::string name = entry.filename().string();
+  return name.rfind(".canyon-part.", 0) == 0 ||
+         (name.rfind(".canyon-", 0) == 0 && name.ends_with(".lock"));
+}
+
 }  // namespace
 
 void check_output_folder(const std::string& dir, const std::string& command,
@@ -28,7 +37,10 @@ void check_output_folder(const std::string& dir, const std::string& command,
   const fs::path p(dir);
   if (!fs::exists(p, ec)) return;
   if (!fs::is_directory(p, ec)) throw std::runtime_error(dir + ": not a folder");
-  if (fs::directory_iterator(p, ec) == fs::directory_iterator()) return;  // empty
+  bool empty = true;
+  for (const auto& entry : fs::directory_iterator(p, ec))
+    empty = empty && housekeeping(entry.path());
+  if (empty) return;
   if (fs::exists(p / kOutputMarker, ec)) {
     const std::string owner = marker_of(p);
     if (owner == command) return;

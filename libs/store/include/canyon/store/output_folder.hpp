@@ -16,7 +16,8 @@ namespace canyon::store {
 inline constexpr const char* kOutputMarker = ".canyon-output";
 
 // Throws std::runtime_error naming the folder and what is wrong: not a folder, or not empty
-// and not the command's own.
+// and not the command's own. Canyon's temporary (".canyon-part.*") and lock (".canyon-*.lock")
+// files do not count: a folder holding only those is one a concurrent run has just begun.
 void check_output_folder(const std::string& dir, const std::string& command,
                          const std::vector<std::string>& signature);
 
