@@ -16,6 +16,7 @@
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
+#include "manhattan_layer.hpp"
 
 using namespace canyon;
 
@@ -39,20 +40,19 @@ struct Layer {
 const Layer& layer() {
   static Layer L = [] {
     Layer x;
-    const auto model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
-    const raytrace::Scene scene(model);
-    const auto e = model.extent();
-    raytrace::GridLayer g;
-    g.spacing = 1.0;
+    // The shared Manhattan layer at 2 m, cut to the 256 m tile at its centre (the frame's
+    // origin).
+    const bench::ManhattanLayer manhattan(kData, 1.0, 2.0);
+    const raytrace::Scene& scene = *manhattan.scene;
+    const raytrace::SceneFrame& frame = *manhattan.frame;
+    const auto e = manhattan.model.extent();
+    raytrace::GridLayer g = manhattan.grid;
     g.nx = g.ny = 256;
     g.x0 = 0.5 * (e.min_x + e.max_x) - 128;
     g.y0 = 0.5 * (e.min_y + e.max_y) - 128;
-    g.z = 2.0;
-    const raytrace::SceneFrame frame(model.crs, g.x0 + 128, g.y0 + 128, 0);
     const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
-    gnss::NavigationSet nav;
-    gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", t);
-    nav.finalize();
+    const gnss::NavigationSet nav =
+        gnss::load_navigation({kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"}, t, 0);
     gnss::SkyQuery q;
     q.time = t;
     q.observer = frame.origin_geodetic();

@@ -13,6 +13,7 @@
 #include "canyon/gnss/sky.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "manhattan_layer.hpp"
 
 using namespace canyon;
 using namespace canyon::raytrace;
@@ -21,43 +22,29 @@ namespace {
 
 const std::string kData = CANYON_SHARED_DATASETS;
 
+// The shared Manhattan layer (1 m, 30 m above the ground, the whole extent), a 100 m patch at
+// its centre, and the sky above 5 deg at the frame's origin.
 struct World {
-  city::CityModel model;
-  std::unique_ptr<Scene> scene;
+  bench::ManhattanLayer manhattan{kData, 1.0, 30.0};
+  const std::unique_ptr<Scene>& scene = manhattan.scene;
   std::vector<Vec3> satellites;
   GridLayer whole, patch;
+  World() {
+    whole = manhattan.grid;
+    patch = whole;
+    const auto e = manhattan.model.extent();
+    patch.x0 = 0.5 * (e.min_x + e.max_x) - 50;
+    patch.y0 = 0.5 * (e.min_y + e.max_y) - 50;
+    patch.nx = patch.ny = 100;
+    const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
+    const gnss::NavigationSet nav =
+        gnss::load_navigation({kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz"}, t, 0);
+    satellites = bench::scene_sky(nav, *manhattan.frame, t, 5).positions;
+  }
 };
 
 const World& world() {
-  static World w = [] {
-    World x;
-    x.model = city::load_city({kData + "/city/manhattan_ues_osm.geojson"});
-    x.scene = std::make_unique<Scene>(x.model);
-    const auto e = x.model.extent();
-    x.whole.spacing = 1.0;
-    x.whole.x0 = e.min_x;
-    x.whole.y0 = e.min_y;
-    x.whole.nx = static_cast<int>(e.max_x - e.min_x);
-    x.whole.ny = static_cast<int>(e.max_y - e.min_y);
-    x.whole.z = 30.0;
-    x.patch = x.whole;
-    x.patch.x0 = 0.5 * (e.min_x + e.max_x) - 50;
-    x.patch.y0 = 0.5 * (e.min_y + e.max_y) - 50;
-    x.patch.nx = x.patch.ny = 100;
-    const SceneFrame frame(x.model.crs, 0.5 * (e.min_x + e.max_x), 0.5 * (e.min_y + e.max_y), 0);
-    gnss::NavigationSet nav;
-    const auto t = geo::parse_iso8601("2026-04-27T14:00:00Z");
-    gnss::load_nav_file(nav, kData + "/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz", t);
-    nav.finalize();
-    gnss::SkyQuery q;
-    q.time = t;
-    q.observer = frame.origin_geodetic();
-    q.mask_deg = 5;
-    for (const auto& s : gnss::compute_sky(nav, q).satellites) {
-      x.satellites.push_back(frame.from_ecef(*s.apparent_position));
-    }
-    return x;
-  }();
+  static const World w;
   return w;
 }
 

@@ -45,10 +45,13 @@ add_library(canyon_validate STATIC validate/sites_csv.cpp validate/rank_statisti
                                     validate/store_validation.cpp validate/session_statistics.cpp
                                     validate/session_ceiling.cpp validate/obs_residuals.cpp
                                     validate/obs_validation.cpp validate/obs_summary.cpp
-                                    validate/truth_track.cpp validate/summary_json.cpp)
+                                    validate/truth_track.cpp validate/summary_json.cpp
+                                    validate/obs_validation_reader.cpp
+                                    validate/error_model_inputs.cpp validate/obs_integrity.cpp)
 target_include_directories(canyon_validate PUBLIC validate)
 target_link_libraries(canyon_validate PUBLIC canyon_probe canyon::store canyon::core
-                                      PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+                                             nlohmann_json::nlohmann_json
+                                      PRIVATE canyon_planner OpenMP::OpenMP_CXX)
 canyon_warnings(canyon_validate)
 
 # The plan stage: manifests -> routes over a store's published slots.
@@ -91,15 +94,17 @@ add_executable(canyon
   cli/sample_command.cpp
   cli/report_command.cpp
   cli/validate_command.cpp
+  cli/errormodel_command.cpp
   cli/receiver_options.cpp
   cli/city_options.cpp
   cli/cli_support.cpp
+  cli/command_runner.cpp
   cli/stderr_reporter.cpp)
 target_include_directories(canyon PRIVATE cli)
 target_link_libraries(canyon PRIVATE canyon_report canyon_validate canyon_probe canyon_map canyon_planner
                                      canyon_gis canyon_job canyon::plan OpenMP::OpenMP_CXX
                                      canyon::receiver canyon::raytrace canyon::city canyon::gnss
                                      canyon::geo canyon::core CLI11::CLI11
-                                     nlohmann_json::nlohmann_json)
+                                     nlohmann_json::nlohmann_json GDAL::GDAL)
 target_compile_definitions(canyon PRIVATE CANYON_VERSION="${PROJECT_VERSION}")
 canyon_warnings(canyon)

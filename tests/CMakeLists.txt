@@ -25,6 +25,8 @@ endfunction()
 canyon_test(core_tests
   SOURCES core/csv_test.cpp core/top_values_test.cpp core/seeded_normal_test.cpp
   DEPS canyon::core)
+# The choice tables (core/choices.hpp) and the enums that use them.
+canyon_test(choices_tests SOURCES core/choices_test.cpp DEPS canyon::core canyon::city canyon::store)
 
 canyon_test(geo_tests
   SOURCES geo/ellipsoid_test.cpp geo/time_test.cpp geo/crs_test.cpp geo/geoid_test.cpp
@@ -84,7 +86,7 @@ canyon_test(city_tests
 
 find_package(SQLite3 REQUIRED)
 canyon_test(store_tests
-  SOURCES store/store_test.cpp store/table_schema_test.cpp
+  SOURCES store/store_test.cpp store/table_schema_test.cpp store/slot_choice_test.cpp
   DEPS canyon::store canyon::core GDAL::GDAL SQLite::SQLite3)
 # The table declarations are internal to libs/store: their test reads the private headers.
 target_include_directories(store_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/store/src")
@@ -98,7 +100,8 @@ target_include_directories(plan_tests PRIVATE "${PROJECT_SOURCE_DIR}/libs/plan/s
 
 canyon_test(receiver_tests
   SOURCES receiver/envelope_test.cpp receiver/position_fix_test.cpp receiver/profile_test.cpp
-          receiver/signal_test.cpp receiver/link_budget_test.cpp
+          receiver/signal_test.cpp receiver/link_budget_test.cpp receiver/overbound_test.cpp
+          receiver/error_model_test.cpp receiver/protection_level_test.cpp
   DEPS canyon::receiver canyon::predict)
 add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelope_cli_test.sh"
                                    "$<TARGET_FILE:canyon>")
@@ -119,6 +122,7 @@ add_test(NAME cli.report_obs COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/repor
 
 canyon_test(pipeline_tests
   SOURCES pipeline/job_file_test.cpp pipeline/map_test.cpp pipeline/plan_test.cpp
+          pipeline/map_variables_test.cpp
           pipeline/report_test.cpp
   DEPS canyon_job canyon_map canyon_planner canyon_report canyon_gis canyon::store canyon::city
        GDAL::GDAL nlohmann_json::nlohmann_json)
@@ -198,3 +202,10 @@ add_test(NAME reliability.store_safety
                  "${PROJECT_SOURCE_DIR}")
 set_tests_properties(reliability.store_safety PROPERTIES FIXTURES_REQUIRED demo TIMEOUT 900
                                                          RUN_SERIAL TRUE)
+
+# Every CLI test script ends with its verdict (issue 39: one that never called `finish` passed
+# with all its checks failing); the lint's self-test shows it refuses such scripts.
+add_test(NAME cli.verdicts COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/verdict_lint.sh"
+                                   "${CMAKE_CURRENT_SOURCE_DIR}")
+add_test(NAME cli.verdicts_self_test
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/verdict_lint.sh" --self-test)

@@ -26,6 +26,7 @@ canyon_library(receiver
   SOURCES src/signal.cpp src/correlation.cpp src/envelope.cpp src/link_budget.cpp
           src/receiver_model.cpp src/pseudorange.cpp src/position_fix.cpp
           src/linear_fixer.cpp src/receiver_settings.cpp src/receiver_profile.cpp src/raim.cpp
+          src/overbound.cpp src/error_model.cpp src/protection_level.cpp
           "${CMAKE_CURRENT_BINARY_DIR}/generated/builtin_profiles.cpp"
   PUBLIC_DEPS canyon::geo canyon::core Eigen3::Eigen
   PRIVATE_DEPS tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)

@@ -26,6 +26,7 @@ ${migration_list}  };
 canyon_library(store
   SOURCES src/durable_file.cpp src/file_lock.cpp src/output_folder.cpp src/free_cell.cpp src/raster_io.cpp src/sqlite_db.cpp src/store_index.cpp
           src/table_schema.cpp src/index_tables.cpp src/store_paths.cpp src/tile_store.cpp
-          src/gpkg_geometry.cpp "${CMAKE_CURRENT_BINARY_DIR}/generated/store_migrations.cpp"
+          src/gpkg_geometry.cpp src/slot_choice.cpp src/published_slot.cpp
+          "${CMAKE_CURRENT_BINARY_DIR}/generated/store_migrations.cpp"
   PUBLIC_DEPS canyon::core
-  PRIVATE_DEPS GDAL::GDAL SQLite::SQLite3)
+  PRIVATE_DEPS canyon::geo GDAL::GDAL SQLite::SQLite3)

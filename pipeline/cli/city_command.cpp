@@ -9,6 +9,7 @@
 #include "canyon/core/error.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 
 namespace canyon::cli {
@@ -28,13 +29,7 @@ double percentile(std::vector<double> v, double q) {
 }
 
 int run_city_info(const CityInfoOptions& o) {
-  city::CityModel model;
-  try {
-    model = city::load_city(o.files, o.load.to_options());
-  } catch (const InputError& e) {
-    std::cerr << "canyon city info: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const city::CityModel model = city::load_city(o.files, o.load.to_options());
   std::vector<double> heights;
   std::size_t holes = 0, bridges = 0;
   for (const auto& b : model.buildings) {
@@ -142,7 +137,7 @@ void register_city(CLI::App& app, int& result) {
   add_city_load_flags(*info, o->load);
   info->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"table", "json"}));
   info->add_option("--list", o->list, "How many repaired/dropped features to list");
-  info->callback([o, &result] { result = run_city_info(*o); });
+  on_run(info, "canyon city info", result, [o] { return run_city_info(*o); });
 }
 
 }  // namespace canyon::cli

@@ -41,19 +41,13 @@ CLI::Validator finite_number() {
       "FINITE");
 }
 
-bool claim_output_folder(const std::string& program, const std::string& dir,
-                         const std::string& command, const std::vector<std::string>& outputs,
+void claim_output_folder(const std::string& dir, const std::string& command,
+                         const std::vector<std::string>& outputs,
                          const std::vector<std::string>& inputs) {
-  try {
-    store::check_output_folder(dir, command, {outputs.empty() ? std::string() : outputs.front()});
-    std::vector<std::string> paths;
-    for (const auto& name : outputs) paths.push_back((std::filesystem::path(dir) / name).string());
-    store::check_outputs_spare_inputs(paths, inputs);
-  } catch (const std::exception& e) {
-    std::cerr << program << ": error: " << e.what() << '\n';
-    return false;
-  }
-  return true;
+  store::check_output_folder(dir, command, {outputs.empty() ? std::string() : outputs.front()});
+  std::vector<std::string> paths;
+  for (const auto& name : outputs) paths.push_back((std::filesystem::path(dir) / name).string());
+  store::check_outputs_spare_inputs(paths, inputs);
 }
 
 }  // namespace canyon::cli

@@ -28,10 +28,10 @@ CLI::Validator finite_number();
 
 // Checks an output folder before any work is done (store/output_folder.hpp): new, empty or
 // written by the same `command`, and none of its `outputs` (file names in it; the first one
-// also tells an older canyon's output folder) the same file as one of `inputs`. Prints
-// "PROGRAM: error: ..." and returns false when it may not be written.
-bool claim_output_folder(const std::string& program, const std::string& dir,
-                         const std::string& command, const std::vector<std::string>& outputs,
+// also tells an older canyon's output folder) the same file as one of `inputs`. Throws
+// std::runtime_error saying why when it may not be written (exit 1).
+void claim_output_folder(const std::string& dir, const std::string& command,
+                         const std::vector<std::string>& outputs,
                          const std::vector<std::string>& inputs = {});
 
 }  // namespace canyon::cli

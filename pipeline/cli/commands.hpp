@@ -19,5 +19,6 @@ void register_plan(CLI::App& app, int& result);
 void register_sample(CLI::App& app, int& result);
 void register_report(CLI::App& app, int& result);
 void register_validate(CLI::App& app, int& result);
+void register_errormodel(CLI::App& app, int& result);
 
 }  // namespace canyon::cli

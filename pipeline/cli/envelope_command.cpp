@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "receiver_options.hpp"
 
@@ -18,13 +19,7 @@ struct EnvelopeOptions {
 };
 
 int run_envelope(const EnvelopeOptions& o) {
-  receiver::ReceiverSettings rx;
-  try {
-    rx = o.receiver.resolve();
-  } catch (const std::exception& e) {
-    std::cerr << "canyon envelope: error: " << e.what() << '\n';
-    return kExitUsage;
-  }
+  const receiver::ReceiverSettings rx = as_usage("", [&] { return o.receiver.resolve(); });
   const receiver::MultipathEnvelope env(rx.correlator_config(), 1.5, o.step_chips);
   const auto& in = env.in_phase_chips();
   const auto& out = env.out_of_phase_chips();
@@ -65,7 +60,7 @@ void register_envelope(CLI::App& app, int& result) {
   c->add_option("--step", o->step_chips, "Delay step [chips]")
       ->check(finite_number() & CLI::Range(0.0001, 0.1));
   c->add_option("--format", o->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
-  c->callback([o, &result] { result = run_envelope(*o); });
+  on_run(c, "canyon envelope", result, [o] { return run_envelope(*o); });
 }
 
 }  // namespace canyon::cli

@@ -10,6 +10,7 @@
 #include "canyon/plan/moving_ai.hpp"
 #include "canyon/plan/search.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 
 namespace canyon::cli {
@@ -20,15 +21,8 @@ struct GridbenchFlags {
 };
 
 int run_gridbench(const GridbenchFlags& f) {
-  plan::Grid grid;
-  std::vector<plan::ScenarioProblem> problems;
-  try {
-    grid = plan::read_moving_ai_map(f.map);
-    problems = plan::read_moving_ai_scen(f.scen);
-  } catch (const InputError& e) {
-    std::cerr << "canyon gridbench: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const plan::Grid grid = plan::read_moving_ai_map(f.map);
+  const std::vector<plan::ScenarioProblem> problems = plan::read_moving_ai_scen(f.scen);
   plan::Searcher searcher;
   long expanded = 0, mismatches = 0;
   double seconds = 0;
@@ -70,7 +64,7 @@ void register_gridbench(CLI::App& app, int& result) {
   c->add_option("--map", f->map, "Moving AI .map file")->required();
   c->add_option("--scen", f->scen, "Moving AI .map.scen file")->required();
   c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"table", "csv"}));
-  c->callback([f, &result] { result = run_gridbench(*f); });
+  on_run(c, "canyon gridbench", result, [f] { return run_gridbench(*f); });
 }
 
 }  // namespace canyon::cli

@@ -5,6 +5,7 @@
 
 #include "canyon/core/error.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "job_file.hpp"
 
@@ -12,33 +13,28 @@ namespace canyon::cli {
 namespace {
 
 int run_job_check(const std::string& path) {
-  try {
-    const job::Job j = job::read_job(path);
-    const job::JobSummary s = job::validate_job(j);
-    std::printf("job            %s (%s)\n", j.name.c_str(), j.path.c_str());
-    std::printf("working CRS    %s\n", s.working_crs.c_str());
-    std::printf("area           %.0f x %.0f m, %ld x %ld cells of %.2f m, %ld tiles of %d cells\n",
-                s.width_m, s.height_m, s.cells_x, s.cells_y, j.grid.resolution_m, s.tiles,
-                j.grid.tile_size_cells);
-    std::printf("heights        %zu:", s.heights);
-    for (double h : j.grid.heights_m) std::printf(" %g", h);
-    std::printf(" m\n");
-    std::printf("time           %s .. %s: %zu slot(s) of %g min, %d epochs each\n",
-                geo::format_iso8601(j.time.start).c_str(), geo::format_iso8601(j.time.end).c_str(),
-                s.slots, j.time.slot_minutes, j.time.epochs_per_slot);
-    std::printf("buildings      %zu (%zu raised structures)\n", s.buildings, s.raised);
-    std::printf("ground         %s, %.2f .. %.2f m\n", s.ground.c_str(), s.ground_min_m,
-                s.ground_max_m);
-    std::printf("satellites     %zu-%zu above %.0f deg at the area centre\n", s.min_satellites,
-                s.max_satellites, j.receiver.mask_deg);
-    std::printf("work units     %zu (tiles x slots x heights)\n", s.units);
-    std::printf("evaluations    %.3g (cell, satellite) pairs\n", s.pairs);
-    std::printf("store          %s\n", j.store.c_str());
-    return kExitOk;
-  } catch (const InputError& e) {
-    std::cerr << "canyon job check: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const job::Job j = job::read_job(path);
+  const job::JobSummary s = job::validate_job(j);
+  std::printf("job            %s (%s)\n", j.name.c_str(), j.path.c_str());
+  std::printf("working CRS    %s\n", s.working_crs.c_str());
+  std::printf("area           %.0f x %.0f m, %ld x %ld cells of %.2f m, %ld tiles of %d cells\n",
+              s.width_m, s.height_m, s.cells_x, s.cells_y, j.grid.resolution_m, s.tiles,
+              j.grid.tile_size_cells);
+  std::printf("heights        %zu:", s.heights);
+  for (double h : j.grid.heights_m) std::printf(" %g", h);
+  std::printf(" m\n");
+  std::printf("time           %s .. %s: %zu slot(s) of %g min, %d epochs each\n",
+              geo::format_iso8601(j.time.start).c_str(), geo::format_iso8601(j.time.end).c_str(),
+              s.slots, j.time.slot_minutes, j.time.epochs_per_slot);
+  std::printf("buildings      %zu (%zu raised structures)\n", s.buildings, s.raised);
+  std::printf("ground         %s, %.2f .. %.2f m\n", s.ground.c_str(), s.ground_min_m,
+              s.ground_max_m);
+  std::printf("satellites     %zu-%zu above %.0f deg at the area centre\n", s.min_satellites,
+              s.max_satellites, j.receiver.mask_deg);
+  std::printf("work units     %zu (tiles x slots x heights)\n", s.units);
+  std::printf("evaluations    %.3g (cell, satellite) pairs\n", s.pairs);
+  std::printf("store          %s\n", j.store.c_str());
+  return kExitOk;
 }
 
 }  // namespace
@@ -50,7 +46,7 @@ void register_job(CLI::App& app, int& result) {
   CLI::App* check = job->add_subcommand(
       "check", "Validate a job file against its inputs before any work; show its work units");
   check->add_option("JOB", *path, "Job file (TOML, see schemas/job.md)")->required();
-  check->callback([path, &result] { result = run_job_check(*path); });
+  on_run(check, "canyon job check", result, [path] { return run_job_check(*path); });
 }
 
 }  // namespace canyon::cli

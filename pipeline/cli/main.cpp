@@ -3,12 +3,15 @@
 #include <iostream>
 
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"canyon: GNSS urban-canyon error maps and drone route planning", "canyon"};
   app.set_version_flag("--version", std::string("canyon ") + CANYON_VERSION);
   app.require_subcommand(1);
+  // Every option's help shows its default (subcommands copy these defaults when made).
+  app.option_defaults()->always_capture_default();
   int result = canyon::cli::kExitOk;
   canyon::cli::register_sky(app, result);
   canyon::cli::register_city(app, result);
@@ -22,6 +25,8 @@ int main(int argc, char** argv) {
   canyon::cli::register_sample(app, result);
   canyon::cli::register_report(app, result);
   canyon::cli::register_validate(app, result);
+  canyon::cli::register_errormodel(app, result);
+  canyon::cli::add_exit_status_help(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

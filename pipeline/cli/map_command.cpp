@@ -11,6 +11,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/geo/time.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "job_file.hpp"
 #include "map_runner.hpp"
@@ -115,40 +116,23 @@ std::optional<store::Shard> shard_from(const std::string& flag) {
 }
 
 int run_map_command(const MapFlags& f) {
-  std::optional<store::Shard> shard;
-  try {
-    shard = shard_from(f.shard);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "canyon map: error: " << e.what() << '\n';
-    return kExitUsage;
-  }
-  job::Job job;
-  try {
-    job = job::read_job(f.job);
-    if (!f.window.empty()) {
-      // --window START/END replaces the job's [time] start and end (the nightly recipe maps
-      // tomorrow with it, without rewriting the job file).
+  const std::optional<store::Shard> shard = as_usage("", [&] { return shard_from(f.shard); });
+  job::Job job = job::read_job(f.job);
+  if (!f.window.empty()) {
+    // --window START/END replaces the job's [time] start and end (the nightly recipe maps
+    // tomorrow with it, without rewriting the job file).
+    as_usage("--window '" + f.window + "'", [&] {
       const auto slash = f.window.find('/');
-      try {
-        if (slash == std::string::npos) throw std::invalid_argument("expected START/END");
-        job.time.start = geo::parse_iso8601(f.window.substr(0, slash));
-        job.time.end = geo::parse_iso8601(f.window.substr(slash + 1));
-      } catch (const std::invalid_argument& e) {
-        std::cerr << "canyon map: error: --window '" << f.window << "': " << e.what() << '\n';
-        return kExitUsage;
-      }
-      if (!(job.time.end - job.time.start > 0)) {
-        std::cerr << "canyon map: error: --window '" << f.window << "': END is not after START\n";
-        return kExitUsage;
-      }
-    }
-    // Before any work: a bad or oversized job changes nothing in the store.
-    const job::JobSummary summary = job::validate_job(job);
-    if (!within_limits(f, job, summary)) return kExitUsage;
-  } catch (const InputError& e) {
-    std::cerr << "canyon map: error: " << e.what() << '\n';
-    return kExitBadInput;
+      if (slash == std::string::npos) throw std::invalid_argument("expected START/END");
+      job.time.start = geo::parse_iso8601(f.window.substr(0, slash));
+      job.time.end = geo::parse_iso8601(f.window.substr(slash + 1));
+      if (!(job.time.end - job.time.start > 0))
+        throw std::invalid_argument("END is not after START");
+    });
   }
+  // Before any work: a bad or oversized job changes nothing in the store.
+  const job::JobSummary summary = job::validate_job(job);
+  if (!within_limits(f, job, summary)) return kExitUsage;
   watch_interrupts();
   map::MapOptions o;
   o.store_override = f.store;
@@ -156,13 +140,7 @@ int run_map_command(const MapFlags& f) {
   o.shard = shard;
   o.verify = !f.no_verify;
   StderrReporter reporter("canyon map", !f.no_progress);
-  map::MapOutcome r;
-  try {
-    r = map::run_map(job, o, reporter);
-  } catch (const std::exception& e) {
-    std::cerr << "canyon map: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const map::MapOutcome r = map::run_map(job, o, reporter);
   std::printf("store          %s\n", r.store.c_str());
   std::printf("index          %s%s\n", r.index.c_str(),
               shard ? "  (shard fragment: run `canyon store merge` when all shards are done)" : "");
@@ -218,7 +196,7 @@ void register_map(CLI::App& app, int& result) {
       "Exit status: 0 done, 1 bad input (job file, its inputs) or some units failed, 2 bad usage "
       "(options; a job over the resource guard without --yes), 130 interrupted (re-run to "
       "resume).");
-  c->callback([f, &result] { result = run_map_command(*f); });
+  on_run(c, "canyon map", result, [f] { return run_map_command(*f); });
 }
 
 }  // namespace canyon::cli

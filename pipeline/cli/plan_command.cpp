@@ -5,8 +5,10 @@
 #include <iostream>
 
 #include "canyon/core/error.hpp"
+#include "canyon/store/error_statistic.hpp"
 #include "canyon/store/output_folder.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "ka_sweep.hpp"
 #include "plan_batch.hpp"
@@ -44,55 +46,38 @@ int run_plan(PlanFlags& f) {
   planner::PlanBatchOptions& o = f.batch;
   o.planner.heuristic =
       f.heuristic == "paper" ? plan::Heuristic::Manhattan : plan::Heuristic::Octile;
-  if (f.per_metre && f.cp_cost == "per-cell") {
-    std::cerr << "canyon plan: --per-metre contradicts --cp-cost per-cell\n";
-    return kExitUsage;
-  }
+  if (f.per_metre && f.cp_cost == "per-cell")
+    throw UsageError("--per-metre contradicts --cp-cost per-cell");
   o.planner.per_metre = f.cp_cost == "per-metre";
-  try {
-    if (!f.mission.empty()) planner::parse_mission_formats(f.mission, o.mission);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "canyon plan: " << e.what() << '\n';
-    return kExitUsage;
-  }
+  if (!f.mission.empty())
+    as_usage("", [&] { planner::parse_mission_formats(f.mission, o.mission); });
   o.mission.amsl = f.mission_altitude == "amsl";
   o.planner.potential_escape = f.potential_escape == "best-first";
   o.planner.baseline_by_p = f.baseline_height == "p-of-h";
   if (f.planner != "all") o.planner.planners = {planner::planner_from_string(f.planner)};
   o.layers.clearance_m = f.clearance_m;
-  o.layers.error_variable = planner::error_variable(f.error_stat);
+  o.layers.error_variable = store::error_variable(
+      require_choice(store::kErrorStatistics, f.error_stat, "error statistic"));
   o.layers.max_bytes = f.max_memory_mb * 1e6;
   // The output folder: new, empty or plan's own; the manifest is not one of its files.
-  if (!claim_output_folder(
-          "canyon plan", o.out, "plan",
-          {"metrics.csv", "routes.geojson", "comparison.csv", "paired.csv", "ka_sweep.csv"},
-          {o.manifest}))
-    return kExitBadInput;
+  claim_output_folder(
+      o.out, "plan",
+      {"metrics.csv", "routes.geojson", "comparison.csv", "paired.csv", "ka_sweep.csv"},
+      {o.manifest});
   StderrReporter reporter("canyon plan", false);
-  planner::PlanBatchOutcome out;
-  try {
-    out = planner::run_plan_batch(o, reporter, print_summary);
-  } catch (const std::exception& e) {
-    std::cerr << "canyon plan: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const planner::PlanBatchOutcome out = planner::run_plan_batch(o, reporter, print_summary);
   store::mark_output_folder(o.out, "plan");
   std::fprintf(stderr,
                "canyon plan: %zu requests, %ld failed; routes.geojson, metrics.csv, "
                "comparison.csv and paired.csv in %s\n",
                out.manifest_requests, out.failed, o.out.c_str());
   if (f.ka_sweep) {
-    try {
-      const auto rows = planner::run_ka_sweep(o, planner::default_ka_sweep(), reporter);
-      std::fprintf(stderr, "canyon plan: ka sweep (mu %g, %ld requests solved at every ka):\n",
-                   o.planner.mu, rows.empty() ? 0L : rows.front().n);
-      for (const auto& r : rows)
-        std::fprintf(stderr, "  ka %.1f: %.0f m, err %.1f m, CP %.3f, h %.0f m\n", r.ka,
-                     r.mean_distance_m, r.mean_error_m, r.mean_cp, r.mean_height_m);
-    } catch (const std::exception& e) {
-      std::cerr << "canyon plan: error: ka sweep: " << e.what() << '\n';
-      return kExitBadInput;
-    }
+    const auto rows = planner::run_ka_sweep(o, planner::default_ka_sweep(), reporter);
+    std::fprintf(stderr, "canyon plan: ka sweep (mu %g, %ld requests solved at every ka):\n",
+                 o.planner.mu, rows.empty() ? 0L : rows.front().n);
+    for (const auto& r : rows)
+      std::fprintf(stderr, "  ka %.1f: %.0f m, err %.1f m, CP %.3f, h %.0f m\n", r.ka,
+                   r.mean_distance_m, r.mean_error_m, r.mean_cp, r.mean_height_m);
   }
   return out.failed ? kExitBadInput : kExitOk;
 }
@@ -143,7 +128,7 @@ void register_plan(CLI::App& app, int& result) {
                 "Error statistic over a slot's epochs the routes' error figures read (store band "
                 "error_p95_m, error_p50_m, error_mean_m or error_max_m; max: canyon before the "
                 "time statistics)")
-      ->check(CLI::IsMember({"p50", "p95", "mean", "max"}));
+      ->check(CLI::IsMember(choice_names(store::kErrorStatistics)));
   c->add_flag("--ka-sweep", f->ka_sweep,
               "Also plan the proposed planner at ka = 0, 0.1, ..., 1 (mu fixed, every request at "
               "that ka) and write ka_sweep.csv: mean distance, error, CP and height per ka (the "
@@ -185,7 +170,7 @@ void register_plan(CLI::App& app, int& result) {
   c->footer(
       "Exit status: 0 every request planned, 1 some failed (their rows say why) or the manifest "
       "or store cannot be read, 2 bad usage.");
-  c->callback([f, &result] { result = run_plan(*f); });
+  on_run(c, "canyon plan", result, [f] { return run_plan(*f); });
 }
 
 }  // namespace canyon::cli

@@ -10,6 +10,7 @@
 #include "canyon/core/error.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "point_probe.hpp"
 #include "receiver_options.hpp"
@@ -152,15 +153,12 @@ void print_table(const probe::ProbeResult& r, const Json& sats,
 
 int run_probe(const ProbeFlags& f) {
   probe::ProbeRequest q;
-  try {
+  as_usage("", [&] {
     q.time = geo::parse_iso8601(f.time);
     q.at = parse_lat_lon_height(f.at);
     q.receiver = f.receiver.resolve();
     q.contact_method = city::contact_method_from_string(f.contact_method);
-  } catch (const std::exception& e) {
-    std::cerr << "canyon probe: error: " << e.what() << '\n';
-    return kExitUsage;
-  }
+  });
   q.buildings = f.buildings;
   q.load = f.load.to_options();
   q.navigation = f.nav;
@@ -169,16 +167,13 @@ int run_probe(const ProbeFlags& f) {
   q.ground_height_m = f.ground_height_m;
   q.snap_m = f.snap_m;
   q.reference_engine = f.engine == "reference";
-  probe::ProbeResult r;
-  try {
-    r = probe::probe_point(q);
-  } catch (const probe::InsideBuilding& e) {
-    std::cerr << "canyon probe: error: the receiver (" << f.at << ") is " << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "canyon probe: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const probe::ProbeResult r = [&] {
+    try {
+      return probe::probe_point(q);
+    } catch (const probe::InsideBuilding& e) {  // said with the point as the user gave it
+      throw std::runtime_error("the receiver (" + f.at + ") is " + e.what());
+    }
+  }();
   if (r.snapped_m > 0) {
     std::fprintf(stderr,
                  "canyon probe: warning: the receiver (%s) was %.2f m inside building %s: moved "
@@ -253,7 +248,7 @@ void register_probe(CLI::App& app, int& result) {
   c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"table", "json"}));
   c->footer(
       "Exit status: 0 done, 1 bad input (a file, or a point inside a building), 2 bad usage.");
-  c->callback([f, &result] { result = run_probe(*f); });
+  on_run(c, "canyon probe", result, [f] { return run_probe(*f); });
 }
 
 }  // namespace canyon::cli

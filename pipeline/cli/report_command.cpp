@@ -9,6 +9,7 @@
 #include "canyon/core/error.hpp"
 #include "canyon/store/output_folder.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "report_builder.hpp"
 #include "stderr_reporter.hpp"
@@ -18,6 +19,7 @@ namespace canyon::cli {
 void register_report(CLI::App& app, int& result) {
   auto o = std::make_shared<report::ReportOptions>();
   auto quiet = std::make_shared<bool>(false);
+  auto slot = std::make_shared<std::string>();
   CLI::App* c = app.add_subcommand(
       "report", "Static HTML report of a store's slot and of a plan run on it (opens from disk)");
   auto* store = c->add_option("--store", o->store_dir,
@@ -33,9 +35,9 @@ void register_report(CLI::App& app, int& result) {
       "predicted vs measured scatter plots, ROC curves and the per-class agreement table; for "
       "--obs runs (satellites.csv, epochs.csv, summary.json) sky plots by predicted class and by "
       "measured C/N0, residual against predicted error, C/N0, and fix errors over time");
-  c->add_option("--slot", o->slot,
-                "Slot id or an instant inside it (ISO 8601); default: the routes' slot, else the "
-                "first published");
+  c->add_option("--slot", *slot,
+                "Slot id or an instant inside it (ISO 8601 with a scale); default: the routes' "
+                "slot, else the first published");
   c->add_option("--job", o->job_path,
                 "Job file for buildings, receiver and navigation (default: the latest run's)");
   c->add_option("--max-px", o->max_px, "Longer side of the map images in pixels")
@@ -43,38 +45,29 @@ void register_report(CLI::App& app, int& result) {
   c->add_flag("--no-progress", *quiet, "No progress lines on stderr");
   c->footer(
       "Writes OUT/index.html, OUT/maps/*.png and OUT/plots/*.svg; no JavaScript, no network.");
-  c->callback([o, quiet, store, validation, &result] {
-    if (store->count() == 0 && validation->count() == 0) {
-      std::cerr << "canyon report: error: give --store DIR (a store's report), --validation DIR "
-                   "(a validation's), or both\n";
-      result = kExitUsage;
-      return;
-    }
+  on_run(c, "canyon report", result, [o, quiet, slot, store, validation] {
+    if (store->count() == 0 && validation->count() == 0)
+      throw UsageError(
+          "give --store DIR (a store's report), --validation DIR (a validation's), or both");
+    if (!slot->empty())
+      o->slot = as_usage("--slot", [&] { return store::SlotChoice::parse(*slot); });
     if (o->out_dir.empty())
       o->out_dir = (std::filesystem::path(o->store_dir.empty() ? o->validation_dir : o->store_dir) /
                     "report")
                        .string();
-    if (!claim_output_folder("canyon report", o->out_dir, "report", {"index.html"})) {
-      result = kExitBadInput;
-      return;
-    }
+    claim_output_folder(o->out_dir, "report", {"index.html"});
     StderrReporter reporter("canyon report", false, !*quiet);
-    try {
-      const report::ReportOutcome r = report::write_report(*o, reporter);
-      store::mark_output_folder(o->out_dir, "report");
-      for (const auto& n : r.notes) std::cerr << "canyon report: note: " << n << '\n';
-      if (o->store_dir.empty())
-        std::printf("report         %s\nplots          %d\n", r.index_html.c_str(), r.plots);
-      else
-        std::printf(
-            "report         %s\nslot           %s\nmaps           %d\nplots          %d\n"
-            "requests       %d\n",
-            r.index_html.c_str(), r.slot_id.c_str(), r.maps, r.plots, r.requests);
-      result = kExitOk;
-    } catch (const std::exception& e) {
-      std::cerr << "canyon report: error: " << e.what() << '\n';
-      result = kExitBadInput;
-    }
+    const report::ReportOutcome r = report::write_report(*o, reporter);
+    store::mark_output_folder(o->out_dir, "report");
+    for (const auto& n : r.notes) std::cerr << "canyon report: note: " << n << '\n';
+    if (o->store_dir.empty())
+      std::printf("report         %s\nplots          %d\n", r.index_html.c_str(), r.plots);
+    else
+      std::printf(
+          "report         %s\nslot           %s\nmaps           %d\nplots          %d\n"
+          "requests       %d\n",
+          r.index_html.c_str(), r.slot_id.c_str(), r.maps, r.plots, r.requests);
+    return kExitOk;
   });
 }
 

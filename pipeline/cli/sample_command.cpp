@@ -19,6 +19,7 @@
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "json_document.hpp"
 
@@ -119,46 +120,34 @@ double snap_point(const store::RasterSampler& mask, const store::GridDefinition&
 }
 
 int run_sample(const SampleFlags& f) {
+  // The command line first (bad usage: exit 2), then the files.
+  std::optional<store::SlotChoice> choice;
+  if (!f.slot.empty())
+    choice = as_usage("--slot", [&] { return store::SlotChoice::parse(f.slot); });
+  std::optional<double> height;
+  if (f.height != "all") {
+    height = parse_double(f.height);
+    if (!height || !std::isfinite(*height))
+      throw UsageError("--height '" + f.height + "': expected a height in metres, or all");
+  }
   const store::TileStore store = store::TileStore::open(f.store);
-  const store::StoreIndex& index = store.index();
   const geo::Crs input_crs = geo::Crs::from_user_input(f.crs);
-  std::vector<Point> points;
-  try {
-    points = read_points(f.points, input_crs.is_geographic());
-  } catch (const InputError& e) {
-    std::cerr << "canyon sample: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
-  std::vector<store::SlotState> slots;
-  if (f.slot.empty()) {
-    for (const auto& s : index.slot_states())
-      if (s.published_at) slots.push_back(s);
-  } else {
-    std::string utc;
-    try {
-      utc = geo::format_iso8601(geo::parse_iso8601(f.slot));
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "canyon sample: error: --slot: " << e.what() << '\n';
-      return kExitUsage;
-    }
-    if (auto s = index.published_slot_at(utc)) slots.push_back(*s);
-    if (slots.empty()) {
-      std::cerr << "canyon sample: error: " << f.store << ": no published slot contains " << utc
-                << '\n';
-      return kExitBadInput;
-    }
-  }
-  const auto heights = index.heights();
+  const std::vector<Point> points = read_points(f.points, input_crs.is_geographic());
+  const std::vector<store::PublishedSlot> slots =
+      choice ? std::vector<store::PublishedSlot>{store.slot_at(*choice)} : store.published_slots();
+  const store::GridDefinition grid = store.grid();
+  std::vector<store::VariableDef> variables = store.variables();
+  if (variables.empty() && !slots.empty() &&
+      !slots.front().layers().empty())  // a store without a variables table: its mosaics
+    for (const auto& name : slots.front().layers().front().variables())
+      variables.push_back({name, "", "", "values", 1});
   std::vector<store::HeightDef> chosen;
-  for (const auto& h : heights) {
-    if (f.height == "all" || std::abs(h.height_m - std::stod(f.height)) < 1e-6) chosen.push_back(h);
-  }
-  if (chosen.empty()) {
-    std::cerr << "canyon sample: error: no height layer " << f.height << " m in the store\n";
-    return kExitUsage;
-  }
+  for (const auto& h : store.heights())
+    if (!height || std::abs(h.height_m - *height) < 1e-6) chosen.push_back(h);
+  if (chosen.empty())
+    throw UsageError("no height layer " + f.height + " m in the store " + f.store);
   // Points into the store's CRS (and back to lat/lon for the output).
-  const geo::Crs store_crs = geo::Crs::from_user_input(index.grid().crs_wkt);
+  const geo::Crs store_crs = geo::Crs::from_user_input(grid.crs_wkt);
   const geo::CoordinateTransform to_store(input_crs, store_crs),
       to_wgs(store_crs, geo::Crs::wgs84());
   std::vector<geo::XY> xy0, lonlat;
@@ -182,27 +171,25 @@ int run_sample(const SampleFlags& f) {
     it->second.xy = xy0;
     it->second.snapped_m.assign(points.size(), 0.0);
     if (f.snap_m > 0 && !mask_path.empty()) {
-      const store::RasterSampler mask(store.absolute(mask_path));
+      const store::RasterSampler mask(mask_path);
       for (std::size_t i = 0; i < points.size(); ++i)
         it->second.snapped_m[i] =
-            snap_point(mask, index.grid(), points[i], h.height_m, it->second.xy[i], f.snap_m);
+            snap_point(mask, grid, points[i], h.height_m, it->second.xy[i], f.snap_m);
     }
     return it->second;
   };
   nlohmann::ordered_json json = nlohmann::ordered_json::array();
   if (f.format == "csv") std::printf("id,lat,lon,slot,height_m,variable,value,status\n");
-  for (const auto& slot : slots) {
-    std::map<std::pair<int, std::string>, std::string> mosaic;
-    for (const auto& m : index.mosaics(slot.slot.id)) mosaic[{m.height, m.variable}] = m.path;
+  for (const store::PublishedSlot& slot : slots) {
     for (const auto& h : chosen) {
-      const auto mask_it = mosaic.find({h.idx, "mask"});
-      const Reading& at = reading_at(h, mask_it == mosaic.end() ? "" : mask_it->second);
+      const store::PublishedLayer& layer = slot.layer_at_index(h.idx);
+      const Reading& at = reading_at(h, layer.has("mask") ? layer.path("mask") : "");
       const std::vector<geo::XY>& xy = at.xy;
-      for (const char* v : {"error_max_m", "error_mean_m", "error_p50_m", "error_p95_m", "cp",
-                            "n_sats_used", "hdop", "nofix_frac", "ground_m", "mask"}) {
-        const auto it = mosaic.find({h.idx, v});
-        if (it == mosaic.end()) continue;
-        const store::RasterSampler sampler(store.absolute(it->second));
+      // Every variable the store declares, in its band order (the map stage's one table).
+      for (const store::VariableDef& var : variables) {
+        const char* v = var.name.c_str();
+        if (!layer.has(v)) continue;
+        const store::RasterSampler sampler = layer.band(v);
         for (std::size_t i = 0; i < points.size(); ++i) {
           const auto s = sampler.at(xy[i].x, xy[i].y);
           const geo::XY& ll = lonlat[i];
@@ -214,12 +201,12 @@ int run_sample(const SampleFlags& f) {
             if (s.status == store::RasterSampler::Status::Value)
               std::snprintf(value, sizeof value, "%.4f", s.value);
             std::printf("%s,%.7f,%.7f,%s,%g,%s,%s,%s\n", csv::field(points[i].id).c_str(), ll.y,
-                        ll.x, slot.slot.id.c_str(), h.height_m, v, value, status);
+                        ll.x, slot.id().c_str(), h.height_m, v, value, status);
           } else {
             json.push_back({{"id", points[i].id},
                             {"lat", ll.y},
                             {"lon", ll.x},
-                            {"slot", slot.slot.id},
+                            {"slot", slot.id()},
                             {"height_m", h.height_m},
                             {"variable", v},
                             {"value", s.status == store::RasterSampler::Status::Value
@@ -246,7 +233,8 @@ void register_sample(CLI::App& app, int& result) {
   c->add_option("--points", f->points,
                 "CSV (id,lat,lon; or id,x,y with --crs) or GeoJSON Point features")
       ->required();
-  c->add_option("--slot", f->slot, "Only the published slot containing this instant (ISO 8601)");
+  c->add_option("--slot", f->slot,
+                "Only this published slot: its id or an instant inside it (ISO 8601 with a scale)");
   c->add_option("--height", f->height, "Height layer in metres, or all");
   c->add_option("--crs", f->crs, "CRS of CSV points (default EPSG:4326: lat,lon columns)");
   c->add_option("--format", f->format, "Output format")->check(CLI::IsMember({"csv", "json"}));
@@ -257,14 +245,7 @@ void register_sample(CLI::App& app, int& result) {
   c->footer(
       "One row per point x slot x height x variable; status ok, nodata (no value: an "
       "obstacle or no fix, see the mask row) or outside (not in the store's area).");
-  c->callback([f, &result] {
-    try {
-      result = run_sample(*f);
-    } catch (const std::exception& e) {
-      std::cerr << "canyon sample: error: " << e.what() << '\n';
-      result = kExitBadInput;
-    }
-  });
+  on_run(c, "canyon sample", result, [f] { return run_sample(*f); });
 }
 
 }  // namespace canyon::cli

@@ -11,6 +11,7 @@
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 
 namespace canyon::cli {
@@ -131,24 +132,13 @@ void write_json(const gnss::Sky& sky, const gnss::SkyQuery& q, const gnss::Navig
 
 int run_sky(const SkyOptions& o) {
   gnss::SkyQuery query;
-  try {
+  as_usage("", [&] {
     query.time = geo::parse_iso8601(o.time);
     if (!o.at.empty()) query.observer = parse_lat_lon_height(o.at);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "canyon sky: error: " << e.what() << '\n';
-    return kExitUsage;
-  }
+  });
   query.mask_deg = o.mask_deg;
 
-  gnss::NavigationSet nav;
-  nav.set_extrapolation_hours(o.extrapolate_h);
-  try {
-    for (const auto& path : o.nav_files) gnss::load_nav_file(nav, path, query.time);
-  } catch (const InputError& e) {
-    std::cerr << "canyon sky: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
-  nav.finalize();
+  const gnss::NavigationSet nav = gnss::load_navigation(o.nav_files, query.time, o.extrapolate_h);
   for (const auto& note : nav.notes()) std::cerr << "canyon sky: note: " << note << '\n';
   for (const auto& s : nav.screened()) {
     std::cerr << "canyon sky: warning: " << s.file << ':' << s.line << ": " << s.sat.to_string()
@@ -202,7 +192,7 @@ void register_sky(CLI::App& app, int& result) {
       ->check(finite_number() & CLI::Range(0.0, 168.0));
   sky->add_option("--format", options->format, "Output format")
       ->check(CLI::IsMember({"table", "csv", "json"}));
-  sky->callback([options, &result] { result = run_sky(*options); });
+  on_run(sky, "canyon sky", result, [options] { return run_sky(*options); });
 }
 
 }  // namespace canyon::cli

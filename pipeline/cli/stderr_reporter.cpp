@@ -6,10 +6,14 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <mutex>
 
 namespace canyon::cli {
 namespace {
 std::atomic<bool> g_interrupt{false};
+// Serialises every reporter's output and guards the two pointers below.
+std::recursive_mutex g_output;
+StderrReporter* g_newest = nullptr;  // the chain of live reporters, through outer_
 extern "C" void on_signal(int) {
   g_interrupt.store(true);
 }
@@ -30,9 +34,34 @@ StderrReporter::StderrReporter(std::string prefix, bool progress, bool info)
       show_info_(info),
       tty_(::isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()),
-      last_(start_) {}
+      last_(start_) {
+  std::lock_guard lock(g_output);
+  outer_ = g_newest;
+  g_newest = this;
+}
+
+StderrReporter::~StderrReporter() {
+  std::lock_guard lock(g_output);
+  // Reporters usually live on the stack (the newest dies first), but unlink from anywhere.
+  for (StderrReporter** link = &g_newest; *link; link = &(*link)->outer_) {
+    if (*link == this) {
+      *link = outer_;
+      break;
+    }
+  }
+}
+
+void library_message(Severity severity, std::string_view text) {
+  std::lock_guard lock(g_output);
+  if (g_newest) {
+    g_newest->message(severity, text);
+  } else {
+    std::fprintf(stderr, "warning: %.*s\n", static_cast<int>(text.size()), text.data());
+  }
+}
 
 void StderrReporter::message(Severity severity, std::string_view text) {
+  std::lock_guard lock(g_output);
   if (severity == Severity::Info && !show_info_) return;
   std::fprintf(stderr, "%s%s: %s%.*s\n", drawn_ ? "\n" : "", prefix_.c_str(),
                severity == Severity::Warning ? "warning: " : "", static_cast<int>(text.size()),
@@ -43,6 +72,7 @@ void StderrReporter::message(Severity severity, std::string_view text) {
 bool StderrReporter::progress(const ProgressUpdate& u) {
   const bool go_on = !interrupted();
   if (!show_progress_) return go_on;
+  std::lock_guard lock(g_output);
   const auto now = std::chrono::steady_clock::now();
   const bool first = last_ == start_;
   const double since = std::chrono::duration<double>(now - last_).count();

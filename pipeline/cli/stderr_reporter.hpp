@@ -14,7 +14,11 @@ class StderrReporter final : public Reporter {
  public:
   // `prefix`: e.g. "canyon map"; `progress`: draw progress at all; `info`: print Info
   // messages (warnings are always printed).
+  // The newest live reporter also prints the libraries' messages (library_message()).
   StderrReporter(std::string prefix, bool progress, bool info = true);
+  ~StderrReporter() override;
+  StderrReporter(const StderrReporter&) = delete;
+  StderrReporter& operator=(const StderrReporter&) = delete;
   void message(Severity severity, std::string_view text) override;
   bool progress(const ProgressUpdate& update) override;
 
@@ -23,7 +27,12 @@ class StderrReporter final : public Reporter {
   bool show_progress_, show_info_, tty_;
   bool drawn_ = false;  // a tty bar is on the current line
   std::chrono::steady_clock::time_point start_, last_;
+  StderrReporter* outer_ = nullptr;  // the next older live reporter
 };
+
+// A library's diagnostic (GDAL, PROJ) as a warning of the newest live StderrReporter (so it
+// does not land inside a progress bar). Thread-safe: all StderrReporters' output is serialised.
+void library_message(Severity severity, std::string_view text);
 
 // Installs SIGINT/SIGTERM handlers (Slurm and Kubernetes stop jobs with SIGTERM); afterwards
 // interrupted() tells whether one arrived.

@@ -9,6 +9,7 @@
 #include "canyon/geo/time.hpp"
 #include "canyon/store/tile_store.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "qgis_project.hpp"
 #include "store_export.hpp"
@@ -18,22 +19,21 @@ namespace {
 
 int run_info(const std::string& dir) {
   const store::TileStore store = store::TileStore::open(dir);
-  const store::StoreIndex& index = store.index();
   std::printf("store          %s\n", dir.c_str());
-  std::printf("schema         version %d\n", index.schema_version());
-  std::printf("grid           %s\n", index.grid_key().value_or("(none)").c_str());
+  std::printf("schema         version %d\n", store.schema_version());
+  std::printf("grid           %s\n", store.grid_key().value_or("(none)").c_str());
   std::printf("%-18s %-22s %-22s %9s %-22s\n", "slot", "start_utc", "end_utc", "units",
               "published_at");
-  for (const auto& s : index.slot_states()) {
+  for (const auto& s : store.slot_states()) {
     std::printf("%-18s %-22s %-22s %4ld/%-4ld %-22s\n", s.slot.id.c_str(), s.slot.start_utc.c_str(),
                 s.slot.end_utc.c_str(), s.done, s.expected,
                 s.published_at ? s.published_at->c_str() : "not published");
   }
   // Where each slot's orbits came from (stores made before canyon recorded it have no table).
-  for (const auto& s : index.slot_states()) {
+  for (const auto& s : store.slot_states()) {
     std::vector<store::SlotOrbit> orbits;
     try {
-      orbits = index.slot_orbits(s.slot.id);
+      orbits = store.slot_orbits(s.slot.id);
     } catch (const std::exception&) {
       std::printf("orbits         %s: not recorded (store made by an older canyon)\n",
                   s.slot.id.c_str());
@@ -98,13 +98,8 @@ std::string utc_before(long seconds, const std::string& now) {
 
 int run_prune(const std::string& dir, const std::string& older_than, const std::string& now,
               bool dry_run) {
-  std::string cutoff;
-  try {
-    cutoff = utc_before(parse_age(older_than), now);
-  } catch (const std::invalid_argument& e) {  // a bad age or instant: exit 1, as documented
-    std::cerr << "canyon store: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  // A bad age or instant is bad input (exit 1, as documented), not bad usage.
+  const std::string cutoff = utc_before(parse_age(older_than), now);
   if (dry_run) {
     for (const auto& s : store::TileStore::open(dir).slots_ending_before(cutoff))
       std::printf("would prune slot %s\n", s.c_str());
@@ -127,7 +122,7 @@ int run_upgrade(const std::string& dir) {
   std::printf(
       "store          %s\nschema         version %d, every table and column this canyon "
       "declares\n",
-      dir.c_str(), store.index().schema_version());
+      dir.c_str(), store.schema_version());
   return kExitOk;
 }
 
@@ -138,7 +133,7 @@ int run_merge(const std::string& dir) {
   for (const auto& [f, n] : m.fragments) std::printf("merged %ld unit(s) from %s\n", n, f.c_str());
   std::printf("merged %ld unit(s) from %zu fragment(s); published %ld slot(s)\n", m.units,
               m.fragments.size(), m.published);
-  for (const auto& s : store.index().slot_states()) {
+  for (const auto& s : store.slot_states()) {
     if (!s.complete()) {
       std::printf("slot %s incomplete: %ld of %ld units (a shard failed? re-run it, then merge)\n",
                   s.slot.id.c_str(), s.done, s.expected);
@@ -148,13 +143,12 @@ int run_merge(const std::string& dir) {
 }
 
 int run_export(const std::string& dir, const std::string& out, const std::string& slot) {
-  if (!claim_output_folder("canyon store export", out, "store export", {"catalog.json"}))
-    return kExitBadInput;
-  const gis::ExportResult r =
-      gis::export_store(dir, out, slot.empty() ? std::nullopt : std::optional<std::string>(slot),
-                        [](const std::string& what) {
-                          std::fprintf(stderr, "canyon store export: %s\n", what.c_str());
-                        });
+  std::optional<store::SlotChoice> only;
+  if (!slot.empty()) only = as_usage("--slot", [&] { return store::SlotChoice::parse(slot); });
+  claim_output_folder(out, "store export", {"catalog.json"});
+  const gis::ExportResult r = gis::export_store(dir, out, only, [](const std::string& what) {
+    std::fprintf(stderr, "canyon store export: %s\n", what.c_str());
+  });
   std::printf("exported %d item(s): %d COG(s) written, %d up to date; catalogue %s/catalog.json\n",
               r.items, r.cogs_written, r.cogs_kept, out.c_str());
   if (r.slots_removed)
@@ -178,14 +172,7 @@ void register_store(CLI::App& app, int& result) {
   const auto command = [&](const char* name, const char* help, auto run) {
     CLI::App* c = st->add_subcommand(name, help);
     c->add_option("STORE", f->dir, "Store directory")->required();
-    c->callback([f, run, &result] {
-      try {
-        result = run(*f);
-      } catch (const std::exception& e) {
-        std::cerr << "canyon store: error: " << e.what() << '\n';
-        result = kExitBadInput;
-      }
-    });
+    on_run(c, "canyon store", result, [f, run] { return run(*f); });
     return c;
   };
   command("info", "Slots, their units and publication",
@@ -209,7 +196,9 @@ void register_store(CLI::App& app, int& result) {
               "catalogue over them",
               [](const Flags& x) { return run_export(x.dir, x.out, x.slot); });
   exp->add_option("--out", f->out, "Output directory (catalog.json, <slot>/...)")->required();
-  exp->add_option("--slot", f->slot, "Only this published slot (id)");
+  exp->add_option(
+      "--slot", f->slot,
+      "Only this published slot: its id or an instant inside it (ISO 8601 with a scale)");
 }
 
 }  // namespace canyon::cli

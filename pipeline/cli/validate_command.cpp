@@ -9,6 +9,7 @@
 #include "canyon/store/output_folder.hpp"
 #include "city_options.hpp"
 #include "cli_support.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "obs_validation.hpp"
 #include "receiver_options.hpp"
@@ -22,6 +23,9 @@ struct ValidateFlags {
   std::string sites, from, to, out, engine = "fast", store, slot;
   std::string obs, truth, at, truth_vertical = "ellipsoidal", iono = "auto";
   std::string statistic = "error", code_noise = "auto";
+  std::string error_model;
+  double alert_limit_m = 50;
+  receiver::IntegrityBudget budget;
   std::uint64_t seed = 1;
   double window_s = 10;
   std::vector<std::string> buildings, nav;
@@ -35,33 +39,23 @@ int run_store_validate(const ValidateFlags& f) {
   validate::StoreValidationOptions o;
   o.sites = f.sites;
   o.store = f.store;
-  o.slot = f.slot;
+  if (!f.slot.empty())
+    o.slot = as_usage("--slot", [&] { return store::SlotChoice::parse(f.slot); });
   o.snap_m = f.snap_m;
   o.out = f.out;
   StderrReporter reporter("canyon validate", !f.no_progress);
-  try {
-    const auto r = validate::run_store_validation(o, reporter);
-    std::printf("sites          %zu (%zu predicted, %zu outside the store or inside a building)\n",
-                r.sites, r.predicted, r.sites - r.predicted);
-    std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
-  } catch (const std::invalid_argument& e) {  // a bad --slot time
-    std::cerr << "canyon validate: error: --slot: " << e.what() << '\n';
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "canyon validate: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const auto r = validate::run_store_validation(o, reporter);
+  std::printf("sites          %zu (%zu predicted, %zu outside the store or inside a building)\n",
+              r.sites, r.predicted, r.sites - r.predicted);
+  std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
   return kExitOk;
 }
 
 int run_obs_validate(const ValidateFlags& f) {
-  if (f.buildings.empty() || f.nav.empty() || (f.truth.empty() == f.at.empty())) {
-    std::cerr << "canyon validate: error: --obs needs --buildings, --nav and one of --truth or "
-                 "--at\n";
-    return kExitUsage;
-  }
+  if (f.buildings.empty() || f.nav.empty() || (f.truth.empty() == f.at.empty()))
+    throw UsageError("--obs needs --buildings, --nav and one of --truth or --at");
   validate::ObsValidationOptions o;
-  try {
+  as_usage("", [&] {
     if (!f.from.empty()) o.from = geo::parse_iso8601(f.from);
     if (!f.to.empty()) o.to = geo::parse_iso8601(f.to);
     o.probe.receiver = f.receiver.resolve();
@@ -72,10 +66,7 @@ int run_obs_validate(const ValidateFlags& f) {
         throw std::invalid_argument("--at expects LAT,LON,H (degrees, metres), got '" + f.at + "'");
       o.at = parse_lat_lon_height(f.at);
     }
-  } catch (const std::exception& e) {
-    std::cerr << "canyon validate: error: " << e.what() << '\n';
-    return kExitUsage;
-  }
+  });
   o.obs = f.obs;
   o.truth_csv = f.truth;
   o.truth_vertical = f.truth_vertical == "orthometric" ? validate::TruthVertical::Orthometric
@@ -90,67 +81,54 @@ int run_obs_validate(const ValidateFlags& f) {
   o.probe.extrapolate_h = f.extrapolate_h;
   o.probe.snap_m = f.snap_m;
   o.probe.reference_engine = f.engine == "reference";
+  if (!f.error_model.empty()) {
+    o.error_model = receiver::ErrorModel::read(f.error_model);
+    o.error_model_path = f.error_model;
+  }
+  o.budget = f.budget;
+  o.alert_limit_m = f.alert_limit_m;
   StderrReporter reporter("canyon validate", !f.no_progress);
   watch_interrupts();
-  try {
-    const auto r = validate::run_obs_validation(o, reporter);
-    if (r.interrupted) {
-      std::cerr << "canyon validate: interrupted; nothing written\n";
-      return kExitInterrupted;
-    }
-    std::printf(
-        "epochs         %ld read, %ld compared (%ld outside the window, %ld without truth)\n",
-        r.epochs_read, r.epochs_used, r.epochs_outside_window, r.epochs_no_truth);
-    std::printf(
-        "satellites     %ld rows above the mask, %ld tracked; %ld observed satellite-epochs "
-        "without an orbit skipped\n",
-        r.rows, r.tracked, r.no_orbit);
-    std::printf("written        %s/satellites.csv, %s/epochs.csv, %s/summary.json\n", o.out.c_str(),
-                o.out.c_str(), o.out.c_str());
-  } catch (const std::exception& e) {
-    std::cerr << "canyon validate: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const auto r = validate::run_obs_validation(o, reporter);
+  if (r.interrupted) throw Interrupted("interrupted; nothing written");
+  std::printf("epochs         %ld read, %ld compared (%ld outside the window, %ld without truth)\n",
+              r.epochs_read, r.epochs_used, r.epochs_outside_window, r.epochs_no_truth);
+  std::printf(
+      "satellites     %ld rows above the mask, %ld tracked; %ld observed satellite-epochs "
+      "without an orbit skipped\n",
+      r.rows, r.tracked, r.no_orbit);
+  std::printf("written        %s/satellites.csv, %s/epochs.csv, %s/summary.json\n", o.out.c_str(),
+              o.out.c_str(), o.out.c_str());
   return kExitOk;
 }
 
 int run_validate_mode(const ValidateFlags& f) {
   if (!f.obs.empty()) return run_obs_validate(f);
-  if (f.sites.empty()) {
-    std::cerr << "canyon validate: error: give --sites (or --obs)\n";
-    return kExitUsage;
-  }
+  if (f.sites.empty()) throw UsageError("give --sites (or --obs)");
   if (!f.store.empty()) return run_store_validate(f);
-  if (f.buildings.empty() || f.nav.empty() || f.from.empty() != f.to.empty()) {
-    std::cerr << "canyon validate: error: give --buildings, --nav and --from with --to (or "
-                 "--store); --from/--to may be left out when every site has its own from, to\n";
-    return kExitUsage;
-  }
+  if (f.buildings.empty() || f.nav.empty() || f.from.empty() != f.to.empty())
+    throw UsageError(
+        "give --buildings, --nav and --from with --to (or --store); --from/--to may be left out "
+        "when every site has its own from, to");
   validate::ValidationOptions o;
   o.statistic =
       f.statistic == "scatter" ? validate::SiteStatistic::Scatter : validate::SiteStatistic::Error;
-  if (o.statistic == validate::SiteStatistic::Scatter && f.session_s > 0) {
-    std::cerr << "canyon validate: error: --statistic scatter is over each site's window (its "
-                 "own from, to, or --from/--to): it does not take --session-s\n";
-    return kExitUsage;
-  }
+  if (o.statistic == validate::SiteStatistic::Scatter && f.session_s > 0)
+    throw UsageError(
+        "--statistic scatter is over each site's window (its own from, to, or --from/--to): it "
+        "does not take --session-s");
   // Code tracking noise: on for the scatter (what makes a static fix wander), off for the
   // error unless asked for.
   if (f.code_noise == "on" ||
       (f.code_noise == "auto" && o.statistic == validate::SiteStatistic::Scatter))
     o.probe.code_noise_seed = f.seed;
-  try {
+  as_usage("", [&] {
     if (!f.from.empty()) o.from = geo::parse_iso8601(f.from);
     if (!f.to.empty()) o.to = geo::parse_iso8601(f.to);
     o.probe.receiver = f.receiver.resolve();
-  } catch (const std::exception& e) {
-    std::cerr << "canyon validate: error: " << e.what() << '\n';
-    return kExitUsage;
-  }
-  if (o.from && *o.to - *o.from < 0) {
-    std::cerr << "canyon validate: error: --to " << f.to << " is before --from " << f.from << '\n';
-    return kExitUsage;
-  }
+  });
+  if (o.from && *o.to - *o.from < 0)
+    throw UsageError("--to " + f.to + " is before --from " + f.from);
   o.sites = f.sites;
   o.out = f.out;
   o.step_s = f.step_s;
@@ -165,32 +143,27 @@ int run_validate_mode(const ValidateFlags& f) {
   o.yes = f.yes;
   o.probe.reference_engine = f.engine == "reference";
   StderrReporter reporter("canyon validate", !f.no_progress);
-  try {
-    const auto r = validate::run_validation(o, reporter);
-    std::printf("sites          %zu (%zu predicted, %zu outside the model or inside a building)\n",
-                r.sites, r.predicted, r.sites - r.predicted);
-    std::printf("epochs         %zu per site%s, every %g s\n", r.epochs, o.from ? "" : " at least",
-                o.step_s);
-    std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
-  } catch (const std::exception& e) {
-    std::cerr << "canyon validate: error: " << e.what() << '\n';
-    return kExitBadInput;
-  }
+  const auto r = validate::run_validation(o, reporter);
+  std::printf("sites          %zu (%zu predicted, %zu outside the model or inside a building)\n",
+              r.sites, r.predicted, r.sites - r.predicted);
+  std::printf("epochs         %zu per site%s, every %g s\n", r.epochs, o.from ? "" : " at least",
+              o.step_s);
+  std::printf("written        %s/sites.csv, %s/summary.json\n", o.out.c_str(), o.out.c_str());
   return kExitOk;
 }
 
 // The output folder: new, empty or validate's own, and not holding an input that an output
 // would replace (a sites file named sites.csv in --out).
-bool claim_validate_out(const ValidateFlags& f) {
-  std::vector<std::string> inputs = {f.sites, f.obs, f.truth, f.load.terrain};
+void claim_validate_out(const ValidateFlags& f) {
+  std::vector<std::string> inputs = {f.sites, f.obs, f.truth, f.load.terrain, f.error_model};
   inputs.insert(inputs.end(), f.buildings.begin(), f.buildings.end());
   inputs.insert(inputs.end(), f.nav.begin(), f.nav.end());
-  return claim_output_folder("canyon validate", f.out, "validate",
-                             {"summary.json", "sites.csv", "satellites.csv", "epochs.csv"}, inputs);
+  claim_output_folder(f.out, "validate",
+                      {"summary.json", "sites.csv", "satellites.csv", "epochs.csv"}, inputs);
 }
 
 int run_validate(const ValidateFlags& f) {
-  if (!claim_validate_out(f)) return kExitBadInput;
+  claim_validate_out(f);
   const int rc = run_validate_mode(f);
   // Marked once outputs exist (a refused or failed run leaves no folder behind).
   if (rc == kExitOk) store::mark_output_folder(f.out, "validate");
@@ -229,6 +202,24 @@ void register_validate(CLI::App& app, int& result) {
                 "recorded, else the GPS broadcast model), broadcast, none")
       ->check(CLI::IsMember({"auto", "broadcast", "none"}))
       ->needs(obs);
+  c->add_option("--error-model", f->error_model,
+                "With --obs: an error model (canyon errormodel fit) for each epoch's integrity "
+                "fix and horizontal protection level (epochs.csv int_h_error_m, hpl_m)")
+      ->needs(obs);
+  c->add_option("--alert-limit-m", f->alert_limit_m,
+                "With --error-model: horizontal alert limit, m (availability, hazardous "
+                "misleading information)")
+      ->check(finite_number() & CLI::Range(0.1, 10000.0));
+  c->add_option("--p-hmi", f->budget.p_hmi, "With --error-model: horizontal integrity risk")
+      ->check(finite_number() & CLI::Range(1e-12, 0.1));
+  c->add_option("--p-fa", f->budget.p_fa, "With --error-model: false-alarm allocation")
+      ->check(finite_number() & CLI::Range(1e-12, 0.1));
+  c->add_option("--p-sat", f->budget.p_sat,
+                "With --error-model: prior fault probability of a satellite")
+      ->check(finite_number() & CLI::Range(0.0, 0.1));
+  c->add_option("--p-const", f->budget.p_const,
+                "With --error-model: prior fault probability of a constellation")
+      ->check(finite_number() & CLI::Range(0.0, 0.1));
   c->add_option("--window-s", f->window_s,
                 "With --obs: window of the per-window fix-error comparison, s")
       ->check(finite_number() & CLI::Range(1.0, 86400.0))
@@ -294,7 +285,7 @@ void register_validate(CLI::App& app, int& result) {
       "Either --buildings, --nav, --from and --to (probe every site over the window; a site "
       "with from, to columns over its own) or --store [--slot] (read a map store).\nExit status: 0 "
       "done, 1 bad input (a file), 2 bad usage.");
-  c->callback([f, &result] { result = run_validate(*f); });
+  on_run(c, "canyon validate", result, [f] { return run_validate(*f); });
 }
 
 }  // namespace canyon::cli

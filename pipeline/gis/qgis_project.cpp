@@ -8,7 +8,7 @@
 
 #include "canyon/core/markup.hpp"
 #include "canyon/geo/crs.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/store_types.hpp"
 #include "qgis_style.hpp"
 
 namespace canyon::gis {
@@ -82,11 +82,10 @@ std::shared_ptr<const store::StoreDecorations> qgis_decorations() {
 }
 
 std::string QgisDecorations::project(const store::TileStore& store) const {
-  const store::StoreIndex& index = store.index();
-  const store::GridDefinition grid = index.grid();
+  const store::GridDefinition grid = store.grid();
   std::vector<Layer> top_layers;
   // Buildings of the latest run (inputs_json entries with role "buildings").
-  const auto runs = index.runs();
+  const auto runs = store.runs();
   if (!runs.empty()) {
     const auto inputs = nlohmann::json::parse(runs.back().info.inputs_json, nullptr, false);
     int k = 0;
@@ -101,9 +100,9 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
     }
   }
   top_layers.push_back({"tiles", "tile grid",
-                        store.relative_to_store(index.path()) + "|layername=tiles", "ogr", "vector",
-                        "Polygon", polygon_renderer("", "35,35,200,255"),
-                        source_srs_xml(index.path(), "tiles", "        ")});
+                        store.relative_to_store(store.index_file()) + "|layername=tiles", "ogr",
+                        "vector", "Polygon", polygon_renderer("", "35,35,200,255"),
+                        source_srs_xml(store.index_file(), "tiles", "        ")});
 
   std::ostringstream tree, layers;
   auto add_layer = [&](const Layer& l, bool visible, const std::string& indent) {
@@ -121,39 +120,35 @@ std::string QgisDecorations::project(const store::TileStore& store) const {
   };
   for (const Layer& l : top_layers) add_layer(l, true, "    ");
 
-  std::map<int, std::string> labels;
-  for (const auto& h : index.heights()) labels[h.idx] = h.label;
   bool first_slot = true;
-  for (const auto& st : index.slot_states()) {
-    if (!st.published_version) continue;
+  for (const store::PublishedSlot& slot : store.published_slots()) {
+    const store::SlotState& st = slot.state();
     tree << "    <layer-tree-group name=\"" << escape_markup(st.slot.id) << "\" checked=\""
          << (first_slot ? "Qt::Checked" : "Qt::Unchecked") << "\" expanded=\"1\">\n";
-    int group = -1;
     bool has_p95 = false;
-    for (const auto& m : index.mosaics(st.slot.id))
-      has_p95 = has_p95 || m.variable == "error_p95_m";
-    for (const auto& m : index.mosaics(st.slot.id)) {
-      if (m.height != group) {
-        if (group >= 0) tree << "      </layer-tree-group>\n";
-        group = m.height;
-        tree << "      <layer-tree-group name=\"" << escape_markup(labels[m.height])
-             << "\" checked=\"Qt::Checked\" expanded=\"0\">\n";
+    for (const store::PublishedLayer& layer : slot.layers())
+      has_p95 = has_p95 || layer.has("error_p95_m");
+    for (const store::PublishedLayer& layer : slot.layers()) {
+      if (layer.variables().empty()) continue;
+      const std::string& label = layer.height().label;
+      tree << "      <layer-tree-group name=\"" << escape_markup(label)
+           << "\" checked=\"Qt::Checked\" expanded=\"0\">\n";
+      for (const std::string& variable : layer.variables()) {
+        // Only the error layer the planner reads by default (the slot's 95th percentile; the
+        // worst error in stores written before it) of the lowest height of the first slot
+        // starts visible.
+        const bool visible = first_slot && &layer == &slot.layers().front() &&
+                             variable == (has_p95 ? "error_p95_m" : "error_max_m");
+        // A pipe (renderer) per variable; raw mosaics (e.g. an unknown variable) get GDAL's
+        // default grey rendering.
+        const std::string mosaic = store::TileStore::stable_mosaic(layer.relative_path(variable));
+        add_layer({"mosaic_" + st.slot.id + "_" + label + "_" + variable,
+                   variable + " " + label + " " + st.slot.id, "./" + mosaic, "gdal", "raster", "",
+                   qgis_pipe(variable), source_srs_xml(store.absolute(mosaic), "", "        ")},
+                  visible, "        ");
       }
-      // Only the error layer the planner reads by default (the slot's 95th percentile; the
-      // worst error in stores written before it) of the lowest height of the first slot starts
-      // visible.
-      const bool visible = first_slot && m.height == index.heights().front().idx &&
-                           m.variable == (has_p95 ? "error_p95_m" : "error_max_m");
-      // A pipe (renderer) per variable; raw mosaics (e.g. an unknown variable) get GDAL's
-      // default grey rendering.
-      const std::string mosaic = store::TileStore::stable_mosaic(m.path);
-      add_layer(
-          {"mosaic_" + st.slot.id + "_" + labels[m.height] + "_" + m.variable,
-           m.variable + " " + labels[m.height] + " " + st.slot.id, "./" + mosaic, "gdal", "raster",
-           "", qgis_pipe(m.variable), source_srs_xml(store.absolute(mosaic), "", "        ")},
-          visible, "        ");
+      tree << "      </layer-tree-group>\n";
     }
-    if (group >= 0) tree << "      </layer-tree-group>\n";
     tree << "    </layer-tree-group>\n";
     first_slot = false;
   }

@@ -173,156 +173,135 @@ Json asset_of(const std::string& cog_abs, const std::string& href, const std::st
   return a;
 }
 
-}  // namespace
-
-ExportResult export_store(const std::string& store_dir, const std::string& out_dir,
-                          const std::optional<std::string>& only_slot,
-                          const std::function<void(const std::string&)>& progress) {
-  GDALAllRegister();
-  const store::TileStore store = store::TileStore::open(store_dir);
-  const store::StoreIndex& index = store.index();
-  const store::GridDefinition g = index.grid();
-  std::map<int, std::string> labels;
-  std::map<int, store::HeightDef> height_of;
-  for (const auto& h : index.heights()) labels[h.idx] = h.label, height_of[h.idx] = h;
-  std::map<std::string, store::VariableDef> vars;
-  for (const auto& v : index.variables()) vars[v.name] = v;
-
-  // Footprint in WGS 84: the grid's corners (a UTM grid of a city is a near-rectangle there).
-  const geo::Crs grid_crs = geo::Crs::from_user_input(g.crs_wkt);
-  const geo::CoordinateTransform to_wgs(grid_crs, geo::Crs::wgs84());
-  const double x0 = g.origin_x, y0 = g.origin_y;
-  const double x1 = x0 + g.resolution_m * static_cast<double>(g.cells_x);
-  const double y1 = y0 + g.resolution_m * static_cast<double>(g.cells_y);
-  std::vector<geo::XY> ring = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  to_wgs.apply(ring);
+// The grid's footprint in WGS 84 (its corners: a UTM grid of a city is a near-rectangle there)
+// and, in the grid's CRS, its bounds.
+struct Footprint {
+  Json ring = Json::array();
   double lon_min = 180, lon_max = -180, lat_min = 90, lat_max = -90;
-  Json coords = Json::array();
-  for (const auto& p : ring) {
-    lon_min = std::min(lon_min, p.x), lon_max = std::max(lon_max, p.x);
-    lat_min = std::min(lat_min, p.y), lat_max = std::max(lat_max, p.y);
-    coords.push_back({p.x, p.y});
-  }
-  coords.push_back(coords.front());
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
 
-  fs::create_directories(out_dir);
-  // One export at a time into a folder: a second one started beside it waits, then finds its
-  // COGs up to date.
-  const store::FileLock lock((fs::path(out_dir) / ".canyon-export.lock").string(), out_dir,
-                             store::FileLock::Wait::Yes);
-  // Marked under the lock, before any output: a second export started beside this one finds
-  // the folder an export's (or, before the marker, only the lock: as good as empty) and waits.
-  store::mark_output_folder(out_dir, "store export");
-  ExportResult result;
-  Json catalog_links =
-      Json::array({{{"rel", "root"}, {"href", "./catalog.json"}, {"type", "application/json"}}});
-  bool found = !only_slot;
-  for (const auto& st : index.slot_states()) {
-    if (!st.published_version) continue;
-    const fs::path slot_dir = fs::path(out_dir) / st.slot.id;
-    const std::string item_name = st.slot.id + ".json";
-    const Json item_link = {{"rel", "item"},
-                            {"href", "./" + st.slot.id + "/" + item_name},
-                            {"type", "application/geo+json"},
-                            {"title", st.slot.id}};
-    if (only_slot && st.slot.id != *only_slot) {
-      // Not exported this time: still catalogued if an earlier export wrote it.
-      if (fs::exists(slot_dir / item_name)) catalog_links.push_back(item_link);
-      continue;
-    }
-    found = true;
-    // The previous export's item: each asset's recorded SHA-256.
-    Json previous = Json::object();
-    if (fs::exists(slot_dir / item_name)) {
-      std::ifstream in(slot_dir / item_name);
-      previous = Json::parse(in, nullptr, false);
-      if (!previous.is_object()) previous = Json::object();
-    }
-    const std::vector<store::UnitRow> units = index.expected_unit_rows(st.slot.id);
-    Json assets = Json::object();
-    for (const auto& m : index.mosaics(st.slot.id)) {
-      const std::string label = labels[m.height];
-      const std::string rel = label + "/" + m.variable + ".tif";
+Footprint footprint_of(const store::GridDefinition& g) {
+  Footprint f;
+  const geo::CoordinateTransform to_wgs(geo::Crs::from_user_input(g.crs_wkt), geo::Crs::wgs84());
+  f.x0 = g.origin_x, f.y0 = g.origin_y;
+  f.x1 = f.x0 + g.resolution_m * static_cast<double>(g.cells_x);
+  f.y1 = f.y0 + g.resolution_m * static_cast<double>(g.cells_y);
+  std::vector<geo::XY> ring = {{f.x0, f.y0}, {f.x1, f.y0}, {f.x1, f.y1}, {f.x0, f.y1}};
+  to_wgs.apply(ring);
+  for (const auto& p : ring) {
+    f.lon_min = std::min(f.lon_min, p.x), f.lon_max = std::max(f.lon_max, p.x);
+    f.lat_min = std::min(f.lat_min, p.y), f.lat_max = std::max(f.lat_max, p.y);
+    f.ring.push_back({p.x, p.y});
+  }
+  f.ring.push_back(f.ring.front());
+  return f;
+}
+
+// The item an earlier export wrote for the slot (each asset's recorded SHA-256), or {}.
+Json previous_item(const fs::path& item_path) {
+  if (!fs::exists(item_path)) return Json::object();
+  std::ifstream in(item_path);
+  Json previous = Json::parse(in, nullptr, false);
+  return previous.is_object() ? previous : Json::object();
+}
+
+// Writes `text` to `path` unless the file already holds it.
+void write_if_changed(const std::string& path, const std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string there((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (there != text) store::write_file_durably(path, text);
+}
+
+// One COG per (height, variable) of the slot, with the store's QGIS style beside it (QGIS opens
+// NAME.tif with NAME.qml); COGs whose content is current are kept. Returns the item's assets.
+Json export_assets(const store::TileStore& store, const store::PublishedSlot& slot,
+                   const fs::path& slot_dir, const Json& previous,
+                   const std::map<std::string, store::VariableDef>& vars, double resolution_m,
+                   const std::function<void(const std::string&)>& progress, ExportResult& result) {
+  const std::vector<store::UnitRow> units = store.expected_unit_rows(slot.id());
+  Json assets = Json::object();
+  for (const store::PublishedLayer& layer : slot.layers()) {
+    for (const std::string& variable : layer.variables()) {
+      const store::HeightDef& h = layer.height();
+      const std::string& mosaic = layer.relative_path(variable);
+      const std::string rel = h.label + "/" + variable + ".tif";
       const std::string cog = (slot_dir / rel).string();
-      const std::string key = label + "_" + m.variable;
+      const std::string key = h.label + "_" + variable;
       fs::create_directories(fs::path(cog).parent_path());
-      const std::vector<store::RasterRow> sources = mosaic_rasters(units, m.height, m.variable);
+      const std::vector<store::RasterRow> sources = mosaic_rasters(units, h.idx, variable);
       const std::string digest = source_digest(sources);
       std::string recorded;
       if (previous.contains("assets") && previous["assets"].is_object() &&
           previous["assets"].contains(key) && previous["assets"][key].is_object())
         recorded = previous["assets"][key].value("canyon:sha256", std::string());
-      const auto v = vars.find(m.variable);
+      const auto v = vars.find(variable);
       const store::VariableDef* var = v == vars.end() ? nullptr : &v->second;
       // Current: its SHA-256 is the recorded one (up_to_date hashed the file).
-      const bool current = up_to_date(cog, m.path, digest, recorded);
+      const bool current = up_to_date(cog, mosaic, digest, recorded);
       if (current) {
         ++result.cogs_kept;
       } else {
-        if (progress) progress(st.slot.id + "/" + rel);
+        if (progress) progress(slot.id() + "/" + rel);
         verify_sources(store, sources);
-        write_cog(store.absolute(m.path), m.path, digest, var ? var->unit : std::string(), cog);
+        write_cog(layer.path(variable), mosaic, digest, var ? var->unit : std::string(), cog);
         ++result.cogs_written;
       }
-      // The store's QGIS style beside the COG (QGIS opens NAME.tif with NAME.qml), written when
-      // it is not there as it should be.
-      const std::string qml = qgis_style(m.variable);
-      const std::string qml_path = fs::path(cog).replace_extension(".qml").string();
-      if (!qml.empty()) {
-        std::ifstream in(qml_path, std::ios::binary);
-        const std::string there((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
-        if (there != qml) store::write_file_durably(qml_path, qml);
-      }
-      Json asset = asset_of(cog, "./" + rel, m.variable + " " + label, var, g.resolution_m);
+      if (const std::string qml = qgis_style(variable); !qml.empty())
+        write_if_changed(fs::path(cog).replace_extension(".qml").string(), qml);
+      Json asset = asset_of(cog, "./" + rel, variable + " " + h.label, var, resolution_m);
       asset["canyon:sha256"] = current ? recorded : sha256_file(cog);
       // Which layer: its height and what the height is above (ground, geoid or ellipsoid).
-      asset["canyon:height_m"] = height_of[m.height].height_m;
-      asset["canyon:height_reference"] = height_of[m.height].reference.value_or("ground");
+      asset["canyon:height_m"] = h.height_m;
+      asset["canyon:height_reference"] = h.reference.value_or("ground");
       assets[key] = std::move(asset);
     }
-    Json props = {{"datetime", nullptr},
-                  {"start_datetime", st.slot.start_utc},
-                  {"end_datetime", st.slot.end_utc},
-                  {"proj:shape", {g.cells_y, g.cells_x}},
-                  {"proj:transform", {g.resolution_m, 0.0, x0, 0.0, -g.resolution_m, y1}},
-                  {"proj:bbox", {x0, y0, x1, y1}}};
-    if (g.srs_id > 0) {
-      props["proj:epsg"] = g.srs_id;
-    } else {
-      props["proj:epsg"] = nullptr;
-      props["proj:wkt2"] = g.crs_wkt;
-    }
-    props["canyon:published_version"] = *st.published_version;
-    // The orbits the slot was mapped from (broadcast, extrapolated, SP3; their ages).
-    try {
-      const auto orbits = index.slot_orbits(st.slot.id);
-      if (!orbits.empty()) props["canyon:orbits"] = store::summarize_orbits(orbits);
-    } catch (const std::exception&) {  // a store from before the orbit table
-    }
-    Json item = {{"type", "Feature"},
-                 {"stac_version", kStacVersion},
-                 {"stac_extensions", {kProjectionExt, kRasterExt}},
-                 {"id", st.slot.id},
-                 {"geometry", {{"type", "Polygon"}, {"coordinates", {coords}}}},
-                 {"bbox", {lon_min, lat_min, lon_max, lat_max}},
-                 {"properties", props},
-                 {"links",
-                  {{{"rel", "root"}, {"href", "../catalog.json"}, {"type", "application/json"}},
-                   {{"rel", "parent"}, {"href", "../catalog.json"}, {"type", "application/json"}}}},
-                 {"assets", assets}};
-    store::write_file_durably((slot_dir / item_name).string(), item.dump(2) + "\n");
-    catalog_links.push_back(item_link);
-    ++result.items;
   }
-  if (!found)
-    throw std::invalid_argument("slot " + *only_slot + " is not published in " + store_dir);
-  // Slots this folder has from an earlier export but the store no longer publishes (pruned):
-  // their folders go, as they went from the store. Only folders whose item is canyon's (it has
-  // canyon:published_version) are touched.
-  std::set<std::string> published;
-  for (const auto& st : index.slot_states())
-    if (st.published_version) published.insert(st.slot.id);
+  return assets;
+}
+
+// The slot's STAC item (projection extension: the grid; canyon: its version and orbits).
+Json stac_item(const store::TileStore& store, const store::PublishedSlot& slot,
+               const store::GridDefinition& g, const Footprint& f, Json assets) {
+  const store::SlotState& st = slot.state();
+  Json props = {{"datetime", nullptr},
+                {"start_datetime", st.slot.start_utc},
+                {"end_datetime", st.slot.end_utc},
+                {"proj:shape", {g.cells_y, g.cells_x}},
+                {"proj:transform", {g.resolution_m, 0.0, f.x0, 0.0, -g.resolution_m, f.y1}},
+                {"proj:bbox", {f.x0, f.y0, f.x1, f.y1}}};
+  if (g.srs_id > 0) {
+    props["proj:epsg"] = g.srs_id;
+  } else {
+    props["proj:epsg"] = nullptr;
+    props["proj:wkt2"] = g.crs_wkt;
+  }
+  props["canyon:published_version"] = *st.published_version;
+  // The orbits the slot was mapped from (broadcast, extrapolated, SP3; their ages).
+  try {
+    const auto orbits = store.slot_orbits(st.slot.id);
+    if (!orbits.empty()) props["canyon:orbits"] = store::summarize_orbits(orbits);
+  } catch (const std::exception&) {  // a store from before the orbit table
+  }
+  return {{"type", "Feature"},
+          {"stac_version", kStacVersion},
+          {"stac_extensions", {kProjectionExt, kRasterExt}},
+          {"id", st.slot.id},
+          {"geometry", {{"type", "Polygon"}, {"coordinates", {f.ring}}}},
+          {"bbox", {f.lon_min, f.lat_min, f.lon_max, f.lat_max}},
+          {"properties", props},
+          {"links",
+           {{{"rel", "root"}, {"href", "../catalog.json"}, {"type", "application/json"}},
+            {{"rel", "parent"}, {"href", "../catalog.json"}, {"type", "application/json"}}}},
+          {"assets", std::move(assets)}};
+}
+
+// Slots this folder has from an earlier export but the store no longer publishes (pruned):
+// their folders go, as they went from the store. Only folders whose item is canyon's (it has
+// canyon:published_version) are touched. Returns how many.
+int remove_unpublished(const std::string& out_dir, const std::set<std::string>& published,
+                       const std::function<void(const std::string&)>& progress) {
+  int removed = 0;
   for (const auto& entry : fs::directory_iterator(out_dir)) {
     if (!entry.is_directory() || entry.is_symlink()) continue;
     const std::string id = entry.path().filename().string();
@@ -336,9 +315,61 @@ ExportResult export_store(const std::string& store_dir, const std::string& out_d
       continue;
     in.close();
     fs::remove_all(entry.path());
-    ++result.slots_removed;
+    ++removed;
     if (progress) progress(id + ": removed (no longer published in the store)");
   }
+  return removed;
+}
+
+}  // namespace
+
+ExportResult export_store(const std::string& store_dir, const std::string& out_dir,
+                          const std::optional<store::SlotChoice>& only_slot,
+                          const std::function<void(const std::string&)>& progress) {
+  GDALAllRegister();
+  const store::TileStore store = store::TileStore::open(store_dir);
+  const store::GridDefinition g = store.grid();
+  std::map<std::string, store::VariableDef> vars;
+  for (const auto& v : store.variables()) vars[v.name] = v;
+  // The slot asked for, before anything is written (throws naming the published ones).
+  const std::optional<std::string> only_id =
+      only_slot ? std::optional<std::string>(store.slot_at(*only_slot).id()) : std::nullopt;
+  const Footprint footprint = footprint_of(g);
+
+  fs::create_directories(out_dir);
+  // One export at a time into a folder: a second one started beside it waits, then finds its
+  // COGs up to date.
+  const store::FileLock lock((fs::path(out_dir) / ".canyon-export.lock").string(), out_dir,
+                             store::FileLock::Wait::Yes);
+  // Marked under the lock, before any output: a second export started beside this one finds
+  // the folder an export's (or, before the marker, only the lock: as good as empty) and waits.
+  store::mark_output_folder(out_dir, "store export");
+  ExportResult result;
+  Json catalog_links =
+      Json::array({{{"rel", "root"}, {"href", "./catalog.json"}, {"type", "application/json"}}});
+  std::set<std::string> published;
+  for (const store::PublishedSlot& slot : store.published_slots()) {
+    const std::string& id = slot.id();
+    published.insert(id);
+    const fs::path slot_dir = fs::path(out_dir) / id;
+    const std::string item_name = id + ".json";
+    const Json item_link = {{"rel", "item"},
+                            {"href", "./" + id + "/" + item_name},
+                            {"type", "application/geo+json"},
+                            {"title", id}};
+    if (only_id && id != *only_id) {
+      // Not exported this time: still catalogued if an earlier export wrote it.
+      if (fs::exists(slot_dir / item_name)) catalog_links.push_back(item_link);
+      continue;
+    }
+    Json assets = export_assets(store, slot, slot_dir, previous_item(slot_dir / item_name), vars,
+                                g.resolution_m, progress, result);
+    const Json item = stac_item(store, slot, g, footprint, std::move(assets));
+    store::write_file_durably((slot_dir / item_name).string(), item.dump(2) + "\n");
+    catalog_links.push_back(item_link);
+    ++result.items;
+  }
+  result.slots_removed = remove_unpublished(out_dir, published, progress);
   const Json catalog = {
       {"type", "Catalog"},
       {"stac_version", kStacVersion},

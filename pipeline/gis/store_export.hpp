@@ -14,6 +14,8 @@
 #include <optional>
 #include <string>
 
+#include "canyon/store/slot_choice.hpp"
+
 namespace canyon::gis {
 
 struct ExportResult {
@@ -21,10 +23,11 @@ struct ExportResult {
   int slots_removed = 0;  // folders of slots the store no longer publishes
 };
 
-// Throws std::runtime_error naming the file on a GDAL or write failure, std::invalid_argument
-// for a slot the store has not published.
+// `slot`: only that published slot (TileStore::slot_at's rule), else every one. Throws
+// std::runtime_error naming the file on a GDAL or write failure, or naming the published slots
+// when `slot` is none of them (before anything is written).
 ExportResult export_store(const std::string& store_dir, const std::string& out_dir,
-                          const std::optional<std::string>& slot,
+                          const std::optional<store::SlotChoice>& slot,
                           const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace canyon::gis

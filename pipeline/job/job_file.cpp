@@ -94,6 +94,16 @@ class Table {
     if (auto v = n->value<std::string>()) return *v;
     fail(n, key, "expected a string");
   }
+  // An enumerated key: one of the table's spellings, parsed here once into its enum.
+  template <class E, std::size_t N>
+  E choice(const char* key, const std::array<Choice<E>, N>& table, E fallback) const {
+    const toml::node* n = get(key);
+    if (!n) return fallback;
+    const auto text = n->value<std::string>();
+    if (!text) fail(n, key, "expected a string");
+    if (auto v = parse_choice(table, *text)) return *v;
+    fail(n, key, expected_choices(table));
+  }
   std::vector<double> numbers(const char* key) const {
     const toml::node& n = required(key);
     const toml::array* a = n.as_array();
@@ -254,12 +264,8 @@ void read_area(const toml::table& root, const std::string& path, Job& j) {
 void read_grid(const toml::table& root, const std::string& path, Job& j) {
   const Table grid = section(path, root, "grid", true);
   grid.allow({"resolution_m", "tile_size_cells", "heights_m", "heights_reference", "halo_m"});
-  j.grid.heights_reference = grid.text("heights_reference", "ground");
-  if (j.grid.heights_reference != "ground" && j.grid.heights_reference != "geoid" &&
-      j.grid.heights_reference != "ellipsoid") {
-    grid.fail(grid.get("heights_reference"), "heights_reference",
-              "expected \"ground\", \"geoid\" or \"ellipsoid\"");
-  }
+  j.grid.heights_reference =
+      grid.choice("heights_reference", kHeightsReferences, HeightsReference::Ground);
   j.grid.resolution_m = grid.number_in("resolution_m", kMinResolutionM, 1000);
   const double tile = grid.number("tile_size_cells", 256);
   if (!(tile >= 16 && tile <= 8192 && tile == std::floor(tile))) {
@@ -269,7 +275,8 @@ void read_grid(const toml::table& root, const std::string& path, Job& j) {
   j.grid.heights_m = grid.numbers("heights_m");
   for (std::size_t i = 0; i < j.grid.heights_m.size(); ++i) {
     const double h = j.grid.heights_m[i];
-    const double lowest = j.grid.heights_reference == "ground" ? 0 : -500;  // altitudes: Dead Sea
+    // Altitudes may be below sea level (the Dead Sea's shore).
+    const double lowest = j.grid.heights_reference == HeightsReference::Ground ? 0 : -500;
     if (!(h >= lowest && h <= kMaxHeightM + (lowest < 0 ? 7000 : 0))) {
       grid.fail(
           grid.get("heights_m"), "heights_m",
@@ -370,16 +377,10 @@ void read_inputs(const toml::table& root, const std::string& path, Job& j) {
 void read_contact_and_output(const toml::table& root, const std::string& path, Job& j) {
   const Table contact = section(path, root, "contact", false);
   contact.allow({"method", "error_stat"});
-  j.contact.method = contact.text("method", "exact");
-  if (j.contact.method != "exact" && j.contact.method != "corners") {
-    contact.fail(contact.get("method"), "method", "expected \"exact\" or \"corners\"");
-  }
-  j.contact.error_stat = contact.text("error_stat", "p95");
-  if (j.contact.error_stat != "p50" && j.contact.error_stat != "p95" &&
-      j.contact.error_stat != "mean" && j.contact.error_stat != "max") {
-    contact.fail(contact.get("error_stat"), "error_stat",
-                 "expected \"p50\", \"p95\", \"mean\" or \"max\"");
-  }
+  j.contact.method =
+      contact.choice("method", city::kContactMethods, city::ContactMethod::ExactWalls);
+  j.contact.error_stat =
+      contact.choice("error_stat", store::kErrorStatistics, store::ErrorStatistic::P95);
 
   const Table output = section(path, root, "output", true);
   output.allow({"store"});
@@ -557,10 +558,8 @@ JobSummary validate_job(const Job& j) {
   // and not a thin sky: at least half the MEO satellites the navigation files' constellations
   // put above the mask (gnss::visible_fraction). A sky that misses them has orbits that do not
   // cover the epoch (tomorrow's map from tonight's file, without extrapolation).
-  gnss::NavigationSet nav;
-  nav.set_extrapolation_hours(j.extrapolate_hours);
-  for (const auto& f : j.navigation_files) gnss::load_nav_file(nav, f, j.time.start);
-  nav.finalize();
+  const gnss::NavigationSet nav =
+      gnss::load_navigation(j.navigation_files, j.time.start, j.extrapolate_hours);
   const auto slots = j.slots();
   s.slots = slots.size();
   s.heights = j.grid.heights_m.size();

@@ -7,11 +7,23 @@
 #include <vector>
 
 #include "canyon/city/city_model.hpp"
+#include "canyon/city/contact_points.hpp"
+#include "canyon/core/choices.hpp"
 #include "canyon/geo/time.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/error_statistic.hpp"
+#include "canyon/store/store_types.hpp"
 
 namespace canyon::job {
+
+// What a grid's heights are above. Ground: the local ground (layers follow the terrain);
+// geoid or ellipsoid: fixed altitudes (cells whose ground reaches the layer are obstacles).
+enum class HeightsReference { Ground, Geoid, Ellipsoid };
+inline constexpr std::array<Choice<HeightsReference>, 3> kHeightsReferences{{
+    {HeightsReference::Ground, "ground"},
+    {HeightsReference::Geoid, "geoid"},
+    {HeightsReference::Ellipsoid, "ellipsoid"},
+}};
 
 struct Area {
   double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // in `crs`
@@ -23,19 +35,16 @@ struct Grid {
   double resolution_m = 2.0;
   int tile_size_cells = 256;
   std::vector<double> heights_m;  // strictly increasing, in `heights_reference`
-  // ground: above the local ground (the default; layers follow the terrain); geoid or
-  // ellipsoid: fixed altitudes (cells whose ground reaches the layer are obstacles).
-  std::string heights_reference = "ground";
+  HeightsReference heights_reference = HeightsReference::Ground;
   // Buildings within this distance of a tile are part of its scene; < 0 = auto (the exact reach
   // of blocking and reflections above the mask, see map_layout.hpp).
   double halo_m = -1;
 };
 
 struct Contact {
-  std::string method = "exact";  // exact | corners (the paper's sampled-corner variant)
-  // The error statistic over a slot's epochs whose radius the contact points are counted in:
-  // p50 | p95 | mean | max (max: the worst epoch, canyon before the time statistics).
-  std::string error_stat = "p95";
+  city::ContactMethod method = city::ContactMethod::ExactWalls;
+  // The error statistic over a slot's epochs whose radius the contact points are counted in.
+  store::ErrorStatistic error_stat = store::ErrorStatistic::P95;
 };
 
 struct TimeWindow {

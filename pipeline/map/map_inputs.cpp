@@ -29,10 +29,8 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
 
   receiver_ = std::make_unique<receiver::ReceiverModel>(job.receiver);
 
-  gnss::NavigationSet nav;
-  nav.set_extrapolation_hours(job.extrapolate_hours);
-  for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, job.time.start);
-  nav.finalize();
+  const gnss::NavigationSet nav =
+      gnss::load_navigation(job.navigation_files, job.time.start, job.extrapolate_hours);
   const geo::EnuFrame enu(frame_->origin_geodetic());
   for (const Slot& slot : layout.slots()) {
     std::vector<EpochSky> epochs;
@@ -77,8 +75,8 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   // above the ellipsoid they are lower by the geoid undulation at the area's centre (it
   // changes by centimetres over a city).
   const bool orthometric = job.terrain.model_vertical == city::VerticalReference::Orthometric;
-  if ((job.grid.heights_reference == "ellipsoid") == orthometric &&
-      job.grid.heights_reference != "ground") {
+  if ((job.grid.heights_reference == job::HeightsReference::Ellipsoid) == orthometric &&
+      job.grid.heights_reference != job::HeightsReference::Ground) {
     const geo::Geodetic c = frame_->origin_geodetic();
     const double n = geo::Geoid(job.terrain.geoid).undulation(c.lon_deg(), c.lat_deg());
     altitude_offset_ = orthometric ? -n : n;
@@ -99,9 +97,14 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   // Every receiver setting (what the profile resolved to, not its name: equal values, equal
   // units), through the one field table.
   receiver::add_to_digest(p, job.receiver);
-  p.update_field(job.contact.method).update_field(job.contact.error_stat).update_double(halo_m_);
+  // The choices by their spellings (what fingerprints held when they were strings: a re-run
+  // reuses the units).
+  p.update_field(city::to_string(job.contact.method))
+      .update_field(spelling(store::kErrorStatistics, job.contact.error_stat))
+      .update_double(halo_m_);
   p.update_field(layout.grid_definition().key());
-  p.update_double(model_.ground_elevation_m).update_field(job.grid.heights_reference);
+  p.update_double(model_.ground_elevation_m)
+      .update_field(spelling(job::kHeightsReferences, job.grid.heights_reference));
   p.update_double(altitude_offset_);
   // The ground: it places every receiver and occludes.
   const city::Terrain& t = *model_.terrain;
@@ -118,7 +121,7 @@ MapInputs::~MapInputs() = default;
 MapInputs::Elevations MapInputs::layer_elevations(const raytrace::GridLayer& grid,
                                                   int height) const {
   const double h = layout_.heights()[static_cast<std::size_t>(height)].agl_m;
-  const bool above_ground = job_.grid.heights_reference == "ground";
+  const bool above_ground = job_.grid.heights_reference == job::HeightsReference::Ground;
   Elevations e;
   e.z.resize(grid.size());
   e.below_ground.assign(grid.size(), 0);
@@ -142,14 +145,16 @@ raytrace::TerrainOcclusion MapInputs::terrain_occlusion(const store::TileDef& ti
   // Heights above the ground: the lowest layer's; fixed altitudes may come down to the ground.
   double lowest = 1e300;
   for (const auto& h : layout_.heights()) lowest = std::min(lowest, h.agl_m);
-  o.receiver_agl_m = job_.grid.heights_reference == "ground" ? std::max(0.0, lowest) : 0.0;
+  o.receiver_agl_m =
+      job_.grid.heights_reference == job::HeightsReference::Ground ? std::max(0.0, lowest) : 0.0;
   o.mask_deg = std::max(0.0, job_.receiver.mask_deg - 0.1);  // as for the halo
   return o;
 }
 
 double MapInputs::lowest_z(int height) const {
   const double h = layout_.heights()[static_cast<std::size_t>(height)].agl_m;
-  return job_.grid.heights_reference == "ground" ? model_.terrain->min() + h : altitude_offset_ + h;
+  return job_.grid.heights_reference == job::HeightsReference::Ground ? model_.terrain->min() + h
+                                                                      : altitude_offset_ + h;
 }
 
 }  // namespace canyon::map

@@ -8,10 +8,7 @@
 namespace canyon::map {
 
 std::string slot_id(geo::GpsTime start) {
-  std::string out;
-  for (char c : geo::format_iso8601(start))  // 2026-04-27T14:00:00Z -> 20260427T140000Z
-    if (c != '-' && c != ':') out.push_back(c);
-  return out;
+  return store::slot_id_from_start(geo::format_iso8601(start));  // the id readers recognise
 }
 
 MapLayout::MapLayout(const job::Job& job)

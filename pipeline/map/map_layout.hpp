@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "canyon/raytrace/engine.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/store_types.hpp"
 #include "job_file.hpp"
 
 namespace canyon::map {

@@ -80,9 +80,8 @@ std::vector<store::SlotOrbit> slot_orbits(const MapInputs& inputs, int slot,
 }
 
 // The job's grid, slots, heights and variables recorded in the store, and this run begun.
-long define_run(store::TileStore& store, const job::Job& job, const MapLayout& layout,
-                const MapInputs& inputs) {
-  store::StoreIndex& index = store.index();
+store::StoreRun define_run(store::TileStore& store, const job::Job& job, const MapLayout& layout,
+                           const MapInputs& inputs) {
   try {
     store.define_grid(layout.grid_definition(), layout.tile_defs());
   } catch (const std::invalid_argument& e) {
@@ -93,20 +92,21 @@ long define_run(store::TileStore& store, const job::Job& job, const MapLayout& l
     slot_defs.push_back({s.id, geo::format_iso8601(s.start), geo::format_iso8601(s.end),
                          static_cast<int>(s.epochs.size())});
   }
-  index.define_slots(slot_defs);
+  store.define_slots(slot_defs);
   for (std::size_t k = 0; k < layout.slots().size(); ++k)
-    index.set_slot_orbits(slot_defs[k].id,
+    store.set_slot_orbits(slot_defs[k].id,
                           slot_orbits(inputs, static_cast<int>(k), slot_defs[k].id));
   std::vector<store::HeightDef> height_defs;
-  const bool above_ground = job.grid.heights_reference == "ground";
+  const bool above_ground = job.grid.heights_reference == job::HeightsReference::Ground;
   for (std::size_t h = 0; h < layout.heights().size(); ++h) {
     store::HeightDef d{static_cast<int>(h), layout.heights()[h].agl_m, layout.heights()[h].label,
-                       job.grid.heights_reference, std::nullopt};
+                       std::string(spelling(job::kHeightsReferences, job.grid.heights_reference)),
+                       std::nullopt};
     if (!above_ground) d.elevation_m = inputs.lowest_z(static_cast<int>(h));
     height_defs.push_back(d);
   }
-  index.define_heights(height_defs);
-  index.define_variables(unit_variables());
+  store.define_heights(height_defs);
+  store.define_variables(unit_variables());
 
   store::RunInfo info;
   info.job_name = job.name;
@@ -116,7 +116,7 @@ long define_run(store::TileStore& store, const job::Job& job, const MapLayout& l
   info.shard = store.shard() ? store.shard()->text() : "";
   info.host = hostname();
   info.units_total = static_cast<long>(layout.units().size());
-  return index.begin_run(info);
+  return store.begin_run(info);
 }
 
 // Fingerprints of every unit: parameters, the slot's satellites, the tile's buildings, height.
@@ -176,7 +176,7 @@ void compute_units(store::TileStore& store, const MapInputs& inputs, const MapLa
                    const job::Job& job, const std::vector<std::size_t>& todo,
                    const std::vector<std::string>& fingerprint, long run, Reporter& reporter,
                    MapOutcome& out) {
-  const city::ContactMethod cp_method = city::contact_method_from_string(job.contact.method);
+  const city::ContactMethod cp_method = job.contact.method;
   const auto tile_defs = layout.tile_defs();
   double todo_cells = 0;
   for (std::size_t k : todo) {
@@ -240,13 +240,13 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o, Reporter& reporter)
   if (const std::size_t strays = store.remove_stray_parts())
     reporter.info("removed " + std::to_string(strays) +
                   " unfinished file(s) of an interrupted run");
-  const long run = define_run(store, job, layout, inputs);
+  store::StoreRun run = define_run(store, job, layout, inputs);
   const std::vector<std::string> fingerprint = unit_fingerprints(inputs, layout);
   {
     std::vector<std::pair<store::UnitKey, std::string>> expected;
     for (std::size_t k = 0; k < layout.units().size(); ++k)
       expected.emplace_back(layout.key(layout.units()[k]), fingerprint[k]);
-    store.index().set_expected(run, expected);
+    run.expect(expected);
   }
 
   const std::vector<std::size_t> todo =
@@ -259,12 +259,12 @@ MapOutcome run_map(const job::Job& job, const MapOptions& o, Reporter& reporter)
                   " units to compute (" + std::to_string(out.reused) + " up to date), halo " +
                   std::to_string(std::lround(inputs.halo_m())) + " m");
   }
-  compute_units(store, inputs, layout, job, todo, fingerprint, run, reporter, out);
+  compute_units(store, inputs, layout, job, todo, fingerprint, run.id(), reporter, out);
 
   const std::string status = out.interrupted ? "interrupted" : out.failed ? "failed" : "done";
-  store.index().finish_run(run, status, out.computed, out.reused, out.failed,
-                           out.interrupted ? "interrupted; re-run to resume" : "");
-  if (!o.shard && !out.interrupted) out.slots_published = store.publish_complete_slots(run);
+  run.finish(status, out.computed, out.reused, out.failed,
+             out.interrupted ? "interrupted; re-run to resume" : "");
+  if (!o.shard && !out.interrupted) out.slots_published = store.publish_complete_slots(run.id());
   for (const auto& problem : store.cleanup_problems()) reporter.warn(problem);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

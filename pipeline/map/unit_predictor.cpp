@@ -8,6 +8,7 @@
 #include "canyon/core/top_values.hpp"
 #include "canyon/predict/cell_statistics.hpp"
 #include "canyon/raytrace/banded_layer.hpp"
+#include "unit_variables.hpp"
 
 namespace canyon::map {
 
@@ -86,18 +87,11 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   const double cap = in.halo_m();
   out.cols = grid.nx;
   out.rows = grid.ny;
-  for (auto* v : {&out.error_max_m, &out.error_mean_m, &out.cp, &out.n_sats_used, &out.hdop,
-                  &out.error_p50_m, &out.error_p95_m, &out.nofix_frac})
-    v->assign(cells, kNoData);
-  // The contact radius statistic, decided once for the unit (not per cell).
-  enum class Radius { Max, Mean, P50, P95 };
-  const std::string& stat_name = in.job().contact.error_stat;
-  const Radius stat = stat_name == "max"    ? Radius::Max
-                      : stat_name == "mean" ? Radius::Mean
-                      : stat_name == "p50"  ? Radius::P50
-                                            : Radius::P95;
+  for (const MapVariable& v : map_variables()) (out.*v.member).assign(cells, kNoData);
+  // The contact radius statistic (parsed once by the job reader).
+  using Radius = store::ErrorStatistic;
+  const Radius stat = in.job().contact.error_stat;
   out.mask.assign(cells, 0);
-  out.ground_m.assign(cells, kNoData);
   const city::Terrain& terrain = *ts.model().terrain;
   const int nepochs = static_cast<int>(in.epochs(u.slot).size());
   long obstacles = 0, nofix = 0;

@@ -2,35 +2,49 @@
 
 namespace canyon::map {
 
-const std::vector<store::VariableDef>& unit_variables() {
-  static const std::vector<store::VariableDef> v = {
-      {"error_max_m", "m", "worst horizontal positioning error over the slot's epochs", "values",
-       1},
+const std::vector<MapVariable>& map_variables() {
+  static const std::vector<MapVariable> v = {
+      {"error_max_m", "m", "worst horizontal positioning error over the slot's epochs",
+       &UnitResult::error_max_m},
       {"error_mean_m", "m", "mean horizontal positioning error over the slot's epochs with a fix",
-       "values", 2},
+       &UnitResult::error_mean_m},
       {"cp", "",
        "contact points: buildings whose walls are within the error radius (the job's "
        "contact.error_stat of the error over the slot)",
-       "values", 3},
-      {"n_sats_used", "", "fewest satellites used in a fix over the slot's epochs", "values", 4},
-      {"hdop", "", "worst HDOP over the slot's epochs", "values", 5},
+       &UnitResult::cp},
+      {"n_sats_used", "", "fewest satellites used in a fix over the slot's epochs",
+       &UnitResult::n_sats_used},
+      {"hdop", "", "worst HDOP over the slot's epochs", &UnitResult::hdop},
       {"ground_m", "m",
        "ground elevation under the cell (the city model's vertical reference): where a layer "
        "above the ground lies, and where take-off and landing start",
-       "values", 6},
+       &UnitResult::ground_m},
       {"error_p50_m", "m",
        "median horizontal positioning error over the slot's epochs with a fix (linear "
        "interpolation between order statistics)",
-       "values", 7},
+       &UnitResult::error_p50_m},
       {"error_p95_m", "m",
        "95th percentile of the horizontal positioning error over the slot's epochs with a fix",
-       "values", 8},
-      {"nofix_frac", "", "fraction of the slot's epochs without a fix", "values", 9},
-      {"mask", "",
-       "bit flags: 1 obstacle (inside a building), 2 no fix at any epoch, "
-       "4 no fix at some epochs",
-       "mask", 1},
+       &UnitResult::error_p95_m},
+      {"nofix_frac", "", "fraction of the slot's epochs without a fix", &UnitResult::nofix_frac},
   };
+  return v;
+}
+
+const std::vector<store::VariableDef>& unit_variables() {
+  static const std::vector<store::VariableDef> v = [] {
+    std::vector<store::VariableDef> out;
+    int band = 0;
+    for (const MapVariable& m : map_variables())
+      out.push_back(
+          {std::string(m.name), std::string(m.unit), std::string(m.description), "values", ++band});
+    // The mask's description lists its bits as the mask file's metadata does.
+    std::string bits = "bit flags:";
+    for (std::size_t b = 0; b < kMaskBits.size(); ++b)
+      bits += (b ? ", " : " ") + std::to_string(1 << b) + " " + std::string(kMaskBits[b]);
+    out.push_back({"mask", "", bits, "mask", 1});
+    return out;
+  }();
   return v;
 }
 
@@ -44,17 +58,14 @@ void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef&
   d.grid.top = layout.area().origin_y + static_cast<double>(t.row0 + t.ny) * d.grid.pixel;
   d.grid.cols = r.cols;
   d.grid.rows = r.rows;
-  const std::vector<const std::vector<float>*> values = {
-      &r.error_max_m, &r.error_mean_m, &r.cp,          &r.n_sats_used, &r.hdop,
-      &r.ground_m,    &r.error_p50_m,  &r.error_p95_m, &r.nofix_frac};
   const auto& vars = unit_variables();
-  for (std::size_t b = 0; b < values.size(); ++b)
-    d.bands.push_back({vars[b].name, vars[b].unit, vars[b].description, values[b]->data()});
+  for (std::size_t b = 0; b < map_variables().size(); ++b)
+    d.bands.push_back(
+        {vars[b].name, vars[b].unit, vars[b].description, (r.*map_variables()[b].member).data()});
   d.nodata = kNoData;
   d.mask_name = "mask";
   d.mask = r.mask.data();
-  d.mask_bits = {"obstacle: inside a building at this height", "no fix at any epoch",
-                 "no fix at some epochs"};
+  d.mask_bits.assign(kMaskBits.begin(), kMaskBits.end());
   store::UnitRow row;
   row.key = layout.key(u);
   row.fingerprint = fp;

@@ -1,8 +1,13 @@
 #pragma once
-// The variables a map unit stores (the bands of its rasters: see schemas/store.md), and the
-// writing of a computed unit into the tile store.
+// The variables a map unit stores: ONE table (name, unit, description, the UnitResult member
+// holding its values), from which the unit writer, the store's variables table (and so the STAC
+// items and the mosaics' descriptions), the job's contact.error_stat and `plan --error-stat`
+// bands are derived; tests hold the QGIS styles and schemas/store.md to it. Then the writing of
+// a computed unit into the tile store.
 
+#include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "canyon/store/tile_store.hpp"
@@ -11,8 +16,21 @@
 
 namespace canyon::map {
 
-// error_max_m, error_mean_m, cp, n_sats_used, hdop, ground_m, error_p50_m, error_p95_m,
-// nofix_frac (bands 1-9 of the values file), mask.
+struct MapVariable {
+  std::string_view name, unit, description;
+  // Where its values are; bands of the values file in table order.
+  std::vector<float> UnitResult::*member;
+};
+
+// The values file's bands, in band order: error_max_m, error_mean_m, cp, n_sats_used, hdop,
+// ground_m, error_p50_m, error_p95_m, nofix_frac.
+const std::vector<MapVariable>& map_variables();
+
+// The mask file's bits, bit 0 first (its one band, `mask`, is UnitResult::mask).
+inline constexpr std::array<std::string_view, 3> kMaskBits = {
+    "obstacle: inside a building at this height", "no fix at any epoch", "no fix at some epochs"};
+
+// The table as the store records it: the values bands, then the mask.
 const std::vector<store::VariableDef>& unit_variables();
 
 // The unit's rasters and its index row (run `run`, `seconds` of compute).

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/store_types.hpp"
 #include "manifest.hpp"
 #include "route_planner.hpp"
 

@@ -42,9 +42,9 @@ class Batch {
  public:
   Batch(const PlanBatchOptions& o, Reporter& reporter) : o_(o), reporter_(reporter) {
     const store::TileStore store = store::TileStore::open(o.store);
-    grid_ = store.index().grid();
-    heights_ = store.index().heights().size();
-    slot_states_ = store.index().slot_states();
+    grid_ = store.grid();
+    heights_ = store.heights().size();
+    slot_states_ = store.slot_states();
     layer_options_ = o.layers;
     layer_options_.searchers = omp_get_max_threads();
   }
@@ -281,7 +281,8 @@ PlanBatchOutcome run_plan_batch(const PlanBatchOptions& o, Reporter& reporter,
                                 const std::function<void(const RequestResult&)>& on_result) {
   ManifestReader manifest(o.manifest);
   Batch batch(o, reporter);
-  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d, o.planner.planners, o.mission);
+  PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d, o.planner.planners, reporter,
+                    o.mission);
   PlanBatchOutcome out;
   std::vector<Request> chunk;
   while (manifest.next(chunk, batch.chunk_size())) {

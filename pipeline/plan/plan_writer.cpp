@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -52,7 +51,8 @@ struct PlanWriter::Impl {
   MissionOptions mission;
   std::string missions_dir;
   bool mission_warned = false;
-  // Geoid grids by name (opened once; nullptr when PROJ cannot use it, said once on stderr).
+  Reporter* reporter = nullptr;
+  // Geoid grids by name (opened once; nullptr when PROJ cannot use it, said once to the reporter).
   std::map<std::string, std::unique_ptr<geo::Geoid>> geoids;
   std::ostream& routes() { return routes_file->stream(); }
 
@@ -66,9 +66,10 @@ struct PlanWriter::Impl {
       try {
         g = std::make_unique<geo::Geoid>(L.geoid);
       } catch (const std::exception& e) {
-        std::cerr << "canyon plan: no geoid (routes.geojson z stays the height above ground, "
-                     "missions get no AMSL altitudes): "
-                  << e.what() << "\n";
+        reporter->warn(
+            std::string("no geoid (routes.geojson z stays the height above ground, missions get "
+                        "no AMSL altitudes): ") +
+            e.what());
       }
       it = geoids.emplace(L.geoid, std::move(g)).first;
     }
@@ -89,7 +90,7 @@ struct PlanWriter::Impl {
       write_mission_files(missions_dir, mission, res.request.id, to_string(r.planner), L,
                           mission_path(L, r), to_wgs, e, res.start, res.dest, undulation_m);
     } catch (const std::invalid_argument& err) {
-      if (!mission_warned) std::cerr << "canyon plan: no mission files: " << err.what() << "\n";
+      if (!mission_warned) reporter->warn(std::string("no mission files: ") + err.what());
       mission_warned = true;
     }
   }
@@ -236,10 +237,12 @@ struct PlanWriter::Impl {
 };
 
 PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
-                       const std::vector<PlannerKind>& planners, const MissionOptions& mission)
+                       const std::vector<PlannerKind>& planners, Reporter& reporter,
+                       const MissionOptions& mission)
     : impl_(std::make_unique<Impl>()) {
   fs::create_directories(dir);
   Impl& m = *impl_;
+  m.reporter = &reporter;
   m.mission = mission;
   if (mission.any()) {
     m.missions_dir = (fs::path(dir) / "missions").string();

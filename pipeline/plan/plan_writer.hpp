@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "canyon/core/reporter.hpp"
 #include "canyon/geo/crs.hpp"
 #include "manifest.hpp"
 #include "mission_files.hpp"
@@ -26,9 +27,11 @@ class PlanWriter {
   // when a request had a window.
   // `planners`: those the batch runs (comparison.csv and paired.csv compare them). `mission`:
   // the ground-control files of each chosen route, in dir/missions/ (mission_files.hpp), each
-  // written atomically as its request is done.
+  // written atomically as its request is done. What the files leave out and why (no geoid, no
+  // missions) goes to `reporter` as a warning, once.
   PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
-             const std::vector<PlannerKind>& planners, const MissionOptions& mission = {});
+             const std::vector<PlannerKind>& planners, Reporter& reporter,
+             const MissionOptions& mission = {});
   ~PlanWriter();  // without finish(): the temporary files are removed
 
   // One planned request (the chosen candidate of a windowed one). `layers` and `to_wgs` are

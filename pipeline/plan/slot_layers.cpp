@@ -14,26 +14,17 @@
 
 namespace canyon::planner {
 
-std::string error_variable(const std::string& stat) {
-  if (stat == "p50" || stat == "p95" || stat == "mean" || stat == "max")
-    return "error_" + stat + "_m";
-  throw std::invalid_argument("unknown error statistic '" + stat + "' (p50, p95, mean, max)");
-}
-
 namespace {
 
 // Reads one published version of a slot (the mosaics the index lists for it).
-SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot,
+SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& slot,
                      const LayerOptions& o) {
-  const store::StoreIndex& index = store.index();
   const std::string& store_dir = store.dir();
   SlotLayers out;
-  out.slot_id = slot->slot.id;
-  out.start_utc = slot->slot.start_utc;
-  out.end_utc = slot->slot.end_utc;
-  std::map<std::pair<int, std::string>, std::string> mosaic;
-  for (const auto& m : index.mosaics(slot->slot.id)) mosaic[{m.height, m.variable}] = m.path;
-  const auto runs = index.runs();
+  out.slot_id = slot.id();
+  out.start_utc = slot.def().start_utc;
+  out.end_utc = slot.def().end_utc;
+  const auto runs = store.runs();
   if (!runs.empty()) {
     const auto inputs = nlohmann::json::parse(runs.back().info.inputs_json, nullptr, false);
     for (const auto& in : inputs.is_array() ? inputs : nlohmann::json::array()) {
@@ -44,24 +35,22 @@ SlotLayers read_slot(const store::TileStore& store, const store::SlotState* slot
           in.value("source", std::string("flat")) != "flat" || in.value("given", false);
     }
   }
-  for (const auto& h : index.heights()) {
+  for (const store::PublishedLayer& band : slot.layers()) {
+    const store::HeightDef& h = band.height();
     const auto path = [&](const std::string& variable) {
-      const auto it = mosaic.find({h.idx, variable});
-      if (it == mosaic.end())
-        throw std::runtime_error(
-            store_dir + ": slot " + out.slot_id + " has no " + variable + " mosaic for " + h.label +
-            (variable == "error_p95_m" || variable == "error_p50_m"
-                 ? " (a store written before the time statistics: map it again, or plan with "
-                   "--error-stat max)"
-                 : ""));
-      return store.absolute(it->second);
+      if (!band.has(variable) && (variable == "error_p95_m" || variable == "error_p50_m"))
+        throw std::runtime_error(store_dir + ": slot " + out.slot_id + " has no " + variable +
+                                 " mosaic for " + h.label +
+                                 " (a store written before the time statistics: map it again, "
+                                 "or plan with --error-stat max)");
+      return band.path(variable);
     };
     store::RasterGrid g;
     double nodata = 0;
     SlotLayer layer;
     layer.height_m = h.height_m;
     layer.elevation_m = h.elevation_m;
-    if (out.layers.empty() && mosaic.count({h.idx, "ground_m"})) {
+    if (out.layers.empty() && band.has("ground_m")) {
       out.ground_m = store::read_float_band(path("ground_m"), 1, g, &nodata);
     }
     layer.error_m = store::read_float_band(path(o.error_variable), 1, g, &nodata);
@@ -138,17 +127,17 @@ double memory_limit(const LayerOptions& o) {
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
                             const LayerOptions& o) {
   const store::TileStore store = store::TileStore::open(store_dir);
-  const store::StoreIndex& index = store.index();
+  const store::SlotChoice choice = store::SlotChoice::parse(utc);
   {
-    const store::GridDefinition g = index.grid();
-    const double need =
-        slot_layers_bytes(g.cells_x, g.cells_y, index.heights().size(), o) + o.other_bytes;
+    const store::GridDefinition g = store.grid();
+    const std::size_t heights = store.heights().size();
+    const double need = slot_layers_bytes(g.cells_x, g.cells_y, heights, o) + o.other_bytes;
     const double limit = memory_limit(o);
     if (need > limit) {
       throw std::runtime_error(
           store_dir + ": planning on this store needs about " +
           std::to_string(static_cast<long>(need / 1e6)) + " MB (" + std::to_string(g.cells_x) +
-          " x " + std::to_string(g.cells_y) + " cells x " + std::to_string(index.heights().size()) +
+          " x " + std::to_string(g.cells_y) + " cells x " + std::to_string(heights) +
           " layers), over the limit of " + std::to_string(static_cast<long>(limit / 1e6)) +
           " MB (--max-memory-mb)");
     }
@@ -158,19 +147,18 @@ SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc
   // missing files: read the new version. The result is always one complete version.
   constexpr int kAttempts = 5;
   for (int attempt = 1;; ++attempt) {
-    const auto slot = index.published_slot_at(utc);
-    if (!slot) throw std::runtime_error(store_dir + ": no published slot contains " + utc);
+    const store::PublishedSlot slot = store.slot_at(choice);
     try {
-      SlotLayers out = read_slot(store, &*slot, o);
-      const auto again = index.published_slot_at(utc);
-      if (again && again->published_version == slot->published_version) return out;
+      SlotLayers out = read_slot(store, slot, o);
+      const auto again = store.published(slot.id());
+      if (again && again->version() == slot.version()) return out;
     } catch (const std::exception&) {
-      const auto again = index.published_slot_at(utc);
-      const bool republished = again && again->published_version != slot->published_version;
+      const auto again = store.published(slot.id());
+      const bool republished = again && again->version() != slot.version();
       if (!republished || attempt >= kAttempts) throw;
     }
     if (attempt >= kAttempts) {
-      throw std::runtime_error(store_dir + ": slot " + slot->slot.id +
+      throw std::runtime_error(store_dir + ": slot " + slot.id() +
                                " was republished during each of " + std::to_string(kAttempts) +
                                " reads");
     }

@@ -40,12 +40,9 @@ struct SlotLayers {
   bool ground_known = false;
 };
 
-// The store variable of an error statistic: p50, p95, mean, max -> error_p50_m, ...
-std::string error_variable(const std::string& stat);
-
 struct LayerOptions {
   double clearance_m = 0;  // obstacles grown by this distance
-  // The error band read as the routes' experienced error (error_variable()).
+  // The error band read as the routes' experienced error (store::error_variable()).
   std::string error_variable = "error_p95_m";
   double nofix_cp = -1;  // CP given to no-fix cells; < 0 = the layer's largest CP + 1
   // Memory bound: a slot whose layers would need more than this (bytes, estimated before
@@ -71,8 +68,9 @@ double memory_limit(const LayerOptions& options);
 double slot_layers_bytes(long cells_x, long cells_y, std::size_t heights,
                          const LayerOptions& options);
 
-// Throws std::runtime_error naming the store when there is no published slot at `utc`, or when
-// the slot would exceed options.max_bytes.
+// The published slot `utc` names (an instant inside it or its id: store::SlotChoice). Throws
+// std::invalid_argument for text that names no slot, std::runtime_error naming the store when
+// no published slot matches, or when the slot would exceed options.max_bytes.
 SlotLayers load_slot_layers(const std::string& store_dir, const std::string& utc,
                             const LayerOptions& options);
 

@@ -35,9 +35,7 @@ std::string building_id(const city::CityModel& model, const raytrace::Scene& sce
 ProbeWorld load_probe_world(const ProbeRequest& q) {
   ProbeWorld w;
   w.model = city::load_city(q.buildings, q.load);
-  w.nav.set_extrapolation_hours(q.extrapolate_h);
-  for (const auto& f : q.navigation) gnss::load_nav_file(w.nav, f, q.time);
-  w.nav.finalize();
+  w.nav = gnss::load_navigation(q.navigation, q.time, q.extrapolate_h);
   w.receiver = std::make_shared<const receiver::ReceiverModel>(q.receiver);
   return w;
 }

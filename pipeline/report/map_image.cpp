@@ -51,29 +51,9 @@ void write_paletted_png(const std::string& path, int w, int h, std::vector<std::
   std::filesystem::remove(path + ".aux.xml", ec);  // GDAL's sidecar, not part of the report
 }
 
-}  // namespace
-
-void write_map_png(const std::string& path, const MapRaster& r,
-                   const std::vector<MapFootprint>& footprints, const std::vector<MapRoute>& routes,
-                   int max_px) {
-  if (r.cols <= 0 || r.rows <= 0 || !r.values || !r.classes) {
-    throw std::runtime_error(path + ": empty raster, nothing to draw");
-  }
-  // Scale so that the longer side fits max_px; at least 1 pixel per cell for small rasters,
-  // upscaled (up to 4 pixels per cell) so small areas stay readable.
-  const int longer = std::max(r.cols, r.rows);
-  const double scale = std::clamp(static_cast<double>(max_px) / longer, 0.05, 4.0);
-  const int w = std::max(1, static_cast<int>(std::lround(r.cols * scale)));
-  const int h = std::max(1, static_cast<int>(std::lround(r.rows * scale)));
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(surface);
-    throw std::runtime_error(path + ": cannot allocate a " + std::to_string(w) + " x " +
-                             std::to_string(h) + " image");
-  }
-  cairo_surface_flush(surface);
-  unsigned char* data = cairo_image_surface_get_data(surface);
-  const int stride = cairo_image_surface_get_stride(surface);
+// The cells' class colours (obstacles and no-fix cells in the mask colours), nearest cell per
+// pixel.
+void fill_cells(unsigned char* data, int stride, int w, int h, double scale, const MapRaster& r) {
   const std::uint32_t obstacle = argb(gis::kObstacleColour), nofix = argb(gis::kNoFixColour);
   for (int y = 0; y < h; ++y) {
     auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
@@ -91,17 +71,19 @@ void write_map_png(const std::string& path, const MapRaster& r,
       }
     }
   }
-  cairo_surface_mark_dirty(surface);
+}
 
-  cairo_t* cr = cairo_create(surface);
-  // No antialiasing: every pixel keeps one of a few exact colours, so the image is written as
-  // a small paletted PNG (below).
-  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-  const double px_per_m = scale / r.pixel;
-  auto to_px = [&](const XY& p, double& x, double& y) {
-    x = (p.x - r.left) * px_per_m;
-    y = (r.top - p.y) * px_per_m;
-  };
+// Map metres to image pixels.
+struct PixelFrame {
+  double left, top, px_per_m;
+  void operator()(const XY& p, double& x, double& y) const {
+    x = (p.x - left) * px_per_m;
+    y = (top - p.y) * px_per_m;
+  }
+};
+
+void draw_footprints(cairo_t* cr, const std::vector<MapFootprint>& footprints,
+                     const PixelFrame& to_px, double scale) {
   cairo_set_line_width(cr, std::max(0.6, 0.8 * scale));
   cairo_set_source_rgba(cr, 0.15, 0.15, 0.15, 0.9);
   for (const MapFootprint& f : footprints) {
@@ -119,6 +101,10 @@ void write_map_png(const std::string& path, const MapRaster& r,
     }
     cairo_stroke(cr);
   }
+}
+
+// Each route over a white casing, its start a filled circle, its destination a ring.
+void draw_routes(cairo_t* cr, const std::vector<MapRoute>& routes, const PixelFrame& to_px) {
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   for (const MapRoute& route : routes) {
@@ -158,11 +144,11 @@ void write_map_png(const std::string& path, const MapRaster& r,
     cairo_arc(cr, x, y, 5, 0, 2 * M_PI);
     cairo_stroke(cr);
   }
-  cairo_destroy(cr);
-  cairo_surface_flush(surface);
-  // Palette: the distinct colours of the image (class colours, mask colours, outlines, routes).
-  std::vector<std::uint8_t> index(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  std::vector<std::uint32_t> palette;
+}
+
+// The image's pixels as palette indices, if it has at most 256 colours.
+bool to_palette(const unsigned char* data, int stride, int w, int h,
+                std::vector<std::uint8_t>& index, std::vector<std::uint32_t>& palette) {
   std::unordered_map<std::uint32_t, std::uint8_t> slot;
   bool fits = true;
   for (int y = 0; y < h && fits; ++y) {
@@ -183,6 +169,48 @@ void write_map_png(const std::string& path, const MapRaster& r,
             static_cast<std::size_t>(x)] = it->second;
     }
   }
+  return fits;
+}
+
+}  // namespace
+
+void write_map_png(const std::string& path, const MapRaster& r,
+                   const std::vector<MapFootprint>& footprints, const std::vector<MapRoute>& routes,
+                   int max_px) {
+  if (r.cols <= 0 || r.rows <= 0 || !r.values || !r.classes) {
+    throw std::runtime_error(path + ": empty raster, nothing to draw");
+  }
+  // Scale so that the longer side fits max_px; at least 1 pixel per cell for small rasters,
+  // upscaled (up to 4 pixels per cell) so small areas stay readable.
+  const int longer = std::max(r.cols, r.rows);
+  const double scale = std::clamp(static_cast<double>(max_px) / longer, 0.05, 4.0);
+  const int w = std::max(1, static_cast<int>(std::lround(r.cols * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(r.rows * scale)));
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surface);
+    throw std::runtime_error(path + ": cannot allocate a " + std::to_string(w) + " x " +
+                             std::to_string(h) + " image");
+  }
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  fill_cells(data, stride, w, h, scale, r);
+  cairo_surface_mark_dirty(surface);
+
+  cairo_t* cr = cairo_create(surface);
+  // No antialiasing: every pixel keeps one of a few exact colours, so the image is written as
+  // a small paletted PNG (below).
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  const PixelFrame to_px{r.left, r.top, scale / r.pixel};
+  draw_footprints(cr, footprints, to_px, scale);
+  draw_routes(cr, routes, to_px);
+  cairo_destroy(cr);
+  cairo_surface_flush(surface);
+  // Palette: the distinct colours of the image (class colours, mask colours, outlines, routes).
+  std::vector<std::uint8_t> index(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  std::vector<std::uint32_t> palette;
+  const bool fits = to_palette(data, stride, w, h, index, palette);
   if (!fits) {  // more than 256 colours (cannot happen without antialiasing): plain RGB PNG
     const cairo_status_t st = cairo_surface_write_to_png(surface, path.c_str());
     cairo_surface_destroy(surface);

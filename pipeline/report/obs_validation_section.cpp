@@ -64,50 +64,6 @@ const Json& member(const Json& j, const char* key) {
   return j.is_object() && j.contains(key) ? j[key] : kNull;
 }
 
-// Header column positions of a CSV, checked for the names the section needs.
-std::vector<std::size_t> columns_of(const csv::Record& header, const std::string& path,
-                                    const std::vector<std::string>& names) {
-  std::vector<std::size_t> at;
-  for (const auto& name : names) {
-    const auto it = std::find(header.fields.begin(), header.fields.end(), name);
-    if (it == header.fields.end())
-      throw InputError(path, 1, "no '" + name + "' column (write it with canyon validate --obs)");
-    at.push_back(static_cast<std::size_t>(it - header.fields.begin()));
-  }
-  return at;
-}
-
-// Reads a CSV row by row; `row` gets a field accessor and the record.
-template <class RowFn>
-void read_csv(const std::string& path, const std::vector<std::string>& names, RowFn row) {
-  csv::Reader reader(path);
-  csv::Record header, rec;
-  if (!reader.next(header)) throw InputError(path, 1, "empty file");
-  const auto at = columns_of(header, path, names);
-  while (reader.next(rec)) {
-    if (rec.fields.size() != header.fields.size())
-      throw InputError(path, rec.line,
-                       std::to_string(rec.fields.size()) + " fields, the header has " +
-                           std::to_string(header.fields.size()));
-    const auto text = [&](std::size_t k) -> const std::string& { return rec.fields[at[k]]; };
-    const auto number = [&](std::size_t k) {
-      const std::string& t = text(k);
-      if (t.empty()) return static_cast<double>(NAN);
-      const auto d = parse_double(t);
-      if (!d) throw InputError(path, rec.line, names[k] + ": not a number: '" + t + "'");
-      return *d;
-    };
-    const auto time = [&](std::size_t k) {
-      try {
-        return geo::parse_iso8601(text(k));
-      } catch (const std::invalid_argument& e) {
-        throw InputError(path, rec.line, names[k] + ": " + e.what());
-      }
-    };
-    row(text, number, time);
-  }
-}
-
 // Every `stride`-th element, so that a plot of n points draws at most about `limit`: SVG files
 // of a few hundred kilobytes that a browser opens at once. Deterministic, so reports reproduce.
 std::size_t stride_for(std::size_t n, std::size_t limit) {
@@ -115,72 +71,6 @@ std::size_t stride_for(std::size_t n, std::size_t limit) {
 }
 
 }  // namespace
-
-bool is_obs_validation_dir(const std::string& dir) {
-  std::ifstream in(dir + "/summary.json");
-  if (!in) return false;
-  try {
-    const Json j = planner::parse_json_bounded<Json>(in, dir + "/summary.json");
-    return j.is_object() && j.contains("observations") && j["observations"].is_object();
-  } catch (const InputError&) {
-    return false;  // read_validation() says what is wrong with it
-  }
-}
-
-ObsValidationSection read_obs_validation(const std::string& dir) {
-  ObsValidationSection v;
-  v.dir = dir;
-  const std::string summary_path = dir + "/summary.json";
-  std::ifstream in(summary_path);
-  if (!in) throw InputError(summary_path, 0, "cannot open (write it with canyon validate --obs)");
-  v.summary = planner::parse_json_bounded<Json>(in, summary_path);
-  if (!v.summary.is_object() || !v.summary.contains("satellites"))
-    throw InputError(summary_path, 0,
-                     "no \"satellites\" object: not a canyon validate --obs summary");
-  const Json& settings = member(member(v.summary, "receiver"), "settings");
-  if (settings.is_object() && settings.contains("mask_deg")) {
-    const Json& m = settings["mask_deg"];
-    if (m.is_number()) v.mask_deg = m.get<double>();
-    if (m.is_string()) v.mask_deg = parse_double(m.get<std::string>()).value_or(0.0);
-  }
-
-  std::optional<geo::GpsTime> t0;
-  const auto seconds = [&](geo::GpsTime t) {
-    if (!t0) t0 = t;
-    return t - *t0;
-  };
-  read_csv(dir + "/satellites.csv",
-           {"time_gpst", "sat", "signal", "az_deg", "el_deg", "pred_class", "pred_error_m",
-            "pred_cn0_dbhz", "tracked", "cn0_dbhz", "residual_m"},
-           [&](auto text, auto number, auto time) {
-             ObsSatelliteRow r;
-             if (!t0) v.first_epoch = text(0);
-             r.t_s = seconds(time(0));
-             r.sat = text(1);
-             r.signal = text(2);
-             r.az_deg = number(3);
-             r.el_deg = number(4);
-             r.cls = text(5);
-             r.pred_error_m = number(6);
-             r.pred_cn0_dbhz = number(7);
-             r.tracked = text(8) == "1";
-             r.cn0_dbhz = number(9);
-             r.residual_m = number(10);
-             v.satellites.push_back(std::move(r));
-           });
-  read_csv(dir + "/epochs.csv",
-           {"time_gpst", "meas_h_error_m", "meas_v_error_m", "pred_h_error_m", "pred_v_error_m"},
-           [&](auto, auto number, auto time) {
-             ObsEpochRow e;
-             e.t_s = seconds(time(0));
-             e.meas_h_m = number(1);
-             e.meas_v_m = number(2);
-             e.pred_h_m = number(3);
-             e.pred_v_m = number(4);
-             v.epochs.push_back(e);
-           });
-  return v;
-}
 
 namespace {
 
@@ -314,6 +204,49 @@ void visibility_row(std::ostringstream& body, const std::string& name, const Jso
        << json_cell(member(member(s, "extra_delay"), "agreement"), "spearman", 2) << "</td></tr>\n";
 }
 
+// The class table (rows, tracking, C/N0 and residuals per predicted class) and the fix-error
+// table (measured against predicted, epoch by epoch and by windows).
+void class_and_fix_tables(std::ostringstream& body, const Json& sum) {
+  const auto h = [](const std::string& s) { return escape_markup(s); };
+  const Json& all = member(member(sum, "satellites"), "all");
+  const Json& fix = member(sum, "fix_errors");
+  body << "<table class=\"metrics obs-classes\"><tr><th class=\"text\">predicted class</th>"
+          "<th>rows</th><th>tracked</th><th>tracked share</th><th>C/N0 mean</th><th>C/N0 "
+          "median</th><th>residuals</th><th>residual median m</th><th>p05 m</th><th>p95 "
+          "m</th><th>|residual| p95 m</th></tr>\n";
+  const Json& classes = member(all, "classes");
+  if (classes.is_object())
+    for (const auto& [name, c] : classes.items()) {
+      const Json& r = member(c, "residual_m");
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << json_cell(c, "rows", 0)
+           << "</td><td>" << json_cell(c, "tracked", 0) << "</td><td>"
+           << json_cell(c, "tracked_fraction", 3) << "</td><td>" << json_cell(c, "cn0_mean_dbhz", 1)
+           << "</td><td>" << json_cell(c, "cn0_median_dbhz", 1) << "</td><td>"
+           << json_cell(r, "n", 0) << "</td><td>" << json_cell(r, "median", 2) << "</td><td>"
+           << json_cell(r, "p05", 2) << "</td><td>" << json_cell(r, "p95", 2) << "</td><td>"
+           << json_cell(r, "abs_p95", 2) << "</td></tr>\n";
+    }
+  body << "</table>\n";
+
+  body << "<table class=\"metrics obs-fix\"><tr><th class=\"text\">fix error</th>"
+          "<th>epochs</th><th>measured median m</th><th>predicted median m</th><th>bias "
+          "m</th><th>RMSE m</th><th>windows</th><th>window Spearman</th><th>Spearman 95 "
+          "%</th></tr>\n";
+  for (const char* axis : {"horizontal", "vertical"}) {
+    const Json& a = member(fix, axis);
+    const Json& w = member(member(a, "windows"), "agreement");
+    const std::string ci = json_range_cell(w, "spearman_ci95");
+    body << "<tr><td class=\"text\">" << axis << "</td><td>"
+         << json_cell(a, "epochs_with_both_fixes", 0) << "</td><td>"
+         << json_cell(a, "meas_median_m", 2) << "</td><td>" << json_cell(a, "pred_median_m", 2)
+         << "</td><td>" << json_cell(a, "bias_m", 2) << "</td><td>" << json_cell(a, "rmse_m", 2)
+         << "</td><td>" << json_cell(w, "n", 0) << " of "
+         << json_cell(member(a, "windows"), "window_s", 0) << " s</td><td>"
+         << json_cell(w, "spearman", 2) << "</td><td>" << ci << "</td></tr>\n";
+  }
+  body << "</table>\n";
+}
+
 }  // namespace
 
 int write_obs_validation_section(std::ostringstream& body, const ObsValidationSection& v,
@@ -376,7 +309,6 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
 
   error_plot(v, true, out_dir);
   error_plot(v, false, out_dir);
-  const Json& fix = member(sum, "fix_errors");
   body << "<figure><img src=\"plots/obs_error_h.svg\" alt=\"horizontal error over time\">"
           "<figcaption>Red: canyon's least-squares fix from the recorded pseudoranges against "
           "the truth; blue: the model's fix at the truth position and time. Gaps: no "
@@ -404,41 +336,7 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
     for (const auto& [letter, s] : by_system.items()) visibility_row(body, letter, s);
   body << "</table>\n";
 
-  body << "<table class=\"metrics obs-classes\"><tr><th class=\"text\">predicted class</th>"
-          "<th>rows</th><th>tracked</th><th>tracked share</th><th>C/N0 mean</th><th>C/N0 "
-          "median</th><th>residuals</th><th>residual median m</th><th>p05 m</th><th>p95 "
-          "m</th><th>|residual| p95 m</th></tr>\n";
-  const Json& classes = member(all, "classes");
-  if (classes.is_object())
-    for (const auto& [name, c] : classes.items()) {
-      const Json& r = member(c, "residual_m");
-      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << json_cell(c, "rows", 0)
-           << "</td><td>" << json_cell(c, "tracked", 0) << "</td><td>"
-           << json_cell(c, "tracked_fraction", 3) << "</td><td>" << json_cell(c, "cn0_mean_dbhz", 1)
-           << "</td><td>" << json_cell(c, "cn0_median_dbhz", 1) << "</td><td>"
-           << json_cell(r, "n", 0) << "</td><td>" << json_cell(r, "median", 2) << "</td><td>"
-           << json_cell(r, "p05", 2) << "</td><td>" << json_cell(r, "p95", 2) << "</td><td>"
-           << json_cell(r, "abs_p95", 2) << "</td></tr>\n";
-    }
-  body << "</table>\n";
-
-  body << "<table class=\"metrics obs-fix\"><tr><th class=\"text\">fix error</th>"
-          "<th>epochs</th><th>measured median m</th><th>predicted median m</th><th>bias "
-          "m</th><th>RMSE m</th><th>windows</th><th>window Spearman</th><th>Spearman 95 "
-          "%</th></tr>\n";
-  for (const char* axis : {"horizontal", "vertical"}) {
-    const Json& a = member(fix, axis);
-    const Json& w = member(member(a, "windows"), "agreement");
-    const std::string ci = json_range_cell(w, "spearman_ci95");
-    body << "<tr><td class=\"text\">" << axis << "</td><td>"
-         << json_cell(a, "epochs_with_both_fixes", 0) << "</td><td>"
-         << json_cell(a, "meas_median_m", 2) << "</td><td>" << json_cell(a, "pred_median_m", 2)
-         << "</td><td>" << json_cell(a, "bias_m", 2) << "</td><td>" << json_cell(a, "rmse_m", 2)
-         << "</td><td>" << json_cell(w, "n", 0) << " of "
-         << json_cell(member(a, "windows"), "window_s", 0) << " s</td><td>"
-         << json_cell(w, "spearman", 2) << "</td><td>" << ci << "</td></tr>\n";
-  }
-  body << "</table>\n";
+  class_and_fix_tables(body, sum);
   const Json& chain = member(sum, "residual_chain");
   if (chain.is_object())
     body << "<p>Residual chain: troposphere " << h(chain.value("troposphere", std::string()))

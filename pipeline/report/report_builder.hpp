@@ -3,10 +3,12 @@
 // run on it. One folder (index.html + maps/*.png + plots/*.svg) that opens from disk with no
 // server, no network and no JavaScript.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "canyon/core/reporter.hpp"
+#include "canyon/store/slot_choice.hpp"
 
 namespace canyon::report {
 
@@ -15,7 +17,8 @@ struct ReportOptions {
   std::string plan_dir;        // canyon plan --out (metrics.csv, routes.geojson); empty = none
   std::string validation_dir;  // canyon validate --out (sites.csv, summary.json); empty = none
   std::string job_path;        // empty = the job of the store's latest run, if it is still there
-  std::string slot;  // ISO 8601 instant or slot id; empty = the routes' slot, else the first
+  // The slot (its id or an instant in it); none: the routes' slot, else the first published.
+  std::optional<store::SlotChoice> slot;
   std::string out_dir;
   int max_px = 640;  // longer side of the map images
 };

@@ -75,21 +75,15 @@ PlanSection read_plan(const std::string& dir) {
 }
 
 // The published slot the report is about: --slot, else the routes' slot, else the first.
-store::SlotState choose_slot(const store::StoreIndex& index, const ReportOptions& o,
+store::SlotState choose_slot(const store::TileStore& store, const ReportOptions& o,
                              const std::optional<PlanSection>& plan) {
+  if (o.slot) return store.slot_at(*o.slot).state();  // the one rule of every command
   const std::string routes_slot =
       plan && !plan->routes.empty() ? plan->routes.front().slot : std::string();
-  for (const auto& st : index.slot_states()) {
-    if (!st.published_version) continue;
-    const bool wanted =
-        !o.slot.empty()
-            ? (st.slot.id == o.slot || (st.slot.start_utc <= o.slot && o.slot < st.slot.end_utc))
-            : (!routes_slot.empty() ? st.slot.id == routes_slot : true);
-    if (wanted) return st;
-  }
+  for (const store::PublishedSlot& s : store.published_slots())
+    if (routes_slot.empty() || s.id() == routes_slot) return s.state();
   throw std::runtime_error(
       o.store_dir + ": no published slot" +
-      (o.slot.empty() ? std::string() : " matching '" + o.slot + "'") +
       (routes_slot.empty() ? "" : " (the routes were planned on slot " + routes_slot + ")"));
 }
 
@@ -181,11 +175,9 @@ ReceiverSection receiver_section(const job::Job& job, const store::SlotState& sl
     r.out_of_phase.x.push_back(delay_m);
     r.out_of_phase.y.push_back(env.out_of_phase_chips()[i] * receiver::kChipLengthM);
   }
-  gnss::NavigationSet nav;
-  nav.set_extrapolation_hours(job.extrapolate_hours);
   const geo::GpsTime t = geo::parse_iso8601(slot.slot.start_utc);
-  for (const auto& f : job.navigation_files) gnss::load_nav_file(nav, f, t);
-  nav.finalize();
+  const gnss::NavigationSet nav =
+      gnss::load_navigation(job.navigation_files, t, job.extrapolate_hours);
   const job::WorkingArea area = job::working_area(job);
   gnss::SkyQuery q;
   q.time = t;
@@ -240,18 +232,17 @@ void read_validation_dir(const std::string& dir, std::optional<ValidationSection
 
 ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
   const store::TileStore store = store::TileStore::open(o.store_dir);
-  const store::StoreIndex& index = store.index();
   ReportData d;
   d.store_dir = store.dir();
-  d.grid = index.grid();
-  d.runs = index.runs();
-  d.heights = index.heights();
+  d.grid = store.grid();
+  d.runs = store.runs();
+  d.heights = store.heights();
   // Plan outputs first: they name the slot their routes were planned on.
   if (!o.plan_dir.empty()) d.plan = read_plan(o.plan_dir);
   read_validation_dir(o.validation_dir, d.validation, d.obs_validation);
-  d.slot = choose_slot(index, o, d.plan);
+  d.slot = choose_slot(store, o, d.plan);
   try {
-    d.orbits = index.slot_orbits(d.slot.slot.id);
+    d.orbits = store.slot_orbits(d.slot.slot.id);
   } catch (const std::exception&) {
     d.notes.push_back(
         "The store was made by an older canyon: its slots' orbit sources are not "
@@ -289,7 +280,7 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
                         "'s only, the tables all of them (canyon report --slot for another)");
     }
   }
-  for (const auto& u : index.expected_unit_rows(d.slot.slot.id)) {
+  for (const auto& u : store.expected_unit_rows(d.slot.slot.id)) {
     d.unit_compute_s += u.compute_s;
     d.unit_cells += u.cells;
     ++d.units;

@@ -11,7 +11,7 @@
 
 #include "canyon/city/city_model.hpp"
 #include "canyon/core/reporter.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/store_types.hpp"
 #include "map_image.hpp"
 #include "obs_validation_section.hpp"
 #include "plan_outputs.hpp"

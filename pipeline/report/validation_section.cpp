@@ -105,9 +105,179 @@ ValidationSection read_validation(const std::string& dir) {
   return v;
 }
 
+namespace {
+
+std::string h(const std::string& s) {
+  return escape_markup(s);
+}
+
+// The scatter of predicted against measured (one series per class) and the ROC of the worst
+// 30 %, for one measured column; their figures into `body`.
+void write_column_plots(std::ostringstream& body, const ValidationColumn& c,
+                        const std::string& out_dir) {
+  // Scatter, one series per class, and the 1:1 line over the data's range.
+  LineChart scatter;
+  scatter.title = "Predicted vs measured (" + c.measured + ")";
+  scatter.x_label = "measured " + c.measured + " (log)";
+  scatter.y_label = "predicted " + c.prediction + " (log)";
+  scatter.log_x = scatter.log_y = true;
+  std::vector<std::string> classes;
+  for (const auto& k : c.cls)
+    if (std::find(classes.begin(), classes.end(), k) == classes.end()) classes.push_back(k);
+  double lo = INFINITY, hi = 0;
+  for (std::size_t k = 0; k < classes.size(); ++k) {
+    Series s;
+    s.name = classes[k].empty() ? "(no class)" : classes[k];
+    s.colour = class_colour(k);
+    s.markers = true;
+    for (std::size_t i = 0; i < c.site.size(); ++i) {
+      if (c.cls[i] != classes[k]) continue;
+      if (!(c.predicted_m[i] > 0) || !(c.measured_m[i] > 0)) continue;
+      s.x.push_back(c.measured_m[i]);
+      s.y.push_back(c.predicted_m[i]);
+      lo = std::min({lo, c.measured_m[i], c.predicted_m[i]});
+      hi = std::max({hi, c.measured_m[i], c.predicted_m[i]});
+    }
+    scatter.series.push_back(std::move(s));
+  }
+  if (hi > 0) {
+    scatter.series.push_back({"1:1", "#888888", {lo, hi}, {lo, hi}, true, false});
+    scatter.x_min = scatter.y_min = lo / 1.3;
+    scatter.x_max = scatter.y_max = hi * 1.3;
+  }
+  const std::string base = "plots/validation_" + c.measured;
+  write_line_chart_svg((fs::path(out_dir) / (base + "_scatter.svg")).string(), scatter, 520, 460);
+  // ROC of the worst 30 %.
+  const auto roc = validate::roc_worst(c.predicted_m, c.measured_m);
+  LineChart rc;
+  rc.title = "ROC: finding the worst 30 % of sites (" + c.measured + ")";
+  rc.x_label = "false positive rate";
+  rc.y_label = "true positive rate";
+  rc.x_min = rc.y_min = 0.0;
+  rc.x_max = rc.y_max = 1.0;
+  const auto roc_curve = [](std::string name, const char* colour,
+                            const std::vector<validate::RocPoint>& points) {
+    Series s{std::move(name), colour, {}, {}, false, false};
+    for (const auto& p : points) {
+      s.x.push_back(p.false_positive_rate);
+      s.y.push_back(p.true_positive_rate);
+    }
+    return s;
+  };
+  rc.series = {
+      roc_curve("prediction (AUC " + json_cell(c.all, "auc_worst30", 2) + ")", "#d73027", roc)};
+  if (!c.proxy.empty()) {
+    // The proxy on the prediction's sites (the comparison that isolates the model).
+    rc.series.push_back(roc_curve(
+        "sky-view proxy 1 - SVF (AUC " + json_cell(c.proxy_same, "auc_worst30", 2) + ")", "#4575b4",
+        validate::roc_worst(validate::on_sites_of(c.proxy, c.predicted_m), c.measured_m)));
+  }
+  rc.series.push_back({"chance", "#888888", {0, 1}, {0, 1}, true, false});
+  write_line_chart_svg((fs::path(out_dir) / (base + "_roc.svg")).string(), rc, 460, 460);
+  body << "<figure><img src=\"" << base << "_scatter.svg\" alt=\"predicted against measured "
+       << h(c.measured)
+       << "\"><figcaption>Each site: measured (x) and predicted (y), log axes; "
+          "dashed: equal.</figcaption></figure>\n"
+       << "<figure><img src=\"" << base << "_roc.svg\" alt=\"ROC curve for " << h(c.measured)
+       << "\"><figcaption>" << roc.size() << " points"
+       << (c.proxy.empty() ? "" : "; blue: the sky-view proxy on the same sites")
+       << "; dashed: chance.</figcaption></figure>\n"
+       << "</div>\n";
+}
+
+// The agreement tables of one measured column: the prediction's, the sky-view proxy's, the
+// measurement's own columns' and the one-session ceiling.
+void write_column_tables(std::ostringstream& body, const ValidationColumn& c) {
+  body << "<table class=\"metrics validation\" data-validation=\"" << h(c.measured)
+       << "\"><tr><th class=\"text\">sites</th><th>n</th><th>Spearman</th><th>Kendall</th>"
+          "<th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th><th>Spearman 95 %</th>"
+          "<th>AUC 95 %</th></tr>\n";
+  const auto row = [&](const std::string& name, const Json& a) {
+    body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << json_cell(a, "n", 0)
+         << "</td><td>" << json_cell(a, "spearman", 2) << "</td><td>" << json_cell(a, "kendall", 2)
+         << "</td><td>" << json_cell(a, "auc_worst30", 2) << "</td><td>"
+         << json_cell(a, "bias_m", 1) << "</td><td>" << json_cell(a, "rmse_m", 1) << "</td><td>"
+         << json_range_cell(a, "spearman_ci95") << "</td><td>"
+         << json_range_cell(a, "auc_worst30_ci95") << "</td></tr>\n";
+  };
+  row("all", c.all);
+  for (const auto& [cls, a] : c.by_class) row(cls, a);
+  body << "</table>\n";
+  if (!c.proxy.empty()) {
+    // Same columns; the proxy has no metres, so no bias or RMSE.
+    body << "<p>The plain geometric proxy, 1 &minus; sky-view factor of the city model at each "
+            "site, ranked against the same measurements: if the prediction does not beat it "
+            "on the same sites, the physics adds nothing to the geometry.</p>\n"
+         << "<table class=\"metrics validation-proxy\" data-validation=\"" << h(c.measured)
+         << "\"><tr><th class=\"text\">sky-view proxy</th><th>n</th><th>Spearman</th>"
+            "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th>"
+            "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
+    row("on the prediction's sites", c.proxy_same);
+    row("every site with a sky-view factor", c.proxy_all);
+    body << "</table>\n";
+  }
+  if (!c.own.empty()) {
+    body << "<p>The measurement's own other columns, as they are, ranked against the same "
+            "measured column on the prediction's sites: how well what was measured there "
+            "orders the sites (a column where more is better, such as satellites used, ranks "
+            "an error negatively, with an AUC below 0.5).</p>\n"
+         << "<table class=\"metrics validation-own\" data-validation=\"" << h(c.measured)
+         << "\"><tr><th class=\"text\">measured column</th><th>n</th><th>Spearman</th>"
+            "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th>"
+            "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
+    for (const auto& [other, a] : c.own) row(other, a);
+    body << "</table>\n";
+  }
+  if (c.ceiling.is_object()) {
+    body << "<p>One session per site: each of " << json_cell(c.ceiling, "draws", 0)
+         << " draws replaces every site's measurement by one of the model's own sessions "
+            "there, at random, and scores the prediction against them: what a model that was "
+            "right would score against one session per site (under the model's own variation "
+            "in time). A real figure below the 5 % point is not bad luck.</p>\n"
+         << "<table class=\"metrics validation-ceiling\" data-validation=\"" << h(c.measured)
+         << "\"><tr><th class=\"text\">figure</th><th>n</th><th>this run</th><th>ceiling "
+            "mean</th><th>5 %</th><th>95 %</th></tr>\n";
+    for (const auto& [label, key] :
+         {std::pair{"Spearman", "spearman"}, std::pair{"AUC worst 30 %", "auc_worst30"}}) {
+      const Json d = c.ceiling.value(key, Json::object());
+      body << "<tr><td class=\"text\">" << label << "</td><td>" << json_cell(c.ceiling, "n", 0)
+           << "</td><td>" << json_cell(c.all, key, 2) << "</td><td>" << json_cell(d, "mean", 2)
+           << "</td><td>" << json_cell(d, "p05", 2) << "</td><td>" << json_cell(d, "p95", 2)
+           << "</td></tr>\n";
+    }
+    body << "</table>\n";
+  }
+}
+
+// The model's intermediate quantities against the sites file's (satellites, C/N0, elevation).
+void write_observables(std::ostringstream& body, const ValidationSection& v) {
+  if (v.observables.is_object() && !v.observables.empty()) {
+    body << "<h3>What the model sees against what the receiver saw</h3>\n<p>The prediction's "
+            "own intermediate quantities per site (mean satellites used, mean C/N0 of the "
+            "signals used, mean elevation of the satellites used) against the sites file's: if "
+            "they do not agree, the model does not see the sky the receiver saw. Bias: model "
+            "&minus; receiver, in the quantity's unit.</p>\n"
+         << "<table class=\"metrics validation-observables\"><tr><th class=\"text\">measured "
+            "column</th><th class=\"text\">prediction</th><th>n</th><th>Spearman</th>"
+            "<th>Kendall</th><th>Spearman 95 %</th><th>bias</th><th>RMSE</th><th "
+            "class=\"text\">unit</th></tr>\n";
+    for (const auto& [name, o] : v.observables.items()) {
+      const Json a = o.value("all", Json::object());
+      body << "<tr><td class=\"text\">" << h(name) << "</td><td class=\"text\">"
+           << h(o.value("prediction", std::string())) << "</td><td>" << json_cell(a, "n", 0)
+           << "</td><td>" << json_cell(a, "spearman", 2) << "</td><td>"
+           << json_cell(a, "kendall", 2) << "</td><td>" << json_range_cell(a, "spearman_ci95")
+           << "</td><td>" << json_cell(a, "bias", 1) << "</td><td>" << json_cell(a, "rmse", 1)
+           << "</td><td class=\"text\">" << h(o.value("unit", std::string())) << "</td></tr>\n";
+    }
+    body << "</table>\n";
+  }
+}
+
+}  // namespace
+
 int write_validation_section(std::ostringstream& body, const ValidationSection& v,
                              const std::string& out_dir) {
-  const auto h = [](const std::string& s) { return escape_markup(s); };
   int plots = 0;
   body << "<h2 id=\"validation\">Validation against measured errors</h2>\n";
   const Json& run = v.run;
@@ -134,157 +304,11 @@ int write_validation_section(std::ostringstream& body, const ValidationSection& 
   for (const ValidationColumn& c : v.columns) {
     body << "<h3>" << h(c.prediction) << " against " << h(c.measured)
          << "</h3>\n<div class=\"maps\">\n";
-    // Scatter, one series per class, and the 1:1 line over the data's range.
-    LineChart scatter;
-    scatter.title = "Predicted vs measured (" + c.measured + ")";
-    scatter.x_label = "measured " + c.measured + " (log)";
-    scatter.y_label = "predicted " + c.prediction + " (log)";
-    scatter.log_x = scatter.log_y = true;
-    std::vector<std::string> classes;
-    for (const auto& k : c.cls)
-      if (std::find(classes.begin(), classes.end(), k) == classes.end()) classes.push_back(k);
-    double lo = INFINITY, hi = 0;
-    for (std::size_t k = 0; k < classes.size(); ++k) {
-      Series s;
-      s.name = classes[k].empty() ? "(no class)" : classes[k];
-      s.colour = class_colour(k);
-      s.markers = true;
-      for (std::size_t i = 0; i < c.site.size(); ++i) {
-        if (c.cls[i] != classes[k]) continue;
-        if (!(c.predicted_m[i] > 0) || !(c.measured_m[i] > 0)) continue;
-        s.x.push_back(c.measured_m[i]);
-        s.y.push_back(c.predicted_m[i]);
-        lo = std::min({lo, c.measured_m[i], c.predicted_m[i]});
-        hi = std::max({hi, c.measured_m[i], c.predicted_m[i]});
-      }
-      scatter.series.push_back(std::move(s));
-    }
-    if (hi > 0) {
-      scatter.series.push_back({"1:1", "#888888", {lo, hi}, {lo, hi}, true, false});
-      scatter.x_min = scatter.y_min = lo / 1.3;
-      scatter.x_max = scatter.y_max = hi * 1.3;
-    }
-    const std::string base = "plots/validation_" + c.measured;
-    write_line_chart_svg((fs::path(out_dir) / (base + "_scatter.svg")).string(), scatter, 520, 460);
-    // ROC of the worst 30 %.
-    const auto roc = validate::roc_worst(c.predicted_m, c.measured_m);
-    LineChart rc;
-    rc.title = "ROC: finding the worst 30 % of sites (" + c.measured + ")";
-    rc.x_label = "false positive rate";
-    rc.y_label = "true positive rate";
-    rc.x_min = rc.y_min = 0.0;
-    rc.x_max = rc.y_max = 1.0;
-    const auto roc_curve = [](std::string name, const char* colour,
-                              const std::vector<validate::RocPoint>& points) {
-      Series s{std::move(name), colour, {}, {}, false, false};
-      for (const auto& p : points) {
-        s.x.push_back(p.false_positive_rate);
-        s.y.push_back(p.true_positive_rate);
-      }
-      return s;
-    };
-    rc.series = {
-        roc_curve("prediction (AUC " + json_cell(c.all, "auc_worst30", 2) + ")", "#d73027", roc)};
-    if (!c.proxy.empty()) {
-      // The proxy on the prediction's sites (the comparison that isolates the model).
-      rc.series.push_back(roc_curve(
-          "sky-view proxy 1 - SVF (AUC " + json_cell(c.proxy_same, "auc_worst30", 2) + ")",
-          "#4575b4",
-          validate::roc_worst(validate::on_sites_of(c.proxy, c.predicted_m), c.measured_m)));
-    }
-    rc.series.push_back({"chance", "#888888", {0, 1}, {0, 1}, true, false});
-    write_line_chart_svg((fs::path(out_dir) / (base + "_roc.svg")).string(), rc, 460, 460);
+    write_column_plots(body, c, out_dir);
     plots += 2;
-    body << "<figure><img src=\"" << base << "_scatter.svg\" alt=\"predicted against measured "
-         << h(c.measured)
-         << "\"><figcaption>Each site: measured (x) and predicted (y), log axes; "
-            "dashed: equal.</figcaption></figure>\n"
-         << "<figure><img src=\"" << base << "_roc.svg\" alt=\"ROC curve for " << h(c.measured)
-         << "\"><figcaption>" << roc.size() << " points"
-         << (c.proxy.empty() ? "" : "; blue: the sky-view proxy on the same sites")
-         << "; dashed: chance.</figcaption></figure>\n"
-         << "</div>\n";
-    body << "<table class=\"metrics validation\" data-validation=\"" << h(c.measured)
-         << "\"><tr><th class=\"text\">sites</th><th>n</th><th>Spearman</th><th>Kendall</th>"
-            "<th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th><th>Spearman 95 %</th>"
-            "<th>AUC 95 %</th></tr>\n";
-    const auto row = [&](const std::string& name, const Json& a) {
-      body << "<tr><td class=\"text\">" << h(name) << "</td><td>" << json_cell(a, "n", 0)
-           << "</td><td>" << json_cell(a, "spearman", 2) << "</td><td>"
-           << json_cell(a, "kendall", 2) << "</td><td>" << json_cell(a, "auc_worst30", 2)
-           << "</td><td>" << json_cell(a, "bias_m", 1) << "</td><td>" << json_cell(a, "rmse_m", 1)
-           << "</td><td>" << json_range_cell(a, "spearman_ci95") << "</td><td>"
-           << json_range_cell(a, "auc_worst30_ci95") << "</td></tr>\n";
-    };
-    row("all", c.all);
-    for (const auto& [cls, a] : c.by_class) row(cls, a);
-    body << "</table>\n";
-    if (!c.proxy.empty()) {
-      // Same columns; the proxy has no metres, so no bias or RMSE.
-      body << "<p>The plain geometric proxy, 1 &minus; sky-view factor of the city model at each "
-              "site, ranked against the same measurements: if the prediction does not beat it "
-              "on the same sites, the physics adds nothing to the geometry.</p>\n"
-           << "<table class=\"metrics validation-proxy\" data-validation=\"" << h(c.measured)
-           << "\"><tr><th class=\"text\">sky-view proxy</th><th>n</th><th>Spearman</th>"
-              "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th>"
-              "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
-      row("on the prediction's sites", c.proxy_same);
-      row("every site with a sky-view factor", c.proxy_all);
-      body << "</table>\n";
-    }
-    if (!c.own.empty()) {
-      body << "<p>The measurement's own other columns, as they are, ranked against the same "
-              "measured column on the prediction's sites: how well what was measured there "
-              "orders the sites (a column where more is better, such as satellites used, ranks "
-              "an error negatively, with an AUC below 0.5).</p>\n"
-           << "<table class=\"metrics validation-own\" data-validation=\"" << h(c.measured)
-           << "\"><tr><th class=\"text\">measured column</th><th>n</th><th>Spearman</th>"
-              "<th>Kendall</th><th>AUC worst 30 %</th><th>bias m</th><th>RMSE m</th>"
-              "<th>Spearman 95 %</th><th>AUC 95 %</th></tr>\n";
-      for (const auto& [other, a] : c.own) row(other, a);
-      body << "</table>\n";
-    }
-    if (c.ceiling.is_object()) {
-      body << "<p>One session per site: each of " << json_cell(c.ceiling, "draws", 0)
-           << " draws replaces every site's measurement by one of the model's own sessions "
-              "there, at random, and scores the prediction against them: what a model that was "
-              "right would score against one session per site (under the model's own variation "
-              "in time). A real figure below the 5 % point is not bad luck.</p>\n"
-           << "<table class=\"metrics validation-ceiling\" data-validation=\"" << h(c.measured)
-           << "\"><tr><th class=\"text\">figure</th><th>n</th><th>this run</th><th>ceiling "
-              "mean</th><th>5 %</th><th>95 %</th></tr>\n";
-      for (const auto& [label, key] :
-           {std::pair{"Spearman", "spearman"}, std::pair{"AUC worst 30 %", "auc_worst30"}}) {
-        const Json d = c.ceiling.value(key, Json::object());
-        body << "<tr><td class=\"text\">" << label << "</td><td>" << json_cell(c.ceiling, "n", 0)
-             << "</td><td>" << json_cell(c.all, key, 2) << "</td><td>" << json_cell(d, "mean", 2)
-             << "</td><td>" << json_cell(d, "p05", 2) << "</td><td>" << json_cell(d, "p95", 2)
-             << "</td></tr>\n";
-      }
-      body << "</table>\n";
-    }
+    write_column_tables(body, c);
   }
-  if (v.observables.is_object() && !v.observables.empty()) {
-    body << "<h3>What the model sees against what the receiver saw</h3>\n<p>The prediction's "
-            "own intermediate quantities per site (mean satellites used, mean C/N0 of the "
-            "signals used, mean elevation of the satellites used) against the sites file's: if "
-            "they do not agree, the model does not see the sky the receiver saw. Bias: model "
-            "&minus; receiver, in the quantity's unit.</p>\n"
-         << "<table class=\"metrics validation-observables\"><tr><th class=\"text\">measured "
-            "column</th><th class=\"text\">prediction</th><th>n</th><th>Spearman</th>"
-            "<th>Kendall</th><th>Spearman 95 %</th><th>bias</th><th>RMSE</th><th "
-            "class=\"text\">unit</th></tr>\n";
-    for (const auto& [name, o] : v.observables.items()) {
-      const Json a = o.value("all", Json::object());
-      body << "<tr><td class=\"text\">" << h(name) << "</td><td class=\"text\">"
-           << h(o.value("prediction", std::string())) << "</td><td>" << json_cell(a, "n", 0)
-           << "</td><td>" << json_cell(a, "spearman", 2) << "</td><td>"
-           << json_cell(a, "kendall", 2) << "</td><td>" << json_range_cell(a, "spearman_ci95")
-           << "</td><td>" << json_cell(a, "bias", 1) << "</td><td>" << json_cell(a, "rmse", 1)
-           << "</td><td class=\"text\">" << h(o.value("unit", std::string())) << "</td></tr>\n";
-    }
-    body << "</table>\n";
-  }
+  write_observables(body, v);
   return plots;
 }
 

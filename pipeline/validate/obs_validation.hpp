@@ -18,6 +18,8 @@
 
 #include "canyon/core/reporter.hpp"
 #include "canyon/geo/time.hpp"
+#include "canyon/receiver/error_model.hpp"
+#include "canyon/receiver/protection_level.hpp"
 #include "obs_residuals.hpp"
 #include "point_probe.hpp"
 
@@ -38,6 +40,12 @@ struct ObsValidationOptions {
   double window_s = 10;  // the per-window error comparison
   double max_truth_gap_s = 5;
   std::string out;
+  // Integrity (--error-model): each epoch's fix with the model's weights and its horizontal
+  // protection level (epochs.csv int_h_error_m, hpl_m; summary.json "integrity").
+  std::optional<receiver::ErrorModel> error_model;
+  std::string error_model_path;
+  receiver::IntegrityBudget budget;
+  double alert_limit_m = 50;
 };
 
 struct ObsValidationOutcome {

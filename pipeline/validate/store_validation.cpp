@@ -18,23 +18,18 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-const store::SlotState& choose_slot(const std::vector<store::SlotState>& published,
-                                    const store::StoreIndex& index, const std::string& dir,
-                                    const std::string& slot, store::SlotState& holder) {
-  if (!slot.empty()) {
-    const std::string utc = geo::format_iso8601(geo::parse_iso8601(slot));
-    const auto s = index.published_slot_at(utc);
-    if (!s) throw std::runtime_error(dir + ": no published slot contains " + utc);
-    holder = *s;
-    return holder;
-  }
+// --slot's, else the store's only published slot (with several, which one is the user's call).
+store::PublishedSlot choose_slot(const store::TileStore& store,
+                                 const std::optional<store::SlotChoice>& choice) {
+  if (choice) return store.slot_at(*choice);
+  std::vector<store::PublishedSlot> published = store.published_slots();
   if (published.size() != 1) {
     std::string ids;
-    for (const auto& s : published) ids += (ids.empty() ? "" : ", ") + s.slot.id;
-    throw std::runtime_error(dir + ": " + std::to_string(published.size()) + " published slots (" +
-                             ids + "): choose one with --slot");
+    for (const auto& s : published) ids += (ids.empty() ? "" : ", ") + s.id();
+    throw std::runtime_error(store.dir() + ": " + std::to_string(published.size()) +
+                             " published slots (" + ids + "): choose one with --slot");
   }
-  return published.front();
+  return std::move(published.front());
 }
 
 }  // namespace
@@ -42,18 +37,13 @@ const store::SlotState& choose_slot(const std::vector<store::SlotState>& publish
 ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter& reporter) {
   const Sites sites = read_sites(o.sites);
   const store::TileStore st = store::TileStore::open(o.store);
-  const store::StoreIndex& index = st.index();
-  std::vector<store::SlotState> published;
-  for (const auto& s : index.slot_states())
-    if (s.published_at) published.push_back(s);
-  store::SlotState holder;
-  const store::SlotState& slot = choose_slot(published, index, o.store, o.slot, holder);
-  std::map<std::pair<int, std::string>, std::string> mosaic;
-  for (const auto& m : index.mosaics(slot.slot.id)) mosaic[{m.height, m.variable}] = m.path;
-  const auto heights = index.heights();
+  const store::PublishedSlot chosen = choose_slot(st, o.slot);
+  const store::SlotState& slot = chosen.state();
+  const auto heights = st.heights();
   if (heights.empty()) throw std::runtime_error(o.store + ": the store has no height layers");
+  const store::GridDefinition grid = st.grid();
 
-  const geo::Crs store_crs = geo::Crs::from_user_input(index.grid().crs_wkt);
+  const geo::Crs store_crs = geo::Crs::from_user_input(grid.crs_wkt);
   const geo::CoordinateTransform to_store(geo::Crs::wgs84(), store_crs);
   ValidationOutcome out;
   out.sites = sites.sites.size();
@@ -73,12 +63,12 @@ ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter
     const auto sampler = [&](const char* variable) -> const store::RasterSampler& {
       auto& s = samplers[{h->idx, variable}];
       if (s) return *s;
-      const auto it = mosaic.find({h->idx, variable});
-      if (it == mosaic.end())
+      const store::PublishedLayer& layer = chosen.layer_at_index(h->idx);
+      if (!layer.has(variable))
         throw std::runtime_error(o.store + ": slot " + slot.slot.id + " has no " + variable +
                                  " mosaic for " + h->label +
                                  " (a store written before the time statistics: map it again)");
-      s = std::make_unique<store::RasterSampler>(st.absolute(it->second));
+      s = std::make_unique<store::RasterSampler>(layer.path(variable));
       return *s;
     };
     const geo::XY xy = to_store.apply({site.lon, site.lat});
@@ -89,7 +79,7 @@ ValidationOutcome run_store_validation(const StoreValidationOptions& o, Reporter
       rows.push_back(r);
       continue;
     }
-    const auto free = store::nearest_free_cell(mask, index.grid(), xy.x, xy.y, o.snap_m);
+    const auto free = store::nearest_free_cell(mask, grid, xy.x, xy.y, o.snap_m);
     if (!free) {
       r.status = "inside-building";
       r.detail = "in a building cell of " + h->label + ", no free cell within --snap-m";

@@ -170,6 +170,81 @@ std::vector<geo::GpsTime> epochs_between(geo::GpsTime from, geo::GpsTime to, dou
   return epochs;
 }
 
+// One site's row of sites.csv from its prediction: percentiles over every epoch with a fix
+// (or the means of its sessions'), and the model's observables.
+SiteSummary summarize_site(const SitePrediction& p, const ValidationOptions& o,
+                           std::size_t per_session) {
+  SiteSummary r;
+  r.status = p.status;
+  r.detail = p.detail;
+  r.snapped_m = p.snapped_m;
+  r.sky_view_factor = p.points ? p.svf_sum / static_cast<double>(p.points) : NAN;
+  r.points = p.points;
+  // Every epoch with a fix, point after point.
+  std::vector<double> fixes;
+  for (const ErrorSeries& s : p.series)
+    for (double e : s)
+      if (!std::isnan(e)) fixes.push_back(e);
+  const double nfix = static_cast<double>(fixes.size());
+  if (o.session_s > 0) {
+    SessionPercentiles sp = session_percentiles(p.series, per_session);
+    r.p50_m = sp.p50_m();
+    r.p95_m = sp.p95_m();
+    r.session_p50_m = std::move(sp.p50_each);
+    r.session_p95_m = std::move(sp.p95_each);
+  } else {
+    r.p50_m = percentile(fixes, 0.50);
+    r.p95_m = percentile(fixes, 0.95);
+  }
+  r.mean_m = mean_of(fixes);
+  r.nofix_frac = p.epochs ? static_cast<double>(p.nofix) / static_cast<double>(p.epochs) : NAN;
+  r.n_used_mean = nfix > 0 ? p.used_sum / nfix : NAN;
+  r.n_nlos_used_mean = nfix > 0 ? p.nlos_used_sum / nfix : NAN;
+  r.cn0_mean_dbhz = p.cn0_n ? p.cn0_sum / static_cast<double>(p.cn0_n) : NAN;
+  r.elevation_mean_deg = p.used_n ? p.elevation_sum / static_cast<double>(p.used_n) : NAN;
+  return r;
+}
+
+// summary.json's "run": the window, the inputs, the statistic and the receiver.
+Json run_json(const ValidationOptions& o, const ValidationOutcome& out, std::size_t own_windows,
+              std::size_t total_epochs, std::size_t per_session) {
+  Json settings = Json::object();
+  for (const auto& field : receiver::receiver_fields())
+    settings[field.key] = field.value_text(o.probe.receiver);
+  const std::string per_site = "per site (the sites file's from, to)";
+  return {
+      {"sites", {{"file", o.sites}, {"count", out.sites}}},
+      {"window",
+       {{"from", o.from ? geo::format_iso8601(*o.from) : per_site},
+        {"to", o.to ? geo::format_iso8601(*o.to) : per_site},
+        {"sites_on_own_window", own_windows},
+        {"step_s", o.step_s},
+        {"epochs", out.epochs},
+        {"epochs_total", total_epochs},
+        {"session_s", o.session_s},
+        {"epochs_per_session",
+         o.session_s > 0 ? Json(std::min(per_session, out.epochs)) : Json()}}},
+      {"inputs",
+       {{"source", "probe"},
+        {"buildings", o.probe.buildings},
+        {"terrain", o.probe.load.terrain.dem},
+        {"navigation", o.probe.navigation},
+        {"extrapolate_h", o.probe.extrapolate_h},
+        {"engine", o.probe.reference_engine ? "reference" : "fast"},
+        {"snap_m", o.probe.snap_m},
+        {"position_uncertainty_m", o.position_uncertainty_m}}},
+      {"statistic",
+       {{"name", o.statistic == SiteStatistic::Scatter ? "scatter" : "error"},
+        {"definition", o.statistic == SiteStatistic::Scatter
+                           ? "horizontal distance of each epoch's fix from the median fix of "
+                             "the site's window (component-wise median of east and north), no "
+                             "open-sky floor"
+                           : "horizontal error of each epoch's fix against the site point, "
+                             "with the receiver's open-sky floor"},
+        {"code_noise_seed", o.probe.code_noise_seed ? Json(*o.probe.code_noise_seed) : Json()}}},
+      {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
+}
+
 }  // namespace
 
 ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter) {
@@ -250,74 +325,13 @@ ValidationOutcome run_validation(const ValidationOptions& o, Reporter& reporter)
       p.detail = "no fix at any of its " + std::to_string(p.epochs) + " epochs";
     }
     if (o.statistic == SiteStatistic::Scatter) p.series = scatter_series(p);
-    SiteSummary r;
-    r.status = p.status;
-    r.detail = p.detail;
-    r.snapped_m = p.snapped_m;
-    r.sky_view_factor = p.points ? p.svf_sum / static_cast<double>(p.points) : NAN;
-    r.points = p.points;
-    // Every epoch with a fix, point after point.
-    std::vector<double> fixes;
-    for (const ErrorSeries& s : p.series)
-      for (double e : s)
-        if (!std::isnan(e)) fixes.push_back(e);
-    const double nfix = static_cast<double>(fixes.size());
-    if (o.session_s > 0) {
-      SessionPercentiles sp = session_percentiles(p.series, per_session);
-      r.p50_m = sp.p50_m();
-      r.p95_m = sp.p95_m();
-      r.session_p50_m = std::move(sp.p50_each);
-      r.session_p95_m = std::move(sp.p95_each);
-    } else {
-      r.p50_m = percentile(fixes, 0.50);
-      r.p95_m = percentile(fixes, 0.95);
-    }
-    r.mean_m = mean_of(fixes);
-    r.nofix_frac = p.epochs ? static_cast<double>(p.nofix) / static_cast<double>(p.epochs) : NAN;
-    r.n_used_mean = nfix > 0 ? p.used_sum / nfix : NAN;
-    r.n_nlos_used_mean = nfix > 0 ? p.nlos_used_sum / nfix : NAN;
-    r.cn0_mean_dbhz = p.cn0_n ? p.cn0_sum / static_cast<double>(p.cn0_n) : NAN;
-    r.elevation_mean_deg = p.used_n ? p.elevation_sum / static_cast<double>(p.used_n) : NAN;
+    const SiteSummary r = summarize_site(p, o, per_session);
     if (p.status != "ok")
       reporter.warn(o.sites + ":" + std::to_string(sites.sites[i].line) + ": site " +
                     sites.sites[i].id + ": " + p.detail);
     rows.push_back(r);
   }
-  Json settings = Json::object();
-  for (const auto& field : receiver::receiver_fields())
-    settings[field.key] = field.value_text(o.probe.receiver);
-  const std::string per_site = "per site (the sites file's from, to)";
-  const Json run = {
-      {"sites", {{"file", o.sites}, {"count", out.sites}}},
-      {"window",
-       {{"from", o.from ? geo::format_iso8601(*o.from) : per_site},
-        {"to", o.to ? geo::format_iso8601(*o.to) : per_site},
-        {"sites_on_own_window", own_windows},
-        {"step_s", o.step_s},
-        {"epochs", out.epochs},
-        {"epochs_total", total_epochs},
-        {"session_s", o.session_s},
-        {"epochs_per_session",
-         o.session_s > 0 ? Json(std::min(per_session, out.epochs)) : Json()}}},
-      {"inputs",
-       {{"source", "probe"},
-        {"buildings", o.probe.buildings},
-        {"terrain", o.probe.load.terrain.dem},
-        {"navigation", o.probe.navigation},
-        {"extrapolate_h", o.probe.extrapolate_h},
-        {"engine", o.probe.reference_engine ? "reference" : "fast"},
-        {"snap_m", o.probe.snap_m},
-        {"position_uncertainty_m", o.position_uncertainty_m}}},
-      {"statistic",
-       {{"name", o.statistic == SiteStatistic::Scatter ? "scatter" : "error"},
-        {"definition", o.statistic == SiteStatistic::Scatter
-                           ? "horizontal distance of each epoch's fix from the median fix of "
-                             "the site's window (component-wise median of east and north), no "
-                             "open-sky floor"
-                           : "horizontal error of each epoch's fix against the site point, "
-                             "with the receiver's open-sky floor"},
-        {"code_noise_seed", o.probe.code_noise_seed ? Json(*o.probe.code_noise_seed) : Json()}}},
-      {"receiver", {{"profile", o.receiver_profile}, {"settings", settings}}}};
+  const Json run = run_json(o, out, own_windows, total_epochs, per_session);
   out.predicted = write_validation_outputs(o.out, sites, rows, run);
   return out;
 }

@@ -12,6 +12,7 @@
 
 #include "canyon/core/reporter.hpp"
 #include "canyon/geo/time.hpp"
+#include "canyon/store/slot_choice.hpp"
 #include "point_probe.hpp"
 
 namespace canyon::validate {
@@ -67,7 +68,8 @@ ValidationOutcome run_validation(const ValidationOptions& options, Reporter& rep
 // layer nearest its height_agl_m, snapped out of obstacle cells as `canyon sample` does.
 struct StoreValidationOptions {
   std::string sites, store;
-  std::string slot;  // a time in the slot (ISO 8601); empty: the store's only published slot
+  // The slot (its id or an instant in it); none: the store's only published slot.
+  std::optional<store::SlotChoice> slot;
   double snap_m = 3;
   std::string out;
 };

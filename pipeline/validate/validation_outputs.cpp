@@ -143,6 +143,60 @@ Json observables_comparison(const Sites& sites, const std::vector<CarriedNumbers
   return out;
 }
 
+// The one-session ceiling of a measured column (null without sessions): the prediction's
+// figures against one of the model's own sessions per site drawn at random.
+Json ceiling_json(const std::vector<SiteSummary>& rows, const std::string& pname,
+                  const std::vector<double>& predicted, const std::vector<double>& meas) {
+  std::vector<std::vector<double>> sessions;
+  bool any_sessions = false;
+  for (const SiteSummary& p : rows) {
+    sessions.push_back(pname == "pred_p50_m"   ? p.session_p50_m
+                       : pname == "pred_p95_m" ? p.session_p95_m
+                                               : std::vector<double>{});
+    any_sessions = any_sessions || !sessions.back().empty();
+  }
+  if (!any_sessions) return Json();
+  {
+    constexpr std::size_t kDraws = 2000;
+    const SessionCeiling ceiling =
+        session_ceiling(on_sites_of(predicted, meas), sessions, kDraws, 20261223);
+    const auto figures = [](const DrawSummary& d) {
+      return Json{{"mean", finite_or_null(d.mean)},
+                  {"p05", finite_or_null(d.p05)},
+                  {"p95", finite_or_null(d.p95)}};
+    };
+    return {{"draws", ceiling.draws},
+            {"n", ceiling.sites},
+            {"spearman", figures(ceiling.spearman)},
+            {"auc_worst30", figures(ceiling.auc_worst)}};
+  }
+}
+
+// summary.json's baselines: the sky-view proxy's figures (when a site has a sky-view factor)
+// and the measured columns' own.
+Json all_baselines_json(bool any_svf, const Json& sky_view, const Json& own) {
+  Json all_baselines = Json::object();
+  if (any_svf) {
+    all_baselines["sky_view"] = {
+        {"proxy", "1 - sky_view_factor"},
+        {"definition",
+         "cosine-weighted share of the sky hemisphere the city model (buildings, raised "
+         "structures, terrain) leaves open at the site's receiver point, averaged over its "
+         "points when a position uncertainty is given (Johnson & Watson 1984; 1440 "
+         "azimuths)"},
+        {"measured", sky_view}};
+  }
+  if (!own.empty()) {
+    all_baselines["measured_columns"] = {
+        {"definition",
+         "each other numeric column of the sites file, as it is (not oriented: a column where "
+         "more is better ranks an error negatively), ranked against each measured error "
+         "column: how well the measurement's own observables order the sites"},
+        {"measured", own}};
+  }
+  return all_baselines;
+}
+
 }  // namespace
 
 std::size_t write_validation_outputs(const std::string& out_dir, const Sites& sites,
@@ -204,28 +258,8 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       classes[cls.empty() ? "(none)" : cls] = agreement_json(agreement(v.first, v.second));
     entry["by_class"] = classes;
     // With sessions: what one session per site leaves to chance (session_ceiling.hpp).
-    std::vector<std::vector<double>> sessions;
-    bool any_sessions = false;
-    for (const SiteSummary& p : rows) {
-      sessions.push_back(pname == "pred_p50_m"   ? p.session_p50_m
-                         : pname == "pred_p95_m" ? p.session_p95_m
-                                                 : std::vector<double>{});
-      any_sessions = any_sessions || !sessions.back().empty();
-    }
-    if (any_sessions) {
-      constexpr std::size_t kDraws = 2000;
-      const SessionCeiling ceiling =
-          session_ceiling(on_sites_of(predicted[pname], meas), sessions, kDraws, 20261223);
-      const auto figures = [](const DrawSummary& d) {
-        return Json{{"mean", finite_or_null(d.mean)},
-                    {"p05", finite_or_null(d.p05)},
-                    {"p95", finite_or_null(d.p95)}};
-      };
-      entry["session_ceiling"] = {{"draws", ceiling.draws},
-                                  {"n", ceiling.sites},
-                                  {"spearman", figures(ceiling.spearman)},
-                                  {"auc_worst30", figures(ceiling.auc_worst)}};
-    }
+    if (const Json ceiling = ceiling_json(rows, pname, predicted[pname], meas); !ceiling.is_null())
+      entry["session_ceiling"] = ceiling;
     measured[name] = entry;
     if (any_svf) {
       baselines[name] = {{"all", unitless_agreement(agreement(proxy, meas))},
@@ -250,26 +284,8 @@ std::size_t write_validation_outputs(const std::string& out_dir, const Sites& si
       "random (mean and 5-95 % range over the draws): what a right model would score against "
       "one session per site.";
   run["measured"] = measured;
-  Json all_baselines = Json::object();
-  if (any_svf) {
-    all_baselines["sky_view"] = {
-        {"proxy", "1 - sky_view_factor"},
-        {"definition",
-         "cosine-weighted share of the sky hemisphere the city model (buildings, raised "
-         "structures, terrain) leaves open at the site's receiver point, averaged over its "
-         "points when a position uncertainty is given (Johnson & Watson 1984; 1440 "
-         "azimuths)"},
-        {"measured", baselines}};
-  }
   const Json own = measured_columns_baseline(sites, numbers, predicted);
-  if (!own.empty()) {
-    all_baselines["measured_columns"] = {
-        {"definition",
-         "each other numeric column of the sites file, as it is (not oriented: a column where "
-         "more is better ranks an error negatively), ranked against each measured error "
-         "column: how well the measurement's own observables order the sites"},
-        {"measured", own}};
-  }
+  const Json all_baselines = all_baselines_json(any_svf, baselines, own);
   if (!all_baselines.empty()) run["baselines"] = all_baselines;
   const Json observables = observables_comparison(sites, numbers, rows);
   if (!observables.empty()) run["observables"] = observables;

@@ -138,4 +138,19 @@ check "map: says how to resume" grep -q "interrupted; completed units are kept, 
 check "map: the re-run completes (exit 0)" test $? -eq 0
 check "map: the re-run reuses the finished units" grep -qE "[0-9]+ computed, [1-9][0-9]* up to date, 0 failed" "$tmp/resume.out"
 
+# One error runner (issue 39): every subcommand's --help ends with the exit statuses and shows
+# each option's default; GDAL's and PROJ's own messages carry the command's prefix.
+for cmd in "sky" "city" "city info" "probe" "envelope" "job" "job check" "map" "store" \
+  "store info" "store verify" "store prune" "store merge" "store upgrade" "store export" \
+  "gridbench" "plan" "sample" "report" "validate"; do
+  "$canyon" $cmd --help >"$tmp/help" 2>&1
+  check "$cmd --help ends with the exit statuses" bash -c "tail -1 '$tmp/help' | grep -q '^Exit status: 0 '"
+done
+"$canyon" plan --help >"$tmp/help" 2>&1
+check "plan --help shows defaults (--ka 0.7, --mu 3.7)" \
+  bash -c "grep -qE -- '--ka FLOAT.*=0.7' '$tmp/help' && grep -qE -- '--mu FLOAT.*=3.7' '$tmp/help'"
+CPL_DEBUG=ON "$canyon" city info "$city" >/dev/null 2>"$tmp/debug.err"
+check "GDAL's debug lines (CPL_DEBUG=ON) are routed, each with the command's prefix" \
+  test "$(grep -c 'GDAL debug' "$tmp/debug.err")" -gt 0 -a "$(grep -vc '^canyon city info: ' "$tmp/debug.err")" -eq 0
+
 finish "exit status"

@@ -286,6 +286,29 @@ assert int(mask['value']) & 1 == 0 and 3 < mask['snapped_m'] <= 5, mask
 "
 "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --slot 2026-06-01T00:00:00Z >/dev/null 2>&1
 check "sample: no published slot at that time: exit 1" test $? -eq 1
+# One slot rule for every reader (issue 39): an id, or an instant in any scale inside the slot.
+for slot in 20260427T140000Z 2026-04-27T16:30:00+02:00 "2026-04-27T15:00:10 GPST"; do
+  "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --height 30 --slot "$slot" \
+    >"$tmp/slot.csv" 2>&1
+  check "sample --slot '$slot': the 14-15 UTC slot" \
+    test "$(grep -c ',20260427T140000Z,30,' "$tmp/slot.csv")" -eq 40
+  "$canyon" store export "$tmp/store" --out "$tmp/export-slot" --slot "$slot" >/dev/null 2>&1
+  check "store export --slot '$slot': exports that slot" \
+    test -f "$tmp/export-slot/20260427T140000Z/20260427T140000Z.json"
+done
+"$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --slot "2026-04-27T15:00:20 GPST" \
+  >/dev/null 2>"$tmp/slot.err"
+check "sample: 15:00:20 GPST is 15:00:02 UTC, after the slot: exit 1 naming the published" \
+  test $? -eq 1 -a "$(grep -c 'published: 20260427T140000Z' "$tmp/slot.err")" -eq 1
+for bad in tomorrow "2026-04-27T14:30:00"; do
+  "$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --slot "$bad" >/dev/null 2>&1
+  check "sample --slot '$bad' (no slot id, no scale): exit 2" test $? -eq 2
+  "$canyon" store export "$tmp/store" --out "$tmp/export-bad" --slot "$bad" >/dev/null 2>&1
+  check "store export --slot '$bad': exit 2, nothing written" test $? -eq 2 -a ! -e "$tmp/export-bad"
+done
+"$canyon" sample --store "$tmp/store" --points "$tmp/pts.csv" --height abc >/dev/null 2>"$tmp/h.err"
+check "sample --height abc: exit 2 with the flag named (not 'stod')" \
+  test $? -eq 2 -a "$(grep -c "^canyon sample: error: --height 'abc'" "$tmp/h.err")" -eq 1
 printf 'id,lat,lon\np,40.78x,-73.95\n' >"$tmp/badpts.csv"
 "$canyon" sample --store "$tmp/store" --points "$tmp/badpts.csv" >/dev/null 2>"$tmp/badpts.err"
 check "sample: trailing garbage in a coordinate is refused with file:line" \

@@ -55,3 +55,5 @@ assert m[0] <= 0.12 and m[1] <= 0.12 and m[2] <= 0.15, m
 # The per-cell cost depends on the grid more than the per-metre cost does.
 assert worst["per-cell"][0] > m[0], worst
 PY
+
+finish "plan resolution"

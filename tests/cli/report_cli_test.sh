@@ -34,6 +34,17 @@ check "report: exit 0" test $? -eq 0
 check "report: says where it is" grep -q "^report *$report/index.html" "$tmp/report.out"
 check "report: 10 heights x 2 maps" grep -q "^maps *20$" "$tmp/report.out"
 check "report: progress on stderr" grep -q "canyon report: maps: 10 height layer(s)" "$tmp/report.err"
+# The slot by an instant with an offset, as sample and plan take it (issue 39: report compared
+# it as text and refused it); one in no slot is bad input naming the published ones.
+"$canyon" report --store "$fixture/store" --slot "2026-04-27T16:30:00+02:00" --out "$tmp/slot-report" \
+  --no-progress >"$tmp/slot-report.out" 2>&1
+check "report --slot at +02:00: the 14-15 UTC slot" grep -q "^slot *20260427T140000Z$" "$tmp/slot-report.out"
+"$canyon" report --store "$fixture/store" --slot "2026-04-27T15:00:20 GPST" --out "$tmp/slot-none" \
+  >/dev/null 2>"$tmp/slot-none.err"
+check "report --slot after the slot (GPST): exit 1 naming the published slot" \
+  test $? -eq 1 -a "$(grep -c 'published: 20260427T140000Z' "$tmp/slot-none.err")" -eq 1
+"$canyon" report --store "$fixture/store" --slot tomorrow --out "$tmp/slot-bad" >/dev/null 2>&1
+check "report --slot tomorrow: exit 2" test $? -eq 2
 check "report: the error maps say what they show (the p95 band, not the worst error)" bash -c "grep -c \"horizontal error, p95 over the slot.s epochs (m)</figcaption>\" \"$report/index.html\" | grep -qx 10 && ! grep -q \"worst horizontal\" \"$report/index.html\""
 
 check "every map is a paletted PNG of the right size, not blank; every plot is SVG" python3 - "$report" <<'PY'

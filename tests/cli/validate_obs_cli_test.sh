@@ -27,7 +27,7 @@ check "validate --obs exit 0" test $? -eq 0
 check "satellites.csv columns" test "$(head -1 "$tmp/out/satellites.csv")" = \
   "time_gpst,sat,signal,az_deg,el_deg,pred_class,pred_extra_path_m,pred_error_m,pred_cn0_dbhz,tracked,cn0_dbhz,residual_m,code,iono,pred_tracked"
 check "epochs.csv columns" test "$(head -1 "$tmp/out/epochs.csv")" = \
-  "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,meas_v_error_m,pred_h_error_m,pred_v_error_m"
+  "time_gpst,lat,lon,height_m,n_tracked,n_pred_path,meas_h_error_m,meas_v_error_m,pred_h_error_m,pred_v_error_m,int_h_error_m,hpl_m,hpl_ff_m"
 check "every 5th epoch of 986: 198 rows" test "$(tail -n +2 "$tmp/out/epochs.csv" | wc -l)" -eq 198
 check "satellites without an orbit are counted, not an error" grep -q "without an orbit skipped" "$tmp/out.txt"
 python3 - "$tmp/out" <<'PY'
@@ -109,5 +109,38 @@ printf 'file = "dem.tif"\n' >>"$tmp/ground.toml"
 "$canyon" job check "$tmp/ground.toml" >"$tmp/ground2.txt" 2>&1
 check "[terrain] ground_m with a file: exit 1 naming the key" \
   bash -c "test $? -eq 1 && grep -q \"'terrain.ground_m': give either a DEM\" '$tmp/ground2.txt'"
+
+# Integrity (issue 40): an error model fitted from this run's residuals, then the run again with
+# it: each epoch's integrity fix and HPL, and the summary's counts recomputed from epochs.csv.
+"$canyon" errormodel fit --validation "$tmp/out" --out "$tmp/model.toml" >"$tmp/fit.txt" 2>&1
+check "errormodel fit: exit 0" test $? -eq 0
+check "errormodel fit: provenance names the recording" \
+  grep -q "recordings = \[ '.*2020_06_03_TST_03.obs' \]" "$tmp/model.toml"
+check "errormodel fit: every class x 5 elevation x 5 C/N0 bins" \
+  test "$(grep -c '^\[\[bin\]\]' "$tmp/model.toml")" -eq 75
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${args[@]}" --step-s 5 --error-model "$tmp/model.toml" --alert-limit-m 40 --out "$tmp/int40" \
+  >/dev/null 2>"$tmp/int40.err"
+check "validate --obs --error-model: exit 0" test $? -eq 0
+check "integrity counts equal epochs.csv's" python3 - "$tmp/int40" <<'PY'
+import csv, json, sys
+d = sys.argv[1]
+rows = [r for r in csv.DictReader(open(d + "/epochs.csv")) if r["hpl_m"]]
+s = json.load(open(d + "/summary.json"))["integrity"]
+assert s["epochs"] == len(rows) > 150, (s["epochs"], len(rows))
+mi = sum(float(r["int_h_error_m"]) > float(r["hpl_m"]) for r in rows)
+hmi = sum(float(r["int_h_error_m"]) > float(r["hpl_m"]) and float(r["hpl_m"]) <= 40 for r in rows)
+assert s["misleading_epochs"] == mi and s["hazardous_misleading_epochs"] == hmi, (s, mi, hmi)
+assert all(float(r["hpl_m"]) >= float(r["hpl_ff_m"]) - 1e-3 for r in rows)
+assert abs(s["availability"] - sum(float(r["hpl_m"]) <= 40 for r in rows) / len(rows)) < 1e-12
+print("  %d epochs, %d misleading, %d hazardous, availability %.3f, median HPL %.1f m, "
+      "p95 error %.1f m" % (len(rows), mi, hmi, s["availability"], s["hpl_median_m"],
+                            s["error_p95_m"]))
+PY
+printf '[edges]\nelevation_deg = [0, 90]\ncn0_dbhz = [30]\n' >"$tmp/bad.toml"
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${args[@]}" --error-model "$tmp/bad.toml" --out "$tmp/badmodel" >/dev/null 2>"$tmp/badmodel.err"
+check "a model without bins: exit 1 naming the file" \
+  bash -c "test $? -eq 1 && grep -q 'bad.toml.*no \[\[bin\]\] tables' '$tmp/badmodel.err'"
 
 finish validate_obs

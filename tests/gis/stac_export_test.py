@@ -126,7 +126,7 @@ broken["bbox"] = [1, 2, 3]
 check("the schemas reject a broken item", len(errors(item_v, broken)) >= 2, errors(item_v, broken))
 bad = subprocess.run([canyon, "store", "export", store, "--out", out, "--slot", "19990101T000000Z"],
                      capture_output=True, text=True)
-check("unknown slot: exit 1 and says so", bad.returncode == 1 and "not published" in bad.stderr,
+check("unknown slot: exit 1 and says so", bad.returncode == 1 and "no published slot with id 19990101T000000Z" in bad.stderr,
       (bad.returncode, bad.stderr))
 
 # A COG damaged after the export is written again (its SHA-256 is in the item), to the same

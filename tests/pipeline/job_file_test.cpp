@@ -75,7 +75,8 @@ TEST(JobFile, SlotsAndEpochs) {
   EXPECT_DOUBLE_EQ(slots[2].end - slots[2].start, 1800.0);
   ASSERT_EQ(slots[0].epochs.size(), 4u);
   EXPECT_DOUBLE_EQ(slots[0].epochs[1] - slots[0].epochs[0], 900.0);  // every 15 min
-  EXPECT_EQ(j.contact.error_stat, "p95");  // the default statistic of CP and the planner
+  EXPECT_EQ(j.contact.error_stat,
+            store::ErrorStatistic::P95);  // the default statistic of CP and the planner
 }
 
 TEST(JobFile, EpochStepAndErrorStatistic) {
@@ -88,7 +89,7 @@ TEST(JobFile, EpochStepAndErrorStatistic) {
   EXPECT_DOUBLE_EQ(slots[0].epochs.back() - slots[0].start, 3570.0);
   const job::Job m =
       job::read_job(variant(dir, "[output]", "[contact]\nerror_stat = \"max\"\n[output]"));
-  EXPECT_EQ(m.contact.error_stat, "max");
+  EXPECT_EQ(m.contact.error_stat, store::ErrorStatistic::Max);
   // Both ways of giving the epochs, or a bad statistic: refused naming the line.
   expect_error(variant(dir, "epochs_per_slot", "epochs_per_slot = 4\nepoch_step_s = 30"), false, 21,
                "give epochs_per_slot or epoch_step_s, not both");

@@ -64,13 +64,10 @@ map::MapOutcome run(const std::string& job_path, bool force = false) {
 std::vector<float> mosaic(const std::string& store_dir, int height, const std::string& variable,
                           store::RasterGrid& g) {
   const store::TileStore store = store::TileStore::open(store_dir);
-  const store::StoreIndex& idx = store.index();
-  const auto slots = idx.slot_states();
+  const auto slots = store.published_slots();
   EXPECT_EQ(slots.size(), 1u);
-  for (const auto& m : idx.mosaics(slots.at(0).slot.id)) {
-    if (m.height == height && m.variable == variable)
-      return store::read_float_band(store_dir + "/" + m.path, 1, g);
-  }
+  const store::PublishedLayer& layer = slots.at(0).layer_at_index(height);
+  if (layer.has(variable)) return store::read_float_band(layer.path(variable), 1, g);
   ADD_FAILURE() << "no mosaic " << variable << " at height " << height;
   return {};
 }
@@ -139,8 +136,8 @@ TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
   test::ScratchDir dir;
   const auto r = run(small_job(dir, "s", 32));
   const store::TileStore store = store::TileStore::open(r.store);
-  const store::StoreIndex& idx = store.index();
-  EXPECT_EQ(idx.integrity_check(), "ok");
+  const store::TileStore& idx = store;
+  EXPECT_EQ(store.verify().integrity, "ok");
   GDALAllRegister();
   long files = 0;
   std::set<std::string> seen;
@@ -172,7 +169,11 @@ TEST(MapStage, RastersOpenWithCrsNodataAndBandNames) {
         ++files;
       }
     }
-    EXPECT_EQ(idx.mosaics(st.slot.id).size(), 20u);  // 10 variables x 2 heights
+    const auto published = idx.published(st.slot.id);
+    ASSERT_TRUE(published);
+    std::size_t mosaics = 0;
+    for (const auto& layer : published->layers()) mosaics += layer.variables().size();
+    EXPECT_EQ(mosaics, 20u);  // 10 variables x 2 heights
   }
   EXPECT_EQ(files, 2 * 2 * 4);  // (Float32 + mask) x 2 heights x 2 x 2 tiles
 }

@@ -46,19 +46,18 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
   gd.cells_x = kCols;
   gd.cells_y = kRows;
   store::TileStore ts = store::TileStore::open_writer(store);
-  store::StoreIndex& idx = ts.index();
   ts.define_grid(gd, {{0, 0, kLeft, gd.origin_y, kLeft + kCols * kPixel, kTop, kCols, kRows}});
   std::vector<store::SlotDef> slots = {{"S", "2026-04-27T14:00:00Z", "2026-04-27T15:00:00Z", 4}};
   if (second_slot) slots.push_back({"T", "2026-04-27T15:00:00Z", "2026-04-27T16:00:00Z", 4});
-  idx.define_slots(slots);
-  idx.define_heights({{0, 10.0, "h010m", "ground", {}}, {1, 50.0, "h050m", "ground", {}}});
-  const long run = idx.begin_run({"synthetic", "-", "-", "[]", "", "", 2});
+  ts.define_slots(slots);
+  ts.define_heights({{0, 10.0, "h010m", "ground", {}}, {1, 50.0, "h050m", "ground", {}}});
+  store::StoreRun run = ts.begin_run({"synthetic", "-", "-", "[]", "", "", 2});
   std::vector<std::pair<store::UnitKey, std::string>> expected;
   for (const auto& sl : slots) {
     expected.push_back({{sl.id, 0, 0, 0}, sl.id + "f0"});
     expected.push_back({{sl.id, 1, 0, 0}, sl.id + "f1"});
   }
-  idx.set_expected(run, expected);
+  run.expect(expected);
   store::RasterGrid g{gd.crs_wkt, kLeft, kTop, kPixel, kCols, kRows};
   const std::vector<store::VariableDef> variables = {{"error_max_m", "m", "", "values", 1},
                                                      {"error_mean_m", "m", "", "values", 2},
@@ -67,7 +66,7 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
                                                      {"hdop", "", "", "values", 5},
                                                      {"error_p95_m", "m", "", "values", 6},
                                                      {"mask", "", "", "mask", 1}};
-  idx.define_variables(variables);
+  ts.define_variables(variables);
   for (std::size_t unit = 0; unit < 2 * slots.size(); ++unit) {
     const int h = static_cast<int>(unit % 2);
     const std::string slot = slots[unit / 2].id;
@@ -94,10 +93,10 @@ std::string synthetic_store(const test::ScratchDir& dir, bool second_slot = fals
     store::UnitRow u;
     u.key = {slot, h, 0, 0};
     u.fingerprint = slot + (h == 0 ? "f0" : "f1");
-    u.run_id = run;
+    u.run_id = run.id();
     ts.write_unit(u, d, variables);
   }
-  EXPECT_EQ(ts.publish_complete_slots(run), static_cast<long>(slots.size()));
+  EXPECT_EQ(ts.publish_complete_slots(run.id()), static_cast<long>(slots.size()));
   return store;
 }
 
@@ -212,7 +211,6 @@ TEST(PlanStage, DepartureWindowPicksTheSlotWithTheLowestP) {
   test::ScratchDir dir;
   const std::string store = synthetic_store(dir, /*second_slot=*/true);
   const store::TileStore ts = store::TileStore::open(store);
-  const store::StoreIndex& index = ts.index();
   planner::Request fixed;
   fixed.id = "fixed";
   fixed.departure_utc = "2026-04-27T14:10:00Z";
@@ -223,7 +221,7 @@ TEST(PlanStage, DepartureWindowPicksTheSlotWithTheLowestP) {
   late.id = "late";
   late.departure_utc = "2026-04-28T00:00:00Z";
   late.departure_end_utc = "2026-04-28T01:00:00Z";
-  const auto e = planner::expand_departure_windows({fixed, window, late}, index.slot_states());
+  const auto e = planner::expand_departure_windows({fixed, window, late}, ts.slot_states());
   ASSERT_EQ(e.requests.size(), 4u);                                // fixed, window x {S, T}, late
   EXPECT_EQ(e.requests[1].departure_utc, "2026-04-27T14:10:00Z");  // the window's start in S
   EXPECT_EQ(e.requests[2].departure_utc, "2026-04-27T15:00:00Z");  // T's start

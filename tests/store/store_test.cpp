@@ -11,7 +11,7 @@
 #include "canyon/core/digest.hpp"
 #include "canyon/store/durable_file.hpp"
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "store_index.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;

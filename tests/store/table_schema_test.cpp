@@ -7,9 +7,9 @@
 
 #include <optional>
 
-#include "canyon/store/store_index.hpp"
 #include "index_tables.hpp"
 #include "sqlite_db.hpp"
+#include "store_index.hpp"
 #include "test_data.hpp"
 
 using namespace canyon;

@@ -44,14 +44,11 @@ struct Corner {
 }  // namespace
 
 const char* to_string(ContactMethod m) {
-  return m == ContactMethod::ExactWalls ? "exact" : "corners";
+  return spelling(kContactMethods, m).data();  // the table's literals end in NUL
 }
 
 ContactMethod contact_method_from_string(const std::string& s) {
-  if (s == "exact") return ContactMethod::ExactWalls;
-  if (s == "corners") return ContactMethod::SampledCorners;
-  throw std::invalid_argument("unknown contact-point method '" + s +
-                              "' (expected exact or corners)");
+  return require_choice(kContactMethods, s, "contact-point method");
 }
 
 struct ContactPointIndex::Impl {

@@ -109,4 +109,13 @@ void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime ref
                    "unrecognised content: not a RINEX navigation file, YUMA or SEM almanac");
 }
 
+NavigationSet load_navigation(const std::vector<std::string>& files, geo::GpsTime reference,
+                              double extrapolate_h) {
+  NavigationSet nav;
+  nav.set_extrapolation_hours(extrapolate_h);
+  for (const std::string& f : files) load_nav_file(nav, f, reference);
+  nav.finalize();
+  return nav;
+}
+
 }  // namespace canyon::gnss

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "canyon/store/store_index.hpp"
+#include "store_index.hpp"
 
 namespace canyon::store {
 namespace {

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "canyon/store/store_index.hpp"
+#include "store_index.hpp"
 #include "table_schema.hpp"
 
 namespace canyon::store {

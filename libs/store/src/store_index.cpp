@@ -1,4 +1,4 @@
-#include "canyon/store/store_index.hpp"
+#include "store_index.hpp"
 
 #include <ogr_spatialref.h>
 

@@ -15,7 +15,7 @@
 
 #include <string>
 
-#include "canyon/store/store_index.hpp"
+#include "store_index.hpp"
 
 namespace canyon::store::paths {
 

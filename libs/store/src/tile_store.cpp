@@ -36,8 +36,12 @@ std::string height_label(double h) {
 
 namespace {
 
+// Absolute, without "." or ".." and without a trailing separator ("store/." and "store/" are
+// "store", so messages and paths built from dir() read the same however it was given).
 std::string normalised(const std::string& dir) {
-  return fs::absolute(dir).lexically_normal().string();
+  fs::path p = fs::absolute(dir).lexically_normal();
+  if (!p.has_filename() && p.has_relative_path()) p = p.parent_path();
+  return p.string();
 }
 
 bool is_store(const fs::path& dir) {
@@ -132,14 +136,89 @@ const std::string& TileStore::dir() const {
 const std::optional<Shard>& TileStore::shard() const {
   return impl_->shard;
 }
-StoreIndex& TileStore::index() {
-  return *impl_->index;
+int TileStore::schema_version() const {
+  return impl_->index->schema_version();
 }
-const StoreIndex& TileStore::index() const {
-  return *impl_->index;
+std::optional<std::string> TileStore::grid_key() const {
+  return impl_->index->grid_key();
 }
-const StoreIndex* TileStore::main_index() const {
-  return impl_->main.get();
+GridDefinition TileStore::grid() const {
+  return impl_->index->grid();
+}
+std::vector<HeightDef> TileStore::heights() const {
+  return impl_->index->heights();
+}
+std::vector<VariableDef> TileStore::variables() const {
+  return impl_->index->variables();
+}
+std::vector<SlotState> TileStore::slot_states() const {
+  return impl_->index->slot_states();
+}
+std::vector<SlotOrbit> TileStore::slot_orbits(const std::string& slot) const {
+  return impl_->index->slot_orbits(slot);
+}
+std::vector<RunRecord> TileStore::runs() const {
+  return impl_->index->runs();
+}
+std::vector<UnitRow> TileStore::expected_unit_rows(const std::string& slot) const {
+  return impl_->index->expected_unit_rows(slot);
+}
+
+std::vector<PublishedSlot> TileStore::published_slots() const {
+  const StoreIndex& index = *impl_->index;
+  const std::vector<HeightDef> heights = index.heights();
+  std::vector<PublishedSlot> out;
+  // "Published" is one test everywhere: the slot has a published version (set with its
+  // mosaics in one transaction by publish()).
+  for (SlotState& st : index.slot_states())
+    if (st.published_version)
+      out.emplace_back(impl_->dir, std::move(st), heights, index.mosaics(st.slot.id));
+  return out;
+}
+
+PublishedSlot TileStore::slot_at(const SlotChoice& choice) const {
+  std::vector<PublishedSlot> slots = published_slots();
+  for (PublishedSlot& s : slots)
+    if (choice.matches(s.def())) return std::move(s);
+  std::string ids;
+  for (const PublishedSlot& s : slots)
+    ids += (ids.empty() ? "" : ", ") + s.id() + " (" + s.def().start_utc + " .. " +
+           s.def().end_utc + ")";
+  throw std::runtime_error(impl_->dir + ": no published slot " +
+                           (choice.is_id() ? "with id " : "contains ") + choice.text() +
+                           (ids.empty() ? " (none is published)" : "; published: " + ids));
+}
+
+std::optional<PublishedSlot> TileStore::published(const std::string& slot_id) const {
+  const StoreIndex& index = *impl_->index;
+  for (SlotState& st : index.slot_states())
+    if (st.slot.id == slot_id && st.published_version)
+      return PublishedSlot(impl_->dir, std::move(st), index.heights(), index.mosaics(slot_id));
+  return std::nullopt;
+}
+
+void TileStore::define_slots(const std::vector<SlotDef>& slots) {
+  impl_->index->define_slots(slots);
+}
+void TileStore::define_heights(const std::vector<HeightDef>& heights) {
+  impl_->index->define_heights(heights);
+}
+void TileStore::define_variables(const std::vector<VariableDef>& variables) {
+  impl_->index->define_variables(variables);
+}
+void TileStore::set_slot_orbits(const std::string& slot, const std::vector<SlotOrbit>& orbits) {
+  impl_->index->set_slot_orbits(slot, orbits);
+}
+StoreRun TileStore::begin_run(const RunInfo& run) {
+  return StoreRun(impl_->index.get(), impl_->index->begin_run(run));
+}
+
+void StoreRun::expect(const std::vector<std::pair<UnitKey, std::string>>& units) {
+  index_->set_expected(id_, units);
+}
+void StoreRun::finish(const std::string& status, long computed, long reused, long failed,
+                      const std::string& message) {
+  index_->finish_run(id_, status, computed, reused, failed, message);
 }
 
 void TileStore::set_decorations(std::shared_ptr<const StoreDecorations> d) {

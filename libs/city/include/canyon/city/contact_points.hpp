@@ -16,12 +16,18 @@
 #include <vector>
 
 #include "canyon/city/city_model.hpp"
+#include "canyon/core/choices.hpp"
 
 namespace canyon::city {
 
 enum class ContactMethod { ExactWalls, SampledCorners };
+inline constexpr std::array<Choice<ContactMethod>, 2> kContactMethods{{
+    {ContactMethod::ExactWalls, "exact"},
+    {ContactMethod::SampledCorners, "corners"},  // the paper's sampled-corner variant
+}};
 const char* to_string(ContactMethod m);
-ContactMethod contact_method_from_string(const std::string& s);  // "exact" | "corners"
+// Throws std::invalid_argument listing the choices.
+ContactMethod contact_method_from_string(const std::string& s);
 
 class ContactPointIndex {
  public:

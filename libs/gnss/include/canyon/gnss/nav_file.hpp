@@ -2,6 +2,7 @@
 // Loading navigation inputs of any supported format, detected from the content (never the name).
 
 #include <string>
+#include <vector>
 
 #include "canyon/gnss/navigation_set.hpp"
 
@@ -17,5 +18,11 @@ NavFormat detect_nav_format(const std::string& path);
 // `reference`. Throws InputError for an unknown format or bad content. Call nav.finalize() after
 // the last file.
 void load_nav_file(NavigationSet& nav, const std::string& path, geo::GpsTime reference);
+
+// What every stage does with its navigation inputs, in one call: a set propagating broadcast
+// records up to `extrapolate_h` hours past their validity (0: off), every file of `files` loaded
+// (in order; almanac weeks resolved against `reference`), finalized. Throws as load_nav_file.
+NavigationSet load_navigation(const std::vector<std::string>& files, geo::GpsTime reference,
+                              double extrapolate_h);
 
 }  // namespace canyon::gnss

@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/store_types.hpp"
 
 namespace canyon::store {
 

@@ -24,8 +24,10 @@
 #include <utility>
 #include <vector>
 
+#include "canyon/store/published_slot.hpp"
 #include "canyon/store/raster_io.hpp"
-#include "canyon/store/store_index.hpp"
+#include "canyon/store/slot_choice.hpp"
+#include "canyon/store/store_types.hpp"
 
 namespace canyon::store {
 
@@ -39,6 +41,26 @@ struct Shard {
 };
 
 class TileStore;
+class StoreIndex;  // private to libs/store (src/store_index.hpp)
+
+// A run of the store's writer, from TileStore::begin_run(): which units it expects (that is
+// what decides when a slot is complete) and how it ended.
+class StoreRun {
+ public:
+  long id() const { return id_; }
+  // For every slot among `units`, replaces that slot's whole expectation (so a slot's version
+  // is always one run's units, never a mix of two jobs').
+  void expect(const std::vector<std::pair<UnitKey, std::string>>& units);
+  // status: "ok", "failed", "interrupted", ...
+  void finish(const std::string& status, long computed, long reused, long failed,
+              const std::string& message);
+
+ private:
+  friend class TileStore;
+  StoreRun(StoreIndex* index, long id) : index_(index), id_(id) {}
+  StoreIndex* index_;
+  long id_;
+};
 
 // What a store shows people beside its data: a style file next to each stable mosaic and a
 // project opening every published layer. The pipeline provides them (QGIS); the store decides
@@ -81,10 +103,36 @@ class TileStore {
 
   const std::string& dir() const;  // absolute, normalised
   const std::optional<Shard>& shard() const;
-  StoreIndex& index();  // this handle's index: the store's, or the shard's fragment
-  const StoreIndex& index() const;
-  // Shards: the main index as an immutable snapshot, if the store has one.
-  const StoreIndex* main_index() const;
+
+  // ---- Reading (this handle's index: the store's, or a shard's fragment) ----
+  int schema_version() const;
+  std::optional<std::string> grid_key() const;  // none before the first run
+  GridDefinition grid() const;                  // throws when none was defined yet
+  std::vector<HeightDef> heights() const;
+  std::vector<VariableDef> variables() const;
+  std::vector<SlotState> slot_states() const;  // every slot, published or not
+  std::vector<SlotOrbit> slot_orbits(const std::string& slot) const;
+  std::vector<RunRecord> runs() const;  // oldest first
+  // Unit rows of a slot with the expected fingerprint (what its publication contains).
+  std::vector<UnitRow> expected_unit_rows(const std::string& slot) const;
+  // The published slots, in time order: what every reader (plan, sample, report, validate,
+  // export) reads, each one version of its slot.
+  std::vector<PublishedSlot> published_slots() const;
+  // The published slot `choice` names (its id, or an instant inside it). Throws
+  // std::runtime_error naming the store and the published slots when none matches.
+  PublishedSlot slot_at(const SlotChoice& choice) const;
+  // The published version of `state`'s slot as it is now (a reader re-checks it after reading).
+  std::optional<PublishedSlot> published(const std::string& slot_id) const;
+
+  // ---- Writing (open_writer only) ----
+  void define_slots(const std::vector<SlotDef>& slots);
+  // The height layers the first time; afterwards they must be the same (a store's layers are
+  // shared by all its slots): throws std::invalid_argument naming both lists.
+  void define_heights(const std::vector<HeightDef>& heights);
+  void define_variables(const std::vector<VariableDef>& variables);
+  // The orbits the run defining the slot used (replaced as a whole).
+  void set_slot_orbits(const std::string& slot, const std::vector<SlotOrbit>& orbits);
+  StoreRun begin_run(const RunInfo& run);
 
   void set_decorations(std::shared_ptr<const StoreDecorations> decorations);
 
