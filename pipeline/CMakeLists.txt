@@ -32,7 +32,7 @@ target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::predict
 canyon_warnings(canyon_map)
 
 # The probe stage: one point, one instant -> ray classes and the per-cell model's fix.
-add_library(canyon_probe STATIC probe/point_probe.cpp)
+add_library(canyon_probe STATIC probe/point_probe.cpp probe/point_integrity.cpp)
 target_include_directories(canyon_probe PUBLIC probe)
 target_link_libraries(canyon_probe PUBLIC canyon::predict canyon::city canyon::gnss
                                           canyon::raytrace canyon::receiver canyon::geo

@@ -41,6 +41,18 @@ CLI::Validator finite_number() {
       "FINITE");
 }
 
+void add_integrity_budget_flags(CLI::App& app, receiver::IntegrityBudget& b) {
+  app.add_option("--p-hmi", b.p_hmi, "With --error-model: horizontal integrity risk per epoch")
+      ->check(finite_number() & CLI::Range(1e-12, 0.1));
+  app.add_option("--p-fa", b.p_fa, "With --error-model: horizontal false-alarm allocation")
+      ->check(finite_number() & CLI::Range(1e-12, 0.1));
+  app.add_option("--p-sat", b.p_sat, "With --error-model: prior fault probability of a satellite")
+      ->check(finite_number() & CLI::Range(0.0, 0.1));
+  app.add_option("--p-const", b.p_const,
+                 "With --error-model: prior fault probability of a constellation")
+      ->check(finite_number() & CLI::Range(0.0, 0.1));
+}
+
 void claim_output_folder(const std::string& dir, const std::string& command,
                          const std::vector<std::string>& outputs,
                          const std::vector<std::string>& inputs) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "canyon/geo/ellipsoid.hpp"
+#include "canyon/receiver/protection_level.hpp"
 
 namespace canyon::cli {
 
@@ -25,6 +26,10 @@ geo::Geodetic parse_lat_lon_height(const std::string& text);
 // A check for a number option: not nan or inf (CLI::Range lets nan through: every comparison
 // with it is false). Use before the range: finite_number() & CLI::Range(lo, hi).
 CLI::Validator finite_number();
+
+// --p-hmi, --p-fa, --p-sat, --p-const: the integrity budget of protection levels (with
+// --error-model), defaults those of receiver::IntegrityBudget.
+void add_integrity_budget_flags(CLI::App& app, receiver::IntegrityBudget& budget);
 
 // Checks an output folder before any work is done (store/output_folder.hpp): new, empty or
 // written by the same `command`, and none of its `outputs` (file names in it; the first one

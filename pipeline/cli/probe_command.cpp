@@ -12,6 +12,7 @@
 #include "cli_support.hpp"
 #include "command_runner.hpp"
 #include "commands.hpp"
+#include "point_integrity.hpp"
 #include "point_probe.hpp"
 #include "receiver_options.hpp"
 
@@ -30,6 +31,8 @@ struct ProbeFlags {
   std::optional<double> ground_height_m;
   double snap_m = 3;
   ReceiverFlags receiver;
+  std::string error_model;
+  receiver::IntegrityBudget budget;
 };
 
 Json or_null(const std::optional<std::string>& s) {
@@ -159,6 +162,9 @@ int run_probe(const ProbeFlags& f) {
     q.receiver = f.receiver.resolve();
     q.contact_method = city::contact_method_from_string(f.contact_method);
   });
+  // The error model before any work: a bad file fails at once.
+  std::optional<receiver::ErrorModel> model;
+  if (!f.error_model.empty()) model = receiver::ErrorModel::read(f.error_model);
   q.buildings = f.buildings;
   q.load = f.load.to_options();
   q.navigation = f.nav;
@@ -183,6 +189,9 @@ int run_probe(const ProbeFlags& f) {
   }
   Json sats = Json::array();
   for (const auto& s : r.satellites) sats.push_back(satellite_json(s));
+  // The predicted protection level of the model's fix (--error-model).
+  std::optional<receiver::ProtectionLevel> pl;
+  if (model) pl = probe::predicted_protection_level(r, *model, f.budget);
   if (f.format == "json") {
     Json out;
     out["receiver"] = {{"lat", r.receiver.lat_deg()},
@@ -205,9 +214,22 @@ int run_probe(const ProbeFlags& f) {
                        {"engine", r.engine}};
     out["satellites"] = sats;
     out["fix"] = fix_json(r, q.receiver, f.receiver.profile);
+    if (pl)
+      out["integrity"] = {{"available", pl->available},
+                          {"hpl_m", pl->available ? Json(pl->hpl_m) : Json()},
+                          {"hpl_ff_m", pl->available ? Json(pl->hpl_ff_m) : Json()},
+                          {"fault_modes", pl->modes},
+                          {"p_not_monitored", pl->p_not_monitored},
+                          {"reason", pl->reason},
+                          {"error_model", f.error_model}};
     std::cout << out.dump(2) << '\n';
   } else {
     print_table(r, sats, q.receiver);
+    if (pl && pl->available)
+      std::printf("integrity: HPL %.2f m (fault-free %.2f m), %d fault modes monitored\n",
+                  pl->hpl_m, pl->hpl_ff_m, pl->modes);
+    else if (pl)
+      std::printf("integrity: unavailable (%s)\n", pl->reason.c_str());
   }
   return kExitOk;
 }
@@ -240,6 +262,10 @@ void register_probe(CLI::App& app, int& result) {
                 "wall, with a warning); 0 = refuse it")
       ->check(finite_number() & CLI::Range(0.0, 100.0));
   add_receiver_flags(*c, f->receiver, false, true);
+  c->add_option("--error-model", f->error_model,
+                "An error model (canyon errormodel fit): print the predicted horizontal "
+                "protection level of the fix");
+  add_integrity_budget_flags(*c, f->budget);
   c->add_option("--contact-method", f->contact_method,
                 "Contact points at the fix's error radius: exact (walls) or corners (the paper's)")
       ->check(CLI::IsMember({"exact", "corners"}));

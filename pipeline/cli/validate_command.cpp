@@ -210,16 +210,7 @@ void register_validate(CLI::App& app, int& result) {
                 "With --error-model: horizontal alert limit, m (availability, hazardous "
                 "misleading information)")
       ->check(finite_number() & CLI::Range(0.1, 10000.0));
-  c->add_option("--p-hmi", f->budget.p_hmi, "With --error-model: horizontal integrity risk")
-      ->check(finite_number() & CLI::Range(1e-12, 0.1));
-  c->add_option("--p-fa", f->budget.p_fa, "With --error-model: false-alarm allocation")
-      ->check(finite_number() & CLI::Range(1e-12, 0.1));
-  c->add_option("--p-sat", f->budget.p_sat,
-                "With --error-model: prior fault probability of a satellite")
-      ->check(finite_number() & CLI::Range(0.0, 0.1));
-  c->add_option("--p-const", f->budget.p_const,
-                "With --error-model: prior fault probability of a constellation")
-      ->check(finite_number() & CLI::Range(0.0, 0.1));
+  add_integrity_budget_flags(*c, f->budget);
   c->add_option("--window-s", f->window_s,
                 "With --obs: window of the per-window fix-error comparison, s")
       ->check(finite_number() & CLI::Range(1.0, 86400.0))

@@ -160,6 +160,52 @@ long scatter_plot(const ObsValidationSection& v, const ScatterSpec& s, const std
   return static_cast<long>(use.size());
 }
 
+// The Stanford diagram of --error-model runs: each epoch's integrity-fix horizontal error (x)
+// against its HPL (y), log axes, with the line error = HPL (below it: misleading information)
+// and the alert limit. Returns the epochs drawn (0: no integrity columns, no plot).
+struct StanfordCounts {
+  long epochs = 0, normal = 0, misleading = 0, hazardous = 0, unavailable = 0;
+};
+
+StanfordCounts stanford_plot(const ObsValidationSection& v, double alert_limit,
+                             const std::string& out_dir) {
+  StanfordCounts n;
+  Series ok{"HPL >= error", "#1a9850", {}, {}, false, true, 2.0};
+  Series mi{"misleading: error > HPL", "#d73027", {}, {}, false, true, 3.0};
+  double lo = INFINITY, hi = 0;
+  for (const auto& e : v.epochs) {
+    if (!(e.hpl_m > 0) || !(e.int_h_m >= 0)) continue;
+    ++n.epochs;
+    const double err = std::max(e.int_h_m, 0.01);  // log axis
+    const bool misleading = e.int_h_m > e.hpl_m;
+    n.misleading += misleading;
+    n.hazardous += misleading && e.hpl_m <= alert_limit;
+    n.unavailable += e.hpl_m > alert_limit;
+    n.normal += !misleading && e.hpl_m <= alert_limit;
+    Series& s = misleading ? mi : ok;
+    s.x.push_back(err);
+    s.y.push_back(e.hpl_m);
+    lo = std::min({lo, err, e.hpl_m});
+    hi = std::max({hi, err, e.hpl_m});
+  }
+  if (!n.epochs) return n;
+  lo = std::min(lo, alert_limit) / 1.5;
+  hi = std::max(hi, alert_limit) * 1.5;
+  LineChart c;
+  c.title = "Stanford diagram: horizontal error against protection level";
+  c.x_label = "horizontal error of the integrity fix int_h_error_m (m, log)";
+  c.y_label = "horizontal protection level hpl_m (m, log)";
+  c.log_x = c.log_y = true;
+  c.x_min = c.y_min = lo;
+  c.x_max = c.y_max = hi;
+  c.series.push_back(std::move(ok));
+  if (!mi.x.empty()) c.series.push_back(std::move(mi));
+  c.series.push_back({"error = HPL", "#555555", {lo, hi}, {lo, hi}, true, false});
+  c.series.push_back({"alert limit", "#4575b4", {lo, hi}, {alert_limit, alert_limit}, true, false});
+  write_line_chart_svg((fs::path(out_dir) / "plots/obs_stanford.svg").string(), c, 520, 460);
+  return n;
+}
+
 void error_plot(const ObsValidationSection& v, bool horizontal, const std::string& out_dir) {
   LineChart c;
   c.title = horizontal ? "Horizontal fix error over time" : "Vertical fix error over time";
@@ -315,6 +361,23 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
           "fix.</figcaption></figure>\n"
        << "<figure><img src=\"plots/obs_error_v.svg\" alt=\"vertical error over "
           "time\"><figcaption>The same, vertical (up positive).</figcaption></figure>\n";
+  int plots = 6;
+  const Json& integrity = member(sum, "integrity");
+  if (integrity.is_object()) {
+    const double al = integrity.value("alert_limit_m", 50.0);
+    const StanfordCounts n = stanford_plot(v, al, out_dir);
+    if (n.epochs) {
+      ++plots;
+      body << "<h3>Integrity</h3>\n<figure><img src=\"plots/obs_stanford.svg\" alt=\"Stanford "
+              "diagram\"><figcaption>"
+           << n.epochs << " epochs with a protection level (error model <code>"
+           << h(integrity.value("error_model", std::string())) << "</code>, alert limit "
+           << json_cell(integrity, "alert_limit_m", 0) << " m): " << n.normal
+           << " normal operation, " << n.unavailable << " unavailable (HPL above the limit), "
+           << n.misleading << " misleading (error above the HPL), " << n.hazardous
+           << " hazardous (misleading with the HPL within the limit).</figcaption></figure>\n";
+    }
+  }
 
   body << "<h3>Visibility, C/N0 and delays</h3>\n<p>Visibility: a predicted path (los, "
           "multipath, nlos or diffracted) against the signal's pseudorange being recorded; "
@@ -342,7 +405,7 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
     body << "<p>Residual chain: troposphere " << h(chain.value("troposphere", std::string()))
          << "; ionosphere " << h(chain.value("ionosphere", std::string())) << "; receiver clock "
          << h(chain.value("receiver_clock", std::string())) << ".</p>\n";
-  return 6;
+  return plots;
 }
 
 }  // namespace canyon::report

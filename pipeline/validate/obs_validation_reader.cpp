@@ -119,17 +119,26 @@ ObsValidationSection read_obs_validation(const std::string& dir) {
              r.residual_m = number(10);
              v.satellites.push_back(std::move(r));
            });
-  read_csv(dir + "/epochs.csv",
-           {"time_gpst", "meas_h_error_m", "meas_v_error_m", "pred_h_error_m", "pred_v_error_m"},
-           [&](auto, auto number, auto time) {
-             ObsEpochRow e;
-             e.t_s = seconds(time(0));
-             e.meas_h_m = number(1);
-             e.meas_v_m = number(2);
-             e.pred_h_m = number(3);
-             e.pred_v_m = number(4);
-             v.epochs.push_back(e);
-           });
+  // The integrity columns exist since issue 40 (empty without --error-model).
+  const std::string epochs_path = dir + "/epochs.csv";
+  std::vector<std::string> names = {"time_gpst", "meas_h_error_m", "meas_v_error_m",
+                                    "pred_h_error_m", "pred_v_error_m"};
+  {
+    csv::Reader head(epochs_path);
+    csv::Record h;
+    if (head.next(h) && std::find(h.fields.begin(), h.fields.end(), "hpl_m") != h.fields.end())
+      names.insert(names.end(), {"int_h_error_m", "hpl_m"});
+  }
+  read_csv(epochs_path, names, [&](auto, auto number, auto time) {
+    ObsEpochRow e;
+    e.t_s = seconds(time(0));
+    e.meas_h_m = number(1);
+    e.meas_v_m = number(2);
+    e.pred_h_m = number(3);
+    e.pred_v_m = number(4);
+    if (names.size() > 5) e.int_h_m = number(5), e.hpl_m = number(6);
+    v.epochs.push_back(e);
+  });
   return v;
 }
 

@@ -2,6 +2,7 @@
 // Reading a `canyon validate --obs` folder back (summary.json, satellites.csv, epochs.csv): what
 // the report plots and what `canyon errormodel fit` fits.
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -21,6 +22,8 @@ struct ObsSatelliteRow {
 struct ObsEpochRow {
   double t_s = 0;
   double meas_h_m = 0, meas_v_m = 0, pred_h_m = 0, pred_v_m = 0;  // NaN: no fix
+  // With --error-model: the integrity fix's horizontal error and its HPL (NaN: none).
+  double int_h_m = NAN, hpl_m = NAN;
 };
 
 struct ObsValidationSection {

@@ -22,7 +22,7 @@ city="$data/city/manhattan_broadway_osm.geojson"
 t="2026-04-27T14:00:00Z"
 
 # Usage: an unknown flag, or a value out of its range, for every subcommand.
-for cmd in sky city probe envelope job map store gridbench plan sample report validate; do
+for cmd in sky city probe envelope job map store gridbench plan sample report validate errormodel; do
   status 2 "$cmd --no-such-flag" "$canyon" "$cmd" --no-such-flag
 done
 status 2 "sky: time without a scale" "$canyon" sky --nav "$nav" --time 2026-04-27T14:00:00
@@ -36,7 +36,7 @@ status 2 "plan: --ka out of range" "$canyon" plan --store "$tmp" --manifest "$tm
 # through: every comparison with it is false).
 leaks=0
 for cmd in "sky" "city info" "city export" "probe" "envelope" "job check" "map" "store export" \
-  "store verify" "gridbench" "plan" "sample" "report" "validate"; do
+  "store verify" "gridbench" "plan" "sample" "report" "validate" "errormodel fit"; do
   opts=$("$canyon" $cmd --help 2>/dev/null | grep -oE '^\s+(-[a-z], )?--[a-z0-9-]+ FLOAT' |
     grep -oE -- '--[a-z0-9-]+')
   for o in $opts; do
@@ -142,7 +142,7 @@ check "map: the re-run reuses the finished units" grep -qE "[0-9]+ computed, [1-
 # each option's default; GDAL's and PROJ's own messages carry the command's prefix.
 for cmd in "sky" "city" "city info" "probe" "envelope" "job" "job check" "map" "store" \
   "store info" "store verify" "store prune" "store merge" "store upgrade" "store export" \
-  "gridbench" "plan" "sample" "report" "validate"; do
+  "gridbench" "plan" "sample" "report" "validate" "errormodel" "errormodel fit"; do
   "$canyon" $cmd --help >"$tmp/help" 2>&1
   check "$cmd --help ends with the exit statuses" bash -c "tail -1 '$tmp/help' | grep -q '^Exit status: 0 '"
 done

@@ -127,4 +127,31 @@ sed -i '1s/,residual_m,/,resid,/' "$tmp/bad/satellites.csv"
 check "a missing column: exit 1 naming it" \
   bash -c "test $? -eq 1 && grep -q \"satellites.csv:1: no 'residual_m' column\" '$tmp/bad2.err'"
 
+# With an error model (issue 40): the Stanford diagram, its counts those of epochs.csv.
+"$canyon" errormodel fit --validation "$tmp/val" --out "$tmp/model.toml" >/dev/null 2>&1
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  --buildings "$data/city/hk_tst_gnssrums.kml" --ground-m 4 --nav "$v"/hksc155[cd].20? \
+  --receiver-profile ublox-f9p --no-progress --step-s 5 --error-model "$tmp/model.toml" \
+  --alert-limit-m 200 --out "$tmp/int" >/dev/null 2>&1
+"$canyon" report --validation "$tmp/int" --no-progress >"$tmp/int.txt" 2>&1
+check "report of an --error-model run: seven plots" grep -q "^plots          7$" "$tmp/int.txt"
+check "Stanford diagram: valid SVG, counts equal epochs.csv's" python3 - "$tmp/int" <<'PY'
+import csv, re, sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+ET.parse(d + "/report/plots/obs_stanford.svg")
+rows = [r for r in csv.DictReader(open(d + "/epochs.csv")) if r["hpl_m"]]
+hpl = [float(r["hpl_m"]) for r in rows]
+err = [float(r["int_h_error_m"]) for r in rows]
+html = open(d + "/report/index.html").read()
+m = re.search(r"(\d+) epochs with a protection level.*?: (\d+) normal operation, (\d+) "
+              r"unavailable.*?, (\d+) misleading.*?, (\d+) hazardous", html)
+assert m, "no Stanford caption"
+n, normal, unavail, mi, hmi = map(int, m.groups())
+assert n == len(rows)
+assert unavail == sum(h > 200 for h in hpl)
+assert mi == sum(e > h for e, h in zip(err, hpl))
+assert hmi == sum(e > h and h <= 200 for e, h in zip(err, hpl))
+assert normal == sum(e <= h and h <= 200 for e, h in zip(err, hpl))
+PY
+
 finish report_obs

@@ -137,6 +137,15 @@ print("  %d epochs, %d misleading, %d hazardous, availability %.3f, median HPL %
       "p95 error %.1f m" % (len(rows), mi, hmi, s["availability"], s["hpl_median_m"],
                             s["error_p95_m"]))
 PY
+"$canyon" probe --buildings "$kml" --ground-m 4 --nav "$v"/hksc155c.20? "$v"/hksc155d.20? \
+  --receiver-profile ublox-f9p --time "2020-06-03T03:10:00 GPST" \
+  --at 22.299915404,114.177707462,4.89 --error-model "$tmp/model.toml" --format json \
+  >"$tmp/probe.json" 2>/dev/null
+check "probe --error-model: the fix's predicted protection level" python3 -c "
+import json
+i = json.load(open('$tmp/probe.json'))['integrity']
+assert i['available'] and i['hpl_m'] >= i['hpl_ff_m'] > 0 and i['fault_modes'] > 10, i
+"
 printf '[edges]\nelevation_deg = [0, 90]\ncn0_dbhz = [30]\n' >"$tmp/bad.toml"
 "$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
   "${args[@]}" --error-model "$tmp/bad.toml" --out "$tmp/badmodel" >/dev/null 2>"$tmp/badmodel.err"

@@ -1,0 +1,33 @@
+#include "point_integrity.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "canyon/geo/ellipsoid.hpp"
+#include "canyon/gnss/satellite.hpp"
+
+namespace canyon::probe {
+
+receiver::ProtectionLevel predicted_protection_level(const ProbeResult& r,
+                                                     const receiver::ErrorModel& model,
+                                                     const receiver::IntegrityBudget& budget) {
+  std::vector<receiver::IntegritySignal> signals;
+  std::map<char, int> clock;
+  for (const ProbeSatellite& s : r.satellites) {
+    if (!s.outcome.used) continue;
+    const auto id = gnss::SatelliteId::parse(s.sat);
+    const char letter = id ? static_cast<char>(id->system) : '?';
+    const receiver::ErrorClass cls = s.cls == raytrace::SignalClass::LOS ? receiver::ErrorClass::Los
+                                     : s.cls == raytrace::SignalClass::MULTIPATH
+                                         ? receiver::ErrorClass::Multipath
+                                         : receiver::ErrorClass::Nlos;
+    const receiver::ErrorBin& bin =
+        model.bound(cls, s.el_deg, s.outcome.cn0_dbhz > 0 ? s.outcome.cn0_dbhz : NAN);
+    const int idx = clock.emplace(letter, static_cast<int>(clock.size())).first->second;
+    signals.push_back({s.az_deg * geo::kDegToRad, s.el_deg * geo::kDegToRad, idx, bin.sigma_m,
+                       std::max(bin.bias_lo_m, bin.bias_hi_m)});
+  }
+  return receiver::horizontal_protection_level(signals, budget);
+}
+
+}  // namespace canyon::probe
