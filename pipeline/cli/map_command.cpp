@@ -1,4 +1,6 @@
 // canyon map JOB: run the map stage (tiles x slots x heights -> rasters + index).
+#include <sys/resource.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -154,6 +156,16 @@ int run_map_command(const MapFlags& f) {
     // rest (loading, contact points, rasters, index).
     std::printf("time           %.1f s ray tracing, %.1f s prediction and fix, %.1f s the rest\n",
                 r.trace_s, r.predict_s, std::max(0.0, r.seconds - r.trace_s - r.predict_s));
+    // Those are wall-clock seconds, which a loaded machine stretches; what the run cost is its
+    // CPU time (every thread, loading included): what benchmarks compare.
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const auto seconds = [](const timeval& t) {
+      return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    };
+    std::printf("cpu            %.1f s (user %.1f + sys %.1f, all threads, the whole run)\n",
+                seconds(u.ru_utime) + seconds(u.ru_stime), seconds(u.ru_utime),
+                seconds(u.ru_stime));
   }
   if (!shard) {
     std::printf("published      %ld slot(s) in this run\n", r.slots_published);

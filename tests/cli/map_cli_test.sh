@@ -66,6 +66,13 @@ clean=$(job clean "$tmp/clean-store")
 check "clean run exit 0" test $? -eq 0
 check "clean run: 54 units computed" grep -q "54 computed, 0 up to date, 0 failed" "$tmp/clean.out"
 check "clean run: says where the store is and how to open it" grep -q "open in QGIS" "$tmp/clean.out"
+check "clean run: its CPU seconds, user + sys" python3 - "$tmp/clean.out" <<'PY'
+import re, sys
+m = re.search(r"^cpu +([0-9.]+) s \(user ([0-9.]+) \+ sys ([0-9.]+),", open(sys.argv[1]).read(), re.M)
+assert m, "no cpu line"
+total, user, sys_ = map(float, m.groups())
+assert total > 0 and abs(total - user - sys_) <= 0.11, m.groups()
+PY
 check "clean run: where the time went (tracing + prediction + rest = the run's seconds)" python3 - "$tmp/clean.out" <<'PY'
 import re, sys
 out = open(sys.argv[1]).read()
