@@ -216,6 +216,60 @@ Json summary_json(const ObsValidationOptions& o, const gnss::RinexObsReader& rea
   return summary;
 }
 
+// The epoch's predicted satellites against what was measured: one satellites.csv line and row
+// each, their classes for the integrity fix, and the counts.
+void compare_satellites(const probe::ProbeResult& p, const EpochResiduals& res,
+                        const receiver::ReceiverSettings& rs, geo::GpsTime t,
+                        const std::string& time_text, std::ostream& sat_file,
+                        std::vector<SatelliteRow>& rows,
+                        std::map<std::string, PredictedSignal>& predicted, Tally& tally,
+                        int& n_tracked, int& n_path) {
+  std::map<std::string, const SignalResidual*> measured;
+  for (const auto& r : res.signals) measured[r.sat.to_string()] = &r;
+  for (const auto& s : p.satellites) {
+    const auto sid = gnss::SatelliteId::parse(s.sat);
+    if (!sid || s.el_deg < rs.mask_deg || sid->system == gnss::System::SBAS ||
+        !rs.uses_satellite(static_cast<char>(sid->system), sid->prn))
+      continue;
+    // Taken out of `measured`: what is left there was observed but not predicted.
+    const auto node = measured.extract(s.sat);
+    const SignalResidual* m = node ? node.mapped() : nullptr;
+    const SatelliteRow row = satellite_row(s, static_cast<char>(sid->system), m, t);
+    if (const auto c = parse_choice(receiver::kErrorClasses, class_name(predicted_class(row))))
+      predicted[s.sat] = {*c, row.pred_cn0_dbhz};
+    if (row.tracked && !std::isfinite(row.residual_m)) ++tally.no_clock_rows;
+    if (row.tracked) ++tally.iono_sources[to_string(m->iono)];
+    n_tracked += row.tracked;
+    n_path += predicted_class(row) != PredictedClass::BLOCKED;
+    sat_file << satellite_csv_line(time_text, s, row, m);
+    rows.push_back(row);
+  }
+  for (const auto& [sat, r] : measured) tally.observed_unpredicted += r->tracked;
+}
+
+// An epoch's integrity into the tally and its epochs.csv columns (empty where none).
+void count_integrity(const EpochIntegrity& in, double alert_limit_m, IntegrityTally& t,
+                     std::string& int_error, std::string& hpl, std::string& hpl_ff) {
+  if (!in.fix) {
+    ++t.no_fix;
+    return;
+  }
+  int_error = csv::number(in.h_error_m, 3);
+  if (!in.pl.available) {
+    ++t.unavailable;
+    return;
+  }
+  ++t.epochs;
+  hpl = csv::number(in.pl.hpl_m, 3);
+  hpl_ff = csv::number(in.pl.hpl_ff_m, 3);
+  t.hpl.push_back(in.pl.hpl_m);
+  t.error.push_back(in.h_error_m);
+  const bool within = in.pl.hpl_m <= alert_limit_m;
+  t.within_al += within;
+  t.misleading += in.h_error_m > in.pl.hpl_m;
+  t.hazardous += in.h_error_m > in.pl.hpl_m && within;
+}
+
 }  // namespace
 
 ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter& reporter) {
@@ -288,55 +342,17 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
     for (const auto& s : res.no_orbit) ++tally.no_orbit[s.to_string()];
     out.no_orbit += static_cast<long>(res.no_orbit.size());
     const probe::ProbeResult p = probe::probe_epoch(world, *site, q, e.time);
-    std::map<std::string, const SignalResidual*> measured;
-    for (const auto& r : res.signals) measured[r.sat.to_string()] = &r;
-    std::map<std::string, PredictedSignal> predicted;  // for the integrity fix's bins
     const std::string time_text = geo::format_iso8601(e.time, geo::TimeScale::GPST);
+    std::map<std::string, PredictedSignal> predicted;  // for the integrity fix's bins
     int n_tracked = 0, n_path = 0;
-    for (const auto& s : p.satellites) {
-      const auto sid = gnss::SatelliteId::parse(s.sat);
-      if (!sid || s.el_deg < rs.mask_deg || sid->system == gnss::System::SBAS ||
-          !rs.uses_satellite(static_cast<char>(sid->system), sid->prn))
-        continue;
-      // Taken out of `measured`: what is left there was observed but not predicted.
-      const auto node = measured.extract(s.sat);
-      const SignalResidual* m = node ? node.mapped() : nullptr;
-      const SatelliteRow row = satellite_row(s, static_cast<char>(sid->system), m, e.time);
-      if (const auto c = parse_choice(receiver::kErrorClasses, class_name(predicted_class(row))))
-        predicted[s.sat] = {*c, row.pred_cn0_dbhz};
-      if (row.tracked && !std::isfinite(row.residual_m)) ++tally.no_clock_rows;
-      if (row.tracked) ++tally.iono_sources[to_string(m->iono)];
-      n_tracked += row.tracked;
-      n_path += predicted_class(row) != PredictedClass::BLOCKED;
-      sat_file.stream() << satellite_csv_line(time_text, s, row, m);
-      rows.push_back(row);
-    }
-    for (const auto& [sat, r] : measured) tally.observed_unpredicted += r->tracked;
+    compare_satellites(p, res, rs, e.time, time_text, sat_file.stream(), rows, predicted, tally,
+                       n_tracked, n_path);
     const EpochRow er = epoch_row(res, p, truth_ecef, world, rs, e.time);
     std::string int_error, hpl, hpl_ff;
-    if (o.error_model) {
-      const EpochIntegrity in =
-          epoch_integrity(res, predicted, truth_ecef, *o.error_model, o.budget, *world.receiver);
-      IntegrityTally& t = tally.integrity;
-      if (!in.fix) {
-        ++t.no_fix;
-      } else {
-        int_error = csv::number(in.h_error_m, 3);
-        if (!in.pl.available) {
-          ++t.unavailable;
-        } else {
-          ++t.epochs;
-          hpl = csv::number(in.pl.hpl_m, 3);
-          hpl_ff = csv::number(in.pl.hpl_ff_m, 3);
-          t.hpl.push_back(in.pl.hpl_m);
-          t.error.push_back(in.h_error_m);
-          const bool within = in.pl.hpl_m <= o.alert_limit_m;
-          t.within_al += within;
-          t.misleading += in.h_error_m > in.pl.hpl_m;
-          t.hazardous += in.h_error_m > in.pl.hpl_m && within;
-        }
-      }
-    }
+    if (o.error_model)
+      count_integrity(
+          epoch_integrity(res, predicted, truth_ecef, *o.error_model, o.budget, *world.receiver),
+          o.alert_limit_m, tally.integrity, int_error, hpl, hpl_ff);
     epoch_file.stream() << csv::join({time_text, csv::number(g.lat_deg(), 9),
                                       csv::number(g.lon_deg(), 9), csv::number(g.height_m, 3),
                                       std::to_string(n_tracked), std::to_string(n_path),
