@@ -109,6 +109,7 @@ add_test(NAME cli.envelope COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/envelop
 canyon_test(validate_tests
   SOURCES validate/rank_statistics_test.cpp validate/session_statistics_test.cpp
           validate/session_ceiling_test.cpp validate/obs_residuals_test.cpp
+          validate/obs_integrity_test.cpp
   DEPS canyon_validate)
 # The validation stage end to end: outputs, bad sites files.
 add_test(NAME cli.validate COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_cli_test.sh"
