@@ -6,6 +6,7 @@
 
 #include "canyon/receiver/error_model.hpp"
 #include "canyon/store/durable_file.hpp"
+#include "canyon/store/output_folder.hpp"
 #include "canyon/store/store_types.hpp"
 #include "cli_support.hpp"
 #include "command_runner.hpp"
@@ -23,6 +24,11 @@ struct FitFlags {
 };
 
 int run_fit(const FitFlags& f) {
+  // The model is one file: it must not replace a file it is fitted from.
+  std::vector<std::string> inputs;
+  for (const std::string& dir : f.validation)
+    inputs.insert(inputs.end(), {dir + "/satellites.csv", dir + "/summary.json"});
+  store::check_outputs_spare_inputs({f.out}, inputs);
   const validate::ErrorModelInputs in = validate::error_model_inputs(f.validation);
   receiver::ErrorModel m = receiver::fit_error_model(in.samples, {f.confidence, f.min_samples});
   m.provenance.recordings = in.recordings;

@@ -24,8 +24,8 @@ receiver::ProtectionLevel predicted_protection_level(const ProbeResult& r,
     const receiver::ErrorBin& bin =
         model.bound(cls, s.el_deg, s.outcome.cn0_dbhz > 0 ? s.outcome.cn0_dbhz : NAN);
     const int idx = clock.emplace(letter, static_cast<int>(clock.size())).first->second;
-    signals.push_back({s.az_deg * geo::kDegToRad, s.el_deg * geo::kDegToRad, idx, bin.sigma_m,
-                       std::max(bin.bias_lo_m, bin.bias_hi_m)});
+    signals.push_back(
+        receiver::bounded_signal(bin, s.az_deg * geo::kDegToRad, s.el_deg * geo::kDegToRad, idx));
   }
   return receiver::horizontal_protection_level(signals, budget);
 }

@@ -25,8 +25,8 @@ EpochIntegrity epoch_integrity(const EpochResiduals& r,
     const int idx =
         system_index.emplace(letter, static_cast<int>(system_index.size())).first->second;
     m.push_back({x.satellite, idx, x.corrected_m, 1.0 / (bin.sigma_m * bin.sigma_m)});
-    signals.push_back({x.az_deg * geo::kDegToRad, x.el_deg * geo::kDegToRad, idx, bin.sigma_m,
-                       std::max(bin.bias_lo_m, bin.bias_hi_m)});
+    signals.push_back(
+        receiver::bounded_signal(bin, x.az_deg * geo::kDegToRad, x.el_deg * geo::kDegToRad, idx));
   }
   EpochIntegrity out;
   out.signals = static_cast<int>(m.size());

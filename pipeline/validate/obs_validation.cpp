@@ -17,6 +17,7 @@
 #include "canyon/store/durable_file.hpp"
 #include "obs_integrity.hpp"
 #include "obs_summary.hpp"
+#include "summary_json.hpp"
 #include "truth_track.hpp"
 
 namespace canyon::validate {
@@ -75,10 +76,8 @@ struct Tally {
 // HPL; hazardous: while the HPL is within the alert limit), availability and the HPL against
 // the error it bounds.
 Json integrity_json(const ObsValidationOptions& o, const IntegrityTally& t) {
-  std::vector<double> hpl = t.hpl, err = t.error;
-  const double hpl_median = hpl.empty() ? NAN : percentile(hpl, 0.5);
-  const double err_p95 = err.empty() ? NAN : percentile(err, 0.95);
-  const auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };
+  const double hpl_median = t.hpl.empty() ? NAN : percentile(t.hpl, 0.5);
+  const double err_p95 = t.error.empty() ? NAN : percentile(t.error, 0.95);
   return {
       {"error_model", o.error_model_path},
       {"budget",
@@ -94,9 +93,9 @@ Json integrity_json(const ObsValidationOptions& o, const IntegrityTally& t) {
       {"hazardous_misleading_epochs", t.hazardous},
       {"availability",
        t.epochs ? Json(static_cast<double>(t.within_al) / static_cast<double>(t.epochs)) : Json()},
-      {"hpl_median_m", num(hpl_median)},
-      {"error_p95_m", num(err_p95)},
-      {"hpl_median_over_error_p95", num(hpl_median / err_p95)}};
+      {"hpl_median_m", finite_or_null(hpl_median)},
+      {"error_p95_m", finite_or_null(err_p95)},
+      {"hpl_median_over_error_p95", finite_or_null(hpl_median / err_p95)}};
 }
 
 std::unique_ptr<TruthTrack> read_truth(const ObsValidationOptions& o, geo::GpsTime start) {

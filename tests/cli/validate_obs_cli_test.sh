@@ -116,6 +116,10 @@ check "[terrain] ground_m with a file: exit 1 naming the key" \
 check "errormodel fit: exit 0" test $? -eq 0
 check "errormodel fit: provenance names the recording" \
   grep -q "recordings = \[ '.*2020_06_03_TST_03.obs' \]" "$tmp/model.toml"
+cp "$tmp/out/summary.json" "$tmp/summary.before"
+"$canyon" errormodel fit --validation "$tmp/out" --out "$tmp/out/summary.json" >/dev/null 2>"$tmp/over.err"
+check "errormodel fit --out an input: exit 1, the input intact" \
+  bash -c "test $? -eq 1 && cmp -s '$tmp/out/summary.json' '$tmp/summary.before'"
 check "errormodel fit: every class x 5 elevation x 5 C/N0 bins" \
   test "$(grep -c '^\[\[bin\]\]' "$tmp/model.toml")" -eq 75
 "$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \

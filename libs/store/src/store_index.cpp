@@ -545,13 +545,6 @@ std::vector<HeightDef> StoreIndex::heights() const {
   return sql::select_rows(impl_->db, heights_table(), "ORDER BY idx");
 }
 
-std::optional<SlotState> StoreIndex::published_slot_at(const std::string& utc) const {
-  for (const SlotState& s : slot_states()) {
-    if (s.published_at && s.slot.start_utc <= utc && utc < s.slot.end_utc) return s;
-  }
-  return std::nullopt;
-}
-
 void StoreIndex::record_files(const std::vector<FileRecord>& files) {
   sql::Transaction tx(impl_->db);
   sql::insert_rows(impl_->db, files_table(), files);

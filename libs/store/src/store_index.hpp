@@ -84,11 +84,10 @@ class StoreIndex {
   std::vector<SlotOrbit> slot_orbits(const std::string& slot) const;
   std::vector<RunRecord> runs() const;  // oldest first
 
-  // Readers. The grid the store was made for (throws if none yet), its height layers, and the
-  // published slot containing `utc` (ISO 8601 Z; start <= utc < end), if any.
+  // Readers. The grid the store was made for (throws if none yet) and its height layers (which
+  // slot a reader reads is TileStore::slot_at's rule).
   GridDefinition grid() const;
   std::vector<HeightDef> heights() const;
-  std::optional<SlotState> published_slot_at(const std::string& utc) const;
 
   // Every raster path the index references (relative to the store).
   std::vector<std::string> referenced_paths() const;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "canyon/core/choices.hpp"
+#include "canyon/receiver/protection_level.hpp"
 
 namespace canyon::receiver {
 
@@ -60,6 +61,14 @@ class ErrorModel {
   static ErrorModel read(const std::string& path);
   std::string to_toml() const;
 };
+
+// A signal of a protection level bounded by its bin: the bin's sigma, and the larger of its
+// biases (a paired bound's bias below and above enter the projection as one magnitude).
+inline IntegritySignal bounded_signal(const ErrorBin& bin, double az_rad, double el_rad,
+                                      int system) {
+  return {az_rad, el_rad, system, bin.sigma_m,
+          bin.bias_lo_m > bin.bias_hi_m ? bin.bias_lo_m : bin.bias_hi_m};
+}
 
 struct ResidualSample {
   ErrorClass cls = ErrorClass::Los;

@@ -121,7 +121,8 @@ class TileStore {
   // The published slot `choice` names (its id, or an instant inside it). Throws
   // std::runtime_error naming the store and the published slots when none matches.
   PublishedSlot slot_at(const SlotChoice& choice) const;
-  // The published version of `state`'s slot as it is now (a reader re-checks it after reading).
+  // Slot `slot_id`'s published version as it is now, if it is published (a reader re-checks it
+  // after reading).
   std::optional<PublishedSlot> published(const std::string& slot_id) const;
 
   // ---- Writing (open_writer only) ----
