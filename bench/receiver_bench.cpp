@@ -1,5 +1,8 @@
 // Per-cell cost of the error model + fix for ~30 satellites: envelope lookups, then either the
-// iterated Gauss-Newton fix (baseline, solve_fix) or the linear fixer the map stage uses.
+// iterated Gauss-Newton fix (baseline, solve_fix) or the linear fixer the map stage uses; and
+// the ARAIM-style protection level of the same cells (what a map with [integrity] adds per
+// cell and epoch when no neighbouring cell had the same signals), against the linear fixer of
+// the same run.
 // Run: build/release/canyon_receiver_bench
 #include <benchmark/benchmark.h>
 
@@ -9,6 +12,7 @@
 
 #include "canyon/geo/local_frame.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
+#include "canyon/receiver/protection_level.hpp"
 
 using namespace canyon;
 using namespace canyon::receiver;
@@ -93,9 +97,33 @@ void BM_LinearFixer(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<long>(state.iterations()));
 }
 
+void BM_ProtectionLevel(benchmark::State& state) {
+  const Cells& c = cells();
+  const IntegrityBudget budget;
+  std::vector<IntegritySignal> signals;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& used = c.used[k % c.used.size()];
+    const auto& extra = c.extra[k % c.extra.size()];
+    signals.clear();
+    for (std::size_t i = 0; i < 30; ++i) {
+      if (!used[i]) continue;
+      const Eigen::Vector3d& u = c.los[i];
+      // A multipath-sized sigma and bias where the signal has an extra path.
+      const bool reflected = extra[i] > 0;
+      signals.push_back({std::atan2(u.x(), u.y()), std::asin(u.z()), c.systems[i],
+                         reflected ? 6.0 : 1.5, reflected ? 2.0 : 0.3});
+    }
+    benchmark::DoNotOptimize(horizontal_protection_level(signals, budget));
+    ++k;
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations()));
+}
+
 }  // namespace
 
 BENCHMARK(BM_GaussNewtonFix)->Threads(1)->UseRealTime();
 BENCHMARK(BM_LinearFixer)->Threads(1)->UseRealTime();
 BENCHMARK(BM_LinearFixer)->Threads(2)->UseRealTime();
+BENCHMARK(BM_ProtectionLevel)->Threads(1)->UseRealTime();
 BENCHMARK_MAIN();

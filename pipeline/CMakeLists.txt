@@ -22,7 +22,7 @@ canyon_warnings(canyon_gis)
 
 # The map stage: job -> work units -> rasters + index.
 add_library(canyon_map STATIC
-  map/map_layout.cpp map/map_inputs.cpp map/tile_scene.cpp map/unit_predictor.cpp
+  map/map_layout.cpp map/map_inputs.cpp map/tile_scene.cpp map/unit_predictor.cpp map/cell_integrity.cpp
   map/unit_variables.cpp map/progress.cpp map/map_runner.cpp)
 target_include_directories(canyon_map PUBLIC map)
 target_link_libraries(canyon_map PUBLIC canyon_job canyon::store canyon::predict canyon::raytrace

@@ -130,6 +130,11 @@ canyon_test(pipeline_tests
 target_compile_definitions(pipeline_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli.map COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_cli_test.sh"
                               "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+# [integrity]: the protection-level bands against canyon probe --error-model at cell centres,
+# with an error model fitted from the shared Tsim Sha Tsui recording (~1 min).
+add_test(NAME cli.map_integrity COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/map_integrity_test.sh"
+                                        "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+set_tests_properties(cli.map_integrity PROPERTIES TIMEOUT 600)
 
 # A real single-node Slurm cluster runs the demo job as a 4-task array (needs root and the Slurm
 # packages scripts/setup installs; ~1 min).

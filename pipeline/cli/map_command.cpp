@@ -156,6 +156,13 @@ int run_map_command(const MapFlags& f) {
     // rest (loading, contact points, rasters, index).
     std::printf("time           %.1f s ray tracing, %.1f s prediction and fix, %.1f s the rest\n",
                 r.trace_s, r.predict_s, std::max(0.0, r.seconds - r.trace_s - r.predict_s));
+    if (r.hpl_computed + r.hpl_reused > 0)
+      std::printf(
+          "integrity      %ld protection levels: %ld computed, %.1f %% the same signals as a "
+          "neighbouring cell's\n",
+          r.hpl_computed + r.hpl_reused, r.hpl_computed,
+          100.0 * static_cast<double>(r.hpl_reused) /
+              static_cast<double>(r.hpl_computed + r.hpl_reused));
     // Those are wall-clock seconds, which a loaded machine stretches; what the run cost is its
     // CPU time (every thread, loading included): what benchmarks compare.
     rusage u{};

@@ -38,10 +38,23 @@ const std::vector<StyleClass>& style_classes(const std::string& v) {
                                                 {0.25, "#fee08b", "10 - 25 %"},
                                                 {0.5, "#fc8d59", "25 - 50 %"},
                                                 {kInf, "#d73027", "over 50 %"}};
+  // Protection levels: within the common urban-drone alert limits (10 to 50 m) green to yellow.
+  static const std::vector<StyleClass> hpl = {
+      {10, "#1a9850", "0 - 10 m"},     {25, "#91cf60", "10 - 25 m"},
+      {50, "#d9ef8b", "25 - 50 m"},    {100, "#fee08b", "50 - 100 m"},
+      {200, "#fc8d59", "100 - 200 m"}, {kInf, "#d73027", "over 200 m"}};
+  // Share of epochs within the alert limit: anything short of always is a warning.
+  static const std::vector<StyleClass> availability = {{0.5, "#d73027", "under 50 %"},
+                                                       {0.9, "#fc8d59", "50 - 90 %"},
+                                                       {0.99, "#fee08b", "90 - 99 %"},
+                                                       {0.99999, "#91cf60", "99 % or more"},
+                                                       {kInf, "#1a9850", "every epoch"}};
   static const std::vector<StyleClass> none;
   if (v == "error_max_m" || v == "error_mean_m" || v == "error_p50_m" || v == "error_p95_m")
     return error;
   if (v == "nofix_frac") return nofix;
+  if (v == "hpl_p95_m" || v == "hpl_max_m") return hpl;
+  if (v == "availability") return availability;
   if (v == "cp") return cp;
   if (v == "n_sats_used") return sats;
   if (v == "hdop") return hdop;

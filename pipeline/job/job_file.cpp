@@ -206,12 +206,18 @@ void read_receiver(const toml::table& root, const std::string& path, Job& j) {
   const toml::node* node = root.get("receiver");
   const toml::table& table = node && node->is_table() ? *node->as_table() : empty;
   const auto values =
-      receiver::settings_from_toml(table, path, label, {"profile", "profiles_file"});
+      receiver::settings_from_toml(table, path, label, {"profile", "profiles_file", "error_model"});
   try {
     j.receiver = receiver::resolve_settings(j.receiver_profile, file.empty() ? nullptr : &custom,
                                             values, path, label);
   } catch (const std::invalid_argument& e) {  // an unknown profile name
     rx.fail(rx.get("profile"), "profile", e.what());
+  }
+  j.error_model = rx.text("error_model", "");
+  if (!j.error_model.empty()) {
+    j.error_model = resolve(path, j.error_model);
+  } else if (!file.empty()) {
+    j.error_model = receiver::find_profile(custom, j.receiver_profile).error_model;
   }
   // Diffraction paths are traced per point (probe, validate); the grid engine has none yet.
   if (j.receiver.diffraction) {
@@ -387,17 +393,37 @@ void read_contact_and_output(const toml::table& root, const std::string& path, J
   j.store = resolve(path, output.text("store"));
 }
 
+// [integrity]: the budget of receiver/protection_level.hpp and the alert limit; the error
+// model must come from the receiver.
+void read_integrity(const toml::table& root, const std::string& path, Job& j) {
+  if (!root.get("integrity")) return;
+  const Table t = section(path, root, "integrity", true);
+  t.allow({"p_hmi", "p_fa", "p_sat", "p_const", "alert_limit_m"});
+  Integrity& in = j.integrity;
+  in.enabled = true;
+  const receiver::IntegrityBudget d;
+  in.budget.p_hmi = t.number_in("p_hmi", 1e-12, 0.5, d.p_hmi);
+  in.budget.p_fa = t.number_in("p_fa", 1e-12, 0.5, d.p_fa);
+  in.budget.p_sat = t.number_in("p_sat", 0, 0.5, d.p_sat);
+  in.budget.p_const = t.number_in("p_const", 0, 0.5, d.p_const);
+  in.alert_limit_m = t.number_in("alert_limit_m", 0.01, 1e4, in.alert_limit_m);
+  if (j.error_model.empty())
+    throw InputError(path, t.line(),
+                     "[integrity] needs the receiver's error model: set [receiver] error_model = "
+                     "\"FILE.toml\" (from 'canyon errormodel fit'), or a profile that names one");
+}
+
 void check_tables(const toml::table& root, const std::string& path) {
   for (const auto& [key, value] : root) {
-    static const std::set<std::string> tables = {"job",       "area",    "grid",       "time",
-                                                 "buildings", "terrain", "navigation", "receiver",
-                                                 "contact",   "output"};
+    static const std::set<std::string> tables = {"job",       "area",      "grid",       "time",
+                                                 "buildings", "terrain",   "navigation", "receiver",
+                                                 "contact",   "integrity", "output"};
     if (!tables.count(std::string(key.str()))) {
       throw InputError(
           path, line_of(value),
           "unknown table '" + std::string(key.str()) +
               "' (allowed: job, area, grid, time, buildings, terrain, navigation, receiver, "
-              "contact, output)");
+              "contact, integrity, output)");
     }
   }
 }
@@ -423,6 +449,7 @@ Job read_job(const std::string& path) {
   read_time(root, path, j);
   read_inputs(root, path, j);
   read_receiver(root, path, j);
+  read_integrity(root, path, j);
   read_contact_and_output(root, path, j);
   return j;
 }

@@ -10,6 +10,7 @@
 #include "canyon/city/contact_points.hpp"
 #include "canyon/core/choices.hpp"
 #include "canyon/geo/time.hpp"
+#include "canyon/receiver/protection_level.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
 #include "canyon/store/error_statistic.hpp"
 #include "canyon/store/store_types.hpp"
@@ -47,6 +48,14 @@ struct Contact {
   store::ErrorStatistic error_stat = store::ErrorStatistic::P95;
 };
 
+// [integrity]: protection levels per cell and epoch (receiver/protection_level.hpp) from the
+// error model the receiver names, and the alert limit the availability band counts against.
+struct Integrity {
+  bool enabled = false;  // the table is present
+  receiver::IntegrityBudget budget;
+  double alert_limit_m = 50;
+};
+
 struct TimeWindow {
   geo::GpsTime start, end;
   double slot_minutes = 60;
@@ -73,6 +82,10 @@ struct Job {
   // the defaults of every setting; keys set in the job override it. No profile: the paper's.
   receiver::ReceiverSettings receiver;
   std::string receiver_profile;
+  // The pseudorange error model (receiver/error_model.hpp) of the receiver: [receiver]
+  // error_model, else the profile's (profiles_file); resolved, "" for none.
+  std::string error_model;
+  Integrity integrity;
   Contact contact;
   std::string store;  // output store directory
 

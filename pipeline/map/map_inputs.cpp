@@ -28,6 +28,7 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
       model_.crs, 0.5 * (a.min_x + a.max_x), 0.5 * (a.min_y + a.max_y), -model_.ground_elevation_m);
 
   receiver_ = std::make_unique<receiver::ReceiverModel>(job.receiver);
+  if (job.integrity.enabled) error_model_ = receiver::ErrorModel::read(job.error_model);
 
   const gnss::NavigationSet nav =
       gnss::load_navigation(job.navigation_files, job.time.start, job.extrapolate_hours);
@@ -57,6 +58,10 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
         sats.prns.push_back(s.sat.prn);
         sats.elevation_rad.push_back(s.look->elevation_rad);
         sats.range_m.push_back(to_sat.norm());
+        const Eigen::Vector3d& u = sats.los_enu.back();
+        e.integrity.az_rad.push_back(std::atan2(u.x(), u.y()));
+        e.integrity.el_rad.push_back(s.look->elevation_rad);
+        e.integrity.systems.push_back(static_cast<char>(s.sat.system));
         digest.update_field(e.ids.back());
         for (int k = 0; k < 3; ++k) digest.update_int(std::llround(e.scene.back()[k] * 1000.0));
       }
@@ -106,6 +111,19 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   p.update_double(model_.ground_elevation_m)
       .update_field(spelling(job::kHeightsReferences, job.grid.heights_reference));
   p.update_double(altitude_offset_);
+  if (error_model_) {
+    // Integrity: the error model's bins (not its provenance) and the budget.
+    const job::Integrity& in = job.integrity;
+    p.update_field("integrity");
+    for (double e : error_model_->el_edges_deg) p.update_double(e);
+    for (double e : error_model_->cn0_edges_dbhz) p.update_double(e);
+    for (const receiver::ErrorBin& b : error_model_->bins) {
+      p.update_int(static_cast<int>(b.cls)).update_int(b.el_bin).update_int(b.cn0_bin);
+      p.update_double(b.sigma_m).update_double(b.bias_lo_m).update_double(b.bias_hi_m);
+    }
+    p.update_double(in.budget.p_hmi).update_double(in.budget.p_fa).update_double(in.budget.p_sat);
+    p.update_double(in.budget.p_const).update_double(in.alert_limit_m);
+  }
   // The ground: it places every receiver and occludes.
   const city::Terrain& t = *model_.terrain;
   p.update_field(city::to_string(t.source())).update_double(t.min());

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,9 @@
 #include "canyon/gnss/navigation_set.hpp"
 #include "canyon/predict/epoch_model.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
+#include "canyon/receiver/error_model.hpp"
 #include "canyon/receiver/receiver_model.hpp"
+#include "cell_integrity.hpp"
 #include "job_file.hpp"
 #include "map_layout.hpp"
 
@@ -28,6 +31,7 @@ struct EpochSky {
   std::vector<gnss::OrbitSource> sources;  // per satellite: where its orbit came from
   std::vector<double> age_s;               // and its record's age (epoch - reference epoch)
   std::unique_ptr<predict::EpochModel> model;
+  IntegritySky integrity;  // the satellites' directions and systems, for protection levels
 };
 
 class MapInputs {
@@ -40,6 +44,10 @@ class MapInputs {
   const city::CityModel& model() const { return model_; }
   const raytrace::SceneFrame& frame() const { return *frame_; }
   const receiver::ReceiverModel& receiver_model() const { return *receiver_; }
+  // The receiver's error model when the job has [integrity], else null.
+  const receiver::ErrorModel* error_model() const {
+    return error_model_ ? &*error_model_ : nullptr;
+  }
   const std::vector<EpochSky>& epochs(int slot) const {
     return slots_[static_cast<std::size_t>(slot)];
   }
@@ -69,6 +77,7 @@ class MapInputs {
   city::CityModel model_;
   std::unique_ptr<raytrace::SceneFrame> frame_;
   std::unique_ptr<receiver::ReceiverModel> receiver_;
+  std::optional<receiver::ErrorModel> error_model_;
   std::vector<std::vector<EpochSky>> slots_;
   std::vector<std::string> slot_digests_;
   std::string parameters_digest_;

@@ -106,7 +106,7 @@ store::StoreRun define_run(store::TileStore& store, const job::Job& job, const M
     height_defs.push_back(d);
   }
   store.define_heights(height_defs);
-  store.define_variables(unit_variables());
+  store.define_variables(unit_variables(job.integrity.enabled));
 
   store::RunInfo info;
   info.job_name = job.name;
@@ -210,6 +210,8 @@ void compute_units(store::TileStore& store, const MapInputs& inputs, const MapLa
       out.pairs += r.pairs;
       out.trace_s += r.trace_s;
       out.predict_s += r.predict_s;
+      out.hpl_computed += r.hpl_computed;
+      out.hpl_reused += r.hpl_reused;
       out.cells_computed += static_cast<double>(r.cols) * r.rows;
     } catch (const std::exception& e) {
       ++out.failed;

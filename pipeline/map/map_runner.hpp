@@ -25,6 +25,8 @@ struct MapOutcome {
   bool interrupted = false;
   double seconds = 0, cells_computed = 0, pairs = 0;
   double trace_s = 0, predict_s = 0;  // of the computed units (unit_predictor.hpp)
+  // [integrity]: protection levels computed, and taken from a neighbouring cell's same signals.
+  long hpl_computed = 0, hpl_reused = 0;
   std::string store, index;
 };
 

@@ -21,7 +21,8 @@ namespace {
 void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace::GridLayer& grid,
                        const raytrace::Banding& banding, const UnitRef& u,
                        std::vector<predict::CellStatistics>& stats, TopValues& largest,
-                       std::vector<std::uint8_t>& inside, UnitResult& out) {
+                       LayerIntegrity* integrity, std::vector<std::uint8_t>& inside,
+                       UnitResult& out) {
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
   raytrace::GridResult r, band_result;  // reused for every epoch (and band)
@@ -37,9 +38,14 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
     const double predicted_from = omp_get_wtime();
     out.trace_s += predicted_from - traced_from;
     const predict::EpochModel& model = *e.model;
-#pragma omp parallel
+    long hpl_computed = 0, hpl_reused = 0;
+#pragma omp parallel reduction(+ : hpl_computed, hpl_reused)
     {
       predict::EpochModel::Scratch scratch;
+      // With [integrity]: every satellite's outcome (which were used, at what C/N0) for the
+      // protection level.
+      std::vector<predict::SatelliteOutcome> outcomes(integrity ? e.scene.size() : 0);
+      LayerIntegrity::Scratch levels;
 #pragma omp for schedule(static)
       for (long c = 0; c < ncells; ++c) {
         const auto cell = static_cast<std::size_t>(c);
@@ -49,11 +55,18 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
         }
         const predict::CellRays rays{&r.cls[cell], &r.extra_path_m[cell], &r.wall[cell], r.cells,
                                      &ts.scene().walls()};
-        const predict::CellPrediction p = model.predict(rays, scratch);
+        const predict::CellPrediction p =
+            model.predict(rays, scratch, integrity ? outcomes.data() : nullptr);
         stats[cell].add(p);
         if (p.fix) largest.add(cell, static_cast<float>(p.error_h_m));
+        if (integrity)
+          integrity->add(cell, e.integrity, rays.cls, rays.stride, outcomes.data(), p.fix, levels);
       }
+      hpl_computed += levels.computed;
+      hpl_reused += levels.reused;
     }
+    out.hpl_computed += hpl_computed;
+    out.hpl_reused += hpl_reused;
     out.predict_s += omp_get_wtime() - predicted_from;
   }
 }
@@ -76,7 +89,12 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   // p50 and p95 exact without every epoch's error: each cell's largest ~half (31 floats of 60
   // epochs; core/top_values.hpp says why an exact median needs that many).
   TopValues largest(cells, in.epochs(u.slot).size(), 0.50);
-  accumulate_epochs(in, ts, grid, banding, u, stats, largest, inside, out);
+  std::unique_ptr<LayerIntegrity> integrity;
+  if (in.error_model())
+    integrity = std::make_unique<LayerIntegrity>(*in.error_model(), in.job().integrity, cells,
+                                                 in.epochs(u.slot).size());
+  out.integrity = integrity != nullptr;
+  accumulate_epochs(in, ts, grid, banding, u, stats, largest, integrity.get(), inside, out);
 
   // Contact points at the worst error radius, among the buildings standing at the cell's
   // elevation (one index per band). The radius is capped at the halo: walls farther than that
@@ -87,7 +105,7 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   const double cap = in.halo_m();
   out.cols = grid.nx;
   out.rows = grid.ny;
-  for (const MapVariable& v : map_variables()) (out.*v.member).assign(cells, kNoData);
+  for (const MapVariable& v : unit_bands(out.integrity)) (out.*v.member).assign(cells, kNoData);
   // The contact radius statistic (parsed once by the job reader).
   using Radius = store::ErrorStatistic;
   const Radius stat = in.job().contact.error_stat;
@@ -114,6 +132,12 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
       continue;
     }
     out.nofix_frac[o] = static_cast<float>(nepochs - st.fixes) / static_cast<float>(nepochs);
+    if (integrity) {
+      const LayerIntegrity::Bands b = integrity->bands(cell, sorted, kNoData);
+      out.hpl_p95_m[o] = b.hpl_p95_m;
+      out.hpl_max_m[o] = b.hpl_max_m;
+      out.availability[o] = b.availability;
+    }
     if (st.fixes == 0) {
       out.mask[o] = kNoFix;
       ++nofix;

@@ -29,6 +29,11 @@ struct UnitResult {
   // Percentiles of the horizontal error over the epochs with a fix; the fraction of epochs
   // without one (every cell that is not an obstacle).
   std::vector<float> error_p50_m, error_p95_m, nofix_frac;
+  // [integrity] only (pipeline/map/cell_integrity.hpp); `integrity` says they were computed,
+  // and how many protection levels were computed and how many taken from a neighbour's.
+  std::vector<float> hpl_p95_m, hpl_max_m, availability;
+  bool integrity = false;
+  long hpl_computed = 0, hpl_reused = 0;
   std::vector<std::uint8_t> mask;
   long obstacle_cells = 0, nofix_cells = 0;
   double pairs = 0;  // (cell, satellite) evaluations

@@ -27,25 +27,40 @@ const std::vector<MapVariable>& map_variables() {
        "95th percentile of the horizontal positioning error over the slot's epochs with a fix",
        &UnitResult::error_p95_m},
       {"nofix_frac", "", "fraction of the slot's epochs without a fix", &UnitResult::nofix_frac},
+      {"hpl_p95_m", "m",
+       "95th percentile of the horizontal protection level (ARAIM-style solution separation, "
+       "the job's [integrity] budget and the receiver's error model) over the slot's epochs "
+       "that have one",
+       &UnitResult::hpl_p95_m, true},
+      {"hpl_max_m", "m", "largest horizontal protection level over the slot's epochs that have one",
+       &UnitResult::hpl_max_m, true},
+      {"availability", "",
+       "fraction of the slot's epochs with a horizontal protection level within the job's "
+       "[integrity] alert_limit_m (an epoch without a fix or a protection level is unavailable)",
+       &UnitResult::availability, true},
   };
   return v;
 }
 
-const std::vector<store::VariableDef>& unit_variables() {
-  static const std::vector<store::VariableDef> v = [] {
-    std::vector<store::VariableDef> out;
-    int band = 0;
-    for (const MapVariable& m : map_variables())
-      out.push_back(
-          {std::string(m.name), std::string(m.unit), std::string(m.description), "values", ++band});
-    // The mask's description lists its bits as the mask file's metadata does.
-    std::string bits = "bit flags:";
-    for (std::size_t b = 0; b < kMaskBits.size(); ++b)
-      bits += (b ? ", " : " ") + std::to_string(1 << b) + " " + std::string(kMaskBits[b]);
-    out.push_back({"mask", "", bits, "mask", 1});
-    return out;
-  }();
-  return v;
+std::vector<MapVariable> unit_bands(bool integrity) {
+  std::vector<MapVariable> out;
+  for (const MapVariable& m : map_variables())
+    if (integrity || !m.integrity) out.push_back(m);
+  return out;
+}
+
+std::vector<store::VariableDef> unit_variables(bool integrity) {
+  std::vector<store::VariableDef> out;
+  int band = 0;
+  for (const MapVariable& m : unit_bands(integrity))
+    out.push_back(
+        {std::string(m.name), std::string(m.unit), std::string(m.description), "values", ++band});
+  // The mask's description lists its bits as the mask file's metadata does.
+  std::string bits = "bit flags:";
+  for (std::size_t b = 0; b < kMaskBits.size(); ++b)
+    bits += (b ? ", " : " ") + std::to_string(1 << b) + " " + std::string(kMaskBits[b]);
+  out.push_back({"mask", "", bits, "mask", 1});
+  return out;
 }
 
 void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef& u,
@@ -58,10 +73,11 @@ void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef&
   d.grid.top = layout.area().origin_y + static_cast<double>(t.row0 + t.ny) * d.grid.pixel;
   d.grid.cols = r.cols;
   d.grid.rows = r.rows;
-  const auto& vars = unit_variables();
-  for (std::size_t b = 0; b < map_variables().size(); ++b)
+  const std::vector<MapVariable> bands = unit_bands(r.integrity);
+  const std::vector<store::VariableDef> vars = unit_variables(r.integrity);
+  for (std::size_t b = 0; b < bands.size(); ++b)
     d.bands.push_back(
-        {vars[b].name, vars[b].unit, vars[b].description, (r.*map_variables()[b].member).data()});
+        {vars[b].name, vars[b].unit, vars[b].description, (r.*bands[b].member).data()});
   d.nodata = kNoData;
   d.mask_name = "mask";
   d.mask = r.mask.data();

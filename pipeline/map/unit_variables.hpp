@@ -20,18 +20,23 @@ struct MapVariable {
   std::string_view name, unit, description;
   // Where its values are; bands of the values file in table order.
   std::vector<float> UnitResult::*member;
+  // Written only by jobs with [integrity] (after every other band).
+  bool integrity = false;
 };
 
-// The values file's bands, in band order: error_max_m, error_mean_m, cp, n_sats_used, hdop,
-// ground_m, error_p50_m, error_p95_m, nofix_frac.
+// Every band the values file can hold, in band order: error_max_m, error_mean_m, cp,
+// n_sats_used, hdop, ground_m, error_p50_m, error_p95_m, nofix_frac, then the integrity bands
+// hpl_p95_m, hpl_max_m, availability.
 const std::vector<MapVariable>& map_variables();
+// The bands a unit writes: all of them with integrity, else those without the integrity ones.
+std::vector<MapVariable> unit_bands(bool integrity);
 
 // The mask file's bits, bit 0 first (its one band, `mask`, is UnitResult::mask).
 inline constexpr std::array<std::string_view, 3> kMaskBits = {
     "obstacle: inside a building at this height", "no fix at any epoch", "no fix at some epochs"};
 
-// The table as the store records it: the values bands, then the mask.
-const std::vector<store::VariableDef>& unit_variables();
+// The table as the store records it: the unit's values bands, then the mask.
+std::vector<store::VariableDef> unit_variables(bool integrity);
 
 // The unit's rasters and its index row (run `run`, `seconds` of compute).
 void write_unit(store::TileStore& store, const MapLayout& layout, const UnitRef& unit,

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <regex>
 
@@ -152,4 +153,34 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
   expect_error(variant(dir, "files = [\"" + std::string(CANYON_SHARED_DATASETS) + "/city",
                        "files = [\"/nonexistent/city.geojson\"]"),
                true, 0, "/nonexistent/city.geojson: cannot open", "/nonexistent/city.geojson");
+}
+
+TEST(JobFile, IntegrityTableAndTheReceiversErrorModel) {
+  test::ScratchDir dir;
+  // [receiver] error_model resolves against the job's folder; [integrity] takes the budget.
+  const job::Job j = job::read_job(
+      variant(dir, "clock_mode =",
+              "clock_mode = \"estimated\"\nerror_model = \"models/f9p.toml\"\n[integrity]\np_hmi = "
+              "1e-6\np_const = 0\nalert_limit_m = 25"));
+  EXPECT_TRUE(j.integrity.enabled);
+  EXPECT_EQ(j.error_model, dir.file("models/f9p.toml"));
+  EXPECT_DOUBLE_EQ(j.integrity.budget.p_hmi, 1e-6);
+  EXPECT_DOUBLE_EQ(j.integrity.budget.p_const, 0);
+  EXPECT_DOUBLE_EQ(j.integrity.budget.p_sat, receiver::IntegrityBudget{}.p_sat);
+  EXPECT_DOUBLE_EQ(j.integrity.alert_limit_m, 25);
+  EXPECT_FALSE(job::read_job(variant(dir, "", "")).integrity.enabled);
+  // A profiles file's profile names its model relative to that file.
+  std::filesystem::create_directories(dir.file("profiles"));
+  dir.write("profiles/rx.toml", "[rx]\nmask_deg = 15\nerror_model = \"../m/rx.toml\"\n");
+  const job::Job p = job::read_job(variant(
+      dir, "clock_mode =",
+      "profile = \"rx\"\nprofiles_file = \"profiles/rx.toml\"\n[integrity]\nalert_limit_m = 40"));
+  EXPECT_EQ(p.error_model, dir.file("profiles/../m/rx.toml"));
+  // Without a model, or with a budget out of range: the file, the line and the key.
+  expect_error(variant(dir, "clock_mode =", "[integrity]\nalert_limit_m = 40"), false, 35,
+               "[integrity] needs the receiver's error model");
+  expect_error(variant(dir, "clock_mode =", "error_model = \"m.toml\"\n[integrity]\np_sat = 0.9"),
+               false, 37, "'integrity.p_sat': must be in [0, 0.5], not 0.9");
+  expect_error(variant(dir, "clock_mode =", "error_model = \"m.toml\"\n[integrity]\npfa = 1"),
+               false, 37, "unknown key 'integrity.pfa'");
 }

@@ -23,8 +23,17 @@ TEST(MapVariables, EveryErrorStatisticHasItsBand) {
 
 TEST(MapVariables, StoreDefinitionsFollowTheTable) {
   const auto& table = map::map_variables();
-  const auto& defs = map::unit_variables();
+  const auto defs = map::unit_variables(true);
   ASSERT_EQ(defs.size(), table.size() + 1);
+  // Without [integrity] the same bands less the integrity ones, which all come last.
+  const auto plain = map::unit_variables(false);
+  std::size_t n_plain = 0;
+  for (const auto& v : table) n_plain += v.integrity ? 0 : 1;
+  ASSERT_EQ(plain.size(), n_plain + 1);
+  ASSERT_LT(n_plain, table.size());
+  for (std::size_t i = 0; i < table.size(); ++i) EXPECT_EQ(table[i].integrity, i >= n_plain) << i;
+  for (std::size_t i = 0; i < n_plain; ++i) EXPECT_EQ(plain[i].name, defs[i].name);
+  EXPECT_EQ(plain.back().name, "mask");
   std::set<std::string> names;
   for (std::size_t i = 0; i < table.size(); ++i) {
     EXPECT_EQ(defs[i].name, table[i].name);

@@ -52,7 +52,8 @@ std::pair<Eigen::VectorXd, Eigen::VectorXd> svd_rows(const std::vector<Integrity
   return {e, no};
 }
 
-// The integrity risk of axis q at level L, every fault subset solved by svd_rows.
+// The integrity risk of axis q at level L, every fault subset (each satellite; each system
+// when there are two or more) solved by svd_rows.
 double risk(const std::vector<IntegritySignal>& s, const IntegrityBudget& b, int q, double l) {
   const std::vector<bool> all(s.size(), true);
   const auto r0 = svd_rows(s, all);
@@ -66,17 +67,29 @@ double risk(const std::vector<IntegritySignal>& s, const IntegrityBudget& b, int
     }
     return std::pair{std::sqrt(v), bias};
   };
-  const auto [s0, b0] = sigma_bias(row0);
-  double total = 2 * gaussian_tail((l - b0) / s0);
-  const double kfa = gaussian_tail_inverse(b.p_fa / (4.0 * static_cast<double>(s.size())));
+  std::vector<std::pair<double, std::vector<bool>>> subsets;
   for (std::size_t k = 0; k < s.size(); ++k) {
     std::vector<bool> in = all;
     in[k] = false;
+    subsets.push_back({b.p_sat, in});
+  }
+  std::map<int, int> systems;
+  for (const auto& x : s) ++systems[x.system];
+  if (b.p_const > 0 && systems.size() >= 2)
+    for (const auto& [sys, count] : systems) {
+      std::vector<bool> in(s.size());
+      for (std::size_t i = 0; i < s.size(); ++i) in[i] = s[i].system != sys;
+      subsets.push_back({b.p_const, in});
+    }
+  const auto [s0, b0] = sigma_bias(row0);
+  double total = 2 * gaussian_tail((l - b0) / s0);
+  const double kfa = gaussian_tail_inverse(b.p_fa / (4.0 * static_cast<double>(subsets.size())));
+  for (const auto& [p, in] : subsets) {
     const auto rk = svd_rows(s, in);
     const Eigen::VectorXd& row = q == 0 ? rk.first : rk.second;
     const auto [sk, bk] = sigma_bias(row);
     const auto [ss, unused] = sigma_bias(row - row0);
-    total += b.p_sat * gaussian_tail((l - kfa * ss - bk) / sk);
+    total += p * gaussian_tail((l - kfa * ss - bk) / sk);
   }
   return total;
 }
@@ -144,4 +157,29 @@ TEST(ProtectionLevel, FewerSatellitesNeverProtectBetter) {
   const ProtectionLevel four = horizontal_protection_level(ring(3, 30, 2.0, 0.5), b);
   EXPECT_FALSE(four.available);
   EXPECT_NEAR(four.p_not_monitored, 4 * b.p_sat, 1e-15);
+}
+
+TEST(ProtectionLevel, ThreeConstellationsOneOfThemASingleSatellite) {
+  // Satellite modes come from a rank-one downdate of the all-in-view solution and constellation
+  // modes from their own solve; here each is checked against its subset solved by SVD. System 2
+  // has one satellite: its clock absorbs it, so leaving it out must not move the position (the
+  // downdate alone would divide by 1 - h = 0). Tolerance: the root is found to 1e-6 m, which
+  // moves a risk of ~1e-8 by < 1e-4 of itself at these sigmas.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> az(0, 2 * M_PI), el(10 * kDeg, 85 * kDeg), sig(0.5, 6.0);
+  const IntegrityBudget b;
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<IntegritySignal> s;
+    for (int i = 0; i < 12; ++i)
+      s.push_back({az(rng), el(rng), i < 6 ? 0 : i < 11 ? 1 : 2, sig(rng), 0.4 * sig(rng)});
+    const ProtectionLevel p = horizontal_protection_level(s, b);
+    ASSERT_TRUE(p.available) << p.reason;
+    EXPECT_EQ(p.modes, 12 + 3);
+    const double target = b.p_hmi / 2;
+    for (int q = 0; q < 2; ++q) {
+      const double l = q == 0 ? p.hpl_east_m : p.hpl_north_m;
+      EXPECT_NEAR(risk(s, b, q, l) / target, 1.0, 1e-4) << "trial " << trial << " axis " << q;
+      EXPECT_GT(risk(s, b, q, 0.99 * l), target);
+    }
+  }
 }

@@ -64,6 +64,11 @@ int ErrorModel::cn0_bin(double cn0_dbhz) const {
 
 const ErrorBin& ErrorModel::bound(ErrorClass cls, double el_deg, double cn0_dbhz) const {
   const int e = el_bin(el_deg), c = cn0_bin(cn0_dbhz);
+  // Bins as fit_error_model and read() order them (class, elevation, C/N0): found by index,
+  // else by search (a model edited by hand).
+  const auto k = static_cast<std::size_t>((static_cast<int>(cls) * el_bins() + e) * cn0_bins() + c);
+  if (k < bins.size() && bins[k].cls == cls && bins[k].el_bin == e && bins[k].cn0_bin == c)
+    return bins[k];
   for (const ErrorBin& b : bins)
     if (b.cls == cls && b.el_bin == e && b.cn0_bin == c) return b;
   throw std::out_of_range("the error model has no bin for this signal");

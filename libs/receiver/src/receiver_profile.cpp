@@ -2,6 +2,7 @@
 // (receiver_settings.hpp), applied over the defaults.
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -67,7 +68,15 @@ std::vector<ReceiverProfile> read_profiles(const std::string& text, const std::s
                          label("description") + ": expected a string");
       p.description = *s;
     }
-    apply_settings(p.settings, settings_from_toml(*t, source, label, {"description"}), source,
+    if (const toml::node* e = t->get("error_model")) {
+      const auto s = e->value<std::string>();
+      if (!s || s->empty())
+        throw InputError(source, static_cast<long>(e->source().begin.line),
+                         label("error_model") + ": expected a file name");
+      p.error_model = *s;
+    }
+    apply_settings(p.settings,
+                   settings_from_toml(*t, source, label, {"description", "error_model"}), source,
                    label);
     out.push_back(std::move(p));
   }
@@ -79,7 +88,12 @@ std::vector<ReceiverProfile> read_profiles_file(const std::string& path) {
   if (!in) throw InputError(path, 0, "cannot open the receiver profiles file");
   std::stringstream text;
   text << in.rdbuf();
-  return read_profiles(text.str(), path);
+  auto profiles = read_profiles(text.str(), path);
+  // An error model is named relative to the profiles file.
+  for (auto& p : profiles)
+    if (!p.error_model.empty() && std::filesystem::path(p.error_model).is_relative())
+      p.error_model = (std::filesystem::path(path).parent_path() / p.error_model).string();
+  return profiles;
 }
 
 const std::vector<ReceiverProfile>& builtin_profiles() {

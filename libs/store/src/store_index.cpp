@@ -298,6 +298,9 @@ void StoreIndex::define_heights(const std::vector<HeightDef>& heights) {
 
 void StoreIndex::define_variables(const std::vector<VariableDef>& variables) {
   sql::Transaction tx(impl_->db);
+  // The job's bands replace the last one's: a job without [integrity] after one with it
+  // must not leave its bands listed.
+  impl_->db.exec("DELETE FROM variables");
   sql::insert_rows(impl_->db, variables_table(), variables);
   tx.commit();
 }
@@ -648,6 +651,8 @@ long merge_attached(sql::Db& db, const std::string& from) {
   db.exec("DELETE FROM slot_orbits WHERE slot_id IN (SELECT DISTINCT slot_id FROM " + from +
           ".slot_orbits)");
   sql::copy_rows(db, slot_orbits_table(), from, "INSERT OR REPLACE");
+  // The shard's job's bands replace the store's (as define_variables does).
+  db.exec("DELETE FROM variables WHERE EXISTS (SELECT 1 FROM " + from + ".variables)");
   sql::copy_rows(db, variables_table(), from, "INSERT OR REPLACE");
   std::map<long, long> run_ids;
   {

@@ -184,6 +184,9 @@ void add_to_digest(Sha256& digest, const ReceiverSettings& settings);
 // format: schemas/receiver_profiles.md). A profile sets any of the fields above.
 struct ReceiverProfile {
   std::string name, description;
+  // The receiver's pseudorange error model for integrity (`error_model = "FILE.toml"`, from
+  // `canyon errormodel fit`), resolved against the profiles file's folder; "" for none.
+  std::string error_model;
   ReceiverSettings settings;
 };
 
