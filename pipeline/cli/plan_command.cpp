@@ -24,6 +24,7 @@ struct PlanFlags {
   bool per_metre = false;  // the flag of before --cp-cost (per metre is now the default)
   bool ka_sweep = false;
   double clearance_m = 0, max_memory_mb = 0;
+  double alert_limit_m = 0, min_availability = 1.0;
   std::string mission, mission_altitude = "relative";
 };
 
@@ -56,6 +57,8 @@ int run_plan(PlanFlags& f) {
   o.planner.baseline_by_p = f.baseline_height == "p-of-h";
   if (f.planner != "all") o.planner.planners = {planner::planner_from_string(f.planner)};
   o.layers.clearance_m = f.clearance_m;
+  o.layers.alert_limit_m = f.alert_limit_m;
+  o.layers.min_availability = f.min_availability;
   o.layers.error_variable = store::error_variable(
       require_choice(store::kErrorStatistics, f.error_stat, "error statistic"));
   o.layers.max_bytes = f.max_memory_mb * 1e6;
@@ -153,6 +156,17 @@ void register_plan(CLI::App& app, int& result) {
       ->check(CLI::IsMember({"relative", "amsl"}));
   c->add_option("--clearance-m", f->clearance_m, "Grow obstacles by this distance [m]")
       ->check(finite_number() & CLI::Range(0.0, 1000.0));
+  CLI::Option* limit =
+      c->add_option("--alert-limit-m", f->alert_limit_m,
+                    "Fly only cells whose protection level is within this horizontal alert limit "
+                    "[m] often enough (--min-availability): the store's availability band, "
+                    "mapped with [integrity] alert_limit_m equal to it")
+          ->check(finite_number() & CLI::Range(0.01, 1e4));
+  c->add_option("--min-availability", f->min_availability,
+                "With --alert-limit-m: the share of a slot's epochs a cell must be within the "
+                "limit to be flown")
+      ->check(finite_number() & CLI::Range(0.0, 1.0))
+      ->needs(limit);
   c->add_option("--snap-m", b.planner.snap_m,
                 "An endpoint in a building cell of the ground layer at most this far [m] from "
                 "a free cell moves there (with a warning); 0 = the request fails")

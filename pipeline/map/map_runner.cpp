@@ -51,6 +51,19 @@ std::string inputs_json(const job::Job& job, const city::Terrain& ground) {
                {"geoid", job.terrain.geoid},
                {"source", city::to_string(ground.source())},
                {"given", job.terrain.ground_m.has_value()}});
+  // The integrity bands' error model and budget: the planner's --alert-limit-m must be the
+  // limit the availability band was counted against.
+  if (job.integrity.enabled) {
+    const job::Integrity& in = job.integrity;
+    a.push_back({{"role", "integrity"},
+                 {"path", job.error_model},
+                 {"sha256", sha256_file(job.error_model)},
+                 {"alert_limit_m", in.alert_limit_m},
+                 {"p_hmi", in.budget.p_hmi},
+                 {"p_fa", in.budget.p_fa},
+                 {"p_sat", in.budget.p_sat},
+                 {"p_const", in.budget.p_const}});
+  }
   return a.dump();
 }
 

@@ -282,7 +282,7 @@ PlanBatchOutcome run_plan_batch(const PlanBatchOptions& o, Reporter& reporter,
   ManifestReader manifest(o.manifest);
   Batch batch(o, reporter);
   PlanWriter writer(o.out, o.planner.smooth, o.planner.plan_3d, o.planner.planners, reporter,
-                    o.mission);
+                    o.mission, o.layers.alert_limit_m > 0);
   PlanBatchOutcome out;
   std::vector<Request> chunk;
   while (manifest.next(chunk, batch.chunk_size())) {

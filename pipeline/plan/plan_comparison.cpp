@@ -41,8 +41,8 @@ RequestFigures figures_of(const RequestResult& result) {
   f.id = result.request.id;
   if (result.status != "ok") return f;
   for (const HeightRoute& r : result.routes) {
-    f.routes.push_back(
-        {r.planner, r.height_m, r.found, r.chosen, r.distance_m, r.mean_error_m, r.mean_cp, r.p});
+    f.routes.push_back({r.planner, r.height_m, r.found, r.chosen, r.distance_m, r.mean_error_m,
+                        r.mean_cp, r.p, r.mean_availability});
   }
   return f;
 }
@@ -128,14 +128,16 @@ Comparison compare(const std::vector<RequestFigures>& requests,
       row.planner = planners[p];
       row.n = static_cast<long>(table.size());
       row.excluded = excluded;
-      std::vector<double> d, e, c, h, pp;
+      std::vector<double> d, e, c, h, pp, av;
       for (const auto& t : table) {
         d.push_back(t[p]->distance_m);
         if (std::isfinite(t[p]->mean_error_m)) e.push_back(t[p]->mean_error_m);
         c.push_back(t[p]->mean_cp);
         h.push_back(t[p]->height_m);
         pp.push_back(t[p]->p);
+        if (std::isfinite(t[p]->mean_availability)) av.push_back(t[p]->mean_availability);
       }
+      row.mean_availability = mean_of(av);
       row.mean_distance_m = mean_of(d);
       row.mean_error_m = mean_of(e);
       row.mean_cp = mean_of(c);
@@ -173,15 +175,18 @@ Comparison compare(const std::vector<RequestFigures>& requests,
   return out;
 }
 
-std::string comparison_csv(const Comparison& c) {
+std::string comparison_csv(const Comparison& c, bool availability) {
   std::ostringstream s;
   s << "basis,height_m,planner,n,excluded,mean_distance_m,mean_error_m,mean_cp,mean_height_m,"
-       "mean_p_h\n";
+       "mean_p_h"
+    << (availability ? ",mean_availability\n" : "\n");
   for (const auto& r : c.rows) {
     s << r.basis << ',' << (std::isfinite(r.height_m) ? num(r.height_m, 1) : "") << ','
       << to_string(r.planner) << ',' << r.n << ',' << r.excluded << ',' << num(r.mean_distance_m)
       << ',' << num(r.mean_error_m) << ',' << num(r.mean_cp) << ',' << num(r.mean_height_m, 1)
-      << ',' << num(r.mean_p, 4) << '\n';
+      << ',' << num(r.mean_p, 4);
+    if (availability) s << ',' << num(r.mean_availability, 4);
+    s << '\n';
   }
   return s.str();
 }

@@ -22,6 +22,7 @@ struct RouteFigures {
   double height_m = 0;
   bool found = false, chosen = false;
   double distance_m = 0, mean_error_m = 0, mean_cp = 0, p = 0;
+  double mean_availability = NAN;  // with an alert limit (route_planner.hpp)
 };
 
 // One request's routes (all planners, all heights) in compact form.
@@ -51,7 +52,7 @@ struct ComparisonRow {
   PlannerKind planner = PlannerKind::Proposed;
   long n = 0, excluded = 0;
   double mean_distance_m = NAN, mean_error_m = NAN, mean_cp = NAN, mean_height_m = NAN,
-         mean_p = NAN;
+         mean_p = NAN, mean_availability = NAN;
 };
 
 // One row of paired.csv: planner - conventional on the same requests, for one metric.
@@ -74,7 +75,8 @@ struct Comparison {
 Comparison compare(const std::vector<RequestFigures>& requests,
                    const std::vector<PlannerKind>& planners);
 
-std::string comparison_csv(const Comparison& c);
+// With `availability` (planned with an alert limit) a last column mean_availability.
+std::string comparison_csv(const Comparison& c, bool availability = false);
 std::string paired_csv(const Comparison& c);
 
 }  // namespace canyon::planner

@@ -41,7 +41,7 @@ class OutputFile : public store::DurableStream {
 
 struct PlanWriter::Impl {
   std::string dir;
-  bool smoothing_on = false, compare3d_on = false;
+  bool smoothing_on = false, compare3d_on = false, availability_on = false;
   std::unique_ptr<OutputFile> routes_file, metrics_file, smoothing_file, compare3d_file,
       departures_file;
   bool any_feature = false, any_departure = false;
@@ -107,7 +107,13 @@ struct PlanWriter::Impl {
                     << ',' << (r.found ? num(r.p, 4) : "") << ',' << (r.chosen ? 1 : 0) << ','
                     << r.expanded << ',' << csv::quoted(r.reason) << ','
                     << (r.found && std::isfinite(r.cost) ? num(r.cost, 4) : "") << ','
-                    << (std::isfinite(r.optimal_cost) ? num(r.optimal_cost, 4) : "") << '\n';
+                    << (std::isfinite(r.optimal_cost) ? num(r.optimal_cost, 4) : "");
+      if (availability_on)
+        metrics_out() << ','
+                      << (r.found && std::isfinite(r.mean_availability)
+                              ? num(r.mean_availability, 4)
+                              : "");
+      metrics_out() << '\n';
     }
     if (res.status != "ok") {
       metrics_out() << csv::field(res.request.id) << ",,,failed,,,,,,,0,0,"
@@ -230,6 +236,7 @@ struct PlanWriter::Impl {
       props["cost_grid"] = r.smoothed->cost_before;
       props["cost_smoothed"] = r.smoothed->cost_after;
     }
+    if (availability_on) f["properties"]["mean_availability"] = or_null(r.mean_availability);
     // As one FeatureCollection's compact dump would write it, a feature at a time.
     routes() << (any_feature ? "," : "") << f.dump();
     any_feature = true;
@@ -238,7 +245,7 @@ struct PlanWriter::Impl {
 
 PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
                        const std::vector<PlannerKind>& planners, Reporter& reporter,
-                       const MissionOptions& mission)
+                       const MissionOptions& mission, bool availability)
     : impl_(std::make_unique<Impl>()) {
   fs::create_directories(dir);
   Impl& m = *impl_;
@@ -251,13 +258,17 @@ PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
   m.dir = dir;
   m.planners = planners;
   m.smoothing_on = smoothing;
+  m.availability_on = availability;
   m.compare3d_on = compare3d;
   m.routes_file = std::make_unique<OutputFile>(dir, "routes.geojson",
                                                "{\"type\":\"FeatureCollection\",\"features\":[");
   m.metrics_file = std::make_unique<OutputFile>(
       dir, "metrics.csv",
-      "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,"
-      "mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost\n");
+      availability ? "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,"
+                     "max_error_m,mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost,"
+                     "mean_availability\n"
+                   : "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,"
+                     "max_error_m,mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost\n");
   m.smoothing_file = std::make_unique<OutputFile>(
       dir, "smoothing.csv",
       "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"
@@ -314,7 +325,7 @@ void PlanWriter::finish() {
   m.routes() << "]}\n";
   const Comparison c = compare(m.figures, m.planners);
   OutputFile comparison(m.dir, "comparison.csv", "");
-  comparison.stream() << comparison_csv(c);
+  comparison.stream() << comparison_csv(c, m.availability_on);
   OutputFile paired(m.dir, "paired.csv", "");
   paired.stream() << paired_csv(c);
   m.routes_file->commit();

@@ -28,10 +28,12 @@ class PlanWriter {
   // `planners`: those the batch runs (comparison.csv and paired.csv compare them). `mission`:
   // the ground-control files of each chosen route, in dir/missions/ (mission_files.hpp), each
   // written atomically as its request is done. What the files leave out and why (no geoid, no
-  // missions) goes to `reporter` as a warning, once.
+  // missions) goes to `reporter` as a warning, once. `availability`: planned with an alert
+  // limit, so metrics.csv and comparison.csv end with a mean_availability column and the
+  // routes carry it (otherwise the files are as before the alert limit).
   PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
              const std::vector<PlannerKind>& planners, Reporter& reporter,
-             const MissionOptions& mission = {});
+             const MissionOptions& mission = {}, bool availability = false);
   ~PlanWriter();  // without finish(): the temporary files are removed
 
   // One planned request (the chosen candidate of a windowed one). `layers` and `to_wgs` are

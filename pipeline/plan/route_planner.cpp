@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 
+#include "canyon/core/numbers.hpp"
 #include "canyon/plan/potential_field.hpp"
 #include "canyon/plan/search3d.hpp"
 
@@ -16,8 +17,8 @@ namespace {
 // error statistics, not of CP.
 template <typename LayerOf>
 void route_statistics(HeightRoute& r, LayerOf&& layer_of, double ka, double mu, double d0) {
-  double err = 0, cp = 0;
-  long n_err = 0;
+  double err = 0, cp = 0, avail = 0;
+  long n_err = 0, n_avail = 0;
   r.max_error_m = 0;
   for (std::size_t i = 0; i < r.path.size(); ++i) {
     const SlotLayer& layer = layer_of(i);
@@ -28,7 +29,12 @@ void route_statistics(HeightRoute& r, LayerOf&& layer_of, double ka, double mu, 
       ++n_err;
     }
     cp += layer.grid.cost[k];
+    if (!layer.availability.empty() && std::isfinite(layer.availability[k])) {
+      avail += layer.availability[k];
+      ++n_avail;
+    }
   }
+  r.mean_availability = n_avail ? avail / static_cast<double>(n_avail) : NAN;
   r.mean_error_m = n_err ? err / static_cast<double>(n_err) : NAN;
   r.mean_cp = r.path.empty() ? 0 : cp / static_cast<double>(r.path.size());
   r.p = (1.0 - ka) * r.distance_m / d0 + ka * mu * r.mean_cp;
@@ -144,9 +150,9 @@ plan::Cell cell_of(const SlotLayers& L, double x, double y) {
 std::optional<Snap> snap_endpoint(const SlotLayers& L, double x, double y, double snap_m,
                                   double& beyond_m) {
   beyond_m = 0;
-  const plan::Grid& ground = L.layers.front().grid;
+  const SlotLayer& ground = L.layers.front();
   const plan::Cell c = cell_of(L, x, y);
-  if (!ground.inside(c) || ground.free(c)) return std::nullopt;
+  if (!ground.grid.inside(c) || ground.building_free(c)) return std::nullopt;
   // Every cell whose centre can be within the search radius; the nearest free centre wins
   // (ties: the first in row order, so the answer does not depend on anything else).
   const double radius = std::max(snap_m, 50.0);  // farther than 50 m: just "far"
@@ -156,7 +162,7 @@ std::optional<Snap> snap_endpoint(const SlotLayers& L, double x, double y, doubl
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
       const plan::Cell q{c.x + dx, c.y + dy};
-      if (!ground.free(q)) continue;
+      if (!ground.building_free(q)) continue;
       const double cx = L.left + (q.x + 0.5) * L.pixel, cy = L.top - (q.y + 0.5) * L.pixel;
       const double d = std::hypot(cx - x, cy - y);
       if (d < best) best = d, s = {cx, cy, d};
@@ -292,8 +298,10 @@ std::string request_problem(const SlotLayers& L, RequestResult& out, const Endpo
            " is outside the store's area";
   out.d0_m = std::hypot(e.dest_x - e.start_x, e.dest_y - e.start_y);
   if (out.d0_m < L.pixel) return "start and destination are in the same cell";
-  if (!ground.free(out.start) || !ground.free(out.dest))
-    return std::string(ground.free(out.start) ? "destination" : "start") + " is inside a building";
+  const SlotLayer& bottom = L.layers.front();
+  if (!bottom.building_free(out.start) || !bottom.building_free(out.dest))
+    return std::string(bottom.building_free(out.start) ? "destination" : "start") +
+           " is inside a building";
   return "";
 }
 
@@ -309,12 +317,21 @@ HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<fl
   r.height_m = layer.height_m;
   bool start_free = true, dest_free = true;
   for (std::size_t k = 0; k <= h; ++k) {
-    start_free = start_free && L.layers[k].grid.free(out.start);
-    dest_free = dest_free && L.layers[k].grid.free(out.dest);
+    start_free = start_free && L.layers[k].building_free(out.start);
+    dest_free = dest_free && L.layers[k].building_free(out.dest);
   }
   if (!start_free || !dest_free) {
     r.reason = std::string(start_free ? "destination" : "start") +
                " column blocked by a building (or its clearance) up to this height";
+    return r;
+  }
+  // The alert limit closes cells at the flight height only (take-off and landing pass).
+  for (const plan::Cell end : {out.start, out.dest}) {
+    if (layer.grid.free(end)) continue;
+    r.reason = std::string(end == out.start ? "start" : "destination") +
+               " outside the alert limit at this height: availability " +
+               format_g(layer.availability[layer.grid.index(end)], 3) + " below " +
+               format_g(L.min_availability, 6);
     return r;
   }
   if (planner == PlannerKind::Potential) {
@@ -353,7 +370,12 @@ HeightRoute plan_at_height(const SlotLayers& L, const std::vector<std::vector<fl
       optimal.heuristic = plan::Heuristic::Octile;
       r.optimal_cost = searcher.search(layer.grid, out.start, out.dest, optimal).cost;
     }
-    if (!s.found) r.reason = "destination unreachable at this height";
+    if (!s.found)
+      r.reason = layer.unavailable_cells > 0
+                     ? "no route within the alert limit at this height (" +
+                           std::to_string(layer.unavailable_cells) +
+                           " cells below the minimum availability are not flown)"
+                     : "destination unreachable at this height";
     r.path = s.path;
     r.horizontal_m = s.length_m;
   }

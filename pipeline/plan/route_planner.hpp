@@ -68,6 +68,10 @@ struct HeightRoute {
   double horizontal_m = 0, distance_m = 0;  // distance = d(h)
   double vertical_m = 0;  // of d(h): take-off, landing, layer changes, the ground's rise and fall
   double mean_error_m = 0, max_error_m = 0, mean_cp = 0, p = 0;
+  // With --alert-limit-m: the mean over the route's cells of their availability (the share of
+  // epochs whose protection level is within the limit): the expected share of the route
+  // flown inside it. NaN otherwise.
+  double mean_availability = NAN;
   long expanded = 0;
   long local_minima = 0;  // potential field: local minima met (escaped, with the escape)
   // The route's cost under its planner's model, and with the paper's (inadmissible) heuristic

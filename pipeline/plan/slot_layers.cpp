@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "canyon/core/numbers.hpp"
 #include "canyon/store/raster_io.hpp"
 #include "canyon/store/tile_store.hpp"
 
@@ -34,6 +35,26 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
       out.ground_known =
           in.value("source", std::string("flat")) != "flat" || in.value("given", false);
     }
+    for (const auto& in : inputs.is_array() ? inputs : nlohmann::json::array())
+      if (in.value("role", "") == "integrity" && in.contains("alert_limit_m"))
+        out.alert_limit_m = in["alert_limit_m"].get<double>();
+  }
+  out.min_availability = o.min_availability;
+  if (o.alert_limit_m > 0) {
+    // The availability band counts epochs against the map job's limit: another limit cannot
+    // be read from it.
+    if (!out.alert_limit_m)
+      throw std::runtime_error(store_dir + ": slot " + out.slot_id +
+                               " has no availability band (map the job with an [integrity] "
+                               "table to plan with --alert-limit-m)");
+    if (std::abs(*out.alert_limit_m - o.alert_limit_m) > 1e-9)
+      throw std::runtime_error(
+          store_dir +
+          ": the availability band was mapped against an alert "
+          "limit of " +
+          format_g(*out.alert_limit_m, 6) + " m, not " + format_g(o.alert_limit_m, 6) +
+          " m: plan with --alert-limit-m " + format_g(*out.alert_limit_m, 6) +
+          " or map again with [integrity] alert_limit_m = " + format_g(o.alert_limit_m, 6));
   }
   for (const store::PublishedLayer& band : slot.layers()) {
     const store::HeightDef& h = band.height();
@@ -56,7 +77,13 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
     layer.error_m = store::read_float_band(path(o.error_variable), 1, g, &nodata);
     layer.cp = store::read_float_band(path("cp"), 1, g, &nodata);
     const auto mask = store::read_float_band(path("mask"), 1, g);
-    for (auto* v : {&layer.error_m, &layer.cp})
+    if (o.alert_limit_m > 0) {
+      if (!band.has("availability"))
+        throw std::runtime_error(store_dir + ": slot " + out.slot_id +
+                                 " has no availability mosaic for " + h.label);
+      layer.availability = store::read_float_band(path("availability"), 1, g, &nodata);
+    }
+    for (auto* v : {&layer.error_m, &layer.cp, &layer.availability})
       for (float& x : *v)
         if (x == static_cast<float>(nodata)) x = NAN;
     out.crs_wkt = g.crs_wkt;
@@ -90,6 +117,15 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
                   grid.inside({x + dx, y + dy}))
                 grid.blocked[grid.index({x + dx, y + dy})] = 1;
         }
+      }
+    }
+    // Outside the alert limit too often: not flown at this height (after the clearance, which
+    // is kept from buildings, not from unavailable air).
+    if (!layer.availability.empty()) layer.obstacles = grid.blocked;
+    for (std::size_t i = 0; i < layer.availability.size(); ++i) {
+      if (!grid.blocked[i] && !(layer.availability[i] >= o.min_availability)) {
+        grid.blocked[i] = 1;
+        ++layer.unavailable_cells;
       }
     }
     out.layers.push_back(std::move(layer));

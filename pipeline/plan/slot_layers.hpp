@@ -20,6 +20,16 @@ struct SlotLayer {
   plan::Grid grid;  // blocked = obstacle (+ clearance); cost = CP (no-fix cells: penalty)
   std::vector<float> error_m;  // the chosen error statistic, NaN where none (obstacle, no fix)
   std::vector<float> cp;       // CP as mapped, NaN where none
+  // With LayerOptions::alert_limit_m: the map's availability band (NaN where none), and the
+  // cells it closed (availability below the minimum; obstacles not counted).
+  std::vector<float> availability;
+  long unavailable_cells = 0;
+  // Then grid.blocked also closes those cells (flying at this height); `obstacles` keeps the
+  // buildings alone, for what only passes through the layer: take-off, landing, snapping.
+  std::vector<std::uint8_t> obstacles;
+  bool building_free(plan::Cell c) const {
+    return obstacles.empty() ? grid.free(c) : grid.inside(c) && !obstacles[grid.index(c)];
+  }
 };
 
 struct SlotLayers {
@@ -30,6 +40,10 @@ struct SlotLayers {
   // Ground elevation per cell (the map's ground_m band; empty for stores from before it:
   // flat ground, climbs of the layer's height).
   std::vector<float> ground_m;
+  // The alert limit the store's availability band was counted against ([integrity] of the
+  // map job), when it has one.
+  std::optional<double> alert_limit_m;
+  double min_availability = 1.0;  // LayerOptions' (cells below it were closed)
   // The vertical reference of ground_m and of fixed altitudes ("orthometric" or "ellipsoidal",
   // the map run's city model's) and the geoid grid between them; empty for stores from before
   // it was recorded.
@@ -45,6 +59,11 @@ struct LayerOptions {
   // The error band read as the routes' experienced error (store::error_variable()).
   std::string error_variable = "error_p95_m";
   double nofix_cp = -1;  // CP given to no-fix cells; < 0 = the layer's largest CP + 1
+  // > 0: cells whose availability (the share of epochs with the protection level within this
+  // alert limit, the map's `availability` band) is below min_availability are not flown. The
+  // store must have been mapped with [integrity] alert_limit_m equal to it.
+  double alert_limit_m = 0;
+  double min_availability = 1.0;
   // Memory bound: a slot whose layers would need more than this (bytes, estimated before
   // reading) is refused with the estimate; 0 = half the machine's physical memory.
   double max_bytes = 0;

@@ -126,12 +126,59 @@ for d in differ: print("   ", d)
 assert compared >= 30 and len(differ) <= compared // 10
 PY
 
+# Routes within the alert limit: plan --alert-limit-m 40 --min-availability 0.5 flies only
+# cells whose availability at the route's height is at least 0.5 (every vertex of every route
+# sampled back from the availability mosaic here), reports mean_availability, and refuses a
+# limit the band was not mapped against.
+# A and B: two cells of one stretch of air at 30 m with availability >= 0.5 (found in this
+# store's band when the test was written); C starts where it is 0 at every height.
+cat >"$tmp/manifest.csv" <<CSV
+id,start_lat,start_lon,dest_lat,dest_lon,departure
+A,40.781759,-73.953994,40.781115,-73.954525,2026-04-27T14:10:00Z
+B,40.781115,-73.954525,40.781759,-73.953994,2026-04-27T14:20:00Z
+C,40.78020,-73.95620,40.781759,-73.953994,2026-04-27T14:30:00Z
+CSV
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/manifest.csv" --out "$tmp/plan" \
+  --alert-limit-m 40 --min-availability 0.5 --planner proposed >"$tmp/plan.txt" 2>&1
+check "metrics.csv ends with mean_availability" bash -c "head -1 '$tmp/plan/metrics.csv' | grep -q ',optimal_cost,mean_availability$'"
+check "C fails: its start is outside the alert limit" grep -q "^C .*FAILED.*outside the alert limit" "$tmp/plan.txt"
+check "routes fly only cells with availability >= 0.5 at their height" python3 - "$tmp" <<'PY'
+import csv, json, subprocess, sys
+tmp = sys.argv[1]
+routes = json.load(open(tmp + "/plan/routes.geojson"))["features"]
+assert len(routes) == 2, "A and B planned: %d routes" % len(routes)
+checked = 0
+for f in routes:
+    p = f["properties"]
+    assert p["mean_availability"] is not None and p["mean_availability"] >= 0.5, p
+    label = "h%03dm" % round(p["height_m"])
+    vrt = "%s/store/mosaics/20260427T140000Z/%s/availability.vrt" % (tmp, label)
+    coords = f["geometry"]["coordinates"][1:-1]  # the take-off and landing vertices are on the ground
+    pts = "\n".join("%.9f %.9f" % (c[0], c[1]) for c in coords)
+    out = subprocess.run(["gdallocationinfo", "-valonly", "-wgs84", vrt], input=pts, capture_output=True, text=True).stdout.split()
+    vals = [float(v) for v in out]
+    assert len(vals) == len(coords) and min(vals) >= 0.5, (p["id"], min(vals))
+    checked += len(vals)
+print("  %d routes, %d vertices, every one at availability >= 0.5" % (len(routes), checked))
+PY
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/manifest.csv" --out "$tmp/plan2" \
+  --alert-limit-m 40 --min-availability 1 --planner proposed >"$tmp/plan2.txt" 2>&1
+check "availability 1 nowhere along the way: the requests fail saying the alert limit" \
+  bash -c "test \$(grep -c 'alert limit' '$tmp/plan2/metrics.csv') -gt 0 && ! grep -q '^[ABC],proposed,[0-9.]*,ok' '$tmp/plan2/metrics.csv'"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/manifest.csv" --out "$tmp/plan3" \
+  --alert-limit-m 25 --planner proposed >"$tmp/plan3.txt" 2>&1
+check "another limit than the map's: refused naming both" grep -q "mapped against an alert limit of 40 m, not 25 m" "$tmp/plan3.txt"
+"$canyon" plan --store "$tmp/store" --manifest "$tmp/manifest.csv" --out "$tmp/plan4" --min-availability 0.5 >"$tmp/plan4.txt" 2>&1
+check "--min-availability without --alert-limit-m: exit 2" test $? -eq 2
+
 # A job without [integrity] on the same store: the bands and their variables go.
 job "$tmp/plain.toml" "$tmp/store" ""
 "$canyon" map "$tmp/plain.toml" --no-progress >/dev/null 2>&1
 check "without [integrity] the variables table drops the integrity bands" test \
   "$(sqlite3 "$tmp/store/index.gpkg" "SELECT count(*) FROM variables WHERE name LIKE 'hpl%' OR name = 'availability'")" -eq 0
 unit=$(sqlite3 "$tmp/store/index.gpkg" "SELECT path FROM rasters WHERE variable='cp' LIMIT 1")
+check "and the stable mosaics and styles of the dropped bands are gone" \
+  test ! -e "$tmp/store/mosaics/$slot/h002m/availability.vrt" -a ! -e "$tmp/store/mosaics/$slot/h030m/hpl_max_m.qml"
 check "and the units have 9 bands" test "$(gdalinfo -json "$tmp/store/$unit" | python3 -c "import json,sys; print(len(json.load(sys.stdin)['bands']))")" -eq 9
 
 # Bad sections, named by file and line.

@@ -461,6 +461,7 @@ long TileStore::publish_complete_slots(long run_id) {
     // stable mosaics/<slot>/<height>/<variable>.vrt, rewritten in place, with its style.
     std::vector<MosaicRow> mosaics;
     std::vector<FileRecord> written;
+    std::set<std::string> people_files;  // this version's stable mosaics and styles
     const std::string now = utc_now_iso8601();
     for (const auto& [k, files] : sources) {
       const std::string& label = labels.at(k.first);
@@ -480,8 +481,22 @@ long TileStore::publish_complete_slots(long run_id) {
         if (!text.empty()) write_file_durably(absolute(style), text);
       }
       mosaics.push_back({k.first, k.second, versioned});
+      people_files.insert(stable);
+      people_files.insert(style);
     }
     index.publish(st.slot.id, st.version, run_id, mosaics, {unit_files.begin(), unit_files.end()});
+    // Stable mosaics of variables this version no longer has (a job that dropped [integrity])
+    // would point at removed tiles: they go, with their styles.
+    std::vector<std::string> stale;
+    for (const FileRecord& f : index.files())
+      if ((f.kind == "stable" || f.kind == "style") && f.slot == st.slot.id &&
+          !people_files.count(f.path)) {
+        std::error_code ec;
+        fs::remove(absolute(f.path) + ".aux.xml", ec);
+        fs::remove(absolute(f.path), ec);
+        if (!ec) stale.push_back(f.path);
+      }
+    index.forget_files(stale);
     ++published;
   }
   // Earlier versions' mosaics and unit files nothing refers to any more (a reader still on an
