@@ -77,7 +77,7 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
     layer.error_m = store::read_float_band(path(o.error_variable), 1, g, &nodata);
     layer.cp = store::read_float_band(path("cp"), 1, g, &nodata);
     const auto mask = store::read_float_band(path("mask"), 1, g);
-    if (o.alert_limit_m > 0) {
+    if (o.alert_limit_m > 0 || (o.read_availability && band.has("availability"))) {
       if (!band.has("availability"))
         throw std::runtime_error(store_dir + ": slot " + out.slot_id +
                                  " has no availability mosaic for " + h.label);
@@ -121,8 +121,8 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
     }
     // Outside the alert limit too often: not flown at this height (after the clearance, which
     // is kept from buildings, not from unavailable air).
-    if (!layer.availability.empty()) layer.obstacles = grid.blocked;
-    for (std::size_t i = 0; i < layer.availability.size(); ++i) {
+    if (o.alert_limit_m > 0) layer.obstacles = grid.blocked;
+    for (std::size_t i = 0; o.alert_limit_m > 0 && i < layer.availability.size(); ++i) {
       if (!grid.blocked[i] && !(layer.availability[i] >= o.min_availability)) {
         grid.blocked[i] = 1;
         ++layer.unavailable_cells;

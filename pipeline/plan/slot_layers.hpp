@@ -64,6 +64,8 @@ struct LayerOptions {
   // store must have been mapped with [integrity] alert_limit_m equal to it.
   double alert_limit_m = 0;
   double min_availability = 1.0;
+  // Read the availability band where the store has one, closing nothing (the report's maps).
+  bool read_availability = false;
   // Memory bound: a slot whose layers would need more than this (bytes, estimated before
   // reading) is refused with the estimate; 0 = half the machine's physical memory.
   double max_bytes = 0;

@@ -249,7 +249,9 @@ ReportData gather_report(const ReportOptions& o, Reporter& reporter) {
         "recorded.");
   }
   reporter.info("slot " + d.slot.slot.id + ": reading the layers");
-  d.layers = planner::load_slot_layers(o.store_dir, d.slot.slot.start_utc, planner::LayerOptions{});
+  planner::LayerOptions layer_options;
+  layer_options.read_availability = true;  // maps of it where the store has [integrity] bands
+  d.layers = planner::load_slot_layers(o.store_dir, d.slot.slot.start_utc, layer_options);
   add_job_parts(d, o, reporter);
   if (d.plan && !d.plan->routes.empty()) {
     const geo::CoordinateTransform to_store(geo::Crs::wgs84(),

@@ -150,10 +150,14 @@ struct Renderer {
            << (on_layer.empty() ? std::string()
                                 : ", " + std::to_string(on_layer.size()) + " route(s)")
            << "</h3>\n<div class=\"maps\">\n";
-      for (const std::string variable : {"error_p95_m", "cp"}) {
+      std::vector<std::string> variables = {"error_p95_m", "cp"};
+      if (!layer.availability.empty()) variables.push_back("availability");
+      for (const std::string& variable : variables) {
         const std::string file = "maps/" + safe_name(label) + "_" + variable + ".png";
         MapRaster raster;
-        raster.values = variable == "cp" ? layer.cp.data() : layer.error_m.data();
+        raster.values = variable == "cp"             ? layer.cp.data()
+                        : variable == "availability" ? layer.availability.data()
+                                                     : layer.error_m.data();
         raster.blocked = layer.grid.blocked.data();
         raster.cols = cols;
         raster.rows = rows;
@@ -165,8 +169,13 @@ struct Renderer {
         ++out.maps;
         body << "<figure><img src=\"" << file << "\" alt=\"" << variable << " at "
              << fixed(layer.height_m, 1) << " m\"><figcaption>"
-             << (variable == "cp" ? "contact points"
-                                  : "horizontal error, p95 over the slot's epochs (m)")
+             << (variable == "cp" ? std::string("contact points")
+                 : variable == "availability"
+                     ? "availability: share of the slot's epochs with the protection level "
+                       "within the " +
+                           (layers.alert_limit_m ? fixed(*layers.alert_limit_m, 0) + " m " : "") +
+                           "alert limit"
+                     : std::string("horizontal error, p95 over the slot's epochs (m)"))
              << "</figcaption>" << legend_html(variable) << "</figure>\n";
       }
       body << "</div>\n";

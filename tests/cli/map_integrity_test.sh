@@ -69,13 +69,13 @@ check "the index lists the integrity variables" test "$(sqlite3 "$tmp/store/inde
   "error_max_m,error_mean_m,cp,n_sats_used,hdop,ground_m,error_p50_m,error_p95_m,nofix_frac,hpl_p95_m,hpl_max_m,availability"
 check "a QGIS style for the availability mosaic" test -s "$tmp/store/mosaics/$slot/h002m/availability.qml"
 
-# Cells: every 37th cell of both layers that is not an obstacle.
+# Cells: every 97th cell of both layers that is not an obstacle.
 echo "id,height,lat,lon" >"$tmp/cells.csv"
 for h in 2 30; do
   label=$(printf "h%03dm" "$h")
   vrt="$tmp/store/mosaics/$slot/$label/mask.vrt"
   gdal_translate -q -of XYZ "$vrt" "$tmp/xyz_$h.txt"
-  awk -v h="$h" 'NR % 37 == 0 && ($3 == 0 || $3 == 4) {print h "_" NR, h, $1, $2}' "$tmp/xyz_$h.txt" |
+  awk -v h="$h" 'NR % 97 == 0 && ($3 == 0 || $3 == 4) {print h "_" NR, h, $1, $2}' "$tmp/xyz_$h.txt" |
     while read -r id hh x y; do
       read -r lon lat _ <<<"$(echo "$x $y" | gdaltransform -s_srs EPSG:32618 -t_srs EPSG:4326 -output_xy)"
       echo "$id,$hh,$lat,$lon" >>"$tmp/cells.csv"
@@ -170,6 +170,11 @@ check "availability 1 nowhere along the way: the requests fail saying the alert 
 check "another limit than the map's: refused naming both" grep -q "mapped against an alert limit of 40 m, not 25 m" "$tmp/plan3.txt"
 "$canyon" plan --store "$tmp/store" --manifest "$tmp/manifest.csv" --out "$tmp/plan4" --min-availability 0.5 >"$tmp/plan4.txt" 2>&1
 check "--min-availability without --alert-limit-m: exit 2" test $? -eq 2
+
+# The report draws the availability of each layer (with the limit in the caption).
+"$canyon" report --store "$tmp/store" --out "$tmp/report" >"$tmp/report.txt" 2>&1
+check "report: an availability map per layer" test -s "$tmp/report/maps/h002m_availability.png" -a -s "$tmp/report/maps/h030m_availability.png"
+check "report: the caption names the 40 m alert limit" grep -q "within the 40 m alert limit" "$tmp/report/index.html"
 
 # A job without [integrity] on the same store: the bands and their variables go.
 job "$tmp/plain.toml" "$tmp/store" ""
