@@ -16,6 +16,7 @@
 #include "canyon/geo/crs.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
+#include "canyon/receiver/error_model.hpp"
 #include "canyon/receiver/settings_toml.hpp"
 #include "canyon/store/tile_store.hpp"
 
@@ -555,6 +556,8 @@ JobSummary validate_job(const Job& j) {
   } catch (const std::runtime_error& e) {
     throw InputError(j.path, 0, std::string("output.store: ") + e.what());
   }
+  // The error model of [integrity] reads (InputError naming its file and key), before any work.
+  if (j.integrity.enabled) (void)receiver::ErrorModel::read(j.error_model);
   JobSummary s;
   const WorkingArea w = working_area(j);
   s.working_crs = w.crs;

@@ -196,4 +196,9 @@ sed '/error_model/d' "$tmp/int.toml" >"$tmp/bad2.toml"
 "$canyon" job check "$tmp/bad2.toml" >"$tmp/bad2.txt" 2>&1
 check "[integrity] without an error model: refused naming error_model" \
   bash -c "test $? -ne 0 && grep -q 'error_model' '$tmp/bad2.txt'"
+printf '[provenance]\nmethod = "x"\n[[bin]]\nclass = "los"\n' >"$tmp/bad-model.toml"
+sed "s#$tmp/model.toml#$tmp/bad-model.toml#" "$tmp/int.toml" >"$tmp/bad3.toml"
+"$canyon" job check "$tmp/bad3.toml" >"$tmp/bad3.txt" 2>&1
+check "job check reads the error model: a broken one is refused naming it" \
+  bash -c "test $? -ne 0 && grep -q 'bad-model.toml' '$tmp/bad3.txt'"
 finish "map integrity"
