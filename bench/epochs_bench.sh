@@ -3,8 +3,9 @@
 # 4, 15, 60 and 120 epochs per slot, each from an empty store, in one run of this script (so the
 # 4-epoch run is the baseline of the same build and machine state). Prints wall, CPU and peak RSS
 # per run and the ratio of its CPU seconds (user + sys) to the 4-epoch run's, and the map's split
-# of its time (ray tracing, per-cell prediction and fix, the rest). PROFILE=<name> maps with that receiver profile
-# instead of the demo's receiver (e.g. PROFILE=smartphone-l1l5); EPOCHS="4 60" picks the runs.
+# of its time (ray tracing, per-cell prediction and fix, the rest). PROFILE=<name> maps with that
+# receiver profile instead of the demo's receiver (e.g. PROFILE=smartphone-l1l5); EPOCHS="4 60"
+# picks the runs.
 # Usage: bench/epochs_bench.sh [build/release/canyon]   (from the repository root)
 set -euo pipefail
 canyon="${1:-build/release/canyon}"
