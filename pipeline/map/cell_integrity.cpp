@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "canyon/predict/predicted_bin.hpp"
+
 namespace canyon::map {
 
 LayerIntegrity::LayerIntegrity(const receiver::ErrorModel& model, const job::Integrity& settings,
@@ -24,13 +26,8 @@ void LayerIntegrity::add(std::size_t cell, const IntegritySky& sky,
   for (std::size_t s = 0; s < sky.el_rad.size(); ++s) {
     const predict::SatelliteOutcome& o = outcomes[s];
     if (!o.used) continue;
-    const raytrace::SignalClass c = cls[s * stride];
-    const receiver::ErrorClass k = c == raytrace::SignalClass::LOS ? receiver::ErrorClass::Los
-                                   : c == raytrace::SignalClass::MULTIPATH
-                                       ? receiver::ErrorClass::Multipath
-                                       : receiver::ErrorClass::Nlos;
-    const double el_deg = sky.el_rad[s] * 180.0 / M_PI;
-    const receiver::ErrorBin& bin = model_.bound(k, el_deg, o.cn0_dbhz > 0 ? o.cn0_dbhz : NAN);
+    const receiver::ErrorBin& bin =
+        predict::predicted_bin(model_, cls[s * stride], sky.el_rad[s] * 180.0 / M_PI, o.cn0_dbhz);
     // The key: each used satellite and its bin (what the protection level depends on).
     const auto b = static_cast<std::uint32_t>(&bin - model_.bins.data());
     const auto id = static_cast<std::uint32_t>(s) << 16 | b;

@@ -262,13 +262,12 @@ PlanWriter::PlanWriter(const std::string& dir, bool smoothing, bool compare3d,
   m.compare3d_on = compare3d;
   m.routes_file = std::make_unique<OutputFile>(dir, "routes.geojson",
                                                "{\"type\":\"FeatureCollection\",\"features\":[");
-  m.metrics_file = std::make_unique<OutputFile>(
-      dir, "metrics.csv",
-      availability ? "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,"
-                     "max_error_m,mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost,"
-                     "mean_availability\n"
-                   : "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,"
-                     "max_error_m,mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost\n");
+  const std::string metrics_header =
+      std::string(
+          "id,planner,height_m,status,distance_m,horizontal_m,mean_error_m,max_error_m,"
+          "mean_cp,p_h,chosen,expanded,reason,cost,optimal_cost") +
+      (availability ? ",mean_availability\n" : "\n");
+  m.metrics_file = std::make_unique<OutputFile>(dir, "metrics.csv", metrics_header.c_str());
   m.smoothing_file = std::make_unique<OutputFile>(
       dir, "smoothing.csv",
       "id,planner,height_m,turns_grid,turns_smooth,total_turn_deg_grid,"

@@ -29,15 +29,14 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
   if (!runs.empty()) {
     const auto inputs = nlohmann::json::parse(runs.back().info.inputs_json, nullptr, false);
     for (const auto& in : inputs.is_array() ? inputs : nlohmann::json::array()) {
+      if (in.value("role", "") == "integrity" && in.contains("alert_limit_m"))
+        out.alert_limit_m = in["alert_limit_m"].get<double>();
       if (in.value("role", "") != "ground") continue;
       out.ground_vertical = in.value("vertical_reference", "");
       out.geoid = in.value("geoid", "");
       out.ground_known =
           in.value("source", std::string("flat")) != "flat" || in.value("given", false);
     }
-    for (const auto& in : inputs.is_array() ? inputs : nlohmann::json::array())
-      if (in.value("role", "") == "integrity" && in.contains("alert_limit_m"))
-        out.alert_limit_m = in["alert_limit_m"].get<double>();
   }
   out.min_availability = o.min_availability;
   if (o.alert_limit_m > 0) {
@@ -121,11 +120,13 @@ SlotLayers read_slot(const store::TileStore& store, const store::PublishedSlot& 
     }
     // Outside the alert limit too often: not flown at this height (after the clearance, which
     // is kept from buildings, not from unavailable air).
-    if (o.alert_limit_m > 0) layer.obstacles = grid.blocked;
-    for (std::size_t i = 0; o.alert_limit_m > 0 && i < layer.availability.size(); ++i) {
-      if (!grid.blocked[i] && !(layer.availability[i] >= o.min_availability)) {
-        grid.blocked[i] = 1;
-        ++layer.unavailable_cells;
+    if (o.alert_limit_m > 0) {
+      layer.obstacles = grid.blocked;
+      for (std::size_t i = 0; i < layer.availability.size(); ++i) {
+        if (!grid.blocked[i] && !(layer.availability[i] >= o.min_availability)) {
+          grid.blocked[i] = 1;
+          ++layer.unavailable_cells;
+        }
       }
     }
     out.layers.push_back(std::move(layer));

@@ -5,6 +5,7 @@
 
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/gnss/satellite.hpp"
+#include "canyon/predict/predicted_bin.hpp"
 
 namespace canyon::probe {
 
@@ -17,12 +18,8 @@ receiver::ProtectionLevel predicted_protection_level(const ProbeResult& r,
     if (!s.outcome.used) continue;
     const auto id = gnss::SatelliteId::parse(s.sat);
     const char letter = id ? static_cast<char>(id->system) : '?';
-    const receiver::ErrorClass cls = s.cls == raytrace::SignalClass::LOS ? receiver::ErrorClass::Los
-                                     : s.cls == raytrace::SignalClass::MULTIPATH
-                                         ? receiver::ErrorClass::Multipath
-                                         : receiver::ErrorClass::Nlos;
     const receiver::ErrorBin& bin =
-        model.bound(cls, s.el_deg, s.outcome.cn0_dbhz > 0 ? s.outcome.cn0_dbhz : NAN);
+        predict::predicted_bin(model, s.cls, s.el_deg, s.outcome.cn0_dbhz);
     const int idx = clock.emplace(letter, static_cast<int>(clock.size())).first->second;
     signals.push_back(
         receiver::bounded_signal(bin, s.az_deg * geo::kDegToRad, s.el_deg * geo::kDegToRad, idx));

@@ -164,12 +164,13 @@ double solve_axis(const Axis& all, const std::vector<Axis>& modes, double k_fa, 
 }
 
 // Sum over the signals of |row_i| b_i, row = W G P e_q + c W G u (the last term when c != 0),
-// with signal `skip` left out.
+// over the signals `counts(i)` keeps (those of the subset).
+template <class Counts>
 double bias_bound(const Problem& pr, const std::vector<IntegritySignal>& s, const Column& gpq,
-                  const Column& gu, double c, std::size_t skip) {
+                  const Column& gu, double c, Counts counts) {
   double b = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (i == skip || s[i].bias_m == 0) continue;
+    if (!counts(i) || s[i].bias_m == 0) continue;
     const auto ii = static_cast<Eigen::Index>(i);
     b += std::abs(pr.w(ii) * (gpq(ii) + c * gu(ii))) * s[i].bias_m;
   }
@@ -203,14 +204,15 @@ ProtectionLevel horizontal_protection_level(const std::vector<IntegritySignal>& 
     out.reason = "too few satellites for a fix";
     return out;
   }
-  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  const auto every = [](std::size_t) { return true; };
+  const auto all_but = [](std::size_t k) { return [k](std::size_t i) { return i != k; }; };
   const Column zero = Column::Zero(static_cast<Eigen::Index>(n));
   // G P e_q: the all-in-view projection's row q is W times it.
   const std::array<Column, 2> gp0{pr.g * p0->col(0), pr.g * p0->col(1)};
   std::array<Axis, 2> axis0;
   for (int q = 0; q < 2; ++q)
     axis0[static_cast<std::size_t>(q)] = {std::sqrt((*p0)(q, q)),
-                                          bias_bound(pr, s, gp0[q], zero, 0, kNone), 0, 0};
+                                          bias_bound(pr, s, gp0[q], zero, 0, every), 0, 0};
   out.sigma_east_m = axis0[0].sigma, out.sigma_north_m = axis0[1].sigma;
 
   std::map<int, int> members;
@@ -228,9 +230,9 @@ ProtectionLevel horizontal_protection_level(const std::vector<IntegritySignal>& 
       if (members[s[k].system] == 1) {
         // The only satellite of its clock: the clock absorbs it, the position is unchanged.
         for (int q = 0; q < 2; ++q)
-          modes[static_cast<std::size_t>(q)].push_back({axis0[static_cast<std::size_t>(q)].sigma,
-                                                        bias_bound(pr, s, gp0[q], zero, 0, k), 0,
-                                                        b.p_sat});
+          modes[static_cast<std::size_t>(q)].push_back(
+              {axis0[static_cast<std::size_t>(q)].sigma,
+               bias_bound(pr, s, gp0[q], zero, 0, all_but(k)), 0, b.p_sat});
         continue;
       }
       const Small u = (*p0) * pr.g.row(kk).transpose();
@@ -244,7 +246,7 @@ ProtectionLevel horizontal_protection_level(const std::vector<IntegritySignal>& 
         const double c = pr.w(kk) * u(q) / (1 - h);
         const double var_ss = c * u(q);
         modes[static_cast<std::size_t>(q)].push_back({std::sqrt((*p0)(q, q) + var_ss),
-                                                      bias_bound(pr, s, gp0[q], gu, c, k),
+                                                      bias_bound(pr, s, gp0[q], gu, c, all_but(k)),
                                                       std::sqrt(var_ss), b.p_sat});
       }
     }
@@ -259,13 +261,8 @@ ProtectionLevel horizontal_protection_level(const std::vector<IntegritySignal>& 
         continue;
       }
       for (int q = 0; q < 2; ++q) {
-        const Column gpk = pr.g * pk->col(q);
-        double bias = 0;
-        for (std::size_t i = 0; i < n; ++i)
-          if (in[i])
-            bias +=
-                std::abs(pr.w(static_cast<Eigen::Index>(i)) * gpk(static_cast<Eigen::Index>(i))) *
-                s[i].bias_m;
+        const double bias =
+            bias_bound(pr, s, pr.g * pk->col(q), zero, 0, [&in](std::size_t i) { return in[i]; });
         const double var = (*pk)(q, q), var0 = (*p0)(q, q);
         modes[static_cast<std::size_t>(q)].push_back(
             {std::sqrt(var), bias, std::sqrt(std::max(0.0, var - var0)), b.p_const});

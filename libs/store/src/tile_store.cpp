@@ -412,10 +412,14 @@ void remove_empty_parents(const fs::path& store, fs::path dir) {
 }  // namespace
 
 std::size_t TileStore::collect_garbage() {
+  return remove_recorded(impl_->index->garbage_files());
+}
+
+std::size_t TileStore::remove_recorded(const std::vector<FileRecord>& files) {
   std::vector<std::string> gone;
   std::size_t removed = 0;
   std::error_code ec;
-  for (const FileRecord& f : impl_->index->garbage_files()) {
+  for (const FileRecord& f : files) {
     fs::path p;
     try {
       p = absolute(f.path);
@@ -487,16 +491,12 @@ long TileStore::publish_complete_slots(long run_id) {
     index.publish(st.slot.id, st.version, run_id, mosaics, {unit_files.begin(), unit_files.end()});
     // Stable mosaics of variables this version no longer has (a job that dropped [integrity])
     // would point at removed tiles: they go, with their styles.
-    std::vector<std::string> stale;
+    std::vector<FileRecord> stale;
     for (const FileRecord& f : index.files())
       if ((f.kind == "stable" || f.kind == "style") && f.slot == st.slot.id &&
-          !people_files.count(f.path)) {
-        std::error_code ec;
-        fs::remove(absolute(f.path) + ".aux.xml", ec);
-        fs::remove(absolute(f.path), ec);
-        if (!ec) stale.push_back(f.path);
-      }
-    index.forget_files(stale);
+          !people_files.count(f.path))
+        stale.push_back(f);
+    remove_recorded(stale);
     ++published;
   }
   // Earlier versions' mosaics and unit files nothing refers to any more (a reader still on an

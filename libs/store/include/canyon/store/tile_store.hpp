@@ -198,6 +198,9 @@ class TileStore {
   TileStore();
   void backfill_ledger();  // stores made before the ledger: record what their index references
   std::size_t collect_garbage();  // deletes the ledger's files nothing needs; returns how many
+  // Deletes these ledger files (and their part files and statistics sidecars) and forgets them;
+  // returns how many were deleted.
+  std::size_t remove_recorded(const std::vector<FileRecord>& files);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
