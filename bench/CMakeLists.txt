@@ -19,8 +19,9 @@ canyon_warnings(canyon_receiver_bench)
 
 find_package(OpenMP REQUIRED)
 add_executable(canyon_layer_fix_bench layer_fix_bench.cpp)
-target_link_libraries(canyon_layer_fix_bench PRIVATE canyon::receiver canyon::raytrace canyon::city
-                                                     canyon::gnss benchmark::benchmark OpenMP::OpenMP_CXX)
+target_link_libraries(canyon_layer_fix_bench PRIVATE canyon::predict canyon::receiver canyon::raytrace
+                                                     canyon::city canyon::gnss benchmark::benchmark
+                                                     OpenMP::OpenMP_CXX)
 target_compile_definitions(canyon_layer_fix_bench PRIVATE
   CANYON_SHARED_DATASETS="${CANYON_SHARED_DATASETS}")
 canyon_warnings(canyon_layer_fix_bench)

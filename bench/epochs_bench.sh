@@ -5,11 +5,12 @@
 # per run and the ratio of its CPU seconds (user + sys) to the 4-epoch run's, and the map's split
 # of its time (ray tracing, per-cell prediction and fix, the rest). PROFILE=<name> maps with that
 # receiver profile instead of the demo's receiver (e.g. PROFILE=smartphone-l1l5); EPOCHS="4 60"
-# picks the runs.
+# picks the runs; RES=2 maps at 2 m instead of 1 m (Issue 41's targets are on the 2 m demo).
 # Usage: bench/epochs_bench.sh [build/release/canyon]   (from the repository root)
 set -euo pipefail
 canyon="${1:-build/release/canyon}"
 epochs="${EPOCHS:-4 15 60 120}"
+res="${RES:-1}"
 tmp=$(mktemp -d)
 jobs_tmp=()
 trap 'rm -rf "$tmp" "${jobs_tmp[@]}"' EXIT
@@ -18,7 +19,7 @@ base=""
 for n in $epochs; do
   job="jobs/.bench-epochs-$n.toml" # beside demo.toml: its relative paths stay valid
   jobs_tmp+=("$job")
-  sed -e 's/^resolution_m = .*/resolution_m = 1.0/' -e "s/^epochs_per_slot = .*/epochs_per_slot = $n/" \
+  sed -e "s/^resolution_m = .*/resolution_m = $res/" -e "s/^epochs_per_slot = .*/epochs_per_slot = $n/" \
     jobs/demo.toml >"$job"
   if [[ -n "${PROFILE:-}" ]]; then
     # The profile alone: drop the demo's receiver keys (they would override it).

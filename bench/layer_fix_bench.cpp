@@ -2,7 +2,9 @@
 // one map tile's worth of the Manhattan model (256 x 256 cells at 1 m, at 2 m above ground), 32
 // satellites at 2026-04-27T14:00Z, 10 deg mask; per cell: envelope lookups and the fix (error +
 // HDOP/PDOP).
-// Baseline in the same run: solve_fix (iterated Gauss-Newton). Run:
+// Baseline in the same run: solve_fix (iterated Gauss-Newton). BM_EpochModelPhoneLayer: the map
+// stage's whole per-cell prediction (predict::EpochModel, smartphone-l1l5: Fresnel reflection
+// loss per wall, C/N0 weights, carrier-phase multipath) over the same cells. Run:
 // build/release/canyon_layer_fix_bench
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -13,6 +15,7 @@
 #include "canyon/geo/local_frame.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
+#include "canyon/predict/epoch_model.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/receiver/linear_fixer.hpp"
@@ -35,6 +38,9 @@ struct Layer {
   std::vector<double> extra;       // [cell * n + sat], NaN when none
   std::vector<receiver::PathClass> cls;
   receiver::MultipathEnvelope envelope{receiver::ReceiverConfig{}};
+  predict::EpochSatellites epoch;  // for the EpochModel
+  raytrace::GridResult traced;     // the tracer's own layout
+  std::vector<raytrace::Wall> walls;
 };
 
 const Layer& layer() {
@@ -67,8 +73,15 @@ const Layer& layer() {
       x.elevation.push_back(s.look->elevation_rad);
       x.weight.push_back(1.0);
       scene_sats.push_back(frame.from_ecef(*s.apparent_position));
+      x.epoch.los_enu.push_back(x.los.back());
+      x.epoch.systems.push_back(x.systems.back());
+      x.epoch.prns.push_back(s.sat.prn);
+      x.epoch.elevation_rad.push_back(s.look->elevation_rad);
+      x.epoch.range_m.push_back((*s.apparent_position - x.truth).norm());
     }
-    const auto r = raytrace::make_fast_engine(scene)->trace_grid(g, scene_sats);
+    x.traced = raytrace::make_fast_engine(scene)->trace_grid(g, scene_sats);
+    x.walls = scene.walls();
+    const raytrace::GridResult& r = x.traced;
     const std::size_t n = x.sats.size();
     for (std::size_t c = 0; c < g.size(); ++c) {
       if (r.inside[c]) continue;
@@ -135,8 +148,35 @@ void BM_LinearFixerLayer(benchmark::State& state) {
   state.counters["threads"] = omp_get_max_threads();
 }
 
+void BM_EpochModelPhoneLayer(benchmark::State& state) {
+  const Layer& L = layer();
+  const receiver::ReceiverModel rx(receiver::resolve_settings(
+      "smartphone-l1l5", nullptr, {}, "", [](const std::string& k) { return k; }));
+  const predict::EpochModel model(rx, L.epoch);
+  const raytrace::GridResult& r = L.traced;
+  const long cells = static_cast<long>(r.cells);
+  long fixes = 0;
+  for (auto _ : state) {
+#pragma omp parallel reduction(+ : fixes)
+    {
+      predict::EpochModel::Scratch scratch;
+#pragma omp for schedule(static)
+      for (long c = 0; c < cells; ++c) {
+        const auto cell = static_cast<std::size_t>(c);
+        if (r.inside[cell]) continue;
+        const predict::CellRays rays{&r.cls[cell], &r.extra_path_m[cell], &r.wall[cell], r.cells,
+                                     &L.walls};
+        fixes += model.predict(rays, scratch).fix;
+      }
+    }
+  }
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * L.cells));
+  state.counters["fixes"] = static_cast<double>(fixes) / static_cast<double>(state.iterations());
+}
+
 }  // namespace
 
+BENCHMARK(BM_EpochModelPhoneLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GaussNewtonLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LinearFixerLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

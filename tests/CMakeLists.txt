@@ -136,6 +136,12 @@ add_test(NAME cli.map_integrity COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/ma
                                         "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
 set_tests_properties(cli.map_integrity PROPERTIES TIMEOUT 600)
 
+# time.epoch_placement end to end: the map's percentiles of centred epochs equal the probe's
+# under type 5; stratified epochs are the same on a re-run (~1 min).
+add_test(NAME cli.epoch_placement COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/epoch_placement_test.sh"
+                                          "$<TARGET_FILE:canyon>" "${CANYON_SHARED_DATASETS}")
+set_tests_properties(cli.epoch_placement PROPERTIES TIMEOUT 600)
+
 # A real single-node Slurm cluster runs the demo job as a 4-task array (needs root and the Slurm
 # packages scripts/setup installs; ~1 min).
 add_test(NAME cluster.slurm_array COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_array_test.sh"

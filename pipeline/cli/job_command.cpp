@@ -23,9 +23,14 @@ int run_job_check(const std::string& path) {
   std::printf("heights        %zu:", s.heights);
   for (double h : j.grid.heights_m) std::printf(" %g", h);
   std::printf(" m\n");
-  std::printf("time           %s .. %s: %zu slot(s) of %g min, %d epochs each\n",
-              geo::format_iso8601(j.time.start).c_str(), geo::format_iso8601(j.time.end).c_str(),
-              s.slots, j.time.slot_minutes, j.time.epochs_per_slot);
+  // The first slot's epochs (with epoch_step_s a shorter last slot has fewer), and where they
+  // fall in their steps (time.epoch_placement).
+  const auto slots = j.slots();
+  const std::string placement(spelling(job::kEpochPlacements, j.time.placement));
+  std::printf(
+      "time           %s .. %s: %zu slot(s) of %g min, %zu epochs each (epoch_placement %s)\n",
+      geo::format_iso8601(j.time.start).c_str(), geo::format_iso8601(j.time.end).c_str(), s.slots,
+      j.time.slot_minutes, slots.empty() ? 0 : slots.front().epochs.size(), placement.c_str());
   std::printf("buildings      %zu (%zu raised structures)\n", s.buildings, s.raised);
   std::printf("ground         %s, %.2f .. %.2f m\n", s.ground.c_str(), s.ground_min_m,
               s.ground_max_m);

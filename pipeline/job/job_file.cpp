@@ -229,6 +229,28 @@ void read_receiver(const toml::table& root, const std::string& path, Job& j) {
   }
 }
 
+// Where in its stratum (a fraction in [0, 1)) epoch k of the slot starting at `start` falls.
+double epoch_offset(EpochPlacement placement, const geo::GpsTime& start, long k) {
+  switch (placement) {
+    case EpochPlacement::Start:
+      return 0.0;
+    case EpochPlacement::Centred:
+      return 0.5;
+    case EpochPlacement::Stratified: {
+      // SplitMix64 of (slot start in whole seconds, k): the same instants on every run, shard
+      // and machine; 53 bits make the fraction.
+      std::uint64_t x =
+          static_cast<std::uint64_t>(start.ns() / 1000000000) * 0x9E3779B97F4A7C15ull +
+          static_cast<std::uint64_t>(k);
+      x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+      x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+      x ^= x >> 31;
+      return static_cast<double>(x >> 11) * 0x1.0p-53;
+    }
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 std::vector<Job::Slot> Job::slots() const {
@@ -237,12 +259,14 @@ std::vector<Job::Slot> Job::slots() const {
   for (geo::GpsTime t = time.start; t < time.end; t = t + slot_s) {
     Slot s{t, std::min(t + slot_s, time.end), {}};
     const double span = s.end - s.start;
-    if (time.epoch_step_s > 0) {
-      for (long k = 0; time.epoch_step_s * static_cast<double>(k) < span; ++k)
-        s.epochs.push_back(s.start + time.epoch_step_s * static_cast<double>(k));
-    } else {
-      for (int k = 0; k < time.epochs_per_slot; ++k)
-        s.epochs.push_back(s.start + span * k / time.epochs_per_slot);
+    // The strata: steps of epoch_step_s (the last one cut by the slot's end) or N equal ones.
+    const double step = time.epoch_step_s > 0 ? time.epoch_step_s : span / time.epochs_per_slot;
+    const long strata = time.epoch_step_s > 0 ? static_cast<long>(std::ceil(span / step - 1e-9))
+                                              : time.epochs_per_slot;
+    for (long k = 0; k < strata; ++k) {
+      const double from = step * static_cast<double>(k);
+      const double width = std::min(step, span - from);
+      s.epochs.push_back(s.start + from + width * epoch_offset(time.placement, s.start, k));
     }
     out.push_back(s);
   }
@@ -314,7 +338,8 @@ void read_grid(const toml::table& root, const std::string& path, Job& j) {
 
 void read_time(const toml::table& root, const std::string& path, Job& j) {
   const Table time = section(path, root, "time", true);
-  time.allow({"start", "end", "slot_minutes", "epochs_per_slot", "epoch_step_s"});
+  time.allow(
+      {"start", "end", "slot_minutes", "epochs_per_slot", "epoch_step_s", "epoch_placement"});
   j.time.start = time.time("start");
   j.time.end = time.time("end");
   if (!(j.time.start < j.time.end)) time.fail(time.get("end"), "end", "must be after start");
@@ -324,6 +349,7 @@ void read_time(const toml::table& root, const std::string& path, Job& j) {
     time.fail(time.get("epochs_per_slot"), "epochs_per_slot", "must be a whole number >= 1");
   }
   j.time.epochs_per_slot = static_cast<int>(epochs);
+  j.time.placement = time.choice("epoch_placement", kEpochPlacements, EpochPlacement::Start);
   if (time.get("epoch_step_s")) {
     if (time.get("epochs_per_slot"))
       time.fail(time.get("epoch_step_s"), "epoch_step_s",

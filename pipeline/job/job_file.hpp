@@ -9,6 +9,7 @@
 #include "canyon/city/city_model.hpp"
 #include "canyon/city/contact_points.hpp"
 #include "canyon/core/choices.hpp"
+#include "canyon/core/percentile.hpp"
 #include "canyon/geo/time.hpp"
 #include "canyon/receiver/protection_level.hpp"
 #include "canyon/receiver/receiver_settings.hpp"
@@ -56,11 +57,28 @@ struct Integrity {
   double alert_limit_m = 50;
 };
 
+// Where a slot's epochs fall within their strata (the slot cut into equal steps, one epoch
+// each): at each step's start (canyon before Issue 41), at its middle (the midpoint rule), or
+// at a reproducible pseudo-random instant of it (stratified sampling with jitter, seeded by the
+// slot's start and the step's index, so re-runs and shards trace the same epochs).
+enum class EpochPlacement { Start, Centred, Stratified };
+inline constexpr std::array<Choice<EpochPlacement>, 3> kEpochPlacements{{
+    {EpochPlacement::Start, "start"},
+    {EpochPlacement::Centred, "centred"},
+    {EpochPlacement::Stratified, "stratified"},
+}};
+
 struct TimeWindow {
   geo::GpsTime start, end;
   double slot_minutes = 60;
   int epochs_per_slot = 4;
   double epoch_step_s = 0;  // > 0: epochs every this many seconds instead of epochs_per_slot
+  EpochPlacement placement = EpochPlacement::Start;
+  // How a slot's percentiles read its epochs: as samples at the strata's starts (type 7, as
+  // before Issue 41) or as each standing for its stratum's share of the slot (type 5).
+  QuantileRule quantile_rule() const {
+    return placement == EpochPlacement::Start ? QuantileRule::Linear : QuantileRule::Midpoint;
+  }
 };
 
 struct Job {

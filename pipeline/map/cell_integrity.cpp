@@ -8,12 +8,12 @@
 namespace canyon::map {
 
 LayerIntegrity::LayerIntegrity(const receiver::ErrorModel& model, const job::Integrity& settings,
-                               std::size_t cells, std::size_t epochs)
+                               std::size_t cells, std::size_t epochs, QuantileRule rule)
     : model_(model),
       budget_(settings.budget),
       alert_limit_m_(settings.alert_limit_m),
       epochs_(epochs),
-      hpl_(cells, epochs, 0.95),
+      hpl_(cells, epochs, 0.95, rule),
       max_(cells, -1.f),
       within_(cells, 0) {}
 

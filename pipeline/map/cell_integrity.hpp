@@ -33,8 +33,9 @@ struct IntegritySky {
 
 class LayerIntegrity {
  public:
+  // `rule`: how hpl_p95_m reads the epochs (the job's TimeWindow::quantile_rule).
   LayerIntegrity(const receiver::ErrorModel& model, const job::Integrity& settings,
-                 std::size_t cells, std::size_t epochs);
+                 std::size_t cells, std::size_t epochs, QuantileRule rule);
 
   // Per-thread working storage of one epoch: the signal set's key, its signals, and the
   // epoch's remembered protection levels.

@@ -88,11 +88,12 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
   UnitResult out;
   // p50 and p95 exact without every epoch's error: each cell's largest ~half (31 floats of 60
   // epochs; core/top_values.hpp says why an exact median needs that many).
-  TopValues largest(cells, in.epochs(u.slot).size(), 0.50);
+  TopValues largest(cells, in.epochs(u.slot).size(), 0.50, in.job().time.quantile_rule());
   std::unique_ptr<LayerIntegrity> integrity;
   if (in.error_model())
-    integrity = std::make_unique<LayerIntegrity>(*in.error_model(), in.job().integrity, cells,
-                                                 in.epochs(u.slot).size());
+    integrity =
+        std::make_unique<LayerIntegrity>(*in.error_model(), in.job().integrity, cells,
+                                         in.epochs(u.slot).size(), in.job().time.quantile_rule());
   out.integrity = integrity != nullptr;
   accumulate_epochs(in, ts, grid, banding, u, stats, largest, integrity.get(), inside, out);
 

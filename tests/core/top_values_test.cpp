@@ -53,10 +53,12 @@ TEST(TopValues, PercentilesEqualThoseOfEveryValueSorted) {
   int compared = 0;
   for (std::size_t max_values : {1u, 2u, 3u, 4u, 5u, 13u, 60u, 61u, 120u, 181u}) {
     for (double q_min : {0.0, 0.5, 0.9, 0.95}) {
-      for (Order order : {Order::Random, Order::Ascending, Order::Descending, Order::FewDistinct}) {
+      for (int o = 0; o < 8; ++o) {
+        const Order order = static_cast<Order>(o % 4);
+        const QuantileRule rule = o < 4 ? QuantileRule::Linear : QuantileRule::Midpoint;
         // Every count of values up to the maximum (epochs without a fix add none), 3 slots each.
         const std::size_t slots = 3 * (max_values + 1);
-        TopValues top(slots, max_values, q_min);
+        TopValues top(slots, max_values, q_min, rule);
         std::vector<std::vector<float>> all(slots);
         for (std::size_t s = 0; s < slots; ++s) {
           all[s] = stream(rng, s / 3, order);
@@ -69,13 +71,13 @@ TEST(TopValues, PercentilesEqualThoseOfEveryValueSorted) {
           const auto held = top.held_sorted(s, scratch);
           for (double q : {q_min, 0.5, 0.95, 0.975, 1.0}) {
             if (q < q_min) continue;
-            const double want = percentile_of_sorted(std::span<const float>(sorted), q);
+            const double want = percentile_of_sorted(std::span<const float>(sorted), q, rule);
             const double got = top.percentile(s, held, q);
             if (sorted.empty()) {
               EXPECT_TRUE(std::isnan(got));
             } else {
               EXPECT_EQ(got, want) << "max " << max_values << " q_min " << q_min << " n "
-                                   << sorted.size() << " q " << q;
+                                   << sorted.size() << " q " << q << " rule " << o / 4;
             }
             ++compared;
           }
@@ -83,7 +85,28 @@ TEST(TopValues, PercentilesEqualThoseOfEveryValueSorted) {
       }
     }
   }
-  EXPECT_GT(compared, 10000);
+  EXPECT_GT(compared, 20000);
+}
+
+// Type 5 (Hazen) by hand: value i of n at (i + 0.5) / n, the extremes beyond the first and
+// last middles; against type 7 where they differ.
+TEST(TopValues, MidpointRuleReadsEachValueAsItsStratum) {
+  const std::vector<double> four{1, 2, 3, 4};
+  const std::span<const double> v(four);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.5, QuantileRule::Midpoint), 2.5);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.375, QuantileRule::Midpoint), 2.0);  // 2nd middle
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.05, QuantileRule::Midpoint), 1.0);   // below 1/8
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.95, QuantileRule::Midpoint), 4.0);   // above 7/8
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.95, QuantileRule::Linear), 3.85);
+  std::vector<double> twenty(20);
+  for (int i = 0; i < 20; ++i) twenty[static_cast<std::size_t>(i)] = i;
+  // p95 of 20: h = 0.95 * 20 - 0.5 = 18.5 (type 7: 0.95 * 19 = 18.05).
+  EXPECT_DOUBLE_EQ(
+      percentile_of_sorted(std::span<const double>(twenty), 0.95, QuantileRule::Midpoint), 18.5);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(std::span<const double>(twenty), 0.95), 18.05);
+  // The top-K bound follows the rule: p95 of 8 values is the largest alone under type 5.
+  EXPECT_EQ(TopValues(1, 8, 0.95, QuantileRule::Midpoint).capacity(), 1u);
+  EXPECT_EQ(TopValues(1, 8, 0.95).capacity(), 2u);
 }
 
 TEST(TopValues, RefusesWhatItCannotAnswer) {

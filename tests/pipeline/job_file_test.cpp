@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -78,6 +79,38 @@ TEST(JobFile, SlotsAndEpochs) {
   EXPECT_DOUBLE_EQ(slots[0].epochs[1] - slots[0].epochs[0], 900.0);  // every 15 min
   EXPECT_EQ(j.contact.error_stat,
             store::ErrorStatistic::P95);  // the default statistic of CP and the planner
+}
+
+// Epoch placement within each stratum: the midpoint rule, and stratified jitter that stays in
+// its stratum and is the same on every read (a shard must trace the epochs the index records).
+TEST(JobFile, EpochPlacement) {
+  test::ScratchDir dir;
+  const auto centred = job::read_job(variant(dir, "epochs_per_slot",
+                                             "epochs_per_slot = 4\nepoch_placement = \"centred\""))
+                           .slots();
+  ASSERT_EQ(centred[0].epochs.size(), 4u);
+  for (int k = 0; k < 4; ++k)
+    EXPECT_DOUBLE_EQ(centred[0].epochs[static_cast<std::size_t>(k)] - centred[0].start,
+                     450.0 + 900.0 * k);
+  const auto read_stratified = [&] {
+    return job::read_job(variant(dir, "epochs_per_slot",
+                                 "epoch_step_s = 30\nepoch_placement = \"stratified\""))
+        .slots();
+  };
+  const auto a = read_stratified(), b = read_stratified();
+  ASSERT_EQ(a[0].epochs.size(), 120u);
+  double spread = 0;
+  for (std::size_t k = 0; k < 120; ++k) {
+    const double t = a[0].epochs[k] - a[0].start;
+    EXPECT_GE(t, 30.0 * static_cast<double>(k));
+    EXPECT_LT(t, 30.0 * static_cast<double>(k + 1));
+    EXPECT_EQ(a[0].epochs[k].ns(), b[0].epochs[k].ns());
+    spread += t - 30.0 * static_cast<double>(k);
+  }
+  // 120 offsets uniform on [0, 30): a mean within 4.5 sigma (sigma = 30 / sqrt(12 * 120)).
+  EXPECT_NEAR(spread / 120, 15.0, 4.5 * 30 / std::sqrt(12.0 * 120));
+  expect_error(variant(dir, "epochs_per_slot", "epoch_placement = \"middle\""), false, 20,
+               "expected \"start\", \"centred\" or \"stratified\"");
 }
 
 TEST(JobFile, EpochStepAndErrorStatistic) {

@@ -166,6 +166,67 @@ TEST(LinkBudget, ReflectionLossAndTrackingThresholdInTheFix) {
   EXPECT_NEAR(out[0].cn0_dbhz, direct - 6.0, 1e-9);
 }
 
+// The per-(satellite, wall) memo in the Scratch: cells predicted one after another with one
+// Scratch (the map's way) give bit for bit the answers of a fresh Scratch per cell, over cells
+// whose satellites switch walls, classes (NLOS, multipath, LOS) and back; also with C/N0
+// weights and carrier-phase multipath (the phone profile's per-wall terms).
+TEST(LinkBudget, ReusedScratchGivesTheFreshAnswers) {
+  ReceiverSettings s;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.reflection_model = ReflectionModel::Fresnel;
+  s.antenna = 2;
+  s.mask_deg = 5;
+  s.max_pdop = 0;
+  s.cn0_weights = true;
+  s.multipath_phase = MultipathPhase::Carrier;
+  predict::EpochSatellites sats;
+  const int n = 7;
+  for (int k = 0; k < n; ++k) add_gps_satellite(sats, 360.0 * k / n, 20 + 9 * k);
+  std::vector<raytrace::Wall> walls(3);
+  walls[0].normal = {1.0, 0.0};
+  walls[1].normal = {0.0, -1.0};
+  walls[2].normal = {std::sqrt(0.5), std::sqrt(0.5)};
+  const ReceiverModel rx(s);
+  const predict::EpochModel m(rx, sats);
+  predict::EpochModel::Scratch reused;
+  std::vector<predict::SatelliteOutcome> a(n), b(n);
+  const raytrace::SignalClass classes[] = {
+      raytrace::SignalClass::NLOS, raytrace::SignalClass::MULTIPATH, raytrace::SignalClass::LOS};
+  int nlos_used = 0;
+  for (int cell = 0; cell < 60; ++cell) {
+    std::vector<raytrace::SignalClass> cls(n);
+    std::vector<float> extra(n, NAN);
+    std::vector<std::int32_t> wall(n, -1);
+    for (int k = 0; k < n; ++k) {
+      // Satellites 0-2 reflect every cell (NLOS or multipath), the rest now and then.
+      const int pick = (cell * (k + 1) + k) % 5;
+      cls[k] = k < 3 ? classes[pick % 2] : classes[std::min(pick, 2)];
+      if (cls[k] != raytrace::SignalClass::LOS) {
+        wall[k] = (cell / (k + 1) + k) % 3;  // runs of one wall, then another
+        extra[k] = static_cast<float>(3.0 + 0.37 * cell + k);
+      }
+    }
+    const predict::CellRays rays{cls.data(), extra.data(), wall.data(), 1, &walls};
+    predict::EpochModel::Scratch fresh;
+    const predict::CellPrediction p = m.predict(rays, reused, a.data());
+    const predict::CellPrediction q = m.predict(rays, fresh, b.data());
+    ASSERT_EQ(p.fix, q.fix) << cell;
+    EXPECT_EQ(p.error_h_m, q.error_h_m) << cell;
+    EXPECT_EQ(p.n_used, q.n_used) << cell;
+    for (int k = 0; k < n; ++k) {
+      EXPECT_EQ(a[k].used, b[k].used) << cell << " " << k;
+      EXPECT_EQ(a[k].weight, b[k].weight) << cell << " " << k;
+      EXPECT_EQ(a[k].cn0_dbhz, b[k].cn0_dbhz) << cell << " " << k;
+      EXPECT_EQ(a[k].error_m, b[k].error_m) << cell << " " << k;
+      if (cls[k] == raytrace::SignalClass::NLOS) {
+        EXPECT_EQ(a[k].reflection_loss_db, b[k].reflection_loss_db) << cell << " " << k;
+        nlos_used += a[k].used;
+      }
+    }
+  }
+  EXPECT_GT(nlos_used, 20);  // the NLOS branch (memoised C/N0 and weight) was exercised
+}
+
 TEST(LinkBudget, AntennaPatternsAreData) {
   const auto& a = builtin_antennas();
   ASSERT_EQ(a.size(), 3u);

@@ -1,5 +1,6 @@
 #include "canyon/predict/epoch_model.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include "canyon/receiver/raim.hpp"
@@ -9,9 +10,14 @@ namespace canyon::predict {
 using raytrace::SignalClass;
 using receiver::SignalTreatment;
 
+namespace {
+std::atomic<std::uint64_t> next_serial{1};
+}  // namespace
+
 EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites& sats)
     : rx_(rx),
       settings_(rx.settings()),
+      serial_(next_serial.fetch_add(1, std::memory_order_relaxed)),
       fixer_(sats.los_enu, sats.systems, rx.settings().clock_mode) {
   const receiver::ReceiverSettings& s = settings_;
   const std::size_t n = sats.los_enu.size();
@@ -68,17 +74,32 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
   const bool per_reflection = per_wall || rx_.carrier_phase();
   const bool diffract = settings_.diffraction && rays.diffraction;
   const std::size_t stride = rays.stride;
+  if (per_wall && (scratch.model != serial_ || scratch.wall_list != rays.walls)) {
+    scratch.walls.assign(n, {});
+    scratch.model = serial_;
+    scratch.wall_list = rays.walls;
+  }
   for (std::size_t s = 0; s < n; ++s) {
     const SignalClass c = rays.cls[s * stride];
     const bool nlos_ray = c == SignalClass::NLOS;
     const bool reflection = nlos_ray || c == SignalClass::MULTIPATH;
     double loss = settings_.attenuation_db;
+    Scratch::WallMemo* memo = nullptr;  // this satellite's reflecting wall's, with per_wall
     if (reflection && per_wall) {
       const std::int32_t w = rays.wall[s * stride];
       if (w >= 0) {
-        const Eigen::Vector2d& normal = (*rays.walls)[static_cast<std::size_t>(w)].normal;
-        loss =
-            rx_.reflection_loss_db_at(signal_[s], cross_polar_[s], std::abs(los_h_[s].dot(normal)));
+        memo = &scratch.walls[s];
+        if (memo->wall != w) {
+          const Eigen::Vector2d& normal = (*rays.walls)[static_cast<std::size_t>(w)].normal;
+          *memo = {
+              w,
+              false,
+              false,
+              rx_.reflection_loss_db_at(signal_[s], cross_polar_[s], std::abs(los_h_[s].dot(normal))),
+              0,
+              0};
+        }
+        loss = memo->loss_db;
       }
     }
     // A signal diffracted over the roof edges (receiver.diffraction) is tracked where it is above
@@ -114,8 +135,25 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
       default:
         error[s] = 0.0;
     }
-    double cn0 = nlos ? (per_wall ? cn0_direct_[s] - loss : cn0_reflected_[s]) : cn0_direct_[s];
-    bool tracked = nlos ? (per_wall ? rx_.usable(cn0) : reflected_ok_[s]) : direct_ok_[s];
+    // An NLOS signal off a wall: C/N0, tracking and weight are the pair's (memo), computed
+    // the first time the pair is NLOS.
+    if (nlos && memo && !memo->nlos_ready) {
+      memo->nlos_ready = true;
+      memo->nlos_cn0 = cn0_direct_[s] - loss;
+      memo->nlos_tracked = rx_.usable(memo->nlos_cn0);
+      memo->nlos_weight =
+          settings_.cn0_weights
+              ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], memo->nlos_cn0, elevation_[s])
+              : weight_reflected_[s];
+    }
+    double cn0 = nlos ? (memo       ? memo->nlos_cn0
+                         : per_wall ? cn0_direct_[s] - loss
+                                    : cn0_reflected_[s])
+                      : cn0_direct_[s];
+    bool tracked = nlos ? (memo       ? memo->nlos_tracked
+                           : per_wall ? rx_.usable(cn0)
+                                      : reflected_ok_[s])
+                        : direct_ok_[s];
     if (diffracted) {
       cn0 = cn0_direct_[s] - diffraction_loss;
       tracked = true;
@@ -138,6 +176,7 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
     weight[s] = diffracted && settings_.cn0_weights
                     ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s])
                 : !nlos ? weight_[s]
+                : memo  ? memo->nlos_weight
                 : !(settings_.cn0_weights && per_wall)
                     ? weight_reflected_[s]
                     : 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s]);

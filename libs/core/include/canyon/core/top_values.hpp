@@ -4,7 +4,7 @@
 // each slot's largest K = 1 + max over n <= N of (n - 1 - floor(q_min (n - 1))) values can be
 // order statistics a percentile interpolates between (K = ceil((1 - q_min)(N - 1)) + 1), so a
 // bounded min-heap of K values per slot gives the same double as sorting all of them
-// (core/percentile.hpp, type 7).
+// (core/percentile.hpp; K is found with the quantile rule in use, type 7 or type 5).
 //
 // What this saves depends on q_min: p95 of 60 values needs the top 4, p50 the top 31. No
 // one-pass method does better for an exact median: selecting the median of N values in one
@@ -18,12 +18,16 @@
 #include <span>
 #include <vector>
 
+#include "canyon/core/percentile.hpp"
+
 namespace canyon {
 
 class TopValues {
  public:
   // `slots` independent streams of at most `max_values` values each; percentiles at q >= q_min.
-  TopValues(std::size_t slots, std::size_t max_values, double q_min);
+  // `rule`: how the percentiles interpolate (core/percentile.hpp).
+  TopValues(std::size_t slots, std::size_t max_values, double q_min,
+            QuantileRule rule = QuantileRule::Linear);
 
   // Adds v (not NaN) to slot's stream. Calls for distinct slots may run concurrently; more than
   // max_values values in one slot throw std::logic_error.
@@ -61,6 +65,7 @@ class TopValues {
 
   std::size_t k_ = 0, max_values_ = 0;
   double q_min_ = 0;
+  QuantileRule rule_ = QuantileRule::Linear;
   std::vector<float> values_;  // slot * k_: a min-heap (std::greater) of the slot's largest values
   std::vector<std::uint32_t> seen_;  // values added per slot
 };

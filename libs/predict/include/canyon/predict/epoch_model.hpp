@@ -86,6 +86,17 @@ class EpochModel {
   struct Scratch {
     std::vector<std::uint8_t> used;
     std::vector<double> error, weight;
+    // Per satellite, the last wall a reflection of it came off and what depends on that pair
+    // alone (loss; an NLOS signal's C/N0, weight and tracking): neighbouring cells mostly see a
+    // satellite off the same wall, and the loss and weight cost a log10, a pow and a sqrt each.
+    struct WallMemo {
+      std::int32_t wall = -1;
+      bool nlos_ready = false, nlos_tracked = false;
+      double loss_db = 0, nlos_cn0 = 0, nlos_weight = 0;
+    };
+    std::vector<WallMemo> walls;
+    std::uint64_t model = 0;  // the EpochModel (serial) and walls the memo is of
+    const void* wall_list = nullptr;
   };
 
   // The prediction at a cell. With `outcomes` (one per satellite), each signal's fate is
@@ -101,6 +112,7 @@ class EpochModel {
  private:
   const receiver::ReceiverModel& rx_;
   const receiver::ReceiverSettings& settings_;
+  std::uint64_t serial_;  // unique per model: a Scratch's wall memo is of one model only
   receiver::LinearFixer fixer_;
   std::vector<receiver::Signal> signal_;
   std::vector<double> inv_sqrt_lambda_;  // 1 / sqrt(carrier wavelength [m]): v from v sqrt(lambda)
