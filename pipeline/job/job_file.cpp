@@ -349,7 +349,9 @@ void read_time(const toml::table& root, const std::string& path, Job& j) {
     time.fail(time.get("epochs_per_slot"), "epochs_per_slot", "must be a whole number >= 1");
   }
   j.time.epochs_per_slot = static_cast<int>(epochs);
-  j.time.placement = time.choice("epoch_placement", kEpochPlacements, EpochPlacement::Start);
+  // Centred by default: at every count it agrees better with a dense reference than epochs at
+  // the steps' starts (docs/benchmarks.md, "Epoch sampling").
+  j.time.placement = time.choice("epoch_placement", kEpochPlacements, EpochPlacement::Centred);
   if (time.get("epoch_step_s")) {
     if (time.get("epochs_per_slot"))
       time.fail(time.get("epoch_step_s"), "epoch_step_s",

@@ -58,7 +58,8 @@ struct Integrity {
 };
 
 // Where a slot's epochs fall within their strata (the slot cut into equal steps, one epoch
-// each): at each step's start (canyon before Issue 41), at its middle (the midpoint rule), or
+// each): at each step's start (canyon before Issue 41), at its middle (the midpoint rule, the
+// default), or
 // at a reproducible pseudo-random instant of it (stratified sampling with jitter, seeded by the
 // slot's start and the step's index, so re-runs and shards trace the same epochs).
 enum class EpochPlacement { Start, Centred, Stratified };
@@ -73,7 +74,7 @@ struct TimeWindow {
   double slot_minutes = 60;
   int epochs_per_slot = 4;
   double epoch_step_s = 0;  // > 0: epochs every this many seconds instead of epochs_per_slot
-  EpochPlacement placement = EpochPlacement::Start;
+  EpochPlacement placement = EpochPlacement::Centred;  // the job file's default too
   // How a slot's percentiles read its epochs: as samples at the strata's starts (type 7, as
   // before Issue 41) or as each standing for its stratum's share of the slot (type 5).
   QuantileRule quantile_rule() const {

@@ -38,6 +38,7 @@ heights_m = [2, 30]
 start = "2026-04-27T14:00:00Z"
 end = "2026-04-27T15:00:00Z"
 epochs_per_slot = 4
+epoch_placement = "start"
 [buildings]
 files = ["$data/city/manhattan_ues_osm.geojson"]
 height_attribute = "height"

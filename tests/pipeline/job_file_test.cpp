@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 
 #include "canyon/core/error.hpp"
@@ -81,21 +82,28 @@ TEST(JobFile, SlotsAndEpochs) {
             store::ErrorStatistic::P95);  // the default statistic of CP and the planner
 }
 
-// Epoch placement within each stratum: the midpoint rule, and stratified jitter that stays in
-// its stratum and is the same on every read (a shard must trace the epochs the index records).
+// Epoch placement within each stratum: the midpoint rule (the default when the job does not
+// say: the demo job pins "start"), and stratified jitter that stays in its stratum and is the
+// same on every read (a shard must trace the epochs the index records).
 TEST(JobFile, EpochPlacement) {
   test::ScratchDir dir;
-  const auto centred = job::read_job(variant(dir, "epochs_per_slot",
-                                             "epochs_per_slot = 4\nepoch_placement = \"centred\""))
-                           .slots();
+  const auto start = job::read_job(variant(dir, "", "")).slots();
+  EXPECT_DOUBLE_EQ(start[0].epochs[1] - start[0].start, 900.0);
+  const auto centred = job::read_job(variant(dir, "epoch_placement", "")).slots();
   ASSERT_EQ(centred[0].epochs.size(), 4u);
   for (int k = 0; k < 4; ++k)
     EXPECT_DOUBLE_EQ(centred[0].epochs[static_cast<std::size_t>(k)] - centred[0].start,
                      450.0 + 900.0 * k);
   const auto read_stratified = [&] {
-    return job::read_job(variant(dir, "epochs_per_slot",
-                                 "epoch_step_s = 30\nepoch_placement = \"stratified\""))
-        .slots();
+    // Two lines changed: 30-s steps, stratified.
+    const std::string path = variant(dir, "epochs_per_slot", "epoch_step_s = 30");
+    std::ifstream in(path);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    text = std::regex_replace(text, std::regex(R"(epoch_placement = "start")"),
+                              R"(epoch_placement = "stratified")");
+    std::ofstream(path) << text;
+    return job::read_job(path).slots();
   };
   const auto a = read_stratified(), b = read_stratified();
   ASSERT_EQ(a[0].epochs.size(), 120u);
@@ -109,7 +117,7 @@ TEST(JobFile, EpochPlacement) {
   }
   // 120 offsets uniform on [0, 30): a mean within 4.5 sigma (sigma = 30 / sqrt(12 * 120)).
   EXPECT_NEAR(spread / 120, 15.0, 4.5 * 30 / std::sqrt(12.0 * 120));
-  expect_error(variant(dir, "epochs_per_slot", "epoch_placement = \"middle\""), false, 20,
+  expect_error(variant(dir, "epoch_placement", "epoch_placement = \"middle\""), false, 21,
                "expected \"start\", \"centred\" or \"stratified\"");
 }
 
@@ -150,19 +158,19 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
       {"[output]", "[outputs]", 0, "unknown table 'outputs'"},
       {"store =", "", 0, "'output.store': missing"},
       {"bbox =", "bbox = [-73.96, 40.77, -73.95]", 7, "expected [min_x, min_y, max_x, max_y]"},
-      {"correlator =", "correlator = \"rake\"", 30,
+      {"correlator =", "correlator = \"rake\"", 31,
        "'receiver.correlator': 'rake': expected one of el, strobe"},
-      {"mask_deg =", "mask_deg = nan", 34, "'receiver.mask_deg': must be in [0, 89], not nan"},
-      {"attenuation_db =", "attenuation_db = -3", 32,
+      {"mask_deg =", "mask_deg = nan", 35, "'receiver.mask_deg': must be in [0, 89], not nan"},
+      {"attenuation_db =", "attenuation_db = -3", 33,
        "'receiver.attenuation_db': must be in [0, 60], not -3"},
-      {"clock_mode =", "clock_mode = \"atomic\"", 35,
+      {"clock_mode =", "clock_mode = \"atomic\"", 36,
        "'receiver.clock_mode': 'atomic': expected one of estimated, synchronized"},
       {"epochs_per_slot", "epochs_per_slot = = 4", 20, "TOML syntax"},
       // Numbers that would size loops or arrays are checked first (finite, in range).
       {"resolution_m", "resolution_m = inf", 12, "'grid.resolution_m': must be a finite number"},
       {"resolution_m", "resolution_m = 0.001", 12,
        "'grid.resolution_m': must be in [0.1, 1000], not 0.001"},
-      {"attenuation_db", "attenuation_db = nan", 32,
+      {"attenuation_db", "attenuation_db = nan", 33,
        "'receiver.attenuation_db': must be in [0, 60], not nan"},
       {"slot_minutes", "slot_minutes = 0.0001", 19,
        "'time.slot_minutes': must be in [1, 10080], not 0.0001"},
@@ -170,7 +178,7 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
       {"heights_m", "heights_m = [2, 1e308]", 14, "heights must be in [0, 2000] m, not 1e+308"},
       {"heights_m", "heights_m = [2, inf]", 14, "must be finite numbers"},
       // Diffraction paths are traced per point only: the map refuses them, naming the key.
-      {"clock_mode =", "clock_mode = \"estimated\"\ndiffraction = true", 36,
+      {"clock_mode =", "clock_mode = \"estimated\"\ndiffraction = true", 37,
        "'receiver.diffraction': roof-edge diffraction is traced by 'canyon probe' and 'canyon "
        "validate' only"},
   };
@@ -210,10 +218,10 @@ TEST(JobFile, IntegrityTableAndTheReceiversErrorModel) {
       "profile = \"rx\"\nprofiles_file = \"profiles/rx.toml\"\n[integrity]\nalert_limit_m = 40"));
   EXPECT_EQ(p.error_model, dir.file("profiles/../m/rx.toml"));
   // Without a model, or with a budget out of range: the file, the line and the key.
-  expect_error(variant(dir, "clock_mode =", "[integrity]\nalert_limit_m = 40"), false, 35,
+  expect_error(variant(dir, "clock_mode =", "[integrity]\nalert_limit_m = 40"), false, 36,
                "[integrity] needs the receiver's error model");
   expect_error(variant(dir, "clock_mode =", "error_model = \"m.toml\"\n[integrity]\np_sat = 0.9"),
-               false, 37, "'integrity.p_sat': must be in [0, 0.5], not 0.9");
+               false, 38, "'integrity.p_sat': must be in [0, 0.5], not 0.9");
   expect_error(variant(dir, "clock_mode =", "error_model = \"m.toml\"\n[integrity]\npfa = 1"),
-               false, 37, "unknown key 'integrity.pfa'");
+               false, 38, "unknown key 'integrity.pfa'");
 }
