@@ -259,11 +259,12 @@ std::vector<Job::Slot> Job::slots() const {
   for (geo::GpsTime t = time.start; t < time.end; t = t + slot_s) {
     Slot s{t, std::min(t + slot_s, time.end), {}};
     const double span = s.end - s.start;
-    // The strata: steps of epoch_step_s (the last one cut by the slot's end) or N equal ones.
-    const double step = time.epoch_step_s > 0 ? time.epoch_step_s : span / time.epochs_per_slot;
-    const long strata = time.epoch_step_s > 0 ? static_cast<long>(std::ceil(span / step - 1e-9))
-                                              : time.epochs_per_slot;
-    for (long k = 0; k < strata; ++k) {
+    // The strata: steps of epoch_step_s from the slot's start (the last one cut by its end),
+    // or N equal ones.
+    const bool by_step = time.epoch_step_s > 0;
+    const double step = by_step ? time.epoch_step_s : span / time.epochs_per_slot;
+    for (long k = 0; by_step ? step * static_cast<double>(k) < span : k < time.epochs_per_slot;
+         ++k) {
       const double from = step * static_cast<double>(k);
       const double width = std::min(step, span - from);
       s.epochs.push_back(s.start + from + width * epoch_offset(time.placement, s.start, k));

@@ -59,9 +59,8 @@ struct Integrity {
 
 // Where a slot's epochs fall within their strata (the slot cut into equal steps, one epoch
 // each): at each step's start (canyon before Issue 41), at its middle (the midpoint rule, the
-// default), or
-// at a reproducible pseudo-random instant of it (stratified sampling with jitter, seeded by the
-// slot's start and the step's index, so re-runs and shards trace the same epochs).
+// default), or at a reproducible pseudo-random instant of it (stratified sampling with jitter,
+// seeded by the slot's start and the step's index, so re-runs and shards trace the same epochs).
 enum class EpochPlacement { Start, Centred, Stratified };
 inline constexpr std::array<Choice<EpochPlacement>, 3> kEpochPlacements{{
     {EpochPlacement::Start, "start"},

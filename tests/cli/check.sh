@@ -17,3 +17,20 @@ store_content() {
     JOIN expected_units e USING (slot_id, height_idx, tx, ty)
     WHERE u.fingerprint = e.fingerprint ORDER BY 1, 2, 3, 4, 5"
 }
+# `probe_demo_cells CANYON DATA CELLS DIR "TIMES" [FLAG...]`: `canyon probe` of the demo's city
+# and navigation file (DATA: the shared datasets) at every cell of CELLS (a CSV id,height,lat,lon
+# with a header; heights above the ground) and every HH:MM:SS of TIMES on 2026-04-27 UTC, with
+# the extra FLAGs: each probe's JSON in DIR/p_ID_HHMMSS.json, each failure a line of
+# DIR/probe.err (the map stage's values are checked against these).
+probe_demo_cells() {
+  local canyon="$1" data="$2" cells="$3" dir="$4" times="$5" id h lat lon t
+  shift 5
+  tail -n +2 "$cells" | while IFS=, read -r id h lat lon; do
+    for t in $times; do
+      "$canyon" probe --buildings "$data/city/manhattan_ues_osm.geojson" --height-attr height \
+        --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time "2026-04-27T${t}Z" \
+        --at "$lat,$lon,$h" --agl "$@" --format json >"$dir/p_${id}_${t//:/}.json" \
+        2>>"$dir/probe.err" || echo "probe failed at $id $t" >>"$dir/probe.err"
+    done
+  done
+}

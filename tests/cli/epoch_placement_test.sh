@@ -80,14 +80,7 @@ n=$(($(wc -l <"$tmp/cells.csv") - 1))
 check "cells to compare: $n" test "$n" -ge 6
 
 times="14:03:45 14:11:15 14:18:45 14:26:15 14:33:45 14:41:15 14:48:45 14:56:15"
-tail -n +2 "$tmp/cells.csv" | while IFS=, read -r id h lat lon; do
-  for t in $times; do
-    "$canyon" probe --buildings "$data/city/manhattan_ues_osm.geojson" --height-attr height \
-      --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time "2026-04-27T${t}Z" \
-      --at "$lat,$lon,$h" --agl --format json >"$tmp/p_${id}_${t//:/}.json" 2>>"$tmp/probe.err" \
-      || echo "probe failed at $id $t" >>"$tmp/probe.err"
-  done
-done
+probe_demo_cells "$canyon" "$data" "$tmp/cells.csv" "$tmp" "$times"
 check "every probe ran" test ! -s "$tmp/probe.err"
 "$canyon" sample --store "$tmp/store-centred" --points "$tmp/cells.csv" \
   --slot 2026-04-27T14:00:00Z >"$tmp/sample.csv"

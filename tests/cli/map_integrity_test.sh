@@ -84,14 +84,8 @@ for h in 2 30; do
 done
 n=$(($(wc -l <"$tmp/cells.csv") - 1))
 check "cells to compare: $n" test "$n" -ge 30
-tail -n +2 "$tmp/cells.csv" | while IFS=, read -r id h lat lon; do
-  for t in 14:00:00 14:15:00 14:30:00 14:45:00; do
-    "$canyon" probe --buildings "$data/city/manhattan_ues_osm.geojson" --height-attr height \
-      --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time "2026-04-27T${t}Z" \
-      --at "$lat,$lon,$h" --agl --error-model "$tmp/model.toml" --format json \
-      >"$tmp/p_${id}_${t//:/}.json" 2>>"$tmp/probe.err" || echo "probe failed at $id $t" >>"$tmp/probe.err"
-  done
-done
+probe_demo_cells "$canyon" "$data" "$tmp/cells.csv" "$tmp" "14:00:00 14:15:00 14:30:00 14:45:00" \
+  --error-model "$tmp/model.toml"
 check "every probe ran" test ! -s "$tmp/probe.err"
 "$canyon" sample --store "$tmp/store" --points "$tmp/cells.csv" --slot $slot >"$tmp/sample.csv" 2>"$tmp/sample.err"
 check "probe equals map: hpl_p95_m, hpl_max_m, availability" python3 - "$tmp" <<'PY'

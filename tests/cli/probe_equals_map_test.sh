@@ -48,14 +48,7 @@ n=$(($(wc -l <"$cells") - 1))
 check "cells to compare: $n" test "$n" -ge 20
 
 # The probe at each epoch of the slot (every 15 min from 14:00), the map's values by sample.
-tail -n +2 "$cells" | while IFS=, read -r id h lat lon; do
-  for t in 14:00:00 14:15:00 14:30:00 14:45:00; do
-    "$canyon" probe --buildings "$data/city/manhattan_ues_osm.geojson" --height-attr height \
-      --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --time "2026-04-27T${t}Z" \
-      --at "$lat,$lon,$h" --agl --format json >"$tmp/p_${id}_${t//:/}.json" 2>>"$tmp/probe.err" \
-      || echo "probe failed at $id $t" >>"$tmp/probe.err"
-  done
-done
+probe_demo_cells "$canyon" "$data" "$cells" "$tmp" "14:00:00 14:15:00 14:30:00 14:45:00"
 check "every probe ran" test ! -s "$tmp/probe.err"
 "$canyon" sample --store "$store" --points "$cells" --slot 2026-04-27T14:00:00Z >"$tmp/sample.csv"
 check "probe equals map" python3 - "$tmp" "$cells" <<'PY'

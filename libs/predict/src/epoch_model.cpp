@@ -89,15 +89,12 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
       const std::int32_t w = rays.wall[s * stride];
       if (w >= 0) {
         memo = &scratch.walls[s];
-        if (memo->wall != w) {
+        if (memo->wall != w) {  // another wall than the last cell's: the pair's terms afresh
           const Eigen::Vector2d& normal = (*rays.walls)[static_cast<std::size_t>(w)].normal;
-          *memo = {
-              w,
-              false,
-              false,
-              rx_.reflection_loss_db_at(signal_[s], cross_polar_[s], std::abs(los_h_[s].dot(normal))),
-              0,
-              0};
+          *memo = {};
+          memo->wall = w;
+          memo->loss_db = rx_.reflection_loss_db_at(signal_[s], cross_polar_[s],
+                                                    std::abs(los_h_[s].dot(normal)));
         }
         loss = memo->loss_db;
       }
@@ -135,25 +132,26 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
       default:
         error[s] = 0.0;
     }
-    // An NLOS signal off a wall: C/N0, tracking and weight are the pair's (memo), computed
-    // the first time the pair is NLOS.
-    if (nlos && memo && !memo->nlos_ready) {
-      memo->nlos_ready = true;
-      memo->nlos_cn0 = cn0_direct_[s] - loss;
-      memo->nlos_tracked = rx_.usable(memo->nlos_cn0);
-      memo->nlos_weight =
-          settings_.cn0_weights
-              ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], memo->nlos_cn0, elevation_[s])
-              : weight_reflected_[s];
+    double cn0 = cn0_direct_[s];
+    bool tracked = direct_ok_[s];
+    if (nlos && memo) {
+      // Off a known wall: C/N0, tracking and weight are the pair's, computed the first time the
+      // pair is NLOS.
+      if (!memo->nlos_ready) {
+        memo->nlos_ready = true;
+        memo->nlos_cn0 = cn0_direct_[s] - loss;
+        memo->nlos_tracked = rx_.usable(memo->nlos_cn0);
+        memo->nlos_weight =
+            settings_.cn0_weights
+                ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], memo->nlos_cn0, elevation_[s])
+                : weight_reflected_[s];
+      }
+      cn0 = memo->nlos_cn0;
+      tracked = memo->nlos_tracked;
+    } else if (nlos) {
+      cn0 = per_wall ? cn0_direct_[s] - loss : cn0_reflected_[s];
+      tracked = per_wall ? rx_.usable(cn0) : reflected_ok_[s];
     }
-    double cn0 = nlos ? (memo       ? memo->nlos_cn0
-                         : per_wall ? cn0_direct_[s] - loss
-                                    : cn0_reflected_[s])
-                      : cn0_direct_[s];
-    bool tracked = nlos ? (memo       ? memo->nlos_tracked
-                           : per_wall ? rx_.usable(cn0)
-                                      : reflected_ok_[s])
-                        : direct_ok_[s];
     if (diffracted) {
       cn0 = cn0_direct_[s] - diffraction_loss;
       tracked = true;
