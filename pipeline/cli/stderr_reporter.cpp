@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -79,9 +80,10 @@ bool StderrReporter::progress(const ProgressUpdate& u) {
   if (!u.last && !first && (tty_ ? since <= 0.2 : since <= 10.0)) return go_on;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double frac = u.total > 0 ? u.done / u.total : 1;
+  // A total from a file's header is an estimate: more work than it said is 100 %, ETA 0.
+  const double frac = u.total > 0 ? std::min(1.0, u.done / u.total) : 1;
   const double rate = elapsed > 0 ? u.done / elapsed : 0;
-  const double eta = rate > 0 ? (u.total - u.done) / rate : NAN;
+  const double eta = rate > 0 ? std::max(0.0, u.total - u.done) / rate : NAN;
   char eta_text[32] = "--:--";
   if (std::isfinite(eta)) {
     const long s = std::lround(eta);

@@ -146,6 +146,48 @@ std::vector<std::string> primary_codes(Signal s, System system, char beidou_b1i_
   return {};
 }
 
+CodeComponent code_component(System system, const std::string& code) {
+  if (code.size() != 3) return CodeComponent::Single;
+  const char band = code[1], attribute = code[2];
+  const auto of = [&](char data, char pilot, char both) {
+    if (attribute == data) return CodeComponent::Data;
+    if (attribute == pilot) return CodeComponent::Pilot;
+    if (attribute == both) return CodeComponent::Both;
+    return CodeComponent::Single;
+  };
+  switch (system) {
+    case System::Galileo:
+      if (band == '1') return of('B', 'C', 'X');
+      if (band == '5' || band == '7' || band == '8') return of('I', 'Q', 'X');
+      return CodeComponent::Single;
+    case System::GPS:
+    case System::QZSS:
+      if (band == '1') return of('S', 'L', 'X');  // L1C; C/A (1C) is a single component
+      if (band == '5') return of('I', 'Q', 'X');
+      return CodeComponent::Single;
+    case System::BeiDou:
+      if (band == '1' || band == '5') return of('D', 'P', 'X');
+      if (band == '7') return of('D', 'P', 'Z');
+      return CodeComponent::Single;
+    default:
+      return CodeComponent::Single;
+  }
+}
+
+const char* to_string(CodeComponent c) {
+  switch (c) {
+    case CodeComponent::Data:
+      return "data";
+    case CodeComponent::Pilot:
+      return "pilot";
+    case CodeComponent::Both:
+      return "data+pilot";
+    case CodeComponent::Single:
+      break;
+  }
+  return "single";
+}
+
 std::vector<std::string> secondary_codes(Signal s, System system) {
   if (s == Signal::L5) {
     switch (system) {

@@ -79,6 +79,15 @@ std::vector<std::string> primary_codes(receiver::Signal s, gnss::System system,
                                        char beidou_b1i_band);
 std::vector<std::string> secondary_codes(receiver::Signal s, gnss::System system);
 
+// Which component of a signal a RINEX 3 observation code (e.g. C1C, S5Q) measures, where the
+// signal has a data and a pilot part (RINEX 3.05 Table 4-5 ff.): Galileo 1B/1C/1X and
+// 5I/5Q/5X, 7I/7Q/7X, 8I/8Q/8X; GPS/QZSS L1C 1S/1L/1X and L5 5I/5Q/5X; BeiDou 1D/1P/1X,
+// 5D/5P/5X, 7D/7P/7Z. `Single`: a signal of one component (GPS C/A, GLONASS, BeiDou B1I) or a
+// code this table does not know.
+enum class CodeComponent { Single, Data, Pilot, Both };
+CodeComponent code_component(gnss::System system, const std::string& code);
+const char* to_string(CodeComponent c);  // single | data | pilot | data+pilot
+
 EpochResiduals epoch_residuals(const gnss::ObsEpoch& epoch, const gnss::ObsHeader& header,
                                const geo::Ecef& truth, const gnss::NavigationSet& nav,
                                const receiver::ReceiverSettings& receiver,

@@ -69,6 +69,7 @@ struct Tally {
   std::map<std::string, long> no_orbit;  // satellite -> epochs observed without an orbit
   long observed_unpredicted = 0, inside_building = 0, no_clock_rows = 0;
   std::map<std::string, long> iono_sources;
+  std::map<std::string, long> codes;  // "E C1C" -> tracked rows whose pseudorange has that code
   IntegrityTally integrity;
 };
 
@@ -203,6 +204,7 @@ Json summary_json(const ObsValidationOptions& o, const gnss::RinexObsReader& rea
       {"residual_chain",
        {{"ionosphere", to_string(o.residuals.iono)},
         {"tracked_rows_by_iono_source", tally.iono_sources},
+        {"tracked_rows_by_code", tally.codes},
         {"troposphere", "Saastamoinen, standard atmosphere, DO-229 mapping"},
         {"receiver_clock",
          "per system and epoch: median of the corrected pseudoranges above "
@@ -237,7 +239,10 @@ void compare_satellites(const probe::ProbeResult& p, const EpochResiduals& res,
     if (const auto c = parse_choice(receiver::kErrorClasses, class_name(predicted_class(row))))
       predicted[s.sat] = {*c, row.pred_cn0_dbhz};
     if (row.tracked && !std::isfinite(row.residual_m)) ++tally.no_clock_rows;
-    if (row.tracked) ++tally.iono_sources[to_string(m->iono)];
+    if (row.tracked) {
+      ++tally.iono_sources[to_string(m->iono)];
+      ++tally.codes[std::string(1, static_cast<char>(sid->system)) + " " + m->code];
+    }
     n_tracked += row.tracked;
     n_path += predicted_class(row) != PredictedClass::BLOCKED;
     sat_file << satellite_csv_line(time_text, s, row, m);
@@ -270,6 +275,28 @@ void count_integrity(const EpochIntegrity& in, double alert_limit_m, IntegrityTa
 }
 
 }  // namespace
+
+// The measured C/N0 of a code that names one component (E1-C: RINEX 1C) holds that
+// component's power; a link budget counting another part reads it offset by the ICD's share
+// (3 dB for E1). Said once per system and code, with the setting that matches.
+void warn_cn0_component(const Tally& tally, const receiver::ReceiverSettings& rs,
+                        Reporter& reporter) {
+  if (rs.cn0_model != receiver::Cn0Source::LinkBudget) return;
+  const bool pilot = rs.cn0_component == receiver::Cn0Component::Pilot;
+  for (const auto& [key, n] : tally.codes) {
+    const auto system = static_cast<gnss::System>(key[0]);
+    const std::string code = key.substr(2);
+    const CodeComponent c = code_component(system, code);
+    if (c == CodeComponent::Single || c == CodeComponent::Data) continue;
+    if ((c == CodeComponent::Pilot) == pilot) continue;
+    reporter.warn(std::to_string(n) + " tracked " + key.substr(0, 1) + " signals are recorded as " +
+                  code + " (" + to_string(c) + ") but the receiver's link budget counts the " +
+                  (pilot ? "pilot alone" : "data and pilot power") + " (cn0_component = \"" +
+                  (pilot ? "pilot" : "total") +
+                  "\"): their predicted C/N0 is offset by the pilot's share; --cn0-component " +
+                  (pilot ? "total" : "pilot") + " matches the recording");
+  }
+}
 
 ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter& reporter) {
   ObsValidationOutcome out;
@@ -307,7 +334,9 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
   gnss::ObsEpoch e;
   const long expected =
       header.first_obs && header.last_obs && header.interval_s > 0
-          ? static_cast<long>((*header.last_obs - *header.first_obs) / header.interval_s) + 1
+          // rounded: the first epoch may carry the receiver's fraction of a second, the header's
+          // TIME OF LAST OBS not (986 epochs, not 985, in the shared TST recording)
+          ? std::lround((*header.last_obs - *header.first_obs) / header.interval_s) + 1
           : 0;
   while (reader.next(e)) {
     ++out.epochs_read;
@@ -376,6 +405,7 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
                      "no epoch to compare: " + std::to_string(out.epochs_read) + " read, " +
                          std::to_string(out.epochs_outside_window) + " outside --from/--to, " +
                          std::to_string(out.epochs_no_truth) + " without a truth position");
+  warn_cn0_component(tally, rs, reporter);
   sat_file.commit();
   epoch_file.commit();
   out.rows = static_cast<long>(rows.size());

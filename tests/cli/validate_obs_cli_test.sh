@@ -65,6 +65,33 @@ assert s["fix_errors"]["epochs"] == 198
 assert s["observations"]["satellite_epochs_without_orbit"] > 0
 PY
 check "summary.json recomputed from satellites.csv" test $? -eq 0
+check "the profile counts Galileo's E1-C on its pilot: no component warning" \
+  bash -c "! grep -q 'cn0_component' '$tmp/out.err'"
+
+# The same recording against a link budget counting E1's data and pilot power: the recording's
+# Galileo code 1C is the pilot, so validate says so, and every Galileo prediction is 3.01 dB
+# (the pilot's half, Galileo OS SIS ICD) above the profile's; other systems do not move.
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${args[@]}" --step-s 5 --cn0-component total --out "$tmp/total" >/dev/null 2>"$tmp/total.err"
+check "--cn0-component total: warns that C1C is Galileo's pilot" \
+  grep -q "tracked E signals are recorded as C1C (pilot) but .*--cn0-component pilot matches" "$tmp/total.err"
+python3 - "$tmp/out" "$tmp/total" <<'PY'
+import csv, json, math, sys
+pilot, total = ({(r["time_gpst"], r["sat"]): r for r in csv.DictReader(open(d + "/satellites.csv"))}
+                for d in sys.argv[1:3])
+assert pilot.keys() == total.keys()
+shift = {}
+for k, r in pilot.items():
+    if r["pred_cn0_dbhz"] and r["pred_class"] in ("los", "multipath"):
+        shift.setdefault(k[1][0], []).append(float(total[k]["pred_cn0_dbhz"]) - float(r["pred_cn0_dbhz"]))
+# Written to 0.1 dB: each difference within the rounding of two values.
+assert len(shift["E"]) > 100 and all(abs(x - 10 * math.log10(2)) <= 0.1 + 1e-9 for x in shift["E"]), shift["E"][:5]
+for k in "GRC":
+    assert all(abs(x) < 1e-9 for x in shift[k]), k
+codes = json.load(open(sys.argv[1] + "/summary.json"))["residual_chain"]["tracked_rows_by_code"]
+assert codes.get("E C1C", 0) > 0 and set(codes) >= {"G C1C", "R C1C", "C C1I"}, codes
+PY
+check "Galileo's predicted C/N0 3.01 dB above the pilot's, the others unchanged" test $? -eq 0
 
 # A moving receiver's truth (here the static point, one row a second, headerless UrbanNav
 # layout, TOW 270149-270305): only the epochs inside its rows are compared; the receiver's time

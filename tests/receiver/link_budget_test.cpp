@@ -97,6 +97,30 @@ TEST(LinkBudget, DirectCn0AtZenith) {
             rx.direct_cn0_dbhz('G', Signal::L1CA, M_PI / 2, zenith) - 4.0);
 }
 
+TEST(LinkBudget, PilotComponentCountsItsIcdShare) {
+  // A receiver reporting the pilot channel sees the pilot's share of the ICD power: half of
+  // Galileo E1 (E1-B/E1-C, OS SIS ICD) and of E5a, three quarters of B1C (data : pilot = 1 : 3),
+  // and all of a single-component signal (L1 C/A, B1I, L1OF).
+  ReceiverSettings s;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.per_signal = true;
+  s.dual_frequency = true;
+  const ReceiverModel total(s);
+  s.cn0_component = Cn0Component::Pilot;
+  const ReceiverModel pilot(s);
+  const double el = 40 * M_PI / 180, range = range_at_elevation(29600e3, el);
+  const auto drop = [&](char sys, Signal sig) {
+    return total.direct_cn0_dbhz(sys, sig, el, range) - pilot.direct_cn0_dbhz(sys, sig, el, range);
+  };
+  EXPECT_NEAR(drop('E', Signal::E1), 10 * std::log10(2.0), 1e-12);
+  EXPECT_NEAR(drop('E', Signal::L5), 10 * std::log10(2.0), 1e-12);
+  EXPECT_NEAR(drop('G', Signal::L5), 10 * std::log10(2.0), 1e-12);
+  EXPECT_NEAR(drop('C', Signal::B1C), 10 * std::log10(4.0 / 3.0), 1e-12);
+  EXPECT_EQ(drop('G', Signal::L1CA), 0.0);
+  EXPECT_EQ(drop('C', Signal::B1I), 0.0);
+  EXPECT_EQ(drop('R', Signal::G1), 0.0);
+}
+
 // One satellite due east at 30 deg reflected off a wall facing it (normal (1, 0): incidence
 // angle from the normal 30 deg, sin grazing = cos 30 deg), as an NLOS signal; four LOS
 // satellites for a fix.

@@ -37,6 +37,9 @@ TEST(ReceiverProfiles, BuiltInSetAsWrittenInTheDataFile) {
   EXPECT_EQ(f9p.signals, SignalTreatment::UseAll);
   EXPECT_DOUBLE_EQ(f9p.mask_deg, 10);
   EXPECT_DOUBLE_EQ(f9p.tracking_threshold_dbhz, 6.8);
+  // Galileo E1 reported on its pilot (E1-C, RINEX 1C): the pilot's share of the power.
+  EXPECT_EQ(f9p.cn0_component, Cn0Component::Pilot);
+  EXPECT_EQ(find_profile(all, "ublox-m8t").settings.cn0_component, Cn0Component::Total);
   const auto& paper = find_profile(all, "paper").settings;
   EXPECT_EQ(paper.correlator, Correlator::Strobe);
   EXPECT_DOUBLE_EQ(paper.spacing_chips, 0.2);

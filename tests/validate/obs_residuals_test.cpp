@@ -135,6 +135,25 @@ TEST(ObsResiduals, SyntheticRecordingGivesBackTheInjectedErrors) {
 }
 
 // The Mann-Whitney AUC against its definition on a small case: pairs (3 > 1, 3 > 2, 2 = 2).
+TEST(ObsResiduals, CodeComponentsOfRinexAttributes) {
+  using gnss::System;
+  // RINEX 3.05 Table 4-5 ff.: the attribute letter names the component a code measures.
+  EXPECT_EQ(validate::code_component(System::Galileo, "C1C"), validate::CodeComponent::Pilot);
+  EXPECT_EQ(validate::code_component(System::Galileo, "S1B"), validate::CodeComponent::Data);
+  EXPECT_EQ(validate::code_component(System::Galileo, "C1X"), validate::CodeComponent::Both);
+  EXPECT_EQ(validate::code_component(System::Galileo, "C7Q"), validate::CodeComponent::Pilot);
+  EXPECT_EQ(validate::code_component(System::Galileo, "C5I"), validate::CodeComponent::Data);
+  EXPECT_EQ(validate::code_component(System::GPS, "C1C"), validate::CodeComponent::Single);  // C/A
+  EXPECT_EQ(validate::code_component(System::GPS, "C1L"), validate::CodeComponent::Pilot);   // L1C pilot
+  EXPECT_EQ(validate::code_component(System::GPS, "C5X"), validate::CodeComponent::Both);
+  EXPECT_EQ(validate::code_component(System::QZSS, "C5Q"), validate::CodeComponent::Pilot);
+  EXPECT_EQ(validate::code_component(System::GLONASS, "C1C"), validate::CodeComponent::Single);
+  EXPECT_EQ(validate::code_component(System::BeiDou, "C2I"), validate::CodeComponent::Single);  // B1I
+  EXPECT_EQ(validate::code_component(System::BeiDou, "C1P"), validate::CodeComponent::Pilot);   // B1C
+  EXPECT_EQ(validate::code_component(System::BeiDou, "C7Z"), validate::CodeComponent::Both);
+  EXPECT_EQ(validate::code_component(System::Galileo, "C1"), validate::CodeComponent::Single);  // not a 3.x code
+}
+
 TEST(ObsSummary, AucCountsPairsAndHalfTies) {
   EXPECT_DOUBLE_EQ(validate::auc({3, 2}, {1, 2}), (1 + 1 + 1 + 0.5) / 4.0);
   EXPECT_DOUBLE_EQ(validate::auc({5, 6}, {1, 2, 3}), 1.0);

@@ -145,21 +145,24 @@ SignalPower icd_power(char system, Signal s) {
   // each, IIF/III); IS-QZSS-PNT (as GPS); Galileo OS SIS ICD 2.1 sec. 2.3.1 (E1 -157.0, E5a
   // -155.0, el 10 deg); BDS SIS ICD B1I 3.0 (-163.0), B1C 1.0 (-159.0), B2a 1.0 (-156.0 total);
   // GLONASS ICD L1OF 5.1 (-161.0).
+  // Pilot shares: E1-B/E1-C and E5a-I/E5a-Q split the power equally (Galileo OS SIS ICD 2.1
+  // sec. 2.3); GPS/QZSS I5/Q5 are equal (the two -157.9 above); B1C puts 3/4 in its pilot
+  // (BDS SIS ICD B1C 1.0, data : pilot = 1 : 3); B2a splits it equally (B2a ICD 1.0).
   switch (s) {
     case Signal::L1CA:
-      return {-158.5, 5.0};
+      return {-158.5, 5.0, 1.0};
     case Signal::E1:
-      return {-157.0, 10.0};
+      return {-157.0, 10.0, 0.5};
     case Signal::B1I:
-      return {-163.0, 5.0};
+      return {-163.0, 5.0, 1.0};
     case Signal::B1C:
-      return {-159.0, 5.0};
+      return {-159.0, 5.0, 0.75};
     case Signal::G1:
-      return {-161.0, 5.0};
+      return {-161.0, 5.0, 1.0};
     case Signal::L5:
-      if (system == 'E') return {-155.0, 10.0};
-      if (system == 'C') return {-156.0, 5.0};
-      return {-154.9, 5.0};
+      if (system == 'E') return {-155.0, 10.0, 0.5};
+      if (system == 'C') return {-156.0, 5.0, 0.5};
+      return {-154.9, 5.0, 0.5};
   }
   return {};
 }

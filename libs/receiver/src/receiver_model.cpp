@@ -74,7 +74,8 @@ double ReceiverModel::direct_cn0_dbhz(char system, Signal s, double el, double r
   const SignalPower p = icd_power(system, s);
   const double ref_range =
       range_at_elevation(orbit_radius(range_m, el), p.reference_elevation_deg * M_PI / 180.0);
-  const double received = p.min_dbw + 20.0 * std::log10(ref_range / range_m);
+  double received = p.min_dbw + 20.0 * std::log10(ref_range / range_m);
+  if (settings_.cn0_component == Cn0Component::Pilot) received += 10.0 * std::log10(p.pilot_share);
   return received + antenna_->rhcp(std::max(0.0, el)) - noise_dbw_hz_ -
          settings_.implementation_loss_db;
 }

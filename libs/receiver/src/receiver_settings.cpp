@@ -222,6 +222,9 @@ const std::vector<SettingField>& receiver_fields() {
              "Antenna noise temperature [K] (link_budget)"),
       number("implementation_loss_db", "--implementation-loss-db", &S::implementation_loss_db, 0.0,
              20.0, "Correlation, quantisation and filtering losses [dB] (link_budget)"),
+      choice("cn0_component", "--cn0-component", &S::cn0_component, {"total", "pilot"},
+             "Power the C/N0 counts for data + pilot signals (E1, B1C, L5, E5a, B2a): total or "
+             "the pilot's ICD share (link_budget)"),
       number("tracking_threshold_dbhz", "--tracking-threshold-dbhz", &S::tracking_threshold_dbhz,
              0.0, 80.0, "Signals with a lower C/N0 are not tracked [dB-Hz]; 0 = none"),
       choice("reflection_model", "--reflection-model", &S::reflection_model, {"fixed", "fresnel"},

@@ -63,11 +63,13 @@ double roughness_power_factor(double rms_m, double sin_grazing, double frequency
 // 0 below (accurate to ~1 dB against the Fresnel integrals).
 double knife_edge_loss_db(double v);
 
-// Minimum received power [dBW] (ICD, 0 dBic antenna, data + pilot where both exist) and the
-// elevation it is specified at, for a signal of a system (RINEX letter).
+// Minimum received power [dBW] (ICD, 0 dBic antenna, data + pilot where both exist), the
+// elevation it is specified at, and the pilot component's share of it (1 for a signal with a
+// single component), for a signal of a system (RINEX letter).
 struct SignalPower {
   double min_dbw = -158.5;
   double reference_elevation_deg = 5.0;
+  double pilot_share = 1.0;
 };
 SignalPower icd_power(char system, Signal signal);
 

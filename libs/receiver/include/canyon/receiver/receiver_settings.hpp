@@ -45,6 +45,13 @@ enum class MultipathPhase {
             // rises 0.5 deg): each epoch's error lies between the out-of-phase and the in-phase
             // envelope, as a receiver's does
 };
+// Which part of a signal with data and pilot components the receiver's C/N0 (and so its
+// tracking threshold and C/N0 weights) measures.
+enum class Cn0Component {
+  Total,  // data + pilot (a receiver combining both, or a signal with one component)
+  Pilot,  // the pilot alone (a receiver reporting the pilot channel: RINEX codes 1C for
+          // Galileo E1, 5Q/7Q for E5a/E5b, 1P for B1C, 5Q for L5): the ICD's share of the power
+};
 // How much of a signal a wall's reflection keeps.
 enum class ReflectionModel {
   Fixed,    // attenuation_db below the direct signal, for every wall and angle (the paper)
@@ -107,6 +114,7 @@ struct ReceiverSettings {
   double noise_figure_db = 2.0;
   double antenna_noise_k = 130.0;  // antenna temperature: half sky (~10 K), half ground (~290 K)
   double implementation_loss_db = 1.5;
+  Cn0Component cn0_component = Cn0Component::Total;
   double tracking_threshold_dbhz = 0;  // signals below are lost; 0 = none
   // Reflections.
   ReflectionModel reflection_model = ReflectionModel::Fixed;
