@@ -201,3 +201,48 @@ TEST(Terrain, DemHolesCoverageAndMissingGeoid) {
   e = error_of([&] { Terrain::from_dem(o, utm, cx - 200, cy - 200, cx + 200, cy + 200); });
   EXPECT_NE(e.find("junk.tif"), std::string::npos) << e;
 }
+
+// A DEM declaring far more pixels over the area than its grid can use (a sparse file: 1.6e9
+// pixels of 1 cm in 60 KB) is refused before the warp reads them, naming the file and the
+// ways out; with an overview as coarse as the grid the warp reads the overview instead (its
+// elevation, 7 m, is the answer; the full level is all zeros).
+TEST(Terrain, DemOfTooManyPixelsIsRefusedUnlessItHasOverviews) {
+  test::ScratchDir dir;
+  GDALAllRegister();
+  const geo::Crs utm = geo::Crs::from_epsg(32654);
+  const double cx = 382400, cy = 3946900;
+  const std::string path = dir.file("huge.tif");
+  const char* opts[] = {"SPARSE_OK=TRUE", "TILED=YES", "BIGTIFF=YES", nullptr};
+  GDALDataset* ds = GetGDALDriverManager()->GetDriverByName("GTiff")->Create(
+      path.c_str(), 40000, 40000, 1, GDT_Float32, const_cast<char**>(opts));
+  ASSERT_NE(ds, nullptr);
+  double gt[6] = {cx - 200, 0.01, 0, cy + 200, 0, -0.01};
+  ds->SetGeoTransform(gt);
+  OGRSpatialReference srs;
+  srs.importFromEPSG(32654);
+  ds->SetSpatialRef(&srs);
+  GDALClose(ds);
+  TerrainOptions o;
+  o.dem = path;
+  o.dem_vertical = o.model_vertical = VerticalReference::Orthometric;
+  o.step_m = 5;
+  const std::string e =
+      error_of([&] { Terrain::from_dem(o, utm, cx - 150, cy - 150, cx + 150, cy + 150); });
+  EXPECT_NE(e.find("huge.tif"), std::string::npos) << e;
+  EXPECT_NE(e.find("pixels of 0.01 m over the area"), std::string::npos) << e;
+  EXPECT_NE(e.find("gdaladdo"), std::string::npos) << e;
+
+  ds = static_cast<GDALDataset*>(GDALOpen(path.c_str(), GA_Update));
+  ASSERT_NE(ds, nullptr);
+  int level = 32;
+  ASSERT_EQ(ds->BuildOverviews("NONE", 1, &level, 0, nullptr, nullptr, nullptr, nullptr), CE_None);
+  GDALRasterBand* ovr = ds->GetRasterBand(1)->GetOverview(0);
+  ASSERT_NE(ovr, nullptr);
+  std::vector<float> seven(static_cast<std::size_t>(ovr->GetXSize()) * ovr->GetYSize(), 7.0f);
+  ASSERT_EQ(ovr->RasterIO(GF_Write, 0, 0, ovr->GetXSize(), ovr->GetYSize(), seven.data(),
+                          ovr->GetXSize(), ovr->GetYSize(), GDT_Float32, 0, 0),
+            CE_None);
+  GDALClose(ds);
+  const Terrain t = Terrain::from_dem(o, utm, cx - 150, cy - 150, cx + 150, cy + 150);
+  EXPECT_NEAR(t.at(cx, cy), 7.0, 1e-6);
+}

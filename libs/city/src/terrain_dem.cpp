@@ -37,6 +37,34 @@ double native_step_m(GDALDataset& ds) {
   return step;
 }
 
+// GDALWarp reads every source pixel of the area at the overview it picks (-ovr AUTO, its
+// default: the coarsest overview still as fine as the output), however coarse the output: a
+// DEM declaring 200,000^2 pixels of a few millimetres over the area would be read whole. Above
+// this many (a 20,000^2 window, 1.6 GB of Float32) the DEM is refused with the ways out.
+constexpr double kMaxSourcePixels = 4e8;
+
+// The source pixels the warp reads for nodes `node_step_m` apart over an area of
+// `width_m` x `height_m`, and the pixel size at the level it reads them from.
+struct SourceRead {
+  double pixels = 0, step_m = 1;
+};
+SourceRead source_read(GDALDataset& ds, double width_m, double height_m, double node_step_m) {
+  const double native = native_step_m(ds);
+  double factor = 1;
+  if (GDALRasterBand* band = ds.GetRasterCount() > 0 ? ds.GetRasterBand(1) : nullptr) {
+    for (int k = 0; k < band->GetOverviewCount(); ++k) {
+      GDALRasterBand* ovr = band->GetOverview(k);
+      if (!ovr || ovr->GetXSize() <= 0) continue;
+      const double f = static_cast<double>(ds.GetRasterXSize()) / ovr->GetXSize();
+      if (native * f <= node_step_m * 1.001) factor = std::max(factor, f);
+    }
+  }
+  const double step = native * factor;
+  const double wx = std::min(width_m / step, static_cast<double>(ds.GetRasterXSize()) / factor);
+  const double wy = std::min(height_m / step, static_cast<double>(ds.GetRasterYSize()) / factor);
+  return {std::max(0.0, wx) * std::max(0.0, wy), step};
+}
+
 // The DEM's nodes in the model CRS: nx x ny, `step` apart from (x0, y0), rows south to north.
 struct Nodes {
   double x0 = 0, y0 = 0, step = 1;
@@ -232,6 +260,16 @@ Terrain Terrain::from_dem(const TerrainOptions& o, const geo::Crs& crs, double x
   g.nx = std::max(2, static_cast<int>(std::ceil((x1 - x0) / g.step)) + 3);
   g.ny = std::max(2, static_cast<int>(std::ceil((y1 - y0) / g.step)) + 3);
   g.x0 = x0 - g.step, g.y0 = y0 - g.step;
+  const SourceRead read = source_read(*src, g.nx * g.step, g.ny * g.step, g.step);
+  if (read.pixels > kMaxSourcePixels) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "about %.3g pixels of %.3g m over the area, more than the %.0e a DEM may give "
+                  "a %.3g m terrain grid: give the DEM overviews (gdaladdo -r average FILE) or "
+                  "resample it to about %.3g m (gdalwarp -tr)",
+                  read.pixels, read.step_m, kMaxSourcePixels, g.step, g.step);
+    throw InputError(o.dem, 0, text);
+  }
   const Dataset warped = warp_to_nodes(*src, o.dem, crs, g);
   std::vector<float> z;
   const long filled = read_elevations(*warped->GetRasterBand(1), o.dem, crs, g, x0, y0, x1, y1, z);
