@@ -246,3 +246,48 @@ TEST(Terrain, DemOfTooManyPixelsIsRefusedUnlessItHasOverviews) {
   const Terrain t = Terrain::from_dem(o, utm, cx - 150, cy - 150, cx + 150, cy + 150);
   EXPECT_NEAR(t.at(cx, cy), 7.0, 1e-6);
 }
+
+// A VRT with raw bands reads any local file as elevations: refused as a DEM, whether it is the
+// DEM itself or a VRT the DEM reads through (naming that one); a plain VRT over a GeoTIFF is a
+// DEM like any other.
+TEST(Terrain, VrtWithRawBandsIsRefusedAtAnyDepth) {
+  test::ScratchDir dir;
+  const geo::Crs utm = geo::Crs::from_epsg(32654);
+  const double cx = 382400, cy = 3946900;
+  const auto flat = [](double, double) { return 12.0; };
+  const std::string tif =
+      write_dem(dir, "ok.tif", "EPSG:32654", cx - 300, cy + 300, 5, 120, 120, flat);
+  const std::string srs = "<SRS>EPSG:32654</SRS><GeoTransform>" + std::to_string(cx - 300) +
+                          ", 5, 0, " + std::to_string(cy + 300) + ", 0, -5</GeoTransform>";
+  const std::string raw = dir.write(
+      "raw.vrt", "<VRTDataset rasterXSize=\"120\" rasterYSize=\"120\">" + srs +
+                     "<VRTRasterBand dataType=\"Float32\" band=\"1\" subClass=\"VRTRawRasterBand\">"
+                     "<SourceFilename relativeToVRT=\"1\">ok.tif</SourceFilename>"
+                     "<ImageOffset>0</ImageOffset><PixelOffset>4</PixelOffset>"
+                     "<LineOffset>480</LineOffset></VRTRasterBand></VRTDataset>\n");
+  const auto over = [&](const std::string& name, const std::string& source) {
+    return dir.write(name, "<VRTDataset rasterXSize=\"120\" rasterYSize=\"120\">" + srs +
+                               "<VRTRasterBand dataType=\"Float32\" band=\"1\"><SimpleSource>"
+                               "<SourceFilename relativeToVRT=\"1\">" +
+                               source +
+                               "</SourceFilename><SourceBand>1</SourceBand></SimpleSource>"
+                               "</VRTRasterBand></VRTDataset>\n");
+  };
+  const std::string outer = over("outer.vrt", "raw.vrt");
+  const std::string plain = over("plain.vrt", "ok.tif");
+  TerrainOptions o;
+  o.dem_vertical = o.model_vertical = VerticalReference::Orthometric;
+  o.step_m = 5;
+  for (const std::string& dem : {raw, outer}) {
+    o.dem = dem;
+    const std::string e =
+        error_of([&] { Terrain::from_dem(o, utm, cx - 200, cy - 200, cx + 200, cy + 200); });
+    EXPECT_NE(e.find(dem + ": a VRT with raw raster bands"), std::string::npos) << e;
+    if (dem == outer) {
+      EXPECT_NE(e.find("in " + raw), std::string::npos) << e;
+    }
+  }
+  o.dem = plain;
+  EXPECT_NEAR(Terrain::from_dem(o, utm, cx - 200, cy - 200, cx + 200, cy + 200).at(cx, cy), 12.0,
+              1e-6);
+}

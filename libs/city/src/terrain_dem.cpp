@@ -11,6 +11,7 @@
 #include <iterator>
 #include <memory>
 #include <mutex>
+#include <set>
 
 #include "canyon/city/terrain.hpp"
 #include "canyon/core/error.hpp"
@@ -72,6 +73,36 @@ struct Nodes {
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
 };
 
+// A VRT's raw bands (VRTRawRasterBand) read any local file as pixels: not for a DEM given on
+// a command line or in a job (GDAL 3.6 has no switch to disable them; later GDALs have
+// GDAL_VRT_ENABLE_RAWRASTERBAND). Refused in the DEM and in every VRT it reads through, to a
+// depth of 8 (GDAL's own limit on nested VRTs is lower), naming the VRT that has them.
+void refuse_raw_bands(GDALDataset& ds, const std::string& path, int depth,
+                      std::set<std::string>& seen) {
+  if (!ds.GetDriver() || std::string(ds.GetDriver()->GetDescription()) != "VRT") return;
+  const CPLStringList files(ds.GetFileList());
+  for (int k = 0; k < files.size(); ++k) {
+    const std::string file = files[k];
+    if (!seen.insert(file).second) continue;
+    std::ifstream in(file);
+    std::string head(1024, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    if (head.find("<VRTDataset") == std::string::npos) continue;  // a source, not a VRT
+    in.clear();  // a VRT shorter than the head hit its end
+    in.seekg(0);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("VRTRawRasterBand") != std::string::npos)
+      throw InputError(path, 0,
+                       "a VRT with raw raster bands (VRTRawRasterBand: any file read as pixels)" +
+                           (file == path ? std::string() : " in " + file) + ": refused as a DEM");
+    if (k == 0 || depth >= 8) continue;  // (the first file is the dataset's own)
+    Dataset nested(static_cast<GDALDataset*>(
+        GDALOpenEx(file.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+    if (nested) refuse_raw_bands(*nested, path, depth + 1, seen);
+  }
+}
+
 // The DEM file, refused with a reason when it is no raster, has no CRS, or is a VRT with raw
 // bands.
 Dataset open_dem(const std::string& path) {
@@ -82,17 +113,8 @@ Dataset open_dem(const std::string& path) {
     const std::string msg = CPLGetLastErrorMsg();
     throw InputError(path, 0, "not a raster GDAL can read" + (msg.empty() ? "" : ": " + msg));
   }
-  // A VRT's raw bands (VRTRawRasterBand) read any local file as pixels: not for a DEM given on
-  // a command line or in a job (GDAL 3.6 has no switch to disable them; later GDALs have
-  // GDAL_VRT_ENABLE_RAWRASTERBAND).
-  if (src->GetDriver() && std::string(src->GetDriver()->GetDescription()) == "VRT") {
-    std::ifstream in(path);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (text.find("VRTRawRasterBand") != std::string::npos)
-      throw InputError(path, 0,
-                       "a VRT with raw raster bands (VRTRawRasterBand: any file read as "
-                       "pixels): refused as a DEM");
-  }
+  std::set<std::string> seen;
+  refuse_raw_bands(*src, path, 0, seen);
   if (!src->GetSpatialRef())
     throw InputError(path, 0, "the DEM has no CRS (give it a .prj or an EPSG code)");
   return src;
