@@ -91,7 +91,11 @@ bool StderrReporter::progress(const ProgressUpdate& u) {
   }
   const std::string step(u.step.empty() ? prefix_ : std::string(u.step));
   const std::string detail(u.detail);
-  if (tty_) {
+  if (!(u.total > 0)) {  // no total known: the count and the time, no share or ETA
+    std::fprintf(stderr, "%s%s: %s, %.0f s elapsed%s", tty_ ? "\r" : "", step.c_str(),
+                 detail.c_str(), elapsed, tty_ && !u.last ? "   " : "\n");
+    drawn_ = tty_ && !u.last;
+  } else if (tty_) {
     constexpr int kWidth = 30;
     std::string bar(static_cast<std::size_t>(frac * kWidth), '#');
     bar.resize(kWidth, '.');

@@ -332,14 +332,19 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
   std::optional<probe::ProbeSite> site;
   std::optional<geo::GpsTime> last_used;
   gnss::ObsEpoch e;
-  const long expected =
-      header.first_obs && header.last_obs && header.interval_s > 0
-          // rounded: the first epoch may carry the receiver's fraction of a second, the header's
-          // TIME OF LAST OBS not (986 epochs, not 985, in the shared TST recording)
-          ? std::lround((*header.last_obs - *header.first_obs) / header.interval_s) + 1
-          : 0;
+  // The progress total: the header's first and last epochs over its INTERVAL, or (INTERVAL is
+  // optional; the shared TST recording has none) over the spacing of the first two epochs;
+  // rounded, as time tags carry the receiver's fractions of a second. 0 until known.
+  const auto epochs_over = [&](double interval_s) -> long {
+    if (!header.first_obs || !header.last_obs || !(interval_s > 0)) return 0;
+    return std::lround((*header.last_obs - *header.first_obs) / interval_s) + 1;
+  };
+  long expected = epochs_over(header.interval_s);
+  std::optional<geo::GpsTime> first_epoch;
   while (reader.next(e)) {
     ++out.epochs_read;
+    if (!first_epoch) first_epoch = e.time;
+    if (expected == 0 && out.epochs_read == 2) expected = epochs_over(e.time - *first_epoch);
     if ((o.from && e.time < *o.from) || (o.to && e.time > *o.to)) {
       ++out.epochs_outside_window;
       continue;

@@ -93,6 +93,19 @@ assert codes.get("E C1C", 0) > 0 and set(codes) >= {"G C1C", "R C1C", "C C1I"}, 
 PY
 check "Galileo's predicted C/N0 3.01 dB above the pilot's, the others unchanged" test $? -eq 0
 
+# Progress: the recording's header has TIME OF FIRST/LAST OBS but no INTERVAL, so the total
+# comes from the first two epochs' spacing (rounded: the time tags carry the receiver's 4 ms).
+# It said 100 % from the first epoch on (no total) and ended on a negative ETA: now only the
+# last line is at 100 %, with nothing left.
+noprog=()
+for a in "${args[@]}"; do [[ $a == --no-progress ]] || noprog+=("$a"); done
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${noprog[@]}" --step-s 100 --out "$tmp/progress" >/dev/null 2>"$tmp/progress.err"
+check "progress: one line at 100 %, the last, with ETA 0:00; no negative ETA" \
+  bash -c "test \$(grep -c 'canyon validate: 100% ' '$tmp/progress.err') -eq 1 &&
+           grep 'canyon validate: ' '$tmp/progress.err' | tail -1 | grep -q '100% .*ETA 0:00\$' &&
+           ! grep -q 'ETA [0-9]*:-' '$tmp/progress.err'"
+
 # A moving receiver's truth (here the static point, one row a second, headerless UrbanNav
 # layout, TOW 270149-270305): only the epochs inside its rows are compared; the receiver's time
 # tags are 4 ms past the second, so the last one falls after the last row: 156 epochs.
