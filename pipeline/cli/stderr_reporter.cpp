@@ -80,8 +80,17 @@ bool StderrReporter::progress(const ProgressUpdate& u) {
   if (!u.last && !first && (tty_ ? since <= 0.2 : since <= 10.0)) return go_on;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const std::string step(u.step.empty() ? prefix_ : std::string(u.step));
+  const std::string detail(u.detail);
+  if (!(u.total > 0)) {  // no total known: the count and the time, no share or ETA
+    std::fprintf(stderr, "%s%s: %s, %.0f s elapsed%s", tty_ ? "\r" : "", step.c_str(),
+                 detail.c_str(), elapsed, tty_ && !u.last ? "   " : "\n");
+    drawn_ = tty_ && !u.last;
+    std::fflush(stderr);
+    return go_on;
+  }
   // A total from a file's header is an estimate: more work than it said is 100 %, ETA 0.
-  const double frac = u.total > 0 ? std::min(1.0, u.done / u.total) : 1;
+  const double frac = std::min(1.0, u.done / u.total);
   const double rate = elapsed > 0 ? u.done / elapsed : 0;
   const double eta = rate > 0 ? std::max(0.0, u.total - u.done) / rate : NAN;
   char eta_text[32] = "--:--";
@@ -89,13 +98,7 @@ bool StderrReporter::progress(const ProgressUpdate& u) {
     const long s = std::lround(eta);
     std::snprintf(eta_text, sizeof eta_text, "%ld:%02ld", s / 60, s % 60);
   }
-  const std::string step(u.step.empty() ? prefix_ : std::string(u.step));
-  const std::string detail(u.detail);
-  if (!(u.total > 0)) {  // no total known: the count and the time, no share or ETA
-    std::fprintf(stderr, "%s%s: %s, %.0f s elapsed%s", tty_ ? "\r" : "", step.c_str(),
-                 detail.c_str(), elapsed, tty_ && !u.last ? "   " : "\n");
-    drawn_ = tty_ && !u.last;
-  } else if (tty_) {
+  if (tty_) {
     constexpr int kWidth = 30;
     std::string bar(static_cast<std::size_t>(frac * kWidth), '#');
     bar.resize(kWidth, '.');

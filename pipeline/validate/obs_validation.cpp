@@ -274,8 +274,6 @@ void count_integrity(const EpochIntegrity& in, double alert_limit_m, IntegrityTa
   t.hazardous += in.h_error_m > in.pl.hpl_m && within;
 }
 
-}  // namespace
-
 // The measured C/N0 of a code that names one component (E1-C: RINEX 1C) holds that
 // component's power; a link budget counting another part reads it offset by the ICD's share
 // (3 dB for E1). Said once per system and code, with the setting that matches.
@@ -297,6 +295,8 @@ void warn_cn0_component(const Tally& tally, const receiver::ReceiverSettings& rs
                   (pilot ? "total" : "pilot") + " matches the recording");
   }
 }
+
+}  // namespace
 
 ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter& reporter) {
   ObsValidationOutcome out;
@@ -340,11 +340,11 @@ ObsValidationOutcome run_obs_validation(const ObsValidationOptions& o, Reporter&
     return std::lround((*header.last_obs - *header.first_obs) / interval_s) + 1;
   };
   long expected = epochs_over(header.interval_s);
-  std::optional<geo::GpsTime> first_epoch;
+  geo::GpsTime first_epoch;
   while (reader.next(e)) {
     ++out.epochs_read;
-    if (!first_epoch) first_epoch = e.time;
-    if (expected == 0 && out.epochs_read == 2) expected = epochs_over(e.time - *first_epoch);
+    if (out.epochs_read == 1) first_epoch = e.time;
+    if (expected == 0 && out.epochs_read == 2) expected = epochs_over(e.time - first_epoch);
     if ((o.from && e.time < *o.from) || (o.to && e.time > *o.to)) {
       ++out.epochs_outside_window;
       continue;
