@@ -271,7 +271,7 @@ void register_validate(CLI::App& app, int& result) {
   c->add_option("--out", f->out, "Output directory (sites.csv, summary.json)")->required();
   c->add_flag("--no-progress", f->no_progress, "No progress bar on stderr");
   c->add_flag("--yes", f->yes,
-              "Go ahead with more than 5 million site-epochs (sites x epochs x points)");
+              "Go ahead with more than 1 million site-epochs (sites x epochs x points)");
   c->footer(
       "Either --buildings, --nav, --from and --to (probe every site over the window; a site "
       "with from, to columns over its own) or --store [--slot] (read a map store).\nExit status: 0 "

@@ -48,9 +48,11 @@ struct ValidationOptions {
   // session's percentiles (session_statistics.hpp): what a site measured once, at an unknown
   // time of the window, for this long reports.
   double session_s = 0;
-  // A guard like map's --max-pairs: runs of more site-epochs than this (a month at 1 s is 2.6
-  // million per site) are refused unless `yes`.
-  double max_site_epochs = 5e6;
+  // A guard like map's --max-pairs: runs of more site-epochs than this are refused unless
+  // `yes`. A site-epoch costs ~6.6 ms of CPU (the Shibuya scatter run: 7,282 in 47.9 s), so
+  // 1 million is about 2 hours; a month at 1 s (2.6 million per site, Issue 38's example) is
+  // refused, the documented runs (at most ~240,000) are not.
+  double max_site_epochs = 1e6;
   bool yes = false;
   std::string out;
 };

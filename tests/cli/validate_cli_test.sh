@@ -273,8 +273,8 @@ assert s["measured"]["err_p95_m"]["all"]["n"] == 5 and s["measured"]["err_p95_m"
 PY
 check "a nofix site is warned about with its file and line" grep -q "sites.csv:2: site s1: no fix at any of its 1 epochs" "$tmp/next0.err"
 
-# A run of more than 5 million site-epochs (70 days at 1 s) is refused before any work, saying
-# how to go on.
+# A run of more than 1 million site-epochs (here 70 days at 1 s) is refused before any work,
+# saying how to go on.
 printf 'site_id,lat,lon\ns1,35.659052,139.700623\n' >"$tmp/one.csv"
 "$canyon" validate --sites "$tmp/one.csv" --buildings "$data/city/shibuya_plateau_lod1.gpkg" \
   --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --from 2026-04-27T00:00:00Z \
@@ -282,6 +282,12 @@ printf 'site_id,lat,lon\ns1,35.659052,139.700623\n' >"$tmp/one.csv"
 check "70 days at 1 s: exit 1, naming the size and --yes" \
   bash -c "test $? -eq 1 && grep -q 'the run needs 6048001 site-epochs.*--yes to go ahead' '$tmp/month.err'"
 check "... nothing written" test ! -e "$tmp/month"
+# Issue 38's own example, a month at 1 s (2,592,001 site-epochs, ~5 h of CPU): refused too.
+"$canyon" validate --sites "$tmp/one.csv" --buildings "$data/city/shibuya_plateau_lod1.gpkg" \
+  --nav "$data/gnss/BRDM00DLR_S_20261170000_01D_MN.rnx.gz" --from 2026-04-27T00:00:00Z \
+  --to 2026-05-27T00:00:00Z --step-s 1 --no-progress --out "$tmp/month30" >/dev/null 2>"$tmp/month30.err"
+check "a month at 1 s: exit 1, more than 1000000, --yes named" \
+  bash -c "test $? -eq 1 && grep -q 'the run needs 2592001 site-epochs.*more than 1000000.*--yes to go ahead' '$tmp/month30.err'"
 
 # --- Each site on its own window (from, to columns; no --from/--to), the scatter statistic.
 own=(--buildings "$data/city/shibuya_plateau_lod1.gpkg" "$data/city/shibuya_plateau_bridges.gpkg"
