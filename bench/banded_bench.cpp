@@ -2,8 +2,10 @@
 // buildings + LoD2 bridges, ground through the building bases): the south-west tile of
 // jobs/shibuya.toml (256 x 256 m at 2 m, ground ~15-26 m), receivers 1.5 m above the ground,
 // every satellite above 10 deg at 2026-04-27T19:00Z. In one run: the tile traced as one flat
-// layer (the floor: what a flat city costs), and banded at 0.25 m and 0.5 m with one rectangle
-// per band and with the chosen blocks. Run: build/release/canyon_banded_bench
+// layer (the floor: what a flat city costs), banded at 0.25 m and 0.5 m with one rectangle
+// per band and with the chosen blocks, and every cell at its own height in one call per
+// satellite (GridLayer::heights, what the map stage does since session 25).
+// Run: build/release/canyon_banded_bench
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -106,6 +108,30 @@ void banded(benchmark::State& state, double band_m, bool blocks) {
   count(state, w, b);
 }
 
+void BM_OwnHeights(benchmark::State& state) {
+  const World& w = world();
+  const GridLayer g = with_heights(w.grid, w.z);
+  GridResult out;
+  for (auto _ : state) {
+    w.engine->trace_grid(g, w.satellites, out);
+    benchmark::DoNotOptimize(out.cls.data());
+  }
+  count(state, w, band_cells(w.z));
+}
+
+// The banded tracer as the map stage used it until session 25 (0.5 m, its measured blocks).
+void BM_Bands05MapBlocks(benchmark::State& state) {
+  const World& w = world();
+  const Banding b = band_cells(w.z, 0.5);
+  const auto rects = banding_rectangles(w.grid, b);
+  GridResult out, scratch;
+  for (auto _ : state) {
+    trace_banded(*w.engine, w.grid, b, w.satellites, out, scratch, rects);
+    benchmark::DoNotOptimize(out.cls.data());
+  }
+  count(state, w, b);
+}
+
 void BM_Bands025WholeBand(benchmark::State& s) {
   banded(s, 0.25, false);
 }
@@ -121,9 +147,39 @@ void BM_Bands05Blocks(benchmark::State& s) {
 
 }  // namespace
 
-BENCHMARK(BM_FlatLayer)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_Bands025WholeBand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_Bands025Blocks)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_Bands05WholeBand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_Bands05Blocks)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_FlatLayer)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->MinTime(2.0);
+BENCHMARK(BM_OwnHeights)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->MinTime(2.0);
+BENCHMARK(BM_Bands05MapBlocks)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
+BENCHMARK(BM_Bands025WholeBand)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
+BENCHMARK(BM_Bands025Blocks)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
+BENCHMARK(BM_Bands05WholeBand)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
+BENCHMARK(BM_Bands05Blocks)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
 BENCHMARK_MAIN();

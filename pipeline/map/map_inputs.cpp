@@ -127,6 +127,11 @@ MapInputs::MapInputs(const job::Job& job, const MapLayout& layout) : job_(job), 
   // The ground: it places every receiver and occludes.
   const city::Terrain& t = *model_.terrain;
   p.update_field(city::to_string(t.source())).update_double(t.min());
+  // Layers over sloping ground are traced at each cell's own elevation since session 25 (they
+  // were moved to 0.5 m bands before): units of such layers made earlier are recomputed; flat
+  // and fixed-altitude layers, whose answers did not change, are not.
+  if (job.grid.heights_reference == job::HeightsReference::Ground && t.max() > t.min())
+    p.update_field("layers-at-own-elevations");
   p.update_int(t.nx()).update_int(t.ny()).update_double(t.grid_x0()).update_double(t.grid_y0());
   p.update_double(t.step());
   for (int j = 0; j < t.ny(); ++j)

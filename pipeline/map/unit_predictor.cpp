@@ -14,27 +14,24 @@ namespace canyon::map {
 
 namespace {
 
-// Every epoch of the slot: trace the layer (band by band where the receivers' elevations
-// differ), then the per-cell prediction (libs/predict) of every cell, accumulated into the
-// cell's statistics and, for its percentiles, into its largest errors so far (`largest`: the
-// epochs with a fix). `inside` marks cells in a building (or below the ground).
+// Every epoch of the slot: trace the layer (every cell at its own elevation where they differ:
+// one call per satellite either way), then the per-cell prediction (libs/predict) of every cell,
+// accumulated into the cell's statistics and, for its percentiles, into its largest errors so far
+// (`largest`: the epochs with a fix). `inside` marks cells in a building (or below the ground).
 void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace::GridLayer& grid,
-                       const raytrace::Banding& banding, const UnitRef& u,
-                       std::vector<predict::CellStatistics>& stats, TopValues& largest,
-                       LayerIntegrity* integrity, std::vector<std::uint8_t>& inside,
-                       UnitResult& out) {
+                       const UnitRef& u, std::vector<predict::CellStatistics>& stats,
+                       TopValues& largest, LayerIntegrity* integrity,
+                       std::vector<std::uint8_t>& inside, UnitResult& out) {
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
-  raytrace::GridResult r, band_result;  // reused for every epoch (and band)
-  // The bands' blocks depend on the cells' elevations only: found once for every epoch.
-  const auto rects = raytrace::banding_rectangles(grid, banding);
+  raytrace::GridResult r;  // reused for every epoch
   const auto& epochs = in.epochs(u.slot);
   const std::size_t nepochs = epochs.size();
   for (std::size_t k = 0; k < nepochs; ++k) {
     const EpochSky& e = epochs[k];
     out.pairs += static_cast<double>(e.scene.size()) * static_cast<double>(cells);
     const double traced_from = omp_get_wtime();
-    raytrace::trace_banded(ts.engine(), grid, banding, e.scene, r, band_result, rects);
+    ts.engine().trace_grid(grid, e.scene, r);
     const double predicted_from = omp_get_wtime();
     out.trace_s += predicted_from - traced_from;
     const predict::EpochModel& model = *e.model;
@@ -76,9 +73,20 @@ void accumulate_epochs(const MapInputs& in, const TileScene& ts, const raytrace:
 UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const TileScene& ts,
                         const UnitRef& u, city::ContactMethod cp_method) {
   const Tile& tile = layout.tiles()[static_cast<std::size_t>(u.tile)];
-  const raytrace::GridLayer grid = layout.layer(tile, 0);
-  const MapInputs::Elevations elevations = in.layer_elevations(grid, u.height);
+  const raytrace::GridLayer plane = layout.layer(tile, 0);
+  const MapInputs::Elevations elevations = in.layer_elevations(plane, u.height);
+  // Contact points take the buildings standing at a cell's elevation from one index per 0.5 m
+  // band of the cells' elevations.
   const raytrace::Banding banding = raytrace::band_cells(elevations.z);
+  // The cells at their own elevations (the tracer's sloping path, exit_height_raster.hpp in
+  // libs/raytrace); a layer at one elevation stays a plane (the same answers, and the planar
+  // rasters' speed).
+  raytrace::GridLayer grid = plane;
+  const auto [z_lo, z_hi] = std::minmax_element(elevations.z.begin(), elevations.z.end());
+  if (z_lo != elevations.z.end() && *z_lo == *z_hi)
+    grid.z = *z_lo;
+  else
+    grid = raytrace::with_heights(plane, elevations.z);
   const std::size_t cells = grid.size();
   const long ncells = static_cast<long>(cells);
 
@@ -95,7 +103,7 @@ UnitResult predict_unit(const MapInputs& in, const MapLayout& layout, const Tile
         std::make_unique<LayerIntegrity>(*in.error_model(), in.job().integrity, cells,
                                          in.epochs(u.slot).size(), in.job().time.quantile_rule());
   out.integrity = integrity != nullptr;
-  accumulate_epochs(in, ts, grid, banding, u, stats, largest, integrity.get(), inside, out);
+  accumulate_epochs(in, ts, grid, u, stats, largest, integrity.get(), inside, out);
 
   // Contact points at the worst error radius, among the buildings standing at the cell's
   // elevation (one index per band). The radius is capped at the halo: walls farther than that

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <stdexcept>
+#include <string>
 
 namespace canyon::raytrace {
 
@@ -32,6 +34,28 @@ void free_pair_block(void* p) noexcept {
 }
 
 }  // namespace detail
+
+double GridLayer::top_z() const {
+  if (!heights || heights->empty()) return z;
+  return *std::max_element(heights->begin(), heights->end());
+}
+
+bool GridLayer::operator==(const GridLayer& o) const {
+  if (x0 != o.x0 || y0 != o.y0 || spacing != o.spacing || nx != o.nx || ny != o.ny || z != o.z)
+    return false;
+  if (!heights || !o.heights) return !heights && !o.heights;
+  return heights == o.heights || *heights == *o.heights;
+}
+
+GridLayer with_heights(GridLayer grid, std::vector<double> heights) {
+  if (heights.size() != grid.size())
+    throw std::invalid_argument("with_heights: " + std::to_string(heights.size()) +
+                                " heights for a layer of " + std::to_string(grid.size()) +
+                                " cells");
+  if (!heights.empty()) grid.z = *std::min_element(heights.begin(), heights.end());
+  grid.heights = std::make_shared<const std::vector<double>>(std::move(heights));
+  return grid;
+}
 
 void GridResult::resize(std::size_t n_cells, std::size_t n_satellites, bool keep_inside) {
   cells = n_cells;

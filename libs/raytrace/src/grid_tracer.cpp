@@ -5,7 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <type_traits>
+#include <utility>
 
+#include "exit_height_raster.hpp"
 #include "face_shadow.hpp"
 #include "hot_path.hpp"
 #include "shadow_raster.hpp"
@@ -54,13 +57,20 @@ class SatelliteTracer {
         sat_(sat),
         tiles_x_((grid.nx + kTile - 1) / kTile),
         tiles_y_((grid.ny + kTile - 1) / kTile),
+        sloping_(grid.heights != nullptr),
+        z_top_(grid.top_z()),
         // The leg lists assume legs that rise towards a satellite far above every roof.
-        use_lists_(sat.z() - std::max(scene.max_top(), grid.z) > 1e3),
+        use_lists_(sat.z() - std::max(scene.max_top(), z_top_) > 1e3),
         direct_(direct),
         memo_(memo) {}
 
   void run(std::size_t s, GridResult& out) {
-    direct_shadow_raster(scene_, grid_, sat_, direct_);
+    if (sloping_) {
+      direct_states_at_heights(scene_, grid_, sat_, direct_);
+      tile_heights();
+    } else {
+      direct_shadow_raster(scene_, grid_, sat_, direct_);
+    }
     bin_walls();
     for (int ty = 0; ty < tiles_y_; ++ty) {
       for (int tx = 0; tx < tiles_x_; ++tx) trace_tile(tx, ty, s, out);
@@ -79,7 +89,11 @@ class SatelliteTracer {
   };
   struct Image {
     WallImage w;
-    Region region;
+    Region region;  // planar layer; a sloping one's is hulls_[hull]
+    int hull = -1;
+    // The lowest and highest receiver of the tiles the region covers (the layer's height on a
+    // planar layer): what leg 1 runs down to.
+    double floor_lo = 0, floor_hi = 0;
     bool drop_behind = false;  // prisms behind the wall's plane can be left out of its lists
     // Leg 2: this call's own, or the memo's (shared with the calls of lower layers).
     Leg2Work own_leg2;
@@ -91,12 +105,51 @@ class SatelliteTracer {
     } leg1_face;
   };
 
+  // On a sloping layer: each tile's lowest and highest receiver (the tile's reflection regions
+  // are taken over that range).
+  void tile_heights() {
+    const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * tiles_y_;
+    tile_z_.assign(tiles, {1e300, -1e300});
+    for (int j = 0; j < grid_.ny; ++j) {
+      for (int i = 0; i < grid_.nx; ++i) {
+        auto& [lo, hi] = tile_z_[static_cast<std::size_t>(j / kTile) * tiles_x_ + i / kTile];
+        const double z = grid_.height(i, j);
+        lo = std::min(lo, z), hi = std::max(hi, z);
+      }
+    }
+  }
+
+  struct Range {
+    int image, ty, tx0, tx1;  // tiles tx0..tx1 of tile row ty
+  };
+
+  // The tile rows and columns region `region` of image `image` may cover, added to `ranges`.
+  template <class R>
+  void bin_region(const R& region, int image, std::vector<Range>& ranges) const {
+    int ty0 = 0, ty1 = tiles_y_ - 1;
+    if (!region.everywhere) {
+      double y_lo = 1e300, y_hi = -1e300;
+      for (int v = 0; v < region.count(); ++v)
+        y_lo = std::min(y_lo, region.quad[static_cast<std::size_t>(v)].y()),
+        y_hi = std::max(y_hi, region.quad[static_cast<std::size_t>(v)].y());
+      ty0 = std::max(ty0, static_cast<int>(std::floor(std::max(y_lo - 1.0, -1.0) / kTile)));
+      ty1 = std::min(ty1, static_cast<int>(std::floor(std::min(y_hi + 1.0, 1e9) / kTile)));
+    }
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      int i0 = 0, i1 = grid_.nx - 1;
+      if (!region.everywhere) {
+        // The tile row's cells that the region's row spans can hold.
+        quad_span(region, ty * kTile, std::min(grid_.ny, (ty + 1) * kTile) - 1, kSpanMargin, i0,
+                  i1);
+        i0 = std::max(i0, 0), i1 = std::min(i1, grid_.nx - 1);
+      }
+      if (i0 <= i1) ranges.push_back({image, ty, i0 / kTile, i1 / kTile});
+    }
+  }
+
   // The walls facing the satellite whose reflection region meets the grid, listed per tile.
   CANYON_HOT void bin_walls() {
     const auto& walls = scene_.walls();
-    struct Range {
-      int image, ty, tx0, tx1;  // tiles tx0..tx1 of tile row ty
-    };
     std::vector<Range> ranges;
     const ShadowReach reach(grid_, sat_, scene_.max_top());
     for (std::size_t wi = 0; wi < walls.size(); ++wi) {
@@ -106,30 +159,37 @@ class SatelliteTracer {
       Image im;
       im.w = make_image(w, static_cast<int>(wi), sat_);
       if (!(im.w.ds > 0)) continue;  // satellite behind (or in) the wall's plane
-      const auto region = reflection_region(im.w, w.b, grid_);
-      if (!region) continue;
-      im.region = *region;
       const int image = static_cast<int>(images_.size());
       const std::size_t before = ranges.size();
-      int ty0 = 0, ty1 = tiles_y_ - 1;
-      if (!region->everywhere) {
-        double y_lo = 1e300, y_hi = -1e300;
-        for (const Vec2& v : region->quad)
-          y_lo = std::min(y_lo, v.y()), y_hi = std::max(y_hi, v.y());
-        ty0 = std::max(ty0, static_cast<int>(std::floor(std::max(y_lo - 1.0, -1.0) / kTile)));
-        ty1 = std::min(ty1, static_cast<int>(std::floor(std::min(y_hi + 1.0, 1e9) / kTile)));
+      if (sloping_) {
+        if (!reflection_region(im.w, w.b, grid_, grid_.z, z_top_, hull_)) continue;
+        bin_region(hull_, image, ranges);
+        if (ranges.size() == before) continue;
+        im.hull = static_cast<int>(hulls_.size());
+        hulls_.push_back(hull_);
+      } else {
+        const auto region = reflection_region(im.w, w.b, grid_);
+        if (!region) continue;
+        bin_region(*region, image, ranges);
+        if (ranges.size() == before) continue;
+        im.region = *region;
       }
-      for (int ty = ty0; ty <= ty1; ++ty) {
-        int i0 = 0, i1 = grid_.nx - 1;
-        if (!region->everywhere) {
-          // The tile row's cells that the region's row spans can hold.
-          quad_span(*region, ty * kTile, std::min(grid_.ny, (ty + 1) * kTile) - 1, kSpanMargin, i0,
-                    i1);
-          i0 = std::max(i0, 0), i1 = std::min(i1, grid_.nx - 1);
+      im.floor_lo = im.floor_hi = grid_.z;
+      if (sloping_) {
+        // The receivers' range over the tiles it was binned to, and the region of that range
+        // (a part of the layer's, for leg 1's lists).
+        im.floor_lo = 1e300, im.floor_hi = -1e300;
+        for (std::size_t k = before; k < ranges.size(); ++k) {
+          for (int tx = ranges[k].tx0; tx <= ranges[k].tx1; ++tx) {
+            const auto [lo, hi] = tile_z_[static_cast<std::size_t>(ranges[k].ty) * tiles_x_ + tx];
+            im.floor_lo = std::min(im.floor_lo, lo), im.floor_hi = std::max(im.floor_hi, hi);
+          }
         }
-        if (i0 <= i1) ranges.push_back({image, ty, i0 / kTile, i1 / kTile});
+        HullRegion& kept = hulls_.back();
+        if (!kept.everywhere &&
+            !reflection_region(im.w, w.b, grid_, im.floor_lo, im.floor_hi, kept))
+          kept = hull_;  // (the face is above those receivers: cannot happen, kept whole)
       }
-      if (ranges.size() == before) continue;
       const Vec3 foot(w.a.x(), w.a.y(), w.base);
       im.drop_behind = kLegShrink * 0.5 * im.w.ds / (sat_ - foot).norm() >= kMinClearanceM;
       images_.push_back(std::move(im));
@@ -285,22 +345,30 @@ class SatelliteTracer {
     im.leg1.ready = true;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
     std::vector<Vec2> hull{w.a, w.b};
-    if (im.region.everywhere) {
-      const Vec2 g0(grid_.x0, grid_.y0);
-      const Vec2 g1 = g0 + Vec2(grid_.nx - 1, grid_.ny - 1) * grid_.spacing;
-      for (const Vec2& c : {g0, g1, Vec2(g0.x(), g1.y()), Vec2(g1.x(), g0.y())}) hull.push_back(c);
-    } else {
+    const auto add_region = [&](const auto& region) {
       // The region in metres, widened by its span margin (a cell may be that far outside).
       const double m = kSpanMargin * grid_.spacing;
-      for (const Vec2& q : im.region.quad) {
+      for (int v = 0; v < region.count(); ++v) {
+        const Vec2& q = region.quad[static_cast<std::size_t>(v)];
         const Vec2 x(grid_.x0 + q.x() * grid_.spacing, grid_.y0 + q.y() * grid_.spacing);
         for (const Vec2& d : {Vec2(-m, -m), Vec2(m, -m), Vec2(m, m), Vec2(-m, m)}) {
           hull.push_back(x + d);
         }
       }
+    };
+    const bool everywhere =
+        im.hull >= 0 ? hulls_[static_cast<std::size_t>(im.hull)].everywhere : im.region.everywhere;
+    if (everywhere) {
+      const Vec2 g0(grid_.x0, grid_.y0);
+      const Vec2 g1 = g0 + Vec2(grid_.nx - 1, grid_.ny - 1) * grid_.spacing;
+      for (const Vec2& c : {g0, g1, Vec2(g0.x(), g1.y()), Vec2(g1.x(), g0.y())}) hull.push_back(c);
+    } else if (im.hull >= 0) {
+      add_region(hulls_[static_cast<std::size_t>(im.hull)]);
+    } else {
+      add_region(im.region);
     }
     std::vector<int>& prisms = im.leg1.prisms;
-    scene_.prisms_touching(hull, grid_.z - 1e-6, w.top + 1e-6, prisms);
+    scene_.prisms_touching(hull, im.floor_lo - 1e-6, w.top + 1e-6, prisms);
     drop_behind(im, prisms);
     for (int p : prisms) im.leg1.boxes.push_back(layer_box(p, im));
     return im.leg1;
@@ -310,15 +378,21 @@ class SatelliteTracer {
   // R that meets the prism at Y (above the layer) has R = the central projection of Y from the
   // mirrored satellite onto the layer, inside the projection of the prism's convex hull above
   // the layer, inside the box of its projected vertices. Widened by 1e-6 m.
+  // On a sloping layer the receiver is on the plane of its own height, between the layer's
+  // lowest and highest: the projection moves monotonically with the plane's height and with
+  // Y's, so the box of the projections at both ends of each holds every case.
   LayerBox layer_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
-    const double z = grid_.z;
+    const double z = im.floor_lo;
     Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-    for (double h : {std::max(pr.base, z), pr.top}) {
-      for (const Vec2& c : pr.rings[0]) {
-        const Vec2 q = project_onto_level(c, h, im.w.mirrored, z);
-        lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    for (double level : {z, im.floor_hi}) {
+      for (double h : {std::max(pr.base, z), pr.top}) {
+        for (const Vec2& c : pr.rings[0]) {
+          const Vec2 q = project_onto_level(c, h, im.w.mirrored, level);
+          lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+        }
       }
+      if (!sloping_) break;
     }
     const Vec2 widen(1e-6, 1e-6);
     return {p, lo - widen, hi + widen};
@@ -340,24 +414,19 @@ class SatelliteTracer {
     for (int slot = 0; slot < slots; ++slot) {
       const Image& im =
           images_[static_cast<std::size_t>(tile_images_[static_cast<std::size_t>(begin + slot)])];
-      // Most tiles are wholly inside or outside a region: row spans only where it crosses.
-      const BoxSide side = im.region.everywhere
-                               ? BoxSide::Inside
-                               : box_side(im.region, Vec2(i0, j0), Vec2(i1, j1), kSpanMargin);
-      if (side == BoxSide::Outside) continue;
-      for (int j = j0; j <= j1; ++j) {
-        int a = i0, b = i1;
-        if (side == BoxSide::Across) {
-          quad_row_span(im.region, j, kSpanMargin, a, b);
-          a = std::max(a, i0), b = std::min(b, i1);
+      // On a sloping layer, the region of the tile's own range of heights (a part of the
+      // layer's).
+      if (im.hull >= 0) {
+        if (!hulls_[static_cast<std::size_t>(im.hull)].everywhere) {
+          const auto [z_lo, z_hi] = tile_z_[t];
+          const Vec2& b = scene_.walls()[static_cast<std::size_t>(im.w.wall)].b;
+          if (!reflection_region(im.w, b, grid_, z_lo, z_hi, hull_)) continue;
+        } else {
+          hull_ = hulls_[static_cast<std::size_t>(im.hull)];
         }
-        for (int i = a; i <= b; ++i) {
-          if (out.inside[static_cast<std::size_t>(j) * nx + i]) continue;
-          double dr;
-          if (on_face(im.w, grid_.cell(i, j), dr)) {
-            candidates_.push_back({im.w.ds * dr, (j - j0) * kTile + (i - i0), slot});
-          }
-        }
+        add_candidates(im, hull_, slot, i0, j0, i1, j1, out);
+      } else {
+        add_candidates(im, im.region, slot, i0, j0, i1, j1, out);
       }
     }
     // Grouped by cell (counting sort); a tile without candidates (high satellites: most) only
@@ -440,6 +509,42 @@ class SatelliteTracer {
     }
   }
 
+  // Each cell of the tile in `region` (image im's, `slot` in the tile's list) whose reflection
+  // point is on the face: a candidate (the exact image-method test, at the cell's height).
+  // Inlined into trace_tile, whose clones are built per instruction set (hot_path.hpp): as a
+  // call it runs the default build, 4-5 % slower on the flat raytrace bench (measured).
+  template <class R>
+  [[gnu::always_inline]] inline void add_candidates(const Image& im, const R& region, int slot,
+                                                    int i0, int j0, int i1, int j1,
+                                                    const GridResult& out) {
+    const std::size_t nx = static_cast<std::size_t>(grid_.nx);
+    const double z = grid_.z;
+    // Most tiles are wholly inside or outside a region: row spans only where it crosses.
+    const BoxSide side = region.everywhere
+                             ? BoxSide::Inside
+                             : box_side(region, Vec2(i0, j0), Vec2(i1, j1), kSpanMargin);
+    if (side == BoxSide::Outside) return;
+    for (int j = j0; j <= j1; ++j) {
+      int a = i0, b = i1;
+      if (side == BoxSide::Across) {
+        quad_row_span(region, j, kSpanMargin, a, b);
+        a = std::max(a, i0), b = std::min(b, i1);
+      }
+      for (int i = a; i <= b; ++i) {
+        if (out.inside[static_cast<std::size_t>(j) * nx + i]) continue;
+        double dr;
+        // A quadrilateral is a planar layer's region: its cells' height is the layer's (no
+        // look-up in the hot loop).
+        const Vec3 r = std::is_same_v<R, Region>
+                           ? Vec3(grid_.x0 + i * grid_.spacing, grid_.y0 + j * grid_.spacing, z)
+                           : grid_.cell(i, j);
+        if (on_face(im.w, r, dr)) {
+          candidates_.push_back({im.w.ds * dr, (j - j0) * kTile + (i - i0), slot});
+        }
+      }
+    }
+  }
+
   Image& image(int begin, int slot) {
     return images_[static_cast<std::size_t>(tile_images_[static_cast<std::size_t>(begin + slot)])];
   }
@@ -492,11 +597,17 @@ class SatelliteTracer {
     return face_state(im, work.tests, work.face, work.low, prisms, FaceLeg{sat_}, u, h);
   }
 
+  // On a sloping layer whose receivers of this image are not all at one height, leg 1 gets no
+  // face raster: one made down to the lowest receiver's plane could only answer Visible (a leg
+  // blocked there may be blocked below its receiver), and on Kwun Tong such rasters cost more
+  // than the exact tests they saved (17.8 against 13.8 CPU-s for the 2 m job, measured).
   DirectState leg1_state(Image& im, double u, double h) {
     const std::vector<int>& prisms = image_leg1_list(im).prisms;
+    if (prisms.empty()) return DirectState::Visible;
+    if (im.floor_hi > im.floor_lo) return DirectState::Uncertain;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-    return face_state(im, im.leg1_face.tests, im.leg1_face.face, std::max(w.base, grid_.z), prisms,
-                      FaceLeg{im.w.mirrored, true, grid_.z}, u, h);
+    return face_state(im, im.leg1_face.tests, im.leg1_face.face, std::max(w.base, im.floor_lo),
+                      prisms, FaceLeg{im.w.mirrored, true, im.floor_lo}, u, h);
   }
 
   // Leg 2 of the reflection at p (at u along image im's face), exactly: the prisms whose
@@ -517,11 +628,16 @@ class SatelliteTracer {
   const GridLayer& grid_;
   const Vec3 sat_;
   const int tiles_x_, tiles_y_;
+  const bool sloping_;  // cells at their own heights (grid.heights), between grid.z and z_top_
+  const double z_top_;
   const bool use_lists_;
   std::vector<DirectState>& direct_;
   SatelliteMemo* memo_;
   std::vector<Image> images_;
-  std::vector<int> tile_begin_, tile_images_;  // per tile: indices into images_
+  std::vector<int> tile_begin_, tile_images_;      // per tile: indices into images_
+  std::vector<std::pair<double, double>> tile_z_;  // sloping: per tile, lowest and highest cell
+  std::vector<HullRegion> hulls_;                  // sloping: the images' regions (Image::hull)
+  HullRegion hull_;                                // sloping: scratch (a wall's region on a tile)
   // Per tile (reused): candidates, grouped by cell; leg-1 lists and hints per slot.
   std::vector<TileCandidate> candidates_, by_cell_;
   std::array<int, kTile * kTile + 1> first_{};

@@ -32,11 +32,23 @@ class Rasteriser {
   void target(std::vector<DirectState>& state, int nx, int ny, double eps) {
     state_ = &state, nx_ = nx, ny_ = ny, eps_ = eps;
   }
+  // The same for fill_into only (no state raster of its own).
+  void target(int nx, int ny, double eps) { state_ = nullptr, nx_ = nx, ny_ = ny, eps_ = eps; }
 
   // `inside`: the state the polygon's interior gets (Uncertain for a polygon that may not be a
   // real shadow).
   CANYON_HOT void fill(std::span<const std::vector<Vec2>> rings,
                        DirectState inside = DirectState::Blocked) {
+    StateSink sink{state_->data(), nx_};
+    fill_into(rings, inside, sink);
+  }
+
+  // The same scanlines, each run of cells handed to `sink(j, i0, i1, state)` (row j, columns
+  // i0..i1, at least `state`) instead of raising a state raster: for rasters that keep more than
+  // a state per cell (exit_height_raster.hpp).
+  template <class Sink>
+  CANYON_HOT void fill_into(std::span<const std::vector<Vec2>> rings, DirectState inside,
+                            Sink& sink) {
     inside_ = inside;
     double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
     for (const auto& ring : rings) {
@@ -74,9 +86,9 @@ class Rasteriser {
     for (int j = j0; j <= j1; ++j) {
       while (next_vertex_row != vertex_rows_.end() && *next_vertex_row < j) ++next_vertex_row;
       if (next_vertex_row != vertex_rows_.end() && *next_vertex_row == j) {
-        mark(x_lo - eps_, x_hi + eps_, DirectState::Uncertain, j);
+        mark(x_lo - eps_, x_hi + eps_, DirectState::Uncertain, j, sink);
       } else {
-        row(j);
+        row(j, sink);
       }
     }
   }
@@ -85,7 +97,8 @@ class Rasteriser {
   CANYON_HOT void mark_uncertain(double x0, double x1, double y0, double y1) {
     const int j0 = std::max(0, static_cast<int>(std::ceil(y0)));
     const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor(std::min(y1, 1e9))));
-    for (int j = j0; j <= j1; ++j) mark(x0, x1, DirectState::Uncertain, j);
+    StateSink sink{state_->data(), nx_};
+    for (int j = j0; j <= j1; ++j) mark(x0, x1, DirectState::Uncertain, j, sink);
   }
 
  private:
@@ -96,8 +109,19 @@ class Rasteriser {
     double x, half_width;  // grid units
   };
 
+  // Raises the states of a state raster.
+  struct StateSink {
+    DirectState* state;
+    int nx;
+    void operator()(int j, int i0, int i1, DirectState s) const {
+      DirectState* out = state + static_cast<std::size_t>(j) * static_cast<std::size_t>(nx);
+      for (int i = i0; i <= i1; ++i) out[i] = std::max(out[i], s);
+    }
+  };
+
   // Row j, which no vertex is near: where the edges cross it, even-odd.
-  CANYON_HOT void row(int j) {
+  template <class Sink>
+  CANYON_HOT void row(int j, Sink& sink) {
     const double y = j;
     crossings_.clear();
     for (const Edge& e : edges_) {
@@ -112,17 +136,18 @@ class Rasteriser {
       crossings_[m] = c;
     }
     for (const Crossing& c : crossings_) {
-      mark(c.x - c.half_width, c.x + c.half_width, DirectState::Uncertain, j);
+      mark(c.x - c.half_width, c.x + c.half_width, DirectState::Uncertain, j, sink);
     }
     for (std::size_t k = 0; k + 1 < crossings_.size(); k += 2) {
       mark(crossings_[k].x + crossings_[k].half_width,
-           crossings_[k + 1].x - crossings_[k + 1].half_width, inside_, j,
+           crossings_[k + 1].x - crossings_[k + 1].half_width, inside_, j, sink,
            /*open=*/true);
     }
   }
 
   // Cells of row j whose centre lies in [lo, hi] (in (lo, hi) when `open`) get at least `s`.
-  void mark(double lo, double hi, DirectState s, int j, bool open = false) {
+  template <class Sink>
+  void mark(double lo, double hi, DirectState s, int j, Sink& sink, bool open = false) {
     if (!(lo <= hi)) return;
     int i0 = static_cast<int>(std::max(-1.0, std::ceil(lo)));
     int i1 = static_cast<int>(std::min(static_cast<double>(nx_), std::floor(hi)));
@@ -132,8 +157,7 @@ class Rasteriser {
     }
     i0 = std::max(i0, 0);
     i1 = std::min(i1, nx_ - 1);
-    DirectState* out = state_->data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_);
-    for (int i = i0; i <= i1; ++i) out[i] = std::max(out[i], s);
+    if (i0 <= i1) sink(j, i0, i1, s);
   }
 
   std::vector<DirectState>* state_ = nullptr;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <map>
 
 #include "geometry2d.hpp"
 #include "hot_path.hpp"
@@ -96,6 +97,32 @@ Scene::Scene(const city::CityModel& model, const SceneOptions& options)
     }
     max_top_ = std::max(max_top_, p.top);
     prisms_.push_back(std::move(p));
+  }
+  // Neighbouring blocks share faces: a wall's neighbour is the block whose opposite edge has the
+  // same two corners (bit for bit: blocks are cut from one grid; a neighbour missed by rounding
+  // only leaves the wall in, as if it were exposed).
+  {
+    using Corner = std::pair<double, double>;
+    struct Edge {
+      Corner end;
+      double top;
+    };
+    std::map<Corner, Edge> by_side[4];  // per edge number: start corner -> end corner, top
+    for (const auto& blk : terrain_.blocks()) {
+      by_side[0][{blk.x0, blk.y0}] = {{blk.x1, blk.y0}, blk.top};  // south: a ring's edge 0
+      by_side[1][{blk.x1, blk.y0}] = {{blk.x1, blk.y1}, blk.top};  // east
+      by_side[2][{blk.x1, blk.y1}] = {{blk.x0, blk.y1}, blk.top};  // north
+      by_side[3][{blk.x0, blk.y1}] = {{blk.x0, blk.y0}, blk.top};  // west
+    }
+    terrain_shared_to_.assign(terrain_walls_.size(), -std::numeric_limits<double>::infinity());
+    for (std::size_t k = 0; k < terrain_walls_.size(); ++k) {
+      const Wall& w = terrain_walls_[k];
+      // Edge e runs a -> b; the neighbour's opposite edge (e + 2) runs b -> a.
+      const auto& side = by_side[static_cast<std::size_t>((w.edge + 2) % 4)];
+      const auto it = side.find({w.b.x(), w.b.y()});
+      if (it == side.end() || it->second.end != Corner{w.a.x(), w.a.y()}) continue;
+      terrain_shared_to_[k] = it->second.top;
+    }
   }
   // Each prism's run of walls, as positions in walls_ followed by terrain_walls_ (both lists
   // are in prism order).

@@ -19,6 +19,8 @@ constexpr double kMarginM = 1e-5;
 // vertices), which the exact test then decides, so leaving it out changes no answer.
 constexpr double kSweepCushionM = 1.0;
 
+}  // namespace
+
 // The prisms (ascending) that can cast a shadow within kSweepCushionM of the layer's rectangle
 // G. The segment from a receiver Y at z to the satellite S is at height h
 // above Y + (h - z) / (S.z - z) (S - Y) (horizontally), so every point of it up to the tallest
@@ -48,8 +50,6 @@ const std::vector<int>& prisms_in_sweep(const Scene& scene, const GridLayer& gri
   std::sort(list.begin(), list.end());
   return list;
 }
-
-}  // namespace
 
 std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLayer& grid,
                                               const Vec3& sat) {

@@ -25,6 +25,12 @@ enum class DirectState : std::uint8_t { Visible = 0, Uncertain = 1, Blocked = 2 
 std::vector<DirectState> direct_shadow_raster(const Scene& scene, const GridLayer& grid,
                                               const Vec3& satellite);
 // The same into `state` (its storage reused).
+//
+// (Below: also for exit_height_raster.cpp.) The prisms (ascending) that can cast a shadow from
+// `satellite` within 1 m of the rectangle of `grid`'s cell centres on its plane z (a thread's
+// list, valid until its next call).
+const std::vector<int>& prisms_in_sweep(const Scene& scene, const GridLayer& grid,
+                                        const Vec3& satellite);
 void direct_shadow_raster(const Scene& scene, const GridLayer& grid, const Vec3& satellite,
                           std::vector<DirectState>& state);
 

@@ -124,26 +124,39 @@ inline bool reflect(const WallImage& w, const Vec3& r, const Vec3& s, Candidate&
 // on the face exactly when R is in this projection: a convex quadrilateral (the face's bottom
 // and top edges scaled about S'), empty (nullopt) when the face is below the layer, and not
 // defined (all cells possible) when S' is not far above the roof — never for a satellite above
-// the horizon.
-struct Region {
+// the horizon. For receivers at heights of a range (a layer over sloping ground), the region is
+// the convex hull of the quadrilaterals at the range's ends and at the wall's base (each corner
+// moves linearly with the receivers' height between those): up to kMaxRegion vertices.
+// A planar layer's region is a quadrilateral (Region); a sloping layer's a hull (HullRegion),
+// kept apart so that a planar layer's per-wall records stay small.
+constexpr int kMaxRegion = 12;
+template <int N>
+struct ConvexRegion {
   bool everywhere = false;
-  std::array<Vec2, 4> quad;
+  int n = N;  // vertices
+  std::array<Vec2, N> quad;
   // Per edge e (quad[e] -> quad[e + 1]), computed once (a region is tested on every tile and
   // row it may cover): dx/dy (0 for a horizontal edge) and the unit normal pointing into the
-  // quad (zero when the quad is degenerate: then no tile is wholly inside or outside).
-  std::array<double, 4> slope{};
-  std::array<Vec2, 4> inward{};
+  // polygon (zero when it is degenerate: then no tile is wholly inside or outside).
+  std::array<double, N> slope{};
+  std::array<Vec2, N> inward{};
+  // The vertices in use (a quadrilateral's are known at compile time).
+  int count() const { return N == 4 ? 4 : n; }
 };
+using Region = ConvexRegion<4>;
+using HullRegion = ConvexRegion<kMaxRegion>;
 
-// Fills a region's per-edge slopes and inward normals from its quad.
-inline void prepare_edges(Region& r) {
+// Fills a region's per-edge slopes and inward normals from its vertices (convex, in order).
+template <int N>
+inline void prepare_edges(ConvexRegion<N>& r) {
+  const auto n = static_cast<std::size_t>(r.count());
   double area = 0;
-  for (std::size_t e = 0; e < 4; ++e) area += cross(Vec2(0, 0), r.quad[e], r.quad[(e + 1) % 4]);
+  for (std::size_t e = 0; e < n; ++e) area += cross(Vec2(0, 0), r.quad[e], r.quad[(e + 1) % n]);
   bool degenerate = !(std::abs(area) > 0);
   const double sign = area > 0 ? 1.0 : -1.0;
-  for (std::size_t e = 0; e < 4; ++e) {
+  for (std::size_t e = 0; e < n; ++e) {
     const Vec2& u = r.quad[e];
-    const Vec2& v = r.quad[(e + 1) % 4];
+    const Vec2& v = r.quad[(e + 1) % n];
     r.slope[e] = u.y() == v.y() ? 0.0 : (v.x() - u.x()) / (v.y() - u.y());
     const Vec2 d = v - u;
     const double length = d.norm();
@@ -151,6 +164,18 @@ inline void prepare_edges(Region& r) {
     r.inward[e] = Vec2(-d.y(), d.x()) * (sign / length);
   }
   if (degenerate) r.inward.fill(Vec2(0, 0));
+}
+
+// The quadrilateral of receivers at height z (grid units).
+inline std::array<Vec2, 4> region_quad(const WallImage& w, const Vec2& b, const GridLayer& grid,
+                                       double z) {
+  const Vec3& s = w.mirrored;
+  const double low = std::max(w.base, z);
+  const auto project = [&](const Vec2& x, double h) {
+    const Vec2 r = project_onto_level(x, h, s, z);
+    return Vec2((r.x() - grid.x0) / grid.spacing, (r.y() - grid.y0) / grid.spacing);
+  };
+  return {project(w.a, low), project(b, low), project(b, w.top), project(w.a, w.top)};
 }
 
 inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b,
@@ -165,14 +190,42 @@ inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b
     out.inward.fill(Vec2::Zero());
     return out;
   }
-  const double low = std::max(w.base, z);
-  const auto project = [&](const Vec2& x, double h) {
-    const Vec2 r = project_onto_level(x, h, s, z);
-    return Vec2((r.x() - grid.x0) / grid.spacing, (r.y() - grid.y0) / grid.spacing);
-  };
-  out.quad = {project(w.a, low), project(b, low), project(b, w.top), project(w.a, w.top)};
+  const std::array<Vec2, 4> q = region_quad(w, b, grid, z);
+  std::copy(q.begin(), q.end(), out.quad.begin());
   prepare_edges(out);
   return out;
+}
+
+// The region of receivers at any height in [z_low, z_high] (the layer's lowest: grid.z <=
+// z_low), false when the face is below all of them.
+inline bool reflection_region(const WallImage& w, const Vec2& b, const GridLayer& grid,
+                              double z_low, double z_high, HullRegion& out) {
+  if (w.top < z_low) return false;
+  out.everywhere = false;
+  if (!(w.mirrored.z() - w.top > 1e3)) {
+    out.everywhere = true;
+    out.n = 4;
+    out.quad.fill(Vec2::Zero());
+    out.inward.fill(Vec2::Zero());
+    return true;
+  }
+  thread_local std::vector<Vec2> corners;
+  corners.clear();
+  const double high = std::min(z_high, w.top);
+  for (double z : {z_low, high, w.base}) {
+    if (z < z_low || z > high) continue;
+    for (const Vec2& v : region_quad(w, b, grid, z)) corners.push_back(v);
+  }
+  const std::vector<Vec2> hull = convex_hull(corners);
+  out.n = static_cast<int>(std::min<std::size_t>(hull.size(), kMaxRegion));
+  if (out.n < 3) {  // a degenerate hull (a wall edge-on): its points twice, as a thin polygon
+    for (std::size_t k = 0; k < 4; ++k) out.quad[k] = hull[std::min(k, hull.size() - 1)];
+    out.n = 4;
+  } else {
+    std::copy(hull.begin(), hull.begin() + out.n, out.quad.begin());
+  }
+  prepare_edges(out);
+  return true;
 }
 
 // Where the box [lo, hi] (grid units) lies against the region's quadrilateral: inside by more
@@ -180,11 +233,12 @@ inline std::optional<Region> reflection_region(const WallImage& w, const Vec2& b
 // than `margin` (none is), or across (the row spans decide).
 enum class BoxSide { Inside, Outside, Across };
 
-inline BoxSide box_side(const Region& r, const Vec2& lo, const Vec2& hi, double margin) {
+template <int N>
+inline BoxSide box_side(const ConvexRegion<N>& r, const Vec2& lo, const Vec2& hi, double margin) {
   if (r.inward[0].x() == 0 && r.inward[0].y() == 0) return BoxSide::Across;  // degenerate
   const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
   bool inside = true;
-  for (std::size_t e = 0; e < 4; ++e) {
+  for (std::size_t e = 0; e < static_cast<std::size_t>(r.count()); ++e) {
     int out = 0;
     for (const Vec2& c : corners) {
       const double dist = (c - r.quad[e]).dot(r.inward[e]);
@@ -198,11 +252,14 @@ inline BoxSide box_side(const Region& r, const Vec2& lo, const Vec2& hi, double 
 
 // The x range of the convex quadrilateral `q` within the strip y0 <= y <= y1 (grid units); empty
 // (lo > hi) when they do not meet.
-inline void quad_strip_range(const Region& r, double y0, double y1, double& lo, double& hi) {
+template <int N>
+inline void quad_strip_range(const ConvexRegion<N>& r, double y0, double y1, double& lo,
+                             double& hi) {
   lo = 1e300, hi = -1e300;
-  for (std::size_t e = 0; e < 4; ++e) {
+  const auto n = static_cast<std::size_t>(r.count());
+  for (std::size_t e = 0; e < n; ++e) {
     const Vec2& u = r.quad[e];
-    const Vec2& v = r.quad[(e + 1) % 4];
+    const Vec2& v = r.quad[(e + 1) % n];
     // The edge clipped to the strip: its x range there.
     const double ylo = std::min(u.y(), v.y()), yhi = std::max(u.y(), v.y());
     if (yhi < y0 || ylo > y1) continue;
@@ -219,7 +276,8 @@ inline void quad_strip_range(const Region& r, double y0, double y1, double& lo, 
 
 // Cells of rows y0..y1 whose centre may lie in `q`, widened by `margin` cells so that rounding
 // only adds cells: columns [i0, i1], empty when i0 > i1.
-inline void quad_span(const Region& q, int y0, int y1, double margin, int& i0, int& i1) {
+template <int N>
+inline void quad_span(const ConvexRegion<N>& q, int y0, int y1, double margin, int& i0, int& i1) {
   double lo, hi;
   quad_strip_range(q, y0 - margin, y1 + margin, lo, hi);
   if (lo > hi) {
@@ -231,7 +289,8 @@ inline void quad_span(const Region& q, int y0, int y1, double margin, int& i0, i
 }
 
 // The same for one row.
-inline void quad_row_span(const Region& q, int j, double margin, int& i0, int& i1) {
+template <int N>
+inline void quad_row_span(const ConvexRegion<N>& q, int j, double margin, int& i0, int& i1) {
   quad_span(q, j, j, margin, i0, i1);
 }
 

@@ -19,15 +19,30 @@
 
 namespace canyon::raytrace {
 
-// A horizontal grid of receivers: cell (i, j) is at (x0 + i*spacing, y0 + j*spacing, z).
+// A grid of receivers: cell (i, j) is at (x0 + i*spacing, y0 + j*spacing) and at height z, or,
+// on a layer over sloping ground, at its own height (`heights`, grid order; then z is their
+// lowest: with_heights).
 struct GridLayer {
   double x0 = 0, y0 = 0, spacing = 1;
   int nx = 0, ny = 0;
   double z = 0;
-  Vec3 cell(int i, int j) const { return {x0 + i * spacing, y0 + j * spacing, z}; }
+  std::shared_ptr<const std::vector<double>> heights;  // null: every cell at z
+  double height(int i, int j) const {
+    return heights ? (*heights)[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) +
+                                static_cast<std::size_t>(i)]
+                   : z;
+  }
+  Vec3 cell(int i, int j) const { return {x0 + i * spacing, y0 + j * spacing, height(i, j)}; }
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
-  bool operator==(const GridLayer&) const = default;
+  // The highest cell (z on a planar layer).
+  double top_z() const;
+  // Same cells at the same heights (heights compared by value).
+  bool operator==(const GridLayer& o) const;
 };
+
+// `grid` with every cell at its own height (`heights`, grid order, one per cell, finite); z is
+// set to their lowest. Throws std::invalid_argument when the count is wrong.
+GridLayer with_heights(GridLayer grid, std::vector<double> heights);
 
 namespace detail {
 // Large blocks are 2 MB aligned and advised for transparent huge pages (Linux): one page

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -75,6 +76,14 @@ class Scene {
   const std::vector<Wall>& walls() const { return walls_; }
   // The terrain blocks' walls: they cast shadows but do not reflect.
   const std::vector<Wall>& terrain_walls() const { return terrain_walls_; }
+  // A terrain block's wall (one of terrain_walls()): the height up to which the neighbouring
+  // block beyond it shares its face (below that the wall is inside the ground), -inf where no
+  // block is there; -inf for any other wall.
+  double shared_to(const Wall& w) const {
+    if (&w < terrain_walls_.data() || &w >= terrain_walls_.data() + terrain_walls_.size())
+      return -std::numeric_limits<double>::infinity();
+    return terrain_shared_to_[static_cast<std::size_t>(&w - terrain_walls_.data())];
+  }
   double max_top() const { return max_top_; }
   // The terrain that may occlude (empty without terrain or without TerrainOcclusion).
   const TerrainOccluders& terrain() const { return terrain_; }
@@ -125,7 +134,8 @@ class Scene {
   std::uint64_t id_;
   std::vector<Prism> prisms_;
   std::vector<Wall> walls_, terrain_walls_;
-  std::vector<std::size_t> wall_begin_;  // per prism: its first wall (walls_of), then the end
+  std::vector<double> terrain_shared_to_;  // per terrain wall: shared_to
+  std::vector<std::size_t> wall_begin_;    // per prism: its first wall (walls_of), then the end
   double max_top_ = 0;
   TerrainOccluders terrain_;
   int building_prisms_ = 0;

@@ -1,0 +1,205 @@
+#include "exit_height_raster.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "central_projection.hpp"
+#include "hot_path.hpp"
+#include "scanline_raster.hpp"
+#include "shadow_reach.hpp"
+
+namespace canyon::raytrace::detail {
+namespace {
+
+// Rounding room, as the plane raster's (shadow_raster.cpp): in position (squares are filled
+// with half a square plus this) and in height (a receiver this close to a bound is Uncertain).
+// The projections and heights here are computed to ~1e-9 m.
+constexpr double kMarginM = 1e-5;
+constexpr double kHeightMarginM = 1e-5;
+constexpr double kNone = -std::numeric_limits<double>::infinity();
+
+// The exit-height bounds of a raster of squares (square (i, j) centred at (x0 + i s, y0 + j s)
+// on the plane z0), raised face by face, and the lowest and highest receiver whose Q falls in
+// each square. A face matters to a square only while the square is open (some receiver in it
+// is not yet certainly blocked: lo < z_max + margin) and only if it reaches the lowest of its
+// receivers (top >= z_min - margin: a face lower than every receiver there neither blocks one
+// nor can make the Visible answer wrong). The other squares skip the face's heights: most of a
+// hilly layer's fills are terrain walls under shadows already settled.
+struct HeightBounds {
+  double x0 = 0, y0 = 0, s = 1, z0 = 0;
+  int nx = 0, ny = 0;
+  std::vector<double> lo, hi, z_min, z_max;
+  bool open(std::size_t k, double top) const {
+    return lo[k] < z_max[k] + kHeightMarginM && top >= z_min[k] - kHeightMarginM;
+  }
+  std::size_t at(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+  }
+};
+
+// A face of constant exit height (a roof at `top`).
+struct RoofSink {
+  HeightBounds& b;
+  double top;
+  void operator()(int j, int i0, int i1, DirectState st) const {
+    for (int i = i0; i <= i1; ++i) {
+      const std::size_t k = b.at(i, j);
+      if (!b.open(k, top)) continue;
+      b.hi[k] = std::max(b.hi[k], top);
+      if (st == DirectState::Blocked) b.lo[k] = std::max(b.lo[k], top);
+    }
+  }
+};
+
+// A wall facing S (foot a, outward normal n, top): the height where the line from S through
+// a point Q of the plane z0 meets the wall's plane, evaluated at the squares' corners.
+struct WallSink {
+  HeightBounds& b;
+  Vec2 a, n;
+  Vec3 sat;
+  double top;
+  std::vector<double>& corner;  // scratch: a run's corner heights (lower edge, then upper)
+  double height_at(double x, double y) const {
+    const Vec2 q(x, y);
+    const double t = (a - q).dot(n) / (sat.head<2>() - q).dot(n);
+    return b.z0 + t * (sat.z() - b.z0);
+  }
+  void operator()(int j, int i0, int i1, DirectState st) const {
+    const auto corners = static_cast<std::size_t>(i1 - i0 + 2);
+    corner.assign(2 * corners, std::numeric_limits<double>::quiet_NaN());  // NaN: not yet
+    const double y_low = b.y0 + (j - 0.5) * b.s, y_high = b.y0 + (j + 0.5) * b.s;
+    const auto at = [&](std::size_t c, bool upper) {
+      double& h = corner[upper ? corners + c : c];
+      if (std::isnan(h))
+        h = height_at(b.x0 + (static_cast<double>(i0) + static_cast<double>(c) - 0.5) * b.s,
+                      upper ? y_high : y_low);
+      return h;
+    };
+    for (int i = i0; i <= i1; ++i) {
+      const std::size_t k = b.at(i, j);
+      if (!b.open(k, top)) continue;
+      const auto c = static_cast<std::size_t>(i - i0);
+      const double h00 = at(c, false), h10 = at(c + 1, false);
+      const double h01 = at(c, true), h11 = at(c + 1, true);
+      b.hi[k] = std::max(b.hi[k], std::min(std::max({h00, h10, h01, h11}), top));
+      if (st == DirectState::Blocked) b.lo[k] = std::max(b.lo[k], std::min({h00, h10, h01, h11}));
+    }
+  }
+};
+
+// Where the line from `sat` through receiver (x, y) at height z meets the plane z0.
+Vec2 foot_on_floor(const Vec2& x, double z, const Vec3& sat, double z0) {
+  return project_onto_level(x, z, sat, z0);
+}
+
+}  // namespace
+
+CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& grid, const Vec3& sat,
+                                         std::vector<DirectState>& state) {
+  const double z0 = grid.z;
+  if (!(sat.z() - std::max(grid.top_z(), scene.max_top()) > 1e3)) {
+    state.assign(grid.size(), DirectState::Uncertain);
+    return;
+  }
+  // The squares: over the box of the receivers' feet Q on the plane z0.
+  thread_local std::vector<Vec2> feet;
+  feet.resize(grid.size());
+  Vec2 q_lo(1e300, 1e300), q_hi(-1e300, -1e300);
+  for (int j = 0; j < grid.ny; ++j) {
+    for (int i = 0; i < grid.nx; ++i) {
+      const Vec3 r = grid.cell(i, j);
+      const Vec2 q = foot_on_floor(r.head<2>(), r.z(), sat, z0);
+      feet[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +
+           static_cast<std::size_t>(i)] = q;
+      q_lo = q_lo.cwiseMin(q), q_hi = q_hi.cwiseMax(q);
+    }
+  }
+  thread_local HeightBounds b;
+  b.x0 = q_lo.x(), b.y0 = q_lo.y(), b.s = grid.spacing, b.z0 = z0;
+  b.nx = static_cast<int>(std::ceil((q_hi.x() - q_lo.x()) / grid.spacing)) + 1;
+  b.ny = static_cast<int>(std::ceil((q_hi.y() - q_lo.y()) / grid.spacing)) + 1;
+  const std::size_t squares = static_cast<std::size_t>(b.nx) * static_cast<std::size_t>(b.ny);
+  b.lo.assign(squares, kNone);
+  b.hi.assign(squares, kNone);
+  // A square without receivers is never open (z_max = -inf).
+  b.z_min.assign(squares, std::numeric_limits<double>::infinity());
+  b.z_max.assign(squares, kNone);
+  thread_local std::vector<std::size_t> square_of;
+  square_of.resize(grid.size());
+  for (int j = 0; j < grid.ny; ++j) {
+    for (int i = 0; i < grid.nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +
+                            static_cast<std::size_t>(i);
+      const Vec2& q = feet[c];
+      const int qi = std::clamp(static_cast<int>(std::lround((q.x() - b.x0) / b.s)), 0, b.nx - 1);
+      const int qj = std::clamp(static_cast<int>(std::lround((q.y() - b.y0) / b.s)), 0, b.ny - 1);
+      const std::size_t k = b.at(qi, qj);
+      square_of[c] = k;
+      const double z = grid.height(i, j);
+      b.z_min[k] = std::min(b.z_min[k], z), b.z_max[k] = std::max(b.z_max[k], z);
+    }
+  }
+
+  // The squares' centres as a planar layer: what the sweep and the reach are taken over (every
+  // Q is inside its rectangle).
+  GridLayer floor;
+  floor.x0 = b.x0, floor.y0 = b.y0, floor.spacing = b.s, floor.nx = b.nx, floor.ny = b.ny;
+  floor.z = z0;
+  thread_local Rasteriser raster;
+  raster.target(b.nx, b.ny, 0.5 + kMarginM / grid.spacing);
+  const auto project = [&](const Vec2& x, double h) {
+    const Vec2 r = project_onto_level(x, h, sat, z0);
+    return Vec2((r.x() - b.x0) / b.s, (r.y() - b.y0) / b.s);
+  };
+  const ShadowReach reach(floor, sat, scene.max_top());
+  thread_local std::vector<std::vector<Vec2>> shape;
+  thread_local std::vector<double> corners;
+  for (int k : prisms_in_sweep(scene, floor, sat)) {
+    const Prism& p = scene.prisms()[static_cast<std::size_t>(k)];
+    if (p.top < z0) continue;  // wholly below every receiver
+    if (!reach.may_reach(p.min, p.max, p.top)) continue;
+    shape.resize(p.rings.size());
+    for (std::size_t r = 0; r < p.rings.size(); ++r) {
+      shape[r].clear();
+      for (const Vec2& v : p.rings[r]) shape[r].push_back(project(v, p.top));
+    }
+    RoofSink roof{b, p.top};
+    raster.fill_into({shape.data(), p.rings.size()}, DirectState::Blocked, roof);
+    shape.resize(1);
+    shape[0].resize(4);
+    for (const Wall& w : scene.walls_of(k)) {
+      if (w.top < z0) continue;
+      if (!reach.may_reach(w.a, w.b, w.top, 0)) continue;
+      if (!((sat.head<2>() - w.a).dot(w.normal) > 0)) continue;  // faces away (or edge-on)
+      // Below the top of a terrain block sharing its face, the line from Q goes on into that
+      // block and leaves it higher up: that part of the wall never gives the exit height.
+      const double low = std::max({w.base, z0, scene.shared_to(w)});
+      if (!(low < w.top)) continue;
+      shape[0][0] = project(w.a, low);
+      shape[0][1] = project(w.b, low);
+      shape[0][2] = project(w.b, w.top);
+      shape[0][3] = project(w.a, w.top);
+      WallSink wall{b, w.a, w.normal, sat, w.top, corners};
+      raster.fill_into({shape.data(), 1}, DirectState::Blocked, wall);
+    }
+  }
+
+  state.resize(grid.size());
+  for (int j = 0; j < grid.ny; ++j) {
+    for (int i = 0; i < grid.nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +
+                            static_cast<std::size_t>(i);
+      const std::size_t k = square_of[c];
+      const double z = grid.height(i, j);
+      DirectState s = DirectState::Uncertain;
+      if (z > b.hi[k] + kHeightMarginM)
+        s = DirectState::Visible;
+      else if (z <= b.lo[k] - kHeightMarginM)
+        s = DirectState::Blocked;
+      state[c] = s;
+    }
+  }
+}
+
+}  // namespace canyon::raytrace::detail
