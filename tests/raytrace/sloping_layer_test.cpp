@@ -89,6 +89,11 @@ std::vector<Vec3> skies() {
   for (double el : {7.0, 12.0, 20.0, 35.0, 60.0, 85.0})
     for (double az : {15.0, 80.0, 100.0, 170.0, 230.0, 300.0})
       sats.push_back(satellite(Vec3(0, 0, 0), az + el, el));
+  // Two near the horizon, across the slope and down it: the receivers' feet spread by
+  // kilometres (at 0.05 deg, 30 m of relief puts them 34 km apart, past the raster's size
+  // limit: the exact test decides those).
+  sats.push_back(satellite(Vec3(0, 0, 0), 225, 0.8));
+  sats.push_back(satellite(Vec3(0, 0, 0), 200, 0.05));
   return sats;
 }
 
@@ -103,21 +108,29 @@ TEST(SlopingLayer, ExitHeightStatesAgreeWithTheExactTest) {
   const GridLayer g = with_heights(h.grid, h.z);
   std::size_t cells = 0, uncertain = 0, blocked = 0, wrong = 0;
   std::vector<DirectState> state;
-  for (const Vec3& sat : skies()) {
+  const std::vector<Vec3> sats = skies();
+  std::vector<std::size_t> sat_uncertain(sats.size(), 0), sat_cells(sats.size(), 0);
+  for (std::size_t k = 0; k < sats.size(); ++k) {
+    const Vec3& sat = sats[k];
     detail::direct_states_at_heights(*h.scene, g, sat, state);
     ASSERT_EQ(state.size(), g.size());
     for (int j = 0; j < g.ny; ++j) {
       for (int i = 0; i < g.nx; ++i) {
         const Vec3 r = g.cell(i, j);
         if (h.scene->prism_containing(r) >= 0) continue;
-        ++cells;
+        ++sat_cells[k];
         const DirectState s = state[static_cast<std::size_t>(j) * g.nx + i];
+        if (s == DirectState::Uncertain) ++sat_uncertain[k];
+        // The two near the horizon (the last) are checked for right answers, not counted in
+        // the share.
+        const bool counted = k + 2 < sats.size();
+        cells += counted;
         if (s == DirectState::Uncertain) {
-          ++uncertain;
+          uncertain += counted;
           continue;
         }
         const bool exact = h.scene->segment_blocked(r, sat) >= 0;
-        blocked += exact;
+        blocked += exact && counted;
         if (exact != (s == DirectState::Blocked) && ++wrong <= 5)
           ADD_FAILURE() << "cell " << i << "," << j << " at " << r.z() << " m: raster says "
                         << (s == DirectState::Blocked ? "blocked" : "visible");
@@ -125,6 +138,10 @@ TEST(SlopingLayer, ExitHeightStatesAgreeWithTheExactTest) {
     }
   }
   EXPECT_EQ(wrong, 0u);
+  // At 0.8 deg the raster still answers most receivers; at 0.05 deg the feet spread past its
+  // size limit and every receiver goes to the exact test (checked above to be right).
+  EXPECT_LT(sat_uncertain[sats.size() - 2], sat_cells[sats.size() - 2] / 2);
+  EXPECT_EQ(sat_uncertain.back(), sat_cells.back());
   EXPECT_GT(blocked, cells / 10);  // buildings and the ridge do shadow the hillside
   // More than a plane's raster leaves (shadow_raster_test: < 5 %): across a square a wall's
   // exit height varies by the square's width times tan(elevation), so the receivers within about

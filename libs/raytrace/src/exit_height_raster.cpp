@@ -115,10 +115,21 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
       q_lo = q_lo.cwiseMin(q), q_hi = q_hi.cwiseMax(q);
     }
   }
+  // The feet spread by the layer's relief times cot(elevation) away from the satellite: near
+  // the horizon over steep ground that is tens of kilometres. Past kMaxSquares (32 B each, per
+  // thread) the exact test decides every receiver of this satellite instead: the same answers,
+  // slower, and only for satellites within a degree or so of the horizon.
+  constexpr double kMaxSquares = 8.0e6;
+  const double nx = std::ceil((q_hi.x() - q_lo.x()) / grid.spacing) + 1;
+  const double ny = std::ceil((q_hi.y() - q_lo.y()) / grid.spacing) + 1;
+  if (!(nx * ny <= std::max(kMaxSquares, 4.0 * static_cast<double>(grid.size())))) {
+    state.assign(grid.size(), DirectState::Uncertain);
+    return;
+  }
   thread_local HeightBounds b;
   b.x0 = q_lo.x(), b.y0 = q_lo.y(), b.s = grid.spacing, b.z0 = z0;
-  b.nx = static_cast<int>(std::ceil((q_hi.x() - q_lo.x()) / grid.spacing)) + 1;
-  b.ny = static_cast<int>(std::ceil((q_hi.y() - q_lo.y()) / grid.spacing)) + 1;
+  b.nx = static_cast<int>(nx);
+  b.ny = static_cast<int>(ny);
   const std::size_t squares = static_cast<std::size_t>(b.nx) * static_cast<std::size_t>(b.ny);
   b.lo.assign(squares, kNone);
   b.hi.assign(squares, kNone);
