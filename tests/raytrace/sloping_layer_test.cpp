@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <random>
 #include <vector>
@@ -256,4 +257,30 @@ TEST(SlopingLayer, EqualHeightsGiveThePlanarLayersAnswers) {
   for (std::size_t k = 0; k < a.wall.size(); ++k)
     if (a.wall[k] >= 0 && a.extra_path_m[k] != b.extra_path_m[k]) ++differ;
   EXPECT_EQ(differ, 0u);
+}
+
+// Scene::shared_to, which lets the exit-height raster leave out the buried part of a terrain
+// block's wall: brute force over every pair of blocks, a wall's neighbour is the block with an
+// edge of the same two corners in the opposite direction, and shared_to is its top (-inf
+// without one); a building's wall has none.
+TEST(SlopingLayer, TerrainWallsKnowTheBlockBeyondThem) {
+  const Hillside h;
+  const Scene& scene = *h.scene;
+  const int first = scene.building_prisms();
+  const auto& prisms = scene.prisms();
+  std::size_t shared = 0;
+  for (const Wall& w : scene.terrain_walls()) {
+    double expect = -std::numeric_limits<double>::infinity();
+    for (std::size_t p = static_cast<std::size_t>(first); p < prisms.size(); ++p) {
+      const auto& ring = prisms[p].rings[0];
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        if (ring[k] == w.b && ring[(k + 1) % ring.size()] == w.a) expect = prisms[p].top;
+      }
+    }
+    EXPECT_EQ(scene.shared_to(w), expect);
+    shared += std::isfinite(expect);
+  }
+  EXPECT_GT(shared, scene.terrain_walls().size() / 2);  // most blocks have neighbours
+  for (const Wall& w : scene.walls())
+    EXPECT_EQ(scene.shared_to(w), -std::numeric_limits<double>::infinity());
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
@@ -80,7 +81,10 @@ class Scene {
   // block beyond it shares its face (below that the wall is inside the ground), -inf where no
   // block is there; -inf for any other wall.
   double shared_to(const Wall& w) const {
-    if (&w < terrain_walls_.data() || &w >= terrain_walls_.data() + terrain_walls_.size())
+    // (std::less: a total order even for a pointer into another array.)
+    const std::less<const Wall*> before;
+    if (before(&w, terrain_walls_.data()) ||
+        !before(&w, terrain_walls_.data() + terrain_walls_.size()))
       return -std::numeric_limits<double>::infinity();
     return terrain_shared_to_[static_cast<std::size_t>(&w - terrain_walls_.data())];
   }
