@@ -81,49 +81,45 @@ void count(benchmark::State& state, const World& w, const Banding& b) {
   state.counters["bands"] = static_cast<double>(b.band_z.size());
 }
 
+// The tile traced as one layer `g` in one call per satellite (`counted`: the bands reported).
+void whole_layer(benchmark::State& state, const GridLayer& g, const Banding& counted) {
+  const World& w = world();
+  GridResult out;
+  for (auto _ : state) {
+    w.engine->trace_grid(g, w.satellites, out);
+    benchmark::DoNotOptimize(out.cls.data());
+  }
+  count(state, w, counted);
+}
+
 void BM_FlatLayer(benchmark::State& state) {
   const World& w = world();
   GridLayer g = w.grid;
   g.z = *std::min_element(w.z.begin(), w.z.end());
-  GridResult out;
-  for (auto _ : state) {
-    w.engine->trace_grid(g, w.satellites, out);
-    benchmark::DoNotOptimize(out.cls.data());
-  }
-  count(state, w, band_cells(std::vector<double>(w.z.size(), g.z)));
-}
-
-// `band_m`: band width; `blocks`: the chosen blocks (else one rectangle per band).
-void banded(benchmark::State& state, double band_m, bool blocks) {
-  const World& w = world();
-  const Banding b = band_cells(w.z, band_m);
-  std::vector<std::vector<CellRect>> rects;
-  for (std::size_t k = 0; k < b.band_z.size(); ++k)
-    rects.push_back(band_rectangles(w.grid, b, static_cast<int>(k), blocks ? 2000.0 : 1e18));
-  GridResult out, scratch;
-  for (auto _ : state) {
-    trace_banded(*w.engine, w.grid, b, w.satellites, out, scratch, rects);
-    benchmark::DoNotOptimize(out.cls.data());
-  }
-  count(state, w, b);
+  whole_layer(state, g, band_cells(std::vector<double>(w.z.size(), g.z)));
 }
 
 void BM_OwnHeights(benchmark::State& state) {
   const World& w = world();
-  const GridLayer g = with_heights(w.grid, w.z);
-  GridResult out;
-  for (auto _ : state) {
-    w.engine->trace_grid(g, w.satellites, out);
-    benchmark::DoNotOptimize(out.cls.data());
-  }
-  count(state, w, band_cells(w.z));
+  whole_layer(state, with_heights(w.grid, w.z), band_cells(w.z));
 }
 
-// The banded tracer as the map stage used it until session 25 (0.5 m, its measured blocks).
-void BM_Bands05MapBlocks(benchmark::State& state) {
+// How a banded run's bands are cut into rectangles: one per band, blocks at the first banding
+// code's call cost (2,000 cells), or the map stage's own choice until session 25
+// (banding_rectangles: 500 cells).
+enum class Rects { WholeBand, Blocks, MapBlocks };
+
+void banded(benchmark::State& state, double band_m, Rects how) {
   const World& w = world();
-  const Banding b = band_cells(w.z, 0.5);
-  const auto rects = banding_rectangles(w.grid, b);
+  const Banding b = band_cells(w.z, band_m);
+  std::vector<std::vector<CellRect>> rects;
+  if (how == Rects::MapBlocks) {
+    rects = banding_rectangles(w.grid, b);
+  } else {
+    for (std::size_t k = 0; k < b.band_z.size(); ++k)
+      rects.push_back(
+          band_rectangles(w.grid, b, static_cast<int>(k), how == Rects::Blocks ? 2000.0 : 1e18));
+  }
   GridResult out, scratch;
   for (auto _ : state) {
     trace_banded(*w.engine, w.grid, b, w.satellites, out, scratch, rects);
@@ -132,17 +128,20 @@ void BM_Bands05MapBlocks(benchmark::State& state) {
   count(state, w, b);
 }
 
+void BM_Bands05MapBlocks(benchmark::State& s) {
+  banded(s, 0.5, Rects::MapBlocks);
+}
 void BM_Bands025WholeBand(benchmark::State& s) {
-  banded(s, 0.25, false);
+  banded(s, 0.25, Rects::WholeBand);
 }
 void BM_Bands025Blocks(benchmark::State& s) {
-  banded(s, 0.25, true);
+  banded(s, 0.25, Rects::Blocks);
 }
 void BM_Bands05WholeBand(benchmark::State& s) {
-  banded(s, 0.5, false);
+  banded(s, 0.5, Rects::WholeBand);
 }
 void BM_Bands05Blocks(benchmark::State& s) {
-  banded(s, 0.5, true);
+  banded(s, 0.5, Rects::Blocks);
 }
 
 }  // namespace

@@ -185,10 +185,9 @@ class SatelliteTracer {
             im.floor_lo = std::min(im.floor_lo, lo), im.floor_hi = std::max(im.floor_hi, hi);
           }
         }
+        // (False, leaving the layer's region in place, only if the face were below them all.)
         HullRegion& kept = hulls_.back();
-        if (!kept.everywhere &&
-            !reflection_region(im.w, w.b, grid_, im.floor_lo, im.floor_hi, kept))
-          kept = hull_;  // (the face is above those receivers: cannot happen, kept whole)
+        if (!kept.everywhere) reflection_region(im.w, w.b, grid_, im.floor_lo, im.floor_hi, kept);
       }
       const Vec3 foot(w.a.x(), w.a.y(), w.base);
       im.drop_behind = kLegShrink * 0.5 * im.w.ds / (sat_ - foot).norm() >= kMinClearanceM;
@@ -417,13 +416,14 @@ class SatelliteTracer {
       // On a sloping layer, the region of the tile's own range of heights (a part of the
       // layer's).
       if (im.hull >= 0) {
-        if (!hulls_[static_cast<std::size_t>(im.hull)].everywhere) {
-          const auto [z_lo, z_hi] = tile_z_[t];
-          const Vec2& b = scene_.walls()[static_cast<std::size_t>(im.w.wall)].b;
-          if (!reflection_region(im.w, b, grid_, z_lo, z_hi, hull_)) continue;
-        } else {
-          hull_ = hulls_[static_cast<std::size_t>(im.hull)];
+        const HullRegion& layer = hulls_[static_cast<std::size_t>(im.hull)];
+        if (layer.everywhere) {
+          add_candidates(im, layer, slot, i0, j0, i1, j1, out);
+          continue;
         }
+        const auto [z_lo, z_hi] = tile_z_[t];
+        const Vec2& b = scene_.walls()[static_cast<std::size_t>(im.w.wall)].b;
+        if (!reflection_region(im.w, b, grid_, z_lo, z_hi, hull_)) continue;
         add_candidates(im, hull_, slot, i0, j0, i1, j1, out);
       } else {
         add_candidates(im, im.region, slot, i0, j0, i1, j1, out);
