@@ -33,6 +33,7 @@ struct Layer {
   std::vector<Eigen::Vector3d> los;
   std::vector<int> systems;
   std::vector<double> elevation, weight;
+  std::vector<double> weight_by_elevation;  // sin^2(el): unequal, as C/N0 weights are
   std::size_t cells = 0;
   std::vector<std::uint8_t> used;  // [cell * n + sat]
   std::vector<double> extra;       // [cell * n + sat], NaN when none
@@ -72,6 +73,7 @@ const Layer& layer() {
       x.systems.push_back(static_cast<char>(s.sat.system));
       x.elevation.push_back(s.look->elevation_rad);
       x.weight.push_back(1.0);
+      x.weight_by_elevation.push_back(std::pow(std::sin(s.look->elevation_rad), 2));
       scene_sats.push_back(frame.from_ecef(*s.apparent_position));
       x.epoch.los_enu.push_back(x.los.back());
       x.epoch.systems.push_back(x.systems.back());
@@ -127,8 +129,11 @@ void BM_GaussNewtonLayer(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<long>(state.iterations() * L.cells));
 }
 
+// Equal weights (range 0) or unequal ones (range 1: HDOP and PDOP then need the unweighted
+// geometry's sums too).
 void BM_LinearFixerLayer(benchmark::State& state) {
   const Layer& L = layer();
+  const std::vector<double>& weight = state.range(0) ? L.weight_by_elevation : L.weight;
   const std::size_t n = L.sats.size();
   const receiver::LinearFixer fixer(L.los, L.systems, receiver::ClockMode::Estimated);
   for (auto _ : state) {
@@ -140,7 +145,7 @@ void BM_LinearFixerLayer(benchmark::State& state) {
       for (long c = 0; c < cells; ++c) {
         const std::size_t base = static_cast<std::size_t>(c) * n;
         for (std::size_t s = 0; s < n; ++s) error[s] = error_of(L, base + s);
-        benchmark::DoNotOptimize(fixer.solve(&L.used[base], L.weight.data(), error.data()));
+        benchmark::DoNotOptimize(fixer.solve(&L.used[base], weight.data(), error.data()));
       }
     }
   }
@@ -178,5 +183,10 @@ void BM_EpochModelPhoneLayer(benchmark::State& state) {
 
 BENCHMARK(BM_EpochModelPhoneLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GaussNewtonLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_LinearFixerLayer)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LinearFixerLayer)
+    ->ArgName("unequal_weights")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_MAIN();

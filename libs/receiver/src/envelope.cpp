@@ -43,29 +43,34 @@ double ReceiverConfig::alpha() const {
 double tracking_error_chips(const CorrelationFunction& r, Correlator c, double d, double a,
                             double delta) {
   // Scan outwards from tau = 0 for the nearest sign change with positive slope (the stable lock
-  // point a DLL started at the true delay converges to), then bisect.
+  // point a DLL started at the true delay converges to), late side first at each step, then
+  // bisect. Each scan point is evaluated once and carried to the next step (the step's inner
+  // end is the previous step's outer end): half the evaluations of testing each step afresh,
+  // and the same points, so the same answer.
   const double step = std::min(d, 0.05) / 50.0;
   auto f = [&](double tau) { return discriminator(r, c, d, a, delta, tau); };
-  if (f(0.0) == 0.0) return 0.0;
-  for (int k = 0; k * step < 1.0; ++k) {
-    for (double sign : {1.0, -1.0}) {
-      const double t0 = sign * k * step, t1 = sign * (k + 1) * step;
-      double lo = std::min(t0, t1), hi = std::max(t0, t1);
-      double flo = f(lo), fhi = f(hi);
-      if (!(flo <= 0 && fhi > 0)) continue;  // negative -> positive: stable
-      for (int it = 0; it < 100 && hi - lo > 1e-11; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        const double fm = f(mid);
-        if (fm <= 0) {
-          lo = mid;
-          flo = fm;
-        } else {
-          hi = mid;
-          fhi = fm;
-        }
+  const double f0 = f(0.0);
+  if (f0 == 0.0) return 0.0;
+  const auto bisect = [&](double lo, double hi) {
+    for (int it = 0; it < 100 && hi - lo > 1e-11; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (f(mid) <= 0) {
+        lo = mid;
+      } else {
+        hi = mid;
       }
-      return 0.5 * (lo + hi);
     }
+    return 0.5 * (lo + hi);
+  };
+  double late_inner = f0, early_inner = f0;  // f(+k step), f(-k step)
+  for (int k = 0; k * step < 1.0; ++k) {
+    const double inner = k * step, outer = (k + 1) * step;
+    const double late_outer = f(outer);
+    if (late_inner <= 0 && late_outer > 0) return bisect(inner, outer);  // negative -> positive
+    const double early_outer = f(-outer);
+    if (early_outer <= 0 && early_inner > 0) return bisect(-outer, -inner);
+    late_inner = late_outer;
+    early_inner = early_outer;
   }
   throw std::runtime_error("discriminator has no stable zero crossing within 1 chip");
 }

@@ -114,11 +114,15 @@ Reduced reduce(const LinearFixer::Sums& z) {
 }  // namespace
 
 // One constellation at a time, so its sums stay in registers, and over a compacted list of its
-// used satellites: a random 75 % used pattern costs no branch mispredictions.
-template <bool kWithError>
+// used satellites: a random 75 % used pattern costs no branch mispredictions. With
+// kWithGeometry the unweighted sums (HDOP and PDOP of unequal weights) come in the same pass,
+// into `geometry`: the same additions in the same order as a pass of their own with unit
+// weights (w x = x exactly for w = 1), so the same bits, without the second compaction.
+template <bool kWithError, bool kWithGeometry>
 void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, const double* error,
-                             Sums& z) const {
+                             Sums& z, Sums* geometry) const {
   double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, r0 = 0, r1 = 0, r2 = 0;
+  double b0 = 0, b1 = 0, b2 = 0, b3 = 0, b4 = 0, b5 = 0;  // unweighted A
   double w_min = HUGE_VAL, w_max = -HUGE_VAL;
   int n_used = 0;
   z.groups = static_cast<int>(group_begin_.size()) - 1;
@@ -126,6 +130,7 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
     // The group's used satellites first (a branch-free compaction, 64 at a time), then plain
     // sums over them.
     double w = 0, s0 = 0, s1 = 0, s2 = 0, rc = 0;
+    double n = 0, t0 = 0, t1 = 0, t2 = 0;  // unweighted W and S
     for (std::size_t base = group_begin_[g]; base < group_begin_[g + 1]; base += 64) {
       std::size_t idx[64];
       std::size_t m = 0;
@@ -160,6 +165,18 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
           r2 += wz * e;
           rc += wj * e;
         }
+        if constexpr (kWithGeometry) {
+          b0 += x * x;
+          b1 += x * y;
+          b2 += x * zz;
+          b3 += y * y;
+          b4 += y * zz;
+          b5 += zz * zz;
+          n += 1.0;
+          t0 += x;
+          t1 += y;
+          t2 += zz;
+        }
       }
     }
     z.system[g] = sorted_[group_begin_[g]].system;
@@ -168,12 +185,28 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
     z.s[g][1] = s1;
     z.s[g][2] = s2;
     z.rc[g] = rc;
+    if constexpr (kWithGeometry) {
+      geometry->system[g] = z.system[g];
+      geometry->w[g] = n;
+      geometry->s[g][0] = t0;
+      geometry->s[g][1] = t1;
+      geometry->s[g][2] = t2;
+      geometry->rc[g] = 0;
+    }
   }
   z.a[0] = a0, z.a[1] = a1, z.a[2] = a2, z.a[3] = a3, z.a[4] = a4, z.a[5] = a5;
   z.r[0] = r0, z.r[1] = r1, z.r[2] = r2;
   z.n_used = n_used;
   z.w_min = w_min;
   z.w_max = w_max;
+  if constexpr (kWithGeometry) {
+    Sums& u = *geometry;
+    u.groups = z.groups;
+    u.a[0] = b0, u.a[1] = b1, u.a[2] = b2, u.a[3] = b3, u.a[4] = b4, u.a[5] = b5;
+    u.r[0] = u.r[1] = u.r[2] = 0;
+    u.n_used = n_used;
+    u.w_min = u.w_max = n_used > 0 ? 1.0 : HUGE_VAL;
+  }
 }
 
 LinearFixer::LinearFixer(const std::vector<Eigen::Vector3d>& los_enu,
@@ -227,8 +260,14 @@ void LinearFixer::write_residuals(const Sums& z, const double* dp, const std::ui
 LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, const double* error,
                              bool with_dops, double* residuals) const {
   LinearFix out;
-  Sums z;
-  accumulate<true>(used, weight, error, z);
+  Sums z, u;
+  // Unequal weights need the unweighted geometry for the DOPs: gathered in the same pass.
+  const bool geometry = with_dops && weight != nullptr;
+  if (geometry) {
+    accumulate<true, true>(used, weight, error, z, &u);
+  } else {
+    accumulate<true, false>(used, weight, error, z, nullptr);
+  }
   out.n_used = z.n_used;
   const Reduced red = reduce<true>(z);
   out.states = red.states;  // also when unsolved: the caller can say "N satellites for M unknowns"
@@ -242,10 +281,8 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
     dops(red.inv, z.w_min, out.hdop, out.pdop);
     return out;
   }
-  Sums u;
-  accumulate<false>(used, nullptr, nullptr, u);
-  const Reduced geometry = reduce<false>(u);
-  if (geometry.ok) dops(geometry.inv, 1.0, out.hdop, out.pdop);
+  const Reduced geometry_red = reduce<false>(u);
+  if (geometry_red.ok) dops(geometry_red.inv, 1.0, out.hdop, out.pdop);
   return out;
 }
 

@@ -53,9 +53,9 @@ class LinearFixer {
     double u[3];
     int system;
   };
-  template <bool kWithError>
-  void accumulate(const std::uint8_t* used, const double* weight, const double* error,
-                  Sums& z) const;
+  template <bool kWithError, bool kWithGeometry>
+  void accumulate(const std::uint8_t* used, const double* weight, const double* error, Sums& z,
+                  Sums* geometry) const;
   void write_residuals(const Sums& z, const double* dp, const std::uint8_t* used,
                        const double* error, double* residuals) const;
 
