@@ -50,7 +50,7 @@ target_compile_definitions(gnss_tests PRIVATE CANYON_SOURCE_DIR="${PROJECT_SOURC
 
 canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
-          raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp
+          raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp raytrace/convex_ring_test.cpp
           raytrace/terrain_test.cpp raytrace/lod2_columns_test.cpp
           raytrace/banded_layer_test.cpp raytrace/sloping_layer_test.cpp raytrace/diffraction_test.cpp raytrace/sky_view_test.cpp
   DEPS canyon::raytrace canyon::city canyon::gnss

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry2d.hpp"
 #include "scanline_raster.hpp"
 #include "wall_image.hpp"
 
@@ -41,6 +42,7 @@ void empty_rings(std::vector<std::vector<Vec2>>& rings, std::size_t n) {
 struct Scratch {
   Rasteriser raster;
   std::vector<std::vector<Vec2>> clipped, shape;
+  std::vector<Vec2> corners;
 };
 
 }  // namespace
@@ -125,6 +127,20 @@ CANYON_HOT void FaceShadow::rasterise(const Scene& scene, const Wall& wall, cons
       if (rings[n_rings].size() >= 3) ++n_rings;
     }
     if (n_rings == 0) continue;
+    if (pr.convex) {
+      // Convex, and so is its part in front of the clip line: its shadow is the hull of its
+      // corners' projections, one fill with no seams (convex_ring.hpp).
+      std::vector<Vec2>& corners = scratch.corners;
+      corners.clear();
+      for (const Vec2& v : rings[0]) {
+        corners.push_back(project(v, base));
+        corners.push_back(project(v, pr.top));
+      }
+      empty_rings(shape, 1);
+      shape[0] = convex_hull(corners);
+      raster.fill({shape.data(), 1});
+      continue;
+    }
     empty_rings(shape, n_rings);
     for (std::size_t r = 0; r < n_rings; ++r) {
       for (const Vec2& v : rings[r]) shape[r].push_back(project(v, pr.top));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "convex_ring.hpp"
 #include "geometry2d.hpp"
 #include "hot_path.hpp"
 
@@ -51,6 +52,7 @@ Scene::Scene(const city::CityModel& model, const SceneOptions& options)
       p.min = p.min.cwiseMin(v);
       p.max = p.max.cwiseMax(v);
     }
+    p.convex = p.rings.size() == 1 && detail::is_convex_ring(p.rings[0]);
     const int prism_index = static_cast<int>(prisms_.size());
     int edge = 0;
     for (const auto& ring : p.rings) {
@@ -83,6 +85,7 @@ Scene::Scene(const city::CityModel& model, const SceneOptions& options)
     p.top = blk.top;
     p.min = Vec2(blk.x0, blk.y0);
     p.max = Vec2(blk.x1, blk.y1);
+    p.convex = true;  // a box
     for (int k = 0; k < 4; ++k) {
       Wall w;
       w.prism = static_cast<int>(prisms_.size());

@@ -85,11 +85,11 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
     // Entirely below the layer. (A roof at z still touches receivers on its outline.)
     if (p.top < z) continue;
     if (!reach.may_reach(p.min, p.max, p.top)) continue;
-    if (k >= buildings) {
-      // A terrain block is a box, convex: the projection of its part above z is the convex
-      // hull of its eight corners' projections (the footprint's at max(base, z) and the roof's),
-      // filled once instead of the roof and each wall facing S (a hilly city's direct rasters
-      // are mostly these blocks' long shadows).
+    if (p.convex) {
+      // A convex prism (every terrain block, a box, and most footprints of LoD1 models): the
+      // projection of its part above z is the convex hull of its corners' projections (the
+      // footprint's at max(base, z) and the roof's), filled once instead of the roof and each
+      // wall facing S (a hilly city's direct rasters are mostly terrain blocks' long shadows).
       corners.clear();
       const double low = std::max(p.base, z);
       for (const Vec2& v : p.rings[0]) {
@@ -109,6 +109,7 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
   shape.assign(1, std::vector<Vec2>(4));
   for (int k : near) {
     if (k >= buildings) break;  // `near` ascends: the terrain blocks (filled whole above) follow
+    if (scene.prisms()[static_cast<std::size_t>(k)].convex) continue;  // filled whole above
     for (const Wall& w : scene.walls_of(k)) {
       if (w.top < z) continue;
       if (!reach.may_reach(w.a, w.b, w.top, 0)) continue;

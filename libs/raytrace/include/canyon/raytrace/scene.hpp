@@ -25,6 +25,10 @@ struct Prism {
   std::vector<std::vector<Vec2>> rings;  // [0] outer (CCW), then holes (CW)
   double base = 0, top = 0;
   Vec2 min{0, 0}, max{0, 0};  // 2D bounding box
+  // One convex ring (no holes), within 1e-9 m: the solid is then the convex hull of its
+  // corners, and so is its shadow from a point (shadow rasters fill that hull once instead of
+  // the roof and each lit wall; libs/raytrace/src/convex_ring.hpp says how it is decided).
+  bool convex = false;
 };
 
 // One vertical wall face: edge a->b of a prism ring, between base and top. The outward normal
