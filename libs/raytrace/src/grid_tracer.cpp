@@ -27,10 +27,13 @@ constexpr double kSpanMargin = 1e-3;  // cells: region spans are widened so roun
 constexpr double kBehindM = 1e-7, kMinClearanceM = 1e-6;
 
 // A prism that may block leg 1 of a wall's reflections, and the box of the layer (metres)
-// outside which no receiver's leg can meet it.
+// outside which no receiver's leg can meet it. On a sloping layer also the boxes on the planes
+// of the image's lowest and highest receivers (`lo`, `hi` hold both): a receiver at a height
+// between them is tested against their interpolation at its own height (see layer_box).
 struct LayerBox {
   int prism;
   Vec2 lo, hi;
+  Vec2 lo_low, hi_low, lo_high, hi_high;
 };
 
 // A wall's face shadow for a leg is rasterised once that leg has had this many lookups (a
@@ -330,8 +333,24 @@ class SatelliteTracer {
     if (leg1_ready_[static_cast<std::size_t>(slot)]) return list;
     leg1_ready_[static_cast<std::size_t>(slot)] = 1;
     list.clear();
+    const bool levels = im.floor_hi > im.floor_lo;
+    // On a sloping layer, each box over the tile's own range of heights: the interpolated
+    // boxes at its lowest and highest receivers, and every height between (layer_box).
+    double t0 = 0, t1 = 1;
+    if (levels) {
+      const double d = im.floor_hi - im.floor_lo;
+      t0 = std::clamp((tile_range_.first - im.floor_lo) / d, 0.0, 1.0);
+      t1 = std::clamp((tile_range_.second - im.floor_lo) / d, 0.0, 1.0);
+    }
     for (const LayerBox& b : image_leg1_list(im).boxes) {
-      if (b.hi.x() < lo.x() || b.lo.x() > hi.x() || b.hi.y() < lo.y() || b.lo.y() > hi.y()) {
+      Vec2 b_lo = b.lo, b_hi = b.hi;
+      if (levels) {
+        b_lo = (b.lo_low + t0 * (b.lo_high - b.lo_low))
+                   .cwiseMin(b.lo_low + t1 * (b.lo_high - b.lo_low));
+        b_hi = (b.hi_low + t0 * (b.hi_high - b.hi_low))
+                   .cwiseMax(b.hi_low + t1 * (b.hi_high - b.hi_low));
+      }
+      if (b_hi.x() < lo.x() || b_lo.x() > hi.x() || b_hi.y() < lo.y() || b_lo.y() > hi.y()) {
         continue;
       }
       list.push_back(b);
@@ -380,21 +399,34 @@ class SatelliteTracer {
   // On a sloping layer the receiver is on the plane of its own height, between the layer's
   // lowest and highest: the projection moves monotonically with the plane's height and with
   // Y's, so the box of the projections at both ends of each holds every case.
+  // On a sloping layer the receiver is on the plane of its own height L, between the image's
+  // lowest and highest: each vertex's projection onto plane L is an affine function of L, so
+  // the box of the projections (a minimum and a maximum of affine functions: concave and
+  // convex in L) holds the box interpolated between the two planes' boxes at L's fraction of
+  // the way: the test at a receiver's own height (legs_clear) is a superset too.
   LayerBox layer_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     const double z = im.floor_lo;
-    Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
-    for (double level : {z, im.floor_hi}) {
+    const auto box_at = [&](double level, Vec2& lo, Vec2& hi) {
+      lo = Vec2(1e300, 1e300), hi = Vec2(-1e300, -1e300);
       for (double h : {std::max(pr.base, z), pr.top}) {
         for (const Vec2& c : pr.rings[0]) {
           const Vec2 q = project_onto_level(c, h, im.w.mirrored, level);
           lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
         }
       }
-      if (!sloping_) break;
+      const Vec2 widen(1e-6, 1e-6);
+      lo -= widen, hi += widen;
+    };
+    LayerBox b{p, {}, {}, {}, {}, {}, {}};
+    box_at(z, b.lo_low, b.hi_low);
+    if (sloping_ && im.floor_hi > z) {
+      box_at(im.floor_hi, b.lo_high, b.hi_high);
+    } else {
+      b.lo_high = b.lo_low, b.hi_high = b.hi_low;
     }
-    const Vec2 widen(1e-6, 1e-6);
-    return {p, lo - widen, hi + widen};
+    b.lo = b.lo_low.cwiseMin(b.lo_high), b.hi = b.hi_low.cwiseMax(b.hi_high);
+    return b;
   }
 
   // One tile x one satellite: the per-tile loop, ~40 % of the map stage's tracing time
@@ -448,6 +480,7 @@ class SatelliteTracer {
     }
     const Vec2 lo(grid_.x0 + i0 * grid_.spacing, grid_.y0 + j0 * grid_.spacing);
     const Vec2 hi(grid_.x0 + i1 * grid_.spacing, grid_.y0 + j1 * grid_.spacing);
+    if (sloping_) tile_range_ = tile_z_[t];
 
     int direct_hint = -1;
     for (int j = j0; j <= j1; ++j) {
@@ -566,11 +599,25 @@ class SatelliteTracer {
     if (leg1 == DirectState::Blocked) return false;
     if (leg2 == DirectState::Uncertain && !leg2_clear(im, u, p)) return false;
     if (leg1 == DirectState::Visible) return true;
-    // Leg 1: the prisms whose layer box holds the receiver.
+    // Leg 1: the prisms whose layer box holds the receiver (on a sloping layer, the box at
+    // the receiver's own height: layer_box).
     near_.clear();
-    for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
-      if (r.x() < b.lo.x() || r.x() > b.hi.x() || r.y() < b.lo.y() || r.y() > b.hi.y()) continue;
-      near_.push_back(b.prism);
+    if (im.floor_hi > im.floor_lo) {
+      const double t = std::clamp((r.z() - im.floor_lo) / (im.floor_hi - im.floor_lo), 0.0, 1.0);
+      const Vec2 xy = r.head<2>();
+      for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
+        const Vec2 b_lo = b.lo_low + t * (b.lo_high - b.lo_low);
+        const Vec2 b_hi = b.hi_low + t * (b.hi_high - b.hi_low);
+        if (xy.x() < b_lo.x() || xy.x() > b_hi.x() || xy.y() < b_lo.y() || xy.y() > b_hi.y()) {
+          continue;
+        }
+        near_.push_back(b.prism);
+      }
+    } else {
+      for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
+        if (r.x() < b.lo.x() || r.x() > b.hi.x() || r.y() < b.lo.y() || r.y() > b.hi.y()) continue;
+        near_.push_back(b.prism);
+      }
     }
     return near_.empty() ||
            scene_.segment_blocked_among(near_, r, leg1_end(r, p),
@@ -636,6 +683,7 @@ class SatelliteTracer {
   std::vector<Image> images_;
   std::vector<int> tile_begin_, tile_images_;      // per tile: indices into images_
   std::vector<std::pair<double, double>> tile_z_;  // sloping: per tile, lowest and highest cell
+  std::pair<double, double> tile_range_{0, 0};     // sloping: tile_z_ of the tile being traced
   std::vector<HullRegion> hulls_;                  // sloping: the images' regions (Image::hull)
   HullRegion hull_;                                // sloping: scratch (a wall's region on a tile)
   // Per tile (reused): candidates, grouped by cell; leg-1 lists and hints per slot.
