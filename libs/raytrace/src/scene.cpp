@@ -297,7 +297,7 @@ class ConvexAxes {
     const std::size_t n = hull.size();
     for (std::size_t e = 0; n >= 2 && e < (n == 2 ? 1 : n); ++e) {
       const Vec2 d = hull[(e + 1) % n] - hull[e];
-      Axis a{Vec2(-d.y(), d.x()), 1e300, -1e300};
+      Axis a{Vec2(-d.y(), d.x()), Vec2(std::abs(d.y()), std::abs(d.x())), 1e300, -1e300};
       for (const Vec2& v : hull) {
         const double t = a.axis.dot(v);
         a.h0 = std::min(a.h0, t), a.h1 = std::max(a.h1, t);
@@ -306,26 +306,26 @@ class ConvexAxes {
     }
   }
 
+  // A box's extent on an axis is its centre's projection plus or minus the half-diagonal's
+  // projection on the axis's absolute value: 2 products per axis instead of 4 corners. It
+  // differs from the corners' own extremes by rounding only (1e-10 m here), far inside the
+  // 1e-6 m that callers widen boxes by, so the list is the same superset.
   CANYON_HOT bool meets(const Vec2& lo, const Vec2& hi) const {
     if (hi.x() < lo_.x() || lo.x() > hi_.x() || hi.y() < lo_.y() || lo.y() > hi_.y()) {
       return false;
     }
-    const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+    const Vec2 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
     for (const Axis& a : axes_) {
-      double b0 = 1e300, b1 = -1e300;
-      for (const Vec2& v : corners) {
-        const double t = a.axis.dot(v);
-        b0 = std::min(b0, t), b1 = std::max(b1, t);
-      }
-      if (b1 < a.h0 || b0 > a.h1) return false;
+      const double c = a.axis.dot(centre), r = a.magnitude.dot(half);
+      if (c + r < a.h0 || c - r > a.h1) return false;
     }
     return true;
   }
 
  private:
   struct Axis {
-    Vec2 axis;
-    double h0, h1;  // the polygon's extent along the axis
+    Vec2 axis, magnitude;  // magnitude: |axis| per component
+    double h0, h1;         // the polygon's extent along the axis
   };
   Vec2 lo_, hi_;
   std::vector<Axis> axes_;
