@@ -32,7 +32,11 @@ constexpr double kBehindM = 1e-7, kMinClearanceM = 1e-6;
 // between them is tested against their interpolation at its own height (see layer_box).
 struct LayerBox {
   int prism;
+  int levels = -1;  // sloping: index of its LevelBoxes in the image's list; -1 on a plane
   Vec2 lo, hi;
+};
+// (Kept apart from LayerBox, which planar layers copy per tile: 40 bytes, not 104.)
+struct LevelBoxes {
   Vec2 lo_low, hi_low, lo_high, hi_high;
 };
 
@@ -101,8 +105,9 @@ class SatelliteTracer {
     // Leg 2: this call's own, or the memo's (shared with the calls of lower layers).
     Leg2Work own_leg2;
     Leg2Work* leg2 = nullptr;
-    LegList<LayerBox> leg1;  // prisms leg 1 can hit from anywhere in the region
-    struct Leg {             // leg 1's face raster, made after kFaceShadowAfter lookups
+    LegList<LayerBox> leg1;               // prisms leg 1 can hit from anywhere in the region
+    std::vector<LevelBoxes> leg1_levels;  // sloping: their boxes at the lowest and highest
+    struct Leg {  // leg 1's face raster, made after kFaceShadowAfter lookups
       int tests = 0;
       std::optional<FaceShadow> face;
     } leg1_face;
@@ -344,11 +349,12 @@ class SatelliteTracer {
     }
     for (const LayerBox& b : image_leg1_list(im).boxes) {
       Vec2 b_lo = b.lo, b_hi = b.hi;
-      if (levels) {
-        b_lo = (b.lo_low + t0 * (b.lo_high - b.lo_low))
-                   .cwiseMin(b.lo_low + t1 * (b.lo_high - b.lo_low));
-        b_hi = (b.hi_low + t0 * (b.hi_high - b.hi_low))
-                   .cwiseMax(b.hi_low + t1 * (b.hi_high - b.hi_low));
+      if (levels && b.levels >= 0) {
+        const LevelBoxes& v = im.leg1_levels[static_cast<std::size_t>(b.levels)];
+        b_lo = (v.lo_low + t0 * (v.lo_high - v.lo_low))
+                   .cwiseMin(v.lo_low + t1 * (v.lo_high - v.lo_low));
+        b_hi = (v.hi_low + t0 * (v.hi_high - v.hi_low))
+                   .cwiseMax(v.hi_low + t1 * (v.hi_high - v.hi_low));
       }
       if (b_hi.x() < lo.x() || b_lo.x() > hi.x() || b_hi.y() < lo.y() || b_lo.y() > hi.y()) {
         continue;
@@ -404,7 +410,7 @@ class SatelliteTracer {
   // the box of the projections (a minimum and a maximum of affine functions: concave and
   // convex in L) holds the box interpolated between the two planes' boxes at L's fraction of
   // the way: the test at a receiver's own height (legs_clear) is a superset too.
-  LayerBox layer_box(int p, const Image& im) const {
+  LayerBox layer_box(int p, Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     const double z = im.floor_lo;
     const auto box_at = [&](double level, Vec2& lo, Vec2& hi) {
@@ -418,14 +424,17 @@ class SatelliteTracer {
       const Vec2 widen(1e-6, 1e-6);
       lo -= widen, hi += widen;
     };
-    LayerBox b{p, {}, {}, {}, {}, {}, {}};
-    box_at(z, b.lo_low, b.hi_low);
-    if (sloping_ && im.floor_hi > z) {
-      box_at(im.floor_hi, b.lo_high, b.hi_high);
-    } else {
-      b.lo_high = b.lo_low, b.hi_high = b.hi_low;
+    LayerBox b{p, -1, {}, {}};
+    LevelBoxes v;
+    box_at(z, v.lo_low, v.hi_low);
+    if (!(sloping_ && im.floor_hi > z)) {
+      b.lo = v.lo_low, b.hi = v.hi_low;
+      return b;
     }
-    b.lo = b.lo_low.cwiseMin(b.lo_high), b.hi = b.hi_low.cwiseMax(b.hi_high);
+    box_at(im.floor_hi, v.lo_high, v.hi_high);
+    b.lo = v.lo_low.cwiseMin(v.lo_high), b.hi = v.hi_low.cwiseMax(v.hi_high);
+    b.levels = static_cast<int>(im.leg1_levels.size());
+    im.leg1_levels.push_back(v);
     return b;
   }
 
@@ -606,8 +615,12 @@ class SatelliteTracer {
       const double t = std::clamp((r.z() - im.floor_lo) / (im.floor_hi - im.floor_lo), 0.0, 1.0);
       const Vec2 xy = r.head<2>();
       for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
-        const Vec2 b_lo = b.lo_low + t * (b.lo_high - b.lo_low);
-        const Vec2 b_hi = b.hi_low + t * (b.hi_high - b.hi_low);
+        Vec2 b_lo = b.lo, b_hi = b.hi;
+        if (b.levels >= 0) {
+          const LevelBoxes& v = im.leg1_levels[static_cast<std::size_t>(b.levels)];
+          b_lo = v.lo_low + t * (v.lo_high - v.lo_low);
+          b_hi = v.hi_low + t * (v.hi_high - v.hi_low);
+        }
         if (xy.x() < b_lo.x() || xy.x() > b_hi.x() || xy.y() < b_lo.y() || xy.y() > b_hi.y()) {
           continue;
         }
