@@ -23,28 +23,33 @@ inline bool is_convex_ring(const std::vector<Vec2>& ring) {
   constexpr std::size_t kMaxVertices = 64;
   const std::size_t n = ring.size();
   if (n < 3 || n > kMaxVertices) return false;
-  double area = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const Vec2& a = ring[k];
     const Vec2& b = ring[(k + 1) % n];
-    area += a.x() * b.y() - a.y() * b.x();
     const double length = (b - a).norm();
     if (!(length > kTolM)) continue;  // a repeated vertex: no line to be on the left of
     for (const Vec2& v : ring) {
       if (cross(a, b, v) < -kTolM * length) return false;  // cross / length: the distance
     }
   }
-  area *= 0.5;
   const std::vector<Vec2> hull = convex_hull(ring);
   if (hull.size() < 3) return false;
-  double hull_area = 0;
-  for (std::size_t k = 0; k < hull.size(); ++k) {
-    const Vec2& a = hull[k];
-    const Vec2& b = hull[(k + 1) % hull.size()];
-    hull_area += a.x() * b.y() - a.y() * b.x();
-  }
-  hull_area *= 0.5;
+  const double area = signed_area(ring), hull_area = signed_area(hull);
   return area > 0 && std::abs(area - hull_area) <= 1e-9 * hull_area;
+}
+
+// The shadow of a convex prism's part between `low` and `top` (footprint `ring`, convex:
+// is_convex_ring) from a point: the convex hull of its corners' projections, `project(v, h)`
+// being the projection of footprint vertex v at height h. `corners` is scratch.
+template <class Project>
+std::vector<Vec2> convex_prism_shadow(const std::vector<Vec2>& ring, double low, double top,
+                                      const Project& project, std::vector<Vec2>& corners) {
+  corners.clear();
+  for (const Vec2& v : ring) {
+    corners.push_back(project(v, low));
+    corners.push_back(project(v, top));
+  }
+  return convex_hull(corners);
 }
 
 }  // namespace canyon::raytrace::detail

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry2d.hpp"
+#include "convex_ring.hpp"
 #include "scanline_raster.hpp"
 #include "wall_image.hpp"
 
@@ -130,14 +130,8 @@ CANYON_HOT void FaceShadow::rasterise(const Scene& scene, const Wall& wall, cons
     if (pr.convex) {
       // Convex, and so is its part in front of the clip line: its shadow is the hull of its
       // corners' projections, one fill with no seams (convex_ring.hpp).
-      std::vector<Vec2>& corners = scratch.corners;
-      corners.clear();
-      for (const Vec2& v : rings[0]) {
-        corners.push_back(project(v, base));
-        corners.push_back(project(v, pr.top));
-      }
       empty_rings(shape, 1);
-      shape[0] = convex_hull(corners);
+      shape[0] = convex_prism_shadow(rings[0], base, pr.top, project, scratch.corners);
       raster.fill({shape.data(), 1});
       continue;
     }

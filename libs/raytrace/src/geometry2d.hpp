@@ -82,6 +82,17 @@ CANYON_HOT inline bool segment_touches_polygon(const std::vector<std::vector<Vec
 }
 
 // Convex hull (counter-clockwise, no collinear vertices) by the monotone chain.
+// Signed area of a closed ring (positive when counter-clockwise), by the shoelace sum.
+inline double signed_area(const std::vector<Vec2>& ring) {
+  double a = 0;
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const Vec2& p = ring[k];
+    const Vec2& q = ring[(k + 1) % ring.size()];
+    a += p.x() * q.y() - p.y() * q.x();
+  }
+  return 0.5 * a;
+}
+
 inline std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
   std::sort(pts.begin(), pts.end(), [](const Vec2& u, const Vec2& v) {
     return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());

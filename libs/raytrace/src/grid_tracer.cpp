@@ -38,6 +38,11 @@ struct LayerBox {
 // (Kept apart from LayerBox, which planar layers copy per tile: 40 bytes, not 104.)
 struct LevelBoxes {
   Vec2 lo_low, hi_low, lo_high, hi_high;
+  // The box at fraction t of the way from the lowest receiver's plane to the highest's.
+  void at(double t, Vec2& lo, Vec2& hi) const {
+    lo = lo_low + t * (lo_high - lo_low);
+    hi = hi_low + t * (hi_high - hi_low);
+  }
 };
 
 // A wall's face shadow for a leg is rasterised once that leg has had this many lookups (a
@@ -338,23 +343,18 @@ class SatelliteTracer {
     if (leg1_ready_[static_cast<std::size_t>(slot)]) return list;
     leg1_ready_[static_cast<std::size_t>(slot)] = 1;
     list.clear();
-    const bool levels = im.floor_hi > im.floor_lo;
     // On a sloping layer, each box over the tile's own range of heights: the interpolated
-    // boxes at its lowest and highest receivers, and every height between (layer_box).
-    double t0 = 0, t1 = 1;
-    if (levels) {
-      const double d = im.floor_hi - im.floor_lo;
-      t0 = std::clamp((tile_range_.first - im.floor_lo) / d, 0.0, 1.0);
-      t1 = std::clamp((tile_range_.second - im.floor_lo) / d, 0.0, 1.0);
-    }
+    // boxes at its lowest and highest receivers hold every height between (layer_box).
+    const double t0 = level_fraction(im, tile_range_.first);
+    const double t1 = level_fraction(im, tile_range_.second);
     for (const LayerBox& b : image_leg1_list(im).boxes) {
       Vec2 b_lo = b.lo, b_hi = b.hi;
-      if (levels && b.levels >= 0) {
+      if (b.levels >= 0) {
         const LevelBoxes& v = im.leg1_levels[static_cast<std::size_t>(b.levels)];
-        b_lo = (v.lo_low + t0 * (v.lo_high - v.lo_low))
-                   .cwiseMin(v.lo_low + t1 * (v.lo_high - v.lo_low));
-        b_hi = (v.hi_low + t0 * (v.hi_high - v.hi_low))
-                   .cwiseMax(v.hi_low + t1 * (v.hi_high - v.hi_low));
+        Vec2 lo1, hi1;
+        v.at(t0, b_lo, b_hi);
+        v.at(t1, lo1, hi1);
+        b_lo = b_lo.cwiseMin(lo1), b_hi = b_hi.cwiseMax(hi1);
       }
       if (b_hi.x() < lo.x() || b_lo.x() > hi.x() || b_hi.y() < lo.y() || b_lo.y() > hi.y()) {
         continue;
@@ -402,14 +402,19 @@ class SatelliteTracer {
   // R that meets the prism at Y (above the layer) has R = the central projection of Y from the
   // mirrored satellite onto the layer, inside the projection of the prism's convex hull above
   // the layer, inside the box of its projected vertices. Widened by 1e-6 m.
-  // On a sloping layer the receiver is on the plane of its own height, between the layer's
-  // lowest and highest: the projection moves monotonically with the plane's height and with
-  // Y's, so the box of the projections at both ends of each holds every case.
   // On a sloping layer the receiver is on the plane of its own height L, between the image's
-  // lowest and highest: each vertex's projection onto plane L is an affine function of L, so
-  // the box of the projections (a minimum and a maximum of affine functions: concave and
-  // convex in L) holds the box interpolated between the two planes' boxes at L's fraction of
-  // the way: the test at a receiver's own height (legs_clear) is a superset too.
+  // lowest and highest (the prism taken from above the lowest: a superset for every L). Each
+  // vertex's projection onto plane L is an affine function of L, so the box of the projections
+  // (a minimum and a maximum of affine functions: concave and convex in L) holds the box
+  // interpolated between the two planes' boxes at L's fraction of the way (LevelBoxes::at): the
+  // test at a receiver's own height (legs_clear) is a superset too.
+  // The fraction of the way from image im's lowest receiver's plane to its highest's at which
+  // height z lies (0 when they are one plane).
+  static double level_fraction(const Image& im, double z) {
+    const double d = im.floor_hi - im.floor_lo;
+    return d > 0 ? std::clamp((z - im.floor_lo) / d, 0.0, 1.0) : 0.0;
+  }
+
   LayerBox layer_box(int p, Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     const double z = im.floor_lo;
@@ -611,19 +616,13 @@ class SatelliteTracer {
     // Leg 1: the prisms whose layer box holds the receiver (on a sloping layer, the box at
     // the receiver's own height: layer_box).
     near_.clear();
+    // (Two loops, so that a planar layer's, the common case, has no per-box branch.)
     if (im.floor_hi > im.floor_lo) {
-      const double t = std::clamp((r.z() - im.floor_lo) / (im.floor_hi - im.floor_lo), 0.0, 1.0);
-      const Vec2 xy = r.head<2>();
+      const double t = level_fraction(im, r.z());
       for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
         Vec2 b_lo = b.lo, b_hi = b.hi;
-        if (b.levels >= 0) {
-          const LevelBoxes& v = im.leg1_levels[static_cast<std::size_t>(b.levels)];
-          b_lo = v.lo_low + t * (v.lo_high - v.lo_low);
-          b_hi = v.hi_low + t * (v.hi_high - v.hi_low);
-        }
-        if (xy.x() < b_lo.x() || xy.x() > b_hi.x() || xy.y() < b_lo.y() || xy.y() > b_hi.y()) {
-          continue;
-        }
+        if (b.levels >= 0) im.leg1_levels[static_cast<std::size_t>(b.levels)].at(t, b_lo, b_hi);
+        if (r.x() < b_lo.x() || r.x() > b_hi.x() || r.y() < b_lo.y() || r.y() > b_hi.y()) continue;
         near_.push_back(b.prism);
       }
     } else {

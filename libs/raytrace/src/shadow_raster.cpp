@@ -5,6 +5,7 @@
 #include <span>
 
 #include "central_projection.hpp"
+#include "convex_ring.hpp"
 #include "geometry2d.hpp"
 #include "hot_path.hpp"
 #include "scanline_raster.hpp"
@@ -86,17 +87,13 @@ CANYON_HOT void direct_shadow_raster(const Scene& scene, const GridLayer& grid, 
     if (p.top < z) continue;
     if (!reach.may_reach(p.min, p.max, p.top)) continue;
     if (p.convex) {
-      // A convex prism (every terrain block, a box, and most footprints of LoD1 models): the
-      // projection of its part above z is the convex hull of its corners' projections (the
-      // footprint's at max(base, z) and the roof's), filled once instead of the roof and each
-      // wall facing S (a hilly city's direct rasters are mostly terrain blocks' long shadows).
-      corners.clear();
-      const double low = std::max(p.base, z);
-      for (const Vec2& v : p.rings[0]) {
-        corners.push_back(project(v, low));
-        corners.push_back(project(v, p.top));
-      }
-      shape.assign(1, convex_hull(corners));
+      // A convex prism (every terrain block, a box, and each convex footprint: 23 % of the
+      // Manhattan model's): the projection of its part above z is the convex hull of its
+      // corners' projections (the footprint's at max(base, z) and the roof's), filled once
+      // instead of the roof and each wall facing S (a hilly city's direct rasters are mostly
+      // terrain blocks' long shadows).
+      shape.assign(1,
+                   convex_prism_shadow(p.rings[0], std::max(p.base, z), p.top, project, corners));
       raster.fill(shape);
       continue;
     }

@@ -118,7 +118,7 @@ Reduced reduce(const LinearFixer::Sums& z) {
 // kWithGeometry the unweighted sums (HDOP and PDOP of unequal weights) come in the same pass,
 // into `geometry`: the same additions in the same order as a pass of their own with unit
 // weights (w x = x exactly for w = 1), so the same bits, without the second compaction.
-template <bool kWithError, bool kWithGeometry>
+template <bool kWithGeometry>
 void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, const double* error,
                              Sums& z, Sums* geometry) const {
   double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, r0 = 0, r1 = 0, r2 = 0;
@@ -158,13 +158,11 @@ void LinearFixer::accumulate(const std::uint8_t* used, const double* weight, con
         s0 += wx;
         s1 += wy;
         s2 += wz;
-        if constexpr (kWithError) {
-          const double e = error[p];
-          r0 += wx * e;
-          r1 += wy * e;
-          r2 += wz * e;
-          rc += wj * e;
-        }
+        const double e = error[p];
+        r0 += wx * e;
+        r1 += wy * e;
+        r2 += wz * e;
+        rc += wj * e;
         if constexpr (kWithGeometry) {
           b0 += x * x;
           b1 += x * y;
@@ -264,9 +262,9 @@ LinearFix LinearFixer::solve(const std::uint8_t* used, const double* weight, con
   // Unequal weights need the unweighted geometry for the DOPs: gathered in the same pass.
   const bool geometry = with_dops && weight != nullptr;
   if (geometry) {
-    accumulate<true, true>(used, weight, error, z, &u);
+    accumulate<true>(used, weight, error, z, &u);
   } else {
-    accumulate<true, false>(used, weight, error, z, nullptr);
+    accumulate<false>(used, weight, error, z, nullptr);
   }
   out.n_used = z.n_used;
   const Reduced red = reduce<true>(z);

@@ -53,7 +53,7 @@ class LinearFixer {
     double u[3];
     int system;
   };
-  template <bool kWithError, bool kWithGeometry>
+  template <bool kWithGeometry>
   void accumulate(const std::uint8_t* used, const double* weight, const double* error, Sums& z,
                   Sums* geometry) const;
   void write_residuals(const Sums& z, const double* dp, const std::uint8_t* used,
