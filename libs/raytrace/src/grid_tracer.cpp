@@ -27,22 +27,10 @@ constexpr double kSpanMargin = 1e-3;  // cells: region spans are widened so roun
 constexpr double kBehindM = 1e-7, kMinClearanceM = 1e-6;
 
 // A prism that may block leg 1 of a wall's reflections, and the box of the layer (metres)
-// outside which no receiver's leg can meet it. On a sloping layer also the boxes on the planes
-// of the image's lowest and highest receivers (`lo`, `hi` hold both): a receiver at a height
-// between them is tested against their interpolation at its own height (see layer_box).
+// outside which no receiver's leg can meet it.
 struct LayerBox {
   int prism;
-  int levels = -1;  // sloping: index of its LevelBoxes in the image's list; -1 on a plane
   Vec2 lo, hi;
-};
-// (Kept apart from LayerBox, which planar layers copy per tile: 40 bytes, not 104.)
-struct LevelBoxes {
-  Vec2 lo_low, hi_low, lo_high, hi_high;
-  // The box at fraction t of the way from the lowest receiver's plane to the highest's.
-  void at(double t, Vec2& lo, Vec2& hi) const {
-    lo = lo_low + t * (lo_high - lo_low);
-    hi = hi_low + t * (hi_high - hi_low);
-  }
 };
 
 // A wall's face shadow for a leg is rasterised once that leg has had this many lookups (a
@@ -104,14 +92,14 @@ class SatelliteTracer {
     Region region;  // planar layer; a sloping one's is hulls_[hull]
     int hull = -1;
     // The lowest and highest receiver of the tiles the region covers (the layer's height on a
-    // planar layer): what leg 1 runs down to.
+    // planar layer): what leg 1 runs down to. When they differ, leg 1 is tested through the
+    // scene's index (legs_clear), and the image has no leg-1 list or raster.
     double floor_lo = 0, floor_hi = 0;
     bool drop_behind = false;  // prisms behind the wall's plane can be left out of its lists
     // Leg 2: this call's own, or the memo's (shared with the calls of lower layers).
     Leg2Work own_leg2;
     Leg2Work* leg2 = nullptr;
-    LegList<LayerBox> leg1;               // prisms leg 1 can hit from anywhere in the region
-    std::vector<LevelBoxes> leg1_levels;  // sloping: their boxes at the lowest and highest
+    LegList<LayerBox> leg1;  // prisms leg 1 can hit from anywhere in the region
     struct Leg {  // leg 1's face raster, made after kFaceShadowAfter lookups
       int tests = 0;
       std::optional<FaceShadow> face;
@@ -343,20 +331,8 @@ class SatelliteTracer {
     if (leg1_ready_[static_cast<std::size_t>(slot)]) return list;
     leg1_ready_[static_cast<std::size_t>(slot)] = 1;
     list.clear();
-    // On a sloping layer, each box over the tile's own range of heights: the interpolated
-    // boxes at its lowest and highest receivers hold every height between (layer_box).
-    const double t0 = level_fraction(im, tile_range_.first);
-    const double t1 = level_fraction(im, tile_range_.second);
     for (const LayerBox& b : image_leg1_list(im).boxes) {
-      Vec2 b_lo = b.lo, b_hi = b.hi;
-      if (b.levels >= 0) {
-        const LevelBoxes& v = im.leg1_levels[static_cast<std::size_t>(b.levels)];
-        Vec2 lo1, hi1;
-        v.at(t0, b_lo, b_hi);
-        v.at(t1, lo1, hi1);
-        b_lo = b_lo.cwiseMin(lo1), b_hi = b_hi.cwiseMax(hi1);
-      }
-      if (b_hi.x() < lo.x() || b_lo.x() > hi.x() || b_hi.y() < lo.y() || b_lo.y() > hi.y()) {
+      if (b.hi.x() < lo.x() || b.lo.x() > hi.x() || b.hi.y() < lo.y() || b.lo.y() > hi.y()) {
         continue;
       }
       list.push_back(b);
@@ -401,46 +377,20 @@ class SatelliteTracer {
   // Where prism p can block leg 1 of image im's reflections, as a box on the layer: a leg from
   // R that meets the prism at Y (above the layer) has R = the central projection of Y from the
   // mirrored satellite onto the layer, inside the projection of the prism's convex hull above
-  // the layer, inside the box of its projected vertices. Widened by 1e-6 m.
-  // On a sloping layer the receiver is on the plane of its own height L, between the image's
-  // lowest and highest (the prism taken from above the lowest: a superset for every L). Each
-  // vertex's projection onto plane L is an affine function of L, so the box of the projections
-  // (a minimum and a maximum of affine functions: concave and convex in L) holds the box
-  // interpolated between the two planes' boxes at L's fraction of the way (LevelBoxes::at): the
-  // test at a receiver's own height (legs_clear) is a superset too.
-  // The fraction of the way from image im's lowest receiver's plane to its highest's at which
-  // height z lies (0 when they are one plane).
-  static double level_fraction(const Image& im, double z) {
-    const double d = im.floor_hi - im.floor_lo;
-    return d > 0 ? std::clamp((z - im.floor_lo) / d, 0.0, 1.0) : 0.0;
-  }
-
-  LayerBox layer_box(int p, Image& im) const {
+  // the layer, inside the box of its projected vertices. Widened by 1e-6 m. (Only for images
+  // whose receivers are at one height, floor_lo: see legs_clear.)
+  LayerBox layer_box(int p, const Image& im) const {
     const Prism& pr = scene_.prisms()[static_cast<std::size_t>(p)];
     const double z = im.floor_lo;
-    const auto box_at = [&](double level, Vec2& lo, Vec2& hi) {
-      lo = Vec2(1e300, 1e300), hi = Vec2(-1e300, -1e300);
-      for (double h : {std::max(pr.base, z), pr.top}) {
-        for (const Vec2& c : pr.rings[0]) {
-          const Vec2 q = project_onto_level(c, h, im.w.mirrored, level);
-          lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
-        }
+    Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+    for (double h : {std::max(pr.base, z), pr.top}) {
+      for (const Vec2& c : pr.rings[0]) {
+        const Vec2 q = project_onto_level(c, h, im.w.mirrored, z);
+        lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
       }
-      const Vec2 widen(1e-6, 1e-6);
-      lo -= widen, hi += widen;
-    };
-    LayerBox b{p, -1, {}, {}};
-    LevelBoxes v;
-    box_at(z, v.lo_low, v.hi_low);
-    if (!(sloping_ && im.floor_hi > z)) {
-      b.lo = v.lo_low, b.hi = v.hi_low;
-      return b;
     }
-    box_at(im.floor_hi, v.lo_high, v.hi_high);
-    b.lo = v.lo_low.cwiseMin(v.lo_high), b.hi = v.hi_low.cwiseMax(v.hi_high);
-    b.levels = static_cast<int>(im.leg1_levels.size());
-    im.leg1_levels.push_back(v);
-    return b;
+    const Vec2 widen(1e-6, 1e-6);
+    return {p, lo - widen, hi + widen};
   }
 
   // One tile x one satellite: the per-tile loop, ~40 % of the map stage's tracing time
@@ -494,7 +444,6 @@ class SatelliteTracer {
     }
     const Vec2 lo(grid_.x0 + i0 * grid_.spacing, grid_.y0 + j0 * grid_.spacing);
     const Vec2 hi(grid_.x0 + i1 * grid_.spacing, grid_.y0 + j1 * grid_.spacing);
-    if (sloping_) tile_range_ = tile_z_[t];
 
     int direct_hint = -1;
     for (int j = j0; j <= j1; ++j) {
@@ -609,27 +558,25 @@ class SatelliteTracer {
     // leg 2's first (its list is shared by every tile, and its shadow boxes leave few prisms).
     const DirectState leg2 = leg2_state(im, u, p.z());
     if (leg2 == DirectState::Blocked) return false;
+    if (im.floor_hi > im.floor_lo) {
+      // Receivers of this image at heights of their own (a layer over sloping ground): leg 1
+      // through the scene's index. A leg is short (receiver to face), and a list over the
+      // region's whole range of heights is not: on Kwun Tong (2 m) each leg's boxes at its own
+      // height still held ~105 prisms of ~290, and a face raster of entry heights cost more
+      // than it saved (docs/benchmarks.md, session 27).
+      if (leg2 == DirectState::Uncertain && !leg2_clear(im, u, p)) return false;
+      return scene_.segment_blocked(r, leg1_end(r, p),
+                                    leg1_hint_[static_cast<std::size_t>(tc.slot)]) < 0;
+    }
     const DirectState leg1 = leg1_state(im, u, p.z());
     if (leg1 == DirectState::Blocked) return false;
     if (leg2 == DirectState::Uncertain && !leg2_clear(im, u, p)) return false;
     if (leg1 == DirectState::Visible) return true;
-    // Leg 1: the prisms whose layer box holds the receiver (on a sloping layer, the box at
-    // the receiver's own height: layer_box).
+    // Leg 1: the prisms whose layer box holds the receiver.
     near_.clear();
-    // (Two loops, so that a planar layer's, the common case, has no per-box branch.)
-    if (im.floor_hi > im.floor_lo) {
-      const double t = level_fraction(im, r.z());
-      for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
-        Vec2 b_lo = b.lo, b_hi = b.hi;
-        if (b.levels >= 0) im.leg1_levels[static_cast<std::size_t>(b.levels)].at(t, b_lo, b_hi);
-        if (r.x() < b_lo.x() || r.x() > b_hi.x() || r.y() < b_lo.y() || r.y() > b_hi.y()) continue;
-        near_.push_back(b.prism);
-      }
-    } else {
-      for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
-        if (r.x() < b.lo.x() || r.x() > b.hi.x() || r.y() < b.lo.y() || r.y() > b.hi.y()) continue;
-        near_.push_back(b.prism);
-      }
+    for (const LayerBox& b : leg1_list(tc.slot, im, lo, hi)) {
+      if (r.x() < b.lo.x() || r.x() > b.hi.x() || r.y() < b.lo.y() || r.y() > b.hi.y()) continue;
+      near_.push_back(b.prism);
     }
     return near_.empty() ||
            scene_.segment_blocked_among(near_, r, leg1_end(r, p),
@@ -656,14 +603,10 @@ class SatelliteTracer {
     return face_state(im, work.tests, work.face, work.low, prisms, FaceLeg{sat_}, u, h);
   }
 
-  // On a sloping layer whose receivers of this image are not all at one height, leg 1 gets no
-  // face raster: one made down to the lowest receiver's plane could only answer Visible (a leg
-  // blocked there may be blocked below its receiver), and on Kwun Tong such rasters cost more
-  // than the exact tests they saved (17.8 against 13.8 CPU-s for the 2 m job, measured).
+  // (Only for images whose receivers are at one height: legs_clear.)
   DirectState leg1_state(Image& im, double u, double h) {
     const std::vector<int>& prisms = image_leg1_list(im).prisms;
     if (prisms.empty()) return DirectState::Visible;
-    if (im.floor_hi > im.floor_lo) return DirectState::Uncertain;
     const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
     return face_state(im, im.leg1_face.tests, im.leg1_face.face, std::max(w.base, im.floor_lo),
                       prisms, FaceLeg{im.w.mirrored, true, im.floor_lo}, u, h);
@@ -695,7 +638,6 @@ class SatelliteTracer {
   std::vector<Image> images_;
   std::vector<int> tile_begin_, tile_images_;      // per tile: indices into images_
   std::vector<std::pair<double, double>> tile_z_;  // sloping: per tile, lowest and highest cell
-  std::pair<double, double> tile_range_{0, 0};     // sloping: tile_z_ of the tile being traced
   std::vector<HullRegion> hulls_;                  // sloping: the images' regions (Image::hull)
   HullRegion hull_;                                // sloping: scratch (a wall's region on a tile)
   // Per tile (reused): candidates, grouped by cell; leg-1 lists and hints per slot.
