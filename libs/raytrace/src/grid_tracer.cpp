@@ -100,7 +100,7 @@ class SatelliteTracer {
     Leg2Work own_leg2;
     Leg2Work* leg2 = nullptr;
     LegList<LayerBox> leg1;  // prisms leg 1 can hit from anywhere in the region
-    struct Leg {  // leg 1's face raster, made after kFaceShadowAfter lookups
+    struct Leg {             // leg 1's face raster, made after kFaceShadowAfter lookups
       int tests = 0;
       std::optional<FaceShadow> face;
     } leg1_face;
