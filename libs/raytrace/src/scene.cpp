@@ -144,6 +144,7 @@ Scene::Scene(const city::CityModel& model, const SceneOptions& options)
   ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_)) + 1);
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
   cell_max_top_.assign(cells_.size(), -1e300);
+  cell_tops_.assign(cells_.size(), {});
   for (std::size_t i = 0; i < prisms_.size(); ++i) {
     const auto& p = prisms_[i];
     const int x0 = static_cast<int>((p.min.x() - lo.x()) / cell_);
@@ -154,6 +155,7 @@ Scene::Scene(const city::CityModel& model, const SceneOptions& options)
       for (int x = x0; x <= x1; ++x) {
         const std::size_t c = static_cast<std::size_t>(y) * nx_ + x;
         cells_[c].push_back(static_cast<int>(i));
+        cell_tops_[c].push_back(p.top);
         cell_max_top_[c] = std::max(cell_max_top_[c], p.top);
       }
     }
@@ -443,8 +445,17 @@ int Scene::segment_blocked(const Vec3& p, const Vec3& q, int& hint) const {
       // every roof registered in the cell, none of its prisms can be hit here.
       const double z_enter = a.z() + t_enter * (b.z() - a.z());
       const double z_exit = a.z() + t_exit * (b.z() - a.z());
-      if (std::min(z_enter, z_exit) <= cell_max_top_[cell]) {
-        for (int i : cells_[cell]) {
+      const double z_low = std::min(z_enter, z_exit);
+      if (z_low <= cell_max_top_[cell]) {
+        const std::vector<int>& ids = cells_[cell];
+        const double* tops = cell_tops_[cell].data();
+        // A prism lower than the segment's lowest point here (less a rounding margin far
+        // above the traversal's ~1e-12 m) cannot be hit in this cell; it stays unvisited, so
+        // another cell the segment crosses lower still tests it.
+        const double below = z_low - 1e-9;
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+          if (tops[k] < below) continue;
+          const int i = ids[k];
           if (!visited.first(i)) continue;
           if (segment_hits_prism(prisms_[static_cast<std::size_t>(i)], a, b)) {
             hint = i;

@@ -153,6 +153,10 @@ class Scene {
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;
   std::vector<double> cell_max_top_;  // tallest roof among each cell's prisms
+  // Each cell's prisms' roofs, beside cells_: a segment's walk skips a prism lower than the
+  // segment over the cell without touching the prism (on hilly ground a 16 m cell holds ~64
+  // terrain blocks, nearly all below a leg or a direct path).
+  std::vector<std::vector<double>> cell_tops_;
 };
 
 // Exact test of a closed 2.5D prism against a 3D segment (exposed for tests).
