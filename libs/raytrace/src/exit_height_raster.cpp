@@ -30,6 +30,38 @@ struct HeightBounds {
   double x0 = 0, y0 = 0, s = 1, z0 = 0;
   int nx = 0, ny = 0;
   std::vector<double> lo, hi, z_min, z_max;
+  // The lowest receiver of each block of kCoarse x kCoarse squares: a prism lower than every
+  // receiver of the blocks its shadow's box covers is open in none of its squares (`open`'s
+  // second condition), so it is skipped before any fill.
+  static constexpr int kCoarse = 8;
+  int cnx = 0, cny = 0;
+  std::vector<double> coarse_z_min;
+  void coarsen() {
+    cnx = (nx + kCoarse - 1) / kCoarse, cny = (ny + kCoarse - 1) / kCoarse;
+    coarse_z_min.assign(static_cast<std::size_t>(cnx) * static_cast<std::size_t>(cny),
+                        std::numeric_limits<double>::infinity());
+    for (int j = 0; j < ny; ++j) {
+      double* row = coarse_z_min.data() + static_cast<std::size_t>(j / kCoarse) * cnx;
+      for (int i = 0; i < nx; ++i) row[i / kCoarse] = std::min(row[i / kCoarse], z_min[at(i, j)]);
+    }
+  }
+  // Whether a face of height `top` can be open in a square of the box [lo, hi] (metres, on
+  // the plane z0), widened by a square for the fills' margins.
+  bool any_open(const Vec2& box_lo, const Vec2& box_hi, double top) const {
+    const auto block = [&](double v, double origin, int n, int cn) {
+      const int square = std::clamp(static_cast<int>(std::floor((v - origin) / s + 0.5)), 0, n - 1);
+      return std::min(square / kCoarse, cn - 1);
+    };
+    const int i0 = block(box_lo.x() - s, x0, nx, cnx), i1 = block(box_hi.x() + s, x0, nx, cnx);
+    const int j0 = block(box_lo.y() - s, y0, ny, cny), j1 = block(box_hi.y() + s, y0, ny, cny);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        if (top >= coarse_z_min[static_cast<std::size_t>(j) * cnx + i] - kHeightMarginM)
+          return true;
+      }
+    }
+    return false;
+  }
   bool open(std::size_t k, double top) const {
     return lo[k] < z_max[k] + kHeightMarginM && top >= z_min[k] - kHeightMarginM;
   }
@@ -151,6 +183,7 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
       b.z_min[k] = std::min(b.z_min[k], z), b.z_max[k] = std::max(b.z_max[k], z);
     }
   }
+  b.coarsen();
 
   // The squares' centres as a planar layer: what the sweep and the reach are taken over (every
   // Q is inside its rectangle).
@@ -170,6 +203,17 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
     const Prism& p = scene.prisms()[static_cast<std::size_t>(k)];
     if (p.top < z0) continue;  // wholly below every receiver
     if (!reach.may_reach(p.min, p.max, p.top)) continue;
+    {
+      // The box of the prism's shadow: the projection is affine in the point for a fixed
+      // height, so it maps the footprint's box onto the box of the projected vertices.
+      Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+      for (double h : {std::max(p.base, z0), p.top}) {
+        const Vec2 a = project_onto_level(p.min, h, sat, z0);
+        const Vec2 c = project_onto_level(p.max, h, sat, z0);
+        lo = lo.cwiseMin(a.cwiseMin(c)), hi = hi.cwiseMax(a.cwiseMax(c));
+      }
+      if (!b.any_open(lo, hi, p.top)) continue;
+    }
     shape.resize(p.rings.size());
     for (std::size_t r = 0; r < p.rings.size(); ++r) {
       shape[r].clear();
