@@ -1,7 +1,9 @@
 #include "shadow_raster.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <span>
 
 #include "central_projection.hpp"
@@ -48,7 +50,18 @@ const std::vector<int>& prisms_in_sweep(const Scene& scene, const GridLayer& gri
   }
   list.clear();
   scene.prisms_touching(points, z - 1e-6, scene.max_top() + 1e-6, list);
-  std::sort(list.begin(), list.end());
+  // Ascending, by a bitmap over the scene's prisms rather than a sort: over hilly ground the
+  // list holds tens of thousands of terrain blocks (the sort was 3 % of Kwun Tong's run), and
+  // a pass over one bit per prism costs less. (Each prism is listed once.)
+  thread_local std::vector<std::uint64_t> bits;
+  bits.assign((scene.prisms().size() + 63) / 64, 0);
+  for (int k : list) bits[static_cast<std::size_t>(k) >> 6] |= std::uint64_t{1} << (k & 63);
+  list.clear();
+  for (std::size_t w = 0; w < bits.size(); ++w) {
+    for (std::uint64_t b = bits[w]; b != 0; b &= b - 1) {
+      list.push_back(static_cast<int>(w * 64 + static_cast<std::size_t>(std::countr_zero(b))));
+    }
+  }
   return list;
 }
 
