@@ -30,16 +30,6 @@ std::vector<Vec2> regular(int n, double r, int turns = 1) {
   return ring;
 }
 
-double area(const std::vector<Vec2>& ring) {
-  double a = 0;
-  for (std::size_t k = 0; k < ring.size(); ++k) {
-    const Vec2& p = ring[k];
-    const Vec2& q = ring[(k + 1) % ring.size()];
-    a += p.x() * q.y() - p.y() * q.x();
-  }
-  return 0.5 * a;
-}
-
 // Even-odd point in ring (an independent test from the one under test).
 bool inside(const std::vector<Vec2>& ring, const Vec2& p) {
   bool in = false;
@@ -108,7 +98,7 @@ TEST(ConvexRing, ManhattanFootprints) {
       // be by a test that only trusts what it can prove. Few of them.
       if (p.rings.size() == 1 && ring.size() <= 64) {
         ++others;
-        missed += !(area(ring) < area(hull) * (1 - 1e-12));
+        missed += !(detail::signed_area(ring) < detail::signed_area(hull) * (1 - 1e-12));
       }
       continue;
     }

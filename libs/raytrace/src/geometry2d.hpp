@@ -81,7 +81,6 @@ CANYON_HOT inline bool segment_touches_polygon(const std::vector<std::vector<Vec
   return a_inside;
 }
 
-// Convex hull (counter-clockwise, no collinear vertices) by the monotone chain.
 // Signed area of a closed ring (positive when counter-clockwise), by the shoelace sum.
 inline double signed_area(const std::vector<Vec2>& ring) {
   double a = 0;
@@ -93,6 +92,7 @@ inline double signed_area(const std::vector<Vec2>& ring) {
   return 0.5 * a;
 }
 
+// Convex hull (counter-clockwise, no collinear vertices) by the monotone chain.
 inline std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
   std::sort(pts.begin(), pts.end(), [](const Vec2& u, const Vec2& v) {
     return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y());

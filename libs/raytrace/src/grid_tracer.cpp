@@ -177,8 +177,9 @@ class SatelliteTracer {
       }
       im.floor_lo = im.floor_hi = grid_.z;
       if (sloping_) {
-        // The receivers' range over the tiles it was binned to, and the region of that range
-        // (a part of the layer's, for leg 1's lists).
+        // The receivers' range over the tiles it was binned to, and, where they are at one
+        // height, the region at that height (a part of the layer's) for leg 1's list. (Where
+        // they are not, leg 1 goes through the index and only `everywhere` is read.)
         im.floor_lo = 1e300, im.floor_hi = -1e300;
         for (std::size_t k = before; k < ranges.size(); ++k) {
           for (int tx = ranges[k].tx0; tx <= ranges[k].tx1; ++tx) {
@@ -188,7 +189,9 @@ class SatelliteTracer {
         }
         // (False, leaving the layer's region in place, only if the face were below them all.)
         HullRegion& kept = hulls_.back();
-        if (!kept.everywhere) reflection_region(im.w, w.b, grid_, im.floor_lo, im.floor_hi, kept);
+        if (!kept.everywhere && !(im.floor_hi > im.floor_lo)) {
+          reflection_region(im.w, w.b, grid_, im.floor_lo, im.floor_hi, kept);
+        }
       }
       const Vec3 foot(w.a.x(), w.a.y(), w.base);
       im.drop_behind = kLegShrink * 0.5 * im.w.ds / (sat_ - foot).norm() >= kMinClearanceM;
