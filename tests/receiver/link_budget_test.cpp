@@ -251,6 +251,67 @@ TEST(LinkBudget, ReusedScratchGivesTheFreshAnswers) {
   EXPECT_GT(nlos_used, 20);  // the NLOS branch (memoised C/N0 and weight) was exercised
 }
 
+// The per-pattern memo in the Scratch: cells whose rays are all LOS or BLOCKED, predicted one
+// after another with one Scratch, get bit for bit the answer computed afresh (with outcomes, which
+// bypass the memo). 70 satellites of three systems, so patterns differ in either word of the key;
+// patterns that differ in one satellite only (the first, the last), no-fix patterns, cells with a
+// reflection between them, and two models (different masks) sharing the Scratch.
+TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
+  ReceiverSettings s;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.cn0_weights = true;
+  s.mask_deg = 5;
+  predict::EpochSatellites sats;
+  const int n = 70;
+  const char systems[] = {'G', 'E', 'C'};
+  for (int k = 0; k < n; ++k) {
+    add_gps_satellite(sats, std::fmod(137.5 * k, 360.0), 6 + (k * 79) % 80);
+    sats.systems.back() = systems[k % 3];
+  }
+  const ReceiverModel rx(s);
+  s.mask_deg = 40;  // the second model drops the satellites below 40 deg
+  const ReceiverModel rx_high(s);
+  const predict::EpochModel low(rx, sats), high(rx_high, sats);
+  predict::EpochModel::Scratch reused;
+  std::vector<predict::SatelliteOutcome> outcomes(n);
+  // Base patterns: all LOS; every third blocked; the same but satellite 0 open, or satellite 69
+  // open (bit 5 of the key's second word); all but four blocked (no fix with three clocks).
+  std::vector<std::vector<raytrace::SignalClass>> patterns(
+      5, std::vector<raytrace::SignalClass>(n, raytrace::SignalClass::LOS));
+  for (int k = 0; k < n; ++k) {
+    if (k % 3 == 0)
+      patterns[1][k] = patterns[2][k] = patterns[3][k] = raytrace::SignalClass::BLOCKED;
+    if (k >= 4) patterns[4][k] = raytrace::SignalClass::BLOCKED;
+  }
+  patterns[2][0] = raytrace::SignalClass::LOS;
+  patterns[3][69] = raytrace::SignalClass::LOS;
+  std::vector<float> extra(n, NAN);
+  int no_fix = 0;
+  for (int cell = 0; cell < 300; ++cell) {
+    std::vector<raytrace::SignalClass> cls = patterns[(cell * 7 + cell / 11) % 5];
+    // Now and then a reflection (its cell is not remembered) between cells of a pattern.
+    if (cell % 13 == 5) cls[10] = raytrace::SignalClass::MULTIPATH, extra[10] = 4.5f;
+    const predict::EpochModel& m = (cell / 40) % 2 ? high : low;
+    const predict::CellRays rays{cls.data(), extra.data(), nullptr, 1, nullptr};
+    predict::EpochModel::Scratch fresh;
+    const predict::CellPrediction p = m.predict(rays, reused);
+    const predict::CellPrediction q = m.predict(rays, fresh, outcomes.data());
+    ASSERT_EQ(p.fix, q.fix) << cell;
+    EXPECT_EQ(p.reason, q.reason) << cell;
+    EXPECT_EQ(p.error_h_m, q.error_h_m) << cell;
+    EXPECT_EQ(p.fix_error_h_m, q.fix_error_h_m) << cell;
+    EXPECT_EQ(p.error_enu, q.error_enu) << cell;
+    EXPECT_EQ(p.hdop, q.hdop) << cell;
+    EXPECT_EQ(p.pdop, q.pdop) << cell;
+    EXPECT_EQ(p.n_used, q.n_used) << cell;
+    no_fix += !p.fix;
+  }
+  EXPECT_GT(no_fix, 20);  // the no-fix pattern (its reason remembered too) was exercised
+  // The memo was used: the last model's patterns only, at most the five.
+  EXPECT_GE(reused.patterns.size(), 4u);
+  EXPECT_LE(reused.patterns.size(), 5u);
+}
+
 TEST(LinkBudget, AntennaPatternsAreData) {
   const auto& a = builtin_antennas();
   ASSERT_EQ(a.size(), 3u);

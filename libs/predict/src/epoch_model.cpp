@@ -63,6 +63,39 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
 CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
                                    SatelliteOutcome* outcomes) const {
   const std::size_t n = weight_.size();
+  // Only what the rays' classes decide is remembered: not with per-satellite outcomes, code
+  // noise or diffraction paths (each cell's own).
+  const bool memo = !outcomes && !rays.code_noise && !(settings_.diffraction && rays.diffraction) &&
+                    n <= kPatternSatellites;
+  if (!memo) return compute(rays, scratch, outcomes);
+  Scratch::Pattern key{{0, 0}};
+  for (std::size_t s = 0; s < n; ++s) {
+    const SignalClass c = rays.cls[s * rays.stride];
+    if (c == SignalClass::MULTIPATH || c == SignalClass::NLOS)
+      return compute(rays, scratch, outcomes);
+    key.blocked[s >> 6] |= static_cast<std::uint64_t>(c == SignalClass::BLOCKED) << (s & 63);
+  }
+  if (scratch.pattern_model != serial_) {
+    scratch.patterns.clear();
+    scratch.last_pattern = nullptr;
+    scratch.pattern_model = serial_;
+  }
+  if (scratch.last_pattern && key == scratch.last_key) return *scratch.last_pattern;
+  auto it = scratch.patterns.find(key);
+  if (it == scratch.patterns.end()) {
+    CellPrediction p = compute(rays, scratch, outcomes);
+    if (scratch.patterns.size() >= kMaxPatterns) return p;
+    it = scratch.patterns.emplace(key, std::move(p)).first;
+  }
+  // (References to an unordered_map's elements survive its rehashing.)
+  scratch.last_key = key;
+  scratch.last_pattern = &it->second;
+  return it->second;
+}
+
+CellPrediction EpochModel::compute(const CellRays& rays, Scratch& scratch,
+                                   SatelliteOutcome* outcomes) const {
+  const std::size_t n = weight_.size();
   scratch.used.resize(n);
   scratch.error.resize(n);
   scratch.weight.resize(n);

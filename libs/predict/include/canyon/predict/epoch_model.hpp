@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "canyon/raytrace/diffraction.hpp"
@@ -97,12 +98,37 @@ class EpochModel {
     std::vector<WallMemo> walls;
     std::uint64_t model = 0;  // the EpochModel (serial) and walls the memo is of
     const void* wall_list = nullptr;
+    // A cell whose every ray is LOS or BLOCKED (no reflection) has the prediction of every
+    // other such cell with the same satellites blocked: nothing else of the cell enters it. Most
+    // cells of a layer above most roofs, and neighbouring cells below them, share such a
+    // pattern; the fix of one is kept for the rest (bit for bit the same answer).
+    struct Pattern {
+      std::uint64_t blocked[2];  // bit s: satellite s BLOCKED (at most kPatternSatellites)
+      bool operator==(const Pattern& o) const {
+        return blocked[0] == o.blocked[0] && blocked[1] == o.blocked[1];
+      }
+    };
+    struct PatternHash {
+      std::size_t operator()(const Pattern& p) const {
+        return static_cast<std::size_t>((p.blocked[0] * 0x9E3779B97F4A7C15ull) ^
+                                        (p.blocked[1] * 0xC2B2AE3D27D4EB4Full));
+      }
+    };
+    std::unordered_map<Pattern, CellPrediction, PatternHash> patterns;
+    const CellPrediction* last_pattern = nullptr;  // the last cell's entry (a neighbour's, mostly)
+    Pattern last_key{};
+    std::uint64_t pattern_model = 0;  // the EpochModel (serial) the patterns are of
   };
 
   // The prediction at a cell. With `outcomes` (one per satellite), each signal's fate is
   // written there.
   CellPrediction predict(const CellRays& rays, Scratch& scratch,
                          SatelliteOutcome* outcomes = nullptr) const;
+  // Satellites up to which a cell's pattern of blocked rays is remembered (Scratch::Pattern).
+  static constexpr std::size_t kPatternSatellites = 128;
+  // Patterns remembered per Scratch and model (a layer has a few hundred at most; the bound
+  // only caps the memory of a pathological one).
+  static constexpr std::size_t kMaxPatterns = 1 << 14;
   // Without walls: reflections at the fixed attenuation.
   CellPrediction predict(const raytrace::SignalClass* cls, const float* extra_m, std::size_t stride,
                          Scratch& scratch, SatelliteOutcome* outcomes = nullptr) const {
@@ -110,6 +136,8 @@ class EpochModel {
   }
 
  private:
+  CellPrediction compute(const CellRays& rays, Scratch& scratch, SatelliteOutcome* outcomes) const;
+
   const receiver::ReceiverModel& rx_;
   const receiver::ReceiverSettings& settings_;
   std::uint64_t serial_;  // unique per model: a Scratch's wall memo is of one model only
