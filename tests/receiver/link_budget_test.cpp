@@ -252,10 +252,11 @@ TEST(LinkBudget, ReusedScratchGivesTheFreshAnswers) {
 }
 
 // The per-pattern memo in the Scratch: cells whose rays are all LOS or BLOCKED, predicted one
-// after another with one Scratch, get bit for bit the answer computed afresh (with outcomes, which
-// bypass the memo). 70 satellites of three systems, so patterns differ in either word of the key;
-// patterns that differ in one satellite only (the first, the last), no-fix patterns, cells with a
-// reflection between them, and two models (different masks) sharing the Scratch.
+// after another with one Scratch, get bit for bit the answer (and, when asked, each satellite's
+// outcome) of a fresh Scratch, which computes it. 70 satellites of three systems, so patterns
+// differ in either word of the key; patterns that differ in one satellite only (the first, the
+// last), no-fix patterns, cells with a reflection between them, and two models (different masks)
+// sharing the Scratch.
 TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
   ReceiverSettings s;
   s.cn0_model = Cn0Source::LinkBudget;
@@ -273,7 +274,7 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
   const ReceiverModel rx_high(s);
   const predict::EpochModel low(rx, sats), high(rx_high, sats);
   predict::EpochModel::Scratch reused;
-  std::vector<predict::SatelliteOutcome> outcomes(n);
+  std::vector<predict::SatelliteOutcome> mine(n), fresh_outcomes(n);
   // Base patterns: all LOS; every third blocked; the same but satellite 0 open, or satellite 69
   // open (bit 5 of the key's second word); all but four blocked (no fix with three clocks).
   std::vector<std::vector<raytrace::SignalClass>> patterns(
@@ -294,8 +295,11 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
     const predict::EpochModel& m = (cell / 40) % 2 ? high : low;
     const predict::CellRays rays{cls.data(), extra.data(), nullptr, 1, nullptr};
     predict::EpochModel::Scratch fresh;
-    const predict::CellPrediction p = m.predict(rays, reused);
-    const predict::CellPrediction q = m.predict(rays, fresh, outcomes.data());
+    // Every third cell asks for the outcomes (the map's way with [integrity]).
+    const bool ask = cell % 3 == 1;
+    std::fill(mine.begin(), mine.end(), predict::SatelliteOutcome{});
+    const predict::CellPrediction p = m.predict(rays, reused, ask ? mine.data() : nullptr);
+    const predict::CellPrediction q = m.predict(rays, fresh, fresh_outcomes.data());
     ASSERT_EQ(p.fix, q.fix) << cell;
     EXPECT_EQ(p.reason, q.reason) << cell;
     EXPECT_EQ(p.error_h_m, q.error_h_m) << cell;
@@ -304,6 +308,15 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
     EXPECT_EQ(p.hdop, q.hdop) << cell;
     EXPECT_EQ(p.pdop, q.pdop) << cell;
     EXPECT_EQ(p.n_used, q.n_used) << cell;
+    for (int k = 0; ask && k < n; ++k) {
+      const predict::SatelliteOutcome &a = mine[k], &b = fresh_outcomes[k];
+      EXPECT_EQ(a.used, b.used) << cell << " " << k;
+      EXPECT_EQ(a.tracked, b.tracked) << cell << " " << k;
+      EXPECT_EQ(a.weight, b.weight) << cell << " " << k;
+      EXPECT_EQ(a.error_m, b.error_m) << cell << " " << k;
+      EXPECT_EQ(a.cn0_dbhz, b.cn0_dbhz) << cell << " " << k;
+      EXPECT_STREQ(a.reason, b.reason) << cell << " " << k;
+    }
     no_fix += !p.fix;
   }
   EXPECT_GT(no_fix, 20);  // the no-fix pattern (its reason remembered too) was exercised

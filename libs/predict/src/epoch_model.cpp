@@ -1,5 +1,6 @@
 #include "canyon/predict/epoch_model.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -63,16 +64,16 @@ EpochModel::EpochModel(const receiver::ReceiverModel& rx, const EpochSatellites&
 CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
                                    SatelliteOutcome* outcomes) const {
   const std::size_t n = weight_.size();
-  // Only what the rays' classes decide is remembered: not with per-satellite outcomes, code
-  // noise or diffraction paths (each cell's own).
-  const bool memo = !outcomes && !rays.code_noise && !(settings_.diffraction && rays.diffraction) &&
-                    n <= kPatternSatellites;
-  if (!memo) return compute(rays, scratch, outcomes);
+  // Only what the rays' classes decide is remembered: not with code noise or diffraction paths
+  // (each cell's own).
+  const bool memo =
+      !rays.code_noise && !(settings_.diffraction && rays.diffraction) && n <= kPatternSatellites;
+  if (!memo) return predict_afresh(rays, scratch, outcomes);
   Scratch::Pattern key{{0, 0}};
   for (std::size_t s = 0; s < n; ++s) {
     const SignalClass c = rays.cls[s * rays.stride];
     if (c == SignalClass::MULTIPATH || c == SignalClass::NLOS)
-      return compute(rays, scratch, outcomes);
+      return predict_afresh(rays, scratch, outcomes);
     key.blocked[s >> 6] |= static_cast<std::uint64_t>(c == SignalClass::BLOCKED) << (s & 63);
   }
   if (scratch.pattern_model != serial_) {
@@ -80,21 +81,29 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
     scratch.last_pattern = nullptr;
     scratch.pattern_model = serial_;
   }
-  if (scratch.last_pattern && key == scratch.last_key) return *scratch.last_pattern;
-  auto it = scratch.patterns.find(key);
-  if (it == scratch.patterns.end()) {
-    CellPrediction p = compute(rays, scratch, outcomes);
-    if (scratch.patterns.size() >= kMaxPatterns) return p;
-    it = scratch.patterns.emplace(key, std::move(p)).first;
+  const Scratch::PatternPrediction* known = nullptr;
+  if (scratch.last_pattern && key == scratch.last_key) {
+    known = scratch.last_pattern;
+  } else if (const auto it = scratch.patterns.find(key); it != scratch.patterns.end()) {
+    known = &it->second;
+  } else {
+    if (scratch.patterns.size() >= kMaxPatterns) return predict_afresh(rays, scratch, outcomes);
+    // Each satellite's outcome is kept too (it does not change the prediction), for the
+    // callers that ask for it ([integrity]'s protection levels).
+    Scratch::PatternPrediction entry;
+    entry.outcomes.resize(n);
+    entry.prediction = predict_afresh(rays, scratch, entry.outcomes.data());
+    known = &scratch.patterns.emplace(key, std::move(entry)).first->second;
   }
   // (References to an unordered_map's elements survive its rehashing.)
   scratch.last_key = key;
-  scratch.last_pattern = &it->second;
-  return it->second;
+  scratch.last_pattern = known;
+  if (outcomes) std::copy(known->outcomes.begin(), known->outcomes.end(), outcomes);
+  return known->prediction;
 }
 
-CellPrediction EpochModel::compute(const CellRays& rays, Scratch& scratch,
-                                   SatelliteOutcome* outcomes) const {
+CellPrediction EpochModel::predict_afresh(const CellRays& rays, Scratch& scratch,
+                                          SatelliteOutcome* outcomes) const {
   const std::size_t n = weight_.size();
   scratch.used.resize(n);
   scratch.error.resize(n);

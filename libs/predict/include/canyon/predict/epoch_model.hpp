@@ -114,8 +114,12 @@ class EpochModel {
                                         (p.blocked[1] * 0xC2B2AE3D27D4EB4Full));
       }
     };
-    std::unordered_map<Pattern, CellPrediction, PatternHash> patterns;
-    const CellPrediction* last_pattern = nullptr;  // the last cell's entry (a neighbour's, mostly)
+    struct PatternPrediction {
+      CellPrediction prediction;
+      std::vector<SatelliteOutcome> outcomes;  // each satellite's (for callers that ask)
+    };
+    std::unordered_map<Pattern, PatternPrediction, PatternHash> patterns;
+    const PatternPrediction* last_pattern = nullptr;  // the last cell's (a neighbour's, mostly)
     Pattern last_key{};
     std::uint64_t pattern_model = 0;  // the EpochModel (serial) the patterns are of
   };
@@ -136,7 +140,9 @@ class EpochModel {
   }
 
  private:
-  CellPrediction compute(const CellRays& rays, Scratch& scratch, SatelliteOutcome* outcomes) const;
+  // The prediction itself (predict() without the pattern memo).
+  CellPrediction predict_afresh(const CellRays& rays, Scratch& scratch,
+                                SatelliteOutcome* outcomes) const;
 
   const receiver::ReceiverModel& rx_;
   const receiver::ReceiverSettings& settings_;
