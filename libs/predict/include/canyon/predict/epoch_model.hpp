@@ -130,9 +130,10 @@ class EpochModel {
                          SatelliteOutcome* outcomes = nullptr) const;
   // Satellites up to which a cell's pattern of blocked rays is remembered (Scratch::Pattern).
   static constexpr std::size_t kPatternSatellites = 128;
-  // Patterns remembered per Scratch and model (a layer has a few hundred at most; the bound
-  // only caps the memory of a pathological one).
-  static constexpr std::size_t kMaxPatterns = 1 << 14;
+  // Patterns remembered per Scratch and model; past that a cell's prediction is computed
+  // afresh. The bound caps the memory: an entry holds an outcome per satellite (~56 B), so at
+  // most ~30 MB per thread with 128 satellites, ~7 MB with 30.
+  static constexpr std::size_t kMaxPatterns = 1 << 12;
   // Without walls: reflections at the fixed attenuation.
   CellPrediction predict(const raytrace::SignalClass* cls, const float* extra_m, std::size_t stride,
                          Scratch& scratch, SatelliteOutcome* outcomes = nullptr) const {
