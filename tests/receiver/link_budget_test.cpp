@@ -253,10 +253,11 @@ TEST(LinkBudget, ReusedScratchGivesTheFreshAnswers) {
 
 // The per-pattern memo in the Scratch: cells whose rays are all LOS or BLOCKED, predicted one
 // after another with one Scratch, get bit for bit the answer (and, when asked, each satellite's
-// outcome) of a fresh Scratch, which computes it. 70 satellites of three systems, so patterns
-// differ in either word of the key; patterns that differ in one satellite only (the first, the
-// last), no-fix patterns, cells with a reflection between them, and two models (different masks)
-// sharing the Scratch.
+// outcome) computed without the memo: the reference rays carry a code noise of zero, which the
+// memo skips (noise is each cell's own) and which adds nothing to an error. 70 satellites of three
+// systems, so patterns differ in either word of the key; patterns that differ in one satellite only
+// (the first, the last), no-fix patterns, cells with a reflection between them, and two models
+// (different masks) sharing the Scratch.
 TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
   ReceiverSettings s;
   s.cn0_model = Cn0Source::LinkBudget;
@@ -273,8 +274,8 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
   s.mask_deg = 40;  // the second model drops the satellites below 40 deg
   const ReceiverModel rx_high(s);
   const predict::EpochModel low(rx, sats), high(rx_high, sats);
-  predict::EpochModel::Scratch reused;
-  std::vector<predict::SatelliteOutcome> mine(n), fresh_outcomes(n);
+  predict::EpochModel::Scratch reused, reference;
+  std::vector<predict::SatelliteOutcome> mine(n), reference_outcomes(n);
   // Base patterns: all LOS; every third blocked; the same but satellite 0 open, or satellite 69
   // open (bit 5 of the key's second word); all but four blocked (no fix with three clocks).
   std::vector<std::vector<raytrace::SignalClass>> patterns(
@@ -287,6 +288,7 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
   patterns[2][0] = raytrace::SignalClass::LOS;
   patterns[3][69] = raytrace::SignalClass::LOS;
   std::vector<float> extra(n, NAN);
+  const std::vector<double> no_noise(n, 0.0);
   int no_fix = 0;
   for (int cell = 0; cell < 300; ++cell) {
     std::vector<raytrace::SignalClass> cls = patterns[(cell * 7 + cell / 11) % 5];
@@ -294,12 +296,13 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
     if (cell % 13 == 5) cls[10] = raytrace::SignalClass::MULTIPATH, extra[10] = 4.5f;
     const predict::EpochModel& m = (cell / 40) % 2 ? high : low;
     const predict::CellRays rays{cls.data(), extra.data(), nullptr, 1, nullptr};
-    predict::EpochModel::Scratch fresh;
+    predict::CellRays unmemoised = rays;
+    unmemoised.code_noise = no_noise.data();
     // Every third cell asks for the outcomes (the map's way with [integrity]).
     const bool ask = cell % 3 == 1;
     std::fill(mine.begin(), mine.end(), predict::SatelliteOutcome{});
     const predict::CellPrediction p = m.predict(rays, reused, ask ? mine.data() : nullptr);
-    const predict::CellPrediction q = m.predict(rays, fresh, fresh_outcomes.data());
+    const predict::CellPrediction q = m.predict(unmemoised, reference, reference_outcomes.data());
     ASSERT_EQ(p.fix, q.fix) << cell;
     EXPECT_EQ(p.reason, q.reason) << cell;
     EXPECT_EQ(p.error_h_m, q.error_h_m) << cell;
@@ -309,7 +312,7 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
     EXPECT_EQ(p.pdop, q.pdop) << cell;
     EXPECT_EQ(p.n_used, q.n_used) << cell;
     for (int k = 0; ask && k < n; ++k) {
-      const predict::SatelliteOutcome &a = mine[k], &b = fresh_outcomes[k];
+      const predict::SatelliteOutcome &a = mine[k], &b = reference_outcomes[k];
       EXPECT_EQ(a.used, b.used) << cell << " " << k;
       EXPECT_EQ(a.tracked, b.tracked) << cell << " " << k;
       EXPECT_EQ(a.weight, b.weight) << cell << " " << k;
@@ -320,7 +323,9 @@ TEST(LinkBudget, BlockedPatternMemoGivesTheFreshAnswers) {
     no_fix += !p.fix;
   }
   EXPECT_GT(no_fix, 20);  // the no-fix pattern (its reason remembered too) was exercised
-  // The memo was used: the last model's patterns only, at most the five.
+  // The reference never went through the memo; the reused Scratch did, and holds the last
+  // model's patterns only, at most the five.
+  EXPECT_TRUE(reference.patterns.empty());
   EXPECT_GE(reused.patterns.size(), 4u);
   EXPECT_LE(reused.patterns.size(), 5u);
 }

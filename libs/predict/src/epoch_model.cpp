@@ -81,25 +81,23 @@ CellPrediction EpochModel::predict(const CellRays& rays, Scratch& scratch,
     scratch.last_pattern = nullptr;
     scratch.pattern_model = serial_;
   }
-  const Scratch::PatternPrediction* known = nullptr;
-  if (scratch.last_pattern && key == scratch.last_key) {
-    known = scratch.last_pattern;
-  } else if (const auto it = scratch.patterns.find(key); it != scratch.patterns.end()) {
-    known = &it->second;
-  } else {
-    if (scratch.patterns.size() >= kMaxPatterns) return predict_afresh(rays, scratch, outcomes);
-    // Each satellite's outcome is kept too (it does not change the prediction), for the
-    // callers that ask for it ([integrity]'s protection levels).
-    Scratch::PatternPrediction entry;
-    entry.outcomes.resize(n);
-    entry.prediction = predict_afresh(rays, scratch, entry.outcomes.data());
-    known = &scratch.patterns.emplace(key, std::move(entry)).first->second;
+  if (!scratch.last_pattern || !(scratch.last_pattern->first == key)) {
+    auto it = scratch.patterns.find(key);
+    if (it == scratch.patterns.end()) {
+      if (scratch.patterns.size() >= kMaxPatterns) return predict_afresh(rays, scratch, outcomes);
+      // Each satellite's outcome is kept too (it does not change the prediction), for the
+      // callers that ask for it ([integrity]'s protection levels).
+      Scratch::PatternPrediction entry;
+      entry.outcomes.resize(n);
+      entry.prediction = predict_afresh(rays, scratch, entry.outcomes.data());
+      it = scratch.patterns.emplace(key, std::move(entry)).first;
+    }
+    // (References to an unordered_map's elements survive its rehashing.)
+    scratch.last_pattern = &*it;
   }
-  // (References to an unordered_map's elements survive its rehashing.)
-  scratch.last_key = key;
-  scratch.last_pattern = known;
-  if (outcomes) std::copy(known->outcomes.begin(), known->outcomes.end(), outcomes);
-  return known->prediction;
+  const Scratch::PatternPrediction& known = scratch.last_pattern->second;
+  if (outcomes) std::copy(known.outcomes.begin(), known.outcomes.end(), outcomes);
+  return known.prediction;
 }
 
 CellPrediction EpochModel::predict_afresh(const CellRays& rays, Scratch& scratch,

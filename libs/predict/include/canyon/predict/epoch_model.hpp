@@ -118,9 +118,10 @@ class EpochModel {
       CellPrediction prediction;
       std::vector<SatelliteOutcome> outcomes;  // each satellite's (for callers that ask)
     };
-    std::unordered_map<Pattern, PatternPrediction, PatternHash> patterns;
-    const PatternPrediction* last_pattern = nullptr;  // the last cell's (a neighbour's, mostly)
-    Pattern last_key{};
+    using Patterns = std::unordered_map<Pattern, PatternPrediction, PatternHash>;
+    Patterns patterns;
+    // The last cell's entry (a neighbour's, mostly); entries stay in place as the map grows.
+    const Patterns::value_type* last_pattern = nullptr;
     std::uint64_t pattern_model = 0;  // the EpochModel (serial) the patterns are of
   };
 
