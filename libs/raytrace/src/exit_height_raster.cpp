@@ -29,7 +29,13 @@ constexpr double kNone = -std::numeric_limits<double>::infinity();
 struct HeightBounds {
   double x0 = 0, y0 = 0, s = 1, z0 = 0;
   int nx = 0, ny = 0;
-  std::vector<double> lo, hi, z_min, z_max;
+  // One square's bounds together: a fill reads and writes all four of one square at once.
+  struct Square {
+    double lo = kNone, hi = kNone;  // the exit-height bounds raised so far
+    // A square without receivers is never open (z_max = -inf).
+    double z_min = std::numeric_limits<double>::infinity(), z_max = kNone;
+  };
+  std::vector<Square> sq;
   // The lowest receiver of each block of kCoarse x kCoarse squares: a prism lower than every
   // receiver of the blocks its shadow's box covers is open in none of its squares (`open`'s
   // second condition), so it is skipped before any fill.
@@ -42,7 +48,8 @@ struct HeightBounds {
                         std::numeric_limits<double>::infinity());
     for (int j = 0; j < ny; ++j) {
       double* row = coarse_z_min.data() + static_cast<std::size_t>(j / kCoarse) * cnx;
-      for (int i = 0; i < nx; ++i) row[i / kCoarse] = std::min(row[i / kCoarse], z_min[at(i, j)]);
+      for (int i = 0; i < nx; ++i)
+        row[i / kCoarse] = std::min(row[i / kCoarse], sq[at(i, j)].z_min);
     }
   }
   // Whether a face of height `top` can be open in a square of the box [lo, hi] (metres, on
@@ -63,7 +70,8 @@ struct HeightBounds {
     return false;
   }
   bool open(std::size_t k, double top) const {
-    return lo[k] < z_max[k] + kHeightMarginM && top >= z_min[k] - kHeightMarginM;
+    const Square& q = sq[k];
+    return q.lo < q.z_max + kHeightMarginM && top >= q.z_min - kHeightMarginM;
   }
   std::size_t at(int i, int j) const {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
@@ -78,44 +86,41 @@ struct RoofSink {
     for (int i = i0; i <= i1; ++i) {
       const std::size_t k = b.at(i, j);
       if (!b.open(k, top)) continue;
-      b.hi[k] = std::max(b.hi[k], top);
-      if (st == DirectState::Blocked) b.lo[k] = std::max(b.lo[k], top);
+      HeightBounds::Square& q = b.sq[k];
+      q.hi = std::max(q.hi, top);
+      if (st == DirectState::Blocked) q.lo = std::max(q.lo, top);
     }
   }
 };
 
 // A wall facing S (foot a, outward normal n, top): the height where the line from S through
-// a point Q of the plane z0 meets the wall's plane, evaluated at the squares' corners.
+// a point Q of the plane z0 meets the wall's plane. That height depends on Q only through
+// u = Q.n, and falls as u grows (t = (a.n - u) / (S.n - u) with S.n > a.n for a wall facing
+// S, and S.n > u for every Q: the satellite is thousands of kilometres out), so over a square it is
+// highest at the corner of least u and lowest at the corner of most u: two evaluations per square
+// instead of its four corners.
 struct WallSink {
   HeightBounds& b;
   Vec2 a, n;
   Vec3 sat;
   double top;
-  std::vector<double>& corner;  // scratch: a run's corner heights (lower edge, then upper)
   double height_at(double x, double y) const {
     const Vec2 q(x, y);
     const double t = (a - q).dot(n) / (sat.head<2>() - q).dot(n);
     return b.z0 + t * (sat.z() - b.z0);
   }
   void operator()(int j, int i0, int i1, DirectState st) const {
-    const auto corners = static_cast<std::size_t>(i1 - i0 + 2);
-    corner.assign(2 * corners, std::numeric_limits<double>::quiet_NaN());  // NaN: not yet
-    const double y_low = b.y0 + (j - 0.5) * b.s, y_high = b.y0 + (j + 0.5) * b.s;
-    const auto at = [&](std::size_t c, bool upper) {
-      double& h = corner[upper ? corners + c : c];
-      if (std::isnan(h))
-        h = height_at(b.x0 + (static_cast<double>(i0) + static_cast<double>(c) - 0.5) * b.s,
-                      upper ? y_high : y_low);
-      return h;
-    };
+    // The corner offsets (in half squares) of least and most u.
+    const double hx = n.x() >= 0 ? 0.5 : -0.5, hy = n.y() >= 0 ? 0.5 : -0.5;
+    const double y_high_h = b.y0 + (j - hy) * b.s, y_low_h = b.y0 + (j + hy) * b.s;
     for (int i = i0; i <= i1; ++i) {
       const std::size_t k = b.at(i, j);
       if (!b.open(k, top)) continue;
-      const auto c = static_cast<std::size_t>(i - i0);
-      const double h00 = at(c, false), h10 = at(c + 1, false);
-      const double h01 = at(c, true), h11 = at(c + 1, true);
-      b.hi[k] = std::max(b.hi[k], std::min(std::max({h00, h10, h01, h11}), top));
-      if (st == DirectState::Blocked) b.lo[k] = std::max(b.lo[k], std::min({h00, h10, h01, h11}));
+      const double h_max = height_at(b.x0 + (i - hx) * b.s, y_high_h);
+      HeightBounds::Square& q = b.sq[k];
+      q.hi = std::max(q.hi, std::min(h_max, top));
+      if (st == DirectState::Blocked)
+        q.lo = std::max(q.lo, height_at(b.x0 + (i + hx) * b.s, y_low_h));
     }
   }
 };
@@ -163,11 +168,7 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
   b.nx = static_cast<int>(nx);
   b.ny = static_cast<int>(ny);
   const std::size_t squares = static_cast<std::size_t>(b.nx) * static_cast<std::size_t>(b.ny);
-  b.lo.assign(squares, kNone);
-  b.hi.assign(squares, kNone);
-  // A square without receivers is never open (z_max = -inf).
-  b.z_min.assign(squares, std::numeric_limits<double>::infinity());
-  b.z_max.assign(squares, kNone);
+  b.sq.assign(squares, HeightBounds::Square{});
   thread_local std::vector<std::size_t> square_of;
   square_of.resize(grid.size());
   for (int j = 0; j < grid.ny; ++j) {
@@ -175,12 +176,14 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
       const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +
                             static_cast<std::size_t>(i);
       const Vec2& q = feet[c];
-      const int qi = std::clamp(static_cast<int>(std::lround((q.x() - b.x0) / b.s)), 0, b.nx - 1);
-      const int qj = std::clamp(static_cast<int>(std::lround((q.y() - b.y0) / b.s)), 0, b.ny - 1);
+      // The nearest square: q >= (x0, y0), so truncating adds a half without lround's call.
+      const int qi = std::min(static_cast<int>((q.x() - b.x0) / b.s + 0.5), b.nx - 1);
+      const int qj = std::min(static_cast<int>((q.y() - b.y0) / b.s + 0.5), b.ny - 1);
       const std::size_t k = b.at(qi, qj);
       square_of[c] = k;
       const double z = grid.height(i, j);
-      b.z_min[k] = std::min(b.z_min[k], z), b.z_max[k] = std::max(b.z_max[k], z);
+      HeightBounds::Square& square = b.sq[k];
+      square.z_min = std::min(square.z_min, z), square.z_max = std::max(square.z_max, z);
     }
   }
   b.coarsen();
@@ -198,7 +201,6 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
   };
   const ShadowReach reach(floor, sat, scene.max_top());
   thread_local std::vector<std::vector<Vec2>> shape;
-  thread_local std::vector<double> corners;
   for (int k : prisms_in_sweep(scene, floor, sat)) {
     const Prism& p = scene.prisms()[static_cast<std::size_t>(k)];
     if (p.top < z0) continue;  // wholly below every receiver
@@ -235,7 +237,7 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
       shape[0][1] = project(w.b, low);
       shape[0][2] = project(w.b, w.top);
       shape[0][3] = project(w.a, w.top);
-      WallSink wall{b, w.a, w.normal, sat, w.top, corners};
+      WallSink wall{b, w.a, w.normal, sat, w.top};
       raster.fill_into({shape.data(), 1}, DirectState::Blocked, wall);
     }
   }
@@ -248,9 +250,9 @@ CANYON_HOT void direct_states_at_heights(const Scene& scene, const GridLayer& gr
       const std::size_t k = square_of[c];
       const double z = grid.height(i, j);
       DirectState s = DirectState::Uncertain;
-      if (z > b.hi[k] + kHeightMarginM)
+      if (z > b.sq[k].hi + kHeightMarginM)
         s = DirectState::Visible;
-      else if (z <= b.lo[k] - kHeightMarginM)
+      else if (z <= b.sq[k].lo - kHeightMarginM)
         s = DirectState::Blocked;
       state[c] = s;
     }
