@@ -223,7 +223,11 @@ class SatelliteTracer {
   void attach_leg2() {
     for (Image& im : images_) {
       const Wall& w = scene_.walls()[static_cast<std::size_t>(im.w.wall)];
-      const double low = std::max(w.base, grid_.z);
+      // A reflection point is above its receiver (the line from the receiver to the mirrored
+      // satellite rises all the way), so leg 2 starts no lower than the image's lowest
+      // receiver: on a sloping layer that is its tiles' lowest, not the layer's, and the list
+      // and face raster leave out what only the ground below it could shadow.
+      const double low = std::max(w.base, im.floor_lo);
       im.own_leg2.low = low;
       im.leg2 = &im.own_leg2;
       if (!memo_) continue;
