@@ -110,17 +110,18 @@ struct WallSink {
     return b.z0 + t * (sat.z() - b.z0);
   }
   void operator()(int j, int i0, int i1, DirectState st) const {
-    // The corner offsets (in half squares) of least and most u.
+    // From a square's centre, (hx, hy) squares to its corner of most u (the signs of n), and
+    // back to that of least u.
     const double hx = n.x() >= 0 ? 0.5 : -0.5, hy = n.y() >= 0 ? 0.5 : -0.5;
-    const double y_high_h = b.y0 + (j - hy) * b.s, y_low_h = b.y0 + (j + hy) * b.s;
+    const double y_highest = b.y0 + (j - hy) * b.s, y_lowest = b.y0 + (j + hy) * b.s;
     for (int i = i0; i <= i1; ++i) {
       const std::size_t k = b.at(i, j);
       if (!b.open(k, top)) continue;
-      const double h_max = height_at(b.x0 + (i - hx) * b.s, y_high_h);
+      const double highest = height_at(b.x0 + (i - hx) * b.s, y_highest);
       HeightBounds::Square& q = b.sq[k];
-      q.hi = std::max(q.hi, std::min(h_max, top));
+      q.hi = std::max(q.hi, std::min(highest, top));
       if (st == DirectState::Blocked)
-        q.lo = std::max(q.lo, height_at(b.x0 + (i + hx) * b.s, y_low_h));
+        q.lo = std::max(q.lo, height_at(b.x0 + (i + hx) * b.s, y_lowest));
     }
   }
 };
