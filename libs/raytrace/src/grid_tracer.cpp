@@ -216,7 +216,7 @@ class SatelliteTracer {
     }
   }
 
-  // Each image's leg-2 work: the memo's where it was made at this layer's height or lower (its
+  // Each image's leg-2 work: the memo's where it was made from this image's `low` or lower (its
   // lists and raster then hold for every reflection point here), else the image's own, which
   // goes into the memo at the end of the call if it was used (publish_leg2): most walls facing
   // a satellite never get a leg tested, and a dense city has tens of thousands of them.
