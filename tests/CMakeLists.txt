@@ -52,7 +52,8 @@ canyon_test(raytrace_tests
   SOURCES raytrace/analytic_test.cpp raytrace/engines_agree_test.cpp raytrace/city_load_test.cpp
           raytrace/shadow_raster_test.cpp raytrace/grid_tracer_parts_test.cpp raytrace/convex_ring_test.cpp
           raytrace/terrain_test.cpp raytrace/lod2_columns_test.cpp
-          raytrace/banded_layer_test.cpp raytrace/sloping_layer_test.cpp raytrace/diffraction_test.cpp raytrace/sky_view_test.cpp
+          raytrace/banded_layer_test.cpp raytrace/sloping_layer_test.cpp raytrace/diffraction_test.cpp raytrace/double_reflection_test.cpp
+          raytrace/sky_view_test.cpp
   DEPS canyon::raytrace canyon::city canyon::gnss
   # The CGAL reference engine over 9.2 M pairs of the Manhattan layer takes ~6 min alone on 2
   # cores, and runs beside other tests.

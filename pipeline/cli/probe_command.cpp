@@ -54,6 +54,17 @@ Json satellite_json(const probe::ProbeSatellite& s) {
         {"point",
          {{"lat", r.point.lat_deg()}, {"lon", r.point.lon_deg()}, {"h", r.point.height_m}}},
         {"extra_path_m", r.extra_path_m}};
+    // A double reflection (receiver.double_reflection): its order and the wall the signal met
+    // first (a single bounce's keys stay as they were).
+    if (r.far) {
+      j["reflection"]["order"] = 2;
+      j["reflection"]["first_bounce"] = {{"building", r.far->building},
+                                         {"edge", r.far->edge},
+                                         {"point",
+                                          {{"lat", r.far->point.lat_deg()},
+                                           {"lon", r.far->point.lon_deg()},
+                                           {"h", r.far->point.height_m}}}};
+    }
   } else {
     j["reflection"] = nullptr;
   }

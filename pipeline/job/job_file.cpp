@@ -220,12 +220,19 @@ void read_receiver(const toml::table& root, const std::string& path, Job& j) {
   } else if (!file.empty()) {
     j.error_model = receiver::find_profile(custom, j.receiver_profile).error_model;
   }
-  // Diffraction paths are traced per point (probe, validate); the grid engine has none yet.
+  // Diffraction paths and double reflections are traced per point (probe, validate); the grid
+  // engine has neither yet.
   if (j.receiver.diffraction) {
     const bool here = rx.get("diffraction") != nullptr;
     rx.fail(rx.get(here ? "diffraction" : "profile"), here ? "diffraction" : "profile",
             "roof-edge diffraction is traced by 'canyon probe' and 'canyon validate' only: the "
             "map stage does not trace diffraction paths (set diffraction = false)");
+  }
+  if (j.receiver.double_reflection) {
+    const bool here = rx.get("double_reflection") != nullptr;
+    rx.fail(rx.get(here ? "double_reflection" : "profile"), here ? "double_reflection" : "profile",
+            "double reflections are traced by 'canyon probe' and 'canyon validate' only: the "
+            "map stage does not trace them (set double_reflection = false)");
   }
 }
 

@@ -11,6 +11,7 @@
 #include "canyon/geo/geoid.hpp"
 #include "canyon/gnss/nav_file.hpp"
 #include "canyon/gnss/sky.hpp"
+#include "canyon/raytrace/double_reflection.hpp"
 #include "canyon/raytrace/engine.hpp"
 #include "canyon/raytrace/scene_frame.hpp"
 #include "canyon/raytrace/sky_view.hpp"
@@ -134,12 +135,24 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
   std::vector<raytrace::SignalClass> cls;
   std::vector<float> extra;
   std::vector<std::int32_t> walls;
+  std::vector<std::int32_t> far_walls;
   std::vector<raytrace::DiffractionPath> diffraction;
   const bool diffract = site.receiver->settings().diffraction;
+  const bool double_reflect = site.receiver->settings().double_reflection;
   for (const auto& s : sky.satellites) {
     const geo::Ecef& p = *s.apparent_position;
-    const raytrace::TraceResult r = parts.engine->trace(receiver, parts.frame->from_ecef(p));
+    const raytrace::Vec3 sat_xyz = parts.frame->from_ecef(p);
+    raytrace::TraceResult r = parts.engine->trace(receiver, sat_xyz);
     if (r.receiver_inside) throw InsideBuilding("the receiver is inside a building at that height");
+    // A blocked signal that no single reflection reaches may come off two walls in turn.
+    raytrace::DoubleReflection twice;
+    if (double_reflect && r.cls == raytrace::SignalClass::BLOCKED) {
+      twice = raytrace::shortest_double_reflection(scene, receiver, sat_xyz);
+      if (twice.valid()) {
+        r.cls = raytrace::SignalClass::NLOS;
+        r.reflection = raytrace::Reflection{twice.near_wall, twice.near_point, twice.extra_path_m};
+      }
+    }
     ProbeSatellite ps;
     ps.sat = s.sat.to_string();
     ps.az_deg = s.look->azimuth_rad * geo::kRadToDeg;
@@ -150,7 +163,12 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
       const auto& wall = scene.walls()[static_cast<std::size_t>(r.reflection->wall)];
       ps.reflection = ProbeReflection{building_id(model, scene, wall.prism), wall.edge,
                                       parts.frame->to_geodetic(r.reflection->point),
-                                      r.reflection->extra_path_m};
+                                      r.reflection->extra_path_m, std::nullopt};
+      if (twice.valid()) {
+        const auto& far = scene.walls()[static_cast<std::size_t>(twice.far_wall)];
+        ps.reflection->far = ProbeBounce{building_id(model, scene, far.prism), far.edge,
+                                         parts.frame->to_geodetic(twice.far_point)};
+      }
     }
     out.satellites.push_back(std::move(ps));
     const Eigen::Vector3d to_sat = p - enu.origin_ecef();
@@ -163,11 +181,11 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
     // As the grid tracer stores it (float): the map and the probe see the same extra path.
     extra.push_back(r.reflection ? static_cast<float>(r.reflection->extra_path_m) : NAN);
     walls.push_back(r.reflection ? r.reflection->wall : -1);
-    diffraction.push_back(
-        diffract &&
-                (r.cls == raytrace::SignalClass::BLOCKED || r.cls == raytrace::SignalClass::NLOS)
-            ? raytrace::roof_diffraction(scene, receiver, parts.frame->from_ecef(p))
-            : raytrace::DiffractionPath{});
+    far_walls.push_back(twice.valid() ? twice.far_wall : -1);
+    diffraction.push_back(diffract && (r.cls == raytrace::SignalClass::BLOCKED ||
+                                       r.cls == raytrace::SignalClass::NLOS)
+                              ? raytrace::roof_diffraction(scene, receiver, sat_xyz)
+                              : raytrace::DiffractionPath{});
     if (diffraction.back().valid()) out.satellites.back().diffraction = diffraction.back();
   }
 
@@ -187,7 +205,8 @@ ProbeResult probe_epoch(const ProbeWorld& w, const ProbeSite& site, const ProbeR
                                1,
                                &scene.walls(),
                                diffraction.data(),
-                               noise.empty() ? nullptr : noise.data()};
+                               noise.empty() ? nullptr : noise.data(),
+                               double_reflect ? far_walls.data() : nullptr};
   out.prediction = model_here.predict(rays, scratch, outcomes.data());
   for (std::size_t k = 0; k < outcomes.size(); ++k) out.satellites[k].outcome = outcomes[k];
   const predict::CellPrediction& p = out.prediction;

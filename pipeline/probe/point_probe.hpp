@@ -44,11 +44,20 @@ struct ProbeRequest {
   std::optional<std::uint64_t> code_noise_seed;
 };
 
+struct ProbeBounce {
+  std::string building;
+  int edge = 0;
+  geo::Geodetic point;
+};
+
+// The reflection the signal arrives by: off one wall, or (receiver.double_reflection) off two in
+// turn, the wall seen from the receiver first here and `far` the one the signal met first.
 struct ProbeReflection {
   std::string building;
   int edge = 0;
   geo::Geodetic point;
   double extra_path_m = 0;
+  std::optional<ProbeBounce> far;
 };
 
 struct ProbeSatellite {

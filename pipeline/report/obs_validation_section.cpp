@@ -312,7 +312,8 @@ int write_obs_validation_section(std::ostringstream& body, const ObsValidationSe
        << json_cell(obs, "satellite_epochs_without_orbit", 0)
        << " observed satellite-epochs without an orbit left out. Classes are the model's at "
           "the truth position: <i>los</i> direct only, <i>multipath</i> direct and a "
-          "reflection, <i>nlos</i> a reflection only, <i>diffracted</i> a path over the roof edges "
+          "reflection, <i>nlos</i> a reflection only (off two walls in turn with "
+          "--double-reflection), <i>diffracted</i> a path over the roof edges "
           "(with --diffraction), <i>blocked</i> no path.</p>\n";
 
   sky_plots(v, out_dir);

@@ -93,6 +93,48 @@ assert codes.get("E C1C", 0) > 0 and set(codes) >= {"G C1C", "R C1C", "C C1I"}, 
 PY
 check "Galileo's predicted C/N0 3.01 dB above the pilot's, the others unchanged" test $? -eq 0
 
+# --double-reflection (session 30): only rows the model called blocked change, to nlos, with
+# the double path's excess; the receiver settings in summary.json say so; and on this recording
+# the new paths' excess is what the receiver measured (the facades at az 217 deg pass G09's and
+# R24's signals on twice: ~140 m predicted, residuals of ~130-140 m): median |residual - excess|
+# of the tracked new rows under 30 m, where a wrong path length is off by tens of metres.
+"$canyon" validate --obs "$v/2020_06_03_TST_03.obs" --at 22.299915404,114.177707462,4.89 \
+  "${args[@]}" --step-s 5 --double-reflection --out "$tmp/double" >/dev/null 2>&1
+check "--double-reflection exit 0" test $? -eq 0
+python3 - "$tmp/out" "$tmp/double" <<'PY'
+import csv, json, statistics, sys
+one, two = ({(r["time_gpst"], r["sat"], r["signal"]): r for r in csv.DictReader(open(d + "/satellites.csv"))}
+            for d in sys.argv[1:3])
+assert one.keys() == two.keys()
+changed = [k for k in one if one[k]["pred_class"] != two[k]["pred_class"]]
+assert changed and all(one[k]["pred_class"] == "blocked" and two[k]["pred_class"] == "nlos" for k in changed)
+for k in one:
+    if k not in changed:
+        assert one[k]["pred_extra_path_m"] == two[k]["pred_extra_path_m"], k
+assert all(float(two[k]["pred_extra_path_m"]) > 0 for k in changed)
+off = [abs(float(two[k]["residual_m"]) - float(two[k]["pred_extra_path_m"]))
+       for k in changed if two[k]["tracked"] == "1" and two[k]["residual_m"]]
+assert len(off) > 50 and statistics.median(off) < 30, (len(off), statistics.median(off) if off else None)
+settings = json.load(open(sys.argv[2] + "/summary.json"))["receiver"]["settings"]
+assert settings["double_reflection"] == "true", settings["double_reflection"]
+PY
+check "--double-reflection: blocked rows become nlos with the measured excess" test $? -eq 0
+# probe JSON names both bounces: the reflection's order and the wall the signal met first.
+"$canyon" probe --buildings "$kml" --ground-m 4 --nav "$v"/hksc155c.20n --time "2020-06-03T03:10:47 GPST" \
+  --at 22.299915404,114.177707462,4.89 --receiver-profile ublox-f9p --double-reflection \
+  --format json >"$tmp/probe2.json" 2>/dev/null
+python3 - "$tmp/probe2.json" <<'PY'
+import json, sys
+sats = json.load(open(sys.argv[1]))["satellites"]
+two = [s for s in sats if s["reflection"] and s["reflection"].get("order") == 2]
+assert two and all(s["class"] == "NLOS" and s["reflection"]["first_bounce"]["building"] for s in two), two
+assert all(abs(s["pseudorange_error_m"] - s["reflection"]["extra_path_m"]) < 1e-3 for s in two)
+# A single bounce keeps the keys it had: no order, no first bounce.
+assert all(set(s["reflection"]) == {"building", "edge", "point", "extra_path_m", "loss_db"}
+           for s in sats if s["reflection"] and s not in two)
+PY
+check "probe --double-reflection: order 2 and the first bounce in JSON" test $? -eq 0
+
 # Progress: the recording's header has TIME OF FIRST/LAST OBS but no INTERVAL, so the total
 # comes from the first two epochs' spacing (rounded: the time tags carry the receiver's 4 ms).
 # It said 100 % from the first epoch on (no total) and ended on a negative ETA: now only the

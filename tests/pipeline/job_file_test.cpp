@@ -181,6 +181,9 @@ TEST(JobFile, BadJobsFailWithFileLineAndKey) {
       {"clock_mode =", "clock_mode = \"estimated\"\ndiffraction = true", 37,
        "'receiver.diffraction': roof-edge diffraction is traced by 'canyon probe' and 'canyon "
        "validate' only"},
+      {"clock_mode =", "clock_mode = \"estimated\"\ndouble_reflection = true", 37,
+       "'receiver.double_reflection': double reflections are traced by 'canyon probe' and "
+       "'canyon validate' only"},
   };
   for (const Case& c : cases)
     expect_error(variant(dir, c.line_starting, c.with), false, c.line, c.words);

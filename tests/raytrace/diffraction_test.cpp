@@ -17,15 +17,7 @@ using canyon::test::satellite;
 
 namespace {
 
-struct World {
-  explicit World(std::vector<city::Building> b) {
-    model.crs = geo::Crs::from_epsg(32618);
-    model.buildings = std::move(b);
-    scene = std::make_unique<Scene>(model);
-  }
-  city::CityModel model;
-  std::unique_ptr<Scene> scene;
-};
+using World = canyon::test::BoxCity;
 
 // An edge at distance t (along the ground) and height h above the receiver, a satellite at
 // infinity at elevation el: the path over the edge is longer than the direct one by

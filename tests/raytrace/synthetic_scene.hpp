@@ -3,9 +3,12 @@
 // given azimuth and elevation.
 
 #include <cmath>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "canyon/city/building.hpp"
+#include "canyon/city/city_model.hpp"
 #include "canyon/geo/ellipsoid.hpp"
 #include "canyon/raytrace/scene.hpp"
 
@@ -30,5 +33,16 @@ inline raytrace::Vec3 satellite(const raytrace::Vec3& r, double az_deg, double e
   return r + kSatDistance * raytrace::Vec3(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el),
                                            std::sin(el));
 }
+
+// A city of such buildings (UTM 18N) and its scene, for the tests that trace one point.
+struct BoxCity {
+  explicit BoxCity(std::vector<city::Building> b) {
+    model.crs = geo::Crs::from_epsg(32618);
+    model.buildings = std::move(b);
+    scene = std::make_unique<raytrace::Scene>(model);
+  }
+  city::CityModel model;
+  std::unique_ptr<raytrace::Scene> scene;
+};
 
 }  // namespace canyon::test

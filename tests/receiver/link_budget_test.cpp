@@ -28,6 +28,16 @@ void add_gps_satellite(predict::EpochSatellites& sats, double az_deg, double el_
   sats.range_m.push_back(range_at_elevation(r, el));
 }
 
+// The link budget per signal with the phone antenna and Fresnel reflections.
+ReceiverSettings phone_fresnel() {
+  ReceiverSettings s;
+  s.per_signal = true;
+  s.cn0_model = Cn0Source::LinkBudget;
+  s.antenna = 2;  // phone
+  s.reflection_model = ReflectionModel::Fresnel;
+  return s;
+}
+
 }  // namespace
 
 TEST(LinkBudget, FresnelClosedForms) {
@@ -407,11 +417,7 @@ TEST(LinkBudget, KnifeEdgeLossAgainstFresnelIntegrals) {
 // with the excess path as its error; lost when the edge is deep; and an NLOS satellite keeps
 // its reflection when the reflection is the stronger of the two.
 TEST(LinkBudget, DiffractedSignalsInTheFix) {
-  ReceiverSettings s;
-  s.per_signal = true;
-  s.cn0_model = Cn0Source::LinkBudget;
-  s.antenna = 2;  // phone
-  s.reflection_model = ReflectionModel::Fresnel;
+  ReceiverSettings s = phone_fresnel();
   s.mask_deg = 5;
   s.tracking_threshold_dbhz = 20;
   s.diffraction = true;
@@ -558,4 +564,74 @@ TEST(LinkBudget, CodeNoiseEntersTheFixAsTheDrawTimesTheDllNoise) {
   const Eigen::VectorXd x = h.colPivHouseholderQr().solve(e);
   EXPECT_LT((p.error_enu - x.head<3>()).norm(), 1e-9);
   EXPECT_GT(p.error_enu.norm(), 0.05);  // the noise moved the fix
+}
+
+// Two bounces in turn (receiver.double_reflection): each splits the power between the two
+// circular hands, so with an antenna that receives both hands alike the losses add up exactly;
+// an ideal RHCP antenna gets back, after two bounces at normal incidence, what one bounce sends
+// to the other hand twice over; the fixed model loses attenuation_db twice.
+TEST(LinkBudget, DoubleReflectionLoss) {
+  ReceiverSettings s = phone_fresnel();
+  const ReceiverModel rx(s);
+  for (double a : {0.05, 0.3, 0.7, 1.0}) {
+    for (double b : {0.1, 0.5, 0.9}) {
+      EXPECT_NEAR(rx.double_reflection_loss_db_at(Signal::L1CA, 1.0, a, b),
+                  rx.reflection_loss_db_at(Signal::L1CA, 1.0, a) +
+                      rx.reflection_loss_db_at(Signal::L1CA, 1.0, b),
+                  1e-9)
+          << a << " " << b;
+    }
+  }
+  // At normal incidence a bounce turns every hand (co = 0): one bounce leaves an RHCP antenna
+  // nothing, two give it the cross-polar power squared.
+  EXPECT_GE(rx.reflection_loss_db_at(Signal::L1CA, 0.0, 1.0), 100.0);
+  EXPECT_NEAR(rx.double_reflection_loss_db_at(Signal::L1CA, 0.0, 1.0, 1.0),
+              2.0 * rx.reflection_loss_db_at(Signal::L1CA, 1.0, 1.0), 1e-9);
+  s.reflection_model = ReflectionModel::Fixed;
+  s.attenuation_db = 6.0;
+  EXPECT_DOUBLE_EQ(ReceiverModel(s).double_reflection_loss_db_at(Signal::L1CA, 0.3, 0.2, 0.4),
+                   12.0);
+}
+
+// An NLOS ray that came off two walls: its C/N0 is the direct one less both bounces' loss, the
+// first at the satellite's grazing angle on the far wall, the second at the direction mirrored
+// in it; its error is the double path's excess.
+TEST(LinkBudget, DoubleReflectionInTheFix) {
+  ReceiverSettings s = phone_fresnel();
+  s.mask_deg = 5;
+  s.tracking_threshold_dbhz = 10;
+  s.double_reflection = true;
+  predict::EpochSatellites sats;
+  add_gps_satellite(sats, 90, 40);  // NLOS: the west-facing wall then the east-facing one
+  for (double az : {0.0, 120.0, 240.0}) add_gps_satellite(sats, az, 50);
+  add_gps_satellite(sats, 0, 85);
+  const std::size_t n = sats.los_enu.size();
+  std::vector<raytrace::Wall> walls(2);
+  walls[0].normal = {1.0, 0.0};   // faces the satellite: its signal meets this one first
+  walls[1].normal = {-1.0, 0.0};  // faces the receiver
+  std::vector<raytrace::SignalClass> cls(n, raytrace::SignalClass::LOS);
+  cls[0] = raytrace::SignalClass::NLOS;
+  std::vector<float> extra(n, NAN);
+  extra[0] = 60.0f;
+  std::vector<std::int32_t> wall(n, -1), far(n, -1);
+  wall[0] = 1;
+  far[0] = 0;
+  predict::CellRays rays{cls.data(), extra.data(), wall.data(), 1,
+                         &walls,     nullptr,      nullptr,     far.data()};
+  const ReceiverModel rx(s);
+  const predict::EpochModel m(rx, sats);
+  predict::EpochModel::Scratch scratch;
+  std::vector<predict::SatelliteOutcome> out(n);
+  m.predict(rays, scratch, out.data());
+  const double el = 40 * M_PI / 180, g = std::cos(el);  // both bounces at sin g = cos 40 deg
+  const double loss = rx.double_reflection_loss_db_at(Signal::L1CA, rx.cross_polar_ratio(el), g, g);
+  const double direct = rx.direct_cn0_dbhz('G', Signal::L1CA, el, sats.range_m[0]);
+  EXPECT_NEAR(out[0].reflection_loss_db, loss, 1e-9);
+  EXPECT_NEAR(out[0].cn0_dbhz, direct - loss, 1e-9);
+  EXPECT_DOUBLE_EQ(out[0].error_m, 60.0);
+  EXPECT_TRUE(out[0].used);
+  // The same ray as a single reflection off the near wall only is another loss.
+  far[0] = -1;
+  m.predict(rays, scratch, out.data());
+  EXPECT_GT(std::abs(out[0].reflection_loss_db - loss), 1.0);
 }

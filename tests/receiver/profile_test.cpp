@@ -284,3 +284,17 @@ TEST(Raim, KeepsHealthySignalsAndRaisesAnAlarmWithoutRedundancy) {
   EXPECT_TRUE(r.alarm);
   EXPECT_EQ(r.excluded, 0);
 }
+
+// double_reflection came after stores were made and the map refuses it: at its default it is
+// not in the fingerprint (every older store's units stay reusable), set it is.
+TEST(ReceiverSettings, FieldsAddedLaterLeaveOldFingerprintsAlone) {
+  const ReceiverSettings base;
+  Sha256 without;
+  for (const auto& f : receiver_fields()) {
+    if (f.key != "double_reflection") without.update_field(f.key).update_double(f.get(base));
+  }
+  EXPECT_EQ(digest(base), without.hex());
+  ReceiverSettings on = base;
+  on.double_reflection = true;
+  EXPECT_NE(digest(on), digest(base));
+}

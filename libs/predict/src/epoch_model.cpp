@@ -125,7 +125,22 @@ CellPrediction EpochModel::predict_afresh(const CellRays& rays, Scratch& scratch
     const bool reflection = nlos_ray || c == SignalClass::MULTIPATH;
     double loss = settings_.attenuation_db;
     Scratch::WallMemo* memo = nullptr;  // this satellite's reflecting wall's, with per_wall
-    if (reflection && per_wall) {
+    const std::int32_t far = rays.far_wall && nlos_ray ? rays.far_wall[s * stride] : -1;
+    if (far >= 0) {
+      // A double reflection: the signal meets the far wall at the satellite's own grazing
+      // angle, then the near one with its direction mirrored in the far wall. Not memoised
+      // (few rays, each its own pair).
+      loss = 2.0 * settings_.attenuation_db;
+      const std::int32_t w = rays.wall ? rays.wall[s * stride] : -1;
+      if (per_wall && w >= 0) {
+        const Eigen::Vector2d& n_far = (*rays.walls)[static_cast<std::size_t>(far)].normal;
+        const Eigen::Vector2d& n_near = (*rays.walls)[static_cast<std::size_t>(w)].normal;
+        const Eigen::Vector2d turned = los_h_[s] - 2.0 * los_h_[s].dot(n_far) * n_far;
+        loss = rx_.double_reflection_loss_db_at(signal_[s], cross_polar_[s],
+                                                std::abs(los_h_[s].dot(n_far)),
+                                                std::abs(turned.dot(n_near)));
+      }
+    } else if (reflection && per_wall) {
       const std::int32_t w = rays.wall[s * stride];
       if (w >= 0) {
         memo = &scratch.walls[s];
@@ -189,8 +204,8 @@ CellPrediction EpochModel::predict_afresh(const CellRays& rays, Scratch& scratch
       cn0 = memo->nlos_cn0;
       tracked = memo->nlos_tracked;
     } else if (nlos) {
-      cn0 = per_wall ? cn0_direct_[s] - loss : cn0_reflected_[s];
-      tracked = per_wall ? rx_.usable(cn0) : reflected_ok_[s];
+      cn0 = per_wall || far >= 0 ? cn0_direct_[s] - loss : cn0_reflected_[s];
+      tracked = per_wall || far >= 0 ? rx_.usable(cn0) : reflected_ok_[s];
     }
     if (diffracted) {
       cn0 = cn0_direct_[s] - diffraction_loss;
@@ -215,7 +230,7 @@ CellPrediction EpochModel::predict_afresh(const CellRays& rays, Scratch& scratch
                     ? 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s])
                 : !nlos ? weight_[s]
                 : memo  ? memo->nlos_weight
-                : !(settings_.cn0_weights && per_wall)
+                : !(settings_.cn0_weights && (per_wall || far >= 0))
                     ? weight_reflected_[s]
                     : 1.0 / rx_.pseudorange_variance_m2(signal_[s], cn0, elevation_[s]);
     if (!outcomes) continue;

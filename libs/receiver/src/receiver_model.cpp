@@ -89,17 +89,31 @@ double ReceiverModel::reflection_loss_db(Signal s, double el, double sin_grazing
   return reflection_loss_db_at(s, cross_polar_ratio(el), sin_grazing);
 }
 
-double ReceiverModel::reflection_loss_db_at(Signal s, double lhcp_rel, double sin_grazing) const {
-  if (!fresnel()) return settings_.attenuation_db;
+std::pair<double, double> ReceiverModel::fresnel_powers(Signal s, double sin_grazing) const {
   const int k = static_cast<int>(s);
   const auto& co = co_[k].empty() ? co_[0] : co_[k];
   const auto& cross = cross_[k].empty() ? cross_[0] : cross_[k];
   const double x = std::clamp(sin_grazing, 0.0, 1.0) * kFresnelSteps;
   const auto i = std::min(static_cast<std::size_t>(x), static_cast<std::size_t>(kFresnelSteps - 1));
   const double f = x - static_cast<double>(i);
-  const double c = co[i] + f * (co[i + 1] - co[i]);
-  const double xp = cross[i] + f * (cross[i + 1] - cross[i]);
+  return {co[i] + f * (co[i + 1] - co[i]), cross[i] + f * (cross[i + 1] - cross[i])};
+}
+
+double ReceiverModel::reflection_loss_db_at(Signal s, double lhcp_rel, double sin_grazing) const {
+  if (!fresnel()) return settings_.attenuation_db;
+  const auto [c, xp] = fresnel_powers(s, sin_grazing);
   const double kept = c + xp * lhcp_rel;
+  return kept > 0 ? -10.0 * std::log10(kept) : 200.0;
+}
+
+double ReceiverModel::double_reflection_loss_db_at(Signal s, double lhcp_rel, double sin_first,
+                                                   double sin_second) const {
+  if (!fresnel()) return 2.0 * settings_.attenuation_db;
+  // A bounce keeps a hand's power in that hand (co) or turns it to the other (cross), the same
+  // coefficients for either hand: after two, RHCP holds co co + cross cross of the RHCP sent.
+  const auto [c1, x1] = fresnel_powers(s, sin_first);
+  const auto [c2, x2] = fresnel_powers(s, sin_second);
+  const double kept = (c1 * c2 + x1 * x2) + (c1 * x2 + x1 * c2) * lhcp_rel;
   return kept > 0 ? -10.0 * std::log10(kept) : 200.0;
 }
 

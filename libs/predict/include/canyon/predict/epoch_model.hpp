@@ -63,6 +63,9 @@ struct CellRays {
   // not strided), scaled by the DLL thermal noise at the tracked signal's C/N0 and added to its
   // pseudorange error (what makes a static receiver's fix wander from second to second).
   const double* code_noise = nullptr;
+  // The wall an NLOS ray's signal met first when it is a double reflection (`wall` is then the
+  // one seen from the receiver; raytrace/double_reflection.hpp), -1 for a single one; or none.
+  const std::int32_t* far_wall = nullptr;
 };
 
 struct CellPrediction {

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "canyon/receiver/envelope.hpp"
@@ -46,6 +47,13 @@ class ReceiverModel {
   // The same with the antenna's LHCP/RHCP gain ratio at the elevation given (linear:
   // cross_polar_ratio(elevation_rad)), for callers that evaluate many walls per satellite.
   double reflection_loss_db_at(Signal s, double lhcp_to_rhcp, double sin_grazing) const;
+  // Two reflections in turn (a double reflection: raytrace/double_reflection.hpp), at grazing
+  // sines `sin_first` (the wall the signal meets first) and `sin_second`: each bounce splits
+  // the power between the two circular hands by its Fresnel coefficients, and the powers are
+  // added without their phases (the two hands' paths differ by centimetres of facade). Fixed
+  // model: twice attenuation_db.
+  double double_reflection_loss_db_at(Signal s, double lhcp_to_rhcp, double sin_first,
+                                      double sin_second) const;
   double cross_polar_ratio(double elevation_rad) const;
   bool fresnel() const { return settings_.reflection_model == ReflectionModel::Fresnel; }
   bool carrier_phase() const { return settings_.multipath_phase == MultipathPhase::Carrier; }
@@ -82,6 +90,8 @@ class ReceiverModel {
   std::array<std::vector<MultipathEnvelope>, kSignals> levels_;  // per reflection: 1..40 dB
   std::array<double, kSignals> wavelength_m_{};
   std::array<std::vector<double>, kSignals> co_, cross_;  // Fresnel: vs sin grazing
+  // co_ and cross_ of signal s at a grazing sine (interpolated).
+  std::pair<double, double> fresnel_powers(Signal s, double sin_grazing) const;
 };
 
 }  // namespace canyon::receiver

@@ -126,6 +126,10 @@ struct ReceiverSettings {
   // construction; raytrace/diffraction.hpp): tracked where stronger than the tracking threshold
   // and than the reflection, with the path's excess length as their error.
   bool diffraction = false;
+  // Signals of blocked satellites passed on by two walls in turn (raytrace/double_reflection.hpp)
+  // where no single reflection reaches the receiver: NLOS with the double path's excess length
+  // and the two bounces' Fresnel loss.
+  bool double_reflection = false;
   // Weights 1 / sigma^2, sigma^2 = DLL thermal noise at the signal's C/N0 + (sigma_ure / sin el)^2.
   bool cn0_weights = false;
   double dll_bandwidth_hz = 1.0;
