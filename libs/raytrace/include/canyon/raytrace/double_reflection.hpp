@@ -6,9 +6,12 @@
 // opposite facades can pass a signal on twice, with an excess path of twice the street's width
 // and more (Issue 37: the signals the TST recording tracks where the model had no path).
 //
-// Every pair of walls is tried (A facing the receiver, B facing the satellite), shortest first;
-// the first whose three legs are clear is the answer. Left out (stated): third and higher
-// orders, reflections off roofs and the ground, and diffuse scattering.
+// Every pair of walls that can host the path is tried (A facing the receiver, B facing the
+// satellite, both within the reach the path's rise allows, B in the sector the receiver's
+// image sees through A: found through the scene's index), shortest first; the first whose three
+// legs are clear is the answer, the same as trying every pair (DoubleReflection tests). Left
+// out (stated): third and higher orders, reflections off roofs and the ground, and diffuse
+// scattering.
 
 #include <cmath>
 
