@@ -59,24 +59,33 @@ DoubleReflection shortest_double_reflection(const Scene& scene, const Vec3& r, c
     return (w.a + t * e - r2).norm();
   };
   const auto reach = [&](double top) { return (top - r.z()) * cot_el + 1e-6; };
-  // The walls the satellite is in front of and within reach: the first bounce's.
+  // One pass over the walls within reach: those the satellite is in front of can be the first
+  // bounce (far_ok), those the receiver is in front of the last (nears, with their distance).
+  struct Near {
+    int wall;
+    double dr, distance;
+  };
   thread_local std::vector<unsigned char> far_ok;
+  thread_local std::vector<Near> nears;
   far_ok.assign(walls.size(), 0);
+  nears.clear();
   for (std::size_t i = 0; i < walls.size(); ++i) {
     const Wall& w = walls[i];
-    far_ok[i] =
-        w.top > w.base && w.top > r.z() && in_front(w, s) > 0 && distance(w) <= reach(w.top);
+    if (!(w.top > w.base) || !(w.top > r.z())) continue;
+    const double d = distance(w);
+    if (d > reach(w.top)) continue;
+    far_ok[i] = in_front(w, s) > 0;
+    const double dr = in_front(w, r);
+    if (dr > 0) nears.push_back({static_cast<int>(i), dr, d});
   }
   const double direct = to_s.norm();
   thread_local std::vector<Candidate> found;
   thread_local std::vector<int> prisms;
   found.clear();
-  for (std::size_t i = 0; i < walls.size(); ++i) {
+  for (const Near& n : nears) {
+    const std::size_t i = static_cast<std::size_t>(n.wall);
     const Wall& a = walls[i];
-    if (!(a.top > a.base) || !(a.top > r.z())) continue;
-    const double dr = in_front(a, r);
-    const double d_a = distance(a);
-    if (!(dr > 0) || d_a > reach(a.top)) continue;
+    const double dr = n.dr, d_a = n.distance;
     const Vec3 image = mirrored(a, r, dr);
     // The second leg leaves A's face away from the receiver's image, within the wedge the image
     // sees through A, and runs at most the reach left after the first leg; so the first
