@@ -221,19 +221,18 @@ void read_receiver(const toml::table& root, const std::string& path, Job& j) {
     j.error_model = receiver::find_profile(custom, j.receiver_profile).error_model;
   }
   // Diffraction paths and double reflections are traced per point (probe, validate); the grid
-  // engine has neither yet.
-  if (j.receiver.diffraction) {
-    const bool here = rx.get("diffraction") != nullptr;
-    rx.fail(rx.get(here ? "diffraction" : "profile"), here ? "diffraction" : "profile",
-            "roof-edge diffraction is traced by 'canyon probe' and 'canyon validate' only: the "
-            "map stage does not trace diffraction paths (set diffraction = false)");
-  }
-  if (j.receiver.double_reflection) {
-    const bool here = rx.get("double_reflection") != nullptr;
-    rx.fail(rx.get(here ? "double_reflection" : "profile"), here ? "double_reflection" : "profile",
-            "double reflections are traced by 'canyon probe' and 'canyon validate' only: the "
-            "map stage does not trace them (set double_reflection = false)");
-  }
+  // engine has neither yet. The error names the key, or the profile that set it.
+  const auto point_only = [&](bool on, const char* key, const std::string& message) {
+    if (!on) return;
+    const char* at = rx.get(key) != nullptr ? key : "profile";
+    rx.fail(rx.get(at), at, message);
+  };
+  point_only(j.receiver.diffraction, "diffraction",
+             "roof-edge diffraction is traced by 'canyon probe' and 'canyon validate' only: the "
+             "map stage does not trace diffraction paths (set diffraction = false)");
+  point_only(j.receiver.double_reflection, "double_reflection",
+             "double reflections are traced by 'canyon probe' and 'canyon validate' only: the "
+             "map stage does not trace them (set double_reflection = false)");
 }
 
 // Where in its stratum (a fraction in [0, 1)) epoch k of the slot starting at `start` falls.
