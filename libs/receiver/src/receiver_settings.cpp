@@ -127,6 +127,14 @@ SettingField toggle(const char* key, const char* flag, bool ReceiverSettings::*m
   return f;
 }
 
+// A field added after stores were made, which the map refuses at any other value than its
+// default: at the default it is left out of the fingerprint (add_to_digest), so a re-run of an
+// older store reuses its units; any other value still changes the digest.
+SettingField added_later(SettingField f) {
+  f.fingerprinted_at_default = false;
+  return f;
+}
+
 std::string shortest(double v) {
   return format_g(v, 15);
 }
@@ -238,9 +246,10 @@ const std::vector<SettingField>& receiver_fields() {
       toggle("diffraction", "--diffraction", &S::diffraction,
              "Track signals of blocked satellites diffracted over roof edges (ITU-R P.526 knife "
              "edges, Deygout), where stronger than the reflection"),
-      toggle("double_reflection", "--double-reflection", &S::double_reflection,
-             "Trace second-order reflections (two walls in turn) for blocked satellites that no "
-             "single reflection reaches: NLOS with the double path's excess"),
+      added_later(toggle("double_reflection", "--double-reflection", &S::double_reflection,
+                         "Trace second-order reflections (two walls in turn) for blocked "
+                         "satellites that no single reflection reaches: NLOS with the double "
+                         "path's excess")),
       toggle("cn0_weights", "--cn0-weights", &S::cn0_weights,
              "Weight pseudoranges by 1/sigma^2 from the DLL noise at the C/N0 and sigma_ure / sin "
              "el"),
@@ -334,13 +343,9 @@ void apply_settings(ReceiverSettings& s, const std::vector<SettingValue>& values
 }
 
 void add_to_digest(Sha256& d, const ReceiverSettings& s) {
-  // Fields added after stores were made that the map cannot use at other values than their
-  // default (it refuses them): at the default they are left out, so those stores' units keep
-  // their fingerprints and a re-run reuses them; any other value still changes the digest.
   static const ReceiverSettings defaults;
-  const auto later = [](const std::string& key) { return key == "double_reflection"; };
   for (const auto& f : receiver_fields()) {
-    if (later(f.key) && f.get(s) == f.get(defaults)) continue;
+    if (!f.fingerprinted_at_default && f.get(s) == f.get(defaults)) continue;
     d.update_field(f.key).update_double(f.get(s));
   }
 }

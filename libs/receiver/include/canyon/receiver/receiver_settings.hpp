@@ -163,6 +163,9 @@ struct SettingField {
   bool lo_open = false;              // Number: lo itself excluded
   std::vector<std::string> choices;  // Choice: names; the value is the index
   bool envelope = false;  // part of the correlator/front-end group (canyon envelope's flags)
+  // False for a field added after stores were made that the map refuses at other values: at
+  // its default it is left out of the fingerprint, so older stores' units stay reusable.
+  bool fingerprinted_at_default = true;
   // The value as a number (Choice: the index; Switch: 0 or 1), and its setter.
   std::function<double(const ReceiverSettings&)> get;
   std::function<void(ReceiverSettings&, double)> set;
